@@ -1,0 +1,64 @@
+"""The ``screwgen`` command.
+
+    screwgen generate                         the chapter's kernels into ./generated
+    screwgen generate my_kernels.py --out DIR [--name NAME] [--prefix PREFIX]
+    screwgen list [my_kernels.py]             kernels with their operation counts
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import generate as gen
+from .lowering import lower
+from .registry import kernels_of
+
+
+def _kernels(module: str | None):
+    if module is None:
+        return gen.chapter_kernels(), gen.CHAPTER_TARGET
+    mod = gen.load_user_module(module)
+    ks = kernels_of(mod)
+    if not ks:
+        raise SystemExit(f"screwgen: {module} declares no kernels (decorate functions with @kernel)")
+    stem = Path(module).stem
+    return ks, gen.Target(stem, "sg", Path(module).name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="screwgen", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser("generate", help="write C99, NumPy and CasADi code")
+    g.add_argument("module", nargs="?", help="a Python file of @kernel functions (default: the chapter)")
+    g.add_argument("--out", default=None, help="output folder (default: generated/ for the chapter)")
+    g.add_argument("--name", default=None, help="file stem of the C header and source")
+    g.add_argument("--prefix", default="sg", help="prefix of the C function names (default: sg)")
+    ls = sub.add_parser("list", help="list kernels and their operation counts")
+    ls.add_argument("module", nargs="?")
+    args = ap.parse_args(argv)
+
+    try:
+        ks, target = _kernels(args.module)
+        if args.cmd == "list":
+            for k in ks:
+                print(f"{k.name:32s} {lower(k).op_count:6d} ops  {k.equation}")
+            return 0
+        if args.module is not None and args.out is None:
+            ap.error("--out is required with a user module")
+        target = gen.Target(args.name or target.name, args.prefix, target.source)
+        out = Path(args.out or "generated")
+        t0 = time.perf_counter()
+        changed = gen.generate(ks, out, target)
+        dt = time.perf_counter() - t0
+        print(f"screwgen: {len(ks)} kernels -> {out}/ in {dt:.2f} s; "
+              f"{len(changed)} file(s) changed" + (": " + ", ".join(changed) if changed else ""))
+        return 0
+    except (ValueError, FileNotFoundError, SyntaxError) as e:
+        print(f"screwgen: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

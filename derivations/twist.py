@@ -1,0 +1,43 @@
+"""Section 4.3, twists: definitions (eq. 4.7, Prop. 4, 5) and the Adjoint (eq. 4.8, 4.9)."""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import se3, so3
+
+Matrix = sp.Matrix
+
+
+def twist_spatial(H: Matrix, H_dot: Matrix) -> Matrix:
+    """T_i^{j,j} from T̃_i^{j,j} = Ḣ_i^j H_j^i (eq. 4.7), H_j^i by the block inverse."""
+    return se3.vee(H_dot * se3.inverse(H))
+
+
+def twist_body(H: Matrix, H_dot: Matrix) -> Matrix:
+    """T_i^{i,j} from T̃_i^{i,j} = H_j^i Ḣ_i^j (eq. 4.7, second form)."""
+    return se3.vee(se3.inverse(H) * H_dot)
+
+
+def adjoint(H: Matrix) -> Matrix:
+    """Ad_H = [[R, 0], [p̃ R, R]] (eq. 4.8 as corrected: the text prints p̃_j^k R_i^k)."""
+    R, p = se3.rotation(H), se3.translation(H)
+    A = sp.zeros(6, 6)
+    A[:3, :3] = R
+    A[3:, 3:] = R
+    A[3:, :3] = so3.hat(p) * R
+    return A
+
+
+def twist_transform(H: Matrix, T: Matrix) -> Matrix:
+    """T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} (eq. 4.8), evaluated blockwise as (Rω, p × Rω + Rv).
+
+    The blocks are Ad_H T multiplied out with Rω shared (75 operations become 39); the claim
+    ``twist:transform-blockwise`` proves the two forms equal."""
+    R, p = se3.rotation(H), se3.translation(H)
+    Rw = R * T[:3, 0]
+    return sp.Matrix.vstack(Rw, so3.hat(p) * Rw + R * T[3:, 0])
+
+
+def twist_transform_matrix(H_l_k: Matrix, T_tilde_l: Matrix) -> Matrix:
+    """T̃_i^{k,j} = H_l^k T̃_i^{l,j} H_k^l (eq. 4.9 as corrected: the text prints H_l^l)."""
+    return H_l_k * T_tilde_l * se3.inverse(H_l_k)
