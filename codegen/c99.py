@@ -7,6 +7,7 @@ Piecewise is a one-line conditional, and input entries print as array reads ``H[
 """
 from __future__ import annotations
 
+import unicodedata
 from dataclasses import dataclass
 
 import sympy as sp
@@ -142,7 +143,7 @@ def c_functions(low: Lowered, prefix: str) -> list[CFunction]:
             + [f"{ctype} {a.name}[{a.shape.size}]" for a, _ in low.outputs])
         fname = f"{prefix}_{k.name}" + ("_f" if single else "")
         fns.append(CFunction(fname, ctype, params, temps + tuple(outs_local), tuple(stores), unused,
-                             doc_lines(low)))
+                             tuple(ascii_text(line) for line in doc_lines(low))))
     return fns
 
 
@@ -160,6 +161,20 @@ def shape_text(a) -> str:
     if s.fixed:
         text += f", last row fixed ({' '.join(str(v) for _, _, v in s.fixed)})"
     return text
+
+
+_ASCII = {"ω": "w", "τ": "tau", "λ": "lambda", "θ": "theta", "π": "pi", "Ψ": "Psi", "ε": "eps",
+          "δ": "delta", "ᵀ": "^T", "⁻¹": "^-1", "×": "cross", "·": ".", "–": "-", "—": "-", "−": "-", "⊗": "(x)", "→": "->",
+          "≤": "<=", "≥": ">=", "≠": "!=", "‖": "|", "⊥": " perp ", "∈": " in ", "²": "^2", "³": "^3"}
+
+
+def ascii_text(text: str) -> str:
+    """C comments stay 7-bit ASCII (some embedded toolchains still choke on UTF-8):
+    Greek letters are spelled out, a tilde or dot over a letter written after it (w̃ -> w~, Ṙ -> R_dot)."""
+    for u, a in _ASCII.items():
+        text = text.replace(u, a)
+    text = unicodedata.normalize("NFKD", text).replace("\u0303", "~").replace("\u0307", "_dot")
+    return "".join(ch if ord(ch) < 128 else ("" if unicodedata.combining(ch) else "?") for ch in text)
 
 
 def doc_lines(low: Lowered) -> tuple[str, ...]:

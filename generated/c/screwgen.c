@@ -4,7 +4,7 @@
 #include <math.h>
 
 /* sg_so3_hat
- *   The skew-symmetric matrix w̃ of w, with w̃ x = w × x.
+ *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 3.
@@ -32,7 +32,7 @@ void sg_so3_hat(const double w[3], double W[9])
 }
 
 /* sg_so3_hat_f
- *   The skew-symmetric matrix w̃ of w, with w̃ x = w × x.
+ *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 3.
@@ -60,7 +60,7 @@ void sg_so3_hat_f(const float w[3], float W[9])
 }
 
 /* sg_so3_vee
- *   w from w̃ (the vee of the skew part of W).
+ *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 9.
@@ -79,7 +79,7 @@ void sg_so3_vee(const double W[9], double w[3])
 }
 
 /* sg_so3_vee_f
- *   w from w̃ (the vee of the skew part of W).
+ *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 9.
@@ -162,7 +162,7 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
 }
 
 /* sg_angular_velocity_spatial
- *   w_i^{j,j} from Ṙ Rᵀ.
+ *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
  *   Operations after CSE: 48.
@@ -185,7 +185,7 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
 }
 
 /* sg_angular_velocity_spatial_f
- *   w_i^{j,j} from Ṙ Rᵀ.
+ *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
  *   Operations after CSE: 48.
@@ -208,7 +208,7 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
 }
 
 /* sg_angular_velocity_body
- *   w_i^{i,j} from Rᵀ Ṙ.
+ *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
  *   Operations after CSE: 48.
@@ -231,7 +231,7 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
 }
 
 /* sg_angular_velocity_body_f
- *   w_i^{i,j} from Rᵀ Ṙ.
+ *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
  *   Operations after CSE: 48.
@@ -422,7 +422,7 @@ void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16])
 }
 
 /* sg_se3_inverse
- *   H⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]].
+ *   H^-1 = [[R^T, -R^Tp], [0, 1]].
  *   Chapter: inverse of H (after Prop. 3).
  *   Rests on claims: se3:inverse.
  *   Operations after CSE: 18.
@@ -463,7 +463,7 @@ void sg_se3_inverse(const double H[16], double H_inv[16])
 }
 
 /* sg_se3_inverse_f
- *   H⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]].
+ *   H^-1 = [[R^T, -R^Tp], [0, 1]].
  *   Chapter: inverse of H (after Prop. 3).
  *   Rests on claims: se3:inverse.
  *   Operations after CSE: 18.
@@ -544,7 +544,7 @@ void sg_se3_act_f(const float H[16], const float p[3], float p_j[3])
 }
 
 /* sg_se3_hat
- *   T̃ = [[ω̃, v], [0, 0]].
+ *   T~ = [[w~, v], [0, 0]].
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 3.
@@ -582,7 +582,7 @@ void sg_se3_hat(const double T[6], double T_hat[16])
 }
 
 /* sg_se3_hat_f
- *   T̃ = [[ω̃, v], [0, 0]].
+ *   T~ = [[w~, v], [0, 0]].
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 3.
@@ -620,7 +620,7 @@ void sg_se3_hat_f(const float T[6], float T_hat[16])
 }
 
 /* sg_se3_vee
- *   T = (ω, v) from T̃.
+ *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 9.
@@ -645,7 +645,7 @@ void sg_se3_vee(const double T_hat[16], double T[6])
 }
 
 /* sg_se3_vee_f
- *   T = (ω, v) from T̃.
+ *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 9.
@@ -670,7 +670,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
 }
 
 /* sg_twist_spatial
- *   T_i^{j,j} from Ḣ H⁻¹.
+ *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 84.
@@ -702,7 +702,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
 }
 
 /* sg_twist_spatial_f
- *   T_i^{j,j} from Ḣ H⁻¹.
+ *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 84.
@@ -734,7 +734,7 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
 }
 
 /* sg_twist_body
- *   T_i^{i,j} from H⁻¹ Ḣ.
+ *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 63.
@@ -763,7 +763,7 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
 }
 
 /* sg_twist_body_f
- *   T_i^{i,j} from H⁻¹ Ḣ.
+ *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 63.
@@ -792,7 +792,7 @@ void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6])
 }
 
 /* sg_se3_adjoint
- *   Ad_H = [[R, 0], [p̃R, R]].
+ *   Ad_H = [[R, 0], [p~R, R]].
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8.
  *   Operations after CSE: 27.
@@ -868,7 +868,7 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
 }
 
 /* sg_se3_adjoint_f
- *   Ad_H = [[R, 0], [p̃R, R]].
+ *   Ad_H = [[R, 0], [p~R, R]].
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8.
  *   Operations after CSE: 27.
@@ -1002,7 +1002,7 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6])
 }
 
 /* sg_wrench_transform
- *   W^i = (Ad_{H_i^j}ᵀ W^jᵀ)ᵀ.
+ *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
  *   Chapter: eq:4.10.
  *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
  *   Operations after CSE: 42.
@@ -1031,7 +1031,7 @@ void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i
 }
 
 /* sg_wrench_transform_f
- *   W^i = (Ad_{H_i^j}ᵀ W^jᵀ)ᵀ.
+ *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
  *   Chapter: eq:4.10.
  *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
  *   Operations after CSE: 42.
@@ -1060,7 +1060,7 @@ void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[
 }
 
 /* sg_power
- *   P = W T = τ·ω + F·v.
+ *   P = W T = tau.w + F.v.
  *   Chapter: Prop. 6.
  *   Rests on claims: power:def.
  *   Operations after CSE: 11.
@@ -1076,7 +1076,7 @@ void sg_power(const double W[6], const double T[6], double P[1])
 }
 
 /* sg_power_f
- *   P = W T = τ·ω + F·v.
+ *   P = W T = tau.w + F.v.
  *   Chapter: Prop. 6.
  *   Rests on claims: power:def.
  *   Operations after CSE: 11.
@@ -1092,7 +1092,7 @@ void sg_power_f(const float W[6], const float T[6], float P[1])
 }
 
 /* sg_screw_axis
- *   Mozzi–Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
+ *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
  *   Operations after CSE: 53.
@@ -1128,7 +1128,7 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
 }
 
 /* sg_screw_axis_f
- *   Mozzi–Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
+ *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
  *   Operations after CSE: 53.

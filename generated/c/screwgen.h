@@ -11,7 +11,7 @@ extern "C" {
  * float (prefix_k_f). Twist T = (w, v), wrench W = (tau, F), H = [[R, p], [0, 1]]. */
 
 /* sg_so3_hat
- *   The skew-symmetric matrix w̃ of w, with w̃ x = w × x.
+ *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 3.
@@ -22,7 +22,7 @@ extern "C" {
 void sg_so3_hat(const double w[3], double W[9]);
 
 /* sg_so3_hat_f
- *   The skew-symmetric matrix w̃ of w, with w̃ x = w × x.
+ *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 3.
@@ -33,7 +33,7 @@ void sg_so3_hat(const double w[3], double W[9]);
 void sg_so3_hat_f(const float w[3], float W[9]);
 
 /* sg_so3_vee
- *   w from w̃ (the vee of the skew part of W).
+ *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 9.
@@ -44,7 +44,7 @@ void sg_so3_hat_f(const float w[3], float W[9]);
 void sg_so3_vee(const double W[9], double w[3]);
 
 /* sg_so3_vee_f
- *   w from w̃ (the vee of the skew part of W).
+ *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
  *   Operations after CSE: 9.
@@ -79,7 +79,7 @@ void sg_rotation_from_axes(const double axes_i[9], const double axes_j[9], doubl
 void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float R_i_j[9]);
 
 /* sg_angular_velocity_spatial
- *   w_i^{j,j} from Ṙ Rᵀ.
+ *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
  *   Operations after CSE: 48.
@@ -91,7 +91,7 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
 void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], double w[3]);
 
 /* sg_angular_velocity_spatial_f
- *   w_i^{j,j} from Ṙ Rᵀ.
+ *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
  *   Operations after CSE: 48.
@@ -103,7 +103,7 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
 void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float w[3]);
 
 /* sg_angular_velocity_body
- *   w_i^{i,j} from Rᵀ Ṙ.
+ *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
  *   Operations after CSE: 48.
@@ -115,7 +115,7 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
 void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w[3]);
 
 /* sg_angular_velocity_body_f
- *   w_i^{i,j} from Rᵀ Ṙ.
+ *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
  *   Operations after CSE: 48.
@@ -175,7 +175,7 @@ void sg_se3_compose(const double H_a[16], const double H_b[16], double H[16]);
 void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16]);
 
 /* sg_se3_inverse
- *   H⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]].
+ *   H^-1 = [[R^T, -R^Tp], [0, 1]].
  *   Chapter: inverse of H (after Prop. 3).
  *   Rests on claims: se3:inverse.
  *   Operations after CSE: 18.
@@ -186,7 +186,7 @@ void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16]);
 void sg_se3_inverse(const double H[16], double H_inv[16]);
 
 /* sg_se3_inverse_f
- *   H⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]].
+ *   H^-1 = [[R^T, -R^Tp], [0, 1]].
  *   Chapter: inverse of H (after Prop. 3).
  *   Rests on claims: se3:inverse.
  *   Operations after CSE: 18.
@@ -221,7 +221,7 @@ void sg_se3_act(const double H[16], const double p[3], double p_j[3]);
 void sg_se3_act_f(const float H[16], const float p[3], float p_j[3]);
 
 /* sg_se3_hat
- *   T̃ = [[ω̃, v], [0, 0]].
+ *   T~ = [[w~, v], [0, 0]].
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 3.
@@ -232,7 +232,7 @@ void sg_se3_act_f(const float H[16], const float p[3], float p_j[3]);
 void sg_se3_hat(const double T[6], double T_hat[16]);
 
 /* sg_se3_hat_f
- *   T̃ = [[ω̃, v], [0, 0]].
+ *   T~ = [[w~, v], [0, 0]].
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 3.
@@ -243,7 +243,7 @@ void sg_se3_hat(const double T[6], double T_hat[16]);
 void sg_se3_hat_f(const float T[6], float T_hat[16]);
 
 /* sg_se3_vee
- *   T = (ω, v) from T̃.
+ *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 9.
@@ -254,7 +254,7 @@ void sg_se3_hat_f(const float T[6], float T_hat[16]);
 void sg_se3_vee(const double T_hat[16], double T[6]);
 
 /* sg_se3_vee_f
- *   T = (ω, v) from T̃.
+ *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
  *   Operations after CSE: 9.
@@ -265,7 +265,7 @@ void sg_se3_vee(const double T_hat[16], double T[6]);
 void sg_se3_vee_f(const float T_hat[16], float T[6]);
 
 /* sg_twist_spatial
- *   T_i^{j,j} from Ḣ H⁻¹.
+ *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 84.
@@ -277,7 +277,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6]);
 void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6]);
 
 /* sg_twist_spatial_f
- *   T_i^{j,j} from Ḣ H⁻¹.
+ *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 84.
@@ -289,7 +289,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6]);
 void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6]);
 
 /* sg_twist_body
- *   T_i^{i,j} from H⁻¹ Ḣ.
+ *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 63.
@@ -301,7 +301,7 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6]);
 void sg_twist_body(const double H[16], const double H_dot[16], double T[6]);
 
 /* sg_twist_body_f
- *   T_i^{i,j} from H⁻¹ Ḣ.
+ *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
  *   Operations after CSE: 63.
@@ -313,7 +313,7 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6]);
 void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6]);
 
 /* sg_se3_adjoint
- *   Ad_H = [[R, 0], [p̃R, R]].
+ *   Ad_H = [[R, 0], [p~R, R]].
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8.
  *   Operations after CSE: 27.
@@ -324,7 +324,7 @@ void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6]);
 void sg_se3_adjoint(const double H[16], double Ad[36]);
 
 /* sg_se3_adjoint_f
- *   Ad_H = [[R, 0], [p̃R, R]].
+ *   Ad_H = [[R, 0], [p~R, R]].
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8.
  *   Operations after CSE: 27.
@@ -359,7 +359,7 @@ void sg_twist_transform(const double H[16], const double T[6], double T_k[6]);
 void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6]);
 
 /* sg_wrench_transform
- *   W^i = (Ad_{H_i^j}ᵀ W^jᵀ)ᵀ.
+ *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
  *   Chapter: eq:4.10.
  *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
  *   Operations after CSE: 42.
@@ -371,7 +371,7 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6]);
 void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i[6]);
 
 /* sg_wrench_transform_f
- *   W^i = (Ad_{H_i^j}ᵀ W^jᵀ)ᵀ.
+ *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
  *   Chapter: eq:4.10.
  *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
  *   Operations after CSE: 42.
@@ -383,7 +383,7 @@ void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i
 void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[6]);
 
 /* sg_power
- *   P = W T = τ·ω + F·v.
+ *   P = W T = tau.w + F.v.
  *   Chapter: Prop. 6.
  *   Rests on claims: power:def.
  *   Operations after CSE: 11.
@@ -395,7 +395,7 @@ void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[
 void sg_power(const double W[6], const double T[6], double P[1]);
 
 /* sg_power_f
- *   P = W T = τ·ω + F·v.
+ *   P = W T = tau.w + F.v.
  *   Chapter: Prop. 6.
  *   Rests on claims: power:def.
  *   Operations after CSE: 11.
@@ -407,7 +407,7 @@ void sg_power(const double W[6], const double T[6], double P[1]);
 void sg_power_f(const float W[6], const float T[6], float P[1]);
 
 /* sg_screw_axis
- *   Mozzi–Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
+ *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
  *   Operations after CSE: 53.
@@ -420,7 +420,7 @@ void sg_power_f(const float W[6], const float T[6], float P[1]);
 void sg_screw_axis(const double T[6], double point[3], double direction[3], double pitch[1]);
 
 /* sg_screw_axis_f
- *   Mozzi–Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
+ *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
  *   Operations after CSE: 53.
