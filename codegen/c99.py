@@ -116,7 +116,7 @@ def c_functions(low: Lowered, prefix: str) -> list[CFunction]:
         for a, m in low.inputs:
             for idx, e in enumerate(m):
                 if isinstance(e, sp.Symbol):
-                    names[e] = a.name if a.shape.scalar else f"{a.name}[{idx}]"
+                    names[e] = f"{a.name}[{idx}]"  # a scalar input is a pointer to one number too
         for s, _ in low.temps:
             names[s] = str(s)
         pr = ScrewgenC99Printer(names, single)
@@ -169,12 +169,16 @@ _ASCII = {"ω": "w", "τ": "tau", "λ": "lambda", "θ": "theta", "π": "pi", "Ψ
 
 
 def ascii_text(text: str) -> str:
-    """C comments stay 7-bit ASCII (some embedded toolchains still choke on UTF-8):
+    """Text for a C comment: one line of printable 7-bit ASCII (some embedded toolchains still
+    choke on UTF-8) (some embedded toolchains still choke on UTF-8):
     Greek letters are spelled out, a tilde or dot over a letter written after it (w̃ -> w~, Ṙ -> R_dot)."""
+    text = " ".join(text.splitlines())
     for u, a in _ASCII.items():
         text = text.replace(u, a)
     text = unicodedata.normalize("NFKD", text).replace("\u0303", "~").replace("\u0307", "_dot")
-    return "".join(ch if ord(ch) < 128 else ("" if unicodedata.combining(ch) else "?") for ch in text)
+    text = "".join(ch if 32 <= ord(ch) < 127 else ("" if unicodedata.combining(ch) else "?") for ch in text)
+    # user text must not end the comment it is printed in
+    return text.replace("*/", "* /").replace("/*", "/ *")
 
 
 def doc_lines(low: Lowered) -> tuple[str, ...]:

@@ -106,7 +106,7 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
     for low in lows:
         f = casadi_backend.casadi_function(low)
         files[f"casadi/{low.kernel.name}.casadi"] = casadi_backend.saved_bytes(f)
-        cas.append({"name": low.kernel.name, "summary": low.kernel.summary,
+        cas.append({"name": low.kernel.name, "summary": numpy_backend.docstring_text(low.kernel.summary),
                     "inputs": [a.name for a, _ in low.inputs], "outputs": [a.name for a, _ in low.outputs]})
     files["casadi/__init__.py"] = env.get_template("casadi_module.py.j2").render(
         banner=banner, functions=cas).encode()

@@ -38,6 +38,19 @@ class ScrewgenNumPyPrinter(NumPyPrinter):
             return "(1.0/(" + "*".join([base] * int(-e)) + "))"
         return super()._print_Pow(expr, rational=rational)
 
+    def _print_Max(self, expr):
+        # SymPy's default is functools.reduce(numpy.maximum, [...]), and the module has no functools
+        return self._fold("numpy.maximum", expr.args)
+
+    def _print_Min(self, expr):
+        return self._fold("numpy.minimum", expr.args)
+
+    def _fold(self, fn, args):
+        out = self._print(args[-1])
+        for a in reversed(args[:-1]):
+            out = f"{fn}({self._print(a)}, {out})"
+        return out
+
     def _print_Piecewise(self, expr):
         if expr.args[-1].cond != True:  # noqa: E712
             raise ValueError("a Piecewise needs a final 'True' branch")
@@ -58,6 +71,13 @@ class PyFunction:
     temps: tuple[tuple[str, str], ...]
     stores: tuple[tuple[str, int, str], ...]  # (output, flat index, expression)
     guarded: bool  # has branches whose discarded side may divide by zero
+
+
+def docstring_text(text: str) -> str:
+    """User text for a line of a generated docstring: no line breaks, quotes or backslashes that
+    could end the string or escape out of it."""
+    text = " ".join(text.splitlines())
+    return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
 def py_function(low: Lowered, doc_lines) -> PyFunction:
@@ -85,7 +105,7 @@ def py_function(low: Lowered, doc_lines) -> PyFunction:
         if e.has(sp.Piecewise):
             guarded = True
     return PyFunction(
-        k.name, k.summary, doc_lines,
+        k.name, docstring_text(k.summary), tuple(docstring_text(line) for line in doc_lines),
         tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.inputs),
         tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.outputs),
         tuple(loads), temps, tuple(stores), guarded)

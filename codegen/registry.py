@@ -33,8 +33,13 @@ _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 _RESERVED = frozenset("""
 auto break case char const continue default do double else enum extern float for goto if inline
 int long register restrict return short signed sizeof static struct switch typedef union unsigned
-void volatile while _Bool _Complex _Imaginary bool true false math np numpy ca casadi
-""".split()) | frozenset(keyword.kwlist)
+void volatile while _Bool _Complex _Imaginary bool true false math np numpy ca casadi functools
+HUGE_VAL HUGE_VALF INFINITY NAN
+""".split()) | frozenset(keyword.kwlist) | frozenset(
+    # <math.h>: an argument named like a function the C code calls would shadow it
+    f + suffix for f in """sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
+    pow sqrt cbrt hypot fabs fmin fmax fma floor ceil round trunc fmod copysign""".split()
+    for suffix in ("", "f", "l"))
 
 
 def validate_identifier(name: str, what: str) -> str:
@@ -156,7 +161,7 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
         outputs = (outputs,)
 
     def wrap(func) -> Kernel:
-        kname = validate_identifier(name or func.__name__, "kernel name")
+        kname = validate_identifier(func.__name__ if name is None else name, "kernel name")
         hints = typing.get_type_hints(func, include_extras=True)
         params = list(func.__code__.co_varnames[: func.__code__.co_argcount])
         ins = []
@@ -176,6 +181,19 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
         names = [a.name for a in ins] + [a.name for a in outs]
         if len(set(names)) != len(names):
             raise ValueError(f"kernel {kname}: argument and output names must be distinct: {names}")
+        # Entry i of a vector p is the symbol p_i: an argument named p_0 would be the same symbol.
+        entries: dict[str, str] = {}
+        for a in ins:
+            for e in _symbol_matrix(a):
+                if isinstance(e, sp.Symbol):
+                    if str(e) in entries:
+                        raise ValueError(f"kernel {kname}: argument {a.name!r} clashes with "
+                                         f"argument {entries[str(e)]!r} (both give the symbol {e})")
+                    entries[str(e)] = a.name
+        for a in outs:
+            if a.name in entries:
+                raise ValueError(f"kernel {kname}: output {a.name!r} clashes with an entry of "
+                                 f"argument {entries[a.name]!r}")
         for c in claims:
             if not isinstance(c, str) or not re.match(r"^[a-z0-9:._-]+$", c):
                 raise ValueError(f"kernel {kname}: bad claim id {c!r}")
