@@ -1234,3 +1234,2459 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
     direction[2] = sg_o5;
     pitch[0] = sg_o6;
 }
+
+/* sg_so3_exp
+ *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
+ *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
+ *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 43.
+ *   in  w: 3-vector
+ *   out R: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_exp(const double w[3], double R[9])
+{
+    const double sg_t0 = (w[0]*w[0]);
+    const double sg_t1 = (w[1]*w[1]);
+    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/sg_t4);
+    const double sg_t6 = sqrt(sg_t4);
+    const double sg_t7 = (1.0/2.0)*sg_t6;
+    const double sg_t8 = sin(sg_t7);
+    const double sg_t9 = (sg_t8*sg_t8);
+    const double sg_t10 = 2*sg_t5*sg_t9;
+    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t12 = 2*sg_t8*cos(sg_t7)/sg_t6;
+    const double sg_t13 = sg_t12*w[2];
+    const double sg_t14 = sg_t10*w[0];
+    const double sg_t15 = sg_t14*w[1];
+    const double sg_t16 = sg_t14*w[2];
+    const double sg_t17 = sg_t12*w[1];
+    const double sg_t18 = sg_t12*w[0];
+    const double sg_o0 = sg_t0*sg_t10 + sg_t11;
+    const double sg_o1 = -sg_t13 + sg_t15;
+    const double sg_o2 = sg_t16 + sg_t17;
+    const double sg_o3 = sg_t13 + sg_t15;
+    const double sg_o4 = sg_t1*sg_t10 + sg_t11;
+    const double sg_o5 = -sg_t18 + 2*sg_t5*sg_t9*w[1]*w[2];
+    const double sg_o6 = sg_t16 - sg_t17;
+    const double sg_o7 = sg_t10*w[1]*w[2] + sg_t18;
+    const double sg_o8 = sg_t10*sg_t2 + sg_t11;
+    R[0] = sg_o0;
+    R[1] = sg_o1;
+    R[2] = sg_o2;
+    R[3] = sg_o3;
+    R[4] = sg_o4;
+    R[5] = sg_o5;
+    R[6] = sg_o6;
+    R[7] = sg_o7;
+    R[8] = sg_o8;
+}
+
+/* sg_so3_exp_f
+ *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
+ *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
+ *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 43.
+ *   in  w: 3-vector
+ *   out R: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_exp_f(const float w[3], float R[9])
+{
+    const float sg_t0 = (w[0]*w[0]);
+    const float sg_t1 = (w[1]*w[1]);
+    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/sg_t4);
+    const float sg_t6 = sqrtf(sg_t4);
+    const float sg_t7 = (1.0F/2.0F)*sg_t6;
+    const float sg_t8 = sinf(sg_t7);
+    const float sg_t9 = (sg_t8*sg_t8);
+    const float sg_t10 = 2*sg_t5*sg_t9;
+    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t12 = 2*sg_t8*cosf(sg_t7)/sg_t6;
+    const float sg_t13 = sg_t12*w[2];
+    const float sg_t14 = sg_t10*w[0];
+    const float sg_t15 = sg_t14*w[1];
+    const float sg_t16 = sg_t14*w[2];
+    const float sg_t17 = sg_t12*w[1];
+    const float sg_t18 = sg_t12*w[0];
+    const float sg_o0 = sg_t0*sg_t10 + sg_t11;
+    const float sg_o1 = -sg_t13 + sg_t15;
+    const float sg_o2 = sg_t16 + sg_t17;
+    const float sg_o3 = sg_t13 + sg_t15;
+    const float sg_o4 = sg_t1*sg_t10 + sg_t11;
+    const float sg_o5 = -sg_t18 + 2*sg_t5*sg_t9*w[1]*w[2];
+    const float sg_o6 = sg_t16 - sg_t17;
+    const float sg_o7 = sg_t10*w[1]*w[2] + sg_t18;
+    const float sg_o8 = sg_t10*sg_t2 + sg_t11;
+    R[0] = sg_o0;
+    R[1] = sg_o1;
+    R[2] = sg_o2;
+    R[3] = sg_o3;
+    R[4] = sg_o4;
+    R[5] = sg_o5;
+    R[6] = sg_o6;
+    R[7] = sg_o7;
+    R[8] = sg_o8;
+}
+
+/* sg_so3_log
+ *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
+ *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 66.
+ *   in  R: 3x3 row-major
+ *   out w: 3-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_log(const double R[9], double w[3])
+{
+    const double sg_t0 = -R[4];
+    const double sg_t1 = R[0] - R[8];
+    const double sg_t2 = sg_t0 + sg_t1 + 1;
+    const int sg_t3 = R[0] >= R[4];
+    const int sg_t4 = R[0] >= R[8];
+    const int sg_t5 = sg_t3 && sg_t4;
+    const double sg_t6 = R[1] + R[3];
+    const int sg_t7 = R[4] >= R[8];
+    const double sg_t8 = R[2] + R[6];
+    const double sg_t9 = R[2] - R[6];
+    const double sg_t10 = R[1] - R[3];
+    const double sg_t11 = -sg_t10;
+    const double sg_t12 = R[5] - R[7];
+    const double sg_t13 = -sg_t12;
+    const double sg_t14 = sqrt(fmax(1.0/1000000000000000000000000000000000000.0, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
+    const double sg_t15 = R[0] + R[8];
+    const double sg_t16 = R[4] + sg_t15;
+    const double sg_t17 = atan2(sg_t14, sg_t16 - 1);
+    const double sg_t18 = -sg_t0 - sg_t15 + 1;
+    const double sg_t19 = -R[4] - sg_t1 + 1;
+    const double sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrt(fmax(1.0/1000000000000000000000000000000000000.0, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
+    const int sg_t21 = sg_t16 < 1;
+    const double sg_t22 = sg_t17/sg_t14;
+    const double sg_t23 = R[5] + R[7];
+    const double sg_o0 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
+    const double sg_o1 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t23))))) : (sg_t22*sg_t9));
+    const double sg_o2 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t23) : (sg_t19))))) : (sg_t11*sg_t22));
+    w[0] = sg_o0;
+    w[1] = sg_o1;
+    w[2] = sg_o2;
+}
+
+/* sg_so3_log_f
+ *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
+ *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 66.
+ *   in  R: 3x3 row-major
+ *   out w: 3-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_log_f(const float R[9], float w[3])
+{
+    const float sg_t0 = -R[4];
+    const float sg_t1 = R[0] - R[8];
+    const float sg_t2 = sg_t0 + sg_t1 + 1;
+    const int sg_t3 = R[0] >= R[4];
+    const int sg_t4 = R[0] >= R[8];
+    const int sg_t5 = sg_t3 && sg_t4;
+    const float sg_t6 = R[1] + R[3];
+    const int sg_t7 = R[4] >= R[8];
+    const float sg_t8 = R[2] + R[6];
+    const float sg_t9 = R[2] - R[6];
+    const float sg_t10 = R[1] - R[3];
+    const float sg_t11 = -sg_t10;
+    const float sg_t12 = R[5] - R[7];
+    const float sg_t13 = -sg_t12;
+    const float sg_t14 = sqrtf(fmaxf(1.0F/1000000000000000000000000000000000000.0F, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
+    const float sg_t15 = R[0] + R[8];
+    const float sg_t16 = R[4] + sg_t15;
+    const float sg_t17 = atan2f(sg_t14, sg_t16 - 1);
+    const float sg_t18 = -sg_t0 - sg_t15 + 1;
+    const float sg_t19 = -R[4] - sg_t1 + 1;
+    const float sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrtf(fmaxf(1.0F/1000000000000000000000000000000000000.0F, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
+    const int sg_t21 = sg_t16 < 1;
+    const float sg_t22 = sg_t17/sg_t14;
+    const float sg_t23 = R[5] + R[7];
+    const float sg_o0 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
+    const float sg_o1 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t23))))) : (sg_t22*sg_t9));
+    const float sg_o2 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t23) : (sg_t19))))) : (sg_t11*sg_t22));
+    w[0] = sg_o0;
+    w[1] = sg_o1;
+    w[2] = sg_o2;
+}
+
+/* sg_se3_exp
+ *   H = exp(T~) with T = (w, v).
+ *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
+ *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 79.
+ *   in  T: 6-vector
+ *   out H: 4x4 row-major, last row fixed (0 0 0 1)
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_exp(const double T[6], double H[16])
+{
+    const double sg_t0 = (T[0]*T[0]);
+    const double sg_t1 = (T[1]*T[1]);
+    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/sg_t4);
+    const double sg_t6 = sqrt(sg_t4);
+    const double sg_t7 = (1.0/2.0)*sg_t6;
+    const double sg_t8 = sin(sg_t7);
+    const double sg_t9 = (sg_t8*sg_t8);
+    const double sg_t10 = 2*sg_t5*sg_t9;
+    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t12 = 2*sg_t8*cos(sg_t7)/sg_t6;
+    const double sg_t13 = T[2]*sg_t12;
+    const double sg_t14 = T[0]*sg_t10;
+    const double sg_t15 = T[1]*sg_t14;
+    const double sg_t16 = T[2]*sg_t14;
+    const double sg_t17 = T[1]*sg_t12;
+    const double sg_t18 = ((sg_t3 < 1.0/100000000.0) ? (1.0/6.0 - 1.0/120.0*sg_t4) : (sg_t5*(1 - sg_t12)));
+    const double sg_t19 = T[5]*sg_t10 + sg_t18*(T[0]*T[4] - T[1]*T[3]);
+    const double sg_t20 = T[4]*sg_t10 + sg_t18*(-T[0]*T[5] + T[2]*T[3]);
+    const double sg_t21 = T[0]*sg_t12;
+    const double sg_t22 = T[3]*sg_t10 + sg_t18*(T[1]*T[5] - T[2]*T[4]);
+    const double sg_o0 = sg_t0*sg_t10 + sg_t11;
+    const double sg_o1 = -sg_t13 + sg_t15;
+    const double sg_o2 = sg_t16 + sg_t17;
+    const double sg_o3 = T[1]*sg_t19 - T[2]*sg_t20 + T[3];
+    const double sg_o4 = sg_t13 + sg_t15;
+    const double sg_o5 = sg_t1*sg_t10 + sg_t11;
+    const double sg_o6 = 2*T[1]*T[2]*sg_t5*sg_t9 - sg_t21;
+    const double sg_o7 = -T[0]*sg_t19 + T[2]*sg_t22 + T[4];
+    const double sg_o8 = sg_t16 - sg_t17;
+    const double sg_o9 = T[1]*T[2]*sg_t10 + sg_t21;
+    const double sg_o10 = sg_t10*sg_t2 + sg_t11;
+    const double sg_o11 = T[0]*sg_t20 - T[1]*sg_t22 + T[5];
+    H[0] = sg_o0;
+    H[1] = sg_o1;
+    H[2] = sg_o2;
+    H[3] = sg_o3;
+    H[4] = sg_o4;
+    H[5] = sg_o5;
+    H[6] = sg_o6;
+    H[7] = sg_o7;
+    H[8] = sg_o8;
+    H[9] = sg_o9;
+    H[10] = sg_o10;
+    H[11] = sg_o11;
+    H[12] = 0.0;
+    H[13] = 0.0;
+    H[14] = 0.0;
+    H[15] = 1.0;
+}
+
+/* sg_se3_exp_f
+ *   H = exp(T~) with T = (w, v).
+ *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
+ *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 79.
+ *   in  T: 6-vector
+ *   out H: 4x4 row-major, last row fixed (0 0 0 1)
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_exp_f(const float T[6], float H[16])
+{
+    const float sg_t0 = (T[0]*T[0]);
+    const float sg_t1 = (T[1]*T[1]);
+    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/sg_t4);
+    const float sg_t6 = sqrtf(sg_t4);
+    const float sg_t7 = (1.0F/2.0F)*sg_t6;
+    const float sg_t8 = sinf(sg_t7);
+    const float sg_t9 = (sg_t8*sg_t8);
+    const float sg_t10 = 2*sg_t5*sg_t9;
+    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t12 = 2*sg_t8*cosf(sg_t7)/sg_t6;
+    const float sg_t13 = T[2]*sg_t12;
+    const float sg_t14 = T[0]*sg_t10;
+    const float sg_t15 = T[1]*sg_t14;
+    const float sg_t16 = T[2]*sg_t14;
+    const float sg_t17 = T[1]*sg_t12;
+    const float sg_t18 = ((sg_t3 < 1.0F/100000000.0F) ? (1.0F/6.0F - 1.0F/120.0F*sg_t4) : (sg_t5*(1 - sg_t12)));
+    const float sg_t19 = T[5]*sg_t10 + sg_t18*(T[0]*T[4] - T[1]*T[3]);
+    const float sg_t20 = T[4]*sg_t10 + sg_t18*(-T[0]*T[5] + T[2]*T[3]);
+    const float sg_t21 = T[0]*sg_t12;
+    const float sg_t22 = T[3]*sg_t10 + sg_t18*(T[1]*T[5] - T[2]*T[4]);
+    const float sg_o0 = sg_t0*sg_t10 + sg_t11;
+    const float sg_o1 = -sg_t13 + sg_t15;
+    const float sg_o2 = sg_t16 + sg_t17;
+    const float sg_o3 = T[1]*sg_t19 - T[2]*sg_t20 + T[3];
+    const float sg_o4 = sg_t13 + sg_t15;
+    const float sg_o5 = sg_t1*sg_t10 + sg_t11;
+    const float sg_o6 = 2*T[1]*T[2]*sg_t5*sg_t9 - sg_t21;
+    const float sg_o7 = -T[0]*sg_t19 + T[2]*sg_t22 + T[4];
+    const float sg_o8 = sg_t16 - sg_t17;
+    const float sg_o9 = T[1]*T[2]*sg_t10 + sg_t21;
+    const float sg_o10 = sg_t10*sg_t2 + sg_t11;
+    const float sg_o11 = T[0]*sg_t20 - T[1]*sg_t22 + T[5];
+    H[0] = sg_o0;
+    H[1] = sg_o1;
+    H[2] = sg_o2;
+    H[3] = sg_o3;
+    H[4] = sg_o4;
+    H[5] = sg_o5;
+    H[6] = sg_o6;
+    H[7] = sg_o7;
+    H[8] = sg_o8;
+    H[9] = sg_o9;
+    H[10] = sg_o10;
+    H[11] = sg_o11;
+    H[12] = 0.0F;
+    H[13] = 0.0F;
+    H[14] = 0.0F;
+    H[15] = 1.0F;
+}
+
+/* sg_se3_log
+ *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 107.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out T: 6-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_log(const double H[16], double T[6])
+{
+    const double sg_t0 = -H[5];
+    const double sg_t1 = H[0] - H[10];
+    const double sg_t2 = sg_t0 + sg_t1 + 1;
+    const int sg_t3 = H[0] >= H[5];
+    const int sg_t4 = H[0] >= H[10];
+    const int sg_t5 = sg_t3 && sg_t4;
+    const double sg_t6 = H[1] + H[4];
+    const int sg_t7 = H[5] >= H[10];
+    const double sg_t8 = H[2] + H[8];
+    const double sg_t9 = H[2] - H[8];
+    const double sg_t10 = H[1] - H[4];
+    const double sg_t11 = -sg_t10;
+    const double sg_t12 = H[6] - H[9];
+    const double sg_t13 = -sg_t12;
+    const double sg_t14 = sqrt(fmax(1.0/1000000000000000000000000000000000000.0, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
+    const double sg_t15 = H[0] + H[10];
+    const double sg_t16 = H[5] + sg_t15;
+    const double sg_t17 = atan2(sg_t14, sg_t16 - 1);
+    const double sg_t18 = -sg_t0 - sg_t15 + 1;
+    const double sg_t19 = -H[5] - sg_t1 + 1;
+    const double sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrt(fmax(1.0/1000000000000000000000000000000000000.0, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
+    const int sg_t21 = sg_t16 < 1;
+    const double sg_t22 = sg_t17/sg_t14;
+    const double sg_t23 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
+    const double sg_t24 = H[6] + H[9];
+    const double sg_t25 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t24))))) : (sg_t22*sg_t9));
+    const double sg_t26 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t24) : (sg_t19))))) : (sg_t11*sg_t22));
+    const double sg_t27 = (sg_t17*sg_t17);
+    const double sg_t28 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t27);
+    const double sg_t29 = (1.0/2.0)*sg_t17;
+    const double sg_t30 = ((sg_t27 < 1.0/100000000.0) ? ((1.0/720.0)*sg_t28 + 1.0/12.0) : ((-sg_t29/tan(sg_t29) + 1)/sg_t28));
+    const double sg_t31 = -1.0/2.0*H[11] + sg_t30*(-H[3]*sg_t25 + H[7]*sg_t23);
+    const double sg_t32 = -1.0/2.0*H[7] + sg_t30*(H[3]*sg_t26 - H[11]*sg_t23);
+    const double sg_t33 = -1.0/2.0*H[3] + sg_t30*(-H[7]*sg_t26 + H[11]*sg_t25);
+    const double sg_o0 = sg_t23;
+    const double sg_o1 = sg_t25;
+    const double sg_o2 = sg_t26;
+    const double sg_o3 = H[3] + sg_t25*sg_t31 - sg_t26*sg_t32;
+    const double sg_o4 = H[7] - sg_t23*sg_t31 + sg_t26*sg_t33;
+    const double sg_o5 = H[11] + sg_t23*sg_t32 - sg_t25*sg_t33;
+    T[0] = sg_o0;
+    T[1] = sg_o1;
+    T[2] = sg_o2;
+    T[3] = sg_o3;
+    T[4] = sg_o4;
+    T[5] = sg_o5;
+}
+
+/* sg_se3_log_f
+ *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 107.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out T: 6-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_log_f(const float H[16], float T[6])
+{
+    const float sg_t0 = -H[5];
+    const float sg_t1 = H[0] - H[10];
+    const float sg_t2 = sg_t0 + sg_t1 + 1;
+    const int sg_t3 = H[0] >= H[5];
+    const int sg_t4 = H[0] >= H[10];
+    const int sg_t5 = sg_t3 && sg_t4;
+    const float sg_t6 = H[1] + H[4];
+    const int sg_t7 = H[5] >= H[10];
+    const float sg_t8 = H[2] + H[8];
+    const float sg_t9 = H[2] - H[8];
+    const float sg_t10 = H[1] - H[4];
+    const float sg_t11 = -sg_t10;
+    const float sg_t12 = H[6] - H[9];
+    const float sg_t13 = -sg_t12;
+    const float sg_t14 = sqrtf(fmaxf(1.0F/1000000000000000000000000000000000000.0F, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
+    const float sg_t15 = H[0] + H[10];
+    const float sg_t16 = H[5] + sg_t15;
+    const float sg_t17 = atan2f(sg_t14, sg_t16 - 1);
+    const float sg_t18 = -sg_t0 - sg_t15 + 1;
+    const float sg_t19 = -H[5] - sg_t1 + 1;
+    const float sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrtf(fmaxf(1.0F/1000000000000000000000000000000000000.0F, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
+    const int sg_t21 = sg_t16 < 1;
+    const float sg_t22 = sg_t17/sg_t14;
+    const float sg_t23 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
+    const float sg_t24 = H[6] + H[9];
+    const float sg_t25 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t24))))) : (sg_t22*sg_t9));
+    const float sg_t26 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t24) : (sg_t19))))) : (sg_t11*sg_t22));
+    const float sg_t27 = (sg_t17*sg_t17);
+    const float sg_t28 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t27);
+    const float sg_t29 = (1.0F/2.0F)*sg_t17;
+    const float sg_t30 = ((sg_t27 < 1.0F/100000000.0F) ? ((1.0F/720.0F)*sg_t28 + 1.0F/12.0F) : ((-sg_t29/tanf(sg_t29) + 1)/sg_t28));
+    const float sg_t31 = -1.0F/2.0F*H[11] + sg_t30*(-H[3]*sg_t25 + H[7]*sg_t23);
+    const float sg_t32 = -1.0F/2.0F*H[7] + sg_t30*(H[3]*sg_t26 - H[11]*sg_t23);
+    const float sg_t33 = -1.0F/2.0F*H[3] + sg_t30*(-H[7]*sg_t26 + H[11]*sg_t25);
+    const float sg_o0 = sg_t23;
+    const float sg_o1 = sg_t25;
+    const float sg_o2 = sg_t26;
+    const float sg_o3 = H[3] + sg_t25*sg_t31 - sg_t26*sg_t32;
+    const float sg_o4 = H[7] - sg_t23*sg_t31 + sg_t26*sg_t33;
+    const float sg_o5 = H[11] + sg_t23*sg_t32 - sg_t25*sg_t33;
+    T[0] = sg_o0;
+    T[1] = sg_o1;
+    T[2] = sg_o2;
+    T[3] = sg_o3;
+    T[4] = sg_o4;
+    T[5] = sg_o5;
+}
+
+/* sg_se3_ad
+ *   The small adjoint: ad_T X = [T~, X~]?.
+ *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
+ *   Rests on claims: ad:se3.
+ *   Operations after CSE: 6.
+ *   in  T: 6-vector
+ *   out ad: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_ad(const double T[6], double ad[36])
+{
+    const double sg_t0 = -T[2];
+    const double sg_t1 = -T[0];
+    const double sg_t2 = -T[1];
+    const double sg_o0 = sg_t0;
+    const double sg_o1 = T[1];
+    const double sg_o2 = T[2];
+    const double sg_o3 = sg_t1;
+    const double sg_o4 = sg_t2;
+    const double sg_o5 = T[0];
+    const double sg_o6 = -T[5];
+    const double sg_o7 = T[4];
+    const double sg_o8 = sg_t0;
+    const double sg_o9 = T[1];
+    const double sg_o10 = T[5];
+    const double sg_o11 = -T[3];
+    const double sg_o12 = T[2];
+    const double sg_o13 = sg_t1;
+    const double sg_o14 = -T[4];
+    const double sg_o15 = T[3];
+    const double sg_o16 = sg_t2;
+    const double sg_o17 = T[0];
+    ad[0] = 0.0;
+    ad[1] = sg_o0;
+    ad[2] = sg_o1;
+    ad[3] = 0.0;
+    ad[4] = 0.0;
+    ad[5] = 0.0;
+    ad[6] = sg_o2;
+    ad[7] = 0.0;
+    ad[8] = sg_o3;
+    ad[9] = 0.0;
+    ad[10] = 0.0;
+    ad[11] = 0.0;
+    ad[12] = sg_o4;
+    ad[13] = sg_o5;
+    ad[14] = 0.0;
+    ad[15] = 0.0;
+    ad[16] = 0.0;
+    ad[17] = 0.0;
+    ad[18] = 0.0;
+    ad[19] = sg_o6;
+    ad[20] = sg_o7;
+    ad[21] = 0.0;
+    ad[22] = sg_o8;
+    ad[23] = sg_o9;
+    ad[24] = sg_o10;
+    ad[25] = 0.0;
+    ad[26] = sg_o11;
+    ad[27] = sg_o12;
+    ad[28] = 0.0;
+    ad[29] = sg_o13;
+    ad[30] = sg_o14;
+    ad[31] = sg_o15;
+    ad[32] = 0.0;
+    ad[33] = sg_o16;
+    ad[34] = sg_o17;
+    ad[35] = 0.0;
+}
+
+/* sg_se3_ad_f
+ *   The small adjoint: ad_T X = [T~, X~]?.
+ *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
+ *   Rests on claims: ad:se3.
+ *   Operations after CSE: 6.
+ *   in  T: 6-vector
+ *   out ad: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_ad_f(const float T[6], float ad[36])
+{
+    const float sg_t0 = -T[2];
+    const float sg_t1 = -T[0];
+    const float sg_t2 = -T[1];
+    const float sg_o0 = sg_t0;
+    const float sg_o1 = T[1];
+    const float sg_o2 = T[2];
+    const float sg_o3 = sg_t1;
+    const float sg_o4 = sg_t2;
+    const float sg_o5 = T[0];
+    const float sg_o6 = -T[5];
+    const float sg_o7 = T[4];
+    const float sg_o8 = sg_t0;
+    const float sg_o9 = T[1];
+    const float sg_o10 = T[5];
+    const float sg_o11 = -T[3];
+    const float sg_o12 = T[2];
+    const float sg_o13 = sg_t1;
+    const float sg_o14 = -T[4];
+    const float sg_o15 = T[3];
+    const float sg_o16 = sg_t2;
+    const float sg_o17 = T[0];
+    ad[0] = 0.0F;
+    ad[1] = sg_o0;
+    ad[2] = sg_o1;
+    ad[3] = 0.0F;
+    ad[4] = 0.0F;
+    ad[5] = 0.0F;
+    ad[6] = sg_o2;
+    ad[7] = 0.0F;
+    ad[8] = sg_o3;
+    ad[9] = 0.0F;
+    ad[10] = 0.0F;
+    ad[11] = 0.0F;
+    ad[12] = sg_o4;
+    ad[13] = sg_o5;
+    ad[14] = 0.0F;
+    ad[15] = 0.0F;
+    ad[16] = 0.0F;
+    ad[17] = 0.0F;
+    ad[18] = 0.0F;
+    ad[19] = sg_o6;
+    ad[20] = sg_o7;
+    ad[21] = 0.0F;
+    ad[22] = sg_o8;
+    ad[23] = sg_o9;
+    ad[24] = sg_o10;
+    ad[25] = 0.0F;
+    ad[26] = sg_o11;
+    ad[27] = sg_o12;
+    ad[28] = 0.0F;
+    ad[29] = sg_o13;
+    ad[30] = sg_o14;
+    ad[31] = sg_o15;
+    ad[32] = 0.0F;
+    ad[33] = sg_o16;
+    ad[34] = sg_o17;
+    ad[35] = 0.0F;
+}
+
+/* sg_so3_left_jacobian
+ *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
+ *   Chapter: J_l(w) = I + B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian(const double w[3], double J[9])
+{
+    const double sg_t0 = (w[0]*w[0]);
+    const double sg_t1 = (w[1]*w[1]);
+    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/sg_t4);
+    const double sg_t6 = sqrt(sg_t4);
+    const double sg_t7 = (1.0/2.0)*sg_t6;
+    const double sg_t8 = sin(sg_t7);
+    const double sg_t9 = ((sg_t3 < 1.0/100000000.0) ? (1.0/6.0 - 1.0/120.0*sg_t4) : (sg_t5*(1 - 2*sg_t8*cos(sg_t7)/sg_t6)));
+    const double sg_t10 = -sg_t3*sg_t9 + 1;
+    const double sg_t11 = sg_t9*w[0];
+    const double sg_t12 = sg_t11*w[1];
+    const double sg_t13 = 2*sg_t5*(sg_t8*sg_t8);
+    const double sg_t14 = sg_t13*w[2];
+    const double sg_t15 = sg_t11*w[2];
+    const double sg_t16 = sg_t13*w[1];
+    const double sg_t17 = sg_t13*w[0];
+    const double sg_o0 = sg_t0*sg_t9 + sg_t10;
+    const double sg_o1 = sg_t12 - sg_t14;
+    const double sg_o2 = sg_t15 + sg_t16;
+    const double sg_o3 = sg_t12 + sg_t14;
+    const double sg_o4 = sg_t1*sg_t9 + sg_t10;
+    const double sg_o5 = -sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o6 = sg_t15 - sg_t16;
+    const double sg_o7 = sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o8 = sg_t10 + sg_t2*sg_t9;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = sg_o3;
+    J[4] = sg_o4;
+    J[5] = sg_o5;
+    J[6] = sg_o6;
+    J[7] = sg_o7;
+    J[8] = sg_o8;
+}
+
+/* sg_so3_left_jacobian_f
+ *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
+ *   Chapter: J_l(w) = I + B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_f(const float w[3], float J[9])
+{
+    const float sg_t0 = (w[0]*w[0]);
+    const float sg_t1 = (w[1]*w[1]);
+    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/sg_t4);
+    const float sg_t6 = sqrtf(sg_t4);
+    const float sg_t7 = (1.0F/2.0F)*sg_t6;
+    const float sg_t8 = sinf(sg_t7);
+    const float sg_t9 = ((sg_t3 < 1.0F/100000000.0F) ? (1.0F/6.0F - 1.0F/120.0F*sg_t4) : (sg_t5*(1 - 2*sg_t8*cosf(sg_t7)/sg_t6)));
+    const float sg_t10 = -sg_t3*sg_t9 + 1;
+    const float sg_t11 = sg_t9*w[0];
+    const float sg_t12 = sg_t11*w[1];
+    const float sg_t13 = 2*sg_t5*(sg_t8*sg_t8);
+    const float sg_t14 = sg_t13*w[2];
+    const float sg_t15 = sg_t11*w[2];
+    const float sg_t16 = sg_t13*w[1];
+    const float sg_t17 = sg_t13*w[0];
+    const float sg_o0 = sg_t0*sg_t9 + sg_t10;
+    const float sg_o1 = sg_t12 - sg_t14;
+    const float sg_o2 = sg_t15 + sg_t16;
+    const float sg_o3 = sg_t12 + sg_t14;
+    const float sg_o4 = sg_t1*sg_t9 + sg_t10;
+    const float sg_o5 = -sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o6 = sg_t15 - sg_t16;
+    const float sg_o7 = sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o8 = sg_t10 + sg_t2*sg_t9;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = sg_o3;
+    J[4] = sg_o4;
+    J[5] = sg_o5;
+    J[6] = sg_o6;
+    J[7] = sg_o7;
+    J[8] = sg_o8;
+}
+
+/* sg_so3_right_jacobian
+ *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(w) = I - B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian(const double w[3], double J[9])
+{
+    const double sg_t0 = (w[0]*w[0]);
+    const double sg_t1 = (w[1]*w[1]);
+    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/sg_t4);
+    const double sg_t6 = sqrt(sg_t4);
+    const double sg_t7 = (1.0/2.0)*sg_t6;
+    const double sg_t8 = sin(sg_t7);
+    const double sg_t9 = ((sg_t3 < 1.0/100000000.0) ? (1.0/6.0 - 1.0/120.0*sg_t4) : (sg_t5*(1 - 2*sg_t8*cos(sg_t7)/sg_t6)));
+    const double sg_t10 = -sg_t3*sg_t9 + 1;
+    const double sg_t11 = sg_t9*w[0];
+    const double sg_t12 = sg_t11*w[1];
+    const double sg_t13 = 2*sg_t5*(sg_t8*sg_t8);
+    const double sg_t14 = sg_t13*w[2];
+    const double sg_t15 = sg_t11*w[2];
+    const double sg_t16 = sg_t13*w[1];
+    const double sg_t17 = sg_t13*w[0];
+    const double sg_o0 = sg_t0*sg_t9 + sg_t10;
+    const double sg_o1 = sg_t12 + sg_t14;
+    const double sg_o2 = sg_t15 - sg_t16;
+    const double sg_o3 = sg_t12 - sg_t14;
+    const double sg_o4 = sg_t1*sg_t9 + sg_t10;
+    const double sg_o5 = sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o6 = sg_t15 + sg_t16;
+    const double sg_o7 = -sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o8 = sg_t10 + sg_t2*sg_t9;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = sg_o3;
+    J[4] = sg_o4;
+    J[5] = sg_o5;
+    J[6] = sg_o6;
+    J[7] = sg_o7;
+    J[8] = sg_o8;
+}
+
+/* sg_so3_right_jacobian_f
+ *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(w) = I - B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_f(const float w[3], float J[9])
+{
+    const float sg_t0 = (w[0]*w[0]);
+    const float sg_t1 = (w[1]*w[1]);
+    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/sg_t4);
+    const float sg_t6 = sqrtf(sg_t4);
+    const float sg_t7 = (1.0F/2.0F)*sg_t6;
+    const float sg_t8 = sinf(sg_t7);
+    const float sg_t9 = ((sg_t3 < 1.0F/100000000.0F) ? (1.0F/6.0F - 1.0F/120.0F*sg_t4) : (sg_t5*(1 - 2*sg_t8*cosf(sg_t7)/sg_t6)));
+    const float sg_t10 = -sg_t3*sg_t9 + 1;
+    const float sg_t11 = sg_t9*w[0];
+    const float sg_t12 = sg_t11*w[1];
+    const float sg_t13 = 2*sg_t5*(sg_t8*sg_t8);
+    const float sg_t14 = sg_t13*w[2];
+    const float sg_t15 = sg_t11*w[2];
+    const float sg_t16 = sg_t13*w[1];
+    const float sg_t17 = sg_t13*w[0];
+    const float sg_o0 = sg_t0*sg_t9 + sg_t10;
+    const float sg_o1 = sg_t12 + sg_t14;
+    const float sg_o2 = sg_t15 - sg_t16;
+    const float sg_o3 = sg_t12 - sg_t14;
+    const float sg_o4 = sg_t1*sg_t9 + sg_t10;
+    const float sg_o5 = sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o6 = sg_t15 + sg_t16;
+    const float sg_o7 = -sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o8 = sg_t10 + sg_t2*sg_t9;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = sg_o3;
+    J[4] = sg_o4;
+    J[5] = sg_o5;
+    J[6] = sg_o6;
+    J[7] = sg_o7;
+    J[8] = sg_o8;
+}
+
+/* sg_so3_left_jacobian_inverse
+ *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
+{
+    const double sg_t0 = (w[0]*w[0]);
+    const double sg_t1 = (w[1]*w[1]);
+    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
+    const double sg_t6 = ((sg_t3 < 1.0/100000000.0) ? ((1.0/720.0)*sg_t4 + 1.0/12.0) : ((-sg_t5/tan(sg_t5) + 1)/sg_t4));
+    const double sg_t7 = -sg_t3*sg_t6 + 1;
+    const double sg_t8 = (1.0/2.0)*w[2];
+    const double sg_t9 = sg_t6*w[0];
+    const double sg_t10 = sg_t9*w[1];
+    const double sg_t11 = (1.0/2.0)*w[1];
+    const double sg_t12 = sg_t9*w[2];
+    const double sg_t13 = (1.0/2.0)*w[0];
+    const double sg_o0 = sg_t0*sg_t6 + sg_t7;
+    const double sg_o1 = sg_t10 + sg_t8;
+    const double sg_o2 = -sg_t11 + sg_t12;
+    const double sg_o3 = sg_t10 - sg_t8;
+    const double sg_o4 = sg_t1*sg_t6 + sg_t7;
+    const double sg_o5 = sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o6 = sg_t11 + sg_t12;
+    const double sg_o7 = -sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o8 = sg_t2*sg_t6 + sg_t7;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = sg_o3;
+    J_inv[4] = sg_o4;
+    J_inv[5] = sg_o5;
+    J_inv[6] = sg_o6;
+    J_inv[7] = sg_o7;
+    J_inv[8] = sg_o8;
+}
+
+/* sg_so3_left_jacobian_inverse_f
+ *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
+{
+    const float sg_t0 = (w[0]*w[0]);
+    const float sg_t1 = (w[1]*w[1]);
+    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
+    const float sg_t6 = ((sg_t3 < 1.0F/100000000.0F) ? ((1.0F/720.0F)*sg_t4 + 1.0F/12.0F) : ((-sg_t5/tanf(sg_t5) + 1)/sg_t4));
+    const float sg_t7 = -sg_t3*sg_t6 + 1;
+    const float sg_t8 = (1.0F/2.0F)*w[2];
+    const float sg_t9 = sg_t6*w[0];
+    const float sg_t10 = sg_t9*w[1];
+    const float sg_t11 = (1.0F/2.0F)*w[1];
+    const float sg_t12 = sg_t9*w[2];
+    const float sg_t13 = (1.0F/2.0F)*w[0];
+    const float sg_o0 = sg_t0*sg_t6 + sg_t7;
+    const float sg_o1 = sg_t10 + sg_t8;
+    const float sg_o2 = -sg_t11 + sg_t12;
+    const float sg_o3 = sg_t10 - sg_t8;
+    const float sg_o4 = sg_t1*sg_t6 + sg_t7;
+    const float sg_o5 = sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o6 = sg_t11 + sg_t12;
+    const float sg_o7 = -sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o8 = sg_t2*sg_t6 + sg_t7;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = sg_o3;
+    J_inv[4] = sg_o4;
+    J_inv[5] = sg_o5;
+    J_inv[6] = sg_o6;
+    J_inv[7] = sg_o7;
+    J_inv[8] = sg_o8;
+}
+
+/* sg_so3_right_jacobian_inverse
+ *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
+{
+    const double sg_t0 = (w[0]*w[0]);
+    const double sg_t1 = (w[1]*w[1]);
+    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t3);
+    const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
+    const double sg_t6 = ((sg_t3 < 1.0/100000000.0) ? ((1.0/720.0)*sg_t4 + 1.0/12.0) : ((-sg_t5/tan(sg_t5) + 1)/sg_t4));
+    const double sg_t7 = -sg_t3*sg_t6 + 1;
+    const double sg_t8 = (1.0/2.0)*w[2];
+    const double sg_t9 = sg_t6*w[0];
+    const double sg_t10 = sg_t9*w[1];
+    const double sg_t11 = (1.0/2.0)*w[1];
+    const double sg_t12 = sg_t9*w[2];
+    const double sg_t13 = (1.0/2.0)*w[0];
+    const double sg_o0 = sg_t0*sg_t6 + sg_t7;
+    const double sg_o1 = sg_t10 - sg_t8;
+    const double sg_o2 = sg_t11 + sg_t12;
+    const double sg_o3 = sg_t10 + sg_t8;
+    const double sg_o4 = sg_t1*sg_t6 + sg_t7;
+    const double sg_o5 = -sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o6 = -sg_t11 + sg_t12;
+    const double sg_o7 = sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o8 = sg_t2*sg_t6 + sg_t7;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = sg_o3;
+    J_inv[4] = sg_o4;
+    J_inv[5] = sg_o5;
+    J_inv[6] = sg_o6;
+    J_inv[7] = sg_o7;
+    J_inv[8] = sg_o8;
+}
+
+/* sg_so3_right_jacobian_inverse_f
+ *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
+{
+    const float sg_t0 = (w[0]*w[0]);
+    const float sg_t1 = (w[1]*w[1]);
+    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t3);
+    const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
+    const float sg_t6 = ((sg_t3 < 1.0F/100000000.0F) ? ((1.0F/720.0F)*sg_t4 + 1.0F/12.0F) : ((-sg_t5/tanf(sg_t5) + 1)/sg_t4));
+    const float sg_t7 = -sg_t3*sg_t6 + 1;
+    const float sg_t8 = (1.0F/2.0F)*w[2];
+    const float sg_t9 = sg_t6*w[0];
+    const float sg_t10 = sg_t9*w[1];
+    const float sg_t11 = (1.0F/2.0F)*w[1];
+    const float sg_t12 = sg_t9*w[2];
+    const float sg_t13 = (1.0F/2.0F)*w[0];
+    const float sg_o0 = sg_t0*sg_t6 + sg_t7;
+    const float sg_o1 = sg_t10 - sg_t8;
+    const float sg_o2 = sg_t11 + sg_t12;
+    const float sg_o3 = sg_t10 + sg_t8;
+    const float sg_o4 = sg_t1*sg_t6 + sg_t7;
+    const float sg_o5 = -sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o6 = -sg_t11 + sg_t12;
+    const float sg_o7 = sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o8 = sg_t2*sg_t6 + sg_t7;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = sg_o3;
+    J_inv[4] = sg_o4;
+    J_inv[5] = sg_o5;
+    J_inv[6] = sg_o6;
+    J_inv[7] = sg_o7;
+    J_inv[8] = sg_o8;
+}
+
+/* sg_se3_left_jacobian
+ *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
+ *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
+ *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian(const double T[6], double J[36])
+{
+    const double sg_t0 = (T[0]*T[0]);
+    const double sg_t1 = (T[1]*T[1]);
+    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t3 = sg_t1 + sg_t2;
+    const double sg_t4 = sg_t0 + sg_t3;
+    const double sg_t5 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t4);
+    const int sg_t6 = sg_t4 < 4;
+    const double sg_t7 = (1.0/sg_t5);
+    const double sg_t8 = sqrt(sg_t5);
+    const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = sin(sg_t9);
+    const double sg_t11 = 2*sg_t10*cos(sg_t9)/sg_t8;
+    const double sg_t12 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0/25852016738884976640000.0)*sg_t5 - 1.0/51090942171709440000.0) + 1.0/121645100408832000.0) - 1.0/355687428096000.0) + 1.0/1307674368000.0) - 1.0/6227020800.0) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t11)));
+    const double sg_t13 = -sg_t12*sg_t4 + 1;
+    const double sg_t14 = sg_t0*sg_t12 + sg_t13;
+    const double sg_t15 = T[0]*sg_t12;
+    const double sg_t16 = T[1]*sg_t15;
+    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t18 = sg_t17*sg_t7;
+    const double sg_t19 = 2*sg_t18;
+    const double sg_t20 = T[2]*sg_t19;
+    const double sg_t21 = sg_t16 - sg_t20;
+    const double sg_t22 = T[2]*sg_t15;
+    const double sg_t23 = T[1]*sg_t19;
+    const double sg_t24 = sg_t22 + sg_t23;
+    const double sg_t25 = sg_t16 + sg_t20;
+    const double sg_t26 = sg_t1*sg_t12 + sg_t13;
+    const double sg_t27 = T[0]*sg_t19;
+    const double sg_t28 = T[1]*T[2]*sg_t12 - sg_t27;
+    const double sg_t29 = sg_t22 - sg_t23;
+    const double sg_t30 = T[1]*T[2];
+    const double sg_t31 = sg_t12*sg_t30 + sg_t27;
+    const double sg_t32 = sg_t12*sg_t2 + sg_t13;
+    const double sg_t33 = T[1]*T[4];
+    const double sg_t34 = 2*sg_t33;
+    const double sg_t35 = T[2]*T[5];
+    const double sg_t36 = 2*sg_t35;
+    const double sg_t37 = T[0]*T[3];
+    const double sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0/1292600836944248832000.0 - 1.0/705055001969590272000000.0*sg_t5) - 1.0/2838385676206080000.0) + 1.0/7602818775552000.0) - 1.0/25406244864000.0) + 1.0/108972864000.0) - 1.0/622702080.0) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
+    const double sg_t40 = sg_t38*sg_t39;
+    const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t42 = ((sg_t4 < 1.0/100000000.0) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t43 = T[2]*sg_t42;
+    const double sg_t44 = T[0]*sg_t39;
+    const double sg_t45 = T[1]*sg_t44;
+    const double sg_t46 = T[5]*sg_t19;
+    const double sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t48 = T[1]*sg_t42;
+    const double sg_t49 = T[2]*sg_t44;
+    const double sg_t50 = T[4]*sg_t19;
+    const double sg_t51 = 2*sg_t37;
+    const double sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t53 = T[0]*sg_t42;
+    const double sg_t54 = T[3]*sg_t19;
+    const double sg_o0 = sg_t14;
+    const double sg_o1 = sg_t21;
+    const double sg_o2 = sg_t24;
+    const double sg_o3 = sg_t25;
+    const double sg_o4 = sg_t26;
+    const double sg_o5 = sg_t28;
+    const double sg_o6 = sg_t29;
+    const double sg_o7 = sg_t31;
+    const double sg_o8 = sg_t32;
+    const double sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const double sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
+    const double sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const double sg_o12 = sg_t14;
+    const double sg_o13 = sg_t21;
+    const double sg_o14 = sg_t24;
+    const double sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
+    const double sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t53) + sg_t52 - sg_t54;
+    const double sg_o18 = sg_t25;
+    const double sg_o19 = sg_t26;
+    const double sg_o20 = sg_t28;
+    const double sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const double sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54;
+    const double sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const double sg_o24 = sg_t29;
+    const double sg_o25 = sg_t31;
+    const double sg_o26 = sg_t32;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = 0.0;
+    J[4] = 0.0;
+    J[5] = 0.0;
+    J[6] = sg_o3;
+    J[7] = sg_o4;
+    J[8] = sg_o5;
+    J[9] = 0.0;
+    J[10] = 0.0;
+    J[11] = 0.0;
+    J[12] = sg_o6;
+    J[13] = sg_o7;
+    J[14] = sg_o8;
+    J[15] = 0.0;
+    J[16] = 0.0;
+    J[17] = 0.0;
+    J[18] = sg_o9;
+    J[19] = sg_o10;
+    J[20] = sg_o11;
+    J[21] = sg_o12;
+    J[22] = sg_o13;
+    J[23] = sg_o14;
+    J[24] = sg_o15;
+    J[25] = sg_o16;
+    J[26] = sg_o17;
+    J[27] = sg_o18;
+    J[28] = sg_o19;
+    J[29] = sg_o20;
+    J[30] = sg_o21;
+    J[31] = sg_o22;
+    J[32] = sg_o23;
+    J[33] = sg_o24;
+    J[34] = sg_o25;
+    J[35] = sg_o26;
+}
+
+/* sg_se3_left_jacobian_f
+ *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
+ *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
+ *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_f(const float T[6], float J[36])
+{
+    const float sg_t0 = (T[0]*T[0]);
+    const float sg_t1 = (T[1]*T[1]);
+    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t3 = sg_t1 + sg_t2;
+    const float sg_t4 = sg_t0 + sg_t3;
+    const float sg_t5 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t4);
+    const int sg_t6 = sg_t4 < 4;
+    const float sg_t7 = (1.0F/sg_t5);
+    const float sg_t8 = sqrtf(sg_t5);
+    const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = sinf(sg_t9);
+    const float sg_t11 = 2*sg_t10*cosf(sg_t9)/sg_t8;
+    const float sg_t12 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0F/25852016738884976640000.0F)*sg_t5 - 1.0F/51090942171709440000.0F) + 1.0F/121645100408832000.0F) - 1.0F/355687428096000.0F) + 1.0F/1307674368000.0F) - 1.0F/6227020800.0F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t11)));
+    const float sg_t13 = -sg_t12*sg_t4 + 1;
+    const float sg_t14 = sg_t0*sg_t12 + sg_t13;
+    const float sg_t15 = T[0]*sg_t12;
+    const float sg_t16 = T[1]*sg_t15;
+    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t18 = sg_t17*sg_t7;
+    const float sg_t19 = 2*sg_t18;
+    const float sg_t20 = T[2]*sg_t19;
+    const float sg_t21 = sg_t16 - sg_t20;
+    const float sg_t22 = T[2]*sg_t15;
+    const float sg_t23 = T[1]*sg_t19;
+    const float sg_t24 = sg_t22 + sg_t23;
+    const float sg_t25 = sg_t16 + sg_t20;
+    const float sg_t26 = sg_t1*sg_t12 + sg_t13;
+    const float sg_t27 = T[0]*sg_t19;
+    const float sg_t28 = T[1]*T[2]*sg_t12 - sg_t27;
+    const float sg_t29 = sg_t22 - sg_t23;
+    const float sg_t30 = T[1]*T[2];
+    const float sg_t31 = sg_t12*sg_t30 + sg_t27;
+    const float sg_t32 = sg_t12*sg_t2 + sg_t13;
+    const float sg_t33 = T[1]*T[4];
+    const float sg_t34 = 2*sg_t33;
+    const float sg_t35 = T[2]*T[5];
+    const float sg_t36 = 2*sg_t35;
+    const float sg_t37 = T[0]*T[3];
+    const float sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0F/1292600836944248832000.0F - 1.0F/705055001969590272000000.0F*sg_t5) - 1.0F/2838385676206080000.0F) + 1.0F/7602818775552000.0F) - 1.0F/25406244864000.0F) + 1.0F/108972864000.0F) - 1.0F/622702080.0F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
+    const float sg_t40 = sg_t38*sg_t39;
+    const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t42 = ((sg_t4 < 1.0F/100000000.0F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t43 = T[2]*sg_t42;
+    const float sg_t44 = T[0]*sg_t39;
+    const float sg_t45 = T[1]*sg_t44;
+    const float sg_t46 = T[5]*sg_t19;
+    const float sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t48 = T[1]*sg_t42;
+    const float sg_t49 = T[2]*sg_t44;
+    const float sg_t50 = T[4]*sg_t19;
+    const float sg_t51 = 2*sg_t37;
+    const float sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t53 = T[0]*sg_t42;
+    const float sg_t54 = T[3]*sg_t19;
+    const float sg_o0 = sg_t14;
+    const float sg_o1 = sg_t21;
+    const float sg_o2 = sg_t24;
+    const float sg_o3 = sg_t25;
+    const float sg_o4 = sg_t26;
+    const float sg_o5 = sg_t28;
+    const float sg_o6 = sg_t29;
+    const float sg_o7 = sg_t31;
+    const float sg_o8 = sg_t32;
+    const float sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const float sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
+    const float sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const float sg_o12 = sg_t14;
+    const float sg_o13 = sg_t21;
+    const float sg_o14 = sg_t24;
+    const float sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
+    const float sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t53) + sg_t52 - sg_t54;
+    const float sg_o18 = sg_t25;
+    const float sg_o19 = sg_t26;
+    const float sg_o20 = sg_t28;
+    const float sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const float sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54;
+    const float sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const float sg_o24 = sg_t29;
+    const float sg_o25 = sg_t31;
+    const float sg_o26 = sg_t32;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = 0.0F;
+    J[4] = 0.0F;
+    J[5] = 0.0F;
+    J[6] = sg_o3;
+    J[7] = sg_o4;
+    J[8] = sg_o5;
+    J[9] = 0.0F;
+    J[10] = 0.0F;
+    J[11] = 0.0F;
+    J[12] = sg_o6;
+    J[13] = sg_o7;
+    J[14] = sg_o8;
+    J[15] = 0.0F;
+    J[16] = 0.0F;
+    J[17] = 0.0F;
+    J[18] = sg_o9;
+    J[19] = sg_o10;
+    J[20] = sg_o11;
+    J[21] = sg_o12;
+    J[22] = sg_o13;
+    J[23] = sg_o14;
+    J[24] = sg_o15;
+    J[25] = sg_o16;
+    J[26] = sg_o17;
+    J[27] = sg_o18;
+    J[28] = sg_o19;
+    J[29] = sg_o20;
+    J[30] = sg_o21;
+    J[31] = sg_o22;
+    J[32] = sg_o23;
+    J[33] = sg_o24;
+    J[34] = sg_o25;
+    J[35] = sg_o26;
+}
+
+/* sg_se3_right_jacobian
+ *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(T) = J_l(-T).
+ *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian(const double T[6], double J[36])
+{
+    const double sg_t0 = (T[0]*T[0]);
+    const double sg_t1 = (T[1]*T[1]);
+    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t3 = sg_t1 + sg_t2;
+    const double sg_t4 = sg_t0 + sg_t3;
+    const double sg_t5 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t4);
+    const int sg_t6 = sg_t4 < 4;
+    const double sg_t7 = (1.0/sg_t5);
+    const double sg_t8 = sqrt(sg_t5);
+    const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = sin(sg_t9);
+    const double sg_t11 = 2*sg_t10*cos(sg_t9)/sg_t8;
+    const double sg_t12 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0/25852016738884976640000.0)*sg_t5 - 1.0/51090942171709440000.0) + 1.0/121645100408832000.0) - 1.0/355687428096000.0) + 1.0/1307674368000.0) - 1.0/6227020800.0) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t11)));
+    const double sg_t13 = -sg_t12*sg_t4 + 1;
+    const double sg_t14 = sg_t0*sg_t12 + sg_t13;
+    const double sg_t15 = T[0]*sg_t12;
+    const double sg_t16 = T[1]*sg_t15;
+    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t18 = sg_t17*sg_t7;
+    const double sg_t19 = 2*sg_t18;
+    const double sg_t20 = T[2]*sg_t19;
+    const double sg_t21 = sg_t16 + sg_t20;
+    const double sg_t22 = T[2]*sg_t15;
+    const double sg_t23 = T[1]*sg_t19;
+    const double sg_t24 = sg_t22 - sg_t23;
+    const double sg_t25 = sg_t16 - sg_t20;
+    const double sg_t26 = sg_t1*sg_t12 + sg_t13;
+    const double sg_t27 = T[1]*T[2];
+    const double sg_t28 = T[0]*sg_t19;
+    const double sg_t29 = sg_t12*sg_t27 + sg_t28;
+    const double sg_t30 = sg_t22 + sg_t23;
+    const double sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
+    const double sg_t32 = sg_t12*sg_t2 + sg_t13;
+    const double sg_t33 = T[1]*T[4];
+    const double sg_t34 = 2*sg_t33;
+    const double sg_t35 = T[2]*T[5];
+    const double sg_t36 = 2*sg_t35;
+    const double sg_t37 = T[0]*T[3];
+    const double sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0/1292600836944248832000.0 - 1.0/705055001969590272000000.0*sg_t5) - 1.0/2838385676206080000.0) + 1.0/7602818775552000.0) - 1.0/25406244864000.0) + 1.0/108972864000.0) - 1.0/622702080.0) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
+    const double sg_t40 = sg_t38*sg_t39;
+    const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t42 = ((sg_t4 < 1.0/100000000.0) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t43 = T[2]*sg_t42;
+    const double sg_t44 = T[0]*sg_t39;
+    const double sg_t45 = T[1]*sg_t44;
+    const double sg_t46 = T[5]*sg_t19;
+    const double sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t48 = T[1]*sg_t42;
+    const double sg_t49 = T[2]*sg_t44;
+    const double sg_t50 = T[4]*sg_t19;
+    const double sg_t51 = 2*sg_t37;
+    const double sg_t52 = T[0]*sg_t42;
+    const double sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t54 = T[3]*sg_t19;
+    const double sg_o0 = sg_t14;
+    const double sg_o1 = sg_t21;
+    const double sg_o2 = sg_t24;
+    const double sg_o3 = sg_t25;
+    const double sg_o4 = sg_t26;
+    const double sg_o5 = sg_t29;
+    const double sg_o6 = sg_t30;
+    const double sg_o7 = sg_t31;
+    const double sg_o8 = sg_t32;
+    const double sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const double sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
+    const double sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const double sg_o12 = sg_t14;
+    const double sg_o13 = sg_t21;
+    const double sg_o14 = sg_t24;
+    const double sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
+    const double sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54;
+    const double sg_o18 = sg_t25;
+    const double sg_o19 = sg_t26;
+    const double sg_o20 = sg_t29;
+    const double sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const double sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t53 - sg_t54;
+    const double sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const double sg_o24 = sg_t30;
+    const double sg_o25 = sg_t31;
+    const double sg_o26 = sg_t32;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = 0.0;
+    J[4] = 0.0;
+    J[5] = 0.0;
+    J[6] = sg_o3;
+    J[7] = sg_o4;
+    J[8] = sg_o5;
+    J[9] = 0.0;
+    J[10] = 0.0;
+    J[11] = 0.0;
+    J[12] = sg_o6;
+    J[13] = sg_o7;
+    J[14] = sg_o8;
+    J[15] = 0.0;
+    J[16] = 0.0;
+    J[17] = 0.0;
+    J[18] = sg_o9;
+    J[19] = sg_o10;
+    J[20] = sg_o11;
+    J[21] = sg_o12;
+    J[22] = sg_o13;
+    J[23] = sg_o14;
+    J[24] = sg_o15;
+    J[25] = sg_o16;
+    J[26] = sg_o17;
+    J[27] = sg_o18;
+    J[28] = sg_o19;
+    J[29] = sg_o20;
+    J[30] = sg_o21;
+    J[31] = sg_o22;
+    J[32] = sg_o23;
+    J[33] = sg_o24;
+    J[34] = sg_o25;
+    J[35] = sg_o26;
+}
+
+/* sg_se3_right_jacobian_f
+ *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(T) = J_l(-T).
+ *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_f(const float T[6], float J[36])
+{
+    const float sg_t0 = (T[0]*T[0]);
+    const float sg_t1 = (T[1]*T[1]);
+    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t3 = sg_t1 + sg_t2;
+    const float sg_t4 = sg_t0 + sg_t3;
+    const float sg_t5 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t4);
+    const int sg_t6 = sg_t4 < 4;
+    const float sg_t7 = (1.0F/sg_t5);
+    const float sg_t8 = sqrtf(sg_t5);
+    const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = sinf(sg_t9);
+    const float sg_t11 = 2*sg_t10*cosf(sg_t9)/sg_t8;
+    const float sg_t12 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0F/25852016738884976640000.0F)*sg_t5 - 1.0F/51090942171709440000.0F) + 1.0F/121645100408832000.0F) - 1.0F/355687428096000.0F) + 1.0F/1307674368000.0F) - 1.0F/6227020800.0F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t11)));
+    const float sg_t13 = -sg_t12*sg_t4 + 1;
+    const float sg_t14 = sg_t0*sg_t12 + sg_t13;
+    const float sg_t15 = T[0]*sg_t12;
+    const float sg_t16 = T[1]*sg_t15;
+    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t18 = sg_t17*sg_t7;
+    const float sg_t19 = 2*sg_t18;
+    const float sg_t20 = T[2]*sg_t19;
+    const float sg_t21 = sg_t16 + sg_t20;
+    const float sg_t22 = T[2]*sg_t15;
+    const float sg_t23 = T[1]*sg_t19;
+    const float sg_t24 = sg_t22 - sg_t23;
+    const float sg_t25 = sg_t16 - sg_t20;
+    const float sg_t26 = sg_t1*sg_t12 + sg_t13;
+    const float sg_t27 = T[1]*T[2];
+    const float sg_t28 = T[0]*sg_t19;
+    const float sg_t29 = sg_t12*sg_t27 + sg_t28;
+    const float sg_t30 = sg_t22 + sg_t23;
+    const float sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
+    const float sg_t32 = sg_t12*sg_t2 + sg_t13;
+    const float sg_t33 = T[1]*T[4];
+    const float sg_t34 = 2*sg_t33;
+    const float sg_t35 = T[2]*T[5];
+    const float sg_t36 = 2*sg_t35;
+    const float sg_t37 = T[0]*T[3];
+    const float sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0F/1292600836944248832000.0F - 1.0F/705055001969590272000000.0F*sg_t5) - 1.0F/2838385676206080000.0F) + 1.0F/7602818775552000.0F) - 1.0F/25406244864000.0F) + 1.0F/108972864000.0F) - 1.0F/622702080.0F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
+    const float sg_t40 = sg_t38*sg_t39;
+    const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t42 = ((sg_t4 < 1.0F/100000000.0F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t43 = T[2]*sg_t42;
+    const float sg_t44 = T[0]*sg_t39;
+    const float sg_t45 = T[1]*sg_t44;
+    const float sg_t46 = T[5]*sg_t19;
+    const float sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t48 = T[1]*sg_t42;
+    const float sg_t49 = T[2]*sg_t44;
+    const float sg_t50 = T[4]*sg_t19;
+    const float sg_t51 = 2*sg_t37;
+    const float sg_t52 = T[0]*sg_t42;
+    const float sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t54 = T[3]*sg_t19;
+    const float sg_o0 = sg_t14;
+    const float sg_o1 = sg_t21;
+    const float sg_o2 = sg_t24;
+    const float sg_o3 = sg_t25;
+    const float sg_o4 = sg_t26;
+    const float sg_o5 = sg_t29;
+    const float sg_o6 = sg_t30;
+    const float sg_o7 = sg_t31;
+    const float sg_o8 = sg_t32;
+    const float sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const float sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
+    const float sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const float sg_o12 = sg_t14;
+    const float sg_o13 = sg_t21;
+    const float sg_o14 = sg_t24;
+    const float sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
+    const float sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54;
+    const float sg_o18 = sg_t25;
+    const float sg_o19 = sg_t26;
+    const float sg_o20 = sg_t29;
+    const float sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const float sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t53 - sg_t54;
+    const float sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const float sg_o24 = sg_t30;
+    const float sg_o25 = sg_t31;
+    const float sg_o26 = sg_t32;
+    J[0] = sg_o0;
+    J[1] = sg_o1;
+    J[2] = sg_o2;
+    J[3] = 0.0F;
+    J[4] = 0.0F;
+    J[5] = 0.0F;
+    J[6] = sg_o3;
+    J[7] = sg_o4;
+    J[8] = sg_o5;
+    J[9] = 0.0F;
+    J[10] = 0.0F;
+    J[11] = 0.0F;
+    J[12] = sg_o6;
+    J[13] = sg_o7;
+    J[14] = sg_o8;
+    J[15] = 0.0F;
+    J[16] = 0.0F;
+    J[17] = 0.0F;
+    J[18] = sg_o9;
+    J[19] = sg_o10;
+    J[20] = sg_o11;
+    J[21] = sg_o12;
+    J[22] = sg_o13;
+    J[23] = sg_o14;
+    J[24] = sg_o15;
+    J[25] = sg_o16;
+    J[26] = sg_o17;
+    J[27] = sg_o18;
+    J[28] = sg_o19;
+    J[29] = sg_o20;
+    J[30] = sg_o21;
+    J[31] = sg_o22;
+    J[32] = sg_o23;
+    J[33] = sg_o24;
+    J[34] = sg_o25;
+    J[35] = sg_o26;
+}
+
+/* sg_se3_left_jacobian_inverse
+ *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
+{
+    const double sg_t0 = (T[0]*T[0]);
+    const double sg_t1 = (T[2]*T[2]);
+    const double sg_t2 = (T[1]*T[1]);
+    const double sg_t3 = sg_t0 + sg_t2;
+    const double sg_t4 = sg_t1 + sg_t3;
+    const double sg_t5 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t4);
+    const int sg_t6 = sg_t4 < 1.0/100000000.0;
+    const double sg_t7 = (1.0/sg_t5);
+    const double sg_t8 = sqrt(sg_t5);
+    const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = ((sg_t6) ? ((1.0/720.0)*sg_t5 + 1.0/12.0) : (sg_t7*(-sg_t9/tan(sg_t9) + 1)));
+    const double sg_t11 = -sg_t10*sg_t4 + 1;
+    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
+    const double sg_t13 = (1.0/2.0)*T[2];
+    const double sg_t14 = T[0]*sg_t10;
+    const double sg_t15 = T[1]*sg_t14;
+    const double sg_t16 = sg_t13 + sg_t15;
+    const double sg_t17 = (1.0/2.0)*T[1];
+    const double sg_t18 = T[2]*sg_t14;
+    const double sg_t19 = -sg_t17 + sg_t18;
+    const double sg_t20 = -sg_t13 + sg_t15;
+    const double sg_t21 = sg_t10*sg_t2 + sg_t11;
+    const double sg_t22 = (1.0/2.0)*T[0];
+    const double sg_t23 = T[1]*T[2];
+    const double sg_t24 = sg_t10*sg_t23 + sg_t22;
+    const double sg_t25 = sg_t17 + sg_t18;
+    const double sg_t26 = T[1]*T[2]*sg_t10 - sg_t22;
+    const double sg_t27 = sg_t1*sg_t10 + sg_t11;
+    const int sg_t28 = sg_t4 < 4;
+    const double sg_t29 = sin(sg_t9);
+    const double sg_t30 = 2*sg_t29*cos(sg_t9)/sg_t8;
+    const double sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0/25852016738884976640000.0)*sg_t5 - 1.0/51090942171709440000.0) + 1.0/121645100408832000.0) - 1.0/355687428096000.0) + 1.0/1307674368000.0) - 1.0/6227020800.0) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t30)));
+    const double sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t33 = (sg_t29*sg_t29);
+    const double sg_t34 = sg_t33*sg_t7;
+    const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
+    const double sg_t36 = T[0]*sg_t35;
+    const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0/1292600836944248832000.0 - 1.0/705055001969590272000000.0*sg_t5) - 1.0/2838385676206080000.0) + 1.0/7602818775552000.0) - 1.0/25406244864000.0) + 1.0/108972864000.0) - 1.0/622702080.0) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
+    const double sg_t38 = T[0]*T[3];
+    const double sg_t39 = T[1]*T[4];
+    const double sg_t40 = T[2]*T[5];
+    const double sg_t41 = sg_t38 + sg_t39 + sg_t40;
+    const double sg_t42 = 2*sg_t34;
+    const double sg_t43 = T[3]*sg_t42;
+    const double sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
+    const double sg_t45 = 2*sg_t38;
+    const double sg_t46 = 2*sg_t39;
+    const double sg_t47 = sg_t37*sg_t41;
+    const double sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const double sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t50 = T[1]*sg_t35;
+    const double sg_t51 = T[0]*sg_t37;
+    const double sg_t52 = T[2]*sg_t51;
+    const double sg_t53 = T[4]*sg_t42;
+    const double sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48;
+    const double sg_t56 = 2*sg_t40;
+    const double sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
+    const double sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43;
+    const double sg_t59 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t60 = T[2]*sg_t35;
+    const double sg_t61 = T[1]*sg_t51;
+    const double sg_t62 = T[5]*sg_t42;
+    const double sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
+    const double sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58;
+    const double sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
+    const double sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const double sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
+    const double sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66;
+    const double sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48;
+    const double sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58;
+    const double sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66;
+    const double sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48;
+    const double sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58;
+    const double sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66;
+    const double sg_o0 = sg_t12;
+    const double sg_o1 = sg_t16;
+    const double sg_o2 = sg_t19;
+    const double sg_o3 = sg_t20;
+    const double sg_o4 = sg_t21;
+    const double sg_o5 = sg_t24;
+    const double sg_o6 = sg_t25;
+    const double sg_o7 = sg_t26;
+    const double sg_o8 = sg_t27;
+    const double sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55;
+    const double sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55;
+    const double sg_o11 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55;
+    const double sg_o12 = sg_t12;
+    const double sg_o13 = sg_t16;
+    const double sg_o14 = sg_t19;
+    const double sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69;
+    const double sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69;
+    const double sg_o17 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69;
+    const double sg_o18 = sg_t20;
+    const double sg_o19 = sg_t21;
+    const double sg_o20 = sg_t24;
+    const double sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72;
+    const double sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72;
+    const double sg_o23 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72;
+    const double sg_o24 = sg_t25;
+    const double sg_o25 = sg_t26;
+    const double sg_o26 = sg_t27;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = 0.0;
+    J_inv[4] = 0.0;
+    J_inv[5] = 0.0;
+    J_inv[6] = sg_o3;
+    J_inv[7] = sg_o4;
+    J_inv[8] = sg_o5;
+    J_inv[9] = 0.0;
+    J_inv[10] = 0.0;
+    J_inv[11] = 0.0;
+    J_inv[12] = sg_o6;
+    J_inv[13] = sg_o7;
+    J_inv[14] = sg_o8;
+    J_inv[15] = 0.0;
+    J_inv[16] = 0.0;
+    J_inv[17] = 0.0;
+    J_inv[18] = sg_o9;
+    J_inv[19] = sg_o10;
+    J_inv[20] = sg_o11;
+    J_inv[21] = sg_o12;
+    J_inv[22] = sg_o13;
+    J_inv[23] = sg_o14;
+    J_inv[24] = sg_o15;
+    J_inv[25] = sg_o16;
+    J_inv[26] = sg_o17;
+    J_inv[27] = sg_o18;
+    J_inv[28] = sg_o19;
+    J_inv[29] = sg_o20;
+    J_inv[30] = sg_o21;
+    J_inv[31] = sg_o22;
+    J_inv[32] = sg_o23;
+    J_inv[33] = sg_o24;
+    J_inv[34] = sg_o25;
+    J_inv[35] = sg_o26;
+}
+
+/* sg_se3_left_jacobian_inverse_f
+ *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
+{
+    const float sg_t0 = (T[0]*T[0]);
+    const float sg_t1 = (T[2]*T[2]);
+    const float sg_t2 = (T[1]*T[1]);
+    const float sg_t3 = sg_t0 + sg_t2;
+    const float sg_t4 = sg_t1 + sg_t3;
+    const float sg_t5 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t4);
+    const int sg_t6 = sg_t4 < 1.0F/100000000.0F;
+    const float sg_t7 = (1.0F/sg_t5);
+    const float sg_t8 = sqrtf(sg_t5);
+    const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = ((sg_t6) ? ((1.0F/720.0F)*sg_t5 + 1.0F/12.0F) : (sg_t7*(-sg_t9/tanf(sg_t9) + 1)));
+    const float sg_t11 = -sg_t10*sg_t4 + 1;
+    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
+    const float sg_t13 = (1.0F/2.0F)*T[2];
+    const float sg_t14 = T[0]*sg_t10;
+    const float sg_t15 = T[1]*sg_t14;
+    const float sg_t16 = sg_t13 + sg_t15;
+    const float sg_t17 = (1.0F/2.0F)*T[1];
+    const float sg_t18 = T[2]*sg_t14;
+    const float sg_t19 = -sg_t17 + sg_t18;
+    const float sg_t20 = -sg_t13 + sg_t15;
+    const float sg_t21 = sg_t10*sg_t2 + sg_t11;
+    const float sg_t22 = (1.0F/2.0F)*T[0];
+    const float sg_t23 = T[1]*T[2];
+    const float sg_t24 = sg_t10*sg_t23 + sg_t22;
+    const float sg_t25 = sg_t17 + sg_t18;
+    const float sg_t26 = T[1]*T[2]*sg_t10 - sg_t22;
+    const float sg_t27 = sg_t1*sg_t10 + sg_t11;
+    const int sg_t28 = sg_t4 < 4;
+    const float sg_t29 = sinf(sg_t9);
+    const float sg_t30 = 2*sg_t29*cosf(sg_t9)/sg_t8;
+    const float sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0F/25852016738884976640000.0F)*sg_t5 - 1.0F/51090942171709440000.0F) + 1.0F/121645100408832000.0F) - 1.0F/355687428096000.0F) + 1.0F/1307674368000.0F) - 1.0F/6227020800.0F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t30)));
+    const float sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t33 = (sg_t29*sg_t29);
+    const float sg_t34 = sg_t33*sg_t7;
+    const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
+    const float sg_t36 = T[0]*sg_t35;
+    const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0F/1292600836944248832000.0F - 1.0F/705055001969590272000000.0F*sg_t5) - 1.0F/2838385676206080000.0F) + 1.0F/7602818775552000.0F) - 1.0F/25406244864000.0F) + 1.0F/108972864000.0F) - 1.0F/622702080.0F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
+    const float sg_t38 = T[0]*T[3];
+    const float sg_t39 = T[1]*T[4];
+    const float sg_t40 = T[2]*T[5];
+    const float sg_t41 = sg_t38 + sg_t39 + sg_t40;
+    const float sg_t42 = 2*sg_t34;
+    const float sg_t43 = T[3]*sg_t42;
+    const float sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
+    const float sg_t45 = 2*sg_t38;
+    const float sg_t46 = 2*sg_t39;
+    const float sg_t47 = sg_t37*sg_t41;
+    const float sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const float sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t50 = T[1]*sg_t35;
+    const float sg_t51 = T[0]*sg_t37;
+    const float sg_t52 = T[2]*sg_t51;
+    const float sg_t53 = T[4]*sg_t42;
+    const float sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48;
+    const float sg_t56 = 2*sg_t40;
+    const float sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
+    const float sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43;
+    const float sg_t59 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t60 = T[2]*sg_t35;
+    const float sg_t61 = T[1]*sg_t51;
+    const float sg_t62 = T[5]*sg_t42;
+    const float sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
+    const float sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58;
+    const float sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
+    const float sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const float sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
+    const float sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66;
+    const float sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48;
+    const float sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58;
+    const float sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66;
+    const float sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48;
+    const float sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58;
+    const float sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66;
+    const float sg_o0 = sg_t12;
+    const float sg_o1 = sg_t16;
+    const float sg_o2 = sg_t19;
+    const float sg_o3 = sg_t20;
+    const float sg_o4 = sg_t21;
+    const float sg_o5 = sg_t24;
+    const float sg_o6 = sg_t25;
+    const float sg_o7 = sg_t26;
+    const float sg_o8 = sg_t27;
+    const float sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55;
+    const float sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55;
+    const float sg_o11 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55;
+    const float sg_o12 = sg_t12;
+    const float sg_o13 = sg_t16;
+    const float sg_o14 = sg_t19;
+    const float sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69;
+    const float sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69;
+    const float sg_o17 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69;
+    const float sg_o18 = sg_t20;
+    const float sg_o19 = sg_t21;
+    const float sg_o20 = sg_t24;
+    const float sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72;
+    const float sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72;
+    const float sg_o23 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72;
+    const float sg_o24 = sg_t25;
+    const float sg_o25 = sg_t26;
+    const float sg_o26 = sg_t27;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = 0.0F;
+    J_inv[4] = 0.0F;
+    J_inv[5] = 0.0F;
+    J_inv[6] = sg_o3;
+    J_inv[7] = sg_o4;
+    J_inv[8] = sg_o5;
+    J_inv[9] = 0.0F;
+    J_inv[10] = 0.0F;
+    J_inv[11] = 0.0F;
+    J_inv[12] = sg_o6;
+    J_inv[13] = sg_o7;
+    J_inv[14] = sg_o8;
+    J_inv[15] = 0.0F;
+    J_inv[16] = 0.0F;
+    J_inv[17] = 0.0F;
+    J_inv[18] = sg_o9;
+    J_inv[19] = sg_o10;
+    J_inv[20] = sg_o11;
+    J_inv[21] = sg_o12;
+    J_inv[22] = sg_o13;
+    J_inv[23] = sg_o14;
+    J_inv[24] = sg_o15;
+    J_inv[25] = sg_o16;
+    J_inv[26] = sg_o17;
+    J_inv[27] = sg_o18;
+    J_inv[28] = sg_o19;
+    J_inv[29] = sg_o20;
+    J_inv[30] = sg_o21;
+    J_inv[31] = sg_o22;
+    J_inv[32] = sg_o23;
+    J_inv[33] = sg_o24;
+    J_inv[34] = sg_o25;
+    J_inv[35] = sg_o26;
+}
+
+/* sg_se3_right_jacobian_inverse
+ *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
+{
+    const double sg_t0 = (T[0]*T[0]);
+    const double sg_t1 = (T[1]*T[1]);
+    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t3 = sg_t0 + sg_t2;
+    const double sg_t4 = sg_t1 + sg_t3;
+    const double sg_t5 = fmax(1.0/1000000000000000000000000000000000000.0, sg_t4);
+    const int sg_t6 = sg_t4 < 1.0/100000000.0;
+    const double sg_t7 = (1.0/sg_t5);
+    const double sg_t8 = sqrt(sg_t5);
+    const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = ((sg_t6) ? ((1.0/720.0)*sg_t5 + 1.0/12.0) : (sg_t7*(-sg_t9/tan(sg_t9) + 1)));
+    const double sg_t11 = -sg_t10*sg_t4 + 1;
+    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
+    const double sg_t13 = (1.0/2.0)*T[2];
+    const double sg_t14 = T[0]*sg_t10;
+    const double sg_t15 = T[1]*sg_t14;
+    const double sg_t16 = -sg_t13 + sg_t15;
+    const double sg_t17 = (1.0/2.0)*T[1];
+    const double sg_t18 = T[2]*sg_t14;
+    const double sg_t19 = sg_t17 + sg_t18;
+    const double sg_t20 = sg_t13 + sg_t15;
+    const double sg_t21 = sg_t1*sg_t10 + sg_t11;
+    const double sg_t22 = (1.0/2.0)*T[0];
+    const double sg_t23 = T[1]*T[2]*sg_t10 - sg_t22;
+    const double sg_t24 = -sg_t17 + sg_t18;
+    const double sg_t25 = T[1]*T[2];
+    const double sg_t26 = sg_t10*sg_t25 + sg_t22;
+    const double sg_t27 = sg_t10*sg_t2 + sg_t11;
+    const int sg_t28 = sg_t4 < 4;
+    const double sg_t29 = sin(sg_t9);
+    const double sg_t30 = 2*sg_t29*cos(sg_t9)/sg_t8;
+    const double sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0/25852016738884976640000.0)*sg_t5 - 1.0/51090942171709440000.0) + 1.0/121645100408832000.0) - 1.0/355687428096000.0) + 1.0/1307674368000.0) - 1.0/6227020800.0) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t30)));
+    const double sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t33 = (sg_t29*sg_t29);
+    const double sg_t34 = sg_t33*sg_t7;
+    const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
+    const double sg_t36 = T[0]*sg_t35;
+    const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0/1292600836944248832000.0 - 1.0/705055001969590272000000.0*sg_t5) - 1.0/2838385676206080000.0) + 1.0/7602818775552000.0) - 1.0/25406244864000.0) + 1.0/108972864000.0) - 1.0/622702080.0) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
+    const double sg_t38 = T[0]*T[3];
+    const double sg_t39 = T[1]*T[4];
+    const double sg_t40 = T[2]*T[5];
+    const double sg_t41 = sg_t38 + sg_t39 + sg_t40;
+    const double sg_t42 = 2*sg_t34;
+    const double sg_t43 = T[3]*sg_t42;
+    const double sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
+    const double sg_t45 = 2*sg_t38;
+    const double sg_t46 = 2*sg_t40;
+    const double sg_t47 = sg_t37*sg_t41;
+    const double sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const double sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t50 = T[2]*sg_t35;
+    const double sg_t51 = T[0]*sg_t37;
+    const double sg_t52 = T[1]*sg_t51;
+    const double sg_t53 = T[5]*sg_t42;
+    const double sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44;
+    const double sg_t56 = 2*sg_t39;
+    const double sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
+    const double sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43;
+    const double sg_t59 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t60 = T[1]*sg_t35;
+    const double sg_t61 = T[2]*sg_t51;
+    const double sg_t62 = T[4]*sg_t42;
+    const double sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
+    const double sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57;
+    const double sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
+    const double sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const double sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
+    const double sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65;
+    const double sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44;
+    const double sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57;
+    const double sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65;
+    const double sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44;
+    const double sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57;
+    const double sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65;
+    const double sg_o0 = sg_t12;
+    const double sg_o1 = sg_t16;
+    const double sg_o2 = sg_t19;
+    const double sg_o3 = sg_t20;
+    const double sg_o4 = sg_t21;
+    const double sg_o5 = sg_t23;
+    const double sg_o6 = sg_t24;
+    const double sg_o7 = sg_t26;
+    const double sg_o8 = sg_t27;
+    const double sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64;
+    const double sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64;
+    const double sg_o11 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64;
+    const double sg_o12 = sg_t12;
+    const double sg_o13 = sg_t16;
+    const double sg_o14 = sg_t19;
+    const double sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70;
+    const double sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70;
+    const double sg_o17 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70;
+    const double sg_o18 = sg_t20;
+    const double sg_o19 = sg_t21;
+    const double sg_o20 = sg_t23;
+    const double sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73;
+    const double sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73;
+    const double sg_o23 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73;
+    const double sg_o24 = sg_t24;
+    const double sg_o25 = sg_t26;
+    const double sg_o26 = sg_t27;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = 0.0;
+    J_inv[4] = 0.0;
+    J_inv[5] = 0.0;
+    J_inv[6] = sg_o3;
+    J_inv[7] = sg_o4;
+    J_inv[8] = sg_o5;
+    J_inv[9] = 0.0;
+    J_inv[10] = 0.0;
+    J_inv[11] = 0.0;
+    J_inv[12] = sg_o6;
+    J_inv[13] = sg_o7;
+    J_inv[14] = sg_o8;
+    J_inv[15] = 0.0;
+    J_inv[16] = 0.0;
+    J_inv[17] = 0.0;
+    J_inv[18] = sg_o9;
+    J_inv[19] = sg_o10;
+    J_inv[20] = sg_o11;
+    J_inv[21] = sg_o12;
+    J_inv[22] = sg_o13;
+    J_inv[23] = sg_o14;
+    J_inv[24] = sg_o15;
+    J_inv[25] = sg_o16;
+    J_inv[26] = sg_o17;
+    J_inv[27] = sg_o18;
+    J_inv[28] = sg_o19;
+    J_inv[29] = sg_o20;
+    J_inv[30] = sg_o21;
+    J_inv[31] = sg_o22;
+    J_inv[32] = sg_o23;
+    J_inv[33] = sg_o24;
+    J_inv[34] = sg_o25;
+    J_inv[35] = sg_o26;
+}
+
+/* sg_se3_right_jacobian_inverse_f
+ *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
+{
+    const float sg_t0 = (T[0]*T[0]);
+    const float sg_t1 = (T[1]*T[1]);
+    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t3 = sg_t0 + sg_t2;
+    const float sg_t4 = sg_t1 + sg_t3;
+    const float sg_t5 = fmaxf(1.0F/1000000000000000000000000000000000000.0F, sg_t4);
+    const int sg_t6 = sg_t4 < 1.0F/100000000.0F;
+    const float sg_t7 = (1.0F/sg_t5);
+    const float sg_t8 = sqrtf(sg_t5);
+    const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = ((sg_t6) ? ((1.0F/720.0F)*sg_t5 + 1.0F/12.0F) : (sg_t7*(-sg_t9/tanf(sg_t9) + 1)));
+    const float sg_t11 = -sg_t10*sg_t4 + 1;
+    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
+    const float sg_t13 = (1.0F/2.0F)*T[2];
+    const float sg_t14 = T[0]*sg_t10;
+    const float sg_t15 = T[1]*sg_t14;
+    const float sg_t16 = -sg_t13 + sg_t15;
+    const float sg_t17 = (1.0F/2.0F)*T[1];
+    const float sg_t18 = T[2]*sg_t14;
+    const float sg_t19 = sg_t17 + sg_t18;
+    const float sg_t20 = sg_t13 + sg_t15;
+    const float sg_t21 = sg_t1*sg_t10 + sg_t11;
+    const float sg_t22 = (1.0F/2.0F)*T[0];
+    const float sg_t23 = T[1]*T[2]*sg_t10 - sg_t22;
+    const float sg_t24 = -sg_t17 + sg_t18;
+    const float sg_t25 = T[1]*T[2];
+    const float sg_t26 = sg_t10*sg_t25 + sg_t22;
+    const float sg_t27 = sg_t10*sg_t2 + sg_t11;
+    const int sg_t28 = sg_t4 < 4;
+    const float sg_t29 = sinf(sg_t9);
+    const float sg_t30 = 2*sg_t29*cosf(sg_t9)/sg_t8;
+    const float sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1.0F/25852016738884976640000.0F)*sg_t5 - 1.0F/51090942171709440000.0F) + 1.0F/121645100408832000.0F) - 1.0F/355687428096000.0F) + 1.0F/1307674368000.0F) - 1.0F/6227020800.0F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t30)));
+    const float sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t33 = (sg_t29*sg_t29);
+    const float sg_t34 = sg_t33*sg_t7;
+    const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
+    const float sg_t36 = T[0]*sg_t35;
+    const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1.0F/1292600836944248832000.0F - 1.0F/705055001969590272000000.0F*sg_t5) - 1.0F/2838385676206080000.0F) + 1.0F/7602818775552000.0F) - 1.0F/25406244864000.0F) + 1.0F/108972864000.0F) - 1.0F/622702080.0F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
+    const float sg_t38 = T[0]*T[3];
+    const float sg_t39 = T[1]*T[4];
+    const float sg_t40 = T[2]*T[5];
+    const float sg_t41 = sg_t38 + sg_t39 + sg_t40;
+    const float sg_t42 = 2*sg_t34;
+    const float sg_t43 = T[3]*sg_t42;
+    const float sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
+    const float sg_t45 = 2*sg_t38;
+    const float sg_t46 = 2*sg_t40;
+    const float sg_t47 = sg_t37*sg_t41;
+    const float sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const float sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t50 = T[2]*sg_t35;
+    const float sg_t51 = T[0]*sg_t37;
+    const float sg_t52 = T[1]*sg_t51;
+    const float sg_t53 = T[5]*sg_t42;
+    const float sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44;
+    const float sg_t56 = 2*sg_t39;
+    const float sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
+    const float sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43;
+    const float sg_t59 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t60 = T[1]*sg_t35;
+    const float sg_t61 = T[2]*sg_t51;
+    const float sg_t62 = T[4]*sg_t42;
+    const float sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
+    const float sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57;
+    const float sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
+    const float sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const float sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
+    const float sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65;
+    const float sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44;
+    const float sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57;
+    const float sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65;
+    const float sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44;
+    const float sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57;
+    const float sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65;
+    const float sg_o0 = sg_t12;
+    const float sg_o1 = sg_t16;
+    const float sg_o2 = sg_t19;
+    const float sg_o3 = sg_t20;
+    const float sg_o4 = sg_t21;
+    const float sg_o5 = sg_t23;
+    const float sg_o6 = sg_t24;
+    const float sg_o7 = sg_t26;
+    const float sg_o8 = sg_t27;
+    const float sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64;
+    const float sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64;
+    const float sg_o11 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64;
+    const float sg_o12 = sg_t12;
+    const float sg_o13 = sg_t16;
+    const float sg_o14 = sg_t19;
+    const float sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70;
+    const float sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70;
+    const float sg_o17 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70;
+    const float sg_o18 = sg_t20;
+    const float sg_o19 = sg_t21;
+    const float sg_o20 = sg_t23;
+    const float sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73;
+    const float sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73;
+    const float sg_o23 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73;
+    const float sg_o24 = sg_t24;
+    const float sg_o25 = sg_t26;
+    const float sg_o26 = sg_t27;
+    J_inv[0] = sg_o0;
+    J_inv[1] = sg_o1;
+    J_inv[2] = sg_o2;
+    J_inv[3] = 0.0F;
+    J_inv[4] = 0.0F;
+    J_inv[5] = 0.0F;
+    J_inv[6] = sg_o3;
+    J_inv[7] = sg_o4;
+    J_inv[8] = sg_o5;
+    J_inv[9] = 0.0F;
+    J_inv[10] = 0.0F;
+    J_inv[11] = 0.0F;
+    J_inv[12] = sg_o6;
+    J_inv[13] = sg_o7;
+    J_inv[14] = sg_o8;
+    J_inv[15] = 0.0F;
+    J_inv[16] = 0.0F;
+    J_inv[17] = 0.0F;
+    J_inv[18] = sg_o9;
+    J_inv[19] = sg_o10;
+    J_inv[20] = sg_o11;
+    J_inv[21] = sg_o12;
+    J_inv[22] = sg_o13;
+    J_inv[23] = sg_o14;
+    J_inv[24] = sg_o15;
+    J_inv[25] = sg_o16;
+    J_inv[26] = sg_o17;
+    J_inv[27] = sg_o18;
+    J_inv[28] = sg_o19;
+    J_inv[29] = sg_o20;
+    J_inv[30] = sg_o21;
+    J_inv[31] = sg_o22;
+    J_inv[32] = sg_o23;
+    J_inv[33] = sg_o24;
+    J_inv[34] = sg_o25;
+    J_inv[35] = sg_o26;
+}
+
+/* sg_se3_compose_jacobians
+ *   Right Jacobians of H1 H2 with respect to H1 and H2.
+ *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
+ *   Rests on claims: jac:compose.
+ *   Operations after CSE: 45.
+ *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out J_H1: 6x6 row-major
+ *   out J_H2: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J_H1[36], double J_H2[36])
+{
+    (void)H1;
+    const double sg_t0 = H2[2]*H2[3] + H2[6]*H2[7] + H2[10]*H2[11];
+    const double sg_t1 = H2[1]*H2[3] + H2[5]*H2[7] + H2[9]*H2[11];
+    const double sg_t2 = -sg_t1;
+    const double sg_t3 = -sg_t0;
+    const double sg_t4 = H2[0]*H2[3] + H2[4]*H2[7] + H2[8]*H2[11];
+    const double sg_t5 = -sg_t4;
+    const double sg_o0 = H2[0];
+    const double sg_o1 = H2[4];
+    const double sg_o2 = H2[8];
+    const double sg_o3 = H2[1];
+    const double sg_o4 = H2[5];
+    const double sg_o5 = H2[9];
+    const double sg_o6 = H2[2];
+    const double sg_o7 = H2[6];
+    const double sg_o8 = H2[10];
+    const double sg_o9 = H2[1]*sg_t0 + H2[2]*sg_t2;
+    const double sg_o10 = H2[5]*sg_t0 + H2[6]*sg_t2;
+    const double sg_o11 = H2[9]*sg_t0 + H2[10]*sg_t2;
+    const double sg_o12 = H2[0];
+    const double sg_o13 = H2[4];
+    const double sg_o14 = H2[8];
+    const double sg_o15 = H2[0]*sg_t3 + H2[2]*sg_t4;
+    const double sg_o16 = H2[4]*sg_t3 + H2[6]*sg_t4;
+    const double sg_o17 = H2[8]*sg_t3 + H2[10]*sg_t4;
+    const double sg_o18 = H2[1];
+    const double sg_o19 = H2[5];
+    const double sg_o20 = H2[9];
+    const double sg_o21 = H2[0]*sg_t1 + H2[1]*sg_t5;
+    const double sg_o22 = H2[4]*sg_t1 + H2[5]*sg_t5;
+    const double sg_o23 = H2[8]*sg_t1 + H2[9]*sg_t5;
+    const double sg_o24 = H2[2];
+    const double sg_o25 = H2[6];
+    const double sg_o26 = H2[10];
+    J_H1[0] = sg_o0;
+    J_H1[1] = sg_o1;
+    J_H1[2] = sg_o2;
+    J_H1[3] = 0.0;
+    J_H1[4] = 0.0;
+    J_H1[5] = 0.0;
+    J_H1[6] = sg_o3;
+    J_H1[7] = sg_o4;
+    J_H1[8] = sg_o5;
+    J_H1[9] = 0.0;
+    J_H1[10] = 0.0;
+    J_H1[11] = 0.0;
+    J_H1[12] = sg_o6;
+    J_H1[13] = sg_o7;
+    J_H1[14] = sg_o8;
+    J_H1[15] = 0.0;
+    J_H1[16] = 0.0;
+    J_H1[17] = 0.0;
+    J_H1[18] = sg_o9;
+    J_H1[19] = sg_o10;
+    J_H1[20] = sg_o11;
+    J_H1[21] = sg_o12;
+    J_H1[22] = sg_o13;
+    J_H1[23] = sg_o14;
+    J_H1[24] = sg_o15;
+    J_H1[25] = sg_o16;
+    J_H1[26] = sg_o17;
+    J_H1[27] = sg_o18;
+    J_H1[28] = sg_o19;
+    J_H1[29] = sg_o20;
+    J_H1[30] = sg_o21;
+    J_H1[31] = sg_o22;
+    J_H1[32] = sg_o23;
+    J_H1[33] = sg_o24;
+    J_H1[34] = sg_o25;
+    J_H1[35] = sg_o26;
+    J_H2[0] = 1.0;
+    J_H2[1] = 0.0;
+    J_H2[2] = 0.0;
+    J_H2[3] = 0.0;
+    J_H2[4] = 0.0;
+    J_H2[5] = 0.0;
+    J_H2[6] = 0.0;
+    J_H2[7] = 1.0;
+    J_H2[8] = 0.0;
+    J_H2[9] = 0.0;
+    J_H2[10] = 0.0;
+    J_H2[11] = 0.0;
+    J_H2[12] = 0.0;
+    J_H2[13] = 0.0;
+    J_H2[14] = 1.0;
+    J_H2[15] = 0.0;
+    J_H2[16] = 0.0;
+    J_H2[17] = 0.0;
+    J_H2[18] = 0.0;
+    J_H2[19] = 0.0;
+    J_H2[20] = 0.0;
+    J_H2[21] = 1.0;
+    J_H2[22] = 0.0;
+    J_H2[23] = 0.0;
+    J_H2[24] = 0.0;
+    J_H2[25] = 0.0;
+    J_H2[26] = 0.0;
+    J_H2[27] = 0.0;
+    J_H2[28] = 1.0;
+    J_H2[29] = 0.0;
+    J_H2[30] = 0.0;
+    J_H2[31] = 0.0;
+    J_H2[32] = 0.0;
+    J_H2[33] = 0.0;
+    J_H2[34] = 0.0;
+    J_H2[35] = 1.0;
+}
+
+/* sg_se3_compose_jacobians_f
+ *   Right Jacobians of H1 H2 with respect to H1 and H2.
+ *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
+ *   Rests on claims: jac:compose.
+ *   Operations after CSE: 45.
+ *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out J_H1: 6x6 row-major
+ *   out J_H2: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_H1[36], float J_H2[36])
+{
+    (void)H1;
+    const float sg_t0 = H2[2]*H2[3] + H2[6]*H2[7] + H2[10]*H2[11];
+    const float sg_t1 = H2[1]*H2[3] + H2[5]*H2[7] + H2[9]*H2[11];
+    const float sg_t2 = -sg_t1;
+    const float sg_t3 = -sg_t0;
+    const float sg_t4 = H2[0]*H2[3] + H2[4]*H2[7] + H2[8]*H2[11];
+    const float sg_t5 = -sg_t4;
+    const float sg_o0 = H2[0];
+    const float sg_o1 = H2[4];
+    const float sg_o2 = H2[8];
+    const float sg_o3 = H2[1];
+    const float sg_o4 = H2[5];
+    const float sg_o5 = H2[9];
+    const float sg_o6 = H2[2];
+    const float sg_o7 = H2[6];
+    const float sg_o8 = H2[10];
+    const float sg_o9 = H2[1]*sg_t0 + H2[2]*sg_t2;
+    const float sg_o10 = H2[5]*sg_t0 + H2[6]*sg_t2;
+    const float sg_o11 = H2[9]*sg_t0 + H2[10]*sg_t2;
+    const float sg_o12 = H2[0];
+    const float sg_o13 = H2[4];
+    const float sg_o14 = H2[8];
+    const float sg_o15 = H2[0]*sg_t3 + H2[2]*sg_t4;
+    const float sg_o16 = H2[4]*sg_t3 + H2[6]*sg_t4;
+    const float sg_o17 = H2[8]*sg_t3 + H2[10]*sg_t4;
+    const float sg_o18 = H2[1];
+    const float sg_o19 = H2[5];
+    const float sg_o20 = H2[9];
+    const float sg_o21 = H2[0]*sg_t1 + H2[1]*sg_t5;
+    const float sg_o22 = H2[4]*sg_t1 + H2[5]*sg_t5;
+    const float sg_o23 = H2[8]*sg_t1 + H2[9]*sg_t5;
+    const float sg_o24 = H2[2];
+    const float sg_o25 = H2[6];
+    const float sg_o26 = H2[10];
+    J_H1[0] = sg_o0;
+    J_H1[1] = sg_o1;
+    J_H1[2] = sg_o2;
+    J_H1[3] = 0.0F;
+    J_H1[4] = 0.0F;
+    J_H1[5] = 0.0F;
+    J_H1[6] = sg_o3;
+    J_H1[7] = sg_o4;
+    J_H1[8] = sg_o5;
+    J_H1[9] = 0.0F;
+    J_H1[10] = 0.0F;
+    J_H1[11] = 0.0F;
+    J_H1[12] = sg_o6;
+    J_H1[13] = sg_o7;
+    J_H1[14] = sg_o8;
+    J_H1[15] = 0.0F;
+    J_H1[16] = 0.0F;
+    J_H1[17] = 0.0F;
+    J_H1[18] = sg_o9;
+    J_H1[19] = sg_o10;
+    J_H1[20] = sg_o11;
+    J_H1[21] = sg_o12;
+    J_H1[22] = sg_o13;
+    J_H1[23] = sg_o14;
+    J_H1[24] = sg_o15;
+    J_H1[25] = sg_o16;
+    J_H1[26] = sg_o17;
+    J_H1[27] = sg_o18;
+    J_H1[28] = sg_o19;
+    J_H1[29] = sg_o20;
+    J_H1[30] = sg_o21;
+    J_H1[31] = sg_o22;
+    J_H1[32] = sg_o23;
+    J_H1[33] = sg_o24;
+    J_H1[34] = sg_o25;
+    J_H1[35] = sg_o26;
+    J_H2[0] = 1.0F;
+    J_H2[1] = 0.0F;
+    J_H2[2] = 0.0F;
+    J_H2[3] = 0.0F;
+    J_H2[4] = 0.0F;
+    J_H2[5] = 0.0F;
+    J_H2[6] = 0.0F;
+    J_H2[7] = 1.0F;
+    J_H2[8] = 0.0F;
+    J_H2[9] = 0.0F;
+    J_H2[10] = 0.0F;
+    J_H2[11] = 0.0F;
+    J_H2[12] = 0.0F;
+    J_H2[13] = 0.0F;
+    J_H2[14] = 1.0F;
+    J_H2[15] = 0.0F;
+    J_H2[16] = 0.0F;
+    J_H2[17] = 0.0F;
+    J_H2[18] = 0.0F;
+    J_H2[19] = 0.0F;
+    J_H2[20] = 0.0F;
+    J_H2[21] = 1.0F;
+    J_H2[22] = 0.0F;
+    J_H2[23] = 0.0F;
+    J_H2[24] = 0.0F;
+    J_H2[25] = 0.0F;
+    J_H2[26] = 0.0F;
+    J_H2[27] = 0.0F;
+    J_H2[28] = 1.0F;
+    J_H2[29] = 0.0F;
+    J_H2[30] = 0.0F;
+    J_H2[31] = 0.0F;
+    J_H2[32] = 0.0F;
+    J_H2[33] = 0.0F;
+    J_H2[34] = 0.0F;
+    J_H2[35] = 1.0F;
+}
+
+/* sg_se3_act_jacobians
+ *   Jacobians of H p with respect to H (right) and p.
+ *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
+ *   Rests on claims: jac:act.
+ *   Operations after CSE: 27.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  p: 3-vector
+ *   out J_H: 3x6 row-major
+ *   out J_p: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9])
+{
+    const double sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const double sg_o1 = H[0]*p[2] - H[2]*p[0];
+    const double sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const double sg_o3 = H[0];
+    const double sg_o4 = H[1];
+    const double sg_o5 = H[2];
+    const double sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const double sg_o7 = H[4]*p[2] - H[6]*p[0];
+    const double sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const double sg_o9 = H[4];
+    const double sg_o10 = H[5];
+    const double sg_o11 = H[6];
+    const double sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const double sg_o13 = H[8]*p[2] - H[10]*p[0];
+    const double sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const double sg_o15 = H[8];
+    const double sg_o16 = H[9];
+    const double sg_o17 = H[10];
+    const double sg_o18 = H[0];
+    const double sg_o19 = H[1];
+    const double sg_o20 = H[2];
+    const double sg_o21 = H[4];
+    const double sg_o22 = H[5];
+    const double sg_o23 = H[6];
+    const double sg_o24 = H[8];
+    const double sg_o25 = H[9];
+    const double sg_o26 = H[10];
+    J_H[0] = sg_o0;
+    J_H[1] = sg_o1;
+    J_H[2] = sg_o2;
+    J_H[3] = sg_o3;
+    J_H[4] = sg_o4;
+    J_H[5] = sg_o5;
+    J_H[6] = sg_o6;
+    J_H[7] = sg_o7;
+    J_H[8] = sg_o8;
+    J_H[9] = sg_o9;
+    J_H[10] = sg_o10;
+    J_H[11] = sg_o11;
+    J_H[12] = sg_o12;
+    J_H[13] = sg_o13;
+    J_H[14] = sg_o14;
+    J_H[15] = sg_o15;
+    J_H[16] = sg_o16;
+    J_H[17] = sg_o17;
+    J_p[0] = sg_o18;
+    J_p[1] = sg_o19;
+    J_p[2] = sg_o20;
+    J_p[3] = sg_o21;
+    J_p[4] = sg_o22;
+    J_p[5] = sg_o23;
+    J_p[6] = sg_o24;
+    J_p[7] = sg_o25;
+    J_p[8] = sg_o26;
+}
+
+/* sg_se3_act_jacobians_f
+ *   Jacobians of H p with respect to H (right) and p.
+ *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
+ *   Rests on claims: jac:act.
+ *   Operations after CSE: 27.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  p: 3-vector
+ *   out J_H: 3x6 row-major
+ *   out J_p: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9])
+{
+    const float sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const float sg_o1 = H[0]*p[2] - H[2]*p[0];
+    const float sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const float sg_o3 = H[0];
+    const float sg_o4 = H[1];
+    const float sg_o5 = H[2];
+    const float sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const float sg_o7 = H[4]*p[2] - H[6]*p[0];
+    const float sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const float sg_o9 = H[4];
+    const float sg_o10 = H[5];
+    const float sg_o11 = H[6];
+    const float sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const float sg_o13 = H[8]*p[2] - H[10]*p[0];
+    const float sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const float sg_o15 = H[8];
+    const float sg_o16 = H[9];
+    const float sg_o17 = H[10];
+    const float sg_o18 = H[0];
+    const float sg_o19 = H[1];
+    const float sg_o20 = H[2];
+    const float sg_o21 = H[4];
+    const float sg_o22 = H[5];
+    const float sg_o23 = H[6];
+    const float sg_o24 = H[8];
+    const float sg_o25 = H[9];
+    const float sg_o26 = H[10];
+    J_H[0] = sg_o0;
+    J_H[1] = sg_o1;
+    J_H[2] = sg_o2;
+    J_H[3] = sg_o3;
+    J_H[4] = sg_o4;
+    J_H[5] = sg_o5;
+    J_H[6] = sg_o6;
+    J_H[7] = sg_o7;
+    J_H[8] = sg_o8;
+    J_H[9] = sg_o9;
+    J_H[10] = sg_o10;
+    J_H[11] = sg_o11;
+    J_H[12] = sg_o12;
+    J_H[13] = sg_o13;
+    J_H[14] = sg_o14;
+    J_H[15] = sg_o15;
+    J_H[16] = sg_o16;
+    J_H[17] = sg_o17;
+    J_p[0] = sg_o18;
+    J_p[1] = sg_o19;
+    J_p[2] = sg_o20;
+    J_p[3] = sg_o21;
+    J_p[4] = sg_o22;
+    J_p[5] = sg_o23;
+    J_p[6] = sg_o24;
+    J_p[7] = sg_o25;
+    J_p[8] = sg_o26;
+}

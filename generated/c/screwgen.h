@@ -458,6 +458,344 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
  */
 void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], float pitch[1]);
 
+/* sg_so3_exp
+ *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
+ *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
+ *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 43.
+ *   in  w: 3-vector
+ *   out R: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_exp(const double w[3], double R[9]);
+
+/* sg_so3_exp_f
+ *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
+ *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
+ *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 43.
+ *   in  w: 3-vector
+ *   out R: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_exp_f(const float w[3], float R[9]);
+
+/* sg_so3_log
+ *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
+ *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 66.
+ *   in  R: 3x3 row-major
+ *   out w: 3-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_log(const double R[9], double w[3]);
+
+/* sg_so3_log_f
+ *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
+ *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+ *   Operations after CSE: 66.
+ *   in  R: 3x3 row-major
+ *   out w: 3-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_log_f(const float R[9], float w[3]);
+
+/* sg_se3_exp
+ *   H = exp(T~) with T = (w, v).
+ *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
+ *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 79.
+ *   in  T: 6-vector
+ *   out H: 4x4 row-major, last row fixed (0 0 0 1)
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_exp(const double T[6], double H[16]);
+
+/* sg_se3_exp_f
+ *   H = exp(T~) with T = (w, v).
+ *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
+ *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 79.
+ *   in  T: 6-vector
+ *   out H: 4x4 row-major, last row fixed (0 0 0 1)
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_exp_f(const float T[6], float H[16]);
+
+/* sg_se3_log
+ *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 107.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out T: 6-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_log(const double H[16], double T[6]);
+
+/* sg_se3_log_f
+ *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
+ *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 107.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out T: 6-vector
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_log_f(const float H[16], float T[6]);
+
+/* sg_se3_ad
+ *   The small adjoint: ad_T X = [T~, X~]?.
+ *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
+ *   Rests on claims: ad:se3.
+ *   Operations after CSE: 6.
+ *   in  T: 6-vector
+ *   out ad: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_ad(const double T[6], double ad[36]);
+
+/* sg_se3_ad_f
+ *   The small adjoint: ad_T X = [T~, X~]?.
+ *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
+ *   Rests on claims: ad:se3.
+ *   Operations after CSE: 6.
+ *   in  T: 6-vector
+ *   out ad: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_ad_f(const float T[6], float ad[36]);
+
+/* sg_so3_left_jacobian
+ *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
+ *   Chapter: J_l(w) = I + B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian(const double w[3], double J[9]);
+
+/* sg_so3_left_jacobian_f
+ *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
+ *   Chapter: J_l(w) = I + B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_f(const float w[3], float J[9]);
+
+/* sg_so3_right_jacobian
+ *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(w) = I - B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian(const double w[3], double J[9]);
+
+/* sg_so3_right_jacobian_f
+ *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(w) = I - B w~ + C w~^2.
+ *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 47.
+ *   in  w: 3-vector
+ *   out J: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_f(const float w[3], float J[9]);
+
+/* sg_so3_left_jacobian_inverse
+ *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9]);
+
+/* sg_so3_left_jacobian_inverse_f
+ *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9]);
+
+/* sg_so3_right_jacobian_inverse
+ *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9]);
+
+/* sg_so3_right_jacobian_inverse_f
+ *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
+ *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 40.
+ *   in  w: 3-vector
+ *   out J_inv: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
+
+/* sg_se3_left_jacobian
+ *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
+ *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
+ *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian(const double T[6], double J[36]);
+
+/* sg_se3_left_jacobian_f
+ *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
+ *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
+ *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_f(const float T[6], float J[36]);
+
+/* sg_se3_right_jacobian
+ *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(T) = J_l(-T).
+ *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian(const double T[6], double J[36]);
+
+/* sg_se3_right_jacobian_f
+ *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
+ *   Chapter: J_r(T) = J_l(-T).
+ *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 174.
+ *   in  T: 6-vector
+ *   out J: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_f(const float T[6], float J[36]);
+
+/* sg_se3_left_jacobian_inverse
+ *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36]);
+
+/* sg_se3_left_jacobian_inverse_f
+ *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
+
+/* sg_se3_right_jacobian_inverse
+ *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36]);
+
+/* sg_se3_right_jacobian_inverse_f
+ *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
+ *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
+ *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Operations after CSE: 280.
+ *   in  T: 6-vector
+ *   out J_inv: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36]);
+
+/* sg_se3_compose_jacobians
+ *   Right Jacobians of H1 H2 with respect to H1 and H2.
+ *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
+ *   Rests on claims: jac:compose.
+ *   Operations after CSE: 45.
+ *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out J_H1: 6x6 row-major
+ *   out J_H2: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J_H1[36], double J_H2[36]);
+
+/* sg_se3_compose_jacobians_f
+ *   Right Jacobians of H1 H2 with respect to H1 and H2.
+ *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
+ *   Rests on claims: jac:compose.
+ *   Operations after CSE: 45.
+ *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   out J_H1: 6x6 row-major
+ *   out J_H2: 6x6 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_H1[36], float J_H2[36]);
+
+/* sg_se3_act_jacobians
+ *   Jacobians of H p with respect to H (right) and p.
+ *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
+ *   Rests on claims: jac:act.
+ *   Operations after CSE: 27.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  p: 3-vector
+ *   out J_H: 3x6 row-major
+ *   out J_p: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9]);
+
+/* sg_se3_act_jacobians_f
+ *   Jacobians of H p with respect to H (right) and p.
+ *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
+ *   Rests on claims: jac:act.
+ *   Operations after CSE: 27.
+ *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+ *   in  p: 3-vector
+ *   out J_H: 3x6 row-major
+ *   out J_p: 3x3 row-major
+ *   Outputs may alias inputs: every input is read before any output is written.
+ */
+void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -8,7 +8,7 @@ import os as _os
 
 import casadi as _casadi
 
-__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", ]
+__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", ]
 
 _HERE = _os.path.dirname(_os.path.abspath(__file__))
 
@@ -75,3 +75,48 @@ screw_axis = load("screw_axis")
 
 #: Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch. Inputs W; outputs point, direction, pitch.
 wrench_axis = load("wrench_axis")
+
+#: R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc). Inputs w; outputs R.
+so3_exp = load("so3_exp")
+
+#: w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π. Inputs R; outputs w.
+so3_log = load("so3_log")
+
+#: H = exp(T̃) with T = (ω, v). Inputs T; outputs H.
+se3_exp = load("se3_exp")
+
+#: T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π. Inputs H; outputs T.
+se3_log = load("se3_log")
+
+#: The small adjoint: ad_T X = [T̃, X̃]∨. Inputs T; outputs ad.
+se3_ad = load("se3_ad")
+
+#: exp((w + δ)~) = exp((J_l δ)~) exp(w̃) to first order. Inputs w; outputs J.
+so3_left_jacobian = load("so3_left_jacobian")
+
+#: exp((w + δ)~) = exp(w̃) exp((J_r δ)~) to first order. Inputs w; outputs J.
+so3_right_jacobian = load("so3_right_jacobian")
+
+#: The inverse of the left Jacobian of SO(3) (finite for ‖w‖ < 2π). Inputs w; outputs J_inv.
+so3_left_jacobian_inverse = load("so3_left_jacobian_inverse")
+
+#: The inverse of the right Jacobian of SO(3) (finite for ‖w‖ < 2π). Inputs w; outputs J_inv.
+so3_right_jacobian_inverse = load("so3_right_jacobian_inverse")
+
+#: exp((T + δ)~) = exp((J_l δ)~) exp(T̃) to first order. Inputs T; outputs J.
+se3_left_jacobian = load("se3_left_jacobian")
+
+#: exp((T + δ)~) = exp(T̃) exp((J_r δ)~) to first order. Inputs T; outputs J.
+se3_right_jacobian = load("se3_right_jacobian")
+
+#: The inverse of the left Jacobian of SE(3) (finite for ‖ω‖ < 2π). Inputs T; outputs J_inv.
+se3_left_jacobian_inverse = load("se3_left_jacobian_inverse")
+
+#: The inverse of the right Jacobian of SE(3) (finite for ‖ω‖ < 2π). Inputs T; outputs J_inv.
+se3_right_jacobian_inverse = load("se3_right_jacobian_inverse")
+
+#: Right Jacobians of H1 H2 with respect to H1 and H2. Inputs H1, H2; outputs J_H1, J_H2.
+se3_compose_jacobians = load("se3_compose_jacobians")
+
+#: Jacobians of H p with respect to H (right) and p. Inputs H, p; outputs J_H, J_p.
+se3_act_jacobians = load("se3_act_jacobians")

@@ -6,7 +6,7 @@ Wrong shapes raise ValueError naming the kernel, the argument and the expected s
 """
 import numpy
 
-__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", ]
+__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", ]
 
 # Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.numpy_backend).
 _BLOCK = 2048
@@ -40,7 +40,9 @@ def _prepare(kernel, args):
         size = 1
         for s in shape:
             size *= s
-        flat.append(numpy.broadcast_to(a, batch + shape).reshape(n, size))
+        if a.shape != batch + shape:
+            a = numpy.broadcast_to(a, batch + shape)
+        flat.append(a.reshape(n, size))
     return n, batch, dtype, flat
 
 
@@ -60,32 +62,46 @@ def so3_hat(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> W (..., 3, 3).
     """
-    n, batch, dtype, (w, ) = _prepare("so3_hat", (
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_hat", (
         ("w", w, (3,)),
     ))
-    W_out = numpy.empty((n, 9), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_so3_hat(s, e, w, W_out)
-    return _finish(W_out, batch, (3, 3))
+    sg_out_W = numpy.empty((sg_n, 9), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_so3_hat(sg_s, sg_e, w, sg_out_W)
+    return _finish(sg_out_W, sg_batch, (3, 3))
 
 
-def _block_so3_hat(s, e, w, W_out):
-    w_c = w[s:e].T.copy()
-    w_0 = w_c[0]
-    w_1 = w_c[1]
-    w_2 = w_c[2]
-    W_b = numpy.empty((9, e - s), W_out.dtype)
-    W_b[0] = 0
-    W_b[1] = -w_2
-    W_b[2] = w_1
-    W_b[3] = w_2
-    W_b[4] = 0
-    W_b[5] = -w_0
-    W_b[6] = -w_1
-    W_b[7] = w_0
-    W_b[8] = 0
-    W_out[s:e] = W_b.T
+def _block_so3_hat(sg_s, sg_e, w, sg_out_W):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_v_W_0 = 0
+    sg_v_W_1 = -w_2
+    sg_v_W_2 = w_1
+    sg_v_W_3 = w_2
+    sg_v_W_4 = 0
+    sg_v_W_5 = -w_0
+    sg_v_W_6 = -w_1
+    sg_v_W_7 = w_0
+    sg_v_W_8 = 0
+    if sg_one:
+        sg_out_W[sg_s] = (sg_v_W_0, sg_v_W_1, sg_v_W_2, sg_v_W_3, sg_v_W_4, sg_v_W_5, sg_v_W_6, sg_v_W_7, sg_v_W_8, )
+        return
+    sg_blk_W = numpy.empty((9, sg_e - sg_s), sg_out_W.dtype)
+    sg_blk_W[0] = sg_v_W_0
+    sg_blk_W[1] = sg_v_W_1
+    sg_blk_W[2] = sg_v_W_2
+    sg_blk_W[3] = sg_v_W_3
+    sg_blk_W[4] = sg_v_W_4
+    sg_blk_W[5] = sg_v_W_5
+    sg_blk_W[6] = sg_v_W_6
+    sg_blk_W[7] = sg_v_W_7
+    sg_blk_W[8] = sg_v_W_8
+    sg_out_W[sg_s:sg_e] = sg_blk_W.T
 
 
 def so3_vee(W):
@@ -99,29 +115,37 @@ def so3_vee(W):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 3, 3) -> w (..., 3).
     """
-    n, batch, dtype, (W, ) = _prepare("so3_vee", (
+    sg_n, sg_batch, sg_dtype, (W, ) = _prepare("so3_vee", (
         ("W", W, (3, 3)),
     ))
-    w_out = numpy.empty((n, 3), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_so3_vee(s, e, W, w_out)
-    return _finish(w_out, batch, (3,))
+    sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_so3_vee(sg_s, sg_e, W, sg_out_w)
+    return _finish(sg_out_w, sg_batch, (3,))
 
 
-def _block_so3_vee(s, e, W, w_out):
-    W_c = W[s:e].T.copy()
-    W_0_1 = W_c[1]
-    W_0_2 = W_c[2]
-    W_1_0 = W_c[3]
-    W_1_2 = W_c[5]
-    W_2_0 = W_c[6]
-    W_2_1 = W_c[7]
-    w_b = numpy.empty((3, e - s), w_out.dtype)
-    w_b[0] = -1/2*W_1_2 + (1/2)*W_2_1
-    w_b[1] = (1/2)*W_0_2 - 1/2*W_2_0
-    w_b[2] = -1/2*W_0_1 + (1/2)*W_1_0
-    w_out[s:e] = w_b.T
+def _block_so3_vee(sg_s, sg_e, W, sg_out_w):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_W = W[sg_s] if sg_one else W[sg_s:sg_e].T.copy()
+    W_0_1 = sg_in_W[1]
+    W_0_2 = sg_in_W[2]
+    W_1_0 = sg_in_W[3]
+    W_1_2 = sg_in_W[5]
+    W_2_0 = sg_in_W[6]
+    W_2_1 = sg_in_W[7]
+    sg_v_w_0 = -1/2*W_1_2 + (1/2)*W_2_1
+    sg_v_w_1 = (1/2)*W_0_2 - 1/2*W_2_0
+    sg_v_w_2 = -1/2*W_0_1 + (1/2)*W_1_0
+    if sg_one:
+        sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
+        return
+    sg_blk_w = numpy.empty((3, sg_e - sg_s), sg_out_w.dtype)
+    sg_blk_w[0] = sg_v_w_0
+    sg_blk_w[1] = sg_v_w_1
+    sg_blk_w[2] = sg_v_w_2
+    sg_out_w[sg_s:sg_e] = sg_blk_w.T
 
 
 def rotation_from_axes(axes_i, axes_j):
@@ -136,49 +160,63 @@ def rotation_from_axes(axes_i, axes_j):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: axes_i (..., 3, 3), axes_j (..., 3, 3) -> R_i_j (..., 3, 3).
     """
-    n, batch, dtype, (axes_i, axes_j, ) = _prepare("rotation_from_axes", (
+    sg_n, sg_batch, sg_dtype, (axes_i, axes_j, ) = _prepare("rotation_from_axes", (
         ("axes_i", axes_i, (3, 3)),
         ("axes_j", axes_j, (3, 3)),
     ))
-    R_i_j_out = numpy.empty((n, 9), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_rotation_from_axes(s, e, axes_i, axes_j, R_i_j_out)
-    return _finish(R_i_j_out, batch, (3, 3))
+    sg_out_R_i_j = numpy.empty((sg_n, 9), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_rotation_from_axes(sg_s, sg_e, axes_i, axes_j, sg_out_R_i_j)
+    return _finish(sg_out_R_i_j, sg_batch, (3, 3))
 
 
-def _block_rotation_from_axes(s, e, axes_i, axes_j, R_i_j_out):
-    axes_i_c = axes_i[s:e].T.copy()
-    axes_j_c = axes_j[s:e].T.copy()
-    axes_i_0_0 = axes_i_c[0]
-    axes_i_0_1 = axes_i_c[1]
-    axes_i_0_2 = axes_i_c[2]
-    axes_i_1_0 = axes_i_c[3]
-    axes_i_1_1 = axes_i_c[4]
-    axes_i_1_2 = axes_i_c[5]
-    axes_i_2_0 = axes_i_c[6]
-    axes_i_2_1 = axes_i_c[7]
-    axes_i_2_2 = axes_i_c[8]
-    axes_j_0_0 = axes_j_c[0]
-    axes_j_0_1 = axes_j_c[1]
-    axes_j_0_2 = axes_j_c[2]
-    axes_j_1_0 = axes_j_c[3]
-    axes_j_1_1 = axes_j_c[4]
-    axes_j_1_2 = axes_j_c[5]
-    axes_j_2_0 = axes_j_c[6]
-    axes_j_2_1 = axes_j_c[7]
-    axes_j_2_2 = axes_j_c[8]
-    R_i_j_b = numpy.empty((9, e - s), R_i_j_out.dtype)
-    R_i_j_b[0] = axes_i_0_0*axes_j_0_0 + axes_i_0_1*axes_j_0_1 + axes_i_0_2*axes_j_0_2
-    R_i_j_b[1] = axes_i_1_0*axes_j_0_0 + axes_i_1_1*axes_j_0_1 + axes_i_1_2*axes_j_0_2
-    R_i_j_b[2] = axes_i_2_0*axes_j_0_0 + axes_i_2_1*axes_j_0_1 + axes_i_2_2*axes_j_0_2
-    R_i_j_b[3] = axes_i_0_0*axes_j_1_0 + axes_i_0_1*axes_j_1_1 + axes_i_0_2*axes_j_1_2
-    R_i_j_b[4] = axes_i_1_0*axes_j_1_0 + axes_i_1_1*axes_j_1_1 + axes_i_1_2*axes_j_1_2
-    R_i_j_b[5] = axes_i_2_0*axes_j_1_0 + axes_i_2_1*axes_j_1_1 + axes_i_2_2*axes_j_1_2
-    R_i_j_b[6] = axes_i_0_0*axes_j_2_0 + axes_i_0_1*axes_j_2_1 + axes_i_0_2*axes_j_2_2
-    R_i_j_b[7] = axes_i_1_0*axes_j_2_0 + axes_i_1_1*axes_j_2_1 + axes_i_1_2*axes_j_2_2
-    R_i_j_b[8] = axes_i_2_0*axes_j_2_0 + axes_i_2_1*axes_j_2_1 + axes_i_2_2*axes_j_2_2
-    R_i_j_out[s:e] = R_i_j_b.T
+def _block_rotation_from_axes(sg_s, sg_e, axes_i, axes_j, sg_out_R_i_j):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_axes_i = axes_i[sg_s] if sg_one else axes_i[sg_s:sg_e].T.copy()
+    sg_in_axes_j = axes_j[sg_s] if sg_one else axes_j[sg_s:sg_e].T.copy()
+    axes_i_0_0 = sg_in_axes_i[0]
+    axes_i_0_1 = sg_in_axes_i[1]
+    axes_i_0_2 = sg_in_axes_i[2]
+    axes_i_1_0 = sg_in_axes_i[3]
+    axes_i_1_1 = sg_in_axes_i[4]
+    axes_i_1_2 = sg_in_axes_i[5]
+    axes_i_2_0 = sg_in_axes_i[6]
+    axes_i_2_1 = sg_in_axes_i[7]
+    axes_i_2_2 = sg_in_axes_i[8]
+    axes_j_0_0 = sg_in_axes_j[0]
+    axes_j_0_1 = sg_in_axes_j[1]
+    axes_j_0_2 = sg_in_axes_j[2]
+    axes_j_1_0 = sg_in_axes_j[3]
+    axes_j_1_1 = sg_in_axes_j[4]
+    axes_j_1_2 = sg_in_axes_j[5]
+    axes_j_2_0 = sg_in_axes_j[6]
+    axes_j_2_1 = sg_in_axes_j[7]
+    axes_j_2_2 = sg_in_axes_j[8]
+    sg_v_R_i_j_0 = axes_i_0_0*axes_j_0_0 + axes_i_0_1*axes_j_0_1 + axes_i_0_2*axes_j_0_2
+    sg_v_R_i_j_1 = axes_i_1_0*axes_j_0_0 + axes_i_1_1*axes_j_0_1 + axes_i_1_2*axes_j_0_2
+    sg_v_R_i_j_2 = axes_i_2_0*axes_j_0_0 + axes_i_2_1*axes_j_0_1 + axes_i_2_2*axes_j_0_2
+    sg_v_R_i_j_3 = axes_i_0_0*axes_j_1_0 + axes_i_0_1*axes_j_1_1 + axes_i_0_2*axes_j_1_2
+    sg_v_R_i_j_4 = axes_i_1_0*axes_j_1_0 + axes_i_1_1*axes_j_1_1 + axes_i_1_2*axes_j_1_2
+    sg_v_R_i_j_5 = axes_i_2_0*axes_j_1_0 + axes_i_2_1*axes_j_1_1 + axes_i_2_2*axes_j_1_2
+    sg_v_R_i_j_6 = axes_i_0_0*axes_j_2_0 + axes_i_0_1*axes_j_2_1 + axes_i_0_2*axes_j_2_2
+    sg_v_R_i_j_7 = axes_i_1_0*axes_j_2_0 + axes_i_1_1*axes_j_2_1 + axes_i_1_2*axes_j_2_2
+    sg_v_R_i_j_8 = axes_i_2_0*axes_j_2_0 + axes_i_2_1*axes_j_2_1 + axes_i_2_2*axes_j_2_2
+    if sg_one:
+        sg_out_R_i_j[sg_s] = (sg_v_R_i_j_0, sg_v_R_i_j_1, sg_v_R_i_j_2, sg_v_R_i_j_3, sg_v_R_i_j_4, sg_v_R_i_j_5, sg_v_R_i_j_6, sg_v_R_i_j_7, sg_v_R_i_j_8, )
+        return
+    sg_blk_R_i_j = numpy.empty((9, sg_e - sg_s), sg_out_R_i_j.dtype)
+    sg_blk_R_i_j[0] = sg_v_R_i_j_0
+    sg_blk_R_i_j[1] = sg_v_R_i_j_1
+    sg_blk_R_i_j[2] = sg_v_R_i_j_2
+    sg_blk_R_i_j[3] = sg_v_R_i_j_3
+    sg_blk_R_i_j[4] = sg_v_R_i_j_4
+    sg_blk_R_i_j[5] = sg_v_R_i_j_5
+    sg_blk_R_i_j[6] = sg_v_R_i_j_6
+    sg_blk_R_i_j[7] = sg_v_R_i_j_7
+    sg_blk_R_i_j[8] = sg_v_R_i_j_8
+    sg_out_R_i_j[sg_s:sg_e] = sg_blk_R_i_j.T
 
 
 def angular_velocity_spatial(R, R_dot):
@@ -193,46 +231,54 @@ def angular_velocity_spatial(R, R_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
-    n, batch, dtype, (R, R_dot, ) = _prepare("angular_velocity_spatial", (
+    sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_spatial", (
         ("R", R, (3, 3)),
         ("R_dot", R_dot, (3, 3)),
     ))
-    w_out = numpy.empty((n, 3), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_angular_velocity_spatial(s, e, R, R_dot, w_out)
-    return _finish(w_out, batch, (3,))
+    sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w)
+    return _finish(sg_out_w, sg_batch, (3,))
 
 
-def _block_angular_velocity_spatial(s, e, R, R_dot, w_out):
-    R_c = R[s:e].T.copy()
-    R_dot_c = R_dot[s:e].T.copy()
-    R_0_0 = R_c[0]
-    R_0_1 = R_c[1]
-    R_0_2 = R_c[2]
-    R_1_0 = R_c[3]
-    R_1_1 = R_c[4]
-    R_1_2 = R_c[5]
-    R_2_0 = R_c[6]
-    R_2_1 = R_c[7]
-    R_2_2 = R_c[8]
-    R_dot_0_0 = R_dot_c[0]
-    R_dot_0_1 = R_dot_c[1]
-    R_dot_0_2 = R_dot_c[2]
-    R_dot_1_0 = R_dot_c[3]
-    R_dot_1_1 = R_dot_c[4]
-    R_dot_1_2 = R_dot_c[5]
-    R_dot_2_0 = R_dot_c[6]
-    R_dot_2_1 = R_dot_c[7]
-    R_dot_2_2 = R_dot_c[8]
+def _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_R = R[sg_s] if sg_one else R[sg_s:sg_e].T.copy()
+    sg_in_R_dot = R_dot[sg_s] if sg_one else R_dot[sg_s:sg_e].T.copy()
+    R_0_0 = sg_in_R[0]
+    R_0_1 = sg_in_R[1]
+    R_0_2 = sg_in_R[2]
+    R_1_0 = sg_in_R[3]
+    R_1_1 = sg_in_R[4]
+    R_1_2 = sg_in_R[5]
+    R_2_0 = sg_in_R[6]
+    R_2_1 = sg_in_R[7]
+    R_2_2 = sg_in_R[8]
+    R_dot_0_0 = sg_in_R_dot[0]
+    R_dot_0_1 = sg_in_R_dot[1]
+    R_dot_0_2 = sg_in_R_dot[2]
+    R_dot_1_0 = sg_in_R_dot[3]
+    R_dot_1_1 = sg_in_R_dot[4]
+    R_dot_1_2 = sg_in_R_dot[5]
+    R_dot_2_0 = sg_in_R_dot[6]
+    R_dot_2_1 = sg_in_R_dot[7]
+    R_dot_2_2 = sg_in_R_dot[8]
     sg_t0 = (1/2)*R_dot_2_0
     sg_t1 = (1/2)*R_dot_2_1
     sg_t2 = (1/2)*R_dot_2_2
-    w_b = numpy.empty((3, e - s), w_out.dtype)
-    w_b[0] = R_1_0*sg_t0 + R_1_1*sg_t1 + R_1_2*sg_t2 - 1/2*R_2_0*R_dot_1_0 - 1/2*R_2_1*R_dot_1_1 - 1/2*R_2_2*R_dot_1_2
-    w_b[1] = -R_0_0*sg_t0 - R_0_1*sg_t1 - R_0_2*sg_t2 + (1/2)*R_2_0*R_dot_0_0 + (1/2)*R_2_1*R_dot_0_1 + (1/2)*R_2_2*R_dot_0_2
-    w_b[2] = (1/2)*R_0_0*R_dot_1_0 + (1/2)*R_0_1*R_dot_1_1 + (1/2)*R_0_2*R_dot_1_2 - 1/2*R_1_0*R_dot_0_0 - 1/2*R_1_1*R_dot_0_1 - 1/2*R_1_2*R_dot_0_2
-    w_out[s:e] = w_b.T
+    sg_v_w_0 = R_1_0*sg_t0 + R_1_1*sg_t1 + R_1_2*sg_t2 - 1/2*R_2_0*R_dot_1_0 - 1/2*R_2_1*R_dot_1_1 - 1/2*R_2_2*R_dot_1_2
+    sg_v_w_1 = -R_0_0*sg_t0 - R_0_1*sg_t1 - R_0_2*sg_t2 + (1/2)*R_2_0*R_dot_0_0 + (1/2)*R_2_1*R_dot_0_1 + (1/2)*R_2_2*R_dot_0_2
+    sg_v_w_2 = (1/2)*R_0_0*R_dot_1_0 + (1/2)*R_0_1*R_dot_1_1 + (1/2)*R_0_2*R_dot_1_2 - 1/2*R_1_0*R_dot_0_0 - 1/2*R_1_1*R_dot_0_1 - 1/2*R_1_2*R_dot_0_2
+    if sg_one:
+        sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
+        return
+    sg_blk_w = numpy.empty((3, sg_e - sg_s), sg_out_w.dtype)
+    sg_blk_w[0] = sg_v_w_0
+    sg_blk_w[1] = sg_v_w_1
+    sg_blk_w[2] = sg_v_w_2
+    sg_out_w[sg_s:sg_e] = sg_blk_w.T
 
 
 def angular_velocity_body(R, R_dot):
@@ -247,46 +293,54 @@ def angular_velocity_body(R, R_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
-    n, batch, dtype, (R, R_dot, ) = _prepare("angular_velocity_body", (
+    sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_body", (
         ("R", R, (3, 3)),
         ("R_dot", R_dot, (3, 3)),
     ))
-    w_out = numpy.empty((n, 3), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_angular_velocity_body(s, e, R, R_dot, w_out)
-    return _finish(w_out, batch, (3,))
+    sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w)
+    return _finish(sg_out_w, sg_batch, (3,))
 
 
-def _block_angular_velocity_body(s, e, R, R_dot, w_out):
-    R_c = R[s:e].T.copy()
-    R_dot_c = R_dot[s:e].T.copy()
-    R_0_0 = R_c[0]
-    R_0_1 = R_c[1]
-    R_0_2 = R_c[2]
-    R_1_0 = R_c[3]
-    R_1_1 = R_c[4]
-    R_1_2 = R_c[5]
-    R_2_0 = R_c[6]
-    R_2_1 = R_c[7]
-    R_2_2 = R_c[8]
-    R_dot_0_0 = R_dot_c[0]
-    R_dot_0_1 = R_dot_c[1]
-    R_dot_0_2 = R_dot_c[2]
-    R_dot_1_0 = R_dot_c[3]
-    R_dot_1_1 = R_dot_c[4]
-    R_dot_1_2 = R_dot_c[5]
-    R_dot_2_0 = R_dot_c[6]
-    R_dot_2_1 = R_dot_c[7]
-    R_dot_2_2 = R_dot_c[8]
+def _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_R = R[sg_s] if sg_one else R[sg_s:sg_e].T.copy()
+    sg_in_R_dot = R_dot[sg_s] if sg_one else R_dot[sg_s:sg_e].T.copy()
+    R_0_0 = sg_in_R[0]
+    R_0_1 = sg_in_R[1]
+    R_0_2 = sg_in_R[2]
+    R_1_0 = sg_in_R[3]
+    R_1_1 = sg_in_R[4]
+    R_1_2 = sg_in_R[5]
+    R_2_0 = sg_in_R[6]
+    R_2_1 = sg_in_R[7]
+    R_2_2 = sg_in_R[8]
+    R_dot_0_0 = sg_in_R_dot[0]
+    R_dot_0_1 = sg_in_R_dot[1]
+    R_dot_0_2 = sg_in_R_dot[2]
+    R_dot_1_0 = sg_in_R_dot[3]
+    R_dot_1_1 = sg_in_R_dot[4]
+    R_dot_1_2 = sg_in_R_dot[5]
+    R_dot_2_0 = sg_in_R_dot[6]
+    R_dot_2_1 = sg_in_R_dot[7]
+    R_dot_2_2 = sg_in_R_dot[8]
     sg_t0 = (1/2)*R_dot_0_2
     sg_t1 = (1/2)*R_dot_1_2
     sg_t2 = (1/2)*R_dot_2_2
-    w_b = numpy.empty((3, e - s), w_out.dtype)
-    w_b[0] = -R_0_1*sg_t0 + (1/2)*R_0_2*R_dot_0_1 - R_1_1*sg_t1 + (1/2)*R_1_2*R_dot_1_1 - R_2_1*sg_t2 + (1/2)*R_2_2*R_dot_2_1
-    w_b[1] = R_0_0*sg_t0 - 1/2*R_0_2*R_dot_0_0 + R_1_0*sg_t1 - 1/2*R_1_2*R_dot_1_0 + R_2_0*sg_t2 - 1/2*R_2_2*R_dot_2_0
-    w_b[2] = -1/2*R_0_0*R_dot_0_1 + (1/2)*R_0_1*R_dot_0_0 - 1/2*R_1_0*R_dot_1_1 + (1/2)*R_1_1*R_dot_1_0 - 1/2*R_2_0*R_dot_2_1 + (1/2)*R_2_1*R_dot_2_0
-    w_out[s:e] = w_b.T
+    sg_v_w_0 = -R_0_1*sg_t0 + (1/2)*R_0_2*R_dot_0_1 - R_1_1*sg_t1 + (1/2)*R_1_2*R_dot_1_1 - R_2_1*sg_t2 + (1/2)*R_2_2*R_dot_2_1
+    sg_v_w_1 = R_0_0*sg_t0 - 1/2*R_0_2*R_dot_0_0 + R_1_0*sg_t1 - 1/2*R_1_2*R_dot_1_0 + R_2_0*sg_t2 - 1/2*R_2_2*R_dot_2_0
+    sg_v_w_2 = -1/2*R_0_0*R_dot_0_1 + (1/2)*R_0_1*R_dot_0_0 - 1/2*R_1_0*R_dot_1_1 + (1/2)*R_1_1*R_dot_1_0 - 1/2*R_2_0*R_dot_2_1 + (1/2)*R_2_1*R_dot_2_0
+    if sg_one:
+        sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
+        return
+    sg_blk_w = numpy.empty((3, sg_e - sg_s), sg_out_w.dtype)
+    sg_blk_w[0] = sg_v_w_0
+    sg_blk_w[1] = sg_v_w_1
+    sg_blk_w[2] = sg_v_w_2
+    sg_out_w[sg_s:sg_e] = sg_blk_w.T
 
 
 def se3_from_rp(R, p):
@@ -301,50 +355,71 @@ def se3_from_rp(R, p):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), p (..., 3) -> H (..., 4, 4).
     """
-    n, batch, dtype, (R, p, ) = _prepare("se3_from_rp", (
+    sg_n, sg_batch, sg_dtype, (R, p, ) = _prepare("se3_from_rp", (
         ("R", R, (3, 3)),
         ("p", p, (3,)),
     ))
-    H_out = numpy.empty((n, 16), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_from_rp(s, e, R, p, H_out)
-    return _finish(H_out, batch, (4, 4))
+    sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_from_rp(sg_s, sg_e, R, p, sg_out_H)
+    return _finish(sg_out_H, sg_batch, (4, 4))
 
 
-def _block_se3_from_rp(s, e, R, p, H_out):
-    R_c = R[s:e].T.copy()
-    p_c = p[s:e].T.copy()
-    R_0_0 = R_c[0]
-    R_0_1 = R_c[1]
-    R_0_2 = R_c[2]
-    R_1_0 = R_c[3]
-    R_1_1 = R_c[4]
-    R_1_2 = R_c[5]
-    R_2_0 = R_c[6]
-    R_2_1 = R_c[7]
-    R_2_2 = R_c[8]
-    p_0 = p_c[0]
-    p_1 = p_c[1]
-    p_2 = p_c[2]
-    H_b = numpy.empty((16, e - s), H_out.dtype)
-    H_b[0] = R_0_0
-    H_b[1] = R_0_1
-    H_b[2] = R_0_2
-    H_b[3] = p_0
-    H_b[4] = R_1_0
-    H_b[5] = R_1_1
-    H_b[6] = R_1_2
-    H_b[7] = p_1
-    H_b[8] = R_2_0
-    H_b[9] = R_2_1
-    H_b[10] = R_2_2
-    H_b[11] = p_2
-    H_b[12] = 0
-    H_b[13] = 0
-    H_b[14] = 0
-    H_b[15] = 1
-    H_out[s:e] = H_b.T
+def _block_se3_from_rp(sg_s, sg_e, R, p, sg_out_H):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_R = R[sg_s] if sg_one else R[sg_s:sg_e].T.copy()
+    sg_in_p = p[sg_s] if sg_one else p[sg_s:sg_e].T.copy()
+    R_0_0 = sg_in_R[0]
+    R_0_1 = sg_in_R[1]
+    R_0_2 = sg_in_R[2]
+    R_1_0 = sg_in_R[3]
+    R_1_1 = sg_in_R[4]
+    R_1_2 = sg_in_R[5]
+    R_2_0 = sg_in_R[6]
+    R_2_1 = sg_in_R[7]
+    R_2_2 = sg_in_R[8]
+    p_0 = sg_in_p[0]
+    p_1 = sg_in_p[1]
+    p_2 = sg_in_p[2]
+    sg_v_H_0 = R_0_0
+    sg_v_H_1 = R_0_1
+    sg_v_H_2 = R_0_2
+    sg_v_H_3 = p_0
+    sg_v_H_4 = R_1_0
+    sg_v_H_5 = R_1_1
+    sg_v_H_6 = R_1_2
+    sg_v_H_7 = p_1
+    sg_v_H_8 = R_2_0
+    sg_v_H_9 = R_2_1
+    sg_v_H_10 = R_2_2
+    sg_v_H_11 = p_2
+    sg_v_H_12 = 0
+    sg_v_H_13 = 0
+    sg_v_H_14 = 0
+    sg_v_H_15 = 1
+    if sg_one:
+        sg_out_H[sg_s] = (sg_v_H_0, sg_v_H_1, sg_v_H_2, sg_v_H_3, sg_v_H_4, sg_v_H_5, sg_v_H_6, sg_v_H_7, sg_v_H_8, sg_v_H_9, sg_v_H_10, sg_v_H_11, sg_v_H_12, sg_v_H_13, sg_v_H_14, sg_v_H_15, )
+        return
+    sg_blk_H = numpy.empty((16, sg_e - sg_s), sg_out_H.dtype)
+    sg_blk_H[0] = sg_v_H_0
+    sg_blk_H[1] = sg_v_H_1
+    sg_blk_H[2] = sg_v_H_2
+    sg_blk_H[3] = sg_v_H_3
+    sg_blk_H[4] = sg_v_H_4
+    sg_blk_H[5] = sg_v_H_5
+    sg_blk_H[6] = sg_v_H_6
+    sg_blk_H[7] = sg_v_H_7
+    sg_blk_H[8] = sg_v_H_8
+    sg_blk_H[9] = sg_v_H_9
+    sg_blk_H[10] = sg_v_H_10
+    sg_blk_H[11] = sg_v_H_11
+    sg_blk_H[12] = sg_v_H_12
+    sg_blk_H[13] = sg_v_H_13
+    sg_blk_H[14] = sg_v_H_14
+    sg_blk_H[15] = sg_v_H_15
+    sg_out_H[sg_s:sg_e] = sg_blk_H.T
 
 
 def se3_compose(H_a, H_b):
@@ -359,62 +434,83 @@ def se3_compose(H_a, H_b):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H_a (..., 4, 4), H_b (..., 4, 4) -> H (..., 4, 4).
     """
-    n, batch, dtype, (H_a, H_b, ) = _prepare("se3_compose", (
+    sg_n, sg_batch, sg_dtype, (H_a, H_b, ) = _prepare("se3_compose", (
         ("H_a", H_a, (4, 4)),
         ("H_b", H_b, (4, 4)),
     ))
-    H_out = numpy.empty((n, 16), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_compose(s, e, H_a, H_b, H_out)
-    return _finish(H_out, batch, (4, 4))
+    sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_compose(sg_s, sg_e, H_a, H_b, sg_out_H)
+    return _finish(sg_out_H, sg_batch, (4, 4))
 
 
-def _block_se3_compose(s, e, H_a, H_b, H_out):
-    H_a_c = H_a[s:e].T.copy()
-    H_b_c = H_b[s:e].T.copy()
-    H_a_0_0 = H_a_c[0]
-    H_a_0_1 = H_a_c[1]
-    H_a_0_2 = H_a_c[2]
-    H_a_0_3 = H_a_c[3]
-    H_a_1_0 = H_a_c[4]
-    H_a_1_1 = H_a_c[5]
-    H_a_1_2 = H_a_c[6]
-    H_a_1_3 = H_a_c[7]
-    H_a_2_0 = H_a_c[8]
-    H_a_2_1 = H_a_c[9]
-    H_a_2_2 = H_a_c[10]
-    H_a_2_3 = H_a_c[11]
-    H_b_0_0 = H_b_c[0]
-    H_b_0_1 = H_b_c[1]
-    H_b_0_2 = H_b_c[2]
-    H_b_0_3 = H_b_c[3]
-    H_b_1_0 = H_b_c[4]
-    H_b_1_1 = H_b_c[5]
-    H_b_1_2 = H_b_c[6]
-    H_b_1_3 = H_b_c[7]
-    H_b_2_0 = H_b_c[8]
-    H_b_2_1 = H_b_c[9]
-    H_b_2_2 = H_b_c[10]
-    H_b_2_3 = H_b_c[11]
-    H_b = numpy.empty((16, e - s), H_out.dtype)
-    H_b[0] = H_a_0_0*H_b_0_0 + H_a_0_1*H_b_1_0 + H_a_0_2*H_b_2_0
-    H_b[1] = H_a_0_0*H_b_0_1 + H_a_0_1*H_b_1_1 + H_a_0_2*H_b_2_1
-    H_b[2] = H_a_0_0*H_b_0_2 + H_a_0_1*H_b_1_2 + H_a_0_2*H_b_2_2
-    H_b[3] = H_a_0_0*H_b_0_3 + H_a_0_1*H_b_1_3 + H_a_0_2*H_b_2_3 + H_a_0_3
-    H_b[4] = H_a_1_0*H_b_0_0 + H_a_1_1*H_b_1_0 + H_a_1_2*H_b_2_0
-    H_b[5] = H_a_1_0*H_b_0_1 + H_a_1_1*H_b_1_1 + H_a_1_2*H_b_2_1
-    H_b[6] = H_a_1_0*H_b_0_2 + H_a_1_1*H_b_1_2 + H_a_1_2*H_b_2_2
-    H_b[7] = H_a_1_0*H_b_0_3 + H_a_1_1*H_b_1_3 + H_a_1_2*H_b_2_3 + H_a_1_3
-    H_b[8] = H_a_2_0*H_b_0_0 + H_a_2_1*H_b_1_0 + H_a_2_2*H_b_2_0
-    H_b[9] = H_a_2_0*H_b_0_1 + H_a_2_1*H_b_1_1 + H_a_2_2*H_b_2_1
-    H_b[10] = H_a_2_0*H_b_0_2 + H_a_2_1*H_b_1_2 + H_a_2_2*H_b_2_2
-    H_b[11] = H_a_2_0*H_b_0_3 + H_a_2_1*H_b_1_3 + H_a_2_2*H_b_2_3 + H_a_2_3
-    H_b[12] = 0
-    H_b[13] = 0
-    H_b[14] = 0
-    H_b[15] = 1
-    H_out[s:e] = H_b.T
+def _block_se3_compose(sg_s, sg_e, H_a, H_b, sg_out_H):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H_a = H_a[sg_s] if sg_one else H_a[sg_s:sg_e].T.copy()
+    sg_in_H_b = H_b[sg_s] if sg_one else H_b[sg_s:sg_e].T.copy()
+    H_a_0_0 = sg_in_H_a[0]
+    H_a_0_1 = sg_in_H_a[1]
+    H_a_0_2 = sg_in_H_a[2]
+    H_a_0_3 = sg_in_H_a[3]
+    H_a_1_0 = sg_in_H_a[4]
+    H_a_1_1 = sg_in_H_a[5]
+    H_a_1_2 = sg_in_H_a[6]
+    H_a_1_3 = sg_in_H_a[7]
+    H_a_2_0 = sg_in_H_a[8]
+    H_a_2_1 = sg_in_H_a[9]
+    H_a_2_2 = sg_in_H_a[10]
+    H_a_2_3 = sg_in_H_a[11]
+    H_b_0_0 = sg_in_H_b[0]
+    H_b_0_1 = sg_in_H_b[1]
+    H_b_0_2 = sg_in_H_b[2]
+    H_b_0_3 = sg_in_H_b[3]
+    H_b_1_0 = sg_in_H_b[4]
+    H_b_1_1 = sg_in_H_b[5]
+    H_b_1_2 = sg_in_H_b[6]
+    H_b_1_3 = sg_in_H_b[7]
+    H_b_2_0 = sg_in_H_b[8]
+    H_b_2_1 = sg_in_H_b[9]
+    H_b_2_2 = sg_in_H_b[10]
+    H_b_2_3 = sg_in_H_b[11]
+    sg_v_H_0 = H_a_0_0*H_b_0_0 + H_a_0_1*H_b_1_0 + H_a_0_2*H_b_2_0
+    sg_v_H_1 = H_a_0_0*H_b_0_1 + H_a_0_1*H_b_1_1 + H_a_0_2*H_b_2_1
+    sg_v_H_2 = H_a_0_0*H_b_0_2 + H_a_0_1*H_b_1_2 + H_a_0_2*H_b_2_2
+    sg_v_H_3 = H_a_0_0*H_b_0_3 + H_a_0_1*H_b_1_3 + H_a_0_2*H_b_2_3 + H_a_0_3
+    sg_v_H_4 = H_a_1_0*H_b_0_0 + H_a_1_1*H_b_1_0 + H_a_1_2*H_b_2_0
+    sg_v_H_5 = H_a_1_0*H_b_0_1 + H_a_1_1*H_b_1_1 + H_a_1_2*H_b_2_1
+    sg_v_H_6 = H_a_1_0*H_b_0_2 + H_a_1_1*H_b_1_2 + H_a_1_2*H_b_2_2
+    sg_v_H_7 = H_a_1_0*H_b_0_3 + H_a_1_1*H_b_1_3 + H_a_1_2*H_b_2_3 + H_a_1_3
+    sg_v_H_8 = H_a_2_0*H_b_0_0 + H_a_2_1*H_b_1_0 + H_a_2_2*H_b_2_0
+    sg_v_H_9 = H_a_2_0*H_b_0_1 + H_a_2_1*H_b_1_1 + H_a_2_2*H_b_2_1
+    sg_v_H_10 = H_a_2_0*H_b_0_2 + H_a_2_1*H_b_1_2 + H_a_2_2*H_b_2_2
+    sg_v_H_11 = H_a_2_0*H_b_0_3 + H_a_2_1*H_b_1_3 + H_a_2_2*H_b_2_3 + H_a_2_3
+    sg_v_H_12 = 0
+    sg_v_H_13 = 0
+    sg_v_H_14 = 0
+    sg_v_H_15 = 1
+    if sg_one:
+        sg_out_H[sg_s] = (sg_v_H_0, sg_v_H_1, sg_v_H_2, sg_v_H_3, sg_v_H_4, sg_v_H_5, sg_v_H_6, sg_v_H_7, sg_v_H_8, sg_v_H_9, sg_v_H_10, sg_v_H_11, sg_v_H_12, sg_v_H_13, sg_v_H_14, sg_v_H_15, )
+        return
+    sg_blk_H = numpy.empty((16, sg_e - sg_s), sg_out_H.dtype)
+    sg_blk_H[0] = sg_v_H_0
+    sg_blk_H[1] = sg_v_H_1
+    sg_blk_H[2] = sg_v_H_2
+    sg_blk_H[3] = sg_v_H_3
+    sg_blk_H[4] = sg_v_H_4
+    sg_blk_H[5] = sg_v_H_5
+    sg_blk_H[6] = sg_v_H_6
+    sg_blk_H[7] = sg_v_H_7
+    sg_blk_H[8] = sg_v_H_8
+    sg_blk_H[9] = sg_v_H_9
+    sg_blk_H[10] = sg_v_H_10
+    sg_blk_H[11] = sg_v_H_11
+    sg_blk_H[12] = sg_v_H_12
+    sg_blk_H[13] = sg_v_H_13
+    sg_blk_H[14] = sg_v_H_14
+    sg_blk_H[15] = sg_v_H_15
+    sg_out_H[sg_s:sg_e] = sg_blk_H.T
 
 
 def se3_inverse(H):
@@ -428,48 +524,69 @@ def se3_inverse(H):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4) -> H_inv (..., 4, 4).
     """
-    n, batch, dtype, (H, ) = _prepare("se3_inverse", (
+    sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_inverse", (
         ("H", H, (4, 4)),
     ))
-    H_inv_out = numpy.empty((n, 16), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_inverse(s, e, H, H_inv_out)
-    return _finish(H_inv_out, batch, (4, 4))
+    sg_out_H_inv = numpy.empty((sg_n, 16), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_inverse(sg_s, sg_e, H, sg_out_H_inv)
+    return _finish(sg_out_H_inv, sg_batch, (4, 4))
 
 
-def _block_se3_inverse(s, e, H, H_inv_out):
-    H_c = H[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_0_3 = H_c[3]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_1_3 = H_c[7]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_2_3 = H_c[11]
-    H_inv_b = numpy.empty((16, e - s), H_inv_out.dtype)
-    H_inv_b[0] = H_0_0
-    H_inv_b[1] = H_1_0
-    H_inv_b[2] = H_2_0
-    H_inv_b[3] = -H_0_0*H_0_3 - H_1_0*H_1_3 - H_2_0*H_2_3
-    H_inv_b[4] = H_0_1
-    H_inv_b[5] = H_1_1
-    H_inv_b[6] = H_2_1
-    H_inv_b[7] = -H_0_1*H_0_3 - H_1_1*H_1_3 - H_2_1*H_2_3
-    H_inv_b[8] = H_0_2
-    H_inv_b[9] = H_1_2
-    H_inv_b[10] = H_2_2
-    H_inv_b[11] = -H_0_2*H_0_3 - H_1_2*H_1_3 - H_2_2*H_2_3
-    H_inv_b[12] = 0
-    H_inv_b[13] = 0
-    H_inv_b[14] = 0
-    H_inv_b[15] = 1
-    H_inv_out[s:e] = H_inv_b.T
+def _block_se3_inverse(sg_s, sg_e, H, sg_out_H_inv):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    sg_v_H_inv_0 = H_0_0
+    sg_v_H_inv_1 = H_1_0
+    sg_v_H_inv_2 = H_2_0
+    sg_v_H_inv_3 = -H_0_0*H_0_3 - H_1_0*H_1_3 - H_2_0*H_2_3
+    sg_v_H_inv_4 = H_0_1
+    sg_v_H_inv_5 = H_1_1
+    sg_v_H_inv_6 = H_2_1
+    sg_v_H_inv_7 = -H_0_1*H_0_3 - H_1_1*H_1_3 - H_2_1*H_2_3
+    sg_v_H_inv_8 = H_0_2
+    sg_v_H_inv_9 = H_1_2
+    sg_v_H_inv_10 = H_2_2
+    sg_v_H_inv_11 = -H_0_2*H_0_3 - H_1_2*H_1_3 - H_2_2*H_2_3
+    sg_v_H_inv_12 = 0
+    sg_v_H_inv_13 = 0
+    sg_v_H_inv_14 = 0
+    sg_v_H_inv_15 = 1
+    if sg_one:
+        sg_out_H_inv[sg_s] = (sg_v_H_inv_0, sg_v_H_inv_1, sg_v_H_inv_2, sg_v_H_inv_3, sg_v_H_inv_4, sg_v_H_inv_5, sg_v_H_inv_6, sg_v_H_inv_7, sg_v_H_inv_8, sg_v_H_inv_9, sg_v_H_inv_10, sg_v_H_inv_11, sg_v_H_inv_12, sg_v_H_inv_13, sg_v_H_inv_14, sg_v_H_inv_15, )
+        return
+    sg_blk_H_inv = numpy.empty((16, sg_e - sg_s), sg_out_H_inv.dtype)
+    sg_blk_H_inv[0] = sg_v_H_inv_0
+    sg_blk_H_inv[1] = sg_v_H_inv_1
+    sg_blk_H_inv[2] = sg_v_H_inv_2
+    sg_blk_H_inv[3] = sg_v_H_inv_3
+    sg_blk_H_inv[4] = sg_v_H_inv_4
+    sg_blk_H_inv[5] = sg_v_H_inv_5
+    sg_blk_H_inv[6] = sg_v_H_inv_6
+    sg_blk_H_inv[7] = sg_v_H_inv_7
+    sg_blk_H_inv[8] = sg_v_H_inv_8
+    sg_blk_H_inv[9] = sg_v_H_inv_9
+    sg_blk_H_inv[10] = sg_v_H_inv_10
+    sg_blk_H_inv[11] = sg_v_H_inv_11
+    sg_blk_H_inv[12] = sg_v_H_inv_12
+    sg_blk_H_inv[13] = sg_v_H_inv_13
+    sg_blk_H_inv[14] = sg_v_H_inv_14
+    sg_blk_H_inv[15] = sg_v_H_inv_15
+    sg_out_H_inv[sg_s:sg_e] = sg_blk_H_inv.T
 
 
 def se3_act(H, p):
@@ -484,40 +601,48 @@ def se3_act(H, p):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), p (..., 3) -> p_j (..., 3).
     """
-    n, batch, dtype, (H, p, ) = _prepare("se3_act", (
+    sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act", (
         ("H", H, (4, 4)),
         ("p", p, (3,)),
     ))
-    p_j_out = numpy.empty((n, 3), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_act(s, e, H, p, p_j_out)
-    return _finish(p_j_out, batch, (3,))
+    sg_out_p_j = numpy.empty((sg_n, 3), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_act(sg_s, sg_e, H, p, sg_out_p_j)
+    return _finish(sg_out_p_j, sg_batch, (3,))
 
 
-def _block_se3_act(s, e, H, p, p_j_out):
-    H_c = H[s:e].T.copy()
-    p_c = p[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_0_3 = H_c[3]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_1_3 = H_c[7]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_2_3 = H_c[11]
-    p_0 = p_c[0]
-    p_1 = p_c[1]
-    p_2 = p_c[2]
-    p_j_b = numpy.empty((3, e - s), p_j_out.dtype)
-    p_j_b[0] = H_0_0*p_0 + H_0_1*p_1 + H_0_2*p_2 + H_0_3
-    p_j_b[1] = H_1_0*p_0 + H_1_1*p_1 + H_1_2*p_2 + H_1_3
-    p_j_b[2] = H_2_0*p_0 + H_2_1*p_1 + H_2_2*p_2 + H_2_3
-    p_j_out[s:e] = p_j_b.T
+def _block_se3_act(sg_s, sg_e, H, p, sg_out_p_j):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    sg_in_p = p[sg_s] if sg_one else p[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    p_0 = sg_in_p[0]
+    p_1 = sg_in_p[1]
+    p_2 = sg_in_p[2]
+    sg_v_p_j_0 = H_0_0*p_0 + H_0_1*p_1 + H_0_2*p_2 + H_0_3
+    sg_v_p_j_1 = H_1_0*p_0 + H_1_1*p_1 + H_1_2*p_2 + H_1_3
+    sg_v_p_j_2 = H_2_0*p_0 + H_2_1*p_1 + H_2_2*p_2 + H_2_3
+    if sg_one:
+        sg_out_p_j[sg_s] = (sg_v_p_j_0, sg_v_p_j_1, sg_v_p_j_2, )
+        return
+    sg_blk_p_j = numpy.empty((3, sg_e - sg_s), sg_out_p_j.dtype)
+    sg_blk_p_j[0] = sg_v_p_j_0
+    sg_blk_p_j[1] = sg_v_p_j_1
+    sg_blk_p_j[2] = sg_v_p_j_2
+    sg_out_p_j[sg_s:sg_e] = sg_blk_p_j.T
 
 
 def se3_hat(T):
@@ -531,42 +656,63 @@ def se3_hat(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> T_hat (..., 4, 4).
     """
-    n, batch, dtype, (T, ) = _prepare("se3_hat", (
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_hat", (
         ("T", T, (6,)),
     ))
-    T_hat_out = numpy.empty((n, 16), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_hat(s, e, T, T_hat_out)
-    return _finish(T_hat_out, batch, (4, 4))
+    sg_out_T_hat = numpy.empty((sg_n, 16), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_hat(sg_s, sg_e, T, sg_out_T_hat)
+    return _finish(sg_out_T_hat, sg_batch, (4, 4))
 
 
-def _block_se3_hat(s, e, T, T_hat_out):
-    T_c = T[s:e].T.copy()
-    T_0 = T_c[0]
-    T_1 = T_c[1]
-    T_2 = T_c[2]
-    T_3 = T_c[3]
-    T_4 = T_c[4]
-    T_5 = T_c[5]
-    T_hat_b = numpy.empty((16, e - s), T_hat_out.dtype)
-    T_hat_b[0] = 0
-    T_hat_b[1] = -T_2
-    T_hat_b[2] = T_1
-    T_hat_b[3] = T_3
-    T_hat_b[4] = T_2
-    T_hat_b[5] = 0
-    T_hat_b[6] = -T_0
-    T_hat_b[7] = T_4
-    T_hat_b[8] = -T_1
-    T_hat_b[9] = T_0
-    T_hat_b[10] = 0
-    T_hat_b[11] = T_5
-    T_hat_b[12] = 0
-    T_hat_b[13] = 0
-    T_hat_b[14] = 0
-    T_hat_b[15] = 0
-    T_hat_out[s:e] = T_hat_b.T
+def _block_se3_hat(sg_s, sg_e, T, sg_out_T_hat):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_v_T_hat_0 = 0
+    sg_v_T_hat_1 = -T_2
+    sg_v_T_hat_2 = T_1
+    sg_v_T_hat_3 = T_3
+    sg_v_T_hat_4 = T_2
+    sg_v_T_hat_5 = 0
+    sg_v_T_hat_6 = -T_0
+    sg_v_T_hat_7 = T_4
+    sg_v_T_hat_8 = -T_1
+    sg_v_T_hat_9 = T_0
+    sg_v_T_hat_10 = 0
+    sg_v_T_hat_11 = T_5
+    sg_v_T_hat_12 = 0
+    sg_v_T_hat_13 = 0
+    sg_v_T_hat_14 = 0
+    sg_v_T_hat_15 = 0
+    if sg_one:
+        sg_out_T_hat[sg_s] = (sg_v_T_hat_0, sg_v_T_hat_1, sg_v_T_hat_2, sg_v_T_hat_3, sg_v_T_hat_4, sg_v_T_hat_5, sg_v_T_hat_6, sg_v_T_hat_7, sg_v_T_hat_8, sg_v_T_hat_9, sg_v_T_hat_10, sg_v_T_hat_11, sg_v_T_hat_12, sg_v_T_hat_13, sg_v_T_hat_14, sg_v_T_hat_15, )
+        return
+    sg_blk_T_hat = numpy.empty((16, sg_e - sg_s), sg_out_T_hat.dtype)
+    sg_blk_T_hat[0] = sg_v_T_hat_0
+    sg_blk_T_hat[1] = sg_v_T_hat_1
+    sg_blk_T_hat[2] = sg_v_T_hat_2
+    sg_blk_T_hat[3] = sg_v_T_hat_3
+    sg_blk_T_hat[4] = sg_v_T_hat_4
+    sg_blk_T_hat[5] = sg_v_T_hat_5
+    sg_blk_T_hat[6] = sg_v_T_hat_6
+    sg_blk_T_hat[7] = sg_v_T_hat_7
+    sg_blk_T_hat[8] = sg_v_T_hat_8
+    sg_blk_T_hat[9] = sg_v_T_hat_9
+    sg_blk_T_hat[10] = sg_v_T_hat_10
+    sg_blk_T_hat[11] = sg_v_T_hat_11
+    sg_blk_T_hat[12] = sg_v_T_hat_12
+    sg_blk_T_hat[13] = sg_v_T_hat_13
+    sg_blk_T_hat[14] = sg_v_T_hat_14
+    sg_blk_T_hat[15] = sg_v_T_hat_15
+    sg_out_T_hat[sg_s:sg_e] = sg_blk_T_hat.T
 
 
 def se3_vee(T_hat):
@@ -580,35 +726,46 @@ def se3_vee(T_hat):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T_hat (..., 4, 4) -> T (..., 6).
     """
-    n, batch, dtype, (T_hat, ) = _prepare("se3_vee", (
+    sg_n, sg_batch, sg_dtype, (T_hat, ) = _prepare("se3_vee", (
         ("T_hat", T_hat, (4, 4)),
     ))
-    T_out = numpy.empty((n, 6), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_vee(s, e, T_hat, T_out)
-    return _finish(T_out, batch, (6,))
+    sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_vee(sg_s, sg_e, T_hat, sg_out_T)
+    return _finish(sg_out_T, sg_batch, (6,))
 
 
-def _block_se3_vee(s, e, T_hat, T_out):
-    T_hat_c = T_hat[s:e].T.copy()
-    T_hat_0_1 = T_hat_c[1]
-    T_hat_0_2 = T_hat_c[2]
-    T_hat_0_3 = T_hat_c[3]
-    T_hat_1_0 = T_hat_c[4]
-    T_hat_1_2 = T_hat_c[6]
-    T_hat_1_3 = T_hat_c[7]
-    T_hat_2_0 = T_hat_c[8]
-    T_hat_2_1 = T_hat_c[9]
-    T_hat_2_3 = T_hat_c[11]
-    T_b = numpy.empty((6, e - s), T_out.dtype)
-    T_b[0] = -1/2*T_hat_1_2 + (1/2)*T_hat_2_1
-    T_b[1] = (1/2)*T_hat_0_2 - 1/2*T_hat_2_0
-    T_b[2] = -1/2*T_hat_0_1 + (1/2)*T_hat_1_0
-    T_b[3] = T_hat_0_3
-    T_b[4] = T_hat_1_3
-    T_b[5] = T_hat_2_3
-    T_out[s:e] = T_b.T
+def _block_se3_vee(sg_s, sg_e, T_hat, sg_out_T):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T_hat = T_hat[sg_s] if sg_one else T_hat[sg_s:sg_e].T.copy()
+    T_hat_0_1 = sg_in_T_hat[1]
+    T_hat_0_2 = sg_in_T_hat[2]
+    T_hat_0_3 = sg_in_T_hat[3]
+    T_hat_1_0 = sg_in_T_hat[4]
+    T_hat_1_2 = sg_in_T_hat[6]
+    T_hat_1_3 = sg_in_T_hat[7]
+    T_hat_2_0 = sg_in_T_hat[8]
+    T_hat_2_1 = sg_in_T_hat[9]
+    T_hat_2_3 = sg_in_T_hat[11]
+    sg_v_T_0 = -1/2*T_hat_1_2 + (1/2)*T_hat_2_1
+    sg_v_T_1 = (1/2)*T_hat_0_2 - 1/2*T_hat_2_0
+    sg_v_T_2 = -1/2*T_hat_0_1 + (1/2)*T_hat_1_0
+    sg_v_T_3 = T_hat_0_3
+    sg_v_T_4 = T_hat_1_3
+    sg_v_T_5 = T_hat_2_3
+    if sg_one:
+        sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
+        return
+    sg_blk_T = numpy.empty((6, sg_e - sg_s), sg_out_T.dtype)
+    sg_blk_T[0] = sg_v_T_0
+    sg_blk_T[1] = sg_v_T_1
+    sg_blk_T[2] = sg_v_T_2
+    sg_blk_T[3] = sg_v_T_3
+    sg_blk_T[4] = sg_v_T_4
+    sg_blk_T[5] = sg_v_T_5
+    sg_out_T[sg_s:sg_e] = sg_blk_T.T
 
 
 def twist_spatial(H, H_dot):
@@ -623,58 +780,69 @@ def twist_spatial(H, H_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
-    n, batch, dtype, (H, H_dot, ) = _prepare("twist_spatial", (
+    sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_spatial", (
         ("H", H, (4, 4)),
         ("H_dot", H_dot, (4, 4)),
     ))
-    T_out = numpy.empty((n, 6), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_twist_spatial(s, e, H, H_dot, T_out)
-    return _finish(T_out, batch, (6,))
+    sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T)
+    return _finish(sg_out_T, sg_batch, (6,))
 
 
-def _block_twist_spatial(s, e, H, H_dot, T_out):
-    H_c = H[s:e].T.copy()
-    H_dot_c = H_dot[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_0_3 = H_c[3]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_1_3 = H_c[7]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_2_3 = H_c[11]
-    H_dot_0_0 = H_dot_c[0]
-    H_dot_0_1 = H_dot_c[1]
-    H_dot_0_2 = H_dot_c[2]
-    H_dot_0_3 = H_dot_c[3]
-    H_dot_1_0 = H_dot_c[4]
-    H_dot_1_1 = H_dot_c[5]
-    H_dot_1_2 = H_dot_c[6]
-    H_dot_1_3 = H_dot_c[7]
-    H_dot_2_0 = H_dot_c[8]
-    H_dot_2_1 = H_dot_c[9]
-    H_dot_2_2 = H_dot_c[10]
-    H_dot_2_3 = H_dot_c[11]
+def _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    sg_in_H_dot = H_dot[sg_s] if sg_one else H_dot[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    H_dot_0_0 = sg_in_H_dot[0]
+    H_dot_0_1 = sg_in_H_dot[1]
+    H_dot_0_2 = sg_in_H_dot[2]
+    H_dot_0_3 = sg_in_H_dot[3]
+    H_dot_1_0 = sg_in_H_dot[4]
+    H_dot_1_1 = sg_in_H_dot[5]
+    H_dot_1_2 = sg_in_H_dot[6]
+    H_dot_1_3 = sg_in_H_dot[7]
+    H_dot_2_0 = sg_in_H_dot[8]
+    H_dot_2_1 = sg_in_H_dot[9]
+    H_dot_2_2 = sg_in_H_dot[10]
+    H_dot_2_3 = sg_in_H_dot[11]
     sg_t0 = (1/2)*H_dot_2_0
     sg_t1 = (1/2)*H_dot_2_1
     sg_t2 = (1/2)*H_dot_2_2
     sg_t3 = -H_0_0*H_0_3 - H_1_0*H_1_3 - H_2_0*H_2_3
     sg_t4 = -H_0_1*H_0_3 - H_1_1*H_1_3 - H_2_1*H_2_3
     sg_t5 = -H_0_2*H_0_3 - H_1_2*H_1_3 - H_2_2*H_2_3
-    T_b = numpy.empty((6, e - s), T_out.dtype)
-    T_b[0] = H_1_0*sg_t0 + H_1_1*sg_t1 + H_1_2*sg_t2 - 1/2*H_2_0*H_dot_1_0 - 1/2*H_2_1*H_dot_1_1 - 1/2*H_2_2*H_dot_1_2
-    T_b[1] = -H_0_0*sg_t0 - H_0_1*sg_t1 - H_0_2*sg_t2 + (1/2)*H_2_0*H_dot_0_0 + (1/2)*H_2_1*H_dot_0_1 + (1/2)*H_2_2*H_dot_0_2
-    T_b[2] = (1/2)*H_0_0*H_dot_1_0 + (1/2)*H_0_1*H_dot_1_1 + (1/2)*H_0_2*H_dot_1_2 - 1/2*H_1_0*H_dot_0_0 - 1/2*H_1_1*H_dot_0_1 - 1/2*H_1_2*H_dot_0_2
-    T_b[3] = H_dot_0_0*sg_t3 + H_dot_0_1*sg_t4 + H_dot_0_2*sg_t5 + H_dot_0_3
-    T_b[4] = H_dot_1_0*sg_t3 + H_dot_1_1*sg_t4 + H_dot_1_2*sg_t5 + H_dot_1_3
-    T_b[5] = H_dot_2_0*sg_t3 + H_dot_2_1*sg_t4 + H_dot_2_2*sg_t5 + H_dot_2_3
-    T_out[s:e] = T_b.T
+    sg_v_T_0 = H_1_0*sg_t0 + H_1_1*sg_t1 + H_1_2*sg_t2 - 1/2*H_2_0*H_dot_1_0 - 1/2*H_2_1*H_dot_1_1 - 1/2*H_2_2*H_dot_1_2
+    sg_v_T_1 = -H_0_0*sg_t0 - H_0_1*sg_t1 - H_0_2*sg_t2 + (1/2)*H_2_0*H_dot_0_0 + (1/2)*H_2_1*H_dot_0_1 + (1/2)*H_2_2*H_dot_0_2
+    sg_v_T_2 = (1/2)*H_0_0*H_dot_1_0 + (1/2)*H_0_1*H_dot_1_1 + (1/2)*H_0_2*H_dot_1_2 - 1/2*H_1_0*H_dot_0_0 - 1/2*H_1_1*H_dot_0_1 - 1/2*H_1_2*H_dot_0_2
+    sg_v_T_3 = H_dot_0_0*sg_t3 + H_dot_0_1*sg_t4 + H_dot_0_2*sg_t5 + H_dot_0_3
+    sg_v_T_4 = H_dot_1_0*sg_t3 + H_dot_1_1*sg_t4 + H_dot_1_2*sg_t5 + H_dot_1_3
+    sg_v_T_5 = H_dot_2_0*sg_t3 + H_dot_2_1*sg_t4 + H_dot_2_2*sg_t5 + H_dot_2_3
+    if sg_one:
+        sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
+        return
+    sg_blk_T = numpy.empty((6, sg_e - sg_s), sg_out_T.dtype)
+    sg_blk_T[0] = sg_v_T_0
+    sg_blk_T[1] = sg_v_T_1
+    sg_blk_T[2] = sg_v_T_2
+    sg_blk_T[3] = sg_v_T_3
+    sg_blk_T[4] = sg_v_T_4
+    sg_blk_T[5] = sg_v_T_5
+    sg_out_T[sg_s:sg_e] = sg_blk_T.T
 
 
 def twist_body(H, H_dot):
@@ -689,52 +857,63 @@ def twist_body(H, H_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
-    n, batch, dtype, (H, H_dot, ) = _prepare("twist_body", (
+    sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_body", (
         ("H", H, (4, 4)),
         ("H_dot", H_dot, (4, 4)),
     ))
-    T_out = numpy.empty((n, 6), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_twist_body(s, e, H, H_dot, T_out)
-    return _finish(T_out, batch, (6,))
+    sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T)
+    return _finish(sg_out_T, sg_batch, (6,))
 
 
-def _block_twist_body(s, e, H, H_dot, T_out):
-    H_c = H[s:e].T.copy()
-    H_dot_c = H_dot[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_dot_0_0 = H_dot_c[0]
-    H_dot_0_1 = H_dot_c[1]
-    H_dot_0_2 = H_dot_c[2]
-    H_dot_0_3 = H_dot_c[3]
-    H_dot_1_0 = H_dot_c[4]
-    H_dot_1_1 = H_dot_c[5]
-    H_dot_1_2 = H_dot_c[6]
-    H_dot_1_3 = H_dot_c[7]
-    H_dot_2_0 = H_dot_c[8]
-    H_dot_2_1 = H_dot_c[9]
-    H_dot_2_2 = H_dot_c[10]
-    H_dot_2_3 = H_dot_c[11]
+def _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    sg_in_H_dot = H_dot[sg_s] if sg_one else H_dot[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_dot_0_0 = sg_in_H_dot[0]
+    H_dot_0_1 = sg_in_H_dot[1]
+    H_dot_0_2 = sg_in_H_dot[2]
+    H_dot_0_3 = sg_in_H_dot[3]
+    H_dot_1_0 = sg_in_H_dot[4]
+    H_dot_1_1 = sg_in_H_dot[5]
+    H_dot_1_2 = sg_in_H_dot[6]
+    H_dot_1_3 = sg_in_H_dot[7]
+    H_dot_2_0 = sg_in_H_dot[8]
+    H_dot_2_1 = sg_in_H_dot[9]
+    H_dot_2_2 = sg_in_H_dot[10]
+    H_dot_2_3 = sg_in_H_dot[11]
     sg_t0 = (1/2)*H_dot_0_2
     sg_t1 = (1/2)*H_dot_1_2
     sg_t2 = (1/2)*H_dot_2_2
-    T_b = numpy.empty((6, e - s), T_out.dtype)
-    T_b[0] = -H_0_1*sg_t0 + (1/2)*H_0_2*H_dot_0_1 - H_1_1*sg_t1 + (1/2)*H_1_2*H_dot_1_1 - H_2_1*sg_t2 + (1/2)*H_2_2*H_dot_2_1
-    T_b[1] = H_0_0*sg_t0 - 1/2*H_0_2*H_dot_0_0 + H_1_0*sg_t1 - 1/2*H_1_2*H_dot_1_0 + H_2_0*sg_t2 - 1/2*H_2_2*H_dot_2_0
-    T_b[2] = -1/2*H_0_0*H_dot_0_1 + (1/2)*H_0_1*H_dot_0_0 - 1/2*H_1_0*H_dot_1_1 + (1/2)*H_1_1*H_dot_1_0 - 1/2*H_2_0*H_dot_2_1 + (1/2)*H_2_1*H_dot_2_0
-    T_b[3] = H_0_0*H_dot_0_3 + H_1_0*H_dot_1_3 + H_2_0*H_dot_2_3
-    T_b[4] = H_0_1*H_dot_0_3 + H_1_1*H_dot_1_3 + H_2_1*H_dot_2_3
-    T_b[5] = H_0_2*H_dot_0_3 + H_1_2*H_dot_1_3 + H_2_2*H_dot_2_3
-    T_out[s:e] = T_b.T
+    sg_v_T_0 = -H_0_1*sg_t0 + (1/2)*H_0_2*H_dot_0_1 - H_1_1*sg_t1 + (1/2)*H_1_2*H_dot_1_1 - H_2_1*sg_t2 + (1/2)*H_2_2*H_dot_2_1
+    sg_v_T_1 = H_0_0*sg_t0 - 1/2*H_0_2*H_dot_0_0 + H_1_0*sg_t1 - 1/2*H_1_2*H_dot_1_0 + H_2_0*sg_t2 - 1/2*H_2_2*H_dot_2_0
+    sg_v_T_2 = -1/2*H_0_0*H_dot_0_1 + (1/2)*H_0_1*H_dot_0_0 - 1/2*H_1_0*H_dot_1_1 + (1/2)*H_1_1*H_dot_1_0 - 1/2*H_2_0*H_dot_2_1 + (1/2)*H_2_1*H_dot_2_0
+    sg_v_T_3 = H_0_0*H_dot_0_3 + H_1_0*H_dot_1_3 + H_2_0*H_dot_2_3
+    sg_v_T_4 = H_0_1*H_dot_0_3 + H_1_1*H_dot_1_3 + H_2_1*H_dot_2_3
+    sg_v_T_5 = H_0_2*H_dot_0_3 + H_1_2*H_dot_1_3 + H_2_2*H_dot_2_3
+    if sg_one:
+        sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
+        return
+    sg_blk_T = numpy.empty((6, sg_e - sg_s), sg_out_T.dtype)
+    sg_blk_T[0] = sg_v_T_0
+    sg_blk_T[1] = sg_v_T_1
+    sg_blk_T[2] = sg_v_T_2
+    sg_blk_T[3] = sg_v_T_3
+    sg_blk_T[4] = sg_v_T_4
+    sg_blk_T[5] = sg_v_T_5
+    sg_out_T[sg_s:sg_e] = sg_blk_T.T
 
 
 def se3_adjoint(H):
@@ -748,68 +927,109 @@ def se3_adjoint(H):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4) -> Ad (..., 6, 6).
     """
-    n, batch, dtype, (H, ) = _prepare("se3_adjoint", (
+    sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_adjoint", (
         ("H", H, (4, 4)),
     ))
-    Ad_out = numpy.empty((n, 36), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_se3_adjoint(s, e, H, Ad_out)
-    return _finish(Ad_out, batch, (6, 6))
+    sg_out_Ad = numpy.empty((sg_n, 36), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_adjoint(sg_s, sg_e, H, sg_out_Ad)
+    return _finish(sg_out_Ad, sg_batch, (6, 6))
 
 
-def _block_se3_adjoint(s, e, H, Ad_out):
-    H_c = H[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_0_3 = H_c[3]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_1_3 = H_c[7]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_2_3 = H_c[11]
-    Ad_b = numpy.empty((36, e - s), Ad_out.dtype)
-    Ad_b[0] = H_0_0
-    Ad_b[1] = H_0_1
-    Ad_b[2] = H_0_2
-    Ad_b[3] = 0
-    Ad_b[4] = 0
-    Ad_b[5] = 0
-    Ad_b[6] = H_1_0
-    Ad_b[7] = H_1_1
-    Ad_b[8] = H_1_2
-    Ad_b[9] = 0
-    Ad_b[10] = 0
-    Ad_b[11] = 0
-    Ad_b[12] = H_2_0
-    Ad_b[13] = H_2_1
-    Ad_b[14] = H_2_2
-    Ad_b[15] = 0
-    Ad_b[16] = 0
-    Ad_b[17] = 0
-    Ad_b[18] = -H_1_0*H_2_3 + H_1_3*H_2_0
-    Ad_b[19] = -H_1_1*H_2_3 + H_1_3*H_2_1
-    Ad_b[20] = -H_1_2*H_2_3 + H_1_3*H_2_2
-    Ad_b[21] = H_0_0
-    Ad_b[22] = H_0_1
-    Ad_b[23] = H_0_2
-    Ad_b[24] = H_0_0*H_2_3 - H_0_3*H_2_0
-    Ad_b[25] = H_0_1*H_2_3 - H_0_3*H_2_1
-    Ad_b[26] = H_0_2*H_2_3 - H_0_3*H_2_2
-    Ad_b[27] = H_1_0
-    Ad_b[28] = H_1_1
-    Ad_b[29] = H_1_2
-    Ad_b[30] = -H_0_0*H_1_3 + H_0_3*H_1_0
-    Ad_b[31] = -H_0_1*H_1_3 + H_0_3*H_1_1
-    Ad_b[32] = -H_0_2*H_1_3 + H_0_3*H_1_2
-    Ad_b[33] = H_2_0
-    Ad_b[34] = H_2_1
-    Ad_b[35] = H_2_2
-    Ad_out[s:e] = Ad_b.T
+def _block_se3_adjoint(sg_s, sg_e, H, sg_out_Ad):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    sg_v_Ad_0 = H_0_0
+    sg_v_Ad_1 = H_0_1
+    sg_v_Ad_2 = H_0_2
+    sg_v_Ad_3 = 0
+    sg_v_Ad_4 = 0
+    sg_v_Ad_5 = 0
+    sg_v_Ad_6 = H_1_0
+    sg_v_Ad_7 = H_1_1
+    sg_v_Ad_8 = H_1_2
+    sg_v_Ad_9 = 0
+    sg_v_Ad_10 = 0
+    sg_v_Ad_11 = 0
+    sg_v_Ad_12 = H_2_0
+    sg_v_Ad_13 = H_2_1
+    sg_v_Ad_14 = H_2_2
+    sg_v_Ad_15 = 0
+    sg_v_Ad_16 = 0
+    sg_v_Ad_17 = 0
+    sg_v_Ad_18 = -H_1_0*H_2_3 + H_1_3*H_2_0
+    sg_v_Ad_19 = -H_1_1*H_2_3 + H_1_3*H_2_1
+    sg_v_Ad_20 = -H_1_2*H_2_3 + H_1_3*H_2_2
+    sg_v_Ad_21 = H_0_0
+    sg_v_Ad_22 = H_0_1
+    sg_v_Ad_23 = H_0_2
+    sg_v_Ad_24 = H_0_0*H_2_3 - H_0_3*H_2_0
+    sg_v_Ad_25 = H_0_1*H_2_3 - H_0_3*H_2_1
+    sg_v_Ad_26 = H_0_2*H_2_3 - H_0_3*H_2_2
+    sg_v_Ad_27 = H_1_0
+    sg_v_Ad_28 = H_1_1
+    sg_v_Ad_29 = H_1_2
+    sg_v_Ad_30 = -H_0_0*H_1_3 + H_0_3*H_1_0
+    sg_v_Ad_31 = -H_0_1*H_1_3 + H_0_3*H_1_1
+    sg_v_Ad_32 = -H_0_2*H_1_3 + H_0_3*H_1_2
+    sg_v_Ad_33 = H_2_0
+    sg_v_Ad_34 = H_2_1
+    sg_v_Ad_35 = H_2_2
+    if sg_one:
+        sg_out_Ad[sg_s] = (sg_v_Ad_0, sg_v_Ad_1, sg_v_Ad_2, sg_v_Ad_3, sg_v_Ad_4, sg_v_Ad_5, sg_v_Ad_6, sg_v_Ad_7, sg_v_Ad_8, sg_v_Ad_9, sg_v_Ad_10, sg_v_Ad_11, sg_v_Ad_12, sg_v_Ad_13, sg_v_Ad_14, sg_v_Ad_15, sg_v_Ad_16, sg_v_Ad_17, sg_v_Ad_18, sg_v_Ad_19, sg_v_Ad_20, sg_v_Ad_21, sg_v_Ad_22, sg_v_Ad_23, sg_v_Ad_24, sg_v_Ad_25, sg_v_Ad_26, sg_v_Ad_27, sg_v_Ad_28, sg_v_Ad_29, sg_v_Ad_30, sg_v_Ad_31, sg_v_Ad_32, sg_v_Ad_33, sg_v_Ad_34, sg_v_Ad_35, )
+        return
+    sg_blk_Ad = numpy.empty((36, sg_e - sg_s), sg_out_Ad.dtype)
+    sg_blk_Ad[0] = sg_v_Ad_0
+    sg_blk_Ad[1] = sg_v_Ad_1
+    sg_blk_Ad[2] = sg_v_Ad_2
+    sg_blk_Ad[3] = sg_v_Ad_3
+    sg_blk_Ad[4] = sg_v_Ad_4
+    sg_blk_Ad[5] = sg_v_Ad_5
+    sg_blk_Ad[6] = sg_v_Ad_6
+    sg_blk_Ad[7] = sg_v_Ad_7
+    sg_blk_Ad[8] = sg_v_Ad_8
+    sg_blk_Ad[9] = sg_v_Ad_9
+    sg_blk_Ad[10] = sg_v_Ad_10
+    sg_blk_Ad[11] = sg_v_Ad_11
+    sg_blk_Ad[12] = sg_v_Ad_12
+    sg_blk_Ad[13] = sg_v_Ad_13
+    sg_blk_Ad[14] = sg_v_Ad_14
+    sg_blk_Ad[15] = sg_v_Ad_15
+    sg_blk_Ad[16] = sg_v_Ad_16
+    sg_blk_Ad[17] = sg_v_Ad_17
+    sg_blk_Ad[18] = sg_v_Ad_18
+    sg_blk_Ad[19] = sg_v_Ad_19
+    sg_blk_Ad[20] = sg_v_Ad_20
+    sg_blk_Ad[21] = sg_v_Ad_21
+    sg_blk_Ad[22] = sg_v_Ad_22
+    sg_blk_Ad[23] = sg_v_Ad_23
+    sg_blk_Ad[24] = sg_v_Ad_24
+    sg_blk_Ad[25] = sg_v_Ad_25
+    sg_blk_Ad[26] = sg_v_Ad_26
+    sg_blk_Ad[27] = sg_v_Ad_27
+    sg_blk_Ad[28] = sg_v_Ad_28
+    sg_blk_Ad[29] = sg_v_Ad_29
+    sg_blk_Ad[30] = sg_v_Ad_30
+    sg_blk_Ad[31] = sg_v_Ad_31
+    sg_blk_Ad[32] = sg_v_Ad_32
+    sg_blk_Ad[33] = sg_v_Ad_33
+    sg_blk_Ad[34] = sg_v_Ad_34
+    sg_blk_Ad[35] = sg_v_Ad_35
+    sg_out_Ad[sg_s:sg_e] = sg_blk_Ad.T
 
 
 def twist_transform(H, T):
@@ -824,49 +1044,60 @@ def twist_transform(H, T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), T (..., 6) -> T_k (..., 6).
     """
-    n, batch, dtype, (H, T, ) = _prepare("twist_transform", (
+    sg_n, sg_batch, sg_dtype, (H, T, ) = _prepare("twist_transform", (
         ("H", H, (4, 4)),
         ("T", T, (6,)),
     ))
-    T_k_out = numpy.empty((n, 6), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_twist_transform(s, e, H, T, T_k_out)
-    return _finish(T_k_out, batch, (6,))
+    sg_out_T_k = numpy.empty((sg_n, 6), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_twist_transform(sg_s, sg_e, H, T, sg_out_T_k)
+    return _finish(sg_out_T_k, sg_batch, (6,))
 
 
-def _block_twist_transform(s, e, H, T, T_k_out):
-    H_c = H[s:e].T.copy()
-    T_c = T[s:e].T.copy()
-    H_0_0 = H_c[0]
-    H_0_1 = H_c[1]
-    H_0_2 = H_c[2]
-    H_0_3 = H_c[3]
-    H_1_0 = H_c[4]
-    H_1_1 = H_c[5]
-    H_1_2 = H_c[6]
-    H_1_3 = H_c[7]
-    H_2_0 = H_c[8]
-    H_2_1 = H_c[9]
-    H_2_2 = H_c[10]
-    H_2_3 = H_c[11]
-    T_0 = T_c[0]
-    T_1 = T_c[1]
-    T_2 = T_c[2]
-    T_3 = T_c[3]
-    T_4 = T_c[4]
-    T_5 = T_c[5]
+def _block_twist_transform(sg_s, sg_e, H, T, sg_out_T_k):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
     sg_t0 = H_0_0*T_0 + H_0_1*T_1 + H_0_2*T_2
     sg_t1 = H_1_0*T_0 + H_1_1*T_1 + H_1_2*T_2
     sg_t2 = H_2_0*T_0 + H_2_1*T_1 + H_2_2*T_2
-    T_k_b = numpy.empty((6, e - s), T_k_out.dtype)
-    T_k_b[0] = sg_t0
-    T_k_b[1] = sg_t1
-    T_k_b[2] = sg_t2
-    T_k_b[3] = H_0_0*T_3 + H_0_1*T_4 + H_0_2*T_5 + H_1_3*sg_t2 - H_2_3*sg_t1
-    T_k_b[4] = -H_0_3*sg_t2 + H_1_0*T_3 + H_1_1*T_4 + H_1_2*T_5 + H_2_3*sg_t0
-    T_k_b[5] = H_0_3*sg_t1 - H_1_3*sg_t0 + H_2_0*T_3 + H_2_1*T_4 + H_2_2*T_5
-    T_k_out[s:e] = T_k_b.T
+    sg_v_T_k_0 = sg_t0
+    sg_v_T_k_1 = sg_t1
+    sg_v_T_k_2 = sg_t2
+    sg_v_T_k_3 = H_0_0*T_3 + H_0_1*T_4 + H_0_2*T_5 + H_1_3*sg_t2 - H_2_3*sg_t1
+    sg_v_T_k_4 = -H_0_3*sg_t2 + H_1_0*T_3 + H_1_1*T_4 + H_1_2*T_5 + H_2_3*sg_t0
+    sg_v_T_k_5 = H_0_3*sg_t1 - H_1_3*sg_t0 + H_2_0*T_3 + H_2_1*T_4 + H_2_2*T_5
+    if sg_one:
+        sg_out_T_k[sg_s] = (sg_v_T_k_0, sg_v_T_k_1, sg_v_T_k_2, sg_v_T_k_3, sg_v_T_k_4, sg_v_T_k_5, )
+        return
+    sg_blk_T_k = numpy.empty((6, sg_e - sg_s), sg_out_T_k.dtype)
+    sg_blk_T_k[0] = sg_v_T_k_0
+    sg_blk_T_k[1] = sg_v_T_k_1
+    sg_blk_T_k[2] = sg_v_T_k_2
+    sg_blk_T_k[3] = sg_v_T_k_3
+    sg_blk_T_k[4] = sg_v_T_k_4
+    sg_blk_T_k[5] = sg_v_T_k_5
+    sg_out_T_k[sg_s:sg_e] = sg_blk_T_k.T
 
 
 def wrench_transform(H_i_j, W_j):
@@ -881,49 +1112,60 @@ def wrench_transform(H_i_j, W_j):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H_i_j (..., 4, 4), W_j (..., 6) -> W_i (..., 6).
     """
-    n, batch, dtype, (H_i_j, W_j, ) = _prepare("wrench_transform", (
+    sg_n, sg_batch, sg_dtype, (H_i_j, W_j, ) = _prepare("wrench_transform", (
         ("H_i_j", H_i_j, (4, 4)),
         ("W_j", W_j, (6,)),
     ))
-    W_i_out = numpy.empty((n, 6), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_wrench_transform(s, e, H_i_j, W_j, W_i_out)
-    return _finish(W_i_out, batch, (6,))
+    sg_out_W_i = numpy.empty((sg_n, 6), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_wrench_transform(sg_s, sg_e, H_i_j, W_j, sg_out_W_i)
+    return _finish(sg_out_W_i, sg_batch, (6,))
 
 
-def _block_wrench_transform(s, e, H_i_j, W_j, W_i_out):
-    H_i_j_c = H_i_j[s:e].T.copy()
-    W_j_c = W_j[s:e].T.copy()
-    H_i_j_0_0 = H_i_j_c[0]
-    H_i_j_0_1 = H_i_j_c[1]
-    H_i_j_0_2 = H_i_j_c[2]
-    H_i_j_0_3 = H_i_j_c[3]
-    H_i_j_1_0 = H_i_j_c[4]
-    H_i_j_1_1 = H_i_j_c[5]
-    H_i_j_1_2 = H_i_j_c[6]
-    H_i_j_1_3 = H_i_j_c[7]
-    H_i_j_2_0 = H_i_j_c[8]
-    H_i_j_2_1 = H_i_j_c[9]
-    H_i_j_2_2 = H_i_j_c[10]
-    H_i_j_2_3 = H_i_j_c[11]
-    W_j_0 = W_j_c[0]
-    W_j_1 = W_j_c[1]
-    W_j_2 = W_j_c[2]
-    W_j_3 = W_j_c[3]
-    W_j_4 = W_j_c[4]
-    W_j_5 = W_j_c[5]
+def _block_wrench_transform(sg_s, sg_e, H_i_j, W_j, sg_out_W_i):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H_i_j = H_i_j[sg_s] if sg_one else H_i_j[sg_s:sg_e].T.copy()
+    sg_in_W_j = W_j[sg_s] if sg_one else W_j[sg_s:sg_e].T.copy()
+    H_i_j_0_0 = sg_in_H_i_j[0]
+    H_i_j_0_1 = sg_in_H_i_j[1]
+    H_i_j_0_2 = sg_in_H_i_j[2]
+    H_i_j_0_3 = sg_in_H_i_j[3]
+    H_i_j_1_0 = sg_in_H_i_j[4]
+    H_i_j_1_1 = sg_in_H_i_j[5]
+    H_i_j_1_2 = sg_in_H_i_j[6]
+    H_i_j_1_3 = sg_in_H_i_j[7]
+    H_i_j_2_0 = sg_in_H_i_j[8]
+    H_i_j_2_1 = sg_in_H_i_j[9]
+    H_i_j_2_2 = sg_in_H_i_j[10]
+    H_i_j_2_3 = sg_in_H_i_j[11]
+    W_j_0 = sg_in_W_j[0]
+    W_j_1 = sg_in_W_j[1]
+    W_j_2 = sg_in_W_j[2]
+    W_j_3 = sg_in_W_j[3]
+    W_j_4 = sg_in_W_j[4]
+    W_j_5 = sg_in_W_j[5]
     sg_t0 = -H_i_j_1_3*W_j_5 + H_i_j_2_3*W_j_4 + W_j_0
     sg_t1 = H_i_j_0_3*W_j_5 - H_i_j_2_3*W_j_3 + W_j_1
     sg_t2 = -H_i_j_0_3*W_j_4 + H_i_j_1_3*W_j_3 + W_j_2
-    W_i_b = numpy.empty((6, e - s), W_i_out.dtype)
-    W_i_b[0] = H_i_j_0_0*sg_t0 + H_i_j_1_0*sg_t1 + H_i_j_2_0*sg_t2
-    W_i_b[1] = H_i_j_0_1*sg_t0 + H_i_j_1_1*sg_t1 + H_i_j_2_1*sg_t2
-    W_i_b[2] = H_i_j_0_2*sg_t0 + H_i_j_1_2*sg_t1 + H_i_j_2_2*sg_t2
-    W_i_b[3] = H_i_j_0_0*W_j_3 + H_i_j_1_0*W_j_4 + H_i_j_2_0*W_j_5
-    W_i_b[4] = H_i_j_0_1*W_j_3 + H_i_j_1_1*W_j_4 + H_i_j_2_1*W_j_5
-    W_i_b[5] = H_i_j_0_2*W_j_3 + H_i_j_1_2*W_j_4 + H_i_j_2_2*W_j_5
-    W_i_out[s:e] = W_i_b.T
+    sg_v_W_i_0 = H_i_j_0_0*sg_t0 + H_i_j_1_0*sg_t1 + H_i_j_2_0*sg_t2
+    sg_v_W_i_1 = H_i_j_0_1*sg_t0 + H_i_j_1_1*sg_t1 + H_i_j_2_1*sg_t2
+    sg_v_W_i_2 = H_i_j_0_2*sg_t0 + H_i_j_1_2*sg_t1 + H_i_j_2_2*sg_t2
+    sg_v_W_i_3 = H_i_j_0_0*W_j_3 + H_i_j_1_0*W_j_4 + H_i_j_2_0*W_j_5
+    sg_v_W_i_4 = H_i_j_0_1*W_j_3 + H_i_j_1_1*W_j_4 + H_i_j_2_1*W_j_5
+    sg_v_W_i_5 = H_i_j_0_2*W_j_3 + H_i_j_1_2*W_j_4 + H_i_j_2_2*W_j_5
+    if sg_one:
+        sg_out_W_i[sg_s] = (sg_v_W_i_0, sg_v_W_i_1, sg_v_W_i_2, sg_v_W_i_3, sg_v_W_i_4, sg_v_W_i_5, )
+        return
+    sg_blk_W_i = numpy.empty((6, sg_e - sg_s), sg_out_W_i.dtype)
+    sg_blk_W_i[0] = sg_v_W_i_0
+    sg_blk_W_i[1] = sg_v_W_i_1
+    sg_blk_W_i[2] = sg_v_W_i_2
+    sg_blk_W_i[3] = sg_v_W_i_3
+    sg_blk_W_i[4] = sg_v_W_i_4
+    sg_blk_W_i[5] = sg_v_W_i_5
+    sg_out_W_i[sg_s:sg_e] = sg_blk_W_i.T
 
 
 def power(W, T):
@@ -938,35 +1180,41 @@ def power(W, T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 6), T (..., 6) -> P (...).
     """
-    n, batch, dtype, (W, T, ) = _prepare("power", (
+    sg_n, sg_batch, sg_dtype, (W, T, ) = _prepare("power", (
         ("W", W, (6,)),
         ("T", T, (6,)),
     ))
-    P_out = numpy.empty((n, 1), dtype)
-    for s in range(0, n, _BLOCK):
-        e = min(s + _BLOCK, n)
-        _block_power(s, e, W, T, P_out)
-    return _finish(P_out, batch, ())
+    sg_out_P = numpy.empty((sg_n, 1), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_power(sg_s, sg_e, W, T, sg_out_P)
+    return _finish(sg_out_P, sg_batch, ())
 
 
-def _block_power(s, e, W, T, P_out):
-    W_c = W[s:e].T.copy()
-    T_c = T[s:e].T.copy()
-    W_0 = W_c[0]
-    W_1 = W_c[1]
-    W_2 = W_c[2]
-    W_3 = W_c[3]
-    W_4 = W_c[4]
-    W_5 = W_c[5]
-    T_0 = T_c[0]
-    T_1 = T_c[1]
-    T_2 = T_c[2]
-    T_3 = T_c[3]
-    T_4 = T_c[4]
-    T_5 = T_c[5]
-    P_b = numpy.empty((1, e - s), P_out.dtype)
-    P_b[0] = T_0*W_0 + T_1*W_1 + T_2*W_2 + T_3*W_3 + T_4*W_4 + T_5*W_5
-    P_out[s:e] = P_b.T
+def _block_power(sg_s, sg_e, W, T, sg_out_P):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_W = W[sg_s] if sg_one else W[sg_s:sg_e].T.copy()
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    W_0 = sg_in_W[0]
+    W_1 = sg_in_W[1]
+    W_2 = sg_in_W[2]
+    W_3 = sg_in_W[3]
+    W_4 = sg_in_W[4]
+    W_5 = sg_in_W[5]
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_v_P_0 = T_0*W_0 + T_1*W_1 + T_2*W_2 + T_3*W_3 + T_4*W_4 + T_5*W_5
+    if sg_one:
+        sg_out_P[sg_s] = (sg_v_P_0, )
+        return
+    sg_blk_P = numpy.empty((1, sg_e - sg_s), sg_out_P.dtype)
+    sg_blk_P[0] = sg_v_P_0
+    sg_out_P[sg_s:sg_e] = sg_blk_P.T
 
 
 def screw_axis(T):
@@ -982,28 +1230,30 @@ def screw_axis(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
-    n, batch, dtype, (T, ) = _prepare("screw_axis", (
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("screw_axis", (
         ("T", T, (6,)),
     ))
-    point_out = numpy.empty((n, 3), dtype)
-    direction_out = numpy.empty((n, 3), dtype)
-    pitch_out = numpy.empty((n, 1), dtype)
+    sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
+    sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
+    sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
     # Both sides of a branch are evaluated; the discarded side may divide by zero.
     with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for s in range(0, n, _BLOCK):
-            e = min(s + _BLOCK, n)
-            _block_screw_axis(s, e, T, point_out, direction_out, pitch_out)
-    return _finish(point_out, batch, (3,)), _finish(direction_out, batch, (3,)), _finish(pitch_out, batch, ())
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_screw_axis(sg_s, sg_e, T, sg_out_point, sg_out_direction, sg_out_pitch)
+    return _finish(sg_out_point, sg_batch, (3,)), _finish(sg_out_direction, sg_batch, (3,)), _finish(sg_out_pitch, sg_batch, ())
 
 
-def _block_screw_axis(s, e, T, point_out, direction_out, pitch_out):
-    T_c = T[s:e].T.copy()
-    T_0 = T_c[0]
-    T_1 = T_c[1]
-    T_2 = T_c[2]
-    T_3 = T_c[3]
-    T_4 = T_c[4]
-    T_5 = T_c[5]
+def _block_screw_axis(sg_s, sg_e, T, sg_out_point, sg_out_direction, sg_out_pitch):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
     sg_t0 = (T_0*T_0) + (T_1*T_1) + (T_2*T_2)
     sg_t1 = numpy.equal(sg_t0, 0)
     sg_t2 = (1.0/(sg_t0))
@@ -1011,19 +1261,31 @@ def _block_screw_axis(s, e, T, point_out, direction_out, pitch_out):
     sg_t4 = numpy.logical_and.reduce((sg_t1,numpy.equal(sg_t3, 0)))
     sg_t5 = 1/numpy.sqrt(sg_t3)
     sg_t6 = 1/numpy.sqrt(sg_t0)
-    point_b = numpy.empty((3, e - s), point_out.dtype)
-    direction_b = numpy.empty((3, e - s), direction_out.dtype)
-    pitch_b = numpy.empty((1, e - s), pitch_out.dtype)
-    point_b[0] = numpy.where(sg_t1, 0, sg_t2*(T_1*T_5 - T_2*T_4))
-    point_b[1] = numpy.where(sg_t1, 0, sg_t2*(-T_0*T_5 + T_2*T_3))
-    point_b[2] = numpy.where(sg_t1, 0, sg_t2*(T_0*T_4 - T_1*T_3))
-    direction_b[0] = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_3*sg_t5, T_0*sg_t6))
-    direction_b[1] = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_4*sg_t5, T_1*sg_t6))
-    direction_b[2] = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_5*sg_t5, T_2*sg_t6))
-    pitch_b[0] = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(T_0*T_3 + T_1*T_4 + T_2*T_5)))
-    point_out[s:e] = point_b.T
-    direction_out[s:e] = direction_b.T
-    pitch_out[s:e] = pitch_b.T
+    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t2*(T_1*T_5 - T_2*T_4))
+    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t2*(-T_0*T_5 + T_2*T_3))
+    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t2*(T_0*T_4 - T_1*T_3))
+    sg_v_direction_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_3*sg_t5, T_0*sg_t6))
+    sg_v_direction_1 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_4*sg_t5, T_1*sg_t6))
+    sg_v_direction_2 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_5*sg_t5, T_2*sg_t6))
+    sg_v_pitch_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(T_0*T_3 + T_1*T_4 + T_2*T_5)))
+    if sg_one:
+        sg_out_point[sg_s] = (sg_v_point_0, sg_v_point_1, sg_v_point_2, )
+        sg_out_direction[sg_s] = (sg_v_direction_0, sg_v_direction_1, sg_v_direction_2, )
+        sg_out_pitch[sg_s] = (sg_v_pitch_0, )
+        return
+    sg_blk_point = numpy.empty((3, sg_e - sg_s), sg_out_point.dtype)
+    sg_blk_point[0] = sg_v_point_0
+    sg_blk_point[1] = sg_v_point_1
+    sg_blk_point[2] = sg_v_point_2
+    sg_out_point[sg_s:sg_e] = sg_blk_point.T
+    sg_blk_direction = numpy.empty((3, sg_e - sg_s), sg_out_direction.dtype)
+    sg_blk_direction[0] = sg_v_direction_0
+    sg_blk_direction[1] = sg_v_direction_1
+    sg_blk_direction[2] = sg_v_direction_2
+    sg_out_direction[sg_s:sg_e] = sg_blk_direction.T
+    sg_blk_pitch = numpy.empty((1, sg_e - sg_s), sg_out_pitch.dtype)
+    sg_blk_pitch[0] = sg_v_pitch_0
+    sg_out_pitch[sg_s:sg_e] = sg_blk_pitch.T
 
 
 def wrench_axis(W):
@@ -1039,28 +1301,30 @@ def wrench_axis(W):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
-    n, batch, dtype, (W, ) = _prepare("wrench_axis", (
+    sg_n, sg_batch, sg_dtype, (W, ) = _prepare("wrench_axis", (
         ("W", W, (6,)),
     ))
-    point_out = numpy.empty((n, 3), dtype)
-    direction_out = numpy.empty((n, 3), dtype)
-    pitch_out = numpy.empty((n, 1), dtype)
+    sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
+    sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
+    sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
     # Both sides of a branch are evaluated; the discarded side may divide by zero.
     with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for s in range(0, n, _BLOCK):
-            e = min(s + _BLOCK, n)
-            _block_wrench_axis(s, e, W, point_out, direction_out, pitch_out)
-    return _finish(point_out, batch, (3,)), _finish(direction_out, batch, (3,)), _finish(pitch_out, batch, ())
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pitch)
+    return _finish(sg_out_point, sg_batch, (3,)), _finish(sg_out_direction, sg_batch, (3,)), _finish(sg_out_pitch, sg_batch, ())
 
 
-def _block_wrench_axis(s, e, W, point_out, direction_out, pitch_out):
-    W_c = W[s:e].T.copy()
-    W_0 = W_c[0]
-    W_1 = W_c[1]
-    W_2 = W_c[2]
-    W_3 = W_c[3]
-    W_4 = W_c[4]
-    W_5 = W_c[5]
+def _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pitch):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_W = W[sg_s] if sg_one else W[sg_s:sg_e].T.copy()
+    W_0 = sg_in_W[0]
+    W_1 = sg_in_W[1]
+    W_2 = sg_in_W[2]
+    W_3 = sg_in_W[3]
+    W_4 = sg_in_W[4]
+    W_5 = sg_in_W[5]
     sg_t0 = (W_3*W_3) + (W_4*W_4) + (W_5*W_5)
     sg_t1 = numpy.equal(sg_t0, 0)
     sg_t2 = (1.0/(sg_t0))
@@ -1068,16 +1332,1773 @@ def _block_wrench_axis(s, e, W, point_out, direction_out, pitch_out):
     sg_t4 = numpy.logical_and.reduce((sg_t1,numpy.equal(sg_t3, 0)))
     sg_t5 = 1/numpy.sqrt(sg_t3)
     sg_t6 = 1/numpy.sqrt(sg_t0)
-    point_b = numpy.empty((3, e - s), point_out.dtype)
-    direction_b = numpy.empty((3, e - s), direction_out.dtype)
-    pitch_b = numpy.empty((1, e - s), pitch_out.dtype)
-    point_b[0] = numpy.where(sg_t1, 0, sg_t2*(-W_1*W_5 + W_2*W_4))
-    point_b[1] = numpy.where(sg_t1, 0, sg_t2*(W_0*W_5 - W_2*W_3))
-    point_b[2] = numpy.where(sg_t1, 0, sg_t2*(-W_0*W_4 + W_1*W_3))
-    direction_b[0] = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_0*sg_t5, W_3*sg_t6))
-    direction_b[1] = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_1*sg_t5, W_4*sg_t6))
-    direction_b[2] = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_2*sg_t5, W_5*sg_t6))
-    pitch_b[0] = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(W_0*W_3 + W_1*W_4 + W_2*W_5)))
-    point_out[s:e] = point_b.T
-    direction_out[s:e] = direction_b.T
-    pitch_out[s:e] = pitch_b.T
+    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t2*(-W_1*W_5 + W_2*W_4))
+    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t2*(W_0*W_5 - W_2*W_3))
+    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t2*(-W_0*W_4 + W_1*W_3))
+    sg_v_direction_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_0*sg_t5, W_3*sg_t6))
+    sg_v_direction_1 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_1*sg_t5, W_4*sg_t6))
+    sg_v_direction_2 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_2*sg_t5, W_5*sg_t6))
+    sg_v_pitch_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(W_0*W_3 + W_1*W_4 + W_2*W_5)))
+    if sg_one:
+        sg_out_point[sg_s] = (sg_v_point_0, sg_v_point_1, sg_v_point_2, )
+        sg_out_direction[sg_s] = (sg_v_direction_0, sg_v_direction_1, sg_v_direction_2, )
+        sg_out_pitch[sg_s] = (sg_v_pitch_0, )
+        return
+    sg_blk_point = numpy.empty((3, sg_e - sg_s), sg_out_point.dtype)
+    sg_blk_point[0] = sg_v_point_0
+    sg_blk_point[1] = sg_v_point_1
+    sg_blk_point[2] = sg_v_point_2
+    sg_out_point[sg_s:sg_e] = sg_blk_point.T
+    sg_blk_direction = numpy.empty((3, sg_e - sg_s), sg_out_direction.dtype)
+    sg_blk_direction[0] = sg_v_direction_0
+    sg_blk_direction[1] = sg_v_direction_1
+    sg_blk_direction[2] = sg_v_direction_2
+    sg_out_direction[sg_s:sg_e] = sg_blk_direction.T
+    sg_blk_pitch = numpy.empty((1, sg_e - sg_s), sg_out_pitch.dtype)
+    sg_blk_pitch[0] = sg_v_pitch_0
+    sg_out_pitch[sg_s:sg_e] = sg_blk_pitch.T
+
+
+def so3_exp(w):
+    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
+
+    Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
+    Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
+    Operations after CSE: 43.
+    in  w: 3-vector
+    out R: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: w (..., 3) -> R (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_exp", (
+        ("w", w, (3,)),
+    ))
+    sg_out_R = numpy.empty((sg_n, 9), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_so3_exp(sg_s, sg_e, w, sg_out_R)
+    return _finish(sg_out_R, sg_batch, (3, 3))
+
+
+def _block_so3_exp(sg_s, sg_e, w, sg_out_R):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_t0 = (w_0*w_0)
+    sg_t1 = (w_1*w_1)
+    sg_t2 = (w_2*w_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1.0/(sg_t4))
+    sg_t6 = numpy.sqrt(sg_t4)
+    sg_t7 = (1/2)*sg_t6
+    sg_t8 = numpy.sin(sg_t7)
+    sg_t9 = (sg_t8*sg_t8)
+    sg_t10 = 2*sg_t5*sg_t9
+    sg_t11 = -sg_t10*sg_t3 + 1
+    sg_t12 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
+    sg_t13 = sg_t12*w_2
+    sg_t14 = sg_t10*w_0
+    sg_t15 = sg_t14*w_1
+    sg_t16 = sg_t14*w_2
+    sg_t17 = sg_t12*w_1
+    sg_t18 = sg_t12*w_0
+    sg_v_R_0 = sg_t0*sg_t10 + sg_t11
+    sg_v_R_1 = -sg_t13 + sg_t15
+    sg_v_R_2 = sg_t16 + sg_t17
+    sg_v_R_3 = sg_t13 + sg_t15
+    sg_v_R_4 = sg_t1*sg_t10 + sg_t11
+    sg_v_R_5 = -sg_t18 + 2*sg_t5*sg_t9*w_1*w_2
+    sg_v_R_6 = sg_t16 - sg_t17
+    sg_v_R_7 = sg_t10*w_1*w_2 + sg_t18
+    sg_v_R_8 = sg_t10*sg_t2 + sg_t11
+    if sg_one:
+        sg_out_R[sg_s] = (sg_v_R_0, sg_v_R_1, sg_v_R_2, sg_v_R_3, sg_v_R_4, sg_v_R_5, sg_v_R_6, sg_v_R_7, sg_v_R_8, )
+        return
+    sg_blk_R = numpy.empty((9, sg_e - sg_s), sg_out_R.dtype)
+    sg_blk_R[0] = sg_v_R_0
+    sg_blk_R[1] = sg_v_R_1
+    sg_blk_R[2] = sg_v_R_2
+    sg_blk_R[3] = sg_v_R_3
+    sg_blk_R[4] = sg_v_R_4
+    sg_blk_R[5] = sg_v_R_5
+    sg_blk_R[6] = sg_v_R_6
+    sg_blk_R[7] = sg_v_R_7
+    sg_blk_R[8] = sg_v_R_8
+    sg_out_R[sg_s:sg_e] = sg_blk_R.T
+
+
+def so3_log(R):
+    """w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π.
+
+    Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
+    Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+    Operations after CSE: 66.
+    in  R: 3x3 row-major
+    out w: 3-vector
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: R (..., 3, 3) -> w (..., 3).
+    """
+    sg_n, sg_batch, sg_dtype, (R, ) = _prepare("so3_log", (
+        ("R", R, (3, 3)),
+    ))
+    sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_log(sg_s, sg_e, R, sg_out_w)
+    return _finish(sg_out_w, sg_batch, (3,))
+
+
+def _block_so3_log(sg_s, sg_e, R, sg_out_w):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_R = R[sg_s] if sg_one else R[sg_s:sg_e].T.copy()
+    R_0_0 = sg_in_R[0]
+    R_0_1 = sg_in_R[1]
+    R_0_2 = sg_in_R[2]
+    R_1_0 = sg_in_R[3]
+    R_1_1 = sg_in_R[4]
+    R_1_2 = sg_in_R[5]
+    R_2_0 = sg_in_R[6]
+    R_2_1 = sg_in_R[7]
+    R_2_2 = sg_in_R[8]
+    sg_t0 = -R_1_1
+    sg_t1 = R_0_0 - R_2_2
+    sg_t2 = sg_t0 + sg_t1 + 1
+    sg_t3 = numpy.greater_equal(R_0_0, R_1_1)
+    sg_t4 = numpy.greater_equal(R_0_0, R_2_2)
+    sg_t5 = numpy.logical_and.reduce((sg_t3,sg_t4))
+    sg_t6 = R_0_1 + R_1_0
+    sg_t7 = numpy.greater_equal(R_1_1, R_2_2)
+    sg_t8 = R_0_2 + R_2_0
+    sg_t9 = R_0_2 - R_2_0
+    sg_t10 = R_0_1 - R_1_0
+    sg_t11 = -sg_t10
+    sg_t12 = R_1_2 - R_2_1
+    sg_t13 = -sg_t12
+    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)))
+    sg_t15 = R_0_0 + R_2_2
+    sg_t16 = R_1_1 + sg_t15
+    sg_t17 = numpy.arctan2(sg_t14, sg_t16 - 1)
+    sg_t18 = -sg_t0 - sg_t15 + 1
+    sg_t19 = -R_1_1 - sg_t1 + 1
+    sg_t20 = sg_t17*numpy.where(numpy.logical_and.reduce((sg_t3,sg_t4,numpy.greater(sg_t12, 0))), -1, numpy.where(sg_t5, 1, numpy.where(numpy.logical_and.reduce((sg_t7,numpy.less(sg_t9, 0))), -1, numpy.where(sg_t7, 1, numpy.where(numpy.greater(sg_t10, 0), -1, 1)))))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t16)*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t18, sg_t19))))
+    sg_t21 = numpy.less(sg_t16, 1)
+    sg_t22 = sg_t17/sg_t14
+    sg_t23 = R_1_2 + R_2_1
+    sg_v_w_0 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t6, sg_t8)), sg_t13*sg_t22)
+    sg_v_w_1 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t6, numpy.where(sg_t7, sg_t18, sg_t23)), sg_t22*sg_t9)
+    sg_v_w_2 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t8, numpy.where(sg_t7, sg_t23, sg_t19)), sg_t11*sg_t22)
+    if sg_one:
+        sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
+        return
+    sg_blk_w = numpy.empty((3, sg_e - sg_s), sg_out_w.dtype)
+    sg_blk_w[0] = sg_v_w_0
+    sg_blk_w[1] = sg_v_w_1
+    sg_blk_w[2] = sg_v_w_2
+    sg_out_w[sg_s:sg_e] = sg_blk_w.T
+
+
+def se3_exp(T):
+    """H = exp(T̃) with T = (ω, v).
+
+    Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
+    Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 79.
+    in  T: 6-vector
+    out H: 4x4 row-major, last row fixed (0 0 0 1)
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> H (..., 4, 4).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_exp", (
+        ("T", T, (6,)),
+    ))
+    sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_exp(sg_s, sg_e, T, sg_out_H)
+    return _finish(sg_out_H, sg_batch, (4, 4))
+
+
+def _block_se3_exp(sg_s, sg_e, T, sg_out_H):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = (T_0*T_0)
+    sg_t1 = (T_1*T_1)
+    sg_t2 = (T_2*T_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1.0/(sg_t4))
+    sg_t6 = numpy.sqrt(sg_t4)
+    sg_t7 = (1/2)*sg_t6
+    sg_t8 = numpy.sin(sg_t7)
+    sg_t9 = (sg_t8*sg_t8)
+    sg_t10 = 2*sg_t5*sg_t9
+    sg_t11 = -sg_t10*sg_t3 + 1
+    sg_t12 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
+    sg_t13 = T_2*sg_t12
+    sg_t14 = T_0*sg_t10
+    sg_t15 = T_1*sg_t14
+    sg_t16 = T_2*sg_t14
+    sg_t17 = T_1*sg_t12
+    sg_t18 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - sg_t12))
+    sg_t19 = T_5*sg_t10 + sg_t18*(T_0*T_4 - T_1*T_3)
+    sg_t20 = T_4*sg_t10 + sg_t18*(-T_0*T_5 + T_2*T_3)
+    sg_t21 = T_0*sg_t12
+    sg_t22 = T_3*sg_t10 + sg_t18*(T_1*T_5 - T_2*T_4)
+    sg_v_H_0 = sg_t0*sg_t10 + sg_t11
+    sg_v_H_1 = -sg_t13 + sg_t15
+    sg_v_H_2 = sg_t16 + sg_t17
+    sg_v_H_3 = T_1*sg_t19 - T_2*sg_t20 + T_3
+    sg_v_H_4 = sg_t13 + sg_t15
+    sg_v_H_5 = sg_t1*sg_t10 + sg_t11
+    sg_v_H_6 = 2*T_1*T_2*sg_t5*sg_t9 - sg_t21
+    sg_v_H_7 = -T_0*sg_t19 + T_2*sg_t22 + T_4
+    sg_v_H_8 = sg_t16 - sg_t17
+    sg_v_H_9 = T_1*T_2*sg_t10 + sg_t21
+    sg_v_H_10 = sg_t10*sg_t2 + sg_t11
+    sg_v_H_11 = T_0*sg_t20 - T_1*sg_t22 + T_5
+    sg_v_H_12 = 0
+    sg_v_H_13 = 0
+    sg_v_H_14 = 0
+    sg_v_H_15 = 1
+    if sg_one:
+        sg_out_H[sg_s] = (sg_v_H_0, sg_v_H_1, sg_v_H_2, sg_v_H_3, sg_v_H_4, sg_v_H_5, sg_v_H_6, sg_v_H_7, sg_v_H_8, sg_v_H_9, sg_v_H_10, sg_v_H_11, sg_v_H_12, sg_v_H_13, sg_v_H_14, sg_v_H_15, )
+        return
+    sg_blk_H = numpy.empty((16, sg_e - sg_s), sg_out_H.dtype)
+    sg_blk_H[0] = sg_v_H_0
+    sg_blk_H[1] = sg_v_H_1
+    sg_blk_H[2] = sg_v_H_2
+    sg_blk_H[3] = sg_v_H_3
+    sg_blk_H[4] = sg_v_H_4
+    sg_blk_H[5] = sg_v_H_5
+    sg_blk_H[6] = sg_v_H_6
+    sg_blk_H[7] = sg_v_H_7
+    sg_blk_H[8] = sg_v_H_8
+    sg_blk_H[9] = sg_v_H_9
+    sg_blk_H[10] = sg_v_H_10
+    sg_blk_H[11] = sg_v_H_11
+    sg_blk_H[12] = sg_v_H_12
+    sg_blk_H[13] = sg_v_H_13
+    sg_blk_H[14] = sg_v_H_14
+    sg_blk_H[15] = sg_v_H_15
+    sg_out_H[sg_s:sg_e] = sg_blk_H.T
+
+
+def se3_log(H):
+    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π.
+
+    Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
+    Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 107.
+    in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+    out T: 6-vector
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: H (..., 4, 4) -> T (..., 6).
+    """
+    sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_log", (
+        ("H", H, (4, 4)),
+    ))
+    sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_log(sg_s, sg_e, H, sg_out_T)
+    return _finish(sg_out_T, sg_batch, (6,))
+
+
+def _block_se3_log(sg_s, sg_e, H, sg_out_T):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_0_3 = sg_in_H[3]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_1_3 = sg_in_H[7]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    H_2_3 = sg_in_H[11]
+    sg_t0 = -H_1_1
+    sg_t1 = H_0_0 - H_2_2
+    sg_t2 = sg_t0 + sg_t1 + 1
+    sg_t3 = numpy.greater_equal(H_0_0, H_1_1)
+    sg_t4 = numpy.greater_equal(H_0_0, H_2_2)
+    sg_t5 = numpy.logical_and.reduce((sg_t3,sg_t4))
+    sg_t6 = H_0_1 + H_1_0
+    sg_t7 = numpy.greater_equal(H_1_1, H_2_2)
+    sg_t8 = H_0_2 + H_2_0
+    sg_t9 = H_0_2 - H_2_0
+    sg_t10 = H_0_1 - H_1_0
+    sg_t11 = -sg_t10
+    sg_t12 = H_1_2 - H_2_1
+    sg_t13 = -sg_t12
+    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)))
+    sg_t15 = H_0_0 + H_2_2
+    sg_t16 = H_1_1 + sg_t15
+    sg_t17 = numpy.arctan2(sg_t14, sg_t16 - 1)
+    sg_t18 = -sg_t0 - sg_t15 + 1
+    sg_t19 = -H_1_1 - sg_t1 + 1
+    sg_t20 = sg_t17*numpy.where(numpy.logical_and.reduce((sg_t3,sg_t4,numpy.greater(sg_t12, 0))), -1, numpy.where(sg_t5, 1, numpy.where(numpy.logical_and.reduce((sg_t7,numpy.less(sg_t9, 0))), -1, numpy.where(sg_t7, 1, numpy.where(numpy.greater(sg_t10, 0), -1, 1)))))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t16)*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t18, sg_t19))))
+    sg_t21 = numpy.less(sg_t16, 1)
+    sg_t22 = sg_t17/sg_t14
+    sg_t23 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t6, sg_t8)), sg_t13*sg_t22)
+    sg_t24 = H_1_2 + H_2_1
+    sg_t25 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t6, numpy.where(sg_t7, sg_t18, sg_t24)), sg_t22*sg_t9)
+    sg_t26 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t8, numpy.where(sg_t7, sg_t24, sg_t19)), sg_t11*sg_t22)
+    sg_t27 = (sg_t17*sg_t17)
+    sg_t28 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t27)
+    sg_t29 = (1/2)*sg_t17
+    sg_t30 = numpy.where(numpy.less(sg_t27, 1/100000000), (1/720)*sg_t28 + 1/12, (-sg_t29/numpy.tan(sg_t29) + 1)/sg_t28)
+    sg_t31 = -1/2*H_2_3 + sg_t30*(-H_0_3*sg_t25 + H_1_3*sg_t23)
+    sg_t32 = -1/2*H_1_3 + sg_t30*(H_0_3*sg_t26 - H_2_3*sg_t23)
+    sg_t33 = -1/2*H_0_3 + sg_t30*(-H_1_3*sg_t26 + H_2_3*sg_t25)
+    sg_v_T_0 = sg_t23
+    sg_v_T_1 = sg_t25
+    sg_v_T_2 = sg_t26
+    sg_v_T_3 = H_0_3 + sg_t25*sg_t31 - sg_t26*sg_t32
+    sg_v_T_4 = H_1_3 - sg_t23*sg_t31 + sg_t26*sg_t33
+    sg_v_T_5 = H_2_3 + sg_t23*sg_t32 - sg_t25*sg_t33
+    if sg_one:
+        sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
+        return
+    sg_blk_T = numpy.empty((6, sg_e - sg_s), sg_out_T.dtype)
+    sg_blk_T[0] = sg_v_T_0
+    sg_blk_T[1] = sg_v_T_1
+    sg_blk_T[2] = sg_v_T_2
+    sg_blk_T[3] = sg_v_T_3
+    sg_blk_T[4] = sg_v_T_4
+    sg_blk_T[5] = sg_v_T_5
+    sg_out_T[sg_s:sg_e] = sg_blk_T.T
+
+
+def se3_ad(T):
+    """The small adjoint: ad_T X = [T̃, X̃]∨.
+
+    Chapter: ad_T = [[ω̃, 0], [ṽ, ω̃]] (derivative of eq. 4.8).
+    Rests on claims: ad:se3.
+    Operations after CSE: 6.
+    in  T: 6-vector
+    out ad: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> ad (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_ad", (
+        ("T", T, (6,)),
+    ))
+    sg_out_ad = numpy.empty((sg_n, 36), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_ad(sg_s, sg_e, T, sg_out_ad)
+    return _finish(sg_out_ad, sg_batch, (6, 6))
+
+
+def _block_se3_ad(sg_s, sg_e, T, sg_out_ad):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = -T_2
+    sg_t1 = -T_0
+    sg_t2 = -T_1
+    sg_v_ad_0 = 0
+    sg_v_ad_1 = sg_t0
+    sg_v_ad_2 = T_1
+    sg_v_ad_3 = 0
+    sg_v_ad_4 = 0
+    sg_v_ad_5 = 0
+    sg_v_ad_6 = T_2
+    sg_v_ad_7 = 0
+    sg_v_ad_8 = sg_t1
+    sg_v_ad_9 = 0
+    sg_v_ad_10 = 0
+    sg_v_ad_11 = 0
+    sg_v_ad_12 = sg_t2
+    sg_v_ad_13 = T_0
+    sg_v_ad_14 = 0
+    sg_v_ad_15 = 0
+    sg_v_ad_16 = 0
+    sg_v_ad_17 = 0
+    sg_v_ad_18 = 0
+    sg_v_ad_19 = -T_5
+    sg_v_ad_20 = T_4
+    sg_v_ad_21 = 0
+    sg_v_ad_22 = sg_t0
+    sg_v_ad_23 = T_1
+    sg_v_ad_24 = T_5
+    sg_v_ad_25 = 0
+    sg_v_ad_26 = -T_3
+    sg_v_ad_27 = T_2
+    sg_v_ad_28 = 0
+    sg_v_ad_29 = sg_t1
+    sg_v_ad_30 = -T_4
+    sg_v_ad_31 = T_3
+    sg_v_ad_32 = 0
+    sg_v_ad_33 = sg_t2
+    sg_v_ad_34 = T_0
+    sg_v_ad_35 = 0
+    if sg_one:
+        sg_out_ad[sg_s] = (sg_v_ad_0, sg_v_ad_1, sg_v_ad_2, sg_v_ad_3, sg_v_ad_4, sg_v_ad_5, sg_v_ad_6, sg_v_ad_7, sg_v_ad_8, sg_v_ad_9, sg_v_ad_10, sg_v_ad_11, sg_v_ad_12, sg_v_ad_13, sg_v_ad_14, sg_v_ad_15, sg_v_ad_16, sg_v_ad_17, sg_v_ad_18, sg_v_ad_19, sg_v_ad_20, sg_v_ad_21, sg_v_ad_22, sg_v_ad_23, sg_v_ad_24, sg_v_ad_25, sg_v_ad_26, sg_v_ad_27, sg_v_ad_28, sg_v_ad_29, sg_v_ad_30, sg_v_ad_31, sg_v_ad_32, sg_v_ad_33, sg_v_ad_34, sg_v_ad_35, )
+        return
+    sg_blk_ad = numpy.empty((36, sg_e - sg_s), sg_out_ad.dtype)
+    sg_blk_ad[0] = sg_v_ad_0
+    sg_blk_ad[1] = sg_v_ad_1
+    sg_blk_ad[2] = sg_v_ad_2
+    sg_blk_ad[3] = sg_v_ad_3
+    sg_blk_ad[4] = sg_v_ad_4
+    sg_blk_ad[5] = sg_v_ad_5
+    sg_blk_ad[6] = sg_v_ad_6
+    sg_blk_ad[7] = sg_v_ad_7
+    sg_blk_ad[8] = sg_v_ad_8
+    sg_blk_ad[9] = sg_v_ad_9
+    sg_blk_ad[10] = sg_v_ad_10
+    sg_blk_ad[11] = sg_v_ad_11
+    sg_blk_ad[12] = sg_v_ad_12
+    sg_blk_ad[13] = sg_v_ad_13
+    sg_blk_ad[14] = sg_v_ad_14
+    sg_blk_ad[15] = sg_v_ad_15
+    sg_blk_ad[16] = sg_v_ad_16
+    sg_blk_ad[17] = sg_v_ad_17
+    sg_blk_ad[18] = sg_v_ad_18
+    sg_blk_ad[19] = sg_v_ad_19
+    sg_blk_ad[20] = sg_v_ad_20
+    sg_blk_ad[21] = sg_v_ad_21
+    sg_blk_ad[22] = sg_v_ad_22
+    sg_blk_ad[23] = sg_v_ad_23
+    sg_blk_ad[24] = sg_v_ad_24
+    sg_blk_ad[25] = sg_v_ad_25
+    sg_blk_ad[26] = sg_v_ad_26
+    sg_blk_ad[27] = sg_v_ad_27
+    sg_blk_ad[28] = sg_v_ad_28
+    sg_blk_ad[29] = sg_v_ad_29
+    sg_blk_ad[30] = sg_v_ad_30
+    sg_blk_ad[31] = sg_v_ad_31
+    sg_blk_ad[32] = sg_v_ad_32
+    sg_blk_ad[33] = sg_v_ad_33
+    sg_blk_ad[34] = sg_v_ad_34
+    sg_blk_ad[35] = sg_v_ad_35
+    sg_out_ad[sg_s:sg_e] = sg_blk_ad.T
+
+
+def so3_left_jacobian(w):
+    """exp((w + δ)~) = exp((J_l δ)~) exp(w̃) to first order.
+
+    Chapter: J_l(w) = I + B w̃ + C w̃².
+    Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 47.
+    in  w: 3-vector
+    out J: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: w (..., 3) -> J (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian", (
+        ("w", w, (3,)),
+    ))
+    sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J)
+    return _finish(sg_out_J, sg_batch, (3, 3))
+
+
+def _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_t0 = (w_0*w_0)
+    sg_t1 = (w_1*w_1)
+    sg_t2 = (w_2*w_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1.0/(sg_t4))
+    sg_t6 = numpy.sqrt(sg_t4)
+    sg_t7 = (1/2)*sg_t6
+    sg_t8 = numpy.sin(sg_t7)
+    sg_t9 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - 2*sg_t8*numpy.cos(sg_t7)/sg_t6))
+    sg_t10 = -sg_t3*sg_t9 + 1
+    sg_t11 = sg_t9*w_0
+    sg_t12 = sg_t11*w_1
+    sg_t13 = 2*sg_t5*(sg_t8*sg_t8)
+    sg_t14 = sg_t13*w_2
+    sg_t15 = sg_t11*w_2
+    sg_t16 = sg_t13*w_1
+    sg_t17 = sg_t13*w_0
+    sg_v_J_0 = sg_t0*sg_t9 + sg_t10
+    sg_v_J_1 = sg_t12 - sg_t14
+    sg_v_J_2 = sg_t15 + sg_t16
+    sg_v_J_3 = sg_t12 + sg_t14
+    sg_v_J_4 = sg_t1*sg_t9 + sg_t10
+    sg_v_J_5 = -sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_6 = sg_t15 - sg_t16
+    sg_v_J_7 = sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_8 = sg_t10 + sg_t2*sg_t9
+    if sg_one:
+        sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
+        return
+    sg_blk_J = numpy.empty((9, sg_e - sg_s), sg_out_J.dtype)
+    sg_blk_J[0] = sg_v_J_0
+    sg_blk_J[1] = sg_v_J_1
+    sg_blk_J[2] = sg_v_J_2
+    sg_blk_J[3] = sg_v_J_3
+    sg_blk_J[4] = sg_v_J_4
+    sg_blk_J[5] = sg_v_J_5
+    sg_blk_J[6] = sg_v_J_6
+    sg_blk_J[7] = sg_v_J_7
+    sg_blk_J[8] = sg_v_J_8
+    sg_out_J[sg_s:sg_e] = sg_blk_J.T
+
+
+def so3_right_jacobian(w):
+    """exp((w + δ)~) = exp(w̃) exp((J_r δ)~) to first order.
+
+    Chapter: J_r(w) = I − B w̃ + C w̃².
+    Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 47.
+    in  w: 3-vector
+    out J: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: w (..., 3) -> J (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian", (
+        ("w", w, (3,)),
+    ))
+    sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J)
+    return _finish(sg_out_J, sg_batch, (3, 3))
+
+
+def _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_t0 = (w_0*w_0)
+    sg_t1 = (w_1*w_1)
+    sg_t2 = (w_2*w_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1.0/(sg_t4))
+    sg_t6 = numpy.sqrt(sg_t4)
+    sg_t7 = (1/2)*sg_t6
+    sg_t8 = numpy.sin(sg_t7)
+    sg_t9 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - 2*sg_t8*numpy.cos(sg_t7)/sg_t6))
+    sg_t10 = -sg_t3*sg_t9 + 1
+    sg_t11 = sg_t9*w_0
+    sg_t12 = sg_t11*w_1
+    sg_t13 = 2*sg_t5*(sg_t8*sg_t8)
+    sg_t14 = sg_t13*w_2
+    sg_t15 = sg_t11*w_2
+    sg_t16 = sg_t13*w_1
+    sg_t17 = sg_t13*w_0
+    sg_v_J_0 = sg_t0*sg_t9 + sg_t10
+    sg_v_J_1 = sg_t12 + sg_t14
+    sg_v_J_2 = sg_t15 - sg_t16
+    sg_v_J_3 = sg_t12 - sg_t14
+    sg_v_J_4 = sg_t1*sg_t9 + sg_t10
+    sg_v_J_5 = sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_6 = sg_t15 + sg_t16
+    sg_v_J_7 = -sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_8 = sg_t10 + sg_t2*sg_t9
+    if sg_one:
+        sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
+        return
+    sg_blk_J = numpy.empty((9, sg_e - sg_s), sg_out_J.dtype)
+    sg_blk_J[0] = sg_v_J_0
+    sg_blk_J[1] = sg_v_J_1
+    sg_blk_J[2] = sg_v_J_2
+    sg_blk_J[3] = sg_v_J_3
+    sg_blk_J[4] = sg_v_J_4
+    sg_blk_J[5] = sg_v_J_5
+    sg_blk_J[6] = sg_v_J_6
+    sg_blk_J[7] = sg_v_J_7
+    sg_blk_J[8] = sg_v_J_8
+    sg_out_J[sg_s:sg_e] = sg_blk_J.T
+
+
+def so3_left_jacobian_inverse(w):
+    """The inverse of the left Jacobian of SO(3) (finite for ‖w‖ < 2π).
+
+    Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
+    Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 40.
+    in  w: 3-vector
+    out J_inv: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: w (..., 3) -> J_inv (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian_inverse", (
+        ("w", w, (3,)),
+    ))
+    sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
+    return _finish(sg_out_J_inv, sg_batch, (3, 3))
+
+
+def _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_t0 = (w_0*w_0)
+    sg_t1 = (w_1*w_1)
+    sg_t2 = (w_2*w_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1/2)*numpy.sqrt(sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/100000000), (1/720)*sg_t4 + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t7 = -sg_t3*sg_t6 + 1
+    sg_t8 = (1/2)*w_2
+    sg_t9 = sg_t6*w_0
+    sg_t10 = sg_t9*w_1
+    sg_t11 = (1/2)*w_1
+    sg_t12 = sg_t9*w_2
+    sg_t13 = (1/2)*w_0
+    sg_v_J_inv_0 = sg_t0*sg_t6 + sg_t7
+    sg_v_J_inv_1 = sg_t10 + sg_t8
+    sg_v_J_inv_2 = -sg_t11 + sg_t12
+    sg_v_J_inv_3 = sg_t10 - sg_t8
+    sg_v_J_inv_4 = sg_t1*sg_t6 + sg_t7
+    sg_v_J_inv_5 = sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_6 = sg_t11 + sg_t12
+    sg_v_J_inv_7 = -sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_8 = sg_t2*sg_t6 + sg_t7
+    if sg_one:
+        sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, )
+        return
+    sg_blk_J_inv = numpy.empty((9, sg_e - sg_s), sg_out_J_inv.dtype)
+    sg_blk_J_inv[0] = sg_v_J_inv_0
+    sg_blk_J_inv[1] = sg_v_J_inv_1
+    sg_blk_J_inv[2] = sg_v_J_inv_2
+    sg_blk_J_inv[3] = sg_v_J_inv_3
+    sg_blk_J_inv[4] = sg_v_J_inv_4
+    sg_blk_J_inv[5] = sg_v_J_inv_5
+    sg_blk_J_inv[6] = sg_v_J_inv_6
+    sg_blk_J_inv[7] = sg_v_J_inv_7
+    sg_blk_J_inv[8] = sg_v_J_inv_8
+    sg_out_J_inv[sg_s:sg_e] = sg_blk_J_inv.T
+
+
+def so3_right_jacobian_inverse(w):
+    """The inverse of the right Jacobian of SO(3) (finite for ‖w‖ < 2π).
+
+    Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
+    Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 40.
+    in  w: 3-vector
+    out J_inv: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: w (..., 3) -> J_inv (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian_inverse", (
+        ("w", w, (3,)),
+    ))
+    sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
+    return _finish(sg_out_J_inv, sg_batch, (3, 3))
+
+
+def _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_w = w[sg_s] if sg_one else w[sg_s:sg_e].T.copy()
+    w_0 = sg_in_w[0]
+    w_1 = sg_in_w[1]
+    w_2 = sg_in_w[2]
+    sg_t0 = (w_0*w_0)
+    sg_t1 = (w_1*w_1)
+    sg_t2 = (w_2*w_2)
+    sg_t3 = sg_t0 + sg_t1 + sg_t2
+    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t5 = (1/2)*numpy.sqrt(sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/100000000), (1/720)*sg_t4 + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t7 = -sg_t3*sg_t6 + 1
+    sg_t8 = (1/2)*w_2
+    sg_t9 = sg_t6*w_0
+    sg_t10 = sg_t9*w_1
+    sg_t11 = (1/2)*w_1
+    sg_t12 = sg_t9*w_2
+    sg_t13 = (1/2)*w_0
+    sg_v_J_inv_0 = sg_t0*sg_t6 + sg_t7
+    sg_v_J_inv_1 = sg_t10 - sg_t8
+    sg_v_J_inv_2 = sg_t11 + sg_t12
+    sg_v_J_inv_3 = sg_t10 + sg_t8
+    sg_v_J_inv_4 = sg_t1*sg_t6 + sg_t7
+    sg_v_J_inv_5 = -sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_6 = -sg_t11 + sg_t12
+    sg_v_J_inv_7 = sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_8 = sg_t2*sg_t6 + sg_t7
+    if sg_one:
+        sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, )
+        return
+    sg_blk_J_inv = numpy.empty((9, sg_e - sg_s), sg_out_J_inv.dtype)
+    sg_blk_J_inv[0] = sg_v_J_inv_0
+    sg_blk_J_inv[1] = sg_v_J_inv_1
+    sg_blk_J_inv[2] = sg_v_J_inv_2
+    sg_blk_J_inv[3] = sg_v_J_inv_3
+    sg_blk_J_inv[4] = sg_v_J_inv_4
+    sg_blk_J_inv[5] = sg_v_J_inv_5
+    sg_blk_J_inv[6] = sg_v_J_inv_6
+    sg_blk_J_inv[7] = sg_v_J_inv_7
+    sg_blk_J_inv[8] = sg_v_J_inv_8
+    sg_out_J_inv[sg_s:sg_e] = sg_blk_J_inv.T
+
+
+def se3_left_jacobian(T):
+    """exp((T + δ)~) = exp((J_l δ)~) exp(T̃) to first order.
+
+    Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
+    Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 174.
+    in  T: 6-vector
+    out J: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> J (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian", (
+        ("T", T, (6,)),
+    ))
+    sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J)
+    return _finish(sg_out_J, sg_batch, (6, 6))
+
+
+def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = (T_0*T_0)
+    sg_t1 = (T_1*T_1)
+    sg_t2 = (T_2*T_2)
+    sg_t3 = sg_t1 + sg_t2
+    sg_t4 = sg_t0 + sg_t3
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t6 = numpy.less(sg_t4, 4)
+    sg_t7 = (1.0/(sg_t5))
+    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t9 = (1/2)*sg_t8
+    sg_t10 = numpy.sin(sg_t9)
+    sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
+    sg_t12 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t11))
+    sg_t13 = -sg_t12*sg_t4 + 1
+    sg_t14 = sg_t0*sg_t12 + sg_t13
+    sg_t15 = T_0*sg_t12
+    sg_t16 = T_1*sg_t15
+    sg_t17 = (sg_t10*sg_t10)
+    sg_t18 = sg_t17*sg_t7
+    sg_t19 = 2*sg_t18
+    sg_t20 = T_2*sg_t19
+    sg_t21 = sg_t16 - sg_t20
+    sg_t22 = T_2*sg_t15
+    sg_t23 = T_1*sg_t19
+    sg_t24 = sg_t22 + sg_t23
+    sg_t25 = sg_t16 + sg_t20
+    sg_t26 = sg_t1*sg_t12 + sg_t13
+    sg_t27 = T_0*sg_t19
+    sg_t28 = T_1*T_2*sg_t12 - sg_t27
+    sg_t29 = sg_t22 - sg_t23
+    sg_t30 = T_1*T_2
+    sg_t31 = sg_t12*sg_t30 + sg_t27
+    sg_t32 = sg_t12*sg_t2 + sg_t13
+    sg_t33 = T_1*T_4
+    sg_t34 = 2*sg_t33
+    sg_t35 = T_2*T_5
+    sg_t36 = 2*sg_t35
+    sg_t37 = T_0*T_3
+    sg_t38 = sg_t33 + sg_t35 + sg_t37
+    sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
+    sg_t40 = sg_t38*sg_t39
+    sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
+    sg_t42 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t43 = T_2*sg_t42
+    sg_t44 = T_0*sg_t39
+    sg_t45 = T_1*sg_t44
+    sg_t46 = T_5*sg_t19
+    sg_t47 = sg_t12*(T_0*T_5 + T_2*T_3)
+    sg_t48 = T_1*sg_t42
+    sg_t49 = T_2*sg_t44
+    sg_t50 = T_4*sg_t19
+    sg_t51 = 2*sg_t37
+    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t53 = T_0*sg_t42
+    sg_t54 = T_3*sg_t19
+    sg_v_J_0 = sg_t14
+    sg_v_J_1 = sg_t21
+    sg_v_J_2 = sg_t24
+    sg_v_J_3 = 0
+    sg_v_J_4 = 0
+    sg_v_J_5 = 0
+    sg_v_J_6 = sg_t25
+    sg_v_J_7 = sg_t26
+    sg_v_J_8 = sg_t28
+    sg_v_J_9 = 0
+    sg_v_J_10 = 0
+    sg_v_J_11 = 0
+    sg_v_J_12 = sg_t29
+    sg_v_J_13 = sg_t31
+    sg_v_J_14 = sg_t32
+    sg_v_J_15 = 0
+    sg_v_J_16 = 0
+    sg_v_J_17 = 0
+    sg_v_J_18 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40
+    sg_v_J_19 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
+    sg_v_J_20 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
+    sg_v_J_21 = sg_t14
+    sg_v_J_22 = sg_t21
+    sg_v_J_23 = sg_t24
+    sg_v_J_24 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
+    sg_v_J_25 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t38*(T_1*T_2*sg_t39 - sg_t53) + sg_t52 - sg_t54
+    sg_v_J_27 = sg_t25
+    sg_v_J_28 = sg_t26
+    sg_v_J_29 = sg_t28
+    sg_v_J_30 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
+    sg_v_J_31 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54
+    sg_v_J_32 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t29
+    sg_v_J_34 = sg_t31
+    sg_v_J_35 = sg_t32
+    if sg_one:
+        sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
+        return
+    sg_blk_J = numpy.empty((36, sg_e - sg_s), sg_out_J.dtype)
+    sg_blk_J[0] = sg_v_J_0
+    sg_blk_J[1] = sg_v_J_1
+    sg_blk_J[2] = sg_v_J_2
+    sg_blk_J[3] = sg_v_J_3
+    sg_blk_J[4] = sg_v_J_4
+    sg_blk_J[5] = sg_v_J_5
+    sg_blk_J[6] = sg_v_J_6
+    sg_blk_J[7] = sg_v_J_7
+    sg_blk_J[8] = sg_v_J_8
+    sg_blk_J[9] = sg_v_J_9
+    sg_blk_J[10] = sg_v_J_10
+    sg_blk_J[11] = sg_v_J_11
+    sg_blk_J[12] = sg_v_J_12
+    sg_blk_J[13] = sg_v_J_13
+    sg_blk_J[14] = sg_v_J_14
+    sg_blk_J[15] = sg_v_J_15
+    sg_blk_J[16] = sg_v_J_16
+    sg_blk_J[17] = sg_v_J_17
+    sg_blk_J[18] = sg_v_J_18
+    sg_blk_J[19] = sg_v_J_19
+    sg_blk_J[20] = sg_v_J_20
+    sg_blk_J[21] = sg_v_J_21
+    sg_blk_J[22] = sg_v_J_22
+    sg_blk_J[23] = sg_v_J_23
+    sg_blk_J[24] = sg_v_J_24
+    sg_blk_J[25] = sg_v_J_25
+    sg_blk_J[26] = sg_v_J_26
+    sg_blk_J[27] = sg_v_J_27
+    sg_blk_J[28] = sg_v_J_28
+    sg_blk_J[29] = sg_v_J_29
+    sg_blk_J[30] = sg_v_J_30
+    sg_blk_J[31] = sg_v_J_31
+    sg_blk_J[32] = sg_v_J_32
+    sg_blk_J[33] = sg_v_J_33
+    sg_blk_J[34] = sg_v_J_34
+    sg_blk_J[35] = sg_v_J_35
+    sg_out_J[sg_s:sg_e] = sg_blk_J.T
+
+
+def se3_right_jacobian(T):
+    """exp((T + δ)~) = exp(T̃) exp((J_r δ)~) to first order.
+
+    Chapter: J_r(T) = J_l(−T).
+    Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 174.
+    in  T: 6-vector
+    out J: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> J (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian", (
+        ("T", T, (6,)),
+    ))
+    sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J)
+    return _finish(sg_out_J, sg_batch, (6, 6))
+
+
+def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = (T_0*T_0)
+    sg_t1 = (T_1*T_1)
+    sg_t2 = (T_2*T_2)
+    sg_t3 = sg_t1 + sg_t2
+    sg_t4 = sg_t0 + sg_t3
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t6 = numpy.less(sg_t4, 4)
+    sg_t7 = (1.0/(sg_t5))
+    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t9 = (1/2)*sg_t8
+    sg_t10 = numpy.sin(sg_t9)
+    sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
+    sg_t12 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t11))
+    sg_t13 = -sg_t12*sg_t4 + 1
+    sg_t14 = sg_t0*sg_t12 + sg_t13
+    sg_t15 = T_0*sg_t12
+    sg_t16 = T_1*sg_t15
+    sg_t17 = (sg_t10*sg_t10)
+    sg_t18 = sg_t17*sg_t7
+    sg_t19 = 2*sg_t18
+    sg_t20 = T_2*sg_t19
+    sg_t21 = sg_t16 + sg_t20
+    sg_t22 = T_2*sg_t15
+    sg_t23 = T_1*sg_t19
+    sg_t24 = sg_t22 - sg_t23
+    sg_t25 = sg_t16 - sg_t20
+    sg_t26 = sg_t1*sg_t12 + sg_t13
+    sg_t27 = T_1*T_2
+    sg_t28 = T_0*sg_t19
+    sg_t29 = sg_t12*sg_t27 + sg_t28
+    sg_t30 = sg_t22 + sg_t23
+    sg_t31 = T_1*T_2*sg_t12 - sg_t28
+    sg_t32 = sg_t12*sg_t2 + sg_t13
+    sg_t33 = T_1*T_4
+    sg_t34 = 2*sg_t33
+    sg_t35 = T_2*T_5
+    sg_t36 = 2*sg_t35
+    sg_t37 = T_0*T_3
+    sg_t38 = sg_t33 + sg_t35 + sg_t37
+    sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
+    sg_t40 = sg_t38*sg_t39
+    sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
+    sg_t42 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t43 = T_2*sg_t42
+    sg_t44 = T_0*sg_t39
+    sg_t45 = T_1*sg_t44
+    sg_t46 = T_5*sg_t19
+    sg_t47 = sg_t12*(T_0*T_5 + T_2*T_3)
+    sg_t48 = T_1*sg_t42
+    sg_t49 = T_2*sg_t44
+    sg_t50 = T_4*sg_t19
+    sg_t51 = 2*sg_t37
+    sg_t52 = T_0*sg_t42
+    sg_t53 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t54 = T_3*sg_t19
+    sg_v_J_0 = sg_t14
+    sg_v_J_1 = sg_t21
+    sg_v_J_2 = sg_t24
+    sg_v_J_3 = 0
+    sg_v_J_4 = 0
+    sg_v_J_5 = 0
+    sg_v_J_6 = sg_t25
+    sg_v_J_7 = sg_t26
+    sg_v_J_8 = sg_t29
+    sg_v_J_9 = 0
+    sg_v_J_10 = 0
+    sg_v_J_11 = 0
+    sg_v_J_12 = sg_t30
+    sg_v_J_13 = sg_t31
+    sg_v_J_14 = sg_t32
+    sg_v_J_15 = 0
+    sg_v_J_16 = 0
+    sg_v_J_17 = 0
+    sg_v_J_18 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40
+    sg_v_J_19 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
+    sg_v_J_20 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
+    sg_v_J_21 = sg_t14
+    sg_v_J_22 = sg_t21
+    sg_v_J_23 = sg_t24
+    sg_v_J_24 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
+    sg_v_J_25 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54
+    sg_v_J_27 = sg_t25
+    sg_v_J_28 = sg_t26
+    sg_v_J_29 = sg_t29
+    sg_v_J_30 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
+    sg_v_J_31 = sg_t38*(T_1*T_2*sg_t39 - sg_t52) + sg_t53 - sg_t54
+    sg_v_J_32 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t30
+    sg_v_J_34 = sg_t31
+    sg_v_J_35 = sg_t32
+    if sg_one:
+        sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
+        return
+    sg_blk_J = numpy.empty((36, sg_e - sg_s), sg_out_J.dtype)
+    sg_blk_J[0] = sg_v_J_0
+    sg_blk_J[1] = sg_v_J_1
+    sg_blk_J[2] = sg_v_J_2
+    sg_blk_J[3] = sg_v_J_3
+    sg_blk_J[4] = sg_v_J_4
+    sg_blk_J[5] = sg_v_J_5
+    sg_blk_J[6] = sg_v_J_6
+    sg_blk_J[7] = sg_v_J_7
+    sg_blk_J[8] = sg_v_J_8
+    sg_blk_J[9] = sg_v_J_9
+    sg_blk_J[10] = sg_v_J_10
+    sg_blk_J[11] = sg_v_J_11
+    sg_blk_J[12] = sg_v_J_12
+    sg_blk_J[13] = sg_v_J_13
+    sg_blk_J[14] = sg_v_J_14
+    sg_blk_J[15] = sg_v_J_15
+    sg_blk_J[16] = sg_v_J_16
+    sg_blk_J[17] = sg_v_J_17
+    sg_blk_J[18] = sg_v_J_18
+    sg_blk_J[19] = sg_v_J_19
+    sg_blk_J[20] = sg_v_J_20
+    sg_blk_J[21] = sg_v_J_21
+    sg_blk_J[22] = sg_v_J_22
+    sg_blk_J[23] = sg_v_J_23
+    sg_blk_J[24] = sg_v_J_24
+    sg_blk_J[25] = sg_v_J_25
+    sg_blk_J[26] = sg_v_J_26
+    sg_blk_J[27] = sg_v_J_27
+    sg_blk_J[28] = sg_v_J_28
+    sg_blk_J[29] = sg_v_J_29
+    sg_blk_J[30] = sg_v_J_30
+    sg_blk_J[31] = sg_v_J_31
+    sg_blk_J[32] = sg_v_J_32
+    sg_blk_J[33] = sg_v_J_33
+    sg_blk_J[34] = sg_v_J_34
+    sg_blk_J[35] = sg_v_J_35
+    sg_out_J[sg_s:sg_e] = sg_blk_J.T
+
+
+def se3_left_jacobian_inverse(T):
+    """The inverse of the left Jacobian of SE(3) (finite for ‖ω‖ < 2π).
+
+    Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
+    Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 280.
+    in  T: 6-vector
+    out J_inv: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> J_inv (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian_inverse", (
+        ("T", T, (6,)),
+    ))
+    sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
+    return _finish(sg_out_J_inv, sg_batch, (6, 6))
+
+
+def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = (T_0*T_0)
+    sg_t1 = (T_2*T_2)
+    sg_t2 = (T_1*T_1)
+    sg_t3 = sg_t0 + sg_t2
+    sg_t4 = sg_t1 + sg_t3
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t6 = numpy.less(sg_t4, 1/100000000)
+    sg_t7 = (1.0/(sg_t5))
+    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t9 = (1/2)*sg_t8
+    sg_t10 = numpy.where(sg_t6, (1/720)*sg_t5 + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t11 = -sg_t10*sg_t4 + 1
+    sg_t12 = sg_t0*sg_t10 + sg_t11
+    sg_t13 = (1/2)*T_2
+    sg_t14 = T_0*sg_t10
+    sg_t15 = T_1*sg_t14
+    sg_t16 = sg_t13 + sg_t15
+    sg_t17 = (1/2)*T_1
+    sg_t18 = T_2*sg_t14
+    sg_t19 = -sg_t17 + sg_t18
+    sg_t20 = -sg_t13 + sg_t15
+    sg_t21 = sg_t10*sg_t2 + sg_t11
+    sg_t22 = (1/2)*T_0
+    sg_t23 = T_1*T_2
+    sg_t24 = sg_t10*sg_t23 + sg_t22
+    sg_t25 = sg_t17 + sg_t18
+    sg_t26 = T_1*T_2*sg_t10 - sg_t22
+    sg_t27 = sg_t1*sg_t10 + sg_t11
+    sg_t28 = numpy.less(sg_t4, 4)
+    sg_t29 = numpy.sin(sg_t9)
+    sg_t30 = 2*sg_t29*numpy.cos(sg_t9)/sg_t8
+    sg_t31 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t30))
+    sg_t32 = sg_t31*(T_1*T_5 + T_2*T_4)
+    sg_t33 = (sg_t29*sg_t29)
+    sg_t34 = sg_t33*sg_t7
+    sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
+    sg_t36 = T_0*sg_t35
+    sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
+    sg_t38 = T_0*T_3
+    sg_t39 = T_1*T_4
+    sg_t40 = T_2*T_5
+    sg_t41 = sg_t38 + sg_t39 + sg_t40
+    sg_t42 = 2*sg_t34
+    sg_t43 = T_3*sg_t42
+    sg_t44 = sg_t32 + sg_t41*(T_1*T_2*sg_t37 - sg_t36) - sg_t43
+    sg_t45 = 2*sg_t38
+    sg_t46 = 2*sg_t39
+    sg_t47 = sg_t37*sg_t41
+    sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46)
+    sg_t49 = sg_t31*(T_0*T_5 + T_2*T_3)
+    sg_t50 = T_1*sg_t35
+    sg_t51 = T_0*sg_t37
+    sg_t52 = T_2*sg_t51
+    sg_t53 = T_4*sg_t42
+    sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53
+    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48
+    sg_t56 = 2*sg_t40
+    sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1)
+    sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43
+    sg_t59 = sg_t31*(T_0*T_4 + T_1*T_3)
+    sg_t60 = T_2*sg_t35
+    sg_t61 = T_1*sg_t51
+    sg_t62 = T_5*sg_t42
+    sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62
+    sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58
+    sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62
+    sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
+    sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2)
+    sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66
+    sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48
+    sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58
+    sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66
+    sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48
+    sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58
+    sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66
+    sg_v_J_inv_0 = sg_t12
+    sg_v_J_inv_1 = sg_t16
+    sg_v_J_inv_2 = sg_t19
+    sg_v_J_inv_3 = 0
+    sg_v_J_inv_4 = 0
+    sg_v_J_inv_5 = 0
+    sg_v_J_inv_6 = sg_t20
+    sg_v_J_inv_7 = sg_t21
+    sg_v_J_inv_8 = sg_t24
+    sg_v_J_inv_9 = 0
+    sg_v_J_inv_10 = 0
+    sg_v_J_inv_11 = 0
+    sg_v_J_inv_12 = sg_t25
+    sg_v_J_inv_13 = sg_t26
+    sg_v_J_inv_14 = sg_t27
+    sg_v_J_inv_15 = 0
+    sg_v_J_inv_16 = 0
+    sg_v_J_inv_17 = 0
+    sg_v_J_inv_18 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55
+    sg_v_J_inv_19 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55
+    sg_v_J_inv_20 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55
+    sg_v_J_inv_21 = sg_t12
+    sg_v_J_inv_22 = sg_t16
+    sg_v_J_inv_23 = sg_t19
+    sg_v_J_inv_24 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69
+    sg_v_J_inv_25 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69
+    sg_v_J_inv_26 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69
+    sg_v_J_inv_27 = sg_t20
+    sg_v_J_inv_28 = sg_t21
+    sg_v_J_inv_29 = sg_t24
+    sg_v_J_inv_30 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72
+    sg_v_J_inv_31 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72
+    sg_v_J_inv_32 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72
+    sg_v_J_inv_33 = sg_t25
+    sg_v_J_inv_34 = sg_t26
+    sg_v_J_inv_35 = sg_t27
+    if sg_one:
+        sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, sg_v_J_inv_9, sg_v_J_inv_10, sg_v_J_inv_11, sg_v_J_inv_12, sg_v_J_inv_13, sg_v_J_inv_14, sg_v_J_inv_15, sg_v_J_inv_16, sg_v_J_inv_17, sg_v_J_inv_18, sg_v_J_inv_19, sg_v_J_inv_20, sg_v_J_inv_21, sg_v_J_inv_22, sg_v_J_inv_23, sg_v_J_inv_24, sg_v_J_inv_25, sg_v_J_inv_26, sg_v_J_inv_27, sg_v_J_inv_28, sg_v_J_inv_29, sg_v_J_inv_30, sg_v_J_inv_31, sg_v_J_inv_32, sg_v_J_inv_33, sg_v_J_inv_34, sg_v_J_inv_35, )
+        return
+    sg_blk_J_inv = numpy.empty((36, sg_e - sg_s), sg_out_J_inv.dtype)
+    sg_blk_J_inv[0] = sg_v_J_inv_0
+    sg_blk_J_inv[1] = sg_v_J_inv_1
+    sg_blk_J_inv[2] = sg_v_J_inv_2
+    sg_blk_J_inv[3] = sg_v_J_inv_3
+    sg_blk_J_inv[4] = sg_v_J_inv_4
+    sg_blk_J_inv[5] = sg_v_J_inv_5
+    sg_blk_J_inv[6] = sg_v_J_inv_6
+    sg_blk_J_inv[7] = sg_v_J_inv_7
+    sg_blk_J_inv[8] = sg_v_J_inv_8
+    sg_blk_J_inv[9] = sg_v_J_inv_9
+    sg_blk_J_inv[10] = sg_v_J_inv_10
+    sg_blk_J_inv[11] = sg_v_J_inv_11
+    sg_blk_J_inv[12] = sg_v_J_inv_12
+    sg_blk_J_inv[13] = sg_v_J_inv_13
+    sg_blk_J_inv[14] = sg_v_J_inv_14
+    sg_blk_J_inv[15] = sg_v_J_inv_15
+    sg_blk_J_inv[16] = sg_v_J_inv_16
+    sg_blk_J_inv[17] = sg_v_J_inv_17
+    sg_blk_J_inv[18] = sg_v_J_inv_18
+    sg_blk_J_inv[19] = sg_v_J_inv_19
+    sg_blk_J_inv[20] = sg_v_J_inv_20
+    sg_blk_J_inv[21] = sg_v_J_inv_21
+    sg_blk_J_inv[22] = sg_v_J_inv_22
+    sg_blk_J_inv[23] = sg_v_J_inv_23
+    sg_blk_J_inv[24] = sg_v_J_inv_24
+    sg_blk_J_inv[25] = sg_v_J_inv_25
+    sg_blk_J_inv[26] = sg_v_J_inv_26
+    sg_blk_J_inv[27] = sg_v_J_inv_27
+    sg_blk_J_inv[28] = sg_v_J_inv_28
+    sg_blk_J_inv[29] = sg_v_J_inv_29
+    sg_blk_J_inv[30] = sg_v_J_inv_30
+    sg_blk_J_inv[31] = sg_v_J_inv_31
+    sg_blk_J_inv[32] = sg_v_J_inv_32
+    sg_blk_J_inv[33] = sg_v_J_inv_33
+    sg_blk_J_inv[34] = sg_v_J_inv_34
+    sg_blk_J_inv[35] = sg_v_J_inv_35
+    sg_out_J_inv[sg_s:sg_e] = sg_blk_J_inv.T
+
+
+def se3_right_jacobian_inverse(T):
+    """The inverse of the right Jacobian of SE(3) (finite for ‖ω‖ < 2π).
+
+    Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
+    Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
+    Operations after CSE: 280.
+    in  T: 6-vector
+    out J_inv: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: T (..., 6) -> J_inv (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian_inverse", (
+        ("T", T, (6,)),
+    ))
+    sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
+    # Both sides of a branch are evaluated; the discarded side may divide by zero.
+    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
+    return _finish(sg_out_J_inv, sg_batch, (6, 6))
+
+
+def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_T = T[sg_s] if sg_one else T[sg_s:sg_e].T.copy()
+    T_0 = sg_in_T[0]
+    T_1 = sg_in_T[1]
+    T_2 = sg_in_T[2]
+    T_3 = sg_in_T[3]
+    T_4 = sg_in_T[4]
+    T_5 = sg_in_T[5]
+    sg_t0 = (T_0*T_0)
+    sg_t1 = (T_1*T_1)
+    sg_t2 = (T_2*T_2)
+    sg_t3 = sg_t0 + sg_t2
+    sg_t4 = sg_t1 + sg_t3
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t6 = numpy.less(sg_t4, 1/100000000)
+    sg_t7 = (1.0/(sg_t5))
+    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t9 = (1/2)*sg_t8
+    sg_t10 = numpy.where(sg_t6, (1/720)*sg_t5 + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t11 = -sg_t10*sg_t4 + 1
+    sg_t12 = sg_t0*sg_t10 + sg_t11
+    sg_t13 = (1/2)*T_2
+    sg_t14 = T_0*sg_t10
+    sg_t15 = T_1*sg_t14
+    sg_t16 = -sg_t13 + sg_t15
+    sg_t17 = (1/2)*T_1
+    sg_t18 = T_2*sg_t14
+    sg_t19 = sg_t17 + sg_t18
+    sg_t20 = sg_t13 + sg_t15
+    sg_t21 = sg_t1*sg_t10 + sg_t11
+    sg_t22 = (1/2)*T_0
+    sg_t23 = T_1*T_2*sg_t10 - sg_t22
+    sg_t24 = -sg_t17 + sg_t18
+    sg_t25 = T_1*T_2
+    sg_t26 = sg_t10*sg_t25 + sg_t22
+    sg_t27 = sg_t10*sg_t2 + sg_t11
+    sg_t28 = numpy.less(sg_t4, 4)
+    sg_t29 = numpy.sin(sg_t9)
+    sg_t30 = 2*sg_t29*numpy.cos(sg_t9)/sg_t8
+    sg_t31 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t30))
+    sg_t32 = sg_t31*(T_1*T_5 + T_2*T_4)
+    sg_t33 = (sg_t29*sg_t29)
+    sg_t34 = sg_t33*sg_t7
+    sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
+    sg_t36 = T_0*sg_t35
+    sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
+    sg_t38 = T_0*T_3
+    sg_t39 = T_1*T_4
+    sg_t40 = T_2*T_5
+    sg_t41 = sg_t38 + sg_t39 + sg_t40
+    sg_t42 = 2*sg_t34
+    sg_t43 = T_3*sg_t42
+    sg_t44 = sg_t32 + sg_t41*(T_1*T_2*sg_t37 - sg_t36) - sg_t43
+    sg_t45 = 2*sg_t38
+    sg_t46 = 2*sg_t40
+    sg_t47 = sg_t37*sg_t41
+    sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46)
+    sg_t49 = sg_t31*(T_0*T_4 + T_1*T_3)
+    sg_t50 = T_2*sg_t35
+    sg_t51 = T_0*sg_t37
+    sg_t52 = T_1*sg_t51
+    sg_t53 = T_5*sg_t42
+    sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53
+    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44
+    sg_t56 = 2*sg_t39
+    sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1)
+    sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43
+    sg_t59 = sg_t31*(T_0*T_5 + T_2*T_3)
+    sg_t60 = T_1*sg_t35
+    sg_t61 = T_2*sg_t51
+    sg_t62 = T_4*sg_t42
+    sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62
+    sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57
+    sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62
+    sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
+    sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2)
+    sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65
+    sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44
+    sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57
+    sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65
+    sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44
+    sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57
+    sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65
+    sg_v_J_inv_0 = sg_t12
+    sg_v_J_inv_1 = sg_t16
+    sg_v_J_inv_2 = sg_t19
+    sg_v_J_inv_3 = 0
+    sg_v_J_inv_4 = 0
+    sg_v_J_inv_5 = 0
+    sg_v_J_inv_6 = sg_t20
+    sg_v_J_inv_7 = sg_t21
+    sg_v_J_inv_8 = sg_t23
+    sg_v_J_inv_9 = 0
+    sg_v_J_inv_10 = 0
+    sg_v_J_inv_11 = 0
+    sg_v_J_inv_12 = sg_t24
+    sg_v_J_inv_13 = sg_t26
+    sg_v_J_inv_14 = sg_t27
+    sg_v_J_inv_15 = 0
+    sg_v_J_inv_16 = 0
+    sg_v_J_inv_17 = 0
+    sg_v_J_inv_18 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64
+    sg_v_J_inv_19 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64
+    sg_v_J_inv_20 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64
+    sg_v_J_inv_21 = sg_t12
+    sg_v_J_inv_22 = sg_t16
+    sg_v_J_inv_23 = sg_t19
+    sg_v_J_inv_24 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70
+    sg_v_J_inv_25 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70
+    sg_v_J_inv_26 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70
+    sg_v_J_inv_27 = sg_t20
+    sg_v_J_inv_28 = sg_t21
+    sg_v_J_inv_29 = sg_t23
+    sg_v_J_inv_30 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73
+    sg_v_J_inv_31 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73
+    sg_v_J_inv_32 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73
+    sg_v_J_inv_33 = sg_t24
+    sg_v_J_inv_34 = sg_t26
+    sg_v_J_inv_35 = sg_t27
+    if sg_one:
+        sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, sg_v_J_inv_9, sg_v_J_inv_10, sg_v_J_inv_11, sg_v_J_inv_12, sg_v_J_inv_13, sg_v_J_inv_14, sg_v_J_inv_15, sg_v_J_inv_16, sg_v_J_inv_17, sg_v_J_inv_18, sg_v_J_inv_19, sg_v_J_inv_20, sg_v_J_inv_21, sg_v_J_inv_22, sg_v_J_inv_23, sg_v_J_inv_24, sg_v_J_inv_25, sg_v_J_inv_26, sg_v_J_inv_27, sg_v_J_inv_28, sg_v_J_inv_29, sg_v_J_inv_30, sg_v_J_inv_31, sg_v_J_inv_32, sg_v_J_inv_33, sg_v_J_inv_34, sg_v_J_inv_35, )
+        return
+    sg_blk_J_inv = numpy.empty((36, sg_e - sg_s), sg_out_J_inv.dtype)
+    sg_blk_J_inv[0] = sg_v_J_inv_0
+    sg_blk_J_inv[1] = sg_v_J_inv_1
+    sg_blk_J_inv[2] = sg_v_J_inv_2
+    sg_blk_J_inv[3] = sg_v_J_inv_3
+    sg_blk_J_inv[4] = sg_v_J_inv_4
+    sg_blk_J_inv[5] = sg_v_J_inv_5
+    sg_blk_J_inv[6] = sg_v_J_inv_6
+    sg_blk_J_inv[7] = sg_v_J_inv_7
+    sg_blk_J_inv[8] = sg_v_J_inv_8
+    sg_blk_J_inv[9] = sg_v_J_inv_9
+    sg_blk_J_inv[10] = sg_v_J_inv_10
+    sg_blk_J_inv[11] = sg_v_J_inv_11
+    sg_blk_J_inv[12] = sg_v_J_inv_12
+    sg_blk_J_inv[13] = sg_v_J_inv_13
+    sg_blk_J_inv[14] = sg_v_J_inv_14
+    sg_blk_J_inv[15] = sg_v_J_inv_15
+    sg_blk_J_inv[16] = sg_v_J_inv_16
+    sg_blk_J_inv[17] = sg_v_J_inv_17
+    sg_blk_J_inv[18] = sg_v_J_inv_18
+    sg_blk_J_inv[19] = sg_v_J_inv_19
+    sg_blk_J_inv[20] = sg_v_J_inv_20
+    sg_blk_J_inv[21] = sg_v_J_inv_21
+    sg_blk_J_inv[22] = sg_v_J_inv_22
+    sg_blk_J_inv[23] = sg_v_J_inv_23
+    sg_blk_J_inv[24] = sg_v_J_inv_24
+    sg_blk_J_inv[25] = sg_v_J_inv_25
+    sg_blk_J_inv[26] = sg_v_J_inv_26
+    sg_blk_J_inv[27] = sg_v_J_inv_27
+    sg_blk_J_inv[28] = sg_v_J_inv_28
+    sg_blk_J_inv[29] = sg_v_J_inv_29
+    sg_blk_J_inv[30] = sg_v_J_inv_30
+    sg_blk_J_inv[31] = sg_v_J_inv_31
+    sg_blk_J_inv[32] = sg_v_J_inv_32
+    sg_blk_J_inv[33] = sg_v_J_inv_33
+    sg_blk_J_inv[34] = sg_v_J_inv_34
+    sg_blk_J_inv[35] = sg_v_J_inv_35
+    sg_out_J_inv[sg_s:sg_e] = sg_blk_J_inv.T
+
+
+def se3_compose_jacobians(H1, H2):
+    """Right Jacobians of H1 H2 with respect to H1 and H2.
+
+    Chapter: eq:4.5 differentiated: Ad_{H2⁻¹}, I.
+    Rests on claims: jac:compose.
+    Operations after CSE: 45.
+    in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+    in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+    out J_H1: 6x6 row-major
+    out J_H2: 6x6 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: H1 (..., 4, 4), H2 (..., 4, 4) -> J_H1 (..., 6, 6), J_H2 (..., 6, 6).
+    """
+    sg_n, sg_batch, sg_dtype, (H1, H2, ) = _prepare("se3_compose_jacobians", (
+        ("H1", H1, (4, 4)),
+        ("H2", H2, (4, 4)),
+    ))
+    sg_out_J_H1 = numpy.empty((sg_n, 36), sg_dtype)
+    sg_out_J_H2 = numpy.empty((sg_n, 36), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2)
+    return _finish(sg_out_J_H1, sg_batch, (6, 6)), _finish(sg_out_J_H2, sg_batch, (6, 6))
+
+
+def _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H1 = H1[sg_s] if sg_one else H1[sg_s:sg_e].T.copy()
+    sg_in_H2 = H2[sg_s] if sg_one else H2[sg_s:sg_e].T.copy()
+    H2_0_0 = sg_in_H2[0]
+    H2_0_1 = sg_in_H2[1]
+    H2_0_2 = sg_in_H2[2]
+    H2_0_3 = sg_in_H2[3]
+    H2_1_0 = sg_in_H2[4]
+    H2_1_1 = sg_in_H2[5]
+    H2_1_2 = sg_in_H2[6]
+    H2_1_3 = sg_in_H2[7]
+    H2_2_0 = sg_in_H2[8]
+    H2_2_1 = sg_in_H2[9]
+    H2_2_2 = sg_in_H2[10]
+    H2_2_3 = sg_in_H2[11]
+    sg_t0 = H2_0_2*H2_0_3 + H2_1_2*H2_1_3 + H2_2_2*H2_2_3
+    sg_t1 = H2_0_1*H2_0_3 + H2_1_1*H2_1_3 + H2_2_1*H2_2_3
+    sg_t2 = -sg_t1
+    sg_t3 = -sg_t0
+    sg_t4 = H2_0_0*H2_0_3 + H2_1_0*H2_1_3 + H2_2_0*H2_2_3
+    sg_t5 = -sg_t4
+    sg_v_J_H1_0 = H2_0_0
+    sg_v_J_H1_1 = H2_1_0
+    sg_v_J_H1_2 = H2_2_0
+    sg_v_J_H1_3 = 0
+    sg_v_J_H1_4 = 0
+    sg_v_J_H1_5 = 0
+    sg_v_J_H1_6 = H2_0_1
+    sg_v_J_H1_7 = H2_1_1
+    sg_v_J_H1_8 = H2_2_1
+    sg_v_J_H1_9 = 0
+    sg_v_J_H1_10 = 0
+    sg_v_J_H1_11 = 0
+    sg_v_J_H1_12 = H2_0_2
+    sg_v_J_H1_13 = H2_1_2
+    sg_v_J_H1_14 = H2_2_2
+    sg_v_J_H1_15 = 0
+    sg_v_J_H1_16 = 0
+    sg_v_J_H1_17 = 0
+    sg_v_J_H1_18 = H2_0_1*sg_t0 + H2_0_2*sg_t2
+    sg_v_J_H1_19 = H2_1_1*sg_t0 + H2_1_2*sg_t2
+    sg_v_J_H1_20 = H2_2_1*sg_t0 + H2_2_2*sg_t2
+    sg_v_J_H1_21 = H2_0_0
+    sg_v_J_H1_22 = H2_1_0
+    sg_v_J_H1_23 = H2_2_0
+    sg_v_J_H1_24 = H2_0_0*sg_t3 + H2_0_2*sg_t4
+    sg_v_J_H1_25 = H2_1_0*sg_t3 + H2_1_2*sg_t4
+    sg_v_J_H1_26 = H2_2_0*sg_t3 + H2_2_2*sg_t4
+    sg_v_J_H1_27 = H2_0_1
+    sg_v_J_H1_28 = H2_1_1
+    sg_v_J_H1_29 = H2_2_1
+    sg_v_J_H1_30 = H2_0_0*sg_t1 + H2_0_1*sg_t5
+    sg_v_J_H1_31 = H2_1_0*sg_t1 + H2_1_1*sg_t5
+    sg_v_J_H1_32 = H2_2_0*sg_t1 + H2_2_1*sg_t5
+    sg_v_J_H1_33 = H2_0_2
+    sg_v_J_H1_34 = H2_1_2
+    sg_v_J_H1_35 = H2_2_2
+    sg_v_J_H2_0 = 1
+    sg_v_J_H2_1 = 0
+    sg_v_J_H2_2 = 0
+    sg_v_J_H2_3 = 0
+    sg_v_J_H2_4 = 0
+    sg_v_J_H2_5 = 0
+    sg_v_J_H2_6 = 0
+    sg_v_J_H2_7 = 1
+    sg_v_J_H2_8 = 0
+    sg_v_J_H2_9 = 0
+    sg_v_J_H2_10 = 0
+    sg_v_J_H2_11 = 0
+    sg_v_J_H2_12 = 0
+    sg_v_J_H2_13 = 0
+    sg_v_J_H2_14 = 1
+    sg_v_J_H2_15 = 0
+    sg_v_J_H2_16 = 0
+    sg_v_J_H2_17 = 0
+    sg_v_J_H2_18 = 0
+    sg_v_J_H2_19 = 0
+    sg_v_J_H2_20 = 0
+    sg_v_J_H2_21 = 1
+    sg_v_J_H2_22 = 0
+    sg_v_J_H2_23 = 0
+    sg_v_J_H2_24 = 0
+    sg_v_J_H2_25 = 0
+    sg_v_J_H2_26 = 0
+    sg_v_J_H2_27 = 0
+    sg_v_J_H2_28 = 1
+    sg_v_J_H2_29 = 0
+    sg_v_J_H2_30 = 0
+    sg_v_J_H2_31 = 0
+    sg_v_J_H2_32 = 0
+    sg_v_J_H2_33 = 0
+    sg_v_J_H2_34 = 0
+    sg_v_J_H2_35 = 1
+    if sg_one:
+        sg_out_J_H1[sg_s] = (sg_v_J_H1_0, sg_v_J_H1_1, sg_v_J_H1_2, sg_v_J_H1_3, sg_v_J_H1_4, sg_v_J_H1_5, sg_v_J_H1_6, sg_v_J_H1_7, sg_v_J_H1_8, sg_v_J_H1_9, sg_v_J_H1_10, sg_v_J_H1_11, sg_v_J_H1_12, sg_v_J_H1_13, sg_v_J_H1_14, sg_v_J_H1_15, sg_v_J_H1_16, sg_v_J_H1_17, sg_v_J_H1_18, sg_v_J_H1_19, sg_v_J_H1_20, sg_v_J_H1_21, sg_v_J_H1_22, sg_v_J_H1_23, sg_v_J_H1_24, sg_v_J_H1_25, sg_v_J_H1_26, sg_v_J_H1_27, sg_v_J_H1_28, sg_v_J_H1_29, sg_v_J_H1_30, sg_v_J_H1_31, sg_v_J_H1_32, sg_v_J_H1_33, sg_v_J_H1_34, sg_v_J_H1_35, )
+        sg_out_J_H2[sg_s] = (sg_v_J_H2_0, sg_v_J_H2_1, sg_v_J_H2_2, sg_v_J_H2_3, sg_v_J_H2_4, sg_v_J_H2_5, sg_v_J_H2_6, sg_v_J_H2_7, sg_v_J_H2_8, sg_v_J_H2_9, sg_v_J_H2_10, sg_v_J_H2_11, sg_v_J_H2_12, sg_v_J_H2_13, sg_v_J_H2_14, sg_v_J_H2_15, sg_v_J_H2_16, sg_v_J_H2_17, sg_v_J_H2_18, sg_v_J_H2_19, sg_v_J_H2_20, sg_v_J_H2_21, sg_v_J_H2_22, sg_v_J_H2_23, sg_v_J_H2_24, sg_v_J_H2_25, sg_v_J_H2_26, sg_v_J_H2_27, sg_v_J_H2_28, sg_v_J_H2_29, sg_v_J_H2_30, sg_v_J_H2_31, sg_v_J_H2_32, sg_v_J_H2_33, sg_v_J_H2_34, sg_v_J_H2_35, )
+        return
+    sg_blk_J_H1 = numpy.empty((36, sg_e - sg_s), sg_out_J_H1.dtype)
+    sg_blk_J_H1[0] = sg_v_J_H1_0
+    sg_blk_J_H1[1] = sg_v_J_H1_1
+    sg_blk_J_H1[2] = sg_v_J_H1_2
+    sg_blk_J_H1[3] = sg_v_J_H1_3
+    sg_blk_J_H1[4] = sg_v_J_H1_4
+    sg_blk_J_H1[5] = sg_v_J_H1_5
+    sg_blk_J_H1[6] = sg_v_J_H1_6
+    sg_blk_J_H1[7] = sg_v_J_H1_7
+    sg_blk_J_H1[8] = sg_v_J_H1_8
+    sg_blk_J_H1[9] = sg_v_J_H1_9
+    sg_blk_J_H1[10] = sg_v_J_H1_10
+    sg_blk_J_H1[11] = sg_v_J_H1_11
+    sg_blk_J_H1[12] = sg_v_J_H1_12
+    sg_blk_J_H1[13] = sg_v_J_H1_13
+    sg_blk_J_H1[14] = sg_v_J_H1_14
+    sg_blk_J_H1[15] = sg_v_J_H1_15
+    sg_blk_J_H1[16] = sg_v_J_H1_16
+    sg_blk_J_H1[17] = sg_v_J_H1_17
+    sg_blk_J_H1[18] = sg_v_J_H1_18
+    sg_blk_J_H1[19] = sg_v_J_H1_19
+    sg_blk_J_H1[20] = sg_v_J_H1_20
+    sg_blk_J_H1[21] = sg_v_J_H1_21
+    sg_blk_J_H1[22] = sg_v_J_H1_22
+    sg_blk_J_H1[23] = sg_v_J_H1_23
+    sg_blk_J_H1[24] = sg_v_J_H1_24
+    sg_blk_J_H1[25] = sg_v_J_H1_25
+    sg_blk_J_H1[26] = sg_v_J_H1_26
+    sg_blk_J_H1[27] = sg_v_J_H1_27
+    sg_blk_J_H1[28] = sg_v_J_H1_28
+    sg_blk_J_H1[29] = sg_v_J_H1_29
+    sg_blk_J_H1[30] = sg_v_J_H1_30
+    sg_blk_J_H1[31] = sg_v_J_H1_31
+    sg_blk_J_H1[32] = sg_v_J_H1_32
+    sg_blk_J_H1[33] = sg_v_J_H1_33
+    sg_blk_J_H1[34] = sg_v_J_H1_34
+    sg_blk_J_H1[35] = sg_v_J_H1_35
+    sg_out_J_H1[sg_s:sg_e] = sg_blk_J_H1.T
+    sg_blk_J_H2 = numpy.empty((36, sg_e - sg_s), sg_out_J_H2.dtype)
+    sg_blk_J_H2[0] = sg_v_J_H2_0
+    sg_blk_J_H2[1] = sg_v_J_H2_1
+    sg_blk_J_H2[2] = sg_v_J_H2_2
+    sg_blk_J_H2[3] = sg_v_J_H2_3
+    sg_blk_J_H2[4] = sg_v_J_H2_4
+    sg_blk_J_H2[5] = sg_v_J_H2_5
+    sg_blk_J_H2[6] = sg_v_J_H2_6
+    sg_blk_J_H2[7] = sg_v_J_H2_7
+    sg_blk_J_H2[8] = sg_v_J_H2_8
+    sg_blk_J_H2[9] = sg_v_J_H2_9
+    sg_blk_J_H2[10] = sg_v_J_H2_10
+    sg_blk_J_H2[11] = sg_v_J_H2_11
+    sg_blk_J_H2[12] = sg_v_J_H2_12
+    sg_blk_J_H2[13] = sg_v_J_H2_13
+    sg_blk_J_H2[14] = sg_v_J_H2_14
+    sg_blk_J_H2[15] = sg_v_J_H2_15
+    sg_blk_J_H2[16] = sg_v_J_H2_16
+    sg_blk_J_H2[17] = sg_v_J_H2_17
+    sg_blk_J_H2[18] = sg_v_J_H2_18
+    sg_blk_J_H2[19] = sg_v_J_H2_19
+    sg_blk_J_H2[20] = sg_v_J_H2_20
+    sg_blk_J_H2[21] = sg_v_J_H2_21
+    sg_blk_J_H2[22] = sg_v_J_H2_22
+    sg_blk_J_H2[23] = sg_v_J_H2_23
+    sg_blk_J_H2[24] = sg_v_J_H2_24
+    sg_blk_J_H2[25] = sg_v_J_H2_25
+    sg_blk_J_H2[26] = sg_v_J_H2_26
+    sg_blk_J_H2[27] = sg_v_J_H2_27
+    sg_blk_J_H2[28] = sg_v_J_H2_28
+    sg_blk_J_H2[29] = sg_v_J_H2_29
+    sg_blk_J_H2[30] = sg_v_J_H2_30
+    sg_blk_J_H2[31] = sg_v_J_H2_31
+    sg_blk_J_H2[32] = sg_v_J_H2_32
+    sg_blk_J_H2[33] = sg_v_J_H2_33
+    sg_blk_J_H2[34] = sg_v_J_H2_34
+    sg_blk_J_H2[35] = sg_v_J_H2_35
+    sg_out_J_H2[sg_s:sg_e] = sg_blk_J_H2.T
+
+
+def se3_act_jacobians(H, p):
+    """Jacobians of H p with respect to H (right) and p.
+
+    Chapter: eq:4.4 differentiated: [−R p̃, R], R.
+    Rests on claims: jac:act.
+    Operations after CSE: 27.
+    in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
+    in  p: 3-vector
+    out J_H: 3x6 row-major
+    out J_p: 3x3 row-major
+    Outputs may alias inputs: every input is read before any output is written.
+    Shapes: H (..., 4, 4), p (..., 3) -> J_H (..., 3, 6), J_p (..., 3, 3).
+    """
+    sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act_jacobians", (
+        ("H", H, (4, 4)),
+        ("p", p, (3,)),
+    ))
+    sg_out_J_H = numpy.empty((sg_n, 18), sg_dtype)
+    sg_out_J_p = numpy.empty((sg_n, 9), sg_dtype)
+    for sg_s in range(0, sg_n, _BLOCK):
+        sg_e = min(sg_s + _BLOCK, sg_n)
+        _block_se3_act_jacobians(sg_s, sg_e, H, p, sg_out_J_H, sg_out_J_p)
+    return _finish(sg_out_J_H, sg_batch, (3, 6)), _finish(sg_out_J_p, sg_batch, (3, 3))
+
+
+def _block_se3_act_jacobians(sg_s, sg_e, H, p, sg_out_J_H, sg_out_J_p):
+    # One row: NumPy scalars (far cheaper than length-1 arrays); more: contiguous component rows.
+    sg_one = sg_e - sg_s == 1
+    sg_in_H = H[sg_s] if sg_one else H[sg_s:sg_e].T.copy()
+    sg_in_p = p[sg_s] if sg_one else p[sg_s:sg_e].T.copy()
+    H_0_0 = sg_in_H[0]
+    H_0_1 = sg_in_H[1]
+    H_0_2 = sg_in_H[2]
+    H_1_0 = sg_in_H[4]
+    H_1_1 = sg_in_H[5]
+    H_1_2 = sg_in_H[6]
+    H_2_0 = sg_in_H[8]
+    H_2_1 = sg_in_H[9]
+    H_2_2 = sg_in_H[10]
+    p_0 = sg_in_p[0]
+    p_1 = sg_in_p[1]
+    p_2 = sg_in_p[2]
+    sg_v_J_H_0 = -H_0_1*p_2 + H_0_2*p_1
+    sg_v_J_H_1 = H_0_0*p_2 - H_0_2*p_0
+    sg_v_J_H_2 = -H_0_0*p_1 + H_0_1*p_0
+    sg_v_J_H_3 = H_0_0
+    sg_v_J_H_4 = H_0_1
+    sg_v_J_H_5 = H_0_2
+    sg_v_J_H_6 = -H_1_1*p_2 + H_1_2*p_1
+    sg_v_J_H_7 = H_1_0*p_2 - H_1_2*p_0
+    sg_v_J_H_8 = -H_1_0*p_1 + H_1_1*p_0
+    sg_v_J_H_9 = H_1_0
+    sg_v_J_H_10 = H_1_1
+    sg_v_J_H_11 = H_1_2
+    sg_v_J_H_12 = -H_2_1*p_2 + H_2_2*p_1
+    sg_v_J_H_13 = H_2_0*p_2 - H_2_2*p_0
+    sg_v_J_H_14 = -H_2_0*p_1 + H_2_1*p_0
+    sg_v_J_H_15 = H_2_0
+    sg_v_J_H_16 = H_2_1
+    sg_v_J_H_17 = H_2_2
+    sg_v_J_p_0 = H_0_0
+    sg_v_J_p_1 = H_0_1
+    sg_v_J_p_2 = H_0_2
+    sg_v_J_p_3 = H_1_0
+    sg_v_J_p_4 = H_1_1
+    sg_v_J_p_5 = H_1_2
+    sg_v_J_p_6 = H_2_0
+    sg_v_J_p_7 = H_2_1
+    sg_v_J_p_8 = H_2_2
+    if sg_one:
+        sg_out_J_H[sg_s] = (sg_v_J_H_0, sg_v_J_H_1, sg_v_J_H_2, sg_v_J_H_3, sg_v_J_H_4, sg_v_J_H_5, sg_v_J_H_6, sg_v_J_H_7, sg_v_J_H_8, sg_v_J_H_9, sg_v_J_H_10, sg_v_J_H_11, sg_v_J_H_12, sg_v_J_H_13, sg_v_J_H_14, sg_v_J_H_15, sg_v_J_H_16, sg_v_J_H_17, )
+        sg_out_J_p[sg_s] = (sg_v_J_p_0, sg_v_J_p_1, sg_v_J_p_2, sg_v_J_p_3, sg_v_J_p_4, sg_v_J_p_5, sg_v_J_p_6, sg_v_J_p_7, sg_v_J_p_8, )
+        return
+    sg_blk_J_H = numpy.empty((18, sg_e - sg_s), sg_out_J_H.dtype)
+    sg_blk_J_H[0] = sg_v_J_H_0
+    sg_blk_J_H[1] = sg_v_J_H_1
+    sg_blk_J_H[2] = sg_v_J_H_2
+    sg_blk_J_H[3] = sg_v_J_H_3
+    sg_blk_J_H[4] = sg_v_J_H_4
+    sg_blk_J_H[5] = sg_v_J_H_5
+    sg_blk_J_H[6] = sg_v_J_H_6
+    sg_blk_J_H[7] = sg_v_J_H_7
+    sg_blk_J_H[8] = sg_v_J_H_8
+    sg_blk_J_H[9] = sg_v_J_H_9
+    sg_blk_J_H[10] = sg_v_J_H_10
+    sg_blk_J_H[11] = sg_v_J_H_11
+    sg_blk_J_H[12] = sg_v_J_H_12
+    sg_blk_J_H[13] = sg_v_J_H_13
+    sg_blk_J_H[14] = sg_v_J_H_14
+    sg_blk_J_H[15] = sg_v_J_H_15
+    sg_blk_J_H[16] = sg_v_J_H_16
+    sg_blk_J_H[17] = sg_v_J_H_17
+    sg_out_J_H[sg_s:sg_e] = sg_blk_J_H.T
+    sg_blk_J_p = numpy.empty((9, sg_e - sg_s), sg_out_J_p.dtype)
+    sg_blk_J_p[0] = sg_v_J_p_0
+    sg_blk_J_p[1] = sg_v_J_p_1
+    sg_blk_J_p[2] = sg_v_J_p_2
+    sg_blk_J_p[3] = sg_v_J_p_3
+    sg_blk_J_p[4] = sg_v_J_p_4
+    sg_blk_J_p[5] = sg_v_J_p_5
+    sg_blk_J_p[6] = sg_v_J_p_6
+    sg_blk_J_p[7] = sg_v_J_p_7
+    sg_blk_J_p[8] = sg_v_J_p_8
+    sg_out_J_p[sg_s:sg_e] = sg_blk_J_p.T

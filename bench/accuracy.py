@@ -1,0 +1,326 @@
+"""Accuracy of the exp/log/Jacobian kernels against a 50-digit mpmath reference.
+
+    python bench/accuracy.py                 # the SymPy kernels lambdified to NumPy float64
+
+The reference is the *closed form* of each kernel (sin θ/θ, (1 − cos θ)/θ², ... — never the series)
+evaluated with mpmath at ≥ 50 significant digits (more for tiny θ, where the closed forms cancel),
+at the exact binary value of the double inputs. For the logarithms the inputs are made from an
+exact tangent ω: R = round(exp(ω)) and the reference is ω itself (near θ = π also the other
+logarithm ω − 2π n, whichever is nearer: at π both are logarithms).
+
+Error: max |out − ref| over the entries of an output, in ulp of the output's scale
+(ulp(max(1, max |ref|)), i.e. relative to the largest entry, and 2⁻⁵² for an O(1) output); the near-π
+column also gives the absolute error. Samples: identity, θ ∈ {1e-12, 1e-10, 1e-8, 1e-6, 1e-4}
+(small), random θ ∈ (0, π), and θ ∈ {π − 1e-6, π − 1e-9, π − 1e-12, π} (near π).
+
+Backends: :func:`run` takes a dict ``name -> callable(kernel_name, *inputs)`` returning the kernel's
+outputs (NumPy arrays shaped like the NumPy backend's: (n,) vectors, (r, c) matrices, a tuple for
+several outputs), so the lead can add the C double/float kernels and CasADi:
+
+    from bench.accuracy import run, sympy_numpy_backend
+    print(run({"numpy": sympy_numpy_backend, "c": call_c, "c_float": call_c_float},
+              precision={"c_float": "float"}))
+
+A ``float`` backend gets float-rounded inputs and is compared with the float-rounded truth at those
+inputs, in float ulps (goal ≤ 8); doubles: goal ≤ 4 ulp away from π, ≤ 1e-10 absolute within 1e-6 of π.
+"""
+from __future__ import annotations
+
+import functools
+import math
+import sys
+from pathlib import Path
+
+import mpmath as mp
+import numpy as np
+import sympy as sp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from screwgen.codegen import kernels_explog as ke  # noqa: E402
+from screwgen.codegen.lowering import lower  # noqa: E402
+from screwgen.derivations import jacobians as jac  # noqa: E402
+from screwgen.derivations import lie_coefficients as lc  # noqa: E402
+from screwgen.derivations import se3, se3_exp, so3_exp, twist  # noqa: E402
+
+DPS = 50
+SMALL = [1e-12, 1e-10, 1e-8, 1e-6, 1e-4]
+NEAR_PI = [math.pi - 1e-6, math.pi - 1e-9, math.pi - 1e-12, math.pi]
+CATEGORIES = ("identity", "small", "random", "near π")
+
+
+# --- the reference: closed forms in mpmath ------------------------------------------------------------
+
+def _closed(name, th):
+    return lc.COEFFICIENTS[name].closed.subs(lc.theta, th)
+
+
+def _coeffs(w):
+    th = sp.sqrt(w.dot(w))
+    return {k: _closed(k, th) for k in ("A", "B", "C", "D", "E1", "E2")}
+
+
+def _ref_exprs(name: str, ins):
+    """The closed-form expression of kernel ``name`` on its input matrices (no series, no guards)."""
+    a = ins
+    if name == "so3_exp":
+        c = _coeffs(a[0])
+        return [so3_exp.rodrigues(a[0], c["A"], c["B"])]
+    if name == "se3_exp":
+        w = a[0][:3, 0]
+        c = _coeffs(w)
+        return [se3_exp.exp_closed(a[0], c["A"], c["B"], c["C"])]
+    if name == "se3_ad":
+        return [se3_exp.ad(a[0])]
+    if name.startswith("so3_") and "jacobian" in name:
+        c = _coeffs(a[0])
+        w = a[0]
+        return [{"so3_left_jacobian": lambda: jac.so3_left(w, c["B"], c["C"]),
+                 "so3_right_jacobian": lambda: jac.so3_right(w, c["B"], c["C"]),
+                 "so3_left_jacobian_inverse": lambda: jac.so3_left_inverse(w, c["D"]),
+                 "so3_right_jacobian_inverse": lambda: jac.so3_right_inverse(w, c["D"])}[name]()]
+    if name.startswith("se3_") and "jacobian" in name and "compose" not in name and "act" not in name:
+        T = a[0]
+        c = _coeffs(T[:3, 0])
+        co = (c["B"], c["C"], c["E1"], c["E2"])
+        return [{"se3_left_jacobian": lambda: jac.se3_left(T, *co),
+                 "se3_right_jacobian": lambda: jac.se3_left(-T, *co),
+                 "se3_left_jacobian_inverse": lambda: jac.se3_left_inverse(T, *co, c["D"]),
+                 "se3_right_jacobian_inverse": lambda: jac.se3_left_inverse(-T, *co, c["D"])}[name]()]
+    if name == "se3_compose_jacobians":
+        return list(jac.compose_jacobians(*a))
+    if name == "se3_act_jacobians":
+        return list(jac.act_jacobians(*a))
+    raise KeyError(name)
+
+
+@functools.lru_cache(maxsize=None)
+def reference(name: str):
+    """mpmath callable on the kernel's input arrays (as mp matrices) -> list of mp matrices."""
+    k = getattr(ke, name)
+    ins = [m for _, m in k.input_symbols()]
+    syms = [s for m in ins for s in m if isinstance(s, sp.Symbol)]
+    f = sp.lambdify(syms, [sp.Matrix(e) for e in _ref_exprs(name, ins)], modules="mpmath")
+    return k, f
+
+
+def _dps_for(th: float) -> int:
+    """Digits enough that the closed forms (which cancel like θ⁴ at worst: E2) keep 50."""
+    return DPS + 10 + (int(-4 * math.log10(th)) if 0 < th < 1 else 0)
+
+
+def ref_eval(name: str, inputs):
+    k, f = reference(name)
+    th = 0.0
+    for a, x in zip(k.inputs, inputs):
+        if a.shape.name in ("Vec3", "Vec6"):
+            th = float(np.linalg.norm(np.asarray(x, float)[:3]))
+    flat = []
+    for a, x in zip(k.inputs, inputs):
+        x = np.asarray(x, float)
+        if a.shape.name == "SE3":
+            x = x[:3, :]
+        flat += [mp.mpf(float(v)) for v in x.ravel()]
+    with mp.workdps(_dps_for(th if th > 0 else 1e-40)):
+        if th == 0 and k.inputs[0].shape.name in ("Vec3", "Vec6"):
+            flat[0] += mp.mpf("1e-40")  # the closed forms are 0/0 at 0: their limit, to 1e-40
+        outs = f(*flat)
+        return [np.array([[float(v) for v in row] for row in o.tolist()]) for o in outs]
+
+
+# --- samples --------------------------------------------------------------------------------------
+
+def _axis(rng):
+    n = rng.normal(size=3)
+    return n / np.linalg.norm(n)
+
+
+def angles(category, rng, count=6):
+    if category == "identity":
+        return [0.0]
+    if category == "small":
+        return SMALL
+    if category == "random":
+        return list(rng.uniform(0.0, math.pi, size=count))
+    return NEAR_PI
+
+
+def _mp_exp(T):
+    """exp of an exact tangent in mpmath (closed form), as a double 4×4 and the exact p."""
+    with mp.workdps(_dps_for(float(np.linalg.norm(T[:3])) or 1.0)):
+        return _mp_exp_at(T)
+
+
+def _mp_exp_at(T):
+    w = [mp.mpf(float(x)) for x in T[:3]]
+    v = [mp.mpf(float(x)) for x in T[3:]]
+    th = mp.sqrt(sum(x * x for x in w))
+    W = mp.matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if th == 0:
+        A, B, C = mp.mpf(1), mp.mpf(1) / 2, mp.mpf(1) / 6
+    else:
+        A, B, C = mp.sin(th) / th, (1 - mp.cos(th)) / th**2, (th - mp.sin(th)) / th**3
+    R = mp.eye(3) + A * W + B * W * W
+    p = (mp.eye(3) + B * W + C * W * W) * mp.matrix(v)
+    H = np.eye(4)
+    H[:3, :3] = [[float(R[i, j]) for j in range(3)] for i in range(3)]
+    H[:3, 3] = [float(p[i]) for i in range(3)]
+    return H, p, th
+
+
+def _other_log(T, p, th):
+    """The second logarithm near π: ω' = ω − 2π n, v' = V(ω')⁻¹ p (50 digits)."""
+    with mp.workdps(DPS + 10):
+        return _other_log_at(T, p, th)
+
+
+def _other_log_at(T, p, th):
+    w = [mp.mpf(float(x)) for x in T[:3]]
+    n = [x / th for x in w]
+    w2 = [x - 2 * mp.pi * y for x, y in zip(w, n)]
+    t2 = 2 * mp.pi - th
+    W = mp.matrix([[0, -w2[2], w2[1]], [w2[2], 0, -w2[0]], [-w2[1], w2[0], 0]])
+    D = 1 / t2**2 - (1 + mp.cos(t2)) / (2 * t2 * mp.sin(t2))
+    v2 = (mp.eye(3) - W / 2 + D * W * W) * p
+    return np.array([float(x) for x in w2] + [float(v2[i]) for i in range(3)])
+
+
+def cases(name: str, category: str, rng):
+    """(inputs, reference outputs (list of candidate lists)) for one kernel and one category."""
+    k = getattr(ke, name)
+    shapes = [a.shape.name for a in k.inputs]
+    out = []
+    for th in angles(category, rng):
+        w = th * _axis(rng)
+        T = np.r_[w, rng.normal(size=3)]
+        if name in ("so3_log", "se3_log"):
+            H, p, tmp = _mp_exp(T)
+            if name == "so3_log":
+                refs = [[T[:3]]] + ([[_other_log(T, p, tmp)[:3]]] if th > 3 else [])
+                out.append(([H[:3, :3]], refs))
+            else:
+                refs = [[T]] + ([[_other_log(T, p, tmp)]] if th > 3 else [])
+                out.append(([H], refs))
+            continue
+        if shapes == ["Vec3"]:
+            ins = [w]
+        elif shapes == ["Vec6"]:
+            ins = [T]
+        elif shapes == ["SE3", "SE3"]:
+            ins = [_mp_exp(T)[0], _mp_exp(np.r_[th * _axis(rng), rng.normal(size=3)])[0]]
+        elif shapes == ["SE3", "Vec3"]:
+            ins = [_mp_exp(T)[0], rng.normal(size=3)]
+        else:
+            raise KeyError(shapes)
+        out.append((ins, None))
+    return out
+
+
+# --- backends -------------------------------------------------------------------------------------
+
+@functools.lru_cache(maxsize=None)
+def _lambdified(name: str):
+    low = lower(getattr(ke, name))
+    ins = [s for _, m in low.inputs for s in m if isinstance(s, sp.Symbol)]
+    temps = [t for t, _ in low.temps]
+    f_temps = [sp.lambdify(ins + temps[:i], e, modules="numpy") for i, (_, e) in enumerate(low.temps)]
+    f_out = sp.lambdify(ins + temps, [e for _, es in low.outputs for e in es], modules="numpy")
+    return low, f_temps, f_out
+
+
+def sympy_numpy_backend(name: str, *inputs):
+    """The lowered SymPy kernel (the same temporaries and outputs the emitters print) in float64."""
+    low, f_temps, f_out = _lambdified(name)
+    vals = []
+    for (arg, _), x in zip(low.inputs, inputs):
+        x = np.asarray(x, np.float64)
+        vals += list((x[:3, :] if arg.shape.name == "SE3" else x).ravel())
+    with np.errstate(all="ignore"):
+        for f in f_temps:
+            vals.append(f(*vals))
+        res = [np.float64(v) for v in f_out(*vals)]
+    outs, pos = [], 0
+    for arg, _ in low.outputs:
+        nn = arg.shape.rows * arg.shape.cols
+        m = np.array(res[pos:pos + nn]).reshape(arg.shape.rows, arg.shape.cols)
+        outs.append(m.ravel() if arg.shape.cols == 1 else m)
+        pos += nn
+    return outs[0] if len(outs) == 1 else tuple(outs)
+
+
+# --- measurement ----------------------------------------------------------------------------------
+
+def _err(out, ref, eps):
+    out = np.asarray(out, np.float64).reshape(ref.shape)
+    if not np.all(np.isfinite(out)):
+        return math.inf, math.inf
+    scale = max(1.0, float(np.max(np.abs(ref))))
+    ulp = 2.0 ** (math.floor(math.log2(scale))) * eps
+    a = float(np.max(np.abs(out - ref)))
+    return a / ulp, a
+
+
+def measure(name, backend, precision="double", seed=0):
+    """{category: (max ulp, max abs)} for one kernel on one backend."""
+    eps = 2.0**-52 if precision == "double" else 2.0**-23
+    rnd = (lambda x: np.asarray(x, np.float64)) if precision == "double" else \
+        (lambda x: np.asarray(np.asarray(x, np.float32), np.float64))
+    rng = np.random.default_rng(seed)
+    res = {}
+    for cat in CATEGORIES:
+        worst_u, worst_a = 0.0, 0.0
+        for ins, refs in cases(name, cat, rng):
+            ins = [rnd(x) for x in ins]
+            if refs is None:
+                refs = [ref_eval(name, ins)]
+            else:
+                refs = [[np.asarray(r, float).reshape(-1, 1) for r in cand] for cand in refs]
+            got = backend(name, *ins)
+            got = list(got) if isinstance(got, tuple) else [got]
+            best_u, best_a = math.inf, math.inf
+            for cand in refs:
+                u_a = [_err(g, rnd(r) if precision == "float" else r, eps) for g, r in zip(got, cand)]
+                u, a = max(x[0] for x in u_a), max(x[1] for x in u_a)
+                if u < best_u:
+                    best_u, best_a = u, a
+            worst_u, worst_a = max(worst_u, best_u), max(worst_a, best_a)
+        res[cat] = (worst_u, worst_a)
+    return res
+
+
+def run(backends: dict, precision: dict | None = None, kernels=None) -> str:
+    """The markdown table of max errors (ulp of the output scale) per kernel and backend."""
+    precision = precision or {}
+    names = kernels or [k.name for k in _kernels()]
+    lines = ["| kernel | backend | identity | θ ∈ [1e-12, 1e-4] | random | θ ∈ [π − 1e-6, π] | abs. near π |",
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
+    for name in names:
+        for bname, fn in backends.items():
+            r = measure(name, fn, precision.get(bname, "double"))
+            cells = [f"{r[c][0]:.2f}" for c in CATEGORIES]
+            lines.append(f"| `{name}` | {bname} | " + " | ".join(cells) + f" | {r['near π'][1]:.1e} |")
+    return "\n".join(lines)
+
+
+def _kernels():
+    from screwgen.codegen.registry import kernels_of
+    return kernels_of(ke)
+
+
+def op_counts() -> str:
+    """Operation counts after CSE: the main (general-angle) branch and all branches."""
+    from screwgen.codegen.lowering import count_ops
+    lines = ["| kernel | main branch | total (all branches) |", "| --- | ---: | ---: |"]
+    for k in _kernels():
+        outs = [e.replace(lambda z: isinstance(z, sp.Piecewise), lambda z: z.args[-1].expr)
+                for _, m in k.symbolic().outputs for e in m]
+        r, red = sp.cse(outs, order="none")
+        main = sum(count_ops(e) for _, e in r) + sum(count_ops(e) for e in red)
+        lines.append(f"| `{k.name}` | {main} | {lower(k).op_count} |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(run({"sympy/numpy f64": sympy_numpy_backend}))
+    print()
+    print(op_counts())

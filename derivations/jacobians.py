@@ -1,0 +1,180 @@
+r"""Jacobians of exp on SO(3) and SE(3), their inverses, and the Jacobians of compose and act.
+
+Convention (Pinocchio, manif; DESIGN): the *right* Jacobian J_r of exp satisfies, to first order in δ,
+
+    exp((w + δ)~) = exp(w̃) exp((J_r(w) δ)~),      and the left one  exp((w + δ)~) = exp((J_l(w) δ)~) exp(w̃).
+
+SO(3) (claims ``jac:so3:right-definition``, ``jac:so3:left-right``, ``jac:so3:inverse``):
+
+    J_l(w) = I + B w̃ + C w̃²  (= V),     J_r(w) = J_l(−w) = I − B w̃ + C w̃²,     J_l = R J_r,
+    J_l⁻¹  = I − ½ w̃ + D w̃²,            J_r⁻¹ = I + ½ w̃ + D w̃²,
+
+with B, C, D of :mod:`.lie_coefficients`. In every one the cancelling coefficient (C, D) multiplies w̃²,
+so its absolute error ε/θ² costs ε in the result; below θ² = 10⁻⁸ it is its series (one Piecewise).
+
+SE(3), T = (ω, v) (claims ``jac:se3:right-definition``, ``jac:se3:inverse``):
+
+    J_l(T) = [[J_l(ω), 0], [Q(ω, v), J_l(ω)]],    J_r(T) = J_l(−T),
+    J_l(T)⁻¹ = [[J_l(ω)⁻¹, 0], [−J_l(ω)⁻¹ Q J_l(ω)⁻¹, J_l(ω)⁻¹]],
+
+where Q(ω, v) = Σ_{n,m} ω̃ⁿ ṽ ω̃ᵐ/(n+m+2)! is the derivative of J_l(ω) in the direction v:
+
+    Q = B ṽ + C (ω̃ ṽ + ṽ ω̃) + (ω·v) (E1 ω̃ + E2 ω̃²),   E1 = 2 dB/dx,  E2 = 2 dC/dx,  x = θ².
+
+Here C multiplies ω̃ṽ (size θ‖v‖, not θ²) and E2 multiplies (ω·v) ω̃² (size θ³‖v‖ against E2's error
+≈ ε/θ⁴), so the cancellation of θ − sin θ would cost ≈ ε‖v‖/θ: both take their series up to θ = 2
+(11 terms, ``WIDE`` in :mod:`.lie_coefficients`), beyond which the closed forms lose < 10×.
+E1 = (A − 2B)/θ² has error ε/θ² against a term of size θ²‖v‖: series below θ² = 10⁻⁸ only.
+
+Compose and act (claims ``jac:compose``, ``jac:act``), from the definition F(H exp(δ̃)) = F(H) exp((Jδ)~):
+
+    d(H1 H2)/dH1 = Ad_{H2⁻¹},   d(H1 H2)/dH2 = I₆,   d(H p)/dH = [−R p̃, R],   d(H p)/dp = R.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import lie_coefficients as lc
+from . import se3, so3, so3_exp, twist
+from .se3_exp import split
+
+Matrix = sp.Matrix
+
+
+# --- coefficients for floating point -------------------------------------------------------------
+
+def _series_or(name: str, x: sp.Expr, main: sp.Expr) -> sp.Expr:
+    xg = lc.guarded(x)
+    return sp.Piecewise((lc.polynomial(name, xg), lc.small(name, x)), (main, True))
+
+
+def so3_coefficients(x: sp.Expr):
+    """(A, B, C) at x = θ² for floating point (A, B branch-free; C with its series near 0)."""
+    A, B = so3_exp.exp_coefficients(x)
+    C = _series_or("C", x, (1 - A) / lc.guarded(x))
+    return A, B, C
+
+
+def D_coefficient(x: sp.Expr) -> sp.Expr:
+    th = sp.sqrt(lc.guarded(x))
+    return _series_or("D", x, lc.main_D(th, lc.guarded(x)))
+
+
+def se3_coefficients(x: sp.Expr):
+    """(B, C, E1, E2) for the SE(3) Jacobian: C and E2 with the WIDE series (θ < 2)."""
+    A, B = so3_exp.exp_coefficients(x)
+    xg = lc.guarded(x)
+    C = _series_or("C_wide", x, (1 - A) / xg)
+    E1 = _series_or("E1", x, (A - 2 * B) / xg)
+    E2 = _series_or("E2", x, (B - 3 * C) / xg)
+    return B, C, E1, E2
+
+
+# --- SO(3) ---------------------------------------------------------------------------------------
+
+def so3_left(w: Matrix, B, C) -> Matrix:
+    """J_l(w) = I + B w̃ + C w̃² (= V)."""
+    return so3_exp.quadratic(w, B, C)
+
+
+def so3_right(w: Matrix, B, C) -> Matrix:
+    """J_r(w) = J_l(−w) = I − B w̃ + C w̃²."""
+    return so3_exp.quadratic(w, -B, C)
+
+
+def so3_left_inverse(w: Matrix, D) -> Matrix:
+    """J_l(w)⁻¹ = I − ½ w̃ + D w̃²."""
+    return so3_exp.quadratic(w, -sp.Rational(1, 2), D)
+
+
+def so3_right_inverse(w: Matrix, D) -> Matrix:
+    """J_r(w)⁻¹ = I + ½ w̃ + D w̃²."""
+    return so3_exp.quadratic(w, sp.Rational(1, 2), D)
+
+
+def so3_left_jacobian(w: Matrix) -> Matrix:
+    _, B, C = so3_coefficients(w.dot(w))
+    return so3_left(w, B, C)
+
+
+def so3_right_jacobian(w: Matrix) -> Matrix:
+    _, B, C = so3_coefficients(w.dot(w))
+    return so3_right(w, B, C)
+
+
+def so3_left_jacobian_inverse(w: Matrix) -> Matrix:
+    return so3_left_inverse(w, D_coefficient(w.dot(w)))
+
+
+def so3_right_jacobian_inverse(w: Matrix) -> Matrix:
+    return so3_right_inverse(w, D_coefficient(w.dot(w)))
+
+
+# --- SE(3) ---------------------------------------------------------------------------------------
+
+def Q_block(w: Matrix, v: Matrix, B, C, E1, E2) -> Matrix:
+    """Q(ω, v) = B ṽ + C (ω̃ṽ + ṽω̃) + (ω·v)(E1 ω̃ + E2 ω̃²), the lower-left block of J_l(T)."""
+    W, Vh = so3.hat(w), so3.hat(v)
+    wv = w.dot(v)
+    return B * Vh + C * (W * Vh + Vh * W) + wv * (E1 * W + E2 * (w * w.T - w.dot(w) * sp.eye(3)))
+
+
+def block_lower(J: Matrix, Q: Matrix) -> Matrix:
+    """[[J, 0], [Q, J]] (6×6, (ω, v) order)."""
+    M = sp.zeros(6, 6)
+    M[:3, :3] = J
+    M[3:, 3:] = J
+    M[3:, :3] = Q
+    return M
+
+
+def se3_left(T: Matrix, B, C, E1, E2) -> Matrix:
+    """J_l(T) = [[J_l(ω), 0], [Q(ω, v), J_l(ω)]]."""
+    w, v = split(T)
+    return block_lower(so3_left(w, B, C), Q_block(w, v, B, C, E1, E2))
+
+
+def se3_left_inverse(T: Matrix, B, C, E1, E2, D) -> Matrix:
+    """J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹ Q J⁻¹, J⁻¹]] with J = J_l(ω) (block inverse of a lower
+    block-triangular matrix), J⁻¹ = I − ½ ω̃ + D ω̃²."""
+    w, v = split(T)
+    Ji = so3_left_inverse(w, D)
+    Q = Q_block(w, v, B, C, E1, E2)
+    return block_lower(Ji, -(Ji * Q) * Ji)
+
+
+def se3_left_jacobian(T: Matrix) -> Matrix:
+    w, _ = split(T)
+    return se3_left(T, *se3_coefficients(w.dot(w)))
+
+
+def se3_right_jacobian(T: Matrix) -> Matrix:
+    """J_r(T) = J_l(−T)."""
+    w, _ = split(T)
+    return se3_left(-T, *se3_coefficients(w.dot(w)))
+
+
+def se3_left_jacobian_inverse(T: Matrix) -> Matrix:
+    w, _ = split(T)
+    x = w.dot(w)
+    return se3_left_inverse(T, *se3_coefficients(x), D_coefficient(x))
+
+
+def se3_right_jacobian_inverse(T: Matrix) -> Matrix:
+    """J_r(T)⁻¹ = J_l(−T)⁻¹."""
+    w, _ = split(T)
+    x = w.dot(w)
+    return se3_left_inverse(-T, *se3_coefficients(x), D_coefficient(x))
+
+
+# --- compose and act -----------------------------------------------------------------------------
+
+def compose_jacobians(H1: Matrix, H2: Matrix):
+    """Right Jacobians of H1 H2: H1 exp(δ̃) H2 = H1 H2 exp((Ad_{H2⁻¹} δ)~), H1 H2 exp(δ̃)."""
+    return twist.adjoint(se3.inverse(H2)), sp.eye(6)
+
+
+def act_jacobians(H: Matrix, p: Matrix):
+    """Of f(H, p) = R p + o: f(H exp(δ̃), p) = f + R(ω × p + v) = f + [−R p̃, R] δ; ∂f/∂p = R."""
+    R = se3.rotation(H)
+    return sp.Matrix.hstack(-R * so3.hat(p), R), R

@@ -1,0 +1,92 @@
+r"""Exponential and logarithm of SE(3), and the small adjoint ad_T. Twist order T = (ω, v) (Prop. 5).
+
+exp. T̃ = [[ω̃, v], [0, 0]] (eq. 4.6) has T̃ᵏ = [[ω̃ᵏ, ω̃ᵏ⁻¹ v], [0, 0]], so the series of the matrix
+exponential gives
+
+    exp(T̃) = [[exp(ω̃), V v], [0, 1]],   V = Σ ω̃ᵏ/(k+1)! = I + B ω̃ + C ω̃²,
+    B = (1 − cos θ)/θ²,  C = (θ − sin θ)/θ³      (Cayley–Hamilton again; claim ``exp:se3:closed-form``
+                                                  proves it solves d/ds exp(sT̃) = T̃ exp(sT̃))
+
+V is also the left Jacobian of SO(3). It is evaluated as V v = v + ω × (B v + C ω × v) (27 products
+fewer than forming V). B comes from the half-angle sinc (no cancellation; :func:`.so3_exp.exp_coefficients`)
+and C = (1 − A)/θ² from A = sin θ/θ: the subtraction cancels, its absolute error ≈ ε/θ² multiplies
+ω × (ω × v), of size θ²‖v‖, so the term is off by ≈ ε‖v‖; below θ² = 10⁻⁸ C is its 2-term series
+(one Piecewise, :mod:`.lie_coefficients`). Branch: needed for C's 0/0 only.
+
+log. ω = log(R) (:func:`.so3_exp.log_parts`, accurate up to and at θ = π), then v = V⁻¹ p with
+
+    V⁻¹ = I − ½ ω̃ + D ω̃²,   D = 1/θ² − (1 + cos θ)/(2θ sin θ) = (1 − (θ/2) cot(θ/2))/θ²
+
+(claim ``jac:so3:inverse``: V V⁻¹ = I). D is evaluated from tan(θ/2): both 1 + cos θ and sin θ vanish
+at θ = π, where D = 1/π² is finite, and θ itself is accurate there (atan2); near 0 D cancels like C
+and takes its series below θ² = 10⁻⁸. v = p + ω × (D ω × p − ½ p).
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import lie_coefficients as lc
+from . import se3, so3, so3_exp
+
+Matrix = sp.Matrix
+
+
+def split(T: Matrix):
+    """(ω, v) of a twist T = (ω, v)."""
+    return T[:3, 0], T[3:, 0]
+
+
+def V_times(w: Matrix, v: Matrix, B, C) -> Matrix:
+    """V(ω) v = (I + B ω̃ + C ω̃²) v = v + ω × (B v + C ω × v)."""
+    return v + w.cross(B * v + C * w.cross(v))
+
+
+def exp_closed(T: Matrix, A, B, C) -> Matrix:
+    """exp(T̃) = [[I + A ω̃ + B ω̃², V v], [0, 1]] for given coefficients (the structure the kernel and
+    the proofs share)."""
+    w, v = split(T)
+    return se3.from_rp(so3_exp.rodrigues(w, A, B), V_times(w, v, B, C))
+
+
+def C_coefficient(x: sp.Expr, A_main: sp.Expr) -> sp.Expr:
+    """C = (θ − sin θ)/θ³ for floating point: (1 − A)/θ², its series below θ² = 10⁻⁸."""
+    xg = lc.guarded(x)
+    return sp.Piecewise((lc.polynomial("C", xg), lc.small("C", x)), ((1 - A_main) / xg, True))
+
+
+def exp(T: Matrix) -> Matrix:
+    """exp(T̃) ∈ SE(3) for any finite T."""
+    w, _ = split(T)
+    x = w.dot(w)
+    A, B = so3_exp.exp_coefficients(x)
+    C = C_coefficient(x, A)
+    return exp_closed(T, A, B, C)
+
+
+def V_inverse_times(w: Matrix, p: Matrix, D) -> Matrix:
+    """V(ω)⁻¹ p = (I − ½ ω̃ + D ω̃²) p = p + ω × (D ω × p − ½ p)."""
+    return p + w.cross(D * w.cross(p) - p / 2)
+
+
+def D_coefficient(th: sp.Expr, x: sp.Expr) -> sp.Expr:
+    """D = (1 − (θ/2)/tan(θ/2))/θ² for floating point, its series below θ² = 10⁻⁸."""
+    xg = lc.guarded(x)
+    return sp.Piecewise((lc.polynomial("D", xg), lc.small("D", x)), (lc.main_D(th, xg), True))
+
+
+def log(H: Matrix) -> Matrix:
+    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π (accurate up to and at θ = π)."""
+    R, p = se3.rotation(H), se3.translation(H)
+    w, th = so3_exp.log_parts(R)
+    D = D_coefficient(th, th**2)
+    return sp.Matrix.vstack(w, V_inverse_times(w, p, D))
+
+
+def ad(T: Matrix) -> Matrix:
+    """ad_T = [[ω̃, 0], [ṽ, ω̃]]: ad_T X = [T, X], the derivative of Ad_{exp(sT̃)} at s = 0."""
+    w, v = split(T)
+    M = sp.zeros(6, 6)
+    M[:3, :3] = so3.hat(w)
+    M[3:, 3:] = so3.hat(w)
+    M[3:, :3] = so3.hat(v)
+    return M

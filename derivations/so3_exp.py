@@ -1,0 +1,143 @@
+r"""Exponential and logarithm of SO(3): Rodrigues' formula and its inverse on ‖ω‖ ≤ π.
+
+exp. The series exp(ω̃) = Σ ω̃ᵏ/k! folds, with ω̃³ = −θ² ω̃ (Cayley–Hamilton, θ = ‖ω‖), onto
+
+    exp(ω̃) = I + A ω̃ + B ω̃²,   A = Σ (−θ²)ᵏ/(2k+1)! = sin θ/θ,   B = Σ (−θ²)ᵏ/(2k+2)! = (1 − cos θ)/θ²
+
+(Rodrigues; claims ``exp:so3:cayley-hamilton``, ``exp:so3:rodrigues``: the closed form solves
+dR/ds = ω̃ R, R(0) = I, whose unique solution is exp(s ω̃)). With ω̃² = ω ωᵀ − θ² I it is
+R = (1 − Bθ²) I + A ω̃ + B ω ωᵀ, which is how it is evaluated (products B ωᵢ ωⱼ shared).
+
+log. For R = exp(θ n̂), 0 ≤ θ ≤ π, ‖n‖ = 1 (claim ``log:so3:inverse``):
+
+    s = vee(R − Rᵀ) = 2 sin θ n,   c = tr R − 1 = 2 cos θ,   θ = atan2(‖s‖, c),
+
+and three regimes, chosen per kernel by exact comparisons:
+
+* c ≥ 0 (θ ≤ π/2): ω = F s with F = θ/‖s‖ = θ/(2 sin θ), branch-free (guarded ‖s‖, see
+  :func:`log_parts`; its series is derived in :mod:`.lie_coefficients` but not needed). The error is
+  ≈ ε θ/sin θ ≤ ε π/2.
+* c < 0 (θ > π/2, up to and at π): the skew part vanishes as θ → π and loses the axis, so the axis
+  comes from the symmetric part, R + Rᵀ − c I = 2(1 − cos θ) n nᵀ: its column u with the largest
+  diagonal (the largest R_kk, where n_k² ≥ 1/3) is 2(1 − cos θ) n_k n, so n = ± u/‖u‖ with the sign of
+  u·s (= 4(1 − cos θ) sin θ n_k). At θ = π exactly s = 0 and either sign is a logarithm.
+  1 − cos θ ≥ 1 here, so nothing is ill-conditioned: the error is a few ε.
+
+θ = atan2(‖s‖, c) rather than acos((tr R − 1)/2): acos loses half the digits near θ = π (and near 0),
+atan2 of the two well-determined quantities does not. Branches, not a branch-free formula: the
+skew-part formula is singular at π and the symmetric-part formula at 0, so no single formula covers
+[0, π]; the branches are exact comparisons (c < 0, R_kk ≥ R_jj, s_k < 0) and every branch is finite
+for every finite input (divisors and square roots guarded, :func:`.lie_coefficients.guarded`).
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import lie_coefficients as lc
+from .so3 import hat
+
+Matrix = sp.Matrix
+
+
+def quadratic(w: Matrix, b, c, x=None) -> Matrix:
+    """I + b w̃ + c w̃², expanded with w̃² = w wᵀ − x I (x = w·w) so that the products c wᵢ wⱼ are
+    shared between the entries (i, j) and (j, i). The common shape of exp, V and every Jacobian."""
+    if x is None:
+        x = w.dot(w)
+    W = hat(w)
+    d = 1 - c * x
+    return sp.Matrix(3, 3, lambda i, j: (d if i == j else 0) + b * W[i, j] + c * w[i] * w[j])
+
+
+def rodrigues(w: Matrix, A, B, x=None) -> Matrix:
+    """exp(w̃) = I + A w̃ + B w̃² for given coefficients A = sin θ/θ, B = (1 − cos θ)/θ²
+    (eq. 4.6's rotation block integrated: Rodrigues via Cayley–Hamilton)."""
+    return quadratic(w, A, B, x)
+
+
+def exp_coefficients(x: sp.Expr):
+    """(A, B) for floating point, branch-free, from the half-angle sinc S = sin(θ/2)/(θ/2):
+    A = S cos(θ/2), B = S²/2 — exact identities (sin θ = 2 sin(θ/2) cos(θ/2), 1 − cos θ = 2 sin²(θ/2)).
+
+    Why no branch: none of S, A, B cancels, and θ = √max(x, GUARD) is the true angle for every
+    x ≥ GUARD = 10⁻³⁶, where sin(θ/2)/(θ/2) is correctly computed by any libm (sin h = h to rounding
+    for tiny h); below, S = 1, cos = 1 and A = 1, B = ½ are exact to rounding. CasADi's derivative is
+    finite (Max selects the constant below GUARD) and its rounding error ≈ ε/θ² multiplies terms of
+    size θ², so exp and its gradient are accurate to a few ulp everywhere, with no series needed
+    (the series of A, B, S are still derived and checked: claim ``series:limits``)."""
+    th = sp.sqrt(lc.guarded(x))
+    h = th / 2
+    S = lc.main_S(th)
+    A = S * sp.cos(h)
+    B = S**2 / 2
+    return A, B
+
+
+def exp(w: Matrix) -> Matrix:
+    """exp(w̃) ∈ SO(3) for any finite w (Rodrigues, branch-free: :func:`exp_coefficients`)."""
+    x = w.dot(w)
+    A, B = exp_coefficients(x)
+    return rodrigues(w, A, B, x)
+
+
+def skew_part(R: Matrix) -> Matrix:
+    """s = vee(R − Rᵀ) = 2 sin θ n for R = exp(θ n̂)."""
+    return sp.Matrix([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+
+
+def cos_part(R: Matrix) -> sp.Expr:
+    """c = tr R − 1 = 2 cos θ."""
+    return R[0, 0] + R[1, 1] + R[2, 2] - 1
+
+
+def symmetric_part(R: Matrix) -> Matrix:
+    """M = R + Rᵀ − c I = 2(1 − cos θ) n nᵀ (diagonal 2R_kk − c)."""
+    c = cos_part(R)
+    return sp.Matrix(3, 3, lambda i, j: (2 * R[i, i] - c) if i == j else R[i, j] + R[j, i])
+
+
+def sign_of(e) -> sp.Expr:
+    """−1 if e < 0 else 1 (never 0: at e = 0 either sign must still give a unit axis)."""
+    return sp.Piecewise((-1, e < 0), (1, True))
+
+
+def log_near_pi(th, c, u: Matrix, d, sign, guard=lambda e: e) -> Matrix:
+    """θ sign(s_k) u/‖u‖ with u = M[:, k], d = M_kk: ‖u‖² = 4(1 − cos θ)² n_k² = (2 − c) M_kk (one
+    product instead of three squares), and sign(n_k) = sign(s_k) for 0 < θ < π (at θ = π, s = 0 and
+    either sign is a logarithm)."""
+    return (sign * th / sp.sqrt(guard((2 - c) * d))) * u
+
+
+def log_parts(R: Matrix):
+    """(ω, θ) with exp(ω̃) = R, ‖ω‖ = θ ∈ [0, π] (module docstring); θ is returned for the SE(3) log.
+
+    F = θ/‖s‖ is evaluated branch-free: with σ = √max(‖s‖², GUARD), atan2(σ, c)/σ is the correctly
+    computed θ/(2 sin θ) wherever ‖s‖² ≥ GUARD, and 1/c = ½ below (exact to rounding there), with no
+    cancellation; so its series (claim ``series:limits``) is not needed in the kernel. For c < 0 the
+    column k of M with the largest diagonal (largest R_kk, where n_k² ≥ 1/3) is used: u, M_kk and the
+    sign of s_k are selected by one 3-way choice each, so the formula is evaluated once."""
+    s, c, M = skew_part(R), cos_part(R), symmetric_part(R)
+    sig = sp.sqrt(lc.guarded(s.dot(s)))                                         # 2 sin θ
+    th = sp.atan2(sig, c)
+    F = th / sig
+    k0 = sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2])
+    k1 = R[1, 1] >= R[2, 2]
+
+    def pick(e0, e1, e2):
+        return sp.Piecewise((e0, k0), (e1, k1), (e2, True))
+
+    u = sp.Matrix([pick(M[i, 0], M[i, 1], M[i, 2]) for i in range(3)])
+    d = pick(M[0, 0], M[1, 1], M[2, 2])
+    # sign(s_k) for the chosen k, with conditions on the inputs only (a comparison of a Piecewise
+    # would become an ITE that the printers need not support)
+    sign = sp.Piecewise((-1, sp.And(k0, s[0] < 0)), (1, k0), (-1, sp.And(k1, s[1] < 0)), (1, k1),
+                        (-1, s[2] < 0), (1, True))
+    wpi = log_near_pi(th, c, u, d, sign, lc.guarded)
+    near_pi = c < 0
+    w = sp.Matrix([sp.Piecewise((wpi[i], near_pi), (F * s[i], True)) for i in range(3)])
+    return w, th
+
+
+def log(R: Matrix) -> Matrix:
+    """ω = log(R)∨ with ‖ω‖ ≤ π, accurate up to and at π (module docstring)."""
+    return log_parts(R)[0]
