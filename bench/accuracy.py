@@ -28,20 +28,18 @@ from __future__ import annotations
 
 import functools
 import math
-import sys
+import tempfile
 from pathlib import Path
 
 import mpmath as mp
 import numpy as np
 import sympy as sp
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from screwgen.codegen import kernels_explog as ke  # noqa: E402
-from screwgen.codegen.lowering import lower  # noqa: E402
-from screwgen.derivations import jacobians as jac  # noqa: E402
-from screwgen.derivations import lie_coefficients as lc  # noqa: E402
-from screwgen.derivations import se3, se3_exp, so3_exp, twist  # noqa: E402
+from screwgen.codegen import kernels_explog as ke
+from screwgen.codegen.lowering import lower
+from screwgen.derivations import jacobians as jac
+from screwgen.derivations import lie_coefficients as lc
+from screwgen.derivations import se3, se3_exp, so3_exp, twist
 
 DPS = 50
 SMALL = [1e-12, 1e-10, 1e-8, 1e-6, 1e-4]
@@ -320,7 +318,47 @@ def op_counts() -> str:
     return "\n".join(lines)
 
 
+def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
+    """The shipped kernels: C double and float (generated/c compiled here), screwgen.numpy and
+    screwgen.casadi, as ``name -> callable(kernel_name, *inputs)``, and their precisions."""
+    import casadi as ca
+
+    import screwgen.casadi as sgc
+    import screwgen.numpy as sgn
+    from screwgen.codegen.cbridge import CLibrary
+
+    root = Path(__file__).resolve().parents[1]
+    ks = {k.name: k for k in _kernels()}
+    lib = CLibrary.build(root / "generated" / "c" / "screwgen.c", list(ks.values()), workdir)
+
+    def casadi(name, *ins):
+        f = getattr(sgc, name)
+        outs = f(*[ca.DM(np.asarray(x).reshape(a.shape.rows, a.shape.cols)) for x, a in zip(ins, ks[name].inputs)])
+        outs = outs if isinstance(outs, tuple) else (outs,)
+        res = [np.asarray(o.full()).reshape(a.shape.numpy_shape) for o, a in zip(outs, ks[name].outputs)]
+        return res[0] if len(res) == 1 else tuple(res)
+
+    backends = {
+        "C double": lambda name, *ins: lib.call(ks[name], *ins),
+        "C float": lambda name, *ins: lib.call(ks[name], *ins, single=True),
+        "NumPy": lambda name, *ins: getattr(sgn, name)(*ins),
+        "CasADi": casadi,
+    }
+    return backends, {"C float": "float"}
+
+
+def main() -> str:
+    """The accuracy section of BENCHMARKS.md: every exp/log/Jacobian kernel in every backend."""
+    with tempfile.TemporaryDirectory() as d:
+        backends, precision = generated_backends(d)
+        table = run(backends, precision)
+    return ("Max error in ulp of the output's scale against a ≥ 50-digit mpmath evaluation of the "
+            "closed forms (module docstring of `bench/accuracy.py`); C float in float ulps against "
+            "the float-rounded truth at float-rounded inputs. Goals: ≤ 4 ulp in double away from π, "
+            "≤ 1e-10 absolute within 1e-6 of π, ≤ 8 float ulps.\n\n" + table
+            + "\n\nOperation counts: the general-angle branch alone and all branches together "
+            "(what the C comments quote):\n\n" + op_counts())
+
+
 if __name__ == "__main__":
-    print(run({"sympy/numpy f64": sympy_numpy_backend}))
-    print()
-    print(op_counts())
+    print(main())

@@ -17,16 +17,15 @@ for ``*_dot`` arguments, skew matrices where a kernel reads an element of so(3) 
 """
 from __future__ import annotations
 
-import ctypes
 import functools
 import math
-import subprocess
 from pathlib import Path
 
 import mpmath
 import numpy as np
 import sympy as sp
 
+from screwgen.codegen import cbridge
 from screwgen.codegen.generate import chapter_kernels
 from screwgen.codegen.registry import Argument, Kernel
 
@@ -272,79 +271,12 @@ def stack(sample_list: list[tuple[np.ndarray, ...]]) -> tuple[np.ndarray, ...]:
 
 
 # --------------------------------------------------------------------------------------------
-# batching helper shared by the per-sample callers
+# C (screwgen.codegen.cbridge), and the batching the per-sample callers share
 # --------------------------------------------------------------------------------------------
 
-def _batched(k: Kernel, inputs, one):
-    """Apply ``one(list_of_single_inputs) -> tuple of outputs`` over broadcast batch axes."""
-    if len(inputs) != len(k.inputs):
-        raise TypeError(f"{k.name} takes {len(k.inputs)} inputs, got {len(inputs)}")
-    arrs = [np.asarray(x, dtype=np.float64) for x in inputs]
-    batches = []
-    for a, x in zip(k.inputs, arrs):
-        tr = a.shape.numpy_shape
-        if x.shape[x.ndim - len(tr):] != tr or x.ndim < len(tr):
-            raise ValueError(f"{k.name}: {a.name} must have trailing shape {tr}, got {x.shape}")
-        batches.append(x.shape[:x.ndim - len(tr)])
-    batch = np.broadcast_shapes(*batches)
-    arrs = [np.broadcast_to(x, batch + a.shape.numpy_shape) for a, x in zip(k.inputs, arrs)]
-    outs = [np.empty(batch + a.shape.numpy_shape) for a in k.outputs]
-    for idx in np.ndindex(*batch):
-        res = one([x[idx] for x in arrs])
-        for o, r in zip(outs, res):
-            o[idx] = r
-    outs = [o[()] if o.ndim == 0 else o for o in outs]
-    return outs[0] if len(outs) == 1 else tuple(outs)
-
-
-# --------------------------------------------------------------------------------------------
-# C
-# --------------------------------------------------------------------------------------------
-
-def compile_shared(source: Path, out: Path, cc: str = "cc") -> Path:
-    cmd = [cc, "-O2", "-shared", "-fPIC", "-std=c99", "-I", str(source.parent), "-o", str(out),
-           str(source), "-lm"]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        raise AssertionError(f"compiling {source} failed:\n{' '.join(cmd)}\n{r.stderr}")
-    return out
-
-
-class CLibrary:
-    """ctypes bindings built from kernel declarations: ``void prefix_k(in..., out...)``."""
-
-    def __init__(self, path: Path, kernels: list[Kernel], prefix: str = "sg"):
-        self.lib = ctypes.CDLL(str(path))
-        self.prefix = prefix
-        self.kernels = {k.name: k for k in kernels}
-
-    @functools.lru_cache(maxsize=None)
-    def function(self, name: str, single: bool = False):
-        k = self.kernels[name]
-        ct = ctypes.c_float if single else ctypes.c_double
-        f = getattr(self.lib, f"{self.prefix}_{name}" + ("_f" if single else ""))
-        f.argtypes = [ctypes.POINTER(ct)] * (len(k.inputs) + len(k.outputs))
-        f.restype = None
-        return f
-
-    def call_raw(self, k: Kernel, buffers, single: bool = False):
-        """Call with explicit flat, C-contiguous buffers (inputs then outputs); aliasing allowed."""
-        f = self.function(k.name, single)
-        ct = ctypes.c_float if single else ctypes.c_double
-        f(*[b.ctypes.data_as(ctypes.POINTER(ct)) for b in buffers])
-
-    def call(self, k: Kernel, *inputs, single: bool = False):
-        dt = np.float32 if single else np.float64
-
-        def one(xs):
-            ins = [np.ascontiguousarray(x, dtype=dt).reshape(-1) for x in xs]
-            for a, b in zip(k.inputs, ins):
-                assert b.size == a.shape.size
-            outs = [np.full(a.shape.size, np.nan, dtype=dt) for a in k.outputs]
-            self.call_raw(k, ins + outs, single)
-            return [o.astype(np.float64).reshape(a.shape.numpy_shape) for a, o in zip(k.outputs, outs)]
-
-        return _batched(k, inputs, one)
+compile_shared = cbridge.compile_shared
+CLibrary = cbridge.CLibrary
+_batched = cbridge.batched
 
 
 # --------------------------------------------------------------------------------------------
