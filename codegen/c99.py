@@ -51,6 +51,13 @@ class ScrewgenC99Printer(C99CodePrinter):
     _print_GoldenRatio = _print_NumberSymbol
     _print_EulerGamma = _print_NumberSymbol
 
+    def _print_Rational(self, expr):
+        # 1/3 prints as (1.0/3.0), folded by the compiler; a threshold such as 10^-36 reads
+        # better as the decimal literal nearest to it
+        if max(abs(expr.p), expr.q) >= 10**8:
+            return self._literal(expr)
+        return super()._print_Rational(expr)
+
     def _print_Infinity(self, expr):
         return "HUGE_VALF" if self.single else "HUGE_VAL"
 
