@@ -1,6 +1,6 @@
 """Accuracy of the exp/log/Jacobian kernels against a 50-digit mpmath reference.
 
-    python bench/accuracy.py                 # the SymPy kernels lambdified to NumPy float64
+    python -m bench.accuracy        # the shipped kernels: C double and float, NumPy, CasADi
 
 The reference is the *closed form* of each kernel (sin θ/θ, (1 − cos θ)/θ², ... — never the series)
 evaluated with mpmath at ≥ 50 significant digits (more for tiny θ, where the closed forms cancel),
@@ -15,11 +15,8 @@ column also gives the absolute error. Samples: identity, θ ∈ {1e-12, 1e-10, 1
 
 Backends: :func:`run` takes a dict ``name -> callable(kernel_name, *inputs)`` returning the kernel's
 outputs (NumPy arrays shaped like the NumPy backend's: (n,) vectors, (r, c) matrices, a tuple for
-several outputs), so the lead can add the C double/float kernels and CasADi:
-
-    from bench.accuracy import run, sympy_numpy_backend
-    print(run({"numpy": sympy_numpy_backend, "c": call_c, "c_float": call_c_float},
-              precision={"c_float": "float"}))
+several outputs), :func:`generated_backends` gives the shipped ones (C double and float through
+:mod:`screwgen.codegen.cbridge`, ``screwgen.numpy``, ``screwgen.casadi``).
 
 A ``float`` backend gets float-rounded inputs and is compared with the float-rounded truth at those
 inputs, in float ulps (goal ≤ 8); doubles: goal ≤ 4 ulp away from π, ≤ 1e-10 absolute within 1e-6 of π.
@@ -39,7 +36,7 @@ from screwgen.codegen import kernels_explog as ke
 from screwgen.codegen.lowering import lower
 from screwgen.derivations import jacobians as jac
 from screwgen.derivations import lie_coefficients as lc
-from screwgen.derivations import se3, se3_exp, so3_exp, twist
+from screwgen.derivations import se3_exp, so3_exp
 
 DPS = 50
 SMALL = [1e-12, 1e-10, 1e-8, 1e-6, 1e-4]
@@ -215,36 +212,6 @@ def cases(name: str, category: str, rng):
 
 
 # --- backends -------------------------------------------------------------------------------------
-
-@functools.lru_cache(maxsize=None)
-def _lambdified(name: str):
-    low = lower(getattr(ke, name))
-    ins = [s for _, m in low.inputs for s in m if isinstance(s, sp.Symbol)]
-    temps = [t for t, _ in low.temps]
-    f_temps = [sp.lambdify(ins + temps[:i], e, modules="numpy") for i, (_, e) in enumerate(low.temps)]
-    f_out = sp.lambdify(ins + temps, [e for _, es in low.outputs for e in es], modules="numpy")
-    return low, f_temps, f_out
-
-
-def sympy_numpy_backend(name: str, *inputs):
-    """The lowered SymPy kernel (the same temporaries and outputs the emitters print) in float64."""
-    low, f_temps, f_out = _lambdified(name)
-    vals = []
-    for (arg, _), x in zip(low.inputs, inputs):
-        x = np.asarray(x, np.float64)
-        vals += list((x[:3, :] if arg.shape.name == "SE3" else x).ravel())
-    with np.errstate(all="ignore"):
-        for f in f_temps:
-            vals.append(f(*vals))
-        res = [np.float64(v) for v in f_out(*vals)]
-    outs, pos = [], 0
-    for arg, _ in low.outputs:
-        nn = arg.shape.rows * arg.shape.cols
-        m = np.array(res[pos:pos + nn]).reshape(arg.shape.rows, arg.shape.cols)
-        outs.append(m.ravel() if arg.shape.cols == 1 else m)
-        pos += nn
-    return outs[0] if len(outs) == 1 else tuple(outs)
-
 
 # --- measurement ----------------------------------------------------------------------------------
 

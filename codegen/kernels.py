@@ -6,7 +6,6 @@ the kernels that depend on it.
 """
 from __future__ import annotations
 
-import sympy as sp
 
 from screwgen.derivations import screw, se3, so3, twist, wrench
 

@@ -20,7 +20,6 @@ def _axis(u: Matrix, m: Matrix):
     lam = u.dot(m) / uu
     d = u / sp.sqrt(uu)
     d_deg = m / sp.sqrt(mm)
-    zero3 = sp.zeros(3, 1)
     none = sp.And(sp.Eq(uu, 0), sp.Eq(mm, 0))
     pure = sp.Eq(uu, 0)
 
