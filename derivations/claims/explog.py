@@ -1,0 +1,444 @@
+r"""Claims of the exponential, logarithm and Jacobians of SO(3) and SE(3) (issue 4).
+
+Parameterisation: a rotation vector ω = θ n with a unit axis n (reduced modulo n·n − 1), θ a free
+positive symbol, and c = cos θ, s = sin θ as symbols reduced modulo c² + s² − 1. θ, cos θ and sin θ
+are algebraically independent apart from c² + s² = 1, so an identity between functions of θ built
+from them holds iff it holds in Q(θ)[c, s, n]/(c² + s² − 1, n·n − 1): the Gröbner remainder decides it.
+Half-angle identities use (sin θ/2, cos θ/2) symbols the same way. Derivatives are taken by the chain
+rule through x = θ² with the coefficient derivatives of the closed forms (``sympy.diff``), so no
+square root is ever differentiated.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import jacobians as jac
+from .. import lie_coefficients as lc
+from .. import parameterisations as pz
+from .. import screw, se3, so3, so3_exp, twist
+from .. import se3_exp
+from . import checker as ck, claim
+
+Matrix = sp.Matrix
+
+th = sp.Symbol("theta", positive=True)
+c, s = sp.symbols("c s", real=True)
+ch, sh = sp.symbols("c_h s_h", real=True)  # cos(θ/2), sin(θ/2)
+n = pz.vector("n")
+GENS = (c, s, *n)
+CONSTRAINTS = (c**2 + s**2 - 1, n.dot(n) - 1)
+
+# closed forms of the coefficients in θ, c, s (lie_coefficients' table, trigonometric functions replaced)
+_TRIG = {sp.sin(th): s, sp.cos(th): c}
+
+
+def _cs(e):
+    return sp.sympify(e).subs(_TRIG)
+
+
+A_ = _cs(lc.COEFFICIENTS["A"].closed)
+B_ = _cs(lc.COEFFICIENTS["B"].closed)
+C_ = _cs(lc.COEFFICIENTS["C"].closed)
+D_ = _cs(lc.COEFFICIENTS["D"].closed)
+# 2 d/dx = d/dθ / θ, taken on the closed forms, then sin, cos replaced
+dA_ = _cs(sp.diff(lc.COEFFICIENTS["A"].closed, th) / (2 * th))
+dB_ = _cs(sp.diff(lc.COEFFICIENTS["B"].closed, th) / (2 * th))
+dC_ = _cs(sp.diff(lc.COEFFICIENTS["C"].closed, th) / (2 * th))
+E1_ = _cs(lc.COEFFICIENTS["E1"].closed)
+E2_ = _cs(lc.COEFFICIENTS["E2"].closed)
+
+
+def _zero(x, what, extra=(), gens=()):
+    ck.require_zero_modulo(x, list(CONSTRAINTS) + list(extra), list(GENS) + list(gens), what)
+
+
+def _directional(expr: Matrix, w: Matrix, delta: Matrix, coeffs) -> Matrix:
+    """d/dε expr(w + ε δ) at ε = 0, where ``coeffs`` maps a coefficient symbol to its derivative
+    symbol with respect to x = w·w (chain rule: d coeff = coeff' · 2 w·δ)."""
+    out = sp.zeros(*expr.shape)
+    wd = w.dot(delta)
+    for wi, di in zip(w, delta):
+        out += expr.diff(wi) * di
+    for k, dk in coeffs.items():
+        out += expr.diff(k) * dk * 2 * wd
+    return out
+
+
+# --- exp of SO(3) ---------------------------------------------------------------------------------
+
+@claim("exp:so3:cayley-hamilton", r"$\tilde\omega^3 = -\theta^2\tilde\omega$, $\theta^2 = \omega\cdot\omega$, "
+       r"so $\tilde\omega^{2k+1} = (-\theta^2)^k\tilde\omega$, $\tilde\omega^{2k+2} = (-\theta^2)^k\tilde\omega^2$",
+       method="generic ω: the polynomial entries of ω̃³ + (ω·ω) ω̃ expand to 0 (the powers follow by induction)")
+def so3_cayley_hamilton():
+    w = pz.vector("w")
+    W = so3.hat(w)
+    ck.require_zero(W**3 + w.dot(w) * W, "ω̃³ + θ²ω̃")
+
+
+@claim("exp:so3:rodrigues",
+       r"$\exp(\tilde\omega) = \sum_k \tilde\omega^k/k! = I + \frac{\sin\theta}{\theta}\tilde\omega "
+       r"+ \frac{1-\cos\theta}{\theta^2}\tilde\omega^2$",
+       method="R(φ) = rodrigues(φ n, sin φ/φ, (1 − cos φ)/φ²) solves dR/dφ = ñ R, R(0) = I (the defining "
+              "ODE of exp(φ ñ), whose solution is unique), modulo n·n − 1 and S² + C² − 1; and the "
+              "expanded form (1 − Bθ²) I + A ω̃ + B ω ωᵀ equals I + A ω̃ + B ω̃² for symbolic A, B",
+       budget=2.0)
+def so3_rodrigues():
+    phi = sp.Symbol("phi", positive=True)
+    S, Cc = sp.symbols("S C", real=True)
+    R = so3_exp.rodrigues(phi * n, sp.sin(phi) / phi, (1 - sp.cos(phi)) / phi**2)
+    dR = R.diff(phi)
+    trig = {sp.sin(phi): S, sp.cos(phi): Cc}
+    ck.require_zero_modulo((dR - so3.hat(n) * R).subs(trig), [n.dot(n) - 1, S**2 + Cc**2 - 1],
+                           [S, Cc, *n], "dR/dφ − ñR")
+    a, b = sp.symbols("a b", real=True)
+    w = pz.vector("w")
+    ck.require_equal(so3_exp.rodrigues(w, a, b), sp.eye(3) + a * so3.hat(w) + b * so3.hat(w)**2,
+                     "expanded Rodrigues")
+    ck.require_equal(so3_exp.rodrigues(sp.zeros(3, 1), a, b), sp.eye(3), "R(0) = I")
+
+
+# --- series and floating-point forms of the coefficients -------------------------------------------
+
+def _known_series(name: str, k: int) -> sp.Rational:
+    """The k-th coefficient (in x = θ²) from the matrix-exponential series folded by Cayley–Hamilton
+    (A, B, C, S, E1, E2), from cot's Bernoulli series (D) or asin's binomial series (F)."""
+    f = sp.factorial
+    if name == "A":
+        return sp.Integer(-1)**k / f(2 * k + 1)
+    if name == "B":
+        return sp.Integer(-1)**k / f(2 * k + 2)
+    if name in ("C", "C_wide"):
+        return sp.Integer(-1)**k / f(2 * k + 3)
+    if name == "S":
+        return sp.Integer(-1)**k / (4**k * f(2 * k + 1))
+    if name == "E1":   # 2 d/dx Σ (−x)^j/(2j+2)!
+        return 2 * (k + 1) * sp.Integer(-1)**(k + 1) / f(2 * k + 4)
+    if name == "E2":
+        return 2 * (k + 1) * sp.Integer(-1)**(k + 1) / f(2 * k + 5)
+    if name == "D":    # (1 − h cot h)/θ², h cot h = Σ (−4)^j B_2j h^2j/(2j)!
+        j = k + 1
+        return -sp.Integer(-4)**j * sp.bernoulli(2 * j) / f(2 * j) / 4**j
+    if name == "F":    # asin z = Σ (2j)!/(4^j j!² (2j+1)) z^(2j+1), z = σ/2
+        return f(2 * k) / (4**k * f(k)**2 * (2 * k + 1)) / 2**(2 * k + 1)
+    raise KeyError(name)
+
+
+@claim("series:limits",
+       r"the Taylor coefficients of $\frac{\sin\theta}{\theta}, \frac{1-\cos\theta}{\theta^2}, "
+       r"\frac{\theta-\sin\theta}{\theta^3}, \frac{1}{\theta^2}-\frac{1+\cos\theta}{2\theta\sin\theta}, "
+       r"\frac{\theta}{2\sin\theta}$, … used by the kernels are those of the matrix-exponential series, "
+       r"and the constant terms are the limits of the closed forms at 0",
+       method="sympy.series of each closed form (how the kernels get them) against the independent "
+              "formulas (Cayley–Hamilton folding of Σ ω̃ᵏ/k!, Bernoulli numbers for cot, the binomial "
+              "series of asin), term by term; a₀ against sympy.limit", budget=2.0)
+def series_limits():
+    for name, coef in lc.COEFFICIENTS.items():
+        N = max(lc.n_terms(name), 3)
+        got = lc.taylor(name, N)
+        ck.require_equal(Matrix(got), Matrix([_known_series(name, k) for k in range(N)]), f"{name} series")
+        ck.require_equal(got[0], sp.limit(coef.closed, coef.var, 0), f"{name} limit")
+
+
+@claim("series:truncation",
+       r"below its switch $x_s$ each series, truncated after $N$ terms, is within $2^{-54}|a_0|$ "
+       r"of its function",
+       method="exact rationals: 2|a_N| x_s^N ≤ 2⁻⁵⁴|a₀|, and the ratios |a_{k+1}| x_s/|a_k| ≤ ½ for the "
+              "next six terms, so the tail is below twice its first term (the ratios decrease: the "
+              "factorial coefficients' exactly, D's and F's towards x_s/(2π)² and x_s/4)")
+def series_truncation():
+    for name, coef in lc.COEFFICIENTS.items():
+        N = lc.n_terms(name)
+        a = lc.taylor(name, N + 7)
+        ck.require(bool(lc.truncation_bound(name, N) <= lc.UNIT_ROUNDOFF / 2 * abs(a[0])), f"{name} bound")
+        ck.require(all(bool(abs(a[k + 1]) * coef.switch <= abs(a[k]) / 2) for k in range(N, N + 6)),
+                   f"{name} tail ratio")
+
+
+def _main(e):
+    """The main (default) branch of a kernel coefficient, at x = θ² ≥ x_s > GUARD, where
+    Max(θ², GUARD) = θ², then θ/2's sine and cosine as (s_h, c_h)."""
+    e = e.replace(lambda z: isinstance(z, sp.Piecewise), lambda z: z.args[-1].expr)
+    e = e.replace(lambda z: isinstance(z, sp.Max), lambda z: th**2)
+    e = e.subs({sp.tan(th / 2): sh / ch}).subs({sp.sin(th / 2): sh, sp.cos(th / 2): ch})
+    return e
+
+
+_HALF = {s: 2 * sh * ch, c: ch**2 - sh**2}
+
+
+@claim("series:main-forms",
+       r"the kernels' closed forms $A = S\cos\frac\theta2$, $B = S^2/2$ ($S = \sin\frac\theta2/\frac\theta2$), "
+       r"$C = (1-A)/\theta^2$, $D = (1 - \frac\theta2\cot\frac\theta2)/\theta^2$, $E_1 = (A-2B)/\theta^2$, "
+       r"$E_2 = (B-3C)/\theta^2$ equal the coefficients' definitions",
+       method="the default branches of the very coefficient expressions the kernels are built from "
+              "(so3_exp.exp_coefficients, jacobians.se3_coefficients, D_coefficient) at x = θ², against "
+              "the closed forms with sin θ = 2 s_h c_h, cos θ = c_h² − s_h², modulo s_h² + c_h² − 1")
+def series_main_forms():
+    x = th**2
+    A, B = so3_exp.exp_coefficients(x)
+    Bj, Cj, E1, E2 = jac.se3_coefficients(x)
+    _, _, C3 = jac.so3_coefficients(x)
+    D = jac.D_coefficient(x)
+    pairs = [("A", A, A_), ("B", B, B_), ("B (Jacobian)", Bj, B_), ("C", C3, C_), ("C_wide", Cj, C_),
+             ("E1", E1, E1_), ("E2", E2, E2_), ("D", D, D_)]
+    for what, got, want in pairs:
+        ck.require_zero_modulo(_main(got) - want.subs(_HALF), [sh**2 + ch**2 - 1], [sh, ch], what)
+
+
+# --- log of SO(3) ----------------------------------------------------------------------------------
+
+def _R():
+    return so3_exp.rodrigues(th * n, A_, B_)
+
+
+@claim("log:so3:inverse",
+       r"$\log(\exp(\tilde\omega)) = \omega$ for $\|\omega\| < \pi$, and at $\|\omega\| = \pi$ it is $\pm\omega$",
+       method="R = exp(θ n̂): s = vee(R − Rᵀ) = 2 sin θ n and c = tr R − 1 = 2 cos θ modulo the "
+              "constraints, so ‖s‖ = 2 sin θ ≥ 0 and atan2(‖s‖, c) = θ on [0, π] (atan2's definition); "
+              "the main branch (θ/‖s‖) s = θ n; near π M = R + Rᵀ − cI = 2(1 − cos θ) n nᵀ, "
+              "R_kk = cos θ + (1 − cos θ) n_k² (largest R_kk ⇔ largest n_k²), (2 − c) M_kk = "
+              "(2(1 − cos θ) n_k)², s_k = 2 sin θ n_k, so the near-π formula gives θ sign(n_k)² n = θ n "
+              "for 0 < θ < π; at θ = π, R(π n) = R(−π n)", budget=2.0)
+def log_so3_inverse():
+    R = _R()
+    S = so3_exp.skew_part(R)
+    cc = so3_exp.cos_part(R)
+    M = so3_exp.symmetric_part(R)
+    _zero(S - 2 * s * n, "vee(R − Rᵀ) − 2 sin θ n")
+    _zero(cc - 2 * c, "tr R − 1 − 2 cos θ")
+    _zero(S.dot(S) - 4 * s**2, "‖s‖² − 4 sin²θ")
+    _zero(th / (2 * s) * S - th * n, "main branch")
+    _zero(M - 2 * (1 - c) * n * n.T, "R + Rᵀ − cI")
+    for k in range(3):
+        _zero(R[k, k] - c - (1 - c) * n[k]**2, f"R_{k}{k}")
+        _zero((2 - cc) * M[k, k] - (2 * (1 - c) * n[k])**2, f"‖u‖² for k = {k}")
+        # with ‖u‖ = 2(1 − cos θ)|n_k| and sign(s_k) = sign(n_k), the formula is θ n:
+        r = sp.Symbol("r", positive=True)  # r = 2(1 − cos θ)|n_k|, sign(n_k) n_k = |n_k|
+        wpi = so3_exp.log_near_pi(th, cc, M[:, k], M[k, k], 1)
+        ck.require_equal(wpi.subs(sp.sqrt((2 - cc) * M[k, k]), r), th / r * M[:, k], f"formula k = {k}")
+        _zero(M[:, k] - 2 * (1 - c) * n[k] * n, f"u for k = {k}")
+    Rpi = so3_exp.rodrigues(sp.pi * n, 0, 2 / sp.pi**2)
+    ck.require_equal(Rpi, so3_exp.rodrigues(-sp.pi * n, 0, 2 / sp.pi**2), "R(πn) = R(−πn)")
+
+
+# --- exp and log of SE(3) --------------------------------------------------------------------------
+
+@claim("exp:se3:closed-form",
+       r"$\exp(\tilde T) = \begin{pmatrix} \exp(\tilde\omega) & V v \\ 0 & 1\end{pmatrix}$, "
+       r"$V = I + \frac{1-\cos\theta}{\theta^2}\tilde\omega + \frac{\theta-\sin\theta}{\theta^3}\tilde\omega^2$",
+       method="H(φ) = exp_closed((φ n, (φ/θ) v)) solves dH/dφ = (T̃/θ) H, H(0) = I (the ODE of "
+              "exp(s T̃) with φ = sθ), modulo n·n − 1 and S² + C² − 1; and V v = v + ω × (B v + C ω × v)",
+       budget=2.0)
+def exp_se3_closed_form():
+    phi = sp.Symbol("phi", positive=True)
+    S, Cc = sp.symbols("S C", real=True)
+    v = pz.vector("v")
+    A = sp.sin(phi) / phi
+    B = (1 - sp.cos(phi)) / phi**2
+    C = (phi - sp.sin(phi)) / phi**3
+    H = se3_exp.exp_closed(Matrix.vstack(phi * n, phi / th * v), A, B, C)
+    T = Matrix.vstack(th * n, v)
+    trig = {sp.sin(phi): S, sp.cos(phi): Cc}
+    ck.require_zero_modulo((th * H.diff(phi) - se3.hat(T) * H).subs(trig),
+                           [n.dot(n) - 1, S**2 + Cc**2 - 1], [S, Cc, *n], "θ dH/dφ − T̃H")
+    a, b, cc = sp.symbols("a b cc", real=True)
+    w = pz.vector("w")
+    W = so3.hat(w)
+    ck.require_equal(se3_exp.V_times(w, v, b, cc), (sp.eye(3) + b * W + cc * W**2) * v, "V v")
+    ck.require_equal(se3_exp.exp_closed(Matrix.vstack(sp.zeros(3, 1), sp.zeros(3, 1)), a, b, cc),
+                     sp.eye(4), "H(0) = I")
+
+
+@claim("log:se3:inverse", r"$\log(\exp(\tilde T)) = T$ for $\|\omega\| < \pi$",
+       method="ω from log:so3:inverse; v: V⁻¹(V v) − v = v + ω × (D ω × p − ½p) − v with p = V v "
+              "reduces to 0 modulo the constraints (closed-form B, C, D)", budget=2.0)
+def log_se3_inverse():
+    v = pz.vector("v")
+    w = th * n
+    p = se3_exp.V_times(w, v, B_, C_)
+    _zero(se3_exp.V_inverse_times(w, p, D_) - v, "V⁻¹ V v − v")
+
+
+@claim("log:se3:screw",
+       r"the screw axis (point, direction) and pitch of $\log H$ (Thm 1) are those of the displacement "
+       r"$H$ (Chasles): $H$ rotates by $\theta$ about that axis and slides by $\lambda\theta$ along it",
+       method="T = (θn, θ r × n + λθ n) with r ⊥ n (Thm 1's form of every twist with ω ≠ 0): "
+              "screw_axis(T) = (r, n, λ) (general branch), and H = exp(T̃) maps r to r + λθ n and n "
+              "to n, modulo n·n − 1, r·n, c² + s² − 1; with log∘exp = id (log:se3:inverse) the screw "
+              "of se3_log(H) is H's own", budget=2.0)
+def log_se3_screw():
+    r = pz.vector("r")
+    lam = sp.Symbol("lambda", real=True)
+    w = th * n
+    v = th * r.cross(n) + lam * th * n
+    T = Matrix.vstack(w, v)
+    point, direction, pitch = screw.screw_axis(T)
+    general = [e.args[-1].expr if isinstance(e, sp.Piecewise) else e for e in (*point, *direction, pitch)]
+    point, direction, pitch = Matrix(general[:3]), Matrix(general[3:6]), general[6]
+    direction = direction.subs(sp.sqrt(w.dot(w)), th)  # ‖ω‖ = θ (n·n = 1, θ > 0)
+    extra = [r.dot(n)]
+    _zero(point - r, "point", extra, r)
+    _zero(direction - n, "direction", extra, r)
+    _zero(pitch - lam, "pitch", extra, r)
+    H = se3_exp.exp_closed(T, A_, B_, C_)
+    _zero(se3.act(H, r) - (r + lam * th * n), "H r − (r + λθn)", extra, r)
+    _zero(se3.rotation(H) * n - n, "R n − n", extra, r)
+
+
+@claim("ad:se3", r"$\mathrm{ad}_T = \begin{pmatrix}\tilde\omega & 0\\ \tilde v & \tilde\omega\end{pmatrix}$: "
+       r"$\mathrm{ad}_T X = (\tilde T\tilde X - \tilde X\tilde T)^\vee$, and "
+       r"$\frac{d}{ds}\mathrm{Ad}_{\exp(s\tilde T)}\big|_{s=0} = \mathrm{ad}_T$",
+       method="generic T, X: the commutator's vee minus ad_T X expands to 0; Ad of H(s) = "
+              "(I + sω̃, s v) to first order (exp's first term) differentiated at 0")
+def ad_se3():
+    T, X = pz.vector("T", 6), pz.vector("X", 6)
+    A, Bh = se3.hat(T), se3.hat(X)
+    ck.require_equal(se3_exp.ad(T) * X, se3.vee(A * Bh - Bh * A), "ad_T X")
+    sym = sp.Symbol("s", real=True)
+    H = se3.from_rp(sp.eye(3) + sym * so3.hat(T[:3, 0]), sym * T[3:, 0])
+    ck.require_equal(twist.adjoint(H).diff(sym).subs(sym, 0), se3_exp.ad(T), "d Ad/ds")
+
+
+# --- Jacobians of SO(3) ---------------------------------------------------------------------------
+
+def _so3_derivative(delta):
+    """(R, dR[δ]) at ω = θ n from the chain rule through x = ω·ω."""
+    w = pz.vector("w")
+    a, b, a1, b1 = sp.symbols("a b a1 b1", real=True)
+    R = so3_exp.rodrigues(w, a, b)
+    dR = _directional(R, w, delta, {a: a1, b: b1})
+    sub = dict(zip(w, th * n))
+    sub.update({a: A_, b: B_, a1: dA_, b1: dB_})
+    return R.subs(sub), dR.subs(sub)
+
+
+@claim("jac:so3:right-definition",
+       r"$\exp((\omega+\delta)^\wedge) = \exp(\tilde\omega)\exp((J_r\delta)^\wedge) = "
+       r"\exp((J_l\delta)^\wedge)\exp(\tilde\omega) + O(\delta^2)$ with $J_r = I - B\tilde\omega + C\tilde\omega^2$, "
+       r"$J_l = I + B\tilde\omega + C\tilde\omega^2$",
+       method="Rᵀ dR[δ] − (J_r δ)~ and dR[δ] Rᵀ − (J_l δ)~ reduce to 0 modulo the constraints; dR[δ] by "
+              "the chain rule with A'(x), B'(x) from sympy.diff of the closed forms", budget=2.0)
+def jac_so3_definition():
+    delta = pz.vector("d")
+    R, dR = _so3_derivative(delta)
+    w = th * n
+    _zero(R.T * dR - so3.hat(jac.so3_right(w, B_, C_) * delta), "Rᵀ dR − (J_r δ)~")
+    _zero(dR * R.T - so3.hat(jac.so3_left(w, B_, C_) * delta), "dR Rᵀ − (J_l δ)~")
+
+
+@claim("jac:so3:left-right", r"$J_l(\omega) = R\,J_r(\omega)$ and $J_l(-\omega) = J_r(\omega)$",
+       method="closed forms modulo the constraints; J_l(−ω) = J_r(ω) for symbolic coefficients")
+def jac_so3_left_right():
+    w = th * n
+    _zero(jac.so3_left(w, B_, C_) - _R() * jac.so3_right(w, B_, C_), "J_l − R J_r")
+    b, cc = sp.symbols("b cc", real=True)
+    wg = pz.vector("w")
+    ck.require_equal(jac.so3_left(-wg, b, cc), jac.so3_right(wg, b, cc), "J_l(−ω) − J_r(ω)")
+
+
+@claim("jac:so3:inverse",
+       r"$J_l^{-1} = I - \tfrac12\tilde\omega + D\tilde\omega^2$, $J_r^{-1} = I + \tfrac12\tilde\omega + D\tilde\omega^2$, "
+       r"$D = \frac{1}{\theta^2} - \frac{1+\cos\theta}{2\theta\sin\theta}$",
+       method="J_l J_l⁻¹ − I and J_r J_r⁻¹ − I reduce to 0 modulo the constraints (closed forms)")
+def jac_so3_inverse():
+    w = th * n
+    _zero(jac.so3_left(w, B_, C_) * jac.so3_left_inverse(w, D_) - sp.eye(3), "J_l J_l⁻¹ − I")
+    _zero(jac.so3_right(w, B_, C_) * jac.so3_right_inverse(w, D_) - sp.eye(3), "J_r J_r⁻¹ − I")
+
+
+# --- Jacobians of SE(3) ---------------------------------------------------------------------------
+
+@claim("jac:se3:right-definition",
+       r"$\exp((T+\delta)^\wedge) = \exp(\tilde T)\exp((J_r(T)\delta)^\wedge) + O(\delta^2)$ with "
+       r"$J_r(T) = J_l(-T)$, $J_l(T) = \begin{pmatrix} J_l(\omega) & 0 \\ Q(\omega, v) & J_l(\omega)\end{pmatrix}$, "
+       r"$Q = B\tilde v + C(\tilde\omega\tilde v + \tilde v\tilde\omega) + (\omega\cdot v)(E_1\tilde\omega + E_2\tilde\omega^2)$",
+       method="H = exp_closed(T) = [[R, V v], [0, 1]] with coefficients as functions of x = ω·ω: the "
+              "rotation blocks of H⁻¹ dH[δ] and dH[δ] H⁻¹ are jac:so3:right-definition; the "
+              "translation blocks Rᵀ dp − (J_r δ)_v and dp − (J_l(ω) δω)~ p − (J_l δ)_v reduce to 0 "
+              "modulo the constraints (chain rule, B', C' from sympy.diff of the closed forms)",
+       budget=5.0)
+def jac_se3_definition():
+    w, v = pz.vector("w"), pz.vector("v")
+    delta = pz.vector("d", 6)
+    dw, dv = delta[:3, 0], delta[3:, 0]
+    b, cc, b1, c1 = sp.symbols("b cc b1 c1", real=True)
+    # H = [[R, p], [0, 1]], p = V(ω) v: H⁻¹ dH = [[Rᵀ dR, Rᵀ dp], 0] and dH H⁻¹ = [[dR Rᵀ, dp − dR Rᵀ p], 0];
+    # the rotation blocks are jac:so3:right-definition (Rᵀ dR = (J_r(ω) δω)~, dR Rᵀ = (J_l(ω) δω)~)
+    p = se3_exp.V_times(w, v, b, cc)
+    dp = _directional(p, w, dw, {b: b1, cc: c1})
+    for vi, di in zip(v, dv):
+        dp += p.diff(vi) * di
+    sub = dict(zip(w, th * n))
+    sub.update({b: B_, cc: C_, b1: dB_, c1: dC_})
+    p, dp = p.subs(sub), dp.subs(sub)
+    wn = th * n
+    R = _R()
+    T = Matrix.vstack(wn, v)
+    co = (B_, C_, E1_, E2_)
+    Jr, Jl = jac.se3_left(-T, *co), jac.se3_left(T, *co)
+    ck.require_equal(Jr[:3, :], Matrix.hstack(jac.so3_right(wn, B_, C_), sp.zeros(3)), "J_r rotation rows")
+    ck.require_equal(Jl[:3, :], Matrix.hstack(jac.so3_left(wn, B_, C_), sp.zeros(3)), "J_l rotation rows")
+    _zero(R.T * dp - (Jr * delta)[3:, 0], "Rᵀ dp − (J_r δ)_v", gens=(*v, *delta))
+    _zero(dp - so3.hat(jac.so3_left(wn, B_, C_) * dw) * p - (Jl * delta)[3:, 0],
+          "dp − dR Rᵀ p − (J_l δ)_v", gens=(*v, *delta))
+
+
+@claim("jac:se3:left-right",
+       r"$J_l(T) = \mathrm{Ad}_{\exp\tilde T}\,J_r(T)$ and $J_l(-T) = J_r(T)$",
+       method="jac:se3:right-definition gives (J_l δ)~ = dH H⁻¹ = H (H⁻¹ dH) H⁻¹ = H (J_r δ)~ H⁻¹; the "
+              "decisive step H X̃ H⁻¹ = (Ad_H X)~ is checked for a rigid H = (R(q), p) of an "
+              "unnormalised quaternion and a generic X; J_l(−T) = J_r(T) for symbolic coefficients "
+              "(the blocks of J_l(−T) are those of J_r, Q(−ω, −v) its lower-left block)")
+def jac_se3_left_right():
+    H = se3.from_rp(pz.rotation("q"), pz.vector("p"))
+    X = pz.vector("X", 6)
+    ck.require_zero(H * se3.hat(X) * se3.inverse(H) - se3.hat(twist.adjoint(H) * X), "H X̃ H⁻¹ − (Ad_H X)~")
+    b, cc, e1, e2 = sp.symbols("b cc e1 e2", real=True)
+    T = pz.vector("T", 6)
+    w, v = T[:3, 0], T[3:, 0]
+    Jr = jac.se3_left(-T, b, cc, e1, e2)
+    ck.require_equal(Jr[:3, :3], jac.so3_right(w, b, cc), "J_r(T) rotation block")
+    ck.require_equal(Jr[3:, :3], jac.Q_block(-w, -v, b, cc, e1, e2), "J_r(T) lower-left block")
+
+
+@claim("jac:se3:inverse",
+       r"$J_l(T)^{-1} = \begin{pmatrix} J_l^{-1} & 0 \\ -J_l^{-1} Q J_l^{-1} & J_l^{-1}\end{pmatrix}$ "
+       r"($J_l = J_l(\omega)$), $J_r(T)^{-1} = J_l(-T)^{-1}$",
+       method="for a generic 3×3 J and Q, [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]] [[J, 0], [Q, J]] = I by block "
+              "algebra (J⁻¹ = adj J / det J, a rational identity); with J_l(ω) J_l(ω)⁻¹ = I "
+              "(jac:so3:inverse) the kernels' blocks are that inverse", budget=2.0)
+def jac_se3_inverse():
+    J = Matrix(3, 3, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
+    Q = Matrix(3, 3, lambda i, j: sp.Symbol(f"q{i}{j}", real=True))
+    Ji = J.adjugate() / J.det()
+    ck.require_zero(jac.block_lower(Ji, -(Ji * Q) * Ji) * jac.block_lower(J, Q) - sp.eye(6),
+                    "block inverse")
+
+
+@claim("jac:compose",
+       r"$H_1 \exp(\tilde\delta) H_2 = H_1H_2\exp((\mathrm{Ad}_{H_2^{-1}}\delta)^\wedge)$, "
+       r"$H_1 H_2\exp(\tilde\delta) = H_1 H_2 \exp((I\delta)^\wedge)$ to first order",
+       method="H1 generic (no orthogonality needed), H2 = (R(q), t) with an unnormalised quaternion: "
+              "the ε-derivatives at 0 of both sides, H1 δ̃ H2 − H1 H2 (Ad_{H2⁻¹} δ)~, cancel to 0 "
+              "(d/dε exp(εδ̃) = δ̃ at 0, the series' first term)", budget=2.0)
+def jac_compose():
+    H1 = se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"h{i}{j}", real=True)), pz.vector("p"))
+    H2 = se3.from_rp(pz.rotation("r"), pz.vector("t"))
+    delta = pz.vector("d", 6)
+    J1, J2 = jac.compose_jacobians(H1, H2)
+    # d/dε of both sides at ε = 0: H1 δ̃ H2 = H1 H2 (J1 δ)~ and H1 H2 δ̃ = H1 H2 (J2 δ)~
+    ck.require_zero(H1 * se3.hat(delta) * H2 - H1 * H2 * se3.hat(J1 * delta), "wrt H1")
+    ck.require_zero(H1 * H2 * se3.hat(delta) - H1 * H2 * se3.hat(J2 * delta), "wrt H2")
+
+
+@claim("jac:act", r"$\frac{\partial (Hp)}{\partial H} = (-R\tilde p\ \ R)$ (right), "
+       r"$\frac{\partial (Hp)}{\partial p} = R$",
+       method="generic H (any 3×4 block, no orthogonality needed): H δ̃ (p, 1) − [−R p̃, R] δ and "
+              "∂(Rp + o)/∂p − R expand to 0")
+def jac_act():
+    H = se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"h{i}{j}", real=True)), pz.vector("o"))
+    p = pz.vector("p")
+    delta = pz.vector("d", 6)
+    JH, Jp = jac.act_jacobians(H, p)
+    ck.require_zero((H * se3.hat(delta) * Matrix.vstack(p, Matrix([1])))[:3, 0] - JH * delta, "wrt H")
+    ck.require_zero(se3.act(H, p).jacobian(p) - Jp, "wrt p")

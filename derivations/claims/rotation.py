@@ -1,0 +1,414 @@
+r"""Claims of section 4.1, Rotation: planar rotation, eq. 4.1, Prop. 1, SO(2), the chain rule,
+angular velocity (eq. 4.2, Prop. 2) and Table 4.1.
+
+Rotations are R(q) of an unnormalised quaternion (rational, exactly orthogonal); planar axes are
+(c, s) reduced modulo c² + s² − 1; where an identity needs no orthogonality a generic matrix of
+symbols is used, which proves more.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import parameterisations as pz
+from .. import so3
+from . import DEFINITION, FALSE, checker as ck, claim
+
+Matrix = sp.Matrix
+
+
+def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
+    return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
+
+
+def _planar_frame(name: str):
+    """Unit axes x̂ = (c, s), ŷ = (−s, c) of a right-handed planar frame, in ambient coordinates."""
+    c, s = sp.symbols(f"c{name} s{name}", real=True)
+    return Matrix([c, s]), Matrix([-s, c]), pz.unit_circle(c, s), (c, s)
+
+
+# --- Angular position ---------------------------------------------------------------------------
+
+@claim("rot:coordinates",
+       r"$x_i = \langle (p-o), \hat x_i \rangle \in \mathbb{R}$, $y_i = \langle (p-o), \hat y_i \rangle \in \mathbb{R}$, $\forall i$",
+       status=DEFINITION,
+       method="Definition of coordinates by inner products with the frame's unit axes.")
+def rot_coordinates():
+    """Nothing to prove: coordinates are defined as inner products."""
+
+
+@claim("rot:planar:combination",
+       r"the basis vectors $\hat x_1, \hat y_1$ with coefficients $x_1, y_2 \in \mathbb{R}$ "
+       r"respectively form a linear combination $(p-o_1) = (x_1\ y_1)\begin{pmatrix}\hat x_1\\ \hat y_1\end{pmatrix} "
+       r"= x_1\hat x_1 + y_1\hat y_1,\ x_1, x_2 \in \mathbb{R}$",
+       status=FALSE,
+       correction=r"the coefficients are $x_1, y_1$: $(p-o_1) = x_1\hat x_1 + y_1\hat y_1$ with "
+                  r"$x_1 = \langle p-o_1, \hat x_1\rangle$, $y_1 = \langle p-o_1, \hat y_1\rangle \in \mathbb{R}$",
+       method="Axes $\\hat x_1 = (c, s)$, $\\hat y_1 = (-s, c)$ and a generic $p - o_1$ in ambient coordinates; "
+              "$x_1\\hat x_1 + y_1\\hat y_1 - (p - o_1)$ reduces to 0 modulo $c^2 + s^2 - 1$. "
+              "(The display's trailing '$x_1, x_2 \\in \\mathbb{R}$' is true but names the wrong coordinate.)")
+def rot_planar_combination():
+    xh, yh, circle, cs = _planar_frame("1")
+    d = pz.vector("d", 2)  # p − o₁ in ambient coordinates
+    x1, y1 = d.dot(xh), d.dot(yh)
+    ck.require_zero_modulo(x1 * xh + y1 * yh - d, [circle], cs, "p - o1 = x1 x1^ + y1 y1^")
+
+
+@rot_planar_combination.counterexample
+def _():
+    # Ψ1 the ambient axes, Ψ2 rotated by 90°, p − o = (1, 0): x1 = 1, y1 = 0, y2 = −1.
+    xh1, yh1, xh2, yh2 = Matrix([1, 0]), Matrix([0, 1]), Matrix([0, 1]), Matrix([-1, 0])
+    d = Matrix([1, 0])
+    x1, y2 = d.dot(xh1), d.dot(yh2)
+    return ck.refute_equal(x1 * xh1 + y2 * yh1, d,
+                           r"$\Psi_2$ rotated by $90^\circ$ from $\Psi_1$, $p - o = (1, 0)$ in $\Psi_1$: "
+                           r"$x_1 = 1$, $y_2 = -1$; $x_1 \hat x_1 + y_2 \hat y_1$ should equal $p - o_1$.")
+
+
+@claim("rot:planar:derivation",
+       r"$p^2 = \begin{pmatrix} \langle x_1\hat x_1 + y_1\hat y_1, \hat x_2\rangle \\ \langle x_1\hat x_1 + y_1\hat y_1, \hat y_2\rangle\end{pmatrix}"
+       r" = \begin{pmatrix} x_1\langle\hat x_1,\hat x_2\rangle + y_1\langle\hat y_1,\hat x_2\rangle \\ x_1\langle\hat x_1,\hat y_2\rangle + y_1\langle\hat y_1,\hat y_2\rangle\end{pmatrix}"
+       r" = \begin{pmatrix}\langle\hat x_1,\hat x_2\rangle & \langle\hat y_1,\hat x_2\rangle\\ \langle\hat x_1,\hat y_2\rangle & \langle\hat y_1,\hat y_2\rangle\end{pmatrix}\begin{pmatrix}x_1\\y_1\end{pmatrix} = R_1^2 p^1$, "
+       r"using $o_1 = o_2$ so $(p - o_2) = (p - o_1)$",
+       method="Two planar frames with axes $(c_k, s_k)$, $(-s_k, c_k)$ and a generic $p - o$; each equality of "
+              "the chain is checked, the first modulo $c_1^2 + s_1^2 - 1$ (it uses $p - o = x_1\\hat x_1 + y_1\\hat y_1$), "
+              "the others as polynomial identities (linearity of the inner product).")
+def rot_planar_derivation():
+    xh1, yh1, circle1, cs1 = _planar_frame("1")
+    xh2, yh2, circle2, cs2 = _planar_frame("2")
+    d = pz.vector("d", 2)
+    x1, y1 = d.dot(xh1), d.dot(yh1)
+    p2 = Matrix([d.dot(xh2), d.dot(yh2)])
+    comb = x1 * xh1 + y1 * yh1
+    step1 = Matrix([comb.dot(xh2), comb.dot(yh2)])
+    step2 = Matrix([x1 * xh1.dot(xh2) + y1 * yh1.dot(xh2), x1 * xh1.dot(yh2) + y1 * yh1.dot(yh2)])
+    R12 = Matrix([[xh1.dot(xh2), yh1.dot(xh2)], [xh1.dot(yh2), yh1.dot(yh2)]])
+    ck.require_zero_modulo(p2 - step1, [circle1], cs1, "p^2 = <x1 x1^ + y1 y1^, .>")
+    ck.require_equal(step1, step2, "linearity")
+    ck.require_equal(step2, R12 * Matrix([x1, y1]), "matrix form")
+
+
+@claim("rot:planar",
+       r"$R_1^2 = \begin{pmatrix} \cos\theta & \sin\theta \\ -\sin\theta & \cos\theta \end{pmatrix}$ "
+       r"(for $\Psi_2$ rotated by $\theta$ with respect to $\Psi_1$), an element of $SO(2)$",
+       method="$\\hat x_1 = (1, 0)$, $\\hat y_1 = (0, 1)$, $\\hat x_2 = (c, s)$, $\\hat y_2 = (-s, c)$ "
+              "($\\Psi_2$ is $\\Psi_1$ rotated counter-clockwise by $\\theta$; the figure is not part of the "
+              "text, this is the reading that matches the printed signs). The inner-product matrix equals the "
+              "printed one identically; $R^\\top R = I$ and $\\det R = 1$ modulo $c^2 + s^2 - 1$.")
+def rot_planar():
+    c, s = sp.symbols("c s", real=True)
+    xh1, yh1, xh2, yh2 = Matrix([1, 0]), Matrix([0, 1]), Matrix([c, s]), Matrix([-s, c])
+    R12 = Matrix([[xh1.dot(xh2), yh1.dot(xh2)], [xh1.dot(yh2), yh1.dot(yh2)]])
+    ck.require_equal(R12, Matrix([[c, s], [-s, c]]), "R_1^2 as printed")
+    circle = [pz.unit_circle(c, s)]
+    ck.require_zero_modulo(R12.T * R12 - sp.eye(2), circle, (c, s), "R^T R = I")
+    ck.require_zero_modulo(R12.det() - 1, circle, (c, s), "det R = 1")
+
+
+@claim("eq:4.1",
+       r"$p^j = \begin{pmatrix} x_j\\ y_j\\ z_j\end{pmatrix} = \begin{pmatrix}"
+       r"\langle\hat x_i,\hat x_j\rangle & \langle\hat y_i,\hat x_j\rangle & \langle\hat z_i,\hat x_j\rangle\\"
+       r"\langle\hat x_i,\hat y_j\rangle & \langle\hat y_i,\hat y_j\rangle & \langle\hat z_i,\hat y_j\rangle\\"
+       r"\langle\hat x_i,\hat z_j\rangle & \langle\hat y_i,\hat z_j\rangle & \langle\hat z_i,\hat z_j\rangle\end{pmatrix}"
+       r"\begin{pmatrix} x_i\\ y_i\\ z_i\end{pmatrix} = R_i^j p^i$",
+       method="Axes of $\\Psi_i$ as the rows of $A_i = R(q)$ (any orthonormal right-handed frame), axes of $\\Psi_j$ "
+              "as the rows of a generic $A_j$, $p - o$ generic, all in a common frame; $p^i = A_i(p - o)$, "
+              "$p^j = A_j(p - o)$; `so3.rotation_from_axes` gives the inner-product matrix and "
+              "$R_i^j p^i - p^j$ cancels to 0.")
+def eq_4_1():
+    A_i, A_j, d = pz.rotation("q"), _generic("a"), pz.vector("d")
+    R = so3.rotation_from_axes(A_i, A_j)
+    ck.require_equal(R * (A_i * d), A_j * d, "R_i^j p^i = p^j")
+
+
+@claim("rot:orthogonal",
+       r"if frames are right-oriented and orthogonal ($\langle e_i, e_j\rangle = \delta_{ij}$), then "
+       r"$R^\top = R^{-1}$ and $\det R = 1$",
+       method="With the axes as rows of $A_i, A_j \\in SO(3)$, `so3.rotation_from_axes` is $A_j A_i^\\top$ "
+              "(a polynomial identity in generic matrices); $A_i^\\top \\in SO(3)$ (so3:inverse) and a product of "
+              "rotations is a rotation (so3:closure).",
+       uses=("so3:closure", "so3:inverse"))
+def rot_orthogonal():
+    A_i, A_j = _generic("a"), _generic("b")
+    ck.require_equal(so3.rotation_from_axes(A_i, A_j), A_j * A_i.T, "R_i^j = A_j A_i^T")
+
+
+# --- Prop. 1: SO(3) is a group ----------------------------------------------------------------
+
+@claim("so3:closure", r"Closure: $\forall R_1, R_2 \in SO(3)$: $R_1R_2 \in SO(3)$",
+       method="$R_1 = R(q)$, $R_2$ generic: $(R_1R_2)^\\top(R_1R_2) - R_2^\\top R_2$ cancels to 0, so it is $I$ "
+              "when $R_2^\\top R_2 = I$; $\\det(R_1 R_2) = \\det R_1 \\det R_2$ (generic matrices) and "
+              "$\\det R(q) = 1$.")
+def so3_closure():
+    R1, R2 = pz.rotation("q"), _generic("b")
+    ck.require_equal(ck.prod(R2.T, R1.T, R1, R2), R2.T * R2, "(R1 R2)^T (R1 R2) = R2^T R2")
+    ck.require_equal(ck.prod(R1, R2).T, ck.prod(R2.T, R1.T), "transpose of a product")
+    A = _generic("a")
+    ck.require_equal(ck.det(ck.prod(A, R2)), ck.canon(ck.det(A) * ck.det(R2)), "det is multiplicative")
+    ck.require_equal(ck.det(R1), 1, "det R(q) = 1")
+    ck.require_equal(ck.prod(R1.T, R1), sp.eye(3), "R(q) orthogonal")
+
+
+@claim("so3:associativity", r"Associativity: $\forall R_1, R_2, R_3 \in SO(3)$: $(R_1R_2)R_3 = R_1(R_2R_3)$",
+       method="A polynomial identity in three generic $3\\times 3$ matrices.")
+def so3_associativity():
+    A, B, C = _generic("a"), _generic("b"), _generic("c")
+    ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
+
+
+@claim("so3:identity", r"Identity element existence: $\exists I \in SO(3)\ \forall R \in SO(3)$: $IR = RI = R$",
+       method="$I^\\top I = I$, $\\det I = 1$; $IR = RI = R$ for a generic matrix.")
+def so3_identity():
+    R, I = _generic("a"), sp.eye(3)
+    ck.require_equal(I.T * I, I, "I orthogonal")
+    ck.require_equal(I.det(), 1, "det I = 1")
+    ck.require_equal(I * R, R, "IR = R")
+    ck.require_equal(R * I, R, "RI = R")
+
+
+@claim("so3:inverse", r"Inverse element existence: $\forall R \in SO(3)\ \exists R^{-1} \in SO(3)$: $RR^{-1} = R^{-1}R = I$",
+       method="$R = R(q)$, $R^{-1} = R^\\top$: $RR^\\top = R^\\top R = I$ and $\\det R^\\top = 1$ cancel exactly.")
+def so3_inverse():
+    R = pz.rotation("q")
+    ck.require_equal(R * R.T, sp.eye(3), "R R^T = I")
+    ck.require_equal(R.T * R, sp.eye(3), "R^T R = I")
+    ck.require_equal(ck.det(R.T), 1, "det R^T = 1")
+    ck.require_equal(R.T.T * R.T, sp.eye(3), "R^T orthogonal")
+
+
+@claim("prop:1",
+       r"The set of $3\times 3$ rotation matrices such that $R^{-1} = R^\top$ and $\det R = 1$ together with the "
+       r"matrix multiplication forms the special orthogonal group $SO(3) := \{R \in \mathbb{R}^{3\times 3}; "
+       r"R^{-1} = R^\top, \det R = 1\}$",
+       method="The four group axioms, each a claim: so3:closure, so3:associativity, so3:identity, so3:inverse. "
+              "Also checked here: every $R(q)$, $q \\ne 0$, is in the set.",
+       uses=("so3:closure", "so3:associativity", "so3:identity", "so3:inverse"))
+def prop_1():
+    R = pz.rotation("q")
+    ck.require_equal(R.T * R, sp.eye(3), "R(q) in SO(3)")
+
+
+@claim("so2:subgroup",
+       r"The set of $2\times 2$ rotation matrices is a subgroup of $SO(3)$ and it is denoted "
+       r"$SO(2) := \{R \in \mathbb{R}^{2\times 2}; R^{-1} = R^\top, \det R = 1\}$",
+       status=FALSE,
+       correction=r"$SO(2)$ is a group, and $R \mapsto \begin{pmatrix} R & 0\\ 0 & 1\end{pmatrix}$ is an injective "
+                  r"group homomorphism $SO(2) \to SO(3)$ onto the subgroup of rotations about $\hat z$; "
+                  r"so $SO(2)$ is isomorphic to a subgroup of $SO(3)$, not a subset of it",
+       method="Planar rotations $\\begin{pmatrix} c & -s\\\\ s & c\\end{pmatrix}$ with $c^2 + s^2 = 1$ (every element "
+              "of $SO(2)$); modulo $c_k^2 + s_k^2 - 1$: closure, $R^\\top R = I$, $\\det = 1$, the embedding is in "
+              "$SO(3)$, fixes $\\hat z$ and is multiplicative; it is injective since its top-left block is $R$.")
+def so2_subgroup():
+    c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2", real=True)
+    circles = [pz.unit_circle(c1, s1), pz.unit_circle(c2, s2)]
+    gens = (c1, s1, c2, s2)
+    R1, R2 = pz.planar_rotation(c1, s1), pz.planar_rotation(c2, s2)
+    ck.require_zero_modulo(R1.T * R1 - sp.eye(2), circles, gens, "R^T R = I")
+    ck.require_zero_modulo(R1.det() - 1, circles, gens, "det R = 1")
+    P = R1 * R2  # closure: the product is again of the form [[c, -s], [s, c]] on the circle
+    ck.require_equal(P, pz.planar_rotation(P[0, 0], P[1, 0]), "product is a planar rotation")
+    ck.require_zero_modulo(pz.unit_circle(P[0, 0], P[1, 0]), circles, gens, "product on the circle")
+    E1, E2 = pz.embed_planar(R1), pz.embed_planar(R2)
+    ck.require_zero_modulo(E1.T * E1 - sp.eye(3), circles, gens, "embedding orthogonal")
+    ck.require_zero_modulo(E1.det() - 1, circles, gens, "embedding det 1")
+    ck.require_equal(E1 * Matrix([0, 0, 1]), Matrix([0, 0, 1]), "embedding fixes z")
+    ck.require_equal(pz.embed_planar(R1 * R2), E1 * E2, "embedding is a homomorphism")
+
+
+@so2_subgroup.counterexample
+def _():
+    R = pz.planar_rotation(0, 1)
+    ck.require_equal(R.T * R, sp.eye(2), "R in SO(2)")
+    return ck.refute(R.shape != (3, 3) and R.det() == 1,
+                     r"$R = \begin{pmatrix} 0 & -1\\ 1 & 0\end{pmatrix}$ is in $SO(2)$ ($R^\top R = I$, $\det R = 1$) "
+                     r"but it is $2\times 2$, so it is not an element of $SO(3) \subset \mathbb{R}^{3\times 3}$: "
+                     r"$SO(2) \not\subset SO(3)$.")
+
+
+@claim("so3:chain",
+       r"$R_n^1 = R_2^1 R_3^2 \dots R_n^{n-1},\ R_1^n = {R_n^1}^\top = R_{n-1}^n \dots R_2^3 R_1^2$",
+       method="By induction on $n$. With the axes of $\\Psi_k$ as rows of $A_k \\in SO(3)$, $R_k^l = A_l A_k^\\top$ "
+              "(eq. 4.1); the step $R_k^1 R_{k+1}^k = R_{k+1}^1$ is $A_1 A_k^\\top A_k A_{k+1}^\\top = A_1 A_{k+1}^\\top$ "
+              "($A_k = R(q)$, $A_1, A_{k+1}$ generic), the transpose reverses a product (generic matrices), and "
+              "$R_l^k = (R_k^l)^\\top = (R_k^l)^{-1}$ (so3:inverse).",
+       uses=("eq:4.1", "so3:inverse"))
+def so3_chain():
+    A1, Ak, Ak1 = _generic("a"), pz.rotation("q"), _generic("b")
+    ck.require_equal(ck.prod(Ak.T, Ak), sp.eye(3), "A_k^T A_k = I")
+    ck.require_equal(ck.prod(ck.prod(A1, Ak.T), ck.prod(Ak, Ak1.T)), ck.prod(A1, ck.prod(Ak.T, Ak), Ak1.T),
+                     "R_k^1 R_{k+1}^k = A_1 (A_k^T A_k) A_{k+1}^T = R_{k+1}^1")
+    X, Y = _generic("x"), _generic("y")
+    ck.require_equal(ck.prod(X, Y).T, ck.prod(Y.T, X.T), "(R_k^1 R_{k+1}^k)^T = (R_{k+1}^k)^T (R_k^1)^T")
+    ck.require_equal((A1 * Ak1.T).T, Ak1 * A1.T, "(R_l^k)^T = R_k^l")
+
+
+# --- Angular velocity ---------------------------------------------------------------------------
+
+@claim("pdot:rotation",
+       r"$\dot p^j = (R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, since $\dot p^i = 0$",
+       status=FALSE,
+       correction=r"$\dot p^j = \frac{d}{dt}(R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, "
+                  r"since $\dot p^i = 0$ (the overdot on $(R_i^j p^i)$ is missing: as printed the rate equals the position)",
+       method="$R_i^j$ and $p^i$ generic functions of $t$: the product rule is an identity of `diff`; "
+              "with $p^i$ constant the second term vanishes.")
+def pdot_rotation():
+    t = sp.Symbol("t", real=True)
+    R = Matrix(3, 3, lambda i, j: sp.Function(f"r{i}{j}", real=True)(t))
+    p = Matrix(3, 1, lambda i, j: sp.Function(f"p{i}", real=True)(t))
+    ck.require_equal((R * p).diff(t), R.diff(t) * p + R * p.diff(t), "product rule")
+    pc = pz.vector("c")
+    ck.require_equal((R * pc).diff(t), R.diff(t) * pc, "p^i constant")
+
+
+@pdot_rotation.counterexample
+def _():
+    R, R_dot, p_i = pz.rot_z(0), pz.rot_z_rate(0, 1), Matrix([1, 0, 0])
+    return ck.refute_equal(R * p_i, R_dot * p_i,
+                           r"$R_i^j(t) = R_z(t)$ at $t = 0$, $p^i = (1, 0, 0)$: the printed $(R_i^j p^i)$ is the "
+                           r"position, not the rate $\dot p^j$.")
+
+
+@claim("eq:4.2",
+       r"Taking into account that $p^i = R_i^i p^j$: $\dot p^j = \dot R_i^j R_i^i p^j = \tilde w_i^{j,j} p^j "
+       r"\Longrightarrow \tilde w_i^{j,j} = \dot R_i^j R_i^i$",
+       status=FALSE,
+       correction=r"$p^i = R_j^i p^j$, $\dot p^j = \dot R_i^j R_j^i p^j = \tilde w_i^{j,j} p^j \Longrightarrow "
+                  r"\tilde w_i^{j,j} = \dot R_i^j R_j^i = \dot R_i^j (R_i^j)^\top$",
+       method="Quaternion jet $R(q)$, $\\dot R = R\\tilde\\omega$ (so3:rate), $p^j$ generic: "
+              "$p^i = R^\\top p^j$ inverts $p^j = R p^i$ and $\\dot R p^i = \\dot R R^\\top p^j$ (cancels exactly); "
+              "`so3.angular_velocity_spatial` is the vee of $\\dot R R^\\top$, skew by prop:2.",
+       uses=("prop:2", "so3:rate", "so3:inverse"))
+def eq_4_2():
+    R, R_dot, _ = pz.rotation_jet_omega("q")
+    p_j = pz.vector("p")
+    p_i = R.T * p_j
+    ck.require_equal(R * p_i, p_j, "p^i = R_j^i p^j inverts p^j = R_i^j p^i")
+    W = ck.prod(R_dot, R.T)
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    ck.require_equal(so3.hat(so3.vee(W)), W, "w~ = R_dot R^T")
+    ck.require_equal(ck.prod(R_dot, p_i), ck.prod(W, p_j), "p_dot^j = w~ p^j")
+
+
+@eq_4_2.counterexample
+def _():
+    R, R_dot = pz.rot_z(sp.pi / 2), pz.rot_z_rate(sp.pi / 2, 1)
+    printed = R_dot * sp.eye(3)  # R_i^i, the change of coordinates from Ψi to itself, is I
+    return ck.refute_equal(printed, R_dot * R.T,
+                           r"$R_i^j = R_z(\pi/2)$ rotating about $\hat z$ at unit rate, so "
+                           r"$\dot R_i^j = \tilde{\hat z} R_i^j$; $R_i^i = I$, so the printed "
+                           r"$\tilde w_i^{j,j} = \dot R_i^j R_i^i = \dot R_i^j$ is not even skew-symmetric.")
+
+
+@claim("prop:2", budget=2.0, statement=
+       r"If a rotation matrix $R(t) \in SO(3)$ is a differentiable function of time, $\dot RR^\top$ and "
+       r"$R^\top\dot R$ are skew-symmetric and belong to the Lie algebra "
+       r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
+       method="Every differentiable $R(t)$ is $R(q(t))$ for a differentiable unnormalised quaternion; "
+              "with $q, \\dot q$ independent symbols and $\\dot R = \\sum_k \\partial R/\\partial q_k\\, \\dot q_k$, "
+              "$\\dot RR^\\top + (\\dot RR^\\top)^\\top$ and $R^\\top\\dot R + (R^\\top\\dot R)^\\top$ cancel to 0.")
+def prop_2():  # budget: the general quaternion rate is the one heavy expression here
+    R, R_dot = pz.rotation_jet("q")
+    R_dot = ck.canon(R_dot)
+    ck.require_zero(ck.is_skew(ck.prod(R_dot, R.T)), "R_dot R^T skew")
+    ck.require_zero(ck.is_skew(ck.prod(R.T, R_dot)), "R^T R_dot skew")
+
+
+@claim("so3:rate",
+       r"(parameterisation used by the proofs) with $\dot q = \tfrac12 q \otimes (0, \omega)$, "
+       r"$\frac{d}{dt} R(q) = R(q)\,\tilde\omega$; and every rate is of this form: $\dot R = R\,(R^\top \dot R)$ "
+       r"with $R^\top\dot R \in so(3)$",
+       method=r"Chain rule $\sum_k \partial R/\partial q_k\, \dot q_k$ with that $\dot q$ cancels to $R\tilde\omega$; "
+              r"the second part is prop:2. Proofs below use $R(q)$, $\dot R = R\tilde\omega$ with $\omega$ symbols.",
+       uses=("prop:2",))
+def so3_rate():
+    q, w = pz.quaternion("q"), pz.vector("w")
+    R = pz.rotation_from_quaternion(q)
+    ck.require_equal(pz.rate(R, q, pz.quaternion_rate(q, w)), R * so3.hat(w), "R_dot = R w~")
+
+
+@claim("so3:algebra", r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
+       status=DEFINITION,
+       method="Definition. Checked: `so3.hat` is onto so(3) and `so3.vee` inverts it (the $w \\in \\mathbb{R}^3$ of a "
+              "skew matrix exists and is unique), and $\\tilde w x = w \\times x$.")
+def so3_algebra():
+    w, x = pz.vector("w"), pz.vector("x")
+    S = Matrix(3, 3, lambda i, j: 0 if i == j else (sp.Symbol(f"s{min(i, j)}{max(i, j)}") * (1 if i < j else -1)))
+    ck.require_equal(so3.hat(so3.vee(S)), S, "hat(vee(S)) = S for skew S")
+    ck.require_equal(so3.vee(so3.hat(w)), w, "vee(hat(w)) = w")
+    ck.require_equal(so3.hat(w) * x, w.cross(x), "w~ x = w x x")
+
+
+@claim("angvel:vectors", budget=2.0, statement=
+       r"$\exists\, w_i^{j,j}, w_i^{i,j} \in \mathbb{R}^3\ s.t.\ \tilde w_i^{j,j} = \dot R_i^j {R_i^j}^\top,\ "
+       r"\tilde w_i^{i,j} = {R_i^j}^\top \dot R_i^j$",
+       method="Both products are skew (prop:2) and every skew matrix is $\\tilde w$ of $w = $ `so3.vee` of it "
+              "(so3:algebra); checked on the quaternion jet: `so3.hat` of `angular_velocity_spatial` / `_body` "
+              "gives back $\\dot RR^\\top$ / $R^\\top \\dot R$.",
+       uses=("prop:2", "so3:algebra"))
+def angvel_vectors():
+    R, R_dot = pz.rotation_jet("q")  # the general rate: this is where the vectors come from
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), "kernel is vee(R^T R_dot)")
+    R_dot = ck.canon(R_dot)
+    for W, what in ((ck.prod(R_dot, R.T), "w^{j,j}"), (ck.prod(R.T, R_dot), "w^{i,j}")):
+        ck.require_equal(so3.hat(so3.vee(W)), W, what)
+
+
+@claim("angvel:change-frame",
+       r"To change the reference frame for angular velocity from $\Psi_i$ to $\Psi_j$ use "
+       r"$w_i^{i,j} = R_j^i w_i^{j,j}$",
+       method="The formula is true: on the quaternion jet ($\\dot R = R\\tilde\\omega$, so3:rate), `so3.change_frame_angular_velocity` "
+              "($R_j^i w_i^{j,j}$) equals `angular_velocity_body` exactly. Note that it maps the expression in "
+              "$\\Psi_j$ to the one in $\\Psi_i$ (the prose's 'from $\\Psi_i$ to $\\Psi_j$' names the frames the other "
+              "way round).",
+       uses=("so3:rate",))
+def angvel_change_frame():
+    R, R_dot, w = pz.rotation_jet_omega("q")
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    w_jj = so3.vee(ck.prod(R_dot, R.T))
+    ck.require_equal(ck.prod(so3.change_frame_angular_velocity(R, w_jj)), so3.vee(ck.prod(R.T, R_dot)),
+                     "w^{i,j} = R_j^i w^{j,j}")
+
+
+@claim("table:4.1:spatial",
+       r"Table 4.1, $\Psi_j$ frame: $\tilde w_i^{j,j} := \dot R_i^j R_j^i$, $\dot R_i^j = \tilde w_i^{j,j} R_i^j$, "
+       r"$\dot p^j = (w_i^{j,j} \wedge R_i^j)p^i = \tilde w_i^{j,j}R_i^jp^i = \tilde w_i^{j,j}p^j$",
+       method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
+              "($w \\wedge R$ is read column-wise, $= \\tilde w R$; $\\dot p^j = \\dot R p^i$ by pdot:rotation "
+              "corrected).",
+       uses=("pdot:rotation", "so3:rate"))
+def table_spatial():
+    R, R_dot, _ = pz.rotation_jet_omega("q")
+    p_i = pz.vector("p")
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    W = ck.prod(R_dot, R.T)
+    w = so3.vee(W)
+    ck.require_equal(so3.hat(w), W, "w~ := R_dot R_j^i")
+    ck.require_equal(R_dot, ck.prod(W, R), "R_dot = w~ R")
+    wedge = ck.canon(Matrix.hstack(*[w.cross(R[:, k]) for k in range(3)]))
+    ck.require_equal(ck.prod(R_dot, p_i), ck.prod(wedge, p_i), "p_dot^j = (w ^ R) p^i")
+    ck.require_equal(ck.prod(wedge, p_i), ck.prod(W, R, p_i), "= w~ R p^i")
+
+
+@claim("table:4.1:body",
+       r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
+       r"$\dot p^j = R_i^j(w_i^{i,j} \wedge p^i) = R_i^j(R_j^i\tilde w_i^{j,j}R_i^j)p^i = \tilde w_i^{j,j}p^j$",
+       method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
+       uses=("pdot:rotation", "so3:rate"))
+def table_body():
+    R, R_dot, _ = pz.rotation_jet_omega("q")
+    p_i = pz.vector("p")
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), "kernel is vee(R^T R_dot)")
+    W = ck.prod(R.T, R_dot)
+    w = so3.vee(W)
+    W_jj = ck.prod(R_dot, R.T)
+    ck.require_equal(so3.hat(w), W, "w~ := R_j^i R_dot")
+    ck.require_equal(R_dot, ck.prod(R, W), "R_dot = R w~")
+    ck.require_equal(ck.prod(R_dot, p_i), ck.prod(R, w.cross(p_i)), "p_dot^j = R (w ^ p^i)")
+    inner = ck.prod(R.T, W_jj, R)
+    ck.require_equal(ck.prod(R, w.cross(p_i)), ck.prod(R, inner, p_i), "= R (R^T w~^{j,j} R) p^i")
+    ck.require_equal(ck.prod(R, inner, p_i), ck.prod(W_jj, R, p_i), "= w~^{j,j} p^j")
