@@ -35,24 +35,45 @@ class Lowered:
 
 
 def lower(k: Kernel) -> Lowered:
+    """CSE of the kernel's outputs, done two ways and the cheaper kept: on the expressions as
+    SymPy stores them, and after :func:`undistribute` (sums with a common rational factor kept
+    whole). Neither wins everywhere: ½(a − b) shares better whole, 2ab + 2ac better distributed."""
     sym = k.symbolic()
-    flat: list[sp.Expr] = []
-    for _, m in sym.outputs:
-        flat.extend(list(m))
-    temps_gen = sp.numbered_symbols("sg_t", real=True)
-    # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
-    replacements, reduced = sp.cse(flat, symbols=temps_gen, order="none")
-    temps = []
-    for s, e in replacements:
-        temps.append((s, e))
+    flat: list[sp.Expr] = [e for _, m in sym.outputs for e in m]
+    best = None
+    for pre in (lambda e: e, undistribute):
+        temps_gen = sp.numbered_symbols("sg_t", real=True)
+        # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
+        replacements, reduced = sp.cse([pre(e) for e in flat], symbols=temps_gen, order="none")
+        temps = tuple((s, undistribute(e)) for s, e in replacements)
+        reduced = [undistribute(e) for e in reduced]
+        ops = sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
+        if best is None or ops < best[0]:
+            best = (ops, temps, reduced)
+    ops, temps, reduced = best
     outs = []
     pos = 0
     for a, m in sym.outputs:
         n = len(m)
         outs.append((a, tuple(reduced[pos:pos + n])))
         pos += n
-    ops = sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for _, es in outs for e in es)
-    return Lowered(k, sym.inputs, tuple(temps), tuple(outs), ops)
+    return Lowered(k, sym.inputs, temps, tuple(outs), ops)
+
+
+def undistribute(e: sp.Expr) -> sp.Expr:
+    """Undo SymPy's automatic distribution of a rational factor over a sum: ½(a − b) is stored as
+    a/2 − b/2 (three operations), printed here as (a − b)/2 (two). Only a coefficient common to
+    every term is pulled out, so the value is unchanged and so, up to rounding, is the evaluation."""
+    if e.is_Atom:
+        return e
+    args = [undistribute(a) for a in e.args]
+    e = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+    if isinstance(e, sp.Add):
+        coeffs = [t.as_coeff_Mul()[0] for t in e.args]
+        c = abs(coeffs[0])
+        if c.is_Rational and c != 1 and c != 0 and all(abs(x) == c for x in coeffs):
+            return sp.Mul(c, sp.Add(*[t / c for t in e.args]), evaluate=False)
+    return e
 
 
 def count_ops(e: sp.Expr) -> int:

@@ -63,16 +63,16 @@ void sg_so3_hat_f(const float w[3], float W[9])
  *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  W: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_vee(const double W[9], double w[3])
 {
-    const double sg_o0 = -1.0/2.0*W[5] + (1.0/2.0)*W[7];
-    const double sg_o1 = (1.0/2.0)*W[2] - 1.0/2.0*W[6];
-    const double sg_o2 = -1.0/2.0*W[1] + (1.0/2.0)*W[3];
+    const double sg_o0 = (1.0/2.0)*(-W[5] + W[7]);
+    const double sg_o1 = (1.0/2.0)*(W[2] - W[6]);
+    const double sg_o2 = (1.0/2.0)*(-W[1] + W[3]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -82,16 +82,16 @@ void sg_so3_vee(const double W[9], double w[3])
  *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  W: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_vee_f(const float W[9], float w[3])
 {
-    const float sg_o0 = -1.0F/2.0F*W[5] + (1.0F/2.0F)*W[7];
-    const float sg_o1 = (1.0F/2.0F)*W[2] - 1.0F/2.0F*W[6];
-    const float sg_o2 = -1.0F/2.0F*W[1] + (1.0F/2.0F)*W[3];
+    const float sg_o0 = (1.0F/2.0F)*(-W[5] + W[7]);
+    const float sg_o1 = (1.0F/2.0F)*(W[2] - W[6]);
+    const float sg_o2 = (1.0F/2.0F)*(-W[1] + W[3]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -165,7 +165,7 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
  *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -173,12 +173,9 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
  */
 void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], double w[3])
 {
-    const double sg_t0 = (1.0/2.0)*R_dot[6];
-    const double sg_t1 = (1.0/2.0)*R_dot[7];
-    const double sg_t2 = (1.0/2.0)*R_dot[8];
-    const double sg_o0 = R[3]*sg_t0 + R[4]*sg_t1 + R[5]*sg_t2 - 1.0/2.0*R[6]*R_dot[3] - 1.0/2.0*R[7]*R_dot[4] - 1.0/2.0*R[8]*R_dot[5];
-    const double sg_o1 = -R[0]*sg_t0 - R[1]*sg_t1 - R[2]*sg_t2 + (1.0/2.0)*R[6]*R_dot[0] + (1.0/2.0)*R[7]*R_dot[1] + (1.0/2.0)*R[8]*R_dot[2];
-    const double sg_o2 = (1.0/2.0)*R[0]*R_dot[3] + (1.0/2.0)*R[1]*R_dot[4] + (1.0/2.0)*R[2]*R_dot[5] - 1.0/2.0*R[3]*R_dot[0] - 1.0/2.0*R[4]*R_dot[1] - 1.0/2.0*R[5]*R_dot[2];
+    const double sg_o0 = (1.0/2.0)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - R[6]*R_dot[3] - R[7]*R_dot[4] - R[8]*R_dot[5]);
+    const double sg_o1 = (1.0/2.0)*(-R[0]*R_dot[6] - R[1]*R_dot[7] - R[2]*R_dot[8] + R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2]);
+    const double sg_o2 = (1.0/2.0)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - R[3]*R_dot[0] - R[4]*R_dot[1] - R[5]*R_dot[2]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -188,7 +185,7 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
  *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -196,12 +193,9 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
  */
 void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float w[3])
 {
-    const float sg_t0 = (1.0F/2.0F)*R_dot[6];
-    const float sg_t1 = (1.0F/2.0F)*R_dot[7];
-    const float sg_t2 = (1.0F/2.0F)*R_dot[8];
-    const float sg_o0 = R[3]*sg_t0 + R[4]*sg_t1 + R[5]*sg_t2 - 1.0F/2.0F*R[6]*R_dot[3] - 1.0F/2.0F*R[7]*R_dot[4] - 1.0F/2.0F*R[8]*R_dot[5];
-    const float sg_o1 = -R[0]*sg_t0 - R[1]*sg_t1 - R[2]*sg_t2 + (1.0F/2.0F)*R[6]*R_dot[0] + (1.0F/2.0F)*R[7]*R_dot[1] + (1.0F/2.0F)*R[8]*R_dot[2];
-    const float sg_o2 = (1.0F/2.0F)*R[0]*R_dot[3] + (1.0F/2.0F)*R[1]*R_dot[4] + (1.0F/2.0F)*R[2]*R_dot[5] - 1.0F/2.0F*R[3]*R_dot[0] - 1.0F/2.0F*R[4]*R_dot[1] - 1.0F/2.0F*R[5]*R_dot[2];
+    const float sg_o0 = (1.0F/2.0F)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - R[6]*R_dot[3] - R[7]*R_dot[4] - R[8]*R_dot[5]);
+    const float sg_o1 = (1.0F/2.0F)*(-R[0]*R_dot[6] - R[1]*R_dot[7] - R[2]*R_dot[8] + R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2]);
+    const float sg_o2 = (1.0F/2.0F)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - R[3]*R_dot[0] - R[4]*R_dot[1] - R[5]*R_dot[2]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -211,7 +205,7 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
  *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -219,12 +213,9 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
  */
 void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w[3])
 {
-    const double sg_t0 = (1.0/2.0)*R_dot[2];
-    const double sg_t1 = (1.0/2.0)*R_dot[5];
-    const double sg_t2 = (1.0/2.0)*R_dot[8];
-    const double sg_o0 = -R[1]*sg_t0 + (1.0/2.0)*R[2]*R_dot[1] - R[4]*sg_t1 + (1.0/2.0)*R[5]*R_dot[4] - R[7]*sg_t2 + (1.0/2.0)*R[8]*R_dot[7];
-    const double sg_o1 = R[0]*sg_t0 - 1.0/2.0*R[2]*R_dot[0] + R[3]*sg_t1 - 1.0/2.0*R[5]*R_dot[3] + R[6]*sg_t2 - 1.0/2.0*R[8]*R_dot[6];
-    const double sg_o2 = -1.0/2.0*R[0]*R_dot[1] + (1.0/2.0)*R[1]*R_dot[0] - 1.0/2.0*R[3]*R_dot[4] + (1.0/2.0)*R[4]*R_dot[3] - 1.0/2.0*R[6]*R_dot[7] + (1.0/2.0)*R[7]*R_dot[6];
+    const double sg_o0 = (1.0/2.0)*(-R[1]*R_dot[2] + R[2]*R_dot[1] - R[4]*R_dot[5] + R[5]*R_dot[4] - R[7]*R_dot[8] + R[8]*R_dot[7]);
+    const double sg_o1 = (1.0/2.0)*(R[0]*R_dot[2] - R[2]*R_dot[0] + R[3]*R_dot[5] - R[5]*R_dot[3] + R[6]*R_dot[8] - R[8]*R_dot[6]);
+    const double sg_o2 = (1.0/2.0)*(-R[0]*R_dot[1] + R[1]*R_dot[0] - R[3]*R_dot[4] + R[4]*R_dot[3] - R[6]*R_dot[7] + R[7]*R_dot[6]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -234,7 +225,7 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
  *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -242,12 +233,9 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
  */
 void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[3])
 {
-    const float sg_t0 = (1.0F/2.0F)*R_dot[2];
-    const float sg_t1 = (1.0F/2.0F)*R_dot[5];
-    const float sg_t2 = (1.0F/2.0F)*R_dot[8];
-    const float sg_o0 = -R[1]*sg_t0 + (1.0F/2.0F)*R[2]*R_dot[1] - R[4]*sg_t1 + (1.0F/2.0F)*R[5]*R_dot[4] - R[7]*sg_t2 + (1.0F/2.0F)*R[8]*R_dot[7];
-    const float sg_o1 = R[0]*sg_t0 - 1.0F/2.0F*R[2]*R_dot[0] + R[3]*sg_t1 - 1.0F/2.0F*R[5]*R_dot[3] + R[6]*sg_t2 - 1.0F/2.0F*R[8]*R_dot[6];
-    const float sg_o2 = -1.0F/2.0F*R[0]*R_dot[1] + (1.0F/2.0F)*R[1]*R_dot[0] - 1.0F/2.0F*R[3]*R_dot[4] + (1.0F/2.0F)*R[4]*R_dot[3] - 1.0F/2.0F*R[6]*R_dot[7] + (1.0F/2.0F)*R[7]*R_dot[6];
+    const float sg_o0 = (1.0F/2.0F)*(-R[1]*R_dot[2] + R[2]*R_dot[1] - R[4]*R_dot[5] + R[5]*R_dot[4] - R[7]*R_dot[8] + R[8]*R_dot[7]);
+    const float sg_o1 = (1.0F/2.0F)*(R[0]*R_dot[2] - R[2]*R_dot[0] + R[3]*R_dot[5] - R[5]*R_dot[3] + R[6]*R_dot[8] - R[8]*R_dot[6]);
+    const float sg_o2 = (1.0F/2.0F)*(-R[0]*R_dot[1] + R[1]*R_dot[0] - R[3]*R_dot[4] + R[4]*R_dot[3] - R[6]*R_dot[7] + R[7]*R_dot[6]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -623,16 +611,16 @@ void sg_se3_hat_f(const float T[6], float T_hat[16])
  *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_vee(const double T_hat[16], double T[6])
 {
-    const double sg_o0 = -1.0/2.0*T_hat[6] + (1.0/2.0)*T_hat[9];
-    const double sg_o1 = (1.0/2.0)*T_hat[2] - 1.0/2.0*T_hat[8];
-    const double sg_o2 = -1.0/2.0*T_hat[1] + (1.0/2.0)*T_hat[4];
+    const double sg_o0 = (1.0/2.0)*(-T_hat[6] + T_hat[9]);
+    const double sg_o1 = (1.0/2.0)*(T_hat[2] - T_hat[8]);
+    const double sg_o2 = (1.0/2.0)*(-T_hat[1] + T_hat[4]);
     const double sg_o3 = T_hat[3];
     const double sg_o4 = T_hat[7];
     const double sg_o5 = T_hat[11];
@@ -648,16 +636,16 @@ void sg_se3_vee(const double T_hat[16], double T[6])
  *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_vee_f(const float T_hat[16], float T[6])
 {
-    const float sg_o0 = -1.0F/2.0F*T_hat[6] + (1.0F/2.0F)*T_hat[9];
-    const float sg_o1 = (1.0F/2.0F)*T_hat[2] - 1.0F/2.0F*T_hat[8];
-    const float sg_o2 = -1.0F/2.0F*T_hat[1] + (1.0F/2.0F)*T_hat[4];
+    const float sg_o0 = (1.0F/2.0F)*(-T_hat[6] + T_hat[9]);
+    const float sg_o1 = (1.0F/2.0F)*(T_hat[2] - T_hat[8]);
+    const float sg_o2 = (1.0F/2.0F)*(-T_hat[1] + T_hat[4]);
     const float sg_o3 = T_hat[3];
     const float sg_o4 = T_hat[7];
     const float sg_o5 = T_hat[11];
@@ -673,7 +661,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 84.
+ *   Operations after CSE: 78.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -681,18 +669,21 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
  */
 void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
 {
-    const double sg_t0 = (1.0/2.0)*H_dot[8];
-    const double sg_t1 = (1.0/2.0)*H_dot[9];
-    const double sg_t2 = (1.0/2.0)*H_dot[10];
-    const double sg_t3 = -H[0]*H[3] - H[4]*H[7] - H[8]*H[11];
-    const double sg_t4 = -H[1]*H[3] - H[5]*H[7] - H[9]*H[11];
-    const double sg_t5 = -H[2]*H[3] - H[6]*H[7] - H[10]*H[11];
-    const double sg_o0 = H[4]*sg_t0 + H[5]*sg_t1 + H[6]*sg_t2 - 1.0/2.0*H[8]*H_dot[4] - 1.0/2.0*H[9]*H_dot[5] - 1.0/2.0*H[10]*H_dot[6];
-    const double sg_o1 = -H[0]*sg_t0 - H[1]*sg_t1 - H[2]*sg_t2 + (1.0/2.0)*H[8]*H_dot[0] + (1.0/2.0)*H[9]*H_dot[1] + (1.0/2.0)*H[10]*H_dot[2];
-    const double sg_o2 = (1.0/2.0)*H[0]*H_dot[4] + (1.0/2.0)*H[1]*H_dot[5] + (1.0/2.0)*H[2]*H_dot[6] - 1.0/2.0*H[4]*H_dot[0] - 1.0/2.0*H[5]*H_dot[1] - 1.0/2.0*H[6]*H_dot[2];
-    const double sg_o3 = H_dot[0]*sg_t3 + H_dot[1]*sg_t4 + H_dot[2]*sg_t5 + H_dot[3];
-    const double sg_o4 = H_dot[4]*sg_t3 + H_dot[5]*sg_t4 + H_dot[6]*sg_t5 + H_dot[7];
-    const double sg_o5 = H_dot[8]*sg_t3 + H_dot[9]*sg_t4 + H_dot[10]*sg_t5 + H_dot[11];
+    const double sg_t0 = H[8]*H_dot[4];
+    const double sg_t1 = H[9]*H_dot[5];
+    const double sg_t2 = H[10]*H_dot[6];
+    const double sg_t3 = H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10];
+    const double sg_t4 = H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10];
+    const double sg_t5 = H[4]*H_dot[0];
+    const double sg_t6 = H[5]*H_dot[1];
+    const double sg_t7 = H[6]*H_dot[2];
+    const double sg_t8 = H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6];
+    const double sg_o0 = (1.0/2.0)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3);
+    const double sg_o1 = (1.0/2.0)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - sg_t4);
+    const double sg_o2 = (1.0/2.0)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8);
+    const double sg_o3 = -H[3]*(H[0]*H_dot[0] + H[1]*H_dot[1] + H[2]*H_dot[2]) - H[7]*(sg_t5 + sg_t6 + sg_t7) - H[11]*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]) + H_dot[3];
+    const double sg_o4 = -H[3]*sg_t8 - H[7]*(H[4]*H_dot[4] + H[5]*H_dot[5] + H[6]*H_dot[6]) - H[11]*(sg_t0 + sg_t1 + sg_t2) + H_dot[7];
+    const double sg_o5 = -H[3]*sg_t4 - H[7]*sg_t3 - H[11]*(H[8]*H_dot[8] + H[9]*H_dot[9] + H[10]*H_dot[10]) + H_dot[11];
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -705,7 +696,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 84.
+ *   Operations after CSE: 78.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -713,18 +704,21 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
  */
 void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
 {
-    const float sg_t0 = (1.0F/2.0F)*H_dot[8];
-    const float sg_t1 = (1.0F/2.0F)*H_dot[9];
-    const float sg_t2 = (1.0F/2.0F)*H_dot[10];
-    const float sg_t3 = -H[0]*H[3] - H[4]*H[7] - H[8]*H[11];
-    const float sg_t4 = -H[1]*H[3] - H[5]*H[7] - H[9]*H[11];
-    const float sg_t5 = -H[2]*H[3] - H[6]*H[7] - H[10]*H[11];
-    const float sg_o0 = H[4]*sg_t0 + H[5]*sg_t1 + H[6]*sg_t2 - 1.0F/2.0F*H[8]*H_dot[4] - 1.0F/2.0F*H[9]*H_dot[5] - 1.0F/2.0F*H[10]*H_dot[6];
-    const float sg_o1 = -H[0]*sg_t0 - H[1]*sg_t1 - H[2]*sg_t2 + (1.0F/2.0F)*H[8]*H_dot[0] + (1.0F/2.0F)*H[9]*H_dot[1] + (1.0F/2.0F)*H[10]*H_dot[2];
-    const float sg_o2 = (1.0F/2.0F)*H[0]*H_dot[4] + (1.0F/2.0F)*H[1]*H_dot[5] + (1.0F/2.0F)*H[2]*H_dot[6] - 1.0F/2.0F*H[4]*H_dot[0] - 1.0F/2.0F*H[5]*H_dot[1] - 1.0F/2.0F*H[6]*H_dot[2];
-    const float sg_o3 = H_dot[0]*sg_t3 + H_dot[1]*sg_t4 + H_dot[2]*sg_t5 + H_dot[3];
-    const float sg_o4 = H_dot[4]*sg_t3 + H_dot[5]*sg_t4 + H_dot[6]*sg_t5 + H_dot[7];
-    const float sg_o5 = H_dot[8]*sg_t3 + H_dot[9]*sg_t4 + H_dot[10]*sg_t5 + H_dot[11];
+    const float sg_t0 = H[8]*H_dot[4];
+    const float sg_t1 = H[9]*H_dot[5];
+    const float sg_t2 = H[10]*H_dot[6];
+    const float sg_t3 = H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10];
+    const float sg_t4 = H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10];
+    const float sg_t5 = H[4]*H_dot[0];
+    const float sg_t6 = H[5]*H_dot[1];
+    const float sg_t7 = H[6]*H_dot[2];
+    const float sg_t8 = H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6];
+    const float sg_o0 = (1.0F/2.0F)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3);
+    const float sg_o1 = (1.0F/2.0F)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - sg_t4);
+    const float sg_o2 = (1.0F/2.0F)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8);
+    const float sg_o3 = -H[3]*(H[0]*H_dot[0] + H[1]*H_dot[1] + H[2]*H_dot[2]) - H[7]*(sg_t5 + sg_t6 + sg_t7) - H[11]*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]) + H_dot[3];
+    const float sg_o4 = -H[3]*sg_t8 - H[7]*(H[4]*H_dot[4] + H[5]*H_dot[5] + H[6]*H_dot[6]) - H[11]*(sg_t0 + sg_t1 + sg_t2) + H_dot[7];
+    const float sg_o5 = -H[3]*sg_t4 - H[7]*sg_t3 - H[11]*(H[8]*H_dot[8] + H[9]*H_dot[9] + H[10]*H_dot[10]) + H_dot[11];
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -737,7 +731,7 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
  *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 63.
+ *   Operations after CSE: 51.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -745,12 +739,9 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
  */
 void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
 {
-    const double sg_t0 = (1.0/2.0)*H_dot[2];
-    const double sg_t1 = (1.0/2.0)*H_dot[6];
-    const double sg_t2 = (1.0/2.0)*H_dot[10];
-    const double sg_o0 = -H[1]*sg_t0 + (1.0/2.0)*H[2]*H_dot[1] - H[5]*sg_t1 + (1.0/2.0)*H[6]*H_dot[5] - H[9]*sg_t2 + (1.0/2.0)*H[10]*H_dot[9];
-    const double sg_o1 = H[0]*sg_t0 - 1.0/2.0*H[2]*H_dot[0] + H[4]*sg_t1 - 1.0/2.0*H[6]*H_dot[4] + H[8]*sg_t2 - 1.0/2.0*H[10]*H_dot[8];
-    const double sg_o2 = -1.0/2.0*H[0]*H_dot[1] + (1.0/2.0)*H[1]*H_dot[0] - 1.0/2.0*H[4]*H_dot[5] + (1.0/2.0)*H[5]*H_dot[4] - 1.0/2.0*H[8]*H_dot[9] + (1.0/2.0)*H[9]*H_dot[8];
+    const double sg_o0 = (1.0/2.0)*(-H[1]*H_dot[2] + H[2]*H_dot[1] - H[5]*H_dot[6] + H[6]*H_dot[5] - H[9]*H_dot[10] + H[10]*H_dot[9]);
+    const double sg_o1 = (1.0/2.0)*(H[0]*H_dot[2] - H[2]*H_dot[0] + H[4]*H_dot[6] - H[6]*H_dot[4] + H[8]*H_dot[10] - H[10]*H_dot[8]);
+    const double sg_o2 = (1.0/2.0)*(-H[0]*H_dot[1] + H[1]*H_dot[0] - H[4]*H_dot[5] + H[5]*H_dot[4] - H[8]*H_dot[9] + H[9]*H_dot[8]);
     const double sg_o3 = H[0]*H_dot[3] + H[4]*H_dot[7] + H[8]*H_dot[11];
     const double sg_o4 = H[1]*H_dot[3] + H[5]*H_dot[7] + H[9]*H_dot[11];
     const double sg_o5 = H[2]*H_dot[3] + H[6]*H_dot[7] + H[10]*H_dot[11];
@@ -766,7 +757,7 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
  *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 63.
+ *   Operations after CSE: 51.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -774,12 +765,9 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
  */
 void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6])
 {
-    const float sg_t0 = (1.0F/2.0F)*H_dot[2];
-    const float sg_t1 = (1.0F/2.0F)*H_dot[6];
-    const float sg_t2 = (1.0F/2.0F)*H_dot[10];
-    const float sg_o0 = -H[1]*sg_t0 + (1.0F/2.0F)*H[2]*H_dot[1] - H[5]*sg_t1 + (1.0F/2.0F)*H[6]*H_dot[5] - H[9]*sg_t2 + (1.0F/2.0F)*H[10]*H_dot[9];
-    const float sg_o1 = H[0]*sg_t0 - 1.0F/2.0F*H[2]*H_dot[0] + H[4]*sg_t1 - 1.0F/2.0F*H[6]*H_dot[4] + H[8]*sg_t2 - 1.0F/2.0F*H[10]*H_dot[8];
-    const float sg_o2 = -1.0F/2.0F*H[0]*H_dot[1] + (1.0F/2.0F)*H[1]*H_dot[0] - 1.0F/2.0F*H[4]*H_dot[5] + (1.0F/2.0F)*H[5]*H_dot[4] - 1.0F/2.0F*H[8]*H_dot[9] + (1.0F/2.0F)*H[9]*H_dot[8];
+    const float sg_o0 = (1.0F/2.0F)*(-H[1]*H_dot[2] + H[2]*H_dot[1] - H[5]*H_dot[6] + H[6]*H_dot[5] - H[9]*H_dot[10] + H[10]*H_dot[9]);
+    const float sg_o1 = (1.0F/2.0F)*(H[0]*H_dot[2] - H[2]*H_dot[0] + H[4]*H_dot[6] - H[6]*H_dot[4] + H[8]*H_dot[10] - H[10]*H_dot[8]);
+    const float sg_o2 = (1.0F/2.0F)*(-H[0]*H_dot[1] + H[1]*H_dot[0] - H[4]*H_dot[5] + H[5]*H_dot[4] - H[8]*H_dot[9] + H[9]*H_dot[8]);
     const float sg_o3 = H[0]*H_dot[3] + H[4]*H_dot[7] + H[8]*H_dot[11];
     const float sg_o4 = H[1]*H_dot[3] + H[5]*H_dot[7] + H[9]*H_dot[11];
     const float sg_o5 = H[2]*H_dot[3] + H[6]*H_dot[7] + H[10]*H_dot[11];
@@ -2187,7 +2175,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2228,11 +2216,11 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t31 = sg_t12*sg_t30 + sg_t27;
     const double sg_t32 = sg_t12*sg_t2 + sg_t13;
     const double sg_t33 = T[1]*T[4];
-    const double sg_t34 = 2*sg_t33;
-    const double sg_t35 = T[2]*T[5];
-    const double sg_t36 = 2*sg_t35;
+    const double sg_t34 = T[2]*T[5];
+    const double sg_t35 = sg_t33 + sg_t34;
+    const double sg_t36 = 2*sg_t12;
     const double sg_t37 = T[0]*T[3];
-    const double sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const double sg_t38 = sg_t35 + sg_t37;
     const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
     const double sg_t40 = sg_t38*sg_t39;
     const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
@@ -2245,10 +2233,9 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t48 = T[1]*sg_t42;
     const double sg_t49 = T[2]*sg_t44;
     const double sg_t50 = T[4]*sg_t19;
-    const double sg_t51 = 2*sg_t37;
-    const double sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t53 = T[0]*sg_t42;
-    const double sg_t54 = T[3]*sg_t19;
+    const double sg_t51 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t52 = T[0]*sg_t42;
+    const double sg_t53 = T[3]*sg_t19;
     const double sg_o0 = sg_t14;
     const double sg_o1 = sg_t21;
     const double sg_o2 = sg_t24;
@@ -2258,21 +2245,21 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_o6 = sg_t29;
     const double sg_o7 = sg_t31;
     const double sg_o8 = sg_t32;
-    const double sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const double sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
     const double sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
     const double sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
     const double sg_o12 = sg_t14;
     const double sg_o13 = sg_t21;
     const double sg_o14 = sg_t24;
     const double sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const double sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
-    const double sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t53) + sg_t52 - sg_t54;
+    const double sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t51 - sg_t53;
     const double sg_o18 = sg_t25;
     const double sg_o19 = sg_t26;
     const double sg_o20 = sg_t28;
     const double sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
-    const double sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54;
-    const double sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const double sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53;
+    const double sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
     const double sg_o24 = sg_t29;
     const double sg_o25 = sg_t31;
     const double sg_o26 = sg_t32;
@@ -2318,7 +2305,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2359,11 +2346,11 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t31 = sg_t12*sg_t30 + sg_t27;
     const float sg_t32 = sg_t12*sg_t2 + sg_t13;
     const float sg_t33 = T[1]*T[4];
-    const float sg_t34 = 2*sg_t33;
-    const float sg_t35 = T[2]*T[5];
-    const float sg_t36 = 2*sg_t35;
+    const float sg_t34 = T[2]*T[5];
+    const float sg_t35 = sg_t33 + sg_t34;
+    const float sg_t36 = 2*sg_t12;
     const float sg_t37 = T[0]*T[3];
-    const float sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const float sg_t38 = sg_t35 + sg_t37;
     const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
     const float sg_t40 = sg_t38*sg_t39;
     const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
@@ -2376,10 +2363,9 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t48 = T[1]*sg_t42;
     const float sg_t49 = T[2]*sg_t44;
     const float sg_t50 = T[4]*sg_t19;
-    const float sg_t51 = 2*sg_t37;
-    const float sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t53 = T[0]*sg_t42;
-    const float sg_t54 = T[3]*sg_t19;
+    const float sg_t51 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t52 = T[0]*sg_t42;
+    const float sg_t53 = T[3]*sg_t19;
     const float sg_o0 = sg_t14;
     const float sg_o1 = sg_t21;
     const float sg_o2 = sg_t24;
@@ -2389,21 +2375,21 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_o6 = sg_t29;
     const float sg_o7 = sg_t31;
     const float sg_o8 = sg_t32;
-    const float sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const float sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
     const float sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
     const float sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
     const float sg_o12 = sg_t14;
     const float sg_o13 = sg_t21;
     const float sg_o14 = sg_t24;
     const float sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const float sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
-    const float sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t53) + sg_t52 - sg_t54;
+    const float sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t51 - sg_t53;
     const float sg_o18 = sg_t25;
     const float sg_o19 = sg_t26;
     const float sg_o20 = sg_t28;
     const float sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
-    const float sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54;
-    const float sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const float sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53;
+    const float sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
     const float sg_o24 = sg_t29;
     const float sg_o25 = sg_t31;
     const float sg_o26 = sg_t32;
@@ -2449,7 +2435,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2490,11 +2476,11 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
     const double sg_t32 = sg_t12*sg_t2 + sg_t13;
     const double sg_t33 = T[1]*T[4];
-    const double sg_t34 = 2*sg_t33;
-    const double sg_t35 = T[2]*T[5];
-    const double sg_t36 = 2*sg_t35;
+    const double sg_t34 = T[2]*T[5];
+    const double sg_t35 = sg_t33 + sg_t34;
+    const double sg_t36 = 2*sg_t12;
     const double sg_t37 = T[0]*T[3];
-    const double sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const double sg_t38 = sg_t35 + sg_t37;
     const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
     const double sg_t40 = sg_t38*sg_t39;
     const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
@@ -2507,10 +2493,9 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t48 = T[1]*sg_t42;
     const double sg_t49 = T[2]*sg_t44;
     const double sg_t50 = T[4]*sg_t19;
-    const double sg_t51 = 2*sg_t37;
-    const double sg_t52 = T[0]*sg_t42;
-    const double sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t54 = T[3]*sg_t19;
+    const double sg_t51 = T[0]*sg_t42;
+    const double sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t53 = T[3]*sg_t19;
     const double sg_o0 = sg_t14;
     const double sg_o1 = sg_t21;
     const double sg_o2 = sg_t24;
@@ -2520,21 +2505,21 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_o6 = sg_t30;
     const double sg_o7 = sg_t31;
     const double sg_o8 = sg_t32;
-    const double sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const double sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
     const double sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
     const double sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
     const double sg_o12 = sg_t14;
     const double sg_o13 = sg_t21;
     const double sg_o14 = sg_t24;
     const double sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const double sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
-    const double sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54;
+    const double sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53;
     const double sg_o18 = sg_t25;
     const double sg_o19 = sg_t26;
     const double sg_o20 = sg_t29;
     const double sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
-    const double sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t53 - sg_t54;
-    const double sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const double sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t51) + sg_t52 - sg_t53;
+    const double sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
     const double sg_o24 = sg_t30;
     const double sg_o25 = sg_t31;
     const double sg_o26 = sg_t32;
@@ -2580,7 +2565,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2621,11 +2606,11 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
     const float sg_t32 = sg_t12*sg_t2 + sg_t13;
     const float sg_t33 = T[1]*T[4];
-    const float sg_t34 = 2*sg_t33;
-    const float sg_t35 = T[2]*T[5];
-    const float sg_t36 = 2*sg_t35;
+    const float sg_t34 = T[2]*T[5];
+    const float sg_t35 = sg_t33 + sg_t34;
+    const float sg_t36 = 2*sg_t12;
     const float sg_t37 = T[0]*T[3];
-    const float sg_t38 = sg_t33 + sg_t35 + sg_t37;
+    const float sg_t38 = sg_t35 + sg_t37;
     const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
     const float sg_t40 = sg_t38*sg_t39;
     const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
@@ -2638,10 +2623,9 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t48 = T[1]*sg_t42;
     const float sg_t49 = T[2]*sg_t44;
     const float sg_t50 = T[4]*sg_t19;
-    const float sg_t51 = 2*sg_t37;
-    const float sg_t52 = T[0]*sg_t42;
-    const float sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t54 = T[3]*sg_t19;
+    const float sg_t51 = T[0]*sg_t42;
+    const float sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t53 = T[3]*sg_t19;
     const float sg_o0 = sg_t14;
     const float sg_o1 = sg_t21;
     const float sg_o2 = sg_t24;
@@ -2651,21 +2635,21 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_o6 = sg_t30;
     const float sg_o7 = sg_t31;
     const float sg_o8 = sg_t32;
-    const float sg_o9 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40;
+    const float sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
     const float sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
     const float sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
     const float sg_o12 = sg_t14;
     const float sg_o13 = sg_t21;
     const float sg_o14 = sg_t24;
     const float sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const float sg_o16 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2);
-    const float sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54;
+    const float sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53;
     const float sg_o18 = sg_t25;
     const float sg_o19 = sg_t26;
     const float sg_o20 = sg_t29;
     const float sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
-    const float sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t53 - sg_t54;
-    const float sg_o23 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1);
+    const float sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t51) + sg_t52 - sg_t53;
+    const float sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
     const float sg_o24 = sg_t30;
     const float sg_o25 = sg_t31;
     const float sg_o26 = sg_t32;
@@ -2711,7 +2695,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2756,43 +2740,42 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
     const double sg_t36 = T[0]*sg_t35;
     const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const double sg_t38 = T[0]*T[3];
-    const double sg_t39 = T[1]*T[4];
-    const double sg_t40 = T[2]*T[5];
-    const double sg_t41 = sg_t38 + sg_t39 + sg_t40;
-    const double sg_t42 = 2*sg_t34;
-    const double sg_t43 = T[3]*sg_t42;
-    const double sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
-    const double sg_t45 = 2*sg_t38;
-    const double sg_t46 = 2*sg_t39;
-    const double sg_t47 = sg_t37*sg_t41;
-    const double sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const double sg_t38 = T[2]*T[5];
+    const double sg_t39 = T[0]*T[3];
+    const double sg_t40 = T[1]*T[4];
+    const double sg_t41 = sg_t39 + sg_t40;
+    const double sg_t42 = sg_t38 + sg_t41;
+    const double sg_t43 = 2*sg_t34;
+    const double sg_t44 = T[3]*sg_t43;
+    const double sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
+    const double sg_t46 = 2*sg_t31;
+    const double sg_t47 = sg_t37*sg_t42;
+    const double sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
     const double sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t50 = T[1]*sg_t35;
     const double sg_t51 = T[0]*sg_t37;
     const double sg_t52 = T[2]*sg_t51;
-    const double sg_t53 = T[4]*sg_t42;
-    const double sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48;
-    const double sg_t56 = 2*sg_t40;
-    const double sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
-    const double sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43;
-    const double sg_t59 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t60 = T[2]*sg_t35;
-    const double sg_t61 = T[1]*sg_t51;
-    const double sg_t62 = T[5]*sg_t42;
-    const double sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
-    const double sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58;
-    const double sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
-    const double sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const double sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
-    const double sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66;
-    const double sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48;
-    const double sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58;
-    const double sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66;
-    const double sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48;
-    const double sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58;
-    const double sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66;
+    const double sg_t53 = T[4]*sg_t43;
+    const double sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48;
+    const double sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
+    const double sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44;
+    const double sg_t58 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t59 = T[2]*sg_t35;
+    const double sg_t60 = T[1]*sg_t51;
+    const double sg_t61 = T[5]*sg_t43;
+    const double sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
+    const double sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57;
+    const double sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
+    const double sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const double sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
+    const double sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65;
+    const double sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48;
+    const double sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57;
+    const double sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65;
+    const double sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48;
+    const double sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57;
+    const double sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65;
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -2802,21 +2785,21 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_o6 = sg_t25;
     const double sg_o7 = sg_t26;
     const double sg_o8 = sg_t27;
-    const double sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55;
-    const double sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55;
-    const double sg_o11 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55;
+    const double sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55;
+    const double sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55;
+    const double sg_o11 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55;
     const double sg_o12 = sg_t12;
     const double sg_o13 = sg_t16;
     const double sg_o14 = sg_t19;
-    const double sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69;
-    const double sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69;
-    const double sg_o17 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69;
+    const double sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68;
+    const double sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68;
+    const double sg_o17 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68;
     const double sg_o18 = sg_t20;
     const double sg_o19 = sg_t21;
     const double sg_o20 = sg_t24;
-    const double sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72;
-    const double sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72;
-    const double sg_o23 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72;
+    const double sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71;
+    const double sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71;
+    const double sg_o23 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71;
     const double sg_o24 = sg_t25;
     const double sg_o25 = sg_t26;
     const double sg_o26 = sg_t27;
@@ -2862,7 +2845,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2907,43 +2890,42 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
     const float sg_t36 = T[0]*sg_t35;
     const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const float sg_t38 = T[0]*T[3];
-    const float sg_t39 = T[1]*T[4];
-    const float sg_t40 = T[2]*T[5];
-    const float sg_t41 = sg_t38 + sg_t39 + sg_t40;
-    const float sg_t42 = 2*sg_t34;
-    const float sg_t43 = T[3]*sg_t42;
-    const float sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
-    const float sg_t45 = 2*sg_t38;
-    const float sg_t46 = 2*sg_t39;
-    const float sg_t47 = sg_t37*sg_t41;
-    const float sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const float sg_t38 = T[2]*T[5];
+    const float sg_t39 = T[0]*T[3];
+    const float sg_t40 = T[1]*T[4];
+    const float sg_t41 = sg_t39 + sg_t40;
+    const float sg_t42 = sg_t38 + sg_t41;
+    const float sg_t43 = 2*sg_t34;
+    const float sg_t44 = T[3]*sg_t43;
+    const float sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
+    const float sg_t46 = 2*sg_t31;
+    const float sg_t47 = sg_t37*sg_t42;
+    const float sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
     const float sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t50 = T[1]*sg_t35;
     const float sg_t51 = T[0]*sg_t37;
     const float sg_t52 = T[2]*sg_t51;
-    const float sg_t53 = T[4]*sg_t42;
-    const float sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48;
-    const float sg_t56 = 2*sg_t40;
-    const float sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
-    const float sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43;
-    const float sg_t59 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t60 = T[2]*sg_t35;
-    const float sg_t61 = T[1]*sg_t51;
-    const float sg_t62 = T[5]*sg_t42;
-    const float sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
-    const float sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58;
-    const float sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
-    const float sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const float sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
-    const float sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66;
-    const float sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48;
-    const float sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58;
-    const float sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66;
-    const float sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48;
-    const float sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58;
-    const float sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66;
+    const float sg_t53 = T[4]*sg_t43;
+    const float sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48;
+    const float sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
+    const float sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44;
+    const float sg_t58 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t59 = T[2]*sg_t35;
+    const float sg_t60 = T[1]*sg_t51;
+    const float sg_t61 = T[5]*sg_t43;
+    const float sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
+    const float sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57;
+    const float sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
+    const float sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const float sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
+    const float sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65;
+    const float sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48;
+    const float sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57;
+    const float sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65;
+    const float sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48;
+    const float sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57;
+    const float sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65;
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
@@ -2953,21 +2935,21 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_o6 = sg_t25;
     const float sg_o7 = sg_t26;
     const float sg_o8 = sg_t27;
-    const float sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55;
-    const float sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55;
-    const float sg_o11 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55;
+    const float sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55;
+    const float sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55;
+    const float sg_o11 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55;
     const float sg_o12 = sg_t12;
     const float sg_o13 = sg_t16;
     const float sg_o14 = sg_t19;
-    const float sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69;
-    const float sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69;
-    const float sg_o17 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69;
+    const float sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68;
+    const float sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68;
+    const float sg_o17 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68;
     const float sg_o18 = sg_t20;
     const float sg_o19 = sg_t21;
     const float sg_o20 = sg_t24;
-    const float sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72;
-    const float sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72;
-    const float sg_o23 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72;
+    const float sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71;
+    const float sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71;
+    const float sg_o23 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71;
     const float sg_o24 = sg_t25;
     const float sg_o25 = sg_t26;
     const float sg_o26 = sg_t27;
@@ -3013,7 +2995,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -3058,43 +3040,42 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
     const double sg_t36 = T[0]*sg_t35;
     const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const double sg_t38 = T[0]*T[3];
-    const double sg_t39 = T[1]*T[4];
+    const double sg_t38 = T[1]*T[4];
+    const double sg_t39 = T[0]*T[3];
     const double sg_t40 = T[2]*T[5];
-    const double sg_t41 = sg_t38 + sg_t39 + sg_t40;
-    const double sg_t42 = 2*sg_t34;
-    const double sg_t43 = T[3]*sg_t42;
-    const double sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
-    const double sg_t45 = 2*sg_t38;
-    const double sg_t46 = 2*sg_t40;
-    const double sg_t47 = sg_t37*sg_t41;
-    const double sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const double sg_t41 = sg_t39 + sg_t40;
+    const double sg_t42 = sg_t38 + sg_t41;
+    const double sg_t43 = 2*sg_t34;
+    const double sg_t44 = T[3]*sg_t43;
+    const double sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
+    const double sg_t46 = 2*sg_t31;
+    const double sg_t47 = sg_t37*sg_t42;
+    const double sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
     const double sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
     const double sg_t50 = T[2]*sg_t35;
     const double sg_t51 = T[0]*sg_t37;
     const double sg_t52 = T[1]*sg_t51;
-    const double sg_t53 = T[5]*sg_t42;
-    const double sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44;
-    const double sg_t56 = 2*sg_t39;
-    const double sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
-    const double sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43;
-    const double sg_t59 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t60 = T[1]*sg_t35;
-    const double sg_t61 = T[2]*sg_t51;
-    const double sg_t62 = T[4]*sg_t42;
-    const double sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
-    const double sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57;
-    const double sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
-    const double sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const double sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
-    const double sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65;
-    const double sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44;
-    const double sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57;
-    const double sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65;
-    const double sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44;
-    const double sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57;
-    const double sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65;
+    const double sg_t53 = T[5]*sg_t43;
+    const double sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45;
+    const double sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
+    const double sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44;
+    const double sg_t58 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t59 = T[1]*sg_t35;
+    const double sg_t60 = T[2]*sg_t51;
+    const double sg_t61 = T[4]*sg_t43;
+    const double sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
+    const double sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56;
+    const double sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
+    const double sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const double sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
+    const double sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64;
+    const double sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45;
+    const double sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56;
+    const double sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64;
+    const double sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45;
+    const double sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56;
+    const double sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64;
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -3104,21 +3085,21 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_o6 = sg_t24;
     const double sg_o7 = sg_t26;
     const double sg_o8 = sg_t27;
-    const double sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64;
-    const double sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64;
-    const double sg_o11 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64;
+    const double sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63;
+    const double sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63;
+    const double sg_o11 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63;
     const double sg_o12 = sg_t12;
     const double sg_o13 = sg_t16;
     const double sg_o14 = sg_t19;
-    const double sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70;
-    const double sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70;
-    const double sg_o17 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70;
+    const double sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69;
+    const double sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69;
+    const double sg_o17 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69;
     const double sg_o18 = sg_t20;
     const double sg_o19 = sg_t21;
     const double sg_o20 = sg_t23;
-    const double sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73;
-    const double sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73;
-    const double sg_o23 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73;
+    const double sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72;
+    const double sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72;
+    const double sg_o23 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72;
     const double sg_o24 = sg_t24;
     const double sg_o25 = sg_t26;
     const double sg_o26 = sg_t27;
@@ -3164,7 +3145,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -3209,43 +3190,42 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
     const float sg_t36 = T[0]*sg_t35;
     const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const float sg_t38 = T[0]*T[3];
-    const float sg_t39 = T[1]*T[4];
+    const float sg_t38 = T[1]*T[4];
+    const float sg_t39 = T[0]*T[3];
     const float sg_t40 = T[2]*T[5];
-    const float sg_t41 = sg_t38 + sg_t39 + sg_t40;
-    const float sg_t42 = 2*sg_t34;
-    const float sg_t43 = T[3]*sg_t42;
-    const float sg_t44 = sg_t32 + sg_t41*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t43;
-    const float sg_t45 = 2*sg_t38;
-    const float sg_t46 = 2*sg_t40;
-    const float sg_t47 = sg_t37*sg_t41;
-    const float sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46);
+    const float sg_t41 = sg_t39 + sg_t40;
+    const float sg_t42 = sg_t38 + sg_t41;
+    const float sg_t43 = 2*sg_t34;
+    const float sg_t44 = T[3]*sg_t43;
+    const float sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
+    const float sg_t46 = 2*sg_t31;
+    const float sg_t47 = sg_t37*sg_t42;
+    const float sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
     const float sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
     const float sg_t50 = T[2]*sg_t35;
     const float sg_t51 = T[0]*sg_t37;
     const float sg_t52 = T[1]*sg_t51;
-    const float sg_t53 = T[5]*sg_t42;
-    const float sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44;
-    const float sg_t56 = 2*sg_t39;
-    const float sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1);
-    const float sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43;
-    const float sg_t59 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t60 = T[1]*sg_t35;
-    const float sg_t61 = T[2]*sg_t51;
-    const float sg_t62 = T[4]*sg_t42;
-    const float sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62;
-    const float sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57;
-    const float sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62;
-    const float sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const float sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2);
-    const float sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65;
-    const float sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44;
-    const float sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57;
-    const float sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65;
-    const float sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44;
-    const float sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57;
-    const float sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65;
+    const float sg_t53 = T[5]*sg_t43;
+    const float sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
+    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45;
+    const float sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
+    const float sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44;
+    const float sg_t58 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t59 = T[1]*sg_t35;
+    const float sg_t60 = T[2]*sg_t51;
+    const float sg_t61 = T[4]*sg_t43;
+    const float sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
+    const float sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56;
+    const float sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
+    const float sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
+    const float sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
+    const float sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64;
+    const float sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45;
+    const float sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56;
+    const float sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64;
+    const float sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45;
+    const float sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56;
+    const float sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64;
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
@@ -3255,21 +3235,21 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_o6 = sg_t24;
     const float sg_o7 = sg_t26;
     const float sg_o8 = sg_t27;
-    const float sg_o9 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64;
-    const float sg_o10 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64;
-    const float sg_o11 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64;
+    const float sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63;
+    const float sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63;
+    const float sg_o11 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63;
     const float sg_o12 = sg_t12;
     const float sg_o13 = sg_t16;
     const float sg_o14 = sg_t19;
-    const float sg_o15 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70;
-    const float sg_o16 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70;
-    const float sg_o17 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70;
+    const float sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69;
+    const float sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69;
+    const float sg_o17 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69;
     const float sg_o18 = sg_t20;
     const float sg_o19 = sg_t21;
     const float sg_o20 = sg_t23;
-    const float sg_o21 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73;
-    const float sg_o22 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73;
-    const float sg_o23 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73;
+    const float sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72;
+    const float sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72;
+    const float sg_o23 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72;
     const float sg_o24 = sg_t24;
     const float sg_o25 = sg_t26;
     const float sg_o26 = sg_t27;

@@ -36,7 +36,7 @@ void sg_so3_hat_f(const float w[3], float W[9]);
  *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  W: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -47,7 +47,7 @@ void sg_so3_vee(const double W[9], double w[3]);
  *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  W: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -82,7 +82,7 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
  *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -94,7 +94,7 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
  *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -106,7 +106,7 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
  *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -118,7 +118,7 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
  *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 48.
+ *   Operations after CSE: 36.
  *   in  R: 3x3 row-major
  *   in  R_dot: 3x3 row-major
  *   out w: 3-vector
@@ -246,7 +246,7 @@ void sg_se3_hat_f(const float T[6], float T_hat[16]);
  *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -257,7 +257,7 @@ void sg_se3_vee(const double T_hat[16], double T[6]);
  *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
- *   Operations after CSE: 9.
+ *   Operations after CSE: 6.
  *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -268,7 +268,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6]);
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 84.
+ *   Operations after CSE: 78.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -280,7 +280,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6]);
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 84.
+ *   Operations after CSE: 78.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -292,7 +292,7 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6]);
  *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 63.
+ *   Operations after CSE: 51.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -304,7 +304,7 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6]);
  *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 63.
+ *   Operations after CSE: 51.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -660,7 +660,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -671,7 +671,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36]);
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -682,7 +682,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36]);
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -693,7 +693,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36]);
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 174.
+ *   Operations after CSE: 171.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -704,7 +704,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36]);
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -715,7 +715,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36]);
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -726,7 +726,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -737,7 +737,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36]);
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 280.
+ *   Operations after CSE: 277.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.

@@ -109,7 +109,7 @@ def so3_vee(W):
 
     Chapter: Table 4.1.
     Rests on claims: prop:2.
-    Operations after CSE: 9.
+    Operations after CSE: 6.
     in  W: 3x3 row-major
     out w: 3-vector
     Outputs may alias inputs: every input is read before any output is written.
@@ -135,9 +135,9 @@ def _block_so3_vee(sg_s, sg_e, W, sg_out_w):
     W_1_2 = sg_in_W[5]
     W_2_0 = sg_in_W[6]
     W_2_1 = sg_in_W[7]
-    sg_v_w_0 = -1/2*W_1_2 + (1/2)*W_2_1
-    sg_v_w_1 = (1/2)*W_0_2 - 1/2*W_2_0
-    sg_v_w_2 = -1/2*W_0_1 + (1/2)*W_1_0
+    sg_v_w_0 = (1/2)*(-W_1_2 + W_2_1)
+    sg_v_w_1 = (1/2)*(W_0_2 - W_2_0)
+    sg_v_w_2 = (1/2)*(-W_0_1 + W_1_0)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -224,7 +224,7 @@ def angular_velocity_spatial(R, R_dot):
 
     Chapter: eq:4.2.
     Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
-    Operations after CSE: 48.
+    Operations after CSE: 36.
     in  R: 3x3 row-major
     in  R_dot: 3x3 row-major
     out w: 3-vector
@@ -265,12 +265,9 @@ def _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w):
     R_dot_2_0 = sg_in_R_dot[6]
     R_dot_2_1 = sg_in_R_dot[7]
     R_dot_2_2 = sg_in_R_dot[8]
-    sg_t0 = (1/2)*R_dot_2_0
-    sg_t1 = (1/2)*R_dot_2_1
-    sg_t2 = (1/2)*R_dot_2_2
-    sg_v_w_0 = R_1_0*sg_t0 + R_1_1*sg_t1 + R_1_2*sg_t2 - 1/2*R_2_0*R_dot_1_0 - 1/2*R_2_1*R_dot_1_1 - 1/2*R_2_2*R_dot_1_2
-    sg_v_w_1 = -R_0_0*sg_t0 - R_0_1*sg_t1 - R_0_2*sg_t2 + (1/2)*R_2_0*R_dot_0_0 + (1/2)*R_2_1*R_dot_0_1 + (1/2)*R_2_2*R_dot_0_2
-    sg_v_w_2 = (1/2)*R_0_0*R_dot_1_0 + (1/2)*R_0_1*R_dot_1_1 + (1/2)*R_0_2*R_dot_1_2 - 1/2*R_1_0*R_dot_0_0 - 1/2*R_1_1*R_dot_0_1 - 1/2*R_1_2*R_dot_0_2
+    sg_v_w_0 = (1/2)*(R_1_0*R_dot_2_0 + R_1_1*R_dot_2_1 + R_1_2*R_dot_2_2 - R_2_0*R_dot_1_0 - R_2_1*R_dot_1_1 - R_2_2*R_dot_1_2)
+    sg_v_w_1 = (1/2)*(-R_0_0*R_dot_2_0 - R_0_1*R_dot_2_1 - R_0_2*R_dot_2_2 + R_2_0*R_dot_0_0 + R_2_1*R_dot_0_1 + R_2_2*R_dot_0_2)
+    sg_v_w_2 = (1/2)*(R_0_0*R_dot_1_0 + R_0_1*R_dot_1_1 + R_0_2*R_dot_1_2 - R_1_0*R_dot_0_0 - R_1_1*R_dot_0_1 - R_1_2*R_dot_0_2)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -286,7 +283,7 @@ def angular_velocity_body(R, R_dot):
 
     Chapter: Table 4.1.
     Rests on claims: prop:2, table:4.1:body.
-    Operations after CSE: 48.
+    Operations after CSE: 36.
     in  R: 3x3 row-major
     in  R_dot: 3x3 row-major
     out w: 3-vector
@@ -327,12 +324,9 @@ def _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w):
     R_dot_2_0 = sg_in_R_dot[6]
     R_dot_2_1 = sg_in_R_dot[7]
     R_dot_2_2 = sg_in_R_dot[8]
-    sg_t0 = (1/2)*R_dot_0_2
-    sg_t1 = (1/2)*R_dot_1_2
-    sg_t2 = (1/2)*R_dot_2_2
-    sg_v_w_0 = -R_0_1*sg_t0 + (1/2)*R_0_2*R_dot_0_1 - R_1_1*sg_t1 + (1/2)*R_1_2*R_dot_1_1 - R_2_1*sg_t2 + (1/2)*R_2_2*R_dot_2_1
-    sg_v_w_1 = R_0_0*sg_t0 - 1/2*R_0_2*R_dot_0_0 + R_1_0*sg_t1 - 1/2*R_1_2*R_dot_1_0 + R_2_0*sg_t2 - 1/2*R_2_2*R_dot_2_0
-    sg_v_w_2 = -1/2*R_0_0*R_dot_0_1 + (1/2)*R_0_1*R_dot_0_0 - 1/2*R_1_0*R_dot_1_1 + (1/2)*R_1_1*R_dot_1_0 - 1/2*R_2_0*R_dot_2_1 + (1/2)*R_2_1*R_dot_2_0
+    sg_v_w_0 = (1/2)*(-R_0_1*R_dot_0_2 + R_0_2*R_dot_0_1 - R_1_1*R_dot_1_2 + R_1_2*R_dot_1_1 - R_2_1*R_dot_2_2 + R_2_2*R_dot_2_1)
+    sg_v_w_1 = (1/2)*(R_0_0*R_dot_0_2 - R_0_2*R_dot_0_0 + R_1_0*R_dot_1_2 - R_1_2*R_dot_1_0 + R_2_0*R_dot_2_2 - R_2_2*R_dot_2_0)
+    sg_v_w_2 = (1/2)*(-R_0_0*R_dot_0_1 + R_0_1*R_dot_0_0 - R_1_0*R_dot_1_1 + R_1_1*R_dot_1_0 - R_2_0*R_dot_2_1 + R_2_1*R_dot_2_0)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -720,7 +714,7 @@ def se3_vee(T_hat):
 
     Chapter: eq:4.6.
     Rests on claims: eq:4.6.
-    Operations after CSE: 9.
+    Operations after CSE: 6.
     in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
     Outputs may alias inputs: every input is read before any output is written.
@@ -749,9 +743,9 @@ def _block_se3_vee(sg_s, sg_e, T_hat, sg_out_T):
     T_hat_2_0 = sg_in_T_hat[8]
     T_hat_2_1 = sg_in_T_hat[9]
     T_hat_2_3 = sg_in_T_hat[11]
-    sg_v_T_0 = -1/2*T_hat_1_2 + (1/2)*T_hat_2_1
-    sg_v_T_1 = (1/2)*T_hat_0_2 - 1/2*T_hat_2_0
-    sg_v_T_2 = -1/2*T_hat_0_1 + (1/2)*T_hat_1_0
+    sg_v_T_0 = (1/2)*(-T_hat_1_2 + T_hat_2_1)
+    sg_v_T_1 = (1/2)*(T_hat_0_2 - T_hat_2_0)
+    sg_v_T_2 = (1/2)*(-T_hat_0_1 + T_hat_1_0)
     sg_v_T_3 = T_hat_0_3
     sg_v_T_4 = T_hat_1_3
     sg_v_T_5 = T_hat_2_3
@@ -773,7 +767,7 @@ def twist_spatial(H, H_dot):
 
     Chapter: eq:4.7.
     Rests on claims: eq:4.7, prop:4.
-    Operations after CSE: 84.
+    Operations after CSE: 78.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
@@ -820,18 +814,21 @@ def _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T):
     H_dot_2_1 = sg_in_H_dot[9]
     H_dot_2_2 = sg_in_H_dot[10]
     H_dot_2_3 = sg_in_H_dot[11]
-    sg_t0 = (1/2)*H_dot_2_0
-    sg_t1 = (1/2)*H_dot_2_1
-    sg_t2 = (1/2)*H_dot_2_2
-    sg_t3 = -H_0_0*H_0_3 - H_1_0*H_1_3 - H_2_0*H_2_3
-    sg_t4 = -H_0_1*H_0_3 - H_1_1*H_1_3 - H_2_1*H_2_3
-    sg_t5 = -H_0_2*H_0_3 - H_1_2*H_1_3 - H_2_2*H_2_3
-    sg_v_T_0 = H_1_0*sg_t0 + H_1_1*sg_t1 + H_1_2*sg_t2 - 1/2*H_2_0*H_dot_1_0 - 1/2*H_2_1*H_dot_1_1 - 1/2*H_2_2*H_dot_1_2
-    sg_v_T_1 = -H_0_0*sg_t0 - H_0_1*sg_t1 - H_0_2*sg_t2 + (1/2)*H_2_0*H_dot_0_0 + (1/2)*H_2_1*H_dot_0_1 + (1/2)*H_2_2*H_dot_0_2
-    sg_v_T_2 = (1/2)*H_0_0*H_dot_1_0 + (1/2)*H_0_1*H_dot_1_1 + (1/2)*H_0_2*H_dot_1_2 - 1/2*H_1_0*H_dot_0_0 - 1/2*H_1_1*H_dot_0_1 - 1/2*H_1_2*H_dot_0_2
-    sg_v_T_3 = H_dot_0_0*sg_t3 + H_dot_0_1*sg_t4 + H_dot_0_2*sg_t5 + H_dot_0_3
-    sg_v_T_4 = H_dot_1_0*sg_t3 + H_dot_1_1*sg_t4 + H_dot_1_2*sg_t5 + H_dot_1_3
-    sg_v_T_5 = H_dot_2_0*sg_t3 + H_dot_2_1*sg_t4 + H_dot_2_2*sg_t5 + H_dot_2_3
+    sg_t0 = H_2_0*H_dot_1_0
+    sg_t1 = H_2_1*H_dot_1_1
+    sg_t2 = H_2_2*H_dot_1_2
+    sg_t3 = H_1_0*H_dot_2_0 + H_1_1*H_dot_2_1 + H_1_2*H_dot_2_2
+    sg_t4 = H_0_0*H_dot_2_0 + H_0_1*H_dot_2_1 + H_0_2*H_dot_2_2
+    sg_t5 = H_1_0*H_dot_0_0
+    sg_t6 = H_1_1*H_dot_0_1
+    sg_t7 = H_1_2*H_dot_0_2
+    sg_t8 = H_0_0*H_dot_1_0 + H_0_1*H_dot_1_1 + H_0_2*H_dot_1_2
+    sg_v_T_0 = (1/2)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3)
+    sg_v_T_1 = (1/2)*(H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2 - sg_t4)
+    sg_v_T_2 = (1/2)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8)
+    sg_v_T_3 = -H_0_3*(H_0_0*H_dot_0_0 + H_0_1*H_dot_0_1 + H_0_2*H_dot_0_2) - H_1_3*(sg_t5 + sg_t6 + sg_t7) - H_2_3*(H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2) + H_dot_0_3
+    sg_v_T_4 = -H_0_3*sg_t8 - H_1_3*(H_1_0*H_dot_1_0 + H_1_1*H_dot_1_1 + H_1_2*H_dot_1_2) - H_2_3*(sg_t0 + sg_t1 + sg_t2) + H_dot_1_3
+    sg_v_T_5 = -H_0_3*sg_t4 - H_1_3*sg_t3 - H_2_3*(H_2_0*H_dot_2_0 + H_2_1*H_dot_2_1 + H_2_2*H_dot_2_2) + H_dot_2_3
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
@@ -850,7 +847,7 @@ def twist_body(H, H_dot):
 
     Chapter: eq:4.7.
     Rests on claims: eq:4.7, prop:4.
-    Operations after CSE: 63.
+    Operations after CSE: 51.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
@@ -894,12 +891,9 @@ def _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T):
     H_dot_2_1 = sg_in_H_dot[9]
     H_dot_2_2 = sg_in_H_dot[10]
     H_dot_2_3 = sg_in_H_dot[11]
-    sg_t0 = (1/2)*H_dot_0_2
-    sg_t1 = (1/2)*H_dot_1_2
-    sg_t2 = (1/2)*H_dot_2_2
-    sg_v_T_0 = -H_0_1*sg_t0 + (1/2)*H_0_2*H_dot_0_1 - H_1_1*sg_t1 + (1/2)*H_1_2*H_dot_1_1 - H_2_1*sg_t2 + (1/2)*H_2_2*H_dot_2_1
-    sg_v_T_1 = H_0_0*sg_t0 - 1/2*H_0_2*H_dot_0_0 + H_1_0*sg_t1 - 1/2*H_1_2*H_dot_1_0 + H_2_0*sg_t2 - 1/2*H_2_2*H_dot_2_0
-    sg_v_T_2 = -1/2*H_0_0*H_dot_0_1 + (1/2)*H_0_1*H_dot_0_0 - 1/2*H_1_0*H_dot_1_1 + (1/2)*H_1_1*H_dot_1_0 - 1/2*H_2_0*H_dot_2_1 + (1/2)*H_2_1*H_dot_2_0
+    sg_v_T_0 = (1/2)*(-H_0_1*H_dot_0_2 + H_0_2*H_dot_0_1 - H_1_1*H_dot_1_2 + H_1_2*H_dot_1_1 - H_2_1*H_dot_2_2 + H_2_2*H_dot_2_1)
+    sg_v_T_1 = (1/2)*(H_0_0*H_dot_0_2 - H_0_2*H_dot_0_0 + H_1_0*H_dot_1_2 - H_1_2*H_dot_1_0 + H_2_0*H_dot_2_2 - H_2_2*H_dot_2_0)
+    sg_v_T_2 = (1/2)*(-H_0_0*H_dot_0_1 + H_0_1*H_dot_0_0 - H_1_0*H_dot_1_1 + H_1_1*H_dot_1_0 - H_2_0*H_dot_2_1 + H_2_1*H_dot_2_0)
     sg_v_T_3 = H_0_0*H_dot_0_3 + H_1_0*H_dot_1_3 + H_2_0*H_dot_2_3
     sg_v_T_4 = H_0_1*H_dot_0_3 + H_1_1*H_dot_1_3 + H_2_1*H_dot_2_3
     sg_v_T_5 = H_0_2*H_dot_0_3 + H_1_2*H_dot_1_3 + H_2_2*H_dot_2_3
@@ -2093,7 +2087,7 @@ def se3_left_jacobian(T):
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 174.
+    Operations after CSE: 171.
     in  T: 6-vector
     out J: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2155,11 +2149,11 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t31 = sg_t12*sg_t30 + sg_t27
     sg_t32 = sg_t12*sg_t2 + sg_t13
     sg_t33 = T_1*T_4
-    sg_t34 = 2*sg_t33
-    sg_t35 = T_2*T_5
-    sg_t36 = 2*sg_t35
+    sg_t34 = T_2*T_5
+    sg_t35 = sg_t33 + sg_t34
+    sg_t36 = 2*sg_t12
     sg_t37 = T_0*T_3
-    sg_t38 = sg_t33 + sg_t35 + sg_t37
+    sg_t38 = sg_t35 + sg_t37
     sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
     sg_t40 = sg_t38*sg_t39
     sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
@@ -2172,10 +2166,9 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t48 = T_1*sg_t42
     sg_t49 = T_2*sg_t44
     sg_t50 = T_4*sg_t19
-    sg_t51 = 2*sg_t37
-    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t53 = T_0*sg_t42
-    sg_t54 = T_3*sg_t19
+    sg_t51 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t52 = T_0*sg_t42
+    sg_t53 = T_3*sg_t19
     sg_v_J_0 = sg_t14
     sg_v_J_1 = sg_t21
     sg_v_J_2 = sg_t24
@@ -2194,21 +2187,21 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40
+    sg_v_J_18 = -sg_t3*sg_t40 - sg_t35*sg_t36
     sg_v_J_19 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
     sg_v_J_20 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
     sg_v_J_21 = sg_t14
     sg_v_J_22 = sg_t21
     sg_v_J_23 = sg_t24
     sg_v_J_24 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
-    sg_v_J_25 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t38*(T_1*T_2*sg_t39 - sg_t53) + sg_t52 - sg_t54
+    sg_v_J_25 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t38*(T_1*T_2*sg_t39 - sg_t52) + sg_t51 - sg_t53
     sg_v_J_27 = sg_t25
     sg_v_J_28 = sg_t26
     sg_v_J_29 = sg_t28
     sg_v_J_30 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
-    sg_v_J_31 = sg_t38*(sg_t30*sg_t39 + sg_t53) + sg_t52 + sg_t54
-    sg_v_J_32 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1)
+    sg_v_J_31 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53
+    sg_v_J_32 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1)
     sg_v_J_33 = sg_t29
     sg_v_J_34 = sg_t31
     sg_v_J_35 = sg_t32
@@ -2260,7 +2253,7 @@ def se3_right_jacobian(T):
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 174.
+    Operations after CSE: 171.
     in  T: 6-vector
     out J: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2322,11 +2315,11 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t31 = T_1*T_2*sg_t12 - sg_t28
     sg_t32 = sg_t12*sg_t2 + sg_t13
     sg_t33 = T_1*T_4
-    sg_t34 = 2*sg_t33
-    sg_t35 = T_2*T_5
-    sg_t36 = 2*sg_t35
+    sg_t34 = T_2*T_5
+    sg_t35 = sg_t33 + sg_t34
+    sg_t36 = 2*sg_t12
     sg_t37 = T_0*T_3
-    sg_t38 = sg_t33 + sg_t35 + sg_t37
+    sg_t38 = sg_t35 + sg_t37
     sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
     sg_t40 = sg_t38*sg_t39
     sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
@@ -2339,10 +2332,9 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t48 = T_1*sg_t42
     sg_t49 = T_2*sg_t44
     sg_t50 = T_4*sg_t19
-    sg_t51 = 2*sg_t37
-    sg_t52 = T_0*sg_t42
-    sg_t53 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t54 = T_3*sg_t19
+    sg_t51 = T_0*sg_t42
+    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t53 = T_3*sg_t19
     sg_v_J_0 = sg_t14
     sg_v_J_1 = sg_t21
     sg_v_J_2 = sg_t24
@@ -2361,21 +2353,21 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = sg_t12*(-sg_t34 - sg_t36) - sg_t3*sg_t40
+    sg_v_J_18 = -sg_t3*sg_t40 - sg_t35*sg_t36
     sg_v_J_19 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
     sg_v_J_20 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
     sg_v_J_21 = sg_t14
     sg_v_J_22 = sg_t21
     sg_v_J_23 = sg_t24
     sg_v_J_24 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
-    sg_v_J_25 = sg_t12*(-sg_t36 - sg_t51) + sg_t40*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t38*(sg_t27*sg_t39 + sg_t52) + sg_t53 + sg_t54
+    sg_v_J_25 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53
     sg_v_J_27 = sg_t25
     sg_v_J_28 = sg_t26
     sg_v_J_29 = sg_t29
     sg_v_J_30 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
-    sg_v_J_31 = sg_t38*(T_1*T_2*sg_t39 - sg_t52) + sg_t53 - sg_t54
-    sg_v_J_32 = sg_t12*(-sg_t34 - sg_t51) + sg_t40*(-sg_t0 - sg_t1)
+    sg_v_J_31 = sg_t38*(T_1*T_2*sg_t39 - sg_t51) + sg_t52 - sg_t53
+    sg_v_J_32 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1)
     sg_v_J_33 = sg_t30
     sg_v_J_34 = sg_t31
     sg_v_J_35 = sg_t32
@@ -2427,7 +2419,7 @@ def se3_left_jacobian_inverse(T):
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 280.
+    Operations after CSE: 277.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2493,43 +2485,42 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
     sg_t36 = T_0*sg_t35
     sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
-    sg_t38 = T_0*T_3
-    sg_t39 = T_1*T_4
-    sg_t40 = T_2*T_5
-    sg_t41 = sg_t38 + sg_t39 + sg_t40
-    sg_t42 = 2*sg_t34
-    sg_t43 = T_3*sg_t42
-    sg_t44 = sg_t32 + sg_t41*(T_1*T_2*sg_t37 - sg_t36) - sg_t43
-    sg_t45 = 2*sg_t38
-    sg_t46 = 2*sg_t39
-    sg_t47 = sg_t37*sg_t41
-    sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46)
+    sg_t38 = T_2*T_5
+    sg_t39 = T_0*T_3
+    sg_t40 = T_1*T_4
+    sg_t41 = sg_t39 + sg_t40
+    sg_t42 = sg_t38 + sg_t41
+    sg_t43 = 2*sg_t34
+    sg_t44 = T_3*sg_t43
+    sg_t45 = sg_t32 + sg_t42*(T_1*T_2*sg_t37 - sg_t36) - sg_t44
+    sg_t46 = 2*sg_t31
+    sg_t47 = sg_t37*sg_t42
+    sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46
     sg_t49 = sg_t31*(T_0*T_5 + T_2*T_3)
     sg_t50 = T_1*sg_t35
     sg_t51 = T_0*sg_t37
     sg_t52 = T_2*sg_t51
-    sg_t53 = T_4*sg_t42
-    sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53
-    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t44 - sg_t19*sg_t48
-    sg_t56 = 2*sg_t40
-    sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1)
-    sg_t58 = sg_t32 + sg_t41*(sg_t23*sg_t37 + sg_t36) + sg_t43
-    sg_t59 = sg_t31*(T_0*T_4 + T_1*T_3)
-    sg_t60 = T_2*sg_t35
-    sg_t61 = T_1*sg_t51
-    sg_t62 = T_5*sg_t42
-    sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62
-    sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t57 - sg_t19*sg_t58
-    sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62
-    sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
-    sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2)
-    sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t65 - sg_t19*sg_t66
-    sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t44 - sg_t24*sg_t48
-    sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t57 - sg_t24*sg_t58
-    sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t65 - sg_t24*sg_t66
-    sg_t72 = -sg_t25*sg_t54 - sg_t26*sg_t44 - sg_t27*sg_t48
-    sg_t73 = -sg_t25*sg_t63 - sg_t26*sg_t57 - sg_t27*sg_t58
-    sg_t74 = -sg_t25*sg_t67 - sg_t26*sg_t65 - sg_t27*sg_t66
+    sg_t53 = T_4*sg_t43
+    sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53
+    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48
+    sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1)
+    sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44
+    sg_t58 = sg_t31*(T_0*T_4 + T_1*T_3)
+    sg_t59 = T_2*sg_t35
+    sg_t60 = T_1*sg_t51
+    sg_t61 = T_5*sg_t43
+    sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61
+    sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57
+    sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61
+    sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
+    sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2)
+    sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65
+    sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48
+    sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57
+    sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65
+    sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48
+    sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57
+    sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2548,21 +2539,21 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t68 + sg_t20*sg_t64 + sg_t25*sg_t55
-    sg_v_J_inv_19 = sg_t16*sg_t68 + sg_t21*sg_t64 + sg_t26*sg_t55
-    sg_v_J_inv_20 = sg_t19*sg_t68 + sg_t24*sg_t64 + sg_t27*sg_t55
+    sg_v_J_inv_18 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55
+    sg_v_J_inv_19 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55
+    sg_v_J_inv_20 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t71 + sg_t20*sg_t70 + sg_t25*sg_t69
-    sg_v_J_inv_25 = sg_t16*sg_t71 + sg_t21*sg_t70 + sg_t26*sg_t69
-    sg_v_J_inv_26 = sg_t19*sg_t71 + sg_t24*sg_t70 + sg_t27*sg_t69
+    sg_v_J_inv_24 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68
+    sg_v_J_inv_25 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68
+    sg_v_J_inv_26 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
     sg_v_J_inv_29 = sg_t24
-    sg_v_J_inv_30 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t25*sg_t72
-    sg_v_J_inv_31 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t26*sg_t72
-    sg_v_J_inv_32 = sg_t19*sg_t74 + sg_t24*sg_t73 + sg_t27*sg_t72
+    sg_v_J_inv_30 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71
+    sg_v_J_inv_31 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71
+    sg_v_J_inv_32 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71
     sg_v_J_inv_33 = sg_t25
     sg_v_J_inv_34 = sg_t26
     sg_v_J_inv_35 = sg_t27
@@ -2614,7 +2605,7 @@ def se3_right_jacobian_inverse(T):
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 280.
+    Operations after CSE: 277.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2680,43 +2671,42 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
     sg_t36 = T_0*sg_t35
     sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
-    sg_t38 = T_0*T_3
-    sg_t39 = T_1*T_4
+    sg_t38 = T_1*T_4
+    sg_t39 = T_0*T_3
     sg_t40 = T_2*T_5
-    sg_t41 = sg_t38 + sg_t39 + sg_t40
-    sg_t42 = 2*sg_t34
-    sg_t43 = T_3*sg_t42
-    sg_t44 = sg_t32 + sg_t41*(T_1*T_2*sg_t37 - sg_t36) - sg_t43
-    sg_t45 = 2*sg_t38
-    sg_t46 = 2*sg_t40
-    sg_t47 = sg_t37*sg_t41
-    sg_t48 = -sg_t3*sg_t47 + sg_t31*(-sg_t45 - sg_t46)
+    sg_t41 = sg_t39 + sg_t40
+    sg_t42 = sg_t38 + sg_t41
+    sg_t43 = 2*sg_t34
+    sg_t44 = T_3*sg_t43
+    sg_t45 = sg_t32 + sg_t42*(T_1*T_2*sg_t37 - sg_t36) - sg_t44
+    sg_t46 = 2*sg_t31
+    sg_t47 = sg_t37*sg_t42
+    sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46
     sg_t49 = sg_t31*(T_0*T_4 + T_1*T_3)
     sg_t50 = T_2*sg_t35
     sg_t51 = T_0*sg_t37
     sg_t52 = T_1*sg_t51
-    sg_t53 = T_5*sg_t42
-    sg_t54 = sg_t41*(sg_t50 + sg_t52) + sg_t49 + sg_t53
-    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t44
-    sg_t56 = 2*sg_t39
-    sg_t57 = sg_t31*(-sg_t45 - sg_t56) + sg_t47*(-sg_t0 - sg_t1)
-    sg_t58 = sg_t32 + sg_t41*(sg_t25*sg_t37 + sg_t36) + sg_t43
-    sg_t59 = sg_t31*(T_0*T_5 + T_2*T_3)
-    sg_t60 = T_1*sg_t35
-    sg_t61 = T_2*sg_t51
-    sg_t62 = T_4*sg_t42
-    sg_t63 = sg_t41*(-sg_t60 + sg_t61) + sg_t59 - sg_t62
-    sg_t64 = -sg_t12*sg_t63 - sg_t16*sg_t58 - sg_t19*sg_t57
-    sg_t65 = sg_t41*(sg_t60 + sg_t61) + sg_t59 + sg_t62
-    sg_t66 = sg_t41*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
-    sg_t67 = sg_t31*(-sg_t46 - sg_t56) + sg_t47*(-sg_t1 - sg_t2)
-    sg_t68 = -sg_t12*sg_t67 - sg_t16*sg_t66 - sg_t19*sg_t65
-    sg_t69 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t44
-    sg_t70 = -sg_t20*sg_t63 - sg_t21*sg_t58 - sg_t23*sg_t57
-    sg_t71 = -sg_t20*sg_t67 - sg_t21*sg_t66 - sg_t23*sg_t65
-    sg_t72 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t44
-    sg_t73 = -sg_t24*sg_t63 - sg_t26*sg_t58 - sg_t27*sg_t57
-    sg_t74 = -sg_t24*sg_t67 - sg_t26*sg_t66 - sg_t27*sg_t65
+    sg_t53 = T_5*sg_t43
+    sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53
+    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45
+    sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1)
+    sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44
+    sg_t58 = sg_t31*(T_0*T_5 + T_2*T_3)
+    sg_t59 = T_1*sg_t35
+    sg_t60 = T_2*sg_t51
+    sg_t61 = T_4*sg_t43
+    sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61
+    sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56
+    sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61
+    sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
+    sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2)
+    sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64
+    sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45
+    sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56
+    sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64
+    sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45
+    sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56
+    sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2735,21 +2725,21 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t68 + sg_t20*sg_t55 + sg_t24*sg_t64
-    sg_v_J_inv_19 = sg_t16*sg_t68 + sg_t21*sg_t55 + sg_t26*sg_t64
-    sg_v_J_inv_20 = sg_t19*sg_t68 + sg_t23*sg_t55 + sg_t27*sg_t64
+    sg_v_J_inv_18 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63
+    sg_v_J_inv_19 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63
+    sg_v_J_inv_20 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t71 + sg_t20*sg_t69 + sg_t24*sg_t70
-    sg_v_J_inv_25 = sg_t16*sg_t71 + sg_t21*sg_t69 + sg_t26*sg_t70
-    sg_v_J_inv_26 = sg_t19*sg_t71 + sg_t23*sg_t69 + sg_t27*sg_t70
+    sg_v_J_inv_24 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69
+    sg_v_J_inv_25 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69
+    sg_v_J_inv_26 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
     sg_v_J_inv_29 = sg_t23
-    sg_v_J_inv_30 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t24*sg_t73
-    sg_v_J_inv_31 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t26*sg_t73
-    sg_v_J_inv_32 = sg_t19*sg_t74 + sg_t23*sg_t72 + sg_t27*sg_t73
+    sg_v_J_inv_30 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72
+    sg_v_J_inv_31 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72
+    sg_v_J_inv_32 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72
     sg_v_J_inv_33 = sg_t24
     sg_v_J_inv_34 = sg_t26
     sg_v_J_inv_35 = sg_t27
