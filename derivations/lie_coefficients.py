@@ -111,10 +111,20 @@ def _coefficients() -> dict[str, Coefficient]:
 COEFFICIENTS = _coefficients()
 
 
-@functools.lru_cache(maxsize=None)
 def taylor(name: str, n: int) -> tuple[sp.Rational, ...]:
     """The first ``n`` Taylor coefficients a_0 … a_{n−1} of coefficient ``name`` in powers of
-    x = var², from ``sympy.series`` of the closed form (odd powers are checked to vanish)."""
+    x = var², from ``sympy.series`` of the closed form (odd powers are checked to vanish).
+
+    One series serves every request up to a block of terms (10, 20, 40, …): :func:`n_terms` and the
+    claims ask for 1, 2, … terms, and a longer series has the same leading coefficients."""
+    block = 10
+    while block < n:
+        block *= 2
+    return _taylor(name, block)[:n]
+
+
+@functools.lru_cache(maxsize=None)
+def _taylor(name: str, n: int) -> tuple[sp.Rational, ...]:
     c = COEFFICIENTS[name]
     s = sp.series(c.closed, c.var, 0, 2 * n).removeO()
     p = sp.Poly(s, c.var)

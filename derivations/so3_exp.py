@@ -128,13 +128,20 @@ def log_parts(R: Matrix):
 
     u = sp.Matrix([pick(M[i, 0], M[i, 1], M[i, 2]) for i in range(3)])
     d = pick(M[0, 0], M[1, 1], M[2, 2])
-    # sign(s_k) for the chosen k, with conditions on the inputs only (a comparison of a Piecewise
-    # would become an ITE that the printers need not support)
-    sign = sp.Piecewise((-1, sp.And(k0, s[0] < 0)), (1, k0), (-1, sp.And(k1, s[1] < 0)), (1, k1),
-                        (-1, s[2] < 0), (1, True))
-    wpi = log_near_pi(th, c, u, d, sign, lc.guarded)
+    # sign(s_k) of the chosen k, s_k < 0 written R_ij < R_ji (s_k = R_ij − R_ji): exactly the same
+    # test in floating point, and a comparison of two entries rather than of a difference that
+    # SymPy would canonicalise to −s_k > 0 (CSE would then compute both s_k and −s_k); one 2-way
+    # choice per k inside the 3-way one, so no conjunction of conditions is formed. Conditions are
+    # on the inputs only (a comparison of a Piecewise would become an ITE that the printers need not
+    # support).
+    neg = [R[2, 1] < R[1, 2], R[0, 2] < R[2, 0], R[1, 0] < R[0, 1]]
+    sign = pick(*(sp.Piecewise((-1, ng), (1, True)) for ng in neg))
     near_pi = c < 0
-    w = sp.Matrix([sp.Piecewise((wpi[i], near_pi), (F * s[i], True)) for i in range(3)])
+    # both branches are a scalar times a vector, θ sign(s_k)/‖u‖ · u near π and F · s otherwise:
+    # the choice is made on the scalar and on the vector, and the three products are shared
+    g = sp.Piecewise((log_near_pi(th, c, sp.Matrix([1]), d, sign, lc.guarded)[0], near_pi), (F, True))
+    x = [sp.Piecewise((u[i], near_pi), (s[i], True)) for i in range(3)]
+    w = sp.Matrix([g * x[i] for i in range(3)])
     return w, th
 
 

@@ -1,16 +1,33 @@
 r"""Claims of the exponential, logarithm and Jacobians of SO(3) and SE(3) (issue 4).
 
-Parameterisation: a rotation vector ω = θ n with a unit axis n (reduced modulo n·n − 1), θ a free
-positive symbol, and c = cos θ, s = sin θ as symbols reduced modulo c² + s² − 1. θ, cos θ and sin θ
-are algebraically independent apart from c² + s² = 1, so an identity between functions of θ built
-from them holds iff it holds in Q(θ)[c, s, n]/(c² + s² − 1, n·n − 1): the Gröbner remainder decides it.
-Half-angle identities use (sin θ/2, cos θ/2) symbols the same way. Derivatives are taken by the chain
-rule through x = θ² with the coefficient derivatives of the closed forms (``sympy.diff``), so no
-square root is ever differentiated.
+Two parameterisations, both exact (decisive) and both free of square roots:
+
+*Axis–angle* (exp and log claims): a rotation vector ω = θ n with a unit axis n (reduced modulo
+n·n − 1), θ a free positive symbol, and c = cos θ, s = sin θ as symbols reduced modulo c² + s² − 1.
+θ, cos θ and sin θ are algebraically independent apart from c² + s² = 1, so an identity between
+functions of θ built from them holds iff it holds in Q(θ)[c, s, n]/(c² + s² − 1, n·n − 1): the
+Gröbner remainder decides it. Half-angle identities use (sin θ/2, cos θ/2) symbols the same way.
+
+*Generic ω, half-angle tangent* (Jacobian claims and log:se3:inverse): ω = w a generic vector,
+x = θ² = w·w, and τ = tan(θ/2)/θ a free symbol; then (t = θτ = tan(θ/2), the rational
+parameterisation of the circle) sin θ = 2θτ/(1 + xτ²), cos θ = (1 − xτ²)/(1 + xτ²), and every
+coefficient (A, B, C, D, their x-derivatives, E1, E2) becomes a rational function of x and τ alone
+(:func:`_wt` substitutes, and checks that no odd power of θ is left): e.g. A = 2τ/(1 + xτ²),
+B = 2τ²/(1 + xτ²), D = (2τ − 1)/(2xτ). An identity that holds as a rational function of the
+independent symbols (w, τ) holds in particular at τ = tan(θ/2)/θ, for every ω ≠ 0: no constraint
+is left. Both sides are multiplied by the same power of the coefficients' common denominator
+:data:`DEN` (≠ 0), which makes them exact polynomials; they are built in a polynomial ring
+(:func:`_at` substitutes the coefficients there, sparse exact arithmetic as in ``ck.prod``) and
+compared exactly (:func:`_equal`): no Gröbner basis, no fraction to cancel, no expansion of SymPy
+products. The quaternion and generic-matrix claims clear their denominators (|q|², det J) alike.
+
+Derivatives are taken by the chain rule through x = θ² with the coefficient derivatives of the
+closed forms (``sympy.diff``), so no square root is ever differentiated.
 """
 from __future__ import annotations
 
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
 
 from .. import jacobians as jac
 from .. import lie_coefficients as lc
@@ -48,6 +65,85 @@ E1_ = _cs(lc.COEFFICIENTS["E1"].closed)
 E2_ = _cs(lc.COEFFICIENTS["E2"].closed)
 
 
+# --- generic ω = w, τ = tan(θ/2)/θ (module docstring) -------------------------------------------
+
+tau = sp.Symbol("tau", positive=True)
+W = pz.vector("w")
+_X = sp.Symbol("x", positive=True)
+
+
+def _wt(e):
+    """A function of θ, c = cos θ, s = sin θ as a rational function of x = w·w and τ: sin θ and
+    cos θ by the half-angle tangent t = θτ, then θ² = x (an odd power of θ left over is an error)."""
+    q = 1 + th**2 * tau**2
+    e = sp.cancel(sp.sympify(e).subs({s: 2 * th * tau / q, c: (1 - th**2 * tau**2) / q}))
+    e = sp.factor(e.subs(th, sp.sqrt(_X)))
+    if e.has(th) or any(isinstance(a, sp.Pow) and a.exp.is_Rational and not a.exp.is_Integer
+                        for a in sp.preorder_traversal(e)):
+        raise ValueError(f"not a function of θ²: {e}")
+    return e.subs(_X, W.dot(W))
+
+
+A_w, B_w, C_w, D_w = (_wt(e) for e in (A_, B_, C_, D_))
+dA_w, dB_w, dC_w, E1_w, E2_w = (_wt(e) for e in (dA_, dB_, dC_, E1_, E2_))
+
+
+#: The common denominator of the coefficients in (w, τ): Δ · coefficient is a polynomial.
+DEN = sp.lcm([sp.denom(sp.together(e)) for e in (A_w, B_w, C_w, D_w, dA_w, dB_w, dC_w, E1_w, E2_w)])
+
+
+_V, _D = pz.vector("v"), pz.vector("d", 6)
+#: The polynomial ring of the Jacobian proofs: generic ω = w, τ, v, δ.
+RING = sp.QQ[tuple(W) + (tau,) + tuple(_V) + tuple(_D)]
+
+
+def _dm(M: Matrix, ring=RING) -> DomainMatrix:
+    """A polynomial SymPy matrix in ``ring`` (exact sparse polynomials; default :data:`RING`)."""
+    return DomainMatrix.from_list_sympy(*M.shape, M.tolist()).convert_to(ring)
+
+
+def _at(M: Matrix, values: dict, scale=DEN) -> DomainMatrix:
+    """``scale`` · M at ``values``, M a polynomial of degree ≤ 1 in the coefficient symbols of
+    ``values``, in :data:`RING`: scale · M = Σ_m M_m · (scale · m(values)) over its monomials m
+    (1 and the symbols). With scale = :data:`DEN` every scale · m(values) is a polynomial in (w, τ),
+    so all the arithmetic is exact polynomial arithmetic (no fraction to cancel, no SymPy expression
+    of fractions to expand); an identity between such matrices, both sides multiplied by the same
+    power of DEN ≠ 0, is the identity itself."""
+    syms = list(values)
+    polys = [sp.Poly(e, *syms) for e in M]
+    monos = sorted(set().union(*(p.monoms() for p in polys)))
+    if any(sum(m) > 1 for m in monos):
+        raise ValueError("_at: not of degree ≤ 1 in the coefficients")
+    coeffs = Matrix(len(polys), len(monos), lambda i, j: polys[i].coeff_monomial(monos[j]))
+    vals = ck.canon(Matrix([scale * sp.Mul(*(values[x]**k for x, k in zip(syms, m))) for m in monos]))
+    flat = (_dm(coeffs) * _dm(vals)).to_list()
+    r, c = M.shape
+    return DomainMatrix([[flat[i * c + j][0] for j in range(c)] for i in range(r)], (r, c), RING)
+
+
+def _scaled(M: DomainMatrix, k: int = 1) -> DomainMatrix:
+    """DEN^k · M: both sides of an identity scaled alike."""
+    return M * RING.from_sympy(sp.expand(DEN**k))
+
+
+def _hat(u: DomainMatrix) -> DomainMatrix:
+    """ũ of a 3-vector in :data:`RING`."""
+    z, (a, b, c) = RING.zero, (u[i, 0].element for i in range(3))
+    return DomainMatrix([[z, -c, b], [c, z, -a], [-b, a, z]], (3, 3), RING)
+
+
+def _equal(lhs: DomainMatrix, rhs: DomainMatrix, what: str) -> None:
+    """Decide lhs = rhs for two matrices of exact polynomials (of :data:`RING`, say): sparse polynomials
+    over QQ are canonical (a dict of monomials to nonzero rationals), so the identity holds iff they
+    are equal — the same decision as ``require_equal``'s comparison of canonical forms, without
+    writing large polynomials back as SymPy expressions. When they differ, ``require_equal`` on the
+    SymPy forms refutes with a witness."""
+    if lhs.shape == rhs.shape and lhs.domain == rhs.domain and lhs == rhs:
+        ck.require(True, what)
+    else:
+        ck.require_equal(lhs.to_Matrix(), rhs.to_Matrix(), what)
+
+
 def _zero(x, what, extra=(), gens=()):
     ck.require_zero_modulo(x, list(CONSTRAINTS) + list(extra), list(GENS) + list(gens), what)
 
@@ -80,8 +176,7 @@ def so3_cayley_hamilton():
        r"+ \frac{1-\cos\theta}{\theta^2}\tilde\omega^2$",
        method="R(φ) = rodrigues(φ n, sin φ/φ, (1 − cos φ)/φ²) solves dR/dφ = ñ R, R(0) = I (the defining "
               "ODE of exp(φ ñ), whose solution is unique), modulo n·n − 1 and S² + C² − 1; and the "
-              "expanded form (1 − Bθ²) I + A ω̃ + B ω ωᵀ equals I + A ω̃ + B ω̃² for symbolic A, B",
-       budget=2.0)
+              "expanded form (1 − Bθ²) I + A ω̃ + B ω ωᵀ equals I + A ω̃ + B ω̃² for symbolic A, B")
 def so3_rodrigues():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)
@@ -198,7 +293,7 @@ def _R():
               "the main branch (θ/‖s‖) s = θ n; near π M = R + Rᵀ − cI = 2(1 − cos θ) n nᵀ, "
               "R_kk = cos θ + (1 − cos θ) n_k² (largest R_kk ⇔ largest n_k²), (2 − c) M_kk = "
               "(2(1 − cos θ) n_k)², s_k = 2 sin θ n_k, so the near-π formula gives θ sign(n_k)² n = θ n "
-              "for 0 < θ < π; at θ = π, R(π n) = R(−π n)", budget=2.0)
+              "for 0 < θ < π; at θ = π, R(π n) = R(−π n)")
 def log_so3_inverse():
     R = _R()
     S = so3_exp.skew_part(R)
@@ -227,8 +322,7 @@ def log_so3_inverse():
        r"$\exp(\tilde T) = \begin{pmatrix} \exp(\tilde\omega) & V v \\ 0 & 1\end{pmatrix}$, "
        r"$V = I + \frac{1-\cos\theta}{\theta^2}\tilde\omega + \frac{\theta-\sin\theta}{\theta^3}\tilde\omega^2$",
        method="H(φ) = exp_closed((φ n, (φ/θ) v)) solves dH/dφ = (T̃/θ) H, H(0) = I (the ODE of "
-              "exp(s T̃) with φ = sθ), modulo n·n − 1 and S² + C² − 1; and V v = v + ω × (B v + C ω × v)",
-       budget=2.0)
+              "exp(s T̃) with φ = sθ), modulo n·n − 1 and S² + C² − 1; and V v = v + ω × (B v + C ω × v)")
 def exp_se3_closed_form():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)
@@ -250,13 +344,17 @@ def exp_se3_closed_form():
 
 
 @claim("log:se3:inverse", r"$\log(\exp(\tilde T)) = T$ for $\|\omega\| < \pi$",
-       method="ω from log:so3:inverse; v: V⁻¹(V v) − v = v + ω × (D ω × p − ½p) − v with p = V v "
-              "reduces to 0 modulo the constraints (closed-form B, C, D)", budget=2.0)
+       method="ω from log:so3:inverse; v: V⁻¹(V v) = v with p = V v = v + ω × (B v + C ω × v) and "
+              "V⁻¹ p = p + ω × (D ω × p − ½p) (the kernels' functions; V⁻¹ as the matrix of its "
+              "columns V⁻¹ e_k, it is linear in p), for generic ω, v and τ = tan(θ/2)/θ: exact "
+              "polynomials after multiplying by the square of the coefficients' common denominator "
+              "(closed-form B, C, D)", uses=("log:so3:inverse",))
 def log_se3_inverse():
-    v = pz.vector("v")
-    w = th * n
-    p = se3_exp.V_times(w, v, B_, C_)
-    _zero(se3_exp.V_inverse_times(w, p, D_) - v, "V⁻¹ V v − v")
+    b, cc, d = sp.symbols("b cc D", real=True)
+    p = _at(se3_exp.V_times(W, _V, b, cc), {b: B_w, cc: C_w})                      # DEN V v
+    e = sp.eye(3)
+    Vi = Matrix.hstack(*(se3_exp.V_inverse_times(W, e[:, k], d) for k in range(3)))
+    _equal(_at(Vi, {d: D_w}) * p, _scaled(_dm(_V), 2), "V⁻¹ V v − v")
 
 
 @claim("log:se3:screw",
@@ -265,7 +363,7 @@ def log_se3_inverse():
        method="T = (θn, θ r × n + λθ n) with r ⊥ n (Thm 1's form of every twist with ω ≠ 0): "
               "screw_axis(T) = (r, n, λ) (general branch), and H = exp(T̃) maps r to r + λθ n and n "
               "to n, modulo n·n − 1, r·n, c² + s² − 1; with log∘exp = id (log:se3:inverse) the screw "
-              "of se3_log(H) is H's own", budget=2.0)
+              "of se3_log(H) is H's own")
 def log_se3_screw():
     r = pz.vector("r")
     lam = sp.Symbol("lambda", real=True)
@@ -302,35 +400,43 @@ def ad_se3():
 # --- Jacobians of SO(3) ---------------------------------------------------------------------------
 
 def _so3_derivative(delta):
-    """(R, dR[δ]) at ω = θ n from the chain rule through x = ω·ω."""
-    w = pz.vector("w")
+    """(R, dR[δ]) at a generic ω = w from the chain rule through x = ω·ω, both times DEN, as
+    exact polynomials in (w, τ, δ)."""
     a, b, a1, b1 = sp.symbols("a b a1 b1", real=True)
-    R = so3_exp.rodrigues(w, a, b)
-    dR = _directional(R, w, delta, {a: a1, b: b1})
-    sub = dict(zip(w, th * n))
-    sub.update({a: A_, b: B_, a1: dA_, b1: dB_})
-    return R.subs(sub), dR.subs(sub)
+    R = so3_exp.rodrigues(W, a, b)
+    dR = _directional(R, W, delta, {a: a1, b: b1})
+    sub = {a: A_w, b: B_w, a1: dA_w, b1: dB_w}
+    return _at(R, sub), _at(dR, sub)
+
+
+_b, _cc, _e1, _e2 = sp.symbols("b cc e1 e2", real=True)
+_JAC = {_b: B_w, _cc: C_w, _e1: E1_w, _e2: E2_w}
 
 
 @claim("jac:so3:right-definition",
        r"$\exp((\omega+\delta)^\wedge) = \exp(\tilde\omega)\exp((J_r\delta)^\wedge) = "
        r"\exp((J_l\delta)^\wedge)\exp(\tilde\omega) + O(\delta^2)$ with $J_r = I - B\tilde\omega + C\tilde\omega^2$, "
        r"$J_l = I + B\tilde\omega + C\tilde\omega^2$",
-       method="Rᵀ dR[δ] − (J_r δ)~ and dR[δ] Rᵀ − (J_l δ)~ reduce to 0 modulo the constraints; dR[δ] by "
-              "the chain rule with A'(x), B'(x) from sympy.diff of the closed forms", budget=2.0)
+       method="generic ω, τ = tan(θ/2)/θ: Rᵀ dR[δ] = (J_r δ)~ and dR[δ] Rᵀ = (J_l δ)~ as exact "
+              "polynomials in (ω, τ, δ) (both sides times the square of the coefficients' common denominator); "
+              "dR[δ] by the chain rule with A'(x), B'(x) from sympy.diff of the closed forms")
 def jac_so3_definition():
-    delta = pz.vector("d")
+    delta = _D[:3, 0]
     R, dR = _so3_derivative(delta)
-    w = th * n
-    _zero(R.T * dR - so3.hat(jac.so3_right(w, B_, C_) * delta), "Rᵀ dR − (J_r δ)~")
-    _zero(dR * R.T - so3.hat(jac.so3_left(w, B_, C_) * delta), "dR Rᵀ − (J_l δ)~")
+    Jr = _at(jac.so3_right(W, _b, _cc) * delta, _JAC)
+    Jl = _at(jac.so3_left(W, _b, _cc) * delta, _JAC)
+    _equal(R.transpose() * dR, _scaled(_hat(Jr)), "Rᵀ dR − (J_r δ)~")
+    _equal(dR * R.transpose(), _scaled(_hat(Jl)), "dR Rᵀ − (J_l δ)~")
 
 
 @claim("jac:so3:left-right", r"$J_l(\omega) = R\,J_r(\omega)$ and $J_l(-\omega) = J_r(\omega)$",
-       method="closed forms modulo the constraints; J_l(−ω) = J_r(ω) for symbolic coefficients")
+       method="generic ω, τ = tan(θ/2)/θ: J_l = R J_r as polynomial identity in (ω, τ) (both sides "
+              "times the square of the coefficients' common denominator); J_l(−ω) = J_r(ω) for "
+              "symbolic coefficients")
 def jac_so3_left_right():
-    w = th * n
-    _zero(jac.so3_left(w, B_, C_) - _R() * jac.so3_right(w, B_, C_), "J_l − R J_r")
+    a = sp.Symbol("a", real=True)
+    R = _at(so3_exp.rodrigues(W, a, _b), {a: A_w, _b: B_w})
+    _equal(_scaled(_at(jac.so3_left(W, _b, _cc), _JAC)), R * _at(jac.so3_right(W, _b, _cc), _JAC), "J_l − R J_r")
     b, cc = sp.symbols("b cc", real=True)
     wg = pz.vector("w")
     ck.require_equal(jac.so3_left(-wg, b, cc), jac.so3_right(wg, b, cc), "J_l(−ω) − J_r(ω)")
@@ -339,11 +445,13 @@ def jac_so3_left_right():
 @claim("jac:so3:inverse",
        r"$J_l^{-1} = I - \tfrac12\tilde\omega + D\tilde\omega^2$, $J_r^{-1} = I + \tfrac12\tilde\omega + D\tilde\omega^2$, "
        r"$D = \frac{1}{\theta^2} - \frac{1+\cos\theta}{2\theta\sin\theta}$",
-       method="J_l J_l⁻¹ − I and J_r J_r⁻¹ − I reduce to 0 modulo the constraints (closed forms)")
+       method="generic ω, τ = tan(θ/2)/θ: J_l J_l⁻¹ = I and J_r J_r⁻¹ = I as polynomial identities "
+              "in (ω, τ) (closed forms B, C, D; both sides times the square of their common denominator)")
 def jac_so3_inverse():
-    w = th * n
-    _zero(jac.so3_left(w, B_, C_) * jac.so3_left_inverse(w, D_) - sp.eye(3), "J_l J_l⁻¹ − I")
-    _zero(jac.so3_right(w, B_, C_) * jac.so3_right_inverse(w, D_) - sp.eye(3), "J_r J_r⁻¹ − I")
+    d = sp.Symbol("D", real=True)
+    I2 = _scaled(_dm(sp.eye(3)), 2)
+    _equal(_at(jac.so3_left(W, _b, _cc), _JAC) * _at(jac.so3_left_inverse(W, d), {d: D_w}), I2, "J_l J_l⁻¹ − I")
+    _equal(_at(jac.so3_right(W, _b, _cc), _JAC) * _at(jac.so3_right_inverse(W, d), {d: D_w}), I2, "J_r J_r⁻¹ − I")
 
 
 # --- Jacobians of SE(3) ---------------------------------------------------------------------------
@@ -354,45 +462,50 @@ def jac_so3_inverse():
        r"$Q = B\tilde v + C(\tilde\omega\tilde v + \tilde v\tilde\omega) + (\omega\cdot v)(E_1\tilde\omega + E_2\tilde\omega^2)$",
        method="H = exp_closed(T) = [[R, V v], [0, 1]] with coefficients as functions of x = ω·ω: the "
               "rotation blocks of H⁻¹ dH[δ] and dH[δ] H⁻¹ are jac:so3:right-definition; the "
-              "translation blocks Rᵀ dp − (J_r δ)_v and dp − (J_l(ω) δω)~ p − (J_l δ)_v reduce to 0 "
-              "modulo the constraints (chain rule, B', C' from sympy.diff of the closed forms)",
-       budget=5.0)
+              "translation blocks Rᵀ dp = (J_r δ)_v and dp = (J_l(ω) δω)~ p + (J_l δ)_v hold as "
+              "exact polynomials in generic (ω, v, δ) and τ = tan(θ/2)/θ, times the square of the "
+              "coefficients' common denominator (chain rule, "
+              "B', C' from sympy.diff of the closed forms)",
+       budget=2.0, uses=("jac:so3:right-definition",))
 def jac_se3_definition():
-    w, v = pz.vector("w"), pz.vector("v")
-    delta = pz.vector("d", 6)
+    v, delta = _V, _D
     dw, dv = delta[:3, 0], delta[3:, 0]
-    b, cc, b1, c1 = sp.symbols("b cc b1 c1", real=True)
+    a, b, cc, b1, c1 = sp.symbols("a b cc b1 c1", real=True)
     # H = [[R, p], [0, 1]], p = V(ω) v: H⁻¹ dH = [[Rᵀ dR, Rᵀ dp], 0] and dH H⁻¹ = [[dR Rᵀ, dp − dR Rᵀ p], 0];
     # the rotation blocks are jac:so3:right-definition (Rᵀ dR = (J_r(ω) δω)~, dR Rᵀ = (J_l(ω) δω)~)
-    p = se3_exp.V_times(w, v, b, cc)
-    dp = _directional(p, w, dw, {b: b1, cc: c1})
+    p = se3_exp.V_times(W, v, b, cc)
+    dp = _directional(p, W, dw, {b: b1, cc: c1})
     for vi, di in zip(v, dv):
         dp += p.diff(vi) * di
-    sub = dict(zip(w, th * n))
-    sub.update({b: B_, cc: C_, b1: dB_, c1: dC_})
-    p, dp = p.subs(sub), dp.subs(sub)
-    wn = th * n
-    R = _R()
-    T = Matrix.vstack(wn, v)
-    co = (B_, C_, E1_, E2_)
-    Jr, Jl = jac.se3_left(-T, *co), jac.se3_left(T, *co)
-    ck.require_equal(Jr[:3, :], Matrix.hstack(jac.so3_right(wn, B_, C_), sp.zeros(3)), "J_r rotation rows")
-    ck.require_equal(Jl[:3, :], Matrix.hstack(jac.so3_left(wn, B_, C_), sp.zeros(3)), "J_l rotation rows")
-    _zero(R.T * dp - (Jr * delta)[3:, 0], "Rᵀ dp − (J_r δ)_v", gens=(*v, *delta))
-    _zero(dp - so3.hat(jac.so3_left(wn, B_, C_) * dw) * p - (Jl * delta)[3:, 0],
-          "dp − dR Rᵀ p − (J_l δ)_v", gens=(*v, *delta))
+    sub = {b: B_w, cc: C_w, b1: dB_w, c1: dC_w}
+    p, dp = _at(p, sub), _at(dp, sub)                       # DEN p, DEN dp
+    R = _at(so3_exp.rodrigues(W, a, b), {a: A_w, b: B_w})  # DEN R
+    T = Matrix.vstack(W, v)
+    Jr, Jl = jac.se3_left(-T, _b, _cc, _e1, _e2), jac.se3_left(T, _b, _cc, _e1, _e2)
+    ck.require_equal(Jr[:3, :], Matrix.hstack(jac.so3_right(W, _b, _cc), sp.zeros(3)), "J_r rotation rows")
+    ck.require_equal(Jl[:3, :], Matrix.hstack(jac.so3_left(W, _b, _cc), sp.zeros(3)), "J_l rotation rows")
+    _equal(R.transpose() * dp, _scaled(_at(Jr[3:, :] * delta, _JAC)), "Rᵀ dp − (J_r δ)_v")
+    dRRt = _hat(_at(jac.so3_left(W, _b, _cc) * dw, _JAC))   # DEN (J_l(ω) δω)~
+    _equal(_scaled(dp), dRRt * p + _scaled(_at(Jl[3:, :] * delta, _JAC)), "dp − dR Rᵀ p − (J_l δ)_v")
 
 
 @claim("jac:se3:left-right",
        r"$J_l(T) = \mathrm{Ad}_{\exp\tilde T}\,J_r(T)$ and $J_l(-T) = J_r(T)$",
        method="jac:se3:right-definition gives (J_l δ)~ = dH H⁻¹ = H (H⁻¹ dH) H⁻¹ = H (J_r δ)~ H⁻¹; the "
               "decisive step H X̃ H⁻¹ = (Ad_H X)~ is checked for a rigid H = (R(q), p) of an "
-              "unnormalised quaternion and a generic X; J_l(−T) = J_r(T) for symbolic coefficients "
-              "(the blocks of J_l(−T) are those of J_r, Q(−ω, −v) its lower-left block)")
+              "unnormalised quaternion and a generic X (exact polynomials, both sides times |q|⁴); J_l(−T) = J_r(T) for "
+              "symbolic coefficients (the blocks of J_l(−T) are those of J_r, Q(−ω, −v) its lower-left block)",
+       uses=("jac:se3:right-definition",))
 def jac_se3_left_right():
-    H = se3.from_rp(pz.rotation("q"), pz.vector("p"))
+    q, o = pz.quaternion("q"), pz.vector("p")
+    H = se3.from_rp(pz.rotation("q"), o)
     X = pz.vector("X", 6)
-    ck.require_zero(H * se3.hat(X) * se3.inverse(H) - se3.hat(twist.adjoint(H) * X), "H X̃ H⁻¹ − (Ad_H X)~")
+    # N = |q|² clears the denominators of H, H⁻¹ and Ad_H: both sides times N², exact polynomials
+    N = sum(x**2 for x in q)
+    ring = sp.QQ[tuple(q) + tuple(o) + tuple(X)]
+    NH, NHi, NAdX = (_dm(ck.canon(N * M), ring) for M in (H, se3.inverse(H), twist.adjoint(H) * X))
+    _equal(NH * _dm(se3.hat(X), ring) * NHi,
+           _dm(se3.hat(NAdX.to_Matrix()), ring) * ring.from_sympy(sp.expand(N)), "H X̃ H⁻¹ − (Ad_H X)~")
     b, cc, e1, e2 = sp.symbols("b cc e1 e2", real=True)
     T = pz.vector("T", 6)
     w, v = T[:3, 0], T[3:, 0]
@@ -405,30 +518,43 @@ def jac_se3_left_right():
        r"$J_l(T)^{-1} = \begin{pmatrix} J_l^{-1} & 0 \\ -J_l^{-1} Q J_l^{-1} & J_l^{-1}\end{pmatrix}$ "
        r"($J_l = J_l(\omega)$), $J_r(T)^{-1} = J_l(-T)^{-1}$",
        method="for a generic 3×3 J and Q, [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]] [[J, 0], [Q, J]] = I by block "
-              "algebra (J⁻¹ = adj J / det J, a rational identity); with J_l(ω) J_l(ω)⁻¹ = I "
-              "(jac:so3:inverse) the kernels' blocks are that inverse", budget=2.0)
+              "algebra (J⁻¹ = adj J / det J, a rational identity: times det² an exact polynomial one); with "
+              "J_l(ω) J_l(ω)⁻¹ = I (jac:so3:inverse) the kernels' blocks are that inverse",
+       uses=("jac:so3:inverse",))
 def jac_se3_inverse():
     J = Matrix(3, 3, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
     Q = Matrix(3, 3, lambda i, j: sp.Symbol(f"q{i}{j}", real=True))
-    Ji = J.adjugate() / J.det()
-    ck.require_zero(jac.block_lower(Ji, -(Ji * Q) * Ji) * jac.block_lower(J, Q) - sp.eye(6),
-                    "block inverse")
+    # J⁻¹ = K/d with K = adj J, d = det J; times d², the kernels' block formula
+    # [[J⁻¹, 0], [−(J⁻¹Q)J⁻¹, J⁻¹]] is [[dK, 0], [−(KQ)K, dK]] (block by block), exact polynomials
+    K, d = J.adjugate(), ck.det(J)
+    ring = sp.QQ[tuple(J) + tuple(Q)]
+    dK, KQK = _dm(d * K, ring), _dm(K, ring) * _dm(Q, ring) * _dm(K, ring)
+    top, bottom = dK.hstack(DomainMatrix.zeros((3, 3), ring)), (-KQK).hstack(dK)
+    inv = top.vstack(bottom)
+    _equal(inv * _dm(jac.block_lower(J, Q), ring), _dm(d**2 * sp.eye(6), ring), "block inverse")
 
 
 @claim("jac:compose",
        r"$H_1 \exp(\tilde\delta) H_2 = H_1H_2\exp((\mathrm{Ad}_{H_2^{-1}}\delta)^\wedge)$, "
        r"$H_1 H_2\exp(\tilde\delta) = H_1 H_2 \exp((I\delta)^\wedge)$ to first order",
        method="H1 generic (no orthogonality needed), H2 = (R(q), t) with an unnormalised quaternion: "
-              "the ε-derivatives at 0 of both sides, H1 δ̃ H2 − H1 H2 (Ad_{H2⁻¹} δ)~, cancel to 0 "
-              "(d/dε exp(εδ̃) = δ̃ at 0, the series' first term)", budget=2.0)
+              "the ε-derivatives at 0 of both sides, H1 δ̃ H2 and H1 H2 (Ad_{H2⁻¹} δ)~, are equal as exact "
+              "polynomials after multiplying both by |q|⁴ (d/dε exp(εδ̃) = δ̃ at 0, the series' first term)")
 def jac_compose():
     H1 = se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"h{i}{j}", real=True)), pz.vector("p"))
+    r = pz.quaternion("r")
     H2 = se3.from_rp(pz.rotation("r"), pz.vector("t"))
     delta = pz.vector("d", 6)
     J1, J2 = jac.compose_jacobians(H1, H2)
+    # N = |r|² clears every denominator: N H2 and N J1 are polynomial matrices (ck.canon); both
+    # sides times N², exact polynomials
+    N = sum(x**2 for x in r)
+    ring = sp.QQ[tuple(H1[:3, :]) + tuple(r) + tuple(H2[:3, 3]) + tuple(delta)]
+    h1, h2, n = _dm(H1, ring), _dm(ck.canon(N * H2), ring), ring.from_sympy(sp.expand(N))
+    dJ1 = se3.hat(ck.prod(ck.canon(N * J1), delta))       # N (J1 δ)~
     # d/dε of both sides at ε = 0: H1 δ̃ H2 = H1 H2 (J1 δ)~ and H1 H2 δ̃ = H1 H2 (J2 δ)~
-    ck.require_zero(H1 * se3.hat(delta) * H2 - H1 * H2 * se3.hat(J1 * delta), "wrt H1")
-    ck.require_zero(H1 * H2 * se3.hat(delta) - H1 * H2 * se3.hat(J2 * delta), "wrt H2")
+    _equal(h1 * _dm(se3.hat(delta), ring) * h2 * n, h1 * h2 * _dm(dJ1, ring), "wrt H1")
+    _equal(h1 * h2 * _dm(se3.hat(delta), ring), h1 * h2 * _dm(se3.hat(ck.prod(J2, delta)), ring), "wrt H2")
 
 
 @claim("jac:act", r"$\frac{\partial (Hp)}{\partial H} = (-R\tilde p\ \ R)$ (right), "

@@ -1327,40 +1327,35 @@ void sg_so3_exp_f(const float w[3], float R[9])
  *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
  *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 66.
+ *   Operations after CSE: 60.
  *   in  R: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_log(const double R[9], double w[3])
 {
-    const double sg_t0 = -R[4];
-    const double sg_t1 = R[0] - R[8];
-    const double sg_t2 = sg_t0 + sg_t1 + 1;
-    const int sg_t3 = R[0] >= R[4];
-    const int sg_t4 = R[0] >= R[8];
-    const int sg_t5 = sg_t3 && sg_t4;
-    const double sg_t6 = R[1] + R[3];
+    const double sg_t0 = R[0] + R[8];
+    const double sg_t1 = R[4] + sg_t0;
+    const double sg_t2 = -R[4];
+    const double sg_t3 = R[0] - R[8];
+    const double sg_t4 = sg_t2 + sg_t3 + 1;
+    const int sg_t5 = R[0] >= R[4] && R[0] >= R[8];
+    const double sg_t6 = -sg_t0 - sg_t2 + 1;
     const int sg_t7 = R[4] >= R[8];
-    const double sg_t8 = R[2] + R[6];
+    const double sg_t8 = -R[4] - sg_t3 + 1;
     const double sg_t9 = R[2] - R[6];
-    const double sg_t10 = R[1] - R[3];
-    const double sg_t11 = -sg_t10;
-    const double sg_t12 = R[5] - R[7];
-    const double sg_t13 = -sg_t12;
-    const double sg_t14 = sqrt(fmax(1.0e-36, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
-    const double sg_t15 = R[0] + R[8];
-    const double sg_t16 = R[4] + sg_t15;
-    const double sg_t17 = atan2(sg_t14, sg_t16 - 1);
-    const double sg_t18 = -sg_t0 - sg_t15 + 1;
-    const double sg_t19 = -R[4] - sg_t1 + 1;
-    const double sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrt(fmax(1.0e-36, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
-    const int sg_t21 = sg_t16 < 1;
-    const double sg_t22 = sg_t17/sg_t14;
-    const double sg_t23 = R[5] + R[7];
-    const double sg_o0 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
-    const double sg_o1 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t23))))) : (sg_t22*sg_t9));
-    const double sg_o2 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t23) : (sg_t19))))) : (sg_t11*sg_t22));
+    const double sg_t10 = -R[1] + R[3];
+    const double sg_t11 = -R[5] + R[7];
+    const double sg_t12 = sqrt(fmax(1.0e-36, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const double sg_t13 = atan2(sg_t12, sg_t1 - 1);
+    const int sg_t14 = sg_t1 < 1;
+    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrt(fmax(1.0e-36, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const double sg_t16 = R[1] + R[3];
+    const double sg_t17 = R[2] + R[6];
+    const double sg_t18 = R[5] + R[7];
+    const double sg_o0 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
+    const double sg_o1 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t18))))) : (sg_t9));
+    const double sg_o2 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t18) : (sg_t8))))) : (sg_t10));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -1370,40 +1365,35 @@ void sg_so3_log(const double R[9], double w[3])
  *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
  *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 66.
+ *   Operations after CSE: 60.
  *   in  R: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_log_f(const float R[9], float w[3])
 {
-    const float sg_t0 = -R[4];
-    const float sg_t1 = R[0] - R[8];
-    const float sg_t2 = sg_t0 + sg_t1 + 1;
-    const int sg_t3 = R[0] >= R[4];
-    const int sg_t4 = R[0] >= R[8];
-    const int sg_t5 = sg_t3 && sg_t4;
-    const float sg_t6 = R[1] + R[3];
+    const float sg_t0 = R[0] + R[8];
+    const float sg_t1 = R[4] + sg_t0;
+    const float sg_t2 = -R[4];
+    const float sg_t3 = R[0] - R[8];
+    const float sg_t4 = sg_t2 + sg_t3 + 1;
+    const int sg_t5 = R[0] >= R[4] && R[0] >= R[8];
+    const float sg_t6 = -sg_t0 - sg_t2 + 1;
     const int sg_t7 = R[4] >= R[8];
-    const float sg_t8 = R[2] + R[6];
+    const float sg_t8 = -R[4] - sg_t3 + 1;
     const float sg_t9 = R[2] - R[6];
-    const float sg_t10 = R[1] - R[3];
-    const float sg_t11 = -sg_t10;
-    const float sg_t12 = R[5] - R[7];
-    const float sg_t13 = -sg_t12;
-    const float sg_t14 = sqrtf(fmaxf(1.0e-36F, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
-    const float sg_t15 = R[0] + R[8];
-    const float sg_t16 = R[4] + sg_t15;
-    const float sg_t17 = atan2f(sg_t14, sg_t16 - 1);
-    const float sg_t18 = -sg_t0 - sg_t15 + 1;
-    const float sg_t19 = -R[4] - sg_t1 + 1;
-    const float sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
-    const int sg_t21 = sg_t16 < 1;
-    const float sg_t22 = sg_t17/sg_t14;
-    const float sg_t23 = R[5] + R[7];
-    const float sg_o0 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
-    const float sg_o1 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t23))))) : (sg_t22*sg_t9));
-    const float sg_o2 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t23) : (sg_t19))))) : (sg_t11*sg_t22));
+    const float sg_t10 = -R[1] + R[3];
+    const float sg_t11 = -R[5] + R[7];
+    const float sg_t12 = sqrtf(fmaxf(1.0e-36F, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const float sg_t13 = atan2f(sg_t12, sg_t1 - 1);
+    const int sg_t14 = sg_t1 < 1;
+    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const float sg_t16 = R[1] + R[3];
+    const float sg_t17 = R[2] + R[6];
+    const float sg_t18 = R[5] + R[7];
+    const float sg_o0 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
+    const float sg_o1 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t18))))) : (sg_t9));
+    const float sg_o2 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t18) : (sg_t8))))) : (sg_t10));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -1541,53 +1531,50 @@ void sg_se3_exp_f(const float T[6], float H[16])
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 107.
+ *   Operations after CSE: 103.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_log(const double H[16], double T[6])
 {
-    const double sg_t0 = -H[5];
-    const double sg_t1 = H[0] - H[10];
-    const double sg_t2 = sg_t0 + sg_t1 + 1;
-    const int sg_t3 = H[0] >= H[5];
-    const int sg_t4 = H[0] >= H[10];
-    const int sg_t5 = sg_t3 && sg_t4;
-    const double sg_t6 = H[1] + H[4];
+    const double sg_t0 = H[0] + H[10];
+    const double sg_t1 = H[5] + sg_t0;
+    const double sg_t2 = -H[5];
+    const double sg_t3 = H[0] - H[10];
+    const double sg_t4 = sg_t2 + sg_t3 + 1;
+    const int sg_t5 = H[0] >= H[5] && H[0] >= H[10];
+    const double sg_t6 = -sg_t0 - sg_t2 + 1;
     const int sg_t7 = H[5] >= H[10];
-    const double sg_t8 = H[2] + H[8];
+    const double sg_t8 = -H[5] - sg_t3 + 1;
     const double sg_t9 = H[2] - H[8];
-    const double sg_t10 = H[1] - H[4];
-    const double sg_t11 = -sg_t10;
-    const double sg_t12 = H[6] - H[9];
-    const double sg_t13 = -sg_t12;
-    const double sg_t14 = sqrt(fmax(1.0e-36, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
-    const double sg_t15 = H[0] + H[10];
-    const double sg_t16 = H[5] + sg_t15;
-    const double sg_t17 = atan2(sg_t14, sg_t16 - 1);
-    const double sg_t18 = -sg_t0 - sg_t15 + 1;
-    const double sg_t19 = -H[5] - sg_t1 + 1;
-    const double sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrt(fmax(1.0e-36, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
-    const int sg_t21 = sg_t16 < 1;
-    const double sg_t22 = sg_t17/sg_t14;
-    const double sg_t23 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
-    const double sg_t24 = H[6] + H[9];
-    const double sg_t25 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t24))))) : (sg_t22*sg_t9));
-    const double sg_t26 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t24) : (sg_t19))))) : (sg_t11*sg_t22));
-    const double sg_t27 = (sg_t17*sg_t17);
-    const double sg_t28 = fmax(1.0e-36, sg_t27);
-    const double sg_t29 = (1.0/2.0)*sg_t17;
-    const double sg_t30 = ((sg_t27 < 1.0e-8) ? ((1.0/720.0)*sg_t28 + 1.0/12.0) : ((-sg_t29/tan(sg_t29) + 1)/sg_t28));
-    const double sg_t31 = -1.0/2.0*H[11] + sg_t30*(-H[3]*sg_t25 + H[7]*sg_t23);
-    const double sg_t32 = -1.0/2.0*H[7] + sg_t30*(H[3]*sg_t26 - H[11]*sg_t23);
-    const double sg_t33 = -1.0/2.0*H[3] + sg_t30*(-H[7]*sg_t26 + H[11]*sg_t25);
-    const double sg_o0 = sg_t23;
-    const double sg_o1 = sg_t25;
-    const double sg_o2 = sg_t26;
-    const double sg_o3 = H[3] + sg_t25*sg_t31 - sg_t26*sg_t32;
-    const double sg_o4 = H[7] - sg_t23*sg_t31 + sg_t26*sg_t33;
-    const double sg_o5 = H[11] + sg_t23*sg_t32 - sg_t25*sg_t33;
+    const double sg_t10 = -H[1] + H[4];
+    const double sg_t11 = -H[6] + H[9];
+    const double sg_t12 = sqrt(fmax(1.0e-36, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const double sg_t13 = atan2(sg_t12, sg_t1 - 1);
+    const int sg_t14 = sg_t1 < 1;
+    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrt(fmax(1.0e-36, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const double sg_t16 = H[1] + H[4];
+    const double sg_t17 = H[2] + H[8];
+    const double sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
+    const double sg_t19 = sg_t15*sg_t18;
+    const double sg_t20 = H[6] + H[9];
+    const double sg_t21 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t20))))) : (sg_t9));
+    const double sg_t22 = sg_t15*sg_t21;
+    const double sg_t23 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t20) : (sg_t8))))) : (sg_t10));
+    const double sg_t24 = (sg_t13*sg_t13);
+    const double sg_t25 = fmax(1.0e-36, sg_t24);
+    const double sg_t26 = (1.0/2.0)*sg_t13;
+    const double sg_t27 = ((sg_t24 < 1.0e-8) ? ((1.0/720.0)*sg_t25 + 1.0/12.0) : ((-sg_t26/tan(sg_t26) + 1)/sg_t25));
+    const double sg_t28 = -1.0/2.0*H[11] + sg_t27*(-H[3]*sg_t22 + H[7]*sg_t15*sg_t18);
+    const double sg_t29 = -1.0/2.0*H[7] + sg_t27*(H[3]*sg_t23 - H[11]*sg_t19);
+    const double sg_t30 = -1.0/2.0*H[3] + sg_t27*(-H[7]*sg_t23 + H[11]*sg_t15*sg_t21);
+    const double sg_o0 = sg_t19;
+    const double sg_o1 = sg_t22;
+    const double sg_o2 = sg_t23;
+    const double sg_o3 = H[3] + sg_t22*sg_t28 - sg_t23*sg_t29;
+    const double sg_o4 = H[7] - sg_t19*sg_t28 + sg_t23*sg_t30;
+    const double sg_o5 = H[11] + sg_t19*sg_t29 - sg_t22*sg_t30;
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -1600,53 +1587,50 @@ void sg_se3_log(const double H[16], double T[6])
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 107.
+ *   Operations after CSE: 103.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_log_f(const float H[16], float T[6])
 {
-    const float sg_t0 = -H[5];
-    const float sg_t1 = H[0] - H[10];
-    const float sg_t2 = sg_t0 + sg_t1 + 1;
-    const int sg_t3 = H[0] >= H[5];
-    const int sg_t4 = H[0] >= H[10];
-    const int sg_t5 = sg_t3 && sg_t4;
-    const float sg_t6 = H[1] + H[4];
+    const float sg_t0 = H[0] + H[10];
+    const float sg_t1 = H[5] + sg_t0;
+    const float sg_t2 = -H[5];
+    const float sg_t3 = H[0] - H[10];
+    const float sg_t4 = sg_t2 + sg_t3 + 1;
+    const int sg_t5 = H[0] >= H[5] && H[0] >= H[10];
+    const float sg_t6 = -sg_t0 - sg_t2 + 1;
     const int sg_t7 = H[5] >= H[10];
-    const float sg_t8 = H[2] + H[8];
+    const float sg_t8 = -H[5] - sg_t3 + 1;
     const float sg_t9 = H[2] - H[8];
-    const float sg_t10 = H[1] - H[4];
-    const float sg_t11 = -sg_t10;
-    const float sg_t12 = H[6] - H[9];
-    const float sg_t13 = -sg_t12;
-    const float sg_t14 = sqrtf(fmaxf(1.0e-36F, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)));
-    const float sg_t15 = H[0] + H[10];
-    const float sg_t16 = H[5] + sg_t15;
-    const float sg_t17 = atan2f(sg_t14, sg_t16 - 1);
-    const float sg_t18 = -sg_t0 - sg_t15 + 1;
-    const float sg_t19 = -H[5] - sg_t1 + 1;
-    const float sg_t20 = sg_t17*((sg_t3 && sg_t4 && sg_t12 > 0) ? (-1) : (((sg_t5) ? (1) : (((sg_t7 && sg_t9 < 0) ? (-1) : (((sg_t7) ? (1) : (((sg_t10 > 0) ? (-1) : (1))))))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t16)*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t18) : (sg_t19))))));
-    const int sg_t21 = sg_t16 < 1;
-    const float sg_t22 = sg_t17/sg_t14;
-    const float sg_t23 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t2) : (((sg_t7) ? (sg_t6) : (sg_t8))))) : (sg_t13*sg_t22));
-    const float sg_t24 = H[6] + H[9];
-    const float sg_t25 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t6) : (((sg_t7) ? (sg_t18) : (sg_t24))))) : (sg_t22*sg_t9));
-    const float sg_t26 = ((sg_t21) ? (sg_t20*((sg_t5) ? (sg_t8) : (((sg_t7) ? (sg_t24) : (sg_t19))))) : (sg_t11*sg_t22));
-    const float sg_t27 = (sg_t17*sg_t17);
-    const float sg_t28 = fmaxf(1.0e-36F, sg_t27);
-    const float sg_t29 = (1.0F/2.0F)*sg_t17;
-    const float sg_t30 = ((sg_t27 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t28 + 1.0F/12.0F) : ((-sg_t29/tanf(sg_t29) + 1)/sg_t28));
-    const float sg_t31 = -1.0F/2.0F*H[11] + sg_t30*(-H[3]*sg_t25 + H[7]*sg_t23);
-    const float sg_t32 = -1.0F/2.0F*H[7] + sg_t30*(H[3]*sg_t26 - H[11]*sg_t23);
-    const float sg_t33 = -1.0F/2.0F*H[3] + sg_t30*(-H[7]*sg_t26 + H[11]*sg_t25);
-    const float sg_o0 = sg_t23;
-    const float sg_o1 = sg_t25;
-    const float sg_o2 = sg_t26;
-    const float sg_o3 = H[3] + sg_t25*sg_t31 - sg_t26*sg_t32;
-    const float sg_o4 = H[7] - sg_t23*sg_t31 + sg_t26*sg_t33;
-    const float sg_o5 = H[11] + sg_t23*sg_t32 - sg_t25*sg_t33;
+    const float sg_t10 = -H[1] + H[4];
+    const float sg_t11 = -H[6] + H[9];
+    const float sg_t12 = sqrtf(fmaxf(1.0e-36F, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const float sg_t13 = atan2f(sg_t12, sg_t1 - 1);
+    const int sg_t14 = sg_t1 < 1;
+    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const float sg_t16 = H[1] + H[4];
+    const float sg_t17 = H[2] + H[8];
+    const float sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
+    const float sg_t19 = sg_t15*sg_t18;
+    const float sg_t20 = H[6] + H[9];
+    const float sg_t21 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t20))))) : (sg_t9));
+    const float sg_t22 = sg_t15*sg_t21;
+    const float sg_t23 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t20) : (sg_t8))))) : (sg_t10));
+    const float sg_t24 = (sg_t13*sg_t13);
+    const float sg_t25 = fmaxf(1.0e-36F, sg_t24);
+    const float sg_t26 = (1.0F/2.0F)*sg_t13;
+    const float sg_t27 = ((sg_t24 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t25 + 1.0F/12.0F) : ((-sg_t26/tanf(sg_t26) + 1)/sg_t25));
+    const float sg_t28 = -1.0F/2.0F*H[11] + sg_t27*(-H[3]*sg_t22 + H[7]*sg_t15*sg_t18);
+    const float sg_t29 = -1.0F/2.0F*H[7] + sg_t27*(H[3]*sg_t23 - H[11]*sg_t19);
+    const float sg_t30 = -1.0F/2.0F*H[3] + sg_t27*(-H[7]*sg_t23 + H[11]*sg_t15*sg_t21);
+    const float sg_o0 = sg_t19;
+    const float sg_o1 = sg_t22;
+    const float sg_o2 = sg_t23;
+    const float sg_o3 = H[3] + sg_t22*sg_t28 - sg_t23*sg_t29;
+    const float sg_o4 = H[7] - sg_t19*sg_t28 + sg_t23*sg_t30;
+    const float sg_o5 = H[11] + sg_t19*sg_t29 - sg_t22*sg_t30;
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;

@@ -1430,7 +1430,7 @@ def so3_log(R):
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 66.
+    Operations after CSE: 60.
     in  R: 3x3 row-major
     out w: 3-vector
     Outputs may alias inputs: every input is read before any output is written.
@@ -1461,33 +1461,28 @@ def _block_so3_log(sg_s, sg_e, R, sg_out_w):
     R_2_0 = sg_in_R[6]
     R_2_1 = sg_in_R[7]
     R_2_2 = sg_in_R[8]
-    sg_t0 = -R_1_1
-    sg_t1 = R_0_0 - R_2_2
-    sg_t2 = sg_t0 + sg_t1 + 1
-    sg_t3 = numpy.greater_equal(R_0_0, R_1_1)
-    sg_t4 = numpy.greater_equal(R_0_0, R_2_2)
-    sg_t5 = numpy.logical_and.reduce((sg_t3,sg_t4))
-    sg_t6 = R_0_1 + R_1_0
+    sg_t0 = R_0_0 + R_2_2
+    sg_t1 = R_1_1 + sg_t0
+    sg_t2 = -R_1_1
+    sg_t3 = R_0_0 - R_2_2
+    sg_t4 = sg_t2 + sg_t3 + 1
+    sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(R_0_0, R_1_1),numpy.greater_equal(R_0_0, R_2_2)))
+    sg_t6 = -sg_t0 - sg_t2 + 1
     sg_t7 = numpy.greater_equal(R_1_1, R_2_2)
-    sg_t8 = R_0_2 + R_2_0
+    sg_t8 = -R_1_1 - sg_t3 + 1
     sg_t9 = R_0_2 - R_2_0
-    sg_t10 = R_0_1 - R_1_0
-    sg_t11 = -sg_t10
-    sg_t12 = R_1_2 - R_2_1
-    sg_t13 = -sg_t12
-    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)))
-    sg_t15 = R_0_0 + R_2_2
-    sg_t16 = R_1_1 + sg_t15
-    sg_t17 = numpy.arctan2(sg_t14, sg_t16 - 1)
-    sg_t18 = -sg_t0 - sg_t15 + 1
-    sg_t19 = -R_1_1 - sg_t1 + 1
-    sg_t20 = sg_t17*numpy.where(numpy.logical_and.reduce((sg_t3,sg_t4,numpy.greater(sg_t12, 0))), -1, numpy.where(sg_t5, 1, numpy.where(numpy.logical_and.reduce((sg_t7,numpy.less(sg_t9, 0))), -1, numpy.where(sg_t7, 1, numpy.where(numpy.greater(sg_t10, 0), -1, 1)))))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t16)*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t18, sg_t19))))
-    sg_t21 = numpy.less(sg_t16, 1)
-    sg_t22 = sg_t17/sg_t14
-    sg_t23 = R_1_2 + R_2_1
-    sg_v_w_0 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t6, sg_t8)), sg_t13*sg_t22)
-    sg_v_w_1 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t6, numpy.where(sg_t7, sg_t18, sg_t23)), sg_t22*sg_t9)
-    sg_v_w_2 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t8, numpy.where(sg_t7, sg_t23, sg_t19)), sg_t11*sg_t22)
+    sg_t10 = -R_0_1 + R_1_0
+    sg_t11 = -R_1_2 + R_2_1
+    sg_t12 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)))
+    sg_t13 = numpy.arctan2(sg_t12, sg_t1 - 1)
+    sg_t14 = numpy.less(sg_t1, 1)
+    sg_t15 = numpy.where(sg_t14, sg_t13*numpy.where(sg_t5, numpy.where(numpy.greater(R_1_2, R_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(R_0_2, R_2_0), -1, 1), numpy.where(numpy.greater(R_0_1, R_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), sg_t13/sg_t12)
+    sg_t16 = R_0_1 + R_1_0
+    sg_t17 = R_0_2 + R_2_0
+    sg_t18 = R_1_2 + R_2_1
+    sg_v_w_0 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t16, sg_t17)), sg_t11)
+    sg_v_w_1 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t18)), sg_t9)
+    sg_v_w_2 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t18, sg_t8)), sg_t10)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -1598,7 +1593,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 107.
+    Operations after CSE: 103.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Outputs may alias inputs: every input is read before any output is written.
@@ -1632,46 +1627,43 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     H_2_1 = sg_in_H[9]
     H_2_2 = sg_in_H[10]
     H_2_3 = sg_in_H[11]
-    sg_t0 = -H_1_1
-    sg_t1 = H_0_0 - H_2_2
-    sg_t2 = sg_t0 + sg_t1 + 1
-    sg_t3 = numpy.greater_equal(H_0_0, H_1_1)
-    sg_t4 = numpy.greater_equal(H_0_0, H_2_2)
-    sg_t5 = numpy.logical_and.reduce((sg_t3,sg_t4))
-    sg_t6 = H_0_1 + H_1_0
+    sg_t0 = H_0_0 + H_2_2
+    sg_t1 = H_1_1 + sg_t0
+    sg_t2 = -H_1_1
+    sg_t3 = H_0_0 - H_2_2
+    sg_t4 = sg_t2 + sg_t3 + 1
+    sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
+    sg_t6 = -sg_t0 - sg_t2 + 1
     sg_t7 = numpy.greater_equal(H_1_1, H_2_2)
-    sg_t8 = H_0_2 + H_2_0
+    sg_t8 = -H_1_1 - sg_t3 + 1
     sg_t9 = H_0_2 - H_2_0
-    sg_t10 = H_0_1 - H_1_0
-    sg_t11 = -sg_t10
-    sg_t12 = H_1_2 - H_2_1
-    sg_t13 = -sg_t12
-    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t11*sg_t11) + (sg_t13*sg_t13) + (sg_t9*sg_t9)))
-    sg_t15 = H_0_0 + H_2_2
-    sg_t16 = H_1_1 + sg_t15
-    sg_t17 = numpy.arctan2(sg_t14, sg_t16 - 1)
-    sg_t18 = -sg_t0 - sg_t15 + 1
-    sg_t19 = -H_1_1 - sg_t1 + 1
-    sg_t20 = sg_t17*numpy.where(numpy.logical_and.reduce((sg_t3,sg_t4,numpy.greater(sg_t12, 0))), -1, numpy.where(sg_t5, 1, numpy.where(numpy.logical_and.reduce((sg_t7,numpy.less(sg_t9, 0))), -1, numpy.where(sg_t7, 1, numpy.where(numpy.greater(sg_t10, 0), -1, 1)))))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t16)*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t18, sg_t19))))
-    sg_t21 = numpy.less(sg_t16, 1)
-    sg_t22 = sg_t17/sg_t14
-    sg_t23 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t2, numpy.where(sg_t7, sg_t6, sg_t8)), sg_t13*sg_t22)
-    sg_t24 = H_1_2 + H_2_1
-    sg_t25 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t6, numpy.where(sg_t7, sg_t18, sg_t24)), sg_t22*sg_t9)
-    sg_t26 = numpy.where(sg_t21, sg_t20*numpy.where(sg_t5, sg_t8, numpy.where(sg_t7, sg_t24, sg_t19)), sg_t11*sg_t22)
-    sg_t27 = (sg_t17*sg_t17)
-    sg_t28 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t27)
-    sg_t29 = (1/2)*sg_t17
-    sg_t30 = numpy.where(numpy.less(sg_t27, 1/100000000), (1/720)*sg_t28 + 1/12, (-sg_t29/numpy.tan(sg_t29) + 1)/sg_t28)
-    sg_t31 = -1/2*H_2_3 + sg_t30*(-H_0_3*sg_t25 + H_1_3*sg_t23)
-    sg_t32 = -1/2*H_1_3 + sg_t30*(H_0_3*sg_t26 - H_2_3*sg_t23)
-    sg_t33 = -1/2*H_0_3 + sg_t30*(-H_1_3*sg_t26 + H_2_3*sg_t25)
-    sg_v_T_0 = sg_t23
-    sg_v_T_1 = sg_t25
-    sg_v_T_2 = sg_t26
-    sg_v_T_3 = H_0_3 + sg_t25*sg_t31 - sg_t26*sg_t32
-    sg_v_T_4 = H_1_3 - sg_t23*sg_t31 + sg_t26*sg_t33
-    sg_v_T_5 = H_2_3 + sg_t23*sg_t32 - sg_t25*sg_t33
+    sg_t10 = -H_0_1 + H_1_0
+    sg_t11 = -H_1_2 + H_2_1
+    sg_t12 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)))
+    sg_t13 = numpy.arctan2(sg_t12, sg_t1 - 1)
+    sg_t14 = numpy.less(sg_t1, 1)
+    sg_t15 = numpy.where(sg_t14, sg_t13*numpy.where(sg_t5, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), sg_t13/sg_t12)
+    sg_t16 = H_0_1 + H_1_0
+    sg_t17 = H_0_2 + H_2_0
+    sg_t18 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t16, sg_t17)), sg_t11)
+    sg_t19 = sg_t15*sg_t18
+    sg_t20 = H_1_2 + H_2_1
+    sg_t21 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t20)), sg_t9)
+    sg_t22 = sg_t15*sg_t21
+    sg_t23 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t20, sg_t8)), sg_t10)
+    sg_t24 = (sg_t13*sg_t13)
+    sg_t25 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t24)
+    sg_t26 = (1/2)*sg_t13
+    sg_t27 = numpy.where(numpy.less(sg_t24, 1/100000000), (1/720)*sg_t25 + 1/12, (-sg_t26/numpy.tan(sg_t26) + 1)/sg_t25)
+    sg_t28 = -1/2*H_2_3 + sg_t27*(-H_0_3*sg_t22 + H_1_3*sg_t15*sg_t18)
+    sg_t29 = -1/2*H_1_3 + sg_t27*(H_0_3*sg_t23 - H_2_3*sg_t19)
+    sg_t30 = -1/2*H_0_3 + sg_t27*(-H_1_3*sg_t23 + H_2_3*sg_t15*sg_t21)
+    sg_v_T_0 = sg_t19
+    sg_v_T_1 = sg_t22
+    sg_v_T_2 = sg_t23
+    sg_v_T_3 = H_0_3 + sg_t22*sg_t28 - sg_t23*sg_t29
+    sg_v_T_4 = H_1_3 - sg_t19*sg_t28 + sg_t23*sg_t30
+    sg_v_T_5 = H_2_3 + sg_t19*sg_t29 - sg_t22*sg_t30
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
