@@ -33,7 +33,6 @@ import numpy as np
 import sympy as sp
 
 from screwgen.codegen import kernels_explog as ke
-from screwgen.codegen.lowering import lower
 from screwgen.derivations import jacobians as jac
 from screwgen.derivations import lie_coefficients as lc
 from screwgen.derivations import se3_exp, so3_exp
@@ -272,19 +271,6 @@ def _kernels():
     return kernels_of(ke)
 
 
-def op_counts() -> str:
-    """Operation counts after CSE: the main (general-angle) branch and all branches."""
-    from screwgen.codegen.lowering import count_ops
-    lines = ["| kernel | main branch | total (all branches) |", "| --- | ---: | ---: |"]
-    for k in _kernels():
-        outs = [e.replace(lambda z: isinstance(z, sp.Piecewise), lambda z: z.args[-1].expr)
-                for _, m in k.symbolic().outputs for e in m]
-        r, red = sp.cse(outs, order="none")
-        main = sum(count_ops(e) for _, e in r) + sum(count_ops(e) for e in red)
-        lines.append(f"| `{k.name}` | {main} | {lower(k).op_count} |")
-    return "\n".join(lines)
-
-
 def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
     """The shipped kernels: C double and float (generated/c compiled here), screwgen.numpy and
     screwgen.casadi, as ``name -> callable(kernel_name, *inputs)``, and their precisions."""
@@ -322,9 +308,7 @@ def main() -> str:
     return ("Max error in ulp of the output's scale against a ≥ 50-digit mpmath evaluation of the "
             "closed forms (module docstring of `bench/accuracy.py`); C float in float ulps against "
             "the float-rounded truth at float-rounded inputs. Goals: ≤ 4 ulp in double away from π, "
-            "≤ 1e-10 absolute within 1e-6 of π, ≤ 8 float ulps.\n\n" + table
-            + "\n\nOperation counts: the general-angle branch alone and all branches together "
-            "(what the C comments quote):\n\n" + op_counts())
+            "≤ 1e-10 absolute within 1e-6 of π, ≤ 8 float ulps.\n\n" + table)
 
 
 if __name__ == "__main__":

@@ -7,11 +7,24 @@ output, loading a constant). ``f.n_instructions()`` includes those, and is shown
 from __future__ import annotations
 
 import casadi as ca
+import sympy as sp
 
-from screwgen.codegen.lowering import Lowered
+from screwgen.codegen.lowering import Lowered, cse
 
-#: The chapter's operation-count targets.
-TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27}
+#: Operation-count targets: the floor that SymForce, wrenfold and CasADi reach (issues 2 and 4).
+TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27,
+           "so3_exp": 44, "se3_exp": 88, "se3_log": 81}
+#: Peers' logarithms have no θ → π branch; ours must, so its target applies to the general branch
+#: and the table reports the price of the π branch beside it.
+MAIN_BRANCH_TARGETS = {"se3_log"}
+
+
+def main_branch_ops(low: Lowered) -> int:
+    """Operations of the general branch alone: every Piecewise replaced by its last (general)
+    branch, then the same CSE as the kernel's."""
+    flat = [e.replace(lambda z: isinstance(z, sp.Piecewise), lambda z: z.args[-1].expr)
+            for _, m in low.kernel.symbolic().outputs for e in m]
+    return cse(flat)[0]
 
 _NOT_ARITHMETIC = {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST, ca.OP_PARAMETER}
 
@@ -26,15 +39,22 @@ def measure(lows: list[Lowered], casadi_functions: dict[str, ca.Function]) -> li
         name = low.kernel.name
         f = casadi_functions[name]
         target = TARGETS.get(name)
-        rows.append({"kernel": name, "ours": low.op_count, "casadi": casadi_arithmetic(f),
+        main = main_branch_ops(low) if _has_branch(low) else None
+        counted = main if name in MAIN_BRANCH_TARGETS else low.op_count
+        rows.append({"kernel": name, "ours": low.op_count, "main": main, "casadi": casadi_arithmetic(f),
                      "casadi_instr": f.n_instructions(), "target": target,
-                     "pass": None if target is None else low.op_count <= target})
+                     "pass": None if target is None else counted <= target})
     return rows
+
+
+def _has_branch(low: Lowered) -> bool:
+    return any(e.has(sp.Piecewise) for _, m in low.kernel.symbolic().outputs for e in m)
 
 
 def markdown(rows: list[dict]) -> str:
     from .report import table
-    out = [[r["kernel"], r["ours"], r["casadi"], r["casadi_instr"],
-            "" if r["target"] is None else f"≤ {r['target']}",
+    out = [[r["kernel"], r["ours"], "" if r["main"] is None else r["main"], r["casadi"], r["casadi_instr"],
+            "" if r["target"] is None else f"≤ {r['target']}" + (" (general branch)" if r["kernel"] in MAIN_BRANCH_TARGETS else ""),
             "" if r["pass"] is None else ("PASS" if r["pass"] else "FAIL")] for r in rows]
-    return table(["kernel", "ours (after CSE)", "CasADi arithmetic", "CasADi n_instructions", "target", ""], out)
+    return table(["kernel", "ours (after CSE, all branches)", "general branch", "CasADi arithmetic",
+                  "CasADi n_instructions", "target", ""], out)

@@ -35,11 +35,22 @@ class Lowered:
 
 
 def lower(k: Kernel) -> Lowered:
-    """CSE of the kernel's outputs, done two ways and the cheaper kept: on the expressions as
-    SymPy stores them, and after :func:`undistribute` (sums with a common rational factor kept
-    whole). Neither wins everywhere: ½(a − b) shares better whole, 2ab + 2ac better distributed."""
     sym = k.symbolic()
-    flat: list[sp.Expr] = [e for _, m in sym.outputs for e in m]
+    ops, temps, reduced = cse([e for _, m in sym.outputs for e in m])
+    outs = []
+    pos = 0
+    for a, m in sym.outputs:
+        n = len(m)
+        outs.append((a, tuple(reduced[pos:pos + n])))
+        pos += n
+    return Lowered(k, sym.inputs, temps, tuple(outs), ops)
+
+
+def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...], list[sp.Expr]]:
+    """CSE done two ways and the cheaper kept: on the expressions as SymPy stores them, and after
+    :func:`undistribute` (sums with a common rational factor kept whole). Neither wins everywhere:
+    ½(a − b) shares better whole, 2ab + 2ac better distributed. Returns (operations, temporaries,
+    reduced expressions)."""
     best = None
     for pre in (lambda e: e, undistribute):
         temps_gen = sp.numbered_symbols("sg_t", real=True)
@@ -50,14 +61,7 @@ def lower(k: Kernel) -> Lowered:
         ops = sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
         if best is None or ops < best[0]:
             best = (ops, temps, reduced)
-    ops, temps, reduced = best
-    outs = []
-    pos = 0
-    for a, m in sym.outputs:
-        n = len(m)
-        outs.append((a, tuple(reduced[pos:pos + n])))
-        pos += n
-    return Lowered(k, sym.inputs, temps, tuple(outs), ops)
+    return best
 
 
 def undistribute(e: sp.Expr) -> sp.Expr:
