@@ -77,20 +77,13 @@ class ScrewgenC99Printer(C99CodePrinter):
                 return f"({prod})" if n > 1 else prod
             one = "1.0F" if self.single else "1.0"
             return f"({one}/({prod}))" if n > 1 else f"({one}/{base})"
+        sqrt = "sqrtf" if self.single else "sqrt"
         if e == sp.Rational(1, 2):
-            return f"{self._ns}sqrt{self._suffix}({self._print(b)})"
+            return f"{sqrt}({self._print(b)})"
         if e == -sp.Rational(1, 2):
             one = "1.0F" if self.single else "1.0"
-            return f"({one}/{self._ns}sqrt{self._suffix}({self._print(b)}))"
+            return f"({one}/{sqrt}({self._print(b)}))"
         return super()._print_Pow(expr)
-
-    @property
-    def _suffix(self):
-        return "f" if self.single else ""
-
-    @property
-    def _ns(self):
-        return ""
 
     def _print_Piecewise(self, expr):
         if expr.args[-1].cond != True:  # noqa: E712 (SymPy's true)

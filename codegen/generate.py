@@ -44,15 +44,7 @@ def _env() -> jinja2.Environment:
 
 
 def chapter_kernels() -> list[Kernel]:
-    ks: list[Kernel] = []
-    for modname in CHAPTER_MODULES:
-        try:
-            mod = importlib.import_module(modname)
-        except ModuleNotFoundError as e:
-            if e.name == modname:
-                continue
-            raise
-        ks.extend(kernels_of(mod))
+    ks = [k for modname in CHAPTER_MODULES for k in kernels_of(importlib.import_module(modname))]
     _check_unique(ks)
     return ks
 

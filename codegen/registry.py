@@ -65,15 +65,6 @@ class Symbolic:
     inputs: tuple[tuple[Argument, sp.Matrix], ...]  # each input as a matrix of symbols/constants
     outputs: tuple[tuple[Argument, sp.Matrix], ...]
 
-    def symbol_of(self) -> dict[sp.Symbol, tuple[str, int]]:
-        """Map each input symbol to (argument name, row-major flat index)."""
-        out = {}
-        for arg, m in self.inputs:
-            for k, e in enumerate(m):
-                if isinstance(e, sp.Symbol):
-                    out[e] = (arg.name, k)
-        return out
-
 
 @dataclass(eq=False)
 class Kernel:
