@@ -136,7 +136,8 @@ def c_functions(low: Lowered, prefix: str) -> list[CFunction]:
                     n += 1
                     outs_local.append((ctype, local, pr.doprint(e)))
                     stores.append((target, local))
-        used = {str(names[s]).split("[")[0] for s in low.used_inputs}
+        arg_of = {e: a.name for a, m in low.inputs for e in m if isinstance(e, sp.Symbol)}
+        used = {arg_of[s] for s in low.used_inputs}
         unused = tuple(a.name for a, _ in low.inputs if a.name not in used)
         params = ", ".join(
             [f"const {ctype} {a.name}[{a.shape.size}]" for a, _ in low.inputs]
