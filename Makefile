@@ -9,7 +9,7 @@ STAMP   := $(VENV)/.installed
 
 all: generate check
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	$(PY) -m venv $(VENV)
 	$(PYTHON) -m pip install --quiet --upgrade pip
 	$(PYTHON) -m pip install --quiet -e '.[test]'
@@ -17,6 +17,7 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)
 
+# Regenerates generated/ and compiles screwgen.numpy's batch loops (numpy/_loops.c) in place.
 generate: $(STAMP)
 	$(PYTHON) -m screwgen.codegen
 
@@ -30,4 +31,4 @@ bench: $(STAMP)
 	$(PYTHON) -m bench
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis generated/numpy/_loops*.so

@@ -145,8 +145,13 @@ def main(argv=None) -> int:
         def np_section():
             rows = numpy_batch.measure()
             return (f"N = {numpy_batch.N:,} rigid transforms, (N, 4, 4) float64; median of {numpy_batch.RUNS} "
-                    "interleaved runs; every candidate is checked to match screwgen's result first.\n\n"
-                    + numpy_batch.compose_verdict(rows) + "\n\n" + numpy_batch.markdown(rows))
+                    "interleaved runs; every candidate is checked to match screwgen's result first. "
+                    "`sg.*` runs in screwgen.numpy's compiled loops over the generated C (float64: "
+                    "`sg_k`); *pure NumPy* is the same module with `use_compiled_loops(False)`, "
+                    "what runs where no C compiler built the loops.\n\n"
+                    + numpy_batch.compose_verdict(rows) + "\n\n" + numpy_batch.markdown(rows)
+                    + "\n\nOne pose per call, where Python's call overhead is what is measured:\n\n"
+                    + numpy_batch.single_markdown(numpy_batch.single_call()))
         sections.append(_section("NumPy batched throughput", np_section))
 
     if "pinocchio" not in args.skip:

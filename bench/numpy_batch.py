@@ -1,5 +1,7 @@
 """Batched NumPy throughput: screwgen's NumPy kernels vs plain NumPy on N poses.
 
+screwgen.numpy runs float64 batches in its compiled loops over the generated C; the same kernel in
+pure NumPy (``use_compiled_loops(False)``, what runs without a C compiler) is timed beside it.
 Every candidate of a case is first checked to give the same result as screwgen's kernel, then the
 candidates are timed interleaved (one call each, in turn, RUNS times, in one process) and the
 median is reported as ns per pose. Inputs are real rigid transforms, (N, 4, 4) float64.
@@ -39,24 +41,42 @@ def _hand_adjoint(H):
     return Ad
 
 
+def _pure(sg, thunk):
+    """``thunk`` run in screwgen.numpy's pure-NumPy path."""
+    def run():
+        sg.use_compiled_loops(False)
+        try:
+            return thunk()
+        finally:
+            sg.use_compiled_loops(True)
+    return run
+
+
 def cases(n: int = N, seed: int = 7):
-    """(kernel, [(label, thunk), ...]); the first candidate is screwgen's."""
+    """(kernel, [(label, thunk), ...]); the first candidate is screwgen's, the second the same
+    kernel in pure NumPy."""
     import screwgen.numpy as sg
+    if not sg.use_compiled_loops(True):
+        raise RuntimeError("screwgen.numpy's compiled loops are not built: run `make`")
     rng = np.random.default_rng(seed)
     A, B = inputs.rigid(rng, n), inputs.rigid(rng, n)
     p = rng.normal(size=(n, 3))
     R, t = A[:, :3, :3], A[:, :3, 3]
     return [
         ("se3_compose", [("sg.se3_compose(A, B)", lambda: sg.se3_compose(A, B)),
+                         ("sg.se3_compose(A, B), pure NumPy", _pure(sg, lambda: sg.se3_compose(A, B))),
                          ("np.matmul(A, B)", lambda: np.matmul(A, B)),
                          ("np.einsum('nij,njk->nik', A, B)", lambda: np.einsum("nij,njk->nik", A, B))]),
         ("se3_act", [("sg.se3_act(A, p)", lambda: sg.se3_act(A, p)),
+                     ("sg.se3_act(A, p), pure NumPy", _pure(sg, lambda: sg.se3_act(A, p))),
                      ("einsum('nij,nj->ni', R, p) + t", lambda: np.einsum("nij,nj->ni", R, p) + t),
                      ("matmul(R, p[..., None])[..., 0] + t", lambda: np.matmul(R, p[..., None])[..., 0] + t)]),
         ("se3_inverse", [("sg.se3_inverse(A)", lambda: sg.se3_inverse(A)),
+                         ("sg.se3_inverse(A), pure NumPy", _pure(sg, lambda: sg.se3_inverse(A))),
                          ("hand-vectorised (Rᵀ, −Rᵀp)", lambda: _hand_inverse(A)),
                          ("np.linalg.inv(A)", lambda: np.linalg.inv(A))]),
         ("se3_adjoint", [("sg.se3_adjoint(A)", lambda: sg.se3_adjoint(A)),
+                         ("sg.se3_adjoint(A), pure NumPy", _pure(sg, lambda: sg.se3_adjoint(A))),
                          ("hand-vectorised [[R,0],[p̃R,R]]", lambda: _hand_adjoint(A))]),
     ]
 
@@ -91,10 +111,36 @@ def markdown(rows: list[dict]) -> str:
 
 
 def compose_verdict(rows: list[dict]) -> str:
-    sg = next(r for r in rows if r["candidate"].startswith("sg.se3_compose"))
+    sg = next(r for r in rows if r["candidate"] == "sg.se3_compose(A, B)")
+    pure = next(r for r in rows if r["candidate"] == "sg.se3_compose(A, B), pure NumPy")
     mm = next(r for r in rows if r["candidate"].startswith("np.matmul"))
     ratio = sg["ns_per_pose"] / mm["ns_per_pose"]
     ok = ratio <= 1.0
     return (f"Requirement *batched compose not slower than np.matmul*: **{'PASS' if ok else 'FAIL'}** — "
             f"sg.se3_compose {sg['ns_per_pose']:.1f} ns/pose vs np.matmul {mm['ns_per_pose']:.1f} ns/pose "
-            f"({ratio:.2f}x {'the time of' if ok else 'slower than'} matmul).")
+            f"({ratio:.2f}x the time of matmul). Without the compiled loops (pure NumPy) it is "
+            f"{pure['ns_per_pose']:.1f} ns/pose, {pure['ns_per_pose'] / mm['ns_per_pose']:.2f}x matmul.")
+
+
+def single_call(runs: int = 7, calls: int = 20000) -> list[dict]:
+    """Microseconds per call on one pose (Python call overhead dominates), median of ``runs``."""
+    import screwgen.numpy as sg
+    rng = np.random.default_rng(3)
+    a, b = inputs.rigid(rng, 2)
+    cands = [("sg.se3_compose(a, b)", lambda: sg.se3_compose(a, b)),
+             ("sg.se3_compose(a, b), pure NumPy", _pure(sg, lambda: sg.se3_compose(a, b))),
+             ("a @ b", lambda: a @ b)]
+    times: list[list[float]] = [[] for _ in cands]
+    for _ in range(runs):
+        for i, (_, th) in enumerate(cands):
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                th()
+            times[i].append((time.perf_counter() - t0) / calls)
+    return [{"candidate": label, "us_per_call": statistics.median(ts) * 1e6}
+            for (label, _), ts in zip(cands, times)]
+
+
+def single_markdown(rows: list[dict]) -> str:
+    from .report import table
+    return table(["one pose", "µs/call"], [[f"`{r['candidate']}`", r["us_per_call"]] for r in rows])

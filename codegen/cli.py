@@ -1,7 +1,7 @@
 """The ``screwgen`` command.
 
     screwgen generate                         the chapter's kernels into ./generated
-    screwgen generate my_kernels.py --out DIR [--name NAME] [--prefix PREFIX]
+    screwgen generate my_kernels.py --out DIR [--name NAME] [--prefix PREFIX] [--no-build]
     screwgen list [my_kernels.py]             kernels with their operation counts
 """
 from __future__ import annotations
@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from . import build
 from . import generate as gen
 from .lowering import lower
 from .registry import kernels_of
@@ -35,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--out", default=None, help="output folder (default: generated/ for the chapter)")
     g.add_argument("--name", default=None, help="file stem of the C header and source")
     g.add_argument("--prefix", default="sg", help="prefix of the C function names (default: sg)")
+    g.add_argument("--no-build", action="store_true",
+                   help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
     ls = sub.add_parser("list", help="list kernels and their operation counts")
     ls.add_argument("module", nargs="?")
     args = ap.parse_args(argv)
@@ -54,6 +57,15 @@ def main(argv: list[str] | None = None) -> int:
         dt = time.perf_counter() - t0
         print(f"screwgen: {len(ks)} kernels -> {out}/ in {dt:.2f} s; "
               f"{len(changed)} file(s) changed" + (": " + ", ".join(changed) if changed else ""))
+        if not args.no_build:
+            try:
+                path, built = build.build_loops(out)
+            except RuntimeError as e:
+                # Still a usable tree: the NumPy module falls back to pure NumPy.
+                print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
+                      file=sys.stderr)
+            else:
+                print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
         return 0
     except (ValueError, FileNotFoundError, SyntaxError) as e:
         print(f"screwgen: error: {e}", file=sys.stderr)

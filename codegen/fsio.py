@@ -3,7 +3,13 @@ from __future__ import annotations
 
 import os
 import tempfile
+from importlib.machinery import EXTENSION_SUFFIXES
 from pathlib import Path
+
+
+def is_build_product(name: str) -> bool:
+    """A compiled extension built next to generated sources (not generated, not checked in)."""
+    return name.endswith(tuple(EXTENSION_SUFFIXES))
 
 
 def write_atomic(path: Path, data: bytes) -> bool:
@@ -31,7 +37,8 @@ def write_atomic(path: Path, data: bytes) -> bool:
 
 def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = ()) -> list[str]:
     """Write every file (relative path -> bytes) atomically; then remove files in the ``managed``
-    subfolders that this generation no longer produces (a deleted kernel's .casadi file).
+    subfolders that this generation no longer produces (a deleted kernel's .casadi file), but not
+    the compiled extensions built there.
     Everything is rendered before this is called, so a failure while generating writes nothing."""
     root = Path(root)
     changed = [rel for rel, data in sorted(files.items()) if write_atomic(root / rel, data)]
@@ -41,7 +48,8 @@ def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = (
             continue
         for p in sorted(d.iterdir()):
             rel = p.relative_to(root).as_posix()
-            if p.is_file() and rel not in files and not p.name.startswith("."):
+            if (p.is_file() and rel not in files and not p.name.startswith(".")
+                    and not is_build_product(p.name)):
                 p.unlink()
                 changed.append(rel)
     return changed

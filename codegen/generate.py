@@ -9,6 +9,7 @@ versions, sorted where order is not the declaration order.
 """
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
 import sys
@@ -88,9 +89,21 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
     files[f"c/{target.name}.c"] = env.get_template("c_source.c.j2").render(
         banner=banner, header=header, functions=cfns).encode()
 
+    # The compiled batch loops; their digest covers the C they are built from, so the NumPy module
+    # can refuse a build of other generated code.
+    loops = numpy_backend.loop_functions(lows, target.prefix)
+    loops_src = env.get_template("numpy_loops.c.j2").render(
+        banner=banner, header=header, prefix=target.prefix, module=numpy_backend.LOOPS_MODULE,
+        functions=loops, digest="{digest}",
+        max_args=max(len(f.args) for f in loops)).encode()
+    digest = hashlib.sha256(b"\0".join((files[f"c/{header}"], files[f"c/{target.name}.c"], loops_src))
+                            ).hexdigest()[:16]
+    files[f"numpy/{numpy_backend.LOOPS_MODULE}.c"] = loops_src.replace(b"{digest}", digest.encode())
+
     pyfns = [numpy_backend.py_function(low, c99.doc_lines(low)[1:]) for low in lows]
     files["numpy/__init__.py"] = env.get_template("numpy_module.py.j2").render(
-        banner=banner, functions=pyfns).encode()
+        banner=banner, functions=pyfns, digest=digest, loops_module=numpy_backend.LOOPS_MODULE,
+        c_source=f"c/{target.name}.c").encode()
 
     from . import casadi_backend  # CasADi is imported only when generating its files
 

@@ -1,9 +1,13 @@
-"""The NumPy backend: a printer and the template numpy/__init__.py.
+"""The NumPy backend: a printer, the template numpy/__init__.py and its compiled loops numpy/_loops.c.
 
-Kernels broadcast over any leading batch shape. The evaluation goes in blocks of rows: each block
-is turned component-major (one contiguous array per matrix entry) so every operation of the
-straight-line code runs on contiguous, cache-resident data; this is what makes a generic
-elementwise kernel competitive with ``np.matmul``.
+Kernels broadcast over any leading batch shape. float64 and float32 batches go to the compiled
+loops, a CPython extension that applies the generated C kernels row by row over the arrays'
+buffers: one pass over memory, where NumPy needs one per operation (pure NumPy cannot reach
+``np.matmul`` on batched compose; the loops take about 0.65x its time).
+
+The pure-NumPy path, for other dtypes or where nothing was compiled, evaluates the same CSE'd
+expressions in blocks of rows: each block is turned component-major (one contiguous array per
+matrix entry) so every operation of the straight-line code runs on contiguous, cache-resident data.
 """
 from __future__ import annotations
 
@@ -109,3 +113,35 @@ def py_function(low: Lowered, doc_lines) -> PyFunction:
         tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.inputs),
         tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.outputs),
         tuple(loads), temps, tuple(stores), guarded)
+
+
+#: The compiled batch loops' extension module, next to the generated numpy/__init__.py.
+LOOPS_MODULE = "_loops"
+
+
+@dataclass(frozen=True)
+class LoopArg:
+    name: str
+    size: int
+    out: bool
+
+
+@dataclass(frozen=True)
+class LoopFunction:
+    """One kernel of the compiled batch loops: ``prefix_k`` / ``prefix_k_f`` applied over rows."""
+
+    name: str
+    c_name: str
+    n_in: int
+    n_out: int
+    args: tuple[LoopArg, ...]
+
+
+def loop_functions(lows: list[Lowered], prefix: str) -> list[LoopFunction]:
+    fns = []
+    for low in lows:
+        args = tuple(LoopArg(a.name, a.shape.size, False) for a, _ in low.inputs) + tuple(
+            LoopArg(a.name, a.shape.size, True) for a, _ in low.outputs)
+        fns.append(LoopFunction(low.kernel.name, f"{prefix}_{low.kernel.name}", len(low.inputs),
+                                len(low.outputs), args))
+    return fns

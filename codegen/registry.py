@@ -34,6 +34,7 @@ _RESERVED = frozenset("""
 auto break case char const continue default do double else enum extern float for goto if inline
 int long register restrict return short signed sizeof static struct switch typedef union unsigned
 void volatile while _Bool _Complex _Imaginary bool true false math np numpy ca casadi functools
+os warnings importlib compiled_loops use_compiled_loops
 HUGE_VAL HUGE_VALF INFINITY NAN
 """.split()) | frozenset(keyword.kwlist) | frozenset(
     # <math.h>: an argument named like a function the C code calls would shadow it

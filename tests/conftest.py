@@ -44,3 +44,16 @@ def call_casadi():
 @pytest.fixture(scope="session")
 def call_sympy():
     return harness.call_sympy
+
+
+@pytest.fixture(params=["compiled", "pure"])
+def numpy_path(request):
+    """Run the test with screwgen.numpy's compiled loops, then again in pure NumPy."""
+    import screwgen.numpy as sg
+    before = sg.compiled_loops()
+    if request.param == "compiled" and not sg.use_compiled_loops(True):
+        pytest.fail("screwgen.numpy's compiled loops are not built: run `make`")
+    if request.param == "pure":
+        sg.use_compiled_loops(False)
+    yield request.param
+    sg.use_compiled_loops(before)

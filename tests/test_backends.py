@@ -38,11 +38,11 @@ def _float_scale(inputs, outputs) -> float:
 
 @pytest.mark.parametrize("set_name", SAMPLE_SETS)
 @by_kernel
-def test_every_backend_equals_the_sympy_expression(k, set_name, call_c):
+def test_every_backend_equals_the_sympy_expression(k, set_name, call_c, numpy_path):
     batch = stack(samples(k, set_name))
     ref = call_sympy(k, *batch)
     assert_outputs_close(k, call_c(k, *batch), ref, what=f"C double, {set_name}")
-    assert_outputs_close(k, call_numpy(k, *batch), ref, what=f"NumPy, {set_name}")
+    assert_outputs_close(k, call_numpy(k, *batch), ref, what=f"NumPy ({numpy_path}), {set_name}")
     assert_outputs_close(k, call_casadi(k, *batch), ref, what=f"CasADi, {set_name}")
 
 
@@ -75,7 +75,7 @@ def test_assert_close_fails_on_nan_and_on_mismatch():
 
 
 @by_kernel
-def test_nan_in_gives_nan_out(k, call_c):
+def test_nan_in_gives_nan_out(k, call_c, numpy_path):
     """NumPy's convention (DESIGN): a NaN in an entry the kernel reads reaches an output."""
     sym = k.symbolic()
     used = set()
@@ -96,7 +96,7 @@ def test_nan_in_gives_nan_out(k, call_c):
 
 @pytest.mark.parametrize("k", [k for k in KERNELS if any(a.shape.fixed for a in k.inputs)],
                          ids=[k.name for k in KERNELS if any(a.shape.fixed for a in k.inputs)])
-def test_fixed_entries_of_inputs_are_not_read(k, call_c):
+def test_fixed_entries_of_inputs_are_not_read(k, call_c, numpy_path):
     """The last row of an SE(3) input (and of Ḣ, T̃) is fixed by the math: garbage there changes nothing."""
     (inputs,) = samples(k, "random", n=1)
     clean = call_c(k, *inputs)
@@ -125,7 +125,7 @@ def _loop(k, inputs, batch):
 
 @pytest.mark.parametrize("batch", [(), (5,), (2, 3)], ids=["scalar", "5", "2x3"])
 @by_kernel
-def test_numpy_batches_like_a_loop(k, batch):
+def test_numpy_batches_like_a_loop(k, batch, numpy_path):
     n = math.prod(batch)
     flat = stack(samples(k, "random", n=n, seed=1))
     inputs = tuple(x.reshape(batch + a.shape.numpy_shape) for a, x in zip(k.inputs, flat))
@@ -136,7 +136,7 @@ def test_numpy_batches_like_a_loop(k, batch):
 
 
 @multi_input
-def test_numpy_broadcasts_between_arguments(k):
+def test_numpy_broadcasts_between_arguments(k, numpy_path):
     # the first argument varies along axis 0 (2, 1), the others along axis 1 (3,)
     draws = samples(k, "random", n=6, seed=2)
     inputs = []

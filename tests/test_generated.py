@@ -24,6 +24,7 @@ import pytest
 import sympy
 
 import screwgen.codegen.fsio as fsio
+from screwgen.codegen.fsio import is_build_product
 from harness import GENERATED, KERNELS, ROOT, assert_close
 from screwgen.codegen import SE3, Scalar, Vec3, kernel
 from screwgen.codegen.generate import CHAPTER_TARGET, Target, chapter_kernels, generate, render
@@ -41,7 +42,7 @@ def _checked_in() -> dict[str, bytes]:
     files = {}
     for sub in MANAGED:
         for p in sorted((GENERATED / sub).iterdir()):
-            if p.is_file() and not p.name.startswith("."):
+            if p.is_file() and not p.name.startswith(".") and not is_build_product(p.name):
                 files[p.relative_to(GENERATED).as_posix()] = p.read_bytes()
     return files
 
@@ -227,6 +228,12 @@ def scaled_act(H: SE3, p: Vec3, s: Scalar) -> Vec3:
 def distance_squared(a: Vec3, b: Vec3) -> Scalar:
     """|a - b|^2."""
     return (a - b).dot(a - b)
+
+
+@kernel(outputs=("q",))
+def se3_act(H: SE3, p: Vec3) -> Vec3:
+    """Not the chapter's se3_act, though its C name is the same: H p + p."""
+    return H[:3, :3] * p + H[:3, 3] + p
 '''
 
 
@@ -246,12 +253,13 @@ def user_build(tmp_path_factory):
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=d, capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "2 kernels" in r.stdout
+    assert "3 kernels" in r.stdout
+    assert "compiled loops built" in r.stdout, r.stdout + r.stderr
     return d / "out"
 
 
 def test_user_module_generates_every_target(user_build):
-    for rel in ("c/mod.h", "c/mod.c", "numpy/__init__.py", "casadi/__init__.py",
+    for rel in ("c/mod.h", "c/mod.c", "numpy/__init__.py", "numpy/_loops.c", "casadi/__init__.py",
                 "casadi/scaled_act.casadi", "casadi/distance_squared.casadi"):
         assert (user_build / rel).is_file(), rel
 
@@ -280,6 +288,7 @@ def test_user_module_c_compiles_strictly_and_computes(user_build, tmp_path):
 
 def test_user_module_numpy_and_casadi_load_by_path_and_compute(user_build):
     sgu = _load_by_path("user_numpy", user_build / "numpy" / "__init__.py")
+    assert sgu.compiled_loops(), "screwgen generate built the loops; the module must use them"
     H = np.eye(4)
     H[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]
     H[:3, 3] = [1, 2, 3]
@@ -290,12 +299,45 @@ def test_user_module_numpy_and_casadi_load_by_path_and_compute(user_build):
         sgu.scaled_act(H, np.zeros(4), 1.0)
     assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
 
+    sgu.use_compiled_loops(False)
+    assert_close(sgu.scaled_act(H, np.zeros((4, 3)), np.arange(4.0)), batch, rtol=0.0)
+    sgu.use_compiled_loops(True)
+
     cau = _load_by_path("user_casadi", user_build / "casadi" / "__init__.py")
     f = cau.scaled_act
     assert f.name_in() == ["H", "p", "s"] and f.name_out() == ["y"]
     y = f(H=H, p=np.array([1.0, 0.0, 0.0]), s=2.0)["y"]
     assert_close(np.array(y).reshape(-1), np.array([2.0, 6.0, 6.0]), rtol=0.0)
     assert float(cau.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0]))) == 9.0
+
+
+def test_two_trees_with_the_same_c_names_keep_their_own_kernels(user_build):
+    """The user's se3_act and the chapter's are both sg_se3_act in C; each extension calls its own."""
+    import screwgen.numpy as sg
+    sgu = _load_by_path("user_numpy_same_names", user_build / "numpy" / "__init__.py")
+    assert sgu.compiled_loops() and sg.compiled_loops()
+    H = np.eye(4)
+    H[:3, 3] = [1, 2, 3]
+    p = np.array([1.0, 1.0, 1.0])
+    assert list(sg.se3_act(H, p)) == [2.0, 3.0, 4.0]
+    assert list(sgu.se3_act(H, p)) == [3.0, 4.0, 5.0]
+
+
+def test_generate_without_a_compiler_still_writes_a_pure_numpy_tree(tmp_path):
+    (tmp_path / "mod.py").write_text(USER_MODULE)
+    exe = Path(sys.executable).parent / "screwgen"
+    env = dict(os.environ, CC="/nonexistent/cc", LDSHARED="/nonexistent/cc -shared")
+    r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "will run in pure NumPy" in r.stderr
+    sgu = _load_by_path("user_numpy_no_cc", tmp_path / "out" / "numpy" / "__init__.py")
+    assert not sgu.compiled_loops()
+    assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
+    r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out2", "--no-build"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "compiled loops" not in r.stdout + r.stderr, r.stdout + r.stderr
+    assert not list((tmp_path / "out2" / "numpy").glob("_loops*.so"))
 
 
 def test_cli_reports_bad_module_without_traceback(tmp_path):

@@ -31,7 +31,7 @@ def _casadi(name, *inputs):
     return [np.array(r) for r in (res if isinstance(res, (tuple, list)) else (res,))]
 
 
-def test_se3_from_rp_puts_R_ij_at_H_4i_plus_j(c_library):
+def test_se3_from_rp_puts_R_ij_at_H_4i_plus_j(c_library, numpy_path):
     (H_c,) = _c_flat(c_library, "se3_from_rp", R_DISTINCT, P_DISTINCT)
     H_np = call_numpy(BY_NAME["se3_from_rp"], R_DISTINCT, P_DISTINCT)
     (H_ca,) = _casadi("se3_from_rp", R_DISTINCT, P_DISTINCT)
@@ -44,7 +44,7 @@ def test_se3_from_rp_puts_R_ij_at_H_4i_plus_j(c_library):
     assert list(H_c[12:]) == list(H_np[3]) == list(H_ca[3]) == [0.0, 0.0, 0.0, 1.0]
 
 
-def test_so3_hat_layout(c_library):
+def test_so3_hat_layout(c_library, numpy_path):
     w = np.array([1.0, 2.0, 3.0])
     expected = np.array([[0.0, -3.0, 2.0], [3.0, 0.0, -1.0], [-2.0, 1.0, 0.0]])
     (W_c,) = _c_flat(c_library, "so3_hat", w)
@@ -53,7 +53,7 @@ def test_so3_hat_layout(c_library):
     assert (_casadi("so3_hat", w)[0] == expected).all()
 
 
-def test_inputs_are_read_row_major(c_library):
+def test_inputs_are_read_row_major(c_library, numpy_path):
     """so3_vee reads W[2][1] from W[7]: ((W21 - W12)/2, (W02 - W20)/2, (W10 - W01)/2) = (1, -2, 1)."""
     expected = [(8 - 6) / 2, (3 - 7) / 2, (4 - 2) / 2]
     (w_c,) = _c_flat(c_library, "so3_vee", R_DISTINCT)
@@ -62,7 +62,7 @@ def test_inputs_are_read_row_major(c_library):
     assert list(_casadi("so3_vee", R_DISTINCT)[0].reshape(-1)) == expected
 
 
-def test_se3_vee_reads_translation_from_column_3(c_library):
+def test_se3_vee_reads_translation_from_column_3(c_library, numpy_path):
     M = np.arange(1.0, 17.0).reshape(4, 4)
     M[3] = 0.0
     expected = [(10 - 7) / 2, (3 - 9) / 2, (5 - 2) / 2, 4.0, 8.0, 12.0]
@@ -72,7 +72,7 @@ def test_se3_vee_reads_translation_from_column_3(c_library):
     assert list(_casadi("se3_vee", M)[0].reshape(-1)) == expected
 
 
-def test_se3_act_uses_rows_of_H(c_library):
+def test_se3_act_uses_rows_of_H(c_library, numpy_path):
     H = np.eye(4)
     H[:3, :3] = R_DISTINCT
     H[:3, 3] = P_DISTINCT
@@ -84,7 +84,7 @@ def test_se3_act_uses_rows_of_H(c_library):
     assert list(_casadi("se3_act", H, p)[0].reshape(-1)) == expected
 
 
-def test_se3_adjoint_blocks_at_6i_plus_j(c_library):
+def test_se3_adjoint_blocks_at_6i_plus_j(c_library, numpy_path):
     H = np.eye(4)
     H[:3, :3] = R_DISTINCT
     H[:3, 3] = P_DISTINCT
@@ -109,7 +109,7 @@ def _bump(a, x):
 
 
 @pytest.mark.parametrize("name", ["se3_from_rp", "se3_compose", "so3_hat"])
-def test_numpy_batch_axes_lead_and_trailing_axes_are_the_matrix(name):
+def test_numpy_batch_axes_lead_and_trailing_axes_are_the_matrix(name, numpy_path):
     """Batch element b of the output depends on batch element b of the inputs only."""
     k = BY_NAME[name]
     base = {"se3_from_rp": (R_DISTINCT, P_DISTINCT),

@@ -3,44 +3,102 @@
 NumPy kernels: each broadcasts over any leading batch shape and returns an array, or a tuple of
 arrays in the listed order. Row-major trailing axes; twist T = (w, v), wrench W = (tau, F).
 Wrong shapes raise ValueError naming the kernel, the argument and the expected shape.
+
+float64 and float32 arrays run in compiled loops over the generated C (c/screwgen.c, the
+_loops extension built by `make`, `pip install` or `screwgen generate`); other dtypes, or
+no build, or SCREWGEN_PURE_NUMPY=1 in the environment, run the same expressions in pure NumPy.
+compiled_loops() tells which; use_compiled_loops(False) switches to pure NumPy.
 """
+import importlib.machinery
+import importlib.util
+import os
+import warnings
+
 import numpy
 
-__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", ]
+__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.numpy_backend).
 _BLOCK = 2048
 
+# The digest of the generated C the compiled loops must have been built from.
+_DIGEST = "4a6e912c975b0efc"
+_LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
+
+
+def _load_loops():
+    # By file next to this one, so that a tree loaded by path (not importable as a package) finds it too.
+    here = os.path.dirname(os.path.abspath(__file__))
+    paths = [os.path.join(here, "_loops" + s) for s in importlib.machinery.EXTENSION_SUFFIXES]
+    paths = [p for p in paths if os.path.isfile(p)]
+    if not paths:
+        return None
+    spec = importlib.util.spec_from_file_location(__name__ + "._loops", paths[0])
+    try:
+        loops = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(loops)
+    except ImportError as e:
+        warnings.warn(f"{__name__}: cannot load {paths[0]} ({e}); using pure NumPy", RuntimeWarning, 2)
+        return None
+    if getattr(loops, "DIGEST", None) != _DIGEST:
+        warnings.warn(f"{__name__}: the compiled loops in {loops.__file__} were built from other "
+                      "generated code; using pure NumPy (rebuild with `make`)", RuntimeWarning, 2)
+        return None
+    return loops
+
+
+_BUILT = _load_loops()
+_loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
+
+
+def compiled_loops():
+    """True when float64/float32 arguments run in the compiled loops, False for pure NumPy."""
+    return _loops is not None
+
+
+def use_compiled_loops(flag=True):
+    """Use the compiled loops (if built) or pure NumPy; returns whether they are now in use."""
+    global _loops
+    _loops = _BUILT if flag else None
+    return _loops is not None
+
+
+def _rows(a, dtype):
+    """``a`` (rows, size) as the compiled loops take it: ``dtype``, aligned, contiguous rows."""
+    if a.dtype != dtype or not a.flags.aligned or (a.shape[1] > 1 and a.strides[1] != a.itemsize):
+        return numpy.array(a, dtype, order="C")  # a fresh, hence aligned, copy
+    return a
+
 
 def _prepare(kernel, args):
-    """Validate shapes, broadcast the batch axes; return (n, batch, dtype, [(n, size) arrays])."""
+    """Validate shapes, broadcast the batch axes; return (n, batch, dtype, [(n, size) arrays]).
+    Each argument is (name, value, trailing shape, size)."""
     arrays, batches = [], []
-    for name, value, shape in args:
-        a = numpy.asarray(value)
+    for name, value, shape, size in args:
+        a = value if type(value) is numpy.ndarray else numpy.asarray(value)
         if a.dtype.kind not in "fiub":
             raise ValueError(f"{kernel}: argument {name} must be a real array, got dtype {a.dtype}")
-        k = len(shape)
-        if a.ndim < k or a.shape[a.ndim - k:] != shape:
+        k = a.ndim - len(shape)
+        if k < 0 or a.shape[k:] != shape:
             want = "(..., " + ", ".join(str(s) for s in shape) + ")" if shape else "(...)"
             raise ValueError(f"{kernel}: argument {name} must have shape {want}, got {a.shape}")
         arrays.append(a)
-        batches.append(a.shape[:a.ndim - k])
-    try:
-        batch = numpy.broadcast_shapes(*batches)
-    except ValueError:
-        raise ValueError(f"{kernel}: batch shapes {batches} of the arguments do not broadcast") from None
-    dtype = numpy.result_type(*arrays)
+        batches.append(a.shape[:k])
+    batch = batches[0]
+    if any(b != batch for b in batches):
+        try:
+            batch = numpy.broadcast_shapes(*batches)
+        except ValueError:
+            raise ValueError(f"{kernel}: batch shapes {batches} of the arguments do not broadcast") from None
+    dtype = arrays[0].dtype if len(arrays) == 1 else numpy.result_type(*arrays)
     if dtype.kind != "f":
         dtype = numpy.dtype(numpy.float64)
     n = 1
     for s in batch:
         n *= s
     flat = []
-    for (name, value, shape), a in zip(args, arrays):
-        size = 1
-        for s in shape:
-            size *= s
-        if a.shape != batch + shape:
+    for (name, value, shape, size), a, b in zip(args, arrays, batches):
+        if b != batch:
             a = numpy.broadcast_to(a, batch + shape)
         flat.append(a.reshape(n, size))
     return n, batch, dtype, flat
@@ -63,12 +121,15 @@ def so3_hat(w):
     Shapes: w (..., 3) -> W (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_hat", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_W = numpy.empty((sg_n, 9), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_so3_hat(sg_s, sg_e, w, sg_out_W)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_hat(sg_n, _rows(w, sg_dtype), sg_out_W)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_hat(sg_s, sg_e, w, sg_out_W)
     return _finish(sg_out_W, sg_batch, (3, 3))
 
 
@@ -116,12 +177,15 @@ def so3_vee(W):
     Shapes: W (..., 3, 3) -> w (..., 3).
     """
     sg_n, sg_batch, sg_dtype, (W, ) = _prepare("so3_vee", (
-        ("W", W, (3, 3)),
+        ("W", W, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_so3_vee(sg_s, sg_e, W, sg_out_w)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_vee(sg_n, _rows(W, sg_dtype), sg_out_w)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_vee(sg_s, sg_e, W, sg_out_w)
     return _finish(sg_out_w, sg_batch, (3,))
 
 
@@ -161,13 +225,16 @@ def rotation_from_axes(axes_i, axes_j):
     Shapes: axes_i (..., 3, 3), axes_j (..., 3, 3) -> R_i_j (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (axes_i, axes_j, ) = _prepare("rotation_from_axes", (
-        ("axes_i", axes_i, (3, 3)),
-        ("axes_j", axes_j, (3, 3)),
+        ("axes_i", axes_i, (3, 3), 9),
+        ("axes_j", axes_j, (3, 3), 9),
     ))
     sg_out_R_i_j = numpy.empty((sg_n, 9), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_rotation_from_axes(sg_s, sg_e, axes_i, axes_j, sg_out_R_i_j)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.rotation_from_axes(sg_n, _rows(axes_i, sg_dtype), _rows(axes_j, sg_dtype), sg_out_R_i_j)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_rotation_from_axes(sg_s, sg_e, axes_i, axes_j, sg_out_R_i_j)
     return _finish(sg_out_R_i_j, sg_batch, (3, 3))
 
 
@@ -232,13 +299,16 @@ def angular_velocity_spatial(R, R_dot):
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
     sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_spatial", (
-        ("R", R, (3, 3)),
-        ("R_dot", R_dot, (3, 3)),
+        ("R", R, (3, 3), 9),
+        ("R_dot", R_dot, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.angular_velocity_spatial(sg_n, _rows(R, sg_dtype), _rows(R_dot, sg_dtype), sg_out_w)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w)
     return _finish(sg_out_w, sg_batch, (3,))
 
 
@@ -291,13 +361,16 @@ def angular_velocity_body(R, R_dot):
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
     sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_body", (
-        ("R", R, (3, 3)),
-        ("R_dot", R_dot, (3, 3)),
+        ("R", R, (3, 3), 9),
+        ("R_dot", R_dot, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.angular_velocity_body(sg_n, _rows(R, sg_dtype), _rows(R_dot, sg_dtype), sg_out_w)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w)
     return _finish(sg_out_w, sg_batch, (3,))
 
 
@@ -350,13 +423,16 @@ def se3_from_rp(R, p):
     Shapes: R (..., 3, 3), p (..., 3) -> H (..., 4, 4).
     """
     sg_n, sg_batch, sg_dtype, (R, p, ) = _prepare("se3_from_rp", (
-        ("R", R, (3, 3)),
-        ("p", p, (3,)),
+        ("R", R, (3, 3), 9),
+        ("p", p, (3,), 3),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_from_rp(sg_s, sg_e, R, p, sg_out_H)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_from_rp(sg_n, _rows(R, sg_dtype), _rows(p, sg_dtype), sg_out_H)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_from_rp(sg_s, sg_e, R, p, sg_out_H)
     return _finish(sg_out_H, sg_batch, (4, 4))
 
 
@@ -429,13 +505,16 @@ def se3_compose(H_a, H_b):
     Shapes: H_a (..., 4, 4), H_b (..., 4, 4) -> H (..., 4, 4).
     """
     sg_n, sg_batch, sg_dtype, (H_a, H_b, ) = _prepare("se3_compose", (
-        ("H_a", H_a, (4, 4)),
-        ("H_b", H_b, (4, 4)),
+        ("H_a", H_a, (4, 4), 16),
+        ("H_b", H_b, (4, 4), 16),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_compose(sg_s, sg_e, H_a, H_b, sg_out_H)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_compose(sg_n, _rows(H_a, sg_dtype), _rows(H_b, sg_dtype), sg_out_H)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_compose(sg_s, sg_e, H_a, H_b, sg_out_H)
     return _finish(sg_out_H, sg_batch, (4, 4))
 
 
@@ -519,12 +598,15 @@ def se3_inverse(H):
     Shapes: H (..., 4, 4) -> H_inv (..., 4, 4).
     """
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_inverse", (
-        ("H", H, (4, 4)),
+        ("H", H, (4, 4), 16),
     ))
     sg_out_H_inv = numpy.empty((sg_n, 16), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_inverse(sg_s, sg_e, H, sg_out_H_inv)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_inverse(sg_n, _rows(H, sg_dtype), sg_out_H_inv)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_inverse(sg_s, sg_e, H, sg_out_H_inv)
     return _finish(sg_out_H_inv, sg_batch, (4, 4))
 
 
@@ -596,13 +678,16 @@ def se3_act(H, p):
     Shapes: H (..., 4, 4), p (..., 3) -> p_j (..., 3).
     """
     sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act", (
-        ("H", H, (4, 4)),
-        ("p", p, (3,)),
+        ("H", H, (4, 4), 16),
+        ("p", p, (3,), 3),
     ))
     sg_out_p_j = numpy.empty((sg_n, 3), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_act(sg_s, sg_e, H, p, sg_out_p_j)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_act(sg_n, _rows(H, sg_dtype), _rows(p, sg_dtype), sg_out_p_j)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_act(sg_s, sg_e, H, p, sg_out_p_j)
     return _finish(sg_out_p_j, sg_batch, (3,))
 
 
@@ -651,12 +736,15 @@ def se3_hat(T):
     Shapes: T (..., 6) -> T_hat (..., 4, 4).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_hat", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_T_hat = numpy.empty((sg_n, 16), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_hat(sg_s, sg_e, T, sg_out_T_hat)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_hat(sg_n, _rows(T, sg_dtype), sg_out_T_hat)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_hat(sg_s, sg_e, T, sg_out_T_hat)
     return _finish(sg_out_T_hat, sg_batch, (4, 4))
 
 
@@ -721,12 +809,15 @@ def se3_vee(T_hat):
     Shapes: T_hat (..., 4, 4) -> T (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (T_hat, ) = _prepare("se3_vee", (
-        ("T_hat", T_hat, (4, 4)),
+        ("T_hat", T_hat, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_vee(sg_s, sg_e, T_hat, sg_out_T)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_vee(sg_n, _rows(T_hat, sg_dtype), sg_out_T)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_vee(sg_s, sg_e, T_hat, sg_out_T)
     return _finish(sg_out_T, sg_batch, (6,))
 
 
@@ -775,13 +866,16 @@ def twist_spatial(H, H_dot):
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_spatial", (
-        ("H", H, (4, 4)),
-        ("H_dot", H_dot, (4, 4)),
+        ("H", H, (4, 4), 16),
+        ("H_dot", H_dot, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.twist_spatial(sg_n, _rows(H, sg_dtype), _rows(H_dot, sg_dtype), sg_out_T)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T)
     return _finish(sg_out_T, sg_batch, (6,))
 
 
@@ -855,13 +949,16 @@ def twist_body(H, H_dot):
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_body", (
-        ("H", H, (4, 4)),
-        ("H_dot", H_dot, (4, 4)),
+        ("H", H, (4, 4), 16),
+        ("H_dot", H_dot, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.twist_body(sg_n, _rows(H, sg_dtype), _rows(H_dot, sg_dtype), sg_out_T)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T)
     return _finish(sg_out_T, sg_batch, (6,))
 
 
@@ -922,12 +1019,15 @@ def se3_adjoint(H):
     Shapes: H (..., 4, 4) -> Ad (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_adjoint", (
-        ("H", H, (4, 4)),
+        ("H", H, (4, 4), 16),
     ))
     sg_out_Ad = numpy.empty((sg_n, 36), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_adjoint(sg_s, sg_e, H, sg_out_Ad)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_adjoint(sg_n, _rows(H, sg_dtype), sg_out_Ad)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_adjoint(sg_s, sg_e, H, sg_out_Ad)
     return _finish(sg_out_Ad, sg_batch, (6, 6))
 
 
@@ -1039,13 +1139,16 @@ def twist_transform(H, T):
     Shapes: H (..., 4, 4), T (..., 6) -> T_k (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (H, T, ) = _prepare("twist_transform", (
-        ("H", H, (4, 4)),
-        ("T", T, (6,)),
+        ("H", H, (4, 4), 16),
+        ("T", T, (6,), 6),
     ))
     sg_out_T_k = numpy.empty((sg_n, 6), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_twist_transform(sg_s, sg_e, H, T, sg_out_T_k)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.twist_transform(sg_n, _rows(H, sg_dtype), _rows(T, sg_dtype), sg_out_T_k)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_twist_transform(sg_s, sg_e, H, T, sg_out_T_k)
     return _finish(sg_out_T_k, sg_batch, (6,))
 
 
@@ -1107,13 +1210,16 @@ def wrench_transform(H_i_j, W_j):
     Shapes: H_i_j (..., 4, 4), W_j (..., 6) -> W_i (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (H_i_j, W_j, ) = _prepare("wrench_transform", (
-        ("H_i_j", H_i_j, (4, 4)),
-        ("W_j", W_j, (6,)),
+        ("H_i_j", H_i_j, (4, 4), 16),
+        ("W_j", W_j, (6,), 6),
     ))
     sg_out_W_i = numpy.empty((sg_n, 6), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_wrench_transform(sg_s, sg_e, H_i_j, W_j, sg_out_W_i)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.wrench_transform(sg_n, _rows(H_i_j, sg_dtype), _rows(W_j, sg_dtype), sg_out_W_i)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_wrench_transform(sg_s, sg_e, H_i_j, W_j, sg_out_W_i)
     return _finish(sg_out_W_i, sg_batch, (6,))
 
 
@@ -1175,13 +1281,16 @@ def power(W, T):
     Shapes: W (..., 6), T (..., 6) -> P (...).
     """
     sg_n, sg_batch, sg_dtype, (W, T, ) = _prepare("power", (
-        ("W", W, (6,)),
-        ("T", T, (6,)),
+        ("W", W, (6,), 6),
+        ("T", T, (6,), 6),
     ))
     sg_out_P = numpy.empty((sg_n, 1), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_power(sg_s, sg_e, W, T, sg_out_P)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.power(sg_n, _rows(W, sg_dtype), _rows(T, sg_dtype), sg_out_P)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_power(sg_s, sg_e, W, T, sg_out_P)
     return _finish(sg_out_P, sg_batch, ())
 
 
@@ -1225,16 +1334,19 @@ def screw_axis(T):
     Shapes: T (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("screw_axis", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_screw_axis(sg_s, sg_e, T, sg_out_point, sg_out_direction, sg_out_pitch)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.screw_axis(sg_n, _rows(T, sg_dtype), sg_out_point, sg_out_direction, sg_out_pitch)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_screw_axis(sg_s, sg_e, T, sg_out_point, sg_out_direction, sg_out_pitch)
     return _finish(sg_out_point, sg_batch, (3,)), _finish(sg_out_direction, sg_batch, (3,)), _finish(sg_out_pitch, sg_batch, ())
 
 
@@ -1296,16 +1408,19 @@ def wrench_axis(W):
     Shapes: W (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
     sg_n, sg_batch, sg_dtype, (W, ) = _prepare("wrench_axis", (
-        ("W", W, (6,)),
+        ("W", W, (6,), 6),
     ))
     sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pitch)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.wrench_axis(sg_n, _rows(W, sg_dtype), sg_out_point, sg_out_direction, sg_out_pitch)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pitch)
     return _finish(sg_out_point, sg_batch, (3,)), _finish(sg_out_direction, sg_batch, (3,)), _finish(sg_out_pitch, sg_batch, ())
 
 
@@ -1365,12 +1480,15 @@ def so3_exp(w):
     Shapes: w (..., 3) -> R (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_exp", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_R = numpy.empty((sg_n, 9), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_so3_exp(sg_s, sg_e, w, sg_out_R)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_exp(sg_n, _rows(w, sg_dtype), sg_out_R)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_so3_exp(sg_s, sg_e, w, sg_out_R)
     return _finish(sg_out_R, sg_batch, (3, 3))
 
 
@@ -1437,14 +1555,17 @@ def so3_log(R):
     Shapes: R (..., 3, 3) -> w (..., 3).
     """
     sg_n, sg_batch, sg_dtype, (R, ) = _prepare("so3_log", (
-        ("R", R, (3, 3)),
+        ("R", R, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_log(sg_s, sg_e, R, sg_out_w)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_log(sg_n, _rows(R, sg_dtype), sg_out_w)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_log(sg_s, sg_e, R, sg_out_w)
     return _finish(sg_out_w, sg_batch, (3,))
 
 
@@ -1505,14 +1626,17 @@ def se3_exp(T):
     Shapes: T (..., 6) -> H (..., 4, 4).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_exp", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_exp(sg_s, sg_e, T, sg_out_H)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_exp(sg_n, _rows(T, sg_dtype), sg_out_H)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_exp(sg_s, sg_e, T, sg_out_H)
     return _finish(sg_out_H, sg_batch, (4, 4))
 
 
@@ -1600,14 +1724,17 @@ def se3_log(H):
     Shapes: H (..., 4, 4) -> T (..., 6).
     """
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_log", (
-        ("H", H, (4, 4)),
+        ("H", H, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_log(sg_s, sg_e, H, sg_out_T)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_log(sg_n, _rows(H, sg_dtype), sg_out_T)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_log(sg_s, sg_e, H, sg_out_T)
     return _finish(sg_out_T, sg_batch, (6,))
 
 
@@ -1689,12 +1816,15 @@ def se3_ad(T):
     Shapes: T (..., 6) -> ad (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_ad", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_ad = numpy.empty((sg_n, 36), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_ad(sg_s, sg_e, T, sg_out_ad)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_ad(sg_n, _rows(T, sg_dtype), sg_out_ad)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_ad(sg_s, sg_e, T, sg_out_ad)
     return _finish(sg_out_ad, sg_batch, (6, 6))
 
 
@@ -1802,14 +1932,17 @@ def so3_left_jacobian(w):
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_left_jacobian(sg_n, _rows(w, sg_dtype), sg_out_J)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J)
     return _finish(sg_out_J, sg_batch, (3, 3))
 
 
@@ -1875,14 +2008,17 @@ def so3_right_jacobian(w):
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_right_jacobian(sg_n, _rows(w, sg_dtype), sg_out_J)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J)
     return _finish(sg_out_J, sg_batch, (3, 3))
 
 
@@ -1948,14 +2084,17 @@ def so3_left_jacobian_inverse(w):
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian_inverse", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_left_jacobian_inverse(sg_n, _rows(w, sg_dtype), sg_out_J_inv)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
     return _finish(sg_out_J_inv, sg_batch, (3, 3))
 
 
@@ -2017,14 +2156,17 @@ def so3_right_jacobian_inverse(w):
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian_inverse", (
-        ("w", w, (3,)),
+        ("w", w, (3,), 3),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.so3_right_jacobian_inverse(sg_n, _rows(w, sg_dtype), sg_out_J_inv)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv)
     return _finish(sg_out_J_inv, sg_batch, (3, 3))
 
 
@@ -2086,14 +2228,17 @@ def se3_left_jacobian(T):
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_left_jacobian(sg_n, _rows(T, sg_dtype), sg_out_J)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J)
     return _finish(sg_out_J, sg_batch, (6, 6))
 
 
@@ -2252,14 +2397,17 @@ def se3_right_jacobian(T):
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_right_jacobian(sg_n, _rows(T, sg_dtype), sg_out_J)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J)
     return _finish(sg_out_J, sg_batch, (6, 6))
 
 
@@ -2418,14 +2566,17 @@ def se3_left_jacobian_inverse(T):
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian_inverse", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_left_jacobian_inverse(sg_n, _rows(T, sg_dtype), sg_out_J_inv)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
     return _finish(sg_out_J_inv, sg_batch, (6, 6))
 
 
@@ -2604,14 +2755,17 @@ def se3_right_jacobian_inverse(T):
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian_inverse", (
-        ("T", T, (6,)),
+        ("T", T, (6,), 6),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
-    # Both sides of a branch are evaluated; the discarded side may divide by zero.
-    with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_right_jacobian_inverse(sg_n, _rows(T, sg_dtype), sg_out_J_inv)
+    else:
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv)
     return _finish(sg_out_J_inv, sg_batch, (6, 6))
 
 
@@ -2792,14 +2946,17 @@ def se3_compose_jacobians(H1, H2):
     Shapes: H1 (..., 4, 4), H2 (..., 4, 4) -> J_H1 (..., 6, 6), J_H2 (..., 6, 6).
     """
     sg_n, sg_batch, sg_dtype, (H1, H2, ) = _prepare("se3_compose_jacobians", (
-        ("H1", H1, (4, 4)),
-        ("H2", H2, (4, 4)),
+        ("H1", H1, (4, 4), 16),
+        ("H2", H2, (4, 4), 16),
     ))
     sg_out_J_H1 = numpy.empty((sg_n, 36), sg_dtype)
     sg_out_J_H2 = numpy.empty((sg_n, 36), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_compose_jacobians(sg_n, _rows(H1, sg_dtype), _rows(H2, sg_dtype), sg_out_J_H1, sg_out_J_H2)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2)
     return _finish(sg_out_J_H1, sg_batch, (6, 6)), _finish(sg_out_J_H2, sg_batch, (6, 6))
 
 
@@ -2994,14 +3151,17 @@ def se3_act_jacobians(H, p):
     Shapes: H (..., 4, 4), p (..., 3) -> J_H (..., 3, 6), J_p (..., 3, 3).
     """
     sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act_jacobians", (
-        ("H", H, (4, 4)),
-        ("p", p, (3,)),
+        ("H", H, (4, 4), 16),
+        ("p", p, (3,), 3),
     ))
     sg_out_J_H = numpy.empty((sg_n, 18), sg_dtype)
     sg_out_J_p = numpy.empty((sg_n, 9), sg_dtype)
-    for sg_s in range(0, sg_n, _BLOCK):
-        sg_e = min(sg_s + _BLOCK, sg_n)
-        _block_se3_act_jacobians(sg_s, sg_e, H, p, sg_out_J_H, sg_out_J_p)
+    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+        _loops.se3_act_jacobians(sg_n, _rows(H, sg_dtype), _rows(p, sg_dtype), sg_out_J_H, sg_out_J_p)
+    else:
+        for sg_s in range(0, sg_n, _BLOCK):
+            sg_e = min(sg_s + _BLOCK, sg_n)
+            _block_se3_act_jacobians(sg_s, sg_e, H, p, sg_out_J_H, sg_out_J_p)
     return _finish(sg_out_J_H, sg_batch, (3, 6)), _finish(sg_out_J_p, sg_batch, (3, 3))
 
 

@@ -1,0 +1,93 @@
+"""Build a generated tree's compiled batch loops: ``numpy/_loops.c`` with ``c/NAME.c`` into the
+CPython extension ``numpy/_loops<EXT_SUFFIX>`` that the generated NumPy module loads.
+
+    python -m screwgen.codegen.build generated       # what `make` runs for the chapter
+    screwgen generate my_kernels.py --out DIR        # builds DIR's loops too (--no-build skips)
+
+setuptools' compiler driver does the compiling (the one ``pip install`` uses for the chapter's
+loops, declared in setup.py). The extension is built in a temporary folder and moved into place
+with ``os.replace``, so a failed or interrupted build leaves the previous one. Nothing is
+rebuilt while the extension is newer than its sources.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+
+from .numpy_backend import LOOPS_MODULE
+
+#: Hidden visibility: the kernels' C symbols stay inside the extension, so two generated trees
+#: with the same prefix can be loaded in one process.
+COMPILE_ARGS = ("-O2", "-fvisibility=hidden")
+
+
+def extension_path(tree: str | Path) -> Path:
+    return Path(tree) / "numpy" / (LOOPS_MODULE + sysconfig.get_config_var("EXT_SUFFIX"))
+
+
+def sources(tree: str | Path) -> tuple[Path, Path, Path]:
+    """(loops source, kernel source, kernel header) of a generated tree."""
+    tree = Path(tree)
+    loops = tree / "numpy" / f"{LOOPS_MODULE}.c"
+    kernels = sorted((tree / "c").glob("*.c"))
+    if not loops.is_file() or len(kernels) != 1:
+        raise FileNotFoundError(f"{tree} is not a generated tree (needs numpy/{LOOPS_MODULE}.c and "
+                                "one c/*.c)")
+    return loops, kernels[0], kernels[0].with_suffix(".h")
+
+
+def is_current(tree: str | Path) -> bool:
+    so = extension_path(tree)
+    if not so.is_file():
+        return False
+    built = so.stat().st_mtime_ns
+    return all(p.stat().st_mtime_ns <= built for p in sources(tree))
+
+
+def build_loops(tree: str | Path, force: bool = False) -> tuple[Path, bool]:
+    """Compile the tree's loops unless current; returns (extension path, whether it was built).
+    Raises RuntimeError with the compiler's complaint when the build fails."""
+    from setuptools import Distribution, Extension
+    from setuptools.command.build_ext import build_ext
+
+    tree = Path(tree)
+    loops, kernels, header = sources(tree)
+    target = extension_path(tree)
+    if not force and is_current(tree):
+        return target, False
+    with tempfile.TemporaryDirectory(prefix=".build-", dir=target.parent) as tmp:
+        ext = Extension(LOOPS_MODULE, sources=[str(loops), str(kernels)], include_dirs=[str(header.parent)],
+                        depends=[str(header)], extra_compile_args=list(COMPILE_ARGS))
+        cmd = build_ext(Distribution({"name": "screwgen-loops", "ext_modules": [ext]}))
+        cmd.build_lib = str(Path(tmp) / "lib")
+        cmd.build_temp = str(Path(tmp) / "obj")
+        cmd.force = True
+        try:
+            cmd.ensure_finalized()
+            cmd.run()
+        except Exception as e:  # setuptools raises its own CompileError/LinkError classes
+            raise RuntimeError(f"building {target} failed: {e}") from e
+        os.replace(Path(cmd.get_ext_fullpath(LOOPS_MODULE)), target)
+    return target, True
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m screwgen.codegen.build", description=__doc__.splitlines()[0])
+    ap.add_argument("tree", nargs="?", default="generated", help="a generated tree (default: generated)")
+    ap.add_argument("--force", action="store_true", help="rebuild even when current")
+    args = ap.parse_args(argv)
+    try:
+        path, built = build_loops(args.tree, args.force)
+    except (FileNotFoundError, RuntimeError) as e:
+        print(f"screwgen: error: {e}", file=sys.stderr)
+        return 2
+    print(f"screwgen: {'built' if built else 'up to date:'} {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
