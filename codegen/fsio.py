@@ -1,10 +1,24 @@
-"""Atomic, all-or-nothing writes of a generated tree."""
+"""All-or-nothing writes of a generated tree.
+
+``write_tree`` writes every changed file to a temporary beside it first; only when all of them
+are on disk does it move them into place, with SIGINT/SIGTERM/SIGHUP held back until the last
+rename so that Ctrl-C cannot land between two. If a rename fails, the files already moved are put back from
+hard-linked backups. An interrupted or failed generation therefore leaves the previous tree, and
+a finished one the new tree, never a mix (short of SIGKILL or power loss inside the rename loop,
+which lasts microseconds).
+"""
 from __future__ import annotations
 
+import contextlib
 import os
+import secrets
+import signal
 import tempfile
+import threading
 from importlib.machinery import EXTENSION_SUFFIXES
 from pathlib import Path
+
+_HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP")) if s is not None)
 
 
 def is_build_product(name: str) -> bool:
@@ -12,13 +26,29 @@ def is_build_product(name: str) -> bool:
     return name.endswith(tuple(EXTENSION_SUFFIXES))
 
 
-def write_atomic(path: Path, data: bytes) -> bool:
-    """Write ``data`` to ``path`` through a temporary file and ``os.replace``; an interrupted run
-    leaves either the old file or the new one. Unchanged files are not touched. Returns whether
-    the file changed."""
-    path = Path(path)
-    if path.exists() and path.read_bytes() == data:
-        return False
+@contextlib.contextmanager
+def signals_held():
+    """Defer SIGINT/SIGTERM/SIGHUP until the block ends, then deliver them to the handlers that
+    were in place. Python runs signal handlers in the main thread whichever thread the signal hits,
+    so swapping the handlers (not the thread's signal mask) is what holds them; elsewhere a no-op."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    old = {}
+    for s in _HELD:
+        if signal.getsignal(s) is not None:  # None: a handler installed from C, left alone
+            old[s] = signal.signal(s, lambda signum, frame: pending.append(signum))
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        for s in dict.fromkeys(pending):
+            signal.raise_signal(s)
+
+
+def _temporary(path: Path, data: bytes) -> str:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -27,29 +57,62 @@ def write_atomic(path: Path, data: bytes) -> bool:
             f.flush()
             os.fsync(f.fileno())
         os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        os.unlink(tmp)
         raise
-    return True
+    return tmp
+
+
+def write_atomic(path: Path, data: bytes) -> bool:
+    """Write one file through a temporary and ``os.replace``; unchanged files are not touched.
+    Returns whether the file changed."""
+    return bool(write_tree(Path(path).parent, {Path(path).name: data}))
 
 
 def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = ()) -> list[str]:
-    """Write every file (relative path -> bytes) atomically; then remove files in the ``managed``
-    subfolders that this generation no longer produces (a deleted kernel's .casadi file), but not
-    the compiled extensions built there.
-    Everything is rendered before this is called, so a failure while generating writes nothing."""
+    """Write every file (relative path -> bytes) whose bytes differ, then remove the files in the
+    ``managed`` subfolders that this generation no longer produces (a deleted kernel's .casadi
+    file), but not the compiled extensions built there. All or nothing (module docstring).
+    Returns the relative paths that changed."""
     root = Path(root)
-    changed = [rel for rel, data in sorted(files.items()) if write_atomic(root / rel, data)]
+    changed = [rel for rel, data in sorted(files.items())
+               if not ((root / rel).is_file() and (root / rel).read_bytes() == data)]
+    stale = []
     for sub in managed:
         d = root / sub
-        if not d.is_dir():
-            continue
-        for p in sorted(d.iterdir()):
-            rel = p.relative_to(root).as_posix()
-            if (p.is_file() and rel not in files and not p.name.startswith(".")
-                    and not is_build_product(p.name)):
-                p.unlink()
-                changed.append(rel)
-    return changed
+        if d.is_dir():
+            stale += [p.relative_to(root).as_posix() for p in sorted(d.iterdir())
+                      if p.is_file() and p.relative_to(root).as_posix() not in files
+                      and not p.name.startswith(".") and not is_build_product(p.name)]
+    temps: dict[str, str] = {}
+    backups: dict[str, str] = {}
+    try:
+        for rel in changed:
+            temps[rel] = _temporary(root / rel, files[rel])
+        for rel in changed + stale:  # hard links: the old bytes, to put back if a rename fails
+            target = root / rel
+            if target.exists():
+                backups[rel] = str(target.parent / f".{target.name}.{secrets.token_hex(6)}.old")
+                os.link(target, backups[rel])  # fails rather than overwrite an existing name
+        done: list[str] = []
+        with signals_held():
+            try:
+                for rel in changed:
+                    os.replace(temps[rel], root / rel)
+                    del temps[rel]
+                    done.append(rel)
+                for rel in stale:
+                    os.unlink(root / rel)
+                    done.append(rel)
+            except BaseException:
+                for rel in reversed(done):
+                    if rel in backups:
+                        os.replace(backups.pop(rel), root / rel)
+                    else:
+                        os.unlink(root / rel)
+                raise
+    finally:
+        for tmp in list(temps.values()) + list(backups.values()):
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+    return changed + stale

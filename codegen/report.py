@@ -4,7 +4,7 @@
 The files are byte-reproducible: claims in natural id order, JSON with sorted keys, and the time of
 a claim written as its budget bucket (``"< 1 s"``; a claim over its budget is reported on stdout,
 one over the 5 s limit fails), never the measured time, which goes to stdout only. Writes are
-atomic (temporary file, then ``os.replace``). Exits non-zero if any claim failed, reached a status
+both-or-neither (screwgen.codegen.fsio.write_tree). Exits non-zero if any claim failed, reached a status
 other than the one it declares, or a kernel names a claim that does not exist.
 """
 from __future__ import annotations
@@ -12,14 +12,13 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 from screwgen.derivations import claims as registry
 
+from .fsio import write_tree
 from .registry import kernels_of
 
 KERNEL_MODULES = ("screwgen.codegen.kernels", "screwgen.codegen.kernels_explog")
@@ -122,19 +121,6 @@ def render(results: list[registry.Result], kernels: dict[str, list[str]] | None 
     return {"claims.json": render_json(entries), "claims.md": render_markdown(entries)}
 
 
-def write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def build(out: Path | None = None, stream=sys.stdout) -> tuple[list[registry.Result], list[str]]:
     """Check every claim, print timings, write the report into ``out`` (if given).
     Returns the results and a list of problems (empty when all is well)."""
@@ -156,8 +142,7 @@ def build(out: Path | None = None, stream=sys.stdout) -> tuple[list[registry.Res
     slowest = max(results, key=lambda r: r.seconds)
     print(f"{len(results)} claims in {total:.2f} s (max {slowest.seconds:.2f} s, {slowest.claim.id})", file=stream)
     if out is not None:
-        for name, text in render(results, kernels).items():
-            write_atomic(out / name, text)
+        write_tree(out, {name: text.encode("utf-8") for name, text in render(results, kernels).items()})
     return results, problems
 
 

@@ -178,26 +178,55 @@ def test_failed_generation_leaves_the_previous_tree_intact(tmp_path):
     assert _snapshot(tmp_path) == before
 
 
-def test_interrupted_write_leaves_old_or_new_files_and_no_temporaries(tmp_path, monkeypatch):
+def _contents(root: Path) -> dict[str, bytes]:
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+# the new tree changes two files' bytes, adds one kernel's files and drops another's (power)
+NEW_KERNELS = SMALL[:2] + [k for k in KERNELS if k.name == "se3_inverse"]
+
+
+@pytest.mark.parametrize("where", ["temporary 2", "replace 1", "replace 3", "unlink 1"])
+def test_an_interrupted_write_leaves_exactly_the_old_tree(tmp_path, monkeypatch, where):
     generate(SMALL, tmp_path, TARGET)
-    old = _snapshot(tmp_path)
-    new_files = render(SMALL[:2] + [k for k in KERNELS if k.name == "se3_inverse"], TARGET)
-    real_replace, calls = os.replace, []
+    old = _contents(tmp_path)
+    new_files = render(NEW_KERNELS, TARGET)
+    what, nth = where.split()
+    real = {"temporary": fsio._temporary, "replace": os.replace, "unlink": os.unlink}[what]
+    calls = []
 
-    def flaky_replace(src, dst):
-        calls.append(dst)
-        if len(calls) == 2:
-            raise KeyboardInterrupt("interrupted")
-        real_replace(src, dst)
+    def flaky(*args):
+        calls.append(args)
+        if len(calls) == int(nth):
+            raise KeyboardInterrupt(f"interrupted at {where}")
+        return real(*args)
 
-    monkeypatch.setattr(fsio.os, "replace", flaky_replace)
+    if what == "temporary":
+        monkeypatch.setattr(fsio, "_temporary", flaky)
+    else:
+        monkeypatch.setattr(fsio.os, what, flaky)
     with pytest.raises(KeyboardInterrupt):
         fsio.write_tree(tmp_path, new_files, managed=MANAGED)
     monkeypatch.undo()
-    after = {p.relative_to(tmp_path).as_posix(): p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
-    assert not [rel for rel in after if Path(rel).name.startswith(".")], f"temporary files left: {after}"
-    for rel, data in after.items():
-        assert data in (old.get(rel, (None,))[0], new_files.get(rel)), f"{rel} is neither old nor new"
+    assert len(calls) >= int(nth)
+    assert _contents(tmp_path) == old, f"interrupted at {where}: the tree is not the old one"
+
+
+def test_ctrl_c_during_the_renames_is_held_until_the_new_tree_is_complete(tmp_path, monkeypatch):
+    import signal
+    generate(SMALL, tmp_path, TARGET)
+    new_files = render(NEW_KERNELS, TARGET)
+    real_replace = os.replace
+
+    def replace_with_ctrl_c(src, dst):
+        os.kill(os.getpid(), signal.SIGINT)  # delivered only when the renames are done
+        real_replace(src, dst)
+
+    monkeypatch.setattr(fsio.os, "replace", replace_with_ctrl_c)
+    with pytest.raises(KeyboardInterrupt):
+        fsio.write_tree(tmp_path, new_files, managed=MANAGED)
+    monkeypatch.undo()
+    assert _contents(tmp_path) == {rel: new_files[rel] for rel in sorted(new_files)}
 
 
 def test_generation_removes_files_of_deleted_kernels(tmp_path):
