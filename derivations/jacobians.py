@@ -35,7 +35,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import lie_coefficients as lc
-from . import se3, so3, so3_exp, twist
+from . import se3, so3, so3_exp
 from .se3_exp import split
 
 Matrix = sp.Matrix
@@ -170,8 +170,17 @@ def se3_right_jacobian_inverse(T: Matrix) -> Matrix:
 # --- compose and act -----------------------------------------------------------------------------
 
 def compose_jacobians(H1: Matrix, H2: Matrix):
-    """Right Jacobians of H1 H2: H1 exp(δ̃) H2 = H1 H2 exp((Ad_{H2⁻¹} δ)~), H1 H2 exp(δ̃)."""
-    return twist.adjoint(se3.inverse(H2)), sp.eye(6)
+    """Right Jacobians of H1 H2: H1 exp(δ̃) H2 = H1 H2 exp((Ad_{H2⁻¹} δ)~), H1 H2 exp(δ̃).
+
+    Ad_{H2⁻¹} in closed form, [[Rᵀ, 0], [−Rᵀp̃, Rᵀ]]: for a rotation (−Rᵀp)~ Rᵀ = −Rᵀ p̃, 27
+    operations where the Adjoint of the block inverse takes 45. The claim ``jac:compose`` proves
+    this matrix, not the route to it."""
+    Rt, p = se3.rotation(H2).T, se3.translation(H2)
+    J = sp.zeros(6, 6)
+    J[:3, :3] = Rt
+    J[3:, 3:] = Rt
+    J[3:, :3] = -Rt * so3.hat(p)
+    return J, sp.eye(6)
 
 
 def act_jacobians(H: Matrix, p: Matrix):

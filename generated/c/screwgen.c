@@ -661,7 +661,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 78.
+ *   Operations after CSE: 69.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -669,21 +669,15 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
  */
 void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
 {
-    const double sg_t0 = H[8]*H_dot[4];
-    const double sg_t1 = H[9]*H_dot[5];
-    const double sg_t2 = H[10]*H_dot[6];
-    const double sg_t3 = H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10];
-    const double sg_t4 = H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10];
-    const double sg_t5 = H[4]*H_dot[0];
-    const double sg_t6 = H[5]*H_dot[1];
-    const double sg_t7 = H[6]*H_dot[2];
-    const double sg_t8 = H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6];
-    const double sg_o0 = (1.0/2.0)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3);
-    const double sg_o1 = (1.0/2.0)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - sg_t4);
-    const double sg_o2 = (1.0/2.0)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8);
-    const double sg_o3 = -H[3]*(H[0]*H_dot[0] + H[1]*H_dot[1] + H[2]*H_dot[2]) - H[7]*(sg_t5 + sg_t6 + sg_t7) - H[11]*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]) + H_dot[3];
-    const double sg_o4 = -H[3]*sg_t8 - H[7]*(H[4]*H_dot[4] + H[5]*H_dot[5] + H[6]*H_dot[6]) - H[11]*(sg_t0 + sg_t1 + sg_t2) + H_dot[7];
-    const double sg_o5 = -H[3]*sg_t4 - H[7]*sg_t3 - H[11]*(H[8]*H_dot[8] + H[9]*H_dot[9] + H[10]*H_dot[10]) + H_dot[11];
+    const double sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
+    const double sg_t1 = H[1]*H[3] + H[5]*H[7] + H[9]*H[11];
+    const double sg_t2 = H[2]*H[3] + H[6]*H[7] + H[10]*H[11];
+    const double sg_o0 = (1.0/2.0)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - H[8]*H_dot[4] - H[9]*H_dot[5] - H[10]*H_dot[6]);
+    const double sg_o1 = (1.0/2.0)*(-H[0]*H_dot[8] - H[1]*H_dot[9] - H[2]*H_dot[10] + H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]);
+    const double sg_o2 = (1.0/2.0)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - H[4]*H_dot[0] - H[5]*H_dot[1] - H[6]*H_dot[2]);
+    const double sg_o3 = -H_dot[0]*sg_t0 - H_dot[1]*sg_t1 - H_dot[2]*sg_t2 + H_dot[3];
+    const double sg_o4 = -H_dot[4]*sg_t0 - H_dot[5]*sg_t1 - H_dot[6]*sg_t2 + H_dot[7];
+    const double sg_o5 = -H_dot[8]*sg_t0 - H_dot[9]*sg_t1 - H_dot[10]*sg_t2 + H_dot[11];
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -696,7 +690,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 78.
+ *   Operations after CSE: 69.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -704,21 +698,15 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
  */
 void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
 {
-    const float sg_t0 = H[8]*H_dot[4];
-    const float sg_t1 = H[9]*H_dot[5];
-    const float sg_t2 = H[10]*H_dot[6];
-    const float sg_t3 = H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10];
-    const float sg_t4 = H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10];
-    const float sg_t5 = H[4]*H_dot[0];
-    const float sg_t6 = H[5]*H_dot[1];
-    const float sg_t7 = H[6]*H_dot[2];
-    const float sg_t8 = H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6];
-    const float sg_o0 = (1.0F/2.0F)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3);
-    const float sg_o1 = (1.0F/2.0F)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - sg_t4);
-    const float sg_o2 = (1.0F/2.0F)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8);
-    const float sg_o3 = -H[3]*(H[0]*H_dot[0] + H[1]*H_dot[1] + H[2]*H_dot[2]) - H[7]*(sg_t5 + sg_t6 + sg_t7) - H[11]*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]) + H_dot[3];
-    const float sg_o4 = -H[3]*sg_t8 - H[7]*(H[4]*H_dot[4] + H[5]*H_dot[5] + H[6]*H_dot[6]) - H[11]*(sg_t0 + sg_t1 + sg_t2) + H_dot[7];
-    const float sg_o5 = -H[3]*sg_t4 - H[7]*sg_t3 - H[11]*(H[8]*H_dot[8] + H[9]*H_dot[9] + H[10]*H_dot[10]) + H_dot[11];
+    const float sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
+    const float sg_t1 = H[1]*H[3] + H[5]*H[7] + H[9]*H[11];
+    const float sg_t2 = H[2]*H[3] + H[6]*H[7] + H[10]*H[11];
+    const float sg_o0 = (1.0F/2.0F)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - H[8]*H_dot[4] - H[9]*H_dot[5] - H[10]*H_dot[6]);
+    const float sg_o1 = (1.0F/2.0F)*(-H[0]*H_dot[8] - H[1]*H_dot[9] - H[2]*H_dot[10] + H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]);
+    const float sg_o2 = (1.0F/2.0F)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - H[4]*H_dot[0] - H[5]*H_dot[1] - H[6]*H_dot[2]);
+    const float sg_o3 = -H_dot[0]*sg_t0 - H_dot[1]*sg_t1 - H_dot[2]*sg_t2 + H_dot[3];
+    const float sg_o4 = -H_dot[4]*sg_t0 - H_dot[5]*sg_t1 - H_dot[6]*sg_t2 + H_dot[7];
+    const float sg_o5 = -H_dot[8]*sg_t0 - H_dot[9]*sg_t1 - H_dot[10]*sg_t2 + H_dot[11];
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -3279,7 +3267,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
  *   Right Jacobians of H1 H2 with respect to H1 and H2.
  *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
  *   Rests on claims: jac:compose.
- *   Operations after CSE: 45.
+ *   Operations after CSE: 27.
  *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out J_H1: 6x6 row-major
@@ -3289,12 +3277,6 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
 void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J_H1[36], double J_H2[36])
 {
     (void)H1;
-    const double sg_t0 = H2[2]*H2[3] + H2[6]*H2[7] + H2[10]*H2[11];
-    const double sg_t1 = H2[1]*H2[3] + H2[5]*H2[7] + H2[9]*H2[11];
-    const double sg_t2 = -sg_t1;
-    const double sg_t3 = -sg_t0;
-    const double sg_t4 = H2[0]*H2[3] + H2[4]*H2[7] + H2[8]*H2[11];
-    const double sg_t5 = -sg_t4;
     const double sg_o0 = H2[0];
     const double sg_o1 = H2[4];
     const double sg_o2 = H2[8];
@@ -3304,21 +3286,21 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
     const double sg_o6 = H2[2];
     const double sg_o7 = H2[6];
     const double sg_o8 = H2[10];
-    const double sg_o9 = H2[1]*sg_t0 + H2[2]*sg_t2;
-    const double sg_o10 = H2[5]*sg_t0 + H2[6]*sg_t2;
-    const double sg_o11 = H2[9]*sg_t0 + H2[10]*sg_t2;
+    const double sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const double sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
+    const double sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
     const double sg_o12 = H2[0];
     const double sg_o13 = H2[4];
     const double sg_o14 = H2[8];
-    const double sg_o15 = H2[0]*sg_t3 + H2[2]*sg_t4;
-    const double sg_o16 = H2[4]*sg_t3 + H2[6]*sg_t4;
-    const double sg_o17 = H2[8]*sg_t3 + H2[10]*sg_t4;
+    const double sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const double sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
+    const double sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
     const double sg_o18 = H2[1];
     const double sg_o19 = H2[5];
     const double sg_o20 = H2[9];
-    const double sg_o21 = H2[0]*sg_t1 + H2[1]*sg_t5;
-    const double sg_o22 = H2[4]*sg_t1 + H2[5]*sg_t5;
-    const double sg_o23 = H2[8]*sg_t1 + H2[9]*sg_t5;
+    const double sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const double sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
+    const double sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
     const double sg_o24 = H2[2];
     const double sg_o25 = H2[6];
     const double sg_o26 = H2[10];
@@ -3400,7 +3382,7 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
  *   Right Jacobians of H1 H2 with respect to H1 and H2.
  *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
  *   Rests on claims: jac:compose.
- *   Operations after CSE: 45.
+ *   Operations after CSE: 27.
  *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out J_H1: 6x6 row-major
@@ -3410,12 +3392,6 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
 void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_H1[36], float J_H2[36])
 {
     (void)H1;
-    const float sg_t0 = H2[2]*H2[3] + H2[6]*H2[7] + H2[10]*H2[11];
-    const float sg_t1 = H2[1]*H2[3] + H2[5]*H2[7] + H2[9]*H2[11];
-    const float sg_t2 = -sg_t1;
-    const float sg_t3 = -sg_t0;
-    const float sg_t4 = H2[0]*H2[3] + H2[4]*H2[7] + H2[8]*H2[11];
-    const float sg_t5 = -sg_t4;
     const float sg_o0 = H2[0];
     const float sg_o1 = H2[4];
     const float sg_o2 = H2[8];
@@ -3425,21 +3401,21 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
     const float sg_o6 = H2[2];
     const float sg_o7 = H2[6];
     const float sg_o8 = H2[10];
-    const float sg_o9 = H2[1]*sg_t0 + H2[2]*sg_t2;
-    const float sg_o10 = H2[5]*sg_t0 + H2[6]*sg_t2;
-    const float sg_o11 = H2[9]*sg_t0 + H2[10]*sg_t2;
+    const float sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const float sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
+    const float sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
     const float sg_o12 = H2[0];
     const float sg_o13 = H2[4];
     const float sg_o14 = H2[8];
-    const float sg_o15 = H2[0]*sg_t3 + H2[2]*sg_t4;
-    const float sg_o16 = H2[4]*sg_t3 + H2[6]*sg_t4;
-    const float sg_o17 = H2[8]*sg_t3 + H2[10]*sg_t4;
+    const float sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const float sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
+    const float sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
     const float sg_o18 = H2[1];
     const float sg_o19 = H2[5];
     const float sg_o20 = H2[9];
-    const float sg_o21 = H2[0]*sg_t1 + H2[1]*sg_t5;
-    const float sg_o22 = H2[4]*sg_t1 + H2[5]*sg_t5;
-    const float sg_o23 = H2[8]*sg_t1 + H2[9]*sg_t5;
+    const float sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const float sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
+    const float sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
     const float sg_o24 = H2[2];
     const float sg_o25 = H2[6];
     const float sg_o26 = H2[10];

@@ -268,7 +268,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6]);
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 78.
+ *   Operations after CSE: 69.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -280,7 +280,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6]);
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 78.
+ *   Operations after CSE: 69.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
  *   out T: 6-vector
@@ -748,7 +748,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   Right Jacobians of H1 H2 with respect to H1 and H2.
  *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
  *   Rests on claims: jac:compose.
- *   Operations after CSE: 45.
+ *   Operations after CSE: 27.
  *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out J_H1: 6x6 row-major
@@ -761,7 +761,7 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
  *   Right Jacobians of H1 H2 with respect to H1 and H2.
  *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
  *   Rests on claims: jac:compose.
- *   Operations after CSE: 45.
+ *   Operations after CSE: 27.
  *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out J_H1: 6x6 row-major

@@ -22,7 +22,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "4a6e912c975b0efc"
+_DIGEST = "f0d87638bf104cb0"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
@@ -858,7 +858,7 @@ def twist_spatial(H, H_dot):
 
     Chapter: eq:4.7.
     Rests on claims: eq:4.7, prop:4.
-    Operations after CSE: 78.
+    Operations after CSE: 69.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
@@ -908,21 +908,15 @@ def _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T):
     H_dot_2_1 = sg_in_H_dot[9]
     H_dot_2_2 = sg_in_H_dot[10]
     H_dot_2_3 = sg_in_H_dot[11]
-    sg_t0 = H_2_0*H_dot_1_0
-    sg_t1 = H_2_1*H_dot_1_1
-    sg_t2 = H_2_2*H_dot_1_2
-    sg_t3 = H_1_0*H_dot_2_0 + H_1_1*H_dot_2_1 + H_1_2*H_dot_2_2
-    sg_t4 = H_0_0*H_dot_2_0 + H_0_1*H_dot_2_1 + H_0_2*H_dot_2_2
-    sg_t5 = H_1_0*H_dot_0_0
-    sg_t6 = H_1_1*H_dot_0_1
-    sg_t7 = H_1_2*H_dot_0_2
-    sg_t8 = H_0_0*H_dot_1_0 + H_0_1*H_dot_1_1 + H_0_2*H_dot_1_2
-    sg_v_T_0 = (1/2)*(-sg_t0 - sg_t1 - sg_t2 + sg_t3)
-    sg_v_T_1 = (1/2)*(H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2 - sg_t4)
-    sg_v_T_2 = (1/2)*(-sg_t5 - sg_t6 - sg_t7 + sg_t8)
-    sg_v_T_3 = -H_0_3*(H_0_0*H_dot_0_0 + H_0_1*H_dot_0_1 + H_0_2*H_dot_0_2) - H_1_3*(sg_t5 + sg_t6 + sg_t7) - H_2_3*(H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2) + H_dot_0_3
-    sg_v_T_4 = -H_0_3*sg_t8 - H_1_3*(H_1_0*H_dot_1_0 + H_1_1*H_dot_1_1 + H_1_2*H_dot_1_2) - H_2_3*(sg_t0 + sg_t1 + sg_t2) + H_dot_1_3
-    sg_v_T_5 = -H_0_3*sg_t4 - H_1_3*sg_t3 - H_2_3*(H_2_0*H_dot_2_0 + H_2_1*H_dot_2_1 + H_2_2*H_dot_2_2) + H_dot_2_3
+    sg_t0 = H_0_0*H_0_3 + H_1_0*H_1_3 + H_2_0*H_2_3
+    sg_t1 = H_0_1*H_0_3 + H_1_1*H_1_3 + H_2_1*H_2_3
+    sg_t2 = H_0_2*H_0_3 + H_1_2*H_1_3 + H_2_2*H_2_3
+    sg_v_T_0 = (1/2)*(H_1_0*H_dot_2_0 + H_1_1*H_dot_2_1 + H_1_2*H_dot_2_2 - H_2_0*H_dot_1_0 - H_2_1*H_dot_1_1 - H_2_2*H_dot_1_2)
+    sg_v_T_1 = (1/2)*(-H_0_0*H_dot_2_0 - H_0_1*H_dot_2_1 - H_0_2*H_dot_2_2 + H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2)
+    sg_v_T_2 = (1/2)*(H_0_0*H_dot_1_0 + H_0_1*H_dot_1_1 + H_0_2*H_dot_1_2 - H_1_0*H_dot_0_0 - H_1_1*H_dot_0_1 - H_1_2*H_dot_0_2)
+    sg_v_T_3 = -H_dot_0_0*sg_t0 - H_dot_0_1*sg_t1 - H_dot_0_2*sg_t2 + H_dot_0_3
+    sg_v_T_4 = -H_dot_1_0*sg_t0 - H_dot_1_1*sg_t1 - H_dot_1_2*sg_t2 + H_dot_1_3
+    sg_v_T_5 = -H_dot_2_0*sg_t0 - H_dot_2_1*sg_t1 - H_dot_2_2*sg_t2 + H_dot_2_3
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
@@ -2937,7 +2931,7 @@ def se3_compose_jacobians(H1, H2):
 
     Chapter: eq:4.5 differentiated: Ad_{H2⁻¹}, I.
     Rests on claims: jac:compose.
-    Operations after CSE: 45.
+    Operations after CSE: 27.
     in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out J_H1: 6x6 row-major
@@ -2977,12 +2971,6 @@ def _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2):
     H2_2_1 = sg_in_H2[9]
     H2_2_2 = sg_in_H2[10]
     H2_2_3 = sg_in_H2[11]
-    sg_t0 = H2_0_2*H2_0_3 + H2_1_2*H2_1_3 + H2_2_2*H2_2_3
-    sg_t1 = H2_0_1*H2_0_3 + H2_1_1*H2_1_3 + H2_2_1*H2_2_3
-    sg_t2 = -sg_t1
-    sg_t3 = -sg_t0
-    sg_t4 = H2_0_0*H2_0_3 + H2_1_0*H2_1_3 + H2_2_0*H2_2_3
-    sg_t5 = -sg_t4
     sg_v_J_H1_0 = H2_0_0
     sg_v_J_H1_1 = H2_1_0
     sg_v_J_H1_2 = H2_2_0
@@ -3001,21 +2989,21 @@ def _block_se3_compose_jacobians(sg_s, sg_e, H1, H2, sg_out_J_H1, sg_out_J_H2):
     sg_v_J_H1_15 = 0
     sg_v_J_H1_16 = 0
     sg_v_J_H1_17 = 0
-    sg_v_J_H1_18 = H2_0_1*sg_t0 + H2_0_2*sg_t2
-    sg_v_J_H1_19 = H2_1_1*sg_t0 + H2_1_2*sg_t2
-    sg_v_J_H1_20 = H2_2_1*sg_t0 + H2_2_2*sg_t2
+    sg_v_J_H1_18 = -H2_1_0*H2_2_3 + H2_1_3*H2_2_0
+    sg_v_J_H1_19 = H2_0_0*H2_2_3 - H2_0_3*H2_2_0
+    sg_v_J_H1_20 = -H2_0_0*H2_1_3 + H2_0_3*H2_1_0
     sg_v_J_H1_21 = H2_0_0
     sg_v_J_H1_22 = H2_1_0
     sg_v_J_H1_23 = H2_2_0
-    sg_v_J_H1_24 = H2_0_0*sg_t3 + H2_0_2*sg_t4
-    sg_v_J_H1_25 = H2_1_0*sg_t3 + H2_1_2*sg_t4
-    sg_v_J_H1_26 = H2_2_0*sg_t3 + H2_2_2*sg_t4
+    sg_v_J_H1_24 = -H2_1_1*H2_2_3 + H2_1_3*H2_2_1
+    sg_v_J_H1_25 = H2_0_1*H2_2_3 - H2_0_3*H2_2_1
+    sg_v_J_H1_26 = -H2_0_1*H2_1_3 + H2_0_3*H2_1_1
     sg_v_J_H1_27 = H2_0_1
     sg_v_J_H1_28 = H2_1_1
     sg_v_J_H1_29 = H2_2_1
-    sg_v_J_H1_30 = H2_0_0*sg_t1 + H2_0_1*sg_t5
-    sg_v_J_H1_31 = H2_1_0*sg_t1 + H2_1_1*sg_t5
-    sg_v_J_H1_32 = H2_2_0*sg_t1 + H2_2_1*sg_t5
+    sg_v_J_H1_30 = -H2_1_2*H2_2_3 + H2_1_3*H2_2_2
+    sg_v_J_H1_31 = H2_0_2*H2_2_3 - H2_0_3*H2_2_2
+    sg_v_J_H1_32 = -H2_0_2*H2_1_3 + H2_0_3*H2_1_2
     sg_v_J_H1_33 = H2_0_2
     sg_v_J_H1_34 = H2_1_2
     sg_v_J_H1_35 = H2_2_2

@@ -15,7 +15,7 @@
 
 #include "screwgen.h"
 
-#define SG_DIGEST "4a6e912c975b0efc"
+#define SG_DIGEST "f0d87638bf104cb0"
 #define SG_MAX_ARGS 4
 
 typedef void (*sg_loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
