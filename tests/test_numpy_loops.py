@@ -100,12 +100,15 @@ def _read_only(A):
     return A
 
 
+@pytest.mark.parametrize("n", [7, 1], ids=["batch of 7", "one pose"])
 @pytest.mark.parametrize("layout", LAYOUTS, ids=list(LAYOUTS))
-def test_any_memory_layout_and_dtype_gives_the_pure_numpy_result(layout, pure):
+def test_any_memory_layout_and_dtype_gives_the_pure_numpy_result(layout, n, pure):
     A, B = _H(7)
     Ax = LAYOUTS[layout](A)
+    if n == 1:
+        Ax, B = Ax[3], B[3]
     got, ref = sg.se3_compose(Ax, B), pure("se3_compose", Ax, B)
-    assert got.dtype == ref.dtype and got.shape == ref.shape == (7, 4, 4)
+    assert got.dtype == ref.dtype and got.shape == ref.shape == ((7,) if n == 7 else ()) + (4, 4)
     tol = 1e-2 if layout == "float16" else 1e-15  # float16 runs in pure NumPy on both sides
     assert_close(got.astype(np.float64), ref.astype(np.float64), tol, what=layout)
 
@@ -133,6 +136,27 @@ def test_empty_batch_and_one_pose():
     assert_close(one, A[0] @ B[0], 1e-15)
 
 
+@by_kernel
+def test_the_one_sample_fast_path_equals_the_batched_path(k):
+    (x,) = samples(k, "random", n=1, seed=6)
+    one = as_tuple(getattr(sg, k.name)(*x))
+    batched = as_tuple(getattr(sg, k.name)(*[np.asarray(v)[None] for v in x]))
+    for a, o, b in zip(k.outputs, one, batched):
+        assert np.shape(o) == a.shape.numpy_shape, (a.name, np.shape(o))
+        assert np.array_equal(o, b[0]), a.name
+
+
+def test_plain_single_poses_take_the_fast_path(monkeypatch):
+    def no_prepare(*args):
+        raise AssertionError("_prepare called")
+    monkeypatch.setattr(sg, "_prepare", no_prepare)
+    A, B = _H(1)
+    assert_close(sg.se3_compose(A[0], B[0]), A[0] @ B[0], 1e-15)
+    for other in (A[0].T, A[0].astype(np.float32), A[:1], A[0].tolist()):  # not plain: prepared
+        with pytest.raises(AssertionError, match="_prepare called"):
+            sg.se3_compose(other, B[0])
+
+
 def test_results_do_not_alias_inputs():
     A, B = _H(4)
     A0 = A.copy()
@@ -154,9 +178,11 @@ MISUSE = {
     "negative rows": (lambda A, B, O: (-1, A, B, O), ValueError, r"se3_compose: negative row count"),
     "rows as a float": (lambda A, B, O: (3.0, A, B, O), TypeError, r"cannot be interpreted as an integer"),
     "wrong size": (lambda A, B, O: (3, A[:, :12], B, O), ValueError, r"se3_compose: argument H_a: needs \(rows, size\)"),
-    "1-D buffer": (lambda A, B, O: (3, A.reshape(-1), B, O), ValueError, r"argument H_a: needs a 2-D buffer"),
+    "1-D buffer": (lambda A, B, O: (3, A.reshape(-1), B, O), ValueError, r"argument H_a: needs a 2-D \(rows, size\) buffer, got ndim and bytes \(1, 384\)"),
     "int64 buffer": (lambda A, B, O: (3, A.astype(np.int64), B, O), ValueError, r"argument H_a: format must be 'd' or 'f', got 'l'"),
     "mixed formats": (lambda A, B, O: (3, A, B.astype(np.float32), O), ValueError, r"argument H_b: format 'f' differs from 'd'"),
+    "one row of the wrong size": (lambda A, B, O: (1, A[0, :12].copy(), B[:1], O[:1]), ValueError, r"argument H_a: needs a 2-D \(rows, size\) buffer, got ndim and bytes \(1, 96\)"),
+    "one row, not contiguous": (lambda A, B, O: (1, A[:1].reshape(4, 4).T, B[:1], O[:1]), ValueError, r"argument H_a: needs \(rows, size\)"),
     "too few rows": (lambda A, B, O: (3, A[:2], B, O), ValueError, r"argument H_a: needs n rows"),
     "strided elements": (lambda A, B, O: (3, np.repeat(A, 2, axis=1)[:, ::2], B, O), ValueError, r"argument H_a: rows must be contiguous"),
     "output too short": (lambda A, B, O: (3, A, B, O[:1]), ValueError, r"argument H: needs n rows"),

@@ -22,7 +22,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "f0d87638bf104cb0"
+_DIGEST = "ca24d1966b5ccbc0"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
@@ -61,6 +61,14 @@ def use_compiled_loops(flag=True):
     global _loops
     _loops = _BUILT if flag else None
     return _loops is not None
+
+
+_F64 = numpy.dtype(numpy.float64)
+
+
+def _plain(a, shape):
+    """A C-contiguous, aligned, writeable float64 array of exactly ``shape``: the one-pose fast path."""
+    return type(a) is numpy.ndarray and a.shape == shape and a.dtype == _F64 and a.flags.carray
 
 
 def _rows(a, dtype):
@@ -120,6 +128,10 @@ def so3_hat(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> W (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_W = numpy.empty((3, 3))
+        _loops.so3_hat(1, w, sg_out_W)
+        return sg_out_W
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_hat", (
         ("w", w, (3,), 3),
     ))
@@ -176,6 +188,10 @@ def so3_vee(W):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 3, 3) -> w (..., 3).
     """
+    if _loops is not None and _plain(W, (3, 3)):
+        sg_out_w = numpy.empty((3,))
+        _loops.so3_vee(1, W, sg_out_w)
+        return sg_out_w
     sg_n, sg_batch, sg_dtype, (W, ) = _prepare("so3_vee", (
         ("W", W, (3, 3), 9),
     ))
@@ -224,6 +240,10 @@ def rotation_from_axes(axes_i, axes_j):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: axes_i (..., 3, 3), axes_j (..., 3, 3) -> R_i_j (..., 3, 3).
     """
+    if _loops is not None and _plain(axes_i, (3, 3)) and _plain(axes_j, (3, 3)):
+        sg_out_R_i_j = numpy.empty((3, 3))
+        _loops.rotation_from_axes(1, axes_i, axes_j, sg_out_R_i_j)
+        return sg_out_R_i_j
     sg_n, sg_batch, sg_dtype, (axes_i, axes_j, ) = _prepare("rotation_from_axes", (
         ("axes_i", axes_i, (3, 3), 9),
         ("axes_j", axes_j, (3, 3), 9),
@@ -298,6 +318,10 @@ def angular_velocity_spatial(R, R_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
+    if _loops is not None and _plain(R, (3, 3)) and _plain(R_dot, (3, 3)):
+        sg_out_w = numpy.empty((3,))
+        _loops.angular_velocity_spatial(1, R, R_dot, sg_out_w)
+        return sg_out_w
     sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_spatial", (
         ("R", R, (3, 3), 9),
         ("R_dot", R_dot, (3, 3), 9),
@@ -360,6 +384,10 @@ def angular_velocity_body(R, R_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
+    if _loops is not None and _plain(R, (3, 3)) and _plain(R_dot, (3, 3)):
+        sg_out_w = numpy.empty((3,))
+        _loops.angular_velocity_body(1, R, R_dot, sg_out_w)
+        return sg_out_w
     sg_n, sg_batch, sg_dtype, (R, R_dot, ) = _prepare("angular_velocity_body", (
         ("R", R, (3, 3), 9),
         ("R_dot", R_dot, (3, 3), 9),
@@ -422,6 +450,10 @@ def se3_from_rp(R, p):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3), p (..., 3) -> H (..., 4, 4).
     """
+    if _loops is not None and _plain(R, (3, 3)) and _plain(p, (3,)):
+        sg_out_H = numpy.empty((4, 4))
+        _loops.se3_from_rp(1, R, p, sg_out_H)
+        return sg_out_H
     sg_n, sg_batch, sg_dtype, (R, p, ) = _prepare("se3_from_rp", (
         ("R", R, (3, 3), 9),
         ("p", p, (3,), 3),
@@ -504,6 +536,10 @@ def se3_compose(H_a, H_b):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H_a (..., 4, 4), H_b (..., 4, 4) -> H (..., 4, 4).
     """
+    if _loops is not None and _plain(H_a, (4, 4)) and _plain(H_b, (4, 4)):
+        sg_out_H = numpy.empty((4, 4))
+        _loops.se3_compose(1, H_a, H_b, sg_out_H)
+        return sg_out_H
     sg_n, sg_batch, sg_dtype, (H_a, H_b, ) = _prepare("se3_compose", (
         ("H_a", H_a, (4, 4), 16),
         ("H_b", H_b, (4, 4), 16),
@@ -597,6 +633,10 @@ def se3_inverse(H):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4) -> H_inv (..., 4, 4).
     """
+    if _loops is not None and _plain(H, (4, 4)):
+        sg_out_H_inv = numpy.empty((4, 4))
+        _loops.se3_inverse(1, H, sg_out_H_inv)
+        return sg_out_H_inv
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_inverse", (
         ("H", H, (4, 4), 16),
     ))
@@ -677,6 +717,10 @@ def se3_act(H, p):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), p (..., 3) -> p_j (..., 3).
     """
+    if _loops is not None and _plain(H, (4, 4)) and _plain(p, (3,)):
+        sg_out_p_j = numpy.empty((3,))
+        _loops.se3_act(1, H, p, sg_out_p_j)
+        return sg_out_p_j
     sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act", (
         ("H", H, (4, 4), 16),
         ("p", p, (3,), 3),
@@ -735,6 +779,10 @@ def se3_hat(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> T_hat (..., 4, 4).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_T_hat = numpy.empty((4, 4))
+        _loops.se3_hat(1, T, sg_out_T_hat)
+        return sg_out_T_hat
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_hat", (
         ("T", T, (6,), 6),
     ))
@@ -808,6 +856,10 @@ def se3_vee(T_hat):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T_hat (..., 4, 4) -> T (..., 6).
     """
+    if _loops is not None and _plain(T_hat, (4, 4)):
+        sg_out_T = numpy.empty((6,))
+        _loops.se3_vee(1, T_hat, sg_out_T)
+        return sg_out_T
     sg_n, sg_batch, sg_dtype, (T_hat, ) = _prepare("se3_vee", (
         ("T_hat", T_hat, (4, 4), 16),
     ))
@@ -865,6 +917,10 @@ def twist_spatial(H, H_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
+    if _loops is not None and _plain(H, (4, 4)) and _plain(H_dot, (4, 4)):
+        sg_out_T = numpy.empty((6,))
+        _loops.twist_spatial(1, H, H_dot, sg_out_T)
+        return sg_out_T
     sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_spatial", (
         ("H", H, (4, 4), 16),
         ("H_dot", H_dot, (4, 4), 16),
@@ -942,6 +998,10 @@ def twist_body(H, H_dot):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
+    if _loops is not None and _plain(H, (4, 4)) and _plain(H_dot, (4, 4)):
+        sg_out_T = numpy.empty((6,))
+        _loops.twist_body(1, H, H_dot, sg_out_T)
+        return sg_out_T
     sg_n, sg_batch, sg_dtype, (H, H_dot, ) = _prepare("twist_body", (
         ("H", H, (4, 4), 16),
         ("H_dot", H_dot, (4, 4), 16),
@@ -1012,6 +1072,10 @@ def se3_adjoint(H):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4) -> Ad (..., 6, 6).
     """
+    if _loops is not None and _plain(H, (4, 4)):
+        sg_out_Ad = numpy.empty((6, 6))
+        _loops.se3_adjoint(1, H, sg_out_Ad)
+        return sg_out_Ad
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_adjoint", (
         ("H", H, (4, 4), 16),
     ))
@@ -1132,6 +1196,10 @@ def twist_transform(H, T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), T (..., 6) -> T_k (..., 6).
     """
+    if _loops is not None and _plain(H, (4, 4)) and _plain(T, (6,)):
+        sg_out_T_k = numpy.empty((6,))
+        _loops.twist_transform(1, H, T, sg_out_T_k)
+        return sg_out_T_k
     sg_n, sg_batch, sg_dtype, (H, T, ) = _prepare("twist_transform", (
         ("H", H, (4, 4), 16),
         ("T", T, (6,), 6),
@@ -1203,6 +1271,10 @@ def wrench_transform(H_i_j, W_j):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H_i_j (..., 4, 4), W_j (..., 6) -> W_i (..., 6).
     """
+    if _loops is not None and _plain(H_i_j, (4, 4)) and _plain(W_j, (6,)):
+        sg_out_W_i = numpy.empty((6,))
+        _loops.wrench_transform(1, H_i_j, W_j, sg_out_W_i)
+        return sg_out_W_i
     sg_n, sg_batch, sg_dtype, (H_i_j, W_j, ) = _prepare("wrench_transform", (
         ("H_i_j", H_i_j, (4, 4), 16),
         ("W_j", W_j, (6,), 6),
@@ -1274,6 +1346,10 @@ def power(W, T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 6), T (..., 6) -> P (...).
     """
+    if _loops is not None and _plain(W, (6,)) and _plain(T, (6,)):
+        sg_out_P = numpy.empty(())
+        _loops.power(1, W, T, sg_out_P)
+        return sg_out_P[()]
     sg_n, sg_batch, sg_dtype, (W, T, ) = _prepare("power", (
         ("W", W, (6,), 6),
         ("T", T, (6,), 6),
@@ -1327,6 +1403,12 @@ def screw_axis(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_point = numpy.empty((3,))
+        sg_out_direction = numpy.empty((3,))
+        sg_out_pitch = numpy.empty(())
+        _loops.screw_axis(1, T, sg_out_point, sg_out_direction, sg_out_pitch)
+        return sg_out_point, sg_out_direction, sg_out_pitch[()]
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("screw_axis", (
         ("T", T, (6,), 6),
     ))
@@ -1401,6 +1483,12 @@ def wrench_axis(W):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: W (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
+    if _loops is not None and _plain(W, (6,)):
+        sg_out_point = numpy.empty((3,))
+        sg_out_direction = numpy.empty((3,))
+        sg_out_pitch = numpy.empty(())
+        _loops.wrench_axis(1, W, sg_out_point, sg_out_direction, sg_out_pitch)
+        return sg_out_point, sg_out_direction, sg_out_pitch[()]
     sg_n, sg_batch, sg_dtype, (W, ) = _prepare("wrench_axis", (
         ("W", W, (6,), 6),
     ))
@@ -1473,6 +1561,10 @@ def so3_exp(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> R (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_R = numpy.empty((3, 3))
+        _loops.so3_exp(1, w, sg_out_R)
+        return sg_out_R
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_exp", (
         ("w", w, (3,), 3),
     ))
@@ -1548,6 +1640,10 @@ def so3_log(R):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: R (..., 3, 3) -> w (..., 3).
     """
+    if _loops is not None and _plain(R, (3, 3)):
+        sg_out_w = numpy.empty((3,))
+        _loops.so3_log(1, R, sg_out_w)
+        return sg_out_w
     sg_n, sg_batch, sg_dtype, (R, ) = _prepare("so3_log", (
         ("R", R, (3, 3), 9),
     ))
@@ -1619,6 +1715,10 @@ def se3_exp(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> H (..., 4, 4).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_H = numpy.empty((4, 4))
+        _loops.se3_exp(1, T, sg_out_H)
+        return sg_out_H
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_exp", (
         ("T", T, (6,), 6),
     ))
@@ -1717,6 +1817,10 @@ def se3_log(H):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4) -> T (..., 6).
     """
+    if _loops is not None and _plain(H, (4, 4)):
+        sg_out_T = numpy.empty((6,))
+        _loops.se3_log(1, H, sg_out_T)
+        return sg_out_T
     sg_n, sg_batch, sg_dtype, (H, ) = _prepare("se3_log", (
         ("H", H, (4, 4), 16),
     ))
@@ -1809,6 +1913,10 @@ def se3_ad(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> ad (..., 6, 6).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_ad = numpy.empty((6, 6))
+        _loops.se3_ad(1, T, sg_out_ad)
+        return sg_out_ad
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_ad", (
         ("T", T, (6,), 6),
     ))
@@ -1925,6 +2033,10 @@ def so3_left_jacobian(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_J = numpy.empty((3, 3))
+        _loops.so3_left_jacobian(1, w, sg_out_J)
+        return sg_out_J
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian", (
         ("w", w, (3,), 3),
     ))
@@ -2001,6 +2113,10 @@ def so3_right_jacobian(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_J = numpy.empty((3, 3))
+        _loops.so3_right_jacobian(1, w, sg_out_J)
+        return sg_out_J
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian", (
         ("w", w, (3,), 3),
     ))
@@ -2077,6 +2193,10 @@ def so3_left_jacobian_inverse(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_J_inv = numpy.empty((3, 3))
+        _loops.so3_left_jacobian_inverse(1, w, sg_out_J_inv)
+        return sg_out_J_inv
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_left_jacobian_inverse", (
         ("w", w, (3,), 3),
     ))
@@ -2149,6 +2269,10 @@ def so3_right_jacobian_inverse(w):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
+    if _loops is not None and _plain(w, (3,)):
+        sg_out_J_inv = numpy.empty((3, 3))
+        _loops.so3_right_jacobian_inverse(1, w, sg_out_J_inv)
+        return sg_out_J_inv
     sg_n, sg_batch, sg_dtype, (w, ) = _prepare("so3_right_jacobian_inverse", (
         ("w", w, (3,), 3),
     ))
@@ -2221,6 +2345,10 @@ def se3_left_jacobian(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_J = numpy.empty((6, 6))
+        _loops.se3_left_jacobian(1, T, sg_out_J)
+        return sg_out_J
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian", (
         ("T", T, (6,), 6),
     ))
@@ -2390,6 +2518,10 @@ def se3_right_jacobian(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_J = numpy.empty((6, 6))
+        _loops.se3_right_jacobian(1, T, sg_out_J)
+        return sg_out_J
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian", (
         ("T", T, (6,), 6),
     ))
@@ -2559,6 +2691,10 @@ def se3_left_jacobian_inverse(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_J_inv = numpy.empty((6, 6))
+        _loops.se3_left_jacobian_inverse(1, T, sg_out_J_inv)
+        return sg_out_J_inv
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_left_jacobian_inverse", (
         ("T", T, (6,), 6),
     ))
@@ -2748,6 +2884,10 @@ def se3_right_jacobian_inverse(T):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
+    if _loops is not None and _plain(T, (6,)):
+        sg_out_J_inv = numpy.empty((6, 6))
+        _loops.se3_right_jacobian_inverse(1, T, sg_out_J_inv)
+        return sg_out_J_inv
     sg_n, sg_batch, sg_dtype, (T, ) = _prepare("se3_right_jacobian_inverse", (
         ("T", T, (6,), 6),
     ))
@@ -2939,6 +3079,11 @@ def se3_compose_jacobians(H1, H2):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H1 (..., 4, 4), H2 (..., 4, 4) -> J_H1 (..., 6, 6), J_H2 (..., 6, 6).
     """
+    if _loops is not None and _plain(H1, (4, 4)) and _plain(H2, (4, 4)):
+        sg_out_J_H1 = numpy.empty((6, 6))
+        sg_out_J_H2 = numpy.empty((6, 6))
+        _loops.se3_compose_jacobians(1, H1, H2, sg_out_J_H1, sg_out_J_H2)
+        return sg_out_J_H1, sg_out_J_H2
     sg_n, sg_batch, sg_dtype, (H1, H2, ) = _prepare("se3_compose_jacobians", (
         ("H1", H1, (4, 4), 16),
         ("H2", H2, (4, 4), 16),
@@ -3138,6 +3283,11 @@ def se3_act_jacobians(H, p):
     Outputs may alias inputs: every input is read before any output is written.
     Shapes: H (..., 4, 4), p (..., 3) -> J_H (..., 3, 6), J_p (..., 3, 3).
     """
+    if _loops is not None and _plain(H, (4, 4)) and _plain(p, (3,)):
+        sg_out_J_H = numpy.empty((3, 6))
+        sg_out_J_p = numpy.empty((3, 3))
+        _loops.se3_act_jacobians(1, H, p, sg_out_J_H, sg_out_J_p)
+        return sg_out_J_H, sg_out_J_p
     sg_n, sg_batch, sg_dtype, (H, p, ) = _prepare("se3_act_jacobians", (
         ("H", H, (4, 4), 16),
         ("p", p, (3,), 3),

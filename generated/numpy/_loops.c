@@ -3,7 +3,8 @@
 /* The compiled batch loops behind numpy/__init__.py: a CPython extension that applies each generated
  * C kernel row by row. No NumPy headers: arrays arrive through the buffer protocol as 2-D
  * (rows, size) buffers of "d" (the sg_k kernels) or "f" (the sg_k_f kernels)
- * whose rows are contiguous; an input may repeat one row (row stride 0, a broadcast).
+ * whose rows are contiguous; an input may repeat one row (row stride 0, a broadcast). For one row,
+ * any C-contiguous buffer of the right size will do (a (4, 4) array for an SE3).
  *
  * Built with ../c/screwgen.h's source by `make`, `pip install` or `screwgen generate`. The Python
  * module checks SG_DIGEST against its own and uses pure NumPy when this build is stale. */
@@ -15,7 +16,7 @@
 
 #include "screwgen.h"
 
-#define SG_DIGEST "f0d87638bf104cb0"
+#define SG_DIGEST "ca24d1966b5ccbc0"
 #define SG_MAX_ARGS 4
 
 typedef void (*sg_loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
@@ -69,10 +70,6 @@ static PyObject *sg_run(const sg_spec *k, PyObject *const *args, Py_ssize_t narg
                                PyBUF_STRIDES | PyBUF_FORMAT | (out ? PyBUF_WRITABLE : 0)) != 0)
             goto done;
         ++got;
-        if (v->ndim != 2) {
-            sg_bad(k, i, "needs a 2-D buffer, got ndim and itemsize", v->ndim, v->itemsize);
-            goto done;
-        }
         if (v->format == NULL || (strcmp(v->format, "d") != 0 && strcmp(v->format, "f") != 0)) {
             PyErr_Format(PyExc_ValueError, "%s: argument %s: format must be 'd' or 'f', got '%s'",
                          k->name, k->arg_names[i], v->format ? v->format : "B");
@@ -86,24 +83,30 @@ static PyObject *sg_run(const sg_spec *k, PyObject *const *args, Py_ssize_t narg
                          k->name, k->arg_names[i], v->format, format);
             goto done;
         }
-        if (v->shape[1] != size) {
-            sg_bad(k, i, "needs (rows, size), got size and size needed", v->shape[1], size);
-            goto done;
-        }
-        if (size > 1 && v->strides[1] != itemsize) {
+        if (!(v->ndim == 2 && v->shape[1] == size && (v->shape[0] == n || (v->shape[0] == 1 && !out)))) {
+            if (n == 1 && PyBuffer_IsContiguous(v, 'C') && v->len == size * itemsize) {
+                steps[i] = 0; /* one row as any C-contiguous array of its size: a (4, 4) SE3 */
+            } else if (v->ndim != 2) {
+                sg_bad(k, i, "needs a 2-D (rows, size) buffer, got ndim and bytes", v->ndim, v->len);
+                goto done;
+            } else if (v->shape[1] != size) {
+                sg_bad(k, i, "needs (rows, size), got size and size needed", v->shape[1], size);
+                goto done;
+            } else {
+                sg_bad(k, i, "needs n rows (or 1 for an input), got rows and n", v->shape[0], n);
+                goto done;
+            }
+        } else if (size > 1 && v->strides[1] != itemsize) {
             sg_bad(k, i, "rows must be contiguous, got element stride and item size", v->strides[1],
                    itemsize);
             goto done;
-        }
-        if (v->shape[0] != n && !(v->shape[0] == 1 && !out)) {
-            sg_bad(k, i, "needs n rows (or 1 for an input), got rows and n", v->shape[0], n);
-            goto done;
-        }
-        steps[i] = v->shape[0] == 1 ? 0 : v->strides[0];
-        if (out && n > 1 && steps[i] != size * itemsize) {
-            sg_bad(k, i, "an output must be C-contiguous, got row stride and row bytes", steps[i],
-                   size * itemsize);
-            goto done;
+        } else {
+            steps[i] = v->shape[0] == 1 ? 0 : v->strides[0];
+            if (out && n > 1 && steps[i] != size * itemsize) {
+                sg_bad(k, i, "an output must be C-contiguous, got row stride and row bytes", steps[i],
+                       size * itemsize);
+                goto done;
+            }
         }
         if ((uintptr_t)v->buf % (uintptr_t)itemsize != 0 || steps[i] % itemsize != 0) {
             sg_bad(k, i, "must be aligned, got row stride and item size", steps[i], itemsize);

@@ -1,0 +1,639 @@
+"""screwgen's generated C beside the C++ that SymForce and wrenfold generate for the same four SE(3)
+kernels (se3_compose, se3_inverse, se3_act, se3_adjoint): operation counts and ns/call.
+
+The peers are not dependencies of screwgen (SymForce pins its own SymPy; screwgen pins 1.14.0
+exactly), so they live in a separate virtual environment whose interpreter is given by
+``SCREWGEN_PEERS_PYTHON`` (default ``.venv-peers/bin/python``); ``setup_command()`` says how to
+create it. This module runs under screwgen's own interpreter and drives the peers through a
+subprocess of that one. Without it (or without Eigen's headers, which both peers' C++ needs, or
+without a C++ compiler) the section says so and is skipped.
+
+What is generated. Each peer gets the same formulation as ours, in its own symbolic API: plain
+matrices, not SymForce's quaternion ``Pose3``, so that the arguments are the same numbers as
+screwgen's: H a 4x4 whose last row is never read (R = H[:3, :3], p = H[:3, 3]), a point a 3-vector;
+compose = [[Ra Rb, Ra pb + pa], [0, 1]], inverse = [[Rᵀ, -Rᵀ p], [0, 1]], act = R p + t,
+Adjoint = [[R, 0], [p̃ R, R]] (twist angular first). SymForce: ``Codegen.function`` with
+``CppConfig(use_maps_for_outputs=True)`` (outputs as ``Eigen::Map`` arguments); wrenfold:
+``transpile`` with default optimisation parameters and ``CppGenerator(CppMatrixTypeBehavior.Eigen)``.
+
+Operation counts, two per generator:
+
+- *reported*: what the generator itself prints in the emitted code after its CSE (screwgen:
+  ``Operations after CSE`` = ``lower(k).op_count``; SymForce: ``// Total ops``, SymPy-style
+  ``count_ops`` of its CSE'd expressions; wrenfold: ``// total:`` of its operation counts);
+- *emitted*: one rule applied to all three emitted sources: in every assignment to a temporary or
+  an output element, each ``+ - * /`` token, binary or unary, counts 1 and each math-function call
+  counts 1 (a ``/`` or ``*`` between two numeric literals is a constant and is free). This is
+  screwgen's own rule as printed (``count_ops``: a negation folded into a subtraction is free, a
+  leading or stand-alone negation costs 1), so for screwgen it must equal the reported count.
+
+Timing follows bench/c_kernels.py: ONE executable; a C driver with, per kernel, a pool of POOL
+random valid input sets (row-major for screwgen, column-major for the peers, whose Eigen matrices
+are column-major), a compiler barrier after every call, outputs read into a volatile sink;
+screwgen.c (C, ``cc``), each peer's wrapper (C++, ``c++``: one ``extern "C"`` function per kernel
+over the generated template, instantiated for double) and the driver are separate translation
+units with the same flags, no LTO. Per kernel the three implementations alternate run by run
+(order rotated), RUNS times; the median is reported. Before timing, each implementation runs on
+input set 0 and is compared with screwgen's NumPy kernel (the peers' outputs transposed back).
+
+The wrappers hand the peers' functions the driver's arrays as ``Eigen::Matrix`` references
+(``reinterpret_cast`` of a 64-byte-aligned column-major array: the same layout, no copy), because
+both generators take ``const Eigen::Matrix<double, r, c>&`` inputs and copying into such a matrix
+would time the copy, not the generated code. SymForce writes through an ``Eigen::Map`` of the
+output array, wrenfold through a reinterpreted ``Eigen::Matrix&``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import inputs
+
+ROOT = Path(__file__).resolve().parents[1]
+KERNELS = ("se3_compose", "se3_inverse", "se3_act", "se3_adjoint")
+#: The issue's targets: "the floor that SymForce, wrenfold and CasADi all reach".
+TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27}
+SYMFORCE_VERSION = "0.12.0"
+WRENFOLD_VERSION = "0.5.3"
+DEFAULT_PEERS_PYTHON = ROOT / ".venv-peers" / "bin" / "python"
+CC = os.environ.get("CC", "cc")
+CXX = os.environ.get("CXX", "c++")
+CFLAGS = ["-O2"]  # the same plain flags for every translation unit, as in bench/c_kernels.py
+RUNS = 11
+POOL = 8
+RUN_NS = 5e6
+IMPLS = ("sg", "sf", "wf")
+LABELS = {"sg": "screwgen", "sf": "SymForce", "wf": "wrenfold"}
+GEN_TIMEOUT = 180
+
+
+def setup_command() -> str:
+    """Shell commands (run from the repository root) that create the peers' environment."""
+    return (f"python3 -m venv .venv-peers && .venv-peers/bin/python -m pip install "
+            f"symforce=={SYMFORCE_VERSION} wrenfold=={WRENFOLD_VERSION}\n"
+            "apt-get install -y libeigen3-dev   # Eigen's headers: both peers emit C++ over Eigen")
+
+
+def peers_python() -> Path:
+    return Path(os.environ.get("SCREWGEN_PEERS_PYTHON", str(DEFAULT_PEERS_PYTHON)))
+
+
+def eigen_cflags() -> list[str] | None:
+    """Include flags for Eigen (``EIGEN_INCLUDE``, else pkg-config, else the usual places)."""
+    env = os.environ.get("EIGEN_INCLUDE")
+    cands = [env] if env else []
+    if not env and shutil.which("pkg-config"):
+        p = subprocess.run(["pkg-config", "--cflags-only-I", "eigen3"], capture_output=True, text=True)
+        if p.returncode == 0:
+            cands += [f[2:] for f in p.stdout.split() if f.startswith("-I")]
+    if not env:
+        cands += ["/usr/include/eigen3", "/usr/local/include/eigen3"]
+    for c in cands:
+        if c and (Path(c) / "Eigen" / "Core").is_file():
+            return [f"-I{c}"]
+    return None
+
+
+def unavailable() -> str | None:
+    """Why the section cannot run here, or None."""
+    py = peers_python()
+    if not (py.is_file() and os.access(py, os.X_OK)):
+        return (f"the peers' interpreter `{py}` does not exist (set `SCREWGEN_PEERS_PYTHON`, or create "
+                "it with the commands below)")
+    if shutil.which(CXX) is None:
+        return f"no C++ compiler (`{CXX}`; set `CXX`)"
+    if shutil.which(CC) is None:
+        return f"no C compiler (`{CC}`; set `CC`)"
+    if eigen_cflags() is None:
+        return "Eigen's headers were not found (install `libeigen3-dev`, or set `EIGEN_INCLUDE`)"
+    return None
+
+
+# -- code generation in the peers' interpreter ------------------------------------------------------
+# Run as ``<peers python> gen_peers.py OUTDIR``; writes OUTDIR/sf/*.h, OUTDIR/wf/wf_kernels.h and
+# prints one JSON line (versions, SymForce's total_ops()).
+_GEN_SCRIPT = r'''
+import json, sys
+from pathlib import Path
+out = Path(sys.argv[1])
+
+import symforce
+symforce.set_epsilon_to_number()  # no kernel here divides; this only silences codegen's warning
+import sympy
+import symforce.symbolic as sf
+from symforce import codegen as sfcg
+
+
+def sf_rt(H):
+    return H[:3, :3], H[:3, 3]
+
+
+def sf_se3(R, t):
+    H = sf.Matrix44.zeros(4, 4)
+    H[:3, :3] = R
+    H[:3, 3] = t
+    H[3, 3] = 1
+    return H
+
+
+def sf_hat(p):
+    return sf.Matrix33(0, -p[2], p[1], p[2], 0, -p[0], -p[1], p[0], 0)
+
+
+def sf_se3_compose(H_a: sf.Matrix44, H_b: sf.Matrix44) -> sf.Matrix44:
+    Ra, pa = sf_rt(H_a)
+    Rb, pb = sf_rt(H_b)
+    return sf_se3(Ra * Rb, Ra * pb + pa)
+
+
+def sf_se3_inverse(H: sf.Matrix44) -> sf.Matrix44:
+    R, p = sf_rt(H)
+    return sf_se3(R.T, -(R.T * p))
+
+
+def sf_se3_act(H: sf.Matrix44, p: sf.Vector3) -> sf.Vector3:
+    R, t = sf_rt(H)
+    return R * p + t
+
+
+def sf_se3_adjoint(H: sf.Matrix44) -> sf.Matrix66:
+    R, p = sf_rt(H)
+    Ad = sf.Matrix66.zeros(6, 6)
+    Ad[:3, :3] = R
+    Ad[3:, 3:] = R
+    Ad[3:, :3] = sf_hat(p) * R
+    return Ad
+
+
+report = {"symforce": symforce.__version__, "symbolic_api": symforce.get_symbolic_api(),
+          "sympy": sympy.__version__, "sf_total_ops": {}}
+cfg = sfcg.CppConfig(use_maps_for_outputs=True)
+for f, oname in ((sf_se3_compose, "H"), (sf_se3_inverse, "H_inv"), (sf_se3_act, "p_j"),
+                 (sf_se3_adjoint, "Ad")):
+    cg = sfcg.Codegen.function(f, config=cfg, output_names=[oname], return_key=None)
+    cg.generate_function(output_dir=str(out / "sf"), skip_directory_nesting=True)
+    report["sf_total_ops"][f.__name__[3:]] = cg.total_ops()
+
+import wrenfold as wf
+from wrenfold import sym, type_annotations as ta, code_generation as wcg
+
+
+def w_rt(H):
+    return H[0:3, 0:3], H[0:3, 3]
+
+
+def w_se3(R, t):
+    return sym.vstack([sym.hstack([R, t]), sym.row_vector(0, 0, 0, 1)])
+
+
+def w_hat(p):
+    return sym.matrix([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
+
+
+def se3_compose(H_a: ta.Matrix4, H_b: ta.Matrix4):
+    Ra, pa = w_rt(H_a)
+    Rb, pb = w_rt(H_b)
+    return [wcg.OutputArg(w_se3(Ra * Rb, Ra * pb + pa), name="H")]
+
+
+def se3_inverse(H: ta.Matrix4):
+    R, p = w_rt(H)
+    return [wcg.OutputArg(w_se3(R.T, -(R.T * p)), name="H_inv")]
+
+
+def se3_act(H: ta.Matrix4, p: ta.Vector3):
+    R, t = w_rt(H)
+    return [wcg.OutputArg(R * p + t, name="p_j")]
+
+
+def se3_adjoint(H: ta.Matrix4):
+    R, p = w_rt(H)
+    Ad = sym.vstack([sym.hstack([R, sym.zeros(3, 3)]), sym.hstack([w_hat(p) * R, R])])
+    return [wcg.OutputArg(Ad, name="Ad")]
+
+
+gen = wcg.CppGenerator(wcg.CppMatrixTypeBehavior.Eigen)
+code = [gen.generate(wcg.transpile(wcg.create_function_description(f)))
+        for f in (se3_compose, se3_inverse, se3_act, se3_adjoint)]
+(out / "wf").mkdir(parents=True, exist_ok=True)
+(out / "wf" / "wf_kernels.h").write_text(
+    "// Generated by wrenfold " + wf.__version__ + " (bench/peers.py); wrapped in namespace wfgen.\n"
+    "#pragma once\n#include <Eigen/Core>\nnamespace wfgen {\n" + "\n\n".join(code) + "\n}  // namespace wfgen\n")
+report["wrenfold"] = wf.__version__
+print("PEERS_JSON " + json.dumps(report))
+'''
+
+_SF_FUNC = {"se3_compose": "SfSe3Compose", "se3_inverse": "SfSe3Inverse", "se3_act": "SfSe3Act",
+            "se3_adjoint": "SfSe3Adjoint"}
+
+
+def generate(workdir: Path) -> dict:
+    """Run the peers' code generators in their interpreter; returns versions and the sources."""
+    gen_dir = workdir / "peers_gen"
+    if gen_dir.exists():
+        shutil.rmtree(gen_dir)
+    gen_dir.mkdir(parents=True)
+    script = workdir / "gen_peers.py"
+    script.write_text(_GEN_SCRIPT)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}
+    p = subprocess.run([str(peers_python()), str(script), str(gen_dir)], cwd=workdir, capture_output=True,
+                       text=True, timeout=GEN_TIMEOUT, env=env)
+    if p.returncode != 0:
+        raise RuntimeError(f"peer code generation failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
+    line = [ln for ln in p.stdout.splitlines() if ln.startswith("PEERS_JSON ")]
+    if not line:
+        raise RuntimeError(f"peer code generation printed no result:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+    meta = json.loads(line[-1][len("PEERS_JSON "):])
+    meta["sf_src"] = {k: (gen_dir / "sf" / f"sf_{k}.h").read_text() for k in KERNELS}
+    meta["wf_src"] = (gen_dir / "wf" / "wf_kernels.h").read_text()
+    meta["gen_dir"] = str(gen_dir)
+    return meta
+
+
+# -- counting operations in emitted code ----------------------------------------------------------
+_NUM = r"(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?[fFlLuU]*"
+_TOKEN = re.compile(rf"\s*(?:(?P<num>{_NUM})|(?P<id>[A-Za-z_][A-Za-z0-9_:]*)|(?P<op>[-+*/()\[\],<>]))")
+_MATH = frozenset("""sqrt sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
+pow cbrt hypot fabs abs fmin fmax fma floor ceil round trunc fmod copysign min max""".split())
+_ASSIGN = re.compile(
+    r"^(?:const\s+(?:Scalar|double|float)\s+[A-Za-z_]\w*"           # a temporary
+    r"|[A-Za-z_]\w*\s*(?:\[\s*\d+\s*\]|\(\s*\d+\s*(?:,\s*\d+\s*)?\)))"  # an output element
+    r"\s*=\s*(?P<rhs>.+)$", re.S)
+
+
+def function_body(source: str, name: str) -> str:
+    """The text between the braces of the definition of function ``name`` in ``source``."""
+    m = re.search(rf"\b{re.escape(name)}\s*\([^;{{]*\)\s*\{{", source)
+    if not m:
+        raise ValueError(f"no definition of {name}")
+    depth, i = 1, m.end()
+    while depth:
+        c = source[i]
+        depth += (c == "{") - (c == "}")
+        i += 1
+    return source[m.end():i - 1]
+
+
+def expression_ops(rhs: str) -> int:
+    """+ - * / tokens (binary or unary) and math calls in one C/C++ expression; literal-only
+    products and quotients (compile-time constants) are free."""
+    rhs = re.sub(r"static_cast<\s*\w+\s*>", "", rhs)
+    toks, pos = [], 0
+    while pos < len(rhs):
+        m = _TOKEN.match(rhs, pos)
+        if not m or m.end() == pos:
+            if rhs[pos:].strip() == "":
+                break
+            raise ValueError(f"cannot tokenize {rhs[pos:pos + 20]!r} in {rhs!r}")
+        pos = m.end()
+        kind = m.lastgroup
+        toks.append((kind, m.group(kind)))
+    n = 0
+    for i, (kind, tok) in enumerate(toks):
+        if kind == "op" and tok in "+-*/":
+            if tok in "*/" and 0 < i < len(toks) - 1 and toks[i - 1][0] == "num" and toks[i + 1][0] == "num":
+                continue
+            n += 1
+        elif kind == "id" and tok.split("::")[-1] in _MATH and i + 1 < len(toks) and toks[i + 1][1] == "(":
+            n += 1
+    return n
+
+
+def emitted_ops(source: str, name: str) -> int:
+    body = re.sub(r"//[^\n]*|/\*.*?\*/", "", function_body(source, name), flags=re.S)
+    total = 0
+    for stmt in body.split(";"):
+        stmt = stmt.strip()
+        # drop the control-flow prefixes SymForce emits (``if (X.data() != nullptr) {``, braces)
+        stmt = re.sub(r"^(?:[{}]\s*|if\s*\([^)]*\)[^{]*\)?\s*\{\s*)+", "", stmt).strip()
+        m = _ASSIGN.match(stmt)
+        if m:
+            total += expression_ops(m.group("rhs"))
+    return total
+
+
+def _reported_sf(src: str) -> int:
+    m = re.search(r"//\s*Total ops:\s*(\d+)", src)
+    return int(m.group(1)) if m else -1
+
+
+def _reported_wf(src: str, name: str) -> int:
+    m = re.search(r"//\s*total:\s*(\d+)", function_body(src, name))
+    return int(m.group(1)) if m else -1
+
+
+def _reported_sg(src: str, name: str) -> int:
+    m = re.search(rf"/\* sg_{name}\n(?:(?!\*/).)*?Operations after CSE: (\d+)", src, re.S)
+    return int(m.group(1)) if m else -1
+
+
+# -- the benchmark executable ---------------------------------------------------------------------
+def _lit(x: float) -> str:
+    return repr(float(x))
+
+
+def _array(values) -> str:
+    return "{" + ", ".join(_lit(v) for v in values) + "}"
+
+
+def _kernel_lows():
+    from screwgen.codegen.generate import chapter_kernels
+    from screwgen.codegen.lowering import lower
+    ks = {k.name: k for k in chapter_kernels()}
+    return [lower(ks[n]) for n in KERNELS]
+
+
+def _wrappers(lows, which: str) -> str:
+    L = [f"// Generated by bench/peers.py: extern \"C\" entry points over {LABELS[which]}'s generated C++.",
+         "#include <Eigen/Core>"]
+    if which == "sf":
+        L += [f'#include "sf/sf_{n}.h"' for n in KERNELS]
+    else:
+        L.append('#include "wf/wf_kernels.h"')
+    L.append('extern "C" {')
+    for low in lows:
+        n = low.kernel.name
+        ins = [a for a, _ in low.inputs]
+        outs = [a for a, _ in low.outputs]
+        params = [f"const double *{a.name}" for a in ins] + [f"double *{a.name}" for a in outs]
+        cin = [f"*reinterpret_cast<const Eigen::Matrix<double, {a.shape.rows}, {a.shape.cols}> *>({a.name})"
+               for a in ins]
+        if which == "sf":
+            cout = [f"Eigen::Map<Eigen::Matrix<double, {a.shape.rows}, {a.shape.cols}>>({a.name})" for a in outs]
+            call = f"sym::{_SF_FUNC[n]}<double>"
+        else:
+            cout = [f"*reinterpret_cast<Eigen::Matrix<double, {a.shape.rows}, {a.shape.cols}> *>({a.name})"
+                    for a in outs]
+            call = f"wfgen::{n}<double>"
+        # flatten: the generated template is inlined into the entry point, so a call from the driver
+        # runs the generated code itself, not a wrapper calling it (GCC -O2 would not always inline it)
+        L.append(f"__attribute__((flatten)) void peer_{which}_{n}({', '.join(params)}) "
+                 f"{{ {call}({', '.join(cin + cout)}); }}")
+    L.append("}")
+    return "\n".join(L) + "\n"
+
+
+def _driver(lows, pool) -> str:
+    out = [
+        "/* Generated by bench/peers.py: screwgen's C vs SymForce's and wrenfold's C++, one process. */",
+        "#define _POSIX_C_SOURCE 199309L",
+        '#include "screwgen.h"',
+        "#include <stdio.h>", "#include <string.h>", "#include <time.h>",
+        f"#define POOL {POOL}",
+        "#define ALIGNED __attribute__((aligned(64)))",
+        '#define BARRIER() __asm__ __volatile__("" ::: "memory")',
+        "static volatile double sink;",
+        "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
+        " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }",
+        "typedef struct { const char *name; void (*run[3])(long); void (*dump)(void); } bench_t;",
+    ]
+    for low in lows:
+        n = low.kernel.name
+        ins = [a for a, _ in low.inputs]
+        outs = [a for a, _ in low.outputs]
+        for i, (a, vals) in enumerate(zip(ins, pool[n])):
+            rm = [_array(v.reshape(-1)) for v in vals]      # row-major (screwgen)
+            cm = [_array(v.T.reshape(-1)) for v in vals]    # column-major (Eigen)
+            out.append(f"static ALIGNED double {n}_in{i}[POOL][{a.shape.size}] = {{{', '.join(rm)}}};")
+            out.append(f"static ALIGNED double {n}_cin{i}[POOL][{a.shape.size}] = {{{', '.join(cm)}}};")
+        for w in IMPLS:
+            for i, a in enumerate(outs):
+                out.append(f"static ALIGNED double {n}_{w}_out{i}[{a.shape.size}];")
+        proto = ", ".join([f"const double *{a.name}" for a in ins] + [f"double *{a.name}" for a in outs])
+        for w in ("sf", "wf"):
+            out.append(f"void peer_{w}_{n}({proto});")
+        for w in IMPLS:
+            fn = f"sg_{n}" if w == "sg" else f"peer_{w}_{n}"
+            src = "in" if w == "sg" else "cin"
+            args = ", ".join([f"{n}_{src}{i}[j]" for i in range(len(ins))] + [f"{n}_{w}_out{i}" for i in range(len(outs))])
+            sink = " + ".join(f"{n}_{w}_out{i}[0]" for i in range(len(outs)))
+            out.append(f"static void run_{w}_{n}(long iters) {{ for (long i = 0; i < iters; i++) {{"
+                       f" long j = i & (POOL - 1); {fn}({args}); BARRIER(); }} sink = {sink}; }}")
+        D = [f"static void dump_{n}(void) {{"]
+        for w in IMPLS:
+            D.append(f"  run_{w}_{n}(1);")
+            D.append(f'  printf("out {n} {w}");')
+            for i, a in enumerate(outs):
+                D.append(f'  for (int e = 0; e < {a.shape.size}; e++) printf(" %.17g", {n}_{w}_out{i}[e]);')
+            D.append('  printf("\\n");')
+        D.append("}")
+        out.extend(D)
+    out.append("static const bench_t benches[] = {")
+    for low in lows:
+        n = low.kernel.name
+        out.append(f'  {{"{n}", {{run_sg_{n}, run_sf_{n}, run_wf_{n}}}, dump_{n}}},')
+    out.append("};")
+    out.append(_MAIN.replace("@IMPLS@", ", ".join(f'"{w}"' for w in IMPLS))
+               .replace("@RUNS@", str(RUNS)).replace("@RUN_NS@", repr(RUN_NS)))
+    return "\n".join(out) + "\n"
+
+
+_MAIN = r"""
+#define NBENCH ((int)(sizeof benches / sizeof benches[0]))
+static const char *impls[3] = {@IMPLS@};
+static double time_run(void (*run)(long), long iters) { double t0 = now_ns(); run(iters); return now_ns() - t0; }
+int main(int argc, char **argv) {
+  const char *mode = argc > 1 ? argv[1] : "time";
+  if (!strcmp(mode, "dump")) { for (int b = 0; b < NBENCH; b++) benches[b].dump(); return 0; }
+  for (int b = 0; b < NBENCH; b++) {
+    const bench_t *k = &benches[b];
+    for (int v = 0; v < 3; v++) k->run[v](1000);  /* warm up */
+    long iters = 1000;
+    double t;
+    while ((t = time_run(k->run[0], iters)) < 1e6) iters *= 2;
+    iters = (long)(iters * (@RUN_NS@ / t)) + 1;
+    for (int r = 0; r < @RUNS@; r++)
+      for (int v = 0; v < 3; v++) {
+        int vv = (v + r) % 3;  /* rotate the order run by run */
+        printf("time %s %s %d %.4f\n", k->name, impls[vv], r, time_run(k->run[vv], iters) / (double)iters);
+      }
+  }
+  return 0;
+}
+"""
+
+
+def _run(cmd: list[str], cwd: Path, timeout: float = 300) -> str:
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
+    return p.stdout + p.stderr
+
+
+def _first_line(cmd: list[str]) -> str:
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()[0]
+    except (OSError, subprocess.CalledProcessError, IndexError):
+        return "unknown"
+
+
+def _rel_err(a: np.ndarray, b: np.ndarray) -> float:
+    if a.shape != b.shape:
+        return float("inf")
+    with np.errstate(invalid="ignore", over="ignore"):
+        e = np.abs(a - b) / np.maximum(1.0, np.abs(b))
+    e = np.where(a == b, 0.0, e)
+    return float(np.max(e)) if e.size else 0.0
+
+
+def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: int = 20250) -> list[dict]:
+    """One row per kernel (op counts, ns/call, errors); a single ``{"skipped": reason}`` row when
+    the peers' environment is not there. ``c_files`` are screwgen's ``c/screwgen.{c,h}`` (default:
+    generated/c)."""
+    why = unavailable()
+    if why is not None:
+        return [{"skipped": why}]
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    lows = [low for low in (lows or _kernel_lows()) if low.kernel.name in KERNELS]
+    lows.sort(key=lambda low: KERNELS.index(low.kernel.name))
+    if [low.kernel.name for low in lows] != list(KERNELS):
+        raise RuntimeError(f"expected the kernels {KERNELS}")
+    if c_files is None:
+        c_files = {f"c/{f}": (ROOT / "generated" / "c" / f).read_bytes() for f in ("screwgen.c", "screwgen.h")}
+    for rel, data in c_files.items():
+        (workdir / Path(rel).name).write_bytes(data)
+    sg_src = (workdir / "screwgen.c").read_text()
+
+    meta = generate(workdir)
+    for w in ("sf", "wf"):
+        (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
+    rng = np.random.default_rng(seed)
+    pool = {low.kernel.name: [inputs.batch(a, POOL, rng) for a, _ in low.inputs] for low in lows}
+    (workdir / "peers_driver.c").write_text(_driver(lows, pool))
+
+    eig = eigen_cflags() or []
+    gen_dir = Path(meta["gen_dir"]).name
+    _run([CC, *CFLAGS, "-c", "screwgen.c", "-o", "screwgen.o"], workdir)
+    _run([CC, *CFLAGS, "-c", "peers_driver.c", "-o", "peers_driver.o"], workdir)
+    for w in ("sf", "wf"):
+        _run([CXX, *CFLAGS, *eig, f"-I{gen_dir}", "-c", f"{w}_wrap.cpp", "-o", f"{w}_wrap.o"], workdir)
+    exe = workdir / "peers_driver"
+    _run([CXX, *CFLAGS, "screwgen.o", "sf_wrap.o", "wf_wrap.o", "peers_driver.o", "-o", exe.name, "-lm"], workdir)
+
+    # numerical check on input set 0, against screwgen's NumPy kernel
+    import screwgen.numpy as sgnp
+    got = {}
+    for line in _run([str(exe), "dump"], workdir).splitlines():
+        parts = line.split()
+        if parts and parts[0] == "out":
+            got[(parts[1], parts[2])] = np.array([float(x) for x in parts[3:]])
+    samples: dict[tuple[str, str], list[float]] = {}
+    for line in _run([str(exe), "time"], workdir).splitlines():
+        parts = line.split()
+        if parts and parts[0] == "time":
+            samples.setdefault((parts[1], parts[2]), []).append(float(parts[4]))
+
+    versions = {"symforce": meta["symforce"], "wrenfold": meta["wrenfold"], "peers_sympy": meta["sympy"],
+                "symbolic_api": meta["symbolic_api"], "cc": _first_line([CC, "--version"]),
+                "cxx": _first_line([CXX, "--version"]), "eigen": " ".join(eig)}
+    rows = []
+    for low in lows:
+        n = low.kernel.name
+        outs = [a for a, _ in low.outputs]
+        args = [inputs.numpy_shaped(a, v[:1])[0] for (a, _), v in zip(low.inputs, pool[n])]
+        ref = getattr(sgnp, n)(*args)
+        ref = np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in (ref if isinstance(ref, tuple) else (ref,))])
+        err, exact = {}, {}
+        for w in IMPLS:
+            vals = got[(n, w)]
+            if w != "sg":  # column-major -> row-major, output by output
+                parts, pos = [], 0
+                for a in outs:
+                    s = a.shape
+                    parts.append(vals[pos:pos + s.size].reshape(s.cols, s.rows).T.reshape(-1))
+                    pos += s.size
+                vals = np.concatenate(parts)
+            err[w] = _rel_err(vals, ref)
+            exact[w] = bool(np.array_equal(vals, got[(n, "sg")]) if w != "sg" else True)
+            if w != "sg":
+                cm = got[(n, w)]
+                exact[w] = bool(np.array_equal(vals, got[(n, "sg")])) and cm.size == ref.size
+        sf_src = meta["sf_src"][n]
+        rows.append({
+            "kernel": n, "target": TARGETS[n],
+            "ops": {"sg": low.op_count, "sf": _reported_sf(sf_src), "wf": _reported_wf(meta["wf_src"], n)},
+            "ops_sg_header": _reported_sg(sg_src, n),
+            "ops_sf_api": meta["sf_total_ops"][n],
+            "emitted": {"sg": emitted_ops(sg_src, f"sg_{n}"), "sf": emitted_ops(sf_src, _SF_FUNC[n]),
+                        "wf": emitted_ops(meta["wf_src"], n)},
+            "ns": {w: statistics.median(samples[(n, w)]) for w in IMPLS},
+            "ns_min": {w: min(samples[(n, w)]) for w in IMPLS},
+            "err": err, "same_as_sg_c": exact, "versions": versions,
+        })
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    from .report import table
+    if not rows or "skipped" in rows[0]:
+        why = rows[0]["skipped"] if rows else "nothing was measured"
+        return (f"Skipped: {why}. To run this section, create the peers' environment (from the repository "
+                f"root) and re-run `python -m bench`:\n\n```sh\n{setup_command()}\n```")
+    v = rows[0]["versions"]
+    ops_rows, t_rows = [], []
+    for r in rows:
+        o, e = r["ops"], r["emitted"]
+        ops_rows.append([r["kernel"], f"≤ {r['target']}",
+                         *[f"{o[w]} / {e[w]}" for w in IMPLS],
+                         " ".join(f"{LABELS[w]} {'PASS' if o[w] <= r['target'] else 'FAIL'}" for w in IMPLS)])
+        ns = r["ns"]
+        t_rows.append([r["kernel"], *[f"{ns[w]:.2f}" for w in IMPLS],
+                       f"{ns['sf'] / ns['sg']:.2f}", f"{ns['wf'] / ns['sg']:.2f}",
+                       f"{max(r['err'].values()):.0e}",
+                       ", ".join(f"{LABELS[w]} {'yes' if r['same_as_sg_c'][w] else 'no'}" for w in ("sf", "wf"))])
+    bad = [r["kernel"] for r in rows if max(r["err"].values()) > 1e-12]
+    sg_consistent = all(r["emitted"]["sg"] == r["ops"]["sg"] == r["ops_sg_header"] for r in rows)
+    sf_consistent = all(r["ops"]["sf"] == r["ops_sf_api"] for r in rows)
+    return "\n".join([
+        f"SymForce {v['symforce']} (symbolic API: {v['symbolic_api']}, SymPy {v['peers_sympy']} in its own "
+        f"environment) and wrenfold {v['wrenfold']}, generating C++ over Eigen for the same formulation as "
+        "screwgen's (plain 4×4 H whose last row is not read, 3-vector p; not SymForce's quaternion `Pose3`). "
+        "C compiler `" + v["cc"] + "`, C++ compiler `" + v["cxx"] + "`, `" + " ".join(CFLAGS) + "` for every "
+        "translation unit, no LTO, one executable.",
+        "",
+        "**Operations after CSE**, *reported / emitted*: *reported* is each generator's own figure "
+        "(screwgen `Operations after CSE`; SymForce `// Total ops`; wrenfold `// total:`); *emitted* is one "
+        "rule for all three sources: each `+ - * /` token (binary or unary) and each math call in the "
+        "assignments of the generated function"
+        + (" (equal to screwgen's own count for every kernel)." if sg_consistent else
+           " (**differs from screwgen's own count somewhere: check `emitted_ops`**).")
+        + ("" if sf_consistent else " SymForce's comment and its `total_ops()` disagree."),
+        "",
+        table(["kernel", "target", "screwgen", "SymForce", "wrenfold", "target met (reported)"], ops_rows),
+        "",
+        f"**ns per call**, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms; the three implementations "
+        f"alternate run by run in one process over a pool of {POOL} random rigid transforms (column-major "
+        "copies for the peers). *ratio* = peer / screwgen (> 1: screwgen is faster). Each peer function is "
+        "reached through a one-line `extern \"C\"` wrapper in its own C++ translation unit, into which the "
+        "generated template is inlined; inputs are passed as `Eigen::Matrix` references onto the driver's "
+        "arrays (no copy).",
+        "",
+        table(["kernel", "screwgen", "SymForce", "wrenfold", "SymForce / sg", "wrenfold / sg",
+               "max rel. err.", "bitwise equal to screwgen's C"], t_rows),
+        "",
+        "Before timing, every implementation ran on input set 0 and was compared with screwgen's NumPy "
+        "kernel (peers' column-major outputs transposed back): "
+        + ("all agree (≤ 1e-12 relative)." if not bad else f"**MISMATCH** in {', '.join(bad)}."),
+    ])
+
+
+def report(workdir=None) -> str:
+    """The section's markdown, measured in ``workdir`` (default: a temporary folder)."""
+    if workdir is not None:
+        return markdown(measure(workdir))
+    with tempfile.TemporaryDirectory(prefix="screwgen-peers-") as tmp:
+        return markdown(measure(tmp))
+
+
+if __name__ == "__main__":
+    print(report(sys.argv[1] if len(sys.argv) > 1 else None))
