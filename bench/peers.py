@@ -261,7 +261,7 @@ def generate(workdir: Path) -> dict:
 
 # -- counting operations in emitted code ----------------------------------------------------------
 _NUM = r"(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?[fFlLuU]*"
-_TOKEN = re.compile(rf"\s*(?:(?P<num>{_NUM})|(?P<id>[A-Za-z_][A-Za-z0-9_:]*)|(?P<op>[-+*/()\[\],<>]))")
+_TOKEN = re.compile(rf"\s*(?:(?P<num>{_NUM})|(?P<id>[A-Za-z_][A-Za-z0-9_:]*)|(?P<op>[-+*/()\[\],]))")
 _MATH = frozenset("""sqrt sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
 pow cbrt hypot fabs abs fmin fmax fma floor ceil round trunc fmod copysign min max""".split())
 _ASSIGN = re.compile(
@@ -283,28 +283,88 @@ def function_body(source: str, name: str) -> str:
     return source[m.end():i - 1]
 
 
-def expression_ops(rhs: str) -> int:
-    """+ - * / tokens (binary or unary) and math calls in one C/C++ expression; literal-only
-    products and quotients (compile-time constants) are free."""
+def _tokens(rhs: str) -> list[tuple[str, str]]:
     rhs = re.sub(r"static_cast<\s*\w+\s*>", "", rhs)
     toks, pos = [], 0
-    while pos < len(rhs):
+    while rhs[pos:].strip():
         m = _TOKEN.match(rhs, pos)
         if not m or m.end() == pos:
-            if rhs[pos:].strip() == "":
-                break
             raise ValueError(f"cannot tokenize {rhs[pos:pos + 20]!r} in {rhs!r}")
         pos = m.end()
-        kind = m.lastgroup
-        toks.append((kind, m.group(kind)))
-    n = 0
-    for i, (kind, tok) in enumerate(toks):
-        if kind == "op" and tok in "+-*/":
-            if tok in "*/" and 0 < i < len(toks) - 1 and toks[i - 1][0] == "num" and toks[i + 1][0] == "num":
-                continue
-            n += 1
-        elif kind == "id" and tok.split("::")[-1] in _MATH and i + 1 < len(toks) and toks[i + 1][1] == "(":
-            n += 1
+        toks.append((m.lastgroup, m.group(m.lastgroup)))
+    return toks
+
+
+class _Ops:
+    """Recursive-descent count over sum := term (±term)*, term := [-]factor (*|/ factor)*,
+    factor := -factor | number | name | name(args) | name[args] | (sum)."""
+
+    def __init__(self, toks):
+        self.t, self.i = toks, 0
+
+    def peek(self):
+        return self.t[self.i][1] if self.i < len(self.t) else None
+
+    def take(self):
+        self.i += 1
+        return self.t[self.i - 1]
+
+    def sum(self) -> int:
+        neg = [False]
+        if self.peek() in ("-", "+"):
+            neg[0] = self.take()[1] == "-"
+        ops = [self.term()]
+        while self.peek() in ("+", "-"):
+            neg.append(self.take()[1] == "-")
+            ops.append(self.term())
+        # screwgen's rule: one operation between consecutive terms, and a leading negation only
+        # when every term is negative (-a + b is b - a; -a - b costs its negation)
+        return len(ops) - 1 + (1 if all(neg) else 0) + sum(ops)
+
+    def term(self) -> int:
+        n, prev_num = self.factor()
+        while self.peek() in ("*", "/"):
+            self.take()
+            f, is_num = self.factor()
+            n += f + (0 if (prev_num and is_num) else 1)  # literal * literal: a compile-time constant
+            prev_num = prev_num and is_num
+        return n
+
+    def factor(self) -> tuple[int, bool]:
+        kind, tok = self.take()
+        if tok == "-" or tok == "+":
+            f, _ = self.factor()
+            return f + (tok == "-"), False
+        if kind == "num":
+            return 0, True
+        if tok == "(":
+            n = self.sum()
+            assert self.take()[1] == ")"
+            return n, False
+        if kind == "id":
+            if self.peek() in ("(", "["):
+                close = ")" if self.take()[1] == "(" else "]"
+                args = []
+                while self.peek() != close:
+                    args.append(self.sum())
+                    if self.peek() == ",":
+                        self.take()
+                self.take()
+                call = tok.split("::")[-1] in _MATH
+                return (1 if call else 0) + sum(args), False
+            return 0, False
+        raise ValueError(f"unexpected token {tok!r}")
+
+
+def expression_ops(rhs: str) -> int:
+    """Operations in one C/C++ expression, by screwgen's rule (``count_ops``): each binary
+    + - * / and each math call 1; a leading negation of a sum 1 unless some term of that sum is
+    positive (then it is a subtraction); any other negation 1; literal-only products and quotients
+    (compile-time constants) free."""
+    p = _Ops(_tokens(rhs))
+    n = p.sum()
+    if p.i != len(p.t):
+        raise ValueError(f"trailing tokens in {rhs!r}")
     return n
 
 
@@ -554,10 +614,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
                     pos += s.size
                 vals = np.concatenate(parts)
             err[w] = _rel_err(vals, ref)
-            exact[w] = bool(np.array_equal(vals, got[(n, "sg")]) if w != "sg" else True)
-            if w != "sg":
-                cm = got[(n, w)]
-                exact[w] = bool(np.array_equal(vals, got[(n, "sg")])) and cm.size == ref.size
+            exact[w] = bool(np.array_equal(vals, got[(n, "sg")]))
         sf_src = meta["sf_src"][n]
         rows.append({
             "kernel": n, "target": TARGETS[n],

@@ -93,8 +93,8 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
     # can refuse a build of other generated code.
     loops = numpy_backend.loop_functions(lows, target.prefix)
     loops_src = env.get_template("numpy_loops.c.j2").render(
-        banner=banner, header=header, prefix=target.prefix, module=numpy_backend.LOOPS_MODULE,
-        functions=loops, digest="{digest}",
+        banner=banner, header=header, source=f"{target.name}.c", prefix=target.prefix,
+        module=numpy_backend.LOOPS_MODULE, functions=loops, digest="{digest}",
         max_args=max(len(f.args) for f in loops)).encode()
     digest = hashlib.sha256(b"\0".join((files[f"c/{header}"], files[f"c/{target.name}.c"], loops_src))
                             ).hexdigest()[:16]

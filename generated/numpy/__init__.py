@@ -22,7 +22,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "ca24d1966b5ccbc0"
+_DIGEST = "2f6c639674f41cf2"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 

@@ -6,7 +6,7 @@
  * whose rows are contiguous; an input may repeat one row (row stride 0, a broadcast). For one row,
  * any C-contiguous buffer of the right size will do (a (4, 4) array for an SE3).
  *
- * Built with ../c/screwgen.h's source by `make`, `pip install` or `screwgen generate`. The Python
+ * Built together with ../c/screwgen.c by `make`, `pip install` or `screwgen generate`. The Python
  * module checks SG_DIGEST against its own and uses pure NumPy when this build is stale. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -16,7 +16,7 @@
 
 #include "screwgen.h"
 
-#define SG_DIGEST "ca24d1966b5ccbc0"
+#define SG_DIGEST "2f6c639674f41cf2"
 #define SG_MAX_ARGS 4
 
 typedef void (*sg_loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
