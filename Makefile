@@ -27,8 +27,17 @@ check: $(STAMP) generate
 test: $(STAMP)
 	$(PYTHON) -m pytest -q
 
-bench: $(STAMP)
+# The peers (SymForce, wrenfold) live in their own venv: SymForce would move screwgen's exact SymPy
+# pin. Their C++ needs Eigen's headers (apt-get install -y libeigen3-dev); without them the
+# section says so and is skipped.
+PEERS := .venv-peers/.installed
+$(PEERS):
+	$(PY) -m venv .venv-peers
+	.venv-peers/bin/python -m pip install --quiet symforce==0.12.0 wrenfold==0.5.3
+	touch $(PEERS)
+
+bench: $(STAMP) $(PEERS)
 	$(PYTHON) -m bench
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis generated/numpy/_loops*.so
+	rm -rf $(VENV) .venv-peers build *.egg-info .pytest_cache .hypothesis generated/numpy/_loops*.so

@@ -2,7 +2,7 @@
 
     python -m bench                 # everything (a few minutes at most)
     python -m bench --out FILE      # write elsewhere
-    python -m bench --skip numpy    # skip sections: ops, c, callgrind, numpy, pinocchio, regen, accuracy
+    python -m bench --skip numpy    # skip sections: ops, c, callgrind, peers, numpy, pinocchio, regen, accuracy
 
 If a module ``bench.accuracy`` exists and has ``main()`` or ``report()`` returning markdown, its
 section is appended (it is looked for at run time, so it can be added independently).
@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "BENCHMARKS.md"))
     ap.add_argument("--skip", action="append", default=[],
-                    choices=["ops", "c", "callgrind", "numpy", "pinocchio", "regen", "accuracy"])
+                    choices=["ops", "c", "callgrind", "peers", "numpy", "pinocchio", "regen", "accuracy"])
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
 
@@ -60,7 +60,7 @@ def main(argv=None) -> int:
     from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
     from screwgen.codegen.lowering import lower
 
-    from . import c_kernels, numpy_batch, op_counts, pinocchio_ref, regen, report
+    from . import c_kernels, numpy_batch, op_counts, peers, pinocchio_ref, regen, report
 
     kernels = chapter_kernels()
     lows = [lower(k) for k in kernels]
@@ -140,6 +140,9 @@ def main(argv=None) -> int:
                         + report.table(["kernel", "ops", "sg double", "CasADi double", "ratio", "sg float",
                                         "CasADi float", "ratio"], rows))
             sections.append(_section("Instruction counts (callgrind)", cg_section))
+
+    if "peers" not in args.skip:
+        sections.append(_section("SymForce and wrenfold: the same SE(3) kernels", peers.report))
 
     if "numpy" not in args.skip:
         def np_section():

@@ -272,8 +272,9 @@ def _kernels():
 
 
 def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
-    """The shipped kernels: C double and float (generated/c compiled here), screwgen.numpy and
-    screwgen.casadi, as ``name -> callable(kernel_name, *inputs)``, and their precisions."""
+    """The shipped kernels: C double and float (generated/c compiled here), screwgen.numpy (its
+    compiled loops, and pure NumPy) and screwgen.casadi, as ``name -> callable(kernel_name,
+    *inputs)``, and their precisions."""
     import casadi as ca
 
     import screwgen.casadi as sgc
@@ -291,10 +292,18 @@ def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
         res = [np.asarray(o.full()).reshape(a.shape.numpy_shape) for o, a in zip(outs, ks[name].outputs)]
         return res[0] if len(res) == 1 else tuple(res)
 
+    def numpy_pure(name, *ins):
+        sgn.use_compiled_loops(False)
+        try:
+            return getattr(sgn, name)(*ins)
+        finally:
+            sgn.use_compiled_loops(True)
+
     backends = {
         "C double": lambda name, *ins: lib.call(ks[name], *ins),
         "C float": lambda name, *ins: lib.call(ks[name], *ins, single=True),
-        "NumPy": lambda name, *ins: getattr(sgn, name)(*ins),
+        "NumPy": lambda name, *ins: getattr(sgn, name)(*ins),  # the compiled loops
+        "NumPy, pure": numpy_pure,
         "CasADi": casadi,
     }
     return backends, {"C float": "float"}

@@ -21,18 +21,21 @@ Operation counts, two per generator:
 - *reported*: what the generator itself prints in the emitted code after its CSE (screwgen:
   ``Operations after CSE`` = ``lower(k).op_count``; SymForce: ``// Total ops``, SymPy-style
   ``count_ops`` of its CSE'd expressions; wrenfold: ``// total:`` of its operation counts);
-- *emitted*: one rule applied to all three emitted sources: in every assignment to a temporary or
-  an output element, each ``+ - * /`` token, binary or unary, counts 1 and each math-function call
-  counts 1 (a ``/`` or ``*`` between two numeric literals is a constant and is free). This is
-  screwgen's own rule as printed (``count_ops``: a negation folded into a subtraction is free, a
-  leading or stand-alone negation costs 1), so for screwgen it must equal the reported count.
+- *emitted*: one rule applied to all three emitted sources, parsing every assignment to a
+  temporary or an output element: each binary ``+ - * /`` and each math-function call counts 1; a
+  negation counts 1, except the leading one of a sum that also has a positive term (``-a*b + c*d``
+  is ``c*d - a*b``, an exact rewrite the compiler may make); a ``*`` or ``/`` between two numeric
+  literals is a constant and free. This is screwgen's own ``count_ops`` rule applied to printed
+  code, so for screwgen it must equal the reported count (it does for every straight-line kernel
+  of screwgen.c; the counter does not parse ternaries, which these four kernels do not have).
 
 Timing follows bench/c_kernels.py: ONE executable; a C driver with, per kernel, a pool of POOL
 random valid input sets (row-major for screwgen, column-major for the peers, whose Eigen matrices
 are column-major), a compiler barrier after every call, outputs read into a volatile sink;
 screwgen.c (C, ``cc``), each peer's wrapper (C++, ``c++``: one ``extern "C"`` function per kernel
-over the generated template, instantiated for double) and the driver are separate translation
-units with the same flags, no LTO. Per kernel the three implementations alternate run by run
+over the generated template, instantiated for double and inlined into it with
+``__attribute__((flatten))``, so the driver's call runs the generated code and not a forwarding
+call) and the driver are separate translation units with the same flags, no LTO. Per kernel the three implementations alternate run by run
 (order rotated), RUNS times; the median is reported. Before timing, each implementation runs on
 input set 0 and is compared with screwgen's NumPy kernel (the peers' outputs transposed back).
 
@@ -92,7 +95,8 @@ def eigen_cflags() -> list[str] | None:
     env = os.environ.get("EIGEN_INCLUDE")
     cands = [env] if env else []
     if not env and shutil.which("pkg-config"):
-        p = subprocess.run(["pkg-config", "--cflags-only-I", "eigen3"], capture_output=True, text=True)
+        p = subprocess.run(["pkg-config", "--cflags-only-I", "eigen3"], check=False, capture_output=True,
+                           text=True)
         if p.returncode == 0:
             cands += [f[2:] for f in p.stdout.split() if f.startswith("-I")]
     if not env:
@@ -245,8 +249,8 @@ def generate(workdir: Path) -> dict:
     script = workdir / "gen_peers.py"
     script.write_text(_GEN_SCRIPT)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}
-    p = subprocess.run([str(peers_python()), str(script), str(gen_dir)], cwd=workdir, capture_output=True,
-                       text=True, timeout=GEN_TIMEOUT, env=env)
+    p = subprocess.run([str(peers_python()), str(script), str(gen_dir)], check=False, cwd=workdir,
+                       capture_output=True, text=True, timeout=GEN_TIMEOUT, env=env)
     if p.returncode != 0:
         raise RuntimeError(f"peer code generation failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
     line = [ln for ln in p.stdout.splitlines() if ln.startswith("PEERS_JSON ")]
@@ -262,12 +266,13 @@ def generate(workdir: Path) -> dict:
 # -- counting operations in emitted code ----------------------------------------------------------
 _NUM = r"(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?[fFlLuU]*"
 _TOKEN = re.compile(rf"\s*(?:(?P<num>{_NUM})|(?P<id>[A-Za-z_][A-Za-z0-9_:]*)|(?P<op>[-+*/()\[\],]))")
-_MATH = frozenset("""sqrt sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
-pow cbrt hypot fabs abs fmin fmax fma floor ceil round trunc fmod copysign min max""".split())
+_MATH = frozenset(("sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
+                   "exp", "log", "log10", "log2", "log1p", "expm1", "pow", "cbrt", "hypot", "fabs", "abs",
+                   "fmin", "fmax", "fma", "floor", "ceil", "round", "trunc", "fmod", "copysign", "min", "max"))
 _ASSIGN = re.compile(
     r"^(?:const\s+(?:Scalar|double|float)\s+[A-Za-z_]\w*"           # a temporary
     r"|[A-Za-z_]\w*\s*(?:\[\s*\d+\s*\]|\(\s*\d+\s*(?:,\s*\d+\s*)?\)))"  # an output element
-    r"\s*=\s*(?P<rhs>.+)$", re.S)
+    r"\s*=\s*(?P<rhs>.+)$", re.DOTALL)
 
 
 def function_body(source: str, name: str) -> str:
@@ -369,7 +374,7 @@ def expression_ops(rhs: str) -> int:
 
 
 def emitted_ops(source: str, name: str) -> int:
-    body = re.sub(r"//[^\n]*|/\*.*?\*/", "", function_body(source, name), flags=re.S)
+    body = re.sub(r"//[^\n]*|/\*.*?\*/", "", function_body(source, name), flags=re.DOTALL)
     total = 0
     for stmt in body.split(";"):
         stmt = stmt.strip()
@@ -391,8 +396,15 @@ def _reported_wf(src: str, name: str) -> int:
     return int(m.group(1)) if m else -1
 
 
+def _wf_breakdown(src: str, name: str) -> dict[str, int]:
+    """wrenfold's per-kind counts (``// add: 9``, ``// multiply: 18``, ``// negate: 3``, ...)."""
+    body = function_body(src, name)
+    head = body.split("Operation counts:", 1)[-1].split("total:", 1)[0]
+    return {k: int(v) for k, v in re.findall(r"//\s*(\w+):\s*(\d+)", head)}
+
+
 def _reported_sg(src: str, name: str) -> int:
-    m = re.search(rf"/\* sg_{name}\n(?:(?!\*/).)*?Operations after CSE: (\d+)", src, re.S)
+    m = re.search(rf"/\* sg_{name}\n(?:(?!\*/).)*?Operations after CSE: (\d+)", src, re.DOTALL)
     return int(m.group(1)) if m else -1
 
 
@@ -452,8 +464,8 @@ def _driver(lows, pool) -> str:
         "#define ALIGNED __attribute__((aligned(64)))",
         '#define BARRIER() __asm__ __volatile__("" ::: "memory")',
         "static volatile double sink;",
-        "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
-        " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }",
+        ("static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
+         " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }"),
         "typedef struct { const char *name; void (*run[3])(long); void (*dump)(void); } bench_t;",
     ]
     for low in lows:
@@ -523,7 +535,7 @@ int main(int argc, char **argv) {
 
 
 def _run(cmd: list[str], cwd: Path, timeout: float = 300) -> str:
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    p = subprocess.run(cmd, check=False, cwd=cwd, capture_output=True, text=True, timeout=timeout)
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
     return p.stdout + p.stderr
@@ -621,6 +633,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
             "ops": {"sg": low.op_count, "sf": _reported_sf(sf_src), "wf": _reported_wf(meta["wf_src"], n)},
             "ops_sg_header": _reported_sg(sg_src, n),
             "ops_sf_api": meta["sf_total_ops"][n],
+            "wf_breakdown": _wf_breakdown(meta["wf_src"], n),
             "emitted": {"sg": emitted_ops(sg_src, f"sg_{n}"), "sf": emitted_ops(sf_src, _SF_FUNC[n]),
                         "wf": emitted_ops(meta["wf_src"], n)},
             "ns": {w: statistics.median(samples[(n, w)]) for w in IMPLS},
@@ -648,7 +661,14 @@ def markdown(rows: list[dict]) -> str:
                        f"{ns['sf'] / ns['sg']:.2f}", f"{ns['wf'] / ns['sg']:.2f}",
                        f"{max(r['err'].values()):.0e}",
                        ", ".join(f"{LABELS[w]} {'yes' if r['same_as_sg_c'][w] else 'no'}" for w in ("sf", "wf"))])
+    def gmean(w):
+        import math
+        return math.exp(sum(math.log(r["ns"][w] / r["ns"]["sg"]) for r in rows) / len(rows))
+    t_rows.append(["**geometric mean**", "", "", "", f"**{gmean('sf'):.2f}**", f"**{gmean('wf'):.2f}**", "", ""])
     bad = [r["kernel"] for r in rows if max(r["err"].values()) > 1e-12]
+    over = [f"{LABELS[w]} {r['kernel']} {r['ops'][w]}" + (
+            " (" + ", ".join(f"{k} {c}" for k, c in r["wf_breakdown"].items()) + ")" if w == "wf" else "")
+            for r in rows for w in ("sf", "wf") if r["ops"][w] > r["target"]]
     sg_consistent = all(r["emitted"]["sg"] == r["ops"]["sg"] == r["ops_sg_header"] for r in rows)
     sf_consistent = all(r["ops"]["sf"] == r["ops_sf_api"] for r in rows)
     return "\n".join([
@@ -660,20 +680,26 @@ def markdown(rows: list[dict]) -> str:
         "",
         "**Operations after CSE**, *reported / emitted*: *reported* is each generator's own figure "
         "(screwgen `Operations after CSE`; SymForce `// Total ops`; wrenfold `// total:`); *emitted* is one "
-        "rule for all three sources: each `+ - * /` token (binary or unary) and each math call in the "
-        "assignments of the generated function"
+        "rule for all three sources, screwgen's `count_ops` applied to the printed assignments: each binary "
+        "`+ - * /`, math call and negation 1, except that the leading negation of a sum with a positive "
+        "term is free (`-a*b + c*d` is a subtraction)"
         + (" (equal to screwgen's own count for every kernel)." if sg_consistent else
            " (**differs from screwgen's own count somewhere: check `emitted_ops`**).")
         + ("" if sf_consistent else " SymForce's comment and its `total_ops()` disagree."),
         "",
         table(["kernel", "target", "screwgen", "SymForce", "wrenfold", "target met (reported)"], ops_rows),
         "",
-        f"**ns per call**, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms; the three implementations "
+        ("Above the issue's target (so not \"the floor they all reach\" for this formulation): " + "; ".join(over)
+         + ". wrenfold computes each negated translation component once as its own temporary "
+         "and adds products, where screwgen and SymForce print subtractions."
+         if over else "Every peer meets the issue's targets."),
+        "",
+        (f"**ns per call**, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms; the three implementations "
         f"alternate run by run in one process over a pool of {POOL} random rigid transforms (column-major "
         "copies for the peers). *ratio* = peer / screwgen (> 1: screwgen is faster). Each peer function is "
         "reached through a one-line `extern \"C\"` wrapper in its own C++ translation unit, into which the "
         "generated template is inlined; inputs are passed as `Eigen::Matrix` references onto the driver's "
-        "arrays (no copy).",
+        "arrays (no copy)."),
         "",
         table(["kernel", "screwgen", "SymForce", "wrenfold", "SymForce / sg", "wrenfold / sg",
                "max rel. err.", "bitwise equal to screwgen's C"], t_rows),
