@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .registry import Argument, Kernel
+from .sharing import share_pairs
 
 
 @dataclass(frozen=True)
@@ -49,8 +50,9 @@ def lower(k: Kernel) -> Lowered:
 def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...], list[sp.Expr]]:
     """CSE done two ways and the cheaper kept: on the expressions as SymPy stores them, and after
     :func:`undistribute` (sums with a common rational factor kept whole). Neither wins everywhere:
-    ½(a − b) shares better whole, 2ab + 2ac better distributed. Returns (operations, temporaries,
-    reduced expressions)."""
+    ½(a − b) shares better whole, 2ab + 2ac better distributed. Then pairs of factors and terms
+    that still repeat are shared (:func:`~screwgen.codegen.sharing.share_pairs`), if that is
+    cheaper. Returns (operations, temporaries, reduced expressions)."""
     best = None
     for pre in (lambda e: e, undistribute):
         temps_gen = sp.numbered_symbols("sg_t", real=True)
@@ -58,10 +60,19 @@ def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...]
         replacements, reduced = sp.cse([pre(e) for e in flat], symbols=temps_gen, order="none")
         temps = tuple((s, undistribute(e)) for s, e in replacements)
         reduced = [undistribute(e) for e in reduced]
-        ops = sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
+        ops = _ops(temps, reduced)
         if best is None or ops < best[0]:
             best = (ops, temps, reduced)
-    return best
+    # then the parts of products and sums that CSE does not share (screwgen.codegen.sharing)
+    temps, reduced = share_pairs(best[1], best[2])
+    temps = tuple((s, undistribute(e)) for s, e in temps)
+    reduced = [undistribute(e) for e in reduced]
+    ops = _ops(temps, reduced)
+    return (ops, temps, reduced) if ops < best[0] else best
+
+
+def _ops(temps, reduced) -> int:
+    return sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
 
 
 def undistribute(e: sp.Expr) -> sp.Expr:

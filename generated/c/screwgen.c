@@ -1215,7 +1215,7 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 43.
+ *   Operations after CSE: 39.
  *   in  w: 3-vector
  *   out R: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1232,24 +1232,27 @@ void sg_so3_exp(const double w[3], double R[9])
     const double sg_t7 = (1.0/2.0)*sg_t6;
     const double sg_t8 = sin(sg_t7);
     const double sg_t9 = (sg_t8*sg_t8);
-    const double sg_t10 = 2*sg_t5*sg_t9;
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
-    const double sg_t12 = 2*sg_t8*cos(sg_t7)/sg_t6;
-    const double sg_t13 = sg_t12*w[2];
-    const double sg_t14 = sg_t10*w[0];
-    const double sg_t15 = sg_t14*w[1];
-    const double sg_t16 = sg_t14*w[2];
-    const double sg_t17 = sg_t12*w[1];
-    const double sg_t18 = sg_t12*w[0];
-    const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t13 + sg_t15;
-    const double sg_o2 = sg_t16 + sg_t17;
-    const double sg_o3 = sg_t13 + sg_t15;
-    const double sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o5 = -sg_t18 + 2*sg_t5*sg_t9*w[1]*w[2];
-    const double sg_o6 = sg_t16 - sg_t17;
-    const double sg_o7 = sg_t10*w[1]*w[2] + sg_t18;
-    const double sg_o8 = sg_t10*sg_t2 + sg_t11;
+    const double sg_t10 = 2*sg_t5;
+    const double sg_t11 = sg_t10*sg_t9;
+    const double sg_t12 = -sg_t11*sg_t3 + 1;
+    const double sg_t13 = 2*sg_t8*cos(sg_t7)/sg_t6;
+    const double sg_t14 = sg_t13*w[2];
+    const double sg_t15 = sg_t11*w[0];
+    const double sg_t16 = sg_t15*w[1];
+    const double sg_t17 = sg_t15*w[2];
+    const double sg_t18 = sg_t13*w[1];
+    const double sg_t19 = sg_t13*w[0];
+    const double sg_t20 = sg_t11*w[1];
+    const double sg_t21 = sg_t20*w[2];
+    const double sg_o0 = sg_t0*sg_t11 + sg_t12;
+    const double sg_o1 = -sg_t14 + sg_t16;
+    const double sg_o2 = sg_t17 + sg_t18;
+    const double sg_o3 = sg_t14 + sg_t16;
+    const double sg_o4 = sg_t1*sg_t11 + sg_t12;
+    const double sg_o5 = -sg_t19 + sg_t21;
+    const double sg_o6 = sg_t17 - sg_t18;
+    const double sg_o7 = sg_t19 + sg_t21;
+    const double sg_o8 = sg_t11*sg_t2 + sg_t12;
     R[0] = sg_o0;
     R[1] = sg_o1;
     R[2] = sg_o2;
@@ -1265,7 +1268,7 @@ void sg_so3_exp(const double w[3], double R[9])
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 43.
+ *   Operations after CSE: 39.
  *   in  w: 3-vector
  *   out R: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1282,24 +1285,27 @@ void sg_so3_exp_f(const float w[3], float R[9])
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
     const float sg_t8 = sinf(sg_t7);
     const float sg_t9 = (sg_t8*sg_t8);
-    const float sg_t10 = 2*sg_t5*sg_t9;
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
-    const float sg_t12 = 2*sg_t8*cosf(sg_t7)/sg_t6;
-    const float sg_t13 = sg_t12*w[2];
-    const float sg_t14 = sg_t10*w[0];
-    const float sg_t15 = sg_t14*w[1];
-    const float sg_t16 = sg_t14*w[2];
-    const float sg_t17 = sg_t12*w[1];
-    const float sg_t18 = sg_t12*w[0];
-    const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t13 + sg_t15;
-    const float sg_o2 = sg_t16 + sg_t17;
-    const float sg_o3 = sg_t13 + sg_t15;
-    const float sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o5 = -sg_t18 + 2*sg_t5*sg_t9*w[1]*w[2];
-    const float sg_o6 = sg_t16 - sg_t17;
-    const float sg_o7 = sg_t10*w[1]*w[2] + sg_t18;
-    const float sg_o8 = sg_t10*sg_t2 + sg_t11;
+    const float sg_t10 = 2*sg_t5;
+    const float sg_t11 = sg_t10*sg_t9;
+    const float sg_t12 = -sg_t11*sg_t3 + 1;
+    const float sg_t13 = 2*sg_t8*cosf(sg_t7)/sg_t6;
+    const float sg_t14 = sg_t13*w[2];
+    const float sg_t15 = sg_t11*w[0];
+    const float sg_t16 = sg_t15*w[1];
+    const float sg_t17 = sg_t15*w[2];
+    const float sg_t18 = sg_t13*w[1];
+    const float sg_t19 = sg_t13*w[0];
+    const float sg_t20 = sg_t11*w[1];
+    const float sg_t21 = sg_t20*w[2];
+    const float sg_o0 = sg_t0*sg_t11 + sg_t12;
+    const float sg_o1 = -sg_t14 + sg_t16;
+    const float sg_o2 = sg_t17 + sg_t18;
+    const float sg_o3 = sg_t14 + sg_t16;
+    const float sg_o4 = sg_t1*sg_t11 + sg_t12;
+    const float sg_o5 = -sg_t19 + sg_t21;
+    const float sg_o6 = sg_t17 - sg_t18;
+    const float sg_o7 = sg_t19 + sg_t21;
+    const float sg_o8 = sg_t11*sg_t2 + sg_t12;
     R[0] = sg_o0;
     R[1] = sg_o1;
     R[2] = sg_o2;
@@ -1391,7 +1397,7 @@ void sg_so3_log_f(const float R[9], float w[3])
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 79.
+ *   Operations after CSE: 75.
  *   in  T: 6-vector
  *   out H: 4x4 row-major, last row fixed (0 0 0 1)
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1408,31 +1414,34 @@ void sg_se3_exp(const double T[6], double H[16])
     const double sg_t7 = (1.0/2.0)*sg_t6;
     const double sg_t8 = sin(sg_t7);
     const double sg_t9 = (sg_t8*sg_t8);
-    const double sg_t10 = 2*sg_t5*sg_t9;
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
-    const double sg_t12 = 2*sg_t8*cos(sg_t7)/sg_t6;
-    const double sg_t13 = T[2]*sg_t12;
-    const double sg_t14 = T[0]*sg_t10;
-    const double sg_t15 = T[1]*sg_t14;
-    const double sg_t16 = T[2]*sg_t14;
-    const double sg_t17 = T[1]*sg_t12;
-    const double sg_t18 = ((sg_t3 < 1.0e-8) ? (1.0/6.0 - 1.0/120.0*sg_t4) : (sg_t5*(1 - sg_t12)));
-    const double sg_t19 = T[5]*sg_t10 + sg_t18*(T[0]*T[4] - T[1]*T[3]);
-    const double sg_t20 = T[4]*sg_t10 + sg_t18*(-T[0]*T[5] + T[2]*T[3]);
-    const double sg_t21 = T[0]*sg_t12;
-    const double sg_t22 = T[3]*sg_t10 + sg_t18*(T[1]*T[5] - T[2]*T[4]);
-    const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t13 + sg_t15;
-    const double sg_o2 = sg_t16 + sg_t17;
-    const double sg_o3 = T[1]*sg_t19 - T[2]*sg_t20 + T[3];
-    const double sg_o4 = sg_t13 + sg_t15;
-    const double sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o6 = 2*T[1]*T[2]*sg_t5*sg_t9 - sg_t21;
-    const double sg_o7 = -T[0]*sg_t19 + T[2]*sg_t22 + T[4];
-    const double sg_o8 = sg_t16 - sg_t17;
-    const double sg_o9 = T[1]*T[2]*sg_t10 + sg_t21;
-    const double sg_o10 = sg_t10*sg_t2 + sg_t11;
-    const double sg_o11 = T[0]*sg_t20 - T[1]*sg_t22 + T[5];
+    const double sg_t10 = 2*sg_t5;
+    const double sg_t11 = sg_t10*sg_t9;
+    const double sg_t12 = -sg_t11*sg_t3 + 1;
+    const double sg_t13 = 2*sg_t8*cos(sg_t7)/sg_t6;
+    const double sg_t14 = T[2]*sg_t13;
+    const double sg_t15 = T[0]*sg_t11;
+    const double sg_t16 = T[1]*sg_t15;
+    const double sg_t17 = T[2]*sg_t15;
+    const double sg_t18 = T[1]*sg_t13;
+    const double sg_t19 = ((sg_t3 < 1.0e-8) ? (1.0/6.0 - 1.0/120.0*sg_t4) : (sg_t5*(1 - sg_t13)));
+    const double sg_t20 = T[5]*sg_t11 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
+    const double sg_t21 = T[4]*sg_t11 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const double sg_t22 = T[0]*sg_t13;
+    const double sg_t23 = T[3]*sg_t11 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
+    const double sg_t24 = T[1]*T[2];
+    const double sg_t25 = sg_t11*sg_t24;
+    const double sg_o0 = sg_t0*sg_t11 + sg_t12;
+    const double sg_o1 = -sg_t14 + sg_t16;
+    const double sg_o2 = sg_t17 + sg_t18;
+    const double sg_o3 = T[1]*sg_t20 - T[2]*sg_t21 + T[3];
+    const double sg_o4 = sg_t14 + sg_t16;
+    const double sg_o5 = sg_t1*sg_t11 + sg_t12;
+    const double sg_o6 = -sg_t22 + sg_t25;
+    const double sg_o7 = -T[0]*sg_t20 + T[2]*sg_t23 + T[4];
+    const double sg_o8 = sg_t17 - sg_t18;
+    const double sg_o9 = sg_t22 + sg_t25;
+    const double sg_o10 = sg_t11*sg_t2 + sg_t12;
+    const double sg_o11 = T[0]*sg_t21 - T[1]*sg_t23 + T[5];
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -1455,7 +1464,7 @@ void sg_se3_exp(const double T[6], double H[16])
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 79.
+ *   Operations after CSE: 75.
  *   in  T: 6-vector
  *   out H: 4x4 row-major, last row fixed (0 0 0 1)
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1472,31 +1481,34 @@ void sg_se3_exp_f(const float T[6], float H[16])
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
     const float sg_t8 = sinf(sg_t7);
     const float sg_t9 = (sg_t8*sg_t8);
-    const float sg_t10 = 2*sg_t5*sg_t9;
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
-    const float sg_t12 = 2*sg_t8*cosf(sg_t7)/sg_t6;
-    const float sg_t13 = T[2]*sg_t12;
-    const float sg_t14 = T[0]*sg_t10;
-    const float sg_t15 = T[1]*sg_t14;
-    const float sg_t16 = T[2]*sg_t14;
-    const float sg_t17 = T[1]*sg_t12;
-    const float sg_t18 = ((sg_t3 < 1.0e-8F) ? (1.0F/6.0F - 1.0F/120.0F*sg_t4) : (sg_t5*(1 - sg_t12)));
-    const float sg_t19 = T[5]*sg_t10 + sg_t18*(T[0]*T[4] - T[1]*T[3]);
-    const float sg_t20 = T[4]*sg_t10 + sg_t18*(-T[0]*T[5] + T[2]*T[3]);
-    const float sg_t21 = T[0]*sg_t12;
-    const float sg_t22 = T[3]*sg_t10 + sg_t18*(T[1]*T[5] - T[2]*T[4]);
-    const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t13 + sg_t15;
-    const float sg_o2 = sg_t16 + sg_t17;
-    const float sg_o3 = T[1]*sg_t19 - T[2]*sg_t20 + T[3];
-    const float sg_o4 = sg_t13 + sg_t15;
-    const float sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o6 = 2*T[1]*T[2]*sg_t5*sg_t9 - sg_t21;
-    const float sg_o7 = -T[0]*sg_t19 + T[2]*sg_t22 + T[4];
-    const float sg_o8 = sg_t16 - sg_t17;
-    const float sg_o9 = T[1]*T[2]*sg_t10 + sg_t21;
-    const float sg_o10 = sg_t10*sg_t2 + sg_t11;
-    const float sg_o11 = T[0]*sg_t20 - T[1]*sg_t22 + T[5];
+    const float sg_t10 = 2*sg_t5;
+    const float sg_t11 = sg_t10*sg_t9;
+    const float sg_t12 = -sg_t11*sg_t3 + 1;
+    const float sg_t13 = 2*sg_t8*cosf(sg_t7)/sg_t6;
+    const float sg_t14 = T[2]*sg_t13;
+    const float sg_t15 = T[0]*sg_t11;
+    const float sg_t16 = T[1]*sg_t15;
+    const float sg_t17 = T[2]*sg_t15;
+    const float sg_t18 = T[1]*sg_t13;
+    const float sg_t19 = ((sg_t3 < 1.0e-8F) ? (1.0F/6.0F - 1.0F/120.0F*sg_t4) : (sg_t5*(1 - sg_t13)));
+    const float sg_t20 = T[5]*sg_t11 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
+    const float sg_t21 = T[4]*sg_t11 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const float sg_t22 = T[0]*sg_t13;
+    const float sg_t23 = T[3]*sg_t11 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
+    const float sg_t24 = T[1]*T[2];
+    const float sg_t25 = sg_t11*sg_t24;
+    const float sg_o0 = sg_t0*sg_t11 + sg_t12;
+    const float sg_o1 = -sg_t14 + sg_t16;
+    const float sg_o2 = sg_t17 + sg_t18;
+    const float sg_o3 = T[1]*sg_t20 - T[2]*sg_t21 + T[3];
+    const float sg_o4 = sg_t14 + sg_t16;
+    const float sg_o5 = sg_t1*sg_t11 + sg_t12;
+    const float sg_o6 = -sg_t22 + sg_t25;
+    const float sg_o7 = -T[0]*sg_t20 + T[2]*sg_t23 + T[4];
+    const float sg_o8 = sg_t17 - sg_t18;
+    const float sg_o9 = sg_t22 + sg_t25;
+    const float sg_o10 = sg_t11*sg_t2 + sg_t12;
+    const float sg_o11 = T[0]*sg_t21 - T[1]*sg_t23 + T[5];
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -1519,7 +1531,7 @@ void sg_se3_exp_f(const float T[6], float H[16])
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 103.
+ *   Operations after CSE: 101.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1545,24 +1557,24 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_t16 = H[1] + H[4];
     const double sg_t17 = H[2] + H[8];
     const double sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
-    const double sg_t19 = sg_t15*sg_t18;
-    const double sg_t20 = H[6] + H[9];
-    const double sg_t21 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t20))))) : (sg_t9));
-    const double sg_t22 = sg_t15*sg_t21;
-    const double sg_t23 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t20) : (sg_t8))))) : (sg_t10));
-    const double sg_t24 = (sg_t13*sg_t13);
-    const double sg_t25 = fmax(1.0e-36, sg_t24);
-    const double sg_t26 = (1.0/2.0)*sg_t13;
-    const double sg_t27 = ((sg_t24 < 1.0e-8) ? ((1.0/720.0)*sg_t25 + 1.0/12.0) : ((-sg_t26/tan(sg_t26) + 1)/sg_t25));
-    const double sg_t28 = -1.0/2.0*H[11] + sg_t27*(-H[3]*sg_t22 + H[7]*sg_t15*sg_t18);
-    const double sg_t29 = -1.0/2.0*H[7] + sg_t27*(H[3]*sg_t23 - H[11]*sg_t19);
-    const double sg_t30 = -1.0/2.0*H[3] + sg_t27*(-H[7]*sg_t23 + H[11]*sg_t15*sg_t21);
-    const double sg_o0 = sg_t19;
-    const double sg_o1 = sg_t22;
-    const double sg_o2 = sg_t23;
-    const double sg_o3 = H[3] + sg_t22*sg_t28 - sg_t23*sg_t29;
-    const double sg_o4 = H[7] - sg_t19*sg_t28 + sg_t23*sg_t30;
-    const double sg_o5 = H[11] + sg_t19*sg_t29 - sg_t22*sg_t30;
+    const double sg_t19 = H[6] + H[9];
+    const double sg_t20 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t19))))) : (sg_t9));
+    const double sg_t21 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t19) : (sg_t8))))) : (sg_t10));
+    const double sg_t22 = (sg_t13*sg_t13);
+    const double sg_t23 = fmax(1.0e-36, sg_t22);
+    const double sg_t24 = (1.0/2.0)*sg_t13;
+    const double sg_t25 = ((sg_t22 < 1.0e-8) ? ((1.0/720.0)*sg_t23 + 1.0/12.0) : ((-sg_t24/tan(sg_t24) + 1)/sg_t23));
+    const double sg_t26 = sg_t15*sg_t18;
+    const double sg_t27 = sg_t15*sg_t20;
+    const double sg_t28 = -1.0/2.0*H[11] + sg_t25*(-H[3]*sg_t27 + H[7]*sg_t26);
+    const double sg_t29 = -1.0/2.0*H[7] + sg_t25*(H[3]*sg_t21 - H[11]*sg_t26);
+    const double sg_t30 = -1.0/2.0*H[3] + sg_t25*(-H[7]*sg_t21 + H[11]*sg_t27);
+    const double sg_o0 = sg_t26;
+    const double sg_o1 = sg_t27;
+    const double sg_o2 = sg_t21;
+    const double sg_o3 = H[3] - sg_t21*sg_t29 + sg_t27*sg_t28;
+    const double sg_o4 = H[7] + sg_t21*sg_t30 - sg_t26*sg_t28;
+    const double sg_o5 = H[11] + sg_t26*sg_t29 - sg_t27*sg_t30;
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -1575,7 +1587,7 @@ void sg_se3_log(const double H[16], double T[6])
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 103.
+ *   Operations after CSE: 101.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1601,24 +1613,24 @@ void sg_se3_log_f(const float H[16], float T[6])
     const float sg_t16 = H[1] + H[4];
     const float sg_t17 = H[2] + H[8];
     const float sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
-    const float sg_t19 = sg_t15*sg_t18;
-    const float sg_t20 = H[6] + H[9];
-    const float sg_t21 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t20))))) : (sg_t9));
-    const float sg_t22 = sg_t15*sg_t21;
-    const float sg_t23 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t20) : (sg_t8))))) : (sg_t10));
-    const float sg_t24 = (sg_t13*sg_t13);
-    const float sg_t25 = fmaxf(1.0e-36F, sg_t24);
-    const float sg_t26 = (1.0F/2.0F)*sg_t13;
-    const float sg_t27 = ((sg_t24 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t25 + 1.0F/12.0F) : ((-sg_t26/tanf(sg_t26) + 1)/sg_t25));
-    const float sg_t28 = -1.0F/2.0F*H[11] + sg_t27*(-H[3]*sg_t22 + H[7]*sg_t15*sg_t18);
-    const float sg_t29 = -1.0F/2.0F*H[7] + sg_t27*(H[3]*sg_t23 - H[11]*sg_t19);
-    const float sg_t30 = -1.0F/2.0F*H[3] + sg_t27*(-H[7]*sg_t23 + H[11]*sg_t15*sg_t21);
-    const float sg_o0 = sg_t19;
-    const float sg_o1 = sg_t22;
-    const float sg_o2 = sg_t23;
-    const float sg_o3 = H[3] + sg_t22*sg_t28 - sg_t23*sg_t29;
-    const float sg_o4 = H[7] - sg_t19*sg_t28 + sg_t23*sg_t30;
-    const float sg_o5 = H[11] + sg_t19*sg_t29 - sg_t22*sg_t30;
+    const float sg_t19 = H[6] + H[9];
+    const float sg_t20 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t19))))) : (sg_t9));
+    const float sg_t21 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t19) : (sg_t8))))) : (sg_t10));
+    const float sg_t22 = (sg_t13*sg_t13);
+    const float sg_t23 = fmaxf(1.0e-36F, sg_t22);
+    const float sg_t24 = (1.0F/2.0F)*sg_t13;
+    const float sg_t25 = ((sg_t22 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t23 + 1.0F/12.0F) : ((-sg_t24/tanf(sg_t24) + 1)/sg_t23));
+    const float sg_t26 = sg_t15*sg_t18;
+    const float sg_t27 = sg_t15*sg_t20;
+    const float sg_t28 = -1.0F/2.0F*H[11] + sg_t25*(-H[3]*sg_t27 + H[7]*sg_t26);
+    const float sg_t29 = -1.0F/2.0F*H[7] + sg_t25*(H[3]*sg_t21 - H[11]*sg_t26);
+    const float sg_t30 = -1.0F/2.0F*H[3] + sg_t25*(-H[7]*sg_t21 + H[11]*sg_t27);
+    const float sg_o0 = sg_t26;
+    const float sg_o1 = sg_t27;
+    const float sg_o2 = sg_t21;
+    const float sg_o3 = H[3] - sg_t21*sg_t29 + sg_t27*sg_t28;
+    const float sg_o4 = H[7] + sg_t21*sg_t30 - sg_t26*sg_t28;
+    const float sg_o5 = H[11] + sg_t26*sg_t29 - sg_t27*sg_t30;
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -1771,7 +1783,7 @@ void sg_se3_ad_f(const float T[6], float ad[36])
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1796,14 +1808,16 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     const double sg_t15 = sg_t11*w[2];
     const double sg_t16 = sg_t13*w[1];
     const double sg_t17 = sg_t13*w[0];
+    const double sg_t18 = sg_t9*w[1];
+    const double sg_t19 = sg_t18*w[2];
     const double sg_o0 = sg_t0*sg_t9 + sg_t10;
     const double sg_o1 = sg_t12 - sg_t14;
     const double sg_o2 = sg_t15 + sg_t16;
     const double sg_o3 = sg_t12 + sg_t14;
     const double sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const double sg_o5 = -sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o5 = -sg_t17 + sg_t19;
     const double sg_o6 = sg_t15 - sg_t16;
-    const double sg_o7 = sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o7 = sg_t17 + sg_t19;
     const double sg_o8 = sg_t10 + sg_t2*sg_t9;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -1820,7 +1834,7 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1845,14 +1859,16 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     const float sg_t15 = sg_t11*w[2];
     const float sg_t16 = sg_t13*w[1];
     const float sg_t17 = sg_t13*w[0];
+    const float sg_t18 = sg_t9*w[1];
+    const float sg_t19 = sg_t18*w[2];
     const float sg_o0 = sg_t0*sg_t9 + sg_t10;
     const float sg_o1 = sg_t12 - sg_t14;
     const float sg_o2 = sg_t15 + sg_t16;
     const float sg_o3 = sg_t12 + sg_t14;
     const float sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const float sg_o5 = -sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o5 = -sg_t17 + sg_t19;
     const float sg_o6 = sg_t15 - sg_t16;
-    const float sg_o7 = sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o7 = sg_t17 + sg_t19;
     const float sg_o8 = sg_t10 + sg_t2*sg_t9;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -1869,7 +1885,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1894,14 +1910,16 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     const double sg_t15 = sg_t11*w[2];
     const double sg_t16 = sg_t13*w[1];
     const double sg_t17 = sg_t13*w[0];
+    const double sg_t18 = sg_t9*w[1];
+    const double sg_t19 = sg_t18*w[2];
     const double sg_o0 = sg_t0*sg_t9 + sg_t10;
     const double sg_o1 = sg_t12 + sg_t14;
     const double sg_o2 = sg_t15 - sg_t16;
     const double sg_o3 = sg_t12 - sg_t14;
     const double sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const double sg_o5 = sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o5 = sg_t17 + sg_t19;
     const double sg_o6 = sg_t15 + sg_t16;
-    const double sg_o7 = -sg_t17 + sg_t9*w[1]*w[2];
+    const double sg_o7 = -sg_t17 + sg_t19;
     const double sg_o8 = sg_t10 + sg_t2*sg_t9;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -1918,7 +1936,7 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1943,14 +1961,16 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     const float sg_t15 = sg_t11*w[2];
     const float sg_t16 = sg_t13*w[1];
     const float sg_t17 = sg_t13*w[0];
+    const float sg_t18 = sg_t9*w[1];
+    const float sg_t19 = sg_t18*w[2];
     const float sg_o0 = sg_t0*sg_t9 + sg_t10;
     const float sg_o1 = sg_t12 + sg_t14;
     const float sg_o2 = sg_t15 - sg_t16;
     const float sg_o3 = sg_t12 - sg_t14;
     const float sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const float sg_o5 = sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o5 = sg_t17 + sg_t19;
     const float sg_o6 = sg_t15 + sg_t16;
-    const float sg_o7 = -sg_t17 + sg_t9*w[1]*w[2];
+    const float sg_o7 = -sg_t17 + sg_t19;
     const float sg_o8 = sg_t10 + sg_t2*sg_t9;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -1967,7 +1987,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -1988,14 +2008,16 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t12 = sg_t9*w[2];
     const double sg_t13 = (1.0/2.0)*w[0];
+    const double sg_t14 = sg_t6*w[1];
+    const double sg_t15 = sg_t14*w[2];
     const double sg_o0 = sg_t0*sg_t6 + sg_t7;
     const double sg_o1 = sg_t10 + sg_t8;
     const double sg_o2 = -sg_t11 + sg_t12;
     const double sg_o3 = sg_t10 - sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const double sg_o5 = sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o5 = sg_t13 + sg_t15;
     const double sg_o6 = sg_t11 + sg_t12;
-    const double sg_o7 = -sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o7 = -sg_t13 + sg_t15;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2012,7 +2034,7 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2033,14 +2055,16 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t12 = sg_t9*w[2];
     const float sg_t13 = (1.0F/2.0F)*w[0];
+    const float sg_t14 = sg_t6*w[1];
+    const float sg_t15 = sg_t14*w[2];
     const float sg_o0 = sg_t0*sg_t6 + sg_t7;
     const float sg_o1 = sg_t10 + sg_t8;
     const float sg_o2 = -sg_t11 + sg_t12;
     const float sg_o3 = sg_t10 - sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const float sg_o5 = sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o5 = sg_t13 + sg_t15;
     const float sg_o6 = sg_t11 + sg_t12;
-    const float sg_o7 = -sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o7 = -sg_t13 + sg_t15;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2057,7 +2081,7 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2078,14 +2102,16 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t12 = sg_t9*w[2];
     const double sg_t13 = (1.0/2.0)*w[0];
+    const double sg_t14 = sg_t6*w[1];
+    const double sg_t15 = sg_t14*w[2];
     const double sg_o0 = sg_t0*sg_t6 + sg_t7;
     const double sg_o1 = sg_t10 - sg_t8;
     const double sg_o2 = sg_t11 + sg_t12;
     const double sg_o3 = sg_t10 + sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const double sg_o5 = -sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o5 = -sg_t13 + sg_t15;
     const double sg_o6 = -sg_t11 + sg_t12;
-    const double sg_o7 = sg_t13 + sg_t6*w[1]*w[2];
+    const double sg_o7 = sg_t13 + sg_t15;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2102,7 +2128,7 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2123,14 +2149,16 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t12 = sg_t9*w[2];
     const float sg_t13 = (1.0F/2.0F)*w[0];
+    const float sg_t14 = sg_t6*w[1];
+    const float sg_t15 = sg_t14*w[2];
     const float sg_o0 = sg_t0*sg_t6 + sg_t7;
     const float sg_o1 = sg_t10 - sg_t8;
     const float sg_o2 = sg_t11 + sg_t12;
     const float sg_o3 = sg_t10 + sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const float sg_o5 = -sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o5 = -sg_t13 + sg_t15;
     const float sg_o6 = -sg_t11 + sg_t12;
-    const float sg_o7 = sg_t13 + sg_t6*w[1]*w[2];
+    const float sg_o7 = sg_t13 + sg_t15;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2147,7 +2175,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2182,59 +2210,61 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t25 = sg_t16 + sg_t20;
     const double sg_t26 = sg_t1*sg_t12 + sg_t13;
     const double sg_t27 = T[0]*sg_t19;
-    const double sg_t28 = T[1]*T[2]*sg_t12 - sg_t27;
-    const double sg_t29 = sg_t22 - sg_t23;
-    const double sg_t30 = T[1]*T[2];
-    const double sg_t31 = sg_t12*sg_t30 + sg_t27;
-    const double sg_t32 = sg_t12*sg_t2 + sg_t13;
-    const double sg_t33 = T[1]*T[4];
-    const double sg_t34 = T[2]*T[5];
-    const double sg_t35 = sg_t33 + sg_t34;
-    const double sg_t36 = 2*sg_t12;
-    const double sg_t37 = T[0]*T[3];
-    const double sg_t38 = sg_t35 + sg_t37;
-    const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
-    const double sg_t40 = sg_t38*sg_t39;
-    const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t42 = ((sg_t4 < 1.0e-8) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
-    const double sg_t43 = T[2]*sg_t42;
-    const double sg_t44 = T[0]*sg_t39;
-    const double sg_t45 = T[1]*sg_t44;
-    const double sg_t46 = T[5]*sg_t19;
-    const double sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t48 = T[1]*sg_t42;
-    const double sg_t49 = T[2]*sg_t44;
-    const double sg_t50 = T[4]*sg_t19;
-    const double sg_t51 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t52 = T[0]*sg_t42;
-    const double sg_t53 = T[3]*sg_t19;
+    const double sg_t28 = T[1]*T[2];
+    const double sg_t29 = sg_t12*sg_t28;
+    const double sg_t30 = -sg_t27 + sg_t29;
+    const double sg_t31 = sg_t22 - sg_t23;
+    const double sg_t32 = sg_t27 + sg_t29;
+    const double sg_t33 = sg_t12*sg_t2 + sg_t13;
+    const double sg_t34 = T[1]*T[4];
+    const double sg_t35 = T[2]*T[5];
+    const double sg_t36 = sg_t34 + sg_t35;
+    const double sg_t37 = 2*sg_t12;
+    const double sg_t38 = T[0]*T[3];
+    const double sg_t39 = sg_t36 + sg_t38;
+    const double sg_t40 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + sg_t19)));
+    const double sg_t41 = sg_t39*sg_t40;
+    const double sg_t42 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t43 = ((sg_t4 < 1.0e-8) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t44 = T[2]*sg_t43;
+    const double sg_t45 = T[0]*sg_t40;
+    const double sg_t46 = T[1]*sg_t45;
+    const double sg_t47 = T[5]*sg_t19;
+    const double sg_t48 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t49 = T[1]*sg_t43;
+    const double sg_t50 = T[2]*sg_t45;
+    const double sg_t51 = T[4]*sg_t19;
+    const double sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t53 = T[0]*sg_t43;
+    const double sg_t54 = T[3]*sg_t19;
+    const double sg_t55 = sg_t28*sg_t40;
     const double sg_o0 = sg_t14;
     const double sg_o1 = sg_t21;
     const double sg_o2 = sg_t24;
     const double sg_o3 = sg_t25;
     const double sg_o4 = sg_t26;
-    const double sg_o5 = sg_t28;
-    const double sg_o6 = sg_t29;
-    const double sg_o7 = sg_t31;
-    const double sg_o8 = sg_t32;
-    const double sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
-    const double sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const double sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const double sg_o5 = sg_t30;
+    const double sg_o6 = sg_t31;
+    const double sg_o7 = sg_t32;
+    const double sg_o8 = sg_t33;
+    const double sg_o9 = -sg_t3*sg_t41 - sg_t36*sg_t37;
+    const double sg_o10 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47;
+    const double sg_o11 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51;
     const double sg_o12 = sg_t14;
     const double sg_o13 = sg_t21;
     const double sg_o14 = sg_t24;
-    const double sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const double sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
-    const double sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t51 - sg_t53;
+    const double sg_o15 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47;
+    const double sg_o16 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t39*(-sg_t53 + sg_t55) + sg_t52 - sg_t54;
     const double sg_o18 = sg_t25;
     const double sg_o19 = sg_t26;
-    const double sg_o20 = sg_t28;
-    const double sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
-    const double sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53;
-    const double sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
-    const double sg_o24 = sg_t29;
-    const double sg_o25 = sg_t31;
-    const double sg_o26 = sg_t32;
+    const double sg_o20 = sg_t30;
+    const double sg_o21 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51;
+    const double sg_o22 = sg_t39*(sg_t53 + sg_t55) + sg_t52 + sg_t54;
+    const double sg_o23 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1);
+    const double sg_o24 = sg_t31;
+    const double sg_o25 = sg_t32;
+    const double sg_o26 = sg_t33;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2277,7 +2307,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2312,59 +2342,61 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t25 = sg_t16 + sg_t20;
     const float sg_t26 = sg_t1*sg_t12 + sg_t13;
     const float sg_t27 = T[0]*sg_t19;
-    const float sg_t28 = T[1]*T[2]*sg_t12 - sg_t27;
-    const float sg_t29 = sg_t22 - sg_t23;
-    const float sg_t30 = T[1]*T[2];
-    const float sg_t31 = sg_t12*sg_t30 + sg_t27;
-    const float sg_t32 = sg_t12*sg_t2 + sg_t13;
-    const float sg_t33 = T[1]*T[4];
-    const float sg_t34 = T[2]*T[5];
-    const float sg_t35 = sg_t33 + sg_t34;
-    const float sg_t36 = 2*sg_t12;
-    const float sg_t37 = T[0]*T[3];
-    const float sg_t38 = sg_t35 + sg_t37;
-    const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
-    const float sg_t40 = sg_t38*sg_t39;
-    const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t42 = ((sg_t4 < 1.0e-8F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
-    const float sg_t43 = T[2]*sg_t42;
-    const float sg_t44 = T[0]*sg_t39;
-    const float sg_t45 = T[1]*sg_t44;
-    const float sg_t46 = T[5]*sg_t19;
-    const float sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t48 = T[1]*sg_t42;
-    const float sg_t49 = T[2]*sg_t44;
-    const float sg_t50 = T[4]*sg_t19;
-    const float sg_t51 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t52 = T[0]*sg_t42;
-    const float sg_t53 = T[3]*sg_t19;
+    const float sg_t28 = T[1]*T[2];
+    const float sg_t29 = sg_t12*sg_t28;
+    const float sg_t30 = -sg_t27 + sg_t29;
+    const float sg_t31 = sg_t22 - sg_t23;
+    const float sg_t32 = sg_t27 + sg_t29;
+    const float sg_t33 = sg_t12*sg_t2 + sg_t13;
+    const float sg_t34 = T[1]*T[4];
+    const float sg_t35 = T[2]*T[5];
+    const float sg_t36 = sg_t34 + sg_t35;
+    const float sg_t37 = 2*sg_t12;
+    const float sg_t38 = T[0]*T[3];
+    const float sg_t39 = sg_t36 + sg_t38;
+    const float sg_t40 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + sg_t19)));
+    const float sg_t41 = sg_t39*sg_t40;
+    const float sg_t42 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t43 = ((sg_t4 < 1.0e-8F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t44 = T[2]*sg_t43;
+    const float sg_t45 = T[0]*sg_t40;
+    const float sg_t46 = T[1]*sg_t45;
+    const float sg_t47 = T[5]*sg_t19;
+    const float sg_t48 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t49 = T[1]*sg_t43;
+    const float sg_t50 = T[2]*sg_t45;
+    const float sg_t51 = T[4]*sg_t19;
+    const float sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t53 = T[0]*sg_t43;
+    const float sg_t54 = T[3]*sg_t19;
+    const float sg_t55 = sg_t28*sg_t40;
     const float sg_o0 = sg_t14;
     const float sg_o1 = sg_t21;
     const float sg_o2 = sg_t24;
     const float sg_o3 = sg_t25;
     const float sg_o4 = sg_t26;
-    const float sg_o5 = sg_t28;
-    const float sg_o6 = sg_t29;
-    const float sg_o7 = sg_t31;
-    const float sg_o8 = sg_t32;
-    const float sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
-    const float sg_o10 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const float sg_o11 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
+    const float sg_o5 = sg_t30;
+    const float sg_o6 = sg_t31;
+    const float sg_o7 = sg_t32;
+    const float sg_o8 = sg_t33;
+    const float sg_o9 = -sg_t3*sg_t41 - sg_t36*sg_t37;
+    const float sg_o10 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47;
+    const float sg_o11 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51;
     const float sg_o12 = sg_t14;
     const float sg_o13 = sg_t21;
     const float sg_o14 = sg_t24;
-    const float sg_o15 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const float sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
-    const float sg_o17 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t52) + sg_t51 - sg_t53;
+    const float sg_o15 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47;
+    const float sg_o16 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t39*(-sg_t53 + sg_t55) + sg_t52 - sg_t54;
     const float sg_o18 = sg_t25;
     const float sg_o19 = sg_t26;
-    const float sg_o20 = sg_t28;
-    const float sg_o21 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
-    const float sg_o22 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53;
-    const float sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
-    const float sg_o24 = sg_t29;
-    const float sg_o25 = sg_t31;
-    const float sg_o26 = sg_t32;
+    const float sg_o20 = sg_t30;
+    const float sg_o21 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51;
+    const float sg_o22 = sg_t39*(sg_t53 + sg_t55) + sg_t52 + sg_t54;
+    const float sg_o23 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1);
+    const float sg_o24 = sg_t31;
+    const float sg_o25 = sg_t32;
+    const float sg_o26 = sg_t33;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2407,7 +2439,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2441,60 +2473,62 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t24 = sg_t22 - sg_t23;
     const double sg_t25 = sg_t16 - sg_t20;
     const double sg_t26 = sg_t1*sg_t12 + sg_t13;
-    const double sg_t27 = T[1]*T[2];
-    const double sg_t28 = T[0]*sg_t19;
-    const double sg_t29 = sg_t12*sg_t27 + sg_t28;
-    const double sg_t30 = sg_t22 + sg_t23;
-    const double sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
-    const double sg_t32 = sg_t12*sg_t2 + sg_t13;
-    const double sg_t33 = T[1]*T[4];
-    const double sg_t34 = T[2]*T[5];
-    const double sg_t35 = sg_t33 + sg_t34;
-    const double sg_t36 = 2*sg_t12;
-    const double sg_t37 = T[0]*T[3];
-    const double sg_t38 = sg_t35 + sg_t37;
-    const double sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
-    const double sg_t40 = sg_t38*sg_t39;
-    const double sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t42 = ((sg_t4 < 1.0e-8) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
-    const double sg_t43 = T[2]*sg_t42;
-    const double sg_t44 = T[0]*sg_t39;
-    const double sg_t45 = T[1]*sg_t44;
-    const double sg_t46 = T[5]*sg_t19;
-    const double sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t48 = T[1]*sg_t42;
-    const double sg_t49 = T[2]*sg_t44;
-    const double sg_t50 = T[4]*sg_t19;
-    const double sg_t51 = T[0]*sg_t42;
-    const double sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t53 = T[3]*sg_t19;
+    const double sg_t27 = T[0]*sg_t19;
+    const double sg_t28 = T[1]*T[2];
+    const double sg_t29 = sg_t12*sg_t28;
+    const double sg_t30 = sg_t27 + sg_t29;
+    const double sg_t31 = sg_t22 + sg_t23;
+    const double sg_t32 = -sg_t27 + sg_t29;
+    const double sg_t33 = sg_t12*sg_t2 + sg_t13;
+    const double sg_t34 = T[1]*T[4];
+    const double sg_t35 = T[2]*T[5];
+    const double sg_t36 = sg_t34 + sg_t35;
+    const double sg_t37 = 2*sg_t12;
+    const double sg_t38 = T[0]*T[3];
+    const double sg_t39 = sg_t36 + sg_t38;
+    const double sg_t40 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t12 + sg_t19)));
+    const double sg_t41 = sg_t39*sg_t40;
+    const double sg_t42 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t43 = ((sg_t4 < 1.0e-8) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t44 = T[2]*sg_t43;
+    const double sg_t45 = T[0]*sg_t40;
+    const double sg_t46 = T[1]*sg_t45;
+    const double sg_t47 = T[5]*sg_t19;
+    const double sg_t48 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t49 = T[1]*sg_t43;
+    const double sg_t50 = T[2]*sg_t45;
+    const double sg_t51 = T[4]*sg_t19;
+    const double sg_t52 = T[0]*sg_t43;
+    const double sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t54 = T[3]*sg_t19;
+    const double sg_t55 = sg_t28*sg_t40;
     const double sg_o0 = sg_t14;
     const double sg_o1 = sg_t21;
     const double sg_o2 = sg_t24;
     const double sg_o3 = sg_t25;
     const double sg_o4 = sg_t26;
-    const double sg_o5 = sg_t29;
-    const double sg_o6 = sg_t30;
-    const double sg_o7 = sg_t31;
-    const double sg_o8 = sg_t32;
-    const double sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
-    const double sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const double sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const double sg_o5 = sg_t30;
+    const double sg_o6 = sg_t31;
+    const double sg_o7 = sg_t32;
+    const double sg_o8 = sg_t33;
+    const double sg_o9 = -sg_t3*sg_t41 - sg_t36*sg_t37;
+    const double sg_o10 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47;
+    const double sg_o11 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51;
     const double sg_o12 = sg_t14;
     const double sg_o13 = sg_t21;
     const double sg_o14 = sg_t24;
-    const double sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const double sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
-    const double sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53;
+    const double sg_o15 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47;
+    const double sg_o16 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2);
+    const double sg_o17 = sg_t39*(sg_t52 + sg_t55) + sg_t53 + sg_t54;
     const double sg_o18 = sg_t25;
     const double sg_o19 = sg_t26;
-    const double sg_o20 = sg_t29;
-    const double sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
-    const double sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t51) + sg_t52 - sg_t53;
-    const double sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
-    const double sg_o24 = sg_t30;
-    const double sg_o25 = sg_t31;
-    const double sg_o26 = sg_t32;
+    const double sg_o20 = sg_t30;
+    const double sg_o21 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51;
+    const double sg_o22 = sg_t39*(-sg_t52 + sg_t55) + sg_t53 - sg_t54;
+    const double sg_o23 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1);
+    const double sg_o24 = sg_t31;
+    const double sg_o25 = sg_t32;
+    const double sg_o26 = sg_t33;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2537,7 +2571,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2571,60 +2605,62 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t24 = sg_t22 - sg_t23;
     const float sg_t25 = sg_t16 - sg_t20;
     const float sg_t26 = sg_t1*sg_t12 + sg_t13;
-    const float sg_t27 = T[1]*T[2];
-    const float sg_t28 = T[0]*sg_t19;
-    const float sg_t29 = sg_t12*sg_t27 + sg_t28;
-    const float sg_t30 = sg_t22 + sg_t23;
-    const float sg_t31 = T[1]*T[2]*sg_t12 - sg_t28;
-    const float sg_t32 = sg_t12*sg_t2 + sg_t13;
-    const float sg_t33 = T[1]*T[4];
-    const float sg_t34 = T[2]*T[5];
-    const float sg_t35 = sg_t33 + sg_t34;
-    const float sg_t36 = 2*sg_t12;
-    const float sg_t37 = T[0]*T[3];
-    const float sg_t38 = sg_t35 + sg_t37;
-    const float sg_t39 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7)));
-    const float sg_t40 = sg_t38*sg_t39;
-    const float sg_t41 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t42 = ((sg_t4 < 1.0e-8F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
-    const float sg_t43 = T[2]*sg_t42;
-    const float sg_t44 = T[0]*sg_t39;
-    const float sg_t45 = T[1]*sg_t44;
-    const float sg_t46 = T[5]*sg_t19;
-    const float sg_t47 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t48 = T[1]*sg_t42;
-    const float sg_t49 = T[2]*sg_t44;
-    const float sg_t50 = T[4]*sg_t19;
-    const float sg_t51 = T[0]*sg_t42;
-    const float sg_t52 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t53 = T[3]*sg_t19;
+    const float sg_t27 = T[0]*sg_t19;
+    const float sg_t28 = T[1]*T[2];
+    const float sg_t29 = sg_t12*sg_t28;
+    const float sg_t30 = sg_t27 + sg_t29;
+    const float sg_t31 = sg_t22 + sg_t23;
+    const float sg_t32 = -sg_t27 + sg_t29;
+    const float sg_t33 = sg_t12*sg_t2 + sg_t13;
+    const float sg_t34 = T[1]*T[4];
+    const float sg_t35 = T[2]*T[5];
+    const float sg_t36 = sg_t34 + sg_t35;
+    const float sg_t37 = 2*sg_t12;
+    const float sg_t38 = T[0]*T[3];
+    const float sg_t39 = sg_t36 + sg_t38;
+    const float sg_t40 = ((sg_t6) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t12 + sg_t19)));
+    const float sg_t41 = sg_t39*sg_t40;
+    const float sg_t42 = sg_t12*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t43 = ((sg_t4 < 1.0e-8F) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t44 = T[2]*sg_t43;
+    const float sg_t45 = T[0]*sg_t40;
+    const float sg_t46 = T[1]*sg_t45;
+    const float sg_t47 = T[5]*sg_t19;
+    const float sg_t48 = sg_t12*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t49 = T[1]*sg_t43;
+    const float sg_t50 = T[2]*sg_t45;
+    const float sg_t51 = T[4]*sg_t19;
+    const float sg_t52 = T[0]*sg_t43;
+    const float sg_t53 = sg_t12*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t54 = T[3]*sg_t19;
+    const float sg_t55 = sg_t28*sg_t40;
     const float sg_o0 = sg_t14;
     const float sg_o1 = sg_t21;
     const float sg_o2 = sg_t24;
     const float sg_o3 = sg_t25;
     const float sg_o4 = sg_t26;
-    const float sg_o5 = sg_t29;
-    const float sg_o6 = sg_t30;
-    const float sg_o7 = sg_t31;
-    const float sg_o8 = sg_t32;
-    const float sg_o9 = -sg_t3*sg_t40 - sg_t35*sg_t36;
-    const float sg_o10 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46;
-    const float sg_o11 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50;
+    const float sg_o5 = sg_t30;
+    const float sg_o6 = sg_t31;
+    const float sg_o7 = sg_t32;
+    const float sg_o8 = sg_t33;
+    const float sg_o9 = -sg_t3*sg_t41 - sg_t36*sg_t37;
+    const float sg_o10 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47;
+    const float sg_o11 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51;
     const float sg_o12 = sg_t14;
     const float sg_o13 = sg_t21;
     const float sg_o14 = sg_t24;
-    const float sg_o15 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46;
-    const float sg_o16 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2);
-    const float sg_o17 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53;
+    const float sg_o15 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47;
+    const float sg_o16 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2);
+    const float sg_o17 = sg_t39*(sg_t52 + sg_t55) + sg_t53 + sg_t54;
     const float sg_o18 = sg_t25;
     const float sg_o19 = sg_t26;
-    const float sg_o20 = sg_t29;
-    const float sg_o21 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50;
-    const float sg_o22 = sg_t38*(T[1]*T[2]*sg_t39 - sg_t51) + sg_t52 - sg_t53;
-    const float sg_o23 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1);
-    const float sg_o24 = sg_t30;
-    const float sg_o25 = sg_t31;
-    const float sg_o26 = sg_t32;
+    const float sg_o20 = sg_t30;
+    const float sg_o21 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51;
+    const float sg_o22 = sg_t39*(-sg_t52 + sg_t55) + sg_t53 - sg_t54;
+    const float sg_o23 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1);
+    const float sg_o24 = sg_t31;
+    const float sg_o25 = sg_t32;
+    const float sg_o26 = sg_t33;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2667,7 +2703,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2698,83 +2734,85 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t21 = sg_t10*sg_t2 + sg_t11;
     const double sg_t22 = (1.0/2.0)*T[0];
     const double sg_t23 = T[1]*T[2];
-    const double sg_t24 = sg_t10*sg_t23 + sg_t22;
-    const double sg_t25 = sg_t17 + sg_t18;
-    const double sg_t26 = T[1]*T[2]*sg_t10 - sg_t22;
-    const double sg_t27 = sg_t1*sg_t10 + sg_t11;
-    const int sg_t28 = sg_t4 < 4;
-    const double sg_t29 = sin(sg_t9);
-    const double sg_t30 = 2*sg_t29*cos(sg_t9)/sg_t8;
-    const double sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.868170170630684e-23)*sg_t5 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t30)));
-    const double sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t33 = (sg_t29*sg_t29);
-    const double sg_t34 = sg_t33*sg_t7;
-    const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
-    const double sg_t36 = T[0]*sg_t35;
-    const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const double sg_t38 = T[2]*T[5];
-    const double sg_t39 = T[0]*T[3];
-    const double sg_t40 = T[1]*T[4];
-    const double sg_t41 = sg_t39 + sg_t40;
-    const double sg_t42 = sg_t38 + sg_t41;
-    const double sg_t43 = 2*sg_t34;
-    const double sg_t44 = T[3]*sg_t43;
-    const double sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
-    const double sg_t46 = 2*sg_t31;
-    const double sg_t47 = sg_t37*sg_t42;
-    const double sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
-    const double sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t50 = T[1]*sg_t35;
-    const double sg_t51 = T[0]*sg_t37;
-    const double sg_t52 = T[2]*sg_t51;
-    const double sg_t53 = T[4]*sg_t43;
-    const double sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48;
-    const double sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
-    const double sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44;
-    const double sg_t58 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t59 = T[2]*sg_t35;
-    const double sg_t60 = T[1]*sg_t51;
-    const double sg_t61 = T[5]*sg_t43;
-    const double sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
-    const double sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57;
-    const double sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
-    const double sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const double sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
-    const double sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65;
-    const double sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48;
-    const double sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57;
-    const double sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65;
-    const double sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48;
-    const double sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57;
-    const double sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65;
+    const double sg_t24 = sg_t10*sg_t23;
+    const double sg_t25 = sg_t22 + sg_t24;
+    const double sg_t26 = sg_t17 + sg_t18;
+    const double sg_t27 = -sg_t22 + sg_t24;
+    const double sg_t28 = sg_t1*sg_t10 + sg_t11;
+    const int sg_t29 = sg_t4 < 4;
+    const double sg_t30 = sin(sg_t9);
+    const double sg_t31 = 2*sg_t30*cos(sg_t9)/sg_t8;
+    const double sg_t32 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.868170170630684e-23)*sg_t5 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t31)));
+    const double sg_t33 = sg_t32*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t34 = (sg_t30*sg_t30);
+    const double sg_t35 = sg_t34*sg_t7;
+    const double sg_t36 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t31 - 4*sg_t35)));
+    const double sg_t37 = T[0]*sg_t36;
+    const double sg_t38 = 2*sg_t35;
+    const double sg_t39 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t32 + sg_t38)));
+    const double sg_t40 = T[2]*T[5];
+    const double sg_t41 = T[0]*T[3];
+    const double sg_t42 = T[1]*T[4];
+    const double sg_t43 = sg_t41 + sg_t42;
+    const double sg_t44 = sg_t40 + sg_t43;
+    const double sg_t45 = T[3]*sg_t38;
+    const double sg_t46 = sg_t23*sg_t39;
+    const double sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45;
+    const double sg_t48 = 2*sg_t32;
+    const double sg_t49 = sg_t39*sg_t44;
+    const double sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48;
+    const double sg_t51 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t52 = T[1]*sg_t36;
+    const double sg_t53 = T[0]*sg_t39;
+    const double sg_t54 = T[2]*sg_t53;
+    const double sg_t55 = T[4]*sg_t38;
+    const double sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
+    const double sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50;
+    const double sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
+    const double sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
+    const double sg_t60 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t61 = T[2]*sg_t36;
+    const double sg_t62 = T[1]*sg_t53;
+    const double sg_t63 = T[5]*sg_t38;
+    const double sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
+    const double sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59;
+    const double sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
+    const double sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
+    const double sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
+    const double sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67;
+    const double sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50;
+    const double sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59;
+    const double sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67;
+    const double sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50;
+    const double sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59;
+    const double sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67;
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
     const double sg_o3 = sg_t20;
     const double sg_o4 = sg_t21;
-    const double sg_o5 = sg_t24;
-    const double sg_o6 = sg_t25;
-    const double sg_o7 = sg_t26;
-    const double sg_o8 = sg_t27;
-    const double sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55;
-    const double sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55;
-    const double sg_o11 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55;
+    const double sg_o5 = sg_t25;
+    const double sg_o6 = sg_t26;
+    const double sg_o7 = sg_t27;
+    const double sg_o8 = sg_t28;
+    const double sg_o9 = sg_t12*sg_t69 + sg_t20*sg_t65 + sg_t26*sg_t57;
+    const double sg_o10 = sg_t16*sg_t69 + sg_t21*sg_t65 + sg_t27*sg_t57;
+    const double sg_o11 = sg_t19*sg_t69 + sg_t25*sg_t65 + sg_t28*sg_t57;
     const double sg_o12 = sg_t12;
     const double sg_o13 = sg_t16;
     const double sg_o14 = sg_t19;
-    const double sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68;
-    const double sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68;
-    const double sg_o17 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68;
+    const double sg_o15 = sg_t12*sg_t72 + sg_t20*sg_t71 + sg_t26*sg_t70;
+    const double sg_o16 = sg_t16*sg_t72 + sg_t21*sg_t71 + sg_t27*sg_t70;
+    const double sg_o17 = sg_t19*sg_t72 + sg_t25*sg_t71 + sg_t28*sg_t70;
     const double sg_o18 = sg_t20;
     const double sg_o19 = sg_t21;
-    const double sg_o20 = sg_t24;
-    const double sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71;
-    const double sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71;
-    const double sg_o23 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71;
-    const double sg_o24 = sg_t25;
-    const double sg_o25 = sg_t26;
-    const double sg_o26 = sg_t27;
+    const double sg_o20 = sg_t25;
+    const double sg_o21 = sg_t12*sg_t75 + sg_t20*sg_t74 + sg_t26*sg_t73;
+    const double sg_o22 = sg_t16*sg_t75 + sg_t21*sg_t74 + sg_t27*sg_t73;
+    const double sg_o23 = sg_t19*sg_t75 + sg_t25*sg_t74 + sg_t28*sg_t73;
+    const double sg_o24 = sg_t26;
+    const double sg_o25 = sg_t27;
+    const double sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -2817,7 +2855,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2848,83 +2886,85 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t21 = sg_t10*sg_t2 + sg_t11;
     const float sg_t22 = (1.0F/2.0F)*T[0];
     const float sg_t23 = T[1]*T[2];
-    const float sg_t24 = sg_t10*sg_t23 + sg_t22;
-    const float sg_t25 = sg_t17 + sg_t18;
-    const float sg_t26 = T[1]*T[2]*sg_t10 - sg_t22;
-    const float sg_t27 = sg_t1*sg_t10 + sg_t11;
-    const int sg_t28 = sg_t4 < 4;
-    const float sg_t29 = sinf(sg_t9);
-    const float sg_t30 = 2*sg_t29*cosf(sg_t9)/sg_t8;
-    const float sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.86817017e-23F)*sg_t5 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t30)));
-    const float sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t33 = (sg_t29*sg_t29);
-    const float sg_t34 = sg_t33*sg_t7;
-    const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
-    const float sg_t36 = T[0]*sg_t35;
-    const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const float sg_t38 = T[2]*T[5];
-    const float sg_t39 = T[0]*T[3];
-    const float sg_t40 = T[1]*T[4];
-    const float sg_t41 = sg_t39 + sg_t40;
-    const float sg_t42 = sg_t38 + sg_t41;
-    const float sg_t43 = 2*sg_t34;
-    const float sg_t44 = T[3]*sg_t43;
-    const float sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
-    const float sg_t46 = 2*sg_t31;
-    const float sg_t47 = sg_t37*sg_t42;
-    const float sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
-    const float sg_t49 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t50 = T[1]*sg_t35;
-    const float sg_t51 = T[0]*sg_t37;
-    const float sg_t52 = T[2]*sg_t51;
-    const float sg_t53 = T[4]*sg_t43;
-    const float sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48;
-    const float sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
-    const float sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44;
-    const float sg_t58 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t59 = T[2]*sg_t35;
-    const float sg_t60 = T[1]*sg_t51;
-    const float sg_t61 = T[5]*sg_t43;
-    const float sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
-    const float sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57;
-    const float sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
-    const float sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const float sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
-    const float sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65;
-    const float sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48;
-    const float sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57;
-    const float sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65;
-    const float sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48;
-    const float sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57;
-    const float sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65;
+    const float sg_t24 = sg_t10*sg_t23;
+    const float sg_t25 = sg_t22 + sg_t24;
+    const float sg_t26 = sg_t17 + sg_t18;
+    const float sg_t27 = -sg_t22 + sg_t24;
+    const float sg_t28 = sg_t1*sg_t10 + sg_t11;
+    const int sg_t29 = sg_t4 < 4;
+    const float sg_t30 = sinf(sg_t9);
+    const float sg_t31 = 2*sg_t30*cosf(sg_t9)/sg_t8;
+    const float sg_t32 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.86817017e-23F)*sg_t5 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t31)));
+    const float sg_t33 = sg_t32*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t34 = (sg_t30*sg_t30);
+    const float sg_t35 = sg_t34*sg_t7;
+    const float sg_t36 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t31 - 4*sg_t35)));
+    const float sg_t37 = T[0]*sg_t36;
+    const float sg_t38 = 2*sg_t35;
+    const float sg_t39 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t32 + sg_t38)));
+    const float sg_t40 = T[2]*T[5];
+    const float sg_t41 = T[0]*T[3];
+    const float sg_t42 = T[1]*T[4];
+    const float sg_t43 = sg_t41 + sg_t42;
+    const float sg_t44 = sg_t40 + sg_t43;
+    const float sg_t45 = T[3]*sg_t38;
+    const float sg_t46 = sg_t23*sg_t39;
+    const float sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45;
+    const float sg_t48 = 2*sg_t32;
+    const float sg_t49 = sg_t39*sg_t44;
+    const float sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48;
+    const float sg_t51 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t52 = T[1]*sg_t36;
+    const float sg_t53 = T[0]*sg_t39;
+    const float sg_t54 = T[2]*sg_t53;
+    const float sg_t55 = T[4]*sg_t38;
+    const float sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
+    const float sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50;
+    const float sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
+    const float sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
+    const float sg_t60 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t61 = T[2]*sg_t36;
+    const float sg_t62 = T[1]*sg_t53;
+    const float sg_t63 = T[5]*sg_t38;
+    const float sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
+    const float sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59;
+    const float sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
+    const float sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
+    const float sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
+    const float sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67;
+    const float sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50;
+    const float sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59;
+    const float sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67;
+    const float sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50;
+    const float sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59;
+    const float sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67;
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
     const float sg_o3 = sg_t20;
     const float sg_o4 = sg_t21;
-    const float sg_o5 = sg_t24;
-    const float sg_o6 = sg_t25;
-    const float sg_o7 = sg_t26;
-    const float sg_o8 = sg_t27;
-    const float sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55;
-    const float sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55;
-    const float sg_o11 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55;
+    const float sg_o5 = sg_t25;
+    const float sg_o6 = sg_t26;
+    const float sg_o7 = sg_t27;
+    const float sg_o8 = sg_t28;
+    const float sg_o9 = sg_t12*sg_t69 + sg_t20*sg_t65 + sg_t26*sg_t57;
+    const float sg_o10 = sg_t16*sg_t69 + sg_t21*sg_t65 + sg_t27*sg_t57;
+    const float sg_o11 = sg_t19*sg_t69 + sg_t25*sg_t65 + sg_t28*sg_t57;
     const float sg_o12 = sg_t12;
     const float sg_o13 = sg_t16;
     const float sg_o14 = sg_t19;
-    const float sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68;
-    const float sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68;
-    const float sg_o17 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68;
+    const float sg_o15 = sg_t12*sg_t72 + sg_t20*sg_t71 + sg_t26*sg_t70;
+    const float sg_o16 = sg_t16*sg_t72 + sg_t21*sg_t71 + sg_t27*sg_t70;
+    const float sg_o17 = sg_t19*sg_t72 + sg_t25*sg_t71 + sg_t28*sg_t70;
     const float sg_o18 = sg_t20;
     const float sg_o19 = sg_t21;
-    const float sg_o20 = sg_t24;
-    const float sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71;
-    const float sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71;
-    const float sg_o23 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71;
-    const float sg_o24 = sg_t25;
-    const float sg_o25 = sg_t26;
-    const float sg_o26 = sg_t27;
+    const float sg_o20 = sg_t25;
+    const float sg_o21 = sg_t12*sg_t75 + sg_t20*sg_t74 + sg_t26*sg_t73;
+    const float sg_o22 = sg_t16*sg_t75 + sg_t21*sg_t74 + sg_t27*sg_t73;
+    const float sg_o23 = sg_t19*sg_t75 + sg_t25*sg_t74 + sg_t28*sg_t73;
+    const float sg_o24 = sg_t26;
+    const float sg_o25 = sg_t27;
+    const float sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -2967,7 +3007,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -2997,84 +3037,86 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t20 = sg_t13 + sg_t15;
     const double sg_t21 = sg_t1*sg_t10 + sg_t11;
     const double sg_t22 = (1.0/2.0)*T[0];
-    const double sg_t23 = T[1]*T[2]*sg_t10 - sg_t22;
-    const double sg_t24 = -sg_t17 + sg_t18;
-    const double sg_t25 = T[1]*T[2];
-    const double sg_t26 = sg_t10*sg_t25 + sg_t22;
-    const double sg_t27 = sg_t10*sg_t2 + sg_t11;
-    const int sg_t28 = sg_t4 < 4;
-    const double sg_t29 = sin(sg_t9);
-    const double sg_t30 = 2*sg_t29*cos(sg_t9)/sg_t8;
-    const double sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.868170170630684e-23)*sg_t5 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t30)));
-    const double sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t33 = (sg_t29*sg_t29);
-    const double sg_t34 = sg_t33*sg_t7;
-    const double sg_t35 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t30 - 4*sg_t34)));
-    const double sg_t36 = T[0]*sg_t35;
-    const double sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const double sg_t38 = T[1]*T[4];
-    const double sg_t39 = T[0]*T[3];
-    const double sg_t40 = T[2]*T[5];
-    const double sg_t41 = sg_t39 + sg_t40;
-    const double sg_t42 = sg_t38 + sg_t41;
-    const double sg_t43 = 2*sg_t34;
-    const double sg_t44 = T[3]*sg_t43;
-    const double sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
-    const double sg_t46 = 2*sg_t31;
-    const double sg_t47 = sg_t37*sg_t42;
-    const double sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
-    const double sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t50 = T[2]*sg_t35;
-    const double sg_t51 = T[0]*sg_t37;
-    const double sg_t52 = T[1]*sg_t51;
-    const double sg_t53 = T[5]*sg_t43;
-    const double sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const double sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45;
-    const double sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
-    const double sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44;
-    const double sg_t58 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t59 = T[1]*sg_t35;
-    const double sg_t60 = T[2]*sg_t51;
-    const double sg_t61 = T[4]*sg_t43;
-    const double sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
-    const double sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56;
-    const double sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
-    const double sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const double sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
-    const double sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64;
-    const double sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45;
-    const double sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56;
-    const double sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64;
-    const double sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45;
-    const double sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56;
-    const double sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64;
+    const double sg_t23 = T[1]*T[2];
+    const double sg_t24 = sg_t10*sg_t23;
+    const double sg_t25 = -sg_t22 + sg_t24;
+    const double sg_t26 = -sg_t17 + sg_t18;
+    const double sg_t27 = sg_t22 + sg_t24;
+    const double sg_t28 = sg_t10*sg_t2 + sg_t11;
+    const int sg_t29 = sg_t4 < 4;
+    const double sg_t30 = sin(sg_t9);
+    const double sg_t31 = 2*sg_t30*cos(sg_t9)/sg_t8;
+    const double sg_t32 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.868170170630684e-23)*sg_t5 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t7*(1 - sg_t31)));
+    const double sg_t33 = sg_t32*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t34 = (sg_t30*sg_t30);
+    const double sg_t35 = sg_t34*sg_t7;
+    const double sg_t36 = ((sg_t6) ? ((1.0/180.0)*sg_t5 - 1.0/12.0) : (sg_t7*(sg_t31 - 4*sg_t35)));
+    const double sg_t37 = T[0]*sg_t36;
+    const double sg_t38 = 2*sg_t35;
+    const double sg_t39 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t5) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(-3*sg_t32 + sg_t38)));
+    const double sg_t40 = T[1]*T[4];
+    const double sg_t41 = T[0]*T[3];
+    const double sg_t42 = T[2]*T[5];
+    const double sg_t43 = sg_t41 + sg_t42;
+    const double sg_t44 = sg_t40 + sg_t43;
+    const double sg_t45 = T[3]*sg_t38;
+    const double sg_t46 = sg_t23*sg_t39;
+    const double sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45;
+    const double sg_t48 = 2*sg_t32;
+    const double sg_t49 = sg_t39*sg_t44;
+    const double sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48;
+    const double sg_t51 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t52 = T[2]*sg_t36;
+    const double sg_t53 = T[0]*sg_t39;
+    const double sg_t54 = T[1]*sg_t53;
+    const double sg_t55 = T[5]*sg_t38;
+    const double sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
+    const double sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47;
+    const double sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
+    const double sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
+    const double sg_t60 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
+    const double sg_t61 = T[1]*sg_t36;
+    const double sg_t62 = T[2]*sg_t53;
+    const double sg_t63 = T[4]*sg_t38;
+    const double sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
+    const double sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58;
+    const double sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
+    const double sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
+    const double sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
+    const double sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66;
+    const double sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47;
+    const double sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58;
+    const double sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66;
+    const double sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47;
+    const double sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58;
+    const double sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66;
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
     const double sg_o3 = sg_t20;
     const double sg_o4 = sg_t21;
-    const double sg_o5 = sg_t23;
-    const double sg_o6 = sg_t24;
-    const double sg_o7 = sg_t26;
-    const double sg_o8 = sg_t27;
-    const double sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63;
-    const double sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63;
-    const double sg_o11 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63;
+    const double sg_o5 = sg_t25;
+    const double sg_o6 = sg_t26;
+    const double sg_o7 = sg_t27;
+    const double sg_o8 = sg_t28;
+    const double sg_o9 = sg_t12*sg_t69 + sg_t20*sg_t57 + sg_t26*sg_t65;
+    const double sg_o10 = sg_t16*sg_t69 + sg_t21*sg_t57 + sg_t27*sg_t65;
+    const double sg_o11 = sg_t19*sg_t69 + sg_t25*sg_t57 + sg_t28*sg_t65;
     const double sg_o12 = sg_t12;
     const double sg_o13 = sg_t16;
     const double sg_o14 = sg_t19;
-    const double sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69;
-    const double sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69;
-    const double sg_o17 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69;
+    const double sg_o15 = sg_t12*sg_t72 + sg_t20*sg_t70 + sg_t26*sg_t71;
+    const double sg_o16 = sg_t16*sg_t72 + sg_t21*sg_t70 + sg_t27*sg_t71;
+    const double sg_o17 = sg_t19*sg_t72 + sg_t25*sg_t70 + sg_t28*sg_t71;
     const double sg_o18 = sg_t20;
     const double sg_o19 = sg_t21;
-    const double sg_o20 = sg_t23;
-    const double sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72;
-    const double sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72;
-    const double sg_o23 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72;
-    const double sg_o24 = sg_t24;
-    const double sg_o25 = sg_t26;
-    const double sg_o26 = sg_t27;
+    const double sg_o20 = sg_t25;
+    const double sg_o21 = sg_t12*sg_t75 + sg_t20*sg_t73 + sg_t26*sg_t74;
+    const double sg_o22 = sg_t16*sg_t75 + sg_t21*sg_t73 + sg_t27*sg_t74;
+    const double sg_o23 = sg_t19*sg_t75 + sg_t25*sg_t73 + sg_t28*sg_t74;
+    const double sg_o24 = sg_t26;
+    const double sg_o25 = sg_t27;
+    const double sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -3117,7 +3159,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -3147,84 +3189,86 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t20 = sg_t13 + sg_t15;
     const float sg_t21 = sg_t1*sg_t10 + sg_t11;
     const float sg_t22 = (1.0F/2.0F)*T[0];
-    const float sg_t23 = T[1]*T[2]*sg_t10 - sg_t22;
-    const float sg_t24 = -sg_t17 + sg_t18;
-    const float sg_t25 = T[1]*T[2];
-    const float sg_t26 = sg_t10*sg_t25 + sg_t22;
-    const float sg_t27 = sg_t10*sg_t2 + sg_t11;
-    const int sg_t28 = sg_t4 < 4;
-    const float sg_t29 = sinf(sg_t9);
-    const float sg_t30 = 2*sg_t29*cosf(sg_t9)/sg_t8;
-    const float sg_t31 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.86817017e-23F)*sg_t5 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t30)));
-    const float sg_t32 = sg_t31*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t33 = (sg_t29*sg_t29);
-    const float sg_t34 = sg_t33*sg_t7;
-    const float sg_t35 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t30 - 4*sg_t34)));
-    const float sg_t36 = T[0]*sg_t35;
-    const float sg_t37 = ((sg_t28) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7)));
-    const float sg_t38 = T[1]*T[4];
-    const float sg_t39 = T[0]*T[3];
-    const float sg_t40 = T[2]*T[5];
-    const float sg_t41 = sg_t39 + sg_t40;
-    const float sg_t42 = sg_t38 + sg_t41;
-    const float sg_t43 = 2*sg_t34;
-    const float sg_t44 = T[3]*sg_t43;
-    const float sg_t45 = sg_t32 + sg_t42*(T[1]*T[2]*sg_t37 - sg_t36) - sg_t44;
-    const float sg_t46 = 2*sg_t31;
-    const float sg_t47 = sg_t37*sg_t42;
-    const float sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46;
-    const float sg_t49 = sg_t31*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t50 = T[2]*sg_t35;
-    const float sg_t51 = T[0]*sg_t37;
-    const float sg_t52 = T[1]*sg_t51;
-    const float sg_t53 = T[5]*sg_t43;
-    const float sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53;
-    const float sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45;
-    const float sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1);
-    const float sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44;
-    const float sg_t58 = sg_t31*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t59 = T[1]*sg_t35;
-    const float sg_t60 = T[2]*sg_t51;
-    const float sg_t61 = T[4]*sg_t43;
-    const float sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61;
-    const float sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56;
-    const float sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61;
-    const float sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53;
-    const float sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2);
-    const float sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64;
-    const float sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45;
-    const float sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56;
-    const float sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64;
-    const float sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45;
-    const float sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56;
-    const float sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64;
+    const float sg_t23 = T[1]*T[2];
+    const float sg_t24 = sg_t10*sg_t23;
+    const float sg_t25 = -sg_t22 + sg_t24;
+    const float sg_t26 = -sg_t17 + sg_t18;
+    const float sg_t27 = sg_t22 + sg_t24;
+    const float sg_t28 = sg_t10*sg_t2 + sg_t11;
+    const int sg_t29 = sg_t4 < 4;
+    const float sg_t30 = sinf(sg_t9);
+    const float sg_t31 = 2*sg_t30*cosf(sg_t9)/sg_t8;
+    const float sg_t32 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((3.86817017e-23F)*sg_t5 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t7*(1 - sg_t31)));
+    const float sg_t33 = sg_t32*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t34 = (sg_t30*sg_t30);
+    const float sg_t35 = sg_t34*sg_t7;
+    const float sg_t36 = ((sg_t6) ? ((1.0F/180.0F)*sg_t5 - 1.0F/12.0F) : (sg_t7*(sg_t31 - 4*sg_t35)));
+    const float sg_t37 = T[0]*sg_t36;
+    const float sg_t38 = 2*sg_t35;
+    const float sg_t39 = ((sg_t29) ? (sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(7.73634034e-22F - 1.41832906e-24F*sg_t5) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(-3*sg_t32 + sg_t38)));
+    const float sg_t40 = T[1]*T[4];
+    const float sg_t41 = T[0]*T[3];
+    const float sg_t42 = T[2]*T[5];
+    const float sg_t43 = sg_t41 + sg_t42;
+    const float sg_t44 = sg_t40 + sg_t43;
+    const float sg_t45 = T[3]*sg_t38;
+    const float sg_t46 = sg_t23*sg_t39;
+    const float sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45;
+    const float sg_t48 = 2*sg_t32;
+    const float sg_t49 = sg_t39*sg_t44;
+    const float sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48;
+    const float sg_t51 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t52 = T[2]*sg_t36;
+    const float sg_t53 = T[0]*sg_t39;
+    const float sg_t54 = T[1]*sg_t53;
+    const float sg_t55 = T[5]*sg_t38;
+    const float sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
+    const float sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47;
+    const float sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
+    const float sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
+    const float sg_t60 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
+    const float sg_t61 = T[1]*sg_t36;
+    const float sg_t62 = T[2]*sg_t53;
+    const float sg_t63 = T[4]*sg_t38;
+    const float sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
+    const float sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58;
+    const float sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
+    const float sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
+    const float sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
+    const float sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66;
+    const float sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47;
+    const float sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58;
+    const float sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66;
+    const float sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47;
+    const float sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58;
+    const float sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66;
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
     const float sg_o3 = sg_t20;
     const float sg_o4 = sg_t21;
-    const float sg_o5 = sg_t23;
-    const float sg_o6 = sg_t24;
-    const float sg_o7 = sg_t26;
-    const float sg_o8 = sg_t27;
-    const float sg_o9 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63;
-    const float sg_o10 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63;
-    const float sg_o11 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63;
+    const float sg_o5 = sg_t25;
+    const float sg_o6 = sg_t26;
+    const float sg_o7 = sg_t27;
+    const float sg_o8 = sg_t28;
+    const float sg_o9 = sg_t12*sg_t69 + sg_t20*sg_t57 + sg_t26*sg_t65;
+    const float sg_o10 = sg_t16*sg_t69 + sg_t21*sg_t57 + sg_t27*sg_t65;
+    const float sg_o11 = sg_t19*sg_t69 + sg_t25*sg_t57 + sg_t28*sg_t65;
     const float sg_o12 = sg_t12;
     const float sg_o13 = sg_t16;
     const float sg_o14 = sg_t19;
-    const float sg_o15 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69;
-    const float sg_o16 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69;
-    const float sg_o17 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69;
+    const float sg_o15 = sg_t12*sg_t72 + sg_t20*sg_t70 + sg_t26*sg_t71;
+    const float sg_o16 = sg_t16*sg_t72 + sg_t21*sg_t70 + sg_t27*sg_t71;
+    const float sg_o17 = sg_t19*sg_t72 + sg_t25*sg_t70 + sg_t28*sg_t71;
     const float sg_o18 = sg_t20;
     const float sg_o19 = sg_t21;
-    const float sg_o20 = sg_t23;
-    const float sg_o21 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72;
-    const float sg_o22 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72;
-    const float sg_o23 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72;
-    const float sg_o24 = sg_t24;
-    const float sg_o25 = sg_t26;
-    const float sg_o26 = sg_t27;
+    const float sg_o20 = sg_t25;
+    const float sg_o21 = sg_t12*sg_t75 + sg_t20*sg_t73 + sg_t26*sg_t74;
+    const float sg_o22 = sg_t16*sg_t75 + sg_t21*sg_t73 + sg_t27*sg_t74;
+    const float sg_o23 = sg_t19*sg_t75 + sg_t25*sg_t73 + sg_t28*sg_t74;
+    const float sg_o24 = sg_t26;
+    const float sg_o25 = sg_t27;
+    const float sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;

@@ -462,7 +462,7 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 43.
+ *   Operations after CSE: 39.
  *   in  w: 3-vector
  *   out R: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -473,7 +473,7 @@ void sg_so3_exp(const double w[3], double R[9]);
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 43.
+ *   Operations after CSE: 39.
  *   in  w: 3-vector
  *   out R: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -506,7 +506,7 @@ void sg_so3_log_f(const float R[9], float w[3]);
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 79.
+ *   Operations after CSE: 75.
  *   in  T: 6-vector
  *   out H: 4x4 row-major, last row fixed (0 0 0 1)
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -517,7 +517,7 @@ void sg_se3_exp(const double T[6], double H[16]);
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 79.
+ *   Operations after CSE: 75.
  *   in  T: 6-vector
  *   out H: 4x4 row-major, last row fixed (0 0 0 1)
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -528,7 +528,7 @@ void sg_se3_exp_f(const float T[6], float H[16]);
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 103.
+ *   Operations after CSE: 101.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -539,7 +539,7 @@ void sg_se3_log(const double H[16], double T[6]);
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 103.
+ *   Operations after CSE: 101.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -572,7 +572,7 @@ void sg_se3_ad_f(const float T[6], float ad[36]);
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -583,7 +583,7 @@ void sg_so3_left_jacobian(const double w[3], double J[9]);
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -594,7 +594,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9]);
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -605,7 +605,7 @@ void sg_so3_right_jacobian(const double w[3], double J[9]);
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 47.
+ *   Operations after CSE: 45.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -616,7 +616,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9]);
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -627,7 +627,7 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9]);
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -638,7 +638,7 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -649,7 +649,7 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9]);
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 40.
+ *   Operations after CSE: 38.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -660,7 +660,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -671,7 +671,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36]);
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -682,7 +682,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36]);
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -693,7 +693,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36]);
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 171.
+ *   Operations after CSE: 165.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -704,7 +704,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36]);
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -715,7 +715,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36]);
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -726,7 +726,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -737,7 +737,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36]);
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 277.
+ *   Operations after CSE: 271.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.

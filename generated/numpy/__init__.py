@@ -22,7 +22,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "2f6c639674f41cf2"
+_DIGEST = "d6fbd5dbc2f5e197"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
@@ -1555,7 +1555,7 @@ def so3_exp(w):
 
     Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
     Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 43.
+    Operations after CSE: 39.
     in  w: 3-vector
     out R: 3x3 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -1595,24 +1595,27 @@ def _block_so3_exp(sg_s, sg_e, w, sg_out_R):
     sg_t7 = (1/2)*sg_t6
     sg_t8 = numpy.sin(sg_t7)
     sg_t9 = (sg_t8*sg_t8)
-    sg_t10 = 2*sg_t5*sg_t9
-    sg_t11 = -sg_t10*sg_t3 + 1
-    sg_t12 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
-    sg_t13 = sg_t12*w_2
-    sg_t14 = sg_t10*w_0
-    sg_t15 = sg_t14*w_1
-    sg_t16 = sg_t14*w_2
-    sg_t17 = sg_t12*w_1
-    sg_t18 = sg_t12*w_0
-    sg_v_R_0 = sg_t0*sg_t10 + sg_t11
-    sg_v_R_1 = -sg_t13 + sg_t15
-    sg_v_R_2 = sg_t16 + sg_t17
-    sg_v_R_3 = sg_t13 + sg_t15
-    sg_v_R_4 = sg_t1*sg_t10 + sg_t11
-    sg_v_R_5 = -sg_t18 + 2*sg_t5*sg_t9*w_1*w_2
-    sg_v_R_6 = sg_t16 - sg_t17
-    sg_v_R_7 = sg_t10*w_1*w_2 + sg_t18
-    sg_v_R_8 = sg_t10*sg_t2 + sg_t11
+    sg_t10 = 2*sg_t5
+    sg_t11 = sg_t10*sg_t9
+    sg_t12 = -sg_t11*sg_t3 + 1
+    sg_t13 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
+    sg_t14 = sg_t13*w_2
+    sg_t15 = sg_t11*w_0
+    sg_t16 = sg_t15*w_1
+    sg_t17 = sg_t15*w_2
+    sg_t18 = sg_t13*w_1
+    sg_t19 = sg_t13*w_0
+    sg_t20 = sg_t11*w_1
+    sg_t21 = sg_t20*w_2
+    sg_v_R_0 = sg_t0*sg_t11 + sg_t12
+    sg_v_R_1 = -sg_t14 + sg_t16
+    sg_v_R_2 = sg_t17 + sg_t18
+    sg_v_R_3 = sg_t14 + sg_t16
+    sg_v_R_4 = sg_t1*sg_t11 + sg_t12
+    sg_v_R_5 = -sg_t19 + sg_t21
+    sg_v_R_6 = sg_t17 - sg_t18
+    sg_v_R_7 = sg_t19 + sg_t21
+    sg_v_R_8 = sg_t11*sg_t2 + sg_t12
     if sg_one:
         sg_out_R[sg_s] = (sg_v_R_0, sg_v_R_1, sg_v_R_2, sg_v_R_3, sg_v_R_4, sg_v_R_5, sg_v_R_6, sg_v_R_7, sg_v_R_8, )
         return
@@ -1709,7 +1712,7 @@ def se3_exp(T):
 
     Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
     Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 79.
+    Operations after CSE: 75.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
     Outputs may alias inputs: every input is read before any output is written.
@@ -1754,31 +1757,34 @@ def _block_se3_exp(sg_s, sg_e, T, sg_out_H):
     sg_t7 = (1/2)*sg_t6
     sg_t8 = numpy.sin(sg_t7)
     sg_t9 = (sg_t8*sg_t8)
-    sg_t10 = 2*sg_t5*sg_t9
-    sg_t11 = -sg_t10*sg_t3 + 1
-    sg_t12 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
-    sg_t13 = T_2*sg_t12
-    sg_t14 = T_0*sg_t10
-    sg_t15 = T_1*sg_t14
-    sg_t16 = T_2*sg_t14
-    sg_t17 = T_1*sg_t12
-    sg_t18 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - sg_t12))
-    sg_t19 = T_5*sg_t10 + sg_t18*(T_0*T_4 - T_1*T_3)
-    sg_t20 = T_4*sg_t10 + sg_t18*(-T_0*T_5 + T_2*T_3)
-    sg_t21 = T_0*sg_t12
-    sg_t22 = T_3*sg_t10 + sg_t18*(T_1*T_5 - T_2*T_4)
-    sg_v_H_0 = sg_t0*sg_t10 + sg_t11
-    sg_v_H_1 = -sg_t13 + sg_t15
-    sg_v_H_2 = sg_t16 + sg_t17
-    sg_v_H_3 = T_1*sg_t19 - T_2*sg_t20 + T_3
-    sg_v_H_4 = sg_t13 + sg_t15
-    sg_v_H_5 = sg_t1*sg_t10 + sg_t11
-    sg_v_H_6 = 2*T_1*T_2*sg_t5*sg_t9 - sg_t21
-    sg_v_H_7 = -T_0*sg_t19 + T_2*sg_t22 + T_4
-    sg_v_H_8 = sg_t16 - sg_t17
-    sg_v_H_9 = T_1*T_2*sg_t10 + sg_t21
-    sg_v_H_10 = sg_t10*sg_t2 + sg_t11
-    sg_v_H_11 = T_0*sg_t20 - T_1*sg_t22 + T_5
+    sg_t10 = 2*sg_t5
+    sg_t11 = sg_t10*sg_t9
+    sg_t12 = -sg_t11*sg_t3 + 1
+    sg_t13 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
+    sg_t14 = T_2*sg_t13
+    sg_t15 = T_0*sg_t11
+    sg_t16 = T_1*sg_t15
+    sg_t17 = T_2*sg_t15
+    sg_t18 = T_1*sg_t13
+    sg_t19 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - sg_t13))
+    sg_t20 = T_5*sg_t11 + sg_t19*(T_0*T_4 - T_1*T_3)
+    sg_t21 = T_4*sg_t11 + sg_t19*(-T_0*T_5 + T_2*T_3)
+    sg_t22 = T_0*sg_t13
+    sg_t23 = T_3*sg_t11 + sg_t19*(T_1*T_5 - T_2*T_4)
+    sg_t24 = T_1*T_2
+    sg_t25 = sg_t11*sg_t24
+    sg_v_H_0 = sg_t0*sg_t11 + sg_t12
+    sg_v_H_1 = -sg_t14 + sg_t16
+    sg_v_H_2 = sg_t17 + sg_t18
+    sg_v_H_3 = T_1*sg_t20 - T_2*sg_t21 + T_3
+    sg_v_H_4 = sg_t14 + sg_t16
+    sg_v_H_5 = sg_t1*sg_t11 + sg_t12
+    sg_v_H_6 = -sg_t22 + sg_t25
+    sg_v_H_7 = -T_0*sg_t20 + T_2*sg_t23 + T_4
+    sg_v_H_8 = sg_t17 - sg_t18
+    sg_v_H_9 = sg_t22 + sg_t25
+    sg_v_H_10 = sg_t11*sg_t2 + sg_t12
+    sg_v_H_11 = T_0*sg_t21 - T_1*sg_t23 + T_5
     sg_v_H_12 = 0
     sg_v_H_13 = 0
     sg_v_H_14 = 0
@@ -1811,7 +1817,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 103.
+    Operations after CSE: 101.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Outputs may alias inputs: every input is read before any output is written.
@@ -1871,24 +1877,24 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     sg_t16 = H_0_1 + H_1_0
     sg_t17 = H_0_2 + H_2_0
     sg_t18 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t16, sg_t17)), sg_t11)
-    sg_t19 = sg_t15*sg_t18
-    sg_t20 = H_1_2 + H_2_1
-    sg_t21 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t20)), sg_t9)
-    sg_t22 = sg_t15*sg_t21
-    sg_t23 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t20, sg_t8)), sg_t10)
-    sg_t24 = (sg_t13*sg_t13)
-    sg_t25 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t24)
-    sg_t26 = (1/2)*sg_t13
-    sg_t27 = numpy.where(numpy.less(sg_t24, 1/100000000), (1/720)*sg_t25 + 1/12, (-sg_t26/numpy.tan(sg_t26) + 1)/sg_t25)
-    sg_t28 = -1/2*H_2_3 + sg_t27*(-H_0_3*sg_t22 + H_1_3*sg_t15*sg_t18)
-    sg_t29 = -1/2*H_1_3 + sg_t27*(H_0_3*sg_t23 - H_2_3*sg_t19)
-    sg_t30 = -1/2*H_0_3 + sg_t27*(-H_1_3*sg_t23 + H_2_3*sg_t15*sg_t21)
-    sg_v_T_0 = sg_t19
-    sg_v_T_1 = sg_t22
-    sg_v_T_2 = sg_t23
-    sg_v_T_3 = H_0_3 + sg_t22*sg_t28 - sg_t23*sg_t29
-    sg_v_T_4 = H_1_3 - sg_t19*sg_t28 + sg_t23*sg_t30
-    sg_v_T_5 = H_2_3 + sg_t19*sg_t29 - sg_t22*sg_t30
+    sg_t19 = H_1_2 + H_2_1
+    sg_t20 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t19)), sg_t9)
+    sg_t21 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t19, sg_t8)), sg_t10)
+    sg_t22 = (sg_t13*sg_t13)
+    sg_t23 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t22)
+    sg_t24 = (1/2)*sg_t13
+    sg_t25 = numpy.where(numpy.less(sg_t22, 1/100000000), (1/720)*sg_t23 + 1/12, (-sg_t24/numpy.tan(sg_t24) + 1)/sg_t23)
+    sg_t26 = sg_t15*sg_t18
+    sg_t27 = sg_t15*sg_t20
+    sg_t28 = -1/2*H_2_3 + sg_t25*(-H_0_3*sg_t27 + H_1_3*sg_t26)
+    sg_t29 = -1/2*H_1_3 + sg_t25*(H_0_3*sg_t21 - H_2_3*sg_t26)
+    sg_t30 = -1/2*H_0_3 + sg_t25*(-H_1_3*sg_t21 + H_2_3*sg_t27)
+    sg_v_T_0 = sg_t26
+    sg_v_T_1 = sg_t27
+    sg_v_T_2 = sg_t21
+    sg_v_T_3 = H_0_3 - sg_t21*sg_t29 + sg_t27*sg_t28
+    sg_v_T_4 = H_1_3 + sg_t21*sg_t30 - sg_t26*sg_t28
+    sg_v_T_5 = H_2_3 + sg_t26*sg_t29 - sg_t27*sg_t30
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
@@ -2027,7 +2033,7 @@ def so3_left_jacobian(w):
 
     Chapter: J_l(w) = I + B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 47.
+    Operations after CSE: 45.
     in  w: 3-vector
     out J: 3x3 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2077,14 +2083,16 @@ def _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t15 = sg_t11*w_2
     sg_t16 = sg_t13*w_1
     sg_t17 = sg_t13*w_0
+    sg_t18 = sg_t9*w_1
+    sg_t19 = sg_t18*w_2
     sg_v_J_0 = sg_t0*sg_t9 + sg_t10
     sg_v_J_1 = sg_t12 - sg_t14
     sg_v_J_2 = sg_t15 + sg_t16
     sg_v_J_3 = sg_t12 + sg_t14
     sg_v_J_4 = sg_t1*sg_t9 + sg_t10
-    sg_v_J_5 = -sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_5 = -sg_t17 + sg_t19
     sg_v_J_6 = sg_t15 - sg_t16
-    sg_v_J_7 = sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_7 = sg_t17 + sg_t19
     sg_v_J_8 = sg_t10 + sg_t2*sg_t9
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
@@ -2107,7 +2115,7 @@ def so3_right_jacobian(w):
 
     Chapter: J_r(w) = I − B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 47.
+    Operations after CSE: 45.
     in  w: 3-vector
     out J: 3x3 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2157,14 +2165,16 @@ def _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t15 = sg_t11*w_2
     sg_t16 = sg_t13*w_1
     sg_t17 = sg_t13*w_0
+    sg_t18 = sg_t9*w_1
+    sg_t19 = sg_t18*w_2
     sg_v_J_0 = sg_t0*sg_t9 + sg_t10
     sg_v_J_1 = sg_t12 + sg_t14
     sg_v_J_2 = sg_t15 - sg_t16
     sg_v_J_3 = sg_t12 - sg_t14
     sg_v_J_4 = sg_t1*sg_t9 + sg_t10
-    sg_v_J_5 = sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_5 = sg_t17 + sg_t19
     sg_v_J_6 = sg_t15 + sg_t16
-    sg_v_J_7 = -sg_t17 + sg_t9*w_1*w_2
+    sg_v_J_7 = -sg_t17 + sg_t19
     sg_v_J_8 = sg_t10 + sg_t2*sg_t9
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
@@ -2187,7 +2197,7 @@ def so3_left_jacobian_inverse(w):
 
     Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 40.
+    Operations after CSE: 38.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2233,14 +2243,16 @@ def _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t11 = (1/2)*w_1
     sg_t12 = sg_t9*w_2
     sg_t13 = (1/2)*w_0
+    sg_t14 = sg_t6*w_1
+    sg_t15 = sg_t14*w_2
     sg_v_J_inv_0 = sg_t0*sg_t6 + sg_t7
     sg_v_J_inv_1 = sg_t10 + sg_t8
     sg_v_J_inv_2 = -sg_t11 + sg_t12
     sg_v_J_inv_3 = sg_t10 - sg_t8
     sg_v_J_inv_4 = sg_t1*sg_t6 + sg_t7
-    sg_v_J_inv_5 = sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_5 = sg_t13 + sg_t15
     sg_v_J_inv_6 = sg_t11 + sg_t12
-    sg_v_J_inv_7 = -sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_7 = -sg_t13 + sg_t15
     sg_v_J_inv_8 = sg_t2*sg_t6 + sg_t7
     if sg_one:
         sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, )
@@ -2263,7 +2275,7 @@ def so3_right_jacobian_inverse(w):
 
     Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 40.
+    Operations after CSE: 38.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2309,14 +2321,16 @@ def _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t11 = (1/2)*w_1
     sg_t12 = sg_t9*w_2
     sg_t13 = (1/2)*w_0
+    sg_t14 = sg_t6*w_1
+    sg_t15 = sg_t14*w_2
     sg_v_J_inv_0 = sg_t0*sg_t6 + sg_t7
     sg_v_J_inv_1 = sg_t10 - sg_t8
     sg_v_J_inv_2 = sg_t11 + sg_t12
     sg_v_J_inv_3 = sg_t10 + sg_t8
     sg_v_J_inv_4 = sg_t1*sg_t6 + sg_t7
-    sg_v_J_inv_5 = -sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_5 = -sg_t13 + sg_t15
     sg_v_J_inv_6 = -sg_t11 + sg_t12
-    sg_v_J_inv_7 = sg_t13 + sg_t6*w_1*w_2
+    sg_v_J_inv_7 = sg_t13 + sg_t15
     sg_v_J_inv_8 = sg_t2*sg_t6 + sg_t7
     if sg_one:
         sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, )
@@ -2339,7 +2353,7 @@ def se3_left_jacobian(T):
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 171.
+    Operations after CSE: 165.
     in  T: 6-vector
     out J: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2402,32 +2416,34 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t25 = sg_t16 + sg_t20
     sg_t26 = sg_t1*sg_t12 + sg_t13
     sg_t27 = T_0*sg_t19
-    sg_t28 = T_1*T_2*sg_t12 - sg_t27
-    sg_t29 = sg_t22 - sg_t23
-    sg_t30 = T_1*T_2
-    sg_t31 = sg_t12*sg_t30 + sg_t27
-    sg_t32 = sg_t12*sg_t2 + sg_t13
-    sg_t33 = T_1*T_4
-    sg_t34 = T_2*T_5
-    sg_t35 = sg_t33 + sg_t34
-    sg_t36 = 2*sg_t12
-    sg_t37 = T_0*T_3
-    sg_t38 = sg_t35 + sg_t37
-    sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
-    sg_t40 = sg_t38*sg_t39
-    sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
-    sg_t42 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
-    sg_t43 = T_2*sg_t42
-    sg_t44 = T_0*sg_t39
-    sg_t45 = T_1*sg_t44
-    sg_t46 = T_5*sg_t19
-    sg_t47 = sg_t12*(T_0*T_5 + T_2*T_3)
-    sg_t48 = T_1*sg_t42
-    sg_t49 = T_2*sg_t44
-    sg_t50 = T_4*sg_t19
-    sg_t51 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t52 = T_0*sg_t42
-    sg_t53 = T_3*sg_t19
+    sg_t28 = T_1*T_2
+    sg_t29 = sg_t12*sg_t28
+    sg_t30 = -sg_t27 + sg_t29
+    sg_t31 = sg_t22 - sg_t23
+    sg_t32 = sg_t27 + sg_t29
+    sg_t33 = sg_t12*sg_t2 + sg_t13
+    sg_t34 = T_1*T_4
+    sg_t35 = T_2*T_5
+    sg_t36 = sg_t34 + sg_t35
+    sg_t37 = 2*sg_t12
+    sg_t38 = T_0*T_3
+    sg_t39 = sg_t36 + sg_t38
+    sg_t40 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t41 = sg_t39*sg_t40
+    sg_t42 = sg_t12*(T_0*T_4 + T_1*T_3)
+    sg_t43 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t44 = T_2*sg_t43
+    sg_t45 = T_0*sg_t40
+    sg_t46 = T_1*sg_t45
+    sg_t47 = T_5*sg_t19
+    sg_t48 = sg_t12*(T_0*T_5 + T_2*T_3)
+    sg_t49 = T_1*sg_t43
+    sg_t50 = T_2*sg_t45
+    sg_t51 = T_4*sg_t19
+    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t53 = T_0*sg_t43
+    sg_t54 = T_3*sg_t19
+    sg_t55 = sg_t28*sg_t40
     sg_v_J_0 = sg_t14
     sg_v_J_1 = sg_t21
     sg_v_J_2 = sg_t24
@@ -2436,34 +2452,34 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_v_J_5 = 0
     sg_v_J_6 = sg_t25
     sg_v_J_7 = sg_t26
-    sg_v_J_8 = sg_t28
+    sg_v_J_8 = sg_t30
     sg_v_J_9 = 0
     sg_v_J_10 = 0
     sg_v_J_11 = 0
-    sg_v_J_12 = sg_t29
-    sg_v_J_13 = sg_t31
-    sg_v_J_14 = sg_t32
+    sg_v_J_12 = sg_t31
+    sg_v_J_13 = sg_t32
+    sg_v_J_14 = sg_t33
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = -sg_t3*sg_t40 - sg_t35*sg_t36
-    sg_v_J_19 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
-    sg_v_J_20 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
+    sg_v_J_18 = -sg_t3*sg_t41 - sg_t36*sg_t37
+    sg_v_J_19 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47
+    sg_v_J_20 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51
     sg_v_J_21 = sg_t14
     sg_v_J_22 = sg_t21
     sg_v_J_23 = sg_t24
-    sg_v_J_24 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
-    sg_v_J_25 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t38*(T_1*T_2*sg_t39 - sg_t52) + sg_t51 - sg_t53
+    sg_v_J_24 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47
+    sg_v_J_25 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t39*(-sg_t53 + sg_t55) + sg_t52 - sg_t54
     sg_v_J_27 = sg_t25
     sg_v_J_28 = sg_t26
-    sg_v_J_29 = sg_t28
-    sg_v_J_30 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
-    sg_v_J_31 = sg_t38*(sg_t30*sg_t39 + sg_t52) + sg_t51 + sg_t53
-    sg_v_J_32 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1)
-    sg_v_J_33 = sg_t29
-    sg_v_J_34 = sg_t31
-    sg_v_J_35 = sg_t32
+    sg_v_J_29 = sg_t30
+    sg_v_J_30 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51
+    sg_v_J_31 = sg_t39*(sg_t53 + sg_t55) + sg_t52 + sg_t54
+    sg_v_J_32 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t31
+    sg_v_J_34 = sg_t32
+    sg_v_J_35 = sg_t33
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
         return
@@ -2512,7 +2528,7 @@ def se3_right_jacobian(T):
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 171.
+    Operations after CSE: 165.
     in  T: 6-vector
     out J: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2574,33 +2590,35 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t24 = sg_t22 - sg_t23
     sg_t25 = sg_t16 - sg_t20
     sg_t26 = sg_t1*sg_t12 + sg_t13
-    sg_t27 = T_1*T_2
-    sg_t28 = T_0*sg_t19
-    sg_t29 = sg_t12*sg_t27 + sg_t28
-    sg_t30 = sg_t22 + sg_t23
-    sg_t31 = T_1*T_2*sg_t12 - sg_t28
-    sg_t32 = sg_t12*sg_t2 + sg_t13
-    sg_t33 = T_1*T_4
-    sg_t34 = T_2*T_5
-    sg_t35 = sg_t33 + sg_t34
-    sg_t36 = 2*sg_t12
-    sg_t37 = T_0*T_3
-    sg_t38 = sg_t35 + sg_t37
-    sg_t39 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + 2*sg_t17*sg_t7))
-    sg_t40 = sg_t38*sg_t39
-    sg_t41 = sg_t12*(T_0*T_4 + T_1*T_3)
-    sg_t42 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
-    sg_t43 = T_2*sg_t42
-    sg_t44 = T_0*sg_t39
-    sg_t45 = T_1*sg_t44
-    sg_t46 = T_5*sg_t19
-    sg_t47 = sg_t12*(T_0*T_5 + T_2*T_3)
-    sg_t48 = T_1*sg_t42
-    sg_t49 = T_2*sg_t44
-    sg_t50 = T_4*sg_t19
-    sg_t51 = T_0*sg_t42
-    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t53 = T_3*sg_t19
+    sg_t27 = T_0*sg_t19
+    sg_t28 = T_1*T_2
+    sg_t29 = sg_t12*sg_t28
+    sg_t30 = sg_t27 + sg_t29
+    sg_t31 = sg_t22 + sg_t23
+    sg_t32 = -sg_t27 + sg_t29
+    sg_t33 = sg_t12*sg_t2 + sg_t13
+    sg_t34 = T_1*T_4
+    sg_t35 = T_2*T_5
+    sg_t36 = sg_t34 + sg_t35
+    sg_t37 = 2*sg_t12
+    sg_t38 = T_0*T_3
+    sg_t39 = sg_t36 + sg_t38
+    sg_t40 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t41 = sg_t39*sg_t40
+    sg_t42 = sg_t12*(T_0*T_4 + T_1*T_3)
+    sg_t43 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t44 = T_2*sg_t43
+    sg_t45 = T_0*sg_t40
+    sg_t46 = T_1*sg_t45
+    sg_t47 = T_5*sg_t19
+    sg_t48 = sg_t12*(T_0*T_5 + T_2*T_3)
+    sg_t49 = T_1*sg_t43
+    sg_t50 = T_2*sg_t45
+    sg_t51 = T_4*sg_t19
+    sg_t52 = T_0*sg_t43
+    sg_t53 = sg_t12*(T_1*T_5 + T_2*T_4)
+    sg_t54 = T_3*sg_t19
+    sg_t55 = sg_t28*sg_t40
     sg_v_J_0 = sg_t14
     sg_v_J_1 = sg_t21
     sg_v_J_2 = sg_t24
@@ -2609,34 +2627,34 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_v_J_5 = 0
     sg_v_J_6 = sg_t25
     sg_v_J_7 = sg_t26
-    sg_v_J_8 = sg_t29
+    sg_v_J_8 = sg_t30
     sg_v_J_9 = 0
     sg_v_J_10 = 0
     sg_v_J_11 = 0
-    sg_v_J_12 = sg_t30
-    sg_v_J_13 = sg_t31
-    sg_v_J_14 = sg_t32
+    sg_v_J_12 = sg_t31
+    sg_v_J_13 = sg_t32
+    sg_v_J_14 = sg_t33
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = -sg_t3*sg_t40 - sg_t35*sg_t36
-    sg_v_J_19 = sg_t38*(sg_t43 + sg_t45) + sg_t41 + sg_t46
-    sg_v_J_20 = sg_t38*(-sg_t48 + sg_t49) + sg_t47 - sg_t50
+    sg_v_J_18 = -sg_t3*sg_t41 - sg_t36*sg_t37
+    sg_v_J_19 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47
+    sg_v_J_20 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51
     sg_v_J_21 = sg_t14
     sg_v_J_22 = sg_t21
     sg_v_J_23 = sg_t24
-    sg_v_J_24 = sg_t38*(-sg_t43 + sg_t45) + sg_t41 - sg_t46
-    sg_v_J_25 = sg_t36*(-sg_t34 - sg_t37) + sg_t40*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t38*(sg_t27*sg_t39 + sg_t51) + sg_t52 + sg_t53
+    sg_v_J_24 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47
+    sg_v_J_25 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t39*(sg_t52 + sg_t55) + sg_t53 + sg_t54
     sg_v_J_27 = sg_t25
     sg_v_J_28 = sg_t26
-    sg_v_J_29 = sg_t29
-    sg_v_J_30 = sg_t38*(sg_t48 + sg_t49) + sg_t47 + sg_t50
-    sg_v_J_31 = sg_t38*(T_1*T_2*sg_t39 - sg_t51) + sg_t52 - sg_t53
-    sg_v_J_32 = sg_t36*(-sg_t33 - sg_t37) + sg_t40*(-sg_t0 - sg_t1)
-    sg_v_J_33 = sg_t30
-    sg_v_J_34 = sg_t31
-    sg_v_J_35 = sg_t32
+    sg_v_J_29 = sg_t30
+    sg_v_J_30 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51
+    sg_v_J_31 = sg_t39*(-sg_t52 + sg_t55) + sg_t53 - sg_t54
+    sg_v_J_32 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t31
+    sg_v_J_34 = sg_t32
+    sg_v_J_35 = sg_t33
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
         return
@@ -2685,7 +2703,7 @@ def se3_left_jacobian_inverse(T):
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 277.
+    Operations after CSE: 271.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2744,56 +2762,58 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t21 = sg_t10*sg_t2 + sg_t11
     sg_t22 = (1/2)*T_0
     sg_t23 = T_1*T_2
-    sg_t24 = sg_t10*sg_t23 + sg_t22
-    sg_t25 = sg_t17 + sg_t18
-    sg_t26 = T_1*T_2*sg_t10 - sg_t22
-    sg_t27 = sg_t1*sg_t10 + sg_t11
-    sg_t28 = numpy.less(sg_t4, 4)
-    sg_t29 = numpy.sin(sg_t9)
-    sg_t30 = 2*sg_t29*numpy.cos(sg_t9)/sg_t8
-    sg_t31 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t30))
-    sg_t32 = sg_t31*(T_1*T_5 + T_2*T_4)
-    sg_t33 = (sg_t29*sg_t29)
-    sg_t34 = sg_t33*sg_t7
-    sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
-    sg_t36 = T_0*sg_t35
-    sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
-    sg_t38 = T_2*T_5
-    sg_t39 = T_0*T_3
-    sg_t40 = T_1*T_4
-    sg_t41 = sg_t39 + sg_t40
-    sg_t42 = sg_t38 + sg_t41
-    sg_t43 = 2*sg_t34
-    sg_t44 = T_3*sg_t43
-    sg_t45 = sg_t32 + sg_t42*(T_1*T_2*sg_t37 - sg_t36) - sg_t44
-    sg_t46 = 2*sg_t31
-    sg_t47 = sg_t37*sg_t42
-    sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46
-    sg_t49 = sg_t31*(T_0*T_5 + T_2*T_3)
-    sg_t50 = T_1*sg_t35
-    sg_t51 = T_0*sg_t37
-    sg_t52 = T_2*sg_t51
-    sg_t53 = T_4*sg_t43
-    sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53
-    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t45 - sg_t19*sg_t48
-    sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1)
-    sg_t57 = sg_t32 + sg_t42*(sg_t23*sg_t37 + sg_t36) + sg_t44
-    sg_t58 = sg_t31*(T_0*T_4 + T_1*T_3)
-    sg_t59 = T_2*sg_t35
-    sg_t60 = T_1*sg_t51
-    sg_t61 = T_5*sg_t43
-    sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61
-    sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t56 - sg_t19*sg_t57
-    sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61
-    sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
-    sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2)
-    sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t64 - sg_t19*sg_t65
-    sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t45 - sg_t24*sg_t48
-    sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t56 - sg_t24*sg_t57
-    sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t64 - sg_t24*sg_t65
-    sg_t71 = -sg_t25*sg_t54 - sg_t26*sg_t45 - sg_t27*sg_t48
-    sg_t72 = -sg_t25*sg_t62 - sg_t26*sg_t56 - sg_t27*sg_t57
-    sg_t73 = -sg_t25*sg_t66 - sg_t26*sg_t64 - sg_t27*sg_t65
+    sg_t24 = sg_t10*sg_t23
+    sg_t25 = sg_t22 + sg_t24
+    sg_t26 = sg_t17 + sg_t18
+    sg_t27 = -sg_t22 + sg_t24
+    sg_t28 = sg_t1*sg_t10 + sg_t11
+    sg_t29 = numpy.less(sg_t4, 4)
+    sg_t30 = numpy.sin(sg_t9)
+    sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
+    sg_t32 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t31))
+    sg_t33 = sg_t32*(T_1*T_5 + T_2*T_4)
+    sg_t34 = (sg_t30*sg_t30)
+    sg_t35 = sg_t34*sg_t7
+    sg_t36 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t31 - 4*sg_t35))
+    sg_t37 = T_0*sg_t36
+    sg_t38 = 2*sg_t35
+    sg_t39 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t38))
+    sg_t40 = T_2*T_5
+    sg_t41 = T_0*T_3
+    sg_t42 = T_1*T_4
+    sg_t43 = sg_t41 + sg_t42
+    sg_t44 = sg_t40 + sg_t43
+    sg_t45 = T_3*sg_t38
+    sg_t46 = sg_t23*sg_t39
+    sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45
+    sg_t48 = 2*sg_t32
+    sg_t49 = sg_t39*sg_t44
+    sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48
+    sg_t51 = sg_t32*(T_0*T_5 + T_2*T_3)
+    sg_t52 = T_1*sg_t36
+    sg_t53 = T_0*sg_t39
+    sg_t54 = T_2*sg_t53
+    sg_t55 = T_4*sg_t38
+    sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
+    sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50
+    sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
+    sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
+    sg_t60 = sg_t32*(T_0*T_4 + T_1*T_3)
+    sg_t61 = T_2*sg_t36
+    sg_t62 = T_1*sg_t53
+    sg_t63 = T_5*sg_t38
+    sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
+    sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59
+    sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
+    sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
+    sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
+    sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67
+    sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50
+    sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59
+    sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67
+    sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50
+    sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59
+    sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2802,34 +2822,34 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_5 = 0
     sg_v_J_inv_6 = sg_t20
     sg_v_J_inv_7 = sg_t21
-    sg_v_J_inv_8 = sg_t24
+    sg_v_J_inv_8 = sg_t25
     sg_v_J_inv_9 = 0
     sg_v_J_inv_10 = 0
     sg_v_J_inv_11 = 0
-    sg_v_J_inv_12 = sg_t25
-    sg_v_J_inv_13 = sg_t26
-    sg_v_J_inv_14 = sg_t27
+    sg_v_J_inv_12 = sg_t26
+    sg_v_J_inv_13 = sg_t27
+    sg_v_J_inv_14 = sg_t28
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t67 + sg_t20*sg_t63 + sg_t25*sg_t55
-    sg_v_J_inv_19 = sg_t16*sg_t67 + sg_t21*sg_t63 + sg_t26*sg_t55
-    sg_v_J_inv_20 = sg_t19*sg_t67 + sg_t24*sg_t63 + sg_t27*sg_t55
+    sg_v_J_inv_18 = sg_t12*sg_t69 + sg_t20*sg_t65 + sg_t26*sg_t57
+    sg_v_J_inv_19 = sg_t16*sg_t69 + sg_t21*sg_t65 + sg_t27*sg_t57
+    sg_v_J_inv_20 = sg_t19*sg_t69 + sg_t25*sg_t65 + sg_t28*sg_t57
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t70 + sg_t20*sg_t69 + sg_t25*sg_t68
-    sg_v_J_inv_25 = sg_t16*sg_t70 + sg_t21*sg_t69 + sg_t26*sg_t68
-    sg_v_J_inv_26 = sg_t19*sg_t70 + sg_t24*sg_t69 + sg_t27*sg_t68
+    sg_v_J_inv_24 = sg_t12*sg_t72 + sg_t20*sg_t71 + sg_t26*sg_t70
+    sg_v_J_inv_25 = sg_t16*sg_t72 + sg_t21*sg_t71 + sg_t27*sg_t70
+    sg_v_J_inv_26 = sg_t19*sg_t72 + sg_t25*sg_t71 + sg_t28*sg_t70
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
-    sg_v_J_inv_29 = sg_t24
-    sg_v_J_inv_30 = sg_t12*sg_t73 + sg_t20*sg_t72 + sg_t25*sg_t71
-    sg_v_J_inv_31 = sg_t16*sg_t73 + sg_t21*sg_t72 + sg_t26*sg_t71
-    sg_v_J_inv_32 = sg_t19*sg_t73 + sg_t24*sg_t72 + sg_t27*sg_t71
-    sg_v_J_inv_33 = sg_t25
-    sg_v_J_inv_34 = sg_t26
-    sg_v_J_inv_35 = sg_t27
+    sg_v_J_inv_29 = sg_t25
+    sg_v_J_inv_30 = sg_t12*sg_t75 + sg_t20*sg_t74 + sg_t26*sg_t73
+    sg_v_J_inv_31 = sg_t16*sg_t75 + sg_t21*sg_t74 + sg_t27*sg_t73
+    sg_v_J_inv_32 = sg_t19*sg_t75 + sg_t25*sg_t74 + sg_t28*sg_t73
+    sg_v_J_inv_33 = sg_t26
+    sg_v_J_inv_34 = sg_t27
+    sg_v_J_inv_35 = sg_t28
     if sg_one:
         sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, sg_v_J_inv_9, sg_v_J_inv_10, sg_v_J_inv_11, sg_v_J_inv_12, sg_v_J_inv_13, sg_v_J_inv_14, sg_v_J_inv_15, sg_v_J_inv_16, sg_v_J_inv_17, sg_v_J_inv_18, sg_v_J_inv_19, sg_v_J_inv_20, sg_v_J_inv_21, sg_v_J_inv_22, sg_v_J_inv_23, sg_v_J_inv_24, sg_v_J_inv_25, sg_v_J_inv_26, sg_v_J_inv_27, sg_v_J_inv_28, sg_v_J_inv_29, sg_v_J_inv_30, sg_v_J_inv_31, sg_v_J_inv_32, sg_v_J_inv_33, sg_v_J_inv_34, sg_v_J_inv_35, )
         return
@@ -2878,7 +2898,7 @@ def se3_right_jacobian_inverse(T):
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 277.
+    Operations after CSE: 271.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Outputs may alias inputs: every input is read before any output is written.
@@ -2936,57 +2956,59 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t20 = sg_t13 + sg_t15
     sg_t21 = sg_t1*sg_t10 + sg_t11
     sg_t22 = (1/2)*T_0
-    sg_t23 = T_1*T_2*sg_t10 - sg_t22
-    sg_t24 = -sg_t17 + sg_t18
-    sg_t25 = T_1*T_2
-    sg_t26 = sg_t10*sg_t25 + sg_t22
-    sg_t27 = sg_t10*sg_t2 + sg_t11
-    sg_t28 = numpy.less(sg_t4, 4)
-    sg_t29 = numpy.sin(sg_t9)
-    sg_t30 = 2*sg_t29*numpy.cos(sg_t9)/sg_t8
-    sg_t31 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t30))
-    sg_t32 = sg_t31*(T_1*T_5 + T_2*T_4)
-    sg_t33 = (sg_t29*sg_t29)
-    sg_t34 = sg_t33*sg_t7
-    sg_t35 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t30 - 4*sg_t34))
-    sg_t36 = T_0*sg_t35
-    sg_t37 = numpy.where(sg_t28, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t31 + 2*sg_t33*sg_t7))
-    sg_t38 = T_1*T_4
-    sg_t39 = T_0*T_3
-    sg_t40 = T_2*T_5
-    sg_t41 = sg_t39 + sg_t40
-    sg_t42 = sg_t38 + sg_t41
-    sg_t43 = 2*sg_t34
-    sg_t44 = T_3*sg_t43
-    sg_t45 = sg_t32 + sg_t42*(T_1*T_2*sg_t37 - sg_t36) - sg_t44
-    sg_t46 = 2*sg_t31
-    sg_t47 = sg_t37*sg_t42
-    sg_t48 = -sg_t3*sg_t47 - sg_t41*sg_t46
-    sg_t49 = sg_t31*(T_0*T_4 + T_1*T_3)
-    sg_t50 = T_2*sg_t35
-    sg_t51 = T_0*sg_t37
-    sg_t52 = T_1*sg_t51
-    sg_t53 = T_5*sg_t43
-    sg_t54 = sg_t42*(sg_t50 + sg_t52) + sg_t49 + sg_t53
-    sg_t55 = -sg_t12*sg_t54 - sg_t16*sg_t48 - sg_t19*sg_t45
-    sg_t56 = sg_t46*(-sg_t38 - sg_t39) + sg_t47*(-sg_t0 - sg_t1)
-    sg_t57 = sg_t32 + sg_t42*(sg_t25*sg_t37 + sg_t36) + sg_t44
-    sg_t58 = sg_t31*(T_0*T_5 + T_2*T_3)
-    sg_t59 = T_1*sg_t35
-    sg_t60 = T_2*sg_t51
-    sg_t61 = T_4*sg_t43
-    sg_t62 = sg_t42*(-sg_t59 + sg_t60) + sg_t58 - sg_t61
-    sg_t63 = -sg_t12*sg_t62 - sg_t16*sg_t57 - sg_t19*sg_t56
-    sg_t64 = sg_t42*(sg_t59 + sg_t60) + sg_t58 + sg_t61
-    sg_t65 = sg_t42*(-sg_t50 + sg_t52) + sg_t49 - sg_t53
-    sg_t66 = sg_t46*(-sg_t38 - sg_t40) + sg_t47*(-sg_t1 - sg_t2)
-    sg_t67 = -sg_t12*sg_t66 - sg_t16*sg_t65 - sg_t19*sg_t64
-    sg_t68 = -sg_t20*sg_t54 - sg_t21*sg_t48 - sg_t23*sg_t45
-    sg_t69 = -sg_t20*sg_t62 - sg_t21*sg_t57 - sg_t23*sg_t56
-    sg_t70 = -sg_t20*sg_t66 - sg_t21*sg_t65 - sg_t23*sg_t64
-    sg_t71 = -sg_t24*sg_t54 - sg_t26*sg_t48 - sg_t27*sg_t45
-    sg_t72 = -sg_t24*sg_t62 - sg_t26*sg_t57 - sg_t27*sg_t56
-    sg_t73 = -sg_t24*sg_t66 - sg_t26*sg_t65 - sg_t27*sg_t64
+    sg_t23 = T_1*T_2
+    sg_t24 = sg_t10*sg_t23
+    sg_t25 = -sg_t22 + sg_t24
+    sg_t26 = -sg_t17 + sg_t18
+    sg_t27 = sg_t22 + sg_t24
+    sg_t28 = sg_t10*sg_t2 + sg_t11
+    sg_t29 = numpy.less(sg_t4, 4)
+    sg_t30 = numpy.sin(sg_t9)
+    sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
+    sg_t32 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t31))
+    sg_t33 = sg_t32*(T_1*T_5 + T_2*T_4)
+    sg_t34 = (sg_t30*sg_t30)
+    sg_t35 = sg_t34*sg_t7
+    sg_t36 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t31 - 4*sg_t35))
+    sg_t37 = T_0*sg_t36
+    sg_t38 = 2*sg_t35
+    sg_t39 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t38))
+    sg_t40 = T_1*T_4
+    sg_t41 = T_0*T_3
+    sg_t42 = T_2*T_5
+    sg_t43 = sg_t41 + sg_t42
+    sg_t44 = sg_t40 + sg_t43
+    sg_t45 = T_3*sg_t38
+    sg_t46 = sg_t23*sg_t39
+    sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45
+    sg_t48 = 2*sg_t32
+    sg_t49 = sg_t39*sg_t44
+    sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48
+    sg_t51 = sg_t32*(T_0*T_4 + T_1*T_3)
+    sg_t52 = T_2*sg_t36
+    sg_t53 = T_0*sg_t39
+    sg_t54 = T_1*sg_t53
+    sg_t55 = T_5*sg_t38
+    sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
+    sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47
+    sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
+    sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
+    sg_t60 = sg_t32*(T_0*T_5 + T_2*T_3)
+    sg_t61 = T_1*sg_t36
+    sg_t62 = T_2*sg_t53
+    sg_t63 = T_4*sg_t38
+    sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
+    sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58
+    sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
+    sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
+    sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
+    sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66
+    sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47
+    sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58
+    sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66
+    sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47
+    sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58
+    sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2995,34 +3017,34 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_5 = 0
     sg_v_J_inv_6 = sg_t20
     sg_v_J_inv_7 = sg_t21
-    sg_v_J_inv_8 = sg_t23
+    sg_v_J_inv_8 = sg_t25
     sg_v_J_inv_9 = 0
     sg_v_J_inv_10 = 0
     sg_v_J_inv_11 = 0
-    sg_v_J_inv_12 = sg_t24
-    sg_v_J_inv_13 = sg_t26
-    sg_v_J_inv_14 = sg_t27
+    sg_v_J_inv_12 = sg_t26
+    sg_v_J_inv_13 = sg_t27
+    sg_v_J_inv_14 = sg_t28
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t67 + sg_t20*sg_t55 + sg_t24*sg_t63
-    sg_v_J_inv_19 = sg_t16*sg_t67 + sg_t21*sg_t55 + sg_t26*sg_t63
-    sg_v_J_inv_20 = sg_t19*sg_t67 + sg_t23*sg_t55 + sg_t27*sg_t63
+    sg_v_J_inv_18 = sg_t12*sg_t69 + sg_t20*sg_t57 + sg_t26*sg_t65
+    sg_v_J_inv_19 = sg_t16*sg_t69 + sg_t21*sg_t57 + sg_t27*sg_t65
+    sg_v_J_inv_20 = sg_t19*sg_t69 + sg_t25*sg_t57 + sg_t28*sg_t65
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t70 + sg_t20*sg_t68 + sg_t24*sg_t69
-    sg_v_J_inv_25 = sg_t16*sg_t70 + sg_t21*sg_t68 + sg_t26*sg_t69
-    sg_v_J_inv_26 = sg_t19*sg_t70 + sg_t23*sg_t68 + sg_t27*sg_t69
+    sg_v_J_inv_24 = sg_t12*sg_t72 + sg_t20*sg_t70 + sg_t26*sg_t71
+    sg_v_J_inv_25 = sg_t16*sg_t72 + sg_t21*sg_t70 + sg_t27*sg_t71
+    sg_v_J_inv_26 = sg_t19*sg_t72 + sg_t25*sg_t70 + sg_t28*sg_t71
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
-    sg_v_J_inv_29 = sg_t23
-    sg_v_J_inv_30 = sg_t12*sg_t73 + sg_t20*sg_t71 + sg_t24*sg_t72
-    sg_v_J_inv_31 = sg_t16*sg_t73 + sg_t21*sg_t71 + sg_t26*sg_t72
-    sg_v_J_inv_32 = sg_t19*sg_t73 + sg_t23*sg_t71 + sg_t27*sg_t72
-    sg_v_J_inv_33 = sg_t24
-    sg_v_J_inv_34 = sg_t26
-    sg_v_J_inv_35 = sg_t27
+    sg_v_J_inv_29 = sg_t25
+    sg_v_J_inv_30 = sg_t12*sg_t75 + sg_t20*sg_t73 + sg_t26*sg_t74
+    sg_v_J_inv_31 = sg_t16*sg_t75 + sg_t21*sg_t73 + sg_t27*sg_t74
+    sg_v_J_inv_32 = sg_t19*sg_t75 + sg_t25*sg_t73 + sg_t28*sg_t74
+    sg_v_J_inv_33 = sg_t26
+    sg_v_J_inv_34 = sg_t27
+    sg_v_J_inv_35 = sg_t28
     if sg_one:
         sg_out_J_inv[sg_s] = (sg_v_J_inv_0, sg_v_J_inv_1, sg_v_J_inv_2, sg_v_J_inv_3, sg_v_J_inv_4, sg_v_J_inv_5, sg_v_J_inv_6, sg_v_J_inv_7, sg_v_J_inv_8, sg_v_J_inv_9, sg_v_J_inv_10, sg_v_J_inv_11, sg_v_J_inv_12, sg_v_J_inv_13, sg_v_J_inv_14, sg_v_J_inv_15, sg_v_J_inv_16, sg_v_J_inv_17, sg_v_J_inv_18, sg_v_J_inv_19, sg_v_J_inv_20, sg_v_J_inv_21, sg_v_J_inv_22, sg_v_J_inv_23, sg_v_J_inv_24, sg_v_J_inv_25, sg_v_J_inv_26, sg_v_J_inv_27, sg_v_J_inv_28, sg_v_J_inv_29, sg_v_J_inv_30, sg_v_J_inv_31, sg_v_J_inv_32, sg_v_J_inv_33, sg_v_J_inv_34, sg_v_J_inv_35, )
         return
