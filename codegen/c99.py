@@ -14,10 +14,11 @@ import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 
+from .association import BalancedSums
 from .lowering import Lowered
 
 
-class ScrewgenC99Printer(C99CodePrinter):
+class ScrewgenC99Printer(BalancedSums, C99CodePrinter):
     """C99 printer for one precision; ``names`` maps each symbol to the C expression for it."""
 
     def __init__(self, names: dict[sp.Symbol, str], single: bool = False):

@@ -16,10 +16,11 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
+from .association import BalancedSums
 from .lowering import Lowered
 
 
-class ScrewgenNumPyPrinter(NumPyPrinter):
+class ScrewgenNumPyPrinter(BalancedSums, NumPyPrinter):
     """NumPy printer; ``names`` maps each symbol to the Python expression for it."""
 
     def __init__(self, names: dict[sp.Symbol, str]):

@@ -173,9 +173,9 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
  */
 void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], double w[3])
 {
-    const double sg_o0 = (1.0/2.0)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - R[6]*R_dot[3] - R[7]*R_dot[4] - R[8]*R_dot[5]);
-    const double sg_o1 = (1.0/2.0)*(-R[0]*R_dot[6] - R[1]*R_dot[7] - R[2]*R_dot[8] + R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2]);
-    const double sg_o2 = (1.0/2.0)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - R[3]*R_dot[0] - R[4]*R_dot[1] - R[5]*R_dot[2]);
+    const double sg_o0 = (1.0/2.0)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - (R[6]*R_dot[3] + R[7]*R_dot[4] + R[8]*R_dot[5]));
+    const double sg_o1 = (1.0/2.0)*(R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2] - (R[0]*R_dot[6] + R[1]*R_dot[7] + R[2]*R_dot[8]));
+    const double sg_o2 = (1.0/2.0)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - (R[3]*R_dot[0] + R[4]*R_dot[1] + R[5]*R_dot[2]));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -193,9 +193,9 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
  */
 void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float w[3])
 {
-    const float sg_o0 = (1.0F/2.0F)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - R[6]*R_dot[3] - R[7]*R_dot[4] - R[8]*R_dot[5]);
-    const float sg_o1 = (1.0F/2.0F)*(-R[0]*R_dot[6] - R[1]*R_dot[7] - R[2]*R_dot[8] + R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2]);
-    const float sg_o2 = (1.0F/2.0F)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - R[3]*R_dot[0] - R[4]*R_dot[1] - R[5]*R_dot[2]);
+    const float sg_o0 = (1.0F/2.0F)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - (R[6]*R_dot[3] + R[7]*R_dot[4] + R[8]*R_dot[5]));
+    const float sg_o1 = (1.0F/2.0F)*(R[6]*R_dot[0] + R[7]*R_dot[1] + R[8]*R_dot[2] - (R[0]*R_dot[6] + R[1]*R_dot[7] + R[2]*R_dot[8]));
+    const float sg_o2 = (1.0F/2.0F)*(R[0]*R_dot[3] + R[1]*R_dot[4] + R[2]*R_dot[5] - (R[3]*R_dot[0] + R[4]*R_dot[1] + R[5]*R_dot[2]));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -213,9 +213,9 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
  */
 void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w[3])
 {
-    const double sg_o0 = (1.0/2.0)*(-R[1]*R_dot[2] + R[2]*R_dot[1] - R[4]*R_dot[5] + R[5]*R_dot[4] - R[7]*R_dot[8] + R[8]*R_dot[7]);
-    const double sg_o1 = (1.0/2.0)*(R[0]*R_dot[2] - R[2]*R_dot[0] + R[3]*R_dot[5] - R[5]*R_dot[3] + R[6]*R_dot[8] - R[8]*R_dot[6]);
-    const double sg_o2 = (1.0/2.0)*(-R[0]*R_dot[1] + R[1]*R_dot[0] - R[3]*R_dot[4] + R[4]*R_dot[3] - R[6]*R_dot[7] + R[7]*R_dot[6]);
+    const double sg_o0 = (1.0/2.0)*(R[2]*R_dot[1] + R[5]*R_dot[4] + R[8]*R_dot[7] - (R[1]*R_dot[2] + R[4]*R_dot[5] + R[7]*R_dot[8]));
+    const double sg_o1 = (1.0/2.0)*(R[0]*R_dot[2] + R[3]*R_dot[5] + R[6]*R_dot[8] - (R[2]*R_dot[0] + R[5]*R_dot[3] + R[8]*R_dot[6]));
+    const double sg_o2 = (1.0/2.0)*(R[1]*R_dot[0] + R[4]*R_dot[3] + R[7]*R_dot[6] - (R[0]*R_dot[1] + R[3]*R_dot[4] + R[6]*R_dot[7]));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -233,9 +233,9 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
  */
 void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[3])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-R[1]*R_dot[2] + R[2]*R_dot[1] - R[4]*R_dot[5] + R[5]*R_dot[4] - R[7]*R_dot[8] + R[8]*R_dot[7]);
-    const float sg_o1 = (1.0F/2.0F)*(R[0]*R_dot[2] - R[2]*R_dot[0] + R[3]*R_dot[5] - R[5]*R_dot[3] + R[6]*R_dot[8] - R[8]*R_dot[6]);
-    const float sg_o2 = (1.0F/2.0F)*(-R[0]*R_dot[1] + R[1]*R_dot[0] - R[3]*R_dot[4] + R[4]*R_dot[3] - R[6]*R_dot[7] + R[7]*R_dot[6]);
+    const float sg_o0 = (1.0F/2.0F)*(R[2]*R_dot[1] + R[5]*R_dot[4] + R[8]*R_dot[7] - (R[1]*R_dot[2] + R[4]*R_dot[5] + R[7]*R_dot[8]));
+    const float sg_o1 = (1.0F/2.0F)*(R[0]*R_dot[2] + R[3]*R_dot[5] + R[6]*R_dot[8] - (R[2]*R_dot[0] + R[5]*R_dot[3] + R[8]*R_dot[6]));
+    const float sg_o2 = (1.0F/2.0F)*(R[1]*R_dot[0] + R[4]*R_dot[3] + R[7]*R_dot[6] - (R[0]*R_dot[1] + R[3]*R_dot[4] + R[6]*R_dot[7]));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -340,15 +340,15 @@ void sg_se3_compose(const double H_a[16], const double H_b[16], double H[16])
     const double sg_o0 = H_a[0]*H_b[0] + H_a[1]*H_b[4] + H_a[2]*H_b[8];
     const double sg_o1 = H_a[0]*H_b[1] + H_a[1]*H_b[5] + H_a[2]*H_b[9];
     const double sg_o2 = H_a[0]*H_b[2] + H_a[1]*H_b[6] + H_a[2]*H_b[10];
-    const double sg_o3 = H_a[0]*H_b[3] + H_a[1]*H_b[7] + H_a[2]*H_b[11] + H_a[3];
+    const double sg_o3 = H_a[0]*H_b[3] + H_a[1]*H_b[7] + (H_a[2]*H_b[11] + H_a[3]);
     const double sg_o4 = H_a[4]*H_b[0] + H_a[5]*H_b[4] + H_a[6]*H_b[8];
     const double sg_o5 = H_a[4]*H_b[1] + H_a[5]*H_b[5] + H_a[6]*H_b[9];
     const double sg_o6 = H_a[4]*H_b[2] + H_a[5]*H_b[6] + H_a[6]*H_b[10];
-    const double sg_o7 = H_a[4]*H_b[3] + H_a[5]*H_b[7] + H_a[6]*H_b[11] + H_a[7];
+    const double sg_o7 = H_a[4]*H_b[3] + H_a[5]*H_b[7] + (H_a[6]*H_b[11] + H_a[7]);
     const double sg_o8 = H_a[8]*H_b[0] + H_a[9]*H_b[4] + H_a[10]*H_b[8];
     const double sg_o9 = H_a[8]*H_b[1] + H_a[9]*H_b[5] + H_a[10]*H_b[9];
     const double sg_o10 = H_a[8]*H_b[2] + H_a[9]*H_b[6] + H_a[10]*H_b[10];
-    const double sg_o11 = H_a[8]*H_b[3] + H_a[9]*H_b[7] + H_a[10]*H_b[11] + H_a[11];
+    const double sg_o11 = H_a[8]*H_b[3] + H_a[9]*H_b[7] + (H_a[10]*H_b[11] + H_a[11]);
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -382,15 +382,15 @@ void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16])
     const float sg_o0 = H_a[0]*H_b[0] + H_a[1]*H_b[4] + H_a[2]*H_b[8];
     const float sg_o1 = H_a[0]*H_b[1] + H_a[1]*H_b[5] + H_a[2]*H_b[9];
     const float sg_o2 = H_a[0]*H_b[2] + H_a[1]*H_b[6] + H_a[2]*H_b[10];
-    const float sg_o3 = H_a[0]*H_b[3] + H_a[1]*H_b[7] + H_a[2]*H_b[11] + H_a[3];
+    const float sg_o3 = H_a[0]*H_b[3] + H_a[1]*H_b[7] + (H_a[2]*H_b[11] + H_a[3]);
     const float sg_o4 = H_a[4]*H_b[0] + H_a[5]*H_b[4] + H_a[6]*H_b[8];
     const float sg_o5 = H_a[4]*H_b[1] + H_a[5]*H_b[5] + H_a[6]*H_b[9];
     const float sg_o6 = H_a[4]*H_b[2] + H_a[5]*H_b[6] + H_a[6]*H_b[10];
-    const float sg_o7 = H_a[4]*H_b[3] + H_a[5]*H_b[7] + H_a[6]*H_b[11] + H_a[7];
+    const float sg_o7 = H_a[4]*H_b[3] + H_a[5]*H_b[7] + (H_a[6]*H_b[11] + H_a[7]);
     const float sg_o8 = H_a[8]*H_b[0] + H_a[9]*H_b[4] + H_a[10]*H_b[8];
     const float sg_o9 = H_a[8]*H_b[1] + H_a[9]*H_b[5] + H_a[10]*H_b[9];
     const float sg_o10 = H_a[8]*H_b[2] + H_a[9]*H_b[6] + H_a[10]*H_b[10];
-    const float sg_o11 = H_a[8]*H_b[3] + H_a[9]*H_b[7] + H_a[10]*H_b[11] + H_a[11];
+    const float sg_o11 = H_a[8]*H_b[3] + H_a[9]*H_b[7] + (H_a[10]*H_b[11] + H_a[11]);
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -423,15 +423,15 @@ void sg_se3_inverse(const double H[16], double H_inv[16])
     const double sg_o0 = H[0];
     const double sg_o1 = H[4];
     const double sg_o2 = H[8];
-    const double sg_o3 = -H[0]*H[3] - H[4]*H[7] - H[8]*H[11];
+    const double sg_o3 = -(H[0]*H[3] + H[4]*H[7] + H[8]*H[11]);
     const double sg_o4 = H[1];
     const double sg_o5 = H[5];
     const double sg_o6 = H[9];
-    const double sg_o7 = -H[1]*H[3] - H[5]*H[7] - H[9]*H[11];
+    const double sg_o7 = -(H[1]*H[3] + H[5]*H[7] + H[9]*H[11]);
     const double sg_o8 = H[2];
     const double sg_o9 = H[6];
     const double sg_o10 = H[10];
-    const double sg_o11 = -H[2]*H[3] - H[6]*H[7] - H[10]*H[11];
+    const double sg_o11 = -(H[2]*H[3] + H[6]*H[7] + H[10]*H[11]);
     H_inv[0] = sg_o0;
     H_inv[1] = sg_o1;
     H_inv[2] = sg_o2;
@@ -464,15 +464,15 @@ void sg_se3_inverse_f(const float H[16], float H_inv[16])
     const float sg_o0 = H[0];
     const float sg_o1 = H[4];
     const float sg_o2 = H[8];
-    const float sg_o3 = -H[0]*H[3] - H[4]*H[7] - H[8]*H[11];
+    const float sg_o3 = -(H[0]*H[3] + H[4]*H[7] + H[8]*H[11]);
     const float sg_o4 = H[1];
     const float sg_o5 = H[5];
     const float sg_o6 = H[9];
-    const float sg_o7 = -H[1]*H[3] - H[5]*H[7] - H[9]*H[11];
+    const float sg_o7 = -(H[1]*H[3] + H[5]*H[7] + H[9]*H[11]);
     const float sg_o8 = H[2];
     const float sg_o9 = H[6];
     const float sg_o10 = H[10];
-    const float sg_o11 = -H[2]*H[3] - H[6]*H[7] - H[10]*H[11];
+    const float sg_o11 = -(H[2]*H[3] + H[6]*H[7] + H[10]*H[11]);
     H_inv[0] = sg_o0;
     H_inv[1] = sg_o1;
     H_inv[2] = sg_o2;
@@ -503,9 +503,9 @@ void sg_se3_inverse_f(const float H[16], float H_inv[16])
  */
 void sg_se3_act(const double H[16], const double p[3], double p_j[3])
 {
-    const double sg_o0 = H[0]*p[0] + H[1]*p[1] + H[2]*p[2] + H[3];
-    const double sg_o1 = H[4]*p[0] + H[5]*p[1] + H[6]*p[2] + H[7];
-    const double sg_o2 = H[8]*p[0] + H[9]*p[1] + H[10]*p[2] + H[11];
+    const double sg_o0 = H[0]*p[0] + H[1]*p[1] + (H[2]*p[2] + H[3]);
+    const double sg_o1 = H[4]*p[0] + H[5]*p[1] + (H[6]*p[2] + H[7]);
+    const double sg_o2 = H[8]*p[0] + H[9]*p[1] + (H[10]*p[2] + H[11]);
     p_j[0] = sg_o0;
     p_j[1] = sg_o1;
     p_j[2] = sg_o2;
@@ -523,9 +523,9 @@ void sg_se3_act(const double H[16], const double p[3], double p_j[3])
  */
 void sg_se3_act_f(const float H[16], const float p[3], float p_j[3])
 {
-    const float sg_o0 = H[0]*p[0] + H[1]*p[1] + H[2]*p[2] + H[3];
-    const float sg_o1 = H[4]*p[0] + H[5]*p[1] + H[6]*p[2] + H[7];
-    const float sg_o2 = H[8]*p[0] + H[9]*p[1] + H[10]*p[2] + H[11];
+    const float sg_o0 = H[0]*p[0] + H[1]*p[1] + (H[2]*p[2] + H[3]);
+    const float sg_o1 = H[4]*p[0] + H[5]*p[1] + (H[6]*p[2] + H[7]);
+    const float sg_o2 = H[8]*p[0] + H[9]*p[1] + (H[10]*p[2] + H[11]);
     p_j[0] = sg_o0;
     p_j[1] = sg_o1;
     p_j[2] = sg_o2;
@@ -672,12 +672,12 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
     const double sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
     const double sg_t1 = H[1]*H[3] + H[5]*H[7] + H[9]*H[11];
     const double sg_t2 = H[2]*H[3] + H[6]*H[7] + H[10]*H[11];
-    const double sg_o0 = (1.0/2.0)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - H[8]*H_dot[4] - H[9]*H_dot[5] - H[10]*H_dot[6]);
-    const double sg_o1 = (1.0/2.0)*(-H[0]*H_dot[8] - H[1]*H_dot[9] - H[2]*H_dot[10] + H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]);
-    const double sg_o2 = (1.0/2.0)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - H[4]*H_dot[0] - H[5]*H_dot[1] - H[6]*H_dot[2]);
-    const double sg_o3 = -H_dot[0]*sg_t0 - H_dot[1]*sg_t1 - H_dot[2]*sg_t2 + H_dot[3];
-    const double sg_o4 = -H_dot[4]*sg_t0 - H_dot[5]*sg_t1 - H_dot[6]*sg_t2 + H_dot[7];
-    const double sg_o5 = -H_dot[8]*sg_t0 - H_dot[9]*sg_t1 - H_dot[10]*sg_t2 + H_dot[11];
+    const double sg_o0 = (1.0/2.0)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - (H[8]*H_dot[4] + H[9]*H_dot[5] + H[10]*H_dot[6]));
+    const double sg_o1 = (1.0/2.0)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - (H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10]));
+    const double sg_o2 = (1.0/2.0)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - (H[4]*H_dot[0] + H[5]*H_dot[1] + H[6]*H_dot[2]));
+    const double sg_o3 = H_dot[3] - (H_dot[0]*sg_t0 + H_dot[1]*sg_t1 + H_dot[2]*sg_t2);
+    const double sg_o4 = H_dot[7] - (H_dot[4]*sg_t0 + H_dot[5]*sg_t1 + H_dot[6]*sg_t2);
+    const double sg_o5 = H_dot[11] - (H_dot[8]*sg_t0 + H_dot[9]*sg_t1 + H_dot[10]*sg_t2);
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -701,12 +701,12 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
     const float sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
     const float sg_t1 = H[1]*H[3] + H[5]*H[7] + H[9]*H[11];
     const float sg_t2 = H[2]*H[3] + H[6]*H[7] + H[10]*H[11];
-    const float sg_o0 = (1.0F/2.0F)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - H[8]*H_dot[4] - H[9]*H_dot[5] - H[10]*H_dot[6]);
-    const float sg_o1 = (1.0F/2.0F)*(-H[0]*H_dot[8] - H[1]*H_dot[9] - H[2]*H_dot[10] + H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2]);
-    const float sg_o2 = (1.0F/2.0F)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - H[4]*H_dot[0] - H[5]*H_dot[1] - H[6]*H_dot[2]);
-    const float sg_o3 = -H_dot[0]*sg_t0 - H_dot[1]*sg_t1 - H_dot[2]*sg_t2 + H_dot[3];
-    const float sg_o4 = -H_dot[4]*sg_t0 - H_dot[5]*sg_t1 - H_dot[6]*sg_t2 + H_dot[7];
-    const float sg_o5 = -H_dot[8]*sg_t0 - H_dot[9]*sg_t1 - H_dot[10]*sg_t2 + H_dot[11];
+    const float sg_o0 = (1.0F/2.0F)*(H[4]*H_dot[8] + H[5]*H_dot[9] + H[6]*H_dot[10] - (H[8]*H_dot[4] + H[9]*H_dot[5] + H[10]*H_dot[6]));
+    const float sg_o1 = (1.0F/2.0F)*(H[8]*H_dot[0] + H[9]*H_dot[1] + H[10]*H_dot[2] - (H[0]*H_dot[8] + H[1]*H_dot[9] + H[2]*H_dot[10]));
+    const float sg_o2 = (1.0F/2.0F)*(H[0]*H_dot[4] + H[1]*H_dot[5] + H[2]*H_dot[6] - (H[4]*H_dot[0] + H[5]*H_dot[1] + H[6]*H_dot[2]));
+    const float sg_o3 = H_dot[3] - (H_dot[0]*sg_t0 + H_dot[1]*sg_t1 + H_dot[2]*sg_t2);
+    const float sg_o4 = H_dot[7] - (H_dot[4]*sg_t0 + H_dot[5]*sg_t1 + H_dot[6]*sg_t2);
+    const float sg_o5 = H_dot[11] - (H_dot[8]*sg_t0 + H_dot[9]*sg_t1 + H_dot[10]*sg_t2);
     T[0] = sg_o0;
     T[1] = sg_o1;
     T[2] = sg_o2;
@@ -727,9 +727,9 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
  */
 void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
 {
-    const double sg_o0 = (1.0/2.0)*(-H[1]*H_dot[2] + H[2]*H_dot[1] - H[5]*H_dot[6] + H[6]*H_dot[5] - H[9]*H_dot[10] + H[10]*H_dot[9]);
-    const double sg_o1 = (1.0/2.0)*(H[0]*H_dot[2] - H[2]*H_dot[0] + H[4]*H_dot[6] - H[6]*H_dot[4] + H[8]*H_dot[10] - H[10]*H_dot[8]);
-    const double sg_o2 = (1.0/2.0)*(-H[0]*H_dot[1] + H[1]*H_dot[0] - H[4]*H_dot[5] + H[5]*H_dot[4] - H[8]*H_dot[9] + H[9]*H_dot[8]);
+    const double sg_o0 = (1.0/2.0)*(H[2]*H_dot[1] + H[6]*H_dot[5] + H[10]*H_dot[9] - (H[1]*H_dot[2] + H[5]*H_dot[6] + H[9]*H_dot[10]));
+    const double sg_o1 = (1.0/2.0)*(H[0]*H_dot[2] + H[4]*H_dot[6] + H[8]*H_dot[10] - (H[2]*H_dot[0] + H[6]*H_dot[4] + H[10]*H_dot[8]));
+    const double sg_o2 = (1.0/2.0)*(H[1]*H_dot[0] + H[5]*H_dot[4] + H[9]*H_dot[8] - (H[0]*H_dot[1] + H[4]*H_dot[5] + H[8]*H_dot[9]));
     const double sg_o3 = H[0]*H_dot[3] + H[4]*H_dot[7] + H[8]*H_dot[11];
     const double sg_o4 = H[1]*H_dot[3] + H[5]*H_dot[7] + H[9]*H_dot[11];
     const double sg_o5 = H[2]*H_dot[3] + H[6]*H_dot[7] + H[10]*H_dot[11];
@@ -753,9 +753,9 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
  */
 void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-H[1]*H_dot[2] + H[2]*H_dot[1] - H[5]*H_dot[6] + H[6]*H_dot[5] - H[9]*H_dot[10] + H[10]*H_dot[9]);
-    const float sg_o1 = (1.0F/2.0F)*(H[0]*H_dot[2] - H[2]*H_dot[0] + H[4]*H_dot[6] - H[6]*H_dot[4] + H[8]*H_dot[10] - H[10]*H_dot[8]);
-    const float sg_o2 = (1.0F/2.0F)*(-H[0]*H_dot[1] + H[1]*H_dot[0] - H[4]*H_dot[5] + H[5]*H_dot[4] - H[8]*H_dot[9] + H[9]*H_dot[8]);
+    const float sg_o0 = (1.0F/2.0F)*(H[2]*H_dot[1] + H[6]*H_dot[5] + H[10]*H_dot[9] - (H[1]*H_dot[2] + H[5]*H_dot[6] + H[9]*H_dot[10]));
+    const float sg_o1 = (1.0F/2.0F)*(H[0]*H_dot[2] + H[4]*H_dot[6] + H[8]*H_dot[10] - (H[2]*H_dot[0] + H[6]*H_dot[4] + H[10]*H_dot[8]));
+    const float sg_o2 = (1.0F/2.0F)*(H[1]*H_dot[0] + H[5]*H_dot[4] + H[9]*H_dot[8] - (H[0]*H_dot[1] + H[4]*H_dot[5] + H[8]*H_dot[9]));
     const float sg_o3 = H[0]*H_dot[3] + H[4]*H_dot[7] + H[8]*H_dot[11];
     const float sg_o4 = H[1]*H_dot[3] + H[5]*H_dot[7] + H[9]*H_dot[11];
     const float sg_o5 = H[2]*H_dot[3] + H[6]*H_dot[7] + H[10]*H_dot[11];
@@ -937,9 +937,9 @@ void sg_twist_transform(const double H[16], const double T[6], double T_k[6])
     const double sg_o0 = sg_t0;
     const double sg_o1 = sg_t1;
     const double sg_o2 = sg_t2;
-    const double sg_o3 = H[0]*T[3] + H[1]*T[4] + H[2]*T[5] + H[7]*sg_t2 - H[11]*sg_t1;
-    const double sg_o4 = -H[3]*sg_t2 + H[4]*T[3] + H[5]*T[4] + H[6]*T[5] + H[11]*sg_t0;
-    const double sg_o5 = H[3]*sg_t1 - H[7]*sg_t0 + H[8]*T[3] + H[9]*T[4] + H[10]*T[5];
+    const double sg_o3 = H[0]*T[3] + H[1]*T[4] + (H[2]*T[5] + H[7]*sg_t2) - H[11]*sg_t1;
+    const double sg_o4 = H[4]*T[3] + H[5]*T[4] + (H[6]*T[5] + H[11]*sg_t0) - H[3]*sg_t2;
+    const double sg_o5 = H[3]*sg_t1 + H[8]*T[3] + (H[9]*T[4] + H[10]*T[5]) - H[7]*sg_t0;
     T_k[0] = sg_o0;
     T_k[1] = sg_o1;
     T_k[2] = sg_o2;
@@ -966,9 +966,9 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6])
     const float sg_o0 = sg_t0;
     const float sg_o1 = sg_t1;
     const float sg_o2 = sg_t2;
-    const float sg_o3 = H[0]*T[3] + H[1]*T[4] + H[2]*T[5] + H[7]*sg_t2 - H[11]*sg_t1;
-    const float sg_o4 = -H[3]*sg_t2 + H[4]*T[3] + H[5]*T[4] + H[6]*T[5] + H[11]*sg_t0;
-    const float sg_o5 = H[3]*sg_t1 - H[7]*sg_t0 + H[8]*T[3] + H[9]*T[4] + H[10]*T[5];
+    const float sg_o3 = H[0]*T[3] + H[1]*T[4] + (H[2]*T[5] + H[7]*sg_t2) - H[11]*sg_t1;
+    const float sg_o4 = H[4]*T[3] + H[5]*T[4] + (H[6]*T[5] + H[11]*sg_t0) - H[3]*sg_t2;
+    const float sg_o5 = H[3]*sg_t1 + H[8]*T[3] + (H[9]*T[4] + H[10]*T[5]) - H[7]*sg_t0;
     T_k[0] = sg_o0;
     T_k[1] = sg_o1;
     T_k[2] = sg_o2;
@@ -989,9 +989,9 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6])
  */
 void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i[6])
 {
-    const double sg_t0 = -H_i_j[7]*W_j[5] + H_i_j[11]*W_j[4] + W_j[0];
-    const double sg_t1 = H_i_j[3]*W_j[5] - H_i_j[11]*W_j[3] + W_j[1];
-    const double sg_t2 = -H_i_j[3]*W_j[4] + H_i_j[7]*W_j[3] + W_j[2];
+    const double sg_t0 = H_i_j[11]*W_j[4] + W_j[0] - H_i_j[7]*W_j[5];
+    const double sg_t1 = H_i_j[3]*W_j[5] + W_j[1] - H_i_j[11]*W_j[3];
+    const double sg_t2 = H_i_j[7]*W_j[3] + W_j[2] - H_i_j[3]*W_j[4];
     const double sg_o0 = H_i_j[0]*sg_t0 + H_i_j[4]*sg_t1 + H_i_j[8]*sg_t2;
     const double sg_o1 = H_i_j[1]*sg_t0 + H_i_j[5]*sg_t1 + H_i_j[9]*sg_t2;
     const double sg_o2 = H_i_j[2]*sg_t0 + H_i_j[6]*sg_t1 + H_i_j[10]*sg_t2;
@@ -1018,9 +1018,9 @@ void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i
  */
 void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[6])
 {
-    const float sg_t0 = -H_i_j[7]*W_j[5] + H_i_j[11]*W_j[4] + W_j[0];
-    const float sg_t1 = H_i_j[3]*W_j[5] - H_i_j[11]*W_j[3] + W_j[1];
-    const float sg_t2 = -H_i_j[3]*W_j[4] + H_i_j[7]*W_j[3] + W_j[2];
+    const float sg_t0 = H_i_j[11]*W_j[4] + W_j[0] - H_i_j[7]*W_j[5];
+    const float sg_t1 = H_i_j[3]*W_j[5] + W_j[1] - H_i_j[11]*W_j[3];
+    const float sg_t2 = H_i_j[7]*W_j[3] + W_j[2] - H_i_j[3]*W_j[4];
     const float sg_o0 = H_i_j[0]*sg_t0 + H_i_j[4]*sg_t1 + H_i_j[8]*sg_t2;
     const float sg_o1 = H_i_j[1]*sg_t0 + H_i_j[5]*sg_t1 + H_i_j[9]*sg_t2;
     const float sg_o2 = H_i_j[2]*sg_t0 + H_i_j[6]*sg_t1 + H_i_j[10]*sg_t2;
@@ -1047,7 +1047,7 @@ void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[
  */
 void sg_power(const double W[6], const double T[6], double P[1])
 {
-    const double sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + T[3]*W[3] + T[4]*W[4] + T[5]*W[5];
+    const double sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + (T[3]*W[3] + T[4]*W[4] + T[5]*W[5]);
     P[0] = sg_o0;
 }
 
@@ -1063,7 +1063,7 @@ void sg_power(const double W[6], const double T[6], double P[1])
  */
 void sg_power_f(const float W[6], const float T[6], float P[1])
 {
-    const float sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + T[3]*W[3] + T[4]*W[4] + T[5]*W[5];
+    const float sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + (T[3]*W[3] + T[4]*W[4] + T[5]*W[5]);
     P[0] = sg_o0;
 }
 
@@ -1334,9 +1334,9 @@ void sg_so3_log(const double R[9], double w[3])
     const double sg_t3 = R[0] - R[8];
     const double sg_t4 = sg_t2 + sg_t3 + 1;
     const int sg_t5 = R[0] >= R[4] && R[0] >= R[8];
-    const double sg_t6 = -sg_t0 - sg_t2 + 1;
+    const double sg_t6 = 1 - (sg_t0 + sg_t2);
     const int sg_t7 = R[4] >= R[8];
-    const double sg_t8 = -R[4] - sg_t3 + 1;
+    const double sg_t8 = 1 - (R[4] + sg_t3);
     const double sg_t9 = R[2] - R[6];
     const double sg_t10 = -R[1] + R[3];
     const double sg_t11 = -R[5] + R[7];
@@ -1372,9 +1372,9 @@ void sg_so3_log_f(const float R[9], float w[3])
     const float sg_t3 = R[0] - R[8];
     const float sg_t4 = sg_t2 + sg_t3 + 1;
     const int sg_t5 = R[0] >= R[4] && R[0] >= R[8];
-    const float sg_t6 = -sg_t0 - sg_t2 + 1;
+    const float sg_t6 = 1 - (sg_t0 + sg_t2);
     const int sg_t7 = R[4] >= R[8];
-    const float sg_t8 = -R[4] - sg_t3 + 1;
+    const float sg_t8 = 1 - (R[4] + sg_t3);
     const float sg_t9 = R[2] - R[6];
     const float sg_t10 = -R[1] + R[3];
     const float sg_t11 = -R[5] + R[7];
@@ -1433,15 +1433,15 @@ void sg_se3_exp(const double T[6], double H[16])
     const double sg_o0 = sg_t0*sg_t11 + sg_t12;
     const double sg_o1 = -sg_t14 + sg_t16;
     const double sg_o2 = sg_t17 + sg_t18;
-    const double sg_o3 = T[1]*sg_t20 - T[2]*sg_t21 + T[3];
+    const double sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const double sg_o4 = sg_t14 + sg_t16;
     const double sg_o5 = sg_t1*sg_t11 + sg_t12;
     const double sg_o6 = -sg_t22 + sg_t25;
-    const double sg_o7 = -T[0]*sg_t20 + T[2]*sg_t23 + T[4];
+    const double sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
     const double sg_o8 = sg_t17 - sg_t18;
     const double sg_o9 = sg_t22 + sg_t25;
     const double sg_o10 = sg_t11*sg_t2 + sg_t12;
-    const double sg_o11 = T[0]*sg_t21 - T[1]*sg_t23 + T[5];
+    const double sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -1500,15 +1500,15 @@ void sg_se3_exp_f(const float T[6], float H[16])
     const float sg_o0 = sg_t0*sg_t11 + sg_t12;
     const float sg_o1 = -sg_t14 + sg_t16;
     const float sg_o2 = sg_t17 + sg_t18;
-    const float sg_o3 = T[1]*sg_t20 - T[2]*sg_t21 + T[3];
+    const float sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const float sg_o4 = sg_t14 + sg_t16;
     const float sg_o5 = sg_t1*sg_t11 + sg_t12;
     const float sg_o6 = -sg_t22 + sg_t25;
-    const float sg_o7 = -T[0]*sg_t20 + T[2]*sg_t23 + T[4];
+    const float sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
     const float sg_o8 = sg_t17 - sg_t18;
     const float sg_o9 = sg_t22 + sg_t25;
     const float sg_o10 = sg_t11*sg_t2 + sg_t12;
-    const float sg_o11 = T[0]*sg_t21 - T[1]*sg_t23 + T[5];
+    const float sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
     H[0] = sg_o0;
     H[1] = sg_o1;
     H[2] = sg_o2;
@@ -1544,9 +1544,9 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_t3 = H[0] - H[10];
     const double sg_t4 = sg_t2 + sg_t3 + 1;
     const int sg_t5 = H[0] >= H[5] && H[0] >= H[10];
-    const double sg_t6 = -sg_t0 - sg_t2 + 1;
+    const double sg_t6 = 1 - (sg_t0 + sg_t2);
     const int sg_t7 = H[5] >= H[10];
-    const double sg_t8 = -H[5] - sg_t3 + 1;
+    const double sg_t8 = 1 - (H[5] + sg_t3);
     const double sg_t9 = H[2] - H[8];
     const double sg_t10 = -H[1] + H[4];
     const double sg_t11 = -H[6] + H[9];
@@ -1572,7 +1572,7 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_o0 = sg_t26;
     const double sg_o1 = sg_t27;
     const double sg_o2 = sg_t21;
-    const double sg_o3 = H[3] - sg_t21*sg_t29 + sg_t27*sg_t28;
+    const double sg_o3 = H[3] + sg_t27*sg_t28 - sg_t21*sg_t29;
     const double sg_o4 = H[7] + sg_t21*sg_t30 - sg_t26*sg_t28;
     const double sg_o5 = H[11] + sg_t26*sg_t29 - sg_t27*sg_t30;
     T[0] = sg_o0;
@@ -1600,9 +1600,9 @@ void sg_se3_log_f(const float H[16], float T[6])
     const float sg_t3 = H[0] - H[10];
     const float sg_t4 = sg_t2 + sg_t3 + 1;
     const int sg_t5 = H[0] >= H[5] && H[0] >= H[10];
-    const float sg_t6 = -sg_t0 - sg_t2 + 1;
+    const float sg_t6 = 1 - (sg_t0 + sg_t2);
     const int sg_t7 = H[5] >= H[10];
-    const float sg_t8 = -H[5] - sg_t3 + 1;
+    const float sg_t8 = 1 - (H[5] + sg_t3);
     const float sg_t9 = H[2] - H[8];
     const float sg_t10 = -H[1] + H[4];
     const float sg_t11 = -H[6] + H[9];
@@ -1628,7 +1628,7 @@ void sg_se3_log_f(const float H[16], float T[6])
     const float sg_o0 = sg_t26;
     const float sg_o1 = sg_t27;
     const float sg_o2 = sg_t21;
-    const float sg_o3 = H[3] - sg_t21*sg_t29 + sg_t27*sg_t28;
+    const float sg_o3 = H[3] + sg_t27*sg_t28 - sg_t21*sg_t29;
     const float sg_o4 = H[7] + sg_t21*sg_t30 - sg_t26*sg_t28;
     const float sg_o5 = H[11] + sg_t26*sg_t29 - sg_t27*sg_t30;
     T[0] = sg_o0;
@@ -2767,7 +2767,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t54 = T[2]*sg_t53;
     const double sg_t55 = T[4]*sg_t38;
     const double sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
-    const double sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50;
+    const double sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t47 + sg_t19*sg_t50);
     const double sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
     const double sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
     const double sg_t60 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
@@ -2775,17 +2775,17 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t62 = T[1]*sg_t53;
     const double sg_t63 = T[5]*sg_t38;
     const double sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
-    const double sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59;
+    const double sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t58 + sg_t19*sg_t59);
     const double sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
     const double sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
     const double sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
-    const double sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67;
-    const double sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50;
-    const double sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59;
-    const double sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67;
-    const double sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50;
-    const double sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59;
-    const double sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67;
+    const double sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t66 + sg_t19*sg_t67);
+    const double sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t47 + sg_t25*sg_t50);
+    const double sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t58 + sg_t25*sg_t59);
+    const double sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t66 + sg_t25*sg_t67);
+    const double sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t47 + sg_t28*sg_t50);
+    const double sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t58 + sg_t28*sg_t59);
+    const double sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t66 + sg_t28*sg_t67);
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -2919,7 +2919,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t54 = T[2]*sg_t53;
     const float sg_t55 = T[4]*sg_t38;
     const float sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
-    const float sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50;
+    const float sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t47 + sg_t19*sg_t50);
     const float sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
     const float sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
     const float sg_t60 = sg_t32*(T[0]*T[4] + T[1]*T[3]);
@@ -2927,17 +2927,17 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t62 = T[1]*sg_t53;
     const float sg_t63 = T[5]*sg_t38;
     const float sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
-    const float sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59;
+    const float sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t58 + sg_t19*sg_t59);
     const float sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
     const float sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
     const float sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
-    const float sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67;
-    const float sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50;
-    const float sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59;
-    const float sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67;
-    const float sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50;
-    const float sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59;
-    const float sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67;
+    const float sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t66 + sg_t19*sg_t67);
+    const float sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t47 + sg_t25*sg_t50);
+    const float sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t58 + sg_t25*sg_t59);
+    const float sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t66 + sg_t25*sg_t67);
+    const float sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t47 + sg_t28*sg_t50);
+    const float sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t58 + sg_t28*sg_t59);
+    const float sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t66 + sg_t28*sg_t67);
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
@@ -3071,7 +3071,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t54 = T[1]*sg_t53;
     const double sg_t55 = T[5]*sg_t38;
     const double sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
-    const double sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47;
+    const double sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t50 + sg_t19*sg_t47);
     const double sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
     const double sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
     const double sg_t60 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
@@ -3079,17 +3079,17 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t62 = T[2]*sg_t53;
     const double sg_t63 = T[4]*sg_t38;
     const double sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
-    const double sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58;
+    const double sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t59 + sg_t19*sg_t58);
     const double sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
     const double sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
     const double sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
-    const double sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66;
-    const double sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47;
-    const double sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58;
-    const double sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66;
-    const double sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47;
-    const double sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58;
-    const double sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66;
+    const double sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t67 + sg_t19*sg_t66);
+    const double sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t50 + sg_t25*sg_t47);
+    const double sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t59 + sg_t25*sg_t58);
+    const double sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t67 + sg_t25*sg_t66);
+    const double sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t50 + sg_t28*sg_t47);
+    const double sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t59 + sg_t28*sg_t58);
+    const double sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t67 + sg_t28*sg_t66);
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -3223,7 +3223,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t54 = T[1]*sg_t53;
     const float sg_t55 = T[5]*sg_t38;
     const float sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55;
-    const float sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47;
+    const float sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t50 + sg_t19*sg_t47);
     const float sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1);
     const float sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45;
     const float sg_t60 = sg_t32*(T[0]*T[5] + T[2]*T[3]);
@@ -3231,17 +3231,17 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t62 = T[2]*sg_t53;
     const float sg_t63 = T[4]*sg_t38;
     const float sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63;
-    const float sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58;
+    const float sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t59 + sg_t19*sg_t58);
     const float sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63;
     const float sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55;
     const float sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2);
-    const float sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66;
-    const float sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47;
-    const float sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58;
-    const float sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66;
-    const float sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47;
-    const float sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58;
-    const float sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66;
+    const float sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t67 + sg_t19*sg_t66);
+    const float sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t50 + sg_t25*sg_t47);
+    const float sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t59 + sg_t25*sg_t58);
+    const float sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t67 + sg_t25*sg_t66);
+    const float sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t50 + sg_t28*sg_t47);
+    const float sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t59 + sg_t28*sg_t58);
+    const float sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t67 + sg_t28*sg_t66);
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;

@@ -22,7 +22,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "d6fbd5dbc2f5e197"
+_DIGEST = "f3ec13bfdc00d6e7"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
@@ -359,9 +359,9 @@ def _block_angular_velocity_spatial(sg_s, sg_e, R, R_dot, sg_out_w):
     R_dot_2_0 = sg_in_R_dot[6]
     R_dot_2_1 = sg_in_R_dot[7]
     R_dot_2_2 = sg_in_R_dot[8]
-    sg_v_w_0 = (1/2)*(R_1_0*R_dot_2_0 + R_1_1*R_dot_2_1 + R_1_2*R_dot_2_2 - R_2_0*R_dot_1_0 - R_2_1*R_dot_1_1 - R_2_2*R_dot_1_2)
-    sg_v_w_1 = (1/2)*(-R_0_0*R_dot_2_0 - R_0_1*R_dot_2_1 - R_0_2*R_dot_2_2 + R_2_0*R_dot_0_0 + R_2_1*R_dot_0_1 + R_2_2*R_dot_0_2)
-    sg_v_w_2 = (1/2)*(R_0_0*R_dot_1_0 + R_0_1*R_dot_1_1 + R_0_2*R_dot_1_2 - R_1_0*R_dot_0_0 - R_1_1*R_dot_0_1 - R_1_2*R_dot_0_2)
+    sg_v_w_0 = (1/2)*(R_1_0*R_dot_2_0 + R_1_1*R_dot_2_1 + R_1_2*R_dot_2_2 - (R_2_0*R_dot_1_0 + R_2_1*R_dot_1_1 + R_2_2*R_dot_1_2))
+    sg_v_w_1 = (1/2)*(R_2_0*R_dot_0_0 + R_2_1*R_dot_0_1 + R_2_2*R_dot_0_2 - (R_0_0*R_dot_2_0 + R_0_1*R_dot_2_1 + R_0_2*R_dot_2_2))
+    sg_v_w_2 = (1/2)*(R_0_0*R_dot_1_0 + R_0_1*R_dot_1_1 + R_0_2*R_dot_1_2 - (R_1_0*R_dot_0_0 + R_1_1*R_dot_0_1 + R_1_2*R_dot_0_2))
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -425,9 +425,9 @@ def _block_angular_velocity_body(sg_s, sg_e, R, R_dot, sg_out_w):
     R_dot_2_0 = sg_in_R_dot[6]
     R_dot_2_1 = sg_in_R_dot[7]
     R_dot_2_2 = sg_in_R_dot[8]
-    sg_v_w_0 = (1/2)*(-R_0_1*R_dot_0_2 + R_0_2*R_dot_0_1 - R_1_1*R_dot_1_2 + R_1_2*R_dot_1_1 - R_2_1*R_dot_2_2 + R_2_2*R_dot_2_1)
-    sg_v_w_1 = (1/2)*(R_0_0*R_dot_0_2 - R_0_2*R_dot_0_0 + R_1_0*R_dot_1_2 - R_1_2*R_dot_1_0 + R_2_0*R_dot_2_2 - R_2_2*R_dot_2_0)
-    sg_v_w_2 = (1/2)*(-R_0_0*R_dot_0_1 + R_0_1*R_dot_0_0 - R_1_0*R_dot_1_1 + R_1_1*R_dot_1_0 - R_2_0*R_dot_2_1 + R_2_1*R_dot_2_0)
+    sg_v_w_0 = (1/2)*(R_0_2*R_dot_0_1 + R_1_2*R_dot_1_1 + R_2_2*R_dot_2_1 - (R_0_1*R_dot_0_2 + R_1_1*R_dot_1_2 + R_2_1*R_dot_2_2))
+    sg_v_w_1 = (1/2)*(R_0_0*R_dot_0_2 + R_1_0*R_dot_1_2 + R_2_0*R_dot_2_2 - (R_0_2*R_dot_0_0 + R_1_2*R_dot_1_0 + R_2_2*R_dot_2_0))
+    sg_v_w_2 = (1/2)*(R_0_1*R_dot_0_0 + R_1_1*R_dot_1_0 + R_2_1*R_dot_2_0 - (R_0_0*R_dot_0_1 + R_1_0*R_dot_1_1 + R_2_0*R_dot_2_1))
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -586,15 +586,15 @@ def _block_se3_compose(sg_s, sg_e, H_a, H_b, sg_out_H):
     sg_v_H_0 = H_a_0_0*H_b_0_0 + H_a_0_1*H_b_1_0 + H_a_0_2*H_b_2_0
     sg_v_H_1 = H_a_0_0*H_b_0_1 + H_a_0_1*H_b_1_1 + H_a_0_2*H_b_2_1
     sg_v_H_2 = H_a_0_0*H_b_0_2 + H_a_0_1*H_b_1_2 + H_a_0_2*H_b_2_2
-    sg_v_H_3 = H_a_0_0*H_b_0_3 + H_a_0_1*H_b_1_3 + H_a_0_2*H_b_2_3 + H_a_0_3
+    sg_v_H_3 = H_a_0_0*H_b_0_3 + H_a_0_1*H_b_1_3 + (H_a_0_2*H_b_2_3 + H_a_0_3)
     sg_v_H_4 = H_a_1_0*H_b_0_0 + H_a_1_1*H_b_1_0 + H_a_1_2*H_b_2_0
     sg_v_H_5 = H_a_1_0*H_b_0_1 + H_a_1_1*H_b_1_1 + H_a_1_2*H_b_2_1
     sg_v_H_6 = H_a_1_0*H_b_0_2 + H_a_1_1*H_b_1_2 + H_a_1_2*H_b_2_2
-    sg_v_H_7 = H_a_1_0*H_b_0_3 + H_a_1_1*H_b_1_3 + H_a_1_2*H_b_2_3 + H_a_1_3
+    sg_v_H_7 = H_a_1_0*H_b_0_3 + H_a_1_1*H_b_1_3 + (H_a_1_2*H_b_2_3 + H_a_1_3)
     sg_v_H_8 = H_a_2_0*H_b_0_0 + H_a_2_1*H_b_1_0 + H_a_2_2*H_b_2_0
     sg_v_H_9 = H_a_2_0*H_b_0_1 + H_a_2_1*H_b_1_1 + H_a_2_2*H_b_2_1
     sg_v_H_10 = H_a_2_0*H_b_0_2 + H_a_2_1*H_b_1_2 + H_a_2_2*H_b_2_2
-    sg_v_H_11 = H_a_2_0*H_b_0_3 + H_a_2_1*H_b_1_3 + H_a_2_2*H_b_2_3 + H_a_2_3
+    sg_v_H_11 = H_a_2_0*H_b_0_3 + H_a_2_1*H_b_1_3 + (H_a_2_2*H_b_2_3 + H_a_2_3)
     sg_v_H_12 = 0
     sg_v_H_13 = 0
     sg_v_H_14 = 0
@@ -669,15 +669,15 @@ def _block_se3_inverse(sg_s, sg_e, H, sg_out_H_inv):
     sg_v_H_inv_0 = H_0_0
     sg_v_H_inv_1 = H_1_0
     sg_v_H_inv_2 = H_2_0
-    sg_v_H_inv_3 = -H_0_0*H_0_3 - H_1_0*H_1_3 - H_2_0*H_2_3
+    sg_v_H_inv_3 = -(H_0_0*H_0_3 + H_1_0*H_1_3 + H_2_0*H_2_3)
     sg_v_H_inv_4 = H_0_1
     sg_v_H_inv_5 = H_1_1
     sg_v_H_inv_6 = H_2_1
-    sg_v_H_inv_7 = -H_0_1*H_0_3 - H_1_1*H_1_3 - H_2_1*H_2_3
+    sg_v_H_inv_7 = -(H_0_1*H_0_3 + H_1_1*H_1_3 + H_2_1*H_2_3)
     sg_v_H_inv_8 = H_0_2
     sg_v_H_inv_9 = H_1_2
     sg_v_H_inv_10 = H_2_2
-    sg_v_H_inv_11 = -H_0_2*H_0_3 - H_1_2*H_1_3 - H_2_2*H_2_3
+    sg_v_H_inv_11 = -(H_0_2*H_0_3 + H_1_2*H_1_3 + H_2_2*H_2_3)
     sg_v_H_inv_12 = 0
     sg_v_H_inv_13 = 0
     sg_v_H_inv_14 = 0
@@ -755,9 +755,9 @@ def _block_se3_act(sg_s, sg_e, H, p, sg_out_p_j):
     p_0 = sg_in_p[0]
     p_1 = sg_in_p[1]
     p_2 = sg_in_p[2]
-    sg_v_p_j_0 = H_0_0*p_0 + H_0_1*p_1 + H_0_2*p_2 + H_0_3
-    sg_v_p_j_1 = H_1_0*p_0 + H_1_1*p_1 + H_1_2*p_2 + H_1_3
-    sg_v_p_j_2 = H_2_0*p_0 + H_2_1*p_1 + H_2_2*p_2 + H_2_3
+    sg_v_p_j_0 = H_0_0*p_0 + H_0_1*p_1 + (H_0_2*p_2 + H_0_3)
+    sg_v_p_j_1 = H_1_0*p_0 + H_1_1*p_1 + (H_1_2*p_2 + H_1_3)
+    sg_v_p_j_2 = H_2_0*p_0 + H_2_1*p_1 + (H_2_2*p_2 + H_2_3)
     if sg_one:
         sg_out_p_j[sg_s] = (sg_v_p_j_0, sg_v_p_j_1, sg_v_p_j_2, )
         return
@@ -967,12 +967,12 @@ def _block_twist_spatial(sg_s, sg_e, H, H_dot, sg_out_T):
     sg_t0 = H_0_0*H_0_3 + H_1_0*H_1_3 + H_2_0*H_2_3
     sg_t1 = H_0_1*H_0_3 + H_1_1*H_1_3 + H_2_1*H_2_3
     sg_t2 = H_0_2*H_0_3 + H_1_2*H_1_3 + H_2_2*H_2_3
-    sg_v_T_0 = (1/2)*(H_1_0*H_dot_2_0 + H_1_1*H_dot_2_1 + H_1_2*H_dot_2_2 - H_2_0*H_dot_1_0 - H_2_1*H_dot_1_1 - H_2_2*H_dot_1_2)
-    sg_v_T_1 = (1/2)*(-H_0_0*H_dot_2_0 - H_0_1*H_dot_2_1 - H_0_2*H_dot_2_2 + H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2)
-    sg_v_T_2 = (1/2)*(H_0_0*H_dot_1_0 + H_0_1*H_dot_1_1 + H_0_2*H_dot_1_2 - H_1_0*H_dot_0_0 - H_1_1*H_dot_0_1 - H_1_2*H_dot_0_2)
-    sg_v_T_3 = -H_dot_0_0*sg_t0 - H_dot_0_1*sg_t1 - H_dot_0_2*sg_t2 + H_dot_0_3
-    sg_v_T_4 = -H_dot_1_0*sg_t0 - H_dot_1_1*sg_t1 - H_dot_1_2*sg_t2 + H_dot_1_3
-    sg_v_T_5 = -H_dot_2_0*sg_t0 - H_dot_2_1*sg_t1 - H_dot_2_2*sg_t2 + H_dot_2_3
+    sg_v_T_0 = (1/2)*(H_1_0*H_dot_2_0 + H_1_1*H_dot_2_1 + H_1_2*H_dot_2_2 - (H_2_0*H_dot_1_0 + H_2_1*H_dot_1_1 + H_2_2*H_dot_1_2))
+    sg_v_T_1 = (1/2)*(H_2_0*H_dot_0_0 + H_2_1*H_dot_0_1 + H_2_2*H_dot_0_2 - (H_0_0*H_dot_2_0 + H_0_1*H_dot_2_1 + H_0_2*H_dot_2_2))
+    sg_v_T_2 = (1/2)*(H_0_0*H_dot_1_0 + H_0_1*H_dot_1_1 + H_0_2*H_dot_1_2 - (H_1_0*H_dot_0_0 + H_1_1*H_dot_0_1 + H_1_2*H_dot_0_2))
+    sg_v_T_3 = H_dot_0_3 - (H_dot_0_0*sg_t0 + H_dot_0_1*sg_t1 + H_dot_0_2*sg_t2)
+    sg_v_T_4 = H_dot_1_3 - (H_dot_1_0*sg_t0 + H_dot_1_1*sg_t1 + H_dot_1_2*sg_t2)
+    sg_v_T_5 = H_dot_2_3 - (H_dot_2_0*sg_t0 + H_dot_2_1*sg_t1 + H_dot_2_2*sg_t2)
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
@@ -1042,9 +1042,9 @@ def _block_twist_body(sg_s, sg_e, H, H_dot, sg_out_T):
     H_dot_2_1 = sg_in_H_dot[9]
     H_dot_2_2 = sg_in_H_dot[10]
     H_dot_2_3 = sg_in_H_dot[11]
-    sg_v_T_0 = (1/2)*(-H_0_1*H_dot_0_2 + H_0_2*H_dot_0_1 - H_1_1*H_dot_1_2 + H_1_2*H_dot_1_1 - H_2_1*H_dot_2_2 + H_2_2*H_dot_2_1)
-    sg_v_T_1 = (1/2)*(H_0_0*H_dot_0_2 - H_0_2*H_dot_0_0 + H_1_0*H_dot_1_2 - H_1_2*H_dot_1_0 + H_2_0*H_dot_2_2 - H_2_2*H_dot_2_0)
-    sg_v_T_2 = (1/2)*(-H_0_0*H_dot_0_1 + H_0_1*H_dot_0_0 - H_1_0*H_dot_1_1 + H_1_1*H_dot_1_0 - H_2_0*H_dot_2_1 + H_2_1*H_dot_2_0)
+    sg_v_T_0 = (1/2)*(H_0_2*H_dot_0_1 + H_1_2*H_dot_1_1 + H_2_2*H_dot_2_1 - (H_0_1*H_dot_0_2 + H_1_1*H_dot_1_2 + H_2_1*H_dot_2_2))
+    sg_v_T_1 = (1/2)*(H_0_0*H_dot_0_2 + H_1_0*H_dot_1_2 + H_2_0*H_dot_2_2 - (H_0_2*H_dot_0_0 + H_1_2*H_dot_1_0 + H_2_2*H_dot_2_0))
+    sg_v_T_2 = (1/2)*(H_0_1*H_dot_0_0 + H_1_1*H_dot_1_0 + H_2_1*H_dot_2_0 - (H_0_0*H_dot_0_1 + H_1_0*H_dot_1_1 + H_2_0*H_dot_2_1))
     sg_v_T_3 = H_0_0*H_dot_0_3 + H_1_0*H_dot_1_3 + H_2_0*H_dot_2_3
     sg_v_T_4 = H_0_1*H_dot_0_3 + H_1_1*H_dot_1_3 + H_2_1*H_dot_2_3
     sg_v_T_5 = H_0_2*H_dot_0_3 + H_1_2*H_dot_1_3 + H_2_2*H_dot_2_3
@@ -1243,9 +1243,9 @@ def _block_twist_transform(sg_s, sg_e, H, T, sg_out_T_k):
     sg_v_T_k_0 = sg_t0
     sg_v_T_k_1 = sg_t1
     sg_v_T_k_2 = sg_t2
-    sg_v_T_k_3 = H_0_0*T_3 + H_0_1*T_4 + H_0_2*T_5 + H_1_3*sg_t2 - H_2_3*sg_t1
-    sg_v_T_k_4 = -H_0_3*sg_t2 + H_1_0*T_3 + H_1_1*T_4 + H_1_2*T_5 + H_2_3*sg_t0
-    sg_v_T_k_5 = H_0_3*sg_t1 - H_1_3*sg_t0 + H_2_0*T_3 + H_2_1*T_4 + H_2_2*T_5
+    sg_v_T_k_3 = H_0_0*T_3 + H_0_1*T_4 + (H_0_2*T_5 + H_1_3*sg_t2) - H_2_3*sg_t1
+    sg_v_T_k_4 = H_1_0*T_3 + H_1_1*T_4 + (H_1_2*T_5 + H_2_3*sg_t0) - H_0_3*sg_t2
+    sg_v_T_k_5 = H_0_3*sg_t1 + H_2_0*T_3 + (H_2_1*T_4 + H_2_2*T_5) - H_1_3*sg_t0
     if sg_one:
         sg_out_T_k[sg_s] = (sg_v_T_k_0, sg_v_T_k_1, sg_v_T_k_2, sg_v_T_k_3, sg_v_T_k_4, sg_v_T_k_5, )
         return
@@ -1312,9 +1312,9 @@ def _block_wrench_transform(sg_s, sg_e, H_i_j, W_j, sg_out_W_i):
     W_j_3 = sg_in_W_j[3]
     W_j_4 = sg_in_W_j[4]
     W_j_5 = sg_in_W_j[5]
-    sg_t0 = -H_i_j_1_3*W_j_5 + H_i_j_2_3*W_j_4 + W_j_0
-    sg_t1 = H_i_j_0_3*W_j_5 - H_i_j_2_3*W_j_3 + W_j_1
-    sg_t2 = -H_i_j_0_3*W_j_4 + H_i_j_1_3*W_j_3 + W_j_2
+    sg_t0 = H_i_j_2_3*W_j_4 + W_j_0 - H_i_j_1_3*W_j_5
+    sg_t1 = H_i_j_0_3*W_j_5 + W_j_1 - H_i_j_2_3*W_j_3
+    sg_t2 = H_i_j_1_3*W_j_3 + W_j_2 - H_i_j_0_3*W_j_4
     sg_v_W_i_0 = H_i_j_0_0*sg_t0 + H_i_j_1_0*sg_t1 + H_i_j_2_0*sg_t2
     sg_v_W_i_1 = H_i_j_0_1*sg_t0 + H_i_j_1_1*sg_t1 + H_i_j_2_1*sg_t2
     sg_v_W_i_2 = H_i_j_0_2*sg_t0 + H_i_j_1_2*sg_t1 + H_i_j_2_2*sg_t2
@@ -1381,7 +1381,7 @@ def _block_power(sg_s, sg_e, W, T, sg_out_P):
     T_3 = sg_in_T[3]
     T_4 = sg_in_T[4]
     T_5 = sg_in_T[5]
-    sg_v_P_0 = T_0*W_0 + T_1*W_1 + T_2*W_2 + T_3*W_3 + T_4*W_4 + T_5*W_5
+    sg_v_P_0 = T_0*W_0 + T_1*W_1 + T_2*W_2 + (T_3*W_3 + T_4*W_4 + T_5*W_5)
     if sg_one:
         sg_out_P[sg_s] = (sg_v_P_0, )
         return
@@ -1681,9 +1681,9 @@ def _block_so3_log(sg_s, sg_e, R, sg_out_w):
     sg_t3 = R_0_0 - R_2_2
     sg_t4 = sg_t2 + sg_t3 + 1
     sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(R_0_0, R_1_1),numpy.greater_equal(R_0_0, R_2_2)))
-    sg_t6 = -sg_t0 - sg_t2 + 1
+    sg_t6 = 1 - (sg_t0 + sg_t2)
     sg_t7 = numpy.greater_equal(R_1_1, R_2_2)
-    sg_t8 = -R_1_1 - sg_t3 + 1
+    sg_t8 = 1 - (R_1_1 + sg_t3)
     sg_t9 = R_0_2 - R_2_0
     sg_t10 = -R_0_1 + R_1_0
     sg_t11 = -R_1_2 + R_2_1
@@ -1776,15 +1776,15 @@ def _block_se3_exp(sg_s, sg_e, T, sg_out_H):
     sg_v_H_0 = sg_t0*sg_t11 + sg_t12
     sg_v_H_1 = -sg_t14 + sg_t16
     sg_v_H_2 = sg_t17 + sg_t18
-    sg_v_H_3 = T_1*sg_t20 - T_2*sg_t21 + T_3
+    sg_v_H_3 = T_1*sg_t20 + T_3 - T_2*sg_t21
     sg_v_H_4 = sg_t14 + sg_t16
     sg_v_H_5 = sg_t1*sg_t11 + sg_t12
     sg_v_H_6 = -sg_t22 + sg_t25
-    sg_v_H_7 = -T_0*sg_t20 + T_2*sg_t23 + T_4
+    sg_v_H_7 = T_2*sg_t23 + T_4 - T_0*sg_t20
     sg_v_H_8 = sg_t17 - sg_t18
     sg_v_H_9 = sg_t22 + sg_t25
     sg_v_H_10 = sg_t11*sg_t2 + sg_t12
-    sg_v_H_11 = T_0*sg_t21 - T_1*sg_t23 + T_5
+    sg_v_H_11 = T_0*sg_t21 + T_5 - T_1*sg_t23
     sg_v_H_12 = 0
     sg_v_H_13 = 0
     sg_v_H_14 = 0
@@ -1864,9 +1864,9 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     sg_t3 = H_0_0 - H_2_2
     sg_t4 = sg_t2 + sg_t3 + 1
     sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
-    sg_t6 = -sg_t0 - sg_t2 + 1
+    sg_t6 = 1 - (sg_t0 + sg_t2)
     sg_t7 = numpy.greater_equal(H_1_1, H_2_2)
-    sg_t8 = -H_1_1 - sg_t3 + 1
+    sg_t8 = 1 - (H_1_1 + sg_t3)
     sg_t9 = H_0_2 - H_2_0
     sg_t10 = -H_0_1 + H_1_0
     sg_t11 = -H_1_2 + H_2_1
@@ -1892,7 +1892,7 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     sg_v_T_0 = sg_t26
     sg_v_T_1 = sg_t27
     sg_v_T_2 = sg_t21
-    sg_v_T_3 = H_0_3 - sg_t21*sg_t29 + sg_t27*sg_t28
+    sg_v_T_3 = H_0_3 + sg_t27*sg_t28 - sg_t21*sg_t29
     sg_v_T_4 = H_1_3 + sg_t21*sg_t30 - sg_t26*sg_t28
     sg_v_T_5 = H_2_3 + sg_t26*sg_t29 - sg_t27*sg_t30
     if sg_one:
@@ -2795,7 +2795,7 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t54 = T_2*sg_t53
     sg_t55 = T_4*sg_t38
     sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
-    sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t47 - sg_t19*sg_t50
+    sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t47 + sg_t19*sg_t50)
     sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
     sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
     sg_t60 = sg_t32*(T_0*T_4 + T_1*T_3)
@@ -2803,17 +2803,17 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t62 = T_1*sg_t53
     sg_t63 = T_5*sg_t38
     sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
-    sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t58 - sg_t19*sg_t59
+    sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t58 + sg_t19*sg_t59)
     sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
     sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
     sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
-    sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t66 - sg_t19*sg_t67
-    sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t47 - sg_t25*sg_t50
-    sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t58 - sg_t25*sg_t59
-    sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t66 - sg_t25*sg_t67
-    sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t47 - sg_t28*sg_t50
-    sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t58 - sg_t28*sg_t59
-    sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t66 - sg_t28*sg_t67
+    sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t66 + sg_t19*sg_t67)
+    sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t47 + sg_t25*sg_t50)
+    sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t58 + sg_t25*sg_t59)
+    sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t66 + sg_t25*sg_t67)
+    sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t47 + sg_t28*sg_t50)
+    sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t58 + sg_t28*sg_t59)
+    sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t66 + sg_t28*sg_t67)
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2990,7 +2990,7 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t54 = T_1*sg_t53
     sg_t55 = T_5*sg_t38
     sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
-    sg_t57 = -sg_t12*sg_t56 - sg_t16*sg_t50 - sg_t19*sg_t47
+    sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t50 + sg_t19*sg_t47)
     sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
     sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
     sg_t60 = sg_t32*(T_0*T_5 + T_2*T_3)
@@ -2998,17 +2998,17 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t62 = T_2*sg_t53
     sg_t63 = T_4*sg_t38
     sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
-    sg_t65 = -sg_t12*sg_t64 - sg_t16*sg_t59 - sg_t19*sg_t58
+    sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t59 + sg_t19*sg_t58)
     sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
     sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
     sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
-    sg_t69 = -sg_t12*sg_t68 - sg_t16*sg_t67 - sg_t19*sg_t66
-    sg_t70 = -sg_t20*sg_t56 - sg_t21*sg_t50 - sg_t25*sg_t47
-    sg_t71 = -sg_t20*sg_t64 - sg_t21*sg_t59 - sg_t25*sg_t58
-    sg_t72 = -sg_t20*sg_t68 - sg_t21*sg_t67 - sg_t25*sg_t66
-    sg_t73 = -sg_t26*sg_t56 - sg_t27*sg_t50 - sg_t28*sg_t47
-    sg_t74 = -sg_t26*sg_t64 - sg_t27*sg_t59 - sg_t28*sg_t58
-    sg_t75 = -sg_t26*sg_t68 - sg_t27*sg_t67 - sg_t28*sg_t66
+    sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t67 + sg_t19*sg_t66)
+    sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t50 + sg_t25*sg_t47)
+    sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t59 + sg_t25*sg_t58)
+    sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t67 + sg_t25*sg_t66)
+    sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t50 + sg_t28*sg_t47)
+    sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t59 + sg_t28*sg_t58)
+    sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t67 + sg_t28*sg_t66)
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19

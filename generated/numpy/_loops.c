@@ -16,7 +16,7 @@
 
 #include "screwgen.h"
 
-#define SG_DIGEST "d6fbd5dbc2f5e197"
+#define SG_DIGEST "f3ec13bfdc00d6e7"
 #define SG_MAX_ARGS 4
 
 typedef void (*sg_loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
