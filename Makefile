@@ -32,9 +32,8 @@ test: $(STAMP)
 # section says so and is skipped.
 PEERS := .venv-peers/.installed
 $(PEERS):
-	$(PY) -m venv .venv-peers
-	.venv-peers/bin/python -m pip install --quiet symforce==0.12.0 wrenfold==0.5.3
-	touch $(PEERS)
+	($(PY) -m venv .venv-peers && .venv-peers/bin/python -m pip install --quiet symforce==0.12.0 \
+	  wrenfold==0.5.3 && touch $(PEERS)) || echo "bench: SymForce/wrenfold not installed; their section is skipped"
 
 bench: $(STAMP) $(PEERS)
 	$(PYTHON) -m bench

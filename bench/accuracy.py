@@ -293,11 +293,8 @@ def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
         return res[0] if len(res) == 1 else tuple(res)
 
     def numpy_pure(name, *ins):
-        sgn.use_compiled_loops(False)
-        try:
+        with sgn.use_compiled_loops(False):
             return getattr(sgn, name)(*ins)
-        finally:
-            sgn.use_compiled_loops(True)
 
     backends = {
         "C double": lambda name, *ins: lib.call(ks[name], *ins),

@@ -44,11 +44,8 @@ def _hand_adjoint(H):
 def _pure(sg, thunk):
     """``thunk`` run in screwgen.numpy's pure-NumPy path."""
     def run():
-        sg.use_compiled_loops(False)
-        try:
+        with sg.use_compiled_loops(False):
             return thunk()
-        finally:
-            sg.use_compiled_loops(True)
     return run
 
 
@@ -56,7 +53,7 @@ def cases(n: int = N, seed: int = 7):
     """(kernel, [(label, thunk), ...]); the first candidate is screwgen's, the second the same
     kernel in pure NumPy."""
     import screwgen.numpy as sg
-    if not sg.use_compiled_loops(True):
+    if not sg.compiled_loops():
         raise RuntimeError("screwgen.numpy's compiled loops are not built: run `make`")
     rng = np.random.default_rng(seed)
     A, B = inputs.rigid(rng, n), inputs.rigid(rng, n)

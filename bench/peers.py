@@ -60,6 +60,7 @@ from pathlib import Path
 import numpy as np
 
 from . import inputs
+from .c_kernels import _array, _rel_err, _run  # the same literals, errors and runs as the C table
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNELS = ("se3_compose", "se3_inverse", "se3_act", "se3_adjoint")
@@ -409,14 +410,6 @@ def _reported_sg(src: str, name: str) -> int:
 
 
 # -- the benchmark executable ---------------------------------------------------------------------
-def _lit(x: float) -> str:
-    return repr(float(x))
-
-
-def _array(values) -> str:
-    return "{" + ", ".join(_lit(v) for v in values) + "}"
-
-
 def _kernel_lows():
     from screwgen.codegen.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
@@ -534,27 +527,11 @@ int main(int argc, char **argv) {
 """
 
 
-def _run(cmd: list[str], cwd: Path, timeout: float = 300) -> str:
-    p = subprocess.run(cmd, check=False, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-4000:]}")
-    return p.stdout + p.stderr
-
-
 def _first_line(cmd: list[str]) -> str:
     try:
         return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()[0]
     except (OSError, subprocess.CalledProcessError, IndexError):
         return "unknown"
-
-
-def _rel_err(a: np.ndarray, b: np.ndarray) -> float:
-    if a.shape != b.shape:
-        return float("inf")
-    with np.errstate(invalid="ignore", over="ignore"):
-        e = np.abs(a - b) / np.maximum(1.0, np.abs(b))
-    e = np.where(a == b, 0.0, e)
-    return float(np.max(e)) if e.size else 0.0
 
 
 def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: int = 20250) -> list[dict]:

@@ -7,12 +7,13 @@ CPython extension ``numpy/_loops<EXT_SUFFIX>`` that the generated NumPy module l
 setuptools' compiler driver does the compiling (the one ``pip install`` uses for the chapter's
 loops, declared in setup.py). The extension is built in a temporary folder and moved into place
 with ``os.replace``, so a failed or interrupted build leaves the previous one. Nothing is
-rebuilt while the extension is newer than its sources.
+rebuilt while the extension is newer than its sources and holds their digest.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import sysconfig
 import tempfile
@@ -40,25 +41,40 @@ def sources(tree: str | Path) -> tuple[Path, Path, Path]:
     return loops, kernels[0], kernels[0].with_suffix(".h")
 
 
+def digest(tree: str | Path) -> str:
+    """The digest the tree's loops source carries (of the C it was generated with)."""
+    m = re.search(r'__digest\[\] = "([0-9a-f]+)";', sources(tree)[0].read_text())
+    if m is None:
+        raise FileNotFoundError(f"{sources(tree)[0]} carries no digest")
+    return m.group(1)
+
+
 def is_current(tree: str | Path) -> bool:
+    """Whether the built extension is newer than the tree's sources and holds their digest (a
+    string constant). Either alone can be fooled: times by copies that keep them (cp -p, tar),
+    the digest by a source edited by hand."""
     so = extension_path(tree)
     if not so.is_file():
         return False
     built = so.stat().st_mtime_ns
-    return all(p.stat().st_mtime_ns <= built for p in sources(tree))
+    if any(p.stat().st_mtime_ns > built for p in sources(tree)):
+        return False
+    return f"{digest(tree)}\0".encode() in so.read_bytes()
 
 
 def build_loops(tree: str | Path, force: bool = False) -> tuple[Path, bool]:
     """Compile the tree's loops unless current; returns (extension path, whether it was built).
-    Raises RuntimeError with the compiler's complaint when the build fails."""
-    from setuptools import Distribution, Extension
-    from setuptools.command.build_ext import build_ext
-
+    Raises RuntimeError when the build fails (the compiler's complaint, or no setuptools)."""
     tree = Path(tree)
     loops, kernels, header = sources(tree)
     target = extension_path(tree)
     if not force and is_current(tree):
         return target, False
+    try:
+        from setuptools import Distribution, Extension
+        from setuptools.command.build_ext import build_ext
+    except ImportError as e:  # a dependency of screwgen, but an environment may lack it
+        raise RuntimeError(f"building {target} needs setuptools: {e}") from e
     with tempfile.TemporaryDirectory(prefix=".build-", dir=target.parent) as tmp:
         ext = Extension(LOOPS_MODULE, sources=[str(loops), str(kernels)], include_dirs=[str(header.parent)],
                         depends=[str(header)], extra_compile_args=list(COMPILE_ARGS))

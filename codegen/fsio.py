@@ -15,15 +15,9 @@ import secrets
 import signal
 import tempfile
 import threading
-from importlib.machinery import EXTENSION_SUFFIXES
 from pathlib import Path
 
 _HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP")) if s is not None)
-
-
-def is_build_product(name: str) -> bool:
-    """A compiled extension built next to generated sources (not generated, not checked in)."""
-    return name.endswith(tuple(EXTENSION_SUFFIXES))
 
 
 @contextlib.contextmanager
@@ -63,27 +57,22 @@ def _temporary(path: Path, data: bytes) -> str:
     return tmp
 
 
-def write_atomic(path: Path, data: bytes) -> bool:
-    """Write one file through a temporary and ``os.replace``; unchanged files are not touched.
-    Returns whether the file changed."""
-    return bool(write_tree(Path(path).parent, {Path(path).name: data}))
-
-
 def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = ()) -> list[str]:
     """Write every file (relative path -> bytes) whose bytes differ, then remove the files in the
     ``managed`` subfolders that this generation no longer produces (a deleted kernel's .casadi
-    file), but not the compiled extensions built there. All or nothing (module docstring).
-    Returns the relative paths that changed."""
+    file): files of the kinds (suffixes) it writes, so what else lives there (a compiled
+    extension) stays. All or nothing (module docstring). Returns the relative paths that changed."""
     root = Path(root)
     changed = [rel for rel, data in sorted(files.items())
                if not ((root / rel).is_file() and (root / rel).read_bytes() == data)]
+    kinds = {Path(rel).suffix for rel in files}
     stale = []
     for sub in managed:
         d = root / sub
         if d.is_dir():
             stale += [p.relative_to(root).as_posix() for p in sorted(d.iterdir())
-                      if p.is_file() and p.relative_to(root).as_posix() not in files
-                      and not p.name.startswith(".") and not is_build_product(p.name)]
+                      if p.is_file() and p.suffix in kinds and not p.name.startswith(".")
+                      and p.relative_to(root).as_posix() not in files]
     temps: dict[str, str] = {}
     backups: dict[str, str] = {}
     try:
@@ -105,14 +94,30 @@ def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = (
                     os.unlink(root / rel)
                     done.append(rel)
             except BaseException:
-                for rel in reversed(done):
-                    if rel in backups:
-                        os.replace(backups.pop(rel), root / rel)
-                    else:
-                        os.unlink(root / rel)
+                _roll_back(root, done, backups)
                 raise
+            # still holding signals: a SIGTERM delivered after the block finds no backups left
+            for b in backups.values():
+                os.unlink(b)
+            backups.clear()
     finally:
         for tmp in list(temps.values()) + list(backups.values()):
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
     return changed + stale
+
+
+def _roll_back(root: Path, done: list[str], backups: dict[str, str]) -> None:
+    """Undo the renames and removals in ``done``; if that fails too, keep every backup (the
+    previous bytes) and say where they are."""
+    try:
+        for rel in reversed(done):
+            if rel in backups:
+                os.replace(backups.pop(rel), root / rel)
+            else:
+                os.unlink(root / rel)
+    except BaseException as e:
+        kept = sorted(backups.values())
+        backups.clear()  # so that the caller's clean-up leaves them
+        raise RuntimeError(f"writing {root} failed and so did undoing it; the previous files are kept "
+                           f"as {', '.join(kept)}") from e

@@ -133,16 +133,19 @@ class LoopFunction:
 
     name: str
     c_name: str
-    n_in: int
-    n_out: int
-    args: tuple[LoopArg, ...]
+    args: tuple[LoopArg, ...]  # inputs, then outputs
+
+    @property
+    def n_in(self) -> int:
+        return sum(not a.out for a in self.args)
+
+    @property
+    def n_out(self) -> int:
+        return sum(a.out for a in self.args)
 
 
 def loop_functions(lows: list[Lowered], prefix: str) -> list[LoopFunction]:
-    fns = []
-    for low in lows:
-        args = tuple(LoopArg(a.name, a.shape.size, False) for a, _ in low.inputs) + tuple(
-            LoopArg(a.name, a.shape.size, True) for a, _ in low.outputs)
-        fns.append(LoopFunction(low.kernel.name, f"{prefix}_{low.kernel.name}", len(low.inputs),
-                                len(low.outputs), args))
-    return fns
+    return [LoopFunction(low.kernel.name, f"{prefix}_{low.kernel.name}",
+                         tuple(LoopArg(a.name, a.shape.size, False) for a, _ in low.inputs)
+                         + tuple(LoopArg(a.name, a.shape.size, True) for a, _ in low.outputs))
+            for low in lows]

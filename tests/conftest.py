@@ -50,10 +50,7 @@ def call_sympy():
 def numpy_path(request):
     """Run the test with screwgen.numpy's compiled loops, then again in pure NumPy."""
     import screwgen.numpy as sg
-    before = sg.compiled_loops()
-    if request.param == "compiled" and not sg.use_compiled_loops(True):
-        pytest.fail("screwgen.numpy's compiled loops are not built: run `make`")
-    if request.param == "pure":
-        sg.use_compiled_loops(False)
-    yield request.param
-    sg.use_compiled_loops(before)
+    with sg.use_compiled_loops(request.param == "compiled"):
+        if request.param == "compiled" and not sg.compiled_loops():
+            pytest.fail("screwgen.numpy's compiled loops are not built: run `make`")
+        yield request.param

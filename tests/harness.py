@@ -4,7 +4,7 @@ Everything here is generic over the registry (``chapter_kernels()``), so a kerne
 ``codegen/kernels*.py`` is compiled, called and compared without touching the tests.
 
     call_c(k, *inputs, single=False)   the generated C (ctypes on a shared library built once)
-    call_numpy(k, *inputs)             screwgen.numpy
+    call_numpy(k, *inputs)             screwgen.numpy (numpy_paths: compiled loops and pure NumPy)
     call_casadi(k, *inputs)            screwgen.casadi, numbers in
     call_sympy(k, *inputs)             the kernel's own SymPy expressions, evaluated in mpmath
 
@@ -286,6 +286,17 @@ _batched = cbridge.batched
 def call_numpy(k: Kernel, *inputs):
     import screwgen.numpy as sg
     return getattr(sg, k.name)(*inputs)
+
+
+def numpy_paths(k: Kernel, *inputs) -> list[tuple[str, object]]:
+    """The NumPy kernel's result in its compiled loops and in pure NumPy: [(path, result), ...]."""
+    import screwgen.numpy as sg
+    assert sg._BUILT is not None, "screwgen.numpy's compiled loops are not built: run `make`"
+    out = []
+    for path in ("compiled", "pure"):
+        with sg.use_compiled_loops(path == "compiled"):
+            out.append((f"NumPy {path}", getattr(sg, k.name)(*inputs)))
+    return out
 
 
 def casadi_function(k: Kernel):

@@ -16,7 +16,7 @@ import pytest
 
 from harness import (KERNEL_IDS, KERNELS, RTOL_FLOAT, SAMPLE_SETS, as_tuple, assert_close,
                      assert_outputs_close, call_casadi, call_numpy, call_sympy, casadi_function,
-                     casadi_to_numpy, samples, stack)
+                     casadi_to_numpy, numpy_paths, samples, stack)
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 multi_input = pytest.mark.parametrize("k", [k for k in KERNELS if len(k.inputs) > 1],
@@ -38,11 +38,12 @@ def _float_scale(inputs, outputs) -> float:
 
 @pytest.mark.parametrize("set_name", SAMPLE_SETS)
 @by_kernel
-def test_every_backend_equals_the_sympy_expression(k, set_name, call_c, numpy_path):
+def test_every_backend_equals_the_sympy_expression(k, set_name, call_c):
     batch = stack(samples(k, set_name))
     ref = call_sympy(k, *batch)
     assert_outputs_close(k, call_c(k, *batch), ref, what=f"C double, {set_name}")
-    assert_outputs_close(k, call_numpy(k, *batch), ref, what=f"NumPy ({numpy_path}), {set_name}")
+    for path, out in numpy_paths(k, *batch):
+        assert_outputs_close(k, out, ref, what=f"{path}, {set_name}")
     assert_outputs_close(k, call_casadi(k, *batch), ref, what=f"CasADi, {set_name}")
 
 
@@ -75,7 +76,7 @@ def test_assert_close_fails_on_nan_and_on_mismatch():
 
 
 @by_kernel
-def test_nan_in_gives_nan_out(k, call_c, numpy_path):
+def test_nan_in_gives_nan_out(k, call_c):
     """NumPy's convention (DESIGN): a NaN in an entry the kernel reads reaches an output."""
     sym = k.symbolic()
     used = set()
@@ -90,13 +91,13 @@ def test_nan_in_gives_nan_out(k, call_c, numpy_path):
         bad = [v.copy() for v in inputs]
         flat = bad[[b.name for b in k.inputs].index(a.name)].reshape(-1)
         flat[read[0]] = np.nan
-        for name, out in (("NumPy", call_numpy(k, *bad)), ("C", call_c(k, *bad))):
+        for name, out in (*numpy_paths(k, *bad), ("C", call_c(k, *bad))):
             assert any(np.isnan(o).any() for o in as_tuple(out)), f"{k.name}: NaN in {a.name} lost by {name}"
 
 
 @pytest.mark.parametrize("k", [k for k in KERNELS if any(a.shape.fixed for a in k.inputs)],
                          ids=[k.name for k in KERNELS if any(a.shape.fixed for a in k.inputs)])
-def test_fixed_entries_of_inputs_are_not_read(k, call_c, numpy_path):
+def test_fixed_entries_of_inputs_are_not_read(k, call_c):
     """The last row of an SE(3) input (and of Ḣ, T̃) is fixed by the math: garbage there changes nothing."""
     (inputs,) = samples(k, "random", n=1)
     clean = call_c(k, *inputs)
@@ -104,8 +105,8 @@ def test_fixed_entries_of_inputs_are_not_read(k, call_c, numpy_path):
     for a, x in zip(k.inputs, dirty):
         for i, j, _ in a.shape.fixed:
             x[i, j] = np.nan
-    for name, f in (("C", call_c), ("NumPy", call_numpy), ("CasADi", call_casadi)):
-        assert_outputs_close(k, f(k, *dirty), clean, rtol=1e-15, what=f"{name} with NaN in fixed entries")
+    for name, out in (("C", call_c(k, *dirty)), *numpy_paths(k, *dirty), ("CasADi", call_casadi(k, *dirty))):
+        assert_outputs_close(k, out, clean, rtol=1e-15, what=f"{name} with NaN in fixed entries")
 
 
 # --------------------------------------------------------------------------------------------

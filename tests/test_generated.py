@@ -24,7 +24,6 @@ import pytest
 import sympy
 
 import screwgen.codegen.fsio as fsio
-from screwgen.codegen.fsio import is_build_product
 from harness import GENERATED, KERNELS, ROOT, assert_close
 from screwgen.codegen import SE3, Scalar, Vec3, kernel
 from screwgen.codegen.generate import CHAPTER_TARGET, Target, chapter_kernels, generate, render
@@ -38,11 +37,14 @@ def rendered() -> dict[str, bytes]:
     return render(chapter_kernels(), CHAPTER_TARGET)
 
 
+GENERATED_KINDS = {".c", ".h", ".py", ".casadi"}  # not the compiled extension built beside them
+
+
 def _checked_in() -> dict[str, bytes]:
     files = {}
     for sub in MANAGED:
         for p in sorted((GENERATED / sub).iterdir()):
-            if p.is_file() and not p.name.startswith(".") and not is_build_product(p.name):
+            if p.is_file() and not p.name.startswith(".") and p.suffix in GENERATED_KINDS:
                 files[p.relative_to(GENERATED).as_posix()] = p.read_bytes()
     return files
 
@@ -212,6 +214,29 @@ def test_an_interrupted_write_leaves_exactly_the_old_tree(tmp_path, monkeypatch,
     assert _contents(tmp_path) == old, f"interrupted at {where}: the tree is not the old one"
 
 
+def test_when_undoing_fails_too_the_previous_files_are_kept_and_named(tmp_path, monkeypatch):
+    generate(SMALL, tmp_path, TARGET)
+    old = _contents(tmp_path)
+    real_replace, calls = os.replace, []
+
+    def replace(src, dst):
+        calls.append(dst)
+        if len(calls) == 2:
+            raise KeyboardInterrupt("interrupted")
+        if len(calls) == 3:  # the first step of the rollback
+            raise OSError("disk gone")
+        real_replace(src, dst)
+
+    monkeypatch.setattr(fsio.os, "replace", replace)
+    with pytest.raises(RuntimeError, match=r"so did undoing it; the previous files are kept as") as e:
+        fsio.write_tree(tmp_path, render(NEW_KERNELS, TARGET), managed=MANAGED)
+    monkeypatch.undo()
+    kept = [Path(p) for p in str(e.value).split("kept as ")[1].split(", ")]
+    assert kept and all(p.is_file() for p in kept)
+    olds = set(old.values())
+    assert all(p.read_bytes() in olds for p in kept)
+
+
 def test_ctrl_c_during_the_renames_is_held_until_the_new_tree_is_complete(tmp_path, monkeypatch):
     import signal
     generate(SMALL, tmp_path, TARGET)
@@ -227,6 +252,31 @@ def test_ctrl_c_during_the_renames_is_held_until_the_new_tree_is_complete(tmp_pa
         fsio.write_tree(tmp_path, new_files, managed=MANAGED)
     monkeypatch.undo()
     assert _contents(tmp_path) == {rel: new_files[rel] for rel in sorted(new_files)}
+
+
+_SIGTERM_SCRIPT = textwrap.dedent("""
+    import os, signal, sys
+    from pathlib import Path
+    import screwgen.codegen.fsio as fsio
+    root = Path(sys.argv[1])
+    real = os.replace
+    def replace(src, dst):
+        os.kill(os.getpid(), signal.SIGTERM)  # default handler: the process ends when it arrives
+        real(src, dst)
+    fsio.os.replace = replace
+    fsio.write_tree(root, {"c/a.h": b"new a", "c/b.h": b"new b"}, managed=("c",))
+    print("not reached")
+""")
+
+
+def test_sigterm_during_the_renames_ends_the_process_on_a_complete_clean_tree(tmp_path):
+    (tmp_path / "c").mkdir()
+    for name in ("a.h", "b.h", "gone.h"):
+        (tmp_path / "c" / name).write_bytes(b"old")
+    r = subprocess.run([sys.executable, "-c", _SIGTERM_SCRIPT, str(tmp_path)], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == -15 and "not reached" not in r.stdout, (r.returncode, r.stdout, r.stderr)
+    assert _contents(tmp_path) == {"c/a.h": b"new a", "c/b.h": b"new b"}  # no .old, no .tmp left
 
 
 def test_generation_removes_files_of_deleted_kernels(tmp_path):
@@ -328,9 +378,8 @@ def test_user_module_numpy_and_casadi_load_by_path_and_compute(user_build):
         sgu.scaled_act(H, np.zeros(4), 1.0)
     assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
 
-    sgu.use_compiled_loops(False)
-    assert_close(sgu.scaled_act(H, np.zeros((4, 3)), np.arange(4.0)), batch, rtol=0.0)
-    sgu.use_compiled_loops(True)
+    with sgu.use_compiled_loops(False):
+        assert_close(sgu.scaled_act(H, np.zeros((4, 3)), np.arange(4.0)), batch, rtol=0.0)
 
     cau = _load_by_path("user_casadi", user_build / "casadi" / "__init__.py")
     f = cau.scaled_act

@@ -1,6 +1,10 @@
 """Lowering: CSE, undistributed factors and pair sharing give fewer operations and the same values."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -41,11 +45,24 @@ def test_sharing_never_rewrites_what_occurs_once():
     assert temps == () and outs == exprs
 
 
-def test_sharing_is_deterministic():
-    exprs = [a * b * c + x, a * b * d + y, c * d * a * b]
-    first = share_pairs((), exprs)
-    for _ in range(3):
-        assert share_pairs((), list(exprs)) == first
+_SHARE_SCRIPT = """
+import sympy as sp
+from screwgen.codegen.sharing import share_pairs
+a, b, c, d, x, y = sp.symbols("a b c d x y", real=True)
+exprs = [a*b*c + x - d*y, a*b*d + y + d*x, c*d*a*b - x - y, -a*b - c*d + x*y]
+print(share_pairs((), exprs))
+"""
+
+
+def test_sharing_does_not_depend_on_hashing():
+    """Ties between pairs are broken by a fixed order, never by set or dict order."""
+    outs = set()
+    for seed in ("0", "1", "12345"):
+        r = subprocess.run([sys.executable, "-c", _SHARE_SCRIPT], capture_output=True, text=True,
+                           timeout=120, env=dict(os.environ, PYTHONHASHSEED=seed))
+        assert r.returncode == 0, r.stderr
+        outs.add(r.stdout)
+    assert len(outs) == 1, outs
 
 
 @pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)

@@ -31,12 +31,8 @@ by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 def pure():
     """A callable running kernel ``name`` in pure NumPy, whatever mode the test is in."""
     def call(name, *args):
-        before = sg.compiled_loops()
-        sg.use_compiled_loops(False)
-        try:
+        with sg.use_compiled_loops(False):
             return getattr(sg, name)(*args)
-        finally:
-            sg.use_compiled_loops(before)
     return call
 
 
@@ -46,9 +42,19 @@ def test_the_compiled_loops_are_built_and_in_use():
     assert sg._BUILT.DIGEST == sg._DIGEST
 
 
-def test_switching_paths():
-    assert sg.use_compiled_loops(False) is False and not sg.compiled_loops()
-    assert sg.use_compiled_loops(True) is True and sg.compiled_loops()
+def test_switching_paths_for_good_and_for_a_block():
+    try:
+        sg.use_compiled_loops(False)
+        assert not sg.compiled_loops()
+        with sg.use_compiled_loops():
+            assert sg.compiled_loops()
+            with sg.use_compiled_loops(False):
+                assert not sg.compiled_loops()
+            assert sg.compiled_loops()
+        assert not sg.compiled_loops()
+    finally:
+        sg.use_compiled_loops()
+    assert sg.compiled_loops()
 
 
 @by_kernel
@@ -100,21 +106,35 @@ def _read_only(A):
     return A
 
 
+@pytest.mark.parametrize("kernel", ["se3_compose", "se3_inverse"])  # two arguments, and one
 @pytest.mark.parametrize("n", [7, 1], ids=["batch of 7", "one pose"])
 @pytest.mark.parametrize("layout", LAYOUTS, ids=list(LAYOUTS))
-def test_any_memory_layout_and_dtype_gives_the_pure_numpy_result(layout, n, pure):
+def test_any_memory_layout_and_dtype_gives_the_pure_numpy_result(layout, n, kernel, pure):
     A, B = _H(7)
     Ax = LAYOUTS[layout](A)
     if n == 1:
         Ax, B = Ax[3], B[3]
-    got, ref = sg.se3_compose(Ax, B), pure("se3_compose", Ax, B)
+    args = (Ax, B) if kernel == "se3_compose" else (Ax,)
+    got, ref = getattr(sg, kernel)(*args), pure(kernel, *args)
     assert got.dtype == ref.dtype and got.shape == ref.shape == ((7,) if n == 7 else ()) + (4, 4)
+    assert got.dtype.isnative, got.dtype
     tol = 1e-2 if layout == "float16" else 1e-15  # float16 runs in pure NumPy on both sides
     assert_close(got.astype(np.float64), ref.astype(np.float64), tol, what=layout)
 
 
+def test_a_big_endian_argument_runs_in_the_compiled_loops(monkeypatch):
+    A, _ = _H(3)
+    monkeypatch.setattr(sg, "_block_se3_inverse", None)  # the pure-NumPy path would call it
+    out = sg.se3_inverse(A.astype(">f8"))
+    assert out.dtype == np.float64 and out.dtype.isnative
+    assert_close(out, sg.se3_inverse(A), 0.0)
+
+
 def test_broadcast_rows_are_not_copied_and_give_the_loop_result(pure):
     A, B = _H(6)
+    n, _, dtype, (a, b) = sg._prepare("se3_compose", (("H_a", A[0], (4, 4), 16), ("H_b", B, (4, 4), 16)))
+    ra = sg._rows(a, dtype)
+    assert n == 6 and ra.shape == (6, 16) and ra.strides[0] == 0 and np.shares_memory(ra, A)
     for a, b in ((A[0], B), (A, B[0]), (A[:1], B), (A[:, None], B[None, :])):
         got, ref = sg.se3_compose(a, b), pure("se3_compose", a, b)
         assert got.shape == ref.shape
@@ -187,6 +207,8 @@ MISUSE = {
     "strided elements": (lambda A, B, O: (3, np.repeat(A, 2, axis=1)[:, ::2], B, O), ValueError, r"argument H_a: rows must be contiguous"),
     "output too short": (lambda A, B, O: (3, A, B, O[:1]), ValueError, r"argument H: needs n rows"),
     "output strided": (lambda A, B, O: (3, A, B, np.full((6, 16), -7.0)[::2]), ValueError, r"argument H: an output must be C-contiguous"),
+    "unaligned input": (lambda A, B, O: (3, np.frombuffer(b"\0" + A.tobytes(), np.float64, offset=1).reshape(3, 16), B, O), ValueError, r"argument H_a: (format must be 'd' or 'f', got '=d'|must be aligned)"),
+    "output rows overlap": (lambda A, B, O: (3, A, B, np.lib.stride_tricks.as_strided(O[0], (3, 16), (0, 8))), ValueError, r"argument H: an output must be C-contiguous"),
     "output read-only": (lambda A, B, O: (3, A, B, _read_only(O)), ValueError, r"read-only"),
     "not a buffer": (lambda A, B, O: (3, A.tolist(), B, O), TypeError, r"bytes-like object is required"),
 }
@@ -203,6 +225,13 @@ def test_the_extension_refuses_bad_buffers_without_writing(case):
     outs = [a for a in args[3:] if isinstance(a, np.ndarray)] or [O]
     for o in outs:
         assert (o == -7.0).all(), f"{case}: the output was written"
+
+
+def test_the_extension_takes_rows_in_any_order_of_memory():
+    A, B = (x.reshape(3, 16) for x in _H(3))
+    O = _out()
+    sg._BUILT.se3_compose(3, A[::-1], B, O)  # a negative row stride
+    assert_close(O.reshape(3, 4, 4), sg.se3_compose(A[::-1].reshape(3, 4, 4), B.reshape(3, 4, 4)), 0.0)
 
 
 def test_the_extension_accepts_what_the_module_passes():
@@ -247,7 +276,8 @@ def test_a_build_of_other_generated_code_is_refused_with_a_warning(tmp_path):
     with pytest.warns(RuntimeWarning, match=r"built from other generated code; using pure NumPy"):
         mod = _import(pkg, "sgcopy_stale")
     assert not mod.compiled_loops()
-    assert mod.use_compiled_loops(True) is False  # nothing to switch to
+    mod.use_compiled_loops(True)
+    assert not mod.compiled_loops()  # nothing to switch to
     A, B = _H(3)
     assert_close(mod.se3_compose(A, B), sg.se3_compose(A, B), 1e-15)
 
@@ -298,6 +328,9 @@ def test_build_is_skipped_when_current_and_redone_when_a_source_changes(tmp_path
     os.utime(tree / "c" / "screwgen.c")  # a newer source
     assert not build.is_current(tree)
     assert build.build_loops(tree)[1]
+    so.write_bytes(b"an extension of other sources, newer than these")  # a newer build, other digest
+    assert not build.is_current(tree)
+    assert build.build_loops(tree)[1] and build.is_current(tree)
 
 
 def test_a_failed_build_keeps_the_previous_extension(tmp_path):
@@ -315,6 +348,14 @@ def test_a_failed_build_keeps_the_previous_extension(tmp_path):
 def test_build_of_a_folder_that_is_not_a_tree_is_a_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError, match=r"is not a generated tree"):
         build.build_loops(tmp_path)
+
+
+def test_setup_py_builds_the_extension_as_screwgen_codegen_build_does():
+    """pip's build (setup.py) and make's (build.py) must not drift apart."""
+    text = (Path(build.__file__).resolve().parents[1] / "setup.py").read_text()
+    assert f"extra_compile_args={list(build.COMPILE_ARGS)!r}".replace("'", '"') in text
+    assert f'"screwgen.numpy.{build.LOOPS_MODULE}"' in text
+    assert '"generated/numpy/_loops.c", "generated/c/screwgen.c"' in text
 
 
 @pytest.mark.parametrize("cc", ["gcc", "clang"])

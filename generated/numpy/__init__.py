@@ -7,7 +7,8 @@ Wrong shapes raise ValueError naming the kernel, the argument and the expected s
 float64 and float32 arrays run in compiled loops over the generated C (c/screwgen.c, the
 _loops extension built by `make`, `pip install` or `screwgen generate`); other dtypes, or
 no build, or SCREWGEN_PURE_NUMPY=1 in the environment, run the same expressions in pure NumPy.
-compiled_loops() tells which; use_compiled_loops(False) switches to pure NumPy.
+compiled_loops() tells which; use_compiled_loops(False) switches to pure NumPy (also as
+`with use_compiled_loops(False):`).
 """
 import importlib.machinery
 import importlib.util
@@ -22,7 +23,7 @@ __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial
 _BLOCK = 2048
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "f3ec13bfdc00d6e7"
+_DIGEST = "0d62718f81479056"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
@@ -56,11 +57,21 @@ def compiled_loops():
     return _loops is not None
 
 
-def use_compiled_loops(flag=True):
-    """Use the compiled loops (if built) or pure NumPy; returns whether they are now in use."""
-    global _loops
-    _loops = _BUILT if flag else None
-    return _loops is not None
+class use_compiled_loops:
+    """``use_compiled_loops(False)`` switches to pure NumPy, ``use_compiled_loops()`` back to the
+    compiled loops (if built). As a context manager, only for the ``with`` block."""
+
+    def __init__(self, flag=True):
+        global _loops
+        self._before = _loops
+        _loops = _BUILT if flag else None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        global _loops
+        _loops = self._before
 
 
 _F64 = numpy.dtype(numpy.float64)
@@ -98,7 +109,7 @@ def _prepare(kernel, args):
             batch = numpy.broadcast_shapes(*batches)
         except ValueError:
             raise ValueError(f"{kernel}: batch shapes {batches} of the arguments do not broadcast") from None
-    dtype = arrays[0].dtype if len(arrays) == 1 else numpy.result_type(*arrays)
+    dtype = numpy.result_type(*arrays)  # also native byte order for one big-endian argument
     if dtype.kind != "f":
         dtype = numpy.dtype(numpy.float64)
     n = 1

@@ -7,7 +7,7 @@
  * any C-contiguous buffer of the right size will do (a (4, 4) array for an SE3).
  *
  * Built together with ../c/screwgen.c by `make`, `pip install` or `screwgen generate`. The Python
- * module checks SG_DIGEST against its own and uses pure NumPy when this build is stale. */
+ * module checks DIGEST against its own and uses pure NumPy when this build is stale. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
@@ -16,10 +16,11 @@
 
 #include "screwgen.h"
 
-#define SG_DIGEST "f3ec13bfdc00d6e7"
-#define SG_MAX_ARGS 4
+/* Internal names are sg__*: a kernel is sg_<letter>..., so they cannot clash. */
+static const char sg__digest[] = "0d62718f81479056";
+enum { sg__max_args = 4 };
 
-typedef void (*sg_loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
+typedef void (*sg__loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
 
 typedef struct {
     const char *name;
@@ -27,10 +28,10 @@ typedef struct {
     int n_out;
     const char *const *arg_names;
     const Py_ssize_t *sizes;
-    sg_loop loop;
-} sg_spec;
+    sg__loop loop;
+} sg__spec;
 
-static PyObject *sg_bad(const sg_spec *k, int i, const char *what, Py_ssize_t a, Py_ssize_t b)
+static PyObject *sg__bad(const sg__spec *k, int i, const char *what, Py_ssize_t a, Py_ssize_t b)
 {
     PyErr_Format(PyExc_ValueError, "%s: argument %s: %s (%zd, %zd)", k->name, k->arg_names[i], what,
                  a, b);
@@ -39,11 +40,11 @@ static PyObject *sg_bad(const sg_spec *k, int i, const char *what, Py_ssize_t a,
 
 /* Check every buffer, then run the loop without the GIL. Nothing is written unless every
  * argument is valid. */
-static PyObject *sg_run(const sg_spec *k, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__run(const sg__spec *k, PyObject *const *args, Py_ssize_t nargs)
 {
-    Py_buffer views[SG_MAX_ARGS];
-    char *ptrs[SG_MAX_ARGS];
-    Py_ssize_t steps[SG_MAX_ARGS];
+    Py_buffer views[sg__max_args];
+    char *ptrs[sg__max_args];
+    Py_ssize_t steps[sg__max_args];
     const int count = k->n_in + k->n_out;
     PyObject *result = NULL;
     const char *format = NULL;
@@ -87,29 +88,29 @@ static PyObject *sg_run(const sg_spec *k, PyObject *const *args, Py_ssize_t narg
             if (n == 1 && PyBuffer_IsContiguous(v, 'C') && v->len == size * itemsize) {
                 steps[i] = 0; /* one row as any C-contiguous array of its size: a (4, 4) SE3 */
             } else if (v->ndim != 2) {
-                sg_bad(k, i, "needs a 2-D (rows, size) buffer, got ndim and bytes", v->ndim, v->len);
+                sg__bad(k, i, "needs a 2-D (rows, size) buffer, got ndim and bytes", v->ndim, v->len);
                 goto done;
             } else if (v->shape[1] != size) {
-                sg_bad(k, i, "needs (rows, size), got size and size needed", v->shape[1], size);
+                sg__bad(k, i, "needs (rows, size), got size and size needed", v->shape[1], size);
                 goto done;
             } else {
-                sg_bad(k, i, "needs n rows (or 1 for an input), got rows and n", v->shape[0], n);
+                sg__bad(k, i, "needs n rows (or 1 for an input), got rows and n", v->shape[0], n);
                 goto done;
             }
         } else if (size > 1 && v->strides[1] != itemsize) {
-            sg_bad(k, i, "rows must be contiguous, got element stride and item size", v->strides[1],
+            sg__bad(k, i, "rows must be contiguous, got element stride and item size", v->strides[1],
                    itemsize);
             goto done;
         } else {
             steps[i] = v->shape[0] == 1 ? 0 : v->strides[0];
             if (out && n > 1 && steps[i] != size * itemsize) {
-                sg_bad(k, i, "an output must be C-contiguous, got row stride and row bytes", steps[i],
+                sg__bad(k, i, "an output must be C-contiguous, got row stride and row bytes", steps[i],
                        size * itemsize);
                 goto done;
             }
         }
         if ((uintptr_t)v->buf % (uintptr_t)itemsize != 0 || steps[i] % itemsize != 0) {
-            sg_bad(k, i, "must be aligned, got row stride and item size", steps[i], itemsize);
+            sg__bad(k, i, "must be aligned, got row stride and item size", steps[i], itemsize);
             goto done;
         }
         ptrs[i] = (char *)v->buf;
@@ -129,7 +130,7 @@ done:
 }
 
 /* so3_hat: sg_so3_hat / sg_so3_hat_f over rows. */
-static void sg_loop_so3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -141,18 +142,18 @@ static void sg_loop_so3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_so3_hat[] = {"w", "W"};
-static const Py_ssize_t sg_sizes_so3_hat[] = {3, 9};
-static const sg_spec sg_spec_so3_hat = {"so3_hat", 1, 1, sg_names_so3_hat, sg_sizes_so3_hat, sg_loop_so3_hat};
+static const char *const sg__names_so3_hat[] = {"w", "W"};
+static const Py_ssize_t sg__sizes_so3_hat[] = {3, 9};
+static const sg__spec sg__spec_so3_hat = {"so3_hat", 1, 1, sg__names_so3_hat, sg__sizes_so3_hat, sg__loop_so3_hat};
 
-static PyObject *sg_py_so3_hat(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_hat(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_hat, args, nargs);
+    return sg__run(&sg__spec_so3_hat, args, nargs);
 }
 
 /* so3_vee: sg_so3_vee / sg_so3_vee_f over rows. */
-static void sg_loop_so3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -164,18 +165,18 @@ static void sg_loop_so3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_so3_vee[] = {"W", "w"};
-static const Py_ssize_t sg_sizes_so3_vee[] = {9, 3};
-static const sg_spec sg_spec_so3_vee = {"so3_vee", 1, 1, sg_names_so3_vee, sg_sizes_so3_vee, sg_loop_so3_vee};
+static const char *const sg__names_so3_vee[] = {"W", "w"};
+static const Py_ssize_t sg__sizes_so3_vee[] = {9, 3};
+static const sg__spec sg__spec_so3_vee = {"so3_vee", 1, 1, sg__names_so3_vee, sg__sizes_so3_vee, sg__loop_so3_vee};
 
-static PyObject *sg_py_so3_vee(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_vee(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_vee, args, nargs);
+    return sg__run(&sg__spec_so3_vee, args, nargs);
 }
 
 /* rotation_from_axes: sg_rotation_from_axes / sg_rotation_from_axes_f over rows. */
-static void sg_loop_rotation_from_axes(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_rotation_from_axes(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -187,18 +188,18 @@ static void sg_loop_rotation_from_axes(Py_ssize_t n, char *const *p, const Py_ss
     }
 }
 
-static const char *const sg_names_rotation_from_axes[] = {"axes_i", "axes_j", "R_i_j"};
-static const Py_ssize_t sg_sizes_rotation_from_axes[] = {9, 9, 9};
-static const sg_spec sg_spec_rotation_from_axes = {"rotation_from_axes", 2, 1, sg_names_rotation_from_axes, sg_sizes_rotation_from_axes, sg_loop_rotation_from_axes};
+static const char *const sg__names_rotation_from_axes[] = {"axes_i", "axes_j", "R_i_j"};
+static const Py_ssize_t sg__sizes_rotation_from_axes[] = {9, 9, 9};
+static const sg__spec sg__spec_rotation_from_axes = {"rotation_from_axes", 2, 1, sg__names_rotation_from_axes, sg__sizes_rotation_from_axes, sg__loop_rotation_from_axes};
 
-static PyObject *sg_py_rotation_from_axes(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_rotation_from_axes(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_rotation_from_axes, args, nargs);
+    return sg__run(&sg__spec_rotation_from_axes, args, nargs);
 }
 
 /* angular_velocity_spatial: sg_angular_velocity_spatial / sg_angular_velocity_spatial_f over rows. */
-static void sg_loop_angular_velocity_spatial(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_angular_velocity_spatial(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -210,18 +211,18 @@ static void sg_loop_angular_velocity_spatial(Py_ssize_t n, char *const *p, const
     }
 }
 
-static const char *const sg_names_angular_velocity_spatial[] = {"R", "R_dot", "w"};
-static const Py_ssize_t sg_sizes_angular_velocity_spatial[] = {9, 9, 3};
-static const sg_spec sg_spec_angular_velocity_spatial = {"angular_velocity_spatial", 2, 1, sg_names_angular_velocity_spatial, sg_sizes_angular_velocity_spatial, sg_loop_angular_velocity_spatial};
+static const char *const sg__names_angular_velocity_spatial[] = {"R", "R_dot", "w"};
+static const Py_ssize_t sg__sizes_angular_velocity_spatial[] = {9, 9, 3};
+static const sg__spec sg__spec_angular_velocity_spatial = {"angular_velocity_spatial", 2, 1, sg__names_angular_velocity_spatial, sg__sizes_angular_velocity_spatial, sg__loop_angular_velocity_spatial};
 
-static PyObject *sg_py_angular_velocity_spatial(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_angular_velocity_spatial(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_angular_velocity_spatial, args, nargs);
+    return sg__run(&sg__spec_angular_velocity_spatial, args, nargs);
 }
 
 /* angular_velocity_body: sg_angular_velocity_body / sg_angular_velocity_body_f over rows. */
-static void sg_loop_angular_velocity_body(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_angular_velocity_body(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -233,18 +234,18 @@ static void sg_loop_angular_velocity_body(Py_ssize_t n, char *const *p, const Py
     }
 }
 
-static const char *const sg_names_angular_velocity_body[] = {"R", "R_dot", "w"};
-static const Py_ssize_t sg_sizes_angular_velocity_body[] = {9, 9, 3};
-static const sg_spec sg_spec_angular_velocity_body = {"angular_velocity_body", 2, 1, sg_names_angular_velocity_body, sg_sizes_angular_velocity_body, sg_loop_angular_velocity_body};
+static const char *const sg__names_angular_velocity_body[] = {"R", "R_dot", "w"};
+static const Py_ssize_t sg__sizes_angular_velocity_body[] = {9, 9, 3};
+static const sg__spec sg__spec_angular_velocity_body = {"angular_velocity_body", 2, 1, sg__names_angular_velocity_body, sg__sizes_angular_velocity_body, sg__loop_angular_velocity_body};
 
-static PyObject *sg_py_angular_velocity_body(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_angular_velocity_body(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_angular_velocity_body, args, nargs);
+    return sg__run(&sg__spec_angular_velocity_body, args, nargs);
 }
 
 /* se3_from_rp: sg_se3_from_rp / sg_se3_from_rp_f over rows. */
-static void sg_loop_se3_from_rp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_from_rp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -256,18 +257,18 @@ static void sg_loop_se3_from_rp(Py_ssize_t n, char *const *p, const Py_ssize_t *
     }
 }
 
-static const char *const sg_names_se3_from_rp[] = {"R", "p", "H"};
-static const Py_ssize_t sg_sizes_se3_from_rp[] = {9, 3, 16};
-static const sg_spec sg_spec_se3_from_rp = {"se3_from_rp", 2, 1, sg_names_se3_from_rp, sg_sizes_se3_from_rp, sg_loop_se3_from_rp};
+static const char *const sg__names_se3_from_rp[] = {"R", "p", "H"};
+static const Py_ssize_t sg__sizes_se3_from_rp[] = {9, 3, 16};
+static const sg__spec sg__spec_se3_from_rp = {"se3_from_rp", 2, 1, sg__names_se3_from_rp, sg__sizes_se3_from_rp, sg__loop_se3_from_rp};
 
-static PyObject *sg_py_se3_from_rp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_from_rp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_from_rp, args, nargs);
+    return sg__run(&sg__spec_se3_from_rp, args, nargs);
 }
 
 /* se3_compose: sg_se3_compose / sg_se3_compose_f over rows. */
-static void sg_loop_se3_compose(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_compose(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -279,18 +280,18 @@ static void sg_loop_se3_compose(Py_ssize_t n, char *const *p, const Py_ssize_t *
     }
 }
 
-static const char *const sg_names_se3_compose[] = {"H_a", "H_b", "H"};
-static const Py_ssize_t sg_sizes_se3_compose[] = {16, 16, 16};
-static const sg_spec sg_spec_se3_compose = {"se3_compose", 2, 1, sg_names_se3_compose, sg_sizes_se3_compose, sg_loop_se3_compose};
+static const char *const sg__names_se3_compose[] = {"H_a", "H_b", "H"};
+static const Py_ssize_t sg__sizes_se3_compose[] = {16, 16, 16};
+static const sg__spec sg__spec_se3_compose = {"se3_compose", 2, 1, sg__names_se3_compose, sg__sizes_se3_compose, sg__loop_se3_compose};
 
-static PyObject *sg_py_se3_compose(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_compose(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_compose, args, nargs);
+    return sg__run(&sg__spec_se3_compose, args, nargs);
 }
 
 /* se3_inverse: sg_se3_inverse / sg_se3_inverse_f over rows. */
-static void sg_loop_se3_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -302,18 +303,18 @@ static void sg_loop_se3_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *
     }
 }
 
-static const char *const sg_names_se3_inverse[] = {"H", "H_inv"};
-static const Py_ssize_t sg_sizes_se3_inverse[] = {16, 16};
-static const sg_spec sg_spec_se3_inverse = {"se3_inverse", 1, 1, sg_names_se3_inverse, sg_sizes_se3_inverse, sg_loop_se3_inverse};
+static const char *const sg__names_se3_inverse[] = {"H", "H_inv"};
+static const Py_ssize_t sg__sizes_se3_inverse[] = {16, 16};
+static const sg__spec sg__spec_se3_inverse = {"se3_inverse", 1, 1, sg__names_se3_inverse, sg__sizes_se3_inverse, sg__loop_se3_inverse};
 
-static PyObject *sg_py_se3_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_inverse, args, nargs);
+    return sg__run(&sg__spec_se3_inverse, args, nargs);
 }
 
 /* se3_act: sg_se3_act / sg_se3_act_f over rows. */
-static void sg_loop_se3_act(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_act(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -325,18 +326,18 @@ static void sg_loop_se3_act(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_se3_act[] = {"H", "p", "p_j"};
-static const Py_ssize_t sg_sizes_se3_act[] = {16, 3, 3};
-static const sg_spec sg_spec_se3_act = {"se3_act", 2, 1, sg_names_se3_act, sg_sizes_se3_act, sg_loop_se3_act};
+static const char *const sg__names_se3_act[] = {"H", "p", "p_j"};
+static const Py_ssize_t sg__sizes_se3_act[] = {16, 3, 3};
+static const sg__spec sg__spec_se3_act = {"se3_act", 2, 1, sg__names_se3_act, sg__sizes_se3_act, sg__loop_se3_act};
 
-static PyObject *sg_py_se3_act(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_act(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_act, args, nargs);
+    return sg__run(&sg__spec_se3_act, args, nargs);
 }
 
 /* se3_hat: sg_se3_hat / sg_se3_hat_f over rows. */
-static void sg_loop_se3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -348,18 +349,18 @@ static void sg_loop_se3_hat(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_se3_hat[] = {"T", "T_hat"};
-static const Py_ssize_t sg_sizes_se3_hat[] = {6, 16};
-static const sg_spec sg_spec_se3_hat = {"se3_hat", 1, 1, sg_names_se3_hat, sg_sizes_se3_hat, sg_loop_se3_hat};
+static const char *const sg__names_se3_hat[] = {"T", "T_hat"};
+static const Py_ssize_t sg__sizes_se3_hat[] = {6, 16};
+static const sg__spec sg__spec_se3_hat = {"se3_hat", 1, 1, sg__names_se3_hat, sg__sizes_se3_hat, sg__loop_se3_hat};
 
-static PyObject *sg_py_se3_hat(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_hat(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_hat, args, nargs);
+    return sg__run(&sg__spec_se3_hat, args, nargs);
 }
 
 /* se3_vee: sg_se3_vee / sg_se3_vee_f over rows. */
-static void sg_loop_se3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -371,18 +372,18 @@ static void sg_loop_se3_vee(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_se3_vee[] = {"T_hat", "T"};
-static const Py_ssize_t sg_sizes_se3_vee[] = {16, 6};
-static const sg_spec sg_spec_se3_vee = {"se3_vee", 1, 1, sg_names_se3_vee, sg_sizes_se3_vee, sg_loop_se3_vee};
+static const char *const sg__names_se3_vee[] = {"T_hat", "T"};
+static const Py_ssize_t sg__sizes_se3_vee[] = {16, 6};
+static const sg__spec sg__spec_se3_vee = {"se3_vee", 1, 1, sg__names_se3_vee, sg__sizes_se3_vee, sg__loop_se3_vee};
 
-static PyObject *sg_py_se3_vee(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_vee(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_vee, args, nargs);
+    return sg__run(&sg__spec_se3_vee, args, nargs);
 }
 
 /* twist_spatial: sg_twist_spatial / sg_twist_spatial_f over rows. */
-static void sg_loop_twist_spatial(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_twist_spatial(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -394,18 +395,18 @@ static void sg_loop_twist_spatial(Py_ssize_t n, char *const *p, const Py_ssize_t
     }
 }
 
-static const char *const sg_names_twist_spatial[] = {"H", "H_dot", "T"};
-static const Py_ssize_t sg_sizes_twist_spatial[] = {16, 16, 6};
-static const sg_spec sg_spec_twist_spatial = {"twist_spatial", 2, 1, sg_names_twist_spatial, sg_sizes_twist_spatial, sg_loop_twist_spatial};
+static const char *const sg__names_twist_spatial[] = {"H", "H_dot", "T"};
+static const Py_ssize_t sg__sizes_twist_spatial[] = {16, 16, 6};
+static const sg__spec sg__spec_twist_spatial = {"twist_spatial", 2, 1, sg__names_twist_spatial, sg__sizes_twist_spatial, sg__loop_twist_spatial};
 
-static PyObject *sg_py_twist_spatial(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_twist_spatial(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_twist_spatial, args, nargs);
+    return sg__run(&sg__spec_twist_spatial, args, nargs);
 }
 
 /* twist_body: sg_twist_body / sg_twist_body_f over rows. */
-static void sg_loop_twist_body(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_twist_body(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -417,18 +418,18 @@ static void sg_loop_twist_body(Py_ssize_t n, char *const *p, const Py_ssize_t *s
     }
 }
 
-static const char *const sg_names_twist_body[] = {"H", "H_dot", "T"};
-static const Py_ssize_t sg_sizes_twist_body[] = {16, 16, 6};
-static const sg_spec sg_spec_twist_body = {"twist_body", 2, 1, sg_names_twist_body, sg_sizes_twist_body, sg_loop_twist_body};
+static const char *const sg__names_twist_body[] = {"H", "H_dot", "T"};
+static const Py_ssize_t sg__sizes_twist_body[] = {16, 16, 6};
+static const sg__spec sg__spec_twist_body = {"twist_body", 2, 1, sg__names_twist_body, sg__sizes_twist_body, sg__loop_twist_body};
 
-static PyObject *sg_py_twist_body(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_twist_body(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_twist_body, args, nargs);
+    return sg__run(&sg__spec_twist_body, args, nargs);
 }
 
 /* se3_adjoint: sg_se3_adjoint / sg_se3_adjoint_f over rows. */
-static void sg_loop_se3_adjoint(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_adjoint(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -440,18 +441,18 @@ static void sg_loop_se3_adjoint(Py_ssize_t n, char *const *p, const Py_ssize_t *
     }
 }
 
-static const char *const sg_names_se3_adjoint[] = {"H", "Ad"};
-static const Py_ssize_t sg_sizes_se3_adjoint[] = {16, 36};
-static const sg_spec sg_spec_se3_adjoint = {"se3_adjoint", 1, 1, sg_names_se3_adjoint, sg_sizes_se3_adjoint, sg_loop_se3_adjoint};
+static const char *const sg__names_se3_adjoint[] = {"H", "Ad"};
+static const Py_ssize_t sg__sizes_se3_adjoint[] = {16, 36};
+static const sg__spec sg__spec_se3_adjoint = {"se3_adjoint", 1, 1, sg__names_se3_adjoint, sg__sizes_se3_adjoint, sg__loop_se3_adjoint};
 
-static PyObject *sg_py_se3_adjoint(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_adjoint(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_adjoint, args, nargs);
+    return sg__run(&sg__spec_se3_adjoint, args, nargs);
 }
 
 /* twist_transform: sg_twist_transform / sg_twist_transform_f over rows. */
-static void sg_loop_twist_transform(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_twist_transform(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -463,18 +464,18 @@ static void sg_loop_twist_transform(Py_ssize_t n, char *const *p, const Py_ssize
     }
 }
 
-static const char *const sg_names_twist_transform[] = {"H", "T", "T_k"};
-static const Py_ssize_t sg_sizes_twist_transform[] = {16, 6, 6};
-static const sg_spec sg_spec_twist_transform = {"twist_transform", 2, 1, sg_names_twist_transform, sg_sizes_twist_transform, sg_loop_twist_transform};
+static const char *const sg__names_twist_transform[] = {"H", "T", "T_k"};
+static const Py_ssize_t sg__sizes_twist_transform[] = {16, 6, 6};
+static const sg__spec sg__spec_twist_transform = {"twist_transform", 2, 1, sg__names_twist_transform, sg__sizes_twist_transform, sg__loop_twist_transform};
 
-static PyObject *sg_py_twist_transform(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_twist_transform(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_twist_transform, args, nargs);
+    return sg__run(&sg__spec_twist_transform, args, nargs);
 }
 
 /* wrench_transform: sg_wrench_transform / sg_wrench_transform_f over rows. */
-static void sg_loop_wrench_transform(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_wrench_transform(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -486,18 +487,18 @@ static void sg_loop_wrench_transform(Py_ssize_t n, char *const *p, const Py_ssiz
     }
 }
 
-static const char *const sg_names_wrench_transform[] = {"H_i_j", "W_j", "W_i"};
-static const Py_ssize_t sg_sizes_wrench_transform[] = {16, 6, 6};
-static const sg_spec sg_spec_wrench_transform = {"wrench_transform", 2, 1, sg_names_wrench_transform, sg_sizes_wrench_transform, sg_loop_wrench_transform};
+static const char *const sg__names_wrench_transform[] = {"H_i_j", "W_j", "W_i"};
+static const Py_ssize_t sg__sizes_wrench_transform[] = {16, 6, 6};
+static const sg__spec sg__spec_wrench_transform = {"wrench_transform", 2, 1, sg__names_wrench_transform, sg__sizes_wrench_transform, sg__loop_wrench_transform};
 
-static PyObject *sg_py_wrench_transform(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_wrench_transform(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_wrench_transform, args, nargs);
+    return sg__run(&sg__spec_wrench_transform, args, nargs);
 }
 
 /* power: sg_power / sg_power_f over rows. */
-static void sg_loop_power(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_power(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -509,18 +510,18 @@ static void sg_loop_power(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int
     }
 }
 
-static const char *const sg_names_power[] = {"W", "T", "P"};
-static const Py_ssize_t sg_sizes_power[] = {6, 6, 1};
-static const sg_spec sg_spec_power = {"power", 2, 1, sg_names_power, sg_sizes_power, sg_loop_power};
+static const char *const sg__names_power[] = {"W", "T", "P"};
+static const Py_ssize_t sg__sizes_power[] = {6, 6, 1};
+static const sg__spec sg__spec_power = {"power", 2, 1, sg__names_power, sg__sizes_power, sg__loop_power};
 
-static PyObject *sg_py_power(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_power(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_power, args, nargs);
+    return sg__run(&sg__spec_power, args, nargs);
 }
 
 /* screw_axis: sg_screw_axis / sg_screw_axis_f over rows. */
-static void sg_loop_screw_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_screw_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -532,18 +533,18 @@ static void sg_loop_screw_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *s
     }
 }
 
-static const char *const sg_names_screw_axis[] = {"T", "point", "direction", "pitch"};
-static const Py_ssize_t sg_sizes_screw_axis[] = {6, 3, 3, 1};
-static const sg_spec sg_spec_screw_axis = {"screw_axis", 1, 3, sg_names_screw_axis, sg_sizes_screw_axis, sg_loop_screw_axis};
+static const char *const sg__names_screw_axis[] = {"T", "point", "direction", "pitch"};
+static const Py_ssize_t sg__sizes_screw_axis[] = {6, 3, 3, 1};
+static const sg__spec sg__spec_screw_axis = {"screw_axis", 1, 3, sg__names_screw_axis, sg__sizes_screw_axis, sg__loop_screw_axis};
 
-static PyObject *sg_py_screw_axis(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_screw_axis(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_screw_axis, args, nargs);
+    return sg__run(&sg__spec_screw_axis, args, nargs);
 }
 
 /* wrench_axis: sg_wrench_axis / sg_wrench_axis_f over rows. */
-static void sg_loop_wrench_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_wrench_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -555,18 +556,18 @@ static void sg_loop_wrench_axis(Py_ssize_t n, char *const *p, const Py_ssize_t *
     }
 }
 
-static const char *const sg_names_wrench_axis[] = {"W", "point", "direction", "pitch"};
-static const Py_ssize_t sg_sizes_wrench_axis[] = {6, 3, 3, 1};
-static const sg_spec sg_spec_wrench_axis = {"wrench_axis", 1, 3, sg_names_wrench_axis, sg_sizes_wrench_axis, sg_loop_wrench_axis};
+static const char *const sg__names_wrench_axis[] = {"W", "point", "direction", "pitch"};
+static const Py_ssize_t sg__sizes_wrench_axis[] = {6, 3, 3, 1};
+static const sg__spec sg__spec_wrench_axis = {"wrench_axis", 1, 3, sg__names_wrench_axis, sg__sizes_wrench_axis, sg__loop_wrench_axis};
 
-static PyObject *sg_py_wrench_axis(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_wrench_axis(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_wrench_axis, args, nargs);
+    return sg__run(&sg__spec_wrench_axis, args, nargs);
 }
 
 /* so3_exp: sg_so3_exp / sg_so3_exp_f over rows. */
-static void sg_loop_so3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -578,18 +579,18 @@ static void sg_loop_so3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_so3_exp[] = {"w", "R"};
-static const Py_ssize_t sg_sizes_so3_exp[] = {3, 9};
-static const sg_spec sg_spec_so3_exp = {"so3_exp", 1, 1, sg_names_so3_exp, sg_sizes_so3_exp, sg_loop_so3_exp};
+static const char *const sg__names_so3_exp[] = {"w", "R"};
+static const Py_ssize_t sg__sizes_so3_exp[] = {3, 9};
+static const sg__spec sg__spec_so3_exp = {"so3_exp", 1, 1, sg__names_so3_exp, sg__sizes_so3_exp, sg__loop_so3_exp};
 
-static PyObject *sg_py_so3_exp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_exp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_exp, args, nargs);
+    return sg__run(&sg__spec_so3_exp, args, nargs);
 }
 
 /* so3_log: sg_so3_log / sg_so3_log_f over rows. */
-static void sg_loop_so3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -601,18 +602,18 @@ static void sg_loop_so3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_so3_log[] = {"R", "w"};
-static const Py_ssize_t sg_sizes_so3_log[] = {9, 3};
-static const sg_spec sg_spec_so3_log = {"so3_log", 1, 1, sg_names_so3_log, sg_sizes_so3_log, sg_loop_so3_log};
+static const char *const sg__names_so3_log[] = {"R", "w"};
+static const Py_ssize_t sg__sizes_so3_log[] = {9, 3};
+static const sg__spec sg__spec_so3_log = {"so3_log", 1, 1, sg__names_so3_log, sg__sizes_so3_log, sg__loop_so3_log};
 
-static PyObject *sg_py_so3_log(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_log(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_log, args, nargs);
+    return sg__run(&sg__spec_so3_log, args, nargs);
 }
 
 /* se3_exp: sg_se3_exp / sg_se3_exp_f over rows. */
-static void sg_loop_se3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -624,18 +625,18 @@ static void sg_loop_se3_exp(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_se3_exp[] = {"T", "H"};
-static const Py_ssize_t sg_sizes_se3_exp[] = {6, 16};
-static const sg_spec sg_spec_se3_exp = {"se3_exp", 1, 1, sg_names_se3_exp, sg_sizes_se3_exp, sg_loop_se3_exp};
+static const char *const sg__names_se3_exp[] = {"T", "H"};
+static const Py_ssize_t sg__sizes_se3_exp[] = {6, 16};
+static const sg__spec sg__spec_se3_exp = {"se3_exp", 1, 1, sg__names_se3_exp, sg__sizes_se3_exp, sg__loop_se3_exp};
 
-static PyObject *sg_py_se3_exp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_exp(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_exp, args, nargs);
+    return sg__run(&sg__spec_se3_exp, args, nargs);
 }
 
 /* se3_log: sg_se3_log / sg_se3_log_f over rows. */
-static void sg_loop_se3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -647,18 +648,18 @@ static void sg_loop_se3_log(Py_ssize_t n, char *const *p, const Py_ssize_t *s, i
     }
 }
 
-static const char *const sg_names_se3_log[] = {"H", "T"};
-static const Py_ssize_t sg_sizes_se3_log[] = {16, 6};
-static const sg_spec sg_spec_se3_log = {"se3_log", 1, 1, sg_names_se3_log, sg_sizes_se3_log, sg_loop_se3_log};
+static const char *const sg__names_se3_log[] = {"H", "T"};
+static const Py_ssize_t sg__sizes_se3_log[] = {16, 6};
+static const sg__spec sg__spec_se3_log = {"se3_log", 1, 1, sg__names_se3_log, sg__sizes_se3_log, sg__loop_se3_log};
 
-static PyObject *sg_py_se3_log(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_log(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_log, args, nargs);
+    return sg__run(&sg__spec_se3_log, args, nargs);
 }
 
 /* se3_ad: sg_se3_ad / sg_se3_ad_f over rows. */
-static void sg_loop_se3_ad(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_ad(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -670,18 +671,18 @@ static void sg_loop_se3_ad(Py_ssize_t n, char *const *p, const Py_ssize_t *s, in
     }
 }
 
-static const char *const sg_names_se3_ad[] = {"T", "ad"};
-static const Py_ssize_t sg_sizes_se3_ad[] = {6, 36};
-static const sg_spec sg_spec_se3_ad = {"se3_ad", 1, 1, sg_names_se3_ad, sg_sizes_se3_ad, sg_loop_se3_ad};
+static const char *const sg__names_se3_ad[] = {"T", "ad"};
+static const Py_ssize_t sg__sizes_se3_ad[] = {6, 36};
+static const sg__spec sg__spec_se3_ad = {"se3_ad", 1, 1, sg__names_se3_ad, sg__sizes_se3_ad, sg__loop_se3_ad};
 
-static PyObject *sg_py_se3_ad(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_ad(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_ad, args, nargs);
+    return sg__run(&sg__spec_se3_ad, args, nargs);
 }
 
 /* so3_left_jacobian: sg_so3_left_jacobian / sg_so3_left_jacobian_f over rows. */
-static void sg_loop_so3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -693,18 +694,18 @@ static void sg_loop_so3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssi
     }
 }
 
-static const char *const sg_names_so3_left_jacobian[] = {"w", "J"};
-static const Py_ssize_t sg_sizes_so3_left_jacobian[] = {3, 9};
-static const sg_spec sg_spec_so3_left_jacobian = {"so3_left_jacobian", 1, 1, sg_names_so3_left_jacobian, sg_sizes_so3_left_jacobian, sg_loop_so3_left_jacobian};
+static const char *const sg__names_so3_left_jacobian[] = {"w", "J"};
+static const Py_ssize_t sg__sizes_so3_left_jacobian[] = {3, 9};
+static const sg__spec sg__spec_so3_left_jacobian = {"so3_left_jacobian", 1, 1, sg__names_so3_left_jacobian, sg__sizes_so3_left_jacobian, sg__loop_so3_left_jacobian};
 
-static PyObject *sg_py_so3_left_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_left_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_left_jacobian, args, nargs);
+    return sg__run(&sg__spec_so3_left_jacobian, args, nargs);
 }
 
 /* so3_right_jacobian: sg_so3_right_jacobian / sg_so3_right_jacobian_f over rows. */
-static void sg_loop_so3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -716,18 +717,18 @@ static void sg_loop_so3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ss
     }
 }
 
-static const char *const sg_names_so3_right_jacobian[] = {"w", "J"};
-static const Py_ssize_t sg_sizes_so3_right_jacobian[] = {3, 9};
-static const sg_spec sg_spec_so3_right_jacobian = {"so3_right_jacobian", 1, 1, sg_names_so3_right_jacobian, sg_sizes_so3_right_jacobian, sg_loop_so3_right_jacobian};
+static const char *const sg__names_so3_right_jacobian[] = {"w", "J"};
+static const Py_ssize_t sg__sizes_so3_right_jacobian[] = {3, 9};
+static const sg__spec sg__spec_so3_right_jacobian = {"so3_right_jacobian", 1, 1, sg__names_so3_right_jacobian, sg__sizes_so3_right_jacobian, sg__loop_so3_right_jacobian};
 
-static PyObject *sg_py_so3_right_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_right_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_right_jacobian, args, nargs);
+    return sg__run(&sg__spec_so3_right_jacobian, args, nargs);
 }
 
 /* so3_left_jacobian_inverse: sg_so3_left_jacobian_inverse / sg_so3_left_jacobian_inverse_f over rows. */
-static void sg_loop_so3_left_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_left_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -739,18 +740,18 @@ static void sg_loop_so3_left_jacobian_inverse(Py_ssize_t n, char *const *p, cons
     }
 }
 
-static const char *const sg_names_so3_left_jacobian_inverse[] = {"w", "J_inv"};
-static const Py_ssize_t sg_sizes_so3_left_jacobian_inverse[] = {3, 9};
-static const sg_spec sg_spec_so3_left_jacobian_inverse = {"so3_left_jacobian_inverse", 1, 1, sg_names_so3_left_jacobian_inverse, sg_sizes_so3_left_jacobian_inverse, sg_loop_so3_left_jacobian_inverse};
+static const char *const sg__names_so3_left_jacobian_inverse[] = {"w", "J_inv"};
+static const Py_ssize_t sg__sizes_so3_left_jacobian_inverse[] = {3, 9};
+static const sg__spec sg__spec_so3_left_jacobian_inverse = {"so3_left_jacobian_inverse", 1, 1, sg__names_so3_left_jacobian_inverse, sg__sizes_so3_left_jacobian_inverse, sg__loop_so3_left_jacobian_inverse};
 
-static PyObject *sg_py_so3_left_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_left_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_left_jacobian_inverse, args, nargs);
+    return sg__run(&sg__spec_so3_left_jacobian_inverse, args, nargs);
 }
 
 /* so3_right_jacobian_inverse: sg_so3_right_jacobian_inverse / sg_so3_right_jacobian_inverse_f over rows. */
-static void sg_loop_so3_right_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_so3_right_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -762,18 +763,18 @@ static void sg_loop_so3_right_jacobian_inverse(Py_ssize_t n, char *const *p, con
     }
 }
 
-static const char *const sg_names_so3_right_jacobian_inverse[] = {"w", "J_inv"};
-static const Py_ssize_t sg_sizes_so3_right_jacobian_inverse[] = {3, 9};
-static const sg_spec sg_spec_so3_right_jacobian_inverse = {"so3_right_jacobian_inverse", 1, 1, sg_names_so3_right_jacobian_inverse, sg_sizes_so3_right_jacobian_inverse, sg_loop_so3_right_jacobian_inverse};
+static const char *const sg__names_so3_right_jacobian_inverse[] = {"w", "J_inv"};
+static const Py_ssize_t sg__sizes_so3_right_jacobian_inverse[] = {3, 9};
+static const sg__spec sg__spec_so3_right_jacobian_inverse = {"so3_right_jacobian_inverse", 1, 1, sg__names_so3_right_jacobian_inverse, sg__sizes_so3_right_jacobian_inverse, sg__loop_so3_right_jacobian_inverse};
 
-static PyObject *sg_py_so3_right_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_so3_right_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_so3_right_jacobian_inverse, args, nargs);
+    return sg__run(&sg__spec_so3_right_jacobian_inverse, args, nargs);
 }
 
 /* se3_left_jacobian: sg_se3_left_jacobian / sg_se3_left_jacobian_f over rows. */
-static void sg_loop_se3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -785,18 +786,18 @@ static void sg_loop_se3_left_jacobian(Py_ssize_t n, char *const *p, const Py_ssi
     }
 }
 
-static const char *const sg_names_se3_left_jacobian[] = {"T", "J"};
-static const Py_ssize_t sg_sizes_se3_left_jacobian[] = {6, 36};
-static const sg_spec sg_spec_se3_left_jacobian = {"se3_left_jacobian", 1, 1, sg_names_se3_left_jacobian, sg_sizes_se3_left_jacobian, sg_loop_se3_left_jacobian};
+static const char *const sg__names_se3_left_jacobian[] = {"T", "J"};
+static const Py_ssize_t sg__sizes_se3_left_jacobian[] = {6, 36};
+static const sg__spec sg__spec_se3_left_jacobian = {"se3_left_jacobian", 1, 1, sg__names_se3_left_jacobian, sg__sizes_se3_left_jacobian, sg__loop_se3_left_jacobian};
 
-static PyObject *sg_py_se3_left_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_left_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_left_jacobian, args, nargs);
+    return sg__run(&sg__spec_se3_left_jacobian, args, nargs);
 }
 
 /* se3_right_jacobian: sg_se3_right_jacobian / sg_se3_right_jacobian_f over rows. */
-static void sg_loop_se3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -808,18 +809,18 @@ static void sg_loop_se3_right_jacobian(Py_ssize_t n, char *const *p, const Py_ss
     }
 }
 
-static const char *const sg_names_se3_right_jacobian[] = {"T", "J"};
-static const Py_ssize_t sg_sizes_se3_right_jacobian[] = {6, 36};
-static const sg_spec sg_spec_se3_right_jacobian = {"se3_right_jacobian", 1, 1, sg_names_se3_right_jacobian, sg_sizes_se3_right_jacobian, sg_loop_se3_right_jacobian};
+static const char *const sg__names_se3_right_jacobian[] = {"T", "J"};
+static const Py_ssize_t sg__sizes_se3_right_jacobian[] = {6, 36};
+static const sg__spec sg__spec_se3_right_jacobian = {"se3_right_jacobian", 1, 1, sg__names_se3_right_jacobian, sg__sizes_se3_right_jacobian, sg__loop_se3_right_jacobian};
 
-static PyObject *sg_py_se3_right_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_right_jacobian(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_right_jacobian, args, nargs);
+    return sg__run(&sg__spec_se3_right_jacobian, args, nargs);
 }
 
 /* se3_left_jacobian_inverse: sg_se3_left_jacobian_inverse / sg_se3_left_jacobian_inverse_f over rows. */
-static void sg_loop_se3_left_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_left_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -831,18 +832,18 @@ static void sg_loop_se3_left_jacobian_inverse(Py_ssize_t n, char *const *p, cons
     }
 }
 
-static const char *const sg_names_se3_left_jacobian_inverse[] = {"T", "J_inv"};
-static const Py_ssize_t sg_sizes_se3_left_jacobian_inverse[] = {6, 36};
-static const sg_spec sg_spec_se3_left_jacobian_inverse = {"se3_left_jacobian_inverse", 1, 1, sg_names_se3_left_jacobian_inverse, sg_sizes_se3_left_jacobian_inverse, sg_loop_se3_left_jacobian_inverse};
+static const char *const sg__names_se3_left_jacobian_inverse[] = {"T", "J_inv"};
+static const Py_ssize_t sg__sizes_se3_left_jacobian_inverse[] = {6, 36};
+static const sg__spec sg__spec_se3_left_jacobian_inverse = {"se3_left_jacobian_inverse", 1, 1, sg__names_se3_left_jacobian_inverse, sg__sizes_se3_left_jacobian_inverse, sg__loop_se3_left_jacobian_inverse};
 
-static PyObject *sg_py_se3_left_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_left_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_left_jacobian_inverse, args, nargs);
+    return sg__run(&sg__spec_se3_left_jacobian_inverse, args, nargs);
 }
 
 /* se3_right_jacobian_inverse: sg_se3_right_jacobian_inverse / sg_se3_right_jacobian_inverse_f over rows. */
-static void sg_loop_se3_right_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_right_jacobian_inverse(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -854,18 +855,18 @@ static void sg_loop_se3_right_jacobian_inverse(Py_ssize_t n, char *const *p, con
     }
 }
 
-static const char *const sg_names_se3_right_jacobian_inverse[] = {"T", "J_inv"};
-static const Py_ssize_t sg_sizes_se3_right_jacobian_inverse[] = {6, 36};
-static const sg_spec sg_spec_se3_right_jacobian_inverse = {"se3_right_jacobian_inverse", 1, 1, sg_names_se3_right_jacobian_inverse, sg_sizes_se3_right_jacobian_inverse, sg_loop_se3_right_jacobian_inverse};
+static const char *const sg__names_se3_right_jacobian_inverse[] = {"T", "J_inv"};
+static const Py_ssize_t sg__sizes_se3_right_jacobian_inverse[] = {6, 36};
+static const sg__spec sg__spec_se3_right_jacobian_inverse = {"se3_right_jacobian_inverse", 1, 1, sg__names_se3_right_jacobian_inverse, sg__sizes_se3_right_jacobian_inverse, sg__loop_se3_right_jacobian_inverse};
 
-static PyObject *sg_py_se3_right_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_right_jacobian_inverse(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_right_jacobian_inverse, args, nargs);
+    return sg__run(&sg__spec_se3_right_jacobian_inverse, args, nargs);
 }
 
 /* se3_compose_jacobians: sg_se3_compose_jacobians / sg_se3_compose_jacobians_f over rows. */
-static void sg_loop_se3_compose_jacobians(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_compose_jacobians(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -877,18 +878,18 @@ static void sg_loop_se3_compose_jacobians(Py_ssize_t n, char *const *p, const Py
     }
 }
 
-static const char *const sg_names_se3_compose_jacobians[] = {"H1", "H2", "J_H1", "J_H2"};
-static const Py_ssize_t sg_sizes_se3_compose_jacobians[] = {16, 16, 36, 36};
-static const sg_spec sg_spec_se3_compose_jacobians = {"se3_compose_jacobians", 2, 2, sg_names_se3_compose_jacobians, sg_sizes_se3_compose_jacobians, sg_loop_se3_compose_jacobians};
+static const char *const sg__names_se3_compose_jacobians[] = {"H1", "H2", "J_H1", "J_H2"};
+static const Py_ssize_t sg__sizes_se3_compose_jacobians[] = {16, 16, 36, 36};
+static const sg__spec sg__spec_se3_compose_jacobians = {"se3_compose_jacobians", 2, 2, sg__names_se3_compose_jacobians, sg__sizes_se3_compose_jacobians, sg__loop_se3_compose_jacobians};
 
-static PyObject *sg_py_se3_compose_jacobians(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_compose_jacobians(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_compose_jacobians, args, nargs);
+    return sg__run(&sg__spec_se3_compose_jacobians, args, nargs);
 }
 
 /* se3_act_jacobians: sg_se3_act_jacobians / sg_se3_act_jacobians_f over rows. */
-static void sg_loop_se3_act_jacobians(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
+static void sg__loop_se3_act_jacobians(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single)
 {
     Py_ssize_t i;
     if (single) {
@@ -900,99 +901,99 @@ static void sg_loop_se3_act_jacobians(Py_ssize_t n, char *const *p, const Py_ssi
     }
 }
 
-static const char *const sg_names_se3_act_jacobians[] = {"H", "p", "J_H", "J_p"};
-static const Py_ssize_t sg_sizes_se3_act_jacobians[] = {16, 3, 18, 9};
-static const sg_spec sg_spec_se3_act_jacobians = {"se3_act_jacobians", 2, 2, sg_names_se3_act_jacobians, sg_sizes_se3_act_jacobians, sg_loop_se3_act_jacobians};
+static const char *const sg__names_se3_act_jacobians[] = {"H", "p", "J_H", "J_p"};
+static const Py_ssize_t sg__sizes_se3_act_jacobians[] = {16, 3, 18, 9};
+static const sg__spec sg__spec_se3_act_jacobians = {"se3_act_jacobians", 2, 2, sg__names_se3_act_jacobians, sg__sizes_se3_act_jacobians, sg__loop_se3_act_jacobians};
 
-static PyObject *sg_py_se3_act_jacobians(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *sg__py_se3_act_jacobians(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    return sg_run(&sg_spec_se3_act_jacobians, args, nargs);
+    return sg__run(&sg__spec_se3_act_jacobians, args, nargs);
 }
 
-static PyMethodDef sg_methods[] = {
-    {"so3_hat", (PyCFunction)(void (*)(void))sg_py_so3_hat, METH_FASTCALL,
+static PyMethodDef sg__methods[] = {
+    {"so3_hat", (PyCFunction)(void (*)(void))sg__py_so3_hat, METH_FASTCALL,
      "so3_hat(n, w, W): rows of sg_so3_hat."},
-    {"so3_vee", (PyCFunction)(void (*)(void))sg_py_so3_vee, METH_FASTCALL,
+    {"so3_vee", (PyCFunction)(void (*)(void))sg__py_so3_vee, METH_FASTCALL,
      "so3_vee(n, W, w): rows of sg_so3_vee."},
-    {"rotation_from_axes", (PyCFunction)(void (*)(void))sg_py_rotation_from_axes, METH_FASTCALL,
+    {"rotation_from_axes", (PyCFunction)(void (*)(void))sg__py_rotation_from_axes, METH_FASTCALL,
      "rotation_from_axes(n, axes_i, axes_j, R_i_j): rows of sg_rotation_from_axes."},
-    {"angular_velocity_spatial", (PyCFunction)(void (*)(void))sg_py_angular_velocity_spatial, METH_FASTCALL,
+    {"angular_velocity_spatial", (PyCFunction)(void (*)(void))sg__py_angular_velocity_spatial, METH_FASTCALL,
      "angular_velocity_spatial(n, R, R_dot, w): rows of sg_angular_velocity_spatial."},
-    {"angular_velocity_body", (PyCFunction)(void (*)(void))sg_py_angular_velocity_body, METH_FASTCALL,
+    {"angular_velocity_body", (PyCFunction)(void (*)(void))sg__py_angular_velocity_body, METH_FASTCALL,
      "angular_velocity_body(n, R, R_dot, w): rows of sg_angular_velocity_body."},
-    {"se3_from_rp", (PyCFunction)(void (*)(void))sg_py_se3_from_rp, METH_FASTCALL,
+    {"se3_from_rp", (PyCFunction)(void (*)(void))sg__py_se3_from_rp, METH_FASTCALL,
      "se3_from_rp(n, R, p, H): rows of sg_se3_from_rp."},
-    {"se3_compose", (PyCFunction)(void (*)(void))sg_py_se3_compose, METH_FASTCALL,
+    {"se3_compose", (PyCFunction)(void (*)(void))sg__py_se3_compose, METH_FASTCALL,
      "se3_compose(n, H_a, H_b, H): rows of sg_se3_compose."},
-    {"se3_inverse", (PyCFunction)(void (*)(void))sg_py_se3_inverse, METH_FASTCALL,
+    {"se3_inverse", (PyCFunction)(void (*)(void))sg__py_se3_inverse, METH_FASTCALL,
      "se3_inverse(n, H, H_inv): rows of sg_se3_inverse."},
-    {"se3_act", (PyCFunction)(void (*)(void))sg_py_se3_act, METH_FASTCALL,
+    {"se3_act", (PyCFunction)(void (*)(void))sg__py_se3_act, METH_FASTCALL,
      "se3_act(n, H, p, p_j): rows of sg_se3_act."},
-    {"se3_hat", (PyCFunction)(void (*)(void))sg_py_se3_hat, METH_FASTCALL,
+    {"se3_hat", (PyCFunction)(void (*)(void))sg__py_se3_hat, METH_FASTCALL,
      "se3_hat(n, T, T_hat): rows of sg_se3_hat."},
-    {"se3_vee", (PyCFunction)(void (*)(void))sg_py_se3_vee, METH_FASTCALL,
+    {"se3_vee", (PyCFunction)(void (*)(void))sg__py_se3_vee, METH_FASTCALL,
      "se3_vee(n, T_hat, T): rows of sg_se3_vee."},
-    {"twist_spatial", (PyCFunction)(void (*)(void))sg_py_twist_spatial, METH_FASTCALL,
+    {"twist_spatial", (PyCFunction)(void (*)(void))sg__py_twist_spatial, METH_FASTCALL,
      "twist_spatial(n, H, H_dot, T): rows of sg_twist_spatial."},
-    {"twist_body", (PyCFunction)(void (*)(void))sg_py_twist_body, METH_FASTCALL,
+    {"twist_body", (PyCFunction)(void (*)(void))sg__py_twist_body, METH_FASTCALL,
      "twist_body(n, H, H_dot, T): rows of sg_twist_body."},
-    {"se3_adjoint", (PyCFunction)(void (*)(void))sg_py_se3_adjoint, METH_FASTCALL,
+    {"se3_adjoint", (PyCFunction)(void (*)(void))sg__py_se3_adjoint, METH_FASTCALL,
      "se3_adjoint(n, H, Ad): rows of sg_se3_adjoint."},
-    {"twist_transform", (PyCFunction)(void (*)(void))sg_py_twist_transform, METH_FASTCALL,
+    {"twist_transform", (PyCFunction)(void (*)(void))sg__py_twist_transform, METH_FASTCALL,
      "twist_transform(n, H, T, T_k): rows of sg_twist_transform."},
-    {"wrench_transform", (PyCFunction)(void (*)(void))sg_py_wrench_transform, METH_FASTCALL,
+    {"wrench_transform", (PyCFunction)(void (*)(void))sg__py_wrench_transform, METH_FASTCALL,
      "wrench_transform(n, H_i_j, W_j, W_i): rows of sg_wrench_transform."},
-    {"power", (PyCFunction)(void (*)(void))sg_py_power, METH_FASTCALL,
+    {"power", (PyCFunction)(void (*)(void))sg__py_power, METH_FASTCALL,
      "power(n, W, T, P): rows of sg_power."},
-    {"screw_axis", (PyCFunction)(void (*)(void))sg_py_screw_axis, METH_FASTCALL,
+    {"screw_axis", (PyCFunction)(void (*)(void))sg__py_screw_axis, METH_FASTCALL,
      "screw_axis(n, T, point, direction, pitch): rows of sg_screw_axis."},
-    {"wrench_axis", (PyCFunction)(void (*)(void))sg_py_wrench_axis, METH_FASTCALL,
+    {"wrench_axis", (PyCFunction)(void (*)(void))sg__py_wrench_axis, METH_FASTCALL,
      "wrench_axis(n, W, point, direction, pitch): rows of sg_wrench_axis."},
-    {"so3_exp", (PyCFunction)(void (*)(void))sg_py_so3_exp, METH_FASTCALL,
+    {"so3_exp", (PyCFunction)(void (*)(void))sg__py_so3_exp, METH_FASTCALL,
      "so3_exp(n, w, R): rows of sg_so3_exp."},
-    {"so3_log", (PyCFunction)(void (*)(void))sg_py_so3_log, METH_FASTCALL,
+    {"so3_log", (PyCFunction)(void (*)(void))sg__py_so3_log, METH_FASTCALL,
      "so3_log(n, R, w): rows of sg_so3_log."},
-    {"se3_exp", (PyCFunction)(void (*)(void))sg_py_se3_exp, METH_FASTCALL,
+    {"se3_exp", (PyCFunction)(void (*)(void))sg__py_se3_exp, METH_FASTCALL,
      "se3_exp(n, T, H): rows of sg_se3_exp."},
-    {"se3_log", (PyCFunction)(void (*)(void))sg_py_se3_log, METH_FASTCALL,
+    {"se3_log", (PyCFunction)(void (*)(void))sg__py_se3_log, METH_FASTCALL,
      "se3_log(n, H, T): rows of sg_se3_log."},
-    {"se3_ad", (PyCFunction)(void (*)(void))sg_py_se3_ad, METH_FASTCALL,
+    {"se3_ad", (PyCFunction)(void (*)(void))sg__py_se3_ad, METH_FASTCALL,
      "se3_ad(n, T, ad): rows of sg_se3_ad."},
-    {"so3_left_jacobian", (PyCFunction)(void (*)(void))sg_py_so3_left_jacobian, METH_FASTCALL,
+    {"so3_left_jacobian", (PyCFunction)(void (*)(void))sg__py_so3_left_jacobian, METH_FASTCALL,
      "so3_left_jacobian(n, w, J): rows of sg_so3_left_jacobian."},
-    {"so3_right_jacobian", (PyCFunction)(void (*)(void))sg_py_so3_right_jacobian, METH_FASTCALL,
+    {"so3_right_jacobian", (PyCFunction)(void (*)(void))sg__py_so3_right_jacobian, METH_FASTCALL,
      "so3_right_jacobian(n, w, J): rows of sg_so3_right_jacobian."},
-    {"so3_left_jacobian_inverse", (PyCFunction)(void (*)(void))sg_py_so3_left_jacobian_inverse, METH_FASTCALL,
+    {"so3_left_jacobian_inverse", (PyCFunction)(void (*)(void))sg__py_so3_left_jacobian_inverse, METH_FASTCALL,
      "so3_left_jacobian_inverse(n, w, J_inv): rows of sg_so3_left_jacobian_inverse."},
-    {"so3_right_jacobian_inverse", (PyCFunction)(void (*)(void))sg_py_so3_right_jacobian_inverse, METH_FASTCALL,
+    {"so3_right_jacobian_inverse", (PyCFunction)(void (*)(void))sg__py_so3_right_jacobian_inverse, METH_FASTCALL,
      "so3_right_jacobian_inverse(n, w, J_inv): rows of sg_so3_right_jacobian_inverse."},
-    {"se3_left_jacobian", (PyCFunction)(void (*)(void))sg_py_se3_left_jacobian, METH_FASTCALL,
+    {"se3_left_jacobian", (PyCFunction)(void (*)(void))sg__py_se3_left_jacobian, METH_FASTCALL,
      "se3_left_jacobian(n, T, J): rows of sg_se3_left_jacobian."},
-    {"se3_right_jacobian", (PyCFunction)(void (*)(void))sg_py_se3_right_jacobian, METH_FASTCALL,
+    {"se3_right_jacobian", (PyCFunction)(void (*)(void))sg__py_se3_right_jacobian, METH_FASTCALL,
      "se3_right_jacobian(n, T, J): rows of sg_se3_right_jacobian."},
-    {"se3_left_jacobian_inverse", (PyCFunction)(void (*)(void))sg_py_se3_left_jacobian_inverse, METH_FASTCALL,
+    {"se3_left_jacobian_inverse", (PyCFunction)(void (*)(void))sg__py_se3_left_jacobian_inverse, METH_FASTCALL,
      "se3_left_jacobian_inverse(n, T, J_inv): rows of sg_se3_left_jacobian_inverse."},
-    {"se3_right_jacobian_inverse", (PyCFunction)(void (*)(void))sg_py_se3_right_jacobian_inverse, METH_FASTCALL,
+    {"se3_right_jacobian_inverse", (PyCFunction)(void (*)(void))sg__py_se3_right_jacobian_inverse, METH_FASTCALL,
      "se3_right_jacobian_inverse(n, T, J_inv): rows of sg_se3_right_jacobian_inverse."},
-    {"se3_compose_jacobians", (PyCFunction)(void (*)(void))sg_py_se3_compose_jacobians, METH_FASTCALL,
+    {"se3_compose_jacobians", (PyCFunction)(void (*)(void))sg__py_se3_compose_jacobians, METH_FASTCALL,
      "se3_compose_jacobians(n, H1, H2, J_H1, J_H2): rows of sg_se3_compose_jacobians."},
-    {"se3_act_jacobians", (PyCFunction)(void (*)(void))sg_py_se3_act_jacobians, METH_FASTCALL,
+    {"se3_act_jacobians", (PyCFunction)(void (*)(void))sg__py_se3_act_jacobians, METH_FASTCALL,
      "se3_act_jacobians(n, H, p, J_H, J_p): rows of sg_se3_act_jacobians."},
     {NULL, NULL, 0, NULL}
 };
 
-static struct PyModuleDef sg_module = {
-    PyModuleDef_HEAD_INIT, "_loops", "Compiled batch loops over screwgen.h.", -1, sg_methods,
+static struct PyModuleDef sg__module = {
+    PyModuleDef_HEAD_INIT, "_loops", "Compiled batch loops over screwgen.h.", -1, sg__methods,
     NULL, NULL, NULL, NULL
 };
 
 PyMODINIT_FUNC PyInit__loops(void)
 {
-    PyObject *m = PyModule_Create(&sg_module);
+    PyObject *m = PyModule_Create(&sg__module);
     if (m == NULL)
         return NULL;
-    if (PyModule_AddStringConstant(m, "DIGEST", SG_DIGEST) != 0) {
+    if (PyModule_AddStringConstant(m, "DIGEST", sg__digest) != 0) {
         Py_DECREF(m);
         return NULL;
     }
