@@ -103,8 +103,7 @@ class Build:
             n = low.kernel.name
             out.append(f'  {{"{n}", setup_{n}, {{run_sg_d_{n}, run_cas_d_{n}, run_sg_f_{n}, run_cas_f_{n}}}, dump_{n}}},')
         out.append("};")
-        out.append(_MAIN.replace("@VARIANTS@", ", ".join(f'"{v}"' for v in VARIANTS))
-                   .replace("@RUNS@", str(RUNS)).replace("@RUN_NS@", repr(RUN_NS)))
+        out.append(driver_main(VARIANTS, RUNS, RUN_NS))
         return "\n".join(out) + "\n"
 
     def _kernel_block(self, low: Lowered) -> str:
@@ -262,7 +261,7 @@ def _run(cmd: list[str], cwd: Path) -> str:
 
 _MAIN = r"""
 #define NBENCH ((int)(sizeof benches / sizeof benches[0]))
-static const char *variants[4] = {@VARIANTS@};
+static const char *variants[@NV@] = {@VARIANTS@};
 static double time_run(void (*run)(long), long iters) { double t0 = now_ns(); run(iters); return now_ns() - t0; }
 static int find(const char *name) { for (int b = 0; b < NBENCH; b++) if (!strcmp(benches[b].name, name)) return b; return -1; }
 int main(int argc, char **argv) {
@@ -271,22 +270,30 @@ int main(int argc, char **argv) {
   if (!strcmp(mode, "dump")) { for (int b = 0; b < NBENCH; b++) benches[b].dump(); return 0; }
   if (!strcmp(mode, "cg")) {  /* cg CALLS kernel...: every variant CALLS times, for callgrind */
     long calls = argc > 2 ? atol(argv[2]) : 1000;
-    for (int a = 3; a < argc; a++) { int b = find(argv[a]); if (b < 0) return 3; for (int v = 0; v < 4; v++) benches[b].run[v](calls); }
+    for (int a = 3; a < argc; a++) { int b = find(argv[a]); if (b < 0) return 3; for (int v = 0; v < @NV@; v++) benches[b].run[v](calls); }
     return 0;
   }
   for (int b = 0; b < NBENCH; b++) {
     const bench_t *k = &benches[b];
-    for (int v = 0; v < 4; v++) k->run[v](1000);  /* warm up */
+    for (int v = 0; v < @NV@; v++) k->run[v](1000);  /* warm up */
     long iters = 1000;
     double t;
     while ((t = time_run(k->run[0], iters)) < 1e6) iters *= 2;
     iters = (long)(iters * (@RUN_NS@ / t)) + 1;
     for (int r = 0; r < @RUNS@; r++)
-      for (int v = 0; v < 4; v++) {
-        int vv = (v + r) & 3;  /* rotate the order run by run */
+      for (int v = 0; v < @NV@; v++) {
+        int vv = (v + r) % @NV@;  /* rotate the order run by run */
         printf("time %s %s %d %.4f\n", k->name, variants[vv], r, time_run(k->run[vv], iters) / (double)iters);
       }
   }
   return 0;
 }
 """
+
+
+def driver_main(variants, runs: int, run_ns: float) -> str:
+    """The driver's main(): ``dump`` prints every variant's outputs, ``cg CALLS kernel...`` runs
+    each variant CALLS times (for callgrind), and by default every kernel's variants are timed,
+    alternating run by run. Expects ``benches``, a ``bench_t`` array of {name, setup, run[], dump}."""
+    return (_MAIN.replace("@NV@", str(len(variants))).replace("@VARIANTS@", ", ".join(f'"{v}"' for v in variants))
+            .replace("@RUNS@", str(runs)).replace("@RUN_NS@", repr(run_ns)))
