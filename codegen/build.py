@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 import sysconfig
 import tempfile
 from pathlib import Path
 
-from .numpy_backend import LOOPS_MODULE
+from .backends.numpy.loops import LOOPS_MODULE, c_digest
 
 #: Hidden visibility: the kernels' C symbols stay inside the extension, so two generated trees
 #: with the same prefix can be loaded in one process.
@@ -42,17 +41,16 @@ def sources(tree: str | Path) -> tuple[Path, Path, Path]:
 
 
 def digest(tree: str | Path) -> str:
-    """The digest the tree's loops source carries (of the C it was generated with)."""
-    m = re.search(r'__digest\[\] = "([0-9a-f]+)";', sources(tree)[0].read_text())
-    if m is None:
-        raise FileNotFoundError(f"{sources(tree)[0]} carries no digest")
-    return m.group(1)
+    """The digest of the tree's generated C, computed as the loops backend computed the one its
+    loops source carries."""
+    _, source, header = sources(tree)
+    return c_digest(header.read_bytes(), source.read_bytes())
 
 
 def is_current(tree: str | Path) -> bool:
-    """Whether the built extension is newer than the tree's sources and holds their digest (a
-    string constant). Either alone can be fooled: times by copies that keep them (cp -p, tar),
-    the digest by a source edited by hand."""
+    """Whether the built extension is newer than the tree's sources and holds the digest of its C
+    (a string constant). Either alone can be fooled: times by copies that keep them (cp -p, tar),
+    the digest by an edit of the loops source alone."""
     so = extension_path(tree)
     if not so.is_file():
         return False

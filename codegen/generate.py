@@ -9,16 +9,14 @@ versions, sorted where order is not the declaration order.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib
 import importlib.util
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import jinja2
-
-from . import c99, numpy_backend
+from . import backends as _backends
+from .backends.base import check_names
 from .fsio import write_tree
 from .lowering import Lowered, lower
 from .registry import Kernel, kernels_of, validate_identifier
@@ -36,12 +34,10 @@ class Target:
     prefix: str  # C function prefix, e.g. "sg"
     source: str  # what the banner names as the source of the kernels
 
-
-def _env() -> jinja2.Environment:
-    return jinja2.Environment(
-        loader=jinja2.PackageLoader("screwgen.codegen", "templates"),
-        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
-        keep_trailing_newline=True, autoescape=False)
+    @property
+    def banner(self) -> str:
+        """The first line of every generated file."""
+        return BANNER.format(source=self.source)
 
 
 def chapter_kernels() -> list[Kernel]:
@@ -71,50 +67,22 @@ def load_user_module(path: str | Path):
     return mod
 
 
-def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None = None) -> dict[str, bytes]:
-    """All generated files (relative path -> bytes) for ``kernels``, rendered in memory."""
+def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None = None,
+           backends=None) -> dict[str, bytes]:
+    """All generated files (relative path -> bytes) for ``kernels``, rendered in memory by each
+    backend in turn (default :data:`screwgen.codegen.backends.BACKENDS`)."""
     validate_identifier(target.name, "target name")
     validate_identifier(target.prefix, "C prefix")
     _check_unique(kernels)
+    backends = _backends.BACKENDS if backends is None else tuple(backends)
+    check_names(kernels, target, backends)
     lows = lowered if lowered is not None else [lower(k) for k in kernels]
-    env = _env()
-    banner = BANNER.format(source=target.source)
     files: dict[str, bytes] = {}
-
-    cfns = [f for low in lows for f in c99.c_functions(low, target.prefix)]
-    header = f"{target.name}.h"
-    guard = f"{target.name.upper()}_H"
-    files[f"c/{header}"] = env.get_template("c_header.h.j2").render(
-        banner=banner, guard=guard, functions=cfns).encode()
-    files[f"c/{target.name}.c"] = env.get_template("c_source.c.j2").render(
-        banner=banner, header=header, functions=cfns).encode()
-
-    # The compiled batch loops; their digest covers the C they are built from, so the NumPy module
-    # can refuse a build of other generated code.
-    loops = numpy_backend.loop_functions(lows, target.prefix)
-    loops_src = env.get_template("numpy_loops.c.j2").render(
-        banner=banner, header=header, source=f"{target.name}.c", prefix=target.prefix,
-        module=numpy_backend.LOOPS_MODULE, functions=loops, digest="{digest}",
-        max_args=max(len(f.args) for f in loops)).encode()
-    digest = hashlib.sha256(b"\0".join((files[f"c/{header}"], files[f"c/{target.name}.c"], loops_src))
-                            ).hexdigest()[:16]
-    files[f"numpy/{numpy_backend.LOOPS_MODULE}.c"] = loops_src.replace(b"{digest}", digest.encode())
-
-    pyfns = [numpy_backend.py_function(low, c99.doc_lines(low)[1:]) for low in lows]
-    files["numpy/__init__.py"] = env.get_template("numpy_module.py.j2").render(
-        banner=banner, functions=pyfns, digest=digest, loops_module=numpy_backend.LOOPS_MODULE,
-        c_source=f"c/{target.name}.c").encode()
-
-    from . import casadi_backend  # CasADi is imported only when generating its files
-
-    cas = []
-    for low in lows:
-        f = casadi_backend.casadi_function(low)
-        files[f"casadi/{low.kernel.name}.casadi"] = casadi_backend.saved_bytes(f)
-        cas.append({"name": low.kernel.name, "summary": numpy_backend.docstring_text(low.kernel.summary),
-                    "inputs": [a.name for a, _ in low.inputs], "outputs": [a.name for a, _ in low.outputs]})
-    files["casadi/__init__.py"] = env.get_template("casadi_module.py.j2").render(
-        banner=banner, functions=cas).encode()
+    for b in backends:
+        for rel, data in b.render(lows, target, dict(files)).items():
+            if rel in files:
+                raise ValueError(f"backend {b.name} renders {rel}, which another backend rendered")
+            files[rel] = data
     return files
 
 

@@ -18,7 +18,6 @@ generates through the same emitters (``screwgen generate my_kernels.py --out DIR
 from __future__ import annotations
 
 import functools
-import keyword
 import re
 import types
 import typing
@@ -29,18 +28,6 @@ import sympy as sp
 from .types import Shape
 
 _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-# C keywords and the names the C and Python sides of the generated code use themselves.
-_RESERVED = frozenset("""
-auto break case char const continue default do double else enum extern float for goto if inline
-int long register restrict return short signed sizeof static struct switch typedef union unsigned
-void volatile while _Bool _Complex _Imaginary bool true false math np numpy ca casadi functools
-os warnings importlib compiled_loops use_compiled_loops
-HUGE_VAL HUGE_VALF INFINITY NAN
-""".split()) | frozenset(keyword.kwlist) | frozenset(
-    # <math.h>: an argument named like a function the C code calls would shadow it
-    f + suffix for f in """sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
-    pow sqrt cbrt hypot fabs fmin fmax fma floor ceil round trunc fmod copysign""".split()
-    for suffix in ("", "f", "l"))
 
 
 def validate_identifier(name: str, what: str) -> str:
@@ -48,8 +35,11 @@ def validate_identifier(name: str, what: str) -> str:
     if not isinstance(name, str) or not _IDENT.match(name):
         raise ValueError(f"{what} {name!r} is not a valid identifier (letters, digits, '_'; "
                          "starting with a letter)")
-    if name in _RESERVED or name.startswith("sg_") or name.startswith("_"):
-        raise ValueError(f"{what} {name!r} is reserved in generated code")
+    from .backends import BACKENDS, reserved_by  # each backend says what it reserves
+
+    why = reserved_by(name, BACKENDS)
+    if why is not None:
+        raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
     return name
 
 

@@ -3,15 +3,7 @@
 
 #include <math.h>
 
-/* sg_so3_hat
- *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 3.
- *   in  w: 3-vector
- *   out W: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_hat: documented in screwgen.h. */
 void sg_so3_hat(const double w[3], double W[9])
 {
     const double sg_o0 = -w[2];
@@ -31,15 +23,7 @@ void sg_so3_hat(const double w[3], double W[9])
     W[8] = 0.0;
 }
 
-/* sg_so3_hat_f
- *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 3.
- *   in  w: 3-vector
- *   out W: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_hat_f: documented in screwgen.h. */
 void sg_so3_hat_f(const float w[3], float W[9])
 {
     const float sg_o0 = -w[2];
@@ -59,15 +43,7 @@ void sg_so3_hat_f(const float w[3], float W[9])
     W[8] = 0.0F;
 }
 
-/* sg_so3_vee
- *   w from w~ (the vee of the skew part of W).
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 6.
- *   in  W: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_vee: documented in screwgen.h. */
 void sg_so3_vee(const double W[9], double w[3])
 {
     const double sg_o0 = (1.0/2.0)*(-W[5] + W[7]);
@@ -78,15 +54,7 @@ void sg_so3_vee(const double W[9], double w[3])
     w[2] = sg_o2;
 }
 
-/* sg_so3_vee_f
- *   w from w~ (the vee of the skew part of W).
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 6.
- *   in  W: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_vee_f: documented in screwgen.h. */
 void sg_so3_vee_f(const float W[9], float w[3])
 {
     const float sg_o0 = (1.0F/2.0F)*(-W[5] + W[7]);
@@ -97,16 +65,7 @@ void sg_so3_vee_f(const float W[9], float w[3])
     w[2] = sg_o2;
 }
 
-/* sg_rotation_from_axes
- *   R_i^j from the inner products of the frames' unit axes (rows, in a common frame).
- *   Chapter: eq:4.1.
- *   Rests on claims: eq:4.1, rot:orthogonal.
- *   Operations after CSE: 45.
- *   in  axes_i: 3x3 row-major
- *   in  axes_j: 3x3 row-major
- *   out R_i_j: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_rotation_from_axes: documented in screwgen.h. */
 void sg_rotation_from_axes(const double axes_i[9], const double axes_j[9], double R_i_j[9])
 {
     const double sg_o0 = axes_i[0]*axes_j[0] + axes_i[1]*axes_j[1] + axes_i[2]*axes_j[2];
@@ -129,16 +88,7 @@ void sg_rotation_from_axes(const double axes_i[9], const double axes_j[9], doubl
     R_i_j[8] = sg_o8;
 }
 
-/* sg_rotation_from_axes_f
- *   R_i^j from the inner products of the frames' unit axes (rows, in a common frame).
- *   Chapter: eq:4.1.
- *   Rests on claims: eq:4.1, rot:orthogonal.
- *   Operations after CSE: 45.
- *   in  axes_i: 3x3 row-major
- *   in  axes_j: 3x3 row-major
- *   out R_i_j: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_rotation_from_axes_f: documented in screwgen.h. */
 void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float R_i_j[9])
 {
     const float sg_o0 = axes_i[0]*axes_j[0] + axes_i[1]*axes_j[1] + axes_i[2]*axes_j[2];
@@ -161,16 +111,7 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
     R_i_j[8] = sg_o8;
 }
 
-/* sg_angular_velocity_spatial
- *   w_i^{j,j} from R_dot R^T.
- *   Chapter: eq:4.2.
- *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_angular_velocity_spatial: documented in screwgen.h. */
 void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], double w[3])
 {
     const double sg_o0 = (1.0/2.0)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - (R[6]*R_dot[3] + R[7]*R_dot[4] + R[8]*R_dot[5]));
@@ -181,16 +122,7 @@ void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], doubl
     w[2] = sg_o2;
 }
 
-/* sg_angular_velocity_spatial_f
- *   w_i^{j,j} from R_dot R^T.
- *   Chapter: eq:4.2.
- *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_angular_velocity_spatial_f: documented in screwgen.h. */
 void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float w[3])
 {
     const float sg_o0 = (1.0F/2.0F)*(R[3]*R_dot[6] + R[4]*R_dot[7] + R[5]*R_dot[8] - (R[6]*R_dot[3] + R[7]*R_dot[4] + R[8]*R_dot[5]));
@@ -201,16 +133,7 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
     w[2] = sg_o2;
 }
 
-/* sg_angular_velocity_body
- *   w_i^{i,j} from R^T R_dot.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_angular_velocity_body: documented in screwgen.h. */
 void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w[3])
 {
     const double sg_o0 = (1.0/2.0)*(R[2]*R_dot[1] + R[5]*R_dot[4] + R[8]*R_dot[7] - (R[1]*R_dot[2] + R[4]*R_dot[5] + R[7]*R_dot[8]));
@@ -221,16 +144,7 @@ void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w
     w[2] = sg_o2;
 }
 
-/* sg_angular_velocity_body_f
- *   w_i^{i,j} from R^T R_dot.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_angular_velocity_body_f: documented in screwgen.h. */
 void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[3])
 {
     const float sg_o0 = (1.0F/2.0F)*(R[2]*R_dot[1] + R[5]*R_dot[4] + R[8]*R_dot[7] - (R[1]*R_dot[2] + R[4]*R_dot[5] + R[7]*R_dot[8]));
@@ -241,16 +155,7 @@ void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[
     w[2] = sg_o2;
 }
 
-/* sg_se3_from_rp
- *   H = [[R, p], [0, 1]].
- *   Chapter: eq:4.4.
- *   Rests on claims: prop:3.
- *   Operations after CSE: 0.
- *   in  R: 3x3 row-major
- *   in  p: 3-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_from_rp: documented in screwgen.h. */
 void sg_se3_from_rp(const double R[9], const double p[3], double H[16])
 {
     const double sg_o0 = R[0];
@@ -283,16 +188,7 @@ void sg_se3_from_rp(const double R[9], const double p[3], double H[16])
     H[15] = 1.0;
 }
 
-/* sg_se3_from_rp_f
- *   H = [[R, p], [0, 1]].
- *   Chapter: eq:4.4.
- *   Rests on claims: prop:3.
- *   Operations after CSE: 0.
- *   in  R: 3x3 row-major
- *   in  p: 3-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_from_rp_f: documented in screwgen.h. */
 void sg_se3_from_rp_f(const float R[9], const float p[3], float H[16])
 {
     const float sg_o0 = R[0];
@@ -325,16 +221,7 @@ void sg_se3_from_rp_f(const float R[9], const float p[3], float H[16])
     H[15] = 1.0F;
 }
 
-/* sg_se3_compose
- *   H_a H_b, one link of the chain rule.
- *   Chapter: eq:4.5.
- *   Rests on claims: prop:3, eq:4.5.
- *   Operations after CSE: 63.
- *   in  H_a: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_b: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_compose: documented in screwgen.h. */
 void sg_se3_compose(const double H_a[16], const double H_b[16], double H[16])
 {
     const double sg_o0 = H_a[0]*H_b[0] + H_a[1]*H_b[4] + H_a[2]*H_b[8];
@@ -367,16 +254,7 @@ void sg_se3_compose(const double H_a[16], const double H_b[16], double H[16])
     H[15] = 1.0;
 }
 
-/* sg_se3_compose_f
- *   H_a H_b, one link of the chain rule.
- *   Chapter: eq:4.5.
- *   Rests on claims: prop:3, eq:4.5.
- *   Operations after CSE: 63.
- *   in  H_a: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_b: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_compose_f: documented in screwgen.h. */
 void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16])
 {
     const float sg_o0 = H_a[0]*H_b[0] + H_a[1]*H_b[4] + H_a[2]*H_b[8];
@@ -409,15 +287,7 @@ void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16])
     H[15] = 1.0F;
 }
 
-/* sg_se3_inverse
- *   H^-1 = [[R^T, -R^Tp], [0, 1]].
- *   Chapter: inverse of H (after Prop. 3).
- *   Rests on claims: se3:inverse.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H_inv: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_inverse: documented in screwgen.h. */
 void sg_se3_inverse(const double H[16], double H_inv[16])
 {
     const double sg_o0 = H[0];
@@ -450,15 +320,7 @@ void sg_se3_inverse(const double H[16], double H_inv[16])
     H_inv[15] = 1.0;
 }
 
-/* sg_se3_inverse_f
- *   H^-1 = [[R^T, -R^Tp], [0, 1]].
- *   Chapter: inverse of H (after Prop. 3).
- *   Rests on claims: se3:inverse.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H_inv: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_inverse_f: documented in screwgen.h. */
 void sg_se3_inverse_f(const float H[16], float H_inv[16])
 {
     const float sg_o0 = H[0];
@@ -491,16 +353,7 @@ void sg_se3_inverse_f(const float H[16], float H_inv[16])
     H_inv[15] = 1.0F;
 }
 
-/* sg_se3_act
- *   p^j = R p^i + o (the point P^i = (p, 1) mapped by H).
- *   Chapter: eq:4.4.
- *   Rests on claims: eq:4.3, prop:3.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out p_j: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_act: documented in screwgen.h. */
 void sg_se3_act(const double H[16], const double p[3], double p_j[3])
 {
     const double sg_o0 = H[0]*p[0] + H[1]*p[1] + (H[2]*p[2] + H[3]);
@@ -511,16 +364,7 @@ void sg_se3_act(const double H[16], const double p[3], double p_j[3])
     p_j[2] = sg_o2;
 }
 
-/* sg_se3_act_f
- *   p^j = R p^i + o (the point P^i = (p, 1) mapped by H).
- *   Chapter: eq:4.4.
- *   Rests on claims: eq:4.3, prop:3.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out p_j: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_act_f: documented in screwgen.h. */
 void sg_se3_act_f(const float H[16], const float p[3], float p_j[3])
 {
     const float sg_o0 = H[0]*p[0] + H[1]*p[1] + (H[2]*p[2] + H[3]);
@@ -531,15 +375,7 @@ void sg_se3_act_f(const float H[16], const float p[3], float p_j[3])
     p_j[2] = sg_o2;
 }
 
-/* sg_se3_hat
- *   T~ = [[w~, v], [0, 0]].
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 3.
- *   in  T: 6-vector
- *   out T_hat: 4x4 row-major, last row fixed (0 0 0 0)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_hat: documented in screwgen.h. */
 void sg_se3_hat(const double T[6], double T_hat[16])
 {
     const double sg_o0 = -T[2];
@@ -569,15 +405,7 @@ void sg_se3_hat(const double T[6], double T_hat[16])
     T_hat[15] = 0.0;
 }
 
-/* sg_se3_hat_f
- *   T~ = [[w~, v], [0, 0]].
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 3.
- *   in  T: 6-vector
- *   out T_hat: 4x4 row-major, last row fixed (0 0 0 0)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_hat_f: documented in screwgen.h. */
 void sg_se3_hat_f(const float T[6], float T_hat[16])
 {
     const float sg_o0 = -T[2];
@@ -607,15 +435,7 @@ void sg_se3_hat_f(const float T[6], float T_hat[16])
     T_hat[15] = 0.0F;
 }
 
-/* sg_se3_vee
- *   T = (w, v) from T~.
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 6.
- *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_vee: documented in screwgen.h. */
 void sg_se3_vee(const double T_hat[16], double T[6])
 {
     const double sg_o0 = (1.0/2.0)*(-T_hat[6] + T_hat[9]);
@@ -632,15 +452,7 @@ void sg_se3_vee(const double T_hat[16], double T[6])
     T[5] = sg_o5;
 }
 
-/* sg_se3_vee_f
- *   T = (w, v) from T~.
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 6.
- *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_vee_f: documented in screwgen.h. */
 void sg_se3_vee_f(const float T_hat[16], float T[6])
 {
     const float sg_o0 = (1.0F/2.0F)*(-T_hat[6] + T_hat[9]);
@@ -657,16 +469,7 @@ void sg_se3_vee_f(const float T_hat[16], float T[6])
     T[5] = sg_o5;
 }
 
-/* sg_twist_spatial
- *   T_i^{j,j} from H_dot H^-1.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 69.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_spatial: documented in screwgen.h. */
 void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
 {
     const double sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
@@ -686,16 +489,7 @@ void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6])
     T[5] = sg_o5;
 }
 
-/* sg_twist_spatial_f
- *   T_i^{j,j} from H_dot H^-1.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 69.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_spatial_f: documented in screwgen.h. */
 void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
 {
     const float sg_t0 = H[0]*H[3] + H[4]*H[7] + H[8]*H[11];
@@ -715,16 +509,7 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6])
     T[5] = sg_o5;
 }
 
-/* sg_twist_body
- *   T_i^{i,j} from H^-1 H_dot.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 51.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_body: documented in screwgen.h. */
 void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
 {
     const double sg_o0 = (1.0/2.0)*(H[2]*H_dot[1] + H[6]*H_dot[5] + H[10]*H_dot[9] - (H[1]*H_dot[2] + H[5]*H_dot[6] + H[9]*H_dot[10]));
@@ -741,16 +526,7 @@ void sg_twist_body(const double H[16], const double H_dot[16], double T[6])
     T[5] = sg_o5;
 }
 
-/* sg_twist_body_f
- *   T_i^{i,j} from H^-1 H_dot.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 51.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_body_f: documented in screwgen.h. */
 void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6])
 {
     const float sg_o0 = (1.0F/2.0F)*(H[2]*H_dot[1] + H[6]*H_dot[5] + H[10]*H_dot[9] - (H[1]*H_dot[2] + H[5]*H_dot[6] + H[9]*H_dot[10]));
@@ -767,15 +543,7 @@ void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6])
     T[5] = sg_o5;
 }
 
-/* sg_se3_adjoint
- *   Ad_H = [[R, 0], [p~R, R]].
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out Ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_adjoint: documented in screwgen.h. */
 void sg_se3_adjoint(const double H[16], double Ad[36])
 {
     const double sg_o0 = H[0];
@@ -843,15 +611,7 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
     Ad[35] = sg_o26;
 }
 
-/* sg_se3_adjoint_f
- *   Ad_H = [[R, 0], [p~R, R]].
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out Ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_adjoint_f: documented in screwgen.h. */
 void sg_se3_adjoint_f(const float H[16], float Ad[36])
 {
     const float sg_o0 = H[0];
@@ -919,16 +679,7 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36])
     Ad[35] = sg_o26;
 }
 
-/* sg_twist_transform
- *   Ad_H T: the twist expressed in another frame.
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8, twist:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  T: 6-vector
- *   out T_k: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_transform: documented in screwgen.h. */
 void sg_twist_transform(const double H[16], const double T[6], double T_k[6])
 {
     const double sg_t0 = H[0]*T[0] + H[1]*T[1] + H[2]*T[2];
@@ -948,16 +699,7 @@ void sg_twist_transform(const double H[16], const double T[6], double T_k[6])
     T_k[5] = sg_o5;
 }
 
-/* sg_twist_transform_f
- *   Ad_H T: the twist expressed in another frame.
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8, twist:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  T: 6-vector
- *   out T_k: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_twist_transform_f: documented in screwgen.h. */
 void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6])
 {
     const float sg_t0 = H[0]*T[0] + H[1]*T[1] + H[2]*T[2];
@@ -977,16 +719,7 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6])
     T_k[5] = sg_o5;
 }
 
-/* sg_wrench_transform
- *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
- *   Chapter: eq:4.10.
- *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H_i_j: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  W_j: 6-vector
- *   out W_i: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_wrench_transform: documented in screwgen.h. */
 void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i[6])
 {
     const double sg_t0 = H_i_j[11]*W_j[4] + W_j[0] - H_i_j[7]*W_j[5];
@@ -1006,16 +739,7 @@ void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i
     W_i[5] = sg_o5;
 }
 
-/* sg_wrench_transform_f
- *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
- *   Chapter: eq:4.10.
- *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H_i_j: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  W_j: 6-vector
- *   out W_i: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_wrench_transform_f: documented in screwgen.h. */
 void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[6])
 {
     const float sg_t0 = H_i_j[11]*W_j[4] + W_j[0] - H_i_j[7]*W_j[5];
@@ -1035,49 +759,21 @@ void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[
     W_i[5] = sg_o5;
 }
 
-/* sg_power
- *   P = W T = tau.w + F.v.
- *   Chapter: Prop. 6.
- *   Rests on claims: power:def.
- *   Operations after CSE: 11.
- *   in  W: 6-vector
- *   in  T: 6-vector
- *   out P: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_power: documented in screwgen.h. */
 void sg_power(const double W[6], const double T[6], double P[1])
 {
     const double sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + (T[3]*W[3] + T[4]*W[4] + T[5]*W[5]);
     P[0] = sg_o0;
 }
 
-/* sg_power_f
- *   P = W T = tau.w + F.v.
- *   Chapter: Prop. 6.
- *   Rests on claims: power:def.
- *   Operations after CSE: 11.
- *   in  W: 6-vector
- *   in  T: 6-vector
- *   out P: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_power_f: documented in screwgen.h. */
 void sg_power_f(const float W[6], const float T[6], float P[1])
 {
     const float sg_o0 = T[0]*W[0] + T[1]*W[1] + T[2]*W[2] + (T[3]*W[3] + T[4]*W[4] + T[5]*W[5]);
     P[0] = sg_o0;
 }
 
-/* sg_screw_axis
- *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.11.
- *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
- *   Operations after CSE: 53.
- *   in  T: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_screw_axis: documented in screwgen.h. */
 void sg_screw_axis(const double T[6], double point[3], double direction[3], double pitch[1])
 {
     const double sg_t0 = (T[0]*T[0]) + (T[1]*T[1]) + (T[2]*T[2]);
@@ -1103,17 +799,7 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
     pitch[0] = sg_o6;
 }
 
-/* sg_screw_axis_f
- *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.11.
- *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
- *   Operations after CSE: 53.
- *   in  T: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_screw_axis_f: documented in screwgen.h. */
 void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float pitch[1])
 {
     const float sg_t0 = (T[0]*T[0]) + (T[1]*T[1]) + (T[2]*T[2]);
@@ -1139,17 +825,7 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
     pitch[0] = sg_o6;
 }
 
-/* sg_wrench_axis
- *   Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.12.
- *   Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
- *   Operations after CSE: 53.
- *   in  W: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_wrench_axis: documented in screwgen.h. */
 void sg_wrench_axis(const double W[6], double point[3], double direction[3], double pitch[1])
 {
     const double sg_t0 = (W[3]*W[3]) + (W[4]*W[4]) + (W[5]*W[5]);
@@ -1175,17 +851,7 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
     pitch[0] = sg_o6;
 }
 
-/* sg_wrench_axis_f
- *   Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.12.
- *   Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
- *   Operations after CSE: 53.
- *   in  W: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_wrench_axis_f: documented in screwgen.h. */
 void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], float pitch[1])
 {
     const float sg_t0 = (W[3]*W[3]) + (W[4]*W[4]) + (W[5]*W[5]);
@@ -1211,15 +877,7 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
     pitch[0] = sg_o6;
 }
 
-/* sg_so3_exp
- *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
- *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
- *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 39.
- *   in  w: 3-vector
- *   out R: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_exp: documented in screwgen.h. */
 void sg_so3_exp(const double w[3], double R[9])
 {
     const double sg_t0 = (w[0]*w[0]);
@@ -1264,15 +922,7 @@ void sg_so3_exp(const double w[3], double R[9])
     R[8] = sg_o8;
 }
 
-/* sg_so3_exp_f
- *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
- *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
- *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 39.
- *   in  w: 3-vector
- *   out R: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_exp_f: documented in screwgen.h. */
 void sg_so3_exp_f(const float w[3], float R[9])
 {
     const float sg_t0 = (w[0]*w[0]);
@@ -1317,15 +967,7 @@ void sg_so3_exp_f(const float w[3], float R[9])
     R[8] = sg_o8;
 }
 
-/* sg_so3_log
- *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
- *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 60.
- *   in  R: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_log: documented in screwgen.h. */
 void sg_so3_log(const double R[9], double w[3])
 {
     const double sg_t0 = R[0] + R[8];
@@ -1355,15 +997,7 @@ void sg_so3_log(const double R[9], double w[3])
     w[2] = sg_o2;
 }
 
-/* sg_so3_log_f
- *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
- *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 60.
- *   in  R: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_log_f: documented in screwgen.h. */
 void sg_so3_log_f(const float R[9], float w[3])
 {
     const float sg_t0 = R[0] + R[8];
@@ -1393,15 +1027,7 @@ void sg_so3_log_f(const float R[9], float w[3])
     w[2] = sg_o2;
 }
 
-/* sg_se3_exp
- *   H = exp(T~) with T = (w, v).
- *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
- *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 75.
- *   in  T: 6-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_exp: documented in screwgen.h. */
 void sg_se3_exp(const double T[6], double H[16])
 {
     const double sg_t0 = (T[0]*T[0]);
@@ -1460,15 +1086,7 @@ void sg_se3_exp(const double T[6], double H[16])
     H[15] = 1.0;
 }
 
-/* sg_se3_exp_f
- *   H = exp(T~) with T = (w, v).
- *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
- *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 75.
- *   in  T: 6-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_exp_f: documented in screwgen.h. */
 void sg_se3_exp_f(const float T[6], float H[16])
 {
     const float sg_t0 = (T[0]*T[0]);
@@ -1527,15 +1145,7 @@ void sg_se3_exp_f(const float T[6], float H[16])
     H[15] = 1.0F;
 }
 
-/* sg_se3_log
- *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
- *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 101.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_log: documented in screwgen.h. */
 void sg_se3_log(const double H[16], double T[6])
 {
     const double sg_t0 = H[0] + H[10];
@@ -1583,15 +1193,7 @@ void sg_se3_log(const double H[16], double T[6])
     T[5] = sg_o5;
 }
 
-/* sg_se3_log_f
- *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
- *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 101.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_log_f: documented in screwgen.h. */
 void sg_se3_log_f(const float H[16], float T[6])
 {
     const float sg_t0 = H[0] + H[10];
@@ -1639,15 +1241,7 @@ void sg_se3_log_f(const float H[16], float T[6])
     T[5] = sg_o5;
 }
 
-/* sg_se3_ad
- *   The small adjoint: ad_T X = [T~, X~]?.
- *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
- *   Rests on claims: ad:se3.
- *   Operations after CSE: 6.
- *   in  T: 6-vector
- *   out ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_ad: documented in screwgen.h. */
 void sg_se3_ad(const double T[6], double ad[36])
 {
     const double sg_t0 = -T[2];
@@ -1709,15 +1303,7 @@ void sg_se3_ad(const double T[6], double ad[36])
     ad[35] = 0.0;
 }
 
-/* sg_se3_ad_f
- *   The small adjoint: ad_T X = [T~, X~]?.
- *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
- *   Rests on claims: ad:se3.
- *   Operations after CSE: 6.
- *   in  T: 6-vector
- *   out ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_ad_f: documented in screwgen.h. */
 void sg_se3_ad_f(const float T[6], float ad[36])
 {
     const float sg_t0 = -T[2];
@@ -1779,15 +1365,7 @@ void sg_se3_ad_f(const float T[6], float ad[36])
     ad[35] = 0.0F;
 }
 
-/* sg_so3_left_jacobian
- *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
- *   Chapter: J_l(w) = I + B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_left_jacobian: documented in screwgen.h. */
 void sg_so3_left_jacobian(const double w[3], double J[9])
 {
     const double sg_t0 = (w[0]*w[0]);
@@ -1830,15 +1408,7 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     J[8] = sg_o8;
 }
 
-/* sg_so3_left_jacobian_f
- *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
- *   Chapter: J_l(w) = I + B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_left_jacobian_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_f(const float w[3], float J[9])
 {
     const float sg_t0 = (w[0]*w[0]);
@@ -1881,15 +1451,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     J[8] = sg_o8;
 }
 
-/* sg_so3_right_jacobian
- *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(w) = I - B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_right_jacobian: documented in screwgen.h. */
 void sg_so3_right_jacobian(const double w[3], double J[9])
 {
     const double sg_t0 = (w[0]*w[0]);
@@ -1932,15 +1494,7 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     J[8] = sg_o8;
 }
 
-/* sg_so3_right_jacobian_f
- *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(w) = I - B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_right_jacobian_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_f(const float w[3], float J[9])
 {
     const float sg_t0 = (w[0]*w[0]);
@@ -1983,15 +1537,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     J[8] = sg_o8;
 }
 
-/* sg_so3_left_jacobian_inverse
- *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
 {
     const double sg_t0 = (w[0]*w[0]);
@@ -2030,15 +1576,7 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
     J_inv[8] = sg_o8;
 }
 
-/* sg_so3_left_jacobian_inverse_f
- *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
     const float sg_t0 = (w[0]*w[0]);
@@ -2077,15 +1615,7 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
     J_inv[8] = sg_o8;
 }
 
-/* sg_so3_right_jacobian_inverse
- *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
 {
     const double sg_t0 = (w[0]*w[0]);
@@ -2124,15 +1654,7 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
     J_inv[8] = sg_o8;
 }
 
-/* sg_so3_right_jacobian_inverse_f
- *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_so3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
     const float sg_t0 = (w[0]*w[0]);
@@ -2171,15 +1693,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
     J_inv[8] = sg_o8;
 }
 
-/* sg_se3_left_jacobian
- *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
- *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
- *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_left_jacobian: documented in screwgen.h. */
 void sg_se3_left_jacobian(const double T[6], double J[36])
 {
     const double sg_t0 = (T[0]*T[0]);
@@ -2303,15 +1817,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     J[35] = sg_o26;
 }
 
-/* sg_se3_left_jacobian_f
- *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
- *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
- *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_left_jacobian_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_f(const float T[6], float J[36])
 {
     const float sg_t0 = (T[0]*T[0]);
@@ -2435,15 +1941,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     J[35] = sg_o26;
 }
 
-/* sg_se3_right_jacobian
- *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(T) = J_l(-T).
- *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_right_jacobian: documented in screwgen.h. */
 void sg_se3_right_jacobian(const double T[6], double J[36])
 {
     const double sg_t0 = (T[0]*T[0]);
@@ -2567,15 +2065,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     J[35] = sg_o26;
 }
 
-/* sg_se3_right_jacobian_f
- *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(T) = J_l(-T).
- *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_right_jacobian_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_f(const float T[6], float J[36])
 {
     const float sg_t0 = (T[0]*T[0]);
@@ -2699,15 +2189,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     J[35] = sg_o26;
 }
 
-/* sg_se3_left_jacobian_inverse
- *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
 {
     const double sg_t0 = (T[0]*T[0]);
@@ -2851,15 +2333,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     J_inv[35] = sg_o26;
 }
 
-/* sg_se3_left_jacobian_inverse_f
- *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
     const float sg_t0 = (T[0]*T[0]);
@@ -3003,15 +2477,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     J_inv[35] = sg_o26;
 }
 
-/* sg_se3_right_jacobian_inverse
- *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
 {
     const double sg_t0 = (T[0]*T[0]);
@@ -3155,15 +2621,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     J_inv[35] = sg_o26;
 }
 
-/* sg_se3_right_jacobian_inverse_f
- *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
     const float sg_t0 = (T[0]*T[0]);
@@ -3307,17 +2765,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     J_inv[35] = sg_o26;
 }
 
-/* sg_se3_compose_jacobians
- *   Right Jacobians of H1 H2 with respect to H1 and H2.
- *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
- *   Rests on claims: jac:compose.
- *   Operations after CSE: 27.
- *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out J_H1: 6x6 row-major
- *   out J_H2: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_compose_jacobians: documented in screwgen.h. */
 void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J_H1[36], double J_H2[36])
 {
     (void)H1;
@@ -3422,17 +2870,7 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
     J_H2[35] = 1.0;
 }
 
-/* sg_se3_compose_jacobians_f
- *   Right Jacobians of H1 H2 with respect to H1 and H2.
- *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
- *   Rests on claims: jac:compose.
- *   Operations after CSE: 27.
- *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out J_H1: 6x6 row-major
- *   out J_H2: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_compose_jacobians_f: documented in screwgen.h. */
 void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_H1[36], float J_H2[36])
 {
     (void)H1;
@@ -3537,17 +2975,7 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
     J_H2[35] = 1.0F;
 }
 
-/* sg_se3_act_jacobians
- *   Jacobians of H p with respect to H (right) and p.
- *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
- *   Rests on claims: jac:act.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out J_H: 3x6 row-major
- *   out J_p: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_act_jacobians: documented in screwgen.h. */
 void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9])
 {
     const double sg_o0 = -H[1]*p[2] + H[2]*p[1];
@@ -3606,17 +3034,7 @@ void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18],
     J_p[8] = sg_o26;
 }
 
-/* sg_se3_act_jacobians_f
- *   Jacobians of H p with respect to H (right) and p.
- *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
- *   Rests on claims: jac:act.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out J_H: 3x6 row-major
- *   out J_p: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
+/* sg_se3_act_jacobians_f: documented in screwgen.h. */
 void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9])
 {
     const float sg_o0 = -H[1]*p[2] + H[2]*p[1];

@@ -10,7 +10,7 @@ extern "C" {
  * An output may be the same array as an input. Each kernel exists in double (prefix_k) and
  * float (prefix_k_f). Twist T = (w, v), wrench W = (tau, F), H = [[R, p], [0, 1]]. */
 
-/* sg_so3_hat
+/* sg_so3_hat, sg_so3_hat_f
  *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
@@ -20,19 +20,9 @@ extern "C" {
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_hat(const double w[3], double W[9]);
-
-/* sg_so3_hat_f
- *   The skew-symmetric matrix w~ of w, with w~ x = w cross x.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 3.
- *   in  w: 3-vector
- *   out W: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_hat_f(const float w[3], float W[9]);
 
-/* sg_so3_vee
+/* sg_so3_vee, sg_so3_vee_f
  *   w from w~ (the vee of the skew part of W).
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2.
@@ -42,19 +32,9 @@ void sg_so3_hat_f(const float w[3], float W[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_vee(const double W[9], double w[3]);
-
-/* sg_so3_vee_f
- *   w from w~ (the vee of the skew part of W).
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2.
- *   Operations after CSE: 6.
- *   in  W: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_vee_f(const float W[9], float w[3]);
 
-/* sg_rotation_from_axes
+/* sg_rotation_from_axes, sg_rotation_from_axes_f
  *   R_i^j from the inner products of the frames' unit axes (rows, in a common frame).
  *   Chapter: eq:4.1.
  *   Rests on claims: eq:4.1, rot:orthogonal.
@@ -65,20 +45,9 @@ void sg_so3_vee_f(const float W[9], float w[3]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_rotation_from_axes(const double axes_i[9], const double axes_j[9], double R_i_j[9]);
-
-/* sg_rotation_from_axes_f
- *   R_i^j from the inner products of the frames' unit axes (rows, in a common frame).
- *   Chapter: eq:4.1.
- *   Rests on claims: eq:4.1, rot:orthogonal.
- *   Operations after CSE: 45.
- *   in  axes_i: 3x3 row-major
- *   in  axes_j: 3x3 row-major
- *   out R_i_j: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float R_i_j[9]);
 
-/* sg_angular_velocity_spatial
+/* sg_angular_velocity_spatial, sg_angular_velocity_spatial_f
  *   w_i^{j,j} from R_dot R^T.
  *   Chapter: eq:4.2.
  *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
@@ -89,20 +58,9 @@ void sg_rotation_from_axes_f(const float axes_i[9], const float axes_j[9], float
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_angular_velocity_spatial(const double R[9], const double R_dot[9], double w[3]);
-
-/* sg_angular_velocity_spatial_f
- *   w_i^{j,j} from R_dot R^T.
- *   Chapter: eq:4.2.
- *   Rests on claims: eq:4.2, prop:2, table:4.1:spatial.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float w[3]);
 
-/* sg_angular_velocity_body
+/* sg_angular_velocity_body, sg_angular_velocity_body_f
  *   w_i^{i,j} from R^T R_dot.
  *   Chapter: Table 4.1.
  *   Rests on claims: prop:2, table:4.1:body.
@@ -113,20 +71,9 @@ void sg_angular_velocity_spatial_f(const float R[9], const float R_dot[9], float
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_angular_velocity_body(const double R[9], const double R_dot[9], double w[3]);
-
-/* sg_angular_velocity_body_f
- *   w_i^{i,j} from R^T R_dot.
- *   Chapter: Table 4.1.
- *   Rests on claims: prop:2, table:4.1:body.
- *   Operations after CSE: 36.
- *   in  R: 3x3 row-major
- *   in  R_dot: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[3]);
 
-/* sg_se3_from_rp
+/* sg_se3_from_rp, sg_se3_from_rp_f
  *   H = [[R, p], [0, 1]].
  *   Chapter: eq:4.4.
  *   Rests on claims: prop:3.
@@ -137,20 +84,9 @@ void sg_angular_velocity_body_f(const float R[9], const float R_dot[9], float w[
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_from_rp(const double R[9], const double p[3], double H[16]);
-
-/* sg_se3_from_rp_f
- *   H = [[R, p], [0, 1]].
- *   Chapter: eq:4.4.
- *   Rests on claims: prop:3.
- *   Operations after CSE: 0.
- *   in  R: 3x3 row-major
- *   in  p: 3-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_from_rp_f(const float R[9], const float p[3], float H[16]);
 
-/* sg_se3_compose
+/* sg_se3_compose, sg_se3_compose_f
  *   H_a H_b, one link of the chain rule.
  *   Chapter: eq:4.5.
  *   Rests on claims: prop:3, eq:4.5.
@@ -161,20 +97,9 @@ void sg_se3_from_rp_f(const float R[9], const float p[3], float H[16]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_compose(const double H_a[16], const double H_b[16], double H[16]);
-
-/* sg_se3_compose_f
- *   H_a H_b, one link of the chain rule.
- *   Chapter: eq:4.5.
- *   Rests on claims: prop:3, eq:4.5.
- *   Operations after CSE: 63.
- *   in  H_a: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_b: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16]);
 
-/* sg_se3_inverse
+/* sg_se3_inverse, sg_se3_inverse_f
  *   H^-1 = [[R^T, -R^Tp], [0, 1]].
  *   Chapter: inverse of H (after Prop. 3).
  *   Rests on claims: se3:inverse.
@@ -184,19 +109,9 @@ void sg_se3_compose_f(const float H_a[16], const float H_b[16], float H[16]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_inverse(const double H[16], double H_inv[16]);
-
-/* sg_se3_inverse_f
- *   H^-1 = [[R^T, -R^Tp], [0, 1]].
- *   Chapter: inverse of H (after Prop. 3).
- *   Rests on claims: se3:inverse.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out H_inv: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_inverse_f(const float H[16], float H_inv[16]);
 
-/* sg_se3_act
+/* sg_se3_act, sg_se3_act_f
  *   p^j = R p^i + o (the point P^i = (p, 1) mapped by H).
  *   Chapter: eq:4.4.
  *   Rests on claims: eq:4.3, prop:3.
@@ -207,20 +122,9 @@ void sg_se3_inverse_f(const float H[16], float H_inv[16]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_act(const double H[16], const double p[3], double p_j[3]);
-
-/* sg_se3_act_f
- *   p^j = R p^i + o (the point P^i = (p, 1) mapped by H).
- *   Chapter: eq:4.4.
- *   Rests on claims: eq:4.3, prop:3.
- *   Operations after CSE: 18.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out p_j: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_act_f(const float H[16], const float p[3], float p_j[3]);
 
-/* sg_se3_hat
+/* sg_se3_hat, sg_se3_hat_f
  *   T~ = [[w~, v], [0, 0]].
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
@@ -230,19 +134,9 @@ void sg_se3_act_f(const float H[16], const float p[3], float p_j[3]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_hat(const double T[6], double T_hat[16]);
-
-/* sg_se3_hat_f
- *   T~ = [[w~, v], [0, 0]].
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 3.
- *   in  T: 6-vector
- *   out T_hat: 4x4 row-major, last row fixed (0 0 0 0)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_hat_f(const float T[6], float T_hat[16]);
 
-/* sg_se3_vee
+/* sg_se3_vee, sg_se3_vee_f
  *   T = (w, v) from T~.
  *   Chapter: eq:4.6.
  *   Rests on claims: eq:4.6.
@@ -252,19 +146,9 @@ void sg_se3_hat_f(const float T[6], float T_hat[16]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_vee(const double T_hat[16], double T[6]);
-
-/* sg_se3_vee_f
- *   T = (w, v) from T~.
- *   Chapter: eq:4.6.
- *   Rests on claims: eq:4.6.
- *   Operations after CSE: 6.
- *   in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_vee_f(const float T_hat[16], float T[6]);
 
-/* sg_twist_spatial
+/* sg_twist_spatial, sg_twist_spatial_f
  *   T_i^{j,j} from H_dot H^-1.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
@@ -275,20 +159,9 @@ void sg_se3_vee_f(const float T_hat[16], float T[6]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_twist_spatial(const double H[16], const double H_dot[16], double T[6]);
-
-/* sg_twist_spatial_f
- *   T_i^{j,j} from H_dot H^-1.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 69.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6]);
 
-/* sg_twist_body
+/* sg_twist_body, sg_twist_body_f
  *   T_i^{i,j} from H^-1 H_dot.
  *   Chapter: eq:4.7.
  *   Rests on claims: eq:4.7, prop:4.
@@ -299,20 +172,9 @@ void sg_twist_spatial_f(const float H[16], const float H_dot[16], float T[6]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_twist_body(const double H[16], const double H_dot[16], double T[6]);
-
-/* sg_twist_body_f
- *   T_i^{i,j} from H^-1 H_dot.
- *   Chapter: eq:4.7.
- *   Rests on claims: eq:4.7, prop:4.
- *   Operations after CSE: 51.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6]);
 
-/* sg_se3_adjoint
+/* sg_se3_adjoint, sg_se3_adjoint_f
  *   Ad_H = [[R, 0], [p~R, R]].
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8.
@@ -322,19 +184,9 @@ void sg_twist_body_f(const float H[16], const float H_dot[16], float T[6]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_adjoint(const double H[16], double Ad[36]);
-
-/* sg_se3_adjoint_f
- *   Ad_H = [[R, 0], [p~R, R]].
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out Ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_adjoint_f(const float H[16], float Ad[36]);
 
-/* sg_twist_transform
+/* sg_twist_transform, sg_twist_transform_f
  *   Ad_H T: the twist expressed in another frame.
  *   Chapter: eq:4.8.
  *   Rests on claims: eq:4.8, twist:transform-blockwise.
@@ -345,20 +197,9 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_twist_transform(const double H[16], const double T[6], double T_k[6]);
-
-/* sg_twist_transform_f
- *   Ad_H T: the twist expressed in another frame.
- *   Chapter: eq:4.8.
- *   Rests on claims: eq:4.8, twist:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  T: 6-vector
- *   out T_k: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6]);
 
-/* sg_wrench_transform
+/* sg_wrench_transform, sg_wrench_transform_f
  *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
  *   Chapter: eq:4.10.
  *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
@@ -369,20 +210,9 @@ void sg_twist_transform_f(const float H[16], const float T[6], float T_k[6]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_wrench_transform(const double H_i_j[16], const double W_j[6], double W_i[6]);
-
-/* sg_wrench_transform_f
- *   W^i = (Ad_{H_i^j}^T W^j^T)^T.
- *   Chapter: eq:4.10.
- *   Rests on claims: eq:4.10, power:invariance, wrench:transform-blockwise.
- *   Operations after CSE: 42.
- *   in  H_i_j: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  W_j: 6-vector
- *   out W_i: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[6]);
 
-/* sg_power
+/* sg_power, sg_power_f
  *   P = W T = tau.w + F.v.
  *   Chapter: Prop. 6.
  *   Rests on claims: power:def.
@@ -393,20 +223,9 @@ void sg_wrench_transform_f(const float H_i_j[16], const float W_j[6], float W_i[
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_power(const double W[6], const double T[6], double P[1]);
-
-/* sg_power_f
- *   P = W T = tau.w + F.v.
- *   Chapter: Prop. 6.
- *   Rests on claims: power:def.
- *   Operations after CSE: 11.
- *   in  W: 6-vector
- *   in  T: 6-vector
- *   out P: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_power_f(const float W[6], const float T[6], float P[1]);
 
-/* sg_screw_axis
+/* sg_screw_axis, sg_screw_axis_f
  *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
@@ -418,21 +237,9 @@ void sg_power_f(const float W[6], const float T[6], float P[1]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_screw_axis(const double T[6], double point[3], double direction[3], double pitch[1]);
-
-/* sg_screw_axis_f
- *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.11.
- *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
- *   Operations after CSE: 53.
- *   in  T: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float pitch[1]);
 
-/* sg_wrench_axis
+/* sg_wrench_axis, sg_wrench_axis_f
  *   Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.12.
  *   Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
@@ -444,21 +251,9 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_wrench_axis(const double W[6], double point[3], double direction[3], double pitch[1]);
-
-/* sg_wrench_axis_f
- *   Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
- *   Chapter: eq:4.12.
- *   Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
- *   Operations after CSE: 53.
- *   in  W: 6-vector
- *   out point: 3-vector
- *   out direction: 3-vector
- *   out pitch: scalar
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], float pitch[1]);
 
-/* sg_so3_exp
+/* sg_so3_exp, sg_so3_exp_f
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
@@ -468,19 +263,9 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_exp(const double w[3], double R[9]);
-
-/* sg_so3_exp_f
- *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, branch-free (half-angle sinc).
- *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
- *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 39.
- *   in  w: 3-vector
- *   out R: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_exp_f(const float w[3], float R[9]);
 
-/* sg_so3_log
+/* sg_so3_log, sg_so3_log_f
  *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
  *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
@@ -490,19 +275,9 @@ void sg_so3_exp_f(const float w[3], float R[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_log(const double R[9], double w[3]);
-
-/* sg_so3_log_f
- *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
- *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 60.
- *   in  R: 3x3 row-major
- *   out w: 3-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_log_f(const float R[9], float w[3]);
 
-/* sg_se3_exp
+/* sg_se3_exp, sg_se3_exp_f
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
@@ -512,19 +287,9 @@ void sg_so3_log_f(const float R[9], float w[3]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_exp(const double T[6], double H[16]);
-
-/* sg_se3_exp_f
- *   H = exp(T~) with T = (w, v).
- *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
- *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 75.
- *   in  T: 6-vector
- *   out H: 4x4 row-major, last row fixed (0 0 0 1)
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_exp_f(const float T[6], float H[16]);
 
-/* sg_se3_log
+/* sg_se3_log, sg_se3_log_f
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
@@ -534,19 +299,9 @@ void sg_se3_exp_f(const float T[6], float H[16]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_log(const double H[16], double T[6]);
-
-/* sg_se3_log_f
- *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
- *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
- *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 101.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out T: 6-vector
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_log_f(const float H[16], float T[6]);
 
-/* sg_se3_ad
+/* sg_se3_ad, sg_se3_ad_f
  *   The small adjoint: ad_T X = [T~, X~]?.
  *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
  *   Rests on claims: ad:se3.
@@ -556,19 +311,9 @@ void sg_se3_log_f(const float H[16], float T[6]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_ad(const double T[6], double ad[36]);
-
-/* sg_se3_ad_f
- *   The small adjoint: ad_T X = [T~, X~]?.
- *   Chapter: ad_T = [[w~, 0], [v~, w~]] (derivative of eq. 4.8).
- *   Rests on claims: ad:se3.
- *   Operations after CSE: 6.
- *   in  T: 6-vector
- *   out ad: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_ad_f(const float T[6], float ad[36]);
 
-/* sg_so3_left_jacobian
+/* sg_so3_left_jacobian, sg_so3_left_jacobian_f
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
@@ -578,19 +323,9 @@ void sg_se3_ad_f(const float T[6], float ad[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_left_jacobian(const double w[3], double J[9]);
-
-/* sg_so3_left_jacobian_f
- *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
- *   Chapter: J_l(w) = I + B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_left_jacobian_f(const float w[3], float J[9]);
 
-/* sg_so3_right_jacobian
+/* sg_so3_right_jacobian, sg_so3_right_jacobian_f
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
@@ -600,19 +335,9 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_right_jacobian(const double w[3], double J[9]);
-
-/* sg_so3_right_jacobian_f
- *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(w) = I - B w~ + C w~^2.
- *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 45.
- *   in  w: 3-vector
- *   out J: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_right_jacobian_f(const float w[3], float J[9]);
 
-/* sg_so3_left_jacobian_inverse
+/* sg_so3_left_jacobian_inverse, sg_so3_left_jacobian_inverse_f
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
@@ -622,19 +347,9 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9]);
-
-/* sg_so3_left_jacobian_inverse_f
- *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9]);
 
-/* sg_so3_right_jacobian_inverse
+/* sg_so3_right_jacobian_inverse, sg_so3_right_jacobian_inverse_f
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
@@ -644,19 +359,9 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9]);
-
-/* sg_so3_right_jacobian_inverse_f
- *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
- *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
- *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 38.
- *   in  w: 3-vector
- *   out J_inv: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
 
-/* sg_se3_left_jacobian
+/* sg_se3_left_jacobian, sg_se3_left_jacobian_f
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
@@ -666,19 +371,9 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_left_jacobian(const double T[6], double J[36]);
-
-/* sg_se3_left_jacobian_f
- *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
- *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
- *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_left_jacobian_f(const float T[6], float J[36]);
 
-/* sg_se3_right_jacobian
+/* sg_se3_right_jacobian, sg_se3_right_jacobian_f
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
@@ -688,19 +383,9 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_right_jacobian(const double T[6], double J[36]);
-
-/* sg_se3_right_jacobian_f
- *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
- *   Chapter: J_r(T) = J_l(-T).
- *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 165.
- *   in  T: 6-vector
- *   out J: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_right_jacobian_f(const float T[6], float J[36]);
 
-/* sg_se3_left_jacobian_inverse
+/* sg_se3_left_jacobian_inverse, sg_se3_left_jacobian_inverse_f
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
@@ -710,19 +395,9 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36]);
-
-/* sg_se3_left_jacobian_inverse_f
- *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
 
-/* sg_se3_right_jacobian_inverse
+/* sg_se3_right_jacobian_inverse, sg_se3_right_jacobian_inverse_f
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
@@ -732,19 +407,9 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36]);
-
-/* sg_se3_right_jacobian_inverse_f
- *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
- *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
- *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 271.
- *   in  T: 6-vector
- *   out J_inv: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36]);
 
-/* sg_se3_compose_jacobians
+/* sg_se3_compose_jacobians, sg_se3_compose_jacobians_f
  *   Right Jacobians of H1 H2 with respect to H1 and H2.
  *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
  *   Rests on claims: jac:compose.
@@ -756,21 +421,9 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J_H1[36], double J_H2[36]);
-
-/* sg_se3_compose_jacobians_f
- *   Right Jacobians of H1 H2 with respect to H1 and H2.
- *   Chapter: eq:4.5 differentiated: Ad_{H2^-1}, I.
- *   Rests on claims: jac:compose.
- *   Operations after CSE: 27.
- *   in  H1: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   out J_H1: 6x6 row-major
- *   out J_H2: 6x6 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_H1[36], float J_H2[36]);
 
-/* sg_se3_act_jacobians
+/* sg_se3_act_jacobians, sg_se3_act_jacobians_f
  *   Jacobians of H p with respect to H (right) and p.
  *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
  *   Rests on claims: jac:act.
@@ -782,18 +435,6 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
  *   Outputs may alias inputs: every input is read before any output is written.
  */
 void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9]);
-
-/* sg_se3_act_jacobians_f
- *   Jacobians of H p with respect to H (right) and p.
- *   Chapter: eq:4.4 differentiated: [-R p~, R], R.
- *   Rests on claims: jac:act.
- *   Operations after CSE: 27.
- *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
- *   in  p: 3-vector
- *   out J_H: 3x6 row-major
- *   out J_p: 3x3 row-major
- *   Outputs may alias inputs: every input is read before any output is written.
- */
 void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9]);
 
 #ifdef __cplusplus

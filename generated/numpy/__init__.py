@@ -17,39 +17,32 @@ import warnings
 
 import numpy
 
-__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
-
-# Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.numpy_backend).
+# Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.backends.numpy).
 _BLOCK = 2048
-
-# The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "0d62718f81479056"
 _LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
-def _load_loops():
+def _load_loops(module, digest):
+    """The compiled loops ``module`` beside this file if they were built from the C of ``digest``,
+    else None (with a warning when they exist but cannot be used)."""
     # By file next to this one, so that a tree loaded by path (not importable as a package) finds it too.
     here = os.path.dirname(os.path.abspath(__file__))
-    paths = [os.path.join(here, "_loops" + s) for s in importlib.machinery.EXTENSION_SUFFIXES]
+    paths = [os.path.join(here, module + s) for s in importlib.machinery.EXTENSION_SUFFIXES]
     paths = [p for p in paths if os.path.isfile(p)]
     if not paths:
         return None
-    spec = importlib.util.spec_from_file_location(__name__ + "._loops", paths[0])
+    spec = importlib.util.spec_from_file_location(__name__ + "." + module, paths[0])
     try:
         loops = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(loops)
     except ImportError as e:
         warnings.warn(f"{__name__}: cannot load {paths[0]} ({e}); using pure NumPy", RuntimeWarning, 2)
         return None
-    if getattr(loops, "DIGEST", None) != _DIGEST:
+    if getattr(loops, "DIGEST", None) != digest:
         warnings.warn(f"{__name__}: the compiled loops in {loops.__file__} were built from other "
                       "generated code; using pure NumPy (rebuild with `make`)", RuntimeWarning, 2)
         return None
     return loops
-
-
-_BUILT = _load_loops()
-_loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
 
 def compiled_loops():
@@ -128,6 +121,14 @@ def _finish(out, batch, shape):
     return out[()] if out.ndim == 0 else out
 
 
+__all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
+
+# The digest of the generated C the compiled loops must have been built from.
+_DIGEST = "6874a595f9ba5d75"
+_BUILT = _load_loops("_loops", _DIGEST)
+_loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
+
+
 def so3_hat(w):
     """The skew-symmetric matrix w̃ of w, with w̃ x = w × x.
 
@@ -136,7 +137,7 @@ def so3_hat(w):
     Operations after CSE: 3.
     in  w: 3-vector
     out W: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> W (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -196,7 +197,7 @@ def so3_vee(W):
     Operations after CSE: 6.
     in  W: 3x3 row-major
     out w: 3-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: W (..., 3, 3) -> w (..., 3).
     """
     if _loops is not None and _plain(W, (3, 3)):
@@ -248,7 +249,7 @@ def rotation_from_axes(axes_i, axes_j):
     in  axes_i: 3x3 row-major
     in  axes_j: 3x3 row-major
     out R_i_j: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: axes_i (..., 3, 3), axes_j (..., 3, 3) -> R_i_j (..., 3, 3).
     """
     if _loops is not None and _plain(axes_i, (3, 3)) and _plain(axes_j, (3, 3)):
@@ -326,7 +327,7 @@ def angular_velocity_spatial(R, R_dot):
     in  R: 3x3 row-major
     in  R_dot: 3x3 row-major
     out w: 3-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
     if _loops is not None and _plain(R, (3, 3)) and _plain(R_dot, (3, 3)):
@@ -392,7 +393,7 @@ def angular_velocity_body(R, R_dot):
     in  R: 3x3 row-major
     in  R_dot: 3x3 row-major
     out w: 3-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: R (..., 3, 3), R_dot (..., 3, 3) -> w (..., 3).
     """
     if _loops is not None and _plain(R, (3, 3)) and _plain(R_dot, (3, 3)):
@@ -458,7 +459,7 @@ def se3_from_rp(R, p):
     in  R: 3x3 row-major
     in  p: 3-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: R (..., 3, 3), p (..., 3) -> H (..., 4, 4).
     """
     if _loops is not None and _plain(R, (3, 3)) and _plain(p, (3,)):
@@ -544,7 +545,7 @@ def se3_compose(H_a, H_b):
     in  H_a: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_b: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out H: 4x4 row-major, last row fixed (0 0 0 1)
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H_a (..., 4, 4), H_b (..., 4, 4) -> H (..., 4, 4).
     """
     if _loops is not None and _plain(H_a, (4, 4)) and _plain(H_b, (4, 4)):
@@ -641,7 +642,7 @@ def se3_inverse(H):
     Operations after CSE: 18.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out H_inv: 4x4 row-major, last row fixed (0 0 0 1)
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4) -> H_inv (..., 4, 4).
     """
     if _loops is not None and _plain(H, (4, 4)):
@@ -725,7 +726,7 @@ def se3_act(H, p):
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  p: 3-vector
     out p_j: 3-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4), p (..., 3) -> p_j (..., 3).
     """
     if _loops is not None and _plain(H, (4, 4)) and _plain(p, (3,)):
@@ -787,7 +788,7 @@ def se3_hat(T):
     Operations after CSE: 3.
     in  T: 6-vector
     out T_hat: 4x4 row-major, last row fixed (0 0 0 0)
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> T_hat (..., 4, 4).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -864,7 +865,7 @@ def se3_vee(T_hat):
     Operations after CSE: 6.
     in  T_hat: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T_hat (..., 4, 4) -> T (..., 6).
     """
     if _loops is not None and _plain(T_hat, (4, 4)):
@@ -925,7 +926,7 @@ def twist_spatial(H, H_dot):
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
     if _loops is not None and _plain(H, (4, 4)) and _plain(H_dot, (4, 4)):
@@ -1006,7 +1007,7 @@ def twist_body(H, H_dot):
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  H_dot: 4x4 row-major, last row fixed (0 0 0 0) (fixed entries not read)
     out T: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4), H_dot (..., 4, 4) -> T (..., 6).
     """
     if _loops is not None and _plain(H, (4, 4)) and _plain(H_dot, (4, 4)):
@@ -1080,7 +1081,7 @@ def se3_adjoint(H):
     Operations after CSE: 27.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out Ad: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4) -> Ad (..., 6, 6).
     """
     if _loops is not None and _plain(H, (4, 4)):
@@ -1204,7 +1205,7 @@ def twist_transform(H, T):
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  T: 6-vector
     out T_k: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4), T (..., 6) -> T_k (..., 6).
     """
     if _loops is not None and _plain(H, (4, 4)) and _plain(T, (6,)):
@@ -1279,7 +1280,7 @@ def wrench_transform(H_i_j, W_j):
     in  H_i_j: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     in  W_j: 6-vector
     out W_i: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H_i_j (..., 4, 4), W_j (..., 6) -> W_i (..., 6).
     """
     if _loops is not None and _plain(H_i_j, (4, 4)) and _plain(W_j, (6,)):
@@ -1354,7 +1355,7 @@ def power(W, T):
     in  W: 6-vector
     in  T: 6-vector
     out P: scalar
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: W (..., 6), T (..., 6) -> P (...).
     """
     if _loops is not None and _plain(W, (6,)) and _plain(T, (6,)):
@@ -1411,7 +1412,7 @@ def screw_axis(T):
     out point: 3-vector
     out direction: 3-vector
     out pitch: scalar
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -1491,7 +1492,7 @@ def wrench_axis(W):
     out point: 3-vector
     out direction: 3-vector
     out pitch: scalar
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: W (..., 6) -> point (..., 3), direction (..., 3), pitch (...).
     """
     if _loops is not None and _plain(W, (6,)):
@@ -1569,7 +1570,7 @@ def so3_exp(w):
     Operations after CSE: 39.
     in  w: 3-vector
     out R: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> R (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -1651,7 +1652,7 @@ def so3_log(R):
     Operations after CSE: 60.
     in  R: 3x3 row-major
     out w: 3-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: R (..., 3, 3) -> w (..., 3).
     """
     if _loops is not None and _plain(R, (3, 3)):
@@ -1726,7 +1727,7 @@ def se3_exp(T):
     Operations after CSE: 75.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> H (..., 4, 4).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -1831,7 +1832,7 @@ def se3_log(H):
     Operations after CSE: 101.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4) -> T (..., 6).
     """
     if _loops is not None and _plain(H, (4, 4)):
@@ -1927,7 +1928,7 @@ def se3_ad(T):
     Operations after CSE: 6.
     in  T: 6-vector
     out ad: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> ad (..., 6, 6).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -2047,7 +2048,7 @@ def so3_left_jacobian(w):
     Operations after CSE: 45.
     in  w: 3-vector
     out J: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -2129,7 +2130,7 @@ def so3_right_jacobian(w):
     Operations after CSE: 45.
     in  w: 3-vector
     out J: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> J (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -2211,7 +2212,7 @@ def so3_left_jacobian_inverse(w):
     Operations after CSE: 38.
     in  w: 3-vector
     out J_inv: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -2289,7 +2290,7 @@ def so3_right_jacobian_inverse(w):
     Operations after CSE: 38.
     in  w: 3-vector
     out J_inv: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: w (..., 3) -> J_inv (..., 3, 3).
     """
     if _loops is not None and _plain(w, (3,)):
@@ -2367,7 +2368,7 @@ def se3_left_jacobian(T):
     Operations after CSE: 165.
     in  T: 6-vector
     out J: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -2542,7 +2543,7 @@ def se3_right_jacobian(T):
     Operations after CSE: 165.
     in  T: 6-vector
     out J: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> J (..., 6, 6).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -2717,7 +2718,7 @@ def se3_left_jacobian_inverse(T):
     Operations after CSE: 271.
     in  T: 6-vector
     out J_inv: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -2912,7 +2913,7 @@ def se3_right_jacobian_inverse(T):
     Operations after CSE: 271.
     in  T: 6-vector
     out J_inv: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: T (..., 6) -> J_inv (..., 6, 6).
     """
     if _loops is not None and _plain(T, (6,)):
@@ -3109,7 +3110,7 @@ def se3_compose_jacobians(H1, H2):
     in  H2: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out J_H1: 6x6 row-major
     out J_H2: 6x6 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H1 (..., 4, 4), H2 (..., 4, 4) -> J_H1 (..., 6, 6), J_H2 (..., 6, 6).
     """
     if _loops is not None and _plain(H1, (4, 4)) and _plain(H2, (4, 4)):
@@ -3313,7 +3314,7 @@ def se3_act_jacobians(H, p):
     in  p: 3-vector
     out J_H: 3x6 row-major
     out J_p: 3x3 row-major
-    Outputs may alias inputs: every input is read before any output is written.
+    Returns new arrays; the inputs are never written.
     Shapes: H (..., 4, 4), p (..., 3) -> J_H (..., 3, 6), J_p (..., 3, 3).
     """
     if _loops is not None and _plain(H, (4, 4)) and _plain(p, (3,)):

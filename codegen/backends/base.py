@@ -1,0 +1,86 @@
+"""What every backend is: a name, the identifiers it reserves, and ``render``."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Iterable
+
+import jinja2
+
+if TYPE_CHECKING:
+    from ..generate import Target
+    from ..lowering import Lowered
+
+
+class Backend:
+    """One target language or runtime. Subclasses set ``name`` and ``reserved`` and implement
+    ``render``; ``reserved_prefixes`` and ``reserved_why`` say what else they keep for themselves."""
+
+    #: short name, used in messages ("c", "numpy", ...)
+    name: str = ""
+    #: identifiers that must not name a kernel, argument or output: the language's keywords, the
+    #: toolchain's macros and functions, the generated code's own names
+    reserved: frozenset[str] = frozenset()
+    #: prefixes of the generated code's internal names
+    reserved_prefixes: tuple[str, ...] = ()
+    #: why ``reserved`` is reserved, for the error message
+    reserved_why: str = "used by its generated code"
+
+    def render(self, lowered: list[Lowered], target: Target, files: dict[str, bytes]) -> dict[str, bytes]:
+        """The files this backend generates (relative path -> bytes); ``files`` holds what the
+        backends before it rendered, read-only."""
+        raise NotImplementedError
+
+    def why_reserved(self, name: str) -> str | None:
+        """Why ``name`` cannot reach this backend's output, or None when it can."""
+        if name in self.reserved:
+            return f"{self.reserved_why}"
+        for p in self.reserved_prefixes:
+            if name.startswith(p):
+                return f"names starting with {p!r} are its generated code's own"
+        return None
+
+    def check_target(self, target: Target) -> None:
+        """Raise ValueError when ``target``'s name or prefix would break this backend's output."""
+
+
+def reserved_by(name: str, backends: Iterable[Backend]) -> str | None:
+    """The first backend reason why ``name`` is reserved ("C: a C keyword"), or None."""
+    for b in backends:
+        why = b.why_reserved(name)
+        if why is not None:
+            return f"{b.name}: {why}"
+    return None
+
+
+def environment(folder: Path) -> jinja2.Environment:
+    """The templates of the backend in ``folder`` (its ``templates/``), strict and whitespace-exact."""
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(folder / "templates")),
+        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+        keep_trailing_newline=True, autoescape=False)
+
+
+def runtime_text(path: Path, start: str) -> str:
+    """A backend's static runtime, included verbatim in what it generates: the lines of ``path``
+    after the line ``start`` (what comes before says what the file is, for its readers)."""
+    text = path.read_text()
+    head, sep, body = text.partition(start + "\n")
+    if not sep:
+        raise RuntimeError(f"{path} has no line {start!r}")
+    return body
+
+
+def check_names(kernels, target: Target, backends: Iterable[Backend]) -> None:
+    """Raise ValueError naming the first kernel, argument or output name that one of ``backends``
+    reserves, and let each backend check the target (a registered backend may reserve names that
+    the registry, at declaration, did not know of)."""
+    backends = tuple(backends)
+    for k in kernels:
+        names = [("kernel", k.name)] + [(f"kernel {k.name}: argument", a.name) for a in k.inputs] \
+            + [(f"kernel {k.name}: output", a.name) for a in k.outputs]
+        for what, name in names:
+            why = reserved_by(name, backends)
+            if why is not None:
+                raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
+    for b in backends:
+        b.check_target(target)

@@ -1,0 +1,94 @@
+"""The NumPy backend: ``numpy/__init__.py``, the kernels for Python users, over the compiled batch
+loops of :mod:`.loops` (``numpy/_loops.c``).
+
+Kernels broadcast over any leading batch shape. float64 and float32 batches go to the compiled
+loops, a CPython extension that applies the generated C kernels row by row over the arrays'
+buffers: one pass over memory, where NumPy needs one per operation.
+
+The pure-NumPy path, for other dtypes or where nothing was compiled, evaluates the same CSE'd
+expressions in blocks of rows: each block is turned component-major (one contiguous array per
+matrix entry) so every operation of the straight-line code runs on contiguous, cache-resident data.
+The module's static part (loading the loops, argument checks) is :file:`runtime.py`, included verbatim.
+"""
+from __future__ import annotations
+
+import keyword
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+
+from ..base import Backend, environment, runtime_text
+from ..docs import kernel_doc
+from ...lowering import Lowered
+from . import loops
+from .printer import ScrewgenNumPyPrinter
+
+_HERE = Path(__file__).parent
+
+
+@dataclass(frozen=True)
+class PyFunction:
+    name: str
+    summary: str
+    doc: tuple[str, ...]
+    inputs: tuple[tuple[str, tuple[int, ...], int], ...]  # name, trailing shape, flat size
+    outputs: tuple[tuple[str, tuple[int, ...], int], ...]
+    loads: tuple[tuple[str, str, int], ...]  # (local, argument, flat index) read per block
+    temps: tuple[tuple[str, str], ...]
+    stores: tuple[tuple[str, int, str], ...]  # (output, flat index, expression)
+    guarded: bool  # has branches whose discarded side may divide by zero
+
+
+def docstring_text(text: str) -> str:
+    """User text for a line of a generated docstring: no line breaks, quotes or backslashes that
+    could end the string or escape out of it."""
+    text = " ".join(text.splitlines())
+    return text.replace("\\", "\\\\").replace('"', '\\"')
+
+
+def doc_lines(low: Lowered) -> tuple[str, ...]:
+    """The kernel's documentation facts worded for NumPy callers (the summary is the first line)."""
+    return tuple(kernel_doc(low).facts()) + (
+        "Returns new arrays; the inputs are never written.",)
+
+
+def py_function(low: Lowered, printer=ScrewgenNumPyPrinter) -> PyFunction:
+    k = low.kernel
+    names: dict[sp.Symbol, str] = {}
+    loads = []
+    used = low.used_inputs
+    for a, m in low.inputs:
+        for idx, e in enumerate(m):
+            if isinstance(e, sp.Symbol):
+                local = str(e)
+                names[e] = local
+                if e in used:
+                    loads.append((local, a.name, idx))
+    for s, _ in low.temps:
+        names[s] = str(s)
+    pr = printer(names)
+    temps = tuple((str(s), pr.doprint(e)) for s, e in low.temps)
+    stores = tuple((a.name, idx, pr.doprint(e)) for a, es in low.outputs for idx, e in enumerate(es))
+    guarded = any(e.has(sp.Piecewise) for e in [e for _, e in low.temps] + [e for _, es in low.outputs for e in es])
+    return PyFunction(
+        k.name, docstring_text(k.summary), tuple(docstring_text(line) for line in doc_lines(low)),
+        tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.inputs),
+        tuple((a.name, a.shape.numpy_shape, a.shape.size) for a, _ in low.outputs),
+        tuple(loads), temps, stores, guarded)
+
+
+class NumPyBackend(Backend):
+    name = "numpy"
+    reserved = frozenset(keyword.kwlist) | frozenset(
+        "numpy os warnings importlib compiled_loops use_compiled_loops".split())
+    reserved_prefixes = ("sg_", "_")  # the kernels' locals sg_*, the module's own _names
+    reserved_why = "a Python keyword or a name of the generated NumPy module"
+
+    def render(self, lowered, target, files):
+        env = environment(_HERE)
+        return {"numpy/__init__.py": env.get_template("module.py.j2").render(
+            banner=target.banner, functions=[py_function(low) for low in lowered],
+            runtime=runtime_text(_HERE / "runtime.py", "# -- runtime --"),
+            digest=loops.digest(files, target), loops_module=loops.LOOPS_MODULE,
+            c_source=f"c/{target.name}.c").encode()}

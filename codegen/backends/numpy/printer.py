@@ -1,0 +1,68 @@
+"""The NumPy printer. It prints its own array module's name (``_module``, as SymPy's printers do),
+so a printer for another NumPy-like module is a subclass that sets ``_module``:
+
+    class JaxPrinter(ScrewgenNumPyPrinter):
+        _module = "jax.numpy"
+"""
+from __future__ import annotations
+
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
+from ...association import BalancedSums
+
+
+class ScrewgenNumPyPrinter(BalancedSums, NumPyPrinter):
+    """NumPy printer; ``names`` maps each symbol to the Python expression for it."""
+
+    _module = "numpy"
+
+    def __init_subclass__(cls, **kwargs):
+        # SymPy's tables of known functions and constants spell out "numpy."; a subclass's module
+        # replaces it there too, unless the subclass brings its own tables
+        super().__init_subclass__(**kwargs)
+        for table in ("_kf", "_kc"):
+            if table not in vars(cls):
+                setattr(cls, table, {k: cls._module + v[len("numpy"):] if v.startswith("numpy.") else v
+                                     for k, v in getattr(NumPyPrinter, table).items()})
+
+    def __init__(self, names: dict[sp.Symbol, str]):
+        super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
+        self.names = names
+
+    def _print_Symbol(self, expr):
+        try:
+            return self.names[expr]
+        except KeyError:
+            raise ValueError(f"symbol {expr} has no {self._module} name") from None
+
+    def _print_Pow(self, expr, rational=False):
+        b, e = expr.args
+        if e.is_Integer and 1 < e <= 4:
+            base = self.parenthesize(b, 100)
+            return "(" + "*".join([base] * int(e)) + ")"
+        if e.is_Integer and -4 <= e < 0:
+            base = self.parenthesize(b, 100)
+            return "(1.0/(" + "*".join([base] * int(-e)) + "))"
+        return super()._print_Pow(expr, rational=rational)
+
+    def _print_Max(self, expr):
+        # SymPy's default is functools.reduce(numpy.maximum, [...]), and the module has no functools
+        return self._fold(f"{self._module}.maximum", expr.args)
+
+    def _print_Min(self, expr):
+        return self._fold(f"{self._module}.minimum", expr.args)
+
+    def _fold(self, fn, args):
+        out = self._print(args[-1])
+        for a in reversed(args[:-1]):
+            out = f"{fn}({self._print(a)}, {out})"
+        return out
+
+    def _print_Piecewise(self, expr):
+        if expr.args[-1].cond != True:  # noqa: E712
+            raise ValueError("a Piecewise needs a final 'True' branch")
+        out = self._print(expr.args[-1].expr)
+        for e, c in reversed(expr.args[:-1]):
+            out = f"{self._module}.where({self._print(c)}, {self._print(e)}, {out})"
+        return out
