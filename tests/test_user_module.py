@@ -1,0 +1,155 @@
+"""A user's own kernel module through the ``screwgen`` command, then compiled and called."""
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness import assert_close
+
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-Wconversion", "-Wdouble-promotion", "-O2"]
+
+
+USER_MODULE = '''\
+"""A user's own kernels."""
+from screwgen.codegen import kernel, SE3, Vec3, Scalar
+
+
+@kernel(outputs=("y",))
+def scaled_act(H: SE3, p: Vec3, s: Scalar) -> Vec3:
+    """s times the point H p."""
+    return s * (H[:3, :3] * p + H[:3, 3])
+
+
+@kernel(outputs=("d2",))
+def distance_squared(a: Vec3, b: Vec3) -> Scalar:
+    """|a - b|^2."""
+    return (a - b).dot(a - b)
+
+
+@kernel(outputs=("q",))
+def se3_act(H: SE3, p: Vec3) -> Vec3:
+    """Not the chapter's se3_act, though its C name is the same: H p + p."""
+    return H[:3, :3] * p + H[:3, 3] + p
+'''
+
+
+def _load_by_path(name: str, path: Path):
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def user_build(tmp_path_factory):
+    d = tmp_path_factory.mktemp("user")
+    (d / "mod.py").write_text(USER_MODULE)
+    exe = Path(sys.executable).parent / "screwgen"
+    assert exe.exists(), f"console script {exe} missing: pip install -e /work/main"
+    r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=d, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "3 kernels" in r.stdout
+    assert "compiled loops built" in r.stdout, r.stdout + r.stderr
+    return d / "out"
+
+
+def test_user_module_generates_every_target(user_build):
+    for rel in ("c/mod.h", "c/mod.c", "numpy/__init__.py", "numpy/_loops.c", "casadi/__init__.py",
+                "casadi/scaled_act.casadi", "casadi/distance_squared.casadi"):
+        assert (user_build / rel).is_file(), rel
+
+
+def test_user_module_c_compiles_strictly_and_computes(user_build, tmp_path):
+    """A scalar input is a pointer to one number like every other argument (DESIGN)."""
+    so = tmp_path / "libmod.so"
+    r = subprocess.run(["gcc", *STRICT, "-shared", "-fPIC", "-o", str(so), str(user_build / "c" / "mod.c"), "-lm"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    lib = ctypes.CDLL(str(so))
+    H = np.eye(4)
+    H[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]
+    H[:3, 3] = [1, 2, 3]
+    p, s = np.array([1.0, 0.0, 0.0]), np.array([2.0])
+    y = np.full(3, np.nan)
+    dptr = ctypes.POINTER(ctypes.c_double)
+    lib.sg_scaled_act.argtypes = [dptr] * 4
+    lib.sg_scaled_act(*[a.ctypes.data_as(dptr) for a in (H.reshape(-1).copy(), p, s, y)])
+    assert list(y) == [2.0, 6.0, 6.0]
+    d2 = np.full(1, np.nan)
+    lib.sg_distance_squared.argtypes = [dptr] * 3
+    lib.sg_distance_squared(*[a.ctypes.data_as(dptr) for a in (p, np.array([1.0, 2.0, 2.0]), d2)])
+    assert d2[0] == 8.0
+
+
+def test_user_module_numpy_and_casadi_load_by_path_and_compute(user_build):
+    sgu = _load_by_path("user_numpy", user_build / "numpy" / "__init__.py")
+    assert sgu.compiled_loops(), "screwgen generate built the loops; the module must use them"
+    H = np.eye(4)
+    H[:3, :3] = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]
+    H[:3, 3] = [1, 2, 3]
+    assert_close(sgu.scaled_act(H, np.array([1.0, 0.0, 0.0]), 2.0), np.array([2.0, 6.0, 6.0]), rtol=0.0)
+    batch = sgu.scaled_act(H, np.zeros((4, 3)), np.arange(4.0))
+    assert_close(batch, np.arange(4.0)[:, None] * np.array([1.0, 2.0, 3.0]), rtol=0.0)
+    with pytest.raises(ValueError, match=r"scaled_act.*argument p.*\(\.\.\., 3\)"):
+        sgu.scaled_act(H, np.zeros(4), 1.0)
+    assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
+
+    with sgu.use_compiled_loops(False):
+        assert_close(sgu.scaled_act(H, np.zeros((4, 3)), np.arange(4.0)), batch, rtol=0.0)
+
+    cau = _load_by_path("user_casadi", user_build / "casadi" / "__init__.py")
+    f = cau.scaled_act
+    assert f.name_in() == ["H", "p", "s"] and f.name_out() == ["y"]
+    y = f(H=H, p=np.array([1.0, 0.0, 0.0]), s=2.0)["y"]
+    assert_close(np.array(y).reshape(-1), np.array([2.0, 6.0, 6.0]), rtol=0.0)
+    assert float(cau.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0]))) == 9.0
+
+
+def test_two_trees_with_the_same_c_names_keep_their_own_kernels(user_build):
+    """The user's se3_act and the chapter's are both sg_se3_act in C; each extension calls its own."""
+    import screwgen.numpy as sg
+    sgu = _load_by_path("user_numpy_same_names", user_build / "numpy" / "__init__.py")
+    assert sgu.compiled_loops() and sg.compiled_loops()
+    H = np.eye(4)
+    H[:3, 3] = [1, 2, 3]
+    p = np.array([1.0, 1.0, 1.0])
+    assert list(sg.se3_act(H, p)) == [2.0, 3.0, 4.0]
+    assert list(sgu.se3_act(H, p)) == [3.0, 4.0, 5.0]
+
+
+def test_generate_without_a_compiler_still_writes_a_pure_numpy_tree(tmp_path):
+    (tmp_path / "mod.py").write_text(USER_MODULE)
+    exe = Path(sys.executable).parent / "screwgen"
+    env = dict(os.environ, CC="/nonexistent/cc", LDSHARED="/nonexistent/cc -shared")
+    r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "will run in pure NumPy" in r.stderr
+    sgu = _load_by_path("user_numpy_no_cc", tmp_path / "out" / "numpy" / "__init__.py")
+    assert not sgu.compiled_loops()
+    assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
+    r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out2", "--no-build"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "compiled loops" not in r.stdout + r.stderr, r.stdout + r.stderr
+    assert not list((tmp_path / "out2" / "numpy").glob("_loops*.so"))
+
+
+def test_cli_reports_bad_module_without_traceback(tmp_path):
+    (tmp_path / "empty.py").write_text("x = 1\n")
+    exe = Path(sys.executable).parent / "screwgen"
+    r = subprocess.run([str(exe), "generate", "empty.py", "--out", "o"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode != 0 and "declares no kernels" in (r.stdout + r.stderr)
+    assert not (tmp_path / "o").exists()
+    (tmp_path / "bad.py").write_text(USER_MODULE.replace("def scaled_act", "def int"))
+    r = subprocess.run([str(exe), "generate", "bad.py", "--out", "o"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode != 0 and "Traceback" not in r.stderr, r.stderr
