@@ -23,6 +23,14 @@ multi_input = pytest.mark.parametrize("k", [k for k in KERNELS if len(k.inputs) 
                                       ids=[k.name for k in KERNELS if len(k.inputs) > 1])
 
 
+@pytest.fixture(scope="session")
+def every_backend(call_c):
+    """every_backend(k, *inputs) -> [(name, outputs)]: C double, NumPy on each path, CasADi."""
+    def run(k, *inputs):
+        return [("C double", call_c(k, *inputs)), *numpy_paths(k, *inputs), ("CasADi", call_casadi(k, *inputs))]
+    return run
+
+
 def _float_scale(inputs, outputs) -> float:
     """The scale of a float32 comparison: rounding errors of the inputs' products show up in
     the outputs' absolute error (Ḣ H⁻¹ with |p| = 1e3 loses three digits of v), so the scale is
@@ -38,13 +46,11 @@ def _float_scale(inputs, outputs) -> float:
 
 @pytest.mark.parametrize("set_name", SAMPLE_SETS)
 @by_kernel
-def test_every_backend_equals_the_sympy_expression(k, set_name, call_c):
+def test_every_backend_equals_the_sympy_expression(k, set_name, every_backend):
     batch = stack(samples(k, set_name))
     ref = call_sympy(k, *batch)
-    assert_outputs_close(k, call_c(k, *batch), ref, what=f"C double, {set_name}")
-    for path, out in numpy_paths(k, *batch):
-        assert_outputs_close(k, out, ref, what=f"{path}, {set_name}")
-    assert_outputs_close(k, call_casadi(k, *batch), ref, what=f"CasADi, {set_name}")
+    for name, out in every_backend(k, *batch):
+        assert_outputs_close(k, out, ref, what=f"{name}, {set_name}")
 
 
 @pytest.mark.parametrize("set_name", SAMPLE_SETS)
@@ -76,7 +82,7 @@ def test_assert_close_fails_on_nan_and_on_mismatch():
 
 
 @by_kernel
-def test_nan_in_gives_nan_out(k, call_c):
+def test_nan_in_gives_nan_out(k, every_backend):
     """NumPy's convention (DESIGN): a NaN in an entry the kernel reads reaches an output."""
     sym = k.symbolic()
     used = set()
@@ -91,13 +97,13 @@ def test_nan_in_gives_nan_out(k, call_c):
         bad = [v.copy() for v in inputs]
         flat = bad[[b.name for b in k.inputs].index(a.name)].reshape(-1)
         flat[read[0]] = np.nan
-        for name, out in (*numpy_paths(k, *bad), ("C", call_c(k, *bad))):
+        for name, out in every_backend(k, *bad):
             assert any(np.isnan(o).any() for o in as_tuple(out)), f"{k.name}: NaN in {a.name} lost by {name}"
 
 
 @pytest.mark.parametrize("k", [k for k in KERNELS if any(a.shape.fixed for a in k.inputs)],
                          ids=[k.name for k in KERNELS if any(a.shape.fixed for a in k.inputs)])
-def test_fixed_entries_of_inputs_are_not_read(k, call_c):
+def test_fixed_entries_of_inputs_are_not_read(k, call_c, every_backend):
     """The last row of an SE(3) input (and of Ḣ, T̃) is fixed by the math: garbage there changes nothing."""
     (inputs,) = samples(k, "random", n=1)
     clean = call_c(k, *inputs)
@@ -105,7 +111,7 @@ def test_fixed_entries_of_inputs_are_not_read(k, call_c):
     for a, x in zip(k.inputs, dirty):
         for i, j, _ in a.shape.fixed:
             x[i, j] = np.nan
-    for name, out in (("C", call_c(k, *dirty)), *numpy_paths(k, *dirty), ("CasADi", call_casadi(k, *dirty))):
+    for name, out in every_backend(k, *dirty):
         assert_outputs_close(k, out, clean, rtol=1e-15, what=f"{name} with NaN in fixed entries")
 
 
