@@ -107,7 +107,7 @@ def ref_eval(name: str, inputs):
     k, f = reference(name)
     th = 0.0
     for a, x in zip(k.inputs, inputs):
-        if a.shape.name in ("Vec3", "Vec6"):
+        if a.shape.kind in ("angular", "twist"):
             th = float(np.linalg.norm(np.asarray(x, float)[:3]))
     flat = []
     for a, x in zip(k.inputs, inputs):
@@ -116,7 +116,7 @@ def ref_eval(name: str, inputs):
             x = x[:3, :]
         flat += [mp.mpf(float(v)) for v in x.ravel()]
     with mp.workdps(_dps_for(th if th > 0 else 1e-40)):
-        if th == 0 and k.inputs[0].shape.name in ("Vec3", "Vec6"):
+        if th == 0 and k.inputs[0].shape.kind in ("angular", "twist"):
             flat[0] += mp.mpf("1e-40")  # the closed forms are 0/0 at 0: their limit, to 1e-40
         outs = f(*flat)
         return [np.array([[float(v) for v in row] for row in o.tolist()]) for o in outs]
@@ -182,7 +182,7 @@ def _other_log_at(T, p, th):
 def cases(name: str, category: str, rng):
     """(inputs, reference outputs (list of candidate lists)) for one kernel and one category."""
     k = getattr(ke, name)
-    shapes = [a.shape.name for a in k.inputs]
+    shapes = [a.shape.kind for a in k.inputs]
     out = []
     for th in angles(category, rng):
         w = th * _axis(rng)
@@ -196,13 +196,13 @@ def cases(name: str, category: str, rng):
                 refs = [[T]] + ([[_other_log(T, p, tmp)]] if th > 3 else [])
                 out.append(([H], refs))
             continue
-        if shapes == ["Vec3"]:
+        if shapes == ["angular"]:
             ins = [w]
-        elif shapes == ["Vec6"]:
+        elif shapes == ["twist"]:
             ins = [T]
-        elif shapes == ["SE3", "SE3"]:
+        elif shapes == ["pose", "pose"]:
             ins = [_mp_exp(T)[0], _mp_exp(np.r_[th * _axis(rng), rng.normal(size=3)])[0]]
-        elif shapes == ["SE3", "Vec3"]:
+        elif shapes == ["pose", "vector"]:
             ins = [_mp_exp(T)[0], rng.normal(size=3)]
         else:
             raise KeyError(shapes)

@@ -1,31 +1,37 @@
-"""The kernel registry: a kernel is one decorated, typed function.
+"""The kernel registry: a kernel is one typed function, registered with ``kernel``.
 
     from screwgen.codegen import kernel, SE3, Vec3
 
     @kernel(outputs=("p_j",), equation="eq:4.4")
     def se3_act(H: SE3, p: Vec3) -> Vec3:
+        "p^j = R p^i + o."
         return (H[:3, :3] * p + H[:3, 3])
 
-The argument names and annotations give the inputs and their shapes; the return annotation gives
-the outputs' shapes and ``outputs=`` their names. The function receives SymPy matrices of real
-symbols (fixed entries such as the last row of an SE(3) element are constants) and returns SymPy
-matrices: the registry evaluates it once and the emitters print the result.
+The argument names and annotations give the inputs and their types (:mod:`.types`); the return
+annotation gives the outputs' types and ``outputs=`` their names; the docstring's first line is the
+summary. Parameters with a default value are not inputs: the kernel uses the default. The function
+receives SymPy matrices of real symbols (fixed entries such as the last row of an SE(3) element are
+constants) and returns SymPy matrices: the registry evaluates it once and the emitters print the
+result. A derivation function is registered as it is, ``kernel("so3_hat", ...)(so3.hat)``: that is
+how the chapter's kernels are declared (:mod:`screwgen.codegen.kernels`), each once.
 
-A module's kernels are the :class:`Kernel` objects defined in it (``kernels_of``), in the order
-they are defined; the chapter's are in :mod:`screwgen.codegen.kernels`, and a user's own module
-generates through the same emitters (``screwgen generate my_kernels.py --out DIR``).
+A module's kernels are the :class:`Kernel` objects registered in it (``kernels_of``), in the order
+they are registered; the chapter's list of modules is :mod:`screwgen.codegen.chapter`, and a user's
+own module generates through the same emitters (``screwgen generate my_kernels.py --out DIR``).
 """
 from __future__ import annotations
 
 import functools
+import inspect
 import re
+import sys
 import types
 import typing
 from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .types import Shape
+from .types import RATE_OF_KIND, Shape
 
 _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
@@ -66,7 +72,7 @@ class Kernel:
     equation: str = ""
     claims: tuple[str, ...] = ()
     summary: str = ""
-    module: str = ""
+    module: str = ""  # the module that registered it (kernels_of), not the function's own
     _symbolic: Symbolic | None = field(default=None, repr=False)
 
     def __call__(self, *args, **kwargs):
@@ -135,26 +141,65 @@ def _result_shapes(kname: str, hint) -> tuple[Shape, ...]:
                      f"got {hint!r}")
 
 
+def _inputs(kname: str, func, hints) -> tuple[Argument, ...]:
+    """The parameters without a default, each with its type; rates bound to their argument."""
+    ins: list[Argument] = []
+    for p in inspect.signature(func).parameters.values():
+        if p.default is not inspect.Parameter.empty or p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+            continue  # not an input: the kernel is the function at its default
+        if p.kind is p.KEYWORD_ONLY:
+            raise ValueError(f"kernel {kname}: keyword-only argument {p.name!r} needs a default "
+                             "(inputs are positional)")
+        shape = hints.get(p.name)
+        if not isinstance(shape, Shape):
+            raise ValueError(f"kernel {kname}: argument {p.name!r} needs a shape annotation "
+                             "(Vec3, Mat3, SE3, Scalar, ...)")
+        name = validate_identifier(p.name, f"kernel {kname}: argument")
+        if shape.kind == "rate":
+            shape = _bind_rate(kname, name, shape, {a.name: a.shape for a in ins})
+        ins.append(Argument(name, shape))
+    return tuple(ins)
+
+
+def _bind_rate(kname: str, name: str, shape: Shape, before: dict[str, Shape]) -> Shape:
+    """A rate of argument X takes the rate type of X's group (SO3Rate or SE3Rate)."""
+    if shape.rate_of is None:
+        if not shape.bound:
+            raise ValueError(f"kernel {kname}: argument {name!r}: a Rate names its argument, Rate(\"R\")")
+        return shape  # a rate of no argument in particular (the shape alone, e.g. SE3Rate)
+    base = before.get(shape.rate_of)
+    if base is None:
+        raise ValueError(f"kernel {kname}: argument {name!r} is the rate of {shape.rate_of!r}, "
+                         "which is not an argument declared before it")
+    if base.kind not in RATE_OF_KIND:
+        raise ValueError(f"kernel {kname}: argument {name!r} is the rate of {shape.rate_of!r}, a "
+                         f"{base.name}: only an SO3 or SE3 argument has a rate")
+    group_rate = RATE_OF_KIND[base.kind].of(shape.rate_of)
+    if shape.bound and (shape.rows, shape.cols, shape.fixed) != (group_rate.rows, group_rate.cols,
+                                                                group_rate.fixed):
+        raise ValueError(f"kernel {kname}: argument {name!r} is declared {shape!r}, but the rate "
+                         f"of the {base.name} {shape.rate_of!r} is {group_rate!r}")
+    return group_rate
+
+
 def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",), equation: str = "",
-           claims: tuple[str, ...] = ()):
+           claims: tuple[str, ...] = (), module: str | None = None):
     """Declare a kernel. ``outputs`` names the results; ``equation`` is the chapter equation
-    (e.g. ``"eq:4.8"``) and ``claims`` the claim ids the derivation rests on."""
+    (e.g. ``"eq:4.8"``) and ``claims`` the claim ids the derivation rests on. The kernel belongs
+    to the module that applies ``kernel`` (or ``module``), which may not be the function's own."""
     if isinstance(outputs, str):
         outputs = (outputs,)
 
     def wrap(func) -> Kernel:
+        owner = module if module is not None else sys._getframe(1).f_globals.get("__name__", "")
         kname = validate_identifier(func.__name__ if name is None else name, "kernel name")
         hints = typing.get_type_hints(func, include_extras=True)
-        params = list(func.__code__.co_varnames[: func.__code__.co_argcount])
-        ins = []
-        for p in params:
-            if not isinstance(hints.get(p), Shape):
-                raise ValueError(f"kernel {kname}: argument {p!r} needs a shape annotation "
-                                 "(Vec3, Mat3, SE3, Scalar, ...)")
-            ins.append(Argument(validate_identifier(p, f"kernel {kname}: argument"), hints[p]))
+        ins = _inputs(kname, func, hints)
         if "return" not in hints:
             raise ValueError(f"kernel {kname}: a return annotation gives the output shapes")
         shapes = _result_shapes(kname, hints["return"])
+        if any(not s.bound or s.rate_of is not None for s in shapes):
+            raise ValueError(f"kernel {kname}: a rate of an argument is an input type, not an output")
         if len(shapes) != len(outputs):
             raise ValueError(f"kernel {kname}: {len(shapes)} output shape(s) but "
                              f"{len(outputs)} output name(s) {outputs!r}")
@@ -180,7 +225,7 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
             if not isinstance(c, str) or not re.match(r"^[a-z0-9:._-]+$", c):
                 raise ValueError(f"kernel {kname}: bad claim id {c!r}")
         summary = (func.__doc__ or "").strip().splitlines()[0] if func.__doc__ else ""
-        k = Kernel(kname, func, tuple(ins), outs, equation, tuple(claims), summary, func.__module__)
+        k = Kernel(kname, func, ins, outs, equation, tuple(claims), summary, owner)
         functools.update_wrapper(k, func, updated=())
         return k
 
@@ -188,7 +233,7 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
 
 
 def kernels_of(module: types.ModuleType) -> list[Kernel]:
-    """The kernels a module defines, in definition order (imported ones are not its own)."""
+    """The kernels a module registers, in registration order (imported ones are not its own)."""
     ks = [v for v in vars(module).values() if isinstance(v, Kernel) and v.module == module.__name__]
     seen = set()
     for k in ks:

@@ -18,10 +18,10 @@ from pathlib import Path
 
 from screwgen.derivations import claims as registry
 
+from .chapter import CHAPTER_MODULES as KERNEL_MODULES
 from .fsio import write_tree
 from .registry import kernels_of
 
-KERNEL_MODULES = ("screwgen.codegen.kernels", "screwgen.codegen.kernels_explog")
 VERDICT = {
     registry.PROVEN: "proven as printed",
     registry.FALSE: "false as written; the correction is proven",

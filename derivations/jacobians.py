@@ -37,6 +37,7 @@ import sympy as sp
 from . import lie_coefficients as lc
 from . import se3, so3, so3_exp
 from .se3_exp import split
+from . import types as t
 
 Matrix = sp.Matrix
 
@@ -92,21 +93,25 @@ def so3_right_inverse(w: Matrix, D) -> Matrix:
     return so3_exp.quadratic(w, sp.Rational(1, 2), D)
 
 
-def so3_left_jacobian(w: Matrix) -> Matrix:
+def so3_left_jacobian(w: t.Angular) -> t.Mat3:
+    """exp((w + δ)~) = exp((J_l δ)~) exp(w̃) to first order."""
     _, B, C = so3_coefficients(w.dot(w))
     return so3_left(w, B, C)
 
 
-def so3_right_jacobian(w: Matrix) -> Matrix:
+def so3_right_jacobian(w: t.Angular) -> t.Mat3:
+    """exp((w + δ)~) = exp(w̃) exp((J_r δ)~) to first order."""
     _, B, C = so3_coefficients(w.dot(w))
     return so3_right(w, B, C)
 
 
-def so3_left_jacobian_inverse(w: Matrix) -> Matrix:
+def so3_left_jacobian_inverse(w: t.Angular) -> t.Mat3:
+    """The inverse of the left Jacobian of SO(3) (finite for ‖w‖ < 2π)."""
     return so3_left_inverse(w, D_coefficient(w.dot(w)))
 
 
-def so3_right_jacobian_inverse(w: Matrix) -> Matrix:
+def so3_right_jacobian_inverse(w: t.Angular) -> t.Mat3:
+    """The inverse of the right Jacobian of SO(3) (finite for ‖w‖ < 2π)."""
     return so3_right_inverse(w, D_coefficient(w.dot(w)))
 
 
@@ -143,25 +148,31 @@ def se3_left_inverse(T: Matrix, B, C, E1, E2, D) -> Matrix:
     return block_lower(Ji, -(Ji * Q) * Ji)
 
 
-def se3_left_jacobian(T: Matrix) -> Matrix:
+def se3_left_jacobian(T: t.Twist) -> t.Mat6:
+    """exp((T + δ)~) = exp((J_l δ)~) exp(T̃) to first order."""
     w, _ = split(T)
     return se3_left(T, *se3_coefficients(w.dot(w)))
 
 
-def se3_right_jacobian(T: Matrix) -> Matrix:
-    """J_r(T) = J_l(−T)."""
+def se3_right_jacobian(T: t.Twist) -> t.Mat6:
+    """exp((T + δ)~) = exp(T̃) exp((J_r δ)~) to first order.
+
+    J_r(T) = J_l(−T)."""
     w, _ = split(T)
     return se3_left(-T, *se3_coefficients(w.dot(w)))
 
 
-def se3_left_jacobian_inverse(T: Matrix) -> Matrix:
+def se3_left_jacobian_inverse(T: t.Twist) -> t.Mat6:
+    """The inverse of the left Jacobian of SE(3) (finite for ‖ω‖ < 2π)."""
     w, _ = split(T)
     x = w.dot(w)
     return se3_left_inverse(T, *se3_coefficients(x), D_coefficient(x))
 
 
-def se3_right_jacobian_inverse(T: Matrix) -> Matrix:
-    """J_r(T)⁻¹ = J_l(−T)⁻¹."""
+def se3_right_jacobian_inverse(T: t.Twist) -> t.Mat6:
+    """The inverse of the right Jacobian of SE(3) (finite for ‖ω‖ < 2π).
+
+    J_r(T)⁻¹ = J_l(−T)⁻¹."""
     w, _ = split(T)
     x = w.dot(w)
     return se3_left_inverse(-T, *se3_coefficients(x), D_coefficient(x))
@@ -169,8 +180,10 @@ def se3_right_jacobian_inverse(T: Matrix) -> Matrix:
 
 # --- compose and act -----------------------------------------------------------------------------
 
-def compose_jacobians(H1: Matrix, H2: Matrix):
-    """Right Jacobians of H1 H2: H1 exp(δ̃) H2 = H1 H2 exp((Ad_{H2⁻¹} δ)~), H1 H2 exp(δ̃).
+def compose_jacobians(H1: t.SE3, H2: t.SE3) -> tuple[t.Mat6, t.Mat6]:
+    """Right Jacobians of H1 H2 with respect to H1 and H2.
+
+    H1 exp(δ̃) H2 = H1 H2 exp((Ad_{H2⁻¹} δ)~) and H1 H2 exp(δ̃).
 
     Ad_{H2⁻¹} in closed form, [[Rᵀ, 0], [−Rᵀp̃, Rᵀ]]: for a rotation (−Rᵀp)~ Rᵀ = −Rᵀ p̃, 27
     operations where the Adjoint of the block inverse takes 45. The claim ``jac:compose`` proves
@@ -183,7 +196,9 @@ def compose_jacobians(H1: Matrix, H2: Matrix):
     return J, sp.eye(6)
 
 
-def act_jacobians(H: Matrix, p: Matrix):
-    """Of f(H, p) = R p + o: f(H exp(δ̃), p) = f + R(ω × p + v) = f + [−R p̃, R] δ; ∂f/∂p = R."""
+def act_jacobians(H: t.SE3, p: t.Vec3) -> tuple[t.Mat3x6, t.Mat3]:
+    """Jacobians of H p with respect to H (right) and p.
+
+    Of f(H, p) = R p + o: f(H exp(δ̃), p) = f + R(ω × p + v) = f + [−R p̃, R] δ; ∂f/∂p = R."""
     R = se3.rotation(H)
     return sp.Matrix.hstack(-R * so3.hat(p), R), R

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+from . import types as t
+
 Matrix = sp.Matrix
 
 
@@ -32,14 +34,18 @@ def _axis(u: Matrix, m: Matrix):
     return point, direction, pitch
 
 
-def screw_axis(T: Matrix):
-    """(r, ω/|ω|, λ) with T = (ω, r × ω) + λ (0, ω) and r ⊥ ω (Thm 1, eq. 4.11):
+def screw_axis(T: t.Twist) -> tuple[t.Vec3, t.Vec3, t.Scalar]:
+    """Mozzi–Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
+
+    (r, ω/|ω|, λ) with T = (ω, r × ω) + λ (0, ω) and r ⊥ ω (Thm 1, eq. 4.11):
     r = ω × v / |ω|², λ = ω·v / |ω|²."""
     return _axis(T[:3, 0], T[3:, 0])
 
 
-def wrench_axis(W: Matrix):
-    """(r, F/|F|, λ) with W = (r × F, F) + λ (F, 0) and r ⊥ F (Thm 2, eq. 4.12):
+def wrench_axis(W: t.Wrench) -> tuple[t.Vec3, t.Vec3, t.Scalar]:
+    """Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
+
+    (r, F/|F|, λ) with W = (r × F, F) + λ (F, 0) and r ⊥ F (Thm 2, eq. 4.12):
     r = F × τ / |F|², λ = F·τ / |F|²."""
     Wc = W if W.shape[1] == 1 else W.T
     return _axis(Wc[3:, 0], Wc[:3, 0])

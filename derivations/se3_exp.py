@@ -27,6 +27,7 @@ import sympy as sp
 
 from . import lie_coefficients as lc
 from . import se3, so3, so3_exp
+from . import types as t
 
 Matrix = sp.Matrix
 
@@ -54,8 +55,10 @@ def C_coefficient(x: sp.Expr, A_main: sp.Expr) -> sp.Expr:
     return sp.Piecewise((lc.polynomial("C", xg), lc.small("C", x)), ((1 - A_main) / xg, True))
 
 
-def exp(T: Matrix) -> Matrix:
-    """exp(T̃) ∈ SE(3) for any finite T."""
+def exp(T: t.Twist) -> t.SE3:
+    """H = exp(T̃) with T = (ω, v).
+
+    exp(T̃) ∈ SE(3) for any finite T (module docstring)."""
     w, _ = split(T)
     x = w.dot(w)
     A, B = so3_exp.exp_coefficients(x)
@@ -74,16 +77,18 @@ def D_coefficient(th: sp.Expr, x: sp.Expr) -> sp.Expr:
     return sp.Piecewise((lc.polynomial("D", xg), lc.small("D", x)), (lc.main_D(th, xg), True))
 
 
-def log(H: Matrix) -> Matrix:
-    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π (accurate up to and at θ = π)."""
+def log(H: t.SE3) -> t.Twist:
+    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π."""
     R, p = se3.rotation(H), se3.translation(H)
     w, th = so3_exp.log_parts(R)
     D = D_coefficient(th, th**2)
     return sp.Matrix.vstack(w, V_inverse_times(w, p, D))
 
 
-def ad(T: Matrix) -> Matrix:
-    """ad_T = [[ω̃, 0], [ṽ, ω̃]]: ad_T X = [T, X], the derivative of Ad_{exp(sT̃)} at s = 0."""
+def ad(T: t.Twist) -> t.Mat6:
+    """The small adjoint: ad_T X = [T̃, X̃]∨.
+
+    ad_T = [[ω̃, 0], [ṽ, ω̃]], the derivative of Ad_{exp(sT̃)} at s = 0."""
     w, v = split(T)
     M = sp.zeros(6, 6)
     M[:3, :3] = so3.hat(w)

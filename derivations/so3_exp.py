@@ -35,6 +35,7 @@ import sympy as sp
 
 from . import lie_coefficients as lc
 from .so3 import hat
+from . import types as t
 
 Matrix = sp.Matrix
 
@@ -73,8 +74,10 @@ def exp_coefficients(x: sp.Expr):
     return A, B
 
 
-def exp(w: Matrix) -> Matrix:
-    """exp(w̃) ∈ SO(3) for any finite w (Rodrigues, branch-free: :func:`exp_coefficients`)."""
+def exp(w: t.Angular) -> t.SO3:
+    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
+
+    exp(w̃) ∈ SO(3) for any finite w (Rodrigues, branch-free: :func:`exp_coefficients`)."""
     x = w.dot(w)
     A, B = exp_coefficients(x)
     return rodrigues(w, A, B, x)
@@ -145,6 +148,8 @@ def log_parts(R: Matrix):
     return w, th
 
 
-def log(R: Matrix) -> Matrix:
-    """ω = log(R)∨ with ‖ω‖ ≤ π, accurate up to and at π (module docstring)."""
+def log(R: t.SO3) -> t.Angular:
+    """w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π.
+
+    ω = log(R)∨ (module docstring)."""
     return log_parts(R)[0]

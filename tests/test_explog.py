@@ -324,18 +324,18 @@ EDGE_W = [np.zeros(3), np.array([1e-300, 0, 0]), np.array([1e-20, -1e-20, 0]), n
 def test_finite_everywhere(k):
     """Valid finite inputs give finite outputs with both branches evaluated (errors raised)."""
     kern = getattr(ke, k)
-    shapes = [a.shape.name for a in kern.inputs]
+    kinds = [a.shape.kind for a in kern.inputs]
     rng = np.random.default_rng(11)
     for w in EDGE_W:
         args = []
-        for s in shapes:
-            if s == "Vec3":
+        for s in kinds:
+            if s in ("angular", "vector"):
                 args.append(w if abs(np.linalg.norm(w)) < 2 * math.pi else w * 0)
-            elif s == "Vec6":
+            elif s == "twist":
                 args.append(np.r_[w if np.linalg.norm(w) < 2 * math.pi else w * 0, 1.0, -2.0, 0.5])
-            elif s in ("Mat3",):
+            elif s == "rotation":
                 args.append(pin.exp3(w if np.linalg.norm(w) < 1e3 else w * 0))
-            elif s == "SE3":
+            elif s == "pose":
                 H = np.eye(4)
                 H[:3, :3] = pin.exp3(w if np.linalg.norm(w) < 1e3 else w * 0)
                 H[:3, 3] = rng.normal(size=3)
