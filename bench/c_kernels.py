@@ -65,7 +65,7 @@ class Build:
         self.exe = self.dir / "bench_driver"
         rng = np.random.default_rng(seed)
         # per kernel, per input: (POOL, rows, cols)
-        self.pool = {low.kernel.name: [inputs.batch(a, POOL, rng) for a, _ in low.inputs] for low in lows}
+        self.pool = {low.kernel.name: inputs.batches(low.kernel, POOL, rng) for low in lows}
         for rel, data in c_files.items():
             (self.dir / Path(rel).name).write_bytes(data)
         self._casadi_sources()

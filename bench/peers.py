@@ -532,7 +532,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
     for w in ("sf", "wf"):
         (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
     rng = np.random.default_rng(seed)
-    pool = {low.kernel.name: [inputs.batch(a, POOL, rng) for a, _ in low.inputs] for low in lows}
+    pool = {low.kernel.name: inputs.batches(low.kernel, POOL, rng) for low in lows}
     (workdir / "peers_driver.c").write_text(_driver(lows, pool))
 
     eig = eigen_cflags() or []
