@@ -2,7 +2,7 @@
 
     python -m bench                 # everything (a few minutes at most)
     python -m bench --out FILE      # write elsewhere
-    python -m bench --skip numpy    # skip sections: ops, c, callgrind, peers, numpy, pinocchio, regen, accuracy
+    python -m bench --skip numpy    # skip sections: ops, forms, c, callgrind, peers, numpy, pinocchio, regen, accuracy
 
 If a module ``bench.accuracy`` exists and has ``main()`` or ``report()`` returning markdown, its
 section is appended (it is looked for at run time, so it can be added independently).
@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "BENCHMARKS.md"))
     ap.add_argument("--skip", action="append", default=[],
-                    choices=["ops", "c", "callgrind", "peers", "numpy", "pinocchio", "regen", "accuracy"])
+                    choices=["ops", "forms", "c", "callgrind", "peers", "numpy", "pinocchio", "regen", "accuracy"])
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
 
@@ -80,6 +80,10 @@ def main(argv=None) -> int:
             "`casadi.Function` (all instructions except input, output and constant loads); "
             "`n_instructions()` counts those too and is shown for completeness.\n\n"
             + op_counts.markdown(op_counts.measure(lows, funcs)))))
+
+    if "forms" not in args.skip:
+        from . import forms
+        sections.append(_section("Forms", forms.section))
 
     build = None
     if not ({"c", "callgrind"} <= set(args.skip)):

@@ -3,9 +3,9 @@
 C (and NumPy) evaluate ``a + b + c - d - e - f`` left to right: one dependency chain of five
 additions, which a C compiler may not reassociate without -ffast-math. Printed as
 ``a + b + c - (d + e + f)``, with each group split in halves, the operation count is the same and
-the chain about half as long, so the additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap (twist_body and
-angular_velocity_body went from 0.7× to 1.2× the speed of CasADi's C). Both printers use it, so the
-C and the NumPy kernels perform the same operations in the same order.
+the chain about half as long, so the additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap (what that is
+worth per kernel: BENCHMARKS.md, the C timings beside CasADi's). Both printers use it, so the C and
+the NumPy kernels perform the same operations in the same order.
 """
 from __future__ import annotations
 

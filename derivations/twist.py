@@ -15,9 +15,9 @@ def twist_spatial(H: t.SE3, H_dot: t.Rate("H")) -> t.Twist:
     T̃_i^{j,j} = Ḣ_i^j H_j^i (eq. 4.7), H_j^i by the block inverse. The block product
     [[Ṙ, ṗ], [0, 0]] [[Rᵀ, −Rᵀp], [0, 1]] = [[ṘRᵀ, ṗ − Ṙ(Rᵀp)], [0, 0]] is formed blockwise, its
     translation as Ṙ(Rᵀp): then only the off-diagonal entries of ṘRᵀ that ω reads are computed,
-    and no sum is shared between a negated and a plain use, which CSE cannot see; both take fewer
-    operations than the full product or ṗ − (ṘRᵀ)p (counts in BENCHMARKS.md, "Forms"). The
-    matrix is the same, entry for entry."""
+    and no sum is shared between a negated and a plain use, which CSE cannot see: fewer operations
+    than the full product or ṗ − (ṘRᵀ)p (counts in BENCHMARKS.md, "Forms"). The matrix is the
+    same, entry for entry."""
     R, p = se3.rotation(H), se3.translation(H)
     R_dot = H_dot[:3, :3]
     M = sp.zeros(4, 4)

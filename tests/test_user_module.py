@@ -52,7 +52,7 @@ def user_build(tmp_path_factory):
     d = tmp_path_factory.mktemp("user")
     (d / "mod.py").write_text(USER_MODULE)
     exe = Path(sys.executable).parent / "screwgen"
-    assert exe.exists(), f"console script {exe} missing: pip install -e /work/main"
+    assert exe.exists(), f"console script {exe} missing: pip install -e ."
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=d, capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
