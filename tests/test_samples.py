@@ -64,10 +64,9 @@ def check_value(shape, v, values, set_name, what):
         assert abs(np.linalg.norm(v) - ANGLE[set_name]) <= 4e-15 * max(1.0, ANGLE[set_name]), what
 
 
-@pytest.mark.parametrize("set_name", SAMPLE_SETS)
 @pytest.mark.parametrize("k", KERNELS, ids=[k.name for k in KERNELS])
-def test_every_sample_is_valid_for_its_type(k, set_name):
-    for xs in samples(k, set_name):
+def test_every_sample_is_valid_for_its_type(k):
+    for set_name, xs in ((s, xs) for s in SAMPLE_SETS for xs in samples(k, s)):
         values = {}
         for a, v in zip(k.inputs, xs):
             assert v.shape == a.shape.numpy_shape and np.isfinite(v).all(), (k.name, a.name)
