@@ -227,6 +227,7 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
         summary = (func.__doc__ or "").strip().splitlines()[0] if func.__doc__ else ""
         k = Kernel(kname, func, ins, outs, equation, tuple(claims), summary, owner)
         functools.update_wrapper(k, func, updated=())
+        k.__name__ = k.__qualname__ = kname  # the kernel's name, whatever the function is called
         return k
 
     return wrap

@@ -28,7 +28,7 @@ def test_chapter_kernel_is_its_derivation(k):
     summary the first line of the derivation's docstring, and it belongs to its chapter module."""
     assert k.func.__module__.startswith("screwgen.derivations."), k.func.__module__
     assert k.summary and k.summary == inspect.getdoc(k.func).splitlines()[0]
-    assert k.module in chapter.CHAPTER_MODULES
+    assert k.module in chapter.CHAPTER_MODULES and k.__name__ == k.name
     assert getattr(importlib.import_module(k.module), k.name) is k
 
 
