@@ -27,7 +27,7 @@ def test_every_convention_is_used():
 # references; the numbers belong in BENCHMARKS.md.
 HISTORY = re.compile(r"\b\d+(\.\d+)?\s*(ns|µs|us|ms)\b(?!\w)|\b\d+(\.\d+)?\s*[x×]\s*(faster|slower|the speed|its time)"
                      r"|\b\d+ operations become\b|\bgave \d+\b|\bissues? \d+|(?<![\w&])#\d+\b")
-DOC_FILES = sorted((ROOT / "codegen").glob("*.py")) + [
+DOC_FILES = sorted((ROOT / "codegen").rglob("*.py")) + [
     ROOT / "derivations" / f"{m}.py" for m in ("so3", "se3", "twist", "wrench", "conventions", "parameterisations")]
 
 
