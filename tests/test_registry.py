@@ -56,6 +56,19 @@ def test_rotations_are_typed_so3_and_rates_bound():
     assert by["so3_exp"].outputs[0].shape is SO3
 
 
+def test_derivations_import_nothing_from_codegen():
+    """Data flows one way (DESIGN): the types a derivation is annotated with live in derivations."""
+    import ast
+    from harness import ROOT
+    found = []
+    for path in sorted((ROOT / "derivations").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            found += [f"{path.name}: {n}" for n in names if "codegen" in n]
+    assert not found, found
+
+
 def test_one_chapter_list():
     assert generate.CHAPTER_MODULES is chapter.CHAPTER_MODULES
     assert report.KERNEL_MODULES is chapter.CHAPTER_MODULES
