@@ -3,6 +3,7 @@ bound to their argument, one chapter list, and ``kernel`` applied at run time (a
 readers do) or by a user's module."""
 from __future__ import annotations
 
+import ast
 import importlib
 import inspect
 
@@ -10,7 +11,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from harness import KERNELS, assert_close, call_sympy, samples
+from harness import KERNELS, ROOT, assert_close, call_sympy, samples
 
 from screwgen.codegen import chapter, generate, report
 from screwgen.codegen.registry import kernel, kernels_of
@@ -58,8 +59,6 @@ def test_rotations_are_typed_so3_and_rates_bound():
 
 def test_derivations_import_nothing_from_codegen():
     """Data flows one way (DESIGN): the types a derivation is annotated with live in derivations."""
-    import ast
-    from harness import ROOT
     found = []
     for path in sorted((ROOT / "derivations").rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
