@@ -166,8 +166,8 @@ def test_parameters_with_defaults_are_not_inputs():
         """s (R p + o)."""
         return s * se3_math.act(H, p)
 
-    k = kernel("scaled", outputs=("q",))(scaled)
-    assert [a.name for a in k.inputs] == ["H", "p"]
+    k = kernel("scaled", outputs=("q",), module="elsewhere")(scaled)
+    assert [a.name for a in k.inputs] == ["H", "p"] and k.module == "elsewhere"
     H, p = samples(k, "random", 1)[0]
     assert_close(call_sympy(k, H, p), 0.5 * (H[:3, :3] @ p + H[:3, 3]), what="default parameter")
 
