@@ -18,6 +18,7 @@ import sysconfig
 import tempfile
 from pathlib import Path
 
+from . import manifest
 from .backends.numpy.loops import LOOPS_MODULE, c_digest
 
 #: Hidden visibility: the kernels' C symbols stay inside the extension, so two generated trees
@@ -33,10 +34,12 @@ def sources(tree: str | Path) -> tuple[Path, Path, Path]:
     """(loops source, kernel source, kernel header) of a generated tree."""
     tree = Path(tree)
     loops = tree / "numpy" / f"{LOOPS_MODULE}.c"
-    kernels = sorted((tree / "c").glob("*.c"))
-    if not loops.is_file() or len(kernels) != 1:
+    # The target that wrote the loops names its C (c/NAME.c); other C in c/ is not its business.
+    name = manifest.owner(tree, f"numpy/{LOOPS_MODULE}.c")
+    kernels = [tree / "c" / f"{name}.c"] if name else sorted((tree / "c").glob("*.c"))
+    if not loops.is_file() or len(kernels) != 1 or not kernels[0].is_file():
         raise FileNotFoundError(f"{tree} is not a generated tree (needs numpy/{LOOPS_MODULE}.c and "
-                                "one c/*.c)")
+                                "its c/NAME.c)")
     return loops, kernels[0], kernels[0].with_suffix(".h")
 
 

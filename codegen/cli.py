@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import build
+from . import build, fsio
 from . import generate as gen
 from .lowering import lower
 from .registry import kernels_of
@@ -23,9 +23,55 @@ def _kernels(module: str | None):
     mod = gen.load_user_module(module)
     ks = kernels_of(mod)
     if not ks:
-        raise SystemExit(f"screwgen: {module} declares no kernels (decorate functions with @kernel)")
+        raise ValueError(f"{module} declares no kernels (decorate functions with @kernel)")
     stem = Path(module).stem
     return ks, gen.Target(stem, "sg", Path(module).name)
+
+
+def _list(args, ap) -> int:
+    ks, _ = _kernels(args.module)
+    for k in ks:
+        print(f"{k.name:32s} {lower(k).op_count:6d} ops  {k.equation}")
+    return 0
+
+
+def _generate(args, ap) -> int:
+    if args.module is not None and args.out is None:
+        ap.error("--out is required with a user module")
+    out = Path(args.out or "generated")
+    if out.exists() and not out.is_dir():  # before the module is imported: fail fast
+        raise ValueError(f"--out {out} exists and is not a folder")
+    ks, target = _kernels(args.module)
+    target = gen.Target(args.name or target.name, args.prefix, target.source)
+    # One lock over writing and building: a concurrent run neither interleaves its files with
+    # ours nor compiles a tree half of which is the other's.
+    with fsio.locked(out):
+        t0 = time.perf_counter()
+        changes = gen.generate(ks, out, target)
+        dt = time.perf_counter() - t0
+        print(f"screwgen: {len(ks)} kernels -> {out}/ in {dt:.2f} s: {changes.summary()}")
+        if not args.no_build:
+            try:
+                path, built = build.build_loops(out)
+            except RuntimeError as e:
+                # Still a usable tree: the NumPy module falls back to pure NumPy.
+                print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
+                      file=sys.stderr)
+            else:
+                print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
+    return 0
+
+
+COMMANDS = {"generate": _generate, "list": _list}
+
+
+def _message(e: BaseException) -> str:
+    """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
+    if isinstance(e, OSError) and e.filename is not None:
+        return f"{e.filename}: {e.strerror or e}"
+    if isinstance(e, (ValueError, FileNotFoundError, gen.UserModuleError)):
+        return str(e)
+    return f"{type(e).__name__}: {e}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -42,33 +88,12 @@ def main(argv: list[str] | None = None) -> int:
     ls.add_argument("module", nargs="?")
     args = ap.parse_args(argv)
 
+    # Every subcommand's failures end here: one line on stderr and exit status 2, no traceback
+    # (Ctrl-C and SystemExit, argparse's own exit, pass through).
     try:
-        ks, target = _kernels(args.module)
-        if args.cmd == "list":
-            for k in ks:
-                print(f"{k.name:32s} {lower(k).op_count:6d} ops  {k.equation}")
-            return 0
-        if args.module is not None and args.out is None:
-            ap.error("--out is required with a user module")
-        target = gen.Target(args.name or target.name, args.prefix, target.source)
-        out = Path(args.out or "generated")
-        t0 = time.perf_counter()
-        changed = gen.generate(ks, out, target)
-        dt = time.perf_counter() - t0
-        print(f"screwgen: {len(ks)} kernels -> {out}/ in {dt:.2f} s; "
-              f"{len(changed)} file(s) changed" + (": " + ", ".join(changed) if changed else ""))
-        if not args.no_build:
-            try:
-                path, built = build.build_loops(out)
-            except RuntimeError as e:
-                # Still a usable tree: the NumPy module falls back to pure NumPy.
-                print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
-                      file=sys.stderr)
-            else:
-                print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
-        return 0
-    except (ValueError, FileNotFoundError, SyntaxError) as e:
-        print(f"screwgen: error: {e}", file=sys.stderr)
+        return COMMANDS[args.cmd](args, ap)
+    except Exception as e:
+        print(f"screwgen: error: {_message(e)}", file=sys.stderr)
         return 2
 
 

@@ -6,15 +6,26 @@ rename so that Ctrl-C cannot land between two. If a rename fails, the files alre
 hard-linked backups. An interrupted or failed generation therefore leaves the previous tree, and
 a finished one the new tree, never a mix (short of SIGKILL or power loss inside the rename loop,
 which lasts microseconds).
+
+``locked`` makes runs into one folder take turns (an ``fcntl.flock`` on ``DIR/.screwgen.lock``), and
+``remove_leftovers`` deletes what a killed run leaves behind: its ``.NAME.XXXXXXXX.tmp`` files,
+``.NAME.<12 hex>.old`` backups and ``numpy/.build-XXXXXXXX`` folders (only names of exactly those
+shapes, which screwgen alone makes).
 """
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import os
+import re
 import secrets
+import shutil
 import signal
+import sys
 import tempfile
 import threading
+import time
+from collections.abc import Iterable
 from pathlib import Path
 
 _HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP")) if s is not None)
@@ -57,22 +68,14 @@ def _temporary(path: Path, data: bytes) -> str:
     return tmp
 
 
-def write_tree(root: Path, files: dict[str, bytes], managed: tuple[str, ...] = ()) -> list[str]:
-    """Write every file (relative path -> bytes) whose bytes differ, then remove the files in the
-    ``managed`` subfolders that this generation no longer produces (a deleted kernel's .casadi
-    file): files of the kinds (suffixes) it writes, so what else lives there (a compiled
-    extension) stays. All or nothing (module docstring). Returns the relative paths that changed."""
+def write_tree(root: Path, files: dict[str, bytes], remove: Iterable[str] = ()) -> list[str]:
+    """Write every file (relative path -> bytes) whose bytes differ, then remove the files named in
+    ``remove`` (relative paths; the caller decides which are its own to remove, nothing else is
+    touched). All or nothing (module docstring). Returns the relative paths that changed."""
     root = Path(root)
     changed = [rel for rel, data in sorted(files.items())
                if not ((root / rel).is_file() and (root / rel).read_bytes() == data)]
-    kinds = {Path(rel).suffix for rel in files}
-    stale = []
-    for sub in managed:
-        d = root / sub
-        if d.is_dir():
-            stale += [p.relative_to(root).as_posix() for p in sorted(d.iterdir())
-                      if p.is_file() and p.suffix in kinds and not p.name.startswith(".")
-                      and p.relative_to(root).as_posix() not in files]
+    stale = sorted(rel for rel in set(remove) - set(files) if (root / rel).is_file())
     temps: dict[str, str] = {}
     backups: dict[str, str] = {}
     try:
@@ -121,3 +124,93 @@ def _roll_back(root: Path, done: list[str], backups: dict[str, str]) -> None:
         backups.clear()  # so that the caller's clean-up leaves them
         raise RuntimeError(f"writing {root} failed and so did undoing it; the previous files are kept "
                            f"as {', '.join(kept)}") from e
+
+
+LOCK = ".screwgen.lock"
+_held = threading.local()  # the folders this thread has locked (locking is re-entrant per thread)
+
+
+@contextlib.contextmanager
+def locked(root: str | Path, timeout: float = 600.0):
+    """Hold an exclusive ``fcntl.flock`` on ``root/.screwgen.lock`` for the block, creating ``root``
+    if needed (and removing it again if it is still empty at the end). A run that finds the folder
+    locked says so on stderr and waits up to ``timeout`` seconds, then fails with RuntimeError.
+    The lock file is removed on release; a waiter that then holds a lock on the removed file sees
+    that the path no longer names its file and tries again."""
+    root = Path(root)
+    key = os.path.realpath(root)
+    held = _held.__dict__.setdefault("roots", set())
+    if key in held:
+        yield
+        return
+    if root.exists() and not root.is_dir():
+        raise ValueError(f"output folder {root} exists and is not a folder")
+    created = False
+    path = root / LOCK
+    deadline = time.monotonic() + timeout
+    told = False
+    while True:
+        if not root.is_dir():  # again each time: the run before us removes a folder it left empty
+            created = True
+            root.mkdir(parents=True, exist_ok=True)
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+        except FileNotFoundError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{root} is locked by another screwgen run ({path}); "
+                                   f"gave up after {timeout:g} s") from None
+            if not told:
+                print(f"screwgen: waiting for another screwgen run to finish with {root} ({path})",
+                      file=sys.stderr, flush=True)
+                told = True
+            time.sleep(0.05)
+            continue
+        try:
+            same = os.stat(path).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    held.add(key)
+    try:
+        yield
+    finally:
+        held.discard(key)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(path)  # before unlocking: whoever waits then finds the path gone and retries
+        os.close(fd)
+        if created:
+            with contextlib.suppress(OSError):
+                root.rmdir()  # only if empty: a run that wrote nothing leaves no folder
+
+
+# The names _temporary (mkstemp's 8 letters), write_tree's backups and build.py's build folders get.
+_LEFTOVER_FILE = re.compile(r"\..+\.([a-z0-9_]{8}\.tmp|[0-9a-f]{12}\.old)")
+_LEFTOVER_DIR = re.compile(r"\.build-[a-z0-9_]{8}")
+
+
+def remove_leftovers(root: str | Path, subfolders: Iterable[str]) -> list[str]:
+    """Delete the temporaries, backups and build folders that a killed run left in ``root`` and
+    its ``subfolders``. Call it holding ``locked(root)``: then no live run owns any of them.
+    Returns the relative paths removed."""
+    root = Path(root)
+    gone = []
+    for sub in sorted(set(subfolders) | {"."}):
+        d = root / sub
+        if not d.is_dir():
+            continue
+        for p in sorted(d.iterdir()):
+            if p.is_file() and not p.is_symlink() and _LEFTOVER_FILE.fullmatch(p.name):
+                p.unlink()
+            elif p.is_dir() and not p.is_symlink() and _LEFTOVER_DIR.fullmatch(p.name):
+                shutil.rmtree(p)
+            else:
+                continue
+            gone.append(p.relative_to(root).as_posix())
+    return gone

@@ -14,8 +14,6 @@ from harness import KERNELS
 from screwgen.codegen import Vec3, kernel
 from screwgen.codegen.generate import Target, generate, render
 
-MANAGED = ("c", "numpy", "casadi")
-
 
 def _snapshot(root: Path) -> dict[str, tuple[bytes, int]]:
     return {p.relative_to(root).as_posix(): (p.read_bytes(), p.stat().st_mtime_ns)
@@ -50,6 +48,7 @@ def _contents(root: Path) -> dict[str, bytes]:
 
 # the new tree changes two files' bytes, adds one kernel's files and drops another's (power)
 NEW_KERNELS = SMALL[:2] + [k for k in KERNELS if k.name == "se3_inverse"]
+STALE = ("casadi/power.casadi",)
 
 
 @pytest.mark.parametrize("where", ["temporary 2", "replace 1", "replace 3", "unlink 1"])
@@ -72,7 +71,7 @@ def test_an_interrupted_write_leaves_exactly_the_old_tree(tmp_path, monkeypatch,
     else:
         monkeypatch.setattr(fsio.os, what, flaky)
     with pytest.raises(KeyboardInterrupt):
-        fsio.write_tree(tmp_path, new_files, managed=MANAGED)
+        fsio.write_tree(tmp_path, new_files, remove=STALE)
     monkeypatch.undo()
     assert len(calls) >= int(nth)
     assert _contents(tmp_path) == old, f"interrupted at {where}: the tree is not the old one"
@@ -93,7 +92,7 @@ def test_when_undoing_fails_too_the_previous_files_are_kept_and_named(tmp_path, 
 
     monkeypatch.setattr(fsio.os, "replace", replace)
     with pytest.raises(RuntimeError, match=r"so did undoing it; the previous files are kept as") as e:
-        fsio.write_tree(tmp_path, render(NEW_KERNELS, TARGET), managed=MANAGED)
+        fsio.write_tree(tmp_path, render(NEW_KERNELS, TARGET), remove=STALE)
     monkeypatch.undo()
     kept = [Path(p) for p in str(e.value).split("kept as ")[1].split(", ")]
     assert kept and all(p.is_file() for p in kept)
@@ -113,9 +112,9 @@ def test_ctrl_c_during_the_renames_is_held_until_the_new_tree_is_complete(tmp_pa
 
     monkeypatch.setattr(fsio.os, "replace", replace_with_ctrl_c)
     with pytest.raises(KeyboardInterrupt):
-        fsio.write_tree(tmp_path, new_files, managed=MANAGED)
+        fsio.write_tree(tmp_path, new_files, remove=STALE)
     monkeypatch.undo()
-    assert _contents(tmp_path) == {rel: new_files[rel] for rel in sorted(new_files)}
+    assert {rel: data for rel, data in _contents(tmp_path).items() if not rel.startswith(".screwgen-")} == new_files
 
 
 _SIGTERM_SCRIPT = textwrap.dedent("""
@@ -128,7 +127,7 @@ _SIGTERM_SCRIPT = textwrap.dedent("""
         os.kill(os.getpid(), signal.SIGTERM)  # default handler: the process ends when it arrives
         real(src, dst)
     fsio.os.replace = replace
-    fsio.write_tree(root, {"c/a.h": b"new a", "c/b.h": b"new b"}, managed=("c",))
+    fsio.write_tree(root, {"c/a.h": b"new a", "c/b.h": b"new b"}, remove=("c/gone.h",))
     print("not reached")
 """)
 

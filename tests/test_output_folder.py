@@ -1,0 +1,293 @@
+"""An output folder is shared with its owner: generation replaces and removes only the files its
+target wrote before (the manifest ``DIR/.screwgen-NAME.json``), refuses to overwrite anything else,
+takes turns with concurrent runs (a lock), and cleans up after killed ones.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from harness import GENERATED, KERNELS, ROOT
+from screwgen.codegen import cli, fsio
+from screwgen.codegen.generate import CHAPTER_TARGET, Target, generate, render
+from screwgen.codegen.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
+
+SMALL = [k for k in KERNELS if k.name in ("so3_hat", "se3_act", "power")]
+FEWER = SMALL[:2]  # without power
+A, B = Target("alpha", "sg", "the tests"), Target("beta", "sg", "the tests")
+
+USER_C = {"c/main.c": b"#include \"alpha.h\"\nint main(void) { return 0; }\n",
+          "c/board.h": b"#define LED 13\n", "numpy/notes.py": b"# mine\n", "casadi/mine.casadi": b"x"}
+
+
+def _contents(root: Path) -> dict[str, bytes]:
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def _put(root: Path, files: dict[str, bytes]) -> None:
+    for rel, data in files.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_bytes(data)
+
+
+# --------------------------------------------------------------------------------------------
+# (1) nothing of the user's is ever lost
+# --------------------------------------------------------------------------------------------
+
+def test_a_users_own_files_beside_the_outputs_survive_generation_and_regeneration(tmp_path):
+    _put(tmp_path, USER_C)
+    generate(SMALL, tmp_path, A)
+    generate(FEWER, tmp_path, A)  # the run that removes a kernel's files
+    have = _contents(tmp_path)
+    for rel, data in USER_C.items():
+        assert have.get(rel) == data, f"{rel} was lost"
+    assert "casadi/power.casadi" not in have  # its own stale file did go
+
+
+def test_a_users_file_with_an_outputs_name_is_an_error_and_nothing_is_written(tmp_path):
+    mine = {"c/alpha.h": b"/* my header, not screwgen's */\n"}
+    _put(tmp_path, mine)
+    with pytest.raises(ValueError, match=r"nothing written.*c/alpha\.h exists and was not written by screwgen"):
+        generate(SMALL, tmp_path, A)
+    assert _contents(tmp_path) == mine
+
+
+def test_a_second_target_in_the_same_folder_is_refused_and_the_first_survives(tmp_path):
+    generate(SMALL, tmp_path, A)
+    first = _contents(tmp_path)
+    with pytest.raises(ValueError, match=r"numpy/__init__\.py belongs to target alpha \(\.screwgen-alpha\.json\)"):
+        generate(FEWER, tmp_path, B)
+    assert _contents(tmp_path) == first
+
+
+def test_generating_a_user_module_into_generated_keeps_screwgens_own_files(tmp_path):
+    tree = tmp_path / "generated"
+    shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("*.so", "report"))
+    before = _contents(tree)
+    assert "c/screwgen.c" in before and manifest_name("screwgen") in before
+    with pytest.raises(ValueError, match=r"belongs to target screwgen"):
+        generate(FEWER, tree, Target("mine", "my", "the tests"))
+    assert _contents(tree) == before
+
+
+def test_a_hand_edited_output_is_replaced_and_said_so_and_a_dropped_one_is_kept(tmp_path):
+    generate(SMALL, tmp_path, A)
+    (tmp_path / "c" / "alpha.h").write_bytes(b"edited\n")
+    (tmp_path / "casadi" / "power.casadi").write_bytes(b"edited\n")
+    changes = generate(FEWER, tmp_path, A)
+    assert "c/alpha.h" in changes.replaced and changes.edited == ["c/alpha.h"]
+    assert changes.kept == ["casadi/power.casadi"] and not changes.removed
+    assert (tmp_path / "casadi" / "power.casadi").read_bytes() == b"edited\n"
+    assert "casadi/power.casadi" not in read_manifest(tmp_path, "alpha")  # no longer screwgen's
+    assert "edited by hand" in changes.summary()
+
+
+def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
+    first = generate(SMALL, tmp_path, A)
+    assert first.added == sorted(render(SMALL, A)) and not first.replaced and not first.removed
+    changes = generate(FEWER, tmp_path, A)
+    assert changes.removed == ["casadi/power.casadi"]
+    assert changes.replaced == ["c/alpha.c", "c/alpha.h", "casadi/__init__.py", "numpy/__init__.py",
+                                "numpy/_loops.c"]
+    assert changes.added == []
+    text = changes.summary()
+    assert "replaced 5 (c/alpha.c, " in text and "removed 1 (casadi/power.casadi)" in text
+    assert generate(FEWER, tmp_path, A).summary() == "no file changed"
+
+
+def test_the_manifest_records_every_output_with_its_digest_and_nothing_else(tmp_path):
+    _put(tmp_path, USER_C)
+    files = render(SMALL, A)
+    generate(SMALL, tmp_path, A)
+    data = json.loads((tmp_path / ".screwgen-alpha.json").read_bytes())
+    assert data == {"target": "alpha", "files": {rel: digest(b) for rel, b in sorted(files.items())}}
+
+
+def test_a_tree_from_before_manifests_is_taken_over_when_its_bytes_are_the_outputs(tmp_path):
+    files = render(SMALL, A)
+    _put(tmp_path, files)  # as an older screwgen left it: the outputs, no manifest
+    changes = generate(SMALL, tmp_path, A)
+    assert changes.changed == [] and read_manifest(tmp_path, "alpha") == {r: digest(b) for r, b in files.items()}
+    assert generate(FEWER, tmp_path, A).removed == ["casadi/power.casadi"]  # now it knows its own
+
+
+def test_the_checked_in_manifest_is_current():
+    """make writes generated/.screwgen-screwgen.json deterministically; a fresh clone has it. It
+    records exactly the checked-in outputs (which test_generated checks against the declarations)."""
+    outputs = {p.relative_to(GENERATED).as_posix(): p.read_bytes()
+               for sub in ("c", "numpy", "casadi") for p in sorted((GENERATED / sub).iterdir())
+               if p.is_file() and p.suffix in {".c", ".h", ".py", ".casadi"}}
+    want = manifest_bytes(CHAPTER_TARGET.name, {rel: digest(b) for rel, b in outputs.items()})
+    assert (GENERATED / manifest_name("screwgen")).read_bytes() == want
+
+
+def test_a_broken_manifest_is_an_error_naming_it(tmp_path):
+    (tmp_path / ".screwgen-alpha.json").write_text("{not json")
+    with pytest.raises(ValueError, match=r"\.screwgen-alpha\.json is not a screwgen manifest"):
+        generate(SMALL, tmp_path, A)
+    (tmp_path / ".screwgen-alpha.json").write_text(json.dumps({"target": "alpha", "files": {"../x": "0"}}))
+    with pytest.raises(ValueError, match=r"names '\.\./x', which is outside"):
+        generate(SMALL, tmp_path, A)
+
+
+def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
+    """A user's c/main.c does not make the tree unbuildable (the build used to want one c/*.c)."""
+    mod = tmp_path / "mod.py"
+    mod.write_text(textwrap.dedent('''\
+        from screwgen.codegen import kernel, Vec3, Scalar
+        @kernel(outputs=("d2",))
+        def norm2(a: Vec3) -> Scalar:
+            """|a|^2."""
+            return a.dot(a)
+    '''))
+    out = tmp_path / "out"
+    _put(out, {"c/main.c": b"int main(void) { return 0; }\n"})
+    assert cli.main(["generate", str(mod), "--out", str(out)]) == 0
+    said = capsys.readouterr()
+    assert "compiled loops built" in said.out, said.out + said.err
+    assert "added 6 (c/mod.c, c/mod.h, casadi/__init__.py, casadi/norm2.casadi, " in said.out
+    assert (out / "c" / "main.c").read_bytes() == b"int main(void) { return 0; }\n"
+
+
+# --------------------------------------------------------------------------------------------
+# (2) concurrent and killed runs
+# --------------------------------------------------------------------------------------------
+
+_WRITER = textwrap.dedent("""
+    import json, sys
+    from pathlib import Path
+    from screwgen.codegen.manifest import write_outputs
+    root, which, n = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3])
+    files = {rel: data.encode("latin-1") for rel, data in json.loads(Path(sys.argv[4]).read_text()).items()}
+    for _ in range(n):
+        write_outputs(root, "alpha", files)
+        write_outputs(root, "alpha", {rel: data + b" " for rel, data in files.items()})
+    print("done", which)
+""")
+
+
+def _trees() -> tuple[dict[str, bytes], dict[str, bytes]]:
+    return render(SMALL, A), render(FEWER, A)
+
+
+def test_concurrent_runs_take_turns_and_never_leave_a_mixed_tree(tmp_path):
+    """Two processes each write their own tree (two versions each) 6 times into one folder while
+    this one, taking the lock like any run, looks at the tree in between: always one whole tree."""
+    one, two = _trees()
+    variants = [one, {r: d + b" " for r, d in one.items()}, two, {r: d + b" " for r, d in two.items()}]
+    for i, files in enumerate((one, two)):
+        (tmp_path / f"{i}.json").write_text(json.dumps({r: d.decode("latin-1") for r, d in files.items()}))
+    root = tmp_path / "out"
+    procs = [subprocess.Popen([sys.executable, "-c", _WRITER, str(root), str(i), "6", str(tmp_path / f"{i}.json")],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for i in (0, 1)]
+    looks = 0
+    while any(p.poll() is None for p in procs) or looks == 0:
+        if root.is_dir():
+            with fsio.locked(root):
+                have = {r: d for r, d in _contents(root).items() if not r.startswith(".screwgen")}
+            if have:
+                assert any(have == v for v in variants), f"a mixed tree: {sorted(have)}"
+                looks += 1
+        time.sleep(0.01)
+    for p in procs:
+        out, err = p.communicate(timeout=60)
+        assert p.returncode == 0 and out.startswith("done"), err
+    have = _contents(root)
+    manifest = json.loads(have.pop(".screwgen-alpha.json"))
+    assert any(have == v for v in variants[1::2])
+    assert manifest["files"] == {r: digest(d) for r, d in have.items()}
+    assert looks >= 1 and not (root / fsio.LOCK).exists()
+
+
+def test_a_run_that_finds_the_folder_locked_waits_and_says_so(tmp_path):
+    """A real second `screwgen generate` while this process holds the folder's lock."""
+    mod = tmp_path / "mod.py"
+    mod.write_text("from screwgen.codegen import kernel, Vec3, Scalar\n\n\n"
+                   "@kernel(outputs=('s',))\ndef total(a: Vec3) -> Scalar:\n    \"\"\"a0+a1+a2.\"\"\"\n"
+                   "    return a[0] + a[1] + a[2]\n")
+    out = tmp_path / "out"
+    exe = Path(sys.executable).parent / "screwgen"
+    with fsio.locked(out):
+        p = subprocess.Popen([str(exe), "generate", str(mod), "--out", str(out), "--no-build"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        line = p.stderr.readline()
+        assert "waiting for another screwgen run to finish with" in line, line
+        assert not (out / "c").exists()  # nothing written while we hold the lock
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 0, stderr
+    assert (out / "c" / "mod.c").is_file() and not (out / fsio.LOCK).exists()
+
+
+_KILLED = textwrap.dedent("""
+    import json, os, signal, sys
+    from pathlib import Path
+    import screwgen.codegen.fsio as fsio
+    from screwgen.codegen.manifest import write_outputs
+    root, where, sig, tree = Path(sys.argv[1]), sys.argv[2], getattr(signal, sys.argv[3]), Path(sys.argv[4])
+    if where == "rename":  # after two files are in place, with the others' temporaries on disk
+        real, n = os.replace, []
+        def replace(src, dst):
+            real(src, dst)
+            n.append(dst)
+            if len(n) == 2:
+                os.kill(os.getpid(), sig)
+        fsio.os.replace = replace
+    elif where == "temporary":  # while the temporaries are being written
+        real_t, n = fsio._temporary, []
+        def temporary(path, data):
+            n.append(path)
+            t = real_t(path, data)
+            if len(n) == 3:
+                os.kill(os.getpid(), sig)
+            return t
+        fsio._temporary = temporary
+    elif where == "build":  # in the compiler, inside numpy/.build-XXXXXXXX
+        from setuptools.command.build_ext import build_ext
+        from screwgen.codegen import build
+        build_ext.run = lambda self: os.kill(os.getpid(), sig)
+        build.build_loops(root)
+    files = {rel: data.encode("latin-1") for rel, data in json.loads(tree.read_text()).items()}
+    write_outputs(root, "alpha", files)
+    print("not reached")
+""")
+
+
+@pytest.mark.parametrize("where, sig", [("rename", "SIGKILL"), ("temporary", "SIGKILL"),
+                                        ("temporary", "SIGTERM"), ("build", "SIGKILL")])
+def test_the_next_run_removes_what_a_killed_run_left_and_only_that(tmp_path, where, sig):
+    root = tmp_path / "out"
+    generate(SMALL, root, A)
+    mine = {"c/.notes.tmp": b"mine", "numpy/.build-mine/x": b"mine", "c/.x.abcdefgh.tmp.keep": b"mine"}
+    _put(root, mine)
+    fewer = render(FEWER, A)
+    (tmp_path / "fewer.json").write_text(json.dumps({r: d.decode("latin-1") for r, d in fewer.items()}))
+    r = subprocess.run([sys.executable, "-c", _KILLED, str(root), where, sig, str(tmp_path / "fewer.json")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == -getattr(signal, sig) and "not reached" not in r.stdout, r.stderr
+    left = [rel for rel in _contents(root) if fsio._LEFTOVER_FILE.fullmatch(Path(rel).name)]
+    left += [f"numpy/{p.name}" for p in (root / "numpy").iterdir() if fsio._LEFTOVER_DIR.fullmatch(p.name)]
+    assert left, f"the killed run ({where}, {sig}) left nothing to clean up: the test tests nothing"
+    changes = generate(FEWER, root, A)
+    assert sorted(changes.cleaned) == sorted(left)
+    have = _contents(root)
+    assert json.loads(have.pop(".screwgen-alpha.json"))["files"] == {r: digest(d) for r, d in fewer.items()}
+    assert have == {**fewer, **mine}, sorted(set(have) ^ set({**fewer, **mine}))
+    assert not (root / fsio.LOCK).exists()
+
+
+def test_a_lock_left_by_a_killed_holder_does_not_block(tmp_path):
+    script = ("import os, signal, sys\nfrom screwgen.codegen import fsio\n"
+              "with fsio.locked(sys.argv[1]):\n    os.kill(os.getpid(), signal.SIGKILL)\n")
+    r = subprocess.run([sys.executable, "-c", script, str(tmp_path)], timeout=60)
+    assert r.returncode == -signal.SIGKILL and (tmp_path / fsio.LOCK).exists()
+    assert write_outputs(tmp_path, "alpha", {"c/a.h": b"a"}).added == ["c/a.h"]
+    assert not (tmp_path / fsio.LOCK).exists()
