@@ -64,7 +64,7 @@ def load_user_module(path: str | Path):
         spec.loader.exec_module(mod)
     except BaseException as e:
         del sys.modules[spec.name]
-        if not isinstance(e, Exception):  # Ctrl-C, SystemExit: not the module's error to report
+        if isinstance(e, KeyboardInterrupt):  # the user's Ctrl-C, not the module's error
             raise
         raise UserModuleError(f"importing kernel module {path} failed: {_where(e, path)}") from e
     return mod
