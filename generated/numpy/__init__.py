@@ -4,9 +4,18 @@ NumPy kernels: each broadcasts over any leading batch shape and returns an array
 arrays in the listed order. Row-major trailing axes; twist T = (w, v), wrench W = (tau, F).
 Wrong shapes raise ValueError naming the kernel, the argument and the expected shape.
 
-float64 and float32 arrays run in compiled loops over the generated C (c/screwgen.c, the
-_loops extension built by `make`, `pip install` or `screwgen generate`); other dtypes, or
-no build, or SCREWGEN_PURE_NUMPY=1 in the environment, run the same expressions in pure NumPy.
+Dtypes: a kernel computes in float32 and returns float32 when its arguments' common type
+(numpy.result_type) is float32; in every other case (float64, integers, bool, float16, longdouble,
+mixtures) it converts the arguments to float64, computes in float64 and returns float64, the same
+on both paths below. Integers are never computed in their own type (no wrap-around), float16 never
+in float16 (too coarse for the guards), longdouble is rounded to float64 (the C is double or float).
+
+Broadcasting never copies an argument to the full batch shape: a repeated pose is a row stride of
+0, and arguments broadcast against each other in several batch axes are gathered block by block.
+
+The computation runs in compiled loops over the generated C (c/screwgen.c, the
+_loops extension built by `make`, `pip install` or `screwgen generate`); with no build, or
+SCREWGEN_PURE_NUMPY=1 in the environment, the same expressions run in pure NumPy.
 compiled_loops() tells which; use_compiled_loops(False) switches to pure NumPy (also as
 `with use_compiled_loops(False):`).
 """
@@ -19,7 +28,6 @@ import numpy
 
 # Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.backends.numpy).
 _BLOCK = 2048
-_LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
 def _load_loops(module, digest):
@@ -46,7 +54,7 @@ def _load_loops(module, digest):
 
 
 def compiled_loops():
-    """True when float64/float32 arguments run in the compiled loops, False for pure NumPy."""
+    """True when kernels run in the compiled loops, False for pure NumPy."""
     return _loops is not None
 
 
@@ -67,7 +75,7 @@ class use_compiled_loops:
         _loops = self._before
 
 
-_F64 = numpy.dtype(numpy.float64)
+_F64, _F32 = numpy.dtype(numpy.float64), numpy.dtype(numpy.float32)
 
 
 def _plain(a, shape):
@@ -102,18 +110,63 @@ def _prepare(kernel, args):
             batch = numpy.broadcast_shapes(*batches)
         except ValueError:
             raise ValueError(f"{kernel}: batch shapes {batches} of the arguments do not broadcast") from None
-    dtype = numpy.result_type(*arrays)  # also native byte order for one big-endian argument
-    if dtype.kind != "f":
-        dtype = numpy.dtype(numpy.float64)
+    # The dtype rule (module docstring); result_type also gives native byte order for big-endian.
+    dtype = _F32 if numpy.result_type(*arrays) == _F32 else _F64
     n = 1
     for s in batch:
         n *= s
     flat = []
     for (name, value, shape, size), a, b in zip(args, arrays, batches):
-        if b != batch:
-            a = numpy.broadcast_to(a, batch + shape)
-        flat.append(a.reshape(n, size))
+        if a.dtype != dtype:
+            a = a.astype(dtype)  # the argument's own size, before any broadcast
+        if b == batch:
+            flat.append(a.reshape(n, size))
+        else:
+            flat.append(_broadcast_rows(a, b, batch, n, size))
     return n, batch, dtype, flat
+
+
+def _broadcast_rows(a, own, batch, n, size):
+    """``a`` (batch ``own``) broadcast to ``batch`` as (n, size) rows without a copy of that size:
+    a strided view when the broadcast batch axes merge into one row stride (a repeated pose: stride
+    0), otherwise a _Gathered that builds the rows of each block on demand."""
+    a = numpy.ascontiguousarray(a)
+    own = (1,) * (len(batch) - len(own)) + own
+    steps, step = [], size * a.itemsize  # each batch axis' row stride in the broadcast view
+    for o in reversed(own):
+        steps.append(step if o != 1 else 0)
+        step *= o
+    steps.reverse()
+    axes = [(s, st) for s, st in zip(batch, steps) if s != 1]
+    if all(st == st2 * s2 for (s, st), (s2, st2) in zip(axes, axes[1:])):
+        row = axes[-1][1] if axes else 0
+        return numpy.lib.stride_tricks.as_strided(a, (n, size), (row, a.itemsize), writeable=False)
+    return _Gathered(a.reshape(-1, size), own, batch, n)
+
+
+class _Gathered:
+    """Rows of an argument broadcast to the batch, gathered for a block at a time: ``g[s:e]`` is the
+    (e - s, size) array of batch rows s..e-1, ``g[i]`` one row."""
+
+    def __init__(self, rows, own, batch, n):
+        self.rows, self.batch, self.shape, self.dtype = rows, batch, (n, rows.shape[1]), rows.dtype
+        self.scale, m = [], 1  # flat batch index digit d of axis j -> own row += d * scale[j]
+        for o in reversed(own):
+            self.scale.append(m if o != 1 else 0)
+            m *= o
+        self.scale.reverse()
+
+    def __getitem__(self, key):
+        flat = numpy.arange(key.start, key.stop) if isinstance(key, slice) else key
+        digits = numpy.unravel_index(flat, self.batch)
+        return self.rows[sum(d * m for d, m in zip(digits, self.scale) if m)]
+
+
+def _gathered_loops(loop, n, dtype, inputs, outputs):
+    """Run compiled ``loop`` over n rows block by block, gathering each block's rows."""
+    for s in range(0, n, _BLOCK):
+        e = min(s + _BLOCK, n)
+        loop(e - s, *[_rows(a[s:e], dtype) for a in inputs], *[o[s:e] for o in outputs])
 
 
 def _finish(out, batch, shape):
@@ -148,7 +201,7 @@ def so3_hat(w):
         ("w", w, (3,), 3),
     ))
     sg_out_W = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_hat(sg_n, _rows(w, sg_dtype), sg_out_W)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -208,7 +261,7 @@ def so3_vee(W):
         ("W", W, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_vee(sg_n, _rows(W, sg_dtype), sg_out_w)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -261,7 +314,9 @@ def rotation_from_axes(axes_i, axes_j):
         ("axes_j", axes_j, (3, 3), 9),
     ))
     sg_out_R_i_j = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(axes_i) is _Gathered or type(axes_j) is _Gathered):
+        _gathered_loops(_loops.rotation_from_axes, sg_n, sg_dtype, (axes_i, axes_j, ), (sg_out_R_i_j, ))
+    elif _loops is not None:
         _loops.rotation_from_axes(sg_n, _rows(axes_i, sg_dtype), _rows(axes_j, sg_dtype), sg_out_R_i_j)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -339,7 +394,9 @@ def angular_velocity_spatial(R, R_dot):
         ("R_dot", R_dot, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(R) is _Gathered or type(R_dot) is _Gathered):
+        _gathered_loops(_loops.angular_velocity_spatial, sg_n, sg_dtype, (R, R_dot, ), (sg_out_w, ))
+    elif _loops is not None:
         _loops.angular_velocity_spatial(sg_n, _rows(R, sg_dtype), _rows(R_dot, sg_dtype), sg_out_w)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -405,7 +462,9 @@ def angular_velocity_body(R, R_dot):
         ("R_dot", R_dot, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(R) is _Gathered or type(R_dot) is _Gathered):
+        _gathered_loops(_loops.angular_velocity_body, sg_n, sg_dtype, (R, R_dot, ), (sg_out_w, ))
+    elif _loops is not None:
         _loops.angular_velocity_body(sg_n, _rows(R, sg_dtype), _rows(R_dot, sg_dtype), sg_out_w)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -471,7 +530,9 @@ def se3_from_rp(R, p):
         ("p", p, (3,), 3),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(R) is _Gathered or type(p) is _Gathered):
+        _gathered_loops(_loops.se3_from_rp, sg_n, sg_dtype, (R, p, ), (sg_out_H, ))
+    elif _loops is not None:
         _loops.se3_from_rp(sg_n, _rows(R, sg_dtype), _rows(p, sg_dtype), sg_out_H)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -557,7 +618,9 @@ def se3_compose(H_a, H_b):
         ("H_b", H_b, (4, 4), 16),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H_a) is _Gathered or type(H_b) is _Gathered):
+        _gathered_loops(_loops.se3_compose, sg_n, sg_dtype, (H_a, H_b, ), (sg_out_H, ))
+    elif _loops is not None:
         _loops.se3_compose(sg_n, _rows(H_a, sg_dtype), _rows(H_b, sg_dtype), sg_out_H)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -653,7 +716,7 @@ def se3_inverse(H):
         ("H", H, (4, 4), 16),
     ))
     sg_out_H_inv = numpy.empty((sg_n, 16), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_inverse(sg_n, _rows(H, sg_dtype), sg_out_H_inv)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -738,7 +801,9 @@ def se3_act(H, p):
         ("p", p, (3,), 3),
     ))
     sg_out_p_j = numpy.empty((sg_n, 3), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H) is _Gathered or type(p) is _Gathered):
+        _gathered_loops(_loops.se3_act, sg_n, sg_dtype, (H, p, ), (sg_out_p_j, ))
+    elif _loops is not None:
         _loops.se3_act(sg_n, _rows(H, sg_dtype), _rows(p, sg_dtype), sg_out_p_j)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -799,7 +864,7 @@ def se3_hat(T):
         ("T", T, (6,), 6),
     ))
     sg_out_T_hat = numpy.empty((sg_n, 16), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_hat(sg_n, _rows(T, sg_dtype), sg_out_T_hat)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -876,7 +941,7 @@ def se3_vee(T_hat):
         ("T_hat", T_hat, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_vee(sg_n, _rows(T_hat, sg_dtype), sg_out_T)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -938,7 +1003,9 @@ def twist_spatial(H, H_dot):
         ("H_dot", H_dot, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H) is _Gathered or type(H_dot) is _Gathered):
+        _gathered_loops(_loops.twist_spatial, sg_n, sg_dtype, (H, H_dot, ), (sg_out_T, ))
+    elif _loops is not None:
         _loops.twist_spatial(sg_n, _rows(H, sg_dtype), _rows(H_dot, sg_dtype), sg_out_T)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1019,7 +1086,9 @@ def twist_body(H, H_dot):
         ("H_dot", H_dot, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H) is _Gathered or type(H_dot) is _Gathered):
+        _gathered_loops(_loops.twist_body, sg_n, sg_dtype, (H, H_dot, ), (sg_out_T, ))
+    elif _loops is not None:
         _loops.twist_body(sg_n, _rows(H, sg_dtype), _rows(H_dot, sg_dtype), sg_out_T)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1092,7 +1161,7 @@ def se3_adjoint(H):
         ("H", H, (4, 4), 16),
     ))
     sg_out_Ad = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_adjoint(sg_n, _rows(H, sg_dtype), sg_out_Ad)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1217,7 +1286,9 @@ def twist_transform(H, T):
         ("T", T, (6,), 6),
     ))
     sg_out_T_k = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H) is _Gathered or type(T) is _Gathered):
+        _gathered_loops(_loops.twist_transform, sg_n, sg_dtype, (H, T, ), (sg_out_T_k, ))
+    elif _loops is not None:
         _loops.twist_transform(sg_n, _rows(H, sg_dtype), _rows(T, sg_dtype), sg_out_T_k)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1292,7 +1363,9 @@ def wrench_transform(H_i_j, W_j):
         ("W_j", W_j, (6,), 6),
     ))
     sg_out_W_i = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H_i_j) is _Gathered or type(W_j) is _Gathered):
+        _gathered_loops(_loops.wrench_transform, sg_n, sg_dtype, (H_i_j, W_j, ), (sg_out_W_i, ))
+    elif _loops is not None:
         _loops.wrench_transform(sg_n, _rows(H_i_j, sg_dtype), _rows(W_j, sg_dtype), sg_out_W_i)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1367,7 +1440,9 @@ def power(W, T):
         ("T", T, (6,), 6),
     ))
     sg_out_P = numpy.empty((sg_n, 1), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(W) is _Gathered or type(T) is _Gathered):
+        _gathered_loops(_loops.power, sg_n, sg_dtype, (W, T, ), (sg_out_P, ))
+    elif _loops is not None:
         _loops.power(sg_n, _rows(W, sg_dtype), _rows(T, sg_dtype), sg_out_P)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1427,7 +1502,7 @@ def screw_axis(T):
     sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.screw_axis(sg_n, _rows(T, sg_dtype), sg_out_point, sg_out_direction, sg_out_pitch)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -1507,7 +1582,7 @@ def wrench_axis(W):
     sg_out_point = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_direction = numpy.empty((sg_n, 3), sg_dtype)
     sg_out_pitch = numpy.empty((sg_n, 1), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.wrench_axis(sg_n, _rows(W, sg_dtype), sg_out_point, sg_out_direction, sg_out_pitch)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -1581,7 +1656,7 @@ def so3_exp(w):
         ("w", w, (3,), 3),
     ))
     sg_out_R = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_exp(sg_n, _rows(w, sg_dtype), sg_out_R)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -1663,7 +1738,7 @@ def so3_log(R):
         ("R", R, (3, 3), 9),
     ))
     sg_out_w = numpy.empty((sg_n, 3), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_log(sg_n, _rows(R, sg_dtype), sg_out_w)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -1738,7 +1813,7 @@ def se3_exp(T):
         ("T", T, (6,), 6),
     ))
     sg_out_H = numpy.empty((sg_n, 16), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_exp(sg_n, _rows(T, sg_dtype), sg_out_H)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -1843,7 +1918,7 @@ def se3_log(H):
         ("H", H, (4, 4), 16),
     ))
     sg_out_T = numpy.empty((sg_n, 6), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_log(sg_n, _rows(H, sg_dtype), sg_out_T)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -1939,7 +2014,7 @@ def se3_ad(T):
         ("T", T, (6,), 6),
     ))
     sg_out_ad = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_ad(sg_n, _rows(T, sg_dtype), sg_out_ad)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -2059,7 +2134,7 @@ def so3_left_jacobian(w):
         ("w", w, (3,), 3),
     ))
     sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_left_jacobian(sg_n, _rows(w, sg_dtype), sg_out_J)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2141,7 +2216,7 @@ def so3_right_jacobian(w):
         ("w", w, (3,), 3),
     ))
     sg_out_J = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_right_jacobian(sg_n, _rows(w, sg_dtype), sg_out_J)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2223,7 +2298,7 @@ def so3_left_jacobian_inverse(w):
         ("w", w, (3,), 3),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_left_jacobian_inverse(sg_n, _rows(w, sg_dtype), sg_out_J_inv)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2301,7 +2376,7 @@ def so3_right_jacobian_inverse(w):
         ("w", w, (3,), 3),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.so3_right_jacobian_inverse(sg_n, _rows(w, sg_dtype), sg_out_J_inv)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2379,7 +2454,7 @@ def se3_left_jacobian(T):
         ("T", T, (6,), 6),
     ))
     sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_left_jacobian(sg_n, _rows(T, sg_dtype), sg_out_J)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2554,7 +2629,7 @@ def se3_right_jacobian(T):
         ("T", T, (6,), 6),
     ))
     sg_out_J = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_right_jacobian(sg_n, _rows(T, sg_dtype), sg_out_J)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2729,7 +2804,7 @@ def se3_left_jacobian_inverse(T):
         ("T", T, (6,), 6),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_left_jacobian_inverse(sg_n, _rows(T, sg_dtype), sg_out_J_inv)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -2924,7 +2999,7 @@ def se3_right_jacobian_inverse(T):
         ("T", T, (6,), 6),
     ))
     sg_out_J_inv = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None:
         _loops.se3_right_jacobian_inverse(sg_n, _rows(T, sg_dtype), sg_out_J_inv)
     else:
         # Both sides of a branch are evaluated; the discarded side may divide by zero.
@@ -3124,7 +3199,9 @@ def se3_compose_jacobians(H1, H2):
     ))
     sg_out_J_H1 = numpy.empty((sg_n, 36), sg_dtype)
     sg_out_J_H2 = numpy.empty((sg_n, 36), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H1) is _Gathered or type(H2) is _Gathered):
+        _gathered_loops(_loops.se3_compose_jacobians, sg_n, sg_dtype, (H1, H2, ), (sg_out_J_H1, sg_out_J_H2, ))
+    elif _loops is not None:
         _loops.se3_compose_jacobians(sg_n, _rows(H1, sg_dtype), _rows(H2, sg_dtype), sg_out_J_H1, sg_out_J_H2)
     else:
         for sg_s in range(0, sg_n, _BLOCK):
@@ -3328,7 +3405,9 @@ def se3_act_jacobians(H, p):
     ))
     sg_out_J_H = numpy.empty((sg_n, 18), sg_dtype)
     sg_out_J_p = numpy.empty((sg_n, 9), sg_dtype)
-    if _loops is not None and sg_dtype in _LOOP_DTYPES:
+    if _loops is not None and (type(H) is _Gathered or type(p) is _Gathered):
+        _gathered_loops(_loops.se3_act_jacobians, sg_n, sg_dtype, (H, p, ), (sg_out_J_H, sg_out_J_p, ))
+    elif _loops is not None:
         _loops.se3_act_jacobians(sg_n, _rows(H, sg_dtype), _rows(p, sg_dtype), sg_out_J_H, sg_out_J_p)
     else:
         for sg_s in range(0, sg_n, _BLOCK):

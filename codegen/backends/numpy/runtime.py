@@ -16,7 +16,6 @@ import numpy
 
 # Rows per block: each block is evaluated component-major in cache (see screwgen.codegen.backends.numpy).
 _BLOCK = 2048
-_LOOP_DTYPES = (numpy.dtype(numpy.float64), numpy.dtype(numpy.float32))
 
 
 def _load_loops(module, digest):
@@ -43,7 +42,7 @@ def _load_loops(module, digest):
 
 
 def compiled_loops():
-    """True when float64/float32 arguments run in the compiled loops, False for pure NumPy."""
+    """True when kernels run in the compiled loops, False for pure NumPy."""
     return _loops is not None
 
 
@@ -64,7 +63,7 @@ class use_compiled_loops:
         _loops = self._before
 
 
-_F64 = numpy.dtype(numpy.float64)
+_F64, _F32 = numpy.dtype(numpy.float64), numpy.dtype(numpy.float32)
 
 
 def _plain(a, shape):
@@ -99,18 +98,63 @@ def _prepare(kernel, args):
             batch = numpy.broadcast_shapes(*batches)
         except ValueError:
             raise ValueError(f"{kernel}: batch shapes {batches} of the arguments do not broadcast") from None
-    dtype = numpy.result_type(*arrays)  # also native byte order for one big-endian argument
-    if dtype.kind != "f":
-        dtype = numpy.dtype(numpy.float64)
+    # The dtype rule (module docstring); result_type also gives native byte order for big-endian.
+    dtype = _F32 if numpy.result_type(*arrays) == _F32 else _F64
     n = 1
     for s in batch:
         n *= s
     flat = []
     for (name, value, shape, size), a, b in zip(args, arrays, batches):
-        if b != batch:
-            a = numpy.broadcast_to(a, batch + shape)
-        flat.append(a.reshape(n, size))
+        if a.dtype != dtype:
+            a = a.astype(dtype)  # the argument's own size, before any broadcast
+        if b == batch:
+            flat.append(a.reshape(n, size))
+        else:
+            flat.append(_broadcast_rows(a, b, batch, n, size))
     return n, batch, dtype, flat
+
+
+def _broadcast_rows(a, own, batch, n, size):
+    """``a`` (batch ``own``) broadcast to ``batch`` as (n, size) rows without a copy of that size:
+    a strided view when the broadcast batch axes merge into one row stride (a repeated pose: stride
+    0), otherwise a _Gathered that builds the rows of each block on demand."""
+    a = numpy.ascontiguousarray(a)
+    own = (1,) * (len(batch) - len(own)) + own
+    steps, step = [], size * a.itemsize  # each batch axis' row stride in the broadcast view
+    for o in reversed(own):
+        steps.append(step if o != 1 else 0)
+        step *= o
+    steps.reverse()
+    axes = [(s, st) for s, st in zip(batch, steps) if s != 1]
+    if all(st == st2 * s2 for (s, st), (s2, st2) in zip(axes, axes[1:])):
+        row = axes[-1][1] if axes else 0
+        return numpy.lib.stride_tricks.as_strided(a, (n, size), (row, a.itemsize), writeable=False)
+    return _Gathered(a.reshape(-1, size), own, batch, n)
+
+
+class _Gathered:
+    """Rows of an argument broadcast to the batch, gathered for a block at a time: ``g[s:e]`` is the
+    (e - s, size) array of batch rows s..e-1, ``g[i]`` one row."""
+
+    def __init__(self, rows, own, batch, n):
+        self.rows, self.batch, self.shape, self.dtype = rows, batch, (n, rows.shape[1]), rows.dtype
+        self.scale, m = [], 1  # flat batch index digit d of axis j -> own row += d * scale[j]
+        for o in reversed(own):
+            self.scale.append(m if o != 1 else 0)
+            m *= o
+        self.scale.reverse()
+
+    def __getitem__(self, key):
+        flat = numpy.arange(key.start, key.stop) if isinstance(key, slice) else key
+        digits = numpy.unravel_index(flat, self.batch)
+        return self.rows[sum(d * m for d, m in zip(digits, self.scale) if m)]
+
+
+def _gathered_loops(loop, n, dtype, inputs, outputs):
+    """Run compiled ``loop`` over n rows block by block, gathering each block's rows."""
+    for s in range(0, n, _BLOCK):
+        e = min(s + _BLOCK, n)
+        loop(e - s, *[_rows(a[s:e], dtype) for a in inputs], *[o[s:e] for o in outputs])
 
 
 def _finish(out, batch, shape):
