@@ -2,7 +2,7 @@
 
     python -m bench                 # everything (a few minutes at most)
     python -m bench --out FILE      # write elsewhere
-    python -m bench --skip numpy    # skip sections: ops, forms, c, callgrind, peers, numpy, pinocchio, regen, accuracy
+    python -m bench --skip numpy    # skip sections: ops, forms, c, callgrind, peers, numpy, memory, pinocchio, regen, accuracy
 
 If a module ``bench.accuracy`` exists and has ``main()`` or ``report()`` returning markdown, its
 section is appended (it is looked for at run time, so it can be added independently).
@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "BENCHMARKS.md"))
     ap.add_argument("--skip", action="append", default=[],
-                    choices=["ops", "forms", "c", "callgrind", "peers", "numpy", "pinocchio", "regen", "accuracy"])
+                    choices=["ops", "forms", "c", "callgrind", "peers", "numpy", "memory", "pinocchio", "regen", "accuracy"])
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
 
@@ -160,6 +160,9 @@ def main(argv=None) -> int:
                     + "\n\nOne pose per call, where Python's call overhead is what is measured:\n\n"
                     + numpy_batch.single_markdown(numpy_batch.single_call()))
         sections.append(_section("NumPy batched throughput", np_section))
+    if "memory" not in args.skip:
+        from . import memory
+        sections.append(_section("NumPy broadcasting: peak memory", memory.main))
 
     if "pinocchio" not in args.skip:
         def pin_section():
