@@ -18,7 +18,7 @@ import sysconfig
 import tempfile
 from pathlib import Path
 
-from . import manifest
+from . import fsio, manifest
 from .backends.numpy.loops import LOOPS_MODULE, c_digest
 
 #: Hidden visibility: the kernels' C symbols stay inside the extension, so two generated trees
@@ -67,6 +67,11 @@ def build_loops(tree: str | Path, force: bool = False) -> tuple[Path, bool]:
     """Compile the tree's loops unless current; returns (extension path, whether it was built).
     Raises RuntimeError when the build fails (the compiler's complaint, or no setuptools)."""
     tree = Path(tree)
+    with fsio.locked(tree):  # not while a generation rewrites the sources (re-entrant within one)
+        return _build_loops(tree, force)
+
+
+def _build_loops(tree: Path, force: bool) -> tuple[Path, bool]:
     loops, kernels, header = sources(tree)
     target = extension_path(tree)
     if not force and is_current(tree):

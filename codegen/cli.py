@@ -89,9 +89,12 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     # Every subcommand's failures end here: one line on stderr and exit status 2, no traceback
-    # (Ctrl-C and SystemExit, argparse's own exit, pass through).
+    # (Ctrl-C: exit status 130; SystemExit, argparse's own exit, passes through).
     try:
         return COMMANDS[args.cmd](args, ap)
+    except KeyboardInterrupt:  # the writes undo themselves (fsio); say so rather than a traceback
+        print("screwgen: interrupted", file=sys.stderr)
+        return 130
     except Exception as e:
         print(f"screwgen: error: {_message(e)}", file=sys.stderr)
         return 2

@@ -101,3 +101,11 @@ def test_the_console_script_reports_an_import_error_without_a_traceback(tmp_path
     assert r.returncode == 2 and r.stdout == "", (r.returncode, r.stdout)
     assert r.stderr == ("screwgen: error: importing kernel module mod.py failed: ImportError: needs a robot "
                         "(mod.py, line 9)\n"), r.stderr
+
+
+def test_ctrl_c_is_a_one_line_message_and_exit_130(tmp_path, monkeypatch, capsys):
+    (tmp_path / "mod.py").write_text("raise KeyboardInterrupt\n")
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["generate", "mod.py", "--out", "o"]) == 130
+    assert capsys.readouterr().err == "screwgen: interrupted\n"
+    assert not (tmp_path / "o").exists()
