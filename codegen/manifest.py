@@ -99,8 +99,8 @@ class Changes:
     added: list[str] = field(default_factory=list)
     replaced: list[str] = field(default_factory=list)
     removed: list[str] = field(default_factory=list)
-    edited: list[str] = field(default_factory=list)  # replaced although edited since screwgen wrote them
-    kept: list[str] = field(default_factory=list)  # no longer produced, edited: left in place, forgotten
+    edited: list[str] = field(default_factory=list)  # replaced, though changed since screwgen wrote them
+    kept: list[str] = field(default_factory=list)  # no longer produced but changed: left in place, forgotten
     cleaned: list[str] = field(default_factory=list)  # leftovers of killed runs, removed
 
     @property
@@ -128,10 +128,11 @@ class Changes:
                  if rels]
         lines = ["; ".join(parts) or "no file changed"]
         if self.edited:
-            lines.append("replaced although edited by hand since screwgen wrote them: " + ", ".join(self.edited))
+            lines.append("replaced, though changed since screwgen last wrote them (edited by hand?): "
+                         + ", ".join(self.edited))
         if self.kept:
-            lines.append("no longer generated but edited by hand, so kept (no longer screwgen's): "
-                         + ", ".join(self.kept))
+            lines.append("no longer generated but changed since screwgen wrote them, so kept (and no "
+                         "longer screwgen's): " + ", ".join(self.kept))
         if self.cleaned:
             lines.append("removed leftovers of interrupted runs: " + ", ".join(self.cleaned))
         return "\n".join(lines)

@@ -88,7 +88,7 @@ def test_a_hand_edited_output_is_replaced_and_said_so_and_a_dropped_one_is_kept(
     assert changes.kept == ["casadi/power.casadi"] and not changes.removed
     assert (tmp_path / "casadi" / "power.casadi").read_bytes() == b"edited\n"
     assert "casadi/power.casadi" not in read_manifest(tmp_path, "alpha")  # no longer screwgen's
-    assert "edited by hand" in changes.summary()
+    assert "changed since screwgen last wrote them (edited by hand?): c/alpha.h" in changes.summary()
 
 
 def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
