@@ -12,6 +12,7 @@ import subprocess
 import sys
 import textwrap
 import time
+import traceback
 from pathlib import Path
 
 import pytest
@@ -162,45 +163,58 @@ def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
 # (2) concurrent and killed runs
 # --------------------------------------------------------------------------------------------
 
-_WRITER = textwrap.dedent("""
-    import json, sys
-    from pathlib import Path
-    from screwgen.codegen.manifest import write_outputs
-    root, which, n = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3])
-    files = {rel: data.encode("latin-1") for rel, data in json.loads(Path(sys.argv[4]).read_text()).items()}
-    for _ in range(n):
-        write_outputs(root, "alpha", files)
-        write_outputs(root, "alpha", {rel: data + b" " for rel, data in files.items()})
-    print("done", which)
-""")
+def _fork(fn) -> int:
+    """Run ``fn()`` in a forked child of this process (its imports, no interpreter to start);
+    returns the child's pid. The child never returns into pytest."""
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            fn()
+            code = 0
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            os._exit(code)
+    return pid
 
 
-def _trees() -> tuple[dict[str, bytes], dict[str, bytes]]:
-    return render(SMALL, A), render(FEWER, A)
+def _status(pid: int, block: bool = True) -> int | None:
+    """The child's exit status, -N for a signal N (as subprocess reports it); None while it runs."""
+    done, status = os.waitpid(pid, 0 if block else os.WNOHANG)
+    if done == 0:
+        return None
+    return -os.WTERMSIG(status) if os.WIFSIGNALED(status) else os.WEXITSTATUS(status)
 
 
 def test_concurrent_runs_take_turns_and_never_leave_a_mixed_tree(tmp_path):
-    """Two processes each write their own tree (two versions each) 6 times into one folder while
+    """Two processes each write their own tree (two versions each) 8 times into one folder while
     this one, taking the lock like any run, looks at the tree in between: always one whole tree."""
-    one, two = _trees()
+    one, two = render(SMALL, A), render(FEWER, A)
     variants = [one, {r: d + b" " for r, d in one.items()}, two, {r: d + b" " for r, d in two.items()}]
-    for i, files in enumerate((one, two)):
-        (tmp_path / f"{i}.json").write_text(json.dumps({r: d.decode("latin-1") for r, d in files.items()}))
     root = tmp_path / "out"
-    procs = [subprocess.Popen([sys.executable, "-c", _WRITER, str(root), str(i), "6", str(tmp_path / f"{i}.json")],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for i in (0, 1)]
-    looks = 0
-    while any(p.poll() is None for p in procs) or looks == 0:
+
+    def writer(files):
+        for _ in range(8):
+            write_outputs(root, "alpha", files)
+            write_outputs(root, "alpha", {rel: data + b" " for rel, data in files.items()})
+
+    pids = [_fork(lambda files=files: writer(files)) for files in (one, two)]
+    running, looks, statuses = set(pids), 0, {}
+    while running or looks == 0:
         if root.is_dir():
             with fsio.locked(root):
                 have = {r: d for r, d in _contents(root).items() if not r.startswith(".screwgen")}
             if have:
                 assert any(have == v for v in variants), f"a mixed tree: {sorted(have)}"
                 looks += 1
-        time.sleep(0.01)
-    for p in procs:
-        out, err = p.communicate(timeout=60)
-        assert p.returncode == 0 and out.startswith("done"), err
+        for pid in list(running):
+            st = _status(pid, block=False)
+            if st is not None:
+                statuses[pid] = st
+                running.discard(pid)
+        time.sleep(0.005)
+    assert list(statuses.values()) == [0, 0]
     have = _contents(root)
     manifest = json.loads(have.pop(".screwgen-alpha.json"))
     assert any(have == v for v in variants[1::2])
@@ -227,38 +241,29 @@ def test_a_run_that_finds_the_folder_locked_waits_and_says_so(tmp_path):
     assert (out / "c" / "mod.c").is_file() and not (out / fsio.LOCK).exists()
 
 
-_KILLED = textwrap.dedent("""
-    import json, os, signal, sys
-    from pathlib import Path
-    import screwgen.codegen.fsio as fsio
-    from screwgen.codegen.manifest import write_outputs
-    root, where, sig, tree = Path(sys.argv[1]), sys.argv[2], getattr(signal, sys.argv[3]), Path(sys.argv[4])
+def _killed_run(root: Path, where: str, sig: int, files: dict[str, bytes]) -> None:
+    """A run of ``files`` into ``root`` that signals itself ``sig`` part way (in a child)."""
+    def after(n, fn):
+        calls = []
+
+        def wrapped(*args):
+            out = fn(*args)
+            calls.append(args)
+            if len(calls) == n:
+                os.kill(os.getpid(), sig)
+            return out
+        return wrapped
+
     if where == "rename":  # after two files are in place, with the others' temporaries on disk
-        real, n = os.replace, []
-        def replace(src, dst):
-            real(src, dst)
-            n.append(dst)
-            if len(n) == 2:
-                os.kill(os.getpid(), sig)
-        fsio.os.replace = replace
+        fsio.os.replace = after(2, os.replace)
     elif where == "temporary":  # while the temporaries are being written
-        real_t, n = fsio._temporary, []
-        def temporary(path, data):
-            n.append(path)
-            t = real_t(path, data)
-            if len(n) == 3:
-                os.kill(os.getpid(), sig)
-            return t
-        fsio._temporary = temporary
+        fsio._temporary = after(3, fsio._temporary)
     elif where == "build":  # in the compiler, inside numpy/.build-XXXXXXXX
         from setuptools.command.build_ext import build_ext
         from screwgen.codegen import build
         build_ext.run = lambda self: os.kill(os.getpid(), sig)
         build.build_loops(root)
-    files = {rel: data.encode("latin-1") for rel, data in json.loads(tree.read_text()).items()}
     write_outputs(root, "alpha", files)
-    print("not reached")
-""")
 
 
 @pytest.mark.parametrize("where, sig", [("rename", "SIGKILL"), ("temporary", "SIGKILL"),
@@ -269,10 +274,8 @@ def test_the_next_run_removes_what_a_killed_run_left_and_only_that(tmp_path, whe
     mine = {"c/.notes.tmp": b"mine", "numpy/.build-mine/x": b"mine", "c/.x.abcdefgh.tmp.keep": b"mine"}
     _put(root, mine)
     fewer = render(FEWER, A)
-    (tmp_path / "fewer.json").write_text(json.dumps({r: d.decode("latin-1") for r, d in fewer.items()}))
-    r = subprocess.run([sys.executable, "-c", _KILLED, str(root), where, sig, str(tmp_path / "fewer.json")],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == -getattr(signal, sig) and "not reached" not in r.stdout, r.stderr
+    status = _status(_fork(lambda: _killed_run(root, where, getattr(signal, sig), fewer)))
+    assert status == -getattr(signal, sig), f"the run was to be killed by {sig}, ended with {status}"
     left = [rel for rel in _contents(root) if fsio._LEFTOVER_FILE.fullmatch(Path(rel).name)]
     left += [f"numpy/{p.name}" for p in (root / "numpy").iterdir() if fsio._LEFTOVER_DIR.fullmatch(p.name)]
     assert left, f"the killed run ({where}, {sig}) left nothing to clean up: the test tests nothing"
@@ -285,9 +288,9 @@ def test_the_next_run_removes_what_a_killed_run_left_and_only_that(tmp_path, whe
 
 
 def test_a_lock_left_by_a_killed_holder_does_not_block(tmp_path):
-    script = ("import os, signal, sys\nfrom screwgen.codegen import fsio\n"
-              "with fsio.locked(sys.argv[1]):\n    os.kill(os.getpid(), signal.SIGKILL)\n")
-    r = subprocess.run([sys.executable, "-c", script, str(tmp_path)], timeout=60)
-    assert r.returncode == -signal.SIGKILL and (tmp_path / fsio.LOCK).exists()
+    def holder():
+        with fsio.locked(tmp_path):
+            os.kill(os.getpid(), signal.SIGKILL)
+    assert _status(_fork(holder)) == -signal.SIGKILL and (tmp_path / fsio.LOCK).exists()
     assert write_outputs(tmp_path, "alpha", {"c/a.h": b"a"}).added == ["c/a.h"]
     assert not (tmp_path / fsio.LOCK).exists()
