@@ -40,14 +40,30 @@ def _put(root: Path, files: dict[str, bytes]) -> None:
         (root / rel).write_bytes(data)
 
 
+def _render(kernels, target) -> dict[str, bytes]:
+    """render(), once per kernel set and target for the module (the bytes are what matter here)."""
+    key = (tuple(k.name for k in kernels), target)
+    if key not in _RENDERED:
+        _RENDERED[key] = render(kernels, target)
+    return _RENDERED[key]
+
+
+_RENDERED: dict = {}
+
+
+def _generate(kernels, root, target):
+    """generate() with the rendering cached: write_outputs is what these tests test."""
+    return write_outputs(root, target.name, _render(kernels, target))
+
+
 # --------------------------------------------------------------------------------------------
 # (1) nothing of the user's is ever lost
 # --------------------------------------------------------------------------------------------
 
 def test_a_users_own_files_beside_the_outputs_survive_generation_and_regeneration(tmp_path):
     _put(tmp_path, USER_C)
-    generate(SMALL, tmp_path, A)
-    generate(FEWER, tmp_path, A)  # the run that removes a kernel's files
+    _generate(SMALL, tmp_path, A)
+    _generate(FEWER, tmp_path, A)  # the run that removes a kernel's files
     have = _contents(tmp_path)
     for rel, data in USER_C.items():
         assert have.get(rel) == data, f"{rel} was lost"
@@ -58,15 +74,15 @@ def test_a_users_file_with_an_outputs_name_is_an_error_and_nothing_is_written(tm
     mine = {"c/alpha.h": b"/* my header, not screwgen's */\n"}
     _put(tmp_path, mine)
     with pytest.raises(ValueError, match=r"nothing written.*c/alpha\.h exists and was not written by screwgen"):
-        generate(SMALL, tmp_path, A)
+        _generate(SMALL, tmp_path, A)
     assert _contents(tmp_path) == mine
 
 
 def test_a_second_target_in_the_same_folder_is_refused_and_the_first_survives(tmp_path):
-    generate(SMALL, tmp_path, A)
+    _generate(SMALL, tmp_path, A)
     first = _contents(tmp_path)
     with pytest.raises(ValueError, match=r"numpy/__init__\.py belongs to target alpha \(\.screwgen-alpha\.json\)"):
-        generate(FEWER, tmp_path, B)
+        _generate(FEWER, tmp_path, B)
     assert _contents(tmp_path) == first
 
 
@@ -76,15 +92,15 @@ def test_generating_a_user_module_into_generated_keeps_screwgens_own_files(tmp_p
     before = _contents(tree)
     assert "c/screwgen.c" in before and manifest_name("screwgen") in before
     with pytest.raises(ValueError, match=r"belongs to target screwgen"):
-        generate(FEWER, tree, Target("mine", "my", "the tests"))
+        _generate(FEWER, tree, Target("mine", "my", "the tests"))
     assert _contents(tree) == before
 
 
 def test_a_hand_edited_output_is_replaced_and_said_so_and_a_dropped_one_is_kept(tmp_path):
-    generate(SMALL, tmp_path, A)
+    _generate(SMALL, tmp_path, A)
     (tmp_path / "c" / "alpha.h").write_bytes(b"edited\n")
     (tmp_path / "casadi" / "power.casadi").write_bytes(b"edited\n")
-    changes = generate(FEWER, tmp_path, A)
+    changes = _generate(FEWER, tmp_path, A)
     assert "c/alpha.h" in changes.replaced and changes.edited == ["c/alpha.h"]
     assert changes.kept == ["casadi/power.casadi"] and not changes.removed
     assert (tmp_path / "casadi" / "power.casadi").read_bytes() == b"edited\n"
@@ -93,7 +109,7 @@ def test_a_hand_edited_output_is_replaced_and_said_so_and_a_dropped_one_is_kept(
 
 
 def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
-    first = generate(SMALL, tmp_path, A)
+    first = generate(SMALL, tmp_path, A)  # the API itself, rendering as it goes
     assert first.added == sorted(render(SMALL, A)) and not first.replaced and not first.removed
     changes = generate(FEWER, tmp_path, A)
     assert changes.removed == ["casadi/power.casadi"]
@@ -102,23 +118,23 @@ def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
     assert changes.added == []
     text = changes.summary()
     assert "replaced 5 (c/alpha.c, " in text and "removed 1 (casadi/power.casadi)" in text
-    assert generate(FEWER, tmp_path, A).summary() == "no file changed"
+    assert _generate(FEWER, tmp_path, A).summary() == "no file changed"
 
 
 def test_the_manifest_records_every_output_with_its_digest_and_nothing_else(tmp_path):
     _put(tmp_path, USER_C)
-    files = render(SMALL, A)
-    generate(SMALL, tmp_path, A)
+    files = _render(SMALL, A)
+    _generate(SMALL, tmp_path, A)
     data = json.loads((tmp_path / ".screwgen-alpha.json").read_bytes())
     assert data == {"target": "alpha", "files": {rel: digest(b) for rel, b in sorted(files.items())}}
 
 
 def test_a_tree_from_before_manifests_is_taken_over_when_its_bytes_are_the_outputs(tmp_path):
-    files = render(SMALL, A)
+    files = _render(SMALL, A)
     _put(tmp_path, files)  # as an older screwgen left it: the outputs, no manifest
-    changes = generate(SMALL, tmp_path, A)
+    changes = _generate(SMALL, tmp_path, A)
     assert changes.changed == [] and read_manifest(tmp_path, "alpha") == {r: digest(b) for r, b in files.items()}
-    assert generate(FEWER, tmp_path, A).removed == ["casadi/power.casadi"]  # now it knows its own
+    assert _generate(FEWER, tmp_path, A).removed == ["casadi/power.casadi"]  # now it knows its own
 
 
 def test_the_checked_in_manifest_is_current():
@@ -134,10 +150,10 @@ def test_the_checked_in_manifest_is_current():
 def test_a_broken_manifest_is_an_error_naming_it(tmp_path):
     (tmp_path / ".screwgen-alpha.json").write_text("{not json")
     with pytest.raises(ValueError, match=r"\.screwgen-alpha\.json is not a screwgen manifest"):
-        generate(SMALL, tmp_path, A)
+        _generate(SMALL, tmp_path, A)
     (tmp_path / ".screwgen-alpha.json").write_text(json.dumps({"target": "alpha", "files": {"../x": "0"}}))
     with pytest.raises(ValueError, match=r"names '\.\./x', which is outside"):
-        generate(SMALL, tmp_path, A)
+        _generate(SMALL, tmp_path, A)
 
 
 def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
@@ -190,7 +206,7 @@ def _status(pid: int, block: bool = True) -> int | None:
 def test_concurrent_runs_take_turns_and_never_leave_a_mixed_tree(tmp_path):
     """Two processes each write their own tree (two versions each) 8 times into one folder while
     this one, taking the lock like any run, looks at the tree in between: always one whole tree."""
-    one, two = render(SMALL, A), render(FEWER, A)
+    one, two = _render(SMALL, A), _render(FEWER, A)
     variants = [one, {r: d + b" " for r, d in one.items()}, two, {r: d + b" " for r, d in two.items()}]
     root = tmp_path / "out"
 
@@ -270,16 +286,16 @@ def _killed_run(root: Path, where: str, sig: int, files: dict[str, bytes]) -> No
                                         ("temporary", "SIGTERM"), ("build", "SIGKILL")])
 def test_the_next_run_removes_what_a_killed_run_left_and_only_that(tmp_path, where, sig):
     root = tmp_path / "out"
-    generate(SMALL, root, A)
+    _generate(SMALL, root, A)
     mine = {"c/.notes.tmp": b"mine", "numpy/.build-mine/x": b"mine", "c/.x.abcdefgh.tmp.keep": b"mine"}
     _put(root, mine)
-    fewer = render(FEWER, A)
+    fewer = _render(FEWER, A)
     status = _status(_fork(lambda: _killed_run(root, where, getattr(signal, sig), fewer)))
     assert status == -getattr(signal, sig), f"the run was to be killed by {sig}, ended with {status}"
     left = [rel for rel in _contents(root) if fsio._LEFTOVER_FILE.fullmatch(Path(rel).name)]
     left += [f"numpy/{p.name}" for p in (root / "numpy").iterdir() if fsio._LEFTOVER_DIR.fullmatch(p.name)]
     assert left, f"the killed run ({where}, {sig}) left nothing to clean up: the test tests nothing"
-    changes = generate(FEWER, root, A)
+    changes = _generate(FEWER, root, A)
     assert sorted(changes.cleaned) == sorted(left)
     have = _contents(root)
     assert json.loads(have.pop(".screwgen-alpha.json"))["files"] == {r: digest(d) for r, d in fewer.items()}
