@@ -103,7 +103,7 @@ def generate(kernels: list[Kernel], out: str | Path, target: Target) -> Changes:
     its own files are replaced or removed; a file it did not write is an error, nothing written).
     Returns what was added, replaced and removed (as a sequence: the paths that changed)."""
     files = render(kernels, target)
-    return write_outputs(Path(out), target.name, files)
+    return write_outputs(Path(out), target.name, files, target.source)
 
 
 CHAPTER_TARGET = Target("screwgen", "sg", CHAPTER_SOURCE)

@@ -1,9 +1,9 @@
 """Which files in an output folder screwgen wrote: one manifest per target.
 
 ``screwgen generate … --out DIR`` records every file it writes for target ``NAME`` in
-``DIR/.screwgen-NAME.json`` (sorted relative paths with the SHA-256 of their bytes; no dates, so
-the chapter's ``generated/.screwgen-screwgen.json`` is deterministic and checked in). With it a
-generation
+``DIR/.screwgen-NAME.json`` (sorted relative paths with the SHA-256 of their bytes, and the source
+of the kernels; no dates, so the chapter's ``generated/.screwgen-screwgen.json`` is deterministic
+and checked in). With it a generation
 
 - adds and replaces only its own outputs, and removes only files that an earlier run of the same
   target wrote and this one no longer produces (a deleted kernel's files);
@@ -11,7 +11,9 @@ generation
   that happens to share an output's name, or another target's ``numpy/__init__.py``); a file
   already holding exactly the bytes it would write is taken over, which is how a tree from
   before manifests, or a run killed between two renames, is picked up again;
-- never touches anything else in ``DIR`` (a user's ``c/main.c``, the compiled loops).
+- never touches anything else in ``DIR`` (a user's ``c/main.c``, the compiled loops);
+- refuses to replace a target generated from another source (``--name screwgen`` for a user's
+  module into ``generated/`` would otherwise replace the chapter's kernels).
 
 Several targets share a folder as far as their files differ: each target's C is ``c/NAME.{h,c}``,
 so any number of C modules live side by side, but ``numpy/`` and ``casadi/`` are one Python
@@ -46,20 +48,30 @@ def digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def manifest_bytes(target: str, files: dict[str, str]) -> bytes:
-    """The manifest of ``target`` recording ``files`` (relative path -> digest), deterministic."""
-    return (json.dumps({"target": target, "files": dict(sorted(files.items()))}, indent=1) + "\n").encode()
+def manifest_bytes(target: str, files: dict[str, str], source: str | None = None) -> bytes:
+    """The manifest of ``target`` recording ``files`` (relative path -> digest) and the ``source``
+    of its kernels (what the banner names), deterministic."""
+    data = {"target": target, **({"source": source} if source is not None else {}),
+            "files": dict(sorted(files.items()))}
+    return (json.dumps(data, indent=1) + "\n").encode()
 
 
 def read_manifest(root: Path, target: str) -> dict[str, str] | None:
     """The files (relative path -> digest) recorded for ``target`` in ``root``, or None."""
+    got = _load(root, target)
+    return None if got is None else got[0]
+
+
+def _load(root: Path, target: str) -> tuple[dict[str, str], str | None] | None:
+    """(files, source) of ``target``'s manifest in ``root``, or None when there is none."""
     path = Path(root) / manifest_name(target)
     if not path.exists():
         return None
     try:
         data = json.loads(path.read_bytes())
-        files = data["files"]
-        ok = data["target"] == target and all(isinstance(k, str) and isinstance(v, str) for k, v in files.items())
+        files, source = data["files"], data.get("source")
+        ok = (data["target"] == target and isinstance(source, (str, type(None)))
+              and all(isinstance(k, str) and isinstance(v, str) for k, v in files.items()))
     except (ValueError, KeyError, TypeError, AttributeError, OSError) as e:
         raise ValueError(f"{path} is not a screwgen manifest ({e}); remove it if it is not yours") from None
     if not ok:
@@ -67,7 +79,7 @@ def read_manifest(root: Path, target: str) -> dict[str, str] | None:
     for rel in files:
         if not _is_relative(rel):
             raise ValueError(f"{path} names {rel!r}, which is outside {root}")
-    return files
+    return files, source
 
 
 def _is_relative(rel: str) -> bool:
@@ -138,10 +150,11 @@ class Changes:
         return "\n".join(lines)
 
 
-def write_outputs(root: str | Path, target: str, files: dict[str, bytes]) -> Changes:
+def write_outputs(root: str | Path, target: str, files: dict[str, bytes], source: str | None = None) -> Changes:
     """Write ``files`` (relative path -> bytes) as target ``target``'s outputs in ``root`` by the
     rules of the module docstring; all or nothing. Raises ValueError, writing nothing, when an
-    output would replace a file that is not this target's."""
+    output would replace a file that is not this target's, or when ``target`` was generated there
+    from another ``source`` (another module given the same ``--name``)."""
     root = Path(root)
     for rel in files:
         if not _is_relative(rel) or Path(rel).name.startswith(PREFIX):
@@ -149,8 +162,12 @@ def write_outputs(root: str | Path, target: str, files: dict[str, bytes]) -> Cha
     with fsio.locked(root):
         changes = Changes(cleaned=fsio.remove_leftovers(
             root, {Path(rel).parent.as_posix() for rel in files} | {"numpy"}))
-        own = read_manifest(root, target)
-        recorded = dict(own or {})
+        own = _load(root, target)
+        recorded = dict(own[0]) if own else {}
+        if own and None not in (own[1], source) and own[1] != source:
+            raise ValueError(f"nothing written to {root}: its target {target} was generated from {own[1]}, "
+                             f"not {source} ({manifest_name(target)}); give this one another --name or --out, "
+                             "or remove that target's files and manifest first")
         theirs = other_targets(root, target)
         conflicts = []
         for rel, data in sorted(files.items()):
@@ -182,11 +199,11 @@ def write_outputs(root: str | Path, target: str, files: dict[str, bytes]) -> Cha
                 changes.removed.append(rel)
             else:
                 changes.kept.append(rel)
-        final = manifest_bytes(target, {rel: digest(data) for rel, data in files.items()})
+        final = manifest_bytes(target, {rel: digest(data) for rel, data in files.items()}, source)
         man = manifest_name(target)
         if changes.added:  # record them before they exist: a run killed now leaves nothing unrecorded
             pending = {**recorded, **{rel: digest(files[rel]) for rel in changes.added}}
-            fsio.write_tree(root, {man: manifest_bytes(target, pending)})
+            fsio.write_tree(root, {man: manifest_bytes(target, pending, source)})
         fsio.write_tree(root, {rel: files[rel] for rel in changes.added + changes.replaced}, remove=changes.removed)
         # Last: until here the old record (with the pending additions) still covers every file.
         fsio.write_tree(root, {man: final})

@@ -53,7 +53,7 @@ _RENDERED: dict = {}
 
 def _generate(kernels, root, target):
     """generate() with the rendering cached: write_outputs is what these tests test."""
-    return write_outputs(root, target.name, _render(kernels, target))
+    return write_outputs(root, target.name, _render(kernels, target), target.source)
 
 
 # --------------------------------------------------------------------------------------------
@@ -126,7 +126,18 @@ def test_the_manifest_records_every_output_with_its_digest_and_nothing_else(tmp_
     files = _render(SMALL, A)
     _generate(SMALL, tmp_path, A)
     data = json.loads((tmp_path / ".screwgen-alpha.json").read_bytes())
-    assert data == {"target": "alpha", "files": {rel: digest(b) for rel, b in sorted(files.items())}}
+    assert data == {"target": "alpha", "source": "the tests",
+                    "files": {rel: digest(b) for rel, b in sorted(files.items())}}
+
+
+def test_a_user_module_named_like_the_chapter_does_not_replace_it(tmp_path):
+    """`screwgen generate mine.py --name screwgen --out generated` is another module's target."""
+    tree = tmp_path / "generated"
+    shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("*.so", "report"))
+    before = _contents(tree)
+    with pytest.raises(ValueError, match=r"its target screwgen was generated from screwgen\.codegen\.kernels"):
+        generate(FEWER, tree, Target("screwgen", "sg", "mine.py"))
+    assert _contents(tree) == before
 
 
 def test_a_tree_from_before_manifests_is_taken_over_when_its_bytes_are_the_outputs(tmp_path):
@@ -143,7 +154,7 @@ def test_the_checked_in_manifest_is_current():
     outputs = {p.relative_to(GENERATED).as_posix(): p.read_bytes()
                for sub in ("c", "numpy", "casadi") for p in sorted((GENERATED / sub).iterdir())
                if p.is_file() and p.suffix in {".c", ".h", ".py", ".casadi"}}
-    want = manifest_bytes(CHAPTER_TARGET.name, {rel: digest(b) for rel, b in outputs.items()})
+    want = manifest_bytes(CHAPTER_TARGET.name, {rel: digest(b) for rel, b in outputs.items()}, CHAPTER_TARGET.source)
     assert (GENERATED / manifest_name("screwgen")).read_bytes() == want
 
 
