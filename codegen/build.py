@@ -104,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         path, built = build_loops(args.tree, args.force)
-    except (FileNotFoundError, RuntimeError) as e:
+    except (OSError, RuntimeError, ValueError) as e:  # no tree, a failed build, a broken manifest
         print(f"screwgen: error: {e}", file=sys.stderr)
         return 2
     print(f"screwgen: {'built' if built else 'up to date:'} {path}")

@@ -109,3 +109,16 @@ def test_ctrl_c_is_a_one_line_message_and_exit_130(tmp_path, monkeypatch, capsys
     assert cli.main(["generate", "mod.py", "--out", "o"]) == 130
     assert capsys.readouterr().err == "screwgen: interrupted\n"
     assert not (tmp_path / "o").exists()
+
+
+def test_the_standalone_build_reports_a_broken_tree_in_one_line(tmp_path, capsys):
+    from screwgen.codegen import build
+    (tmp_path / "numpy").mkdir()
+    (tmp_path / "numpy" / "_loops.c").write_text("/* */\n")
+    (tmp_path / ".screwgen-x.json").write_text("{")
+    assert build.main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("screwgen: error: ") and ".screwgen-x.json is not a screwgen manifest" in err
+    (tmp_path / ".screwgen-x.json").unlink()
+    assert build.main([str(tmp_path)]) == 2
+    assert "is not a generated tree" in capsys.readouterr().err
