@@ -148,6 +148,26 @@ def test_a_tree_from_before_manifests_is_taken_over_when_its_bytes_are_the_outpu
     assert _generate(FEWER, tmp_path, A).removed == ["casadi/power.casadi"]  # now it knows its own
 
 
+def test_an_unrecorded_file_with_this_outputs_banner_is_taken_over_and_said_so(tmp_path):
+    """As after a merge brought in another branch's generated/c/alpha.h (or a tree from before
+    manifests): it names this target's source in its banner, so it is screwgen's to replace."""
+    files = _render(SMALL, A)
+    banner = files["c/alpha.h"].split(b"\n", 1)[0]
+    _put(tmp_path, {"c/alpha.h": banner + b"\n/* an older version */\n", "c/alpha.c": b"/* mine */\n"})
+    with pytest.raises(ValueError, match=r"c/alpha\.c exists and was not written") as e:
+        _generate(SMALL, tmp_path, A)
+    assert "alpha.h" not in str(e.value)
+    (tmp_path / "c" / "alpha.c").unlink()
+    changes = _generate(SMALL, tmp_path, A)
+    assert changes.adopted == ["c/alpha.h"] and "c/alpha.h" in changes.replaced
+    assert "carry this target's generated-file banner: c/alpha.h" in changes.summary()
+    other = _render(SMALL, Target("alpha", "sg", "another module"))["c/alpha.h"]  # same name, other source
+    (tmp_path / ".screwgen-alpha.json").unlink()
+    (tmp_path / "c" / "alpha.h").write_bytes(other)
+    with pytest.raises(ValueError, match=r"c/alpha\.h exists and was not written"):
+        _generate(SMALL, tmp_path, A)
+
+
 def test_the_checked_in_manifest_is_current():
     """make writes generated/.screwgen-screwgen.json deterministically; a fresh clone has it. It
     records exactly the checked-in outputs (which test_generated checks against the declarations)."""
