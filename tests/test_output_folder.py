@@ -341,3 +341,25 @@ def test_a_lock_left_by_a_killed_holder_does_not_block(tmp_path):
     assert _status(_fork(holder)) == -signal.SIGKILL and (tmp_path / fsio.LOCK).exists()
     assert write_outputs(tmp_path, "alpha", {"c/a.h": b"a"}).added == ["c/a.h"]
     assert not (tmp_path / fsio.LOCK).exists()
+
+
+def test_a_run_that_cannot_get_the_lock_in_time_fails_clearly(tmp_path, capsys):
+    import threading
+    held, release = threading.Event(), threading.Event()
+
+    def holder():  # another thread: its own lock file description, so it excludes this one
+        with fsio.locked(tmp_path):
+            held.set()
+            release.wait(30)
+    t = threading.Thread(target=holder)
+    t.start()
+    try:
+        assert held.wait(30)
+        with pytest.raises(RuntimeError, match=r"is locked by another screwgen run .*gave up after 0\.2 s"):
+            with fsio.locked(tmp_path, timeout=0.2):
+                pass
+        assert "waiting for another screwgen run to finish with" in capsys.readouterr().err
+    finally:
+        release.set()
+        t.join()
+    assert not (tmp_path / fsio.LOCK).exists()
