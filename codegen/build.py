@@ -68,6 +68,7 @@ def build_loops(tree: str | Path, force: bool = False) -> tuple[Path, bool]:
     Raises RuntimeError when the build fails (the compiler's complaint, or no setuptools)."""
     tree = Path(tree)
     with fsio.locked(tree):  # not while a generation rewrites the sources (re-entrant within one)
+        fsio.remove_leftovers(tree, ("numpy",))  # build folders of killed builds: no live run owns them
         return _build_loops(tree, force)
 
 

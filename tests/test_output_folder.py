@@ -363,3 +363,19 @@ def test_a_run_that_cannot_get_the_lock_in_time_fails_clearly(tmp_path, capsys):
         release.set()
         t.join()
     assert not (tmp_path / fsio.LOCK).exists()
+
+
+def test_a_build_after_a_killed_build_removes_its_build_folder(tmp_path):
+    from screwgen.codegen import build
+    root = tmp_path / "out"
+    _generate(SMALL, root, A)
+
+    def killed_build():
+        from setuptools.command.build_ext import build_ext
+        build_ext.run = lambda self: os.kill(os.getpid(), signal.SIGKILL)
+        build.build_loops(root)
+    assert _status(_fork(killed_build)) == -signal.SIGKILL
+    assert [p.name[:7] for p in (root / "numpy").iterdir() if p.is_dir()] == [".build-"]
+    build.build_loops(root)
+    assert not [p for p in (root / "numpy").iterdir() if p.is_dir()]
+    assert build.is_current(root)
