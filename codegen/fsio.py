@@ -10,7 +10,8 @@ which lasts microseconds).
 ``locked`` makes runs into one folder take turns (an ``fcntl.flock`` on ``DIR/.screwgen.lock``), and
 ``remove_leftovers`` deletes what a killed run leaves behind: its ``.NAME.XXXXXXXX.tmp`` files,
 ``.NAME.<12 hex>.old`` backups and ``numpy/.build-XXXXXXXX`` folders (only names of exactly those
-shapes, which screwgen alone makes).
+shapes, which screwgen alone makes). That includes the backups a failed undo keeps and names: the
+previous generation's bytes, which the next run into the folder replaces by a whole new tree.
 """
 from __future__ import annotations
 
