@@ -7,7 +7,8 @@ hard-linked backups. An interrupted or failed generation therefore leaves the pr
 a finished one the new tree, never a mix (short of SIGKILL or power loss inside the rename loop,
 which lasts microseconds).
 
-``locked`` makes runs into one folder take turns (an ``fcntl.flock`` on ``DIR/.screwgen.lock``), and
+``locked`` makes runs into one folder take turns (an ``fcntl.flock`` on ``DIR/.screwgen.lock``;
+``msvcrt.locking`` where there is no fcntl), and
 ``remove_leftovers`` deletes what a killed run leaves behind: its ``.NAME.XXXXXXXX.tmp`` files,
 ``.NAME.<12 hex>.old`` backups and ``numpy/.build-XXXXXXXX`` folders (only names of exactly those
 shapes, which screwgen alone makes). That includes the backups a failed undo keeps and names: the
@@ -16,7 +17,6 @@ previous generation's bytes, which the next run into the folder replaces by a wh
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import os
 import re
 import secrets
@@ -28,6 +28,12 @@ import threading
 import time
 from collections.abc import Iterable
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # Windows: msvcrt's byte-range lock instead
+    fcntl = None
+    import msvcrt
 
 _HELD = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTERM", "SIGHUP")) if s is not None)
 
@@ -128,6 +134,19 @@ def _roll_back(root: Path, done: list[str], backups: dict[str, str]) -> None:
 
 
 LOCK = ".screwgen.lock"
+
+
+def _try_lock(fd: int) -> None:
+    """Lock the open lock file exclusively or raise BlockingIOError at once."""
+    if fcntl is not None:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return
+    try:
+        msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
+    except OSError as e:
+        raise BlockingIOError(str(e)) from None
+
+
 _held = threading.local()  # the folders this thread has locked (locking is re-entrant per thread)
 
 
@@ -155,11 +174,11 @@ def locked(root: str | Path, timeout: float = 600.0):
             created = True
             root.mkdir(parents=True, exist_ok=True)
         try:
-            fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o644)
         except FileNotFoundError:
             continue
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            _try_lock(fd)
         except BlockingIOError:
             os.close(fd)
             if time.monotonic() > deadline:
@@ -183,7 +202,7 @@ def locked(root: str | Path, timeout: float = 600.0):
         yield
     finally:
         held.discard(key)
-        with contextlib.suppress(FileNotFoundError):
+        with contextlib.suppress(FileNotFoundError, PermissionError):  # Windows: open files stay
             os.unlink(path)  # before unlocking: whoever waits then finds the path gone and retries
         os.close(fd)
         if created:
