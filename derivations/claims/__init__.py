@@ -144,9 +144,13 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
     return wrap
 
 
+#: Modules of this package that hold proof machinery, not claims.
+ENGINE_MODULES = ("checker", "polynomials")
+
+
 def _import_all() -> None:
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name != "checker" and not info.name.startswith("_"):
+        if info.name not in ENGINE_MODULES and not info.name.startswith("_"):
             importlib.import_module(f"{__name__}.{info.name}")
 
 

@@ -132,6 +132,19 @@ def require_zero_modulo(x, constraints, gens, what: str = "", points=()) -> None
         raise Refuted(f"{what}{where}: remainder modulo {constraints} is {r}, not 0")
 
 
+def require_equal_polynomials(lhs, rhs, what: str = "") -> None:
+    """Decide lhs = rhs for two matrices of exact polynomials (DomainMatrix over one polynomial
+    ring, e.g. of :class:`.polynomials.Polynomials`): sparse polynomials over QQ are canonical (a dict
+    of monomials to nonzero rationals), so the identity holds iff they are equal — the same decision
+    as :func:`require_equal`'s comparison of canonical forms, without writing large polynomials back
+    as SymPy expressions. When they differ, :func:`require_equal` on the SymPy forms refutes with a
+    witness."""
+    if lhs.shape == rhs.shape and lhs.domain == rhs.domain and lhs == rhs:
+        _counted()
+        return
+    require_equal(lhs.to_Matrix(), rhs.to_Matrix(), what)
+
+
 def require(condition: bool, what: str) -> None:
     """A structural fact decided exactly (a shape, membership of a finite set, a Boolean)."""
     _counted()
@@ -228,5 +241,5 @@ def in_se3_algebra(M: sp.Matrix) -> sp.Matrix:
 
 
 __all__ = ["Refuted", "Undecided", "Counterexample", "counting", "numerator", "witness",
-           "require_zero", "require_equal", "require_zero_modulo", "require", "refute_equal",
+           "require_zero", "require_equal", "require_equal_polynomials", "require_zero_modulo", "require", "refute_equal",
            "refute_zero", "refute", "canon", "prod", "det", "tex", "is_skew", "in_se3_algebra"]

@@ -35,6 +35,7 @@ from .. import parameterisations as pz
 from .. import screw, se3, so3, so3_exp, twist
 from .. import se3_exp
 from . import checker as ck, claim
+from .polynomials import Polynomials
 
 Matrix = sp.Matrix
 
@@ -93,55 +94,11 @@ DEN = sp.lcm([sp.denom(sp.together(e)) for e in (A_w, B_w, C_w, D_w, dA_w, dB_w,
 
 
 _V, _D = pz.vector("v"), pz.vector("d", 6)
-#: The polynomial ring of the Jacobian proofs: generic ω = w, τ, v, δ.
-RING = sp.QQ[tuple(W) + (tau,) + tuple(_V) + tuple(_D)]
-
-
-def _dm(M: Matrix, ring=RING) -> DomainMatrix:
-    """A polynomial SymPy matrix in ``ring`` (exact sparse polynomials; default :data:`RING`)."""
-    return DomainMatrix.from_list_sympy(*M.shape, M.tolist()).convert_to(ring)
-
-
-def _at(M: Matrix, values: dict, scale=DEN) -> DomainMatrix:
-    """``scale`` · M at ``values``, M a polynomial of degree ≤ 1 in the coefficient symbols of
-    ``values``, in :data:`RING`: scale · M = Σ_m M_m · (scale · m(values)) over its monomials m
-    (1 and the symbols). With scale = :data:`DEN` every scale · m(values) is a polynomial in (w, τ),
-    so all the arithmetic is exact polynomial arithmetic (no fraction to cancel, no SymPy expression
-    of fractions to expand); an identity between such matrices, both sides multiplied by the same
-    power of DEN ≠ 0, is the identity itself."""
-    syms = list(values)
-    polys = [sp.Poly(e, *syms) for e in M]
-    monos = sorted(set().union(*(p.monoms() for p in polys)))
-    if any(sum(m) > 1 for m in monos):
-        raise ValueError("_at: not of degree ≤ 1 in the coefficients")
-    coeffs = Matrix(len(polys), len(monos), lambda i, j: polys[i].coeff_monomial(monos[j]))
-    vals = ck.canon(Matrix([scale * sp.Mul(*(values[x]**k for x, k in zip(syms, m))) for m in monos]))
-    flat = (_dm(coeffs) * _dm(vals)).to_list()
-    r, c = M.shape
-    return DomainMatrix([[flat[i * c + j][0] for j in range(c)] for i in range(r)], (r, c), RING)
-
-
-def _scaled(M: DomainMatrix, k: int = 1) -> DomainMatrix:
-    """DEN^k · M: both sides of an identity scaled alike."""
-    return M * RING.from_sympy(sp.expand(DEN**k))
-
-
-def _hat(u: DomainMatrix) -> DomainMatrix:
-    """ũ of a 3-vector in :data:`RING`."""
-    z, (a, b, c) = RING.zero, (u[i, 0].element for i in range(3))
-    return DomainMatrix([[z, -c, b], [c, z, -a], [-b, a, z]], (3, 3), RING)
-
-
-def _equal(lhs: DomainMatrix, rhs: DomainMatrix, what: str) -> None:
-    """Decide lhs = rhs for two matrices of exact polynomials (of :data:`RING`, say): sparse polynomials
-    over QQ are canonical (a dict of monomials to nonzero rationals), so the identity holds iff they
-    are equal — the same decision as ``require_equal``'s comparison of canonical forms, without
-    writing large polynomials back as SymPy expressions. When they differ, ``require_equal`` on the
-    SymPy forms refutes with a witness."""
-    if lhs.shape == rhs.shape and lhs.domain == rhs.domain and lhs == rhs:
-        ck.require(True, what)
-    else:
-        ck.require_equal(lhs.to_Matrix(), rhs.to_Matrix(), what)
+#: The polynomial ring of the Jacobian proofs: generic ω = w, τ, v, δ, common scale DEN.
+_POLY = Polynomials(tuple(W) + (tau,) + tuple(_V) + tuple(_D), DEN)
+RING = _POLY.ring
+_dm, _at, _scaled, _hat = _POLY.matrix, _POLY.at, _POLY.scaled, _POLY.hat
+_equal = ck.require_equal_polynomials
 
 
 def _zero(x, what, extra=(), gens=()):
