@@ -50,9 +50,16 @@ decisive check at all is a failure, never silently proven. A counterexample must
 of :func:`checker.refute_equal` (or another ``refute_*``), which verifies with exact arithmetic
 that the printed statement fails.
 
-``budget`` (seconds, default 1) is the time bucket the claim is reported in; a claim taking more
-than its budget is reported on stdout, a claim taking more than :data:`LIMIT` seconds fails. The
-report writes the budget, not the measured time, so that it is byte-reproducible.
+``budget`` (seconds, default 1, at most :data:`LIMIT`) is the time the claim is held to: a claim
+whose proof and counterexample take more CPU time than its budget FAILS (and so does ``make
+check``, naming it), as does a run of all claims over :data:`TOTAL_LIMIT`. The report writes the
+budget, not the measured time, so that it is byte-reproducible.
+
+``line`` is the line of the chapter file on which the claim is printed: the report files the claim
+under that section (:mod:`.chapter`), in the chapter's order. ``origin`` says whether the chapter
+states the claim or screwgen does (a lemma, a convention, an exp/log/Jacobian form), and a
+false-as-written claim of the chapter has a ``kind``: a typo or index slip, notation or wording,
+or a false mathematical statement.
 
 API: :func:`claim`, :class:`Claim`, :class:`Result`, :func:`all_claims`, :func:`get`,
 :func:`check`, :func:`check_all`, constants :data:`PROVEN`, :data:`FALSE`, :data:`DEFINITION`,
@@ -68,16 +75,20 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Callable
 
-from . import checker
+from . import chapter, checker
 
 PROVEN = "proven"
 FALSE = "false-as-written"
 DEFINITION = "definition"
 FAILED = "failed"
 STATUSES = (PROVEN, FALSE, DEFINITION)
-#: Hard limit in seconds per claim (issue 3): a claim taking longer fails.
+#: Hard limit in seconds per claim: no budget is larger.
 LIMIT = 5.0
-BUDGETS = (1.0, 2.0, 5.0)
+#: Limit in seconds for all claims together (``make check`` fails beyond it).
+TOTAL_LIMIT = 20.0
+#: The budgets a claim may declare; a claim whose proof takes more CPU time than its budget fails.
+#: CPU time, not wall-clock time: a machine shared with other jobs must not fail a proof.
+BUDGETS = (1.0, 2.0, LIMIT)
 
 _ID = re.compile(r"^[a-z0-9:._-]+$")
 _REGISTRY: dict[str, "Claim"] = {}
@@ -92,9 +103,18 @@ class Claim:
     correction: str | None = None  # the corrected statement (FALSE only)
     method: str = ""
     budget: float = 1.0
-    section: str = ""
+    module: str = ""  # the module that registers it
     uses: tuple[str, ...] = ()  # claims the proof rests on (lemmas); a failed one fails this one
     refutation: Callable[[], str] | None = field(default=None, repr=False)
+    line: int | None = None  # the chapter file's line on which the statement is printed
+    origin: str = chapter.CHAPTER  # who states it: the chapter, or screwgen
+    kind: str | None = None  # for a false-as-written claim of the chapter: chapter.KINDS
+    note: str | None = None  # a warning for the reader (what the statement does not say)
+
+    @property
+    def section(self) -> chapter.Section:
+        """The chapter's section in which the claim is printed (screwgen's own: chapter.BEYOND)."""
+        return chapter.section_of(self.line)
 
     def counterexample(self, func: Callable[[], str]) -> Callable[[], str]:
         """Decorator: register the exact counterexample of a false-as-written claim."""
@@ -108,9 +128,10 @@ class Claim:
 class Result:
     claim: Claim
     status: str  # PROVEN, FALSE, DEFINITION, or FAILED
-    seconds: float
+    seconds: float  # wall-clock time
     counterexample: str | None = None
     error: str | None = None
+    cpu: float = 0.0  # CPU time of this process, the time held to the claim's budget
 
     @property
     def ok(self) -> bool:
@@ -118,12 +139,19 @@ class Result:
 
 
 def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | None = None,
-          method: str = "", budget: float = 1.0, uses: tuple[str, ...] = (), register: bool = True):
+          method: str = "", budget: float = 1.0, uses: tuple[str, ...] = (), line: int | None = None,
+          origin: str | None = None, kind: str | None = None, note: str | None = None,
+          register: bool = True):
     """Declare a claim; the decorated function is its proof (of the correction, if FALSE).
 
     ``uses`` names the claims the proof rests on (for a false-as-written claim, its correction);
-    a claim whose lemma fails is reported as failed. ``register=False`` builds a claim without adding it to the registry (tests use it to feed the
-    checker deliberately wrong claims)."""
+    a claim whose lemma fails is reported as failed. ``line`` is the line of the chapter file on
+    which the statement is printed (its section follows from it); ``origin`` is
+    ``chapter.CHAPTER`` (the default for a claim with a line) or ``chapter.SCREWGEN`` (the default
+    without one: a lemma, a convention or a form of screwgen's); ``kind`` (one of ``chapter.KINDS``)
+    says what sort of erratum a false-as-written claim of the chapter is, and is given exactly for
+    those. ``note`` is a warning for the reader: what a true statement does not say. ``register=False`` builds a claim without adding it to the registry (tests use it to
+    feed the checker deliberately wrong claims)."""
     if not isinstance(id, str) or not _ID.match(id):
         raise ValueError(f"bad claim id {id!r}")
     if status not in STATUSES:
@@ -132,12 +160,27 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
         raise ValueError(f"claim {id}: a correction is given exactly when the claim is false-as-written")
     if budget not in BUDGETS:
         raise ValueError(f"claim {id}: budget must be one of {BUDGETS}")
+    try:
+        chapter.section_of(line)
+    except ValueError as e:
+        raise ValueError(f"claim {id}: {e}") from None
+    origin = origin or (chapter.CHAPTER if line is not None else chapter.SCREWGEN)
+    if origin not in chapter.ORIGINS:
+        raise ValueError(f"claim {id}: origin must be one of {chapter.ORIGINS}, not {origin!r}")
+    if origin == chapter.CHAPTER and line is None:
+        raise ValueError(f"claim {id}: a claim of the chapter names the line it is printed on")
+    erratum = status == FALSE and origin == chapter.CHAPTER
+    if erratum and kind not in chapter.KINDS:
+        raise ValueError(f"claim {id}: an erratum of the chapter has a kind, one of {chapter.KINDS}")
+    if not erratum and kind is not None:
+        raise ValueError(f"claim {id}: only a false-as-written claim of the chapter has a kind")
 
     def wrap(func) -> Claim:
-        c = Claim(id, statement, func, status, correction, method, budget, func.__module__, tuple(uses))
+        c = Claim(id, statement, func, status, correction, method, budget, func.__module__, tuple(uses),
+                  line=line, origin=origin, kind=kind, note=note)
         if register:
             if id in _REGISTRY:
-                raise ValueError(f"claim {id} registered twice ({_REGISTRY[id].section}, {c.section})")
+                raise ValueError(f"claim {id} registered twice ({_REGISTRY[id].module}, {c.module})")
             _REGISTRY[id] = c
         return c
 
@@ -145,7 +188,7 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
 
 
 #: Modules of this package that hold proof machinery, not claims.
-ENGINE_MODULES = ("checker", "polynomials")
+ENGINE_MODULES = ("chapter", "checker", "polynomials")
 
 
 def _import_all() -> None:
@@ -155,9 +198,10 @@ def _import_all() -> None:
 
 
 def all_claims() -> list[Claim]:
-    """Every registered claim (all modules of this package imported), sorted by id."""
+    """Every registered claim (all modules of this package imported), in the chapter's order
+    (by the line it is printed on, then by id; screwgen's own claims last)."""
     _import_all()
-    return sorted(_REGISTRY.values(), key=lambda c: _sort_key(c.id))
+    return sorted(_REGISTRY.values(), key=lambda c: (chapter.order(c.line), _sort_key(c.id)))
 
 
 def get(id: str) -> Claim:
@@ -172,7 +216,7 @@ def _sort_key(id: str):
 
 def check(c: Claim) -> Result:
     """Run a claim's proof (and counterexample); never raises. A failure of any kind is FAILED."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     cex = None
     try:
         with checker.counting() as count:
@@ -190,10 +234,10 @@ def check(c: Claim) -> Result:
         status, error = FAILED, f"{type(e).__name__}: {e}"
         if not isinstance(e, (checker.Refuted, checker.Undecided)):
             error += "\n" + traceback.format_exc(limit=3)
-    seconds = time.perf_counter() - t0
-    if status != FAILED and seconds > LIMIT:
-        status, error = FAILED, f"took {seconds:.2f} s, over the limit of {LIMIT} s"
-    return Result(c, status, seconds, str(cex) if cex is not None else None, error)
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
+    if status != FAILED and cpu > c.budget:
+        status, error = FAILED, f"took {cpu:.2f} s of CPU time, over its budget of {c.budget:g} s"
+    return Result(c, status, seconds, str(cex) if cex is not None else None, error, cpu)
 
 
 def check_all(claims=None) -> list[Result]:
@@ -210,11 +254,11 @@ def check_all(claims=None) -> list[Result]:
                    if u not in _REGISTRY or (u in by_id and by_id[u].status == FAILED)]
             if bad:
                 results[i] = Result(r.claim, FAILED, r.seconds, r.counterexample,
-                                    f"rests on failed or missing claim(s) {bad}")
+                                    f"rests on failed or missing claim(s) {bad}", r.cpu)
                 by_id[r.claim.id] = results[i]
                 changed = True
     return results
 
 
 __all__ = ["claim", "Claim", "Result", "all_claims", "get", "check", "check_all", "checker",
-           "PROVEN", "FALSE", "DEFINITION", "FAILED", "LIMIT"]
+           "chapter", "PROVEN", "FALSE", "DEFINITION", "FAILED", "LIMIT", "TOTAL_LIMIT"]

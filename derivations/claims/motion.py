@@ -28,8 +28,8 @@ def _translation(x, y, z) -> Matrix:
     return se3.from_rp(sp.eye(3), Matrix([x, y, z]))
 
 
-@claim("eq:4.3",
-       r"$p^j = Ap^i + B$ (4.3); with $p = o_i$: $B = o_i^j$; with $p = \hat x_i$: $(x_i^j - B) = A_1$; with "
+@claim("eq:4.3", line=129,
+       statement=r"$p^j = Ap^i + B$ (4.3); with $p = o_i$: $B = o_i^j$; with $p = \hat x_i$: $(x_i^j - B) = A_1$; with "
        r"$p = y_i$: $(y_i^j - B) = A_2$; if the frames are orthonormal, $p^j = R_i^j p^i + o_i^j$",
        method="Planar $\\Psi_i$ with origin $o$ and axes $(c, s)$, $(-s, c)$ expressed in $\\Psi_j$; a point with "
               "$\\Psi_i$ coordinates $(x, y)$ is $o + x\\hat x_i + y\\hat y_i$ in $\\Psi_j$ (eq. 4.1's reasoning), "
@@ -52,8 +52,8 @@ def eq_4_3():
     ck.require_zero_modulo(R.det() - 1, [pz.unit_circle(c, s)], (c, s), "det A = 1")
 
 
-@claim("eq:4.3:dimensions",
-       r"(planar case) $p^j = Ap^i + B \implies p^j = R_i^j p^i + o_i^j$ where $R_i^j \in SO(3)$ is a rotation "
+@claim("eq:4.3:dimensions", line=153, kind="typo",
+       statement=r"(planar case) $p^j = Ap^i + B \implies p^j = R_i^j p^i + o_i^j$ where $R_i^j \in SO(3)$ is a rotation "
        r"matrix and $o_i^j \in \mathbb{R}^3$ is a position vector",
        status=FALSE,
        correction=r"in the plane $R_i^j \in SO(2)$ and $o_i^j \in \mathbb{R}^2$ (in space, $SO(3)$ and $\mathbb{R}^3$)",
@@ -75,8 +75,8 @@ def _():
                      r"$SO(3) \subset \mathbb{R}^{3\times 3}$, and $o_i^j = (1, 0) \notin \mathbb{R}^3$.")
 
 
-@claim("se3:homogeneous",
-       r"$H_i^j := \begin{pmatrix} R_i^j & o_i^j \\ 0 & 1\end{pmatrix}$, $p^j = R_i^j p^i + o_i^j \implies "
+@claim("se3:homogeneous", line=163,
+       statement=r"$H_i^j := \begin{pmatrix} R_i^j & o_i^j \\ 0 & 1\end{pmatrix}$, $p^j = R_i^j p^i + o_i^j \implies "
        r"P^j = H_i^j P^i$ with $P = (p, 1)$",
        method="Block multiplication with generic $R$, $o$, $p$: `se3.from_rp` times $(p, 1)$ is "
               "$(Rp + o, 1)$ and `se3.act` is $Rp + o$.")
@@ -87,8 +87,8 @@ def se3_homogeneous():
     ck.require_equal(se3.act(H, p), R * p + o, "se3.act")
 
 
-@claim("eq:4.4",
-       r"$H_i^j := \left\{ \begin{pmatrix} R_i^j & p_i^j \\ 0 & 1 \end{pmatrix} s.t.\ R_i^j \in SO(3), "
+@claim("eq:4.4", line=167, kind="notation",
+       statement=r"$H_i^j := \left\{ \begin{pmatrix} R_i^j & p_i^j \\ 0 & 1 \end{pmatrix} s.t.\ R_i^j \in SO(3), "
        r"p_i^j \in \mathbb{R}^3 \right\}$",
        status=FALSE,
        correction=r"$SE(3) := \left\{ \begin{pmatrix} R & p \\ 0 & 1 \end{pmatrix} s.t.\ R \in SO(3), "
@@ -112,7 +112,7 @@ def _():
                      r"so it cannot be $H_i^j$.")
 
 
-@claim("se3:closure", r"Closure: $\forall H_1, H_2 \in SE(3)$: $H_1H_2 \in SE(3)$",
+@claim("se3:closure", line=173, statement=r"Closure: $\forall H_1, H_2 \in SE(3)$: $H_1H_2 \in SE(3)$",
        method="Generic blocks: $H_1H_2 = \\begin{pmatrix} R_1R_2 & R_1p_2 + p_1\\\\ 0 & 1\\end{pmatrix}$ "
               "(`se3.compose`), and $R_1R_2 \\in SO(3)$ by so3:closure.",
        uses=("so3:closure",))
@@ -121,14 +121,14 @@ def se3_closure():
     ck.require_equal(se3.compose(se3.from_rp(A, a), se3.from_rp(B, b)), se3.from_rp(A * B, A * b + a), "block form")
 
 
-@claim("se3:associativity", r"Associativity: $\forall H_1, H_2, H_3 \in SE(3)$: $(H_1H_2)H_3 = H_1(H_2H_3)$",
+@claim("se3:associativity", line=174, statement=r"Associativity: $\forall H_1, H_2, H_3 \in SE(3)$: $(H_1H_2)H_3 = H_1(H_2H_3)$",
        method="A polynomial identity in three generic $4\\times 4$ matrices.")
 def se3_associativity():
     A, B, C = _generic("a", 4, 4), _generic("b", 4, 4), _generic("c", 4, 4)
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
-@claim("se3:identity", r"Identity element existence: $\exists I \in SE(3)\ \forall H \in SE(3)$: $IH = HI = H$",
+@claim("se3:identity", line=175, statement=r"Identity element existence: $\exists I \in SE(3)\ \forall H \in SE(3)$: $IH = HI = H$",
        method="$I_4$ = `se3.from_rp`$(I_3, 0)$, with $I_3 \\in SO(3)$; $IH = HI = H$ for generic $H$.",
        uses=("so3:identity",))
 def se3_identity():
@@ -138,8 +138,8 @@ def se3_identity():
     ck.require_equal(H * I, H, "HI = H")
 
 
-@claim("se3:inverse-element",
-       r"Inverse element existence: $\forall H \in SE(3)\ \exists H^{-1} \in SE(3)$: $HH^{-1} = H^{-1}H = I$",
+@claim("se3:inverse-element", line=176,
+       statement=r"Inverse element existence: $\forall H \in SE(3)\ \exists H^{-1} \in SE(3)$: $HH^{-1} = H^{-1}H = I$",
        method="$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\\top \\in SO(3)$ (so3:inverse).",
        uses=("se3:inverse", "so3:inverse"))
 def se3_inverse_element():
@@ -148,8 +148,8 @@ def se3_inverse_element():
     ck.require_equal(Hi, se3.from_rp(R.T, -R.T * p), "block form")
 
 
-@claim("prop:3",
-       r"The set of $4\times 4$ homogeneous transformation matrices $H \in \mathbb{R}^{4\times 4}$ together with "
+@claim("prop:3", line=165,
+       statement=r"The set of $4\times 4$ homogeneous transformation matrices $H \in \mathbb{R}^{4\times 4}$ together with "
        r"the matrix multiplication forms the Special Euclidean group $SE(3)$",
        method="The four group axioms, each a claim: se3:closure, se3:associativity, se3:identity, "
               "se3:inverse-element. Checked here: `se3.from_rp` builds the block matrix.",
@@ -162,8 +162,8 @@ def prop_3():
     ck.require_equal(H[3, :3], sp.zeros(1, 3), "zero row")
 
 
-@claim("se3:inverse",
-       r"$H^i_j = (H^j_i)^{-1} = \begin{pmatrix} (R^j_i)^\top & -(R^j_i)^\top o^j_i \\ 0 & 1 \end{pmatrix}$",
+@claim("se3:inverse", line=180,
+       statement=r"$H^i_j = (H^j_i)^{-1} = \begin{pmatrix} (R^j_i)^\top & -(R^j_i)^\top o^j_i \\ 0 & 1 \end{pmatrix}$",
        method="$R(q)$, generic $o$: `se3.inverse`$(H)\\,H = H\\,$`se3.inverse`$(H) = I$ cancels exactly.")
 def se3_inverse():
     H = pz.homogeneous("h")
@@ -172,13 +172,13 @@ def se3_inverse():
     ck.require_equal(ck.prod(Hi, H), sp.eye(4), "H^-1 H = I")
 
 
-@claim("se3:transpose",
-       r"the transpose of a homogeneous transformation matrix is not equal to its inverse",
-       status=FALSE,
-       correction=r"$H^\top = H^{-1}$ if and only if $p = 0$ (a pure rotation); for $p \ne 0$, $H^\top \ne H^{-1}$ "
-                  r"(and $H^\top \notin SE(3)$: its last row is $(p^\top, 1)$)",
-       method="$H^\\top H = \\begin{pmatrix} I & R^\\top p\\\\ p^\\top R & 1 + p^\\top p\\end{pmatrix}$ for $R(q)$, "
-              "generic $p$ (cancels exactly): it is $I$ iff $p^\\top p = 0$ iff $p = 0$ ($p$ real).",
+@claim("se3:transpose", line=178,
+       statement=r"the transpose of a homogeneous transformation matrix is not equal to its inverse",
+       method=r"Read as the chapter means it, against rotations (where $R^\top = R^{-1}$): not in general. "
+              r"$H^\top H = \begin{pmatrix} I & R^\top p\\ p^\top R & 1 + p^\top p\end{pmatrix}$ for $R(q)$ and a "
+              r"generic $p$ (cancels exactly), so $H^\top = H^{-1}$ if and only if $p = 0$; the translation by "
+              r"$(1, 0, 0)$ has $H^\top \ne H^{-1}$. (For $p = 0$, a pure rotation, $H^\top = H^{-1}$; and "
+              r"$H^\top \notin SE(3)$ when $p \ne 0$: its last row is $(p^\top, 1)$.)",
        uses=("so3:inverse",))
 def se3_transpose():
     R, p = pz.rotation("q"), pz.vector("p")
@@ -187,43 +187,49 @@ def se3_transpose():
     expected[:3, 3] = R.T * p
     expected[3, :3] = (R.T * p).T
     expected[3, 3] = 1 + p.dot(p)
-    ck.require_equal(ck.prod(H.T, H), ck.canon(expected), "H^T H")
-    ck.require_equal(ck.prod((R.T * p).T, R.T * p)[0, 0], p.dot(p), "|R^T p| = |p|")
+    ck.require_equal(ck.prod(H.T, H), ck.canon(expected), r"$H^\top H$")
+    ck.require_equal(ck.prod((R.T * p).T, R.T * p)[0, 0], p.dot(p), r"$|R^\top p| = |p|$")
     H0 = se3.from_rp(R, sp.zeros(3, 1))
-    ck.require_equal(ck.prod(H0.T, H0), sp.eye(4), "p = 0: H^T = H^-1")
+    ck.require_equal(ck.prod(H0.T, H0), sp.eye(4), r"$p = 0$: $H^\top = H^{-1}$")
+    T = _translation(1, 0, 0)
+    ck.require(T.T != se3.inverse(T), r"the translation by $(1, 0, 0)$: $H^\top \ne H^{-1}$")
 
 
-@se3_transpose.counterexample
-def _():
-    H = sp.eye(4)
-    return ck.refute(H.T == H.inv() and H.shape == (4, 4),
-                     r"$H = I_4 \in SE(3)$ ($R = I$, $p = 0$): $H^\top = H^{-1} = I_4$, so 'the transpose is not "
-                     r"equal to its inverse' fails for it (and for every pure rotation).")
-
-
-@claim("eq:4.5",
-       r"$H_n^1 = H_2^1 H_3^2 \dots H_n^{n-1},\ H_1^n = H_n^{1 \top} = H_{n-1}^n \dots H_2^3 H_1^2$",
-       status=FALSE,
-       correction=r"$H_n^1 = H_2^1 H_3^2 \dots H_n^{n-1},\ H_1^n = (H_n^1)^{-1} = H_{n-1}^n \dots H_2^3 H_1^2$, "
-                  r"with $H_k^{k+1} = (H_{k+1}^k)^{-1}$",
-       method="By induction on $n$. With absolute poses $M_k$ of the frames, $H_k^l = M_l^{-1} M_k$; the step "
-              "$H_k^1 H_{k+1}^k = H_{k+1}^1$ is $(AM)(M^{-1}B) = A(MM^{-1})B = AB$ (associativity of generic "
-              "$4\\times 4$ matrices, $MM^{-1} = I$ for $M = H(q, p)$) and "
-              "the inverse of a product reverses it: `se3.inverse`$(H_1 H_2)$ = `se3.inverse`$(H_2)$ `se3.inverse`$(H_1)$ "
-              "($H_1 = H(q, p)$, $H_2$ with a generic block, cancels exactly).",
+@claim("eq:4.5", line=184,
+       statement=r"The chain rule: $H_n^1 = H_2^1 H_3^2 \dots H_n^{n-1},\ H_1^n = H_{n-1}^n \dots H_2^3 H_1^2$",
+       method=r"By induction on $n$. With absolute poses $M_k$ of the frames, $H_k^l = M_l^{-1} M_k$; the step "
+              r"$H_k^1 H_{k+1}^k = H_{k+1}^1$ is $(AM)(M^{-1}B) = A(MM^{-1})B = AB$ (associativity of generic "
+              r"$4\times 4$ matrices, $MM^{-1} = I$ for $M = H(q, p)$), and the reversed chain is the same "
+              r"telescoping product read from $\Psi_1$ to $\Psi_n$. (The middle term of the printed second chain, "
+              r"${H_n^1}^\top$, is eq:4.5:transpose.)",
        uses=("se3:inverse",))
 def eq_4_5():
     M = pz.homogeneous("m")
-    ck.require_equal(ck.prod(M, se3.inverse(M)), sp.eye(4), "M M^-1 = I")
+    ck.require_equal(ck.prod(M, se3.inverse(M)), sp.eye(4), r"$M M^{-1} = I$")
     A, X, Y, B = (_generic(n, 4, 4) for n in "axyb")
     ck.require_equal(ck.prod(ck.prod(A, X), ck.prod(Y, B)), ck.prod(A, ck.prod(X, Y), B),
-                     "telescoping: (A M)(M^-1 B) = A (M M^-1) B")
+                     r"telescoping: $(A M)(M^{-1} B) = A (M M^{-1}) B$")
+
+
+@claim("eq:4.5:transpose", line=184, kind="false",
+       statement=r"$H_1^n = {H_n^1}^\top$ (the middle term of eq. 4.5's second chain)",
+       status=FALSE,
+       correction=r"$H_1^n = (H_n^1)^{-1} = H_{n-1}^n \dots H_2^3 H_1^2$, with $H_k^{k+1} = (H_{k+1}^k)^{-1}$; "
+                  r"the transpose is the inverse only for a pure rotation (se3:transpose)",
+       method=r"$H_1^n H_n^1 = M_n^{-1} M_1 M_1^{-1} M_n = I$ ($M_1 = H(q, p)$, $M_n$ generic, associativity), and "
+              r"the inverse of a product reverses it: `se3.inverse`$(H_1 H_2)$ = `se3.inverse`$(H_2)$ "
+              r"`se3.inverse`$(H_1)$ ($H_1 = H(q, p)$, $H_2$ with a generic block, cancels exactly).",
+       uses=("eq:4.5", "se3:inverse", "se3:transpose"))
+def eq_4_5_transpose():
+    M1, N, Ni = pz.homogeneous("m"), _generic("n", 4, 4), _generic("k", 4, 4)  # Ni stands for M_n^{-1}
+    ck.require_equal(ck.prod(Ni, ck.prod(M1, se3.inverse(M1)), N), ck.prod(Ni, N),
+                     r"$M_n^{-1} M_1 M_1^{-1} M_n = M_n^{-1} M_n$")
     H1, H2 = pz.homogeneous("h"), _generic_h("g")
     ck.require_equal(ck.canon(se3.inverse(se3.compose(H1, H2))),
-                     ck.prod(se3.inverse(H2), se3.inverse(H1)), "(H1 H2)^-1 = H2^-1 H1^-1")
+                     ck.prod(se3.inverse(H2), se3.inverse(H1)), r"$(H_1 H_2)^{-1} = H_2^{-1} H_1^{-1}$")
 
 
-@eq_4_5.counterexample
+@eq_4_5_transpose.counterexample
 def _():
     H_2_1 = _translation(1, 0, 0)  # n = 2: Ψ2 shifted by (1, 0, 0) from Ψ1
     return ck.refute_equal(H_2_1.T, se3.inverse(H_2_1),

@@ -28,32 +28,46 @@ def _planar_frame(name: str):
 
 # --- Angular position ---------------------------------------------------------------------------
 
-@claim("rot:coordinates",
-       r"$x_i = \langle (p-o), \hat x_i \rangle \in \mathbb{R}$, $y_i = \langle (p-o), \hat y_i \rangle \in \mathbb{R}$, $\forall i$",
+@claim("rot:coordinates", line=24,
+       statement=r"$x_i = \langle (p-o), \hat x_i \rangle \in \mathbb{R}$, $y_i = \langle (p-o), \hat y_i \rangle \in \mathbb{R}$, $\forall i$",
        status=DEFINITION,
        method="Definition of coordinates by inner products with the frame's unit axes.")
 def rot_coordinates():
     """Nothing to prove: coordinates are defined as inner products."""
 
 
-@claim("rot:planar:combination",
-       r"the basis vectors $\hat x_1, \hat y_1$ with coefficients $x_1, y_2 \in \mathbb{R}$ "
-       r"respectively form a linear combination $(p-o_1) = (x_1\ y_1)\begin{pmatrix}\hat x_1\\ \hat y_1\end{pmatrix} "
-       r"= x_1\hat x_1 + y_1\hat y_1,\ x_1, x_2 \in \mathbb{R}$",
-       status=FALSE,
-       correction=r"the coefficients are $x_1, y_1$: $(p-o_1) = x_1\hat x_1 + y_1\hat y_1$ with "
-                  r"$x_1 = \langle p-o_1, \hat x_1\rangle$, $y_1 = \langle p-o_1, \hat y_1\rangle \in \mathbb{R}$",
-       method="Axes $\\hat x_1 = (c, s)$, $\\hat y_1 = (-s, c)$ and a generic $p - o_1$ in ambient coordinates; "
-              "$x_1\\hat x_1 + y_1\\hat y_1 - (p - o_1)$ reduces to 0 modulo $c^2 + s^2 - 1$. "
-              "(The display's trailing '$x_1, x_2 \\in \\mathbb{R}$' is true but names the wrong coordinate.)")
-def rot_planar_combination():
+def _planar_combination():
+    """(p − o₁) = x₁x̂₁ + y₁ŷ₁ with x₁, y₁ the inner products, modulo c² + s² − 1."""
     xh, yh, circle, cs = _planar_frame("1")
     d = pz.vector("d", 2)  # p − o₁ in ambient coordinates
     x1, y1 = d.dot(xh), d.dot(yh)
-    ck.require_zero_modulo(x1 * xh + y1 * yh - d, [circle], cs, "p - o1 = x1 x1^ + y1 y1^")
+    ck.require_zero_modulo(x1 * xh + y1 * yh - d, [circle], cs, r"$p - o_1 = x_1\hat x_1 + y_1\hat y_1$")
 
 
-@rot_planar_combination.counterexample
+@claim("rot:planar:combination", line=36,
+       statement=r"$(p-o_1) = (x_1\ y_1)\begin{pmatrix}\hat x_1\\ \hat y_1\end{pmatrix} = x_1\hat x_1 + y_1\hat y_1$, "
+                 r"$\hat x_1, \hat y_1 \in \varepsilon_*(2)$",
+       method=r"Axes $\hat x_1 = (c, s)$, $\hat y_1 = (-s, c)$ and a generic $p - o_1$ in ambient coordinates, "
+              r"$x_1$, $y_1$ its inner products with the axes; $x_1\hat x_1 + y_1\hat y_1 - (p - o_1)$ reduces to 0 "
+              r"modulo $c^2 + s^2 - 1$. (The coefficients named around it are rot:planar:coefficients.)")
+def rot_planar_combination():
+    _planar_combination()
+
+
+@claim("rot:planar:coefficients", line=34, kind="typo",
+       statement=r"the basis vectors $\hat x_1$ and $\hat y_1$ with coefficients $x_1, y_2 \in \mathbb{R}$ "
+                 r"respectively form a linear combination (and, after the display, '$x_1, x_2 \in \mathbb{R}$')",
+       status=FALSE,
+       correction=r"the coefficients are $x_1, y_1 \in \mathbb{R}$: $(p-o_1) = x_1\hat x_1 + y_1\hat y_1$ with "
+                  r"$x_1 = \langle p-o_1, \hat x_1\rangle$, $y_1 = \langle p-o_1, \hat y_1\rangle$",
+       method=r"The index slip is in the prose around the display: the display itself (rot:planar:combination) "
+              r"uses $x_1, y_1$, which the same reduction modulo $c^2 + s^2 - 1$ proves.",
+       uses=("rot:planar:combination",))
+def rot_planar_coefficients():
+    _planar_combination()
+
+
+@rot_planar_coefficients.counterexample
 def _():
     # Ψ1 the ambient axes, Ψ2 rotated by 90°, p − o = (1, 0): x1 = 1, y1 = 0, y2 = −1.
     xh1, yh1, xh2, yh2 = Matrix([1, 0]), Matrix([0, 1]), Matrix([0, 1]), Matrix([-1, 0])
@@ -64,8 +78,8 @@ def _():
                            r"$x_1 = 1$, $y_2 = -1$; $x_1 \hat x_1 + y_2 \hat y_1$ should equal $p - o_1$.")
 
 
-@claim("rot:planar:derivation",
-       r"$p^2 = \begin{pmatrix} \langle x_1\hat x_1 + y_1\hat y_1, \hat x_2\rangle \\ \langle x_1\hat x_1 + y_1\hat y_1, \hat y_2\rangle\end{pmatrix}"
+@claim("rot:planar:derivation", line=44,
+       statement=r"$p^2 = \begin{pmatrix} \langle x_1\hat x_1 + y_1\hat y_1, \hat x_2\rangle \\ \langle x_1\hat x_1 + y_1\hat y_1, \hat y_2\rangle\end{pmatrix}"
        r" = \begin{pmatrix} x_1\langle\hat x_1,\hat x_2\rangle + y_1\langle\hat y_1,\hat x_2\rangle \\ x_1\langle\hat x_1,\hat y_2\rangle + y_1\langle\hat y_1,\hat y_2\rangle\end{pmatrix}"
        r" = \begin{pmatrix}\langle\hat x_1,\hat x_2\rangle & \langle\hat y_1,\hat x_2\rangle\\ \langle\hat x_1,\hat y_2\rangle & \langle\hat y_1,\hat y_2\rangle\end{pmatrix}\begin{pmatrix}x_1\\y_1\end{pmatrix} = R_1^2 p^1$, "
        r"using $o_1 = o_2$ so $(p - o_2) = (p - o_1)$",
@@ -87,8 +101,8 @@ def rot_planar_derivation():
     ck.require_equal(step2, R12 * Matrix([x1, y1]), "matrix form")
 
 
-@claim("rot:planar",
-       r"$R_1^2 = \begin{pmatrix} \cos\theta & \sin\theta \\ -\sin\theta & \cos\theta \end{pmatrix}$ "
+@claim("rot:planar", line=48,
+       statement=r"$R_1^2 = \begin{pmatrix} \cos\theta & \sin\theta \\ -\sin\theta & \cos\theta \end{pmatrix}$ "
        r"(for $\Psi_2$ rotated by $\theta$ with respect to $\Psi_1$), an element of $SO(2)$",
        method="$\\hat x_1 = (1, 0)$, $\\hat y_1 = (0, 1)$, $\\hat x_2 = (c, s)$, $\\hat y_2 = (-s, c)$ "
               "($\\Psi_2$ is $\\Psi_1$ rotated counter-clockwise by $\\theta$; the figure is not part of the "
@@ -104,8 +118,8 @@ def rot_planar():
     ck.require_zero_modulo(R12.det() - 1, circle, (c, s), "det R = 1")
 
 
-@claim("eq:4.1",
-       r"$p^j = \begin{pmatrix} x_j\\ y_j\\ z_j\end{pmatrix} = \begin{pmatrix}"
+@claim("eq:4.1", line=52,
+       statement=r"$p^j = \begin{pmatrix} x_j\\ y_j\\ z_j\end{pmatrix} = \begin{pmatrix}"
        r"\langle\hat x_i,\hat x_j\rangle & \langle\hat y_i,\hat x_j\rangle & \langle\hat z_i,\hat x_j\rangle\\"
        r"\langle\hat x_i,\hat y_j\rangle & \langle\hat y_i,\hat y_j\rangle & \langle\hat z_i,\hat y_j\rangle\\"
        r"\langle\hat x_i,\hat z_j\rangle & \langle\hat y_i,\hat z_j\rangle & \langle\hat z_i,\hat z_j\rangle\end{pmatrix}"
@@ -120,8 +134,8 @@ def eq_4_1():
     ck.require_equal(R * (A_i * d), A_j * d, "R_i^j p^i = p^j")
 
 
-@claim("rot:orthogonal",
-       r"if frames are right-oriented and orthogonal ($\langle e_i, e_j\rangle = \delta_{ij}$), then "
+@claim("rot:orthogonal", line=54,
+       statement=r"if frames are right-oriented and orthogonal ($\langle e_i, e_j\rangle = \delta_{ij}$), then "
        r"$R^\top = R^{-1}$ and $\det R = 1$",
        method="With the axes as rows of $A_i, A_j \\in SO(3)$, `so3.rotation_from_axes` is $A_j A_i^\\top$ "
               "(a polynomial identity in generic matrices); $A_i^\\top \\in SO(3)$ (so3:inverse) and a product of "
@@ -134,7 +148,7 @@ def rot_orthogonal():
 
 # --- Prop. 1: SO(3) is a group ----------------------------------------------------------------
 
-@claim("so3:closure", r"Closure: $\forall R_1, R_2 \in SO(3)$: $R_1R_2 \in SO(3)$",
+@claim("so3:closure", line=67, statement=r"Closure: $\forall R_1, R_2 \in SO(3)$: $R_1R_2 \in SO(3)$",
        method="$R_1 = R(q)$, $R_2$ generic: $(R_1R_2)^\\top(R_1R_2) - R_2^\\top R_2$ cancels to 0, so it is $I$ "
               "when $R_2^\\top R_2 = I$; $\\det(R_1 R_2) = \\det R_1 \\det R_2$ (generic matrices) and "
               "$\\det R(q) = 1$.")
@@ -148,14 +162,14 @@ def so3_closure():
     ck.require_equal(ck.prod(R1.T, R1), sp.eye(3), "R(q) orthogonal")
 
 
-@claim("so3:associativity", r"Associativity: $\forall R_1, R_2, R_3 \in SO(3)$: $(R_1R_2)R_3 = R_1(R_2R_3)$",
+@claim("so3:associativity", line=68, statement=r"Associativity: $\forall R_1, R_2, R_3 \in SO(3)$: $(R_1R_2)R_3 = R_1(R_2R_3)$",
        method="A polynomial identity in three generic $3\\times 3$ matrices.")
 def so3_associativity():
     A, B, C = _generic("a"), _generic("b"), _generic("c")
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
-@claim("so3:identity", r"Identity element existence: $\exists I \in SO(3)\ \forall R \in SO(3)$: $IR = RI = R$",
+@claim("so3:identity", line=70, statement=r"Identity element existence: $\exists I \in SO(3)\ \forall R \in SO(3)$: $IR = RI = R$",
        method="$I^\\top I = I$, $\\det I = 1$; $IR = RI = R$ for a generic matrix.")
 def so3_identity():
     R, I = _generic("a"), sp.eye(3)
@@ -165,7 +179,7 @@ def so3_identity():
     ck.require_equal(R * I, R, "RI = R")
 
 
-@claim("so3:inverse", r"Inverse element existence: $\forall R \in SO(3)\ \exists R^{-1} \in SO(3)$: $RR^{-1} = R^{-1}R = I$",
+@claim("so3:inverse", line=71, statement=r"Inverse element existence: $\forall R \in SO(3)\ \exists R^{-1} \in SO(3)$: $RR^{-1} = R^{-1}R = I$",
        method="$R = R(q)$, $R^{-1} = R^\\top$: $RR^\\top = R^\\top R = I$ and $\\det R^\\top = 1$ cancel exactly.")
 def so3_inverse():
     R = pz.rotation("q")
@@ -175,8 +189,8 @@ def so3_inverse():
     ck.require_equal(R.T.T * R.T, sp.eye(3), "R^T orthogonal")
 
 
-@claim("prop:1",
-       r"The set of $3\times 3$ rotation matrices such that $R^{-1} = R^\top$ and $\det R = 1$ together with the "
+@claim("prop:1", line=61,
+       statement=r"The set of $3\times 3$ rotation matrices such that $R^{-1} = R^\top$ and $\det R = 1$ together with the "
        r"matrix multiplication forms the special orthogonal group $SO(3) := \{R \in \mathbb{R}^{3\times 3}; "
        r"R^{-1} = R^\top, \det R = 1\}$",
        method="The four group axioms, each a claim: so3:closure, so3:associativity, so3:identity, so3:inverse. "
@@ -187,8 +201,8 @@ def prop_1():
     ck.require_equal(R.T * R, sp.eye(3), "R(q) in SO(3)")
 
 
-@claim("so2:subgroup",
-       r"The set of $2\times 2$ rotation matrices is a subgroup of $SO(3)$ and it is denoted "
+@claim("so2:subgroup", line=65, kind="notation",
+       statement=r"The set of $2\times 2$ rotation matrices is a subgroup of $SO(3)$ and it is denoted "
        r"$SO(2) := \{R \in \mathbb{R}^{2\times 2}; R^{-1} = R^\top, \det R = 1\}$",
        status=FALSE,
        correction=r"$SO(2)$ is a group, and $R \mapsto \begin{pmatrix} R & 0\\ 0 & 1\end{pmatrix}$ is an injective "
@@ -224,8 +238,8 @@ def _():
                      r"$SO(2) \not\subset SO(3)$.")
 
 
-@claim("so3:chain",
-       r"$R_n^1 = R_2^1 R_3^2 \dots R_n^{n-1},\ R_1^n = {R_n^1}^\top = R_{n-1}^n \dots R_2^3 R_1^2$",
+@claim("so3:chain", line=75,
+       statement=r"$R_n^1 = R_2^1 R_3^2 \dots R_n^{n-1},\ R_1^n = {R_n^1}^\top = R_{n-1}^n \dots R_2^3 R_1^2$",
        method="By induction on $n$. With the axes of $\\Psi_k$ as rows of $A_k \\in SO(3)$, $R_k^l = A_l A_k^\\top$ "
               "(eq. 4.1); the step $R_k^1 R_{k+1}^k = R_{k+1}^1$ is $A_1 A_k^\\top A_k A_{k+1}^\\top = A_1 A_{k+1}^\\top$ "
               "($A_k = R(q)$, $A_1, A_{k+1}$ generic), the transpose reverses a product (generic matrices), and "
@@ -243,20 +257,59 @@ def so3_chain():
 
 # --- Angular velocity ---------------------------------------------------------------------------
 
-@claim("pdot:rotation",
-       r"$\dot p^j = (R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, since $\dot p^i = 0$",
+def _require_spatial_kernel():
+    """`angular_velocity_spatial` is vee(Ṙ Rᵀ), for generic matrices."""
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), r"the kernel is $(\dot RR^\top)^\vee$")
+
+
+def _require_body_kernel():
+    """`angular_velocity_body` is vee(Rᵀ Ṙ), for generic matrices."""
+    A, B = _generic("a"), _generic("b")
+    ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), r"the kernel is $(R^\top\dot R)^\vee$")
+
+
+def _rotated_point_rate():
+    """d/dt (R p) = Ṙ p + R ṗ (generic functions of t), = Ṙ p for a constant p."""
+    t = sp.Symbol("t", real=True)
+    R = Matrix(3, 3, lambda i, j: sp.Function(f"r{i}{j}", real=True)(t))
+    p = Matrix(3, 1, lambda i, j: sp.Function(f"p{i}", real=True)(t))
+    ck.require_equal((R * p).diff(t), R.diff(t) * p + R * p.diff(t), "product rule")
+    pc = pz.vector("c")
+    ck.require_equal((R * pc).diff(t), R.diff(t) * pc, r"$p^i$ constant")
+
+
+@claim("pdot:rotation:frame", line=84, kind="typo",
+       statement=r"Considering eq. 4.1 it is possible to derive the position rate of the point $p$ in the frame "
+                 r"$\Psi_i$: $\dot p^j = \dots$",
+       status=FALSE,
+       correction=r"the position rate of $p$ in the frame $\Psi_j$: $\dot p^j = \dot R_i^j p^i$; in $\Psi_i$, to "
+                  r"which $p$ is fixed, its rate is $\dot p^i = 0$",
+       method=r"$R_i^j$ and $p^i$ generic functions of $t$: $\frac{d}{dt}(R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i$ "
+              r"is an identity of `diff`, and with $p^i$ constant it is $\dot R_i^j p^i$: the rate derived is that of "
+              r"$p^j$, the coordinates in $\Psi_j$.",
+       uses=("pdot:rotation",))
+def pdot_rotation_frame():
+    _rotated_point_rate()
+
+
+@pdot_rotation_frame.counterexample
+def _():
+    R_dot, p_i = pz.rot_z_rate(0, 1), Matrix([1, 0, 0])
+    return ck.refute_equal(sp.zeros(3, 1), R_dot * p_i,
+                           r"$R_i^j(t) = R_z(t)$ at $t = 0$, $p^i = (1, 0, 0)$ fixed in $\Psi_i$: its rate in "
+                           r"$\Psi_i$ is $\dot p^i = 0$, while the rate derived, $\dot p^j = \dot R_i^j p^i$, is not.")
+
+
+@claim("pdot:rotation", line=86, kind="typo",
+       statement=r"$\dot p^j = (R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, since $\dot p^i = 0$",
        status=FALSE,
        correction=r"$\dot p^j = \frac{d}{dt}(R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, "
                   r"since $\dot p^i = 0$ (the overdot on $(R_i^j p^i)$ is missing: as printed the rate equals the position)",
        method="$R_i^j$ and $p^i$ generic functions of $t$: the product rule is an identity of `diff`; "
               "with $p^i$ constant the second term vanishes.")
 def pdot_rotation():
-    t = sp.Symbol("t", real=True)
-    R = Matrix(3, 3, lambda i, j: sp.Function(f"r{i}{j}", real=True)(t))
-    p = Matrix(3, 1, lambda i, j: sp.Function(f"p{i}", real=True)(t))
-    ck.require_equal((R * p).diff(t), R.diff(t) * p + R * p.diff(t), "product rule")
-    pc = pz.vector("c")
-    ck.require_equal((R * pc).diff(t), R.diff(t) * pc, "p^i constant")
+    _rotated_point_rate()
 
 
 @pdot_rotation.counterexample
@@ -267,8 +320,8 @@ def _():
                            r"position, not the rate $\dot p^j$.")
 
 
-@claim("eq:4.2",
-       r"Taking into account that $p^i = R_i^i p^j$: $\dot p^j = \dot R_i^j R_i^i p^j = \tilde w_i^{j,j} p^j "
+@claim("eq:4.2", line=90, kind="typo",
+       statement=r"Taking into account that $p^i = R_i^i p^j$: $\dot p^j = \dot R_i^j R_i^i p^j = \tilde w_i^{j,j} p^j "
        r"\Longrightarrow \tilde w_i^{j,j} = \dot R_i^j R_i^i$",
        status=FALSE,
        correction=r"$p^i = R_j^i p^j$, $\dot p^j = \dot R_i^j R_j^i p^j = \tilde w_i^{j,j} p^j \Longrightarrow "
@@ -283,8 +336,7 @@ def eq_4_2():
     p_i = R.T * p_j
     ck.require_equal(R * p_i, p_j, "p^i = R_j^i p^j inverts p^j = R_i^j p^i")
     W = ck.prod(R_dot, R.T)
-    A, B = _generic("a"), _generic("b")
-    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    _require_spatial_kernel()
     ck.require_equal(so3.hat(so3.vee(W)), W, "w~ = R_dot R^T")
     ck.require_equal(ck.prod(R_dot, p_i), ck.prod(W, p_j), "p_dot^j = w~ p^j")
 
@@ -299,7 +351,7 @@ def _():
                            r"$\tilde w_i^{j,j} = \dot R_i^j R_i^i = \dot R_i^j$ is not even skew-symmetric.")
 
 
-@claim("prop:2", budget=2.0, statement=
+@claim("prop:2", line=94, budget=2.0, statement=
        r"If a rotation matrix $R(t) \in SO(3)$ is a differentiable function of time, $\dot RR^\top$ and "
        r"$R^\top\dot R$ are skew-symmetric and belong to the Lie algebra "
        r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
@@ -313,8 +365,8 @@ def prop_2():  # budget: the general quaternion rate is the one heavy expression
     ck.require_zero(ck.is_skew(ck.prod(R.T, R_dot)), "R^T R_dot skew")
 
 
-@claim("so3:rate",
-       r"(parameterisation used by the proofs) with $\dot q = \tfrac12 q \otimes (0, \omega)$, "
+@claim("so3:rate", line=94, origin="screwgen",
+       statement=r"(parameterisation used by the proofs) with $\dot q = \tfrac12 q \otimes (0, \omega)$, "
        r"$\frac{d}{dt} R(q) = R(q)\,\tilde\omega$; and every rate is of this form: $\dot R = R\,(R^\top \dot R)$ "
        r"with $R^\top\dot R \in so(3)$",
        method=r"Chain rule $\sum_k \partial R/\partial q_k\, \dot q_k$ with that $\dot q$ cancels to $R\tilde\omega$; "
@@ -326,7 +378,7 @@ def so3_rate():
     ck.require_equal(pz.rate(R, q, pz.quaternion_rate(q, w)), R * so3.hat(w), "R_dot = R w~")
 
 
-@claim("so3:algebra", r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
+@claim("so3:algebra", line=96, statement=r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
        status=DEFINITION,
        method="Definition. Checked: `so3.hat` is onto so(3) and `so3.vee` inverts it (the $w \\in \\mathbb{R}^3$ of a "
               "skew matrix exists and is unique), and $\\tilde w x = w \\times x$.")
@@ -338,7 +390,7 @@ def so3_algebra():
     ck.require_equal(so3.hat(w) * x, w.cross(x), "w~ x = w x x")
 
 
-@claim("angvel:vectors", budget=2.0, statement=
+@claim("angvel:vectors", line=100, budget=2.0, statement=
        r"$\exists\, w_i^{j,j}, w_i^{i,j} \in \mathbb{R}^3\ s.t.\ \tilde w_i^{j,j} = \dot R_i^j {R_i^j}^\top,\ "
        r"\tilde w_i^{i,j} = {R_i^j}^\top \dot R_i^j$",
        method="Both products are skew (prop:2) and every skew matrix is $\\tilde w$ of $w = $ `so3.vee` of it "
@@ -347,33 +399,61 @@ def so3_algebra():
        uses=("prop:2", "so3:algebra"))
 def angvel_vectors():
     R, R_dot = pz.rotation_jet("q")  # the general rate: this is where the vectors come from
-    A, B = _generic("a"), _generic("b")
-    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
-    ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), "kernel is vee(R^T R_dot)")
+    _require_spatial_kernel()
+    _require_body_kernel()
     R_dot = ck.canon(R_dot)
     for W, what in ((ck.prod(R_dot, R.T), "w^{j,j}"), (ck.prod(R.T, R_dot), "w^{i,j}")):
         ck.require_equal(so3.hat(so3.vee(W)), W, what)
 
 
-@claim("angvel:change-frame",
-       r"To change the reference frame for angular velocity from $\Psi_i$ to $\Psi_j$ use "
-       r"$w_i^{i,j} = R_j^i w_i^{j,j}$",
-       method="The formula is true: on the quaternion jet ($\\dot R = R\\tilde\\omega$, so3:rate), `so3.change_frame_angular_velocity` "
-              "($R_j^i w_i^{j,j}$) equals `angular_velocity_body` exactly. Note that it maps the expression in "
-              "$\\Psi_j$ to the one in $\\Psi_i$ (the prose's 'from $\\Psi_i$ to $\\Psi_j$' names the frames the other "
-              "way round).",
-       uses=("so3:rate",))
-def angvel_change_frame():
+def _change_frame():
+    """On the quaternion jet: R_j^i w_i^{j,j} (the kernel) is w_i^{i,j} = vee(Rᵀ Ṙ)."""
     R, R_dot, w = pz.rotation_jet_omega("q")
-    A, B = _generic("a"), _generic("b")
-    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    _require_spatial_kernel()
     w_jj = so3.vee(ck.prod(R_dot, R.T))
     ck.require_equal(ck.prod(so3.change_frame_angular_velocity(R, w_jj)), so3.vee(ck.prod(R.T, R_dot)),
-                     "w^{i,j} = R_j^i w^{j,j}")
+                     r"$w_i^{i,j} = R_j^i w_i^{j,j}$")
 
 
-@claim("table:4.1:spatial",
-       r"Table 4.1, $\Psi_j$ frame: $\tilde w_i^{j,j} := \dot R_i^j R_j^i$, $\dot R_i^j = \tilde w_i^{j,j} R_i^j$, "
+@claim("angvel:change-frame", line=104,
+       statement=r"$w_i^{i,j} = R_j^i w_i^{j,j}$",
+       method=r"On the quaternion jet ($\dot R = R\tilde\omega$, so3:rate), `so3.change_frame_angular_velocity` "
+              r"($R_j^i w_i^{j,j}$) equals `angular_velocity_body` exactly. It maps the expression in $\Psi_j$ to the "
+              r"one in $\Psi_i$; the sentence that introduces it names the frames the other way round "
+              r"(angvel:change-frame:wording).",
+       uses=("so3:rate",))
+def angvel_change_frame():
+    _change_frame()
+
+
+@claim("angvel:change-frame:wording", line=102, kind="notation",
+       statement=r"To change the reference frame for angular velocity from $\Psi_i$ to $\Psi_j$ use "
+                 r"$w_i^{i,j} = R_j^i w_i^{j,j}$",
+       status=FALSE,
+       correction=r"$R_j^i$ changes the frame in which the angular velocity is expressed from $\Psi_j$ to $\Psi_i$: "
+                  r"$w_i^{i,j} = R_j^i w_i^{j,j}$; from $\Psi_i$ to $\Psi_j$ use $w_i^{j,j} = R_i^j w_i^{i,j}$",
+       method=r"The formula is angvel:change-frame; the reverse map is its inverse, $R_i^j R_j^i = I$ (so3:inverse). "
+              r"The same slip, with a correct formula, as eq:4.10:direction.",
+       uses=("angvel:change-frame", "so3:inverse"))
+def angvel_change_frame_wording():
+    _change_frame()
+    R = pz.rotation("q")
+    ck.require_equal(ck.prod(R, R.T), sp.eye(3), r"$R_i^j R_j^i = I$")
+
+
+@angvel_change_frame_wording.counterexample
+def _():
+    R = pz.rot_z(sp.pi / 2)
+    w_ij = Matrix([1, 0, 0])  # body angular velocity
+    w_jj = R * w_ij
+    return ck.refute_equal(R.T * w_ij, w_jj,
+                           r"$R_i^j = R_z(\pi/2)$, $w_i^{i,j} = (1, 0, 0)$, so $w_i^{j,j} = R_i^j w_i^{i,j} = (0, 1, 0)$: "
+                           r"applying $R_j^i$ to the expression in $\Psi_i$, 'from $\Psi_i$ to $\Psi_j$', should give "
+                           r"$w_i^{j,j}$.")
+
+
+@claim("table:4.1:spatial", line=107,
+       statement=r"Table 4.1, $\Psi_j$ frame: $\tilde w_i^{j,j} := \dot R_i^j R_j^i$, $\dot R_i^j = \tilde w_i^{j,j} R_i^j$, "
        r"$\dot p^j = (w_i^{j,j} \wedge R_i^j)p^i = \tilde w_i^{j,j}R_i^jp^i = \tilde w_i^{j,j}p^j$",
        method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
               "($w \\wedge R$ is read column-wise, $= \\tilde w R$; $\\dot p^j = \\dot R p^i$ by pdot:rotation "
@@ -382,8 +462,7 @@ def angvel_change_frame():
 def table_spatial():
     R, R_dot, _ = pz.rotation_jet_omega("q")
     p_i = pz.vector("p")
-    A, B = _generic("a"), _generic("b")
-    ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), "kernel is vee(R_dot R^T)")
+    _require_spatial_kernel()
     W = ck.prod(R_dot, R.T)
     w = so3.vee(W)
     ck.require_equal(so3.hat(w), W, "w~ := R_dot R_j^i")
@@ -393,16 +472,15 @@ def table_spatial():
     ck.require_equal(ck.prod(wedge, p_i), ck.prod(W, R, p_i), "= w~ R p^i")
 
 
-@claim("table:4.1:body",
-       r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
+@claim("table:4.1:body", line=108,
+       statement=r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
        r"$\dot p^j = R_i^j(w_i^{i,j} \wedge p^i) = R_i^j(R_j^i\tilde w_i^{j,j}R_i^j)p^i = \tilde w_i^{j,j}p^j$",
        method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
        uses=("pdot:rotation", "so3:rate"))
 def table_body():
     R, R_dot, _ = pz.rotation_jet_omega("q")
     p_i = pz.vector("p")
-    A, B = _generic("a"), _generic("b")
-    ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), "kernel is vee(R^T R_dot)")
+    _require_body_kernel()
     W = ck.prod(R.T, R_dot)
     w = so3.vee(W)
     W_jj = ck.prod(R_dot, R.T)

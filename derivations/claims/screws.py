@@ -66,8 +66,8 @@ def _uniqueness(name: str):
     ck.require_equal(d.dot(d) * uu, d.cross(u).dot(d.cross(u)) + d.dot(u) ** 2, "Lagrange identity")
 
 
-@claim("eq:4.11",
-       r"$\forall \begin{pmatrix} w \\ v \end{pmatrix}, \exists r, \lambda\ s.t.\ \begin{pmatrix} w \\ v \end{pmatrix} = "
+@claim("eq:4.11", line=289, kind="false",
+       statement=r"$\forall \begin{pmatrix} w \\ v \end{pmatrix}, \exists r, \lambda\ s.t.\ \begin{pmatrix} w \\ v \end{pmatrix} = "
        r"\begin{pmatrix} w \\ r \wedge w \end{pmatrix} + \lambda \begin{pmatrix} 0 \\ w \end{pmatrix}$",
        status=FALSE,
        correction=r"$\forall \begin{pmatrix} w \\ v \end{pmatrix}$ with $w \ne 0$: $r = \frac{w \wedge v}{|w|^2}$, "
@@ -90,14 +90,16 @@ def _():
                            r"$0$ for every $r, \lambda$.")
 
 
-@claim("thm:1",
-       r"Mozzi's theorem states that any element of $SE(3)$ can be described as a pure instantaneous rotation around "
-       r"an axis plus a pure instantaneous translation along the same axis (4.11)",
+@claim("thm:1", line=287, kind="notation",
+       statement=r"Mozzi's theorem states that any element of $SE(3)$ can be described as a pure instantaneous "
+                 r"rotation around an axis plus a pure instantaneous translation along the same axis",
        status=FALSE,
-       correction=r"any twist $(w, v)$, i.e. element of $se(3)$ (not $SE(3)$), with $w \ne 0$ is a rotation about the "
-                  r"axis through $r = \frac{w \wedge v}{|w|^2}$ along $w$ plus a translation $\lambda w$ along it, "
-                  r"$\lambda = \frac{w \cdot v}{|w|^2}$; a twist with $w = 0$ is a pure translation (pitch $\infty$)",
-       method="Existence as in eq:4.11 (corrected), uniqueness thm:1:unique, the case $w = 0$ thm:1:degenerate.",
+       correction=r"any element of $se(3)$, a twist $(w, v)$ (not of the group $SE(3)$, whose elements are poses), is "
+                  r"a rotation about an axis plus a translation along it, as (4.11) writes it: for $w \ne 0$ about the "
+                  r"axis through $r = \frac{w \wedge v}{|w|^2}$ along $w$, with pitch $\lambda = \frac{w \cdot v}{|w|^2}$ "
+                  r"(eq:4.11, corrected), a twist with $w = 0$ being a pure translation (thm:1:degenerate)",
+       method=r"The general branch of `screw.screw_axis` as in eq:4.11. The sentence's own slip is the group: its "
+              r"mathematical exception, $w = 0$, is counted once, under eq:4.11.",
        uses=("eq:4.11", "thm:1:unique", "thm:1:degenerate"))
 def thm_1():
     _existence(lambda X: (X[:3, :], X[3:, :]), screw.screw_axis, "t")
@@ -105,18 +107,14 @@ def thm_1():
 
 @thm_1.counterexample
 def _():
-    T = Matrix([0, 0, 0, 1, 0, 0])
-    r, lam = pz.vector("r"), sp.Symbol("lambda", real=True)
-    rhs = Matrix.vstack(T[:3, :], r.cross(T[:3, :])) + lam * Matrix.vstack(sp.zeros(3, 1), T[:3, :])
-    ck.require_equal(rhs, sp.zeros(6, 1), "no rotation about any axis")
-    return ck.refute_equal(sp.zeros(6, 1), T,
-                           r"The twist of a pure translation, $(0, 0, 0, 1, 0, 0)$ (an element of $se(3)$; elements of "
-                           r"$SE(3)$ are $4\times 4$ matrices, not pairs $(w, v)$), has no rotation axis: the "
-                           r"right-hand side of (4.11) is $0$ for every $r, \lambda$.")
+    H, T = sp.eye(4), pz.twist("t")
+    return ck.refute(H.shape == (4, 4) and T.shape == (6, 1),
+                     r"$H = I_4$ is an element of $SE(3)$, a $4\times 4$ matrix; the decomposition (4.11) is of "
+                     r"pairs $(w, v) \in \mathbb{R}^6$, twists, elements of $se(3)$.")
 
 
-@claim("thm:1:unique",
-       r"$(r, \lambda)$ in (4.11) is unique when $r \perp w$ ($w \ne 0$): the point on the axis closest to the origin; "
+@claim("thm:1:unique", line=289, origin="screwgen",
+       statement=r"$(r, \lambda)$ in (4.11) is unique when $r \perp w$ ($w \ne 0$): the point on the axis closest to the origin; "
        r"without $r \perp w$ the points $r$ form the line through $r$ spanned by $w$",
        method="For $v = r \\wedge w + \\lambda w$: $\\lambda = w\\cdot v/|w|^2$ and $r = w \\wedge v/|w|^2 + "
               "(w\\cdot r/|w|^2)\\,w$ identically (rational), so $r \\perp w$ fixes $r$; every $r + \\mu w$ solves it; "
@@ -125,8 +123,8 @@ def thm_1_unique():
     _uniqueness("m")
 
 
-@claim("thm:1:axis",
-       r"$v$ is the velocity of an imaginary point passing through the origin of the coordinate system in which the "
+@claim("thm:1:axis", line=293,
+       statement=r"$v$ is the velocity of an imaginary point passing through the origin of the coordinate system in which the "
        r"twist is expressed; the line passing through $r$ and spanned by $w$ is left invariant by the rotation",
        method="The velocity field of $T = (w, v)$ is $u(x) = v + w \\wedge x$ (eq. 4.7: $\\tilde T P$); $u(0) = v$, and "
               "for $v = r \\wedge w + \\lambda w$, $u(r + \\mu w) = \\lambda w$ is along the line (polynomial identities).")
@@ -142,8 +140,8 @@ def thm_1_axis():
     ck.require_equal(u(r + mu * w), lam * w, "axis invariant")
 
 
-@claim("thm:1:degenerate",
-       r"(degenerate cases of Thm 1) $w = 0$, $v \ne 0$: a pure translation, no finite axis: point $0$, direction "
+@claim("thm:1:degenerate", line=289, origin="screwgen",
+       statement=r"(degenerate cases of Thm 1) $w = 0$, $v \ne 0$: a pure translation, no finite axis: point $0$, direction "
        r"$v/|v|$, pitch $+\infty$; $w = v = 0$: zeros and pitch $0$",
        method="`screw.screw_axis` at $w = 0$: its branch conditions evaluate exactly ('$|w|^2 = 0$' is true), the "
               "degenerate branch gives $0$, $v/|v|$ (a unit vector) and $\\infty$; at $T = 0$ every output is $0$.")
@@ -168,8 +166,8 @@ def _degenerate(make, axis_fn):
     ck.require(zero[2] == 0, "zero: pitch")
 
 
-@claim("eq:4.12",
-       r"$\forall \begin{pmatrix} \tau \\ F \end{pmatrix}, \exists r, \lambda\ s.t.\ \begin{pmatrix} \tau \\ F \end{pmatrix} "
+@claim("eq:4.12", line=297, kind="false",
+       statement=r"$\forall \begin{pmatrix} \tau \\ F \end{pmatrix}, \exists r, \lambda\ s.t.\ \begin{pmatrix} \tau \\ F \end{pmatrix} "
        r"= \begin{pmatrix} r \wedge F \\ F \end{pmatrix} + \lambda \begin{pmatrix} F \\ 0 \end{pmatrix}$",
        status=FALSE,
        correction=r"$\forall \begin{pmatrix} \tau \\ F \end{pmatrix}$ with $F \ne 0$: $r = \frac{F \wedge \tau}{|F|^2}$, "
@@ -192,13 +190,16 @@ def _():
                            r"for every $r, \lambda$.")
 
 
-@claim("thm:2",
-       r"Poinsot's theorem states that any element of the dual $SE^*(3)$ can be split as a sum of two terms (4.12)",
+@claim("thm:2", line=295, kind="notation",
+       statement=r"Poinsot's theorem states that any element of the dual $SE^*(3)$ can be split as a sum of two terms",
        status=FALSE,
-       correction=r"any wrench $(\tau, F)$, i.e. element of the dual $se^*(3)$ of the Lie algebra, with $F \ne 0$ is a "
-                  r"pure force $F$ along the line through $r = \frac{F \wedge \tau}{|F|^2}$ plus a pure torque "
-                  r"$\lambda F$, $\lambda = \frac{F\cdot\tau}{|F|^2}$; a wrench with $F = 0$ is a pure torque",
-       method="Existence as in eq:4.12 (corrected), uniqueness thm:2:unique, the case $F = 0$ thm:2:degenerate.",
+       correction=r"any element of the dual $se^*(3)$ of the Lie algebra, a wrench $(\tau, F)$, splits as in (4.12): "
+                  r"for $F \ne 0$ a pure force $F$ along the line through $r = \frac{F \wedge \tau}{|F|^2}$ plus a pure "
+                  r"torque $\lambda F$, $\lambda = \frac{F\cdot\tau}{|F|^2}$ (eq:4.12, corrected), a wrench with $F = 0$ "
+                  r"being a pure torque (thm:2:degenerate)",
+       method=r"The general branch of `screw.wrench_axis` as in eq:4.12. The sentence's own slip is the space: "
+              r"$SE^*(3)$, a dual of the group, is not defined; its mathematical exception, $F = 0$, is counted once, "
+              r"under eq:4.12.",
        uses=("eq:4.12", "thm:2:unique", "thm:2:degenerate"))
 def thm_2():
     _existence(lambda X: (X[3:, :], X[:3, :]), screw.wrench_axis, "w")
@@ -206,27 +207,23 @@ def thm_2():
 
 @thm_2.counterexample
 def _():
-    W = Matrix([1, 0, 0, 0, 0, 0])
-    r, lam = pz.vector("r"), sp.Symbol("lambda", real=True)
-    F = W[3:, :]
-    rhs = Matrix.vstack(r.cross(F), F) + lam * Matrix.vstack(F, sp.zeros(3, 1))
-    ck.require_equal(rhs, sp.zeros(6, 1), "no force line")
-    return ck.refute_equal(sp.zeros(6, 1), W,
-                           r"The pure torque $(1, 0, 0, 0, 0, 0)$ cannot be split as in (4.12): the right-hand side "
-                           r"is $0$ for every $r, \lambda$. (Wrenches are elements of $se^*(3)$, the dual of the Lie "
-                           r"algebra; $SE^*(3)$ is not defined.)")
+    H, W = sp.eye(4), pz.vector("w", 6)
+    return ck.refute(H.shape == (4, 4) and W.shape == (6, 1),
+                     r"$SE(3)$ is a group of $4\times 4$ matrices (e.g. $I_4$), not a vector space, so it has no dual "
+                     r"$SE^*(3)$; the wrenches $(\tau, F) \in \mathbb{R}^6$ split by (4.12) are the dual $se^*(3)$ of "
+                     r"the Lie algebra.")
 
 
-@claim("thm:2:unique",
-       r"$(r, \lambda)$ in (4.12) is unique when $r \perp F$ ($F \ne 0$); without it the points $r$ form the line "
+@claim("thm:2:unique", line=297, origin="screwgen",
+       statement=r"$(r, \lambda)$ in (4.12) is unique when $r \perp F$ ($F \ne 0$); without it the points $r$ form the line "
        r"through $r$ spanned by $F$",
        method="As thm:1:unique with $(F, \\tau)$ in the roles of $(w, v)$.")
 def thm_2_unique():
     _uniqueness("f")
 
 
-@claim("thm:2:degenerate",
-       r"(degenerate cases of Thm 2) $F = 0$, $\tau \ne 0$: a pure torque: point $0$, direction $\tau/|\tau|$, pitch "
+@claim("thm:2:degenerate", line=297, origin="screwgen",
+       statement=r"(degenerate cases of Thm 2) $F = 0$, $\tau \ne 0$: a pure torque: point $0$, direction $\tau/|\tau|$, pitch "
        r"$+\infty$; $\tau = F = 0$: zeros and pitch $0$",
        method="`screw.wrench_axis` at $F = 0$, as thm:1:degenerate.")
 def thm_2_degenerate():

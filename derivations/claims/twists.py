@@ -37,8 +37,8 @@ def _h(R: Matrix, p) -> Matrix:
 _Z = Matrix([0, 0, 1])
 
 
-@claim("twist:point-rate",
-       r"$\dot P^j = \dot H_i^j P^i + H_i^j \dot P^i = \dot H_i^j P^i$ for $P$ fixed in $\Psi_i$ ($\dot P^i = 0$)",
+@claim("twist:point-rate", line=199,
+       statement=r"$\dot P^j = \dot H_i^j P^i + H_i^j \dot P^i = \dot H_i^j P^i$ for $P$ fixed in $\Psi_i$ ($\dot P^i = 0$)",
        method="$H$ and $P$ generic functions of $t$: the product rule is an identity of `diff`.")
 def twist_point_rate():
     H, P = _of_t("h"), _of_t("P", 4, 1)
@@ -47,8 +47,8 @@ def twist_point_rate():
     ck.require_equal((H * Pc).diff(t), H.diff(t) * Pc, "P^i constant")
 
 
-@claim("prop:4",
-       r"If a homogeneous matrix $H(t) \in SE(3)$ is a differentiable function of time, then the products "
+@claim("prop:4", line=203, kind="false",
+       statement=r"If a homogeneous matrix $H(t) \in SE(3)$ is a differentiable function of time, then the products "
        r"$\dot HH^\top$ and $H^\top\dot H$ belong to the Lie algebra $se(3)$",
        status=FALSE,
        correction=r"$\dot HH^{-1}$ and $H^{-1}\dot H$ belong to $se(3)$",
@@ -73,8 +73,8 @@ def _():
                           r"(the rotation block of $\dot HH^\top$ is $\mathrm{diag}(1, 0, 0)$).")
 
 
-@claim("eq:4.6",
-       r"$se(3) := \left\{ \begin{pmatrix} \Omega & v \\ 0 & 0 \end{pmatrix} s.t.\ \Omega \in so(3), "
+@claim("eq:4.6", line=205,
+       statement=r"$se(3) := \left\{ \begin{pmatrix} \Omega & v \\ 0 & 0 \end{pmatrix} s.t.\ \Omega \in so(3), "
        r"v \in \mathbb{R}^3 \right\}$",
        status=DEFINITION,
        method="Definition. Checked: `se3.hat` maps $(\\omega, v)$ onto the set and `se3.vee` inverts it.")
@@ -85,8 +85,8 @@ def eq_4_6():
     ck.require_equal(se3.vee(M), T, "vee(hat(T)) = T")
 
 
-@claim("eq:4.7",
-       r"$\tilde T_i^{j,j} = \dot H_i^j H_j^i = \begin{pmatrix} \tilde w_i^{j,j} & v_i^{j,j} \\ 0 & 0 \end{pmatrix}$, "
+@claim("eq:4.7", line=209,
+       statement=r"$\tilde T_i^{j,j} = \dot H_i^j H_j^i = \begin{pmatrix} \tilde w_i^{j,j} & v_i^{j,j} \\ 0 & 0 \end{pmatrix}$, "
        r"$\tilde T_i^{i,j} = H_j^i \dot H_i^j = \begin{pmatrix} \tilde w_i^{i,j} & v_i^{i,j} \\ 0 & 0 \end{pmatrix}$",
        method="Generic blocks $R, \\dot R, p, \\dot p$: $\\dot H H^{-1} = \\begin{pmatrix}\\dot RR^\\top & \\dot p - "
               "\\dot RR^\\top p\\\\ 0 & 0\\end{pmatrix}$ and $H^{-1}\\dot H = \\begin{pmatrix} R^\\top\\dot R & "
@@ -108,8 +108,8 @@ def eq_4_7():
     ck.require_equal(twist.twist_body(H, Hd), se3.vee(bd), "twist_body kernel")
 
 
-@claim("twist:velocity-meaning",
-       r"$v_i^{j,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
+@claim("twist:velocity-meaning", line=213, kind="false",
+       statement=r"$v_i^{j,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
        r"that passes through the origin of frame $\Psi_j$ in respect of frame $\Psi_i$, and $v_i^{j,j} \in "
        r"\mathbb{R}^3$ is the same velocity but in respect of frame $\Psi_i$",
        status=FALSE,
@@ -143,8 +143,8 @@ def _():
                            r"$R_j^i v_i^{j,j}$.")
 
 
-@claim("prop:5",
-       r"the twist of a body fixed with a frame $\Psi_i$ with respect to a frame $\Psi_j$ and expressed in the "
+@claim("prop:5", line=215,
+       statement=r"the twist of a body fixed with a frame $\Psi_i$ with respect to a frame $\Psi_j$ and expressed in the "
        r"frame $\Psi_k$ can be represented as $T_i^{k,j} = \begin{pmatrix} w_i^{k,j} \\ v_i^{k,j}\end{pmatrix} \in \mathbb{R}^6$",
        status=DEFINITION,
        method="Definition of the vector form, angular part first. Checked: `se3.vee` returns $(\\omega, v)$ in that "
@@ -156,8 +156,8 @@ def prop_5():
     ck.require_equal(se3.vee(M), Matrix.vstack(w, v), "order (w, v)")
 
 
-@claim("prop:5:velocity",
-       r"$v_i^{k,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
+@claim("prop:5:velocity", line=219,
+       statement=r"$v_i^{k,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
        r"relative to frame $\Psi_j$ that passes through the origin of frame $\Psi_k$",
        method="For $\\Psi_k$ fixed relative to $\\Psi_j$ ($H_j^k = H(q, p)$ constant) and $T_i^{j,j} = (\\omega, v)$: the "
               "body point at $o_k$ is at $p_k^j$ = the translation of `se3.inverse`$(H_j^k)$, its velocity is "
@@ -174,8 +174,8 @@ def prop_5_velocity():
                      "expressed in Psi_k")
 
 
-@claim("adjoint:conjugation",
-       r"(lemma for eq. 4.8–4.9) $H\,\tilde T\,H^{-1} = (Ad_H T)^\sim$ with $Ad_H = \begin{pmatrix} R & 0 \\ \tilde pR & R\end{pmatrix}$",
+@claim("adjoint:conjugation", line=221, origin="screwgen",
+       statement=r"(lemma for eq. 4.8–4.9) $H\,\tilde T\,H^{-1} = (Ad_H T)^\sim$ with $Ad_H = \begin{pmatrix} R & 0 \\ \tilde pR & R\end{pmatrix}$",
        method="$H(q, p)$, generic $T$: `se3.hat`(`twist.adjoint`$(H)\\,T$) minus $H$ `se3.hat`$(T)$ `se3.inverse`$(H)$ "
               "cancels to 0.",
        uses=("se3:inverse",))
@@ -191,8 +191,8 @@ def _printed_adjoint(R_j_k: Matrix, p_j_k: Matrix, R_i_k: Matrix) -> Matrix:
     return A
 
 
-@claim("eq:4.8",
-       r"an Adjoint matrix $Ad_{H_i^k}$ of $H_j^k$ can be used to change the coordinate frame: "
+@claim("eq:4.8", line=223, kind="typo",
+       statement=r"an Adjoint matrix $Ad_{H_i^k}$ of $H_j^k$ can be used to change the coordinate frame: "
        r"$T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = \begin{pmatrix} R_j^k & 0\\ \tilde p_j^k R_i^k & R_j^k \end{pmatrix} T_i^{j,j}$",
        status=FALSE,
        correction=r"the Adjoint $Ad_{H_j^k}$ of $H_j^k$: $T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = "
@@ -228,8 +228,8 @@ def _():
                            r"$T_i^{j,j} = (1, 0, 0, 0, 0, 0)$.")
 
 
-@claim("eq:4.9",
-       r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_l^l$",
+@claim("eq:4.9", line=227, kind="typo",
+       statement=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_l^l$",
        status=FALSE,
        correction=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_k^l$, with $H_k^l = (H_l^k)^{-1}$",
        method="`twist.twist_transform_matrix`$(H, \\tilde T)$ is $H\\tilde T H^{-1}$ (generic blocks) and equals "
@@ -251,13 +251,17 @@ def _():
 
 # --- Remarks about twists --------------------------------------------------------------------
 
-@claim("twist:remark:body-frame",
-       r"For $H_3^4$ constant: $\tilde T_4^{1,1} = \tilde T_3^{1,1}$: 'we can talk about the movement of the green "
-       r"body without taking into account which frames we use fixed to it'",
-       method="$H_4^1 = H_3^1 H_4^3$ (chain rule); $\\dot H_4^1 = \\dot H_3^1 H_4^3$ (product rule with $H_4^3$ "
-              "constant, generic functions of $t$); $H_1^4 = H_3^4 H_1^3$ (eq:4.5 corrected); "
-              "$\\dot H_3^1 H_4^3 H_3^4 H_1^3 = \\dot H_3^1 H_1^3$ since $H_4^3 H_3^4 = I$ ($H_4^3 = H(q, p)$, exact) "
-              "and associativity (generic matrices).",
+@claim("twist:remark:body-frame", line=239,
+       statement=r"For $H_3^4$ constant: $\tilde T_4^{1,1} = \tilde T_3^{1,1}$: 'we can talk about the movement of the "
+                 r"green body without taking into account which frames we use fixed to it'",
+       method=r"$H_4^1 = H_3^1 H_4^3$ (chain rule); $\dot H_4^1 = \dot H_3^1 H_4^3$ (product rule with $H_4^3$ "
+              r"constant, generic functions of $t$); $H_1^4 = H_3^4 H_1^3$ (eq:4.5); "
+              r"$\dot H_3^1 H_4^3 H_3^4 H_1^3 = \dot H_3^1 H_1^3$ since $H_4^3 H_3^4 = I$ ($H_4^3 = H(q, p)$, exact) "
+              r"and associativity (generic matrices).",
+       note=r"This holds for twists expressed in a frame that is not fixed to the body ($\Psi_1$ here). A twist "
+            r"expressed in a frame fixed to the body does depend on which body frame is used: "
+            r"$\tilde T_4^{4,1} = H_3^4 \tilde T_3^{3,1} H_4^3$, i.e. $T_4^{4,1} = Ad_{H_3^4} T_3^{3,1}$; checked for "
+            r"$H_4^3$ the translation by $(1, 0, 0)$ and a rotation about $\hat z$, where the two differ.",
        uses=("eq:4.5", "se3:inverse"))
 def twist_remark_body_frame():
     Ht, C = _of_t("h"), _generic_h("c")
@@ -266,10 +270,19 @@ def twist_remark_body_frame():
     ck.require_equal(ck.prod(C, se3.inverse(C)), sp.eye(4), "H_4^3 H_3^4 = I")
     A, B, D, E = (_generic(n, 4, 4) for n in "abde")  # H_dot_3^1, H_4^3, H_3^4, H_1^3
     ck.require_equal(ck.prod(ck.prod(A, B), ck.prod(D, E)), ck.prod(A, ck.prod(B, D), E), "associativity")
+    # the warning: body twists of Ψ3 and Ψ4 differ. H_3^1 = rotation about z at unit rate (t = 0),
+    # H_4^3 = translation by (1, 0, 0): T_4^{4,1} = H_3^4 T_3^{3,1} H_4^3 ≠ T_3^{3,1}
+    H31, H31_dot, H43 = sp.eye(4), sp.zeros(4, 4), _h(sp.eye(3), [1, 0, 0])
+    H31_dot[:3, :3] = pz.rot_z_rate(0, 1)
+    T33 = se3.inverse(H31) * H31_dot
+    H41, H41_dot = H31 * H43, H31_dot * H43
+    T44 = se3.inverse(H41) * H41_dot
+    ck.require_equal(T44, se3.inverse(H43) * T33 * H43, r"$\tilde T_4^{4,1} = H_3^4 \tilde T_3^{3,1} H_4^3$")
+    ck.require(T44 != T33, r"$\tilde T_4^{4,1} \ne \tilde T_3^{3,1}$ for this motion")
 
 
-@claim("twist:remark:body-frame:derivation",
-       r"$\tilde T_4^{1,1} = \dot H_4^1 H_1^4 = (H_3^1 \dot H_4^3) H_1^4 = (\dot H_3^1 H_4^3 + H_3^1 \dot H_4^3) H_1^4 "
+@claim("twist:remark:body-frame:derivation", line=237, kind="typo",
+       statement=r"$\tilde T_4^{1,1} = \dot H_4^1 H_1^4 = (H_3^1 \dot H_4^3) H_1^4 = (\dot H_3^1 H_4^3 + H_3^1 \dot H_4^3) H_1^4 "
        r"= \dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3 = \tilde T_3^{1,1}$",
        status=FALSE,
        correction=r"$\tilde T_4^{1,1} = \dot H_4^1 H_1^4 = \frac{d}{dt}(H_3^1 H_4^3) H_1^4 = (\dot H_3^1 H_4^3 + "
@@ -294,8 +307,8 @@ def _():
                            r"$\dot H_4^3 = 0$): the printed $H_3^1\dot H_4^3$ is $0$ but $\dot H_4^1 = \dot H_3^1 \ne 0$.")
 
 
-@claim("twist:remark:expressed-frame",
-       r"For $H_1^2$ constant: $\tilde T_3^{2,1} = \tilde T_3^{2,2}$",
+@claim("twist:remark:expressed-frame", line=250,
+       statement=r"For $H_1^2$ constant: $\tilde T_3^{2,1} = \tilde T_3^{2,2}$",
        method="$\\tilde T_3^{2,1} := H_1^2 \\tilde T_3^{1,1} H_2^1$ (eq. 4.9 corrected with $l = 1$) $= H_1^2 \\dot H_3^1 "
               "H_1^3 H_2^1$; $\\dot H_3^2 = H_1^2 \\dot H_3^1$ (product rule, $H_1^2$ constant); "
               "$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (eq:4.5 corrected); so it is $\\dot H_3^2 H_2^3 = \\tilde T_3^{2,2}$ "
@@ -308,8 +321,8 @@ def twist_remark_expressed_frame():
     ck.require_equal(ck.prod(A, B, ck.prod(D, E)), ck.prod(ck.prod(A, B), D, E), "associativity")
 
 
-@claim("twist:remark:expressed-frame:derivation",
-       r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{i,1} H_2^i = H_1^2 \tilde T_3^{1,1} H_2^1 = H_1^2 \dot H_3^1 H_1^3 H_2^1 "
+@claim("twist:remark:expressed-frame:derivation", line=248, kind="typo",
+       statement=r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{i,1} H_2^i = H_1^2 \tilde T_3^{1,1} H_2^1 = H_1^2 \dot H_3^1 H_1^3 H_2^1 "
        r"= (H_1^2 \dot H_3^1) H_1^3 H_2^1 = \dot H_3^2 H_2^3 = \tilde T_3^{2,2}$",
        status=FALSE,
        correction=r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{1,1} H_2^1 = H_1^2 \dot H_3^1 H_1^3 H_2^1 = "
@@ -332,8 +345,8 @@ def _():
                            r"$H_1^2 \tilde T_3^{2,1} H_2^2 \ne \tilde T_3^{2,1}$.")
 
 
-@claim("twist:transform-blockwise",
-       r"(implementation) $Ad_H T = (R\omega,\ \tilde p R\omega + Rv)$, the product of eq. 4.8 (corrected) multiplied out",
+@claim("twist:transform-blockwise", line=223, origin="screwgen",
+       statement=r"(implementation) $Ad_H T = (R\omega,\ \tilde p R\omega + Rv)$, the product of eq. 4.8 (corrected) multiplied out",
        method="Generic $R$, $p$, $T$: `twist.twist_transform` (blockwise) equals `twist.adjoint`$(H)\\,T$, a "
               "polynomial identity.",
        uses=("eq:4.8",))

@@ -15,23 +15,23 @@ def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
     return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
 
 
-@claim("power:mechanical",
-       r"$\sum P = Fv + \tau\omega$, where $F$ and $\tau$ are row vectors and $v$ and $\omega$ are column vectors",
+@claim("power:mechanical", line=258,
+       statement=r"$\sum P = Fv + \tau\omega$, where $F$ and $\tau$ are row vectors and $v$ and $\omega$ are column vectors",
        status=DEFINITION, method="Definition of mechanical power.")
 def power_mechanical():
     """Nothing to prove."""
 
 
-@claim("prop:6",
-       r"the wrench of a body fixed with a frame $\Psi_i$ and expressed in the frame $\Psi_k$ can be represented "
+@claim("prop:6", line=264,
+       statement=r"the wrench of a body fixed with a frame $\Psi_i$ and expressed in the frame $\Psi_k$ can be represented "
        r"as $W_i^k = \begin{pmatrix} \tau_i^k & F_i^k \end{pmatrix} \in \mathbb{R}^{1\times 6}$",
        status=DEFINITION, method="Definition of the wrench as a row vector, torque first.")
 def prop_6():
     """Nothing to prove."""
 
 
-@claim("power:def",
-       r"$P = W_i^k T_i^{k,j} = \begin{pmatrix} \tau_i^k & f_i^k \end{pmatrix} \begin{pmatrix} w_i^{k,j} \\ "
+@claim("power:def", line=272,
+       statement=r"$P = W_i^k T_i^{k,j} = \begin{pmatrix} \tau_i^k & f_i^k \end{pmatrix} \begin{pmatrix} w_i^{k,j} \\ "
        r"v_i^{k,j} \end{pmatrix} = \tau_i^k w_i^{k,j} + f_i^k v_i^{k,j}$",
        method="Generic $W = (\\tau, F)$ and $T = (\\omega, v)$: `wrench.power` (row or column $W$) equals "
               "$\\tau\\cdot\\omega + F\\cdot v$, a polynomial identity.")
@@ -42,8 +42,8 @@ def power_def():
     ck.require_equal(wrench.power(W.T, T), expected, "row W")
 
 
-@claim("wrench:sum",
-       r"$\sum_{i}^{n} W_{j_i}^k = W_{j_1}^k + W_{j_2}^k + \dots W_{j_n}^k$, provided the wrenches are expressed "
+@claim("wrench:sum", line=276,
+       statement=r"$\sum_{i}^{n} W_{j_i}^k = W_{j_1}^k + W_{j_2}^k + \dots W_{j_n}^k$, provided the wrenches are expressed "
        r"in the same frame $\Psi_k$",
        status=DEFINITION,
        method="Definition of the total wrench. Checked: the sum is consistent with power and with a change of frame "
@@ -57,15 +57,15 @@ def wrench_sum():
                      wrench.wrench_transform(H, W1) + wrench.wrench_transform(H, W2), "transform is additive")
 
 
-@claim("wrench:pure",
-       r"Wrench with a zero linear component is called a pure torque, and Wrench with a zero angular component is "
+@claim("wrench:pure", line=278,
+       statement=r"Wrench with a zero linear component is called a pure torque, and Wrench with a zero angular component is "
        r"called a pure force", status=DEFINITION, method="Definition.")
 def wrench_pure():
     """Nothing to prove."""
 
 
-@claim("power:invariance",
-       r"the power $W T$ is the same in every frame: $W_j^j T_j^{j,i} = W_j^i T_j^{i,i}$ when "
+@claim("power:invariance", line=280,
+       statement=r"the power $W T$ is the same in every frame: $W_j^j T_j^{j,i} = W_j^i T_j^{i,i}$ when "
        r"$T_j^{j,i} = Ad_{H_i^j} T_j^{i,i}$ and ${W_j^i}^\top = Ad_{H_i^j}^\top {W_j^j}^\top$",
        method="For any $6\\times 6$ matrix $A$: $(A^\\top W)\\cdot T = W\\cdot (AT)$, a polynomial identity; checked on "
               "the kernels: `wrench.power`(`wrench_transform`$(H, W)$, $T$) = `wrench.power`$(W$, "
@@ -77,8 +77,8 @@ def power_invariance():
                      "power invariance")
 
 
-@claim("eq:4.10",
-       r"${W_j^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = \begin{pmatrix} R_j^i & -R_j^i\tilde p_i^j \\ 0 & R_j^i "
+@claim("eq:4.10", line=282,
+       statement=r"${W_j^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = \begin{pmatrix} R_j^i & -R_j^i\tilde p_i^j \\ 0 & R_j^i "
        r"\end{pmatrix} {W_j^j}^\top$",
        method="$Ad_{H_i^j}^\\top = \\begin{pmatrix} R^\\top & R^\\top \\tilde p^\\top\\\\ 0 & R^\\top\\end{pmatrix}$ with "
               "$\\tilde p^\\top = -\\tilde p$ (generic $R$, $p$), and $R^\\top = R_j^i$ (rot:orthogonal); "
@@ -94,8 +94,8 @@ def eq_4_10():
     ck.require_equal(wrench.wrench_transform(H, W), M * W, "wrench_transform kernel")
 
 
-@claim("eq:4.10:derivation",
-       r"$W_{j}^{j}T_{j}^{j,i} = W_{j}^{j}Ad_{H_{i}^{j}}T_{j}^{i,i} = (Ad_{H_{i}^{j}}^{\top}{W_{j}^{j}}^{\top})"
+@claim("eq:4.10:derivation", line=280, kind="typo",
+       statement=r"$W_{j}^{j}T_{j}^{j,i} = W_{j}^{j}Ad_{H_{i}^{j}}T_{j}^{i,i} = (Ad_{H_{i}^{j}}^{\top}{W_{j}^{j}}^{\top})"
        r"T_{j}^{i,i} = W_{j}^{i}T_{j}^{i,i}$",
        status=FALSE,
        correction=r"$W_{j}^{j}T_{j}^{j,i} = W_{j}^{j}Ad_{H_{i}^{j}}T_{j}^{i,i} = (Ad_{H_{i}^{j}}^{\top}{W_{j}^{j}}^{\top})"
@@ -123,14 +123,15 @@ def _():
                      r"$T = (1, 0, 0, 0, 0, 0)^\top$); the outer transpose is missing.")
 
 
-@claim("eq:4.10:direction",
-       r"A wrench expressed in frame $\Psi_i$ can be converted to a different frame $\Psi_j$ using a transpose "
+@claim("eq:4.10:direction", line=278, kind="notation",
+       statement=r"A wrench expressed in frame $\Psi_i$ can be converted to a different frame $\Psi_j$ using a transpose "
        r"adjoint $Ad_{H_i^j}^\top$",
        status=FALSE,
        correction=r"$Ad_{H_i^j}^\top$ converts a wrench expressed in $\Psi_j$ into $\Psi_i$: ${W^i}^\top = "
                   r"Ad_{H_i^j}^\top {W^j}^\top$ (eq. 4.10); from $\Psi_i$ to $\Psi_j$ use $Ad_{H_j^i}^\top$",
        method=r"Power invariance fixes the transform: with $T^j = Ad_{H_i^j} T^i$, ${W^i}^\top = Ad_{H_i^j}^\top "
-              r"{W^j}^\top$ (eq:4.10); and $Ad_{H_j^i}^\top$ inverts $Ad_{H_i^j}^\top$ ($H(q, p)$, exact).",
+              r"{W^j}^\top$ (eq:4.10, proven as printed); and $Ad_{H_j^i}^\top$ inverts $Ad_{H_i^j}^\top$ ($H(q, p)$, "
+              r"exact). The same slip, with a correct formula, as angvel:change-frame:wording.",
        uses=("eq:4.10", "power:invariance", "adjoint:conjugation"))
 def eq_4_10_direction():
     H = pz.homogeneous("h")
@@ -150,8 +151,8 @@ def _():
                            r"the power $W^j T^j$ should equal $W^i T^i$.")
 
 
-@claim("wrench:transform-blockwise",
-       r"(implementation) ${W^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = (R^\top(\tau^j - p \wedge F^j),\ R^\top F^j)$, "
+@claim("wrench:transform-blockwise", line=282, origin="screwgen",
+       statement=r"(implementation) ${W^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = (R^\top(\tau^j - p \wedge F^j),\ R^\top F^j)$, "
        r"eq. 4.10 multiplied out",
        method="Generic $R$, $p$, $W$: `wrench.wrench_transform_blockwise` equals `twist.adjoint`$(H)^\\top W$ and "
               "`wrench.wrench_transform`, polynomial identities.",
