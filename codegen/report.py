@@ -1,11 +1,17 @@
 """The claims report: run every claim of :mod:`screwgen.derivations.claims` and write
-``claims.json`` and ``claims.md`` (``python -m screwgen.codegen.report --out generated/report``).
+``claims.json``, ``claims.md`` and ``claims.html`` (``python -m screwgen.codegen.report --out generated/report``).
 
-The files are byte-reproducible: claims in natural id order, JSON with sorted keys, and the time of
-a claim written as its budget bucket (``"< 1 s"``; a claim over its budget is reported on stdout,
-one over the 5 s limit fails), never the measured time, which goes to stdout only. Writes are
-both-or-neither (screwgen.codegen.fsio.write_tree). Exits non-zero if any claim failed, reached a status
-other than the one it declares, or a kernel names a claim that does not exist.
+``claims.md`` leads with the counts (the chapter's claims by verdict and erratum kind, each counted
+once, then screwgen's own), summarises the errata by kind, then gives every claim grouped by the
+chapter's sections in its order; ``claims.html`` is the same document rendered, with its formulas
+as MathML (:mod:`.report_html`).
+
+The files are byte-reproducible: claims in the chapter's order, JSON with sorted keys, and the time
+of a claim written as its budget (``"< 1 s"``), never the measured time, which goes to stdout only.
+Writes are all-or-nothing (screwgen.codegen.fsio.write_tree). Exits non-zero, naming the claim, if
+any claim failed, reached a status other than the one it declares or took more CPU time than its
+budget; if all claims took more than their total limit; or if a kernel names a claim that does not
+exist.
 """
 from __future__ import annotations
 
@@ -18,6 +24,9 @@ from pathlib import Path
 
 from screwgen.derivations import claims as registry
 
+from screwgen.derivations.claims.chapter import CHAPTER, CHAPTER_FILE, KIND_PLURALS, KIND_TITLES, KINDS
+
+from . import report_html
 from .chapter import CHAPTER_MODULES as KERNEL_MODULES
 from .fsio import write_tree
 from .registry import kernels_of
@@ -67,6 +76,11 @@ def entry(result: registry.Result, kernels: dict[str, list[str]]) -> dict:
         "method": method,
         "seconds": bucket(c),
         "kernels": kernels.get(c.id, []),
+        "origin": c.origin,
+        "section": c.section.name,
+        "line": c.line,
+        "kind": c.kind,
+        "note": c.note,
     }
 
 
@@ -78,47 +92,109 @@ def _anchor(cid: str) -> str:
     return "claim-" + "".join(ch if ch.isalnum() else "-" for ch in cid)
 
 
+def _where(e: dict) -> str:
+    return f"{e['section']}, line {e['line']}" if e["line"] is not None else e["section"]
+
+
+def is_erratum(e: dict) -> bool:
+    return e["origin"] == CHAPTER and e["status"] == registry.FALSE
+
+
+def headline(entries: list[dict]) -> list[str]:
+    """The counts, each claim counted once: the chapter's by verdict and erratum kind, then screwgen's."""
+    ours = [e for e in entries if e["origin"] == CHAPTER]
+    theirs = [e for e in entries if e["origin"] != CHAPTER]
+    count = lambda es, s: sum(e["status"] == s for e in es)
+    errata = [e for e in ours if is_erratum(e)]
+    kinds = ", ".join(f"{sum(e['kind'] == k for e in errata)} {KIND_PLURALS[k]}" for k in reversed(KINDS))
+    failed = count(entries, registry.FAILED)
+    return [
+        f"The chapter makes {len(ours)} claims, checked as printed: {count(ours, registry.PROVEN)} are proven, "
+        f"{count(ours, registry.DEFINITION)} are definitions, and {len(errata)} are errata ({kinds}), each "
+        f"with an exact counterexample and a proven correction. screwgen adds {len(theirs)} claims of its own "
+        f"(lemmas, the degenerate-case conventions, and the exponential, logarithm and Jacobians its kernels use): "
+        f"{count(theirs, registry.PROVEN)} proven."
+        + (f" **{failed} FAILED.**" if failed else ""),
+    ]
+
+
+METHOD_NOTE = (
+    "Every proof is a symbolic identity settled exactly by SymPy (rational functions of an unnormalised "
+    "quaternion, polynomial remainders, exact polynomial rings); numbers appear only in counterexamples, where "
+    "the failure of the printed statement is verified with exact arithmetic. A claim is read as the chapter's "
+    "reader would read it, a universal claim only where the text states one; a compound sentence is split so "
+    "that only its wrong part is false. *Line* is the line of `seed/" + CHAPTER_FILE + "` on which the claim "
+    "is printed; *time* is the CPU-time budget the claim is held to (`make check` fails a claim over it and "
+    "prints the measured times)."
+)
+
+
+def sections(entries: list[dict]) -> list[tuple[str, list[dict]]]:
+    """The entries grouped by section, in the chapter's order (entries are already in it)."""
+    out: list[tuple[str, list[dict]]] = []
+    for e in entries:
+        if not out or out[-1][0] != e["section"]:
+            out.append((e["section"], []))
+        out[-1][1].append(e)
+    return out
+
+
 def render_markdown(entries: list[dict]) -> str:
-    counts = {s: sum(e["status"] == s for e in entries) for s in VERDICT}
     lines = [
         "<!-- Generated by `python -m screwgen.codegen.report`; do not edit. -->",
         "# Claims of chapter 4, checked as printed",
         "",
-        f"{len(entries)} claims: {counts[registry.PROVEN]} proven as printed, "
-        f"{counts[registry.FALSE]} false as written (each with an exact counterexample and a proven "
-        f"correction), {counts[registry.DEFINITION]} definitions"
-        + (f", **{counts[registry.FAILED]} FAILED**" if counts[registry.FAILED] else "") + ".",
+        *headline(entries),
         "",
-        "Every proof is a symbolic identity settled exactly by SymPy (rational functions of an "
-        "unnormalised quaternion, polynomial remainders); numbers appear only in counterexamples, "
-        "where the failure of the printed statement is verified with exact arithmetic. *Time* is the "
-        "budget bucket the claim is held to; measured times are printed by `make check`.",
+        METHOD_NOTE,
         "",
-        "| claim | status | time | kernels |",
-        "| --- | --- | --- | --- |",
+        "## Errata",
+        "",
     ]
-    for e in entries:
-        ks = ", ".join(f"`{k}`" for k in e["kernels"]) or "—"
-        lines.append(f"| [`{e['id']}`](#{_anchor(e['id'])}) | {e['status']} | {e['seconds']} | {ks} |")
-    lines.append("")
-    for e in entries:
-        lines += [f'<a id="{_anchor(e["id"])}"></a>', "", f"## `{e['id']}`", "",
-                  f"**As printed.** {e['statement']}", ""]
-        if e["correction"]:
-            lines += [f"**Corrected.** {e['correction']}", ""]
-        lines += [f"**Verdict.** {VERDICT.get(e['status'], e['status'])}.", ""]
-        if e["counterexample"]:
-            lines += [f"**Counterexample.** {e['counterexample']}", ""]
-        lines += [f"**Method.** {e['method']}", "", f"**Time.** {e['seconds']}", "",
-                  "**Kernels resting on it.** " + (", ".join(f"`{k}`" for k in e["kernels"]) or "none"), ""]
+    errata = [e for e in entries if is_erratum(e)]
+    for k in reversed(KINDS):
+        group = [e for e in errata if e["kind"] == k]
+        lines += [f"### {KIND_PLURALS[k].capitalize()} ({len(group)})", ""]
+        lines += [f"- [`{e['id']}`](#{_anchor(e['id'])}) ({_where(e)}): {e['correction']}" for e in group]
+        lines.append("")
+    failed = [e for e in entries if e["status"] == registry.FAILED]
+    if failed:
+        lines += ["## FAILED", ""] + [f"- [`{e['id']}`](#{_anchor(e['id'])}): {e['method']}" for e in failed] + [""]
+    for title, group in sections(entries):
+        lines += [f"## {title}", "", "| claim | line | origin | status | time | kernels |",
+                  "| --- | --- | --- | --- | --- | --- |"]
+        for e in group:
+            ks = ", ".join(f"`{k}`" for k in e["kernels"]) or "—"
+            status = e["status"] + (f" ({e['kind']})" if e["kind"] else "")
+            lines.append(f"| [`{e['id']}`](#{_anchor(e['id'])}) | {e['line'] or '—'} | {e['origin']} | {status} | "
+                         f"{e['seconds']} | {ks} |")
+        lines.append("")
+        for e in group:
+            lines += [f'<a id="{_anchor(e["id"])}"></a>', "", f"### `{e['id']}`", ""]
+            who = "the chapter" if e["origin"] == CHAPTER else "screwgen"
+            lines += [f"*Stated by {who}: {_where(e)}.*", "", f"**As printed.** {e['statement']}", ""]
+            if e["correction"]:
+                lines += [f"**Corrected.** {e['correction']}", ""]
+            verdict = VERDICT.get(e["status"], e["status"])
+            if e["kind"]:
+                verdict += f" ({KIND_TITLES[e['kind']]})"
+            lines += [f"**Verdict.** {verdict}.", ""]
+            if e["note"]:
+                lines += [f"**Note.** {e['note']}", ""]
+            if e["counterexample"]:
+                lines += [f"**Counterexample.** {e['counterexample']}", ""]
+            lines += [f"**Method.** {e['method']}", "", f"**Time.** {e['seconds']}", "",
+                      "**Kernels resting on it.** " + (", ".join(f"`{k}`" for k in e["kernels"]) or "none"), ""]
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def render(results: list[registry.Result], kernels: dict[str, list[str]] | None = None) -> dict[str, str]:
-    """The report files' contents: {"claims.json": ..., "claims.md": ...}."""
+    """The report files' contents: {"claims.json": ..., "claims.md": ..., "claims.html": ...}."""
     kernels = kernels_by_claim() if kernels is None else kernels
     entries = [entry(r, kernels) for r in results]
-    return {"claims.json": render_json(entries), "claims.md": render_markdown(entries)}
+    markdown = render_markdown(entries)
+    return {"claims.json": render_json(entries), "claims.md": markdown,
+            "claims.html": report_html.render(markdown)}
 
 
 def build(out: Path | None = None, stream=sys.stdout) -> tuple[list[registry.Result], list[str]]:
@@ -135,12 +211,15 @@ def build(out: Path | None = None, stream=sys.stdout) -> tuple[list[registry.Res
     width = max(len(r.claim.id) for r in results)
     for r in results:
         flag = "" if r.ok else "  <-- " + (r.error or f"expected {r.claim.status}").splitlines()[0]
-        over = "  (over its budget)" if r.ok and r.seconds > r.claim.budget else ""
-        print(f"{r.claim.id:<{width}}  {r.status:<16}  {r.seconds:6.2f} s{over}{flag}", file=stream)
+        print(f"{r.claim.id:<{width}}  {r.status:<16}  {r.cpu:6.2f} s CPU  {r.seconds:6.2f} s{flag}", file=stream)
         if not r.ok:
             problems.append(f"claim {r.claim.id}: {r.error or 'unexpected status ' + r.status}")
-    slowest = max(results, key=lambda r: r.seconds)
-    print(f"{len(results)} claims in {total:.2f} s (max {slowest.seconds:.2f} s, {slowest.claim.id})", file=stream)
+    cpu = sum(r.cpu for r in results)
+    slowest = max(results, key=lambda r: r.cpu)
+    print(f"{len(results)} claims in {cpu:.2f} s CPU, {total:.2f} s (max {slowest.cpu:.2f} s CPU, "
+          f"{slowest.claim.id})", file=stream)
+    if cpu > registry.TOTAL_LIMIT:
+        problems.append(f"the claims took {cpu:.2f} s of CPU time, over the limit of {registry.TOTAL_LIMIT:g} s")
     if out is not None:
         write_tree(out, {name: text.encode("utf-8") for name, text in render(results, kernels).items()})
     return results, problems

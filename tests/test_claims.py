@@ -2,12 +2,19 @@
 kernels cite existing claims, and generated/report is a fresh regeneration."""
 from __future__ import annotations
 
+import html
+import io
+import json
+import re
+import shutil
+import subprocess
+import time
 from pathlib import Path
 
 import pytest
 import sympy as sp
 
-from screwgen.codegen import report
+from screwgen.codegen import report, report_html
 from screwgen.derivations import parameterisations as pz
 from screwgen.derivations import se3, so3, twist
 from screwgen.derivations import claims as C
@@ -161,3 +168,178 @@ def test_texts_have_no_control_characters():
     for c in CLAIMS:
         for text in (c.statement, c.correction or "", c.method):
             assert not any(ch in text for ch in "\t\x0c\x08\x07\x0b\r"), c.id
+
+
+# --- the polynomial-ring engine ---------------------------------------------------------------
+
+def test_polynomial_engine_decides_and_refutes():
+    from screwgen.derivations.claims.polynomials import Polynomials
+    x, y, a = sp.symbols("x y a")
+    P = Polynomials((x, y), scale=1 + x**2)
+    lhs = P.at(sp.Matrix([[a * x]]), {a: 1 / (1 + x**2)})          # (1 + x²) · x/(1 + x²) = x
+    with ck.counting() as n:
+        ck.require_equal_polynomials(lhs, P.matrix(sp.Matrix([[x]])), "x")
+    assert n.n == 1
+    with pytest.raises(ck.Refuted):
+        ck.require_equal_polynomials(lhs, P.matrix(sp.Matrix([[y]])), "x = y")
+    assert P.scaled(P.matrix(sp.Matrix([[1]])), 2).to_Matrix() == sp.Matrix([[sp.expand((1 + x**2)**2)]])
+    with pytest.raises(ValueError, match="degree"):
+        P.at(sp.Matrix([[a**2]]), {a: x})
+
+
+# --- where a claim stands, and what kind of erratum it is ---------------------------------------
+
+def test_claim_declarations_are_checked():
+    ok = lambda: None
+    with pytest.raises(ValueError, match="kind"):          # an erratum of the chapter needs a kind
+        C.claim("test:k", "x", status=C.FALSE, correction="y", line=24, register=False)(ok)
+    with pytest.raises(ValueError, match="kind"):          # a true claim has none
+        C.claim("test:k", "x", line=24, kind="typo", register=False)(ok)
+    with pytest.raises(ValueError, match="line"):          # the chapter's claims say where they are
+        C.claim("test:k", "x", origin="chapter", register=False)(ok)
+    with pytest.raises(ValueError, match="not a line"):
+        C.claim("test:k", "x", line=10_000, register=False)(ok)
+    assert C.claim("test:k", "x", register=False)(ok).origin == "screwgen"
+
+
+def test_every_claim_has_its_place_and_kind():
+    from screwgen.derivations.claims import chapter
+    for c in CLAIMS:
+        assert c.origin in chapter.ORIGINS, c.id
+        if c.origin == chapter.CHAPTER:
+            assert c.line is not None and c.section in chapter.SECTIONS, c.id
+        erratum = c.origin == chapter.CHAPTER and c.status == C.FALSE
+        assert (c.kind in chapter.KINDS) if erratum else c.kind is None, c.id
+    explog = [c for c in CLAIMS if c.module.endswith(".explog")]
+    assert explog and all(c.origin == chapter.SCREWGEN and c.section == chapter.BEYOND for c in explog)
+
+
+@pytest.mark.parametrize("cid, status, kind", [
+    ("se3:transpose", C.PROVEN, None),             # "not equal" means "not in general"
+    ("rot:planar:combination", C.PROVEN, None),    # the display is right ...
+    ("rot:planar:coefficients", C.FALSE, "typo"),  # ... the prose's y_2 is not
+    ("eq:4.5", C.PROVEN, None),                    # the chain rule is right ...
+    ("eq:4.5:transpose", C.FALSE, "false"),        # ... the transpose as inverse is not
+    ("pdot:rotation:frame", C.FALSE, "typo"),      # the rate is in Ψj, not Ψi
+    ("angvel:change-frame", C.PROVEN, None),       # correct formulas ...
+    ("eq:4.10", C.PROVEN, None),
+    ("angvel:change-frame:wording", C.FALSE, "notation"),  # ... reversed prose, judged alike
+    ("eq:4.10:direction", C.FALSE, "notation"),
+    ("eq:4.11", C.FALSE, "false"),                 # w = 0 counted here ...
+    ("thm:1", C.FALSE, "notation"),                # ... and thm:1 only for SE(3) vs se(3)
+    ("eq:4.12", C.FALSE, "false"),
+    ("thm:2", C.FALSE, "notation"),
+])
+def test_claims_read_as_the_chapter_means_them(results, cid, status, kind):
+    r = results[cid]
+    assert (r.status, r.claim.kind) == (status, kind)
+
+
+def test_body_frame_remark_warns_that_body_twists_depend_on_the_body_frame(results):
+    c = results["twist:remark:body-frame"].claim
+    assert c.note and "does depend on which body frame" in c.note and "Ad_{H_3^4}" in c.note
+
+
+def test_a_claim_over_its_budget_fails(monkeypatch):
+    def slow():
+        t = time.process_time()
+        while time.process_time() - t < 1.05:  # CPU time, the clock budgets are held to
+            pass
+        ck.require(True, "done")
+    c = C.claim("test:slow", "slow", register=False)(slow)
+    r = C.check(c)
+    assert r.status == C.FAILED and "over its budget of 1 s" in r.error
+    monkeypatch.setattr(C, "all_claims", lambda: [c])
+    monkeypatch.setattr(C, "check_all", lambda claims: [r])
+    _, problems = report.build(None, stream=io.StringIO())
+    assert any(p.startswith("claim test:slow: took") for p in problems), problems
+
+
+# --- the report as a document ----------------------------------------------------------------
+
+def _entries():
+    return json.loads((ROOT / "generated" / "report" / "claims.json").read_text(encoding="utf-8"))
+
+
+def test_report_counts_each_claim_once():
+    entries = _entries()
+    md = (ROOT / "generated" / "report" / "claims.md").read_text(encoding="utf-8")
+    ours = [e for e in entries if e["origin"] == "chapter"]
+    errata = [e for e in ours if e["status"] == C.FALSE]
+    kinds = {k: sum(e["kind"] == k for e in errata) for k in ("false", "notation", "typo")}
+    head = md.split("\n## ")[0]
+    assert f"The chapter makes {len(ours)} claims" in head
+    assert f"{sum(e['status'] == C.PROVEN for e in ours)} are proven" in head
+    assert f"{len(errata)} are errata ({kinds['false']} false mathematical statements, {kinds['notation']} " \
+           f"slips of notation or wording, {kinds['typo']} typos or index slips)" in head
+    assert f"screwgen adds {len(entries) - len(ours)} claims" in head
+    assert sum(kinds.values()) == len(errata) and kinds["false"] == 5
+    # the errata summary lists each erratum exactly once, before the sections
+    summary = md.split("\n## Errata\n")[1].split("\n## ")[0]
+    for e in errata:
+        assert summary.count(f"[`{e['id']}`]") == 1, e["id"]
+    assert summary.count("[`") == len(errata)
+
+
+def test_report_follows_the_chapter():
+    from screwgen.derivations.claims import chapter
+    entries = _entries()
+    keys = [chapter.order(e["line"]) for e in entries]
+    assert keys == sorted(keys)
+    md = (ROOT / "generated" / "report" / "claims.md").read_text(encoding="utf-8")
+    titles = [s.name for s in chapter.SECTIONS + (chapter.BEYOND,) if any(e["section"] == s.name for e in entries)]
+    positions = [md.index(f"\n## {t}\n") for t in titles]
+    assert positions == sorted(positions) and md.index("\n## Errata\n") < positions[0]
+    assert entries[0]["section"].startswith("4.1") and entries[-1]["section"] == chapter.BEYOND.name
+
+
+# --- the HTML report, in a real browser --------------------------------------------------------
+
+PROBE = """<script>
+const maths = [...document.getElementsByTagName('math')];
+const box = e => e.getBoundingClientRect();
+const seen = e => box(e).width > 0 && box(e).height > 0;
+const fracs = [...document.getElementsByTagName('mfrac')];
+const out = document.createElement('pre');
+out.id = 'probe-output';
+document.body.appendChild(out);
+out.textContent = JSON.stringify({
+  maths: maths.length,
+  mathml: maths.filter(m => m instanceof MathMLElement).length,
+  unrendered: maths.filter(m => !seen(m)).map(m => m.getAttribute('data-latex')),
+  fractions: fracs.length,
+  stacked: fracs.filter(f => f.children.length == 2 && box(f.children[0]).bottom <= box(f.children[1]).top + 1).length,
+  claims: [...document.querySelectorAll('h3 > code')].filter(seen).map(c => c.textContent),
+  anchors: [...document.querySelectorAll('a[id^="claim-"]')].map(a => a.id),
+});
+</script>"""
+
+
+def test_html_report_renders_every_claim_and_formula_in_a_browser(tmp_path):
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert browser, "the HTML report test needs Chromium: apt-get install -y chromium"
+    page = (ROOT / "generated" / "report" / "claims.html").read_text(encoding="utf-8")
+    assert "<script" not in page and not re.search(r'(?:src|href)="(?!#)', page), "not self-contained"
+    probe = tmp_path / "claims.html"
+    probe.write_text(page.replace("</body>", PROBE + "\n</body>"), encoding="utf-8")
+    run = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+         "--dump-dom", probe.as_uri()], capture_output=True, text=True, timeout=180)
+    m = re.search(r'<pre id="probe-output">(.*?)</pre>', run.stdout, re.S)
+    assert m, f"no probe output from the browser: {run.stderr[-2000:]}"
+    seen = json.loads(html.unescape(m.group(1)))
+    md = (ROOT / "generated" / "report" / "claims.md").read_text(encoding="utf-8")
+    formulas = sum(1 for t in report_html._TOKEN.finditer(md) if t.group(2) is not None)
+    assert seen["maths"] == formulas and seen["mathml"] == formulas
+    assert seen["unrendered"] == []
+    assert seen["fractions"] > 0 and seen["stacked"] == seen["fractions"]  # laid out as MathML, not text
+    ids = [e["id"] for e in _entries()]
+    assert seen["claims"] == ids
+    assert seen["anchors"] == [report._anchor(i) for i in ids]
+
+
+def test_html_formula_that_cannot_be_rendered_is_an_error():
+    assert report_html.formula(r"\frac{a}{b}").startswith("<math")
+    with pytest.raises(ValueError, match="cannot render"):
+        report_html.formula(r"\notacommand x")

@@ -26,6 +26,12 @@ KIND_TITLES = {
     NOTATION: "notation or wording",
     FALSE: "false mathematical statement",
 }
+#: The same, for a count ("5 false mathematical statements").
+KIND_PLURALS = {
+    TYPO: "typos or index slips",
+    NOTATION: "slips of notation or wording",
+    FALSE: "false mathematical statements",
+}
 
 
 @dataclass(frozen=True)
@@ -74,4 +80,4 @@ def order(line: int | None) -> tuple[int, int]:
 
 
 __all__ = ["CHAPTER_FILE", "CHAPTER", "SCREWGEN", "ORIGINS", "TYPO", "NOTATION", "FALSE", "KINDS",
-           "KIND_TITLES", "Section", "SECTIONS", "BEYOND", "LAST_LINE", "section_of", "order"]
+           "KIND_TITLES", "KIND_PLURALS", "Section", "SECTIONS", "BEYOND", "LAST_LINE", "section_of", "order"]
