@@ -343,3 +343,18 @@ def test_html_formula_that_cannot_be_rendered_is_an_error():
     assert report_html.formula(r"\frac{a}{b}").startswith("<math")
     with pytest.raises(ValueError, match="cannot render"):
         report_html.formula(r"\notacommand x")
+
+
+def test_latex_is_written_in_raw_strings():
+    """A LaTeX command in a plain string needs doubled backslashes (and a single one silently becomes
+    a control character); claim modules write every string with a backslash as a raw string."""
+    import io
+    import tokenize
+    pkg = ROOT / "derivations" / "claims"
+    for name in ("__init__", "rotation", "motion", "twists", "wrenches", "screws", "explog", "chapter", "checker",
+                 "polynomials"):
+        src = (pkg / f"{name}.py").read_text(encoding="utf-8")
+        for tok in tokenize.generate_tokens(io.StringIO(src).readline):
+            s = tok.string
+            if tok.type == tokenize.STRING and "\\" in s and not s.lower().startswith(("r", "b", '"""', "'''")):
+                raise AssertionError(f"{name}.py:{tok.start[0]}: plain string with a backslash: {s[:60]}")

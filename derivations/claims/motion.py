@@ -31,11 +31,11 @@ def _translation(x, y, z) -> Matrix:
 @claim("eq:4.3", line=129,
        statement=r"$p^j = Ap^i + B$ (4.3); with $p = o_i$: $B = o_i^j$; with $p = \hat x_i$: $(x_i^j - B) = A_1$; with "
        r"$p = y_i$: $(y_i^j - B) = A_2$; if the frames are orthonormal, $p^j = R_i^j p^i + o_i^j$",
-       method="Planar $\\Psi_i$ with origin $o$ and axes $(c, s)$, $(-s, c)$ expressed in $\\Psi_j$; a point with "
-              "$\\Psi_i$ coordinates $(x, y)$ is $o + x\\hat x_i + y\\hat y_i$ in $\\Psi_j$ (eq. 4.1's reasoning), "
+       method=r"Planar $\Psi_i$ with origin $o$ and axes $(c, s)$, $(-s, c)$ expressed in $\Psi_j$; a point with "
+              r"$\Psi_i$ coordinates $(x, y)$ is $o + x\hat x_i + y\hat y_i$ in $\Psi_j$ (eq. 4.1's reasoning), "
               "which is affine: $B$ = its value at $(0, 0)$ is $o_i^j$, the columns of $A$ are the images of the unit "
               "points minus $B$, and $A$ equals the inner-product matrix $R_i^j$, in $SO(2)$ modulo $c^2+s^2-1$. "
-              "('$p = y_i$' is read as the tip of $\\hat y_i$, like '$p = \\hat x_i$'.)")
+              r"('$p = y_i$' is read as the tip of $\hat y_i$, like '$p = \hat x_i$'.)")
 def eq_4_3():
     c, s = sp.symbols("c s", real=True)
     o, xy = pz.vector("o", 2), pz.vector("x", 2)
@@ -57,7 +57,7 @@ def eq_4_3():
        r"matrix and $o_i^j \in \mathbb{R}^3$ is a position vector",
        status=FALSE,
        correction=r"in the plane $R_i^j \in SO(2)$ and $o_i^j \in \mathbb{R}^2$ (in space, $SO(3)$ and $\mathbb{R}^3$)",
-       method="The planar derivation (eq:4.3) gives a $2\\times 2$ $A = R_i^j \\in SO(2)$ and a 2-vector $B$.",
+       method=r"The planar derivation (eq:4.3) gives a $2\times 2$ $A = R_i^j \in SO(2)$ and a 2-vector $B$.",
        uses=("eq:4.3",))
 def eq_4_3_dimensions():
     c, s = sp.symbols("c s", real=True)
@@ -94,7 +94,7 @@ def se3_homogeneous():
        correction=r"$SE(3) := \left\{ \begin{pmatrix} R & p \\ 0 & 1 \end{pmatrix} s.t.\ R \in SO(3), "
                   r"p \in \mathbb{R}^3 \right\}$, and $H_i^j \in SE(3)$",
        method="The set is named $SE(3)$ (Prop. 3); $H_i^j$ is one of its elements. Checked: `se3.from_rp` of "
-              "$R(q)$, $p$ has the block form with $R(q) \\in SO(3)$.",
+              r"$R(q)$, $p$ has the block form with $R(q) \in SO(3)$.",
        uses=("prop:3",))
 def eq_4_4():
     R, p = pz.rotation("q"), pz.vector("p")
@@ -113,8 +113,8 @@ def _():
 
 
 @claim("se3:closure", line=173, statement=r"Closure: $\forall H_1, H_2 \in SE(3)$: $H_1H_2 \in SE(3)$",
-       method="Generic blocks: $H_1H_2 = \\begin{pmatrix} R_1R_2 & R_1p_2 + p_1\\\\ 0 & 1\\end{pmatrix}$ "
-              "(`se3.compose`), and $R_1R_2 \\in SO(3)$ by so3:closure.",
+       method=r"Generic blocks: $H_1H_2 = \begin{pmatrix} R_1R_2 & R_1p_2 + p_1\\ 0 & 1\end{pmatrix}$ "
+              r"(`se3.compose`), and $R_1R_2 \in SO(3)$ by so3:closure.",
        uses=("so3:closure",))
 def se3_closure():
     A, a, B, b = _generic("a"), pz.vector("u"), _generic("b"), pz.vector("v")
@@ -122,14 +122,14 @@ def se3_closure():
 
 
 @claim("se3:associativity", line=174, statement=r"Associativity: $\forall H_1, H_2, H_3 \in SE(3)$: $(H_1H_2)H_3 = H_1(H_2H_3)$",
-       method="A polynomial identity in three generic $4\\times 4$ matrices.")
+       method=r"A polynomial identity in three generic $4\times 4$ matrices.")
 def se3_associativity():
     A, B, C = _generic("a", 4, 4), _generic("b", 4, 4), _generic("c", 4, 4)
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
 @claim("se3:identity", line=175, statement=r"Identity element existence: $\exists I \in SE(3)\ \forall H \in SE(3)$: $IH = HI = H$",
-       method="$I_4$ = `se3.from_rp`$(I_3, 0)$, with $I_3 \\in SO(3)$; $IH = HI = H$ for generic $H$.",
+       method=r"$I_4$ = `se3.from_rp`$(I_3, 0)$, with $I_3 \in SO(3)$; $IH = HI = H$ for generic $H$.",
        uses=("so3:identity",))
 def se3_identity():
     H, I = _generic_h("h"), sp.eye(4)
@@ -140,7 +140,7 @@ def se3_identity():
 
 @claim("se3:inverse-element", line=176,
        statement=r"Inverse element existence: $\forall H \in SE(3)\ \exists H^{-1} \in SE(3)$: $HH^{-1} = H^{-1}H = I$",
-       method="$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\\top \\in SO(3)$ (so3:inverse).",
+       method=r"$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\top \in SO(3)$ (so3:inverse).",
        uses=("se3:inverse", "so3:inverse"))
 def se3_inverse_element():
     R, p = _generic("r"), pz.vector("p")
@@ -164,7 +164,7 @@ def prop_3():
 
 @claim("se3:inverse", line=180,
        statement=r"$H^i_j = (H^j_i)^{-1} = \begin{pmatrix} (R^j_i)^\top & -(R^j_i)^\top o^j_i \\ 0 & 1 \end{pmatrix}$",
-       method="$R(q)$, generic $o$: `se3.inverse`$(H)\\,H = H\\,$`se3.inverse`$(H) = I$ cancels exactly.")
+       method=r"$R(q)$, generic $o$: `se3.inverse`$(H)\,H = H\,$`se3.inverse`$(H) = I$ cancels exactly.")
 def se3_inverse():
     H = pz.homogeneous("h")
     Hi = se3.inverse(H)

@@ -84,7 +84,7 @@ def _():
        r" = \begin{pmatrix}\langle\hat x_1,\hat x_2\rangle & \langle\hat y_1,\hat x_2\rangle\\ \langle\hat x_1,\hat y_2\rangle & \langle\hat y_1,\hat y_2\rangle\end{pmatrix}\begin{pmatrix}x_1\\y_1\end{pmatrix} = R_1^2 p^1$, "
        r"using $o_1 = o_2$ so $(p - o_2) = (p - o_1)$",
        method="Two planar frames with axes $(c_k, s_k)$, $(-s_k, c_k)$ and a generic $p - o$; each equality of "
-              "the chain is checked, the first modulo $c_1^2 + s_1^2 - 1$ (it uses $p - o = x_1\\hat x_1 + y_1\\hat y_1$), "
+              r"the chain is checked, the first modulo $c_1^2 + s_1^2 - 1$ (it uses $p - o = x_1\hat x_1 + y_1\hat y_1$), "
               "the others as polynomial identities (linearity of the inner product).")
 def rot_planar_derivation():
     xh1, yh1, circle1, cs1 = _planar_frame("1")
@@ -104,10 +104,10 @@ def rot_planar_derivation():
 @claim("rot:planar", line=48,
        statement=r"$R_1^2 = \begin{pmatrix} \cos\theta & \sin\theta \\ -\sin\theta & \cos\theta \end{pmatrix}$ "
        r"(for $\Psi_2$ rotated by $\theta$ with respect to $\Psi_1$), an element of $SO(2)$",
-       method="$\\hat x_1 = (1, 0)$, $\\hat y_1 = (0, 1)$, $\\hat x_2 = (c, s)$, $\\hat y_2 = (-s, c)$ "
-              "($\\Psi_2$ is $\\Psi_1$ rotated counter-clockwise by $\\theta$; the figure is not part of the "
+       method=r"$\hat x_1 = (1, 0)$, $\hat y_1 = (0, 1)$, $\hat x_2 = (c, s)$, $\hat y_2 = (-s, c)$ "
+              r"($\Psi_2$ is $\Psi_1$ rotated counter-clockwise by $\theta$; the figure is not part of the "
               "text, this is the reading that matches the printed signs). The inner-product matrix equals the "
-              "printed one identically; $R^\\top R = I$ and $\\det R = 1$ modulo $c^2 + s^2 - 1$.")
+              r"printed one identically; $R^\top R = I$ and $\det R = 1$ modulo $c^2 + s^2 - 1$.")
 def rot_planar():
     c, s = sp.symbols("c s", real=True)
     xh1, yh1, xh2, yh2 = Matrix([1, 0]), Matrix([0, 1]), Matrix([c, s]), Matrix([-s, c])
@@ -124,7 +124,7 @@ def rot_planar():
        r"\langle\hat x_i,\hat y_j\rangle & \langle\hat y_i,\hat y_j\rangle & \langle\hat z_i,\hat y_j\rangle\\"
        r"\langle\hat x_i,\hat z_j\rangle & \langle\hat y_i,\hat z_j\rangle & \langle\hat z_i,\hat z_j\rangle\end{pmatrix}"
        r"\begin{pmatrix} x_i\\ y_i\\ z_i\end{pmatrix} = R_i^j p^i$",
-       method="Axes of $\\Psi_i$ as the rows of $A_i = R(q)$ (any orthonormal right-handed frame), axes of $\\Psi_j$ "
+       method=r"Axes of $\Psi_i$ as the rows of $A_i = R(q)$ (any orthonormal right-handed frame), axes of $\Psi_j$ "
               "as the rows of a generic $A_j$, $p - o$ generic, all in a common frame; $p^i = A_i(p - o)$, "
               "$p^j = A_j(p - o)$; `so3.rotation_from_axes` gives the inner-product matrix and "
               "$R_i^j p^i - p^j$ cancels to 0.")
@@ -137,8 +137,8 @@ def eq_4_1():
 @claim("rot:orthogonal", line=54,
        statement=r"if frames are right-oriented and orthogonal ($\langle e_i, e_j\rangle = \delta_{ij}$), then "
        r"$R^\top = R^{-1}$ and $\det R = 1$",
-       method="With the axes as rows of $A_i, A_j \\in SO(3)$, `so3.rotation_from_axes` is $A_j A_i^\\top$ "
-              "(a polynomial identity in generic matrices); $A_i^\\top \\in SO(3)$ (so3:inverse) and a product of "
+       method=r"With the axes as rows of $A_i, A_j \in SO(3)$, `so3.rotation_from_axes` is $A_j A_i^\top$ "
+              r"(a polynomial identity in generic matrices); $A_i^\top \in SO(3)$ (so3:inverse) and a product of "
               "rotations is a rotation (so3:closure).",
        uses=("so3:closure", "so3:inverse"))
 def rot_orthogonal():
@@ -149,9 +149,9 @@ def rot_orthogonal():
 # --- Prop. 1: SO(3) is a group ----------------------------------------------------------------
 
 @claim("so3:closure", line=67, statement=r"Closure: $\forall R_1, R_2 \in SO(3)$: $R_1R_2 \in SO(3)$",
-       method="$R_1 = R(q)$, $R_2$ generic: $(R_1R_2)^\\top(R_1R_2) - R_2^\\top R_2$ cancels to 0, so it is $I$ "
-              "when $R_2^\\top R_2 = I$; $\\det(R_1 R_2) = \\det R_1 \\det R_2$ (generic matrices) and "
-              "$\\det R(q) = 1$.")
+       method=r"$R_1 = R(q)$, $R_2$ generic: $(R_1R_2)^\top(R_1R_2) - R_2^\top R_2$ cancels to 0, so it is $I$ "
+              r"when $R_2^\top R_2 = I$; $\det(R_1 R_2) = \det R_1 \det R_2$ (generic matrices) and "
+              r"$\det R(q) = 1$.")
 def so3_closure():
     R1, R2 = pz.rotation("q"), _generic("b")
     ck.require_equal(ck.prod(R2.T, R1.T, R1, R2), R2.T * R2, "(R1 R2)^T (R1 R2) = R2^T R2")
@@ -163,14 +163,14 @@ def so3_closure():
 
 
 @claim("so3:associativity", line=68, statement=r"Associativity: $\forall R_1, R_2, R_3 \in SO(3)$: $(R_1R_2)R_3 = R_1(R_2R_3)$",
-       method="A polynomial identity in three generic $3\\times 3$ matrices.")
+       method=r"A polynomial identity in three generic $3\times 3$ matrices.")
 def so3_associativity():
     A, B, C = _generic("a"), _generic("b"), _generic("c")
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
 @claim("so3:identity", line=70, statement=r"Identity element existence: $\exists I \in SO(3)\ \forall R \in SO(3)$: $IR = RI = R$",
-       method="$I^\\top I = I$, $\\det I = 1$; $IR = RI = R$ for a generic matrix.")
+       method=r"$I^\top I = I$, $\det I = 1$; $IR = RI = R$ for a generic matrix.")
 def so3_identity():
     R, I = _generic("a"), sp.eye(3)
     ck.require_equal(I.T * I, I, "I orthogonal")
@@ -180,7 +180,7 @@ def so3_identity():
 
 
 @claim("so3:inverse", line=71, statement=r"Inverse element existence: $\forall R \in SO(3)\ \exists R^{-1} \in SO(3)$: $RR^{-1} = R^{-1}R = I$",
-       method="$R = R(q)$, $R^{-1} = R^\\top$: $RR^\\top = R^\\top R = I$ and $\\det R^\\top = 1$ cancel exactly.")
+       method=r"$R = R(q)$, $R^{-1} = R^\top$: $RR^\top = R^\top R = I$ and $\det R^\top = 1$ cancel exactly.")
 def so3_inverse():
     R = pz.rotation("q")
     ck.require_equal(R * R.T, sp.eye(3), "R R^T = I")
@@ -194,7 +194,7 @@ def so3_inverse():
        r"matrix multiplication forms the special orthogonal group $SO(3) := \{R \in \mathbb{R}^{3\times 3}; "
        r"R^{-1} = R^\top, \det R = 1\}$",
        method="The four group axioms, each a claim: so3:closure, so3:associativity, so3:identity, so3:inverse. "
-              "Also checked here: every $R(q)$, $q \\ne 0$, is in the set.",
+              r"Also checked here: every $R(q)$, $q \ne 0$, is in the set.",
        uses=("so3:closure", "so3:associativity", "so3:identity", "so3:inverse"))
 def prop_1():
     R = pz.rotation("q")
@@ -208,9 +208,9 @@ def prop_1():
        correction=r"$SO(2)$ is a group, and $R \mapsto \begin{pmatrix} R & 0\\ 0 & 1\end{pmatrix}$ is an injective "
                   r"group homomorphism $SO(2) \to SO(3)$ onto the subgroup of rotations about $\hat z$; "
                   r"so $SO(2)$ is isomorphic to a subgroup of $SO(3)$, not a subset of it",
-       method="Planar rotations $\\begin{pmatrix} c & -s\\\\ s & c\\end{pmatrix}$ with $c^2 + s^2 = 1$ (every element "
-              "of $SO(2)$); modulo $c_k^2 + s_k^2 - 1$: closure, $R^\\top R = I$, $\\det = 1$, the embedding is in "
-              "$SO(3)$, fixes $\\hat z$ and is multiplicative; it is injective since its top-left block is $R$.")
+       method=r"Planar rotations $\begin{pmatrix} c & -s\\ s & c\end{pmatrix}$ with $c^2 + s^2 = 1$ (every element "
+              r"of $SO(2)$); modulo $c_k^2 + s_k^2 - 1$: closure, $R^\top R = I$, $\det = 1$, the embedding is in "
+              r"$SO(3)$, fixes $\hat z$ and is multiplicative; it is injective since its top-left block is $R$.")
 def so2_subgroup():
     c1, s1, c2, s2 = sp.symbols("c1 s1 c2 s2", real=True)
     circles = [pz.unit_circle(c1, s1), pz.unit_circle(c2, s2)]
@@ -240,10 +240,10 @@ def _():
 
 @claim("so3:chain", line=75,
        statement=r"$R_n^1 = R_2^1 R_3^2 \dots R_n^{n-1},\ R_1^n = {R_n^1}^\top = R_{n-1}^n \dots R_2^3 R_1^2$",
-       method="By induction on $n$. With the axes of $\\Psi_k$ as rows of $A_k \\in SO(3)$, $R_k^l = A_l A_k^\\top$ "
-              "(eq. 4.1); the step $R_k^1 R_{k+1}^k = R_{k+1}^1$ is $A_1 A_k^\\top A_k A_{k+1}^\\top = A_1 A_{k+1}^\\top$ "
+       method=r"By induction on $n$. With the axes of $\Psi_k$ as rows of $A_k \in SO(3)$, $R_k^l = A_l A_k^\top$ "
+              r"(eq. 4.1); the step $R_k^1 R_{k+1}^k = R_{k+1}^1$ is $A_1 A_k^\top A_k A_{k+1}^\top = A_1 A_{k+1}^\top$ "
               "($A_k = R(q)$, $A_1, A_{k+1}$ generic), the transpose reverses a product (generic matrices), and "
-              "$R_l^k = (R_k^l)^\\top = (R_k^l)^{-1}$ (so3:inverse).",
+              r"$R_l^k = (R_k^l)^\top = (R_k^l)^{-1}$ (so3:inverse).",
        uses=("eq:4.1", "so3:inverse"))
 def so3_chain():
     A1, Ak, Ak1 = _generic("a"), pz.rotation("q"), _generic("b")
@@ -326,9 +326,9 @@ def _():
        status=FALSE,
        correction=r"$p^i = R_j^i p^j$, $\dot p^j = \dot R_i^j R_j^i p^j = \tilde w_i^{j,j} p^j \Longrightarrow "
                   r"\tilde w_i^{j,j} = \dot R_i^j R_j^i = \dot R_i^j (R_i^j)^\top$",
-       method="Quaternion jet $R(q)$, $\\dot R = R\\tilde\\omega$ (so3:rate), $p^j$ generic: "
-              "$p^i = R^\\top p^j$ inverts $p^j = R p^i$ and $\\dot R p^i = \\dot R R^\\top p^j$ (cancels exactly); "
-              "`so3.angular_velocity_spatial` is the vee of $\\dot R R^\\top$, skew by prop:2.",
+       method=r"Quaternion jet $R(q)$, $\dot R = R\tilde\omega$ (so3:rate), $p^j$ generic: "
+              r"$p^i = R^\top p^j$ inverts $p^j = R p^i$ and $\dot R p^i = \dot R R^\top p^j$ (cancels exactly); "
+              r"`so3.angular_velocity_spatial` is the vee of $\dot R R^\top$, skew by prop:2.",
        uses=("prop:2", "so3:rate", "so3:inverse"))
 def eq_4_2():
     R, R_dot, _ = pz.rotation_jet_omega("q")
@@ -356,8 +356,8 @@ def _():
        r"$R^\top\dot R$ are skew-symmetric and belong to the Lie algebra "
        r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
        method="Every differentiable $R(t)$ is $R(q(t))$ for a differentiable unnormalised quaternion; "
-              "with $q, \\dot q$ independent symbols and $\\dot R = \\sum_k \\partial R/\\partial q_k\\, \\dot q_k$, "
-              "$\\dot RR^\\top + (\\dot RR^\\top)^\\top$ and $R^\\top\\dot R + (R^\\top\\dot R)^\\top$ cancel to 0.")
+              r"with $q, \dot q$ independent symbols and $\dot R = \sum_k \partial R/\partial q_k\, \dot q_k$, "
+              r"$\dot RR^\top + (\dot RR^\top)^\top$ and $R^\top\dot R + (R^\top\dot R)^\top$ cancel to 0.")
 def prop_2():  # budget: the general quaternion rate is the one heavy expression here
     R, R_dot = pz.rotation_jet("q")
     R_dot = ck.canon(R_dot)
@@ -380,8 +380,8 @@ def so3_rate():
 
 @claim("so3:algebra", line=96, statement=r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
        status=DEFINITION,
-       method="Definition. Checked: `so3.hat` is onto so(3) and `so3.vee` inverts it (the $w \\in \\mathbb{R}^3$ of a "
-              "skew matrix exists and is unique), and $\\tilde w x = w \\times x$.")
+       method=r"Definition. Checked: `so3.hat` is onto so(3) and `so3.vee` inverts it (the $w \in \mathbb{R}^3$ of a "
+              r"skew matrix exists and is unique), and $\tilde w x = w \times x$.")
 def so3_algebra():
     w, x = pz.vector("w"), pz.vector("x")
     S = Matrix(3, 3, lambda i, j: 0 if i == j else (sp.Symbol(f"s{min(i, j)}{max(i, j)}") * (1 if i < j else -1)))
@@ -393,9 +393,9 @@ def so3_algebra():
 @claim("angvel:vectors", line=100, budget=2.0, statement=
        r"$\exists\, w_i^{j,j}, w_i^{i,j} \in \mathbb{R}^3\ s.t.\ \tilde w_i^{j,j} = \dot R_i^j {R_i^j}^\top,\ "
        r"\tilde w_i^{i,j} = {R_i^j}^\top \dot R_i^j$",
-       method="Both products are skew (prop:2) and every skew matrix is $\\tilde w$ of $w = $ `so3.vee` of it "
+       method=r"Both products are skew (prop:2) and every skew matrix is $\tilde w$ of $w = $ `so3.vee` of it "
               "(so3:algebra); checked on the quaternion jet: `so3.hat` of `angular_velocity_spatial` / `_body` "
-              "gives back $\\dot RR^\\top$ / $R^\\top \\dot R$.",
+              r"gives back $\dot RR^\top$ / $R^\top \dot R$.",
        uses=("prop:2", "so3:algebra"))
 def angvel_vectors():
     R, R_dot = pz.rotation_jet("q")  # the general rate: this is where the vectors come from
@@ -455,8 +455,8 @@ def _():
 @claim("table:4.1:spatial", line=107,
        statement=r"Table 4.1, $\Psi_j$ frame: $\tilde w_i^{j,j} := \dot R_i^j R_j^i$, $\dot R_i^j = \tilde w_i^{j,j} R_i^j$, "
        r"$\dot p^j = (w_i^{j,j} \wedge R_i^j)p^i = \tilde w_i^{j,j}R_i^jp^i = \tilde w_i^{j,j}p^j$",
-       method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
-              "($w \\wedge R$ is read column-wise, $= \\tilde w R$; $\\dot p^j = \\dot R p^i$ by pdot:rotation "
+       method=r"Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
+              r"($w \wedge R$ is read column-wise, $= \tilde w R$; $\dot p^j = \dot R p^i$ by pdot:rotation "
               "corrected).",
        uses=("pdot:rotation", "so3:rate"))
 def table_spatial():
@@ -475,7 +475,7 @@ def table_spatial():
 @claim("table:4.1:body", line=108,
        statement=r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
        r"$\dot p^j = R_i^j(w_i^{i,j} \wedge p^i) = R_i^j(R_j^i\tilde w_i^{j,j}R_i^j)p^i = \tilde w_i^{j,j}p^j$",
-       method="Quaternion jet $\\dot R = R\\tilde\\omega$ (so3:rate), $R_j^i = R^\\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
+       method=r"Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
        uses=("pdot:rotation", "so3:rate"))
 def table_body():
     R, R_dot, _ = pz.rotation_jet_omega("q")

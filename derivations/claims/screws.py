@@ -73,8 +73,8 @@ def _uniqueness(name: str):
        correction=r"$\forall \begin{pmatrix} w \\ v \end{pmatrix}$ with $w \ne 0$: $r = \frac{w \wedge v}{|w|^2}$, "
                   r"$\lambda = \frac{w \cdot v}{|w|^2}$ satisfy it (and are unique with $r \perp w$, thm:1:unique); "
                   r"for $w = 0$ there is no $(r, \lambda)$ unless $v = 0$",
-       method="The general branch of `screw.screw_axis` (for $w \\ne 0$): $r \\wedge w + \\lambda w = v$ and "
-              "$r \\cdot w = 0$ cancel exactly, $w/|w|$ is a unit vector along $w$.")
+       method=r"The general branch of `screw.screw_axis` (for $w \ne 0$): $r \wedge w + \lambda w = v$ and "
+              r"$r \cdot w = 0$ cancel exactly, $w/|w|$ is a unit vector along $w$.")
 def eq_4_11():
     _existence(lambda X: (X[:3, :], X[3:, :]), screw.screw_axis, "t")
 
@@ -116,9 +116,9 @@ def _():
 @claim("thm:1:unique", line=289, origin="screwgen",
        statement=r"$(r, \lambda)$ in (4.11) is unique when $r \perp w$ ($w \ne 0$): the point on the axis closest to the origin; "
        r"without $r \perp w$ the points $r$ form the line through $r$ spanned by $w$",
-       method="For $v = r \\wedge w + \\lambda w$: $\\lambda = w\\cdot v/|w|^2$ and $r = w \\wedge v/|w|^2 + "
-              "(w\\cdot r/|w|^2)\\,w$ identically (rational), so $r \\perp w$ fixes $r$; every $r + \\mu w$ solves it; "
-              "Lagrange's identity $|d|^2|w|^2 = |d\\wedge w|^2 + (d\\cdot w)^2$.")
+       method=r"For $v = r \wedge w + \lambda w$: $\lambda = w\cdot v/|w|^2$ and $r = w \wedge v/|w|^2 + "
+              r"(w\cdot r/|w|^2)\,w$ identically (rational), so $r \perp w$ fixes $r$; every $r + \mu w$ solves it; "
+              r"Lagrange's identity $|d|^2|w|^2 = |d\wedge w|^2 + (d\cdot w)^2$.")
 def thm_1_unique():
     _uniqueness("m")
 
@@ -126,8 +126,8 @@ def thm_1_unique():
 @claim("thm:1:axis", line=293,
        statement=r"$v$ is the velocity of an imaginary point passing through the origin of the coordinate system in which the "
        r"twist is expressed; the line passing through $r$ and spanned by $w$ is left invariant by the rotation",
-       method="The velocity field of $T = (w, v)$ is $u(x) = v + w \\wedge x$ (eq. 4.7: $\\tilde T P$); $u(0) = v$, and "
-              "for $v = r \\wedge w + \\lambda w$, $u(r + \\mu w) = \\lambda w$ is along the line (polynomial identities).")
+       method=r"The velocity field of $T = (w, v)$ is $u(x) = v + w \wedge x$ (eq. 4.7: $\tilde T P$); $u(0) = v$, and "
+              r"for $v = r \wedge w + \lambda w$, $u(r + \mu w) = \lambda w$ is along the line (polynomial identities).")
 def thm_1_axis():
     w, r, x = pz.vector("w"), pz.vector("r"), pz.vector("x")
     lam, mu = sp.symbols("lam mu", real=True)
@@ -144,7 +144,7 @@ def thm_1_axis():
        statement=r"(degenerate cases of Thm 1) $w = 0$, $v \ne 0$: a pure translation, no finite axis: point $0$, direction "
        r"$v/|v|$, pitch $+\infty$; $w = v = 0$: zeros and pitch $0$",
        method="`screw.screw_axis` at $w = 0$: its branch conditions evaluate exactly ('$|w|^2 = 0$' is true), the "
-              "degenerate branch gives $0$, $v/|v|$ (a unit vector) and $\\infty$; at $T = 0$ every output is $0$.")
+              r"degenerate branch gives $0$, $v/|v|$ (a unit vector) and $\infty$; at $T = 0$ every output is $0$.")
 def thm_1_degenerate():
     _degenerate(lambda v: Matrix.vstack(sp.zeros(3, 1), v), screw.screw_axis)
 
@@ -173,8 +173,8 @@ def _degenerate(make, axis_fn):
        correction=r"$\forall \begin{pmatrix} \tau \\ F \end{pmatrix}$ with $F \ne 0$: $r = \frac{F \wedge \tau}{|F|^2}$, "
                   r"$\lambda = \frac{F\cdot\tau}{|F|^2}$ satisfy it (unique with $r \perp F$, thm:2:unique); for $F = 0$ "
                   r"there is no $(r, \lambda)$ unless $\tau = 0$",
-       method="The general branch of `screw.wrench_axis` (for $F \\ne 0$): $r \\wedge F + \\lambda F = \\tau$ and "
-              "$r\\cdot F = 0$ cancel exactly.")
+       method=r"The general branch of `screw.wrench_axis` (for $F \ne 0$): $r \wedge F + \lambda F = \tau$ and "
+              r"$r\cdot F = 0$ cancel exactly.")
 def eq_4_12():
     _existence(lambda X: (X[3:, :], X[:3, :]), screw.wrench_axis, "w")
 
@@ -217,7 +217,7 @@ def _():
 @claim("thm:2:unique", line=297, origin="screwgen",
        statement=r"$(r, \lambda)$ in (4.12) is unique when $r \perp F$ ($F \ne 0$); without it the points $r$ form the line "
        r"through $r$ spanned by $F$",
-       method="As thm:1:unique with $(F, \\tau)$ in the roles of $(w, v)$.")
+       method=r"As thm:1:unique with $(F, \tau)$ in the roles of $(w, v)$.")
 def thm_2_unique():
     _uniqueness("f")
 

@@ -52,8 +52,8 @@ def twist_point_rate():
        r"$\dot HH^\top$ and $H^\top\dot H$ belong to the Lie algebra $se(3)$",
        status=FALSE,
        correction=r"$\dot HH^{-1}$ and $H^{-1}\dot H$ belong to $se(3)$",
-       method="$H(q, p)$ with $\\dot R = R\\tilde\\omega$, $\\dot p$ symbols (every rate, so3:rate): "
-              "$\\dot H H^{-1}$ and $H^{-1}\\dot H$ (`se3.inverse`) have a skew rotation block and a zero last row, "
+       method=r"$H(q, p)$ with $\dot R = R\tilde\omega$, $\dot p$ symbols (every rate, so3:rate): "
+              r"$\dot H H^{-1}$ and $H^{-1}\dot H$ (`se3.inverse`) have a skew rotation block and a zero last row, "
               "exactly.",
        uses=("so3:rate", "se3:inverse"))
 def prop_4():
@@ -77,7 +77,7 @@ def _():
        statement=r"$se(3) := \left\{ \begin{pmatrix} \Omega & v \\ 0 & 0 \end{pmatrix} s.t.\ \Omega \in so(3), "
        r"v \in \mathbb{R}^3 \right\}$",
        status=DEFINITION,
-       method="Definition. Checked: `se3.hat` maps $(\\omega, v)$ onto the set and `se3.vee` inverts it.")
+       method=r"Definition. Checked: `se3.hat` maps $(\omega, v)$ onto the set and `se3.vee` inverts it.")
 def eq_4_6():
     T = pz.twist("t")
     M = se3.hat(T)
@@ -88,9 +88,9 @@ def eq_4_6():
 @claim("eq:4.7", line=209,
        statement=r"$\tilde T_i^{j,j} = \dot H_i^j H_j^i = \begin{pmatrix} \tilde w_i^{j,j} & v_i^{j,j} \\ 0 & 0 \end{pmatrix}$, "
        r"$\tilde T_i^{i,j} = H_j^i \dot H_i^j = \begin{pmatrix} \tilde w_i^{i,j} & v_i^{i,j} \\ 0 & 0 \end{pmatrix}$",
-       method="Generic blocks $R, \\dot R, p, \\dot p$: $\\dot H H^{-1} = \\begin{pmatrix}\\dot RR^\\top & \\dot p - "
-              "\\dot RR^\\top p\\\\ 0 & 0\\end{pmatrix}$ and $H^{-1}\\dot H = \\begin{pmatrix} R^\\top\\dot R & "
-              "R^\\top\\dot p\\\\ 0 & 0\\end{pmatrix}$, whose rotation blocks are $\\tilde w_i^{j,j}$, $\\tilde w_i^{i,j}$ "
+       method=r"Generic blocks $R, \dot R, p, \dot p$: $\dot H H^{-1} = \begin{pmatrix}\dot RR^\top & \dot p - "
+              r"\dot RR^\top p\\ 0 & 0\end{pmatrix}$ and $H^{-1}\dot H = \begin{pmatrix} R^\top\dot R & "
+              r"R^\top\dot p\\ 0 & 0\end{pmatrix}$, whose rotation blocks are $\tilde w_i^{j,j}$, $\tilde w_i^{i,j}$ "
               "of Table 4.1; both are in se(3) by prop:4 (corrected). The kernels `twist_spatial`/`twist_body` are "
               "`se3.vee` of these products.",
        uses=("prop:4", "table:4.1:spatial", "table:4.1:body"))
@@ -116,9 +116,9 @@ def eq_4_7():
        correction=r"$v_i^{j,j}$ is the velocity, relative to $\Psi_j$ and expressed in $\Psi_j$, of the body point "
                   r"passing through the origin of $\Psi_j$; $v_i^{i,j} = R_j^i \dot p_i^j$ is the velocity of a "
                   r"different point, the body point at the origin of $\Psi_i$, expressed in $\Psi_i$ (not $R_j^i v_i^{j,j}$)",
-       method="$H(q, p)$, $\\dot R = R\\tilde\\omega$, $\\dot p$ symbols: the body point at $o_j$ has $p^i = -R^\\top p$ and "
-              "velocity $\\dot R p^i + \\dot p = v_i^{j,j}$ (eq. 4.7); the body point at $o_i$ has velocity $\\dot p$, and "
-              "$R^\\top \\dot p = v_i^{i,j}$.",
+       method=r"$H(q, p)$, $\dot R = R\tilde\omega$, $\dot p$ symbols: the body point at $o_j$ has $p^i = -R^\top p$ and "
+              r"velocity $\dot R p^i + \dot p = v_i^{j,j}$ (eq. 4.7); the body point at $o_i$ has velocity $\dot p$, and "
+              r"$R^\top \dot p = v_i^{i,j}$.",
        uses=("eq:4.7", "so3:rate"))
 def twist_velocity_meaning():
     H, Hd = pz.homogeneous_jet("h")
@@ -147,7 +147,7 @@ def _():
        statement=r"the twist of a body fixed with a frame $\Psi_i$ with respect to a frame $\Psi_j$ and expressed in the "
        r"frame $\Psi_k$ can be represented as $T_i^{k,j} = \begin{pmatrix} w_i^{k,j} \\ v_i^{k,j}\end{pmatrix} \in \mathbb{R}^6$",
        status=DEFINITION,
-       method="Definition of the vector form, angular part first. Checked: `se3.vee` returns $(\\omega, v)$ in that "
+       method=r"Definition of the vector form, angular part first. Checked: `se3.vee` returns $(\omega, v)$ in that "
               "order.")
 def prop_5():
     w, v = pz.vector("w"), pz.vector("v")
@@ -159,9 +159,9 @@ def prop_5():
 @claim("prop:5:velocity", line=219,
        statement=r"$v_i^{k,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
        r"relative to frame $\Psi_j$ that passes through the origin of frame $\Psi_k$",
-       method="For $\\Psi_k$ fixed relative to $\\Psi_j$ ($H_j^k = H(q, p)$ constant) and $T_i^{j,j} = (\\omega, v)$: the "
+       method=r"For $\Psi_k$ fixed relative to $\Psi_j$ ($H_j^k = H(q, p)$ constant) and $T_i^{j,j} = (\omega, v)$: the "
               "body point at $o_k$ is at $p_k^j$ = the translation of `se3.inverse`$(H_j^k)$, its velocity is "
-              "$v + \\omega \\times p_k^j$ (the velocity field $\\tilde T_i^{j,j} P^j$), and expressed in $\\Psi_k$ it is "
+              r"$v + \omega \times p_k^j$ (the velocity field $\tilde T_i^{j,j} P^j$), and expressed in $\Psi_k$ it is "
               "the linear part of `twist_transform`$(H_j^k, T_i^{j,j})$, exactly.",
        uses=("eq:4.8", "se3:inverse"))
 def prop_5_velocity():
@@ -176,7 +176,7 @@ def prop_5_velocity():
 
 @claim("adjoint:conjugation", line=221, origin="screwgen",
        statement=r"(lemma for eq. 4.8–4.9) $H\,\tilde T\,H^{-1} = (Ad_H T)^\sim$ with $Ad_H = \begin{pmatrix} R & 0 \\ \tilde pR & R\end{pmatrix}$",
-       method="$H(q, p)$, generic $T$: `se3.hat`(`twist.adjoint`$(H)\\,T$) minus $H$ `se3.hat`$(T)$ `se3.inverse`$(H)$ "
+       method=r"$H(q, p)$, generic $T$: `se3.hat`(`twist.adjoint`$(H)\,T$) minus $H$ `se3.hat`$(T)$ `se3.inverse`$(H)$ "
               "cancels to 0.",
        uses=("se3:inverse",))
 def adjoint_conjugation():
@@ -197,11 +197,11 @@ def _printed_adjoint(R_j_k: Matrix, p_j_k: Matrix, R_i_k: Matrix) -> Matrix:
        status=FALSE,
        correction=r"the Adjoint $Ad_{H_j^k}$ of $H_j^k$: $T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = "
                   r"\begin{pmatrix} R_j^k & 0\\ \tilde p_j^k R_j^k & R_j^k \end{pmatrix} T_i^{j,j}$",
-       method="For $\\Psi_k$ fixed relative to $\\Psi_j$ (so $T_i^{k,j} = T_i^{k,k}$, twist:remark:expressed-frame) and "
-              "$H_i^k = H_j^k H_i^j$: $\\dot H_i^k = H_j^k \\dot H_i^j$ (product rule, generic functions of $t$), "
-              "$H_k^i = H_i^j{}^{-1} H_j^k{}^{-1}$ (eq:4.5 corrected), so $\\tilde T_i^{k,k} = H_j^k (\\dot H_i^j H_j^i) "
-              "H_k^j$ (associativity, generic matrices) $= H_j^k \\tilde T_i^{j,j} H_k^j = (Ad_{H_j^k} T_i^{j,j})^\\sim$ "
-              "(adjoint:conjugation, with $\\tilde T_i^{j,j} \\in se(3)$ by prop:4). `twist.adjoint` has the corrected "
+       method=r"For $\Psi_k$ fixed relative to $\Psi_j$ (so $T_i^{k,j} = T_i^{k,k}$, twist:remark:expressed-frame) and "
+              r"$H_i^k = H_j^k H_i^j$: $\dot H_i^k = H_j^k \dot H_i^j$ (product rule, generic functions of $t$), "
+              r"$H_k^i = H_i^j{}^{-1} H_j^k{}^{-1}$ (eq:4.5 corrected), so $\tilde T_i^{k,k} = H_j^k (\dot H_i^j H_j^i) "
+              r"H_k^j$ (associativity, generic matrices) $= H_j^k \tilde T_i^{j,j} H_k^j = (Ad_{H_j^k} T_i^{j,j})^\sim$ "
+              r"(adjoint:conjugation, with $\tilde T_i^{j,j} \in se(3)$ by prop:4). `twist.adjoint` has the corrected "
               "blocks (generic $R$, $p$).",
        uses=("adjoint:conjugation", "eq:4.5", "prop:4", "twist:remark:expressed-frame"))
 def eq_4_8():
@@ -232,8 +232,8 @@ def _():
        statement=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_l^l$",
        status=FALSE,
        correction=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_k^l$, with $H_k^l = (H_l^k)^{-1}$",
-       method="`twist.twist_transform_matrix`$(H, \\tilde T)$ is $H\\tilde T H^{-1}$ (generic blocks) and equals "
-              "$(Ad_{H_l^k} T_i^{l,j})^\\sim$ by adjoint:conjugation, i.e. eq. 4.8 (corrected) in matrix form.",
+       method=r"`twist.twist_transform_matrix`$(H, \tilde T)$ is $H\tilde T H^{-1}$ (generic blocks) and equals "
+              r"$(Ad_{H_l^k} T_i^{l,j})^\sim$ by adjoint:conjugation, i.e. eq. 4.8 (corrected) in matrix form.",
        uses=("adjoint:conjugation", "eq:4.8"))
 def eq_4_9():
     H, M = _generic_h("h"), _generic("m", 4, 4)
@@ -289,7 +289,7 @@ def twist_remark_body_frame():
                   r"H_3^1 \dot H_4^3) H_1^4 = \dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3 = \tilde T_3^{1,1}$ "
                   r"(the second step, as printed, is $H_3^1 \dot H_4^3 = 0$)",
        method="Each step of the corrected chain is a step of twist:remark:body-frame; the last equality "
-              "$\\dot H_3^1 H_4^3 H_1^4 = \\dot H_3^1 H_1^3$ uses $H_4^3 H_1^4 = H_4^3 H_3^4 H_1^3 = H_1^3$.",
+              r"$\dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3$ uses $H_4^3 H_1^4 = H_4^3 H_3^4 H_1^3 = H_1^3$.",
        uses=("twist:remark:body-frame",))
 def twist_remark_body_frame_derivation():
     Ht, C = _of_t("h"), _generic_h("c")
@@ -309,9 +309,9 @@ def _():
 
 @claim("twist:remark:expressed-frame", line=250,
        statement=r"For $H_1^2$ constant: $\tilde T_3^{2,1} = \tilde T_3^{2,2}$",
-       method="$\\tilde T_3^{2,1} := H_1^2 \\tilde T_3^{1,1} H_2^1$ (eq. 4.9 corrected with $l = 1$) $= H_1^2 \\dot H_3^1 "
-              "H_1^3 H_2^1$; $\\dot H_3^2 = H_1^2 \\dot H_3^1$ (product rule, $H_1^2$ constant); "
-              "$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (eq:4.5 corrected); so it is $\\dot H_3^2 H_2^3 = \\tilde T_3^{2,2}$ "
+       method=r"$\tilde T_3^{2,1} := H_1^2 \tilde T_3^{1,1} H_2^1$ (eq. 4.9 corrected with $l = 1$) $= H_1^2 \dot H_3^1 "
+              r"H_1^3 H_2^1$; $\dot H_3^2 = H_1^2 \dot H_3^1$ (product rule, $H_1^2$ constant); "
+              r"$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (eq:4.5 corrected); so it is $\dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ "
               "(associativity, generic matrices).",
        uses=("eq:4.5",))
 def twist_remark_expressed_frame():
@@ -329,7 +329,7 @@ def twist_remark_expressed_frame():
                   r"(H_1^2 \dot H_3^1) H_1^3 H_2^1 = \dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ (the first step holds for "
                   r"$i = 1$ only; the free index $i$ is a typo)",
        method="The corrected chain is twist:remark:expressed-frame. As printed the first step has a free index $i$; "
-              "for $i = 2$ it claims $\\tilde T_3^{2,1} = H_1^2 \\tilde T_3^{2,1}$.",
+              r"for $i = 2$ it claims $\tilde T_3^{2,1} = H_1^2 \tilde T_3^{2,1}$.",
        uses=("twist:remark:expressed-frame",))
 def twist_remark_expressed_frame_derivation():
     H, T = pz.homogeneous("h"), pz.twist("t")  # i = 1: H_1^2 T~^{1,1} H_2^1 is eq. 4.9 (corrected)
@@ -347,7 +347,7 @@ def _():
 
 @claim("twist:transform-blockwise", line=223, origin="screwgen",
        statement=r"(implementation) $Ad_H T = (R\omega,\ \tilde p R\omega + Rv)$, the product of eq. 4.8 (corrected) multiplied out",
-       method="Generic $R$, $p$, $T$: `twist.twist_transform` (blockwise) equals `twist.adjoint`$(H)\\,T$, a "
+       method=r"Generic $R$, $p$, $T$: `twist.twist_transform` (blockwise) equals `twist.adjoint`$(H)\,T$, a "
               "polynomial identity.",
        uses=("eq:4.8",))
 def twist_transform_blockwise():

@@ -33,8 +33,8 @@ def prop_6():
 @claim("power:def", line=272,
        statement=r"$P = W_i^k T_i^{k,j} = \begin{pmatrix} \tau_i^k & f_i^k \end{pmatrix} \begin{pmatrix} w_i^{k,j} \\ "
        r"v_i^{k,j} \end{pmatrix} = \tau_i^k w_i^{k,j} + f_i^k v_i^{k,j}$",
-       method="Generic $W = (\\tau, F)$ and $T = (\\omega, v)$: `wrench.power` (row or column $W$) equals "
-              "$\\tau\\cdot\\omega + F\\cdot v$, a polynomial identity.")
+       method=r"Generic $W = (\tau, F)$ and $T = (\omega, v)$: `wrench.power` (row or column $W$) equals "
+              r"$\tau\cdot\omega + F\cdot v$, a polynomial identity.")
 def power_def():
     W, T = pz.vector("w", 6), pz.twist("t")
     expected = W[:3, :].dot(T[:3, :]) + W[3:, :].dot(T[3:, :])
@@ -67,7 +67,7 @@ def wrench_pure():
 @claim("power:invariance", line=280,
        statement=r"the power $W T$ is the same in every frame: $W_j^j T_j^{j,i} = W_j^i T_j^{i,i}$ when "
        r"$T_j^{j,i} = Ad_{H_i^j} T_j^{i,i}$ and ${W_j^i}^\top = Ad_{H_i^j}^\top {W_j^j}^\top$",
-       method="For any $6\\times 6$ matrix $A$: $(A^\\top W)\\cdot T = W\\cdot (AT)$, a polynomial identity; checked on "
+       method=r"For any $6\times 6$ matrix $A$: $(A^\top W)\cdot T = W\cdot (AT)$, a polynomial identity; checked on "
               "the kernels: `wrench.power`(`wrench_transform`$(H, W)$, $T$) = `wrench.power`$(W$, "
               "`twist_transform`$(H, T))$ for generic $H$ blocks.")
 def power_invariance():
@@ -80,8 +80,8 @@ def power_invariance():
 @claim("eq:4.10", line=282,
        statement=r"${W_j^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = \begin{pmatrix} R_j^i & -R_j^i\tilde p_i^j \\ 0 & R_j^i "
        r"\end{pmatrix} {W_j^j}^\top$",
-       method="$Ad_{H_i^j}^\\top = \\begin{pmatrix} R^\\top & R^\\top \\tilde p^\\top\\\\ 0 & R^\\top\\end{pmatrix}$ with "
-              "$\\tilde p^\\top = -\\tilde p$ (generic $R$, $p$), and $R^\\top = R_j^i$ (rot:orthogonal); "
+       method=r"$Ad_{H_i^j}^\top = \begin{pmatrix} R^\top & R^\top \tilde p^\top\\ 0 & R^\top\end{pmatrix}$ with "
+              r"$\tilde p^\top = -\tilde p$ (generic $R$, $p$), and $R^\top = R_j^i$ (rot:orthogonal); "
               "`wrench.wrench_transform` is this product. Power is preserved (power:invariance).",
        uses=("rot:orthogonal", "power:invariance"))
 def eq_4_10():
@@ -100,7 +100,7 @@ def eq_4_10():
        status=FALSE,
        correction=r"$W_{j}^{j}T_{j}^{j,i} = W_{j}^{j}Ad_{H_{i}^{j}}T_{j}^{i,i} = (Ad_{H_{i}^{j}}^{\top}{W_{j}^{j}}^{\top})"
                   r"^\top T_{j}^{i,i} = W_{j}^{i}T_{j}^{i,i}$",
-       method="Generic $6\\times 6$ $A$, row $W$, column $T$: $W(AT) = (A^\\top W^\\top)^\\top T$, a polynomial identity; "
+       method=r"Generic $6\times 6$ $A$, row $W$, column $T$: $W(AT) = (A^\top W^\top)^\top T$, a polynomial identity; "
               "$T_j^{j,i} = Ad_{H_i^j} T_j^{i,i}$ is eq. 4.8 (corrected) for the body and spatial twists.",
        uses=("eq:4.8", "power:invariance"))
 def eq_4_10_derivation():
@@ -154,7 +154,7 @@ def _():
 @claim("wrench:transform-blockwise", line=282, origin="screwgen",
        statement=r"(implementation) ${W^i}^\top = Ad_{H_i^j}^\top {W^j}^\top = (R^\top(\tau^j - p \wedge F^j),\ R^\top F^j)$, "
        r"eq. 4.10 multiplied out",
-       method="Generic $R$, $p$, $W$: `wrench.wrench_transform_blockwise` equals `twist.adjoint`$(H)^\\top W$ and "
+       method=r"Generic $R$, $p$, $W$: `wrench.wrench_transform_blockwise` equals `twist.adjoint`$(H)^\top W$ and "
               "`wrench.wrench_transform`, polynomial identities.",
        uses=("eq:4.10",))
 def wrench_transform_blockwise():
