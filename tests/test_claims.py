@@ -356,5 +356,5 @@ def test_latex_is_written_in_raw_strings():
         src = (pkg / f"{name}.py").read_text(encoding="utf-8")
         for tok in tokenize.generate_tokens(io.StringIO(src).readline):
             s = tok.string
-            if tok.type == tokenize.STRING and "\\" in s and not s.lower().startswith(("r", "b", '"""', "'''")):
-                raise AssertionError(f"{name}.py:{tok.start[0]}: plain string with a backslash: {s[:60]}")
+            if tok.type == tokenize.STRING and "\\\\" in s and not s.lower().startswith(("r", "b")):
+                raise AssertionError(f"{name}.py:{tok.start[0]}: LaTeX in a plain string: {s[:60]}")
