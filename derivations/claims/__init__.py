@@ -188,7 +188,7 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
 
 
 #: Modules of this package that hold proof machinery, not claims.
-ENGINE_MODULES = ("chapter", "checker", "polynomials")
+ENGINE_MODULES = ("chapter", "checker", "polynomials", "symbols")
 
 
 def _import_all() -> None:

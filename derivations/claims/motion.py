@@ -10,22 +10,16 @@ import sympy as sp
 
 from .. import parameterisations as pz
 from .. import se3
+from . import symbols as sy
 from . import FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
 
-def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
-    return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
 
 
-def _generic_h(name: str) -> Matrix:
-    """[[A, b], [0, 1]] with A, b generic (no orthogonality)."""
-    return se3.from_rp(_generic(name), pz.vector(name + "b"))
 
 
-def _translation(x, y, z) -> Matrix:
-    return se3.from_rp(sp.eye(3), Matrix([x, y, z]))
 
 
 @claim("eq:4.3", line=129,
@@ -81,7 +75,7 @@ def _():
        method="Block multiplication with generic $R$, $o$, $p$: `se3.from_rp` times $(p, 1)$ is "
               "$(Rp + o, 1)$ and `se3.act` is $Rp + o$.")
 def se3_homogeneous():
-    R, o, p = _generic("r"), pz.vector("o"), pz.vector("p")
+    R, o, p = sy.generic("r"), pz.vector("o"), pz.vector("p")
     H = se3.from_rp(R, o)
     ck.require_equal(H * Matrix.vstack(p, Matrix([1])), Matrix.vstack(R * p + o, Matrix([1])), "P^j = H P^i")
     ck.require_equal(se3.act(H, p), R * p + o, "se3.act")
@@ -105,7 +99,7 @@ def eq_4_4():
 
 @eq_4_4.counterexample
 def _():
-    a, b = sp.eye(4), _translation(1, 0, 0)
+    a, b = sp.eye(4), sy.translation(1, 0, 0)
     return ck.refute(a != b and a[3, :] == b[3, :],
                      r"$H_i^j$ was defined as one matrix (e.g. $I_4$ for coincident frames); the right-hand side "
                      r"of (4.4) is a set with distinct elements, e.g. $I_4$ and the translation by $(1, 0, 0)$, "
@@ -117,14 +111,14 @@ def _():
               r"(`se3.compose`), and $R_1R_2 \in SO(3)$ by so3:closure.",
        uses=("so3:closure",))
 def se3_closure():
-    A, a, B, b = _generic("a"), pz.vector("u"), _generic("b"), pz.vector("v")
+    A, a, B, b = sy.generic("a"), pz.vector("u"), sy.generic("b"), pz.vector("v")
     ck.require_equal(se3.compose(se3.from_rp(A, a), se3.from_rp(B, b)), se3.from_rp(A * B, A * b + a), "block form")
 
 
 @claim("se3:associativity", line=174, statement=r"Associativity: $\forall H_1, H_2, H_3 \in SE(3)$: $(H_1H_2)H_3 = H_1(H_2H_3)$",
        method=r"A polynomial identity in three generic $4\times 4$ matrices.")
 def se3_associativity():
-    A, B, C = _generic("a", 4, 4), _generic("b", 4, 4), _generic("c", 4, 4)
+    A, B, C = sy.generic("a", 4, 4), sy.generic("b", 4, 4), sy.generic("c", 4, 4)
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
@@ -132,7 +126,7 @@ def se3_associativity():
        method=r"$I_4$ = `se3.from_rp`$(I_3, 0)$, with $I_3 \in SO(3)$; $IH = HI = H$ for generic $H$.",
        uses=("so3:identity",))
 def se3_identity():
-    H, I = _generic_h("h"), sp.eye(4)
+    H, I = sy.generic_homogeneous("h"), sp.eye(4)
     ck.require_equal(se3.from_rp(sp.eye(3), sp.zeros(3, 1)), I, "I in SE(3)")
     ck.require_equal(I * H, H, "IH = H")
     ck.require_equal(H * I, H, "HI = H")
@@ -143,7 +137,7 @@ def se3_identity():
        method=r"$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\top \in SO(3)$ (so3:inverse).",
        uses=("se3:inverse", "so3:inverse"))
 def se3_inverse_element():
-    R, p = _generic("r"), pz.vector("p")
+    R, p = sy.generic("r"), pz.vector("p")
     Hi = se3.inverse(se3.from_rp(R, p))
     ck.require_equal(Hi, se3.from_rp(R.T, -R.T * p), "block form")
 
@@ -155,7 +149,7 @@ def se3_inverse_element():
               "se3:inverse-element. Checked here: `se3.from_rp` builds the block matrix.",
        uses=("se3:closure", "se3:associativity", "se3:identity", "se3:inverse-element"))
 def prop_3():
-    R, p = _generic("r"), pz.vector("p")
+    R, p = sy.generic("r"), pz.vector("p")
     H = se3.from_rp(R, p)
     ck.require_equal(H[:3, :3], R, "R block")
     ck.require_equal(H[:, 3], Matrix.vstack(p, Matrix([1])), "p block")
@@ -191,7 +185,7 @@ def se3_transpose():
     ck.require_equal(ck.prod((R.T * p).T, R.T * p)[0, 0], p.dot(p), r"$|R^\top p| = |p|$")
     H0 = se3.from_rp(R, sp.zeros(3, 1))
     ck.require_equal(ck.prod(H0.T, H0), sp.eye(4), r"$p = 0$: $H^\top = H^{-1}$")
-    T = _translation(1, 0, 0)
+    T = sy.translation(1, 0, 0)
     ck.require(T.T != se3.inverse(T), r"the translation by $(1, 0, 0)$: $H^\top \ne H^{-1}$")
 
 
@@ -206,7 +200,7 @@ def se3_transpose():
 def eq_4_5():
     M = pz.homogeneous("m")
     ck.require_equal(ck.prod(M, se3.inverse(M)), sp.eye(4), r"$M M^{-1} = I$")
-    A, X, Y, B = (_generic(n, 4, 4) for n in "axyb")
+    A, X, Y, B = (sy.generic(n, 4, 4) for n in "axyb")
     ck.require_equal(ck.prod(ck.prod(A, X), ck.prod(Y, B)), ck.prod(A, ck.prod(X, Y), B),
                      r"telescoping: $(A M)(M^{-1} B) = A (M M^{-1}) B$")
 
@@ -221,17 +215,17 @@ def eq_4_5():
               r"`se3.inverse`$(H_1)$ ($H_1 = H(q, p)$, $H_2$ with a generic block, cancels exactly).",
        uses=("eq:4.5", "se3:inverse", "se3:transpose"))
 def eq_4_5_transpose():
-    M1, N, Ni = pz.homogeneous("m"), _generic("n", 4, 4), _generic("k", 4, 4)  # Ni stands for M_n^{-1}
+    M1, N, Ni = pz.homogeneous("m"), sy.generic("n", 4, 4), sy.generic("k", 4, 4)  # Ni stands for M_n^{-1}
     ck.require_equal(ck.prod(Ni, ck.prod(M1, se3.inverse(M1)), N), ck.prod(Ni, N),
                      r"$M_n^{-1} M_1 M_1^{-1} M_n = M_n^{-1} M_n$")
-    H1, H2 = pz.homogeneous("h"), _generic_h("g")
+    H1, H2 = pz.homogeneous("h"), sy.generic_homogeneous("g")
     ck.require_equal(ck.canon(se3.inverse(se3.compose(H1, H2))),
                      ck.prod(se3.inverse(H2), se3.inverse(H1)), r"$(H_1 H_2)^{-1} = H_2^{-1} H_1^{-1}$")
 
 
 @eq_4_5_transpose.counterexample
 def _():
-    H_2_1 = _translation(1, 0, 0)  # n = 2: Ψ2 shifted by (1, 0, 0) from Ψ1
+    H_2_1 = sy.translation(1, 0, 0)  # n = 2: Ψ2 shifted by (1, 0, 0) from Ψ1
     return ck.refute_equal(H_2_1.T, se3.inverse(H_2_1),
                            r"$n = 2$, $H_2^1$ the translation by $(1, 0, 0)$: $H_1^2$ is its inverse, the translation "
                            r"by $(-1, 0, 0)$, not ${H_2^1}^\top$.")

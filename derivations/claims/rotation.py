@@ -11,13 +11,12 @@ import sympy as sp
 
 from .. import parameterisations as pz
 from .. import so3
+from . import symbols as sy
 from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
 
-def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
-    return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
 
 
 def _planar_frame(name: str):
@@ -129,7 +128,7 @@ def rot_planar():
               "$p^j = A_j(p - o)$; `so3.rotation_from_axes` gives the inner-product matrix and "
               "$R_i^j p^i - p^j$ cancels to 0.")
 def eq_4_1():
-    A_i, A_j, d = pz.rotation("q"), _generic("a"), pz.vector("d")
+    A_i, A_j, d = pz.rotation("q"), sy.generic("a"), pz.vector("d")
     R = so3.rotation_from_axes(A_i, A_j)
     ck.require_equal(R * (A_i * d), A_j * d, "R_i^j p^i = p^j")
 
@@ -142,7 +141,7 @@ def eq_4_1():
               "rotations is a rotation (so3:closure).",
        uses=("so3:closure", "so3:inverse"))
 def rot_orthogonal():
-    A_i, A_j = _generic("a"), _generic("b")
+    A_i, A_j = sy.generic("a"), sy.generic("b")
     ck.require_equal(so3.rotation_from_axes(A_i, A_j), A_j * A_i.T, "R_i^j = A_j A_i^T")
 
 
@@ -153,10 +152,10 @@ def rot_orthogonal():
               r"when $R_2^\top R_2 = I$; $\det(R_1 R_2) = \det R_1 \det R_2$ (generic matrices) and "
               r"$\det R(q) = 1$.")
 def so3_closure():
-    R1, R2 = pz.rotation("q"), _generic("b")
+    R1, R2 = pz.rotation("q"), sy.generic("b")
     ck.require_equal(ck.prod(R2.T, R1.T, R1, R2), R2.T * R2, "(R1 R2)^T (R1 R2) = R2^T R2")
     ck.require_equal(ck.prod(R1, R2).T, ck.prod(R2.T, R1.T), "transpose of a product")
-    A = _generic("a")
+    A = sy.generic("a")
     ck.require_equal(ck.det(ck.prod(A, R2)), ck.canon(ck.det(A) * ck.det(R2)), "det is multiplicative")
     ck.require_equal(ck.det(R1), 1, "det R(q) = 1")
     ck.require_equal(ck.prod(R1.T, R1), sp.eye(3), "R(q) orthogonal")
@@ -165,14 +164,14 @@ def so3_closure():
 @claim("so3:associativity", line=68, statement=r"Associativity: $\forall R_1, R_2, R_3 \in SO(3)$: $(R_1R_2)R_3 = R_1(R_2R_3)$",
        method=r"A polynomial identity in three generic $3\times 3$ matrices.")
 def so3_associativity():
-    A, B, C = _generic("a"), _generic("b"), _generic("c")
+    A, B, C = sy.generic("a"), sy.generic("b"), sy.generic("c")
     ck.require_equal(ck.prod(ck.prod(A, B), C), ck.prod(A, ck.prod(B, C)), "associativity")
 
 
 @claim("so3:identity", line=70, statement=r"Identity element existence: $\exists I \in SO(3)\ \forall R \in SO(3)$: $IR = RI = R$",
        method=r"$I^\top I = I$, $\det I = 1$; $IR = RI = R$ for a generic matrix.")
 def so3_identity():
-    R, I = _generic("a"), sp.eye(3)
+    R, I = sy.generic("a"), sp.eye(3)
     ck.require_equal(I.T * I, I, "I orthogonal")
     ck.require_equal(I.det(), 1, "det I = 1")
     ck.require_equal(I * R, R, "IR = R")
@@ -246,11 +245,11 @@ def _():
               r"$R_l^k = (R_k^l)^\top = (R_k^l)^{-1}$ (so3:inverse).",
        uses=("eq:4.1", "so3:inverse"))
 def so3_chain():
-    A1, Ak, Ak1 = _generic("a"), pz.rotation("q"), _generic("b")
+    A1, Ak, Ak1 = sy.generic("a"), pz.rotation("q"), sy.generic("b")
     ck.require_equal(ck.prod(Ak.T, Ak), sp.eye(3), "A_k^T A_k = I")
     ck.require_equal(ck.prod(ck.prod(A1, Ak.T), ck.prod(Ak, Ak1.T)), ck.prod(A1, ck.prod(Ak.T, Ak), Ak1.T),
                      "R_k^1 R_{k+1}^k = A_1 (A_k^T A_k) A_{k+1}^T = R_{k+1}^1")
-    X, Y = _generic("x"), _generic("y")
+    X, Y = sy.generic("x"), sy.generic("y")
     ck.require_equal(ck.prod(X, Y).T, ck.prod(Y.T, X.T), "(R_k^1 R_{k+1}^k)^T = (R_{k+1}^k)^T (R_k^1)^T")
     ck.require_equal((A1 * Ak1.T).T, Ak1 * A1.T, "(R_l^k)^T = R_k^l")
 
@@ -259,21 +258,19 @@ def so3_chain():
 
 def _require_spatial_kernel():
     """`angular_velocity_spatial` is vee(Ṙ Rᵀ), for generic matrices."""
-    A, B = _generic("a"), _generic("b")
+    A, B = sy.generic("a"), sy.generic("b")
     ck.require_equal(so3.angular_velocity_spatial(A, B), so3.vee(B * A.T), r"the kernel is $(\dot RR^\top)^\vee$")
 
 
 def _require_body_kernel():
     """`angular_velocity_body` is vee(Rᵀ Ṙ), for generic matrices."""
-    A, B = _generic("a"), _generic("b")
+    A, B = sy.generic("a"), sy.generic("b")
     ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), r"the kernel is $(R^\top\dot R)^\vee$")
 
 
 def _rotated_point_rate():
     """d/dt (R p) = Ṙ p + R ṗ (generic functions of t), = Ṙ p for a constant p."""
-    t = sp.Symbol("t", real=True)
-    R = Matrix(3, 3, lambda i, j: sp.Function(f"r{i}{j}", real=True)(t))
-    p = Matrix(3, 1, lambda i, j: sp.Function(f"p{i}", real=True)(t))
+    R, p, t = sy.of_t("r", 3, 3), sy.of_t("p", 3, 1), sy.t
     ck.require_equal((R * p).diff(t), R.diff(t) * p + R * p.diff(t), "product rule")
     pc = pz.vector("c")
     ck.require_equal((R * pc).diff(t), R.diff(t) * pc, r"$p^i$ constant")

@@ -11,27 +11,18 @@ import sympy as sp
 
 from .. import parameterisations as pz
 from .. import se3, so3, twist
+from . import symbols as sy
 from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
-t = sp.Symbol("t", real=True)
 
 
-def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
-    return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
 
 
-def _generic_h(name: str) -> Matrix:
-    return se3.from_rp(_generic(name), pz.vector(name + "b"))
 
 
-def _of_t(name: str, rows: int = 4, cols: int = 4) -> Matrix:
-    """A generic matrix of functions of t (for the product rule)."""
-    return Matrix(rows, cols, lambda i, j: sp.Function(f"{name}{i}{j}", real=True)(t))
 
 
-def _h(R: Matrix, p) -> Matrix:
-    return se3.from_rp(R, Matrix(p))
 
 
 _Z = Matrix([0, 0, 1])
@@ -41,10 +32,10 @@ _Z = Matrix([0, 0, 1])
        statement=r"$\dot P^j = \dot H_i^j P^i + H_i^j \dot P^i = \dot H_i^j P^i$ for $P$ fixed in $\Psi_i$ ($\dot P^i = 0$)",
        method="$H$ and $P$ generic functions of $t$: the product rule is an identity of `diff`.")
 def twist_point_rate():
-    H, P = _of_t("h"), _of_t("P", 4, 1)
-    ck.require_equal((H * P).diff(t), H.diff(t) * P + H * P.diff(t), "product rule")
+    H, P = sy.of_t("h"), sy.of_t("P", 4, 1)
+    ck.require_equal((H * P).diff(sy.t), H.diff(sy.t) * P + H * P.diff(sy.t), "product rule")
     Pc = Matrix.vstack(pz.vector("c"), Matrix([1]))
-    ck.require_equal((H * Pc).diff(t), H.diff(t) * Pc, "P^i constant")
+    ck.require_equal((H * Pc).diff(sy.t), H.diff(sy.t) * Pc, "P^i constant")
 
 
 @claim("prop:4", line=203, kind="false",
@@ -65,8 +56,8 @@ def prop_4():
 
 @prop_4.counterexample
 def _():
-    H, H_dot = _h(sp.eye(3), [1, 0, 0]), _h(sp.zeros(3, 3), [1, 0, 0])
-    H_dot[3, 3] = 0  # H(t) = translation by (t, 0, 0) at t = 1
+    H, H_dot = sy.homogeneous(sp.eye(3), [1, 0, 0]), sy.homogeneous(sp.zeros(3, 3), [1, 0, 0])
+    H_dot[3, 3] = 0  # H(sy.t) = translation by (t, 0, 0) at t = 1
     return ck.refute_zero(ck.in_se3_algebra(H_dot * H.T),
                           r"$H(t)$ the translation by $(t, 0, 0)$, at $t = 1$: the se(3) residual of "
                           r"$\dot H H^\top$ (its rotation block plus its transpose, then its last row) is not zero "
@@ -95,7 +86,7 @@ def eq_4_6():
               "`se3.vee` of these products.",
        uses=("prop:4", "table:4.1:spatial", "table:4.1:body"))
 def eq_4_7():
-    R, Rd, p, pd = _generic("r"), _generic("s"), pz.vector("p"), pz.vector("u")
+    R, Rd, p, pd = sy.generic("r"), sy.generic("s"), pz.vector("p"), pz.vector("u")
     H, Hd = se3.from_rp(R, p), se3.from_rp(Rd, pd)
     Hd[3, 3] = 0
     sp_ = sp.zeros(4, 4)
@@ -205,12 +196,12 @@ def _printed_adjoint(R_j_k: Matrix, p_j_k: Matrix, R_i_k: Matrix) -> Matrix:
               "blocks (generic $R$, $p$).",
        uses=("adjoint:conjugation", "eq:4.5", "prop:4", "twist:remark:expressed-frame"))
 def eq_4_8():
-    G = _generic_h("g")
-    Ht = _of_t("h")
-    ck.require_equal((G * Ht).diff(t), G * Ht.diff(t), "H_dot_i^k = H_j^k H_dot_i^j")
-    A, B, C, D = (_generic(n, 4, 4) for n in "abcd")  # H_j^k, H_dot_i^j, H_j^i, H_k^j
+    G = sy.generic_homogeneous("g")
+    Ht = sy.of_t("h")
+    ck.require_equal((G * Ht).diff(sy.t), G * Ht.diff(sy.t), "H_dot_i^k = H_j^k H_dot_i^j")
+    A, B, C, D = (sy.generic(n, 4, 4) for n in "abcd")  # H_j^k, H_dot_i^j, H_j^i, H_k^j
     ck.require_equal(ck.prod(ck.prod(A, B), ck.prod(C, D)), ck.prod(A, ck.prod(B, C), D), "associativity")
-    R, p = _generic("r"), pz.vector("p")
+    R, p = sy.generic("r"), pz.vector("p")
     Ad = sp.zeros(6, 6)
     Ad[:3, :3], Ad[3:, 3:], Ad[3:, :3] = R, R, so3.hat(p) * R
     ck.require_equal(twist.adjoint(se3.from_rp(R, p)), Ad, "Ad blocks")
@@ -223,7 +214,7 @@ def _():
     R_j_k, p_j_k, R_i_j = sp.eye(3), Matrix([1, 0, 0]), pz.rot_z(sp.pi / 2)
     R_i_k = R_j_k * R_i_j
     T = Matrix([1, 0, 0, 0, 0, 0])
-    return ck.refute_equal(_printed_adjoint(R_j_k, p_j_k, R_i_k) * T, twist.adjoint(_h(R_j_k, p_j_k)) * T,
+    return ck.refute_equal(_printed_adjoint(R_j_k, p_j_k, R_i_k) * T, twist.adjoint(sy.homogeneous(R_j_k, p_j_k)) * T,
                            r"$H_j^k$ the translation by $(1, 0, 0)$, $R_i^j = R_z(\pi/2)$ so $R_i^k = R_z(\pi/2)$, "
                            r"$T_i^{j,j} = (1, 0, 0, 0, 0, 0)$.")
 
@@ -236,13 +227,13 @@ def _():
               r"$(Ad_{H_l^k} T_i^{l,j})^\sim$ by adjoint:conjugation, i.e. eq. 4.8 (corrected) in matrix form.",
        uses=("adjoint:conjugation", "eq:4.8"))
 def eq_4_9():
-    H, M = _generic_h("h"), _generic("m", 4, 4)
+    H, M = sy.generic_homogeneous("h"), sy.generic("m", 4, 4)
     ck.require_equal(twist.twist_transform_matrix(H, M), H * M * se3.inverse(H), "kernel is H T~ H^-1")
 
 
 @eq_4_9.counterexample
 def _():
-    H = _h(sp.eye(3), [1, 0, 0])
+    H = sy.homogeneous(sp.eye(3), [1, 0, 0])
     Tl = se3.hat(Matrix([0, 0, 1, 0, 0, 0]))
     return ck.refute_equal(H * Tl * sp.eye(4), H * Tl * se3.inverse(H),
                            r"$H_l^k$ the translation by $(1, 0, 0)$, $T_i^{l,j} = (0, 0, 1, 0, 0, 0)$; "
@@ -264,15 +255,15 @@ def _():
             r"$H_4^3$ the translation by $(1, 0, 0)$ and a rotation about $\hat z$, where the two differ.",
        uses=("eq:4.5", "se3:inverse"))
 def twist_remark_body_frame():
-    Ht, C = _of_t("h"), _generic_h("c")
-    ck.require_equal((Ht * C).diff(t), Ht.diff(t) * C, "H_dot_4^1 = H_dot_3^1 H_4^3")
+    Ht, C = sy.of_t("h"), sy.generic_homogeneous("c")
+    ck.require_equal((Ht * C).diff(sy.t), Ht.diff(sy.t) * C, "H_dot_4^1 = H_dot_3^1 H_4^3")
     C = pz.homogeneous("c")
     ck.require_equal(ck.prod(C, se3.inverse(C)), sp.eye(4), "H_4^3 H_3^4 = I")
-    A, B, D, E = (_generic(n, 4, 4) for n in "abde")  # H_dot_3^1, H_4^3, H_3^4, H_1^3
+    A, B, D, E = (sy.generic(n, 4, 4) for n in "abde")  # H_dot_3^1, H_4^3, H_3^4, H_1^3
     ck.require_equal(ck.prod(ck.prod(A, B), ck.prod(D, E)), ck.prod(A, ck.prod(B, D), E), "associativity")
     # the warning: body twists of Ψ3 and Ψ4 differ. H_3^1 = rotation about z at unit rate (t = 0),
     # H_4^3 = translation by (1, 0, 0): T_4^{4,1} = H_3^4 T_3^{3,1} H_4^3 ≠ T_3^{3,1}
-    H31, H31_dot, H43 = sp.eye(4), sp.zeros(4, 4), _h(sp.eye(3), [1, 0, 0])
+    H31, H31_dot, H43 = sp.eye(4), sp.zeros(4, 4), sy.homogeneous(sp.eye(3), [1, 0, 0])
     H31_dot[:3, :3] = pz.rot_z_rate(0, 1)
     T33 = se3.inverse(H31) * H31_dot
     H41, H41_dot = H31 * H43, H31_dot * H43
@@ -292,15 +283,15 @@ def twist_remark_body_frame():
               r"$\dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3$ uses $H_4^3 H_1^4 = H_4^3 H_3^4 H_1^3 = H_1^3$.",
        uses=("twist:remark:body-frame",))
 def twist_remark_body_frame_derivation():
-    Ht, C = _of_t("h"), _generic_h("c")
-    ck.require_equal((Ht * C).diff(t), Ht.diff(t) * C + Ht * C.diff(t), "d/dt (H_3^1 H_4^3)")
-    ck.require_equal(C.diff(t), sp.zeros(4, 4), "H_4^3 constant")
+    Ht, C = sy.of_t("h"), sy.generic_homogeneous("c")
+    ck.require_equal((Ht * C).diff(sy.t), Ht.diff(sy.t) * C + Ht * C.diff(sy.t), "d/dt (H_3^1 H_4^3)")
+    ck.require_equal(C.diff(sy.t), sp.zeros(4, 4), "H_4^3 constant")
 
 
 @twist_remark_body_frame_derivation.counterexample
 def _():
-    H31, H31_dot, H43 = _h(pz.rot_z(0), [0, 0, 0]), sp.zeros(4, 4), sp.eye(4)
-    H31_dot[:3, :3] = pz.rot_z_rate(0, 1)  # H_3^1(t) = rotation about z by t, at t = 0; H_4^3 = I
+    H31, H31_dot, H43 = sy.homogeneous(pz.rot_z(0), [0, 0, 0]), sp.zeros(4, 4), sp.eye(4)
+    H31_dot[:3, :3] = pz.rot_z_rate(0, 1)  # H_3^1(t) = rotation about z by sy.t, at t = 0; H_4^3 = I
     H41_dot = H31_dot * H43
     return ck.refute_equal(H31 * sp.zeros(4, 4), H41_dot,
                            r"$H_3^1(t)$ the rotation about $\hat z$ by $t$, at $t = 0$, and $H_4^3 = I$ (constant, so "
@@ -315,9 +306,9 @@ def _():
               "(associativity, generic matrices).",
        uses=("eq:4.5",))
 def twist_remark_expressed_frame():
-    Ht, G = _of_t("h"), _generic_h("g")
-    ck.require_equal((G * Ht).diff(t), G * Ht.diff(t), "H_dot_3^2 = H_1^2 H_dot_3^1")
-    A, B, D, E = (_generic(n, 4, 4) for n in "abde")  # H_1^2, H_dot_3^1, H_1^3, H_2^1
+    Ht, G = sy.of_t("h"), sy.generic_homogeneous("g")
+    ck.require_equal((G * Ht).diff(sy.t), G * Ht.diff(sy.t), "H_dot_3^2 = H_1^2 H_dot_3^1")
+    A, B, D, E = (sy.generic(n, 4, 4) for n in "abde")  # H_1^2, H_dot_3^1, H_1^3, H_2^1
     ck.require_equal(ck.prod(A, B, ck.prod(D, E)), ck.prod(ck.prod(A, B), D, E), "associativity")
 
 
@@ -338,7 +329,7 @@ def twist_remark_expressed_frame_derivation():
 
 @twist_remark_expressed_frame_derivation.counterexample
 def _():
-    H12 = _h(pz.rot_z(sp.pi / 2), [0, 0, 0])
+    H12 = sy.homogeneous(pz.rot_z(sp.pi / 2), [0, 0, 0])
     T = se3.hat(Matrix([1, 0, 0, 0, 0, 0]))  # T~_3^{2,1}
     return ck.refute_equal(H12 * T * sp.eye(4), T,
                            r"$i = 2$, $H_1^2 = R_z(\pi/2)$ (no translation), $T_3^{2,1} = (1, 0, 0, 0, 0, 0)$: "
@@ -351,5 +342,5 @@ def _():
               "polynomial identity.",
        uses=("eq:4.8",))
 def twist_transform_blockwise():
-    H, T = _generic_h("r"), pz.twist("t")
+    H, T = sy.generic_homogeneous("r"), pz.twist("t")
     ck.require_equal(twist.twist_transform(H, T), twist.adjoint(H) * T, "blockwise = Ad T")

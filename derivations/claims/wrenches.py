@@ -6,13 +6,12 @@ import sympy as sp
 
 from .. import parameterisations as pz
 from .. import se3, so3, twist, wrench
+from . import symbols as sy
 from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
 
-def _generic(name: str, rows: int = 3, cols: int = 3) -> Matrix:
-    return Matrix(rows, cols, lambda i, j: sp.Symbol(f"{name}{i}{j}", real=True))
 
 
 @claim("power:mechanical", line=258,
@@ -52,7 +51,7 @@ def power_def():
 def wrench_sum():
     W1, W2, T = pz.vector("a", 6), pz.vector("b", 6), pz.twist("t")
     ck.require_equal(wrench.power(W1 + W2, T), wrench.power(W1, T) + wrench.power(W2, T), "power is additive")
-    H = se3.from_rp(_generic("r"), pz.vector("p"))
+    H = se3.from_rp(sy.generic("r"), pz.vector("p"))
     ck.require_equal(wrench.wrench_transform(H, W1 + W2),
                      wrench.wrench_transform(H, W1) + wrench.wrench_transform(H, W2), "transform is additive")
 
@@ -71,7 +70,7 @@ def wrench_pure():
               "the kernels: `wrench.power`(`wrench_transform`$(H, W)$, $T$) = `wrench.power`$(W$, "
               "`twist_transform`$(H, T))$ for generic $H$ blocks.")
 def power_invariance():
-    H = se3.from_rp(_generic("r"), pz.vector("p"))
+    H = se3.from_rp(sy.generic("r"), pz.vector("p"))
     W, T = pz.vector("w", 6), pz.twist("t")
     ck.require_equal(wrench.power(wrench.wrench_transform(H, W), T), wrench.power(W, twist.twist_transform(H, T)),
                      "power invariance")
@@ -85,7 +84,7 @@ def power_invariance():
               "`wrench.wrench_transform` is this product. Power is preserved (power:invariance).",
        uses=("rot:orthogonal", "power:invariance"))
 def eq_4_10():
-    R, p = _generic("r"), pz.vector("p")
+    R, p = sy.generic("r"), pz.vector("p")
     H = se3.from_rp(R, p)
     M = sp.zeros(6, 6)
     M[:3, :3], M[:3, 3:], M[3:, 3:] = R.T, -R.T * so3.hat(p), R.T
@@ -104,7 +103,7 @@ def eq_4_10():
               "$T_j^{j,i} = Ad_{H_i^j} T_j^{i,i}$ is eq. 4.8 (corrected) for the body and spatial twists.",
        uses=("eq:4.8", "power:invariance"))
 def eq_4_10_derivation():
-    A, W, T = _generic("a", 6, 6), pz.vector("w", 6).T, pz.twist("t")
+    A, W, T = sy.generic("a", 6, 6), pz.vector("w", 6).T, pz.twist("t")
     ck.require_equal(W * (A * T), (A.T * W.T).T * T, "(Ad^T W^T)^T T")
 
 
@@ -158,6 +157,6 @@ def _():
               "`wrench.wrench_transform`, polynomial identities.",
        uses=("eq:4.10",))
 def wrench_transform_blockwise():
-    H, W = se3.from_rp(_generic("r"), pz.vector("p")), pz.vector("w", 6)
+    H, W = se3.from_rp(sy.generic("r"), pz.vector("p")), pz.vector("w", 6)
     ck.require_equal(wrench.wrench_transform_blockwise(H, W), twist.adjoint(H).T * W, "blockwise = Ad^T W")
     ck.require_equal(wrench.wrench_transform_blockwise(H, W.T), wrench.wrench_transform(H, W), "row W")
