@@ -155,7 +155,7 @@ def render_markdown(entries: list[dict]) -> str:
     for k in reversed(KINDS):
         group = [e for e in errata if e["kind"] == k]
         lines += [f"### {KIND_PLURALS[k].capitalize()} ({len(group)})", ""]
-        lines += [f"- [`{e['id']}`](#{_anchor(e['id'])}) ({_where(e)}): {e['correction']}" for e in group]
+        lines += [f"- [`{e['id']}`](#{_anchor(e['id'])}) ({_where(e)}). Corrected: {e['correction']}" for e in group]
         lines.append("")
     failed = [e for e in entries if e["status"] == registry.FAILED]
     if failed:
