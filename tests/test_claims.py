@@ -358,3 +358,30 @@ def test_latex_is_written_in_raw_strings():
             s = tok.string
             if tok.type == tokenize.STRING and "\\\\" in s and not s.lower().startswith(("r", "b")):
                 raise AssertionError(f"{name}.py:{tok.start[0]}: LaTeX in a plain string: {s[:60]}")
+
+
+def _chapter_lines() -> list[str]:
+    """The chapter file, from the shared folder beside the repository (where the project keeps it)."""
+    from screwgen.derivations.claims.chapter import CHAPTER_FILE
+    for folder in (ROOT.parent / "shared" / "seed", ROOT / "seed"):
+        if (folder / CHAPTER_FILE).exists():
+            return (folder / CHAPTER_FILE).read_text(encoding="utf-8").split("\n")
+    raise AssertionError(f"{CHAPTER_FILE} not found in ../shared/seed/ or seed/ beside the repository")
+
+
+def test_line_references_point_into_the_chapter():
+    from screwgen.derivations.claims import chapter
+    lines = _chapter_lines()
+    assert len(lines) == chapter.LAST_LINE
+    assert chapter.SECTIONS == tuple(sorted(chapter.SECTIONS, key=lambda s: s.line))
+    for s in chapter.SECTIONS:
+        heading = lines[s.line - 1].lower()
+        assert heading.startswith("#") and (s.title.lower() in heading or s.part.lower() in heading), s
+    for c in CLAIMS:
+        if c.line is not None:
+            assert lines[c.line - 1].strip(), f"{c.id}: line {c.line} of the chapter is blank"
+    # a few claims whose words are on their line
+    for cid, words in [("se3:transpose", "transpose of a homogeneous"), ("rot:planar:coefficients", "x_1, y_2"),
+                       ("angvel:change-frame:wording", "from  $\\Psi_i$  to  $\\Psi_j$"),
+                       ("thm:1", "any element of SE(3)"), ("eq:4.9", "H_l^l"), ("pdot:rotation:frame", "in the frame  $\\Psi_i$")]:
+        assert words in lines[C.get(cid).line - 1], cid

@@ -49,7 +49,7 @@ class Section:
 
 #: The chapter's sections and sub-sections, in its order, with the line of each heading.
 SECTIONS = (
-    Section("4", "Rigid body spatial kinematics", "", 1),
+    Section("4", "Rigid body spatial kinematics", "", 3),
     Section("4.1", "Rotation", "Angular position", 11),
     Section("4.1", "Rotation", "Angular velocity", 77),
     Section("4.2", "General Motion", "Change of Cartesian coordinates in 2D", 112),
@@ -62,7 +62,7 @@ SECTIONS = (
 #: Claims that the chapter does not make: what screwgen adds (exp, log, Jacobians, series).
 BEYOND = Section("", "Beyond the chapter: exponential, logarithm, Jacobians (screwgen's)", "", 0)
 #: The last line of the chapter file.
-LAST_LINE = 309
+LAST_LINE = 310
 
 
 def section_of(line: int | None) -> Section:
@@ -71,7 +71,7 @@ def section_of(line: int | None) -> Section:
         return BEYOND
     if not isinstance(line, int) or not 1 <= line <= LAST_LINE:
         raise ValueError(f"chapter line {line!r} is not a line of {CHAPTER_FILE} (1 … {LAST_LINE})")
-    return [s for s in SECTIONS if s.line <= line][-1]
+    return ([s for s in SECTIONS if s.line <= line] or [SECTIONS[0]])[-1]  # lines 1-2: the chapter's title
 
 
 def order(line: int | None) -> tuple[int, int]:
