@@ -13,21 +13,24 @@ status, and a proof that SymPy settles. Statuses:
     the text defines something; the decorated function checks that the definition is well formed
     (it may check nothing).
 
-Registering a claim (modules of this package are picked up automatically)::
+Registering a claim (every module of this package other than the proof machinery of
+:data:`ENGINE_MODULES` is picked up automatically: a new module of claims is one new file)::
 
     import sympy as sp
     from screwgen.derivations import parameterisations as pz, se3
     from screwgen.derivations.claims import claim, PROVEN, FALSE, DEFINITION
     from screwgen.derivations.claims import checker as ck
 
-    @claim("se3:inverse", r"$H_j^i = (H_i^j)^{-1} = \begin{pmatrix} R^\top & -R^\top o \\ 0 & 1 \end{pmatrix}$",
-           method="quaternion R(q), generic p; H H^{-1} - I cancels to 0")
+    @claim("se3:inverse", line=180,
+           statement=r"$H_j^i = (H_i^j)^{-1} = \begin{pmatrix} R^\top & -R^\top o \\ 0 & 1 \end{pmatrix}$",
+           method=r"$R(q)$, generic $p$: $H H^{-1} - I$ cancels to 0")
     def se3_inverse():
         H = pz.homogeneous()                  # R(q) from an unnormalised quaternion, generic p
         ck.require_equal(ck.prod(H, se3.inverse(H)), sp.eye(4), "H H^-1 = I")
 
-    @claim("eq:4.9", r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_l^l$", status=FALSE,
-           correction=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_k^l$", method="...")
+    @claim("eq:4.9", line=227, kind="typo", status=FALSE,
+           statement=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_l^l$",
+           correction=r"$\tilde T_i^{k,j} = H_l^k \tilde T_i^{l,j} H_k^l$", method=r"...")
     def eq_4_9():
         ...                                   # proves the correction
 
@@ -36,7 +39,12 @@ Registering a claim (modules of this package are picked up automatically)::
         ...                                   # exact numbers
         return ck.refute_equal(printed, true, r"$H_l^k$ = translation by (1, 0, 0), ...")
 
-Speed (each claim must finish in 5 s, all of them in 20 s): build objects from
+Statements, corrections, methods and notes are LaTeX in raw strings (``$…$`` for math), so that
+the Markdown report and its MathML rendering show one notation. Shared proof objects (generic
+matrices, translations, functions of time) are in :mod:`.symbols`, exact polynomial matrices in
+:mod:`.polynomials`.
+
+Speed (each claim within its budget of CPU time, at most 5 s, all of them within 20 s): build objects from
 :mod:`screwgen.derivations.parameterisations` (rational quaternion rotations, rates Ṙ = R ω̃ at an
 instant, planar (c, s) modulo c² + s² − 1), multiply with ``ck.prod`` (exact sparse polynomial /
 rational-function arithmetic, far faster than expanding SymPy expressions), use generic symbol
