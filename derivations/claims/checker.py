@@ -225,7 +225,10 @@ def det(M: sp.Matrix) -> sp.Expr:
 
 
 def tex(x) -> str:
-    """LaTeX of a SymPy object, matrices with parentheses (the chapter's style)."""
+    """LaTeX of a SymPy object, matrices with parentheses (the chapter's style); a column of more
+    than three entries as a transposed row, so that it reads on one line."""
+    if isinstance(x, sp.MatrixBase) and x.cols == 1 and x.rows > 3:
+        return sp.latex(x.T, mat_delim="(") + r"^\top"
     return sp.latex(x, mat_delim="(")
 
 
