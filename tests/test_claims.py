@@ -33,7 +33,7 @@ def results():
 def test_claim_reaches_its_status(results, cid):
     r = results[cid]
     assert r.ok, f"{cid}: {r.status}, expected {r.claim.status}: {r.error}"
-    assert r.seconds <= C.LIMIT
+    assert r.cpu <= r.claim.budget <= C.LIMIT  # CPU time: a machine busy with other jobs does not fail it
     if r.claim.status == C.FALSE:
         assert r.counterexample and r.claim.correction
 
