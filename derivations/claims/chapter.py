@@ -59,8 +59,8 @@ SECTIONS = (
     Section("4.3", "Twists & Wrenches", "Wrenches", 254),
     Section("4.4", "Geometric Interpretation", "", 285),
 )
-#: Claims that the chapter does not make: what screwgen adds (exp, log, Jacobians, series).
-BEYOND = Section("", "Beyond the chapter: exponential, logarithm, Jacobians (screwgen's)", "", 0)
+#: Claims that the chapter does not make: what screwgen adds (exp, log, Jacobians, series, chains).
+BEYOND = Section("", "Beyond the chapter: screwgen's own claims", "", 0)
 #: The last line of the chapter file.
 LAST_LINE = 310
 
