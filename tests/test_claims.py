@@ -385,3 +385,13 @@ def test_line_references_point_into_the_chapter():
                        ("angvel:change-frame:wording", "from  $\\Psi_i$  to  $\\Psi_j$"),
                        ("thm:1", "any element of SE(3)"), ("eq:4.9", "H_l^l"), ("pdot:rotation:frame", "in the frame  $\\Psi_i$")]:
         assert words in lines[C.get(cid).line - 1], cid
+
+
+def test_one_notation_latex():
+    """Math in statements, corrections, methods and notes is LaTeX between dollars, never Unicode
+    symbols in the prose (ω̃, θ², Rᵀ, H⁻¹ next to $\\tilde\\omega$ would be two notations)."""
+    unicode_math = re.compile(r"[α-ωΑ-ΩϕϑϵΨ\u0303\u0302ᵀ⁻⁰¹²³⁴ᵏ×·≤≥≠→∘∂√∞⊥⇔Σ½]")
+    for c in CLAIMS:
+        for field in ("statement", "correction", "method", "note"):
+            prose = re.sub(r"\$[^$]*\$", "", getattr(c, field) or "")
+            assert not unicode_math.search(prose), f"{c.id} {field}: {unicode_math.search(prose).group()!r} outside $…$"

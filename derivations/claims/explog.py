@@ -121,7 +121,8 @@ def _directional(expr: Matrix, w: Matrix, delta: Matrix, coeffs) -> Matrix:
 
 @claim("exp:so3:cayley-hamilton", r"$\tilde\omega^3 = -\theta^2\tilde\omega$, $\theta^2 = \omega\cdot\omega$, "
        r"so $\tilde\omega^{2k+1} = (-\theta^2)^k\tilde\omega$, $\tilde\omega^{2k+2} = (-\theta^2)^k\tilde\omega^2$",
-       method="generic ω: the polynomial entries of ω̃³ + (ω·ω) ω̃ expand to 0 (the powers follow by induction)")
+       method=r"Generic $\omega$: the polynomial entries of $\tilde\omega^3 + (\omega\cdot\omega)\tilde\omega$ "
+              r"expand to 0 (the powers follow by induction).")
 def so3_cayley_hamilton():
     w = pz.vector("w")
     W = so3.hat(w)
@@ -131,9 +132,11 @@ def so3_cayley_hamilton():
 @claim("exp:so3:rodrigues",
        r"$\exp(\tilde\omega) = \sum_k \tilde\omega^k/k! = I + \frac{\sin\theta}{\theta}\tilde\omega "
        r"+ \frac{1-\cos\theta}{\theta^2}\tilde\omega^2$",
-       method="R(φ) = rodrigues(φ n, sin φ/φ, (1 − cos φ)/φ²) solves dR/dφ = ñ R, R(0) = I (the defining "
-              "ODE of exp(φ ñ), whose solution is unique), modulo n·n − 1 and S² + C² − 1; and the "
-              "expanded form (1 − Bθ²) I + A ω̃ + B ω ωᵀ equals I + A ω̃ + B ω̃² for symbolic A, B")
+       method=r"$R(\varphi)$ = `rodrigues`$(\varphi n, \sin\varphi/\varphi, (1 - \cos\varphi)/\varphi^2)$ "
+              r"solves $\frac{dR}{d\varphi} = \tilde n R$, $R(0) = I$ (the defining ODE of $\exp(\varphi\tilde "
+              r"n)$, whose solution is unique), modulo $n\cdot n - 1$ and $S^2 + C^2 - 1$; and the expanded "
+              r"form $(1 - B\theta^2) I + A\tilde\omega + B\,\omega\omega^\top$ equals $I + A\tilde\omega + "
+              r"B\tilde\omega^2$ for symbolic $A$, $B$.")
 def so3_rodrigues():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)
@@ -180,9 +183,9 @@ def _known_series(name: str, k: int) -> sp.Rational:
        r"\frac{\theta-\sin\theta}{\theta^3}, \frac{1}{\theta^2}-\frac{1+\cos\theta}{2\theta\sin\theta}, "
        r"\frac{\theta}{2\sin\theta}$, … used by the kernels are those of the matrix-exponential series, "
        r"and the constant terms are the limits of the closed forms at 0",
-       method="sympy.series of each closed form (how the kernels get them) against the independent "
-              "formulas (Cayley–Hamilton folding of Σ ω̃ᵏ/k!, Bernoulli numbers for cot, the binomial "
-              "series of asin), term by term; a₀ against sympy.limit", budget=2.0)
+       method=r"`sympy.series` of each closed form (how the kernels get them) against the independent formulas "
+              r"(Cayley–Hamilton folding of $\sum_k \tilde\omega^k/k!$, Bernoulli numbers for $\cot$, the "
+              r"binomial series of $\arcsin$), term by term; $a_0$ against `sympy.limit`.", budget=2.0)
 def series_limits():
     for name, coef in lc.COEFFICIENTS.items():
         N = max(lc.n_terms(name), 3)
@@ -194,9 +197,10 @@ def series_limits():
 @claim("series:truncation",
        r"below its switch $x_s$ each series, truncated after $N$ terms, is within $2^{-54}|a_0|$ "
        r"of its function",
-       method="exact rationals: 2|a_N| x_s^N ≤ 2⁻⁵⁴|a₀|, and the ratios |a_{k+1}| x_s/|a_k| ≤ ½ for the "
-              "next six terms, so the tail is below twice its first term (the ratios decrease: the "
-              "factorial coefficients' exactly, D's and F's towards x_s/(2π)² and x_s/4)")
+       method=r"Exact rationals: $2|a_N| x_s^N \le 2^{-54}|a_0|$, and the ratios $|a_{k+1}| x_s/|a_k| \le "
+              r"\tfrac12$ for the next six terms, so the tail is below twice its first term (the ratios "
+              r"decrease: the factorial coefficients' exactly, $D$'s and $F$'s towards $x_s/(2\pi)^2$ and "
+              r"$x_s/4$).")
 def series_truncation():
     for name, coef in lc.COEFFICIENTS.items():
         N = lc.n_terms(name)
@@ -222,9 +226,10 @@ _HALF = {s: 2 * sh * ch, c: ch**2 - sh**2}
        r"the kernels' closed forms $A = S\cos\frac\theta2$, $B = S^2/2$ ($S = \sin\frac\theta2/\frac\theta2$), "
        r"$C = (1-A)/\theta^2$, $D = (1 - \frac\theta2\cot\frac\theta2)/\theta^2$, $E_1 = (A-2B)/\theta^2$, "
        r"$E_2 = (B-3C)/\theta^2$ equal the coefficients' definitions",
-       method="the default branches of the very coefficient expressions the kernels are built from "
-              "(so3_exp.exp_coefficients, jacobians.se3_coefficients, D_coefficient) at x = θ², against "
-              "the closed forms with sin θ = 2 s_h c_h, cos θ = c_h² − s_h², modulo s_h² + c_h² − 1")
+       method=r"The default branches of the very coefficient expressions the kernels are built from "
+              r"(`so3_exp.exp_coefficients`, `jacobians.se3_coefficients`, `D_coefficient`) at $x = \theta^2$, "
+              r"against the closed forms with $\sin\theta = 2 s_h c_h$, $\cos\theta = c_h^2 - s_h^2$, modulo "
+              r"$s_h^2 + c_h^2 - 1$.")
 def series_main_forms():
     x = th**2
     A, B = so3_exp.exp_coefficients(x)
@@ -245,12 +250,14 @@ def _R():
 
 @claim("log:so3:inverse",
        r"$\log(\exp(\tilde\omega)) = \omega$ for $\|\omega\| < \pi$, and at $\|\omega\| = \pi$ it is $\pm\omega$",
-       method="R = exp(θ n̂): s = vee(R − Rᵀ) = 2 sin θ n and c = tr R − 1 = 2 cos θ modulo the "
-              "constraints, so ‖s‖ = 2 sin θ ≥ 0 and atan2(‖s‖, c) = θ on [0, π] (atan2's definition); "
-              "the main branch (θ/‖s‖) s = θ n; near π M = R + Rᵀ − cI = 2(1 − cos θ) n nᵀ, "
-              "R_kk = cos θ + (1 − cos θ) n_k² (largest R_kk ⇔ largest n_k²), (2 − c) M_kk = "
-              "(2(1 − cos θ) n_k)², s_k = 2 sin θ n_k, so the near-π formula gives θ sign(n_k)² n = θ n "
-              "for 0 < θ < π; at θ = π, R(π n) = R(−π n)")
+       method=r"$R = \exp(\theta\tilde n)$: $s = (R - R^\top)^\vee = 2\sin\theta\, n$ and $c = \mathrm{tr}\,R -"
+              r" 1 = 2\cos\theta$ modulo the constraints, so $\|s\| = 2\sin\theta \ge 0$ and "
+              r"$\mathrm{atan2}(\|s\|, c) = \theta$ on $[0, \pi]$ (atan2's definition); the main branch "
+              r"$(\theta/\|s\|)\,s = \theta n$; near $\pi$, $M = R + R^\top - cI = 2(1 - \cos\theta)\, n "
+              r"n^\top$, $R_{kk} = \cos\theta + (1 - \cos\theta) n_k^2$ (largest $R_{kk}$ $\Leftrightarrow$ "
+              r"largest $n_k^2$), $(2 - c) M_{kk} = (2(1 - \cos\theta) n_k)^2$, $s_k = 2\sin\theta\, n_k$, so "
+              r"the near-$\pi$ formula gives $\theta\,\mathrm{sign}(n_k)^2 n = \theta n$ for $0 < \theta < "
+              r"\pi$; at $\theta = \pi$, $R(\pi n) = R(-\pi n)$.")
 def log_so3_inverse():
     R = _R()
     S = so3_exp.skew_part(R)
@@ -278,8 +285,10 @@ def log_so3_inverse():
 @claim("exp:se3:closed-form",
        r"$\exp(\tilde T) = \begin{pmatrix} \exp(\tilde\omega) & V v \\ 0 & 1\end{pmatrix}$, "
        r"$V = I + \frac{1-\cos\theta}{\theta^2}\tilde\omega + \frac{\theta-\sin\theta}{\theta^3}\tilde\omega^2$",
-       method="H(φ) = exp_closed((φ n, (φ/θ) v)) solves dH/dφ = (T̃/θ) H, H(0) = I (the ODE of "
-              "exp(s T̃) with φ = sθ), modulo n·n − 1 and S² + C² − 1; and V v = v + ω × (B v + C ω × v)")
+       method=r"$H(\varphi)$ = `exp_closed`$((\varphi n, (\varphi/\theta) v))$ solves $\frac{dH}{d\varphi} = "
+              r"(\tilde T/\theta) H$, $H(0) = I$ (the ODE of $\exp(s\tilde T)$ with $\varphi = s\theta$), "
+              r"modulo $n\cdot n - 1$ and $S^2 + C^2 - 1$; and $V v = v + \omega \times (B v + C\,\omega \times"
+              r" v)$.")
 def exp_se3_closed_form():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)
@@ -301,11 +310,11 @@ def exp_se3_closed_form():
 
 
 @claim("log:se3:inverse", r"$\log(\exp(\tilde T)) = T$ for $\|\omega\| < \pi$",
-       method="ω from log:so3:inverse; v: V⁻¹(V v) = v with p = V v = v + ω × (B v + C ω × v) and "
-              "V⁻¹ p = p + ω × (D ω × p − ½p) (the kernels' functions; V⁻¹ as the matrix of its "
-              "columns V⁻¹ e_k, it is linear in p), for generic ω, v and τ = tan(θ/2)/θ: exact "
-              "polynomials after multiplying by the square of the coefficients' common denominator "
-              "(closed-form B, C, D)", uses=("log:so3:inverse",))
+       method=r"$\omega$ from log:so3:inverse; $v$: $V^{-1}(Vv) = v$ with $p = Vv = v + \omega \times (Bv + "
+              r"C\,\omega \times v)$ and $V^{-1}p = p + \omega \times (D\,\omega \times p - \tfrac12 p)$ (the "
+              r"kernels' functions; $V^{-1}$ as the matrix of its columns $V^{-1}e_k$, it is linear in $p$), "
+              r"for generic $\omega$, $v$ and $\tau = \tan(\theta/2)/\theta$: exact polynomials after "
+              r"multiplying by the square of the coefficients' common denominator (closed-form $B$, $C$, $D$).", uses=("log:so3:inverse",))
 def log_se3_inverse():
     b, cc, d = sp.symbols("b cc D", real=True)
     p = _at(se3_exp.V_times(W, _V, b, cc), {b: B_w, cc: C_w})                      # DEN V v
@@ -317,10 +326,11 @@ def log_se3_inverse():
 @claim("log:se3:screw",
        r"the screw axis (point, direction) and pitch of $\log H$ (Thm 1) are those of the displacement "
        r"$H$ (Chasles): $H$ rotates by $\theta$ about that axis and slides by $\lambda\theta$ along it",
-       method="T = (θn, θ r × n + λθ n) with r ⊥ n (Thm 1's form of every twist with ω ≠ 0): "
-              "screw_axis(T) = (r, n, λ) (general branch), and H = exp(T̃) maps r to r + λθ n and n "
-              "to n, modulo n·n − 1, r·n, c² + s² − 1; with log∘exp = id (log:se3:inverse) the screw "
-              "of se3_log(H) is H's own")
+       method=r"$T = (\theta n, \theta\, r \times n + \lambda\theta n)$ with $r \perp n$ (Thm 1's form of every"
+              r" twist with $\omega \ne 0$): `screw_axis`$(T) = (r, n, \lambda)$ (general branch), and $H = "
+              r"\exp(\tilde T)$ maps $r$ to $r + \lambda\theta n$ and $n$ to $n$, modulo $n\cdot n - 1$, "
+              r"$r\cdot n$, $c^2 + s^2 - 1$; with $\log\circ\exp = \mathrm{id}$ (log:se3:inverse) the screw of "
+              r"`se3_log`$(H)$ is $H$'s own.")
 def log_se3_screw():
     r = pz.vector("r")
     lam = sp.Symbol("lambda", real=True)
@@ -343,8 +353,8 @@ def log_se3_screw():
 @claim("ad:se3", r"$\mathrm{ad}_T = \begin{pmatrix}\tilde\omega & 0\\ \tilde v & \tilde\omega\end{pmatrix}$: "
        r"$\mathrm{ad}_T X = (\tilde T\tilde X - \tilde X\tilde T)^\vee$, and "
        r"$\frac{d}{ds}\mathrm{Ad}_{\exp(s\tilde T)}\big|_{s=0} = \mathrm{ad}_T$",
-       method="generic T, X: the commutator's vee minus ad_T X expands to 0; Ad of H(s) = "
-              "(I + sω̃, s v) to first order (exp's first term) differentiated at 0")
+       method=r"Generic $T$, $X$: the commutator's vee minus $\mathrm{ad}_T X$ expands to 0; $\mathrm{Ad}$ of "
+              r"$H(s) = (I + s\tilde\omega, s v)$ to first order (exp's first term) differentiated at 0.")
 def ad_se3():
     T, X = pz.vector("T", 6), pz.vector("X", 6)
     A, Bh = se3.hat(T), se3.hat(X)
@@ -374,9 +384,10 @@ _JAC = {_b: B_w, _cc: C_w, _e1: E1_w, _e2: E2_w}
        r"$\exp((\omega+\delta)^\wedge) = \exp(\tilde\omega)\exp((J_r\delta)^\wedge) = "
        r"\exp((J_l\delta)^\wedge)\exp(\tilde\omega) + O(\delta^2)$ with $J_r = I - B\tilde\omega + C\tilde\omega^2$, "
        r"$J_l = I + B\tilde\omega + C\tilde\omega^2$",
-       method="generic ω, τ = tan(θ/2)/θ: Rᵀ dR[δ] = (J_r δ)~ and dR[δ] Rᵀ = (J_l δ)~ as exact "
-              "polynomials in (ω, τ, δ) (both sides times the square of the coefficients' common denominator); "
-              "dR[δ] by the chain rule with A'(x), B'(x) from sympy.diff of the closed forms")
+       method=r"Generic $\omega$, $\tau = \tan(\theta/2)/\theta$: $R^\top dR[\delta] = (J_r\delta)^\wedge$ and "
+              r"$dR[\delta] R^\top = (J_l\delta)^\wedge$ as exact polynomials in $(\omega, \tau, \delta)$ (both"
+              r" sides times the square of the coefficients' common denominator); $dR[\delta]$ by the chain "
+              r"rule with $A'(x)$, $B'(x)$ from `sympy.diff` of the closed forms.")
 def jac_so3_definition():
     delta = _D[:3, 0]
     R, dR = _so3_derivative(delta)
@@ -387,9 +398,9 @@ def jac_so3_definition():
 
 
 @claim("jac:so3:left-right", r"$J_l(\omega) = R\,J_r(\omega)$ and $J_l(-\omega) = J_r(\omega)$",
-       method="generic ω, τ = tan(θ/2)/θ: J_l = R J_r as polynomial identity in (ω, τ) (both sides "
-              "times the square of the coefficients' common denominator); J_l(−ω) = J_r(ω) for "
-              "symbolic coefficients")
+       method=r"Generic $\omega$, $\tau = \tan(\theta/2)/\theta$: $J_l = R J_r$ as a polynomial identity in "
+              r"$(\omega, \tau)$ (both sides times the square of the coefficients' common denominator); "
+              r"$J_l(-\omega) = J_r(\omega)$ for symbolic coefficients.")
 def jac_so3_left_right():
     a = sp.Symbol("a", real=True)
     R = _at(so3_exp.rodrigues(W, a, _b), {a: A_w, _b: B_w})
@@ -402,8 +413,9 @@ def jac_so3_left_right():
 @claim("jac:so3:inverse",
        r"$J_l^{-1} = I - \tfrac12\tilde\omega + D\tilde\omega^2$, $J_r^{-1} = I + \tfrac12\tilde\omega + D\tilde\omega^2$, "
        r"$D = \frac{1}{\theta^2} - \frac{1+\cos\theta}{2\theta\sin\theta}$",
-       method="generic ω, τ = tan(θ/2)/θ: J_l J_l⁻¹ = I and J_r J_r⁻¹ = I as polynomial identities "
-              "in (ω, τ) (closed forms B, C, D; both sides times the square of their common denominator)")
+       method=r"Generic $\omega$, $\tau = \tan(\theta/2)/\theta$: $J_l J_l^{-1} = I$ and $J_r J_r^{-1} = I$ as "
+              r"polynomial identities in $(\omega, \tau)$ (closed forms $B$, $C$, $D$; both sides times the "
+              r"square of their common denominator).")
 def jac_so3_inverse():
     d = sp.Symbol("D", real=True)
     I2 = _scaled(_dm(sp.eye(3)), 2)
@@ -417,12 +429,13 @@ def jac_so3_inverse():
        r"$\exp((T+\delta)^\wedge) = \exp(\tilde T)\exp((J_r(T)\delta)^\wedge) + O(\delta^2)$ with "
        r"$J_r(T) = J_l(-T)$, $J_l(T) = \begin{pmatrix} J_l(\omega) & 0 \\ Q(\omega, v) & J_l(\omega)\end{pmatrix}$, "
        r"$Q = B\tilde v + C(\tilde\omega\tilde v + \tilde v\tilde\omega) + (\omega\cdot v)(E_1\tilde\omega + E_2\tilde\omega^2)$",
-       method="H = exp_closed(T) = [[R, V v], [0, 1]] with coefficients as functions of x = ω·ω: the "
-              "rotation blocks of H⁻¹ dH[δ] and dH[δ] H⁻¹ are jac:so3:right-definition; the "
-              "translation blocks Rᵀ dp = (J_r δ)_v and dp = (J_l(ω) δω)~ p + (J_l δ)_v hold as "
-              "exact polynomials in generic (ω, v, δ) and τ = tan(θ/2)/θ, times the square of the "
-              "coefficients' common denominator (chain rule, "
-              "B', C' from sympy.diff of the closed forms)",
+       method=r"$H$ = `exp_closed`$(T) = \begin{pmatrix} R & Vv \\ 0 & 1\end{pmatrix}$ with coefficients as "
+              r"functions of $x = \omega\cdot\omega$: the rotation blocks of $H^{-1} dH[\delta]$ and "
+              r"$dH[\delta] H^{-1}$ are jac:so3:right-definition; the translation blocks $R^\top dp = "
+              r"(J_r\delta)_v$ and $dp = (J_l(\omega)\delta_\omega)^\wedge p + (J_l\delta)_v$ hold as exact "
+              r"polynomials in generic $(\omega, v, \delta)$ and $\tau = \tan(\theta/2)/\theta$, times the "
+              r"square of the coefficients' common denominator (chain rule, $B'$, $C'$ from `sympy.diff` of the"
+              r" closed forms).",
        budget=2.0, uses=("jac:so3:right-definition",))
 def jac_se3_definition():
     v, delta = _V, _D
@@ -448,10 +461,11 @@ def jac_se3_definition():
 
 @claim("jac:se3:left-right",
        r"$J_l(T) = \mathrm{Ad}_{\exp\tilde T}\,J_r(T)$ and $J_l(-T) = J_r(T)$",
-       method="jac:se3:right-definition gives (J_l δ)~ = dH H⁻¹ = H (H⁻¹ dH) H⁻¹ = H (J_r δ)~ H⁻¹; the "
-              "decisive step H X̃ H⁻¹ = (Ad_H X)~ is checked for a rigid H = (R(q), p) of an "
-              "unnormalised quaternion and a generic X (exact polynomials, both sides times |q|⁴); J_l(−T) = J_r(T) for "
-              "symbolic coefficients (the blocks of J_l(−T) are those of J_r, Q(−ω, −v) its lower-left block)",
+       method=r"jac:se3:right-definition gives $(J_l\delta)^\wedge = dH\,H^{-1} = H (H^{-1} dH) H^{-1} = H "
+              r"(J_r\delta)^\wedge H^{-1}$; the decisive step $H\tilde X H^{-1} = (\mathrm{Ad}_H X)^\wedge$ is "
+              r"checked for a rigid $H = (R(q), p)$ of an unnormalised quaternion and a generic $X$ (exact "
+              r"polynomials, both sides times $|q|^4$); $J_l(-T) = J_r(T)$ for symbolic coefficients (the "
+              r"blocks of $J_l(-T)$ are those of $J_r$, $Q(-\omega, -v)$ its lower-left block).",
        uses=("jac:se3:right-definition",))
 def jac_se3_left_right():
     q, o = pz.quaternion("q"), pz.vector("p")
@@ -474,9 +488,10 @@ def jac_se3_left_right():
 @claim("jac:se3:inverse",
        r"$J_l(T)^{-1} = \begin{pmatrix} J_l^{-1} & 0 \\ -J_l^{-1} Q J_l^{-1} & J_l^{-1}\end{pmatrix}$ "
        r"($J_l = J_l(\omega)$), $J_r(T)^{-1} = J_l(-T)^{-1}$",
-       method="for a generic 3×3 J and Q, [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]] [[J, 0], [Q, J]] = I by block "
-              "algebra (J⁻¹ = adj J / det J, a rational identity: times det² an exact polynomial one); with "
-              "J_l(ω) J_l(ω)⁻¹ = I (jac:so3:inverse) the kernels' blocks are that inverse",
+       method=r"For a generic $3\times 3$ $J$ and $Q$, $\begin{pmatrix} J^{-1} & 0 \\ -J^{-1}QJ^{-1} & "
+              r"J^{-1}\end{pmatrix}\begin{pmatrix} J & 0 \\ Q & J\end{pmatrix} = I$ by block algebra ($J^{-1} ="
+              r" \mathrm{adj}\,J/\det J$, a rational identity: times $\det^2$ an exact polynomial one); with "
+              r"$J_l(\omega) J_l(\omega)^{-1} = I$ (jac:so3:inverse) the kernels' blocks are that inverse.",
        uses=("jac:so3:inverse",))
 def jac_se3_inverse():
     J = Matrix(3, 3, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
@@ -494,9 +509,11 @@ def jac_se3_inverse():
 @claim("jac:compose",
        r"$H_1 \exp(\tilde\delta) H_2 = H_1H_2\exp((\mathrm{Ad}_{H_2^{-1}}\delta)^\wedge)$, "
        r"$H_1 H_2\exp(\tilde\delta) = H_1 H_2 \exp((I\delta)^\wedge)$ to first order",
-       method="H1 generic (no orthogonality needed), H2 = (R(q), t) with an unnormalised quaternion: "
-              "the ε-derivatives at 0 of both sides, H1 δ̃ H2 and H1 H2 (Ad_{H2⁻¹} δ)~, are equal as exact "
-              "polynomials after multiplying both by |q|⁴ (d/dε exp(εδ̃) = δ̃ at 0, the series' first term)")
+       method=r"$H_1$ generic (no orthogonality needed), $H_2 = (R(q), t)$ with an unnormalised quaternion: the"
+              r" $\varepsilon$-derivatives at 0 of both sides, $H_1\tilde\delta H_2$ and $H_1 H_2 "
+              r"(\mathrm{Ad}_{H_2^{-1}}\delta)^\wedge$, are equal as exact polynomials after multiplying both "
+              r"by $|q|^4$ ($\frac{d}{d\varepsilon}\exp(\varepsilon\tilde\delta) = \tilde\delta$ at 0, the "
+              r"series' first term).")
 def jac_compose():
     H1 = se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"h{i}{j}", real=True)), pz.vector("p"))
     r = pz.quaternion("r")
@@ -516,8 +533,8 @@ def jac_compose():
 
 @claim("jac:act", r"$\frac{\partial (Hp)}{\partial H} = (-R\tilde p\ \ R)$ (right), "
        r"$\frac{\partial (Hp)}{\partial p} = R$",
-       method="generic H (any 3×4 block, no orthogonality needed): H δ̃ (p, 1) − [−R p̃, R] δ and "
-              "∂(Rp + o)/∂p − R expand to 0")
+       method=r"Generic $H$ (any $3\times 4$ block, no orthogonality needed): $H\tilde\delta\,(p, 1) - "
+              r"(-R\tilde p\ \ R)\,\delta$ and $\partial(Rp + o)/\partial p - R$ expand to 0.")
 def jac_act():
     H = se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"h{i}{j}", real=True)), pz.vector("o"))
     p = pz.vector("p")
