@@ -172,10 +172,13 @@ def render_markdown(entries: list[dict]) -> str:
         for e in group:
             lines += [f'<a id="{_anchor(e["id"])}"></a>', "", f"### `{e['id']}`", ""]
             who = "the chapter" if e["origin"] == CHAPTER else "screwgen"
-            lines += [f"*Stated by {who}: {_where(e)}.*", "", f"**As printed.** {e['statement']}", ""]
+            label = "As printed" if e["origin"] == CHAPTER else "Statement"
+            lines += [f"*Stated by {who}: {_where(e)}.*", "", f"**{label}.** {e['statement']}", ""]
             if e["correction"]:
                 lines += [f"**Corrected.** {e['correction']}", ""]
             verdict = VERDICT.get(e["status"], e["status"])
+            if e["origin"] != CHAPTER:  # screwgen's statements are not printed anywhere
+                verdict = verdict.replace(" as printed", "").replace("false as written", "false as stated")
             if e["kind"]:
                 verdict += f" ({KIND_TITLES[e['kind']]})"
             lines += [f"**Verdict.** {verdict}.", ""]
