@@ -240,7 +240,7 @@ def test_body_frame_remark_warns_that_body_twists_depend_on_the_body_frame(resul
     assert c.note and "does depend on which body frame" in c.note and "Ad_{H_3^4}" in c.note
 
 
-def test_a_claim_over_its_budget_fails(monkeypatch):
+def test_a_claim_over_its_budget_fails(monkeypatch, tmp_path, capsys):
     def slow():
         t = time.process_time()
         while time.process_time() - t < 1.05:  # CPU time, the clock budgets are held to
@@ -253,6 +253,8 @@ def test_a_claim_over_its_budget_fails(monkeypatch):
     monkeypatch.setattr(C, "check_all", lambda claims: [r])
     _, problems = report.build(None, stream=io.StringIO())
     assert any(p.startswith("claim test:slow: took") for p in problems), problems
+    assert report.main(["--out", str(tmp_path)]) == 1  # make check fails, naming the claim
+    assert "ERROR: claim test:slow: took" in capsys.readouterr().err
 
 
 # --- the report as a document ----------------------------------------------------------------
