@@ -150,6 +150,10 @@ def render_markdown(entries: list[dict]) -> str:
         "",
         "## Errata",
         "",
+        "Each erratum is counted once, under the most serious of its slips. A *false mathematical statement* "
+        "changes a result; a slip of *notation or wording* leaves the formula beside it right; a *typo or index "
+        "slip* is in a formula whose intended form is plain from the text around it.",
+        "",
     ]
     errata = [e for e in entries if is_erratum(e)]
     for k in reversed(KINDS):

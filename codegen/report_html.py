@@ -23,6 +23,7 @@ h3 { margin-top: 2rem; }
 code { font-family: 'DejaVu Sans Mono', monospace; font-size: 0.9em; background: #f3f3f3; padding: 0 0.2em; }
 table { border-collapse: collapse; margin: 1rem 0; }
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; vertical-align: top; }
+td:not(:last-child) { white-space: nowrap; }
 math { font-size: 1.05em; }
 math[display="block"] { margin: 0.5rem 0; }
 """.strip()
