@@ -88,6 +88,7 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
     _check_unique(kernels)
     backends = _backends.BACKENDS if backends is None else tuple(backends)
     check_names(kernels, target, backends)
+    _check_against_the_chapter(kernels, target)
     lows = lowered if lowered is not None else [lower(k) for k in kernels]
     files: dict[str, bytes] = {}
     for b in backends:
@@ -96,6 +97,26 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
                 raise ValueError(f"backend {b.name} renders {rel}, which another backend rendered")
             files[rel] = data
     return files
+
+
+def _check_against_the_chapter(kernels: list[Kernel], target: Target) -> None:
+    """Other kernels must not give the C names or the header of screwgen's own C: compiled or
+    included together with it they would be a multiple definition, or a header skipped by its
+    include guard."""
+    chapter = {k.name: k for k in chapter_kernels()}
+    if all(chapter.get(k.name) is k for k in kernels):
+        return  # screwgen's own kernels, all or some
+    if target.name.upper() == CHAPTER_TARGET.name.upper():
+        raise ValueError(f"target name {target.name!r} is screwgen's own (c/{CHAPTER_TARGET.name}.h, include "
+                         f"guard {CHAPTER_TARGET.name.upper()}_H): where both headers are included the "
+                         "second is skipped; choose another --name")
+    if target.prefix == CHAPTER_TARGET.prefix:
+        for k in kernels:
+            if chapter.get(k.name, k) is not k:
+                raise ValueError(
+                    f"kernel {k.name!r} with prefix {target.prefix!r} gives the C functions "
+                    f"{target.prefix}_{k.name}(_f), which screwgen's own {k.name} defines: linked together "
+                    "they are a multiple definition; choose another --prefix or kernel name")
 
 
 def generate(kernels: list[Kernel], out: str | Path, target: Target) -> Changes:

@@ -33,12 +33,12 @@ import sympy as sp
 
 from .types import RATE_OF_KIND, Shape
 
-_IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # whole names only: fullmatch, never a trailing newline
 
 
 def validate_identifier(name: str, what: str) -> str:
     """Names reach generated C and Python: accept only plain identifiers, never pasted text."""
-    if not isinstance(name, str) or not _IDENT.match(name):
+    if not isinstance(name, str) or not _IDENT.fullmatch(name):
         raise ValueError(f"{what} {name!r} is not a valid identifier (letters, digits, '_'; "
                          "starting with a letter)")
     from .backends import BACKENDS, reserved_by  # each backend says what it reserves

@@ -19,7 +19,7 @@ from screwgen.codegen.backends.c import doc_lines as c_doc_lines
 from screwgen.codegen.backends.c.model import function_model
 from screwgen.codegen.backends.c.printer import ascii_text
 from screwgen.codegen.backends.numpy.printer import ScrewgenNumPyPrinter
-from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
+from screwgen.codegen.generate import CHAPTER_TARGET, Target, chapter_kernels, render
 from screwgen.codegen.lowering import lower
 
 # A backend as a user would write one: it imports only the public interface, prints each kernel
@@ -105,9 +105,10 @@ def test_a_name_a_backend_reserves_is_refused_when_rendering_with_it(toy):
     @kernel(outputs=("banana",))
     def peel(p: Vec3) -> Vec3:
         return p
-    render([peel], CHAPTER_TARGET)  # the built-in backends do not mind
+    target = Target("peels", "pl", "the tests")
+    render([peel], target)  # the built-in backends do not mind
     with pytest.raises(ValueError, match=r"output 'banana' is reserved in generated code \(toy: the toy's own\)"):
-        render([peel], CHAPTER_TARGET, backends=BACKENDS + (toy,))
+        render([peel], target, backends=BACKENDS + (toy,))
 
 
 # --------------------------------------------------------------------------------------------

@@ -34,8 +34,8 @@ def distance_squared(a: Vec3, b: Vec3) -> Scalar:
 
 
 @kernel(outputs=("q",))
-def se3_act(H: SE3, p: Vec3) -> Vec3:
-    """Not the chapter's se3_act, though its C name is the same: H p + p."""
+def act_plus(H: SE3, p: Vec3) -> Vec3:
+    """H p + p."""
     return H[:3, :3] * p + H[:3, 3] + p
 '''
 
@@ -113,16 +113,21 @@ def test_user_module_numpy_and_casadi_load_by_path_and_compute(user_build):
     assert float(cau.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0]))) == 9.0
 
 
-def test_two_trees_with_the_same_c_names_keep_their_own_kernels(user_build):
-    """The user's se3_act and the chapter's are both sg_se3_act in C; each extension calls its own."""
-    import screwgen.numpy as sg
-    sgu = _load_by_path("user_numpy_same_names", user_build / "numpy" / "__init__.py")
-    assert sgu.compiled_loops() and sg.compiled_loops()
+def test_two_trees_with_the_same_c_names_keep_their_own_kernels(user_build, tmp_path):
+    """Another module whose act_plus is H p + 2p: both trees' C is sg_act_plus; each extension
+    calls its own."""
+    (tmp_path / "mod.py").write_text(USER_MODULE.replace("+ p\n", "+ 2 * p\n"))
+    r = subprocess.run([str(Path(sys.executable).parent / "screwgen"), "generate", "mod.py", "--out", "out"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    one = _load_by_path("user_numpy_same_names", user_build / "numpy" / "__init__.py")
+    two = _load_by_path("user_numpy_same_names_2", tmp_path / "out" / "numpy" / "__init__.py")
+    assert one.compiled_loops() and two.compiled_loops()
     H = np.eye(4)
     H[:3, 3] = [1, 2, 3]
     p = np.array([1.0, 1.0, 1.0])
-    assert list(sg.se3_act(H, p)) == [2.0, 3.0, 4.0]
-    assert list(sgu.se3_act(H, p)) == [3.0, 4.0, 5.0]
+    assert list(one.act_plus(H, p)) == [3.0, 4.0, 5.0]
+    assert list(two.act_plus(H, p)) == [4.0, 5.0, 6.0]
 
 
 def test_generate_without_a_compiler_still_writes_a_pure_numpy_tree(tmp_path):

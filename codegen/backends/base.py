@@ -24,27 +24,35 @@ class Backend:
     reserved_prefixes: tuple[str, ...] = ()
     #: why ``reserved`` is reserved, for the error message
     reserved_why: str = "used by its generated code"
+    #: more reserved names, each group with its reason: (why, names)
+    reserved_groups: tuple[tuple[str, frozenset[str]], ...] = ()
 
     def render(self, lowered: list[Lowered], target: Target, files: dict[str, bytes]) -> dict[str, bytes]:
         """The files this backend generates (relative path -> bytes); ``files`` holds what the
         backends before it rendered, read-only."""
         raise NotImplementedError
 
-    def why_reserved(self, name: str) -> str | None:
-        """Why ``name`` cannot reach this backend's output, or None when it can."""
+    def why_reserved(self, name: str, prefixes: bool = True) -> str | None:
+        """Why ``name`` cannot reach this backend's output, or None when it can (``prefixes``:
+        also the prefixes of the generated code's internal names)."""
+        for why, names in self.reserved_groups:
+            if name in names:
+                return why
         if name in self.reserved:
-            return f"{self.reserved_why}"
-        for p in self.reserved_prefixes:
+            return self.reserved_why
+        for p in self.reserved_prefixes if prefixes else ():
             if name.startswith(p):
                 return f"names starting with {p!r} are its generated code's own"
         return None
 
-    def check_target(self, target: Target) -> None:
-        """Raise ValueError when ``target``'s name or prefix would break this backend's output."""
+    def check(self, kernels, target: Target) -> None:
+        """Raise ValueError when names would break this backend's output together (two kernels
+        giving one C function, a target name shadowing a system header, ...); each single name
+        has passed :meth:`why_reserved` already."""
 
 
 def reserved_by(name: str, backends: Iterable[Backend]) -> str | None:
-    """The first backend reason why ``name`` is reserved ("C: a C keyword"), or None."""
+    """The first backend reason why ``name`` is reserved ("c: a C keyword"), or None."""
     for b in backends:
         why = b.why_reserved(name)
         if why is not None:
@@ -72,15 +80,19 @@ def runtime_text(path: Path, start: str) -> str:
 
 def check_names(kernels, target: Target, backends: Iterable[Backend]) -> None:
     """Raise ValueError naming the first kernel, argument or output name that one of ``backends``
-    reserves, and let each backend check the target (a registered backend may reserve names that
-    the registry, at declaration, did not know of)."""
+    reserves (a registered backend may reserve names that the registry, at declaration, did not
+    know of), then let each backend check the names together."""
     backends = tuple(backends)
-    for k in kernels:
-        names = [("kernel", k.name)] + [(f"kernel {k.name}: argument", a.name) for a in k.inputs] \
-            + [(f"kernel {k.name}: output", a.name) for a in k.outputs]
-        for what, name in names:
-            why = reserved_by(name, backends)
-            if why is not None:
-                raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
+    for what, name in kernel_names(kernels):
+        why = reserved_by(name, backends)
+        if why is not None:
+            raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
     for b in backends:
-        b.check_target(target)
+        b.check(kernels, target)
+
+
+def kernel_names(kernels) -> list[tuple[str, str]]:
+    """(what, name) for every name of ``kernels`` that reaches generated code."""
+    return [(what, name) for k in kernels for what, name in
+            [("kernel", k.name)] + [(f"kernel {k.name}: argument", a.name) for a in k.inputs]
+            + [(f"kernel {k.name}: output", a.name) for a in k.outputs]]

@@ -10,23 +10,12 @@ from pathlib import Path
 
 import sympy as sp
 
-from ..base import Backend, environment
+from ..base import Backend, environment, kernel_names
+from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text
 
 _HERE = Path(__file__).parent
-
-#: C99 keywords (and C11's, which a C99 compiler may take as extensions)
-C_KEYWORDS = frozenset("""
-auto break case char const continue default do double else enum extern float for goto if inline
-int long register restrict return short signed sizeof static struct switch typedef union unsigned
-void volatile while _Bool _Complex _Imaginary bool true false
-""".split())
-#: <math.h> names the printed code may call or use: an argument named like one would shadow it
-MATH_NAMES = frozenset(
-    f + suffix for f in """sin cos tan asin acos atan atan2 sinh cosh tanh exp log log10 log2 log1p expm1
-    pow sqrt cbrt hypot fabs fmin fmax fma floor ceil round trunc fmod copysign""".split()
-    for suffix in ("", "f", "l")) | frozenset("HUGE_VAL HUGE_VALF INFINITY NAN".split())
 
 
 @dataclass(frozen=True)
@@ -69,11 +58,60 @@ def doc_lines(model: FunctionModel) -> tuple[str, ...]:
     return tuple(ascii_text(line) for line in lines)
 
 
+#: why names are reserved in C, shared with the compiled loops (which include the same header)
+C_GROUPS = (
+    ("a C keyword", r.KEYWORDS),
+    ("a <math.h> function or macro", r.MATH),
+    ("a <stdint.h>/<stddef.h> type or macro", r.STDINT),
+    ("a <limits.h>/<float.h> macro", r.LIMITS_FLOAT),
+    ("a macro gcc and clang predefine in their default modes", r.PREDEFINED),
+)
+
+
+def c_names(kernels, prefix: str) -> dict[str, str]:
+    """Every C function name ``kernels`` give, with its kernel; ValueError when two kernels give
+    the same one (``foo``'s float version and a kernel ``foo_f``)."""
+    names: dict[str, str] = {}
+    for k in kernels:
+        for fn, what in ((f"{prefix}_{k.name}", "double"), (f"{prefix}_{k.name}_f", "float")):
+            if fn in names:
+                raise ValueError(f"kernels {names[fn]!r} and {k.name!r} both give the C function {fn} "
+                                 f"(c: the {what} version of {k.name!r} is {fn}): rename one")
+            names[fn] = k.name
+    return names
+
+
+def check_c_names(backend: Backend, kernels, target, macros: frozenset[str], toolchain: str) -> dict[str, str]:
+    """The checks the C and the loops backends share: C function names distinct and not reserved,
+    and no name a macro of ``toolchain``."""
+    functions = c_names(kernels, target.prefix)
+    for fn, k in functions.items():
+        why = backend.why_reserved(fn, prefixes=False) or (f"a macro of {toolchain}" if fn in macros else None)
+        if why is not None:
+            raise ValueError(f"kernel {k!r}: its C function {fn} is reserved ({backend.name}: {why}); "
+                             "choose another kernel name or --prefix")
+    for what, name in kernel_names(kernels):
+        if name in macros:
+            raise ValueError(f"{what} {name!r} is reserved in generated code ({backend.name}: a macro "
+                             f"of {toolchain})")
+    return functions
+
+
 class CBackend(Backend):
     name = "c"
-    reserved = C_KEYWORDS | MATH_NAMES
+    reserved_groups = C_GROUPS
     reserved_prefixes = ("sg_",)  # the lowering's temporaries sg_tN, the output locals sg_oN
-    reserved_why = "a C keyword or a <math.h> name the generated C uses"
+
+    def check(self, kernels, target):
+        functions = check_c_names(self, kernels, target, r.toolchain_macros(False),
+                                  "the C compiler here (cc -dM -E with <math.h>)")
+        if target.name.lower() in {h.lower() for h in r.SYSTEM_HEADERS}:  # case-blind file systems too
+            raise ValueError(f"target name {target.name!r} would give c/{target.name}.h, which shadows the "
+                             f"system header <{target.name}.h> (c: the compiled loops are built with -I c/)")
+        guard = f"{target.name.upper()}_H"
+        clash = self.why_reserved(guard, prefixes=False) or ("a C function of these kernels" if guard in functions else None)
+        if clash is not None:
+            raise ValueError(f"target name {target.name!r}: its include guard {guard} is reserved (c: {clash})")
 
     def render(self, lowered, target, files):
         env = environment(_HERE)
@@ -86,7 +124,7 @@ class CBackend(Backend):
         header = f"{target.name}.h"
         return {
             f"c/{header}": env.get_template("header.h.j2").render(
-                banner=target.banner, guard=f"{target.name.upper()}_H", kernels=kernels).encode(),
+                banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels).encode(),
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
-                banner=target.banner, header=header, kernels=kernels).encode(),
+                banner=ascii_text(target.banner), header=header, kernels=kernels).encode(),
         }

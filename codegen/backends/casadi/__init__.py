@@ -5,20 +5,19 @@ CasADi itself is imported only when this backend renders.
 """
 from __future__ import annotations
 
-import keyword
 from pathlib import Path
 
 from ..base import Backend, environment
-from ..numpy import docstring_text
+from ..numpy import PYTHON_GROUPS, docstring_text
 
 _HERE = Path(__file__).parent
 
 
 class CasadiBackend(Backend):
     name = "casadi"
-    reserved = frozenset(keyword.kwlist) | frozenset("ca casadi load".split())
+    reserved_groups = PYTHON_GROUPS + (
+        ("a name of the generated CasADi module", frozenset("load".split())),)
     reserved_prefixes = ("_",)
-    reserved_why = "a Python keyword or a name of the generated CasADi module"
 
     def render(self, lowered, target, files):
         from . import translate  # imports casadi

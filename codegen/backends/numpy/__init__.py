@@ -12,7 +12,9 @@ The module's static part (loading the loops, argument checks) is :file:`runtime.
 """
 from __future__ import annotations
 
+import builtins
 import keyword
+import unicodedata
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,10 +43,13 @@ class PyFunction:
 
 
 def docstring_text(text: str) -> str:
-    """User text for a line of a generated docstring: no line breaks, quotes or backslashes that
-    could end the string or escape out of it."""
+    """User text for a line of a generated docstring (or comment): no line breaks, quotes or
+    backslashes that could end the string or escape out of it, and no NUL or other control
+    character (Python refuses a NUL in source; the rest garble a terminal): those are written as
+    the escape a reader sees, ``\\x00``."""
     text = " ".join(text.splitlines())
-    return text.replace("\\", "\\\\").replace('"', '\\"')
+    text = text.replace("\\", "\\\\").replace('"', '\\"')
+    return "".join(f"\\\\x{ord(ch):02x}" if unicodedata.category(ch) == "Cc" else ch for ch in text)
 
 
 def doc_lines(low: Lowered) -> tuple[str, ...]:
@@ -78,12 +83,20 @@ def py_function(low: Lowered, printer=ScrewgenNumPyPrinter) -> PyFunction:
         tuple(loads), temps, stores, guarded)
 
 
+#: why names are reserved in a generated Python module
+PYTHON_GROUPS = (
+    ("a Python keyword", frozenset(keyword.kwlist)),
+    ("a Python builtin: the generated module calls builtins (type, range, min, ...), and a kernel "
+     "or argument of that name would shadow one", frozenset(n for n in dir(builtins) if not n.startswith("_"))),
+)
+
+
 class NumPyBackend(Backend):
     name = "numpy"
-    reserved = frozenset(keyword.kwlist) | frozenset(
-        "numpy os warnings importlib compiled_loops use_compiled_loops".split())
+    reserved_groups = PYTHON_GROUPS + (
+        ("a name of the generated NumPy module", frozenset(
+            "numpy os warnings importlib compiled_loops use_compiled_loops".split())),)
     reserved_prefixes = ("sg_", "_")  # the kernels' locals sg_*, the module's own _names
-    reserved_why = "a Python keyword or a name of the generated NumPy module"
 
     def render(self, lowered, target, files):
         env = environment(_HERE)

@@ -10,11 +10,15 @@ carries it, so a build of other generated code is refused. The static part of th
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..base import Backend, environment, runtime_text
+from ..c import C_GROUPS, check_c_names
+from ..c import reserved as r
 from ..c.model import Param
+from ..c.printer import ascii_text
 
 _HERE = Path(__file__).parent
 
@@ -57,14 +61,29 @@ def loop_functions(lows, prefix: str) -> list[LoopFunction]:
 
 class NumPyLoopsBackend(Backend):
     name = "numpy loops"
-    reserved = frozenset()
-    reserved_why = "a name of the compiled loops"
+    reserved_groups = C_GROUPS + (
+        ("a name <Python.h> brings (<stdio.h>, <stdlib.h>, <errno.h>, method flags)", r.HOSTED),
+        ("the compiled loops' own attribute", frozenset({"DIGEST", LOOPS_MODULE})),
+    )
+    reserved_prefixes = ("sg_",)
+
+    def why_reserved(self, name, prefixes=True):
+        why = super().why_reserved(name, prefixes)
+        if why is None and re.match(r"E[0-9A-Z]", name):
+            why = "<errno.h> (which <Python.h> includes) reserves E followed by a digit or capital"
+        if why is None and re.match(r"P[yY](_|[A-Z])", name):
+            why = "a CPython API name (Py_*, PyXxx, PY_*)"
+        return why
+
+    def check(self, kernels, target):
+        check_c_names(self, kernels, target, r.toolchain_macros(True),
+                      "the C compiler here with <Python.h> (cc -dM -E)")
 
     def render(self, lowered, target, files):
         fns = loop_functions(lowered, target.prefix)
         runtime = runtime_text(_HERE / "loops_runtime.c", "/* -- runtime -- */").replace("sg__", f"{target.prefix}__")
         text = environment(_HERE).get_template("loops.c.j2").render(
-            banner=target.banner, header=f"{target.name}.h", source=f"{target.name}.c", prefix=target.prefix,
+            banner=ascii_text(target.banner), header=f"{target.name}.h", source=f"{target.name}.c", prefix=target.prefix,
             module=LOOPS_MODULE, functions=fns, digest=digest(files, target), runtime=runtime,
             max_args=max(len(f.args) for f in fns))
         return {f"numpy/{LOOPS_MODULE}.c": text.encode()}
