@@ -46,14 +46,16 @@ def _contents(root: Path) -> dict[str, bytes]:
     return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
 
 
-# the new tree changes two files' bytes, adds one kernel's files and drops another's (power)
+# the new tree changes every file's bytes (se3_inverse in, power out) and, written over a tree with
+# one more file of its own, removes that file
 NEW_KERNELS = SMALL[:2] + [k for k in KERNELS if k.name == "se3_inverse"]
 STALE = ("casadi/power.casadi",)
 
 
 @pytest.mark.parametrize("where", ["temporary 2", "replace 1", "replace 3", "unlink 1"])
 def test_an_interrupted_write_leaves_exactly_the_old_tree(tmp_path, monkeypatch, where):
-    generate(SMALL, tmp_path, TARGET)
+    fsio.write_tree(tmp_path, {**render(SMALL, TARGET), "casadi/gone.py": b"a file of the old tree"},
+                    managed=MANAGED)
     old = _contents(tmp_path)
     new_files = render(NEW_KERNELS, TARGET)
     what, nth = where.split()
@@ -142,10 +144,10 @@ def test_sigterm_during_the_renames_ends_the_process_on_a_complete_clean_tree(tm
     assert _contents(tmp_path) == {"c/a.h": b"new a", "c/b.h": b"new b"}  # no .old, no .tmp left
 
 
-def test_generation_removes_files_of_deleted_kernels(tmp_path):
+def test_generation_drops_deleted_kernels(tmp_path):
     generate(SMALL, tmp_path, TARGET)
-    assert (tmp_path / "casadi" / "power.casadi").exists()
+    assert "def _build_power(" in (tmp_path / "casadi" / "__init__.py").read_text()
     changed = generate(SMALL[:2], tmp_path, TARGET)
-    assert "casadi/power.casadi" in changed
-    assert not (tmp_path / "casadi" / "power.casadi").exists()
+    assert "casadi/__init__.py" in changed
+    assert "def _build_power(" not in (tmp_path / "casadi" / "__init__.py").read_text()
     assert "def power(" not in (tmp_path / "numpy" / "__init__.py").read_text()

@@ -57,4 +57,5 @@ def test_user_kernel_example_generates_all_three_backends(tmp_path):
     header = (out / "c" / "my_kernels.h").read_text()
     assert "void sg_scaled_act(const double H[16], const double p[3], const double s[1], double p_j[3]);" in header
     assert "void sg_scaled_act_f(const float H[16]" in header
-    assert (out / "numpy" / "__init__.py").is_file() and (out / "casadi" / "scaled_act.casadi").is_file()
+    assert (out / "numpy" / "__init__.py").is_file()
+    assert "def _build_scaled_act():" in (out / "casadi" / "__init__.py").read_text()

@@ -62,8 +62,7 @@ def user_build(tmp_path_factory):
 
 
 def test_user_module_generates_every_target(user_build):
-    for rel in ("c/mod.h", "c/mod.c", "numpy/__init__.py", "numpy/_loops.c", "casadi/__init__.py",
-                "casadi/scaled_act.casadi", "casadi/distance_squared.casadi"):
+    for rel in ("c/mod.h", "c/mod.c", "numpy/__init__.py", "numpy/_loops.c", "casadi/__init__.py"):
         assert (user_build / rel).is_file(), rel
 
 

@@ -1,0 +1,165 @@
+"""The Python source that builds a kernel's ``casadi.Function`` over SX from its lowered expressions.
+
+Each SymPy node becomes one CasADi call: sums and products fold left over their arguments in
+SymPy's order, x**2 is x*x, other integer powers ``constpow``, square roots ``sqrt``, Piecewise
+nested ``if_else``, Min/Max ``fmin``/``fmax``, numbers ``SX`` constants. A node used more than once
+is built once, into a local ``_nK`` (CasADi's SX does not merge equal nodes; sharing keeps the graph
+as small as the lowering made it); a node used once is written inline.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ...lowering import Lowered
+
+#: SymPy functions and the CasADi functions they become
+FUNCS = {
+    sp.sin: "sin", sp.cos: "cos", sp.tan: "tan", sp.asin: "asin", sp.acos: "acos", sp.atan: "atan",
+    sp.exp: "exp", sp.log: "log", sp.sinh: "sinh", sp.cosh: "cosh", sp.tanh: "tanh", sp.Abs: "fabs",
+    sp.sign: "sign", sp.floor: "floor", sp.ceiling: "ceil",
+}
+_RELATIONS = {sp.StrictLessThan: "<", sp.LessThan: "<=", sp.StrictGreaterThan: ">", sp.GreaterThan: ">=",
+              sp.Equality: "==", sp.Unequality: "!="}
+_FOLDS = {sp.Min: "fmin", sp.Max: "fmax", sp.And: "logic_and", sp.Or: "logic_or"}
+CA = "_casadi"
+
+
+@dataclass(frozen=True)
+class CasadiSource:
+    name: str
+    inputs: tuple[tuple[str, int, int], ...]  # (name, rows, cols)
+    entries: tuple[tuple[str, str, int, int], ...]  # (local, input, row, col), the entries read
+    lines: tuple[str, ...]  # locals and temporaries, in order
+    outputs: tuple[tuple[str, int, int, tuple[tuple[int, int, str], ...]], ...]  # name, rows, cols, entries
+
+
+def _children(e) -> list:
+    """The SymPy sub-expressions that ``e``'s CasADi call is built from, in order."""
+    if isinstance(e, sp.Symbol) or e.is_Number or e.is_NumberSymbol or e in (sp.true, sp.false):
+        return []
+    if isinstance(e, sp.Pow):
+        b, x = e.args
+        if x.is_Integer or x in (sp.Rational(1, 2), -sp.Rational(1, 2)):
+            return [b]
+        return [b, x]
+    if isinstance(e, sp.Piecewise):
+        out = [e.args[-1].expr]
+        for ex, c in reversed(e.args[:-1]):
+            out += [c, ex]
+        return out
+    return list(e.args)
+
+
+class _Printer:
+    def __init__(self, names: dict[sp.Symbol, str], uses: dict):
+        self.names = names
+        self.uses = uses
+        self.done: dict = {}  # expression -> its code (a local's name when shared)
+        self.lines: list[str] = []
+
+    def __call__(self, e) -> str:
+        if e in self.done:
+            return self.done[e]
+        code = self._code(e)
+        if self.uses.get(e, 0) > 1 and not isinstance(e, sp.Symbol):
+            local = f"_n{len(self.lines)}"
+            self.lines.append(f"{local} = {code}")
+            code = local
+        self.done[e] = code
+        return code
+
+    def _code(self, e) -> str:
+        if isinstance(e, sp.Symbol):
+            return self.names[e]
+        if e is sp.true or e == sp.true:
+            return f"{CA}.SX(1)"
+        if e is sp.false:
+            return f"{CA}.SX(0)"
+        if e.is_Number or e.is_NumberSymbol:
+            if e is sp.oo:
+                return f"{CA}.SX({CA}.inf)"
+            if e is -sp.oo:
+                return f"{CA}.SX(-{CA}.inf)"
+            return f"{CA}.SX({float(e)!r})"
+        if isinstance(e, (sp.Add, sp.Mul)):
+            op = " + " if isinstance(e, sp.Add) else " * "
+            return "(" + op.join(self(a) for a in e.args) + ")"  # Python folds left
+        if isinstance(e, sp.Pow):
+            b, x = e.args
+            cb = self(b)
+            if x.is_Integer:
+                n = int(x)
+                if n == -1:
+                    return f"(1 / {cb})"
+                if n < 0:
+                    return f"(1 / {CA}.constpow({cb}, {-n}))"
+                return f"_square({cb})" if n == 2 else f"{CA}.constpow({cb}, {n})"
+            if x == sp.Rational(1, 2):
+                return f"{CA}.sqrt({cb})"
+            if x == -sp.Rational(1, 2):
+                return f"(1 / {CA}.sqrt({cb}))"
+            return f"{CA}.power({cb}, {self(x)})"
+        if isinstance(e, sp.Piecewise):
+            out = self(e.args[-1].expr)
+            for ex, c in reversed(e.args[:-1]):
+                cond = self(c)
+                out = f"{CA}.if_else({cond}, {self(ex)}, {out})"
+            return out
+        if isinstance(e, sp.atan2):
+            return f"{CA}.atan2({self(e.args[0])}, {self(e.args[1])})"
+        for cls, fn in _FOLDS.items():
+            if isinstance(e, cls):
+                out = self(e.args[0])
+                for a in e.args[1:]:
+                    out = f"{CA}.{fn}({out}, {self(a)})"
+                return out
+        for cls, op in _RELATIONS.items():
+            if isinstance(e, cls):
+                return f"({self(e.lhs)} {op} {self(e.rhs)})"
+        if isinstance(e, sp.Not):
+            return f"{CA}.logic_not({self(e.args[0])})"
+        fn = FUNCS.get(e.func)
+        if fn is not None:
+            return f"{CA}.{fn}(" + ", ".join(self(a) for a in e.args) + ")"
+        raise ValueError(f"no CasADi translation for {e.func.__name__}")
+
+
+def _count_uses(roots) -> dict:
+    """How often each node is used: once per parent, whose own children count once however often
+    the parent is used."""
+    uses: dict = {}
+    stack = list(reversed(roots))
+    while stack:
+        e = stack.pop()
+        uses[e] = uses.get(e, 0) + 1
+        if uses[e] == 1:
+            stack.extend(reversed(_children(e)))
+    return uses
+
+
+def casadi_source(low: Lowered) -> CasadiSource:
+    names: dict[sp.Symbol, str] = {}
+    entries = []
+    used = low.used_inputs
+    for a, m in low.inputs:
+        for i in range(a.shape.rows):
+            for j in range(a.shape.cols):
+                e = m[i, j]
+                if isinstance(e, sp.Symbol):
+                    names[e] = str(e)
+                    if e in used:
+                        entries.append((str(e), a.name, i, j))
+    roots = [e for _, e in low.temps] + [e for _, es in low.outputs for e in es]
+    pr = _Printer(names, _count_uses(roots))
+    for s, e in low.temps:
+        code = pr(e)
+        pr.lines.append(f"{s} = {code}")
+        names[s] = str(s)
+    outs = []
+    for a, es in low.outputs:
+        cols = a.shape.cols
+        outs.append((a.name, a.shape.rows, cols, tuple((idx // cols, idx % cols, pr(e)) for idx, e in enumerate(es))))
+    return CasadiSource(low.kernel.name, tuple((a.name, a.shape.rows, a.shape.cols) for a, _ in low.inputs),
+                        tuple(entries), tuple(pr.lines), tuple(outs))
