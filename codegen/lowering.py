@@ -6,6 +6,7 @@ the count of what is printed.
 """
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import sympy as sp
@@ -35,7 +36,18 @@ class Lowered:
         return free - temps
 
 
+_LOWERED: weakref.WeakKeyDictionary[Kernel, Lowered] = weakref.WeakKeyDictionary()
+
+
 def lower(k: Kernel) -> Lowered:
+    """``k`` as straight-line code; computed once per kernel object (a Lowered is immutable)."""
+    low = _LOWERED.get(k)
+    if low is None:
+        low = _LOWERED[k] = _lower(k)
+    return low
+
+
+def _lower(k: Kernel) -> Lowered:
     sym = k.symbolic()
     ops, temps, reduced = cse([e for _, m in sym.outputs for e in m])
     outs = []
