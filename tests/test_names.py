@@ -4,6 +4,8 @@ from __future__ import annotations
 import ctypes
 import importlib.util
 import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -219,3 +221,17 @@ def test_nul_and_control_characters_in_a_docstring_reach_no_generated_file_raw(t
     r = subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o",
                         str(tmp_path / "odd.o"), str(tmp_path / "c" / "odd.c")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--name", "Python"], "shadows the system header <Python.h>"),
+    (["--name", "screwgen"], "is screwgen's own"),
+    (["--prefix", "M", "--name", "mine"], "its C function M_PI is reserved"),
+])
+def test_the_command_refuses_such_names_with_exit_2_and_writes_nothing(tmp_path, args, message):
+    (tmp_path / "mod.py").write_text('from screwgen.codegen import kernel, Vec3\n\n\n'
+                                     '@kernel(outputs=("y",))\ndef PI(p: Vec3) -> Vec3:\n    """p."""\n    return p\n')
+    r = subprocess.run([str(Path(sys.executable).with_name("screwgen")), "generate", "mod.py", "--out", "out", *args],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stderr.startswith("screwgen: error: ") and message in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
