@@ -1,4 +1,4 @@
-"""Names and annotations that the registry refuses."""
+"""Names and annotations refused by the registry and the backends, and why."""
 from __future__ import annotations
 
 import ctypes
