@@ -11,6 +11,18 @@ if TYPE_CHECKING:
     from ..lowering import Lowered
 
 
+class NamedSymbols:
+    """Printer mixin: a symbol prints as the code ``self.names`` gives it (an array entry, a local)."""
+
+    names: dict
+
+    def _print_Symbol(self, expr):
+        try:
+            return self.names[expr]
+        except KeyError:
+            raise ValueError(f"symbol {expr} has no name in the {self.language} code") from None
+
+
 class Backend:
     """One target language or runtime. Subclasses set ``name`` and ``reserved`` and implement
     ``render``; ``reserved_prefixes`` and ``reserved_why`` say what else they keep for themselves."""

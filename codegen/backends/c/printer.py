@@ -14,9 +14,10 @@ from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 
 from ...association import BalancedSums
+from ..base import NamedSymbols
 
 
-class ScrewgenC99Printer(BalancedSums, C99CodePrinter):
+class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
     """C99 printer for one precision; ``names`` maps each symbol to the C expression for it."""
 
     def __init__(self, names: dict[sp.Symbol, str], single: bool = False):
@@ -28,12 +29,6 @@ class ScrewgenC99Printer(BalancedSums, C99CodePrinter):
         self.single = single
 
     # -- leaves -----------------------------------------------------------------------------
-    def _print_Symbol(self, expr):
-        try:
-            return self.names[expr]
-        except KeyError:
-            raise ValueError(f"symbol {expr} has no C name") from None
-
     def _literal(self, value) -> str:
         digits = 9 if self.single else 17
         text = sp.Float(value, 30).evalf(digits)

@@ -10,9 +10,10 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from ...association import BalancedSums
+from ..base import NamedSymbols
 
 
-class ScrewgenNumPyPrinter(BalancedSums, NumPyPrinter):
+class ScrewgenNumPyPrinter(NamedSymbols, BalancedSums, NumPyPrinter):
     """NumPy printer; ``names`` maps each symbol to the Python expression for it."""
 
     _module = "numpy"
@@ -29,12 +30,6 @@ class ScrewgenNumPyPrinter(BalancedSums, NumPyPrinter):
     def __init__(self, names: dict[sp.Symbol, str]):
         super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
         self.names = names
-
-    def _print_Symbol(self, expr):
-        try:
-            return self.names[expr]
-        except KeyError:
-            raise ValueError(f"symbol {expr} has no {self._module} name") from None
 
     def _print_Pow(self, expr, rational=False):
         b, e = expr.args
