@@ -119,11 +119,11 @@ def _check_against_the_chapter(kernels: list[Kernel], target: Target) -> None:
                     "they are a multiple definition; choose another --prefix or kernel name")
 
 
-def generate(kernels: list[Kernel], out: str | Path, target: Target) -> Changes:
+def generate(kernels: list[Kernel], out: str | Path, target: Target, backends=None) -> Changes:
     """Render, then write as ``target.name``'s outputs in ``out`` (screwgen.codegen.manifest: only
     its own files are replaced or removed; a file it did not write is an error, nothing written).
     Returns what was added, replaced and removed (as a sequence: the paths that changed)."""
-    files = render(kernels, target)
+    files = render(kernels, target, backends=backends)
     return write_outputs(Path(out), target.name, files, target.source)
 
 

@@ -49,13 +49,12 @@ def _contents(root: Path) -> dict[str, bytes]:
 # the new tree changes every file's bytes (se3_inverse in, power out) and, written over a tree with
 # one more file of its own, removes that file
 NEW_KERNELS = SMALL[:2] + [k for k in KERNELS if k.name == "se3_inverse"]
-STALE = ("casadi/power.casadi",)
+STALE = ("casadi/gone.py",)
 
 
 @pytest.mark.parametrize("where", ["temporary 2", "replace 1", "replace 3", "unlink 1"])
 def test_an_interrupted_write_leaves_exactly_the_old_tree(tmp_path, monkeypatch, where):
-    fsio.write_tree(tmp_path, {**render(SMALL, TARGET), "casadi/gone.py": b"a file of the old tree"},
-                    managed=MANAGED)
+    fsio.write_tree(tmp_path, {**render(SMALL, TARGET), STALE[0]: b"a file of the old tree"})
     old = _contents(tmp_path)
     new_files = render(NEW_KERNELS, TARGET)
     what, nth = where.split()

@@ -194,7 +194,7 @@ def test_a_kernel_named_like_screwgens_own_needs_its_own_prefix_and_then_links_w
     act = _declare(name="se3_act")
     with pytest.raises(ValueError, match=r"kernel 'se3_act' with prefix 'sg' .* multiple definition"):
         render([act], TARGET)
-    write_tree(tmp_path, render([act], Target("mine", "my", "the tests")), managed=("c", "numpy", "casadi"))
+    write_tree(tmp_path, render([act], Target("mine", "my", "the tests")))
     so = tmp_path / "both.so"
     r = subprocess.run(["cc", "-std=c99", "-shared", "-fPIC", "-I", str(GENERATED / "c"), "-o", str(so),
                         str(GENERATED / "c" / "screwgen.c"), str(tmp_path / "c" / "mine.c"), "-lm"],
@@ -210,7 +210,7 @@ def test_a_kernel_named_like_screwgens_own_needs_its_own_prefix_and_then_links_w
 
 def test_nul_and_control_characters_in_a_docstring_reach_no_generated_file_raw(tmp_path):
     k = _declare(name="odd", doc="Odd\x00 text\x1b[31m with \\ and \"\"\" in it.")
-    write_tree(tmp_path, render([k], Target("odd", "od", "the tests")), managed=("c", "numpy", "casadi"))
+    write_tree(tmp_path, render([k], Target("odd", "od", "the tests")))
     for p in tmp_path.rglob("*"):
         if p.is_file():
             assert b"\x00" not in p.read_bytes() and b"\x1b" not in p.read_bytes(), p

@@ -19,10 +19,25 @@ import pytest
 
 from harness import GENERATED, KERNELS, ROOT
 from screwgen.codegen import cli, fsio
+from screwgen.codegen.backends import BACKENDS, Backend
 from screwgen.codegen.generate import CHAPTER_TARGET, Target, generate, render
 from screwgen.codegen.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
 
 SMALL = [k for k in KERNELS if k.name in ("so3_hat", "se3_act", "power")]
+
+
+class PerKernelFiles(Backend):
+    """A backend with one file per kernel (the built-in ones write one module per target), so
+    that a run without a kernel has a file of its own to remove."""
+
+    name = "per_kernel"
+
+    def render(self, lowered, target, files):
+        return {f"extra/{low.kernel.name}.txt": f"{target.banner}\n{low.kernel.name}\n".encode()
+                for low in lowered}
+
+
+BACKS = BACKENDS + (PerKernelFiles(),)
 FEWER = SMALL[:2]  # without power
 A, B = Target("alpha", "sg", "the tests"), Target("beta", "sg", "the tests")
 
@@ -44,7 +59,7 @@ def _render(kernels, target) -> dict[str, bytes]:
     """render(), once per kernel set and target for the module (the bytes are what matter here)."""
     key = (tuple(k.name for k in kernels), target)
     if key not in _RENDERED:
-        _RENDERED[key] = render(kernels, target)
+        _RENDERED[key] = render(kernels, target, backends=BACKS)
     return _RENDERED[key]
 
 
@@ -67,7 +82,7 @@ def test_a_users_own_files_beside_the_outputs_survive_generation_and_regeneratio
     have = _contents(tmp_path)
     for rel, data in USER_C.items():
         assert have.get(rel) == data, f"{rel} was lost"
-    assert "casadi/power.casadi" not in have  # its own stale file did go
+    assert "extra/power.txt" not in have  # its own stale file did go
 
 
 def test_a_users_file_with_an_outputs_name_is_an_error_and_nothing_is_written(tmp_path):
@@ -99,25 +114,25 @@ def test_generating_a_user_module_into_generated_keeps_screwgens_own_files(tmp_p
 def test_a_hand_edited_output_is_replaced_and_said_so_and_a_dropped_one_is_kept(tmp_path):
     _generate(SMALL, tmp_path, A)
     (tmp_path / "c" / "alpha.h").write_bytes(b"edited\n")
-    (tmp_path / "casadi" / "power.casadi").write_bytes(b"edited\n")
+    (tmp_path / "extra" / "power.txt").write_bytes(b"edited\n")
     changes = _generate(FEWER, tmp_path, A)
     assert "c/alpha.h" in changes.replaced and changes.edited == ["c/alpha.h"]
-    assert changes.kept == ["casadi/power.casadi"] and not changes.removed
-    assert (tmp_path / "casadi" / "power.casadi").read_bytes() == b"edited\n"
-    assert "casadi/power.casadi" not in read_manifest(tmp_path, "alpha")  # no longer screwgen's
+    assert changes.kept == ["extra/power.txt"] and not changes.removed
+    assert (tmp_path / "extra" / "power.txt").read_bytes() == b"edited\n"
+    assert "extra/power.txt" not in read_manifest(tmp_path, "alpha")  # no longer screwgen's
     assert "changed since screwgen last wrote them (edited by hand?): c/alpha.h" in changes.summary()
 
 
 def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
-    first = generate(SMALL, tmp_path, A)  # the API itself, rendering as it goes
-    assert first.added == sorted(render(SMALL, A)) and not first.replaced and not first.removed
-    changes = generate(FEWER, tmp_path, A)
-    assert changes.removed == ["casadi/power.casadi"]
+    first = generate(SMALL, tmp_path, A, backends=BACKS)  # the API itself, rendering as it goes
+    assert first.added == sorted(render(SMALL, A, backends=BACKS)) and not first.replaced and not first.removed
+    changes = generate(FEWER, tmp_path, A, backends=BACKS)
+    assert changes.removed == ["extra/power.txt"]
     assert changes.replaced == ["c/alpha.c", "c/alpha.h", "casadi/__init__.py", "numpy/__init__.py",
                                 "numpy/_loops.c"]
     assert changes.added == []
     text = changes.summary()
-    assert "replaced 5 (c/alpha.c, " in text and "removed 1 (casadi/power.casadi)" in text
+    assert "replaced 5 (c/alpha.c, " in text and "removed 1 (extra/power.txt)" in text
     assert _generate(FEWER, tmp_path, A).summary() == "no file changed"
 
 
@@ -145,7 +160,7 @@ def test_a_tree_from_before_manifests_is_taken_over_when_its_bytes_are_the_outpu
     _put(tmp_path, files)  # as an older screwgen left it: the outputs, no manifest
     changes = _generate(SMALL, tmp_path, A)
     assert changes.changed == [] and read_manifest(tmp_path, "alpha") == {r: digest(b) for r, b in files.items()}
-    assert _generate(FEWER, tmp_path, A).removed == ["casadi/power.casadi"]  # now it knows its own
+    assert _generate(FEWER, tmp_path, A).removed == ["extra/power.txt"]  # now it knows its own
 
 
 def test_an_unrecorded_file_with_this_outputs_banner_is_taken_over_and_said_so(tmp_path):
@@ -202,7 +217,7 @@ def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
     assert cli.main(["generate", str(mod), "--out", str(out)]) == 0
     said = capsys.readouterr()
     assert "compiled loops built" in said.out, said.out + said.err
-    assert "added 6 (c/mod.c, c/mod.h, casadi/__init__.py, casadi/norm2.casadi, " in said.out
+    assert "added 5 (c/mod.c, c/mod.h, casadi/__init__.py, numpy/__init__.py, numpy/_loops.c)" in said.out
     assert (out / "c" / "main.c").read_bytes() == b"int main(void) { return 0; }\n"
 
 
