@@ -28,6 +28,7 @@ import numpy as np
 from screwgen.codegen.lowering import Lowered
 
 from . import inputs
+from .report import gmean, table
 
 CC = os.environ.get("CC", "cc")
 CFLAGS = ["-O2"]  # the same plain flags for every translation unit: portable and reproducible
@@ -62,6 +63,7 @@ class Build:
         self.lows = lows
         self.funcs = casadi_functions
         self.dir = Path(workdir)
+        self.dir.mkdir(parents=True, exist_ok=True)
         self.exe = self.dir / "bench_driver"
         rng = np.random.default_rng(seed)
         # per kernel, per input: (POOL, rows, cols)
@@ -240,6 +242,67 @@ class Build:
                 if fn in incl:
                     res[n][v] = incl[fn] / CALLGRIND_CALLS
         return res
+
+
+# -- the two sections ---------------------------------------------------------------------------
+#: Largest relative error against screwgen's NumPy kernel that counts as agreeing, per variant.
+TOLERANCE = {"sg_d": 1e-12, "cas_d": 1e-12, "sg_f": 1e-4, "cas_f": 1e-4}
+HEADER = ["kernel", "ops", "sg double", "CasADi double", "ratio", "sg float", "CasADi float", "ratio"]
+
+
+def section(ctx) -> str:
+    """ns/call of every kernel, four variants, after a numerical check of the build."""
+    build = ctx.c_build
+    errors = build.verify()
+    return timing_markdown(ctx.lows, build.time(), errors)
+
+
+def timing_markdown(lows: list[Lowered], t: dict, errors: dict) -> str:
+    rows = []
+    for low in lows:
+        n, e, r = low.kernel.name, errors[low.kernel.name], t[low.kernel.name]
+        rows.append([n, low.op_count, f"{r['sg_d']:.2f}", f"{r['cas_d']:.2f}", f"{r['cas_d'] / r['sg_d']:.2f}",
+                     f"{r['sg_f']:.2f}", f"{r['cas_f']:.2f}", f"{r['cas_f'] / r['sg_f']:.2f}",
+                     f"{max(e['cas_d'], e['sg_d']):.0e} / {max(e['cas_f'], e['sg_f']):.0e}"])
+    rows.append(["**geometric mean**", "", "", "", gmean([r["cas_d"] / r["sg_d"] for r in t.values()]),
+                 "", "", gmean([r["cas_f"] / r["sg_f"] for r in t.values()]), ""])
+    bad = [n for n, e in errors.items() if any(e[v] > TOLERANCE[v] for v in e)]
+    note = ("Before timing, each variant was run on one input set and compared with "
+            "screwgen's NumPy kernel (CasADi's column-major output transposed back): "
+            + ("all agree (double ≤ 1e-12, float ≤ 1e-4 relative)." if not bad else
+               f"**MISMATCH** in {', '.join(bad)}."))
+    return (f"ns per call, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms each; the four variants of a kernel "
+            "alternate run by run in one process. *ratio* = CasADi / screwgen (> 1: screwgen is faster). "
+            "Includes the call itself (CasADi's `(arg, res, iw, w, mem)` convention vs plain pointers).\n\n"
+            + table(HEADER + ["max rel. err. d / f"], rows) + "\n\n" + note)
+
+
+def callgrind_section(ctx) -> str:
+    res = ctx.c_build.callgrind([low.kernel.name for low in ctx.lows])
+    if res is None:
+        return "valgrind is not installed: skipped."
+    return callgrind_markdown(ctx.lows, res)
+
+
+def callgrind_markdown(lows: list[Lowered], res: dict) -> str:
+    def count(x):
+        return "" if x is None else f"{x:.0f}"
+
+    def ratio(a, b):
+        return "" if a is None or b is None or b == 0 else f"{a / b:.2f}"
+
+    rows = []
+    for low in lows:
+        r = res[low.kernel.name]
+        rows.append([low.kernel.name, low.op_count, count(r.get("sg_d")), count(r.get("cas_d")),
+                     ratio(r.get("cas_d"), r.get("sg_d")), count(r.get("sg_f")), count(r.get("cas_f")),
+                     ratio(r.get("cas_f"), r.get("sg_f"))])
+    both = {t: [r[f"cas_{t}"] / r[f"sg_{t}"] for r in res.values() if {f"cas_{t}", f"sg_{t}"} <= r.keys()]
+            for t in "df"}
+    rows.append(["**geometric mean**", "", "", "", gmean(both["d"]), "", "", gmean(both["f"])])
+    return (f"Instructions executed per call (callgrind `Ir`, inclusive, over {CALLGRIND_CALLS} "
+            "calls of the same build): deterministic, unlike the timings. *ratio* = CasADi / screwgen.\n\n"
+            + table(HEADER, rows))
 
 
 def _rel_err(a: np.ndarray, b: np.ndarray) -> float:

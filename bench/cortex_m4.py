@@ -11,8 +11,9 @@ float and written as exact hexadecimal float literals, so both builds read the s
   instruction = 1 ns of virtual time, SysTick ticks at the 25 MHz processor clock, so one tick
   per 40 instructions, calibrated at run time on a loop of known length). A loop calls the kernel
   CALLS times through a volatile function pointer, and the same loop calling an empty function of
-  the same signature is subtracted: the figure is the instructions executed inside the kernel
-  (libm calls included) per call, at a resolution of 2 x 40 / CALLS. These are instructions, not
+  the same signature is subtracted and its one instruction (``bx lr``) added back: the figure is
+  the instructions executed inside the kernel, its return and libm calls included, per call, at a
+  resolution of 2 x 40 / CALLS. These are instructions, not
   cycles: QEMU does not model the M4's pipeline (a VDIV.F32 takes 14 cycles on silicon, 1 here).
 
 The M4 build is ``arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16``
@@ -53,6 +54,7 @@ CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffunction-sections
 M4_LINK = ["-nostartfiles", "--specs=nosys.specs", "-Wl,--gc-sections", f"-T{RUNTIME / 'mps2_an386.ld'}"]
 SETS = 8  # input sets per kernel by default, a power of two (the timing loop indexes them with a mask)
 CALLS = 2048  # calls per instruction count
+EMPTY_INSTRUCTIONS = 1  # the empty function subtracted is one `bx lr`, which a kernel's return also costs
 QEMU_TIMEOUT = 120
 PACKAGES = {QEMU: "qemu-system-arm", ARM_CC: "gcc-arm-none-eabi libnewlib-arm-none-eabi",
             ARM_NM: "binutils-arm-none-eabi", ARM_SIZE: "binutils-arm-none-eabi", HOST_CC: "gcc"}
@@ -213,7 +215,7 @@ def build_and_run(gen_dir, name: str, kernels, prefix: str = "sg", workdir=None,
     hst = parse(host_text, kernels)
     cal = [int(x) for x in m4_text.split("calibration", 1)[1].split("\n", 1)[0].split()]
     per_tick = 2 * (cal[2] - cal[0]) / (cal[3] - cal[1])
-    instr = {n: per_tick * (t - t0) / CALLS for n, (t, t0) in m4["t"].items()}
+    instr = {n: per_tick * (t - t0) / CALLS + EMPTY_INSTRUCTIONS for n, (t, t0) in m4["t"].items()}
     return M4Run(kernels=list(kernels), prefix=prefix, sets=sets, inputs=data, m4=m4["f"], host=hst["f"],
                  host_double=hst["d"], instructions=instr, instructions_per_tick=per_tick,
                  function_bytes={k.name: fbytes[f"{prefix}_{k.name}_f"] for k in kernels},
@@ -367,8 +369,9 @@ def markdown(run: M4Run, ops: dict[str, int] | None = None) -> str:
         "both.\n\n"
         f"*instructions/call*: SysTick under `-icount shift=0` ({run.instructions_per_tick:.2f} instructions "
         f"per tick, calibrated on a loop of known length), {CALLS} calls through a volatile function pointer "
-        "minus the same loop calling an empty function: instructions executed inside the kernel, libm "
-        "included (instructions, not cycles). *function bytes*: `nm -S` of the kernel; *firmware bytes*: "
+        "minus the same loop calling an empty function (`bx lr`, added back): instructions executed inside "
+        "the kernel, its return and libm included (instructions, not cycles: a `vdiv.f32` counts 1, "
+        "takes 14 cycles on silicon). *function bytes*: `nm -S` of the kernel; *firmware bytes*: "
         "what a program calling only that kernel adds over one calling nothing (`--gc-sections`, libm "
         "included). *M4 vs host*: `yes` if bitwise equal, else the largest distance in float ulps; "
         "*scaled*: |M4 − host| in ulps of the output's largest magnitude; the last two columns compare "
@@ -381,13 +384,17 @@ def markdown(run: M4Run, ops: dict[str, int] | None = None) -> str:
     )
 
 
-def section() -> str:
-    """The chapter's float kernels from generated/ (the bench section)."""
-    from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels
-    from screwgen.codegen.lowering import lower
+def section(ctx) -> str:
+    """The chapter's float kernels, as rendered in this run (the bench section)."""
+    from screwgen.codegen.generate import CHAPTER_TARGET
     missing = missing_tools()
     if missing:
         return "Skipped: missing " + ", ".join(missing) + "."
-    kernels = chapter_kernels()
-    run = build_and_run(ROOT / "generated", CHAPTER_TARGET.name, kernels, CHAPTER_TARGET.prefix, firmware="all")
-    return markdown(run, {k.name: lower(k).op_count for k in kernels})
+    tree = ctx.workdir / "m4"
+    for rel, data in ctx.files.items():
+        if rel.startswith("c/"):
+            (tree / rel).parent.mkdir(parents=True, exist_ok=True)
+            (tree / rel).write_bytes(data)
+    run = build_and_run(tree, CHAPTER_TARGET.name, ctx.kernels, CHAPTER_TARGET.prefix, workdir=tree / "build",
+                        firmware="all")
+    return markdown(run, {low.kernel.name: low.op_count for low in ctx.lows})

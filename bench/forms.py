@@ -45,7 +45,7 @@ def measure() -> list[dict]:
     return rows
 
 
-def section() -> str:
+def section(ctx=None) -> str:
     """The section's markdown: what it counts, then the table."""
     from .report import table
     rows = measure()

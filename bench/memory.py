@@ -52,5 +52,9 @@ def main() -> str:
             "time, never copied to the batch shape.\n\n" + "\n".join(rows) + "\n")
 
 
+def section(ctx=None) -> str:
+    return main()
+
+
 if __name__ == "__main__":
     print(main())

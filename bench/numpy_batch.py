@@ -141,3 +141,14 @@ def single_call(runs: int = 7, calls: int = 20000) -> list[dict]:
 def single_markdown(rows: list[dict]) -> str:
     from .report import table
     return table(["one pose", "µs/call"], [[f"`{r['candidate']}`", r["us_per_call"]] for r in rows])
+
+
+def section(ctx) -> str:
+    rows = measure()
+    return (f"N = {N:,} rigid transforms, (N, 4, 4) float64; median of {RUNS} interleaved runs; every "
+            "candidate is checked to match screwgen's result first. `sg.*` runs in screwgen.numpy's compiled "
+            "loops over the generated C (float64: `sg_k`); *pure NumPy* is the same module with "
+            "`use_compiled_loops(False)`, what runs where no C compiler built the loops.\n\n"
+            + compose_verdict(rows) + "\n\n" + markdown(rows)
+            + "\n\nOne pose per call, where Python's call overhead is what is measured:\n\n"
+            + single_markdown(single_call()))

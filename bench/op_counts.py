@@ -51,6 +51,14 @@ def _has_branch(low: Lowered) -> bool:
     return any(e.has(sp.Piecewise) for _, m in low.kernel.symbolic().outputs for e in m)
 
 
+def section(ctx) -> str:
+    return ("Ours is `lower(k).op_count` (+ − × ÷, calls, comparisons, as printed in the C comments). "
+            "CasADi's is the number of arithmetic instructions in the algorithm of the same SX "
+            "`casadi.Function` (all instructions except input, output and constant loads); "
+            "`n_instructions()` counts those too and is shown for completeness.\n\n"
+            + markdown(measure(ctx.lows, ctx.casadi_functions)))
+
+
 def markdown(rows: list[dict]) -> str:
     from .report import table
     out = [[r["kernel"], r["ours"], "" if r["main"] is None else r["main"], r["casadi"], r["casadi_instr"],

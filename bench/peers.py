@@ -427,6 +427,10 @@ def markdown(rows: list[dict]) -> str:
     ])
 
 
+def section(ctx) -> str:
+    return markdown(measure(ctx.workdir / "peers"))
+
+
 def report(workdir=None) -> str:
     """The section's markdown, measured in ``workdir`` (default: a temporary folder)."""
     if workdir is not None:

@@ -58,6 +58,15 @@ def measure() -> list[dict] | None:
     return rows
 
 
+def section(ctx) -> str:
+    rows = measure()
+    if rows is None:
+        return "Pinocchio is not installed: skipped."
+    return ("Python-level single calls, for reference only: these measure binding and call overhead, not "
+            "arithmetic, and are not comparable to the C table. Pinocchio's C++ is not benchmarked (no "
+            f"headers here). Median of {REPEAT} `timeit` repeats of ≈20 ms.\n\n" + markdown(rows))
+
+
 def markdown(rows: list[dict]) -> str:
     from .report import table
     out = [[r["kernel"], f"`{r['pin_call']}`", r["pin"], r["sg"], r["casadi"],

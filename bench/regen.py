@@ -41,6 +41,11 @@ def measure(runs: int = RUNS) -> dict:
             "kernels": info["kernels"], "files": info["files"], "target": TARGET_S, "pass": wall <= TARGET_S}
 
 
+def section(ctx) -> str:
+    return (f"`render(chapter_kernels(), CHAPTER_TARGET)` in memory, each in a fresh interpreter, median of "
+            f"{RUNS}.\n\n" + markdown(measure()))
+
+
 def markdown(r: dict) -> str:
     from .report import table
     return table(["kernels", "files", "whole subprocess (s)", "imports (s)", "derive + CSE + emit (s)", "target", ""],

@@ -1,6 +1,7 @@
 """Markdown helpers and the header saying how the numbers were measured."""
 from __future__ import annotations
 
+import math
 import os
 import platform
 import subprocess
@@ -14,6 +15,12 @@ def table(header: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(cell(x) for x in r) + " |" for r in rows]
     return "\n".join(lines)
+
+
+def gmean(xs) -> str:
+    """The geometric mean of positive ratios, bold, for a table's last row ("" if none)."""
+    xs = list(xs)
+    return f"**{math.exp(sum(math.log(x) for x in xs) / len(xs)):.2f}**" if xs else ""
 
 
 def _cmd(*args) -> str:

@@ -54,20 +54,14 @@ def test_every_float_kernel_ran_on_every_input_set(m4):
             assert np.isfinite(out).all(), k.name
 
 
-def test_m4_gives_the_hosts_floats_to_a_few_ulps(m4):
+@pytest.mark.parametrize("reference, bound", [("host", M4_VS_HOST_ULPS), ("host_double", FLOAT_VS_DOUBLE_ULPS)])
+def test_m4_floats_are_within_ulps_of(m4, reference, bound):
+    """M4 vs the host's float kernel (the same program), and vs the host's double kernel."""
     run, _ = m4
     for k in KERNELS:
-        for a, m4_out, host_out in zip(k.outputs, run.m4[k.name], run.host[k.name]):
-            u = cortex_m4.scaled_ulps(m4_out, host_out, host_out)
-            assert u.max() <= M4_VS_HOST_ULPS, f"{k.name}.{a.name}: M4 and host differ by {u.max():.3g} ulps"
-
-
-def test_m4_float_kernels_agree_with_the_double_kernels(m4):
-    run, _ = m4
-    for k in KERNELS:
-        for a, m4_out, ref in zip(k.outputs, run.m4[k.name], run.host_double[k.name]):
-            u = cortex_m4.scaled_ulps(m4_out, ref, ref)
-            assert u.max() <= FLOAT_VS_DOUBLE_ULPS, f"{k.name}.{a.name}: {u.max():.3g} ulps from double"
+        for a, got, ref in zip(k.outputs, run.m4[k.name], getattr(run, reference)[k.name]):
+            u = cortex_m4.scaled_ulps(got, ref, ref)
+            assert u.max() <= bound, f"{k.name}.{a.name}: M4 and {reference} differ by {u.max():.3g} ulps"
 
 
 def test_the_host_runs_the_inputs_it_was_given(m4):
@@ -105,12 +99,12 @@ def _static_instructions(elf: Path, name: str) -> tuple[int, bool]:
 
 @pytest.mark.parametrize("name", ["se3_compose", "se3_inverse", "se3_act", "se3_adjoint"])
 def test_instruction_count_equals_the_straight_line_code(m4, name):
-    """For a kernel without branches or calls, the measured count (plus the empty function's one
-    `bx lr` that the measurement subtracts) is the number of instructions in its disassembly."""
+    """For a kernel without branches or calls, the measured count is the number of instructions
+    in its disassembly."""
     run, wd = m4
     n, straight = _static_instructions(wd / "driver.elf", f"sg_{name}_f")
     assert straight, f"sg_{name}_f is not straight-line code any more: choose another kernel"
-    assert run.instructions[name] + 1 == pytest.approx(n, abs=0.1)
+    assert run.instructions[name] == pytest.approx(n, abs=0.1)
 
 
 def test_function_bytes_fit_the_instructions(m4):

@@ -1,0 +1,55 @@
+"""The sections of BENCHMARKS.md, in order: each a name (for ``--skip``), a title and a function
+``run(ctx) -> markdown`` (ctx: bench.context.Context). A new section is one entry here plus its
+module."""
+from __future__ import annotations
+
+import sys
+import time
+import traceback
+from typing import Callable, NamedTuple
+
+from . import c_kernels, cortex_m4, forms, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen
+
+
+class Section(NamedTuple):
+    name: str
+    title: str
+    run: Callable[[object], str]
+
+
+def accuracy(ctx) -> str:
+    from . import accuracy as acc  # imported here: it needs mpmath, and a failure is this section's
+    return acc.main()
+
+
+SECTIONS: tuple[Section, ...] = (
+    Section("ops", "Operation counts after CSE", op_counts.section),
+    Section("forms", "Forms", forms.section),
+    Section("c", "Generated C vs CasADi's C code generator (ns/call)", c_kernels.section),
+    Section("callgrind", "Instruction counts (callgrind)", c_kernels.callgrind_section),
+    Section("peers", "SymForce and wrenfold: the same SE(3) kernels", peers.section),
+    Section("numpy", "NumPy batched throughput", numpy_batch.section),
+    Section("memory", "NumPy broadcasting: peak memory", memory.section),
+    Section("pinocchio", "Pinocchio (Python bindings) vs screwgen from Python", pinocchio_ref.section),
+    Section("regen", "Regenerating every kernel", regen.section),
+    Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
+            cortex_m4.section),
+    Section("accuracy", "Accuracy", accuracy),
+)
+
+
+def log(msg: str) -> None:
+    print(f"[bench] {msg}", file=sys.stderr, flush=True)
+
+
+def render(section: Section, ctx) -> str:
+    """``## title`` and the section's markdown; a failure is reported in its place instead of
+    losing the other sections."""
+    t0 = time.perf_counter()
+    log(f"{section.title} ...")
+    try:
+        body = section.run(ctx)
+    except Exception:  # noqa: BLE001 - a benchmark failure is a result to report
+        body = "**This section failed:**\n\n```\n" + traceback.format_exc()[-3000:] + "```"
+    log(f"{section.title}: {time.perf_counter() - t0:.1f} s")
+    return f"## {section.title}\n\n{body.strip()}\n"
