@@ -1,0 +1,58 @@
+"""``python -m bench`` is a loop over bench/sections.py's SECTIONS: a section is one entry there,
+``--skip`` names it, and a failing section is reported in its place without losing the others."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed package's
+    sys.path.insert(0, str(ROOT))
+
+import bench.__main__ as bench_main  # noqa: E402
+from bench import sections  # noqa: E402
+
+
+def test_section_names_are_unique_and_every_one_callable():
+    names = [s.name for s in sections.SECTIONS]
+    assert len(names) == len(set(names))
+    assert {"ops", "c", "callgrind", "peers", "numpy", "pinocchio", "regen", "accuracy", "m4"} <= set(names)
+    assert all(callable(s.run) and s.title for s in sections.SECTIONS)
+
+
+def _boom(ctx):
+    raise RuntimeError("the emulator caught fire")
+
+
+TOY = (sections.Section("one", "First", lambda ctx: "body one\n"),
+       sections.Section("two", "Second", _boom),
+       sections.Section("three", "Third", lambda ctx: "body three"))
+
+
+@pytest.fixture
+def toy(monkeypatch):
+    monkeypatch.setattr(bench_main, "SECTIONS", TOY)
+    monkeypatch.setattr(bench_main, "header", lambda ctx, seconds: "# header")
+
+
+def test_main_runs_the_sections_in_order_and_reports_a_failure_in_place(toy, tmp_path, capsys):
+    out = tmp_path / "B.md"
+    assert bench_main.main(["--out", str(out)]) == 0
+    text = out.read_text()
+    assert text.index("## First\n\nbody one\n") < text.index("## Second") < text.index("## Third\n\nbody three\n")
+    failed = text[text.index("## Second"):text.index("## Third")]
+    assert "**This section failed:**" in failed and "RuntimeError: the emulator caught fire" in failed
+    assert capsys.readouterr().out == text + "\n"
+
+
+def test_skip_leaves_a_section_out_and_refuses_unknown_names(toy, tmp_path, capsys):
+    out = tmp_path / "B.md"
+    bench_main.main(["--out", str(out), "--skip", "two", "--skip", "one"])
+    text = out.read_text()
+    assert "## First" not in text and "## Second" not in text and "## Third" in text
+    with pytest.raises(SystemExit) as e:
+        bench_main.main(["--out", str(out), "--skip", "nonsense"])
+    assert e.value.code == 2
+    assert "invalid choice: 'nonsense'" in capsys.readouterr().err
