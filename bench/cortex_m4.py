@@ -13,8 +13,8 @@ float and written as exact hexadecimal float literals, so both builds read the s
   CALLS times through a volatile function pointer, and the same loop calling an empty function of
   the same signature is subtracted and its one instruction (``bx lr``) added back: the figure is
   the instructions executed inside the kernel, its return and libm calls included, per call, at a
-  resolution of 2 x 40 / CALLS. These are instructions, not
-  cycles: QEMU does not model the M4's pipeline (a VDIV.F32 takes 14 cycles on silicon, 1 here).
+  resolution of 2 x 40 / CALLS. These are instructions, not cycles: QEMU does not model the M4's
+  pipeline (a VDIV.F32 takes 14 cycles on silicon, 1 here).
 
 The M4 build is ``arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16``
 with newlib's libm and a startup and linker script of our own (bench/m4/); output goes through
@@ -25,6 +25,12 @@ differ only by their libm (newlib's sinf/cosf/atan2f/sqrtf vs glibc's).
 Flash per kernel: the size of ``PREFIX_k_f`` in the driver's ELF (``nm --size-sort -S``), and what
 one kernel adds to a minimal firmware (a program calling only that kernel, with ``--gc-sections``,
 minus the same program calling nothing): the latter includes the libm functions it pulls in.
+
+Any generated tree, e.g. a robot's (``screwgen robot ... --name arm --out DIR``)::
+
+    run = build_and_run(DIR, "arm", kernels, prefix="arm", firmware="all")
+    errors(run)      # per kernel: M4 vs host and vs the double kernel, in float ulps
+    markdown(run)    # the BENCHMARKS.md table
 """
 from __future__ import annotations
 
@@ -94,8 +100,9 @@ def _table(ctype: str, name: str, rows: np.ndarray) -> str:
 
 
 def driver_source(kernels, prefix: str, header: str, data: dict[str, list[np.ndarray]]) -> str:
-    """The generated driver: tables, per-kernel print and timing functions, bench_main().
-    ``data[k]`` holds, per input of kernel k, an array (sets, size) of float32, sets a power of 2."""
+    """The generated driver: per kernel its input tables and a function printing its outputs and
+    counting its instructions; bench_main() calls them in turn. ``data[k]`` holds, per input of
+    kernel k, an array (sets, size) of float32, the number of sets a power of 2."""
     sets = next(iter(data.values()))[0].shape[0]
     if sets & (sets - 1):
         raise ValueError(f"cortex_m4: the number of input sets must be a power of 2, not {sets}")
@@ -103,54 +110,51 @@ def driver_source(kernels, prefix: str, header: str, data: dict[str, list[np.nda
          "   count where the platform has a counter. Do not edit. */",
          '#include "m4_platform.h"', f'#include "{header}"', "",
          f"#define SETS {sets}", f"#define CALLS {CALLS}u", ""]
-    main = ["int bench_main(void) {", "  emit_calibration();"]
     for k in kernels:
-        n, fn = k.name, f"{prefix}_{k.name}"
-        ins = [f"in_{n}_{i}" for i in range(len(k.inputs))]
-        outs = [f"out_{n}_{i}" for i in range(len(k.outputs))]
-        for name, rows in zip(ins, data[n]):
-            L.append(_table("float", name, rows))
-        for name, a in zip(outs, k.outputs):
-            L.append(f"static float {name}[{a.shape.size}];")
-        params = _params(k)
-        L.append(f"typedef void (*fn_{n})({', '.join(params)});")
-        L.append(f"static void empty_{n}({', '.join(params)}) {{ "
-                 + " ".join(f"(void){p.split('*')[-1]};" for p in params) + " }")
-        args_j = ", ".join([f"{x}[j]" for x in ins] + outs)
-        # a volatile pointer: the compiler can neither inline the call nor hoist it out of the loop
-        L.append(f"static uint32_t loop_{n}(fn_{n} volatile f) {{ ticks_start();"
-                 f" for (uint32_t i = 0; i < CALLS; i++) {{ uint32_t j = i & (SETS - 1); f({args_j}); }}"
-                 " return ticks_elapsed(); }")
-        L.append(f"static void print_{n}(void) {{")
-        L.append("  for (int j = 0; j < SETS; j++) {")
-        L.append(f"    {fn}_f({args_j});")
-        L.append(f'    emit("f {n} "); emit_u32((uint32_t)j);')
-        for name, a in zip(outs, k.outputs):
-            L.append(f"    for (int e = 0; e < {a.shape.size}; e++) emit_f32_bits({name}[e]);")
-        L.append('    emit("\\n");')
-        L.append("#ifdef M4_HOST")
-        L.append("    {")
-        for i, (name, a) in enumerate(zip(ins, k.inputs)):
-            L.append(f"      double x{i}[{a.shape.size}];")
-            L.append(f"      for (int e = 0; e < {a.shape.size}; e++) x{i}[e] = (double){name}[j][e];")
-        for i, a in enumerate(k.outputs):
-            L.append(f"      double y{i}[{a.shape.size}];")
-        L.append(f"      {fn}({', '.join([f'x{i}' for i in range(len(ins))] + [f'y{i}' for i in range(len(outs))])});")
-        L.append(f'      emit("d {n} "); emit_u32((uint32_t)j);')
-        for i, a in enumerate(k.outputs):
-            L.append(f"      for (int e = 0; e < {a.shape.size}; e++) emit_f64(y{i}[e]);")
-        L.append('      emit("\\n");')
-        L.append("    }")
-        L.append("#endif")
-        L.append("  }")
-        L.append("  if (timing_available()) {")
-        L.append(f"    uint32_t t = loop_{n}({fn}_f), t0 = loop_{n}(empty_{n});")
-        L.append(f'    emit("t {n} "); emit_u32(t); emit_u32(t0); emit("\\n");')
-        L.append("  }")
-        L.append("}")
-        main.append(f"  print_{n}();")
-    main += ['  emit("done\\n");', "  return 0;", "}"]
-    return "\n".join(L + [""] + main) + "\n"
+        L += _kernel_part(k, prefix, data[k.name])
+    L += ["", "int bench_main(void) {", "  emit_calibration();"]
+    L += [f"  run_{k.name}();" for k in kernels]
+    L += ['  emit("done\\n");', "  return 0;", "}"]
+    return "\n".join(L) + "\n"
+
+
+def _kernel_part(k, prefix: str, rows: list[np.ndarray]) -> list[str]:
+    """Kernel k's tables, its empty twin, its timing loop and run_k()."""
+    n, fn = k.name, f"{prefix}_{k.name}"
+    ins = [f"in_{n}_{i}" for i in range(len(k.inputs))]
+    outs = [f"out_{n}_{i}" for i in range(len(k.outputs))]
+    L = [_table("float", name, r) for name, r in zip(ins, rows)]
+    L += [f"static float {name}[{a.shape.size}];" for name, a in zip(outs, k.outputs)]
+    params = _params(k)
+    L.append(f"typedef void (*fn_{n})({', '.join(params)});")
+    L.append(f"static void empty_{n}({', '.join(params)}) {{ "
+             + " ".join(f"(void){p.split('*')[-1]};" for p in params) + " }")
+    args_j = ", ".join([f"{x}[j]" for x in ins] + outs)
+    # a volatile pointer: the compiler can neither inline the call nor hoist it out of the loop
+    L.append(f"static uint32_t loop_{n}(fn_{n} volatile f) {{ ticks_start();"
+             f" for (uint32_t i = 0; i < CALLS; i++) {{ uint32_t j = i & (SETS - 1); f({args_j}); }}"
+             " return ticks_elapsed(); }")
+    L += [f"static void run_{n}(void) {{", "  for (int j = 0; j < SETS; j++) {",
+          f"    {fn}_f({args_j});", f'    emit("f {n} "); emit_u32((uint32_t)j);']
+    L += [f"    for (int e = 0; e < {a.shape.size}; e++) emit_f32_bits({name}[e]);" for name, a in zip(outs, k.outputs)]
+    L += ['    emit("\\n");', "#ifdef M4_HOST", *_double_on_host(k, fn, ins), "#endif", "  }",
+          "  if (timing_available()) {",
+          f"    uint32_t t = loop_{n}({fn}_f), t0 = loop_{n}(empty_{n});",
+          f'    emit("t {n} "); emit_u32(t); emit_u32(t0); emit("\\n");', "  }", "}"]
+    return L
+
+
+def _double_on_host(k, fn: str, ins: list[str]) -> list[str]:
+    """Host only: the double kernel on input set j, widened from the float tables, printed."""
+    L = ["    {"]
+    for i, (name, a) in enumerate(zip(ins, k.inputs)):
+        L.append(f"      double x{i}[{a.shape.size}];")
+        L.append(f"      for (int e = 0; e < {a.shape.size}; e++) x{i}[e] = (double){name}[j][e];")
+    L += [f"      double y{i}[{a.shape.size}];" for i, a in enumerate(k.outputs)]
+    L.append(f"      {fn}({', '.join([f'x{i}' for i in range(len(ins))] + [f'y{i}' for i in range(len(k.outputs))])});")
+    L.append(f'      emit("d {k.name} "); emit_u32((uint32_t)j);')
+    L += [f"      for (int e = 0; e < {a.shape.size}; e++) emit_f64(y{i}[e]);" for i, a in enumerate(k.outputs)]
+    return L + ['      emit("\\n");', "    }"]
 
 
 def _params(k) -> list[str]:
