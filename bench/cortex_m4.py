@@ -35,7 +35,6 @@ Any generated tree, e.g. a robot's (``screwgen robot ... --name arm --out DIR``)
 from __future__ import annotations
 
 import os
-import re
 import shutil
 import subprocess
 import tempfile
@@ -86,7 +85,7 @@ class M4Run:
     instructions: dict[str, float]
     instructions_per_tick: float
     function_bytes: dict[str, int]
-    firmware_bytes: dict[str, int] = field(default_factory=dict)  # filled by footprint()
+    firmware_bytes: dict[str, int] = field(default_factory=dict)  # the kernels named by firmware=
 
 
 # -- the driver -------------------------------------------------------------------------------
