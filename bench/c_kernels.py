@@ -180,45 +180,19 @@ class Build:
     # -- running -----------------------------------------------------------------------------
     def verify(self) -> dict[str, dict[str, float]]:
         """Max relative error of each variant on input set 0 against screwgen's NumPy kernel."""
-        import screwgen.numpy as sg
-        text = _run([str(self.exe), "dump"], self.dir)
-        got: dict[tuple[str, str], np.ndarray] = {}
-        for line in text.splitlines():
-            parts = line.split()
-            if parts and parts[0] == "out":
-                got[(parts[1], parts[2])] = np.array([float(x) for x in parts[3:]])
+        got = dumped_outputs(_run([str(self.exe), "dump"], self.dir))
         errors = {}
         for low in self.lows:
             n = low.kernel.name
-            ins = [a for a, _ in low.inputs]
-            outs = [a for a, _ in low.outputs]
-            args = [inputs.numpy_shaped(a, v[:1])[0] for a, v in zip(ins, self.pool[n])]
-            ref = getattr(sg, n)(*args)
-            ref = ref if isinstance(ref, tuple) else (ref,)
-            ref = np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in ref])
-            errors[n] = {}
-            for v in VARIANTS:
-                vals = got[(n, v)]
-                if v.startswith("cas"):  # column-major -> row-major, output by output
-                    parts, pos = [], 0
-                    for a in outs:
-                        s = a.shape
-                        parts.append(vals[pos:pos + s.size].reshape(s.cols, s.rows).T.reshape(-1))
-                        pos += s.size
-                    vals = np.concatenate(parts)
-                errors[n][v] = _rel_err(vals, ref)
+            ref = numpy_reference(low, self.pool[n])
+            errors[n] = {v: _rel_err(got[(n, v)] if v.startswith("sg") else row_major(got[(n, v)], low), ref)
+                         for v in VARIANTS}
         return errors
 
     def time(self) -> dict[str, dict[str, float]]:
         """Median ns/call per kernel and variant."""
-        text = _run([str(self.exe), "time"], self.dir)
-        samples: dict[tuple[str, str], list[float]] = {}
-        for line in text.splitlines():
-            parts = line.split()
-            if parts and parts[0] == "time":
-                samples.setdefault((parts[1], parts[2]), []).append(float(parts[4]))
         res: dict[str, dict[str, float]] = {}
-        for (n, v), xs in samples.items():
+        for (n, v), xs in timed_samples(_run([str(self.exe), "time"], self.dir)).items():
             res.setdefault(n, {})[v] = statistics.median(xs)
         return res
 
@@ -242,6 +216,40 @@ class Build:
                 if fn in incl:
                     res[n][v] = incl[fn] / CALLGRIND_CALLS
         return res
+
+
+# -- reading a driver's output (this one's and bench/peers.py's) ---------------------------------
+def dumped_outputs(text: str) -> dict[tuple[str, str], np.ndarray]:
+    """``out KERNEL VARIANT v...`` lines of a ``dump`` run: (kernel, variant) -> values."""
+    return {(p[1], p[2]): np.array([float(x) for x in p[3:]])
+            for p in map(str.split, text.splitlines()) if p and p[0] == "out"}
+
+
+def timed_samples(text: str) -> dict[tuple[str, str], list[float]]:
+    """``time KERNEL VARIANT RUN NS`` lines of a ``time`` run: (kernel, variant) -> ns per call, run by run."""
+    samples: dict[tuple[str, str], list[float]] = {}
+    for p in map(str.split, text.splitlines()):
+        if p and p[0] == "time":
+            samples.setdefault((p[1], p[2]), []).append(float(p[4]))
+    return samples
+
+
+def row_major(vals: np.ndarray, low: Lowered) -> np.ndarray:
+    """Column-major outputs (CasADi's, Eigen's) back to screwgen's row-major, output by output."""
+    parts, pos = [], 0
+    for a, _ in low.outputs:
+        s = a.shape
+        parts.append(vals[pos:pos + s.size].reshape(s.cols, s.rows).T.reshape(-1))
+        pos += s.size
+    return np.concatenate(parts)
+
+
+def numpy_reference(low: Lowered, pool: list[np.ndarray]) -> np.ndarray:
+    """screwgen's NumPy kernel on input set 0 of ``pool``, every output flattened, concatenated."""
+    import screwgen.numpy as sg
+    args = [inputs.numpy_shaped(a, v[:1])[0] for (a, _), v in zip(low.inputs, pool)]
+    ref = getattr(sg, low.kernel.name)(*args)
+    return np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in (ref if isinstance(ref, tuple) else (ref,))])
 
 
 # -- the two sections ---------------------------------------------------------------------------

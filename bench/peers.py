@@ -60,7 +60,8 @@ from pathlib import Path
 import numpy as np
 
 from . import inputs
-from .c_kernels import _array, _rel_err, _run, driver_main  # as the C table: literals, errors, runs, main()
+# as the C table: literals, errors, runs, the driver's main() and reading its output
+from .c_kernels import _array, _rel_err, _run, driver_main, dumped_outputs, numpy_reference, row_major, timed_samples
 from .op_counter import emitted_ops, function_body
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -267,6 +268,21 @@ def _driver(lows, pool) -> str:
     return "\n".join(out) + "\n"
 
 
+def _build(workdir: Path, lows, pool, gen_dir: str) -> Path:
+    """The one executable: screwgen.c, both peers' wrappers and the driver, separately compiled."""
+    for w in ("sf", "wf"):
+        (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
+    (workdir / "peers_driver.c").write_text(_driver(lows, pool))
+    eig = eigen_cflags() or []
+    _run([CC, *CFLAGS, "-c", "screwgen.c", "-o", "screwgen.o"], workdir)
+    _run([CC, *CFLAGS, "-c", "peers_driver.c", "-o", "peers_driver.o"], workdir)
+    for w in ("sf", "wf"):
+        _run([CXX, *CFLAGS, *eig, f"-I{gen_dir}", "-c", f"{w}_wrap.cpp", "-o", f"{w}_wrap.o"], workdir)
+    exe = workdir / "peers_driver"
+    _run([CXX, *CFLAGS, "screwgen.o", "sf_wrap.o", "wf_wrap.o", "peers_driver.o", "-o", exe.name, "-lm"], workdir)
+    return exe
+
+
 def _first_line(cmd: list[str]) -> str:
     try:
         return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.splitlines()[0]
@@ -294,33 +310,12 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
     sg_src = (workdir / "screwgen.c").read_text()
 
     meta = generate(workdir)
-    for w in ("sf", "wf"):
-        (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
     rng = np.random.default_rng(seed)
     pool = {low.kernel.name: inputs.batches(low.kernel, POOL, rng) for low in lows}
-    (workdir / "peers_driver.c").write_text(_driver(lows, pool))
-
+    exe = _build(workdir, lows, pool, Path(meta["gen_dir"]).name)
     eig = eigen_cflags() or []
-    gen_dir = Path(meta["gen_dir"]).name
-    _run([CC, *CFLAGS, "-c", "screwgen.c", "-o", "screwgen.o"], workdir)
-    _run([CC, *CFLAGS, "-c", "peers_driver.c", "-o", "peers_driver.o"], workdir)
-    for w in ("sf", "wf"):
-        _run([CXX, *CFLAGS, *eig, f"-I{gen_dir}", "-c", f"{w}_wrap.cpp", "-o", f"{w}_wrap.o"], workdir)
-    exe = workdir / "peers_driver"
-    _run([CXX, *CFLAGS, "screwgen.o", "sf_wrap.o", "wf_wrap.o", "peers_driver.o", "-o", exe.name, "-lm"], workdir)
-
-    # numerical check on input set 0, against screwgen's NumPy kernel
-    import screwgen.numpy as sgnp
-    got = {}
-    for line in _run([str(exe), "dump"], workdir).splitlines():
-        parts = line.split()
-        if parts and parts[0] == "out":
-            got[(parts[1], parts[2])] = np.array([float(x) for x in parts[3:]])
-    samples: dict[tuple[str, str], list[float]] = {}
-    for line in _run([str(exe), "time"], workdir).splitlines():
-        parts = line.split()
-        if parts and parts[0] == "time":
-            samples.setdefault((parts[1], parts[2]), []).append(float(parts[4]))
+    got = dumped_outputs(_run([str(exe), "dump"], workdir))
+    samples = timed_samples(_run([str(exe), "time"], workdir))
 
     versions = {"symforce": meta["symforce"], "wrenfold": meta["wrenfold"], "peers_sympy": meta["sympy"],
                 "symbolic_api": meta["symbolic_api"], "cc": _first_line([CC, "--version"]),
@@ -328,20 +323,10 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
     rows = []
     for low in lows:
         n = low.kernel.name
-        outs = [a for a, _ in low.outputs]
-        args = [inputs.numpy_shaped(a, v[:1])[0] for (a, _), v in zip(low.inputs, pool[n])]
-        ref = getattr(sgnp, n)(*args)
-        ref = np.concatenate([np.asarray(r, dtype=float).reshape(-1) for r in (ref if isinstance(ref, tuple) else (ref,))])
+        ref = numpy_reference(low, pool[n])  # the numerical check: input set 0 vs screwgen's NumPy kernel
         err, exact = {}, {}
         for w in IMPLS:
-            vals = got[(n, w)]
-            if w != "sg":  # column-major -> row-major, output by output
-                parts, pos = [], 0
-                for a in outs:
-                    s = a.shape
-                    parts.append(vals[pos:pos + s.size].reshape(s.cols, s.rows).T.reshape(-1))
-                    pos += s.size
-                vals = np.concatenate(parts)
+            vals = got[(n, w)] if w == "sg" else row_major(got[(n, w)], low)
             err[w] = _rel_err(vals, ref)
             exact[w] = bool(np.array_equal(vals, got[(n, "sg")]))
         sf_src = meta["sf_src"][n]
