@@ -218,6 +218,9 @@ def build_and_run(gen_dir, name: str, kernels, prefix: str = "sg", workdir=None,
     hst = parse(host_text, kernels)
     cal = [int(x) for x in m4_text.split("calibration", 1)[1].split("\n", 1)[0].split()]
     per_tick = 2 * (cal[2] - cal[0]) / (cal[3] - cal[1])
+    wrapped = [n for n, (t, _) in m4["t"].items() if t >= 0xFFFFFF]
+    if wrapped:  # SysTick is a 24-bit down-counter
+        raise RuntimeError(f"cortex_m4: the tick counter wrapped for {', '.join(wrapped)}: lower CALLS")
     instr = {n: per_tick * (t - t0) / CALLS + EMPTY_INSTRUCTIONS for n, (t, t0) in m4["t"].items()}
     return M4Run(kernels=list(kernels), prefix=prefix, sets=sets, inputs=data, m4=m4["f"], host=hst["f"],
                  host_double=hst["d"], instructions=instr, instructions_per_tick=per_tick,
