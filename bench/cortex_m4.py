@@ -59,6 +59,7 @@ CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffunction-sections
 M4_LINK = ["-nostartfiles", "--specs=nosys.specs", "-Wl,--gc-sections", f"-T{RUNTIME / 'mps2_an386.ld'}"]
 SETS = 8  # input sets per kernel by default, a power of two (the timing loop indexes them with a mask)
 CALLS = 2048  # calls per instruction count
+TICKS_WRAPPED = 0xFFFFFFFF  # m4_platform.h: SysTick, 24 bits, went through 0 during a measurement
 EMPTY_INSTRUCTIONS = 1  # the empty function subtracted is one `bx lr`, which a kernel's return also costs
 QEMU_TIMEOUT = 120
 PACKAGES = {QEMU: "qemu-system-arm", ARM_CC: "gcc-arm-none-eabi libnewlib-arm-none-eabi",
@@ -218,8 +219,8 @@ def build_and_run(gen_dir, name: str, kernels, prefix: str = "sg", workdir=None,
     hst = parse(host_text, kernels)
     cal = [int(x) for x in m4_text.split("calibration", 1)[1].split("\n", 1)[0].split()]
     per_tick = 2 * (cal[2] - cal[0]) / (cal[3] - cal[1])
-    wrapped = [n for n, (t, _) in m4["t"].items() if t >= 0xFFFFFF]
-    if wrapped:  # SysTick is a 24-bit down-counter
+    wrapped = [n for n, ts in m4["t"].items() if TICKS_WRAPPED in ts]
+    if wrapped:
         raise RuntimeError(f"cortex_m4: the tick counter wrapped for {', '.join(wrapped)}: lower CALLS")
     instr = {n: per_tick * (t - t0) / CALLS + EMPTY_INSTRUCTIONS for n, (t, t0) in m4["t"].items()}
     return M4Run(kernels=list(kernels), prefix=prefix, sets=sets, inputs=data, m4=m4["f"], host=hst["f"],

@@ -7,7 +7,9 @@
 
 void emit(const char *s);
 void ticks_start(void);
+/* ticks since ticks_start(), or TICKS_WRAPPED if the 24-bit counter could have wrapped */
 uint32_t ticks_elapsed(void);
+#define TICKS_WRAPPED 0xFFFFFFFFu
 int timing_available(void);
 
 /* bench_io.c */

@@ -61,8 +61,10 @@ void ticks_start(void) {
 }
 
 uint32_t ticks_elapsed(void) {
-  /* counts down from 0xFFFFFF; the callers keep a measurement under 2^24 ticks */
-  return 0x00FFFFFFu - (SYST_CVR & 0x00FFFFFFu);
+  /* counts down from 0xFFFFFF; COUNTFLAG says it went through 0 since the start: wrapped */
+  uint32_t now = SYST_CVR & 0x00FFFFFFu;
+  if (SYST_CSR & (1u << 16)) return TICKS_WRAPPED;
+  return 0x00FFFFFFu - now;
 }
 
 int timing_available(void) { return 1; }
