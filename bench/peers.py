@@ -21,13 +21,10 @@ Operation counts, two per generator:
 - *reported*: what the generator itself prints in the emitted code after its CSE (screwgen:
   ``Operations after CSE`` = ``lower(k).op_count``; SymForce: ``// Total ops``, SymPy-style
   ``count_ops`` of its CSE'd expressions; wrenfold: ``// total:`` of its operation counts);
-- *emitted*: one rule applied to all three emitted sources, parsing every assignment to a
-  temporary or an output element: each binary ``+ - * /`` and each math-function call counts 1; a
-  negation counts 1, except the leading one of a sum that also has a positive term (``-a*b + c*d``
-  is ``c*d - a*b``, an exact rewrite the compiler may make); a ``*`` or ``/`` between two numeric
-  literals is a constant and free. This is screwgen's own ``count_ops`` rule applied to printed
-  code, so for screwgen it must equal the reported count (it does for every straight-line kernel
-  of screwgen.c; the counter does not parse ternaries, which these four kernels do not have).
+- *emitted*: one rule applied to all three emitted sources (bench/op_counter.py): screwgen's own
+  ``count_ops`` rule applied to printed code, so for screwgen it must equal the reported count (it
+  does for every straight-line kernel of screwgen.c; the counter does not parse ternaries, which
+  these four kernels do not have).
 
 Timing follows bench/c_kernels.py: ONE executable; a C driver with, per kernel, a pool of POOL
 random valid input sets (row-major for screwgen, column-major for the peers, whose Eigen matrices
