@@ -4,9 +4,9 @@ kernels (se3_compose, se3_inverse, se3_act, se3_adjoint): operation counts and n
 The peers are not dependencies of screwgen (SymForce pins its own SymPy; screwgen pins 1.14.0
 exactly), so they live in a separate virtual environment whose interpreter is given by
 ``SCREWGEN_PEERS_PYTHON`` (default ``.venv-peers/bin/python``); ``setup_command()`` says how to
-create it. This module runs under screwgen's own interpreter and drives the peers through a
-subprocess of that one. Without it (or without Eigen's headers, which both peers' C++ needs, or
-without a C++ compiler) the section says so and is skipped.
+create it. This module runs under screwgen's own interpreter; the peers' generators run in that
+one, as the script bench/peers_gen.py. Without it (or without Eigen's headers, which both peers'
+C++ needs, or without a C++ compiler) the section says so and is skipped.
 
 What is generated. Each peer gets the same formulation as ours, in its own symbolic API: plain
 matrices, not SymForce's quaternion ``Pose3``, so that the arguments are the same numbers as
