@@ -167,8 +167,10 @@ def _wf_breakdown(src: str, name: str) -> dict[str, int]:
     return {k: int(v) for k, v in re.findall(r"//\s*(\w+):\s*(\d+)", head)}
 
 
-def _reported_sg(src: str, name: str) -> int:
-    m = re.search(rf"/\* sg_{name}\n(?:(?!\*/).)*?Operations after CSE: (\d+)", src, re.DOTALL)
+def reported_sg(doc: str, name: str) -> int:
+    """The count screwgen states in kernel ``name``'s doc comment (``/* sg_k, sg_k_f ...
+    Operations after CSE: N``) in ``doc``, the header and source text; -1 if there is none."""
+    m = re.search(rf"/\* sg_{name}\b[^\n]*\n(?:(?!\*/).)*?Operations after CSE: (\d+)", doc, re.DOTALL)
     return int(m.group(1)) if m else -1
 
 
@@ -305,6 +307,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
     for rel, data in c_files.items():
         (workdir / Path(rel).name).write_bytes(data)
     sg_src = (workdir / "screwgen.c").read_text()
+    sg_doc = (workdir / "screwgen.h").read_text() + sg_src  # the doc comments are in the header
 
     meta = generate(workdir)
     rng = np.random.default_rng(seed)
@@ -330,7 +333,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
         rows.append({
             "kernel": n, "target": TARGETS[n],
             "ops": {"sg": low.op_count, "sf": _reported_sf(sf_src), "wf": _reported_wf(meta["wf_src"], n)},
-            "ops_sg_header": _reported_sg(sg_src, n),
+            "ops_sg_header": reported_sg(sg_doc, n),
             "ops_sf_api": meta["sf_total_ops"][n],
             "wf_breakdown": _wf_breakdown(meta["wf_src"], n),
             "emitted": {"sg": emitted_ops(sg_src, f"sg_{n}"), "sf": emitted_ops(sf_src, _SF_FUNC[n]),

@@ -12,6 +12,7 @@ if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed p
     sys.path.insert(0, str(ROOT))
 
 from bench.op_counter import emitted_ops, expression_ops, function_body  # noqa: E402
+from bench.peers import reported_sg  # noqa: E402
 
 
 @pytest.mark.parametrize("expr, n", [
@@ -92,3 +93,5 @@ def test_screwgens_generated_c_counts_as_the_generator_says(name):
     src = (ROOT / "generated" / "c" / "screwgen.c").read_text()
     assert emitted_ops(src, f"sg_{name}") == lower(k).op_count
     assert emitted_ops(src, f"sg_{name}_f") == lower(k).op_count
+    doc = (ROOT / "generated" / "c" / "screwgen.h").read_text() + src
+    assert reported_sg(doc, name) == lower(k).op_count  # what the peers' table shows beside it
