@@ -64,6 +64,24 @@ def test_m4_floats_are_within_ulps_of(m4, reference, bound):
             assert u.max() <= bound, f"{k.name}.{a.name}: M4 and {reference} differ by {u.max():.3g} ulps"
 
 
+#: IEEE 754 requires these correctly rounded, so newlib and glibc must agree on them bit for bit.
+EXACT_LIBM = {"sqrtf", "fabsf", "fmaxf", "fminf", "copysignf"}
+
+
+def test_only_transcendental_libm_calls_may_differ(m4):
+    """Without sinf/cosf/tanf/atan2f... the two builds run the same float operations: bitwise equal.
+    (Holds because -std=c99 keeps GCC from contracting a*b + c into an FMA on either side.)"""
+    from bench.op_counter import function_body
+    run, _ = m4
+    src = (ROOT / "generated" / "c" / "screwgen.c").read_text()
+    exact = [k.name for k in KERNELS
+             if set(re.findall(r"\b([a-z0-9]+f)\(", function_body(src, f"sg_{k.name}_f"))) <= EXACT_LIBM]
+    assert len(exact) >= 20
+    for n in exact:
+        for m4_out, host_out in zip(run.m4[n], run.host[n]):
+            assert np.array_equal(m4_out.view(np.uint32), host_out.view(np.uint32)), n
+
+
 def test_the_host_runs_the_inputs_it_was_given(m4):
     """The driver's tables hold exactly the drawn float inputs: se3_from_rp copies R and p."""
     run, _ = m4
