@@ -32,14 +32,19 @@ FLOAT_VS_DOUBLE_ULPS = 64
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
-@pytest.fixture(scope="module")
-def m4(tmp_path_factory):
+def require_tools():
+    """Skip without the emulator, except under CI; fail without the compilers (as test_c_strict)."""
     missing = cortex_m4.missing_tools()
     if missing:
         why = "missing " + ", ".join(missing)
         if IN_CI or any(not m.startswith(cortex_m4.QEMU) for m in missing):
             pytest.fail(why)
         pytest.skip(why)
+
+
+@pytest.fixture(scope="module")
+def m4(tmp_path_factory):
+    require_tools()
     wd = tmp_path_factory.mktemp("m4")
     run = cortex_m4.build_and_run(ROOT / "generated", "screwgen", KERNELS, "sg", workdir=wd,
                                   firmware=("se3_compose", "so3_exp"))
@@ -164,3 +169,19 @@ def test_a_tree_without_the_named_sources_is_refused(tmp_path):
     (tmp_path / "c").mkdir()
     with pytest.raises(ValueError, match=r"no c/robot\.c"):
         cortex_m4.build_and_run(tmp_path, "robot", KERNELS[:1])
+
+
+def test_any_generated_tree_name_and_prefix(tmp_path):
+    """The harness takes a generated tree DIR/c/NAME.{h,c} and a kernel list, not the chapter's."""
+    require_tools()
+    from screwgen.codegen.generate import Target, render
+    ks = [k for k in KERNELS if k.name in ("se3_act", "so3_log")]
+    for rel, data in render(ks, Target("mini", "mg", "a test")).items():
+        if rel.startswith("c/"):
+            (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+            (tmp_path / rel).write_bytes(data)
+    run = cortex_m4.build_and_run(tmp_path, "mini", ks, prefix="mg", workdir=tmp_path / "build")
+    assert sorted(run.instructions) == ["se3_act", "so3_log"]
+    e = cortex_m4.errors(run)
+    assert e["se3_act"]["bitwise"] and e["so3_log"]["m4_host"] <= M4_VS_HOST_ULPS
+    assert run.function_bytes["se3_act"] > 0
