@@ -364,7 +364,7 @@ def markdown(run: M4Run, ops: dict[str, int] | None = None) -> str:
     for k in order:
         n, e = k.name, err[k.name]
         rows.append([n, "" if ops is None else ops.get(n, ""), f"{run.instructions[n]:.0f}", run.function_bytes[n],
-                     run.firmware_bytes.get(n, ""), "yes" if e["bitwise"] else f"{e['raw']:.0f}",
+                     run.firmware_bytes.get(n, ""), "yes" if e["bitwise"] else "no",
                      f"{e['m4_host']:.2g}", f"{e['m4_double']:.2g}", f"{e['host_double']:.2g}"])
     worst = max(err.values(), key=lambda e: e["m4_host"])
     worst_name = next(n for n, e in err.items() if e is worst)
@@ -378,16 +378,19 @@ def markdown(run: M4Run, ops: dict[str, int] | None = None) -> str:
         f"per tick, calibrated on a loop of known length), {CALLS} calls through a volatile function pointer "
         "minus the same loop calling an empty function (`bx lr`, added back): instructions executed inside "
         "the kernel, its return and libm included (instructions, not cycles: a `vdiv.f32` counts 1, "
-        "takes 14 cycles on silicon). *function bytes*: `nm -S` of the kernel; *firmware bytes*: "
+        "takes 14 cycles on silicon). *function bytes*: `nm -S` of the kernel (one that tail-calls another kernel is a few bytes); *firmware bytes*: "
         "what a program calling only that kernel adds over one calling nothing (`--gc-sections`, libm "
-        "included). *M4 vs host*: `yes` if bitwise equal, else the largest distance in float ulps; "
-        "*scaled*: |M4 − host| in ulps of the output's largest magnitude; the last two columns compare "
-        "each float result with the host's double kernel on the same inputs, in the same unit.\n\n"
+        "included). *M4 = host*: bitwise equal on every set; *M4 vs host*: the largest |M4 − host| in "
+        "float ulps of the output's largest magnitude (an entry that cancels to near zero is judged at its "
+        "array's scale: counted in its own ulps, a sign change around 0 would be 10⁹ of them); the last "
+        "two columns compare each float result with the host's double kernel on the same inputs, in the "
+        "same unit.\n\n"
         + table(["kernel", "ops", "instructions/call", "function bytes", "firmware bytes", "M4 = host",
-                 "M4 vs host (scaled ulps)", "M4 vs double", "host vs double"], rows)
+                 "M4 vs host (ulps)", "M4 vs double", "host vs double"], rows)
         + f"\n\n{bitwise} of {len(err)} kernels give bitwise the same floats on the M4 as on the host; the "
-        f"largest difference is {worst['m4_host']:.2g} ulps of the output's magnitude ({worst_name}; "
-        f"{worst['raw']:.0f} ulps of the entry itself), from libm (newlib vs glibc)."
+        f"largest difference is {worst['m4_host']:.2g} ulps of the output's magnitude ({worst_name}). The "
+        "builds differ only by libm (newlib vs glibc): a kernel that calls no libm function but the "
+        "correctly rounded ones (sqrtf, fmaxf, ...) is bitwise equal, which tests/test_cortex_m4.py checks."
     )
 
 
