@@ -40,8 +40,8 @@ class Context:
     @cached_property
     def casadi_functions(self) -> dict:
         """The same Functions as screwgen.casadi.<k>, built from this run's kernels."""
-        from screwgen.codegen import casadi_backend
-        return {low.kernel.name: casadi_backend.casadi_function(low) for low in self.lows}
+        from screwgen.codegen.backends.casadi.translate import casadi_function
+        return {low.kernel.name: casadi_function(low) for low in self.lows}
 
     @cached_property
     def stale(self) -> list[str]:
