@@ -176,7 +176,9 @@ def value(name: str, x: sp.Expr, main: sp.Expr) -> sp.Expr:
 
 
 def guarded(x: sp.Expr) -> sp.Expr:
-    """Max(x, GUARD): a divisor or square-root argument that is never 0 in either branch."""
+    """Max(x, GUARD): a divisor or square-root argument that is never 0 in either branch. Every
+    backend prints Max so that a NaN x stays NaN (a compare-and-select whose default is x, NumPy's
+    ``maximum``), never as C's or CasADi's ``fmax``, which return GUARD for a NaN x."""
     return sp.Max(x, GUARD)
 
 

@@ -337,10 +337,10 @@ def log_se3_screw():
     w = th * n
     v = th * r.cross(n) + lam * th * n
     T = Matrix.vstack(w, v)
-    point, direction, pitch = screw.screw_axis(T)
-    general = [e.args[-1].expr if isinstance(e, sp.Piecewise) else e for e in (*point, *direction, pitch)]
-    point, direction, pitch = Matrix(general[:3]), Matrix(general[3:6]), general[6]
-    direction = direction.subs(sp.sqrt(w.dot(w)), th)  # ‖ω‖ = θ (n·n = 1, θ > 0)
+    point, direction, pitch = (screw.nonzero_case(e, w) for e in screw.screw_axis(T))
+    # the kernel's ‖ω‖ is t √q with t = max |ω_i| > 0, q = Σ (ω_i/t)² = θ²/t² (n·n = 1): √q = θ/t
+    t = sp.Max(*(sp.Abs(x) for x in w))
+    direction = direction.subs(sp.sqrt(sum((x / t)**2 for x in w)), th / t)
     extra = [r.dot(n)]
     _zero(point - r, "point", extra, r)
     _zero(direction - n, "direction", extra, r)

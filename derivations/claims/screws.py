@@ -2,7 +2,7 @@ r"""Claims of section 4.4, Geometric Interpretation: Mozzi–Chasles (Thm 1, eq.
 (Thm 2, eq. 4.12): existence, uniqueness of (r, λ) with r ⊥ ω (r ⊥ F), and the degenerate cases.
 
 The kernels `screw_axis` / `wrench_axis` are Piecewise; a proof takes the branch of the case it is
-about (ω ≠ 0, ω = 0 ≠ v, zero) and checks it as a rational identity.
+about (ω ≠ 0, ω = 0 ≠ v, zero; `screw.nonzero_case`) and checks it as a rational identity.
 """
 from __future__ import annotations
 
@@ -15,34 +15,17 @@ from . import FALSE, checker as ck, claim
 Matrix = sp.Matrix
 
 
-def _branch(expr, which: int):
-    """Branch ``which`` (0 zero, 1 degenerate, 2 general) of a Piecewise made by `screw._axis`; the
-    general one is the last (``True``) branch (SymPy merges equal neighbouring branches)."""
-    if not isinstance(expr, sp.Piecewise):
-        return expr
-    if which == 2:
-        assert expr.args[-1][1] == sp.true
-        return expr.args[-1][0]
-    return expr.args[which][0]
-
-
-def _outputs(axis, which: int):
-    point, direction, pitch = axis
-    return (point.applyfunc(lambda e: _branch(e, which)), direction.applyfunc(lambda e: _branch(e, which)),
-            _branch(pitch, which))
-
-
-def _conditions(axis):
-    """The branch conditions of the pitch Piecewise: (zero, degenerate)."""
-    pw = axis[2]
-    return pw.args[0][1], pw.args[1][1]
+def _case(axis, *nonzero):
+    """The kernel's outputs in the case where each vector of ``nonzero`` is ≠ 0 (`screw.nonzero_case`:
+    its branch conditions decided, its scaling written plainly)."""
+    return tuple(screw.nonzero_case(o, *nonzero) for o in axis)
 
 
 def _existence(split, axis_fn, name: str):
     """(u, m) ↦ m = r × u + λ u with (r, λ) from the kernel's general branch, for u ≠ 0."""
     X = pz.vector(name, 6)
     u, m = split(X)
-    r, d, lam = _outputs(axis_fn(X), 2)
+    r, d, lam = _case(axis_fn(X), u)
     ck.require_equal(r.cross(u) + lam * u, m, "m = r x u + lambda u")
     ck.require_zero(r.dot(u), "r . u = 0")
     ck.require_zero(d.dot(d) - 1, "unit direction")
@@ -143,8 +126,9 @@ def thm_1_axis():
 @claim("thm:1:degenerate", line=289, origin="screwgen",
        statement=r"(degenerate cases of Thm 1) $w = 0$, $v \ne 0$: a pure translation, no finite axis: point $0$, direction "
        r"$v/|v|$, pitch $+\infty$; $w = v = 0$: zeros and pitch $0$",
-       method="`screw.screw_axis` at $w = 0$: its branch conditions evaluate exactly ('$|w|^2 = 0$' is true), the "
-              r"degenerate branch gives $0$, $v/|v|$ (a unit vector) and $\infty$; at $T = 0$ every output is $0$.")
+       method="`screw.screw_axis` at $w = 0$: its branch conditions evaluate exactly ('$w = 0$' is true), the "
+              r"degenerate branch (for $v \ne 0$) gives $0$, $v/|v|$ (a unit vector) and $\infty$; at $T = 0$ "
+              r"every output is $0$.")
 def thm_1_degenerate():
     _degenerate(lambda v: Matrix.vstack(sp.zeros(3, 1), v), screw.screw_axis)
 
@@ -152,10 +136,10 @@ def thm_1_degenerate():
 def _degenerate(make, axis_fn):
     v = pz.vector("v")
     axis = axis_fn(make(v))
-    zero_cond, pure_cond = _conditions(axis)
-    ck.require(pure_cond == sp.true, "the pure branch applies when the first part is 0")
-    ck.require(zero_cond == sp.Eq(v.dot(v), 0), "the zero branch applies exactly when |v|^2 = 0")
-    point, direction, pitch = _outputs(axis, 1)
+    # at u = 0 exactly the conditions on u evaluate; the pitch's is then 'max |v_i| > 0', i.e. v != 0
+    pure_cond = axis[2].args[0][1]
+    ck.require(pure_cond == (sp.Max(*(sp.Abs(x) for x in v)) > 0), "the pure branch applies exactly when v != 0")
+    point, direction, pitch = _case(axis, v)
     ck.require_equal(point, sp.zeros(3, 1), "point 0")
     ck.require(pitch == sp.oo, "pitch +oo")
     ck.require_zero(direction.dot(direction) - 1, "unit direction")

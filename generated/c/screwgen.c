@@ -776,20 +776,29 @@ void sg_power_f(const float W[6], const float T[6], float P[1])
 /* sg_screw_axis: documented in screwgen.h. */
 void sg_screw_axis(const double T[6], double point[3], double direction[3], double pitch[1])
 {
-    const double sg_t0 = (T[0]*T[0]) + (T[1]*T[1]) + (T[2]*T[2]);
+    const double sg_t0 = ((((((fabs(T[0]) < fabs(T[1])) || (fabs(T[1]) != fabs(T[1]))) ? (fabs(T[1])) : (fabs(T[0]))) < fabs(T[2])) || (fabs(T[2]) != fabs(T[2]))) ? (fabs(T[2])) : ((((fabs(T[0]) < fabs(T[1])) || (fabs(T[1]) != fabs(T[1]))) ? (fabs(T[1])) : (fabs(T[0])))));
     const int sg_t1 = sg_t0 == 0;
-    const double sg_t2 = (1.0/sg_t0);
-    const double sg_t3 = (T[3]*T[3]) + (T[4]*T[4]) + (T[5]*T[5]);
-    const int sg_t4 = sg_t1 && sg_t3 == 0;
-    const double sg_t5 = (1.0/sqrt(sg_t3));
-    const double sg_t6 = (1.0/sqrt(sg_t0));
-    const double sg_o0 = ((sg_t1) ? (0) : (sg_t2*(T[1]*T[5] - T[2]*T[4])));
-    const double sg_o1 = ((sg_t1) ? (0) : (sg_t2*(-T[0]*T[5] + T[2]*T[3])));
-    const double sg_o2 = ((sg_t1) ? (0) : (sg_t2*(T[0]*T[4] - T[1]*T[3])));
-    const double sg_o3 = ((sg_t4) ? (0) : (((sg_t1) ? (T[3]*sg_t5) : (T[0]*sg_t6))));
-    const double sg_o4 = ((sg_t4) ? (0) : (((sg_t1) ? (T[4]*sg_t5) : (T[1]*sg_t6))));
-    const double sg_o5 = ((sg_t4) ? (0) : (((sg_t1) ? (T[5]*sg_t5) : (T[2]*sg_t6))));
-    const double sg_o6 = ((sg_t4) ? (0) : (((sg_t1) ? (HUGE_VAL) : (sg_t2*(T[0]*T[3] + T[1]*T[4] + T[2]*T[5])))));
+    const double sg_t2 = ((sg_t1) ? (1) : ((1.0/sg_t0)));
+    const double sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
+    const double sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
+    const double sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
+    const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+    const double sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0/sg_t6)));
+    const double sg_t8 = ((((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3]))) < fabs(T[5])) || (fabs(T[5]) != fabs(T[5]))) ? (fabs(T[5])) : ((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3])))));
+    const int sg_t9 = sg_t8 == 0;
+    const double sg_t10 = ((sg_t9) ? (1) : ((1.0/sg_t8)));
+    const double sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
+    const double sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
+    const double sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
+    const double sg_t14 = ((sg_t9) ? (1) : ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))));
+    const double sg_t15 = ((sg_t1) ? (1) : ((1.0/sqrt(sg_t6))));
+    const double sg_o0 = ((sg_t1) ? (0) : (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4)));
+    const double sg_o1 = ((sg_t1) ? (0) : (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5)));
+    const double sg_o2 = ((sg_t1) ? (0) : (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5)));
+    const double sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const double sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const double sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const double sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VAL) : (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -802,20 +811,29 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
 /* sg_screw_axis_f: documented in screwgen.h. */
 void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float pitch[1])
 {
-    const float sg_t0 = (T[0]*T[0]) + (T[1]*T[1]) + (T[2]*T[2]);
+    const float sg_t0 = ((((((fabsf(T[0]) < fabsf(T[1])) || (fabsf(T[1]) != fabsf(T[1]))) ? (fabsf(T[1])) : (fabsf(T[0]))) < fabsf(T[2])) || (fabsf(T[2]) != fabsf(T[2]))) ? (fabsf(T[2])) : ((((fabsf(T[0]) < fabsf(T[1])) || (fabsf(T[1]) != fabsf(T[1]))) ? (fabsf(T[1])) : (fabsf(T[0])))));
     const int sg_t1 = sg_t0 == 0;
-    const float sg_t2 = (1.0F/sg_t0);
-    const float sg_t3 = (T[3]*T[3]) + (T[4]*T[4]) + (T[5]*T[5]);
-    const int sg_t4 = sg_t1 && sg_t3 == 0;
-    const float sg_t5 = (1.0F/sqrtf(sg_t3));
-    const float sg_t6 = (1.0F/sqrtf(sg_t0));
-    const float sg_o0 = ((sg_t1) ? (0) : (sg_t2*(T[1]*T[5] - T[2]*T[4])));
-    const float sg_o1 = ((sg_t1) ? (0) : (sg_t2*(-T[0]*T[5] + T[2]*T[3])));
-    const float sg_o2 = ((sg_t1) ? (0) : (sg_t2*(T[0]*T[4] - T[1]*T[3])));
-    const float sg_o3 = ((sg_t4) ? (0) : (((sg_t1) ? (T[3]*sg_t5) : (T[0]*sg_t6))));
-    const float sg_o4 = ((sg_t4) ? (0) : (((sg_t1) ? (T[4]*sg_t5) : (T[1]*sg_t6))));
-    const float sg_o5 = ((sg_t4) ? (0) : (((sg_t1) ? (T[5]*sg_t5) : (T[2]*sg_t6))));
-    const float sg_o6 = ((sg_t4) ? (0) : (((sg_t1) ? (HUGE_VALF) : (sg_t2*(T[0]*T[3] + T[1]*T[4] + T[2]*T[5])))));
+    const float sg_t2 = ((sg_t1) ? (1) : ((1.0F/sg_t0)));
+    const float sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
+    const float sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
+    const float sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
+    const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+    const float sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0F/sg_t6)));
+    const float sg_t8 = ((((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3]))) < fabsf(T[5])) || (fabsf(T[5]) != fabsf(T[5]))) ? (fabsf(T[5])) : ((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3])))));
+    const int sg_t9 = sg_t8 == 0;
+    const float sg_t10 = ((sg_t9) ? (1) : ((1.0F/sg_t8)));
+    const float sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
+    const float sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
+    const float sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
+    const float sg_t14 = ((sg_t9) ? (1) : ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))));
+    const float sg_t15 = ((sg_t1) ? (1) : ((1.0F/sqrtf(sg_t6))));
+    const float sg_o0 = ((sg_t1) ? (0) : (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4)));
+    const float sg_o1 = ((sg_t1) ? (0) : (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5)));
+    const float sg_o2 = ((sg_t1) ? (0) : (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5)));
+    const float sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const float sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const float sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const float sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VALF) : (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -828,20 +846,29 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
 /* sg_wrench_axis: documented in screwgen.h. */
 void sg_wrench_axis(const double W[6], double point[3], double direction[3], double pitch[1])
 {
-    const double sg_t0 = (W[3]*W[3]) + (W[4]*W[4]) + (W[5]*W[5]);
+    const double sg_t0 = ((((((fabs(W[3]) < fabs(W[4])) || (fabs(W[4]) != fabs(W[4]))) ? (fabs(W[4])) : (fabs(W[3]))) < fabs(W[5])) || (fabs(W[5]) != fabs(W[5]))) ? (fabs(W[5])) : ((((fabs(W[3]) < fabs(W[4])) || (fabs(W[4]) != fabs(W[4]))) ? (fabs(W[4])) : (fabs(W[3])))));
     const int sg_t1 = sg_t0 == 0;
-    const double sg_t2 = (1.0/sg_t0);
-    const double sg_t3 = (W[0]*W[0]) + (W[1]*W[1]) + (W[2]*W[2]);
-    const int sg_t4 = sg_t1 && sg_t3 == 0;
-    const double sg_t5 = (1.0/sqrt(sg_t3));
-    const double sg_t6 = (1.0/sqrt(sg_t0));
-    const double sg_o0 = ((sg_t1) ? (0) : (sg_t2*(-W[1]*W[5] + W[2]*W[4])));
-    const double sg_o1 = ((sg_t1) ? (0) : (sg_t2*(W[0]*W[5] - W[2]*W[3])));
-    const double sg_o2 = ((sg_t1) ? (0) : (sg_t2*(-W[0]*W[4] + W[1]*W[3])));
-    const double sg_o3 = ((sg_t4) ? (0) : (((sg_t1) ? (W[0]*sg_t5) : (W[3]*sg_t6))));
-    const double sg_o4 = ((sg_t4) ? (0) : (((sg_t1) ? (W[1]*sg_t5) : (W[4]*sg_t6))));
-    const double sg_o5 = ((sg_t4) ? (0) : (((sg_t1) ? (W[2]*sg_t5) : (W[5]*sg_t6))));
-    const double sg_o6 = ((sg_t4) ? (0) : (((sg_t1) ? (HUGE_VAL) : (sg_t2*(W[0]*W[3] + W[1]*W[4] + W[2]*W[5])))));
+    const double sg_t2 = ((sg_t1) ? (1) : ((1.0/sg_t0)));
+    const double sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
+    const double sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
+    const double sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
+    const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+    const double sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0/sg_t6)));
+    const double sg_t8 = ((((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0]))) < fabs(W[2])) || (fabs(W[2]) != fabs(W[2]))) ? (fabs(W[2])) : ((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0])))));
+    const int sg_t9 = sg_t8 == 0;
+    const double sg_t10 = ((sg_t9) ? (1) : ((1.0/sg_t8)));
+    const double sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
+    const double sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
+    const double sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
+    const double sg_t14 = ((sg_t9) ? (1) : ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))));
+    const double sg_t15 = ((sg_t1) ? (1) : ((1.0/sqrt(sg_t6))));
+    const double sg_o0 = ((sg_t1) ? (0) : (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4)));
+    const double sg_o1 = ((sg_t1) ? (0) : (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5)));
+    const double sg_o2 = ((sg_t1) ? (0) : (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5)));
+    const double sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const double sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const double sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const double sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VAL) : (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -854,20 +881,29 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
 /* sg_wrench_axis_f: documented in screwgen.h. */
 void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], float pitch[1])
 {
-    const float sg_t0 = (W[3]*W[3]) + (W[4]*W[4]) + (W[5]*W[5]);
+    const float sg_t0 = ((((((fabsf(W[3]) < fabsf(W[4])) || (fabsf(W[4]) != fabsf(W[4]))) ? (fabsf(W[4])) : (fabsf(W[3]))) < fabsf(W[5])) || (fabsf(W[5]) != fabsf(W[5]))) ? (fabsf(W[5])) : ((((fabsf(W[3]) < fabsf(W[4])) || (fabsf(W[4]) != fabsf(W[4]))) ? (fabsf(W[4])) : (fabsf(W[3])))));
     const int sg_t1 = sg_t0 == 0;
-    const float sg_t2 = (1.0F/sg_t0);
-    const float sg_t3 = (W[0]*W[0]) + (W[1]*W[1]) + (W[2]*W[2]);
-    const int sg_t4 = sg_t1 && sg_t3 == 0;
-    const float sg_t5 = (1.0F/sqrtf(sg_t3));
-    const float sg_t6 = (1.0F/sqrtf(sg_t0));
-    const float sg_o0 = ((sg_t1) ? (0) : (sg_t2*(-W[1]*W[5] + W[2]*W[4])));
-    const float sg_o1 = ((sg_t1) ? (0) : (sg_t2*(W[0]*W[5] - W[2]*W[3])));
-    const float sg_o2 = ((sg_t1) ? (0) : (sg_t2*(-W[0]*W[4] + W[1]*W[3])));
-    const float sg_o3 = ((sg_t4) ? (0) : (((sg_t1) ? (W[0]*sg_t5) : (W[3]*sg_t6))));
-    const float sg_o4 = ((sg_t4) ? (0) : (((sg_t1) ? (W[1]*sg_t5) : (W[4]*sg_t6))));
-    const float sg_o5 = ((sg_t4) ? (0) : (((sg_t1) ? (W[2]*sg_t5) : (W[5]*sg_t6))));
-    const float sg_o6 = ((sg_t4) ? (0) : (((sg_t1) ? (HUGE_VALF) : (sg_t2*(W[0]*W[3] + W[1]*W[4] + W[2]*W[5])))));
+    const float sg_t2 = ((sg_t1) ? (1) : ((1.0F/sg_t0)));
+    const float sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
+    const float sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
+    const float sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
+    const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+    const float sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0F/sg_t6)));
+    const float sg_t8 = ((((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0]))) < fabsf(W[2])) || (fabsf(W[2]) != fabsf(W[2]))) ? (fabsf(W[2])) : ((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0])))));
+    const int sg_t9 = sg_t8 == 0;
+    const float sg_t10 = ((sg_t9) ? (1) : ((1.0F/sg_t8)));
+    const float sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
+    const float sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
+    const float sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
+    const float sg_t14 = ((sg_t9) ? (1) : ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))));
+    const float sg_t15 = ((sg_t1) ? (1) : ((1.0F/sqrtf(sg_t6))));
+    const float sg_o0 = ((sg_t1) ? (0) : (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4)));
+    const float sg_o1 = ((sg_t1) ? (0) : (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5)));
+    const float sg_o2 = ((sg_t1) ? (0) : (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5)));
+    const float sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const float sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const float sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const float sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VALF) : (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -884,7 +920,7 @@ void sg_so3_exp(const double w[3], double R[9])
     const double sg_t1 = (w[1]*w[1]);
     const double sg_t2 = (w[2]*w[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/sg_t4);
     const double sg_t6 = sqrt(sg_t4);
     const double sg_t7 = (1.0/2.0)*sg_t6;
@@ -929,7 +965,7 @@ void sg_so3_exp_f(const float w[3], float R[9])
     const float sg_t1 = (w[1]*w[1]);
     const float sg_t2 = (w[2]*w[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/sg_t4);
     const float sg_t6 = sqrtf(sg_t4);
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
@@ -982,10 +1018,10 @@ void sg_so3_log(const double R[9], double w[3])
     const double sg_t9 = R[2] - R[6];
     const double sg_t10 = -R[1] + R[3];
     const double sg_t11 = -R[5] + R[7];
-    const double sg_t12 = sqrt(fmax(1.0e-36, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const double sg_t12 = sqrt((((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9) < 1.0e-36) ? (1.0e-36) : ((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9))));
     const double sg_t13 = atan2(sg_t12, sg_t1 - 1);
     const int sg_t14 = sg_t1 < 1;
-    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrt(fmax(1.0e-36, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrt((((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))) < 1.0e-36) ? (1.0e-36) : ((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))))))) : (sg_t13/sg_t12));
     const double sg_t16 = R[1] + R[3];
     const double sg_t17 = R[2] + R[6];
     const double sg_t18 = R[5] + R[7];
@@ -1012,10 +1048,10 @@ void sg_so3_log_f(const float R[9], float w[3])
     const float sg_t9 = R[2] - R[6];
     const float sg_t10 = -R[1] + R[3];
     const float sg_t11 = -R[5] + R[7];
-    const float sg_t12 = sqrtf(fmaxf(1.0e-36F, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const float sg_t12 = sqrtf((((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9) < 1.0e-36F) ? (1.0e-36F) : ((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9))));
     const float sg_t13 = atan2f(sg_t12, sg_t1 - 1);
     const int sg_t14 = sg_t1 < 1;
-    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t7) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrtf((((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))) < 1.0e-36F) ? (1.0e-36F) : ((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))))))) : (sg_t13/sg_t12));
     const float sg_t16 = R[1] + R[3];
     const float sg_t17 = R[2] + R[6];
     const float sg_t18 = R[5] + R[7];
@@ -1034,7 +1070,7 @@ void sg_se3_exp(const double T[6], double H[16])
     const double sg_t1 = (T[1]*T[1]);
     const double sg_t2 = (T[2]*T[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/sg_t4);
     const double sg_t6 = sqrt(sg_t4);
     const double sg_t7 = (1.0/2.0)*sg_t6;
@@ -1093,7 +1129,7 @@ void sg_se3_exp_f(const float T[6], float H[16])
     const float sg_t1 = (T[1]*T[1]);
     const float sg_t2 = (T[2]*T[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/sg_t4);
     const float sg_t6 = sqrtf(sg_t4);
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
@@ -1160,10 +1196,10 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_t9 = H[2] - H[8];
     const double sg_t10 = -H[1] + H[4];
     const double sg_t11 = -H[6] + H[9];
-    const double sg_t12 = sqrt(fmax(1.0e-36, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const double sg_t12 = sqrt((((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9) < 1.0e-36) ? (1.0e-36) : ((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9))));
     const double sg_t13 = atan2(sg_t12, sg_t1 - 1);
     const int sg_t14 = sg_t1 < 1;
-    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrt(fmax(1.0e-36, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const double sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrt((((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))) < 1.0e-36) ? (1.0e-36) : ((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))))))) : (sg_t13/sg_t12));
     const double sg_t16 = H[1] + H[4];
     const double sg_t17 = H[2] + H[8];
     const double sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
@@ -1171,7 +1207,7 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_t20 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t19))))) : (sg_t9));
     const double sg_t21 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t19) : (sg_t8))))) : (sg_t10));
     const double sg_t22 = (sg_t13*sg_t13);
-    const double sg_t23 = fmax(1.0e-36, sg_t22);
+    const double sg_t23 = ((sg_t22 < 1.0e-36) ? (1.0e-36) : (sg_t22));
     const double sg_t24 = (1.0/2.0)*sg_t13;
     const double sg_t25 = ((sg_t22 < 1.0e-8) ? ((1.0/720.0)*sg_t23 + 1.0/12.0) : ((-sg_t24/tan(sg_t24) + 1)/sg_t23));
     const double sg_t26 = sg_t15*sg_t18;
@@ -1208,10 +1244,10 @@ void sg_se3_log_f(const float H[16], float T[6])
     const float sg_t9 = H[2] - H[8];
     const float sg_t10 = -H[1] + H[4];
     const float sg_t11 = -H[6] + H[9];
-    const float sg_t12 = sqrtf(fmaxf(1.0e-36F, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)));
+    const float sg_t12 = sqrtf((((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9) < 1.0e-36F) ? (1.0e-36F) : ((sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9))));
     const float sg_t13 = atan2f(sg_t12, sg_t1 - 1);
     const int sg_t14 = sg_t1 < 1;
-    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrtf(fmaxf(1.0e-36F, (3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8))))))) : (sg_t13/sg_t12));
+    const float sg_t15 = ((sg_t14) ? (sg_t13*((sg_t5) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t7) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrtf((((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))) < 1.0e-36F) ? (1.0e-36F) : ((3 - sg_t1)*((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t6) : (sg_t8)))))))) : (sg_t13/sg_t12));
     const float sg_t16 = H[1] + H[4];
     const float sg_t17 = H[2] + H[8];
     const float sg_t18 = ((sg_t14) ? (((sg_t5) ? (sg_t4) : (((sg_t7) ? (sg_t16) : (sg_t17))))) : (sg_t11));
@@ -1219,7 +1255,7 @@ void sg_se3_log_f(const float H[16], float T[6])
     const float sg_t20 = ((sg_t14) ? (((sg_t5) ? (sg_t16) : (((sg_t7) ? (sg_t6) : (sg_t19))))) : (sg_t9));
     const float sg_t21 = sg_t15*((sg_t14) ? (((sg_t5) ? (sg_t17) : (((sg_t7) ? (sg_t19) : (sg_t8))))) : (sg_t10));
     const float sg_t22 = (sg_t13*sg_t13);
-    const float sg_t23 = fmaxf(1.0e-36F, sg_t22);
+    const float sg_t23 = ((sg_t22 < 1.0e-36F) ? (1.0e-36F) : (sg_t22));
     const float sg_t24 = (1.0F/2.0F)*sg_t13;
     const float sg_t25 = ((sg_t22 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t23 + 1.0F/12.0F) : ((-sg_t24/tanf(sg_t24) + 1)/sg_t23));
     const float sg_t26 = sg_t15*sg_t18;
@@ -1372,7 +1408,7 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     const double sg_t1 = (w[1]*w[1]);
     const double sg_t2 = (w[2]*w[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/sg_t4);
     const double sg_t6 = sqrt(sg_t4);
     const double sg_t7 = (1.0/2.0)*sg_t6;
@@ -1415,7 +1451,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     const float sg_t1 = (w[1]*w[1]);
     const float sg_t2 = (w[2]*w[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/sg_t4);
     const float sg_t6 = sqrtf(sg_t4);
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
@@ -1458,7 +1494,7 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     const double sg_t1 = (w[1]*w[1]);
     const double sg_t2 = (w[2]*w[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/sg_t4);
     const double sg_t6 = sqrt(sg_t4);
     const double sg_t7 = (1.0/2.0)*sg_t6;
@@ -1501,7 +1537,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     const float sg_t1 = (w[1]*w[1]);
     const float sg_t2 = (w[2]*w[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/sg_t4);
     const float sg_t6 = sqrtf(sg_t4);
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
@@ -1544,7 +1580,7 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_t1 = (w[1]*w[1]);
     const double sg_t2 = (w[2]*w[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
     const double sg_t6 = ((sg_t3 < 1.0e-8) ? ((1.0/720.0)*sg_t4 + 1.0/12.0) : ((-sg_t5/tan(sg_t5) + 1)/sg_t4));
     const double sg_t7 = -sg_t3*sg_t6 + 1;
@@ -1583,7 +1619,7 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_t1 = (w[1]*w[1]);
     const float sg_t2 = (w[2]*w[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
     const float sg_t6 = ((sg_t3 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t4 + 1.0F/12.0F) : ((-sg_t5/tanf(sg_t5) + 1)/sg_t4));
     const float sg_t7 = -sg_t3*sg_t6 + 1;
@@ -1622,7 +1658,7 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_t1 = (w[1]*w[1]);
     const double sg_t2 = (w[2]*w[2]);
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const double sg_t4 = fmax(1.0e-36, sg_t3);
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
     const double sg_t6 = ((sg_t3 < 1.0e-8) ? ((1.0/720.0)*sg_t4 + 1.0/12.0) : ((-sg_t5/tan(sg_t5) + 1)/sg_t4));
     const double sg_t7 = -sg_t3*sg_t6 + 1;
@@ -1661,7 +1697,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_t1 = (w[1]*w[1]);
     const float sg_t2 = (w[2]*w[2]);
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
-    const float sg_t4 = fmaxf(1.0e-36F, sg_t3);
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
     const float sg_t6 = ((sg_t3 < 1.0e-8F) ? ((1.0F/720.0F)*sg_t4 + 1.0F/12.0F) : ((-sg_t5/tanf(sg_t5) + 1)/sg_t4));
     const float sg_t7 = -sg_t3*sg_t6 + 1;
@@ -1701,7 +1737,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t2 = (T[2]*T[2]);
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
-    const double sg_t5 = fmax(1.0e-36, sg_t4);
+    const double sg_t5 = ((sg_t4 < 1.0e-36) ? (1.0e-36) : (sg_t4));
     const int sg_t6 = sg_t4 < 4;
     const double sg_t7 = (1.0/sg_t5);
     const double sg_t8 = sqrt(sg_t5);
@@ -1825,7 +1861,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t2 = (T[2]*T[2]);
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
-    const float sg_t5 = fmaxf(1.0e-36F, sg_t4);
+    const float sg_t5 = ((sg_t4 < 1.0e-36F) ? (1.0e-36F) : (sg_t4));
     const int sg_t6 = sg_t4 < 4;
     const float sg_t7 = (1.0F/sg_t5);
     const float sg_t8 = sqrtf(sg_t5);
@@ -1949,7 +1985,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t2 = (T[2]*T[2]);
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
-    const double sg_t5 = fmax(1.0e-36, sg_t4);
+    const double sg_t5 = ((sg_t4 < 1.0e-36) ? (1.0e-36) : (sg_t4));
     const int sg_t6 = sg_t4 < 4;
     const double sg_t7 = (1.0/sg_t5);
     const double sg_t8 = sqrt(sg_t5);
@@ -2073,7 +2109,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t2 = (T[2]*T[2]);
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
-    const float sg_t5 = fmaxf(1.0e-36F, sg_t4);
+    const float sg_t5 = ((sg_t4 < 1.0e-36F) ? (1.0e-36F) : (sg_t4));
     const int sg_t6 = sg_t4 < 4;
     const float sg_t7 = (1.0F/sg_t5);
     const float sg_t8 = sqrtf(sg_t5);
@@ -2197,7 +2233,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t2 = (T[1]*T[1]);
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
-    const double sg_t5 = fmax(1.0e-36, sg_t4);
+    const double sg_t5 = ((sg_t4 < 1.0e-36) ? (1.0e-36) : (sg_t4));
     const int sg_t6 = sg_t4 < 1.0e-8;
     const double sg_t7 = (1.0/sg_t5);
     const double sg_t8 = sqrt(sg_t5);
@@ -2341,7 +2377,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t2 = (T[1]*T[1]);
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
-    const float sg_t5 = fmaxf(1.0e-36F, sg_t4);
+    const float sg_t5 = ((sg_t4 < 1.0e-36F) ? (1.0e-36F) : (sg_t4));
     const int sg_t6 = sg_t4 < 1.0e-8F;
     const float sg_t7 = (1.0F/sg_t5);
     const float sg_t8 = sqrtf(sg_t5);
@@ -2485,7 +2521,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t2 = (T[2]*T[2]);
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
-    const double sg_t5 = fmax(1.0e-36, sg_t4);
+    const double sg_t5 = ((sg_t4 < 1.0e-36) ? (1.0e-36) : (sg_t4));
     const int sg_t6 = sg_t4 < 1.0e-8;
     const double sg_t7 = (1.0/sg_t5);
     const double sg_t8 = sqrt(sg_t5);
@@ -2629,7 +2665,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t2 = (T[2]*T[2]);
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
-    const float sg_t5 = fmaxf(1.0e-36F, sg_t4);
+    const float sg_t5 = ((sg_t4 < 1.0e-36F) ? (1.0e-36F) : (sg_t4));
     const int sg_t6 = sg_t4 < 1.0e-8F;
     const float sg_t7 = (1.0F/sg_t5);
     const float sg_t8 = sqrtf(sg_t5);

@@ -229,7 +229,7 @@ void sg_power_f(const float W[6], const float T[6], float P[1]);
  *   Mozzi-Chasles: the screw axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.11.
  *   Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
- *   Operations after CSE: 53.
+ *   Operations after CSE: 78.
  *   in  T: 6-vector
  *   out point: 3-vector
  *   out direction: 3-vector
@@ -243,7 +243,7 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
  *   Poinsot: the wrench axis (point closest to the origin, unit direction) and pitch.
  *   Chapter: eq:4.12.
  *   Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
- *   Operations after CSE: 53.
+ *   Operations after CSE: 78.
  *   in  W: 6-vector
  *   out point: 3-vector
  *   out direction: 3-vector

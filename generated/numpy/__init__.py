@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "6874a595f9ba5d75"
+_DIGEST = "a3d4f6cd0df367d8"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1482,7 +1482,7 @@ def screw_axis(T):
 
     Chapter: eq:4.11.
     Rests on claims: thm:1, thm:1:unique, thm:1:degenerate.
-    Operations after CSE: 53.
+    Operations after CSE: 78.
     in  T: 6-vector
     out point: 3-vector
     out direction: 3-vector
@@ -1523,20 +1523,29 @@ def _block_screw_axis(sg_s, sg_e, T, sg_out_point, sg_out_direction, sg_out_pitc
     T_3 = sg_in_T[3]
     T_4 = sg_in_T[4]
     T_5 = sg_in_T[5]
-    sg_t0 = (T_0*T_0) + (T_1*T_1) + (T_2*T_2)
+    sg_t0 = numpy.maximum(abs(T_0), numpy.maximum(abs(T_1), abs(T_2)))
     sg_t1 = numpy.equal(sg_t0, 0)
-    sg_t2 = (1.0/(sg_t0))
-    sg_t3 = (T_3*T_3) + (T_4*T_4) + (T_5*T_5)
-    sg_t4 = numpy.logical_and.reduce((sg_t1,numpy.equal(sg_t3, 0)))
-    sg_t5 = 1/numpy.sqrt(sg_t3)
-    sg_t6 = 1/numpy.sqrt(sg_t0)
-    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t2*(T_1*T_5 - T_2*T_4))
-    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t2*(-T_0*T_5 + T_2*T_3))
-    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t2*(T_0*T_4 - T_1*T_3))
-    sg_v_direction_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_3*sg_t5, T_0*sg_t6))
-    sg_v_direction_1 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_4*sg_t5, T_1*sg_t6))
-    sg_v_direction_2 = numpy.where(sg_t4, 0, numpy.where(sg_t1, T_5*sg_t5, T_2*sg_t6))
-    sg_v_pitch_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(T_0*T_3 + T_1*T_4 + T_2*T_5)))
+    sg_t2 = numpy.where(sg_t1, 1, (1.0/(sg_t0)))
+    sg_t3 = numpy.maximum(-1, T_2*sg_t2)
+    sg_t4 = numpy.maximum(-1, T_1*sg_t2)
+    sg_t5 = numpy.maximum(-1, T_0*sg_t2)
+    sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5)
+    sg_t7 = sg_t2*numpy.where(sg_t1, 1, (1.0/(sg_t6)))
+    sg_t8 = numpy.maximum(abs(T_3), numpy.maximum(abs(T_4), abs(T_5)))
+    sg_t9 = numpy.equal(sg_t8, 0)
+    sg_t10 = numpy.where(sg_t9, 1, (1.0/(sg_t8)))
+    sg_t11 = numpy.maximum(-1, T_3*sg_t10)
+    sg_t12 = numpy.maximum(-1, T_4*sg_t10)
+    sg_t13 = numpy.maximum(-1, T_5*sg_t10)
+    sg_t14 = numpy.where(sg_t9, 1, 1/numpy.sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))
+    sg_t15 = numpy.where(sg_t1, 1, 1/numpy.sqrt(sg_t6))
+    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t7*(-T_4*sg_t3 + T_5*sg_t4))
+    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t7*(T_3*sg_t3 - T_5*sg_t5))
+    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t7*(-T_3*sg_t4 + T_4*sg_t5))
+    sg_v_direction_0 = numpy.where(sg_t1, sg_t11*sg_t14, sg_t15*sg_t5)
+    sg_v_direction_1 = numpy.where(sg_t1, sg_t12*sg_t14, sg_t15*sg_t4)
+    sg_v_direction_2 = numpy.where(sg_t1, sg_t13*sg_t14, sg_t15*sg_t3)
+    sg_v_pitch_0 = numpy.where(numpy.logical_and.reduce((sg_t1,numpy.greater(sg_t8, 0))), numpy.inf, sg_t7*(T_3*sg_t5 + T_4*sg_t4 + T_5*sg_t3))
     if sg_one:
         sg_out_point[sg_s] = (sg_v_point_0, sg_v_point_1, sg_v_point_2, )
         sg_out_direction[sg_s] = (sg_v_direction_0, sg_v_direction_1, sg_v_direction_2, )
@@ -1562,7 +1571,7 @@ def wrench_axis(W):
 
     Chapter: eq:4.12.
     Rests on claims: thm:2, thm:2:unique, thm:2:degenerate.
-    Operations after CSE: 53.
+    Operations after CSE: 78.
     in  W: 6-vector
     out point: 3-vector
     out direction: 3-vector
@@ -1603,20 +1612,29 @@ def _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pit
     W_3 = sg_in_W[3]
     W_4 = sg_in_W[4]
     W_5 = sg_in_W[5]
-    sg_t0 = (W_3*W_3) + (W_4*W_4) + (W_5*W_5)
+    sg_t0 = numpy.maximum(abs(W_3), numpy.maximum(abs(W_4), abs(W_5)))
     sg_t1 = numpy.equal(sg_t0, 0)
-    sg_t2 = (1.0/(sg_t0))
-    sg_t3 = (W_0*W_0) + (W_1*W_1) + (W_2*W_2)
-    sg_t4 = numpy.logical_and.reduce((sg_t1,numpy.equal(sg_t3, 0)))
-    sg_t5 = 1/numpy.sqrt(sg_t3)
-    sg_t6 = 1/numpy.sqrt(sg_t0)
-    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t2*(-W_1*W_5 + W_2*W_4))
-    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t2*(W_0*W_5 - W_2*W_3))
-    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t2*(-W_0*W_4 + W_1*W_3))
-    sg_v_direction_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_0*sg_t5, W_3*sg_t6))
-    sg_v_direction_1 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_1*sg_t5, W_4*sg_t6))
-    sg_v_direction_2 = numpy.where(sg_t4, 0, numpy.where(sg_t1, W_2*sg_t5, W_5*sg_t6))
-    sg_v_pitch_0 = numpy.where(sg_t4, 0, numpy.where(sg_t1, numpy.inf, sg_t2*(W_0*W_3 + W_1*W_4 + W_2*W_5)))
+    sg_t2 = numpy.where(sg_t1, 1, (1.0/(sg_t0)))
+    sg_t3 = numpy.maximum(-1, W_5*sg_t2)
+    sg_t4 = numpy.maximum(-1, W_4*sg_t2)
+    sg_t5 = numpy.maximum(-1, W_3*sg_t2)
+    sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5)
+    sg_t7 = sg_t2*numpy.where(sg_t1, 1, (1.0/(sg_t6)))
+    sg_t8 = numpy.maximum(abs(W_0), numpy.maximum(abs(W_1), abs(W_2)))
+    sg_t9 = numpy.equal(sg_t8, 0)
+    sg_t10 = numpy.where(sg_t9, 1, (1.0/(sg_t8)))
+    sg_t11 = numpy.maximum(-1, W_0*sg_t10)
+    sg_t12 = numpy.maximum(-1, W_1*sg_t10)
+    sg_t13 = numpy.maximum(-1, W_2*sg_t10)
+    sg_t14 = numpy.where(sg_t9, 1, 1/numpy.sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13)))
+    sg_t15 = numpy.where(sg_t1, 1, 1/numpy.sqrt(sg_t6))
+    sg_v_point_0 = numpy.where(sg_t1, 0, sg_t7*(-W_1*sg_t3 + W_2*sg_t4))
+    sg_v_point_1 = numpy.where(sg_t1, 0, sg_t7*(W_0*sg_t3 - W_2*sg_t5))
+    sg_v_point_2 = numpy.where(sg_t1, 0, sg_t7*(-W_0*sg_t4 + W_1*sg_t5))
+    sg_v_direction_0 = numpy.where(sg_t1, sg_t11*sg_t14, sg_t15*sg_t5)
+    sg_v_direction_1 = numpy.where(sg_t1, sg_t12*sg_t14, sg_t15*sg_t4)
+    sg_v_direction_2 = numpy.where(sg_t1, sg_t13*sg_t14, sg_t15*sg_t3)
+    sg_v_pitch_0 = numpy.where(numpy.logical_and.reduce((sg_t1,numpy.greater(sg_t8, 0))), numpy.inf, sg_t7*(W_0*sg_t5 + W_1*sg_t4 + W_2*sg_t3))
     if sg_one:
         sg_out_point[sg_s] = (sg_v_point_0, sg_v_point_1, sg_v_point_2, )
         sg_out_direction[sg_s] = (sg_v_direction_0, sg_v_direction_1, sg_v_direction_2, )

@@ -17,7 +17,7 @@
 #include "screwgen.h"
 
 /* Internal names are sg__*: a kernel is sg_<letter>..., so they cannot clash. */
-static const char sg__digest[] = "6874a595f9ba5d75";
+static const char sg__digest[] = "a3d4f6cd0df367d8";
 enum { sg__max_args = 4 };
 
 typedef void (*sg__loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);

@@ -79,6 +79,26 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
             return f"({one}/{sqrt}({self._print(b)}))"
         return super()._print_Pow(expr)
 
+    def _print_Max(self, expr):
+        return self._nan_select(expr.args, "<")
+
+    def _print_Min(self, expr):
+        return self._nan_select(expr.args, ">")
+
+    def _nan_select(self, args, op):
+        """Max (op "<") or Min (">") as compare-and-select, never fmax/fmin: a NaN argument is
+        returned, not dropped (``x < c ? c : x`` keeps a NaN x; fmax(NaN, c) is c)."""
+        nums = [a for a in args if a.is_number]
+        rest = [a for a in args if not a.is_number]
+        out = self._print(rest[0]) if rest else self._print(nums.pop())
+        for b in rest[1:]:
+            b = self._print(b)
+            out = f"((({out} {op} {b}) || ({b} != {b})) ? ({b}) : ({out}))"
+        for c in nums:
+            c = self._print(c)
+            out = f"(({out} {op} {c}) ? ({c}) : ({out}))"
+        return out
+
     def _print_Piecewise(self, expr):
         if expr.args[-1].cond != True:  # noqa: E712 (SymPy's true)
             raise ValueError("a Piecewise needs a final 'True' branch to be printed as C")

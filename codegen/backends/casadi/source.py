@@ -2,7 +2,7 @@
 
 Each SymPy node becomes one CasADi call: sums and products fold left over their arguments in
 SymPy's order, x**2 is x*x, other integer powers ``constpow``, square roots ``sqrt``, Piecewise
-nested ``if_else``, Min/Max ``fmin``/``fmax``, numbers ``SX`` constants. A node used more than once
+nested ``if_else``, Min/Max a NaN-keeping ``if_else`` (never ``fmin``/``fmax``), numbers ``SX`` constants. A node used more than once
 is built once, into a local ``_nK`` (CasADi's SX does not merge equal nodes; sharing keeps the graph
 as small as the lowering made it); a node used once is written inline.
 """
@@ -109,6 +109,8 @@ class _Printer:
             return out
         if isinstance(e, sp.atan2):
             return f"{CA}.atan2({self(e.args[0])}, {self(e.args[1])})"
+        if isinstance(e, (sp.Max, sp.Min)):
+            return self._nan_select(e)
         for cls, fn in _FOLDS.items():
             if isinstance(e, cls):
                 out = self(e.args[0])
@@ -124,6 +126,30 @@ class _Printer:
         if fn is not None:
             return f"{CA}.{fn}(" + ", ".join(self(a) for a in e.args) + ")"
         raise ValueError(f"no CasADi translation for {e.func.__name__}")
+
+
+    def _named(self, code: str) -> str:
+        """``code`` as a local (so that writing it twice does not build it twice)."""
+        if code.isidentifier():
+            return code
+        local = f"_n{len(self.lines)}"
+        self.lines.append(f"{local} = {code}")
+        return local
+
+    def _nan_select(self, e) -> str:
+        """Max or Min as if_else, never fmax/fmin: a NaN argument is returned, not dropped
+        (``if_else(x < c, c, x)`` keeps a NaN x; fmax(NaN, c) is c)."""
+        op = "<" if isinstance(e, sp.Max) else ">"
+        nums = [a for a in e.args if a.is_number]
+        rest = [a for a in e.args if not a.is_number]
+        out = self._named(self(rest[0]) if rest else self(nums.pop()))
+        for b in rest[1:]:
+            cb = self._named(self(b))
+            out = self._named(f"{CA}.if_else({CA}.logic_or({out} {op} {cb}, {cb} != {cb}), {cb}, {out})")
+        for c in nums:
+            cc = self(c)
+            out = f"{CA}.if_else({out} {op} {cc}, {cc}, {out})"
+        return out
 
 
 def _count_uses(roots) -> dict:

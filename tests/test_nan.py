@@ -1,0 +1,94 @@
+"""NaN in, NaN out: a NaN in any input entry of any kernel reaches every output entry that depends
+on that entry, in every backend (C double and float, NumPy compiled and pure, CasADi).
+
+Which output entries depend on which input entry is found without screwgen's expressions: an
+entry depends on an input entry if moving that input entry by a small amount moves it (NumPy
+kernel, two perturbations, on valid samples from several sample sets). A guard that keeps a branch
+finite with ``fmax(x, c)`` fails here (C's and CasADi's ``fmax(NaN, c)`` is ``c``): the guards
+compare and select, so that a NaN falls through.
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from harness import BY_NAME, KERNEL_IDS, KERNELS, as_tuple, call_casadi, call_numpy, numpy_paths, samples
+
+SETS = ("identity", "near_identity", "random", "theta_pi_minus", "theta_pi")
+BACKENDS = ("C double", "C float", "NumPy compiled", "NumPy pure", "CasADi")
+DELTAS = (1e-6, -3.7e-7)
+
+
+def _entries(k):
+    """(argument index, flat index) of every input entry the kernel may read (not fixed ones)."""
+    out = []
+    for ai, a in enumerate(k.inputs):
+        fixed = {fi * a.shape.cols + fj for fi, fj, _ in a.shape.fixed}
+        out += [(ai, j) for j in range(a.shape.size) if j not in fixed]
+    return out
+
+
+def _inputs(k):
+    return [inp for s in SETS for inp in samples(k, s, n=2)]
+
+
+def _flat(outs) -> np.ndarray:
+    """Outputs of a batch as one (batch, entries) array."""
+    outs = as_tuple(outs)
+    n = outs[0].shape[0]
+    return np.concatenate([np.asarray(o, dtype=np.float64).reshape(n, -1) for o in outs], axis=1)
+
+
+def _with(k, inputs, changes):
+    """A batch: one row per (sample, entry, value), the entry of the sample set to the value."""
+    rows = []
+    for inp in inputs:
+        for ai, j, v in changes:
+            xs = [np.array(x, dtype=np.float64, copy=True) for x in inp]
+            xs[ai].reshape(-1)[j] = xs[ai].reshape(-1)[j] + v if np.isfinite(v) else v
+            rows.append(xs)
+    return tuple(np.stack(col) for col in zip(*rows))
+
+
+@functools.lru_cache(maxsize=None)
+def dependence(name: str) -> np.ndarray:
+    """(samples, entries, outputs) bool: output entry moves when the input entry is moved."""
+    k = BY_NAME[name]
+    inputs, entries = _inputs(k), _entries(k)
+    base = _flat(call_numpy(k, *(np.stack(c) for c in zip(*inputs))))
+    dep = np.zeros((len(inputs), len(entries), base.shape[1]), dtype=bool)
+    for d in DELTAS:
+        moved = _flat(call_numpy(k, *_with(k, inputs, [(ai, j, d) for ai, j in entries])))
+        moved = moved.reshape(len(inputs), len(entries), -1)
+        dep |= moved != base[:, None, :]
+    return dep
+
+
+def _call(backend: str, k, batch, call_c):
+    if backend.startswith("C"):
+        return call_c(k, *batch, single=backend == "C float")
+    if backend == "CasADi":
+        return call_casadi(k, *batch)
+    for path, out in numpy_paths(k, *batch):
+        if path == backend:
+            return out
+    raise AssertionError(backend)  # pragma: no cover
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
+def test_nan_in_any_entry_reaches_every_output_that_depends_on_it(k, backend, call_c):
+    inputs, entries = _inputs(k), _entries(k)
+    dep = dependence(k.name)
+    assert dep.any(), f"{k.name}: no output moved when its inputs were moved"
+    got = _flat(_call(backend, k, _with(k, inputs, [(ai, j, np.nan) for ai, j in entries]), call_c))
+    got = got.reshape(len(inputs), len(entries), -1)
+    lost = dep & ~np.isnan(got)
+    if lost.any():
+        s, e, o = np.argwhere(lost)[0]
+        ai, j = entries[e]
+        raise AssertionError(
+            f"{k.name} ({backend}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // 2]}) "
+            f"gives {got[s, e, o]!r} in output entry {o} (of {lost.sum()} that lost the NaN)")
