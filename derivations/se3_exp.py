@@ -58,7 +58,7 @@ def C_coefficient(x: sp.Expr, A_main: sp.Expr) -> sp.Expr:
 def exp(T: t.Twist) -> t.SE3:
     """H = exp(T̃) with T = (ω, v).
 
-    exp(T̃) ∈ SE(3) for any finite T (module docstring)."""
+    exp(T̃) ∈ SE(3) for ‖ω‖ < 1.3e154 (θ² finite, as :func:`.so3_exp.exp`; NaN beyond)."""
     w, _ = split(T)
     x = w.dot(w)
     A, B = so3_exp.exp_coefficients(x)

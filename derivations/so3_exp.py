@@ -7,6 +7,9 @@ exp. The series exp(ω̃) = Σ ω̃ᵏ/k! folds, with ω̃³ = −θ² ω̃ (Cay
 (Rodrigues; claims ``exp:so3:cayley-hamilton``, ``exp:so3:rodrigues``: the closed form solves
 dR/ds = ω̃ R, R(0) = I, whose unique solution is exp(s ω̃)). With ω̃² = ω ωᵀ − θ² I it is
 R = (1 − Bθ²) I + A ω̃ + B ω ωᵀ, which is how it is evaluated (products B ωᵢ ωⱼ shared).
+Domain: θ² = ω·ω must be finite, ‖ω‖ < 1.3e154 in double (1.8e19 in float); beyond, every entry is
+NaN, never a finite wrong rotation (an angle that large has no digits left modulo 2π anyway). The
+same holds for se3_exp and the Jacobians, which share these coefficients.
 
 log. For R = exp(θ n̂), 0 ≤ θ ≤ π, ‖n‖ = 1 (claim ``log:so3:inverse``):
 
@@ -77,7 +80,8 @@ def exp_coefficients(x: sp.Expr):
 def exp(w: t.Angular) -> t.SO3:
     """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
 
-    exp(w̃) ∈ SO(3) for any finite w (Rodrigues, branch-free: :func:`exp_coefficients`)."""
+    exp(w̃) ∈ SO(3) for ‖w‖ < 1.3e154 (θ² finite; NaN beyond), Rodrigues, branch-free:
+    :func:`exp_coefficients`."""
     x = w.dot(w)
     A, B = exp_coefficients(x)
     return rodrigues(w, A, B, x)
