@@ -10,7 +10,8 @@ SO(3) (claims ``jac:so3:right-definition``, ``jac:so3:left-right``, ``jac:so3:in
     J_l⁻¹  = I − ½ w̃ + D w̃²,            J_r⁻¹ = I + ½ w̃ + D w̃²,
 
 with B, C, D of :mod:`.lie_coefficients`. In every one the cancelling coefficient (C, D) multiplies w̃²,
-so its absolute error ε/θ² costs ε in the result; below θ² = 10⁻⁸ it is its series (one Piecewise).
+so its absolute error ε/θ² costs ε in the result; below θ = 0.2 it is its series (one Piecewise,
+which also keeps CasADi's first and second derivatives exact there).
 
 SE(3), T = (ω, v) (claims ``jac:se3:right-definition``, ``jac:se3:inverse``):
 
@@ -24,7 +25,8 @@ where Q(ω, v) = Σ_{n,m} ω̃ⁿ ṽ ω̃ᵐ/(n+m+2)! is the derivative of J_l(
 Here C multiplies ω̃ṽ (size θ‖v‖, not θ²) and E2 multiplies (ω·v) ω̃² (size θ³‖v‖ against E2's error
 ≈ ε/θ⁴), so the cancellation of θ − sin θ would cost ≈ ε‖v‖/θ: both take their series up to θ = 2
 (11 terms, ``WIDE`` in :mod:`.lie_coefficients`), beyond which the closed forms lose < 10×.
-E1 = (A − 2B)/θ² has error ε/θ² against a term of size θ²‖v‖: series below θ² = 10⁻⁸ only.
+E1 = (A − 2B)/θ² has error ε/θ² against a term of size θ²‖v‖: series below θ = 0.2 (``NEAR``).
+Every kernel function takes its coefficients as a parameter (:mod:`.lie_coefficients`).
 
 Compose and act (claims ``jac:compose``, ``jac:act``), from the definition F(H exp(δ̃)) = F(H) exp((Jδ)~):
 
@@ -40,35 +42,6 @@ from .se3_exp import split
 from . import types as t
 
 Matrix = sp.Matrix
-
-
-# --- coefficients for floating point -------------------------------------------------------------
-
-def _series_or(name: str, x: sp.Expr, main: sp.Expr) -> sp.Expr:
-    xg = lc.guarded(x)
-    return sp.Piecewise((lc.polynomial(name, xg), lc.small(name, x)), (main, True))
-
-
-def so3_coefficients(x: sp.Expr):
-    """(A, B, C) at x = θ² for floating point (A, B branch-free; C with its series near 0)."""
-    A, B = so3_exp.exp_coefficients(x)
-    C = _series_or("C", x, (1 - A) / lc.guarded(x))
-    return A, B, C
-
-
-def D_coefficient(x: sp.Expr) -> sp.Expr:
-    th = sp.sqrt(lc.guarded(x))
-    return _series_or("D", x, lc.main_D(th, lc.guarded(x)))
-
-
-def se3_coefficients(x: sp.Expr):
-    """(B, C, E1, E2) for the SE(3) Jacobian: C and E2 with the WIDE series (θ < 2)."""
-    A, B = so3_exp.exp_coefficients(x)
-    xg = lc.guarded(x)
-    C = _series_or("C_wide", x, (1 - A) / xg)
-    E1 = _series_or("E1", x, (A - 2 * B) / xg)
-    E2 = _series_or("E2", x, (B - 3 * C) / xg)
-    return B, C, E1, E2
 
 
 # --- SO(3) ---------------------------------------------------------------------------------------
@@ -93,26 +66,26 @@ def so3_right_inverse(w: Matrix, D) -> Matrix:
     return so3_exp.quadratic(w, sp.Rational(1, 2), D)
 
 
-def so3_left_jacobian(w: t.Angular) -> t.Mat3:
+def so3_left_jacobian(w: t.Angular, coefficients=lc.FLOATING) -> t.Mat3:
     """exp((w + δ)~) = exp((J_l δ)~) exp(w̃) to first order."""
-    _, B, C = so3_coefficients(w.dot(w))
-    return so3_left(w, B, C)
+    x = w.dot(w)
+    return so3_left(w, coefficients.B(x), coefficients.C(x))
 
 
-def so3_right_jacobian(w: t.Angular) -> t.Mat3:
+def so3_right_jacobian(w: t.Angular, coefficients=lc.FLOATING) -> t.Mat3:
     """exp((w + δ)~) = exp(w̃) exp((J_r δ)~) to first order."""
-    _, B, C = so3_coefficients(w.dot(w))
-    return so3_right(w, B, C)
+    x = w.dot(w)
+    return so3_right(w, coefficients.B(x), coefficients.C(x))
 
 
-def so3_left_jacobian_inverse(w: t.Angular) -> t.Mat3:
+def so3_left_jacobian_inverse(w: t.Angular, coefficients=lc.FLOATING) -> t.Mat3:
     """The inverse of the left Jacobian of SO(3) (finite for ‖w‖ < 2π)."""
-    return so3_left_inverse(w, D_coefficient(w.dot(w)))
+    return so3_left_inverse(w, coefficients.D(w.dot(w)))
 
 
-def so3_right_jacobian_inverse(w: t.Angular) -> t.Mat3:
+def so3_right_jacobian_inverse(w: t.Angular, coefficients=lc.FLOATING) -> t.Mat3:
     """The inverse of the right Jacobian of SO(3) (finite for ‖w‖ < 2π)."""
-    return so3_right_inverse(w, D_coefficient(w.dot(w)))
+    return so3_right_inverse(w, coefficients.D(w.dot(w)))
 
 
 # --- SE(3) ---------------------------------------------------------------------------------------
@@ -148,34 +121,36 @@ def se3_left_inverse(T: Matrix, B, C, E1, E2, D) -> Matrix:
     return block_lower(Ji, -(Ji * Q) * Ji)
 
 
-def se3_left_jacobian(T: t.Twist) -> t.Mat6:
+def _se3_coefficients(T: Matrix, co):
+    """(B, C, E1, E2) of the SE(3) Jacobian: C and E2 with the WIDE series (θ < 2)."""
+    x = split(T)[0].dot(split(T)[0])
+    return co.B(x), co.C_wide(x), co.E1(x), co.E2(x)
+
+
+def se3_left_jacobian(T: t.Twist, coefficients=lc.FLOATING) -> t.Mat6:
     """exp((T + δ)~) = exp((J_l δ)~) exp(T̃) to first order."""
-    w, _ = split(T)
-    return se3_left(T, *se3_coefficients(w.dot(w)))
+    return se3_left(T, *_se3_coefficients(T, coefficients))
 
 
-def se3_right_jacobian(T: t.Twist) -> t.Mat6:
+def se3_right_jacobian(T: t.Twist, coefficients=lc.FLOATING) -> t.Mat6:
     """exp((T + δ)~) = exp(T̃) exp((J_r δ)~) to first order.
 
     J_r(T) = J_l(−T)."""
-    w, _ = split(T)
-    return se3_left(-T, *se3_coefficients(w.dot(w)))
+    return se3_left(-T, *_se3_coefficients(T, coefficients))
 
 
-def se3_left_jacobian_inverse(T: t.Twist) -> t.Mat6:
+def se3_left_jacobian_inverse(T: t.Twist, coefficients=lc.FLOATING) -> t.Mat6:
     """The inverse of the left Jacobian of SE(3) (finite for ‖ω‖ < 2π)."""
     w, _ = split(T)
-    x = w.dot(w)
-    return se3_left_inverse(T, *se3_coefficients(x), D_coefficient(x))
+    return se3_left_inverse(T, *_se3_coefficients(T, coefficients), coefficients.D(w.dot(w)))
 
 
-def se3_right_jacobian_inverse(T: t.Twist) -> t.Mat6:
+def se3_right_jacobian_inverse(T: t.Twist, coefficients=lc.FLOATING) -> t.Mat6:
     """The inverse of the right Jacobian of SE(3) (finite for ‖ω‖ < 2π).
 
     J_r(T)⁻¹ = J_l(−T)⁻¹."""
     w, _ = split(T)
-    x = w.dot(w)
-    return se3_left_inverse(-T, *se3_coefficients(x), D_coefficient(x))
+    return se3_left_inverse(-T, *_se3_coefficients(T, coefficients), coefficients.D(w.dot(w)))
 
 
 # --- compose and act -----------------------------------------------------------------------------

@@ -8,10 +8,10 @@ exponential gives
                                                   proves it solves d/ds exp(sT̃) = T̃ exp(sT̃))
 
 V is also the left Jacobian of SO(3). It is evaluated as V v = v + ω × (B v + C ω × v) (27 products
-fewer than forming V). B comes from the half-angle sinc (no cancellation; :func:`.so3_exp.exp_coefficients`)
+fewer than forming V). A and B come from the half-angle sinc (no cancellation)
 and C = (1 − A)/θ² from A = sin θ/θ: the subtraction cancels, its absolute error ≈ ε/θ² multiplies
-ω × (ω × v), of size θ²‖v‖, so the term is off by ≈ ε‖v‖; below θ² = 10⁻⁸ C is its 2-term series
-(one Piecewise, :mod:`.lie_coefficients`). Branch: needed for C's 0/0 only.
+ω × (ω × v), of size θ²‖v‖, so the term is off by ≈ ε‖v‖; below θ = 0.2 A, B and C are their
+series (:mod:`.lie_coefficients`: exact values, and exact derivatives for CasADi).
 
 log. ω = log(R) (:func:`.so3_exp.log_parts`, accurate up to and at θ = π), then v = V⁻¹ p with
 
@@ -19,7 +19,7 @@ log. ω = log(R) (:func:`.so3_exp.log_parts`, accurate up to and at θ = π), th
 
 (claim ``jac:so3:inverse``: V V⁻¹ = I). D is evaluated from tan(θ/2): both 1 + cos θ and sin θ vanish
 at θ = π, where D = 1/π² is finite, and θ itself is accurate there (atan2); near 0 D cancels like C
-and takes its series below θ² = 10⁻⁸. v = p + ω × (D ω × p − ½ p).
+and takes its series below θ = 0.2. v = p + ω × (D ω × p − ½ p).
 """
 from __future__ import annotations
 
@@ -49,21 +49,15 @@ def exp_closed(T: Matrix, A, B, C) -> Matrix:
     return se3.from_rp(so3_exp.rodrigues(w, A, B), V_times(w, v, B, C))
 
 
-def C_coefficient(x: sp.Expr, A_main: sp.Expr) -> sp.Expr:
-    """C = (θ − sin θ)/θ³ for floating point: (1 − A)/θ², its series below θ² = 10⁻⁸."""
-    xg = lc.guarded(x)
-    return sp.Piecewise((lc.polynomial("C", xg), lc.small("C", x)), ((1 - A_main) / xg, True))
-
-
-def exp(T: t.Twist) -> t.SE3:
+def exp(T: t.Twist, coefficients=lc.FLOATING) -> t.SE3:
     """H = exp(T̃) with T = (ω, v).
 
-    exp(T̃) ∈ SE(3) for ‖ω‖ < 1.3e154 (θ² finite, as :func:`.so3_exp.exp`; NaN beyond)."""
+    exp(T̃) ∈ SE(3) for ‖ω‖ < 1.3e154 (θ² finite, as :func:`.so3_exp.exp`; NaN beyond), with the
+    coefficients A, B, C of ``coefficients`` at x = ω·ω."""
     w, _ = split(T)
     x = w.dot(w)
-    A, B = so3_exp.exp_coefficients(x)
-    C = C_coefficient(x, A)
-    return exp_closed(T, A, B, C)
+    co = coefficients
+    return exp_closed(T, co.A(x), co.B(x), co.C(x))
 
 
 def V_inverse_times(w: Matrix, p: Matrix, D) -> Matrix:
@@ -71,17 +65,13 @@ def V_inverse_times(w: Matrix, p: Matrix, D) -> Matrix:
     return p + w.cross(D * w.cross(p) - p / 2)
 
 
-def D_coefficient(th: sp.Expr, x: sp.Expr) -> sp.Expr:
-    """D = (1 − (θ/2)/tan(θ/2))/θ² for floating point, its series below θ² = 10⁻⁸."""
-    xg = lc.guarded(x)
-    return sp.Piecewise((lc.polynomial("D", xg), lc.small("D", x)), (lc.main_D(th, xg), True))
+def log(H: t.SE3, coefficients=lc.FLOATING) -> t.Twist:
+    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π.
 
-
-def log(H: t.SE3) -> t.Twist:
-    """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π."""
+    D of ``coefficients`` at θ² (from the θ of the rotation's log, accurate at π)."""
     R, p = se3.rotation(H), se3.translation(H)
-    w, th = so3_exp.log_parts(R)
-    D = D_coefficient(th, th**2)
+    w, th = so3_exp.log_parts(R, coefficients)
+    D = coefficients.D(th**2, th)
     return sp.Matrix.vstack(w, V_inverse_times(w, p, D))
 
 

@@ -17,8 +17,8 @@ log. For R = exp(θ n̂), 0 ≤ θ ≤ π, ‖n‖ = 1 (claim ``log:so3:inverse`
 
 and three regimes, chosen per kernel by exact comparisons:
 
-* c ≥ 0 (θ ≤ π/2): ω = F s with F = θ/‖s‖ = θ/(2 sin θ), branch-free (guarded ‖s‖, see
-  :func:`log_parts`; its series is derived in :mod:`.lie_coefficients` but not needed). The error is
+* c ≥ 0 (θ ≤ π/2): ω = F s with F = θ/‖s‖ = θ/(2 sin θ) = atan2(‖s‖, c)/‖s‖ (guarded ‖s‖), its
+  series P(‖s‖²/c²)/c below θ = 0.1 (:mod:`.lie_coefficients`, for exact derivatives at s = 0). The error is
   ≈ ε θ/sin θ ≤ ε π/2.
 * c < 0 (θ > π/2, up to and at π): the skew part vanishes as θ → π and loses the axis, so the axis
   comes from the symmetric part, R + Rᵀ − c I = 2(1 − cos θ) n nᵀ: its column u with the largest
@@ -59,32 +59,13 @@ def rodrigues(w: Matrix, A, B, x=None) -> Matrix:
     return quadratic(w, A, B, x)
 
 
-def exp_coefficients(x: sp.Expr):
-    """(A, B) for floating point, branch-free, from the half-angle sinc S = sin(θ/2)/(θ/2):
-    A = S cos(θ/2), B = S²/2 — exact identities (sin θ = 2 sin(θ/2) cos(θ/2), 1 − cos θ = 2 sin²(θ/2)).
+def exp(w: t.Angular, coefficients=lc.FLOATING) -> t.SO3:
+    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², with A, B of ``coefficients`` at x = w·w.
 
-    Why no branch: none of S, A, B cancels, and θ = √max(x, GUARD) is the true angle for every
-    x ≥ GUARD = 10⁻³⁶, where sin(θ/2)/(θ/2) is correctly computed by any libm (sin h = h to rounding
-    for tiny h); below, S = 1, cos = 1 and A = 1, B = ½ are exact to rounding. CasADi's derivative is
-    finite (Max selects the constant below GUARD) and its rounding error ≈ ε/θ² multiplies terms of
-    size θ², so exp and its gradient are accurate to a few ulp everywhere, with no series needed
-    (the series of A, B, S are still derived and checked: claim ``series:limits``)."""
-    th = sp.sqrt(lc.guarded(x))
-    h = th / 2
-    S = lc.main_S(th)
-    A = S * sp.cos(h)
-    B = S**2 / 2
-    return A, B
-
-
-def exp(w: t.Angular) -> t.SO3:
-    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
-
-    exp(w̃) ∈ SO(3) for ‖w‖ < 1.3e154 (θ² finite; NaN beyond), Rodrigues, branch-free:
-    :func:`exp_coefficients`."""
+    Defined for ‖w‖ < 1.3e154 (θ² finite; NaN beyond). The kernels' A, B are their series below
+    θ = 0.2 and the half-angle forms above (:class:`.lie_coefficients.Floating`)."""
     x = w.dot(w)
-    A, B = exp_coefficients(x)
-    return rodrigues(w, A, B, x)
+    return rodrigues(w, coefficients.A(x), coefficients.B(x), x)
 
 
 def skew_part(R: Matrix) -> Matrix:
@@ -115,18 +96,18 @@ def log_near_pi(th, c, u: Matrix, d, sign, guard=lambda e: e) -> Matrix:
     return (sign * th / sp.sqrt(guard((2 - c) * d))) * u
 
 
-def log_parts(R: Matrix):
+def log_parts(R: Matrix, coefficients=lc.FLOATING):
     """(ω, θ) with exp(ω̃) = R, ‖ω‖ = θ ∈ [0, π] (module docstring); θ is returned for the SE(3) log.
 
-    F = θ/‖s‖ is evaluated branch-free: with σ = √max(‖s‖², GUARD), atan2(σ, c)/σ is the correctly
-    computed θ/(2 sin θ) wherever ‖s‖² ≥ GUARD, and 1/c = ½ below (exact to rounding there), with no
-    cancellation; so its series (claim ``series:limits``) is not needed in the kernel. For c < 0 the
+    F = θ/‖s‖ is ``coefficients.F(‖s‖², c)``: for the kernels atan2(σ, c)/σ with σ = √max(‖s‖², GUARD)
+    (no cancellation in the value), and its series below θ = 0.1 so that its derivatives are exact
+    too (:class:`.lie_coefficients.Floating`). For c < 0 the
     column k of M with the largest diagonal (largest R_kk, where n_k² ≥ 1/3) is used: u, M_kk and the
     sign of s_k are selected by one 3-way choice each, so the formula is evaluated once."""
     s, c, M = skew_part(R), cos_part(R), symmetric_part(R)
-    sig = sp.sqrt(lc.guarded(s.dot(s)))                                         # 2 sin θ
-    th = sp.atan2(sig, c)
-    F = th / sig
+    y = s.dot(s)
+    th = sp.atan2(sp.sqrt(lc.guarded(y)), c)                                    # atan2(2 sin θ, 2 cos θ)
+    F = coefficients.F(y, c)
     k0 = sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2])
     k1 = R[1, 1] >= R[2, 2]
 
@@ -152,8 +133,8 @@ def log_parts(R: Matrix):
     return w, th
 
 
-def log(R: t.SO3) -> t.Angular:
+def log(R: t.SO3, coefficients=lc.FLOATING) -> t.Angular:
     """w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π.
 
     ω = log(R)∨ (module docstring)."""
-    return log_parts(R)[0]
+    return log_parts(R, coefficients)[0]

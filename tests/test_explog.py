@@ -384,6 +384,8 @@ def branch_counts(k):
 
 
 def test_op_count_targets():
-    assert lower(ke.so3_exp).op_count <= 44
-    assert lower(ke.se3_exp).op_count <= 88
-    assert branch_counts(ke.se3_log)[0] <= 81  # the π branch is the price on top (see bench/accuracy.py)
+    # the targets apply to the general branch: the series below θ = 0.2 (exact derivatives at 0)
+    # and the π branch are the price on top (bench/accuracy.py, BENCHMARKS.md)
+    assert branch_counts(ke.so3_exp)[0] <= 44
+    assert branch_counts(ke.se3_exp)[0] <= 88
+    assert branch_counts(ke.se3_log)[0] <= 81

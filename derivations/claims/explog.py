@@ -173,8 +173,8 @@ def _known_series(name: str, k: int) -> sp.Rational:
     if name == "D":    # (1 − h cot h)/θ², h cot h = Σ (−4)^j B_2j h^2j/(2j)!
         j = k + 1
         return -sp.Integer(-4)**j * sp.bernoulli(2 * j) / f(2 * j) / 4**j
-    if name == "F":    # asin z = Σ (2j)!/(4^j j!² (2j+1)) z^(2j+1), z = σ/2
-        return f(2 * k) / (4**k * f(k)**2 * (2 * k + 1)) / 2**(2 * k + 1)
+    if name == "P":    # atan t = Σ (−1)^j t^(2j+1)/(2j+1)
+        return sp.Integer(-1)**k / (2 * k + 1)
     raise KeyError(name)
 
 
@@ -227,19 +227,24 @@ _HALF = {s: 2 * sh * ch, c: ch**2 - sh**2}
        r"$C = (1-A)/\theta^2$, $D = (1 - \frac\theta2\cot\frac\theta2)/\theta^2$, $E_1 = (A-2B)/\theta^2$, "
        r"$E_2 = (B-3C)/\theta^2$ equal the coefficients' definitions",
        method=r"The default branches of the very coefficient expressions the kernels are built from "
-              r"(`so3_exp.exp_coefficients`, `jacobians.se3_coefficients`, `D_coefficient`) at $x = \theta^2$, "
+              r"(`lie_coefficients.FLOATING`, as every kernel function uses them) at $x = \theta^2$, "
               r"against the closed forms with $\sin\theta = 2 s_h c_h$, $\cos\theta = c_h^2 - s_h^2$, modulo "
               r"$s_h^2 + c_h^2 - 1$.")
 def series_main_forms():
     x = th**2
-    A, B = so3_exp.exp_coefficients(x)
-    Bj, Cj, E1, E2 = jac.se3_coefficients(x)
-    _, _, C3 = jac.so3_coefficients(x)
-    D = jac.D_coefficient(x)
-    pairs = [("A", A, A_), ("B", B, B_), ("B (Jacobian)", Bj, B_), ("C", C3, C_), ("C_wide", Cj, C_),
-             ("E1", E1, E1_), ("E2", E2, E2_), ("D", D, D_)]
+    co = lc.FLOATING
+    pairs = [("A", co.A(x), A_), ("B", co.B(x), B_), ("C", co.C(x), C_), ("C_wide", co.C_wide(x), C_),
+             ("E1", co.E1(x), E1_), ("E2", co.E2(x), E2_), ("D", co.D(x), D_)]
     for what, got, want in pairs:
         ck.require_zero_modulo(_main(got) - want.subs(_HALF), [sh**2 + ch**2 - 1], [sh, ch], what)
+    # the log's θ/‖s‖: main form atan2(√y, c)/√y, and for c > 0 its series form P(y/c²)/c
+    y, cp = sp.symbols("y c_p", positive=True)
+    P = lc.COEFFICIENTS["P"]
+    log_F = co.F(y, cp)
+    main = log_F.args[-1].expr.replace(lambda z: isinstance(z, sp.Max), lambda z: y)  # y ≥ x_s c² > GUARD
+    ck.require_equal(main, sp.atan2(sp.sqrt(y), cp) / sp.sqrt(y), "F main form")
+    ck.require_equal(P.closed.subs(P.var, sp.sqrt(y) / cp) / cp, sp.atan2(sp.sqrt(y), cp) / sp.sqrt(y),
+                     "F = P(y/c²)/c")
 
 
 # --- log of SO(3) ----------------------------------------------------------------------------------

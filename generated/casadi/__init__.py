@@ -912,11 +912,11 @@ def _build_wrench_axis():
 
 
 def _build_so3_exp():
-    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
+    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², with A, B of ``coefficients`` at x = w·w.
 
     Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
     Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 39.
+    Operations after CSE: 69.
     in  w: 3-vector
     out R: 3x3 row-major
     casadi.Function so3_exp: inputs w (3x1) -> outputs R (3x3); called by name, it returns a dict of the outputs by name.
@@ -929,36 +929,38 @@ def _build_so3_exp():
     sg_t1 = _square(w_1)
     sg_t2 = _square(w_2)
     sg_t3 = (sg_t0 + sg_t1 + sg_t2)
-    sg_t4 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
-    sg_t5 = (1 / sg_t4)
-    sg_t6 = _casadi.sqrt(sg_t4)
-    sg_t7 = (_casadi.SX(0.5) * sg_t6)
+    sg_t4 = (sg_t3 < _casadi.SX(0.04))
+    sg_t5 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
+    sg_t6 = _casadi.sqrt(sg_t5)
+    _n7 = _casadi.SX(0.5)
+    sg_t7 = (_n7 * sg_t6)
     sg_t8 = _casadi.sin(sg_t7)
-    sg_t9 = _square(sg_t8)
     _n10 = _casadi.SX(2.0)
-    sg_t10 = (_n10 * sg_t5)
-    sg_t11 = (sg_t10 * sg_t9)
-    _n13 = _casadi.SX(-1.0)
-    sg_t12 = (_casadi.SX(1.0) + (_n13 * sg_t11 * sg_t3))
-    sg_t13 = (_n10 * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7))
-    sg_t14 = (sg_t13 * w_2)
-    sg_t15 = (sg_t11 * w_0)
-    sg_t16 = (sg_t15 * w_1)
-    sg_t17 = (sg_t15 * w_2)
-    sg_t18 = (sg_t13 * w_1)
-    sg_t19 = (sg_t13 * w_0)
-    sg_t20 = (sg_t11 * w_1)
-    sg_t21 = (sg_t20 * w_2)
+    _n11 = _casadi.SX(-2.08767569878681e-09)
+    sg_t9 = _casadi.if_else(sg_t4, (_n7 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n11 * sg_t0) + (_n11 * sg_t1) + (_n11 * sg_t2)))))))))), (_n10 * (1 / sg_t5) * _square(sg_t8)))
+    _n13 = _casadi.SX(1.0)
+    _n14 = _casadi.SX(-1.0)
+    sg_t10 = (_n13 + (_n14 * sg_t3 * sg_t9))
+    _n16 = _casadi.SX(-2.505210838544172e-08)
+    sg_t11 = _casadi.if_else(sg_t4, (_n13 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_n10 * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7)))
+    sg_t12 = (sg_t11 * w_2)
+    sg_t13 = (sg_t9 * w_0)
+    sg_t14 = (sg_t13 * w_1)
+    sg_t15 = (sg_t11 * w_1)
+    sg_t16 = (sg_t13 * w_2)
+    sg_t17 = (sg_t11 * w_0)
+    sg_t18 = (sg_t9 * w_1)
+    sg_t19 = (sg_t18 * w_2)
     R = _casadi.SX.zeros(3, 3)
-    R[0, 0] = (sg_t12 + (sg_t0 * sg_t11))
-    R[0, 1] = (sg_t16 + (_n13 * sg_t14))
-    R[0, 2] = (sg_t17 + sg_t18)
-    R[1, 0] = (sg_t14 + sg_t16)
-    R[1, 1] = (sg_t12 + (sg_t1 * sg_t11))
-    R[1, 2] = (sg_t21 + (_n13 * sg_t19))
-    R[2, 0] = (sg_t17 + (_n13 * sg_t18))
-    R[2, 1] = (sg_t19 + sg_t21)
-    R[2, 2] = (sg_t12 + (sg_t11 * sg_t2))
+    R[0, 0] = (sg_t10 + (sg_t0 * sg_t9))
+    R[0, 1] = (sg_t14 + (_n14 * sg_t12))
+    R[0, 2] = (sg_t15 + sg_t16)
+    R[1, 0] = (sg_t12 + sg_t14)
+    R[1, 1] = (sg_t10 + (sg_t1 * sg_t9))
+    R[1, 2] = (sg_t19 + (_n14 * sg_t17))
+    R[2, 0] = (sg_t16 + (_n14 * sg_t15))
+    R[2, 1] = (sg_t17 + sg_t19)
+    R[2, 2] = (sg_t10 + (sg_t2 * sg_t9))
     return ("so3_exp", [w], [R],
             ["w"], ["R"])
 
@@ -968,7 +970,7 @@ def _build_so3_log():
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 60.
+    Operations after CSE: 82.
     in  R: 3x3 row-major
     out w: 3-vector
     casadi.Function so3_log: inputs R (3x3) -> outputs w (3x1); called by name, it returns a dict of the outputs by name.
@@ -998,20 +1000,23 @@ def _build_so3_log():
     sg_t9 = (R_0_2 + (_n2 * R_2_0))
     sg_t10 = (R_1_0 + (_n2 * R_0_1))
     sg_t11 = (R_2_1 + (_n2 * R_1_2))
-    _n15 = (_square(sg_t10) + _square(sg_t11) + _square(sg_t9))
+    sg_t12 = (_square(sg_t10) + _square(sg_t11) + _square(sg_t9))
     _n16 = _casadi.SX(1e-36)
-    sg_t12 = _casadi.sqrt(_casadi.if_else(_n15 < _n16, _n16, _n15))
-    sg_t13 = _casadi.atan2(sg_t12, (_n2 + sg_t1))
-    sg_t14 = (sg_t1 < _n6)
-    _n20 = ((_casadi.SX(3.0) + (_n2 * sg_t1)) * _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t6, sg_t8)))
-    sg_t15 = _casadi.if_else(sg_t14, (sg_t13 * (1 / _casadi.sqrt(_casadi.if_else(_n20 < _n16, _n16, _n20))) * _casadi.if_else(sg_t5, _casadi.if_else((R_1_2 > R_2_1), _n2, _n6), _casadi.if_else(sg_t7, _casadi.if_else((R_0_2 < R_2_0), _n2, _n6), _casadi.if_else((R_0_1 > R_1_0), _n2, _n6)))), (sg_t13 * (1 / sg_t12)))
-    sg_t16 = (R_0_1 + R_1_0)
-    sg_t17 = (R_0_2 + R_2_0)
-    sg_t18 = (R_1_2 + R_2_1)
+    sg_t13 = _casadi.sqrt(_casadi.if_else(sg_t12 < _n16, _n16, sg_t12))
+    sg_t14 = (_n2 + sg_t1)
+    sg_t15 = _casadi.atan2(sg_t13, sg_t14)
+    sg_t16 = (sg_t1 < _n6)
+    sg_t17 = _casadi.if_else(sg_t14 < _n6, _n6, sg_t14)
+    sg_t18 = (sg_t12 * (1 / _casadi.constpow(sg_t17, 2)))
+    _n23 = ((_casadi.SX(3.0) + (_n2 * sg_t1)) * _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t6, sg_t8)))
+    sg_t19 = _casadi.if_else(sg_t16, (sg_t15 * (1 / _casadi.sqrt(_casadi.if_else(_n23 < _n16, _n16, _n23))) * _casadi.if_else(sg_t5, _casadi.if_else((R_1_2 > R_2_1), _n2, _n6), _casadi.if_else(sg_t7, _casadi.if_else((R_0_2 < R_2_0), _n2, _n6), _casadi.if_else((R_0_1 > R_1_0), _n2, _n6)))), _casadi.if_else((sg_t12 < (_casadi.SX(0.01) * _square(sg_t14))), ((1 / sg_t17) * (_n6 + (sg_t18 * (_casadi.SX(-0.3333333333333333) + (sg_t18 * (_casadi.SX(0.2) + (sg_t18 * (_casadi.SX(-0.14285714285714285) + (sg_t18 * (_casadi.SX(0.1111111111111111) + (sg_t18 * (_casadi.SX(-0.09090909090909091) + (sg_t18 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t18))))))))))))))), (sg_t15 * (1 / sg_t13))))
+    sg_t20 = (R_0_1 + R_1_0)
+    sg_t21 = (R_0_2 + R_2_0)
+    sg_t22 = (R_1_2 + R_2_1)
     w = _casadi.SX.zeros(3, 1)
-    w[0, 0] = (sg_t15 * _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t16, sg_t17)), sg_t11))
-    w[1, 0] = (sg_t15 * _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t16, _casadi.if_else(sg_t7, sg_t6, sg_t18)), sg_t9))
-    w[2, 0] = (sg_t15 * _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t17, _casadi.if_else(sg_t7, sg_t18, sg_t8)), sg_t10))
+    w[0, 0] = (sg_t19 * _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t20, sg_t21)), sg_t11))
+    w[1, 0] = (sg_t19 * _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t20, _casadi.if_else(sg_t7, sg_t6, sg_t22)), sg_t9))
+    w[2, 0] = (sg_t19 * _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t21, _casadi.if_else(sg_t7, sg_t22, sg_t8)), sg_t10))
     return ("so3_log", [R], [w],
             ["R"], ["w"])
 
@@ -1021,7 +1026,7 @@ def _build_se3_exp():
 
     Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
     Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 75.
+    Operations after CSE: 117.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
     casadi.Function se3_exp: inputs T (6x1) -> outputs H (4x4); called by name, it returns a dict of the outputs by name.
@@ -1037,49 +1042,53 @@ def _build_se3_exp():
     sg_t1 = _square(T_1)
     sg_t2 = _square(T_2)
     sg_t3 = (sg_t0 + sg_t1 + sg_t2)
-    sg_t4 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
-    sg_t5 = (1 / sg_t4)
-    sg_t6 = _casadi.sqrt(sg_t4)
-    sg_t7 = (_casadi.SX(0.5) * sg_t6)
-    sg_t8 = _casadi.sin(sg_t7)
-    sg_t9 = _square(sg_t8)
-    _n10 = _casadi.SX(2.0)
-    sg_t10 = (_n10 * sg_t5)
-    sg_t11 = (sg_t10 * sg_t9)
-    _n13 = _casadi.SX(1.0)
-    _n14 = _casadi.SX(-1.0)
-    sg_t12 = (_n13 + (_n14 * sg_t11 * sg_t3))
-    sg_t13 = (_n10 * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7))
+    sg_t4 = (sg_t3 < _casadi.SX(0.04))
+    sg_t5 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
+    sg_t6 = (1 / sg_t5)
+    sg_t7 = _casadi.sqrt(sg_t5)
+    _n8 = _casadi.SX(0.5)
+    sg_t8 = (_n8 * sg_t7)
+    sg_t9 = _casadi.sin(sg_t8)
+    _n11 = _casadi.SX(2.0)
+    _n12 = _casadi.SX(-2.08767569878681e-09)
+    sg_t10 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (_n11 * sg_t6 * _square(sg_t9)))
+    _n14 = _casadi.SX(1.0)
+    _n15 = _casadi.SX(-1.0)
+    sg_t11 = (_n14 + (_n15 * sg_t10 * sg_t3))
+    sg_t12 = (_n11 * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8))
+    _n18 = _casadi.SX(-2.505210838544172e-08)
+    sg_t13 = _casadi.if_else(sg_t4, (_n14 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_n18 * sg_t0) + (_n18 * sg_t1) + (_n18 * sg_t2)))))))))), sg_t12)
     sg_t14 = (T_2 * sg_t13)
-    sg_t15 = (T_0 * sg_t11)
+    sg_t15 = (T_0 * sg_t10)
     sg_t16 = (T_1 * sg_t15)
-    sg_t17 = (T_2 * sg_t15)
-    sg_t18 = (T_1 * sg_t13)
-    sg_t19 = _casadi.if_else((sg_t3 < _casadi.SX(1e-08)), (_casadi.SX(0.16666666666666666) + (_casadi.SX(-0.008333333333333333) * sg_t4)), (sg_t5 * (_n13 + (_n14 * sg_t13))))
-    sg_t20 = ((T_5 * sg_t11) + (sg_t19 * ((T_0 * T_4) + (_n14 * T_1 * T_3))))
-    sg_t21 = ((T_4 * sg_t11) + (sg_t19 * ((T_2 * T_3) + (_n14 * T_0 * T_5))))
+    sg_t17 = (T_1 * sg_t13)
+    sg_t18 = (T_2 * sg_t15)
+    _n25 = _casadi.SX(-1.6059043836821613e-10)
+    sg_t19 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), (sg_t6 * (_n14 + (_n15 * sg_t12))))
+    sg_t20 = ((T_5 * sg_t10) + (sg_t19 * ((T_0 * T_4) + (_n15 * T_1 * T_3))))
+    sg_t21 = ((T_4 * sg_t10) + (sg_t19 * ((T_2 * T_3) + (_n15 * T_0 * T_5))))
     sg_t22 = (T_0 * sg_t13)
-    sg_t23 = ((T_3 * sg_t11) + (sg_t19 * ((T_1 * T_5) + (_n14 * T_2 * T_4))))
+    sg_t23 = ((T_3 * sg_t10) + (sg_t19 * ((T_1 * T_5) + (_n15 * T_2 * T_4))))
     sg_t24 = (T_1 * T_2)
-    sg_t25 = (sg_t11 * sg_t24)
-    _n29 = _casadi.SX(0.0)
+    sg_t25 = (sg_t10 * sg_t24)
+    _n33 = _casadi.SX(0.0)
     H = _casadi.SX.zeros(4, 4)
-    H[0, 0] = (sg_t12 + (sg_t0 * sg_t11))
-    H[0, 1] = (sg_t16 + (_n14 * sg_t14))
+    H[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
+    H[0, 1] = (sg_t16 + (_n15 * sg_t14))
     H[0, 2] = (sg_t17 + sg_t18)
-    H[0, 3] = (T_3 + (T_1 * sg_t20) + (_n14 * T_2 * sg_t21))
+    H[0, 3] = (T_3 + (T_1 * sg_t20) + (_n15 * T_2 * sg_t21))
     H[1, 0] = (sg_t14 + sg_t16)
-    H[1, 1] = (sg_t12 + (sg_t1 * sg_t11))
-    H[1, 2] = (sg_t25 + (_n14 * sg_t22))
-    H[1, 3] = (T_4 + (T_2 * sg_t23) + (_n14 * T_0 * sg_t20))
-    H[2, 0] = (sg_t17 + (_n14 * sg_t18))
+    H[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
+    H[1, 2] = (sg_t25 + (_n15 * sg_t22))
+    H[1, 3] = (T_4 + (T_2 * sg_t23) + (_n15 * T_0 * sg_t20))
+    H[2, 0] = (sg_t18 + (_n15 * sg_t17))
     H[2, 1] = (sg_t22 + sg_t25)
-    H[2, 2] = (sg_t12 + (sg_t11 * sg_t2))
-    H[2, 3] = (T_5 + (T_0 * sg_t21) + (_n14 * T_1 * sg_t23))
-    H[3, 0] = _n29
-    H[3, 1] = _n29
-    H[3, 2] = _n29
-    H[3, 3] = _n13
+    H[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
+    H[2, 3] = (T_5 + (T_0 * sg_t21) + (_n15 * T_1 * sg_t23))
+    H[3, 0] = _n33
+    H[3, 1] = _n33
+    H[3, 2] = _n33
+    H[3, 3] = _n14
     return ("se3_exp", [T], [H],
             ["T"], ["H"])
 
@@ -1089,7 +1098,7 @@ def _build_se3_log():
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 101.
+    Operations after CSE: 131.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     casadi.Function se3_log: inputs H (4x4) -> outputs T (6x1); called by name, it returns a dict of the outputs by name.
@@ -1122,36 +1131,38 @@ def _build_se3_log():
     sg_t9 = (H_0_2 + (_n2 * H_2_0))
     sg_t10 = (H_1_0 + (_n2 * H_0_1))
     sg_t11 = (H_2_1 + (_n2 * H_1_2))
-    _n15 = (_square(sg_t10) + _square(sg_t11) + _square(sg_t9))
+    sg_t12 = (_square(sg_t10) + _square(sg_t11) + _square(sg_t9))
     _n16 = _casadi.SX(1e-36)
-    sg_t12 = _casadi.sqrt(_casadi.if_else(_n15 < _n16, _n16, _n15))
-    sg_t13 = _casadi.atan2(sg_t12, (_n2 + sg_t1))
-    sg_t14 = (sg_t1 < _n6)
-    _n20 = ((_casadi.SX(3.0) + (_n2 * sg_t1)) * _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t6, sg_t8)))
-    sg_t15 = _casadi.if_else(sg_t14, (sg_t13 * (1 / _casadi.sqrt(_casadi.if_else(_n20 < _n16, _n16, _n20))) * _casadi.if_else(sg_t5, _casadi.if_else((H_1_2 > H_2_1), _n2, _n6), _casadi.if_else(sg_t7, _casadi.if_else((H_0_2 < H_2_0), _n2, _n6), _casadi.if_else((H_0_1 > H_1_0), _n2, _n6)))), (sg_t13 * (1 / sg_t12)))
-    sg_t16 = (H_0_1 + H_1_0)
-    sg_t17 = (H_0_2 + H_2_0)
-    sg_t18 = _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t16, sg_t17)), sg_t11)
-    sg_t19 = (H_1_2 + H_2_1)
-    sg_t20 = _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t16, _casadi.if_else(sg_t7, sg_t6, sg_t19)), sg_t9)
-    sg_t21 = (sg_t15 * _casadi.if_else(sg_t14, _casadi.if_else(sg_t5, sg_t17, _casadi.if_else(sg_t7, sg_t19, sg_t8)), sg_t10))
-    sg_t22 = _square(sg_t13)
-    sg_t23 = _casadi.if_else(sg_t22 < _n16, _n16, sg_t22)
-    sg_t24 = (_casadi.SX(0.5) * sg_t13)
-    sg_t25 = _casadi.if_else((sg_t22 < _casadi.SX(1e-08)), (_casadi.SX(0.08333333333333333) + (_casadi.SX(0.001388888888888889) * sg_t23)), ((1 / sg_t23) * (_n6 + (_n2 * sg_t24 * (1 / _casadi.tan(sg_t24))))))
-    sg_t26 = (sg_t15 * sg_t18)
-    sg_t27 = (sg_t15 * sg_t20)
-    _n34 = _casadi.SX(-0.5)
-    sg_t28 = ((_n34 * H_2_3) + (sg_t25 * ((H_1_3 * sg_t26) + (_n2 * H_0_3 * sg_t27))))
-    sg_t29 = ((_n34 * H_1_3) + (sg_t25 * ((H_0_3 * sg_t21) + (_n2 * H_2_3 * sg_t26))))
-    sg_t30 = ((_n34 * H_0_3) + (sg_t25 * ((H_2_3 * sg_t27) + (_n2 * H_1_3 * sg_t21))))
+    sg_t13 = _casadi.sqrt(_casadi.if_else(sg_t12 < _n16, _n16, sg_t12))
+    sg_t14 = (_n2 + sg_t1)
+    sg_t15 = _casadi.atan2(sg_t13, sg_t14)
+    sg_t16 = (sg_t1 < _n6)
+    sg_t17 = _casadi.if_else(sg_t14 < _n6, _n6, sg_t14)
+    sg_t18 = (sg_t12 * (1 / _casadi.constpow(sg_t17, 2)))
+    _n23 = ((_casadi.SX(3.0) + (_n2 * sg_t1)) * _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t6, sg_t8)))
+    sg_t19 = _casadi.if_else(sg_t16, (sg_t15 * (1 / _casadi.sqrt(_casadi.if_else(_n23 < _n16, _n16, _n23))) * _casadi.if_else(sg_t5, _casadi.if_else((H_1_2 > H_2_1), _n2, _n6), _casadi.if_else(sg_t7, _casadi.if_else((H_0_2 < H_2_0), _n2, _n6), _casadi.if_else((H_0_1 > H_1_0), _n2, _n6)))), _casadi.if_else((sg_t12 < (_casadi.SX(0.01) * _square(sg_t14))), ((1 / sg_t17) * (_n6 + (sg_t18 * (_casadi.SX(-0.3333333333333333) + (sg_t18 * (_casadi.SX(0.2) + (sg_t18 * (_casadi.SX(-0.14285714285714285) + (sg_t18 * (_casadi.SX(0.1111111111111111) + (sg_t18 * (_casadi.SX(-0.09090909090909091) + (sg_t18 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t18))))))))))))))), (sg_t15 * (1 / sg_t13))))
+    sg_t20 = (H_0_1 + H_1_0)
+    sg_t21 = (H_0_2 + H_2_0)
+    sg_t22 = _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t4, _casadi.if_else(sg_t7, sg_t20, sg_t21)), sg_t11)
+    sg_t23 = (H_1_2 + H_2_1)
+    sg_t24 = _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t20, _casadi.if_else(sg_t7, sg_t6, sg_t23)), sg_t9)
+    sg_t25 = (sg_t19 * _casadi.if_else(sg_t16, _casadi.if_else(sg_t5, sg_t21, _casadi.if_else(sg_t7, sg_t23, sg_t8)), sg_t10))
+    sg_t26 = _square(sg_t15)
+    sg_t27 = (_casadi.SX(0.5) * sg_t15)
+    sg_t28 = _casadi.if_else((sg_t26 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t26 * (_casadi.SX(0.001388888888888889) + (sg_t26 * (_casadi.SX(3.306878306878307e-05) + (sg_t26 * (_casadi.SX(8.267195767195768e-07) + (sg_t26 * (_casadi.SX(2.08767569878681e-08) + (_casadi.SX(5.284190138687493e-10) * sg_t26)))))))))), ((1 / _casadi.if_else(sg_t26 < _n16, _n16, sg_t26)) * (_n6 + (_n2 * sg_t27 * (1 / _casadi.tan(sg_t27))))))
+    sg_t29 = (sg_t19 * sg_t22)
+    sg_t30 = (sg_t19 * sg_t24)
+    _n36 = _casadi.SX(-0.5)
+    sg_t31 = ((_n36 * H_2_3) + (sg_t28 * ((H_1_3 * sg_t29) + (_n2 * H_0_3 * sg_t30))))
+    sg_t32 = ((_n36 * H_1_3) + (sg_t28 * ((H_0_3 * sg_t25) + (_n2 * H_2_3 * sg_t29))))
+    sg_t33 = ((_n36 * H_0_3) + (sg_t28 * ((H_2_3 * sg_t30) + (_n2 * H_1_3 * sg_t25))))
     T = _casadi.SX.zeros(6, 1)
-    T[0, 0] = sg_t26
-    T[1, 0] = sg_t27
-    T[2, 0] = sg_t21
-    T[3, 0] = (H_0_3 + (sg_t27 * sg_t28) + (_n2 * sg_t21 * sg_t29))
-    T[4, 0] = (H_1_3 + (sg_t21 * sg_t30) + (_n2 * sg_t26 * sg_t28))
-    T[5, 0] = (H_2_3 + (sg_t26 * sg_t29) + (_n2 * sg_t27 * sg_t30))
+    T[0, 0] = sg_t29
+    T[1, 0] = sg_t30
+    T[2, 0] = sg_t25
+    T[3, 0] = (H_0_3 + (sg_t30 * sg_t31) + (_n2 * sg_t25 * sg_t32))
+    T[4, 0] = (H_1_3 + (sg_t25 * sg_t33) + (_n2 * sg_t29 * sg_t31))
+    T[5, 0] = (H_2_3 + (sg_t29 * sg_t32) + (_n2 * sg_t30 * sg_t33))
     return ("se3_log", [H], [T],
             ["H"], ["T"])
 
@@ -1224,7 +1235,7 @@ def _build_so3_left_jacobian():
 
     Chapter: J_l(w) = I + B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 45.
+    Operations after CSE: 72.
     in  w: 3-vector
     out J: 3x3 row-major
     casadi.Function so3_left_jacobian: inputs w (3x1) -> outputs J (3x3); called by name, it returns a dict of the outputs by name.
@@ -1237,34 +1248,38 @@ def _build_so3_left_jacobian():
     sg_t1 = _square(w_1)
     sg_t2 = _square(w_2)
     sg_t3 = (sg_t0 + sg_t1 + sg_t2)
-    sg_t4 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
-    sg_t5 = (1 / sg_t4)
-    sg_t6 = _casadi.sqrt(sg_t4)
-    sg_t7 = (_casadi.SX(0.5) * sg_t6)
-    sg_t8 = _casadi.sin(sg_t7)
-    _n9 = _casadi.SX(1.0)
-    sg_t9 = _casadi.if_else((sg_t3 < _casadi.SX(1e-08)), (_casadi.SX(0.16666666666666666) + (_casadi.SX(-0.008333333333333333) * sg_t4)), (sg_t5 * (_n9 + (_casadi.SX(-2.0) * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7)))))
-    _n11 = _casadi.SX(-1.0)
-    sg_t10 = (_n9 + (_n11 * sg_t3 * sg_t9))
-    sg_t11 = (sg_t9 * w_0)
-    sg_t12 = (sg_t11 * w_1)
-    sg_t13 = (_casadi.SX(2.0) * sg_t5 * _square(sg_t8))
-    sg_t14 = (sg_t13 * w_2)
-    sg_t15 = (sg_t11 * w_2)
-    sg_t16 = (sg_t13 * w_1)
-    sg_t17 = (sg_t13 * w_0)
-    sg_t18 = (sg_t9 * w_1)
-    sg_t19 = (sg_t18 * w_2)
+    sg_t4 = (sg_t3 < _casadi.SX(0.04))
+    sg_t5 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
+    sg_t6 = (1 / sg_t5)
+    sg_t7 = _casadi.sqrt(sg_t5)
+    _n8 = _casadi.SX(0.5)
+    sg_t8 = (_n8 * sg_t7)
+    sg_t9 = _casadi.sin(sg_t8)
+    _n11 = _casadi.SX(1.0)
+    _n12 = _casadi.SX(-1.6059043836821613e-10)
+    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
+    _n14 = _casadi.SX(-1.0)
+    sg_t11 = (_n11 + (_n14 * sg_t10 * sg_t3))
+    _n16 = _casadi.SX(-2.08767569878681e-09)
+    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
+    sg_t13 = (sg_t12 * w_2)
+    sg_t14 = (sg_t10 * w_0)
+    sg_t15 = (sg_t14 * w_1)
+    sg_t16 = (sg_t12 * w_1)
+    sg_t17 = (sg_t14 * w_2)
+    sg_t18 = (sg_t12 * w_0)
+    sg_t19 = (sg_t10 * w_1)
+    sg_t20 = (sg_t19 * w_2)
     J = _casadi.SX.zeros(3, 3)
-    J[0, 0] = (sg_t10 + (sg_t0 * sg_t9))
-    J[0, 1] = (sg_t12 + (_n11 * sg_t14))
-    J[0, 2] = (sg_t15 + sg_t16)
-    J[1, 0] = (sg_t12 + sg_t14)
-    J[1, 1] = (sg_t10 + (sg_t1 * sg_t9))
-    J[1, 2] = (sg_t19 + (_n11 * sg_t17))
-    J[2, 0] = (sg_t15 + (_n11 * sg_t16))
-    J[2, 1] = (sg_t17 + sg_t19)
-    J[2, 2] = (sg_t10 + (sg_t2 * sg_t9))
+    J[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
+    J[0, 1] = (sg_t15 + (_n14 * sg_t13))
+    J[0, 2] = (sg_t16 + sg_t17)
+    J[1, 0] = (sg_t13 + sg_t15)
+    J[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
+    J[1, 2] = (sg_t20 + (_n14 * sg_t18))
+    J[2, 0] = (sg_t17 + (_n14 * sg_t16))
+    J[2, 1] = (sg_t18 + sg_t20)
+    J[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
     return ("so3_left_jacobian", [w], [J],
             ["w"], ["J"])
 
@@ -1274,7 +1289,7 @@ def _build_so3_right_jacobian():
 
     Chapter: J_r(w) = I − B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 45.
+    Operations after CSE: 72.
     in  w: 3-vector
     out J: 3x3 row-major
     casadi.Function so3_right_jacobian: inputs w (3x1) -> outputs J (3x3); called by name, it returns a dict of the outputs by name.
@@ -1287,34 +1302,38 @@ def _build_so3_right_jacobian():
     sg_t1 = _square(w_1)
     sg_t2 = _square(w_2)
     sg_t3 = (sg_t0 + sg_t1 + sg_t2)
-    sg_t4 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
-    sg_t5 = (1 / sg_t4)
-    sg_t6 = _casadi.sqrt(sg_t4)
-    sg_t7 = (_casadi.SX(0.5) * sg_t6)
-    sg_t8 = _casadi.sin(sg_t7)
-    _n9 = _casadi.SX(1.0)
-    sg_t9 = _casadi.if_else((sg_t3 < _casadi.SX(1e-08)), (_casadi.SX(0.16666666666666666) + (_casadi.SX(-0.008333333333333333) * sg_t4)), (sg_t5 * (_n9 + (_casadi.SX(-2.0) * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7)))))
-    _n11 = _casadi.SX(-1.0)
-    sg_t10 = (_n9 + (_n11 * sg_t3 * sg_t9))
-    sg_t11 = (sg_t9 * w_0)
-    sg_t12 = (sg_t11 * w_1)
-    sg_t13 = (_casadi.SX(2.0) * sg_t5 * _square(sg_t8))
-    sg_t14 = (sg_t13 * w_2)
-    sg_t15 = (sg_t11 * w_2)
-    sg_t16 = (sg_t13 * w_1)
-    sg_t17 = (sg_t13 * w_0)
-    sg_t18 = (sg_t9 * w_1)
-    sg_t19 = (sg_t18 * w_2)
+    sg_t4 = (sg_t3 < _casadi.SX(0.04))
+    sg_t5 = _casadi.if_else(sg_t3 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t3)
+    sg_t6 = (1 / sg_t5)
+    sg_t7 = _casadi.sqrt(sg_t5)
+    _n8 = _casadi.SX(0.5)
+    sg_t8 = (_n8 * sg_t7)
+    sg_t9 = _casadi.sin(sg_t8)
+    _n11 = _casadi.SX(1.0)
+    _n12 = _casadi.SX(-1.6059043836821613e-10)
+    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
+    _n14 = _casadi.SX(-1.0)
+    sg_t11 = (_n11 + (_n14 * sg_t10 * sg_t3))
+    _n16 = _casadi.SX(-2.08767569878681e-09)
+    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
+    sg_t13 = (sg_t12 * w_2)
+    sg_t14 = (sg_t10 * w_0)
+    sg_t15 = (sg_t14 * w_1)
+    sg_t16 = (sg_t12 * w_1)
+    sg_t17 = (sg_t14 * w_2)
+    sg_t18 = (sg_t12 * w_0)
+    sg_t19 = (sg_t10 * w_1)
+    sg_t20 = (sg_t19 * w_2)
     J = _casadi.SX.zeros(3, 3)
-    J[0, 0] = (sg_t10 + (sg_t0 * sg_t9))
-    J[0, 1] = (sg_t12 + sg_t14)
-    J[0, 2] = (sg_t15 + (_n11 * sg_t16))
-    J[1, 0] = (sg_t12 + (_n11 * sg_t14))
-    J[1, 1] = (sg_t10 + (sg_t1 * sg_t9))
-    J[1, 2] = (sg_t17 + sg_t19)
-    J[2, 0] = (sg_t15 + sg_t16)
-    J[2, 1] = (sg_t19 + (_n11 * sg_t17))
-    J[2, 2] = (sg_t10 + (sg_t2 * sg_t9))
+    J[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
+    J[0, 1] = (sg_t13 + sg_t15)
+    J[0, 2] = (sg_t17 + (_n14 * sg_t16))
+    J[1, 0] = (sg_t15 + (_n14 * sg_t13))
+    J[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
+    J[1, 2] = (sg_t18 + sg_t20)
+    J[2, 0] = (sg_t16 + sg_t17)
+    J[2, 1] = (sg_t20 + (_n14 * sg_t18))
+    J[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
     return ("so3_right_jacobian", [w], [J],
             ["w"], ["J"])
 
@@ -1324,7 +1343,7 @@ def _build_so3_left_jacobian_inverse():
 
     Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 38.
+    Operations after CSE: 50.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     casadi.Function so3_left_jacobian_inverse: inputs w (3x1) -> outputs J_inv (3x3); called by name, it returns a dict of the outputs by name.
@@ -1342,7 +1361,8 @@ def _build_so3_left_jacobian_inverse():
     sg_t5 = (_n5 * _casadi.sqrt(sg_t4))
     _n7 = _casadi.SX(1.0)
     _n8 = _casadi.SX(-1.0)
-    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(1e-08)), (_casadi.SX(0.08333333333333333) + (_casadi.SX(0.001388888888888889) * sg_t4)), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
+    _n9 = _casadi.SX(5.284190138687493e-10)
+    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_n9 * sg_t0) + (_n9 * sg_t1) + (_n9 * sg_t2)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
     sg_t7 = (_n7 + (_n8 * sg_t3 * sg_t6))
     sg_t8 = (_n5 * w_2)
     sg_t9 = (sg_t6 * w_0)
@@ -1371,7 +1391,7 @@ def _build_so3_right_jacobian_inverse():
 
     Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 38.
+    Operations after CSE: 50.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     casadi.Function so3_right_jacobian_inverse: inputs w (3x1) -> outputs J_inv (3x3); called by name, it returns a dict of the outputs by name.
@@ -1389,7 +1409,8 @@ def _build_so3_right_jacobian_inverse():
     sg_t5 = (_n5 * _casadi.sqrt(sg_t4))
     _n7 = _casadi.SX(1.0)
     _n8 = _casadi.SX(-1.0)
-    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(1e-08)), (_casadi.SX(0.08333333333333333) + (_casadi.SX(0.001388888888888889) * sg_t4)), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
+    _n9 = _casadi.SX(5.284190138687493e-10)
+    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_n9 * sg_t0) + (_n9 * sg_t1) + (_n9 * sg_t2)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
     sg_t7 = (_n7 + (_n8 * sg_t3 * sg_t6))
     sg_t8 = (_n5 * w_2)
     sg_t9 = (sg_t6 * w_0)
@@ -1418,7 +1439,7 @@ def _build_se3_left_jacobian():
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 165.
+    Operations after CSE: 200.
     in  T: 6-vector
     out J: 6x6 row-major
     casadi.Function se3_left_jacobian: inputs T (6x1) -> outputs J (6x6); called by name, it returns a dict of the outputs by name.
@@ -1435,100 +1456,108 @@ def _build_se3_left_jacobian():
     sg_t2 = _square(T_2)
     sg_t3 = (sg_t1 + sg_t2)
     sg_t4 = (sg_t0 + sg_t3)
-    sg_t5 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
-    sg_t6 = (sg_t4 < _casadi.SX(4.0))
-    sg_t7 = (1 / sg_t5)
-    sg_t8 = _casadi.sqrt(sg_t5)
-    sg_t9 = (_casadi.SX(0.5) * sg_t8)
+    sg_t5 = (sg_t4 < _casadi.SX(4.0))
+    sg_t6 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
+    sg_t7 = (1 / sg_t6)
+    sg_t8 = _casadi.sqrt(sg_t6)
+    _n9 = _casadi.SX(0.5)
+    sg_t9 = (_n9 * sg_t8)
     sg_t10 = _casadi.sin(sg_t9)
-    _n11 = _casadi.SX(2.0)
-    sg_t11 = (_n11 * sg_t10 * (1 / sg_t8) * _casadi.cos(sg_t9))
-    _n13 = _casadi.SX(1.0)
-    _n14 = _casadi.SX(-1.0)
-    sg_t12 = _casadi.if_else(sg_t6, (_casadi.SX(0.16666666666666666) + (sg_t5 * (_casadi.SX(-0.008333333333333333) + (sg_t5 * (_casadi.SX(0.0001984126984126984) + (sg_t5 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t5 * (_casadi.SX(2.505210838544172e-08) + (sg_t5 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t5 * (_casadi.SX(7.647163731819816e-13) + (sg_t5 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t5 * (_casadi.SX(8.22063524662433e-18) + (sg_t5 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t5)))))))))))))))))))), (sg_t7 * (_n13 + (_n14 * sg_t11))))
-    sg_t13 = (_n13 + (_n14 * sg_t12 * sg_t4))
-    sg_t14 = (sg_t13 + (sg_t0 * sg_t12))
-    sg_t15 = (T_0 * sg_t12)
-    sg_t16 = (T_1 * sg_t15)
+    _n12 = _casadi.SX(2.0)
+    sg_t11 = (_n12 * sg_t10 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    _n14 = _casadi.SX(1.0)
+    _n15 = _casadi.SX(-1.0)
+    sg_t12 = (sg_t7 * (_n14 + (_n15 * sg_t11)))
+    _n17 = _casadi.SX(3.868170170630684e-23)
+    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n17 * sg_t0) + (_n17 * sg_t1) + (_n17 * sg_t2)))))))))))))))))))), sg_t12)
+    sg_t14 = (_n14 + (_n15 * sg_t13 * sg_t4))
+    sg_t15 = (sg_t14 + (sg_t0 * sg_t13))
+    sg_t16 = (sg_t4 < _casadi.SX(0.04))
     sg_t17 = _square(sg_t10)
     sg_t18 = (sg_t17 * sg_t7)
-    sg_t19 = (_n11 * sg_t18)
-    sg_t20 = (T_2 * sg_t19)
-    sg_t21 = (sg_t16 + (_n14 * sg_t20))
-    sg_t22 = (T_2 * sg_t15)
-    sg_t23 = (T_1 * sg_t19)
-    sg_t24 = (sg_t22 + sg_t23)
-    sg_t25 = (sg_t16 + sg_t20)
-    sg_t26 = (sg_t13 + (sg_t1 * sg_t12))
-    sg_t27 = (T_0 * sg_t19)
-    sg_t28 = (T_1 * T_2)
-    sg_t29 = (sg_t12 * sg_t28)
-    sg_t30 = (sg_t29 + (_n14 * sg_t27))
-    sg_t31 = (sg_t22 + (_n14 * sg_t23))
-    sg_t32 = (sg_t27 + sg_t29)
-    sg_t33 = (sg_t13 + (sg_t12 * sg_t2))
-    sg_t34 = (T_1 * T_4)
-    sg_t35 = (T_2 * T_5)
-    sg_t36 = (sg_t34 + sg_t35)
-    sg_t37 = (_n11 * sg_t12)
-    sg_t38 = (T_0 * T_3)
-    sg_t39 = (sg_t36 + sg_t38)
-    sg_t40 = _casadi.if_else(sg_t6, (_casadi.SX(-0.016666666666666666) + (sg_t5 * (_casadi.SX(0.0007936507936507937) + (sg_t5 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t5 * (_casadi.SX(2.0041686708353376e-07) + (sg_t5 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t5 * (_casadi.SX(9.17659647818378e-12) + (sg_t5 * (_casadi.SX(-3.936040156083729e-14) + (sg_t5 * (_casadi.SX(1.3153016394598927e-16) + (sg_t5 * (_casadi.SX(-3.523129391410427e-19) + (sg_t5 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t5)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
-    sg_t41 = (sg_t39 * sg_t40)
-    sg_t42 = (sg_t12 * ((T_0 * T_4) + (T_1 * T_3)))
-    sg_t43 = _casadi.if_else((sg_t4 < _casadi.SX(1e-08)), (_casadi.SX(-0.08333333333333333) + (_casadi.SX(0.005555555555555556) * sg_t5)), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
-    sg_t44 = (T_2 * sg_t43)
-    sg_t45 = (T_0 * sg_t40)
-    sg_t46 = (T_1 * sg_t45)
-    sg_t47 = (T_5 * sg_t19)
-    sg_t48 = (sg_t12 * ((T_0 * T_5) + (T_2 * T_3)))
-    sg_t49 = (T_1 * sg_t43)
-    sg_t50 = (T_2 * sg_t45)
-    sg_t51 = (T_4 * sg_t19)
-    sg_t52 = (sg_t12 * ((T_1 * T_5) + (T_2 * T_4)))
-    sg_t53 = (T_0 * sg_t43)
-    sg_t54 = (T_3 * sg_t19)
-    sg_t55 = (sg_t28 * sg_t40)
-    _n59 = _casadi.SX(0.0)
-    _n60 = (_n14 * sg_t38)
-    _n61 = (_n14 * sg_t0)
+    sg_t19 = (_n12 * sg_t18)
+    _n25 = _casadi.SX(-2.08767569878681e-09)
+    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), sg_t19)
+    sg_t21 = (T_2 * sg_t20)
+    sg_t22 = (T_0 * sg_t13)
+    sg_t23 = (T_1 * sg_t22)
+    sg_t24 = (sg_t23 + (_n15 * sg_t21))
+    sg_t25 = (T_1 * sg_t20)
+    sg_t26 = (T_2 * sg_t22)
+    sg_t27 = (sg_t25 + sg_t26)
+    sg_t28 = (sg_t21 + sg_t23)
+    sg_t29 = (sg_t14 + (sg_t1 * sg_t13))
+    sg_t30 = (T_0 * sg_t20)
+    sg_t31 = (T_1 * T_2)
+    sg_t32 = (sg_t13 * sg_t31)
+    sg_t33 = (sg_t32 + (_n15 * sg_t30))
+    sg_t34 = (sg_t26 + (_n15 * sg_t25))
+    sg_t35 = (sg_t30 + sg_t32)
+    sg_t36 = (sg_t14 + (sg_t13 * sg_t2))
+    sg_t37 = (T_1 * T_4)
+    sg_t38 = (T_2 * T_5)
+    sg_t39 = (sg_t37 + sg_t38)
+    sg_t40 = (_n12 * sg_t13)
+    sg_t41 = (T_0 * T_3)
+    sg_t42 = (sg_t39 + sg_t41)
+    _n49 = _casadi.SX(-1.4183290625645841e-24)
+    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n49 * sg_t0) + (_n49 * sg_t1) + (_n49 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
+    sg_t44 = (sg_t42 * sg_t43)
+    sg_t45 = (sg_t13 * ((T_0 * T_4) + (T_1 * T_3)))
+    _n53 = _casadi.SX(1.376489471727567e-10)
+    sg_t46 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n53 * sg_t0) + (_n53 * sg_t1) + (_n53 * sg_t2)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
+    sg_t47 = (T_2 * sg_t46)
+    sg_t48 = (T_0 * sg_t43)
+    sg_t49 = (T_1 * sg_t48)
+    sg_t50 = (T_5 * sg_t20)
+    sg_t51 = (T_4 * sg_t20)
+    sg_t52 = (sg_t13 * ((T_0 * T_5) + (T_2 * T_3)))
+    sg_t53 = (T_1 * sg_t46)
+    sg_t54 = (T_2 * sg_t48)
+    sg_t55 = (sg_t13 * ((T_1 * T_5) + (T_2 * T_4)))
+    sg_t56 = (T_0 * sg_t46)
+    sg_t57 = (T_3 * sg_t20)
+    sg_t58 = (sg_t31 * sg_t43)
+    _n67 = _casadi.SX(0.0)
+    _n68 = (_n15 * sg_t41)
+    _n69 = (_n15 * sg_t0)
     J = _casadi.SX.zeros(6, 6)
-    J[0, 0] = sg_t14
-    J[0, 1] = sg_t21
-    J[0, 2] = sg_t24
-    J[0, 3] = _n59
-    J[0, 4] = _n59
-    J[0, 5] = _n59
-    J[1, 0] = sg_t25
-    J[1, 1] = sg_t26
-    J[1, 2] = sg_t30
-    J[1, 3] = _n59
-    J[1, 4] = _n59
-    J[1, 5] = _n59
-    J[2, 0] = sg_t31
-    J[2, 1] = sg_t32
-    J[2, 2] = sg_t33
-    J[2, 3] = _n59
-    J[2, 4] = _n59
-    J[2, 5] = _n59
-    J[3, 0] = ((_n14 * sg_t3 * sg_t41) + (_n14 * sg_t36 * sg_t37))
-    J[3, 1] = (sg_t42 + (_n14 * sg_t47) + (sg_t39 * (sg_t46 + (_n14 * sg_t44))))
-    J[3, 2] = (sg_t48 + sg_t51 + (sg_t39 * (sg_t49 + sg_t50)))
-    J[3, 3] = sg_t14
-    J[3, 4] = sg_t21
-    J[3, 5] = sg_t24
-    J[4, 0] = (sg_t42 + sg_t47 + (sg_t39 * (sg_t44 + sg_t46)))
-    J[4, 1] = ((sg_t37 * ((_n14 * sg_t35) + _n60)) + (sg_t41 * (_n61 + (_n14 * sg_t2))))
-    J[4, 2] = (sg_t52 + (_n14 * sg_t54) + (sg_t39 * (sg_t55 + (_n14 * sg_t53))))
-    J[4, 3] = sg_t25
-    J[4, 4] = sg_t26
-    J[4, 5] = sg_t30
-    J[5, 0] = (sg_t48 + (_n14 * sg_t51) + (sg_t39 * (sg_t50 + (_n14 * sg_t49))))
-    J[5, 1] = (sg_t52 + sg_t54 + (sg_t39 * (sg_t53 + sg_t55)))
-    J[5, 2] = ((sg_t37 * ((_n14 * sg_t34) + _n60)) + (sg_t41 * (_n61 + (_n14 * sg_t1))))
-    J[5, 3] = sg_t31
-    J[5, 4] = sg_t32
-    J[5, 5] = sg_t33
+    J[0, 0] = sg_t15
+    J[0, 1] = sg_t24
+    J[0, 2] = sg_t27
+    J[0, 3] = _n67
+    J[0, 4] = _n67
+    J[0, 5] = _n67
+    J[1, 0] = sg_t28
+    J[1, 1] = sg_t29
+    J[1, 2] = sg_t33
+    J[1, 3] = _n67
+    J[1, 4] = _n67
+    J[1, 5] = _n67
+    J[2, 0] = sg_t34
+    J[2, 1] = sg_t35
+    J[2, 2] = sg_t36
+    J[2, 3] = _n67
+    J[2, 4] = _n67
+    J[2, 5] = _n67
+    J[3, 0] = ((_n15 * sg_t3 * sg_t44) + (_n15 * sg_t39 * sg_t40))
+    J[3, 1] = (sg_t45 + (_n15 * sg_t50) + (sg_t42 * (sg_t49 + (_n15 * sg_t47))))
+    J[3, 2] = (sg_t51 + sg_t52 + (sg_t42 * (sg_t53 + sg_t54)))
+    J[3, 3] = sg_t15
+    J[3, 4] = sg_t24
+    J[3, 5] = sg_t27
+    J[4, 0] = (sg_t45 + sg_t50 + (sg_t42 * (sg_t47 + sg_t49)))
+    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t2))))
+    J[4, 2] = (sg_t55 + (_n15 * sg_t57) + (sg_t42 * (sg_t58 + (_n15 * sg_t56))))
+    J[4, 3] = sg_t28
+    J[4, 4] = sg_t29
+    J[4, 5] = sg_t33
+    J[5, 0] = (sg_t52 + (_n15 * sg_t51) + (sg_t42 * (sg_t54 + (_n15 * sg_t53))))
+    J[5, 1] = (sg_t55 + sg_t57 + (sg_t42 * (sg_t56 + sg_t58)))
+    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t1))))
+    J[5, 3] = sg_t34
+    J[5, 4] = sg_t35
+    J[5, 5] = sg_t36
     return ("se3_left_jacobian", [T], [J],
             ["T"], ["J"])
 
@@ -1538,7 +1567,7 @@ def _build_se3_right_jacobian():
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 165.
+    Operations after CSE: 200.
     in  T: 6-vector
     out J: 6x6 row-major
     casadi.Function se3_right_jacobian: inputs T (6x1) -> outputs J (6x6); called by name, it returns a dict of the outputs by name.
@@ -1555,100 +1584,108 @@ def _build_se3_right_jacobian():
     sg_t2 = _square(T_2)
     sg_t3 = (sg_t1 + sg_t2)
     sg_t4 = (sg_t0 + sg_t3)
-    sg_t5 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
-    sg_t6 = (sg_t4 < _casadi.SX(4.0))
-    sg_t7 = (1 / sg_t5)
-    sg_t8 = _casadi.sqrt(sg_t5)
-    sg_t9 = (_casadi.SX(0.5) * sg_t8)
+    sg_t5 = (sg_t4 < _casadi.SX(4.0))
+    sg_t6 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
+    sg_t7 = (1 / sg_t6)
+    sg_t8 = _casadi.sqrt(sg_t6)
+    _n9 = _casadi.SX(0.5)
+    sg_t9 = (_n9 * sg_t8)
     sg_t10 = _casadi.sin(sg_t9)
-    _n11 = _casadi.SX(2.0)
-    sg_t11 = (_n11 * sg_t10 * (1 / sg_t8) * _casadi.cos(sg_t9))
-    _n13 = _casadi.SX(1.0)
-    _n14 = _casadi.SX(-1.0)
-    sg_t12 = _casadi.if_else(sg_t6, (_casadi.SX(0.16666666666666666) + (sg_t5 * (_casadi.SX(-0.008333333333333333) + (sg_t5 * (_casadi.SX(0.0001984126984126984) + (sg_t5 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t5 * (_casadi.SX(2.505210838544172e-08) + (sg_t5 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t5 * (_casadi.SX(7.647163731819816e-13) + (sg_t5 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t5 * (_casadi.SX(8.22063524662433e-18) + (sg_t5 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t5)))))))))))))))))))), (sg_t7 * (_n13 + (_n14 * sg_t11))))
-    sg_t13 = (_n13 + (_n14 * sg_t12 * sg_t4))
-    sg_t14 = (sg_t13 + (sg_t0 * sg_t12))
-    sg_t15 = (T_0 * sg_t12)
-    sg_t16 = (T_1 * sg_t15)
+    _n12 = _casadi.SX(2.0)
+    sg_t11 = (_n12 * sg_t10 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    _n14 = _casadi.SX(1.0)
+    _n15 = _casadi.SX(-1.0)
+    sg_t12 = (sg_t7 * (_n14 + (_n15 * sg_t11)))
+    _n17 = _casadi.SX(3.868170170630684e-23)
+    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n17 * sg_t0) + (_n17 * sg_t1) + (_n17 * sg_t2)))))))))))))))))))), sg_t12)
+    sg_t14 = (_n14 + (_n15 * sg_t13 * sg_t4))
+    sg_t15 = (sg_t14 + (sg_t0 * sg_t13))
+    sg_t16 = (sg_t4 < _casadi.SX(0.04))
     sg_t17 = _square(sg_t10)
     sg_t18 = (sg_t17 * sg_t7)
-    sg_t19 = (_n11 * sg_t18)
-    sg_t20 = (T_2 * sg_t19)
-    sg_t21 = (sg_t16 + sg_t20)
-    sg_t22 = (T_2 * sg_t15)
-    sg_t23 = (T_1 * sg_t19)
-    sg_t24 = (sg_t22 + (_n14 * sg_t23))
-    sg_t25 = (sg_t16 + (_n14 * sg_t20))
-    sg_t26 = (sg_t13 + (sg_t1 * sg_t12))
-    sg_t27 = (T_0 * sg_t19)
-    sg_t28 = (T_1 * T_2)
-    sg_t29 = (sg_t12 * sg_t28)
-    sg_t30 = (sg_t27 + sg_t29)
-    sg_t31 = (sg_t22 + sg_t23)
-    sg_t32 = (sg_t29 + (_n14 * sg_t27))
-    sg_t33 = (sg_t13 + (sg_t12 * sg_t2))
-    sg_t34 = (T_1 * T_4)
-    sg_t35 = (T_2 * T_5)
-    sg_t36 = (sg_t34 + sg_t35)
-    sg_t37 = (_n11 * sg_t12)
-    sg_t38 = (T_0 * T_3)
-    sg_t39 = (sg_t36 + sg_t38)
-    sg_t40 = _casadi.if_else(sg_t6, (_casadi.SX(-0.016666666666666666) + (sg_t5 * (_casadi.SX(0.0007936507936507937) + (sg_t5 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t5 * (_casadi.SX(2.0041686708353376e-07) + (sg_t5 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t5 * (_casadi.SX(9.17659647818378e-12) + (sg_t5 * (_casadi.SX(-3.936040156083729e-14) + (sg_t5 * (_casadi.SX(1.3153016394598927e-16) + (sg_t5 * (_casadi.SX(-3.523129391410427e-19) + (sg_t5 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t5)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
-    sg_t41 = (sg_t39 * sg_t40)
-    sg_t42 = (sg_t12 * ((T_0 * T_4) + (T_1 * T_3)))
-    sg_t43 = _casadi.if_else((sg_t4 < _casadi.SX(1e-08)), (_casadi.SX(-0.08333333333333333) + (_casadi.SX(0.005555555555555556) * sg_t5)), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
-    sg_t44 = (T_2 * sg_t43)
-    sg_t45 = (T_0 * sg_t40)
-    sg_t46 = (T_1 * sg_t45)
-    sg_t47 = (T_5 * sg_t19)
-    sg_t48 = (sg_t12 * ((T_0 * T_5) + (T_2 * T_3)))
-    sg_t49 = (T_1 * sg_t43)
-    sg_t50 = (T_2 * sg_t45)
-    sg_t51 = (T_4 * sg_t19)
-    sg_t52 = (T_0 * sg_t43)
-    sg_t53 = (sg_t12 * ((T_1 * T_5) + (T_2 * T_4)))
-    sg_t54 = (T_3 * sg_t19)
-    sg_t55 = (sg_t28 * sg_t40)
-    _n59 = _casadi.SX(0.0)
-    _n60 = (_n14 * sg_t38)
-    _n61 = (_n14 * sg_t0)
+    sg_t19 = (_n12 * sg_t18)
+    _n25 = _casadi.SX(-2.08767569878681e-09)
+    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), sg_t19)
+    sg_t21 = (T_2 * sg_t20)
+    sg_t22 = (T_0 * sg_t13)
+    sg_t23 = (T_1 * sg_t22)
+    sg_t24 = (sg_t21 + sg_t23)
+    sg_t25 = (T_1 * sg_t20)
+    sg_t26 = (T_2 * sg_t22)
+    sg_t27 = (sg_t26 + (_n15 * sg_t25))
+    sg_t28 = (sg_t23 + (_n15 * sg_t21))
+    sg_t29 = (sg_t14 + (sg_t1 * sg_t13))
+    sg_t30 = (T_0 * sg_t20)
+    sg_t31 = (T_1 * T_2)
+    sg_t32 = (sg_t13 * sg_t31)
+    sg_t33 = (sg_t30 + sg_t32)
+    sg_t34 = (sg_t25 + sg_t26)
+    sg_t35 = (sg_t32 + (_n15 * sg_t30))
+    sg_t36 = (sg_t14 + (sg_t13 * sg_t2))
+    sg_t37 = (T_1 * T_4)
+    sg_t38 = (T_2 * T_5)
+    sg_t39 = (sg_t37 + sg_t38)
+    sg_t40 = (_n12 * sg_t13)
+    sg_t41 = (T_0 * T_3)
+    sg_t42 = (sg_t39 + sg_t41)
+    _n49 = _casadi.SX(-1.4183290625645841e-24)
+    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n49 * sg_t0) + (_n49 * sg_t1) + (_n49 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
+    sg_t44 = (sg_t42 * sg_t43)
+    sg_t45 = (T_5 * sg_t20)
+    sg_t46 = (sg_t13 * ((T_0 * T_4) + (T_1 * T_3)))
+    _n54 = _casadi.SX(1.376489471727567e-10)
+    sg_t47 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n54 * sg_t0) + (_n54 * sg_t1) + (_n54 * sg_t2)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
+    sg_t48 = (T_2 * sg_t47)
+    sg_t49 = (T_0 * sg_t43)
+    sg_t50 = (T_1 * sg_t49)
+    sg_t51 = (sg_t13 * ((T_0 * T_5) + (T_2 * T_3)))
+    sg_t52 = (T_1 * sg_t47)
+    sg_t53 = (T_2 * sg_t49)
+    sg_t54 = (T_4 * sg_t20)
+    sg_t55 = (T_3 * sg_t20)
+    sg_t56 = (T_0 * sg_t47)
+    sg_t57 = (sg_t13 * ((T_1 * T_5) + (T_2 * T_4)))
+    sg_t58 = (sg_t31 * sg_t43)
+    _n67 = _casadi.SX(0.0)
+    _n68 = (_n15 * sg_t41)
+    _n69 = (_n15 * sg_t0)
     J = _casadi.SX.zeros(6, 6)
-    J[0, 0] = sg_t14
-    J[0, 1] = sg_t21
-    J[0, 2] = sg_t24
-    J[0, 3] = _n59
-    J[0, 4] = _n59
-    J[0, 5] = _n59
-    J[1, 0] = sg_t25
-    J[1, 1] = sg_t26
-    J[1, 2] = sg_t30
-    J[1, 3] = _n59
-    J[1, 4] = _n59
-    J[1, 5] = _n59
-    J[2, 0] = sg_t31
-    J[2, 1] = sg_t32
-    J[2, 2] = sg_t33
-    J[2, 3] = _n59
-    J[2, 4] = _n59
-    J[2, 5] = _n59
-    J[3, 0] = ((_n14 * sg_t3 * sg_t41) + (_n14 * sg_t36 * sg_t37))
-    J[3, 1] = (sg_t42 + sg_t47 + (sg_t39 * (sg_t44 + sg_t46)))
-    J[3, 2] = (sg_t48 + (_n14 * sg_t51) + (sg_t39 * (sg_t50 + (_n14 * sg_t49))))
-    J[3, 3] = sg_t14
-    J[3, 4] = sg_t21
-    J[3, 5] = sg_t24
-    J[4, 0] = (sg_t42 + (_n14 * sg_t47) + (sg_t39 * (sg_t46 + (_n14 * sg_t44))))
-    J[4, 1] = ((sg_t37 * ((_n14 * sg_t35) + _n60)) + (sg_t41 * (_n61 + (_n14 * sg_t2))))
-    J[4, 2] = (sg_t53 + sg_t54 + (sg_t39 * (sg_t52 + sg_t55)))
-    J[4, 3] = sg_t25
-    J[4, 4] = sg_t26
-    J[4, 5] = sg_t30
-    J[5, 0] = (sg_t48 + sg_t51 + (sg_t39 * (sg_t49 + sg_t50)))
-    J[5, 1] = (sg_t53 + (_n14 * sg_t54) + (sg_t39 * (sg_t55 + (_n14 * sg_t52))))
-    J[5, 2] = ((sg_t37 * ((_n14 * sg_t34) + _n60)) + (sg_t41 * (_n61 + (_n14 * sg_t1))))
-    J[5, 3] = sg_t31
-    J[5, 4] = sg_t32
-    J[5, 5] = sg_t33
+    J[0, 0] = sg_t15
+    J[0, 1] = sg_t24
+    J[0, 2] = sg_t27
+    J[0, 3] = _n67
+    J[0, 4] = _n67
+    J[0, 5] = _n67
+    J[1, 0] = sg_t28
+    J[1, 1] = sg_t29
+    J[1, 2] = sg_t33
+    J[1, 3] = _n67
+    J[1, 4] = _n67
+    J[1, 5] = _n67
+    J[2, 0] = sg_t34
+    J[2, 1] = sg_t35
+    J[2, 2] = sg_t36
+    J[2, 3] = _n67
+    J[2, 4] = _n67
+    J[2, 5] = _n67
+    J[3, 0] = ((_n15 * sg_t3 * sg_t44) + (_n15 * sg_t39 * sg_t40))
+    J[3, 1] = (sg_t45 + sg_t46 + (sg_t42 * (sg_t48 + sg_t50)))
+    J[3, 2] = (sg_t51 + (_n15 * sg_t54) + (sg_t42 * (sg_t53 + (_n15 * sg_t52))))
+    J[3, 3] = sg_t15
+    J[3, 4] = sg_t24
+    J[3, 5] = sg_t27
+    J[4, 0] = (sg_t46 + (_n15 * sg_t45) + (sg_t42 * (sg_t50 + (_n15 * sg_t48))))
+    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t2))))
+    J[4, 2] = (sg_t55 + sg_t57 + (sg_t42 * (sg_t56 + sg_t58)))
+    J[4, 3] = sg_t28
+    J[4, 4] = sg_t29
+    J[4, 5] = sg_t33
+    J[5, 0] = (sg_t51 + sg_t54 + (sg_t42 * (sg_t52 + sg_t53)))
+    J[5, 1] = (sg_t57 + (_n15 * sg_t55) + (sg_t42 * (sg_t58 + (_n15 * sg_t56))))
+    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t1))))
+    J[5, 3] = sg_t34
+    J[5, 4] = sg_t35
+    J[5, 5] = sg_t36
     return ("se3_right_jacobian", [T], [J],
             ["T"], ["J"])
 
@@ -1658,7 +1695,7 @@ def _build_se3_left_jacobian_inverse():
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 271.
+    Operations after CSE: 318.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     casadi.Function se3_left_jacobian_inverse: inputs T (6x1) -> outputs J_inv (6x6); called by name, it returns a dict of the outputs by name.
@@ -1675,15 +1712,17 @@ def _build_se3_left_jacobian_inverse():
     sg_t2 = _square(T_1)
     sg_t3 = (sg_t0 + sg_t2)
     sg_t4 = (sg_t1 + sg_t3)
-    sg_t5 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
-    sg_t6 = (sg_t4 < _casadi.SX(1e-08))
-    sg_t7 = (1 / sg_t5)
-    sg_t8 = _casadi.sqrt(sg_t5)
+    sg_t5 = (sg_t4 < _casadi.SX(0.04))
+    sg_t6 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
+    sg_t7 = (1 / sg_t6)
+    sg_t8 = _casadi.sqrt(sg_t6)
     _n9 = _casadi.SX(0.5)
     sg_t9 = (_n9 * sg_t8)
     _n11 = _casadi.SX(1.0)
     _n12 = _casadi.SX(-1.0)
-    sg_t10 = _casadi.if_else(sg_t6, (_casadi.SX(0.08333333333333333) + (_casadi.SX(0.001388888888888889) * sg_t5)), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
+    _n13 = _casadi.SX(0.001388888888888889)
+    _n14 = _casadi.SX(5.284190138687493e-10)
+    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_n14 * sg_t0) + (_n14 * sg_t1) + (_n14 * sg_t2)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
     sg_t11 = (_n11 + (_n12 * sg_t10 * sg_t4))
     sg_t12 = (sg_t11 + (sg_t0 * sg_t10))
     sg_t13 = (_n9 * T_2)
@@ -1704,89 +1743,95 @@ def _build_se3_left_jacobian_inverse():
     sg_t28 = (sg_t11 + (sg_t1 * sg_t10))
     sg_t29 = (sg_t4 < _casadi.SX(4.0))
     sg_t30 = _casadi.sin(sg_t9)
-    _n34 = _casadi.SX(2.0)
-    sg_t31 = (_n34 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
-    sg_t32 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t5 * (_casadi.SX(-0.008333333333333333) + (sg_t5 * (_casadi.SX(0.0001984126984126984) + (sg_t5 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t5 * (_casadi.SX(2.505210838544172e-08) + (sg_t5 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t5 * (_casadi.SX(7.647163731819816e-13) + (sg_t5 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t5 * (_casadi.SX(8.22063524662433e-18) + (sg_t5 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t5)))))))))))))))))))), (sg_t7 * (_n11 + (_n12 * sg_t31))))
-    sg_t33 = (sg_t32 * ((T_1 * T_5) + (T_2 * T_4)))
-    sg_t34 = _square(sg_t30)
-    sg_t35 = (sg_t34 * sg_t7)
-    sg_t36 = _casadi.if_else(sg_t6, (_casadi.SX(-0.08333333333333333) + (_casadi.SX(0.005555555555555556) * sg_t5)), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t35))))
-    sg_t37 = (T_0 * sg_t36)
-    sg_t38 = (_n34 * sg_t35)
-    sg_t39 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t5 * (_casadi.SX(0.0007936507936507937) + (sg_t5 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t5 * (_casadi.SX(2.0041686708353376e-07) + (sg_t5 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t5 * (_casadi.SX(9.17659647818378e-12) + (sg_t5 * (_casadi.SX(-3.936040156083729e-14) + (sg_t5 * (_casadi.SX(1.3153016394598927e-16) + (sg_t5 * (_casadi.SX(-3.523129391410427e-19) + (sg_t5 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t5)))))))))))))))))))), (sg_t7 * (sg_t38 + (_casadi.SX(-3.0) * sg_t32))))
-    sg_t40 = (T_2 * T_5)
-    sg_t41 = (T_0 * T_3)
-    sg_t42 = (T_1 * T_4)
-    sg_t43 = (sg_t41 + sg_t42)
-    sg_t44 = (sg_t40 + sg_t43)
-    sg_t45 = (T_3 * sg_t38)
-    sg_t46 = (sg_t23 * sg_t39)
-    sg_t47 = (sg_t33 + (_n12 * sg_t45) + (sg_t44 * (sg_t46 + (_n12 * sg_t37))))
-    sg_t48 = (_n34 * sg_t32)
-    sg_t49 = (sg_t39 * sg_t44)
-    sg_t50 = ((_n12 * sg_t3 * sg_t49) + (_n12 * sg_t43 * sg_t48))
-    sg_t51 = (sg_t32 * ((T_0 * T_5) + (T_2 * T_3)))
-    sg_t52 = (T_1 * sg_t36)
-    sg_t53 = (T_0 * sg_t39)
-    sg_t54 = (T_2 * sg_t53)
-    sg_t55 = (T_4 * sg_t38)
-    sg_t56 = (sg_t51 + sg_t55 + (sg_t44 * (sg_t52 + sg_t54)))
-    sg_t57 = ((_n12 * sg_t12 * sg_t56) + (_n12 * sg_t16 * sg_t47) + (_n12 * sg_t19 * sg_t50))
-    _n62 = (_n12 * sg_t40)
-    _n63 = (_n12 * sg_t1)
-    sg_t58 = ((sg_t48 * (_n62 + (_n12 * sg_t41))) + (sg_t49 * ((_n12 * sg_t0) + _n63)))
-    sg_t59 = (sg_t33 + sg_t45 + (sg_t44 * (sg_t37 + sg_t46)))
-    sg_t60 = (sg_t32 * ((T_0 * T_4) + (T_1 * T_3)))
-    sg_t61 = (T_2 * sg_t36)
-    sg_t62 = (T_1 * sg_t53)
-    sg_t63 = (T_5 * sg_t38)
-    sg_t64 = (sg_t60 + (_n12 * sg_t63) + (sg_t44 * (sg_t62 + (_n12 * sg_t61))))
-    sg_t65 = ((_n12 * sg_t12 * sg_t64) + (_n12 * sg_t16 * sg_t58) + (_n12 * sg_t19 * sg_t59))
-    sg_t66 = (sg_t60 + sg_t63 + (sg_t44 * (sg_t61 + sg_t62)))
-    sg_t67 = (sg_t51 + (_n12 * sg_t55) + (sg_t44 * (sg_t54 + (_n12 * sg_t52))))
-    sg_t68 = ((sg_t48 * (_n62 + (_n12 * sg_t42))) + (sg_t49 * (_n63 + (_n12 * sg_t2))))
-    sg_t69 = ((_n12 * sg_t12 * sg_t68) + (_n12 * sg_t16 * sg_t66) + (_n12 * sg_t19 * sg_t67))
-    sg_t70 = ((_n12 * sg_t20 * sg_t56) + (_n12 * sg_t21 * sg_t47) + (_n12 * sg_t25 * sg_t50))
-    sg_t71 = ((_n12 * sg_t20 * sg_t64) + (_n12 * sg_t21 * sg_t58) + (_n12 * sg_t25 * sg_t59))
-    sg_t72 = ((_n12 * sg_t20 * sg_t68) + (_n12 * sg_t21 * sg_t66) + (_n12 * sg_t25 * sg_t67))
-    sg_t73 = ((_n12 * sg_t26 * sg_t56) + (_n12 * sg_t27 * sg_t47) + (_n12 * sg_t28 * sg_t50))
-    sg_t74 = ((_n12 * sg_t26 * sg_t64) + (_n12 * sg_t27 * sg_t58) + (_n12 * sg_t28 * sg_t59))
-    sg_t75 = ((_n12 * sg_t26 * sg_t68) + (_n12 * sg_t27 * sg_t66) + (_n12 * sg_t28 * sg_t67))
-    _n82 = _casadi.SX(0.0)
+    _n36 = _casadi.SX(2.0)
+    sg_t31 = (_n36 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    sg_t32 = (sg_t7 * (_n11 + (_n12 * sg_t31)))
+    _n39 = _casadi.SX(3.868170170630684e-23)
+    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n39 * sg_t0) + (_n39 * sg_t1) + (_n39 * sg_t2)))))))))))))))))))), sg_t32)
+    sg_t34 = (sg_t33 * ((T_1 * T_5) + (T_2 * T_4)))
+    sg_t35 = _square(sg_t30)
+    sg_t36 = (sg_t35 * sg_t7)
+    _n44 = _casadi.SX(1.376489471727567e-10)
+    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n44 * sg_t0) + (_n44 * sg_t1) + (_n44 * sg_t2)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
+    sg_t38 = (T_0 * sg_t37)
+    sg_t39 = (_n36 * sg_t36)
+    _n48 = _casadi.SX(-1.4183290625645841e-24)
+    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n48 * sg_t0) + (_n48 * sg_t1) + (_n48 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
+    sg_t41 = (T_2 * T_5)
+    sg_t42 = (T_0 * T_3)
+    sg_t43 = (T_1 * T_4)
+    sg_t44 = (sg_t42 + sg_t43)
+    sg_t45 = (sg_t41 + sg_t44)
+    _n55 = _casadi.SX(-2.08767569878681e-09)
+    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n55 * sg_t0) + (_n55 * sg_t1) + (_n55 * sg_t2)))))))))), sg_t39)
+    sg_t47 = (T_3 * sg_t46)
+    sg_t48 = (sg_t23 * sg_t40)
+    sg_t49 = (sg_t34 + (_n12 * sg_t47) + (sg_t45 * (sg_t48 + (_n12 * sg_t38))))
+    sg_t50 = (_n36 * sg_t33)
+    sg_t51 = (sg_t40 * sg_t45)
+    sg_t52 = ((_n12 * sg_t3 * sg_t51) + (_n12 * sg_t44 * sg_t50))
+    sg_t53 = (T_4 * sg_t46)
+    sg_t54 = (sg_t33 * ((T_0 * T_5) + (T_2 * T_3)))
+    sg_t55 = (T_1 * sg_t37)
+    sg_t56 = (T_0 * sg_t40)
+    sg_t57 = (T_2 * sg_t56)
+    sg_t58 = (sg_t53 + sg_t54 + (sg_t45 * (sg_t55 + sg_t57)))
+    sg_t59 = ((_n12 * sg_t12 * sg_t58) + (_n12 * sg_t16 * sg_t49) + (_n12 * sg_t19 * sg_t52))
+    _n70 = (_n12 * sg_t41)
+    _n71 = (_n12 * sg_t1)
+    sg_t60 = ((sg_t50 * (_n70 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n71)))
+    sg_t61 = (sg_t34 + sg_t47 + (sg_t45 * (sg_t38 + sg_t48)))
+    sg_t62 = (sg_t33 * ((T_0 * T_4) + (T_1 * T_3)))
+    sg_t63 = (T_2 * sg_t37)
+    sg_t64 = (T_1 * sg_t56)
+    sg_t65 = (T_5 * sg_t46)
+    sg_t66 = (sg_t62 + (_n12 * sg_t65) + (sg_t45 * (sg_t64 + (_n12 * sg_t63))))
+    sg_t67 = ((_n12 * sg_t12 * sg_t66) + (_n12 * sg_t16 * sg_t60) + (_n12 * sg_t19 * sg_t61))
+    sg_t68 = (sg_t62 + sg_t65 + (sg_t45 * (sg_t63 + sg_t64)))
+    sg_t69 = (sg_t54 + (_n12 * sg_t53) + (sg_t45 * (sg_t57 + (_n12 * sg_t55))))
+    sg_t70 = ((sg_t50 * (_n70 + (_n12 * sg_t43))) + (sg_t51 * (_n71 + (_n12 * sg_t2))))
+    sg_t71 = ((_n12 * sg_t12 * sg_t70) + (_n12 * sg_t16 * sg_t68) + (_n12 * sg_t19 * sg_t69))
+    sg_t72 = ((_n12 * sg_t20 * sg_t58) + (_n12 * sg_t21 * sg_t49) + (_n12 * sg_t25 * sg_t52))
+    sg_t73 = ((_n12 * sg_t20 * sg_t66) + (_n12 * sg_t21 * sg_t60) + (_n12 * sg_t25 * sg_t61))
+    sg_t74 = ((_n12 * sg_t20 * sg_t70) + (_n12 * sg_t21 * sg_t68) + (_n12 * sg_t25 * sg_t69))
+    sg_t75 = ((_n12 * sg_t26 * sg_t58) + (_n12 * sg_t27 * sg_t49) + (_n12 * sg_t28 * sg_t52))
+    sg_t76 = ((_n12 * sg_t26 * sg_t66) + (_n12 * sg_t27 * sg_t60) + (_n12 * sg_t28 * sg_t61))
+    sg_t77 = ((_n12 * sg_t26 * sg_t70) + (_n12 * sg_t27 * sg_t68) + (_n12 * sg_t28 * sg_t69))
+    _n90 = _casadi.SX(0.0)
     J_inv = _casadi.SX.zeros(6, 6)
     J_inv[0, 0] = sg_t12
     J_inv[0, 1] = sg_t16
     J_inv[0, 2] = sg_t19
-    J_inv[0, 3] = _n82
-    J_inv[0, 4] = _n82
-    J_inv[0, 5] = _n82
+    J_inv[0, 3] = _n90
+    J_inv[0, 4] = _n90
+    J_inv[0, 5] = _n90
     J_inv[1, 0] = sg_t20
     J_inv[1, 1] = sg_t21
     J_inv[1, 2] = sg_t25
-    J_inv[1, 3] = _n82
-    J_inv[1, 4] = _n82
-    J_inv[1, 5] = _n82
+    J_inv[1, 3] = _n90
+    J_inv[1, 4] = _n90
+    J_inv[1, 5] = _n90
     J_inv[2, 0] = sg_t26
     J_inv[2, 1] = sg_t27
     J_inv[2, 2] = sg_t28
-    J_inv[2, 3] = _n82
-    J_inv[2, 4] = _n82
-    J_inv[2, 5] = _n82
-    J_inv[3, 0] = ((sg_t12 * sg_t69) + (sg_t20 * sg_t65) + (sg_t26 * sg_t57))
-    J_inv[3, 1] = ((sg_t16 * sg_t69) + (sg_t21 * sg_t65) + (sg_t27 * sg_t57))
-    J_inv[3, 2] = ((sg_t19 * sg_t69) + (sg_t25 * sg_t65) + (sg_t28 * sg_t57))
+    J_inv[2, 3] = _n90
+    J_inv[2, 4] = _n90
+    J_inv[2, 5] = _n90
+    J_inv[3, 0] = ((sg_t12 * sg_t71) + (sg_t20 * sg_t67) + (sg_t26 * sg_t59))
+    J_inv[3, 1] = ((sg_t16 * sg_t71) + (sg_t21 * sg_t67) + (sg_t27 * sg_t59))
+    J_inv[3, 2] = ((sg_t19 * sg_t71) + (sg_t25 * sg_t67) + (sg_t28 * sg_t59))
     J_inv[3, 3] = sg_t12
     J_inv[3, 4] = sg_t16
     J_inv[3, 5] = sg_t19
-    J_inv[4, 0] = ((sg_t12 * sg_t72) + (sg_t20 * sg_t71) + (sg_t26 * sg_t70))
-    J_inv[4, 1] = ((sg_t16 * sg_t72) + (sg_t21 * sg_t71) + (sg_t27 * sg_t70))
-    J_inv[4, 2] = ((sg_t19 * sg_t72) + (sg_t25 * sg_t71) + (sg_t28 * sg_t70))
+    J_inv[4, 0] = ((sg_t12 * sg_t74) + (sg_t20 * sg_t73) + (sg_t26 * sg_t72))
+    J_inv[4, 1] = ((sg_t16 * sg_t74) + (sg_t21 * sg_t73) + (sg_t27 * sg_t72))
+    J_inv[4, 2] = ((sg_t19 * sg_t74) + (sg_t25 * sg_t73) + (sg_t28 * sg_t72))
     J_inv[4, 3] = sg_t20
     J_inv[4, 4] = sg_t21
     J_inv[4, 5] = sg_t25
-    J_inv[5, 0] = ((sg_t12 * sg_t75) + (sg_t20 * sg_t74) + (sg_t26 * sg_t73))
-    J_inv[5, 1] = ((sg_t16 * sg_t75) + (sg_t21 * sg_t74) + (sg_t27 * sg_t73))
-    J_inv[5, 2] = ((sg_t19 * sg_t75) + (sg_t25 * sg_t74) + (sg_t28 * sg_t73))
+    J_inv[5, 0] = ((sg_t12 * sg_t77) + (sg_t20 * sg_t76) + (sg_t26 * sg_t75))
+    J_inv[5, 1] = ((sg_t16 * sg_t77) + (sg_t21 * sg_t76) + (sg_t27 * sg_t75))
+    J_inv[5, 2] = ((sg_t19 * sg_t77) + (sg_t25 * sg_t76) + (sg_t28 * sg_t75))
     J_inv[5, 3] = sg_t26
     J_inv[5, 4] = sg_t27
     J_inv[5, 5] = sg_t28
@@ -1799,7 +1844,7 @@ def _build_se3_right_jacobian_inverse():
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 271.
+    Operations after CSE: 318.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     casadi.Function se3_right_jacobian_inverse: inputs T (6x1) -> outputs J_inv (6x6); called by name, it returns a dict of the outputs by name.
@@ -1816,15 +1861,17 @@ def _build_se3_right_jacobian_inverse():
     sg_t2 = _square(T_2)
     sg_t3 = (sg_t0 + sg_t2)
     sg_t4 = (sg_t1 + sg_t3)
-    sg_t5 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
-    sg_t6 = (sg_t4 < _casadi.SX(1e-08))
-    sg_t7 = (1 / sg_t5)
-    sg_t8 = _casadi.sqrt(sg_t5)
+    sg_t5 = (sg_t4 < _casadi.SX(0.04))
+    sg_t6 = _casadi.if_else(sg_t4 < _casadi.SX(1e-36), _casadi.SX(1e-36), sg_t4)
+    sg_t7 = (1 / sg_t6)
+    sg_t8 = _casadi.sqrt(sg_t6)
     _n9 = _casadi.SX(0.5)
     sg_t9 = (_n9 * sg_t8)
     _n11 = _casadi.SX(1.0)
     _n12 = _casadi.SX(-1.0)
-    sg_t10 = _casadi.if_else(sg_t6, (_casadi.SX(0.08333333333333333) + (_casadi.SX(0.001388888888888889) * sg_t5)), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
+    _n13 = _casadi.SX(0.001388888888888889)
+    _n14 = _casadi.SX(5.284190138687493e-10)
+    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_n14 * sg_t0) + (_n14 * sg_t1) + (_n14 * sg_t2)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
     sg_t11 = (_n11 + (_n12 * sg_t10 * sg_t4))
     sg_t12 = (sg_t11 + (sg_t0 * sg_t10))
     sg_t13 = (_n9 * T_2)
@@ -1845,89 +1892,95 @@ def _build_se3_right_jacobian_inverse():
     sg_t28 = (sg_t11 + (sg_t10 * sg_t2))
     sg_t29 = (sg_t4 < _casadi.SX(4.0))
     sg_t30 = _casadi.sin(sg_t9)
-    _n34 = _casadi.SX(2.0)
-    sg_t31 = (_n34 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
-    sg_t32 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t5 * (_casadi.SX(-0.008333333333333333) + (sg_t5 * (_casadi.SX(0.0001984126984126984) + (sg_t5 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t5 * (_casadi.SX(2.505210838544172e-08) + (sg_t5 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t5 * (_casadi.SX(7.647163731819816e-13) + (sg_t5 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t5 * (_casadi.SX(8.22063524662433e-18) + (sg_t5 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t5)))))))))))))))))))), (sg_t7 * (_n11 + (_n12 * sg_t31))))
-    sg_t33 = (sg_t32 * ((T_1 * T_5) + (T_2 * T_4)))
-    sg_t34 = _square(sg_t30)
-    sg_t35 = (sg_t34 * sg_t7)
-    sg_t36 = _casadi.if_else(sg_t6, (_casadi.SX(-0.08333333333333333) + (_casadi.SX(0.005555555555555556) * sg_t5)), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t35))))
-    sg_t37 = (T_0 * sg_t36)
-    sg_t38 = (_n34 * sg_t35)
-    sg_t39 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t5 * (_casadi.SX(0.0007936507936507937) + (sg_t5 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t5 * (_casadi.SX(2.0041686708353376e-07) + (sg_t5 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t5 * (_casadi.SX(9.17659647818378e-12) + (sg_t5 * (_casadi.SX(-3.936040156083729e-14) + (sg_t5 * (_casadi.SX(1.3153016394598927e-16) + (sg_t5 * (_casadi.SX(-3.523129391410427e-19) + (sg_t5 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t5)))))))))))))))))))), (sg_t7 * (sg_t38 + (_casadi.SX(-3.0) * sg_t32))))
-    sg_t40 = (T_1 * T_4)
-    sg_t41 = (T_0 * T_3)
-    sg_t42 = (T_2 * T_5)
-    sg_t43 = (sg_t41 + sg_t42)
-    sg_t44 = (sg_t40 + sg_t43)
-    sg_t45 = (T_3 * sg_t38)
-    sg_t46 = (sg_t23 * sg_t39)
-    sg_t47 = (sg_t33 + (_n12 * sg_t45) + (sg_t44 * (sg_t46 + (_n12 * sg_t37))))
-    sg_t48 = (_n34 * sg_t32)
-    sg_t49 = (sg_t39 * sg_t44)
-    sg_t50 = ((_n12 * sg_t3 * sg_t49) + (_n12 * sg_t43 * sg_t48))
-    sg_t51 = (sg_t32 * ((T_0 * T_4) + (T_1 * T_3)))
-    sg_t52 = (T_2 * sg_t36)
-    sg_t53 = (T_0 * sg_t39)
-    sg_t54 = (T_1 * sg_t53)
-    sg_t55 = (T_5 * sg_t38)
-    sg_t56 = (sg_t51 + sg_t55 + (sg_t44 * (sg_t52 + sg_t54)))
-    sg_t57 = ((_n12 * sg_t12 * sg_t56) + (_n12 * sg_t16 * sg_t50) + (_n12 * sg_t19 * sg_t47))
-    _n62 = (_n12 * sg_t40)
-    _n63 = (_n12 * sg_t1)
-    sg_t58 = ((sg_t48 * (_n62 + (_n12 * sg_t41))) + (sg_t49 * ((_n12 * sg_t0) + _n63)))
-    sg_t59 = (sg_t33 + sg_t45 + (sg_t44 * (sg_t37 + sg_t46)))
-    sg_t60 = (sg_t32 * ((T_0 * T_5) + (T_2 * T_3)))
-    sg_t61 = (T_1 * sg_t36)
-    sg_t62 = (T_2 * sg_t53)
-    sg_t63 = (T_4 * sg_t38)
-    sg_t64 = (sg_t60 + (_n12 * sg_t63) + (sg_t44 * (sg_t62 + (_n12 * sg_t61))))
-    sg_t65 = ((_n12 * sg_t12 * sg_t64) + (_n12 * sg_t16 * sg_t59) + (_n12 * sg_t19 * sg_t58))
-    sg_t66 = (sg_t60 + sg_t63 + (sg_t44 * (sg_t61 + sg_t62)))
-    sg_t67 = (sg_t51 + (_n12 * sg_t55) + (sg_t44 * (sg_t54 + (_n12 * sg_t52))))
-    sg_t68 = ((sg_t48 * (_n62 + (_n12 * sg_t42))) + (sg_t49 * (_n63 + (_n12 * sg_t2))))
-    sg_t69 = ((_n12 * sg_t12 * sg_t68) + (_n12 * sg_t16 * sg_t67) + (_n12 * sg_t19 * sg_t66))
-    sg_t70 = ((_n12 * sg_t20 * sg_t56) + (_n12 * sg_t21 * sg_t50) + (_n12 * sg_t25 * sg_t47))
-    sg_t71 = ((_n12 * sg_t20 * sg_t64) + (_n12 * sg_t21 * sg_t59) + (_n12 * sg_t25 * sg_t58))
-    sg_t72 = ((_n12 * sg_t20 * sg_t68) + (_n12 * sg_t21 * sg_t67) + (_n12 * sg_t25 * sg_t66))
-    sg_t73 = ((_n12 * sg_t26 * sg_t56) + (_n12 * sg_t27 * sg_t50) + (_n12 * sg_t28 * sg_t47))
-    sg_t74 = ((_n12 * sg_t26 * sg_t64) + (_n12 * sg_t27 * sg_t59) + (_n12 * sg_t28 * sg_t58))
-    sg_t75 = ((_n12 * sg_t26 * sg_t68) + (_n12 * sg_t27 * sg_t67) + (_n12 * sg_t28 * sg_t66))
-    _n82 = _casadi.SX(0.0)
+    _n36 = _casadi.SX(2.0)
+    sg_t31 = (_n36 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    sg_t32 = (sg_t7 * (_n11 + (_n12 * sg_t31)))
+    _n39 = _casadi.SX(3.868170170630684e-23)
+    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n39 * sg_t0) + (_n39 * sg_t1) + (_n39 * sg_t2)))))))))))))))))))), sg_t32)
+    sg_t34 = (sg_t33 * ((T_1 * T_5) + (T_2 * T_4)))
+    sg_t35 = _square(sg_t30)
+    sg_t36 = (sg_t35 * sg_t7)
+    _n44 = _casadi.SX(1.376489471727567e-10)
+    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n44 * sg_t0) + (_n44 * sg_t1) + (_n44 * sg_t2)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
+    sg_t38 = (T_0 * sg_t37)
+    sg_t39 = (_n36 * sg_t36)
+    _n48 = _casadi.SX(-1.4183290625645841e-24)
+    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n48 * sg_t0) + (_n48 * sg_t1) + (_n48 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
+    sg_t41 = (T_1 * T_4)
+    sg_t42 = (T_0 * T_3)
+    sg_t43 = (T_2 * T_5)
+    sg_t44 = (sg_t42 + sg_t43)
+    sg_t45 = (sg_t41 + sg_t44)
+    _n55 = _casadi.SX(-2.08767569878681e-09)
+    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n55 * sg_t0) + (_n55 * sg_t1) + (_n55 * sg_t2)))))))))), sg_t39)
+    sg_t47 = (T_3 * sg_t46)
+    sg_t48 = (sg_t23 * sg_t40)
+    sg_t49 = (sg_t34 + (_n12 * sg_t47) + (sg_t45 * (sg_t48 + (_n12 * sg_t38))))
+    sg_t50 = (_n36 * sg_t33)
+    sg_t51 = (sg_t40 * sg_t45)
+    sg_t52 = ((_n12 * sg_t3 * sg_t51) + (_n12 * sg_t44 * sg_t50))
+    sg_t53 = (T_5 * sg_t46)
+    sg_t54 = (sg_t33 * ((T_0 * T_4) + (T_1 * T_3)))
+    sg_t55 = (T_2 * sg_t37)
+    sg_t56 = (T_0 * sg_t40)
+    sg_t57 = (T_1 * sg_t56)
+    sg_t58 = (sg_t53 + sg_t54 + (sg_t45 * (sg_t55 + sg_t57)))
+    sg_t59 = ((_n12 * sg_t12 * sg_t58) + (_n12 * sg_t16 * sg_t52) + (_n12 * sg_t19 * sg_t49))
+    _n70 = (_n12 * sg_t41)
+    _n71 = (_n12 * sg_t1)
+    sg_t60 = ((sg_t50 * (_n70 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n71)))
+    sg_t61 = (sg_t34 + sg_t47 + (sg_t45 * (sg_t38 + sg_t48)))
+    sg_t62 = (sg_t33 * ((T_0 * T_5) + (T_2 * T_3)))
+    sg_t63 = (T_1 * sg_t37)
+    sg_t64 = (T_2 * sg_t56)
+    sg_t65 = (T_4 * sg_t46)
+    sg_t66 = (sg_t62 + (_n12 * sg_t65) + (sg_t45 * (sg_t64 + (_n12 * sg_t63))))
+    sg_t67 = ((_n12 * sg_t12 * sg_t66) + (_n12 * sg_t16 * sg_t61) + (_n12 * sg_t19 * sg_t60))
+    sg_t68 = (sg_t62 + sg_t65 + (sg_t45 * (sg_t63 + sg_t64)))
+    sg_t69 = (sg_t54 + (_n12 * sg_t53) + (sg_t45 * (sg_t57 + (_n12 * sg_t55))))
+    sg_t70 = ((sg_t50 * (_n70 + (_n12 * sg_t43))) + (sg_t51 * (_n71 + (_n12 * sg_t2))))
+    sg_t71 = ((_n12 * sg_t12 * sg_t70) + (_n12 * sg_t16 * sg_t69) + (_n12 * sg_t19 * sg_t68))
+    sg_t72 = ((_n12 * sg_t20 * sg_t58) + (_n12 * sg_t21 * sg_t52) + (_n12 * sg_t25 * sg_t49))
+    sg_t73 = ((_n12 * sg_t20 * sg_t66) + (_n12 * sg_t21 * sg_t61) + (_n12 * sg_t25 * sg_t60))
+    sg_t74 = ((_n12 * sg_t20 * sg_t70) + (_n12 * sg_t21 * sg_t69) + (_n12 * sg_t25 * sg_t68))
+    sg_t75 = ((_n12 * sg_t26 * sg_t58) + (_n12 * sg_t27 * sg_t52) + (_n12 * sg_t28 * sg_t49))
+    sg_t76 = ((_n12 * sg_t26 * sg_t66) + (_n12 * sg_t27 * sg_t61) + (_n12 * sg_t28 * sg_t60))
+    sg_t77 = ((_n12 * sg_t26 * sg_t70) + (_n12 * sg_t27 * sg_t69) + (_n12 * sg_t28 * sg_t68))
+    _n90 = _casadi.SX(0.0)
     J_inv = _casadi.SX.zeros(6, 6)
     J_inv[0, 0] = sg_t12
     J_inv[0, 1] = sg_t16
     J_inv[0, 2] = sg_t19
-    J_inv[0, 3] = _n82
-    J_inv[0, 4] = _n82
-    J_inv[0, 5] = _n82
+    J_inv[0, 3] = _n90
+    J_inv[0, 4] = _n90
+    J_inv[0, 5] = _n90
     J_inv[1, 0] = sg_t20
     J_inv[1, 1] = sg_t21
     J_inv[1, 2] = sg_t25
-    J_inv[1, 3] = _n82
-    J_inv[1, 4] = _n82
-    J_inv[1, 5] = _n82
+    J_inv[1, 3] = _n90
+    J_inv[1, 4] = _n90
+    J_inv[1, 5] = _n90
     J_inv[2, 0] = sg_t26
     J_inv[2, 1] = sg_t27
     J_inv[2, 2] = sg_t28
-    J_inv[2, 3] = _n82
-    J_inv[2, 4] = _n82
-    J_inv[2, 5] = _n82
-    J_inv[3, 0] = ((sg_t12 * sg_t69) + (sg_t20 * sg_t57) + (sg_t26 * sg_t65))
-    J_inv[3, 1] = ((sg_t16 * sg_t69) + (sg_t21 * sg_t57) + (sg_t27 * sg_t65))
-    J_inv[3, 2] = ((sg_t19 * sg_t69) + (sg_t25 * sg_t57) + (sg_t28 * sg_t65))
+    J_inv[2, 3] = _n90
+    J_inv[2, 4] = _n90
+    J_inv[2, 5] = _n90
+    J_inv[3, 0] = ((sg_t12 * sg_t71) + (sg_t20 * sg_t59) + (sg_t26 * sg_t67))
+    J_inv[3, 1] = ((sg_t16 * sg_t71) + (sg_t21 * sg_t59) + (sg_t27 * sg_t67))
+    J_inv[3, 2] = ((sg_t19 * sg_t71) + (sg_t25 * sg_t59) + (sg_t28 * sg_t67))
     J_inv[3, 3] = sg_t12
     J_inv[3, 4] = sg_t16
     J_inv[3, 5] = sg_t19
-    J_inv[4, 0] = ((sg_t12 * sg_t72) + (sg_t20 * sg_t70) + (sg_t26 * sg_t71))
-    J_inv[4, 1] = ((sg_t16 * sg_t72) + (sg_t21 * sg_t70) + (sg_t27 * sg_t71))
-    J_inv[4, 2] = ((sg_t19 * sg_t72) + (sg_t25 * sg_t70) + (sg_t28 * sg_t71))
+    J_inv[4, 0] = ((sg_t12 * sg_t74) + (sg_t20 * sg_t72) + (sg_t26 * sg_t73))
+    J_inv[4, 1] = ((sg_t16 * sg_t74) + (sg_t21 * sg_t72) + (sg_t27 * sg_t73))
+    J_inv[4, 2] = ((sg_t19 * sg_t74) + (sg_t25 * sg_t72) + (sg_t28 * sg_t73))
     J_inv[4, 3] = sg_t20
     J_inv[4, 4] = sg_t21
     J_inv[4, 5] = sg_t25
-    J_inv[5, 0] = ((sg_t12 * sg_t75) + (sg_t20 * sg_t73) + (sg_t26 * sg_t74))
-    J_inv[5, 1] = ((sg_t16 * sg_t75) + (sg_t21 * sg_t73) + (sg_t27 * sg_t74))
-    J_inv[5, 2] = ((sg_t19 * sg_t75) + (sg_t25 * sg_t73) + (sg_t28 * sg_t74))
+    J_inv[5, 0] = ((sg_t12 * sg_t77) + (sg_t20 * sg_t75) + (sg_t26 * sg_t76))
+    J_inv[5, 1] = ((sg_t16 * sg_t77) + (sg_t21 * sg_t75) + (sg_t27 * sg_t76))
+    J_inv[5, 2] = ((sg_t19 * sg_t77) + (sg_t25 * sg_t75) + (sg_t28 * sg_t76))
     J_inv[5, 3] = sg_t26
     J_inv[5, 4] = sg_t27
     J_inv[5, 5] = sg_t28

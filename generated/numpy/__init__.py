@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "a3d4f6cd0df367d8"
+_DIGEST = "b52bb95c055405e2"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1656,11 +1656,11 @@ def _block_wrench_axis(sg_s, sg_e, W, sg_out_point, sg_out_direction, sg_out_pit
 
 
 def so3_exp(w):
-    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², branch-free (half-angle sinc).
+    """R = exp(w̃) = I + (sin θ/θ) w̃ + ((1 − cos θ)/θ²) w̃², with A, B of ``coefficients`` at x = w·w.
 
     Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
     Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 39.
+    Operations after CSE: 69.
     in  w: 3-vector
     out R: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -1677,9 +1677,11 @@ def so3_exp(w):
     if _loops is not None:
         _loops.so3_exp(sg_n, _rows(w, sg_dtype), sg_out_R)
     else:
-        for sg_s in range(0, sg_n, _BLOCK):
-            sg_e = min(sg_s + _BLOCK, sg_n)
-            _block_so3_exp(sg_s, sg_e, w, sg_out_R)
+        # Both sides of a branch are evaluated; the discarded side may divide by zero.
+        with numpy.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for sg_s in range(0, sg_n, _BLOCK):
+                sg_e = min(sg_s + _BLOCK, sg_n)
+                _block_so3_exp(sg_s, sg_e, w, sg_out_R)
     return _finish(sg_out_R, sg_batch, (3, 3))
 
 
@@ -1694,33 +1696,31 @@ def _block_so3_exp(sg_s, sg_e, w, sg_out_R):
     sg_t1 = (w_1*w_1)
     sg_t2 = (w_2*w_2)
     sg_t3 = sg_t0 + sg_t1 + sg_t2
-    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
-    sg_t5 = (1.0/(sg_t4))
-    sg_t6 = numpy.sqrt(sg_t4)
+    sg_t4 = numpy.less(sg_t3, 1/25)
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t6 = numpy.sqrt(sg_t5)
     sg_t7 = (1/2)*sg_t6
     sg_t8 = numpy.sin(sg_t7)
-    sg_t9 = (sg_t8*sg_t8)
-    sg_t10 = 2*sg_t5
-    sg_t11 = sg_t10*sg_t9
-    sg_t12 = -sg_t11*sg_t3 + 1
-    sg_t13 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
-    sg_t14 = sg_t13*w_2
-    sg_t15 = sg_t11*w_0
-    sg_t16 = sg_t15*w_1
-    sg_t17 = sg_t15*w_2
-    sg_t18 = sg_t13*w_1
-    sg_t19 = sg_t13*w_0
-    sg_t20 = sg_t11*w_1
-    sg_t21 = sg_t20*w_2
-    sg_v_R_0 = sg_t0*sg_t11 + sg_t12
-    sg_v_R_1 = -sg_t14 + sg_t16
-    sg_v_R_2 = sg_t17 + sg_t18
-    sg_v_R_3 = sg_t14 + sg_t16
-    sg_v_R_4 = sg_t1*sg_t11 + sg_t12
-    sg_v_R_5 = -sg_t19 + sg_t21
-    sg_v_R_6 = sg_t17 - sg_t18
-    sg_v_R_7 = sg_t19 + sg_t21
-    sg_v_R_8 = sg_t11*sg_t2 + sg_t12
+    sg_t9 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*(sg_t8*sg_t8)/sg_t5)
+    sg_t10 = -sg_t3*sg_t9 + 1
+    sg_t11 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - ((1/39916800)*sg_t0 + (1/39916800)*sg_t1 + (1/39916800)*sg_t2)) - 1/5040) + 1/120) - 1/6) + 1, 2*sg_t8*numpy.cos(sg_t7)/sg_t6)
+    sg_t12 = sg_t11*w_2
+    sg_t13 = sg_t9*w_0
+    sg_t14 = sg_t13*w_1
+    sg_t15 = sg_t11*w_1
+    sg_t16 = sg_t13*w_2
+    sg_t17 = sg_t11*w_0
+    sg_t18 = sg_t9*w_1
+    sg_t19 = sg_t18*w_2
+    sg_v_R_0 = sg_t0*sg_t9 + sg_t10
+    sg_v_R_1 = -sg_t12 + sg_t14
+    sg_v_R_2 = sg_t15 + sg_t16
+    sg_v_R_3 = sg_t12 + sg_t14
+    sg_v_R_4 = sg_t1*sg_t9 + sg_t10
+    sg_v_R_5 = -sg_t17 + sg_t19
+    sg_v_R_6 = -sg_t15 + sg_t16
+    sg_v_R_7 = sg_t17 + sg_t19
+    sg_v_R_8 = sg_t10 + sg_t2*sg_t9
     if sg_one:
         sg_out_R[sg_s] = (sg_v_R_0, sg_v_R_1, sg_v_R_2, sg_v_R_3, sg_v_R_4, sg_v_R_5, sg_v_R_6, sg_v_R_7, sg_v_R_8, )
         return
@@ -1742,7 +1742,7 @@ def so3_log(R):
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 60.
+    Operations after CSE: 82.
     in  R: 3x3 row-major
     out w: 3-vector
     Returns new arrays; the inputs are never written.
@@ -1792,16 +1792,20 @@ def _block_so3_log(sg_s, sg_e, R, sg_out_w):
     sg_t9 = R_0_2 - R_2_0
     sg_t10 = -R_0_1 + R_1_0
     sg_t11 = -R_1_2 + R_2_1
-    sg_t12 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)))
-    sg_t13 = numpy.arctan2(sg_t12, sg_t1 - 1)
-    sg_t14 = numpy.less(sg_t1, 1)
-    sg_t15 = numpy.where(sg_t14, sg_t13*numpy.where(sg_t5, numpy.where(numpy.greater(R_1_2, R_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(R_0_2, R_2_0), -1, 1), numpy.where(numpy.greater(R_0_1, R_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), sg_t13/sg_t12)
-    sg_t16 = R_0_1 + R_1_0
-    sg_t17 = R_0_2 + R_2_0
-    sg_t18 = R_1_2 + R_2_1
-    sg_v_w_0 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t16, sg_t17)), sg_t11)
-    sg_v_w_1 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t18)), sg_t9)
-    sg_v_w_2 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t18, sg_t8)), sg_t10)
+    sg_t12 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)
+    sg_t13 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t12))
+    sg_t14 = sg_t1 - 1
+    sg_t15 = numpy.arctan2(sg_t13, sg_t14)
+    sg_t16 = numpy.less(sg_t1, 1)
+    sg_t17 = numpy.maximum(1, sg_t14)
+    sg_t18 = sg_t12/(sg_t17*sg_t17)
+    sg_t19 = numpy.where(sg_t16, sg_t15*numpy.where(sg_t5, numpy.where(numpy.greater(R_1_2, R_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(R_0_2, R_2_0), -1, 1), numpy.where(numpy.greater(R_0_1, R_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), numpy.where(numpy.less(sg_t12, (1/100)*(sg_t14*sg_t14)), (sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(1/13 - 1/15*sg_t18) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t17, sg_t15/sg_t13))
+    sg_t20 = R_0_1 + R_1_0
+    sg_t21 = R_0_2 + R_2_0
+    sg_t22 = R_1_2 + R_2_1
+    sg_v_w_0 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t20, sg_t21)), sg_t11)
+    sg_v_w_1 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t20, numpy.where(sg_t7, sg_t6, sg_t22)), sg_t9)
+    sg_v_w_2 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t21, numpy.where(sg_t7, sg_t22, sg_t8)), sg_t10)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -1817,7 +1821,7 @@ def se3_exp(T):
 
     Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
     Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 75.
+    Operations after CSE: 117.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
     Returns new arrays; the inputs are never written.
@@ -1856,39 +1860,39 @@ def _block_se3_exp(sg_s, sg_e, T, sg_out_H):
     sg_t1 = (T_1*T_1)
     sg_t2 = (T_2*T_2)
     sg_t3 = sg_t0 + sg_t1 + sg_t2
-    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
-    sg_t5 = (1.0/(sg_t4))
-    sg_t6 = numpy.sqrt(sg_t4)
-    sg_t7 = (1/2)*sg_t6
-    sg_t8 = numpy.sin(sg_t7)
-    sg_t9 = (sg_t8*sg_t8)
-    sg_t10 = 2*sg_t5
-    sg_t11 = sg_t10*sg_t9
-    sg_t12 = -sg_t11*sg_t3 + 1
-    sg_t13 = 2*sg_t8*numpy.cos(sg_t7)/sg_t6
+    sg_t4 = numpy.less(sg_t3, 1/25)
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t6 = (1.0/(sg_t5))
+    sg_t7 = numpy.sqrt(sg_t5)
+    sg_t8 = (1/2)*sg_t7
+    sg_t9 = numpy.sin(sg_t8)
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t11 = -sg_t10*sg_t3 + 1
+    sg_t12 = 2*sg_t9*numpy.cos(sg_t8)/sg_t7
+    sg_t13 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - ((1/39916800)*sg_t0 + (1/39916800)*sg_t1 + (1/39916800)*sg_t2)) - 1/5040) + 1/120) - 1/6) + 1, sg_t12)
     sg_t14 = T_2*sg_t13
-    sg_t15 = T_0*sg_t11
+    sg_t15 = T_0*sg_t10
     sg_t16 = T_1*sg_t15
-    sg_t17 = T_2*sg_t15
-    sg_t18 = T_1*sg_t13
-    sg_t19 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - sg_t13))
-    sg_t20 = T_5*sg_t11 + sg_t19*(T_0*T_4 - T_1*T_3)
-    sg_t21 = T_4*sg_t11 + sg_t19*(-T_0*T_5 + T_2*T_3)
+    sg_t17 = T_1*sg_t13
+    sg_t18 = T_2*sg_t15
+    sg_t19 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - sg_t12))
+    sg_t20 = T_5*sg_t10 + sg_t19*(T_0*T_4 - T_1*T_3)
+    sg_t21 = T_4*sg_t10 + sg_t19*(-T_0*T_5 + T_2*T_3)
     sg_t22 = T_0*sg_t13
-    sg_t23 = T_3*sg_t11 + sg_t19*(T_1*T_5 - T_2*T_4)
+    sg_t23 = T_3*sg_t10 + sg_t19*(T_1*T_5 - T_2*T_4)
     sg_t24 = T_1*T_2
-    sg_t25 = sg_t11*sg_t24
-    sg_v_H_0 = sg_t0*sg_t11 + sg_t12
+    sg_t25 = sg_t10*sg_t24
+    sg_v_H_0 = sg_t0*sg_t10 + sg_t11
     sg_v_H_1 = -sg_t14 + sg_t16
     sg_v_H_2 = sg_t17 + sg_t18
     sg_v_H_3 = T_1*sg_t20 + T_3 - T_2*sg_t21
     sg_v_H_4 = sg_t14 + sg_t16
-    sg_v_H_5 = sg_t1*sg_t11 + sg_t12
+    sg_v_H_5 = sg_t1*sg_t10 + sg_t11
     sg_v_H_6 = -sg_t22 + sg_t25
     sg_v_H_7 = T_2*sg_t23 + T_4 - T_0*sg_t20
-    sg_v_H_8 = sg_t17 - sg_t18
+    sg_v_H_8 = -sg_t17 + sg_t18
     sg_v_H_9 = sg_t22 + sg_t25
-    sg_v_H_10 = sg_t11*sg_t2 + sg_t12
+    sg_v_H_10 = sg_t10*sg_t2 + sg_t11
     sg_v_H_11 = T_0*sg_t21 + T_5 - T_1*sg_t23
     sg_v_H_12 = 0
     sg_v_H_13 = 0
@@ -1922,7 +1926,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 101.
+    Operations after CSE: 131.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Returns new arrays; the inputs are never written.
@@ -1975,31 +1979,34 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     sg_t9 = H_0_2 - H_2_0
     sg_t10 = -H_0_1 + H_1_0
     sg_t11 = -H_1_2 + H_2_1
-    sg_t12 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)))
-    sg_t13 = numpy.arctan2(sg_t12, sg_t1 - 1)
-    sg_t14 = numpy.less(sg_t1, 1)
-    sg_t15 = numpy.where(sg_t14, sg_t13*numpy.where(sg_t5, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), sg_t13/sg_t12)
-    sg_t16 = H_0_1 + H_1_0
-    sg_t17 = H_0_2 + H_2_0
-    sg_t18 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t16, sg_t17)), sg_t11)
-    sg_t19 = H_1_2 + H_2_1
-    sg_t20 = numpy.where(sg_t14, numpy.where(sg_t5, sg_t16, numpy.where(sg_t7, sg_t6, sg_t19)), sg_t9)
-    sg_t21 = sg_t15*numpy.where(sg_t14, numpy.where(sg_t5, sg_t17, numpy.where(sg_t7, sg_t19, sg_t8)), sg_t10)
-    sg_t22 = (sg_t13*sg_t13)
-    sg_t23 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t22)
-    sg_t24 = (1/2)*sg_t13
-    sg_t25 = numpy.where(numpy.less(sg_t22, 1/100000000), (1/720)*sg_t23 + 1/12, (-sg_t24/numpy.tan(sg_t24) + 1)/sg_t23)
-    sg_t26 = sg_t15*sg_t18
-    sg_t27 = sg_t15*sg_t20
-    sg_t28 = -1/2*H_2_3 + sg_t25*(-H_0_3*sg_t27 + H_1_3*sg_t26)
-    sg_t29 = -1/2*H_1_3 + sg_t25*(H_0_3*sg_t21 - H_2_3*sg_t26)
-    sg_t30 = -1/2*H_0_3 + sg_t25*(-H_1_3*sg_t21 + H_2_3*sg_t27)
-    sg_v_T_0 = sg_t26
-    sg_v_T_1 = sg_t27
-    sg_v_T_2 = sg_t21
-    sg_v_T_3 = H_0_3 + sg_t27*sg_t28 - sg_t21*sg_t29
-    sg_v_T_4 = H_1_3 + sg_t21*sg_t30 - sg_t26*sg_t28
-    sg_v_T_5 = H_2_3 + sg_t26*sg_t29 - sg_t27*sg_t30
+    sg_t12 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)
+    sg_t13 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t12))
+    sg_t14 = sg_t1 - 1
+    sg_t15 = numpy.arctan2(sg_t13, sg_t14)
+    sg_t16 = numpy.less(sg_t1, 1)
+    sg_t17 = numpy.maximum(1, sg_t14)
+    sg_t18 = sg_t12/(sg_t17*sg_t17)
+    sg_t19 = numpy.where(sg_t16, sg_t15*numpy.where(sg_t5, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), numpy.where(numpy.less(sg_t12, (1/100)*(sg_t14*sg_t14)), (sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(1/13 - 1/15*sg_t18) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t17, sg_t15/sg_t13))
+    sg_t20 = H_0_1 + H_1_0
+    sg_t21 = H_0_2 + H_2_0
+    sg_t22 = numpy.where(sg_t16, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t20, sg_t21)), sg_t11)
+    sg_t23 = H_1_2 + H_2_1
+    sg_t24 = numpy.where(sg_t16, numpy.where(sg_t5, sg_t20, numpy.where(sg_t7, sg_t6, sg_t23)), sg_t9)
+    sg_t25 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t21, numpy.where(sg_t7, sg_t23, sg_t8)), sg_t10)
+    sg_t26 = (sg_t15*sg_t15)
+    sg_t27 = (1/2)*sg_t15
+    sg_t28 = numpy.where(numpy.less(sg_t26, 1/25), sg_t26*(sg_t26*(sg_t26*(sg_t26*((691/1307674368000)*sg_t26 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t27/numpy.tan(sg_t27) + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t26))
+    sg_t29 = sg_t19*sg_t22
+    sg_t30 = sg_t19*sg_t24
+    sg_t31 = -1/2*H_2_3 + sg_t28*(-H_0_3*sg_t30 + H_1_3*sg_t29)
+    sg_t32 = -1/2*H_1_3 + sg_t28*(H_0_3*sg_t25 - H_2_3*sg_t29)
+    sg_t33 = -1/2*H_0_3 + sg_t28*(-H_1_3*sg_t25 + H_2_3*sg_t30)
+    sg_v_T_0 = sg_t29
+    sg_v_T_1 = sg_t30
+    sg_v_T_2 = sg_t25
+    sg_v_T_3 = H_0_3 + sg_t30*sg_t31 - sg_t25*sg_t32
+    sg_v_T_4 = H_1_3 + sg_t25*sg_t33 - sg_t29*sg_t31
+    sg_v_T_5 = H_2_3 + sg_t29*sg_t32 - sg_t30*sg_t33
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
@@ -2138,7 +2145,7 @@ def so3_left_jacobian(w):
 
     Chapter: J_l(w) = I + B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 45.
+    Operations after CSE: 72.
     in  w: 3-vector
     out J: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2174,31 +2181,32 @@ def _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t1 = (w_1*w_1)
     sg_t2 = (w_2*w_2)
     sg_t3 = sg_t0 + sg_t1 + sg_t2
-    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
-    sg_t5 = (1.0/(sg_t4))
-    sg_t6 = numpy.sqrt(sg_t4)
-    sg_t7 = (1/2)*sg_t6
-    sg_t8 = numpy.sin(sg_t7)
-    sg_t9 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - 2*sg_t8*numpy.cos(sg_t7)/sg_t6))
-    sg_t10 = -sg_t3*sg_t9 + 1
-    sg_t11 = sg_t9*w_0
-    sg_t12 = sg_t11*w_1
-    sg_t13 = 2*sg_t5*(sg_t8*sg_t8)
-    sg_t14 = sg_t13*w_2
-    sg_t15 = sg_t11*w_2
-    sg_t16 = sg_t13*w_1
-    sg_t17 = sg_t13*w_0
-    sg_t18 = sg_t9*w_1
-    sg_t19 = sg_t18*w_2
-    sg_v_J_0 = sg_t0*sg_t9 + sg_t10
-    sg_v_J_1 = sg_t12 - sg_t14
-    sg_v_J_2 = sg_t15 + sg_t16
-    sg_v_J_3 = sg_t12 + sg_t14
-    sg_v_J_4 = sg_t1*sg_t9 + sg_t10
-    sg_v_J_5 = -sg_t17 + sg_t19
-    sg_v_J_6 = sg_t15 - sg_t16
-    sg_v_J_7 = sg_t17 + sg_t19
-    sg_v_J_8 = sg_t10 + sg_t2*sg_t9
+    sg_t4 = numpy.less(sg_t3, 1/25)
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t6 = (1.0/(sg_t5))
+    sg_t7 = numpy.sqrt(sg_t5)
+    sg_t8 = (1/2)*sg_t7
+    sg_t9 = numpy.sin(sg_t8)
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
+    sg_t11 = -sg_t10*sg_t3 + 1
+    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t13 = sg_t12*w_2
+    sg_t14 = sg_t10*w_0
+    sg_t15 = sg_t14*w_1
+    sg_t16 = sg_t12*w_1
+    sg_t17 = sg_t14*w_2
+    sg_t18 = sg_t12*w_0
+    sg_t19 = sg_t10*w_1
+    sg_t20 = sg_t19*w_2
+    sg_v_J_0 = sg_t0*sg_t10 + sg_t11
+    sg_v_J_1 = -sg_t13 + sg_t15
+    sg_v_J_2 = sg_t16 + sg_t17
+    sg_v_J_3 = sg_t13 + sg_t15
+    sg_v_J_4 = sg_t1*sg_t10 + sg_t11
+    sg_v_J_5 = -sg_t18 + sg_t20
+    sg_v_J_6 = -sg_t16 + sg_t17
+    sg_v_J_7 = sg_t18 + sg_t20
+    sg_v_J_8 = sg_t10*sg_t2 + sg_t11
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
         return
@@ -2220,7 +2228,7 @@ def so3_right_jacobian(w):
 
     Chapter: J_r(w) = I − B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 45.
+    Operations after CSE: 72.
     in  w: 3-vector
     out J: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2256,31 +2264,32 @@ def _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t1 = (w_1*w_1)
     sg_t2 = (w_2*w_2)
     sg_t3 = sg_t0 + sg_t1 + sg_t2
-    sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
-    sg_t5 = (1.0/(sg_t4))
-    sg_t6 = numpy.sqrt(sg_t4)
-    sg_t7 = (1/2)*sg_t6
-    sg_t8 = numpy.sin(sg_t7)
-    sg_t9 = numpy.where(numpy.less(sg_t3, 1/100000000), 1/6 - 1/120*sg_t4, sg_t5*(1 - 2*sg_t8*numpy.cos(sg_t7)/sg_t6))
-    sg_t10 = -sg_t3*sg_t9 + 1
-    sg_t11 = sg_t9*w_0
-    sg_t12 = sg_t11*w_1
-    sg_t13 = 2*sg_t5*(sg_t8*sg_t8)
-    sg_t14 = sg_t13*w_2
-    sg_t15 = sg_t11*w_2
-    sg_t16 = sg_t13*w_1
-    sg_t17 = sg_t13*w_0
-    sg_t18 = sg_t9*w_1
-    sg_t19 = sg_t18*w_2
-    sg_v_J_0 = sg_t0*sg_t9 + sg_t10
-    sg_v_J_1 = sg_t12 + sg_t14
-    sg_v_J_2 = sg_t15 - sg_t16
-    sg_v_J_3 = sg_t12 - sg_t14
-    sg_v_J_4 = sg_t1*sg_t9 + sg_t10
-    sg_v_J_5 = sg_t17 + sg_t19
-    sg_v_J_6 = sg_t15 + sg_t16
-    sg_v_J_7 = -sg_t17 + sg_t19
-    sg_v_J_8 = sg_t10 + sg_t2*sg_t9
+    sg_t4 = numpy.less(sg_t3, 1/25)
+    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
+    sg_t6 = (1.0/(sg_t5))
+    sg_t7 = numpy.sqrt(sg_t5)
+    sg_t8 = (1/2)*sg_t7
+    sg_t9 = numpy.sin(sg_t8)
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
+    sg_t11 = -sg_t10*sg_t3 + 1
+    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t13 = sg_t12*w_2
+    sg_t14 = sg_t10*w_0
+    sg_t15 = sg_t14*w_1
+    sg_t16 = sg_t12*w_1
+    sg_t17 = sg_t14*w_2
+    sg_t18 = sg_t12*w_0
+    sg_t19 = sg_t10*w_1
+    sg_t20 = sg_t19*w_2
+    sg_v_J_0 = sg_t0*sg_t10 + sg_t11
+    sg_v_J_1 = sg_t13 + sg_t15
+    sg_v_J_2 = -sg_t16 + sg_t17
+    sg_v_J_3 = -sg_t13 + sg_t15
+    sg_v_J_4 = sg_t1*sg_t10 + sg_t11
+    sg_v_J_5 = sg_t18 + sg_t20
+    sg_v_J_6 = sg_t16 + sg_t17
+    sg_v_J_7 = -sg_t18 + sg_t20
+    sg_v_J_8 = sg_t10*sg_t2 + sg_t11
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, )
         return
@@ -2302,7 +2311,7 @@ def so3_left_jacobian_inverse(w):
 
     Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 38.
+    Operations after CSE: 50.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2340,7 +2349,7 @@ def _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t3 = sg_t0 + sg_t1 + sg_t2
     sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
     sg_t5 = (1/2)*numpy.sqrt(sg_t4)
-    sg_t6 = numpy.where(numpy.less(sg_t3, 1/100000000), (1/720)*sg_t4 + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
     sg_t7 = -sg_t3*sg_t6 + 1
     sg_t8 = (1/2)*w_2
     sg_t9 = sg_t6*w_0
@@ -2380,7 +2389,7 @@ def so3_right_jacobian_inverse(w):
 
     Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 38.
+    Operations after CSE: 50.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2418,7 +2427,7 @@ def _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t3 = sg_t0 + sg_t1 + sg_t2
     sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
     sg_t5 = (1/2)*numpy.sqrt(sg_t4)
-    sg_t6 = numpy.where(numpy.less(sg_t3, 1/100000000), (1/720)*sg_t4 + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
     sg_t7 = -sg_t3*sg_t6 + 1
     sg_t8 = (1/2)*w_2
     sg_t9 = sg_t6*w_0
@@ -2458,7 +2467,7 @@ def se3_left_jacobian(T):
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 165.
+    Operations after CSE: 200.
     in  T: 6-vector
     out J: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2498,93 +2507,96 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t2 = (T_2*T_2)
     sg_t3 = sg_t1 + sg_t2
     sg_t4 = sg_t0 + sg_t3
-    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
-    sg_t6 = numpy.less(sg_t4, 4)
-    sg_t7 = (1.0/(sg_t5))
-    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t5 = numpy.less(sg_t4, 4)
+    sg_t6 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t7 = (1.0/(sg_t6))
+    sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
     sg_t10 = numpy.sin(sg_t9)
     sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
-    sg_t12 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t11))
-    sg_t13 = -sg_t12*sg_t4 + 1
-    sg_t14 = sg_t0*sg_t12 + sg_t13
-    sg_t15 = T_0*sg_t12
-    sg_t16 = T_1*sg_t15
+    sg_t12 = sg_t7*(1 - sg_t11)
+    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
+    sg_t14 = -sg_t13*sg_t4 + 1
+    sg_t15 = sg_t0*sg_t13 + sg_t14
+    sg_t16 = numpy.less(sg_t4, 1/25)
     sg_t17 = (sg_t10*sg_t10)
     sg_t18 = sg_t17*sg_t7
     sg_t19 = 2*sg_t18
-    sg_t20 = T_2*sg_t19
-    sg_t21 = sg_t16 - sg_t20
-    sg_t22 = T_2*sg_t15
-    sg_t23 = T_1*sg_t19
-    sg_t24 = sg_t22 + sg_t23
-    sg_t25 = sg_t16 + sg_t20
-    sg_t26 = sg_t1*sg_t12 + sg_t13
-    sg_t27 = T_0*sg_t19
-    sg_t28 = T_1*T_2
-    sg_t29 = sg_t12*sg_t28
-    sg_t30 = -sg_t27 + sg_t29
-    sg_t31 = sg_t22 - sg_t23
-    sg_t32 = sg_t27 + sg_t29
-    sg_t33 = sg_t12*sg_t2 + sg_t13
-    sg_t34 = T_1*T_4
-    sg_t35 = T_2*T_5
-    sg_t36 = sg_t34 + sg_t35
-    sg_t37 = 2*sg_t12
-    sg_t38 = T_0*T_3
-    sg_t39 = sg_t36 + sg_t38
-    sg_t40 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
-    sg_t41 = sg_t39*sg_t40
-    sg_t42 = sg_t12*(T_0*T_4 + T_1*T_3)
-    sg_t43 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
-    sg_t44 = T_2*sg_t43
-    sg_t45 = T_0*sg_t40
-    sg_t46 = T_1*sg_t45
-    sg_t47 = T_5*sg_t19
-    sg_t48 = sg_t12*(T_0*T_5 + T_2*T_3)
-    sg_t49 = T_1*sg_t43
-    sg_t50 = T_2*sg_t45
-    sg_t51 = T_4*sg_t19
-    sg_t52 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t53 = T_0*sg_t43
-    sg_t54 = T_3*sg_t19
-    sg_t55 = sg_t28*sg_t40
-    sg_v_J_0 = sg_t14
-    sg_v_J_1 = sg_t21
-    sg_v_J_2 = sg_t24
+    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
+    sg_t21 = T_2*sg_t20
+    sg_t22 = T_0*sg_t13
+    sg_t23 = T_1*sg_t22
+    sg_t24 = -sg_t21 + sg_t23
+    sg_t25 = T_1*sg_t20
+    sg_t26 = T_2*sg_t22
+    sg_t27 = sg_t25 + sg_t26
+    sg_t28 = sg_t21 + sg_t23
+    sg_t29 = sg_t1*sg_t13 + sg_t14
+    sg_t30 = T_0*sg_t20
+    sg_t31 = T_1*T_2
+    sg_t32 = sg_t13*sg_t31
+    sg_t33 = -sg_t30 + sg_t32
+    sg_t34 = -sg_t25 + sg_t26
+    sg_t35 = sg_t30 + sg_t32
+    sg_t36 = sg_t13*sg_t2 + sg_t14
+    sg_t37 = T_1*T_4
+    sg_t38 = T_2*T_5
+    sg_t39 = sg_t37 + sg_t38
+    sg_t40 = 2*sg_t13
+    sg_t41 = T_0*T_3
+    sg_t42 = sg_t39 + sg_t41
+    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t44 = sg_t42*sg_t43
+    sg_t45 = sg_t13*(T_0*T_4 + T_1*T_3)
+    sg_t46 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t47 = T_2*sg_t46
+    sg_t48 = T_0*sg_t43
+    sg_t49 = T_1*sg_t48
+    sg_t50 = T_5*sg_t20
+    sg_t51 = T_4*sg_t20
+    sg_t52 = sg_t13*(T_0*T_5 + T_2*T_3)
+    sg_t53 = T_1*sg_t46
+    sg_t54 = T_2*sg_t48
+    sg_t55 = sg_t13*(T_1*T_5 + T_2*T_4)
+    sg_t56 = T_0*sg_t46
+    sg_t57 = T_3*sg_t20
+    sg_t58 = sg_t31*sg_t43
+    sg_v_J_0 = sg_t15
+    sg_v_J_1 = sg_t24
+    sg_v_J_2 = sg_t27
     sg_v_J_3 = 0
     sg_v_J_4 = 0
     sg_v_J_5 = 0
-    sg_v_J_6 = sg_t25
-    sg_v_J_7 = sg_t26
-    sg_v_J_8 = sg_t30
+    sg_v_J_6 = sg_t28
+    sg_v_J_7 = sg_t29
+    sg_v_J_8 = sg_t33
     sg_v_J_9 = 0
     sg_v_J_10 = 0
     sg_v_J_11 = 0
-    sg_v_J_12 = sg_t31
-    sg_v_J_13 = sg_t32
-    sg_v_J_14 = sg_t33
+    sg_v_J_12 = sg_t34
+    sg_v_J_13 = sg_t35
+    sg_v_J_14 = sg_t36
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = -sg_t3*sg_t41 - sg_t36*sg_t37
-    sg_v_J_19 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47
-    sg_v_J_20 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51
-    sg_v_J_21 = sg_t14
-    sg_v_J_22 = sg_t21
-    sg_v_J_23 = sg_t24
-    sg_v_J_24 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47
-    sg_v_J_25 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t39*(-sg_t53 + sg_t55) + sg_t52 - sg_t54
-    sg_v_J_27 = sg_t25
-    sg_v_J_28 = sg_t26
-    sg_v_J_29 = sg_t30
-    sg_v_J_30 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51
-    sg_v_J_31 = sg_t39*(sg_t53 + sg_t55) + sg_t52 + sg_t54
-    sg_v_J_32 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1)
-    sg_v_J_33 = sg_t31
-    sg_v_J_34 = sg_t32
-    sg_v_J_35 = sg_t33
+    sg_v_J_18 = -sg_t3*sg_t44 - sg_t39*sg_t40
+    sg_v_J_19 = sg_t42*(-sg_t47 + sg_t49) + sg_t45 - sg_t50
+    sg_v_J_20 = sg_t42*(sg_t53 + sg_t54) + sg_t51 + sg_t52
+    sg_v_J_21 = sg_t15
+    sg_v_J_22 = sg_t24
+    sg_v_J_23 = sg_t27
+    sg_v_J_24 = sg_t42*(sg_t47 + sg_t49) + sg_t45 + sg_t50
+    sg_v_J_25 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t42*(-sg_t56 + sg_t58) + sg_t55 - sg_t57
+    sg_v_J_27 = sg_t28
+    sg_v_J_28 = sg_t29
+    sg_v_J_29 = sg_t33
+    sg_v_J_30 = sg_t42*(-sg_t53 + sg_t54) + sg_t52 - sg_t51
+    sg_v_J_31 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57
+    sg_v_J_32 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t34
+    sg_v_J_34 = sg_t35
+    sg_v_J_35 = sg_t36
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
         return
@@ -2633,7 +2645,7 @@ def se3_right_jacobian(T):
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 165.
+    Operations after CSE: 200.
     in  T: 6-vector
     out J: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2673,93 +2685,96 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t2 = (T_2*T_2)
     sg_t3 = sg_t1 + sg_t2
     sg_t4 = sg_t0 + sg_t3
-    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
-    sg_t6 = numpy.less(sg_t4, 4)
-    sg_t7 = (1.0/(sg_t5))
-    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t5 = numpy.less(sg_t4, 4)
+    sg_t6 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t7 = (1.0/(sg_t6))
+    sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
     sg_t10 = numpy.sin(sg_t9)
     sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
-    sg_t12 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t11))
-    sg_t13 = -sg_t12*sg_t4 + 1
-    sg_t14 = sg_t0*sg_t12 + sg_t13
-    sg_t15 = T_0*sg_t12
-    sg_t16 = T_1*sg_t15
+    sg_t12 = sg_t7*(1 - sg_t11)
+    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
+    sg_t14 = -sg_t13*sg_t4 + 1
+    sg_t15 = sg_t0*sg_t13 + sg_t14
+    sg_t16 = numpy.less(sg_t4, 1/25)
     sg_t17 = (sg_t10*sg_t10)
     sg_t18 = sg_t17*sg_t7
     sg_t19 = 2*sg_t18
-    sg_t20 = T_2*sg_t19
-    sg_t21 = sg_t16 + sg_t20
-    sg_t22 = T_2*sg_t15
-    sg_t23 = T_1*sg_t19
-    sg_t24 = sg_t22 - sg_t23
-    sg_t25 = sg_t16 - sg_t20
-    sg_t26 = sg_t1*sg_t12 + sg_t13
-    sg_t27 = T_0*sg_t19
-    sg_t28 = T_1*T_2
-    sg_t29 = sg_t12*sg_t28
-    sg_t30 = sg_t27 + sg_t29
-    sg_t31 = sg_t22 + sg_t23
-    sg_t32 = -sg_t27 + sg_t29
-    sg_t33 = sg_t12*sg_t2 + sg_t13
-    sg_t34 = T_1*T_4
-    sg_t35 = T_2*T_5
-    sg_t36 = sg_t34 + sg_t35
-    sg_t37 = 2*sg_t12
-    sg_t38 = T_0*T_3
-    sg_t39 = sg_t36 + sg_t38
-    sg_t40 = numpy.where(sg_t6, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
-    sg_t41 = sg_t39*sg_t40
-    sg_t42 = sg_t12*(T_0*T_4 + T_1*T_3)
-    sg_t43 = numpy.where(numpy.less(sg_t4, 1/100000000), (1/180)*sg_t5 - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
-    sg_t44 = T_2*sg_t43
-    sg_t45 = T_0*sg_t40
-    sg_t46 = T_1*sg_t45
-    sg_t47 = T_5*sg_t19
-    sg_t48 = sg_t12*(T_0*T_5 + T_2*T_3)
-    sg_t49 = T_1*sg_t43
-    sg_t50 = T_2*sg_t45
-    sg_t51 = T_4*sg_t19
-    sg_t52 = T_0*sg_t43
-    sg_t53 = sg_t12*(T_1*T_5 + T_2*T_4)
-    sg_t54 = T_3*sg_t19
-    sg_t55 = sg_t28*sg_t40
-    sg_v_J_0 = sg_t14
-    sg_v_J_1 = sg_t21
-    sg_v_J_2 = sg_t24
+    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
+    sg_t21 = T_2*sg_t20
+    sg_t22 = T_0*sg_t13
+    sg_t23 = T_1*sg_t22
+    sg_t24 = sg_t21 + sg_t23
+    sg_t25 = T_1*sg_t20
+    sg_t26 = T_2*sg_t22
+    sg_t27 = -sg_t25 + sg_t26
+    sg_t28 = -sg_t21 + sg_t23
+    sg_t29 = sg_t1*sg_t13 + sg_t14
+    sg_t30 = T_0*sg_t20
+    sg_t31 = T_1*T_2
+    sg_t32 = sg_t13*sg_t31
+    sg_t33 = sg_t30 + sg_t32
+    sg_t34 = sg_t25 + sg_t26
+    sg_t35 = -sg_t30 + sg_t32
+    sg_t36 = sg_t13*sg_t2 + sg_t14
+    sg_t37 = T_1*T_4
+    sg_t38 = T_2*T_5
+    sg_t39 = sg_t37 + sg_t38
+    sg_t40 = 2*sg_t13
+    sg_t41 = T_0*T_3
+    sg_t42 = sg_t39 + sg_t41
+    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t44 = sg_t42*sg_t43
+    sg_t45 = T_5*sg_t20
+    sg_t46 = sg_t13*(T_0*T_4 + T_1*T_3)
+    sg_t47 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t48 = T_2*sg_t47
+    sg_t49 = T_0*sg_t43
+    sg_t50 = T_1*sg_t49
+    sg_t51 = sg_t13*(T_0*T_5 + T_2*T_3)
+    sg_t52 = T_1*sg_t47
+    sg_t53 = T_2*sg_t49
+    sg_t54 = T_4*sg_t20
+    sg_t55 = T_3*sg_t20
+    sg_t56 = T_0*sg_t47
+    sg_t57 = sg_t13*(T_1*T_5 + T_2*T_4)
+    sg_t58 = sg_t31*sg_t43
+    sg_v_J_0 = sg_t15
+    sg_v_J_1 = sg_t24
+    sg_v_J_2 = sg_t27
     sg_v_J_3 = 0
     sg_v_J_4 = 0
     sg_v_J_5 = 0
-    sg_v_J_6 = sg_t25
-    sg_v_J_7 = sg_t26
-    sg_v_J_8 = sg_t30
+    sg_v_J_6 = sg_t28
+    sg_v_J_7 = sg_t29
+    sg_v_J_8 = sg_t33
     sg_v_J_9 = 0
     sg_v_J_10 = 0
     sg_v_J_11 = 0
-    sg_v_J_12 = sg_t31
-    sg_v_J_13 = sg_t32
-    sg_v_J_14 = sg_t33
+    sg_v_J_12 = sg_t34
+    sg_v_J_13 = sg_t35
+    sg_v_J_14 = sg_t36
     sg_v_J_15 = 0
     sg_v_J_16 = 0
     sg_v_J_17 = 0
-    sg_v_J_18 = -sg_t3*sg_t41 - sg_t36*sg_t37
-    sg_v_J_19 = sg_t39*(sg_t44 + sg_t46) + sg_t42 + sg_t47
-    sg_v_J_20 = sg_t39*(-sg_t49 + sg_t50) + sg_t48 - sg_t51
-    sg_v_J_21 = sg_t14
-    sg_v_J_22 = sg_t21
-    sg_v_J_23 = sg_t24
-    sg_v_J_24 = sg_t39*(-sg_t44 + sg_t46) + sg_t42 - sg_t47
-    sg_v_J_25 = sg_t37*(-sg_t35 - sg_t38) + sg_t41*(-sg_t0 - sg_t2)
-    sg_v_J_26 = sg_t39*(sg_t52 + sg_t55) + sg_t53 + sg_t54
-    sg_v_J_27 = sg_t25
-    sg_v_J_28 = sg_t26
-    sg_v_J_29 = sg_t30
-    sg_v_J_30 = sg_t39*(sg_t49 + sg_t50) + sg_t48 + sg_t51
-    sg_v_J_31 = sg_t39*(-sg_t52 + sg_t55) + sg_t53 - sg_t54
-    sg_v_J_32 = sg_t37*(-sg_t34 - sg_t38) + sg_t41*(-sg_t0 - sg_t1)
-    sg_v_J_33 = sg_t31
-    sg_v_J_34 = sg_t32
-    sg_v_J_35 = sg_t33
+    sg_v_J_18 = -sg_t3*sg_t44 - sg_t39*sg_t40
+    sg_v_J_19 = sg_t42*(sg_t48 + sg_t50) + sg_t45 + sg_t46
+    sg_v_J_20 = sg_t42*(-sg_t52 + sg_t53) + sg_t51 - sg_t54
+    sg_v_J_21 = sg_t15
+    sg_v_J_22 = sg_t24
+    sg_v_J_23 = sg_t27
+    sg_v_J_24 = sg_t42*(-sg_t48 + sg_t50) + sg_t46 - sg_t45
+    sg_v_J_25 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2)
+    sg_v_J_26 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57
+    sg_v_J_27 = sg_t28
+    sg_v_J_28 = sg_t29
+    sg_v_J_29 = sg_t33
+    sg_v_J_30 = sg_t42*(sg_t52 + sg_t53) + sg_t51 + sg_t54
+    sg_v_J_31 = sg_t42*(-sg_t56 + sg_t58) + sg_t57 - sg_t55
+    sg_v_J_32 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1)
+    sg_v_J_33 = sg_t34
+    sg_v_J_34 = sg_t35
+    sg_v_J_35 = sg_t36
     if sg_one:
         sg_out_J[sg_s] = (sg_v_J_0, sg_v_J_1, sg_v_J_2, sg_v_J_3, sg_v_J_4, sg_v_J_5, sg_v_J_6, sg_v_J_7, sg_v_J_8, sg_v_J_9, sg_v_J_10, sg_v_J_11, sg_v_J_12, sg_v_J_13, sg_v_J_14, sg_v_J_15, sg_v_J_16, sg_v_J_17, sg_v_J_18, sg_v_J_19, sg_v_J_20, sg_v_J_21, sg_v_J_22, sg_v_J_23, sg_v_J_24, sg_v_J_25, sg_v_J_26, sg_v_J_27, sg_v_J_28, sg_v_J_29, sg_v_J_30, sg_v_J_31, sg_v_J_32, sg_v_J_33, sg_v_J_34, sg_v_J_35, )
         return
@@ -2808,7 +2823,7 @@ def se3_left_jacobian_inverse(T):
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 271.
+    Operations after CSE: 318.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2848,12 +2863,12 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t2 = (T_1*T_1)
     sg_t3 = sg_t0 + sg_t2
     sg_t4 = sg_t1 + sg_t3
-    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
-    sg_t6 = numpy.less(sg_t4, 1/100000000)
-    sg_t7 = (1.0/(sg_t5))
-    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t5 = numpy.less(sg_t4, 1/25)
+    sg_t6 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t7 = (1.0/(sg_t6))
+    sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
-    sg_t10 = numpy.where(sg_t6, (1/720)*sg_t5 + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
     sg_t11 = -sg_t10*sg_t4 + 1
     sg_t12 = sg_t0*sg_t10 + sg_t11
     sg_t13 = (1/2)*T_2
@@ -2875,50 +2890,52 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t29 = numpy.less(sg_t4, 4)
     sg_t30 = numpy.sin(sg_t9)
     sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
-    sg_t32 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t31))
-    sg_t33 = sg_t32*(T_1*T_5 + T_2*T_4)
-    sg_t34 = (sg_t30*sg_t30)
-    sg_t35 = sg_t34*sg_t7
-    sg_t36 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t31 - 4*sg_t35))
-    sg_t37 = T_0*sg_t36
-    sg_t38 = 2*sg_t35
-    sg_t39 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t38))
-    sg_t40 = T_2*T_5
-    sg_t41 = T_0*T_3
-    sg_t42 = T_1*T_4
-    sg_t43 = sg_t41 + sg_t42
-    sg_t44 = sg_t40 + sg_t43
-    sg_t45 = T_3*sg_t38
-    sg_t46 = sg_t23*sg_t39
-    sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45
-    sg_t48 = 2*sg_t32
-    sg_t49 = sg_t39*sg_t44
-    sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48
-    sg_t51 = sg_t32*(T_0*T_5 + T_2*T_3)
-    sg_t52 = T_1*sg_t36
-    sg_t53 = T_0*sg_t39
-    sg_t54 = T_2*sg_t53
-    sg_t55 = T_4*sg_t38
-    sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
-    sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t47 + sg_t19*sg_t50)
-    sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
-    sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
-    sg_t60 = sg_t32*(T_0*T_4 + T_1*T_3)
-    sg_t61 = T_2*sg_t36
-    sg_t62 = T_1*sg_t53
-    sg_t63 = T_5*sg_t38
-    sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
-    sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t58 + sg_t19*sg_t59)
-    sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
-    sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
-    sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
-    sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t66 + sg_t19*sg_t67)
-    sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t47 + sg_t25*sg_t50)
-    sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t58 + sg_t25*sg_t59)
-    sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t66 + sg_t25*sg_t67)
-    sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t47 + sg_t28*sg_t50)
-    sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t58 + sg_t28*sg_t59)
-    sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t66 + sg_t28*sg_t67)
+    sg_t32 = sg_t7*(1 - sg_t31)
+    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
+    sg_t34 = sg_t33*(T_1*T_5 + T_2*T_4)
+    sg_t35 = (sg_t30*sg_t30)
+    sg_t36 = sg_t35*sg_t7
+    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
+    sg_t38 = T_0*sg_t37
+    sg_t39 = 2*sg_t36
+    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
+    sg_t41 = T_2*T_5
+    sg_t42 = T_0*T_3
+    sg_t43 = T_1*T_4
+    sg_t44 = sg_t42 + sg_t43
+    sg_t45 = sg_t41 + sg_t44
+    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
+    sg_t47 = T_3*sg_t46
+    sg_t48 = sg_t23*sg_t40
+    sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47
+    sg_t50 = 2*sg_t33
+    sg_t51 = sg_t40*sg_t45
+    sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50
+    sg_t53 = T_4*sg_t46
+    sg_t54 = sg_t33*(T_0*T_5 + T_2*T_3)
+    sg_t55 = T_1*sg_t37
+    sg_t56 = T_0*sg_t40
+    sg_t57 = T_2*sg_t56
+    sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54
+    sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52)
+    sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1)
+    sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47
+    sg_t62 = sg_t33*(T_0*T_4 + T_1*T_3)
+    sg_t63 = T_2*sg_t37
+    sg_t64 = T_1*sg_t56
+    sg_t65 = T_5*sg_t46
+    sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65
+    sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61)
+    sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65
+    sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53
+    sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2)
+    sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69)
+    sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52)
+    sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61)
+    sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t68 + sg_t25*sg_t69)
+    sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t49 + sg_t28*sg_t52)
+    sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t60 + sg_t28*sg_t61)
+    sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t68 + sg_t28*sg_t69)
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -2937,21 +2954,21 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t69 + sg_t20*sg_t65 + sg_t26*sg_t57
-    sg_v_J_inv_19 = sg_t16*sg_t69 + sg_t21*sg_t65 + sg_t27*sg_t57
-    sg_v_J_inv_20 = sg_t19*sg_t69 + sg_t25*sg_t65 + sg_t28*sg_t57
+    sg_v_J_inv_18 = sg_t12*sg_t71 + sg_t20*sg_t67 + sg_t26*sg_t59
+    sg_v_J_inv_19 = sg_t16*sg_t71 + sg_t21*sg_t67 + sg_t27*sg_t59
+    sg_v_J_inv_20 = sg_t19*sg_t71 + sg_t25*sg_t67 + sg_t28*sg_t59
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t72 + sg_t20*sg_t71 + sg_t26*sg_t70
-    sg_v_J_inv_25 = sg_t16*sg_t72 + sg_t21*sg_t71 + sg_t27*sg_t70
-    sg_v_J_inv_26 = sg_t19*sg_t72 + sg_t25*sg_t71 + sg_t28*sg_t70
+    sg_v_J_inv_24 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t26*sg_t72
+    sg_v_J_inv_25 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t27*sg_t72
+    sg_v_J_inv_26 = sg_t19*sg_t74 + sg_t25*sg_t73 + sg_t28*sg_t72
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
     sg_v_J_inv_29 = sg_t25
-    sg_v_J_inv_30 = sg_t12*sg_t75 + sg_t20*sg_t74 + sg_t26*sg_t73
-    sg_v_J_inv_31 = sg_t16*sg_t75 + sg_t21*sg_t74 + sg_t27*sg_t73
-    sg_v_J_inv_32 = sg_t19*sg_t75 + sg_t25*sg_t74 + sg_t28*sg_t73
+    sg_v_J_inv_30 = sg_t12*sg_t77 + sg_t20*sg_t76 + sg_t26*sg_t75
+    sg_v_J_inv_31 = sg_t16*sg_t77 + sg_t21*sg_t76 + sg_t27*sg_t75
+    sg_v_J_inv_32 = sg_t19*sg_t77 + sg_t25*sg_t76 + sg_t28*sg_t75
     sg_v_J_inv_33 = sg_t26
     sg_v_J_inv_34 = sg_t27
     sg_v_J_inv_35 = sg_t28
@@ -3003,7 +3020,7 @@ def se3_right_jacobian_inverse(T):
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 271.
+    Operations after CSE: 318.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -3043,12 +3060,12 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t2 = (T_2*T_2)
     sg_t3 = sg_t0 + sg_t2
     sg_t4 = sg_t1 + sg_t3
-    sg_t5 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
-    sg_t6 = numpy.less(sg_t4, 1/100000000)
-    sg_t7 = (1.0/(sg_t5))
-    sg_t8 = numpy.sqrt(sg_t5)
+    sg_t5 = numpy.less(sg_t4, 1/25)
+    sg_t6 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t4)
+    sg_t7 = (1.0/(sg_t6))
+    sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
-    sg_t10 = numpy.where(sg_t6, (1/720)*sg_t5 + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
     sg_t11 = -sg_t10*sg_t4 + 1
     sg_t12 = sg_t0*sg_t10 + sg_t11
     sg_t13 = (1/2)*T_2
@@ -3070,50 +3087,52 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t29 = numpy.less(sg_t4, 4)
     sg_t30 = numpy.sin(sg_t9)
     sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
-    sg_t32 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*((1/25852016738884976640000)*sg_t5 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t7*(1 - sg_t31))
-    sg_t33 = sg_t32*(T_1*T_5 + T_2*T_4)
-    sg_t34 = (sg_t30*sg_t30)
-    sg_t35 = sg_t34*sg_t7
-    sg_t36 = numpy.where(sg_t6, (1/180)*sg_t5 - 1/12, sg_t7*(sg_t31 - 4*sg_t35))
-    sg_t37 = T_0*sg_t36
-    sg_t38 = 2*sg_t35
-    sg_t39 = numpy.where(sg_t29, sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(sg_t5*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t5) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t38))
-    sg_t40 = T_1*T_4
-    sg_t41 = T_0*T_3
-    sg_t42 = T_2*T_5
-    sg_t43 = sg_t41 + sg_t42
-    sg_t44 = sg_t40 + sg_t43
-    sg_t45 = T_3*sg_t38
-    sg_t46 = sg_t23*sg_t39
-    sg_t47 = sg_t33 + sg_t44*(-sg_t37 + sg_t46) - sg_t45
-    sg_t48 = 2*sg_t32
-    sg_t49 = sg_t39*sg_t44
-    sg_t50 = -sg_t3*sg_t49 - sg_t43*sg_t48
-    sg_t51 = sg_t32*(T_0*T_4 + T_1*T_3)
-    sg_t52 = T_2*sg_t36
-    sg_t53 = T_0*sg_t39
-    sg_t54 = T_1*sg_t53
-    sg_t55 = T_5*sg_t38
-    sg_t56 = sg_t44*(sg_t52 + sg_t54) + sg_t51 + sg_t55
-    sg_t57 = -(sg_t12*sg_t56 + sg_t16*sg_t50 + sg_t19*sg_t47)
-    sg_t58 = sg_t48*(-sg_t40 - sg_t41) + sg_t49*(-sg_t0 - sg_t1)
-    sg_t59 = sg_t33 + sg_t44*(sg_t37 + sg_t46) + sg_t45
-    sg_t60 = sg_t32*(T_0*T_5 + T_2*T_3)
-    sg_t61 = T_1*sg_t36
-    sg_t62 = T_2*sg_t53
-    sg_t63 = T_4*sg_t38
-    sg_t64 = sg_t44*(-sg_t61 + sg_t62) + sg_t60 - sg_t63
-    sg_t65 = -(sg_t12*sg_t64 + sg_t16*sg_t59 + sg_t19*sg_t58)
-    sg_t66 = sg_t44*(sg_t61 + sg_t62) + sg_t60 + sg_t63
-    sg_t67 = sg_t44*(-sg_t52 + sg_t54) + sg_t51 - sg_t55
-    sg_t68 = sg_t48*(-sg_t40 - sg_t42) + sg_t49*(-sg_t1 - sg_t2)
-    sg_t69 = -(sg_t12*sg_t68 + sg_t16*sg_t67 + sg_t19*sg_t66)
-    sg_t70 = -(sg_t20*sg_t56 + sg_t21*sg_t50 + sg_t25*sg_t47)
-    sg_t71 = -(sg_t20*sg_t64 + sg_t21*sg_t59 + sg_t25*sg_t58)
-    sg_t72 = -(sg_t20*sg_t68 + sg_t21*sg_t67 + sg_t25*sg_t66)
-    sg_t73 = -(sg_t26*sg_t56 + sg_t27*sg_t50 + sg_t28*sg_t47)
-    sg_t74 = -(sg_t26*sg_t64 + sg_t27*sg_t59 + sg_t28*sg_t58)
-    sg_t75 = -(sg_t26*sg_t68 + sg_t27*sg_t67 + sg_t28*sg_t66)
+    sg_t32 = sg_t7*(1 - sg_t31)
+    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
+    sg_t34 = sg_t33*(T_1*T_5 + T_2*T_4)
+    sg_t35 = (sg_t30*sg_t30)
+    sg_t36 = sg_t35*sg_t7
+    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
+    sg_t38 = T_0*sg_t37
+    sg_t39 = 2*sg_t36
+    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
+    sg_t41 = T_1*T_4
+    sg_t42 = T_0*T_3
+    sg_t43 = T_2*T_5
+    sg_t44 = sg_t42 + sg_t43
+    sg_t45 = sg_t41 + sg_t44
+    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
+    sg_t47 = T_3*sg_t46
+    sg_t48 = sg_t23*sg_t40
+    sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47
+    sg_t50 = 2*sg_t33
+    sg_t51 = sg_t40*sg_t45
+    sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50
+    sg_t53 = T_5*sg_t46
+    sg_t54 = sg_t33*(T_0*T_4 + T_1*T_3)
+    sg_t55 = T_2*sg_t37
+    sg_t56 = T_0*sg_t40
+    sg_t57 = T_1*sg_t56
+    sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54
+    sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49)
+    sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1)
+    sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47
+    sg_t62 = sg_t33*(T_0*T_5 + T_2*T_3)
+    sg_t63 = T_1*sg_t37
+    sg_t64 = T_2*sg_t56
+    sg_t65 = T_4*sg_t46
+    sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65
+    sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60)
+    sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65
+    sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53
+    sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2)
+    sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68)
+    sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49)
+    sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60)
+    sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t69 + sg_t25*sg_t68)
+    sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t52 + sg_t28*sg_t49)
+    sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t61 + sg_t28*sg_t60)
+    sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t69 + sg_t28*sg_t68)
     sg_v_J_inv_0 = sg_t12
     sg_v_J_inv_1 = sg_t16
     sg_v_J_inv_2 = sg_t19
@@ -3132,21 +3151,21 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_v_J_inv_15 = 0
     sg_v_J_inv_16 = 0
     sg_v_J_inv_17 = 0
-    sg_v_J_inv_18 = sg_t12*sg_t69 + sg_t20*sg_t57 + sg_t26*sg_t65
-    sg_v_J_inv_19 = sg_t16*sg_t69 + sg_t21*sg_t57 + sg_t27*sg_t65
-    sg_v_J_inv_20 = sg_t19*sg_t69 + sg_t25*sg_t57 + sg_t28*sg_t65
+    sg_v_J_inv_18 = sg_t12*sg_t71 + sg_t20*sg_t59 + sg_t26*sg_t67
+    sg_v_J_inv_19 = sg_t16*sg_t71 + sg_t21*sg_t59 + sg_t27*sg_t67
+    sg_v_J_inv_20 = sg_t19*sg_t71 + sg_t25*sg_t59 + sg_t28*sg_t67
     sg_v_J_inv_21 = sg_t12
     sg_v_J_inv_22 = sg_t16
     sg_v_J_inv_23 = sg_t19
-    sg_v_J_inv_24 = sg_t12*sg_t72 + sg_t20*sg_t70 + sg_t26*sg_t71
-    sg_v_J_inv_25 = sg_t16*sg_t72 + sg_t21*sg_t70 + sg_t27*sg_t71
-    sg_v_J_inv_26 = sg_t19*sg_t72 + sg_t25*sg_t70 + sg_t28*sg_t71
+    sg_v_J_inv_24 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t26*sg_t73
+    sg_v_J_inv_25 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t27*sg_t73
+    sg_v_J_inv_26 = sg_t19*sg_t74 + sg_t25*sg_t72 + sg_t28*sg_t73
     sg_v_J_inv_27 = sg_t20
     sg_v_J_inv_28 = sg_t21
     sg_v_J_inv_29 = sg_t25
-    sg_v_J_inv_30 = sg_t12*sg_t75 + sg_t20*sg_t73 + sg_t26*sg_t74
-    sg_v_J_inv_31 = sg_t16*sg_t75 + sg_t21*sg_t73 + sg_t27*sg_t74
-    sg_v_J_inv_32 = sg_t19*sg_t75 + sg_t25*sg_t73 + sg_t28*sg_t74
+    sg_v_J_inv_30 = sg_t12*sg_t77 + sg_t20*sg_t75 + sg_t26*sg_t76
+    sg_v_J_inv_31 = sg_t16*sg_t77 + sg_t21*sg_t75 + sg_t27*sg_t76
+    sg_v_J_inv_32 = sg_t19*sg_t77 + sg_t25*sg_t75 + sg_t28*sg_t76
     sg_v_J_inv_33 = sg_t26
     sg_v_J_inv_34 = sg_t27
     sg_v_J_inv_35 = sg_t28
