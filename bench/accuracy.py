@@ -45,42 +45,26 @@ CATEGORIES = ("identity", "small", "random", "near π")
 
 # --- the reference: closed forms in mpmath ------------------------------------------------------------
 
-def _closed(name, th):
-    return lc.COEFFICIENTS[name].closed.subs(lc.theta, th)
-
-
-def _coeffs(w):
-    th = sp.sqrt(w.dot(w))
-    return {k: _closed(k, th) for k in ("A", "B", "C", "D", "E1", "E2")}
+#: The kernel functions themselves, assembled with the closed forms (lie_coefficients.CLOSED).
+_CLOSED_KERNELS = {
+    "so3_exp": so3_exp.exp, "se3_exp": se3_exp.exp,
+    "so3_left_jacobian": jac.so3_left_jacobian, "so3_right_jacobian": jac.so3_right_jacobian,
+    "so3_left_jacobian_inverse": jac.so3_left_jacobian_inverse,
+    "so3_right_jacobian_inverse": jac.so3_right_jacobian_inverse,
+    "se3_left_jacobian": jac.se3_left_jacobian, "se3_right_jacobian": jac.se3_right_jacobian,
+    "se3_left_jacobian_inverse": jac.se3_left_jacobian_inverse,
+    "se3_right_jacobian_inverse": jac.se3_right_jacobian_inverse,
+}
 
 
 def _ref_exprs(name: str, ins):
-    """The closed-form expression of kernel ``name`` on its input matrices (no series, no guards)."""
+    """The closed-form expression of kernel ``name`` on its input matrices (no series, no guards):
+    its kernel function with the closed-form coefficients."""
     a = ins
-    if name == "so3_exp":
-        c = _coeffs(a[0])
-        return [so3_exp.rodrigues(a[0], c["A"], c["B"])]
-    if name == "se3_exp":
-        w = a[0][:3, 0]
-        c = _coeffs(w)
-        return [se3_exp.exp_closed(a[0], c["A"], c["B"], c["C"])]
+    if name in _CLOSED_KERNELS:
+        return [_CLOSED_KERNELS[name](a[0], coefficients=lc.CLOSED)]
     if name == "se3_ad":
         return [se3_exp.ad(a[0])]
-    if name.startswith("so3_") and "jacobian" in name:
-        c = _coeffs(a[0])
-        w = a[0]
-        return [{"so3_left_jacobian": lambda: jac.so3_left(w, c["B"], c["C"]),
-                 "so3_right_jacobian": lambda: jac.so3_right(w, c["B"], c["C"]),
-                 "so3_left_jacobian_inverse": lambda: jac.so3_left_inverse(w, c["D"]),
-                 "so3_right_jacobian_inverse": lambda: jac.so3_right_inverse(w, c["D"])}[name]()]
-    if name.startswith("se3_") and "jacobian" in name and "compose" not in name and "act" not in name:
-        T = a[0]
-        c = _coeffs(T[:3, 0])
-        co = (c["B"], c["C"], c["E1"], c["E2"])
-        return [{"se3_left_jacobian": lambda: jac.se3_left(T, *co),
-                 "se3_right_jacobian": lambda: jac.se3_left(-T, *co),
-                 "se3_left_jacobian_inverse": lambda: jac.se3_left_inverse(T, *co, c["D"]),
-                 "se3_right_jacobian_inverse": lambda: jac.se3_left_inverse(-T, *co, c["D"])}[name]()]
     if name == "se3_compose_jacobians":
         return list(jac.compose_jacobians(*a))
     if name == "se3_act_jacobians":

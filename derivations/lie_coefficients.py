@@ -233,9 +233,12 @@ class Floating:
     def C_wide(self, x):
         return floating("C_wide", x, self._C_main(x))
 
-    def D(self, x, th=None):
+    def D(self, x, th=None, cot_half=None):
+        """D at x = θ²; ``th`` = θ if at hand, ``cot_half`` = cot(θ/2) if at hand (then no tan)."""
         xg = guarded(x)
-        return floating("D", x, main_D(sp.sqrt(xg) if th is None else th, xg))
+        th = sp.sqrt(xg) if th is None else th
+        main = main_D(th, xg) if cot_half is None else (1 - th / 2 * cot_half) / xg
+        return floating("D", x, main)
 
     def E1(self, x):
         xg, _, A, B = self._main(x)
@@ -271,7 +274,7 @@ class Closed:
 
     C_wide = C
 
-    def D(self, x, th=None):
+    def D(self, x, th=None, cot_half=None):
         return COEFFICIENTS["D"].closed.subs(theta, sp.sqrt(x) if th is None else th)
 
     def E1(self, x):

@@ -71,8 +71,18 @@ def log(H: t.SE3, coefficients=lc.FLOATING) -> t.Twist:
     D of ``coefficients`` at θ² (from the θ of the rotation's log, accurate at π)."""
     R, p = se3.rotation(H), se3.translation(H)
     w, th = so3_exp.log_parts(R, coefficients)
-    D = coefficients.D(th**2, th)
+    D = coefficients.D(th**2, th, cot_half(R))
     return sp.Matrix.vstack(w, V_inverse_times(w, p, D))
+
+
+def cot_half(R: Matrix) -> sp.Expr:
+    """cot(θ/2) from the matrix, no libm call: (1 + cos θ)/sin θ = (2 + c)/‖s‖ for c ≥ 0, and
+    sin θ/(1 − cos θ) = ‖s‖/(2 − c) for c < 0, each where its numerator and denominator are
+    well-determined (2 + c ≥ 2 and ‖s‖ ≥ √2 sin θ… resp. 2 − c > 2, ‖s‖ with absolute error ε: at
+    θ = π it is 0, as it should be). Guarded for the side not selected."""
+    s, c = so3_exp.skew_part(R), so3_exp.cos_part(R)
+    sig = sp.sqrt(lc.guarded(s.dot(s)))
+    return sp.Piecewise((sig / sp.Max(2 - c, 1), c < 0), ((2 + c) / sig, True))
 
 
 def ad(T: t.Twist) -> t.Mat6:

@@ -172,7 +172,12 @@ class Unknowns:
     def B(self, x): return self._f("B", x)
     def C(self, x): return self._f("C", x)
     def C_wide(self, x): return self._f("C_wide", x)
-    def D(self, x, th=None): return self._f("D", x)
+    def D(self, x, th=None, cot_half=None):
+        if cot_half is None:
+            return self._f("D", x)
+        # the kernel's main form from cot(θ/2) of the matrix (se3_log) is exact in its own right, and
+        # differs from D(θ²) off SO(3): the reference follows the kernel's extension there
+        return sp.Piecewise((self._f("D", x), x < lc.NEAR), ((1 - th / 2 * cot_half) / x, True))
     def E1(self, x): return self._f("E1", x)
     def E2(self, x): return self._f("E2", x)
     def F(self, y, c): return self._f("F", y, c)

@@ -225,7 +225,8 @@ _HALF = {s: 2 * sh * ch, c: ch**2 - sh**2}
 @claim("series:main-forms",
        r"the kernels' closed forms $A = S\cos\frac\theta2$, $B = S^2/2$ ($S = \sin\frac\theta2/\frac\theta2$), "
        r"$C = (1-A)/\theta^2$, $D = (1 - \frac\theta2\cot\frac\theta2)/\theta^2$, $E_1 = (A-2B)/\theta^2$, "
-       r"$E_2 = (B-3C)/\theta^2$ equal the coefficients' definitions",
+       r"$E_2 = (B-3C)/\theta^2$ equal the coefficients' definitions, and so do the log's "
+       r"$\theta/\|s\| = P(\|s\|^2/c^2)/c$ and $\cot\frac\theta2 = (2+c)/\|s\| = \|s\|/(2-c)$",
        method=r"The default branches of the very coefficient expressions the kernels are built from "
               r"(`lie_coefficients.FLOATING`, as every kernel function uses them) at $x = \theta^2$, "
               r"against the closed forms with $\sin\theta = 2 s_h c_h$, $\cos\theta = c_h^2 - s_h^2$, modulo "
@@ -245,6 +246,11 @@ def series_main_forms():
     ck.require_equal(main, sp.atan2(sp.sqrt(y), cp) / sp.sqrt(y), "F main form")
     ck.require_equal(P.closed.subs(P.var, sp.sqrt(y) / cp) / cp, sp.atan2(sp.sqrt(y), cp) / sp.sqrt(y),
                      "F = P(y/c²)/c")
+    # se3_log's cot(θ/2) without tan (se3_exp.cot_half): with ‖s‖ = 2 sin θ, c = 2 cos θ,
+    # (2 + c)/‖s‖ and ‖s‖/(2 − c) are cot(θ/2) = c_h/s_h (cross-multiplied)
+    sig, cc = 4 * sh * ch, 2 * (ch**2 - sh**2)
+    for what, num, den in (("(2 + c)/‖s‖", 2 + cc, sig), ("‖s‖/(2 − c)", sig, 2 - cc)):
+        ck.require_zero_modulo(num * sh - den * ch, [sh**2 + ch**2 - 1], [sh, ch], f"cot(θ/2) = {what}")
 
 
 # --- log of SO(3) ----------------------------------------------------------------------------------

@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "b52bb95c055405e2"
+_DIGEST = "89fb1062058be67b"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1926,7 +1926,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 131.
+    Operations after CSE: 136.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Returns new arrays; the inputs are never written.
@@ -1969,44 +1969,45 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     H_2_3 = sg_in_H[11]
     sg_t0 = H_0_0 + H_2_2
     sg_t1 = H_1_1 + sg_t0
-    sg_t2 = -H_1_1
-    sg_t3 = H_0_0 - H_2_2
-    sg_t4 = sg_t2 + sg_t3 + 1
-    sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
-    sg_t6 = 1 - (sg_t0 + sg_t2)
-    sg_t7 = numpy.greater_equal(H_1_1, H_2_2)
-    sg_t8 = 1 - (H_1_1 + sg_t3)
-    sg_t9 = H_0_2 - H_2_0
-    sg_t10 = -H_0_1 + H_1_0
-    sg_t11 = -H_1_2 + H_2_1
-    sg_t12 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)
-    sg_t13 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t12))
-    sg_t14 = sg_t1 - 1
-    sg_t15 = numpy.arctan2(sg_t13, sg_t14)
-    sg_t16 = numpy.less(sg_t1, 1)
-    sg_t17 = numpy.maximum(1, sg_t14)
-    sg_t18 = sg_t12/(sg_t17*sg_t17)
-    sg_t19 = numpy.where(sg_t16, sg_t15*numpy.where(sg_t5, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), numpy.where(numpy.less(sg_t12, (1/100)*(sg_t14*sg_t14)), (sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(1/13 - 1/15*sg_t18) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t17, sg_t15/sg_t13))
-    sg_t20 = H_0_1 + H_1_0
-    sg_t21 = H_0_2 + H_2_0
-    sg_t22 = numpy.where(sg_t16, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t20, sg_t21)), sg_t11)
-    sg_t23 = H_1_2 + H_2_1
-    sg_t24 = numpy.where(sg_t16, numpy.where(sg_t5, sg_t20, numpy.where(sg_t7, sg_t6, sg_t23)), sg_t9)
-    sg_t25 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t21, numpy.where(sg_t7, sg_t23, sg_t8)), sg_t10)
-    sg_t26 = (sg_t15*sg_t15)
-    sg_t27 = (1/2)*sg_t15
-    sg_t28 = numpy.where(numpy.less(sg_t26, 1/25), sg_t26*(sg_t26*(sg_t26*(sg_t26*((691/1307674368000)*sg_t26 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t27/numpy.tan(sg_t27) + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t26))
-    sg_t29 = sg_t19*sg_t22
-    sg_t30 = sg_t19*sg_t24
-    sg_t31 = -1/2*H_2_3 + sg_t28*(-H_0_3*sg_t30 + H_1_3*sg_t29)
-    sg_t32 = -1/2*H_1_3 + sg_t28*(H_0_3*sg_t25 - H_2_3*sg_t29)
-    sg_t33 = -1/2*H_0_3 + sg_t28*(-H_1_3*sg_t25 + H_2_3*sg_t30)
-    sg_v_T_0 = sg_t29
-    sg_v_T_1 = sg_t30
-    sg_v_T_2 = sg_t25
-    sg_v_T_3 = H_0_3 + sg_t30*sg_t31 - sg_t25*sg_t32
-    sg_v_T_4 = H_1_3 + sg_t25*sg_t33 - sg_t29*sg_t31
-    sg_v_T_5 = H_2_3 + sg_t29*sg_t32 - sg_t30*sg_t33
+    sg_t2 = 3 - sg_t1
+    sg_t3 = -H_1_1
+    sg_t4 = H_0_0 - H_2_2
+    sg_t5 = sg_t3 + sg_t4 + 1
+    sg_t6 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
+    sg_t7 = 1 - (sg_t0 + sg_t3)
+    sg_t8 = numpy.greater_equal(H_1_1, H_2_2)
+    sg_t9 = 1 - (H_1_1 + sg_t4)
+    sg_t10 = H_0_2 - H_2_0
+    sg_t11 = -H_0_1 + H_1_0
+    sg_t12 = -H_1_2 + H_2_1
+    sg_t13 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t12*sg_t12)
+    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t13))
+    sg_t15 = sg_t1 - 1
+    sg_t16 = numpy.arctan2(sg_t14, sg_t15)
+    sg_t17 = numpy.less(sg_t1, 1)
+    sg_t18 = numpy.maximum(1, sg_t15)
+    sg_t19 = sg_t13/(sg_t18*sg_t18)
+    sg_t20 = (1.0/(sg_t14))
+    sg_t21 = numpy.where(sg_t17, sg_t16*numpy.where(sg_t6, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t8, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t2*numpy.where(sg_t6, sg_t5, numpy.where(sg_t8, sg_t7, sg_t9)))), numpy.where(numpy.less(sg_t13, (1/100)*(sg_t15*sg_t15)), (sg_t19*(sg_t19*(sg_t19*(sg_t19*(sg_t19*(sg_t19*(1/13 - 1/15*sg_t19) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t18, sg_t16*sg_t20))
+    sg_t22 = H_0_1 + H_1_0
+    sg_t23 = H_0_2 + H_2_0
+    sg_t24 = numpy.where(sg_t17, numpy.where(sg_t6, sg_t5, numpy.where(sg_t8, sg_t22, sg_t23)), sg_t12)
+    sg_t25 = H_1_2 + H_2_1
+    sg_t26 = numpy.where(sg_t17, numpy.where(sg_t6, sg_t22, numpy.where(sg_t8, sg_t7, sg_t25)), sg_t10)
+    sg_t27 = sg_t21*numpy.where(sg_t17, numpy.where(sg_t6, sg_t23, numpy.where(sg_t8, sg_t25, sg_t9)), sg_t11)
+    sg_t28 = (sg_t16*sg_t16)
+    sg_t29 = numpy.where(numpy.less(sg_t28, 1/25), sg_t28*(sg_t28*(sg_t28*(sg_t28*((691/1307674368000)*sg_t28 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-1/2*sg_t16*numpy.where(sg_t17, sg_t14/numpy.maximum(1, sg_t2), sg_t20*(sg_t1 + 1)) + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t28))
+    sg_t30 = sg_t21*sg_t24
+    sg_t31 = sg_t21*sg_t26
+    sg_t32 = -1/2*H_2_3 + sg_t29*(-H_0_3*sg_t31 + H_1_3*sg_t30)
+    sg_t33 = -1/2*H_1_3 + sg_t29*(H_0_3*sg_t27 - H_2_3*sg_t30)
+    sg_t34 = -1/2*H_0_3 + sg_t29*(-H_1_3*sg_t27 + H_2_3*sg_t31)
+    sg_v_T_0 = sg_t30
+    sg_v_T_1 = sg_t31
+    sg_v_T_2 = sg_t27
+    sg_v_T_3 = H_0_3 + sg_t31*sg_t32 - sg_t27*sg_t33
+    sg_v_T_4 = H_1_3 + sg_t27*sg_t34 - sg_t30*sg_t32
+    sg_v_T_5 = H_2_3 + sg_t30*sg_t33 - sg_t31*sg_t34
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
