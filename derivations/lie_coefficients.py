@@ -172,11 +172,12 @@ def small(name: str, x: sp.Expr):
     return sp.StrictLessThan(x, COEFFICIENTS[name].switch)
 
 
-def floating(name: str, x: sp.Expr, main: sp.Expr) -> sp.Expr:
+def floating(name: str, x: sp.Expr, main: sp.Expr, near=None) -> sp.Expr:
     """The one guarded coefficient form: its series (in x itself, not in a guarded x, so that
     derivatives at x = 0 are the series') for x < x_s, else ``main``, a closed form written by the
-    caller to be accurate (and guarded where it divides)."""
-    return sp.Piecewise((polynomial(name, x), small(name, x)), (main, True))
+    caller to be accurate (and guarded where it divides). ``near``: a condition on the inputs that
+    implies x < x_s, where x itself is not one (a condition on a Piecewise cannot be printed)."""
+    return sp.Piecewise((polynomial(name, x), small(name, x) if near is None else near), (main, True))
 
 
 def guarded(x: sp.Expr) -> sp.Expr:
@@ -233,12 +234,13 @@ class Floating:
     def C_wide(self, x):
         return floating("C_wide", x, self._C_main(x))
 
-    def D(self, x, th=None, cot_half=None):
-        """D at x = θ²; ``th`` = θ if at hand, ``cot_half`` = cot(θ/2) if at hand (then no tan)."""
+    def D(self, x, th=None, cot_half=None, near=None):
+        """D at x = θ²; ``th`` = θ if at hand, ``cot_half`` = cot(θ/2) if at hand (then no tan),
+        ``near`` as for :func:`floating`."""
         xg = guarded(x)
         th = sp.sqrt(xg) if th is None else th
         main = main_D(th, xg) if cot_half is None else (1 - th / 2 * cot_half) / xg
-        return floating("D", x, main)
+        return floating("D", x, main, near)
 
     def E1(self, x):
         xg, _, A, B = self._main(x)
@@ -274,7 +276,7 @@ class Closed:
 
     C_wide = C
 
-    def D(self, x, th=None, cot_half=None):
+    def D(self, x, th=None, cot_half=None, near=None):
         return COEFFICIENTS["D"].closed.subs(theta, sp.sqrt(x) if th is None else th)
 
     def E1(self, x):

@@ -70,19 +70,24 @@ def log(H: t.SE3, coefficients=lc.FLOATING) -> t.Twist:
 
     D of ``coefficients`` at θ² (from the θ of the rotation's log, accurate at π)."""
     R, p = se3.rotation(H), se3.translation(H)
-    w, th = so3_exp.log_parts(R, coefficients)
-    D = coefficients.D(th**2, th, cot_half(R))
+    w, th, sig = so3_exp.log_parts(R, coefficients)
+    c = so3_exp.cos_part(R)
+    # θ < 0.2 as a condition on the input: c = 2 cos θ > 1.961 (θ < 0.1979), inside D's series
+    D = coefficients.D(th**2, th, cot_half(c, sig), near=c > NEAR_COS)
     return sp.Matrix.vstack(w, V_inverse_times(w, p, D))
 
 
-def cot_half(R: Matrix) -> sp.Expr:
-    """cot(θ/2) from the matrix, no libm call: (1 + cos θ)/sin θ = (2 + c)/‖s‖ for c ≥ 0, and
-    sin θ/(1 − cos θ) = ‖s‖/(2 − c) for c < 0, each where its numerator and denominator are
-    well-determined (2 + c ≥ 2 and ‖s‖ ≥ √2 sin θ… resp. 2 − c > 2, ‖s‖ with absolute error ε: at
-    θ = π it is 0, as it should be). Guarded for the side not selected."""
-    s, c = so3_exp.skew_part(R), so3_exp.cos_part(R)
-    sig = sp.sqrt(lc.guarded(s.dot(s)))
-    return sp.Piecewise((sig / sp.Max(2 - c, 1), c < 0), ((2 + c) / sig, True))
+#: c = tr R − 1 above which θ < 0.1979 < 0.2, within D's series switch (lie_coefficients.NEAR).
+NEAR_COS = sp.Rational(1961, 1000)
+
+
+def cot_half(c: sp.Expr, sig: sp.Expr) -> sp.Expr:
+    """cot(θ/2) from c = 2 cos θ and sig = 2 sin θ as the log computes them, no libm call:
+    (1 + cos θ)/sin θ = (2 + c)/sig for c ≥ 0, and sin θ/(1 − cos θ) = sig/(2 − c) for c < 0, each
+    where numerator and denominator are well-determined (2 + c ≥ 2, sig ≥ 0.39 where D's closed
+    form is used; 2 − c > 2, sig with absolute error ε, 0 at θ = π as it should be). Guarded for the
+    side not selected."""
+    return sp.Piecewise((sig / sp.Max(2 - c, 1), c < 0), ((2 + c) / lc.guarded(sig), True))
 
 
 def ad(T: t.Twist) -> t.Mat6:

@@ -97,7 +97,8 @@ def log_near_pi(th, c, u: Matrix, d, sign, guard=lambda e: e) -> Matrix:
 
 
 def log_parts(R: Matrix, coefficients=lc.FLOATING):
-    """(ω, θ) with exp(ω̃) = R, ‖ω‖ = θ ∈ [0, π] (module docstring); θ is returned for the SE(3) log.
+    """(ω, θ, 2 sin θ) with exp(ω̃) = R, ‖ω‖ = θ ∈ [0, π] (module docstring); θ and 2 sin θ (as
+    computed here, differentiable at π) are returned for the SE(3) log.
 
     F = θ/‖s‖ is ``coefficients.F(‖s‖², c)``: for the kernels atan2(σ, c)/σ with σ = √max(‖s‖², GUARD)
     (no cancellation in the value), and its series below θ = 0.1 so that its derivatives are exact
@@ -106,7 +107,6 @@ def log_parts(R: Matrix, coefficients=lc.FLOATING):
     sign of s_k are selected by one 3-way choice each, so the formula is evaluated once."""
     s, c, M = skew_part(R), cos_part(R), symmetric_part(R)
     y = s.dot(s)
-    th = sp.atan2(sp.sqrt(lc.guarded(y)), c)                                    # atan2(2 sin θ, 2 cos θ)
     F = coefficients.F(y, c)
     k0 = sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2])
     k1 = R[1, 1] >= R[2, 2]
@@ -125,12 +125,18 @@ def log_parts(R: Matrix, coefficients=lc.FLOATING):
     neg = [R[2, 1] < R[1, 2], R[0, 2] < R[2, 0], R[1, 0] < R[0, 1]]
     sign = pick(*(sp.Piecewise((-1, ng), (1, True)) for ng in neg))
     near_pi = c < 0
+    # 2 sin θ = ‖s‖, and near π also sign(s_k) s·u/‖u‖: linear in s, so that θ = atan2(2 sin θ, c)
+    # is differentiable at θ = π itself (‖s‖ is not, at s = 0): CasADi's derivative there is the
+    # limit from θ < π about the axis sign(n_k) n, the one the kernel returns (claim log:so3:inverse)
+    inv_u = log_near_pi(1, c, sp.Matrix([1]), d, 1, lc.guarded)[0]             # 1/‖u‖
+    sig = sp.Piecewise((sign * s.dot(u) * inv_u, near_pi), (sp.sqrt(lc.guarded(y)), True))
+    th = sp.atan2(sig, c)                                                       # atan2(2 sin θ, 2 cos θ)
     # both branches are a scalar times a vector, θ sign(s_k)/‖u‖ · u near π and F · s otherwise:
     # the choice is made on the scalar and on the vector, and the three products are shared
-    g = sp.Piecewise((log_near_pi(th, c, sp.Matrix([1]), d, sign, lc.guarded)[0], near_pi), (F, True))
+    g = sp.Piecewise((th * sign * inv_u, near_pi), (F, True))
     x = [sp.Piecewise((u[i], near_pi), (s[i], True)) for i in range(3)]
     w = sp.Matrix([g * x[i] for i in range(3)])
-    return w, th
+    return w, th, sig
 
 
 def log(R: t.SO3, coefficients=lc.FLOATING) -> t.Angular:

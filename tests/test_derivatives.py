@@ -172,7 +172,7 @@ class Unknowns:
     def B(self, x): return self._f("B", x)
     def C(self, x): return self._f("C", x)
     def C_wide(self, x): return self._f("C_wide", x)
-    def D(self, x, th=None, cot_half=None):
+    def D(self, x, th=None, cot_half=None, near=None):
         if cot_half is None:
             return self._f("D", x)
         # the kernel's main form from cot(θ/2) of the matrix (se3_log) is exact in its own right, and
@@ -349,3 +349,23 @@ def test_casadi_derivatives_match_the_high_precision_reference(name, th):
     _check(f"{name} at θ = {th:g}: value", v, rv)
     _check(f"{name} at θ = {th:g}: first derivatives", J, rJ)
     _check(f"{name} at θ = {th:g}: second derivatives", H, rH)
+
+
+@pytest.mark.parametrize("name", ["so3_log", "se3_log"])
+def test_log_jacobian_at_pi_is_the_limit_from_below(name):
+    """At θ = π the log is ±π n (discontinuous): the kernel returns π n with n_k > 0 for the largest
+    R_kk, and CasADi's Jacobian there is the limit θ → π⁻ about that same n (θ = atan2(2 sin θ, c)
+    with 2 sin θ = sign(s_k) s·u/‖u‖, differentiable at s = 0), within 1e-6 of it at π − 1e-9."""
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        n *= np.sign(n[np.argmax(np.abs(n))])
+        p = rng.normal(size=3)
+        at_pi = 2 * np.outer(n, n) - np.eye(3)
+        below = _rotation(n, math.pi - 1e-9)
+        xs = [R.reshape(-1) if name == "so3_log" else np.c_[R, p].reshape(-1) for R in (at_pi, below)]
+        (v0, J0, _), (v1, J1, _) = (casadi_derivatives(name, x) for x in xs)
+        assert np.allclose(v0[:3], math.pi * n, atol=1e-15), f"{name}: log at π is {v0[:3]}, not π n"
+        err = float(np.max(np.abs(J0 - J1)))
+        assert err <= 1e-6 * float(np.max(np.abs(J1))), f"{name}: Jacobian at π off its limit by {err:.3g}"

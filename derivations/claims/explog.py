@@ -251,6 +251,11 @@ def series_main_forms():
     sig, cc = 4 * sh * ch, 2 * (ch**2 - sh**2)
     for what, num, den in (("(2 + c)/‖s‖", 2 + cc, sig), ("‖s‖/(2 − c)", sig, 2 - cc)):
         ck.require_zero_modulo(num * sh - den * ch, [sh**2 + ch**2 - 1], [sh, ch], f"cot(θ/2) = {what}")
+    # se3_log takes D's series where c = 2 cos θ > NEAR_COS: cos θ > 1961/2000 > cos(1/5) (the
+    # alternating series bounds cos z ≤ 1 − z²/2 + z⁴/24), so θ < 1/5, within D's switch θ² < 1/25
+    z = sp.sqrt(lc.COEFFICIENTS["D"].switch)
+    ck.require(bool(se3_exp.NEAR_COS / 2 > 1 - z**2 / 2 + z**4 / 24) and z == sp.Rational(1, 5),
+               "c > NEAR_COS implies θ² < x_s")
 
 
 # --- log of SO(3) ----------------------------------------------------------------------------------
@@ -266,7 +271,9 @@ def _R():
               r"$\mathrm{atan2}(\|s\|, c) = \theta$ on $[0, \pi]$ (atan2's definition); the main branch "
               r"$(\theta/\|s\|)\,s = \theta n$; near $\pi$, $M = R + R^\top - cI = 2(1 - \cos\theta)\, n "
               r"n^\top$, $R_{kk} = \cos\theta + (1 - \cos\theta) n_k^2$ (largest $R_{kk}$ $\Leftrightarrow$ "
-              r"largest $n_k^2$), $(2 - c) M_{kk} = (2(1 - \cos\theta) n_k)^2$, $s_k = 2\sin\theta\, n_k$, so "
+              r"largest $n_k^2$), $(2 - c) M_{kk} = (2(1 - \cos\theta) n_k)^2$, $s_k = 2\sin\theta\, n_k$, "
+              r"$s \cdot u = 2\sin\theta \cdot 2(1 - \cos\theta) n_k$ (so $\mathrm{sign}(s_k)\, s \cdot u/\|u\| = "
+              r"2\sin\theta$, the near-$\pi$ argument of atan2), so "
               r"the near-$\pi$ formula gives $\theta\,\mathrm{sign}(n_k)^2 n = \theta n$ for $0 < \theta < "
               r"\pi$; at $\theta = \pi$, $R(\pi n) = R(-\pi n)$.")
 def log_so3_inverse():
@@ -287,6 +294,8 @@ def log_so3_inverse():
         wpi = so3_exp.log_near_pi(th, cc, M[:, k], M[k, k], 1)
         ck.require_equal(wpi.subs(sp.sqrt((2 - cc) * M[k, k]), r), th / r * M[:, k], f"formula k = {k}")
         _zero(M[:, k] - 2 * (1 - c) * n[k] * n, f"u for k = {k}")
+        # so sign(s_k) s·u/‖u‖ = sign(n_k) 4 sin θ (1 − cos θ) n_k/(2(1 − cos θ)|n_k|) = 2 sin θ
+        _zero(S.dot(M[:, k]) - 2 * s * (2 * (1 - c) * n[k]), f"s·u for k = {k}")
     Rpi = so3_exp.rodrigues(sp.pi * n, 0, 2 / sp.pi**2)
     ck.require_equal(Rpi, so3_exp.rodrigues(-sp.pi * n, 0, 2 / sp.pi**2), "R(πn) = R(−πn)")
 

@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "89fb1062058be67b"
+_DIGEST = "81d40e0c9352208d"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1742,7 +1742,7 @@ def so3_log(R):
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 82.
+    Operations after CSE: 90.
     in  R: 3x3 row-major
     out w: 3-vector
     Returns new arrays; the inputs are never written.
@@ -1780,32 +1780,35 @@ def _block_so3_log(sg_s, sg_e, R, sg_out_w):
     R_2_0 = sg_in_R[6]
     R_2_1 = sg_in_R[7]
     R_2_2 = sg_in_R[8]
-    sg_t0 = R_0_0 + R_2_2
-    sg_t1 = R_1_1 + sg_t0
-    sg_t2 = -R_1_1
-    sg_t3 = R_0_0 - R_2_2
-    sg_t4 = sg_t2 + sg_t3 + 1
-    sg_t5 = numpy.logical_and.reduce((numpy.greater_equal(R_0_0, R_1_1),numpy.greater_equal(R_0_0, R_2_2)))
-    sg_t6 = 1 - (sg_t0 + sg_t2)
-    sg_t7 = numpy.greater_equal(R_1_1, R_2_2)
-    sg_t8 = 1 - (R_1_1 + sg_t3)
-    sg_t9 = R_0_2 - R_2_0
-    sg_t10 = -R_0_1 + R_1_0
-    sg_t11 = -R_1_2 + R_2_1
-    sg_t12 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t9*sg_t9)
-    sg_t13 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t12))
-    sg_t14 = sg_t1 - 1
-    sg_t15 = numpy.arctan2(sg_t13, sg_t14)
-    sg_t16 = numpy.less(sg_t1, 1)
-    sg_t17 = numpy.maximum(1, sg_t14)
-    sg_t18 = sg_t12/(sg_t17*sg_t17)
-    sg_t19 = numpy.where(sg_t16, sg_t15*numpy.where(sg_t5, numpy.where(numpy.greater(R_1_2, R_2_1), -1, 1), numpy.where(sg_t7, numpy.where(numpy.less(R_0_2, R_2_0), -1, 1), numpy.where(numpy.greater(R_0_1, R_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t1)*numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t6, sg_t8)))), numpy.where(numpy.less(sg_t12, (1/100)*(sg_t14*sg_t14)), (sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(sg_t18*(1/13 - 1/15*sg_t18) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t17, sg_t15/sg_t13))
-    sg_t20 = R_0_1 + R_1_0
-    sg_t21 = R_0_2 + R_2_0
-    sg_t22 = R_1_2 + R_2_1
-    sg_v_w_0 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t4, numpy.where(sg_t7, sg_t20, sg_t21)), sg_t11)
-    sg_v_w_1 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t20, numpy.where(sg_t7, sg_t6, sg_t22)), sg_t9)
-    sg_v_w_2 = sg_t19*numpy.where(sg_t16, numpy.where(sg_t5, sg_t21, numpy.where(sg_t7, sg_t22, sg_t8)), sg_t10)
+    sg_t0 = R_0_2 - R_2_0
+    sg_t1 = R_0_1 + R_1_0
+    sg_t2 = numpy.logical_and.reduce((numpy.greater_equal(R_0_0, R_1_1),numpy.greater_equal(R_0_0, R_2_2)))
+    sg_t3 = -R_1_1
+    sg_t4 = R_0_0 + R_2_2
+    sg_t5 = 1 - (sg_t3 + sg_t4)
+    sg_t6 = numpy.greater_equal(R_1_1, R_2_2)
+    sg_t7 = R_1_2 + R_2_1
+    sg_t8 = numpy.where(sg_t2, sg_t1, numpy.where(sg_t6, sg_t5, sg_t7))
+    sg_t9 = -R_0_1 + R_1_0
+    sg_t10 = R_0_2 + R_2_0
+    sg_t11 = R_0_0 - R_2_2
+    sg_t12 = 1 - (R_1_1 + sg_t11)
+    sg_t13 = numpy.where(sg_t2, sg_t10, numpy.where(sg_t6, sg_t7, sg_t12))
+    sg_t14 = -R_1_2 + R_2_1
+    sg_t15 = sg_t11 + sg_t3 + 1
+    sg_t16 = numpy.where(sg_t2, sg_t15, numpy.where(sg_t6, sg_t1, sg_t10))
+    sg_t17 = R_1_1 + sg_t4
+    sg_t18 = numpy.where(sg_t2, numpy.where(numpy.greater(R_1_2, R_2_1), -1, 1), numpy.where(sg_t6, numpy.where(numpy.less(R_0_2, R_2_0), -1, 1), numpy.where(numpy.greater(R_0_1, R_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, (3 - sg_t17)*numpy.where(sg_t2, sg_t15, numpy.where(sg_t6, sg_t5, sg_t12))))
+    sg_t19 = numpy.less(sg_t17, 1)
+    sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9)
+    sg_t21 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t20))
+    sg_t22 = sg_t17 - 1
+    sg_t23 = numpy.maximum(1, sg_t22)
+    sg_t24 = sg_t20/(sg_t23*sg_t23)
+    sg_t25 = numpy.where(sg_t19, sg_t18*numpy.arctan2(numpy.where(sg_t19, sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16), sg_t21), sg_t22), numpy.where(numpy.less(sg_t20, (1/100)*(sg_t22*sg_t22)), (sg_t24*(sg_t24*(sg_t24*(sg_t24*(sg_t24*(sg_t24*(1/13 - 1/15*sg_t24) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t23, numpy.arctan2(sg_t21, sg_t22)/sg_t21))
+    sg_v_w_0 = sg_t25*numpy.where(sg_t19, sg_t16, sg_t14)
+    sg_v_w_1 = sg_t25*numpy.where(sg_t19, sg_t8, sg_t0)
+    sg_v_w_2 = sg_t25*numpy.where(sg_t19, sg_t13, sg_t9)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -1926,7 +1929,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 136.
+    Operations after CSE: 144.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Returns new arrays; the inputs are never written.
@@ -1967,47 +1970,51 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     H_2_1 = sg_in_H[9]
     H_2_2 = sg_in_H[10]
     H_2_3 = sg_in_H[11]
-    sg_t0 = H_0_0 + H_2_2
-    sg_t1 = H_1_1 + sg_t0
-    sg_t2 = 3 - sg_t1
+    sg_t0 = H_0_2 - H_2_0
+    sg_t1 = H_0_1 + H_1_0
+    sg_t2 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
     sg_t3 = -H_1_1
-    sg_t4 = H_0_0 - H_2_2
-    sg_t5 = sg_t3 + sg_t4 + 1
-    sg_t6 = numpy.logical_and.reduce((numpy.greater_equal(H_0_0, H_1_1),numpy.greater_equal(H_0_0, H_2_2)))
-    sg_t7 = 1 - (sg_t0 + sg_t3)
-    sg_t8 = numpy.greater_equal(H_1_1, H_2_2)
-    sg_t9 = 1 - (H_1_1 + sg_t4)
-    sg_t10 = H_0_2 - H_2_0
-    sg_t11 = -H_0_1 + H_1_0
-    sg_t12 = -H_1_2 + H_2_1
-    sg_t13 = (sg_t10*sg_t10) + (sg_t11*sg_t11) + (sg_t12*sg_t12)
-    sg_t14 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t13))
-    sg_t15 = sg_t1 - 1
-    sg_t16 = numpy.arctan2(sg_t14, sg_t15)
-    sg_t17 = numpy.less(sg_t1, 1)
-    sg_t18 = numpy.maximum(1, sg_t15)
-    sg_t19 = sg_t13/(sg_t18*sg_t18)
-    sg_t20 = (1.0/(sg_t14))
-    sg_t21 = numpy.where(sg_t17, sg_t16*numpy.where(sg_t6, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t8, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t2*numpy.where(sg_t6, sg_t5, numpy.where(sg_t8, sg_t7, sg_t9)))), numpy.where(numpy.less(sg_t13, (1/100)*(sg_t15*sg_t15)), (sg_t19*(sg_t19*(sg_t19*(sg_t19*(sg_t19*(sg_t19*(1/13 - 1/15*sg_t19) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t18, sg_t16*sg_t20))
-    sg_t22 = H_0_1 + H_1_0
-    sg_t23 = H_0_2 + H_2_0
-    sg_t24 = numpy.where(sg_t17, numpy.where(sg_t6, sg_t5, numpy.where(sg_t8, sg_t22, sg_t23)), sg_t12)
-    sg_t25 = H_1_2 + H_2_1
-    sg_t26 = numpy.where(sg_t17, numpy.where(sg_t6, sg_t22, numpy.where(sg_t8, sg_t7, sg_t25)), sg_t10)
-    sg_t27 = sg_t21*numpy.where(sg_t17, numpy.where(sg_t6, sg_t23, numpy.where(sg_t8, sg_t25, sg_t9)), sg_t11)
-    sg_t28 = (sg_t16*sg_t16)
-    sg_t29 = numpy.where(numpy.less(sg_t28, 1/25), sg_t28*(sg_t28*(sg_t28*(sg_t28*((691/1307674368000)*sg_t28 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-1/2*sg_t16*numpy.where(sg_t17, sg_t14/numpy.maximum(1, sg_t2), sg_t20*(sg_t1 + 1)) + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t28))
-    sg_t30 = sg_t21*sg_t24
-    sg_t31 = sg_t21*sg_t26
-    sg_t32 = -1/2*H_2_3 + sg_t29*(-H_0_3*sg_t31 + H_1_3*sg_t30)
-    sg_t33 = -1/2*H_1_3 + sg_t29*(H_0_3*sg_t27 - H_2_3*sg_t30)
-    sg_t34 = -1/2*H_0_3 + sg_t29*(-H_1_3*sg_t27 + H_2_3*sg_t31)
-    sg_v_T_0 = sg_t30
-    sg_v_T_1 = sg_t31
-    sg_v_T_2 = sg_t27
-    sg_v_T_3 = H_0_3 + sg_t31*sg_t32 - sg_t27*sg_t33
-    sg_v_T_4 = H_1_3 + sg_t27*sg_t34 - sg_t30*sg_t32
-    sg_v_T_5 = H_2_3 + sg_t30*sg_t33 - sg_t31*sg_t34
+    sg_t4 = H_0_0 + H_2_2
+    sg_t5 = 1 - (sg_t3 + sg_t4)
+    sg_t6 = numpy.greater_equal(H_1_1, H_2_2)
+    sg_t7 = H_1_2 + H_2_1
+    sg_t8 = numpy.where(sg_t2, sg_t1, numpy.where(sg_t6, sg_t5, sg_t7))
+    sg_t9 = -H_0_1 + H_1_0
+    sg_t10 = H_0_2 + H_2_0
+    sg_t11 = H_0_0 - H_2_2
+    sg_t12 = 1 - (H_1_1 + sg_t11)
+    sg_t13 = numpy.where(sg_t2, sg_t10, numpy.where(sg_t6, sg_t7, sg_t12))
+    sg_t14 = -H_1_2 + H_2_1
+    sg_t15 = sg_t11 + sg_t3 + 1
+    sg_t16 = numpy.where(sg_t2, sg_t15, numpy.where(sg_t6, sg_t1, sg_t10))
+    sg_t17 = H_1_1 + sg_t4
+    sg_t18 = 3 - sg_t17
+    sg_t19 = numpy.where(sg_t2, numpy.where(numpy.greater(H_1_2, H_2_1), -1, 1), numpy.where(sg_t6, numpy.where(numpy.less(H_0_2, H_2_0), -1, 1), numpy.where(numpy.greater(H_0_1, H_1_0), -1, 1)))/numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t18*numpy.where(sg_t2, sg_t15, numpy.where(sg_t6, sg_t5, sg_t12))))
+    sg_t20 = numpy.less(sg_t17, 1)
+    sg_t21 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9)
+    sg_t22 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t21))
+    sg_t23 = numpy.where(sg_t20, sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16), sg_t22)
+    sg_t24 = sg_t17 - 1
+    sg_t25 = numpy.arctan2(sg_t23, sg_t24)
+    sg_t26 = numpy.maximum(1, sg_t24)
+    sg_t27 = sg_t21/(sg_t26*sg_t26)
+    sg_t28 = numpy.where(sg_t20, sg_t19*sg_t25, numpy.where(numpy.less(sg_t21, (1/100)*(sg_t24*sg_t24)), (sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1/13 - 1/15*sg_t27) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t26, numpy.arctan2(sg_t22, sg_t24)/sg_t22))
+    sg_t29 = numpy.where(sg_t20, sg_t16, sg_t14)
+    sg_t30 = numpy.where(sg_t20, sg_t8, sg_t0)
+    sg_t31 = sg_t28*numpy.where(sg_t20, sg_t13, sg_t9)
+    sg_t32 = (sg_t25*sg_t25)
+    sg_t33 = numpy.where(numpy.greater(sg_t17, 2961/1000), sg_t32*(sg_t32*(sg_t32*(sg_t32*((691/1307674368000)*sg_t32 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-1/2*sg_t25*numpy.where(sg_t20, sg_t23/numpy.maximum(1, sg_t18), (sg_t17 + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t23)) + 1)/numpy.maximum(1/1000000000000000000000000000000000000, sg_t32))
+    sg_t34 = sg_t28*sg_t29
+    sg_t35 = sg_t28*sg_t30
+    sg_t36 = -1/2*H_2_3 + sg_t33*(-H_0_3*sg_t35 + H_1_3*sg_t34)
+    sg_t37 = -1/2*H_1_3 + sg_t33*(H_0_3*sg_t31 - H_2_3*sg_t34)
+    sg_t38 = -1/2*H_0_3 + sg_t33*(-H_1_3*sg_t31 + H_2_3*sg_t35)
+    sg_v_T_0 = sg_t34
+    sg_v_T_1 = sg_t35
+    sg_v_T_2 = sg_t31
+    sg_v_T_3 = H_0_3 + sg_t35*sg_t36 - sg_t31*sg_t37
+    sg_v_T_4 = H_1_3 + sg_t31*sg_t38 - sg_t34*sg_t36
+    sg_v_T_5 = H_2_3 + sg_t34*sg_t37 - sg_t35*sg_t38
     if sg_one:
         sg_out_T[sg_s] = (sg_v_T_0, sg_v_T_1, sg_v_T_2, sg_v_T_3, sg_v_T_4, sg_v_T_5, )
         return
