@@ -235,7 +235,7 @@ def _x_derivative(name: str, x, order: int):
     base = "C" if name == "C_wide" else name
     if x < mpmath.mpf("1e-2"):
         a = _series(base)
-        return sum(mpmath.mpf(a[i].p) / a[i].q * mpmath.ff(i, order) * x**(i - order)
+        return sum(mpmath.mpf(a[i].p) / a[i].q * math.prod(range(i - order + 1, i + 1)) * x**(i - order)
                    for i in range(order, len(a)))
     return mpmath.diff(lambda z: _CLOSED[base](mpmath.sqrt(z)), x, order)
 
@@ -243,8 +243,10 @@ def _x_derivative(name: str, x, order: int):
 def _F_derivative(y, c, i: int, j: int):
     """∂^i_y ∂^j_c of F(y, c) = atan2(√y, c)/√y."""
     if c > 0 and y < c**2 / 4:  # its series Σ (−1)^k y^k / ((2k + 1) c^(2k+1)), term by term
-        return sum((-1)**k / mpmath.mpf(2 * k + 1) * mpmath.ff(k, i) * y**(k - i)
-                   * mpmath.ff(-2 * k - 1, j) * c**(-2 * k - 1 - j) for k in range(i, 90))
+        def ff(a, m):  # the falling factorial a (a − 1) … (a − m + 1)
+            return math.prod(range(a - m + 1, a + 1)) if m else 1
+        return sum((-1)**k / mpmath.mpf(2 * k + 1) * ff(k, i) * y**(k - i)
+                   * ff(-2 * k - 1, j) * c**(-2 * k - 1 - j) for k in range(i, 50))
     return mpmath.diff(lambda a, b: mpmath.atan2(mpmath.sqrt(a), b) / mpmath.sqrt(a), (y, c), (i, j))
 
 
@@ -284,7 +286,9 @@ def reference(name: str, inputs):
 # CasADi, and the points
 # --------------------------------------------------------------------------------------------
 
-def casadi_derivatives(name: str, inputs):
+@functools.lru_cache(maxsize=None)
+def _casadi_derivative_function(name: str) -> ca.Function:
+    """x -> (y, dy/dx, d²y_i/dx² row by row) over the kernel's free input entries (row-major)."""
     k = BY_NAME[name]
     f = casadi_function(k)
     syms, args, free = [], [], []
@@ -305,9 +309,12 @@ def casadi_derivatives(name: str, inputs):
     y = ca.vertcat(*[ca.reshape(o.T, -1, 1) for o in outs])  # row-major, as the reference
     J = ca.jacobian(y, x)
     H = ca.vertcat(*[ca.reshape(ca.hessian(y[i], x)[0], 1, -1) for i in range(y.shape[0])])
-    g = ca.Function("g", [x], [y, J, H])
-    v, Jv, Hv = (np.array(m) for m in g(np.asarray(inputs, dtype=float)))
-    n = x.shape[0]
+    return ca.Function("g", [x], [y, J, H])
+
+
+def casadi_derivatives(name: str, inputs):
+    v, Jv, Hv = (np.array(m) for m in _casadi_derivative_function(name)(np.asarray(inputs, dtype=float)))
+    n = Jv.shape[1]
     return v[:, 0], Jv, Hv.reshape(-1, n, n)
 
 

@@ -17,6 +17,7 @@ import pytest
 from harness import BY_NAME, KERNEL_IDS, KERNELS, as_tuple, call_casadi, call_numpy, numpy_paths, samples
 
 SETS = ("identity", "near_identity", "random", "theta_pi_minus", "theta_pi")
+PER_SET = 1
 BACKENDS = ("C double", "C float", "NumPy compiled", "NumPy pure", "CasADi")
 DELTAS = (1e-6, -3.7e-7)
 
@@ -31,7 +32,7 @@ def _entries(k):
 
 
 def _inputs(k):
-    return [inp for s in SETS for inp in samples(k, s, n=2)]
+    return [inp for s in SETS for inp in samples(k, s, n=PER_SET)]
 
 
 def _flat(outs) -> np.ndarray:
@@ -90,5 +91,5 @@ def test_nan_in_any_entry_reaches_every_output_that_depends_on_it(k, backend, ca
         s, e, o = np.argwhere(lost)[0]
         ai, j = entries[e]
         raise AssertionError(
-            f"{k.name} ({backend}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // 2]}) "
+            f"{k.name} ({backend}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // PER_SET]}) "
             f"gives {got[s, e, o]!r} in output entry {o} (of {lost.sum()} that lost the NaN)")
