@@ -24,6 +24,7 @@ inputs, in float ulps (goal ≤ 8); doubles: goal ≤ 4 ulp away from π, ≤ 1e
 from __future__ import annotations
 
 import functools
+import inspect
 import math
 import tempfile
 from pathlib import Path
@@ -35,7 +36,7 @@ import sympy as sp
 from screwgen.codegen import kernels_explog as ke
 from screwgen.derivations import jacobians as jac
 from screwgen.derivations import lie_coefficients as lc
-from screwgen.derivations import se3_exp, so3_exp
+from screwgen.derivations import se3_exp
 
 DPS = 50
 SMALL = [1e-12, 1e-10, 1e-8, 1e-6, 1e-4]
@@ -45,24 +46,15 @@ CATEGORIES = ("identity", "small", "random", "near π")
 
 # --- the reference: closed forms in mpmath ------------------------------------------------------------
 
-#: The kernel functions themselves, assembled with the closed forms (lie_coefficients.CLOSED).
-_CLOSED_KERNELS = {
-    "so3_exp": so3_exp.exp, "se3_exp": se3_exp.exp,
-    "so3_left_jacobian": jac.so3_left_jacobian, "so3_right_jacobian": jac.so3_right_jacobian,
-    "so3_left_jacobian_inverse": jac.so3_left_jacobian_inverse,
-    "so3_right_jacobian_inverse": jac.so3_right_jacobian_inverse,
-    "se3_left_jacobian": jac.se3_left_jacobian, "se3_right_jacobian": jac.se3_right_jacobian,
-    "se3_left_jacobian_inverse": jac.se3_left_jacobian_inverse,
-    "se3_right_jacobian_inverse": jac.se3_right_jacobian_inverse,
-}
 
 
 def _ref_exprs(name: str, ins):
     """The closed-form expression of kernel ``name`` on its input matrices (no series, no guards):
     its kernel function with the closed-form coefficients."""
     a = ins
-    if name in _CLOSED_KERNELS:
-        return [_CLOSED_KERNELS[name](a[0], coefficients=lc.CLOSED)]
+    k = getattr(ke, name)
+    if "coefficients" in inspect.signature(k.func).parameters:
+        return [k.func(a[0], coefficients=lc.CLOSED)]
     if name == "se3_ad":
         return [se3_exp.ad(a[0])]
     if name == "se3_compose_jacobians":

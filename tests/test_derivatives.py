@@ -11,6 +11,7 @@ hides the dependence on x at θ = 0 fails here; relative error ≤ 1e-8 of the l
 from __future__ import annotations
 
 import functools
+import inspect
 import math
 
 import casadi as ca
@@ -19,24 +20,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from harness import BY_NAME, casadi_function
-from screwgen.derivations import jacobians as jac
+from harness import BY_NAME, KERNELS, casadi_function
 from screwgen.derivations import lie_coefficients as lc
-from screwgen.derivations import se3_exp, so3_exp
 
 THETAS = (0.0, 1e-17, 1e-12, 1e-8, 1e-4, 1.0, math.pi - 1e-6)
 RTOL = 1e-8
 DPS = 40
 
-KERNEL_FUNCTIONS = {
-    "so3_exp": so3_exp.exp, "so3_log": so3_exp.log, "se3_exp": se3_exp.exp, "se3_log": se3_exp.log,
-    "so3_left_jacobian": jac.so3_left_jacobian, "so3_right_jacobian": jac.so3_right_jacobian,
-    "so3_left_jacobian_inverse": jac.so3_left_jacobian_inverse,
-    "so3_right_jacobian_inverse": jac.so3_right_jacobian_inverse,
-    "se3_left_jacobian": jac.se3_left_jacobian, "se3_right_jacobian": jac.se3_right_jacobian,
-    "se3_left_jacobian_inverse": jac.se3_left_jacobian_inverse,
-    "se3_right_jacobian_inverse": jac.se3_right_jacobian_inverse,
-}
+#: The kernels assembled from scalar coefficients: their functions take ``coefficients``.
+KERNEL_FUNCTIONS = {k.name: k.func for k in KERNELS if "coefficients" in inspect.signature(k.func).parameters}
 
 
 # --------------------------------------------------------------------------------------------
