@@ -140,16 +140,16 @@ def so3_cayley_hamilton():
 def so3_rodrigues():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)
-    R = so3_exp.rodrigues(phi * n, sp.sin(phi) / phi, (1 - sp.cos(phi)) / phi**2)
+    R = so3_exp.exp(phi * n, lc.Given(A=sp.sin(phi) / phi, B=(1 - sp.cos(phi)) / phi**2))
     dR = R.diff(phi)
     trig = {sp.sin(phi): S, sp.cos(phi): Cc}
     ck.require_zero_modulo((dR - so3.hat(n) * R).subs(trig), [n.dot(n) - 1, S**2 + Cc**2 - 1],
                            [S, Cc, *n], "dR/dφ − ñR")
     a, b = sp.symbols("a b", real=True)
     w = pz.vector("w")
-    ck.require_equal(so3_exp.rodrigues(w, a, b), sp.eye(3) + a * so3.hat(w) + b * so3.hat(w)**2,
+    ck.require_equal(so3_exp.exp(w, lc.Given(A=a, B=b)), sp.eye(3) + a * so3.hat(w) + b * so3.hat(w)**2,
                      "expanded Rodrigues")
-    ck.require_equal(so3_exp.rodrigues(sp.zeros(3, 1), a, b), sp.eye(3), "R(0) = I")
+    ck.require_equal(so3_exp.exp(sp.zeros(3, 1), lc.Given(A=a, B=b)), sp.eye(3), "R(0) = I")
 
 
 # --- series and floating-point forms of the coefficients -------------------------------------------
@@ -261,7 +261,7 @@ def series_main_forms():
 # --- log of SO(3) ----------------------------------------------------------------------------------
 
 def _R():
-    return so3_exp.rodrigues(th * n, A_, B_)
+    return so3_exp.exp(th * n, lc.Given(A=A_, B=B_))
 
 
 @claim("log:so3:inverse",
@@ -296,8 +296,8 @@ def log_so3_inverse():
         _zero(M[:, k] - 2 * (1 - c) * n[k] * n, f"u for k = {k}")
         # so sign(s_k) s·u/‖u‖ = sign(n_k) 4 sin θ (1 − cos θ) n_k/(2(1 − cos θ)|n_k|) = 2 sin θ
         _zero(S.dot(M[:, k]) - 2 * s * (2 * (1 - c) * n[k]), f"s·u for k = {k}")
-    Rpi = so3_exp.rodrigues(sp.pi * n, 0, 2 / sp.pi**2)
-    ck.require_equal(Rpi, so3_exp.rodrigues(-sp.pi * n, 0, 2 / sp.pi**2), "R(πn) = R(−πn)")
+    Rpi = so3_exp.exp(sp.pi * n, lc.Given(A=0, B=2 / sp.pi**2))
+    ck.require_equal(Rpi, so3_exp.exp(-sp.pi * n, lc.Given(A=0, B=2 / sp.pi**2)), "R(πn) = R(−πn)")
 
 
 # --- exp and log of SE(3) --------------------------------------------------------------------------
@@ -316,7 +316,7 @@ def exp_se3_closed_form():
     A = sp.sin(phi) / phi
     B = (1 - sp.cos(phi)) / phi**2
     C = (phi - sp.sin(phi)) / phi**3
-    H = se3_exp.exp_closed(Matrix.vstack(phi * n, phi / th * v), A, B, C)
+    H = se3_exp.exp(Matrix.vstack(phi * n, phi / th * v), lc.Given(A=A, B=B, C=C))
     T = Matrix.vstack(th * n, v)
     trig = {sp.sin(phi): S, sp.cos(phi): Cc}
     ck.require_zero_modulo((th * H.diff(phi) - se3.hat(T) * H).subs(trig),
@@ -325,7 +325,7 @@ def exp_se3_closed_form():
     w = pz.vector("w")
     W = so3.hat(w)
     ck.require_equal(se3_exp.V_times(w, v, b, cc), (sp.eye(3) + b * W + cc * W**2) * v, "V v")
-    ck.require_equal(se3_exp.exp_closed(Matrix.vstack(sp.zeros(3, 1), sp.zeros(3, 1)), a, b, cc),
+    ck.require_equal(se3_exp.exp(Matrix.vstack(sp.zeros(3, 1), sp.zeros(3, 1)), lc.Given(A=a, B=b, C=cc)),
                      sp.eye(4), "H(0) = I")
 
 
@@ -365,7 +365,7 @@ def log_se3_screw():
     _zero(point - r, "point", extra, r)
     _zero(direction - n, "direction", extra, r)
     _zero(pitch - lam, "pitch", extra, r)
-    H = se3_exp.exp_closed(T, A_, B_, C_)
+    H = se3_exp.exp(T, lc.Given(A=A_, B=B_, C=C_))
     _zero(se3.act(H, r) - (r + lam * th * n), "H r − (r + λθn)", extra, r)
     _zero(se3.rotation(H) * n - n, "R n − n", extra, r)
 
@@ -390,7 +390,7 @@ def _so3_derivative(delta):
     """(R, dR[δ]) at a generic ω = w from the chain rule through x = ω·ω, both times DEN, as
     exact polynomials in (w, τ, δ)."""
     a, b, a1, b1 = sp.symbols("a b a1 b1", real=True)
-    R = so3_exp.rodrigues(W, a, b)
+    R = so3_exp.exp(W, lc.Given(A=a, B=b))
     dR = _directional(R, W, delta, {a: a1, b: b1})
     sub = {a: A_w, b: B_w, a1: dA_w, b1: dB_w}
     return _at(R, sub), _at(dR, sub)
@@ -398,6 +398,9 @@ def _so3_derivative(delta):
 
 _b, _cc, _e1, _e2 = sp.symbols("b cc e1 e2", real=True)
 _JAC = {_b: B_w, _cc: C_w, _e1: E1_w, _e2: E2_w}
+#: The Jacobian kernel functions are assembled with these symbols (then substituted by _JAC).
+_SO3J = lc.Given(B=_b, C=_cc)
+_SE3J = lc.Given(B=_b, C_wide=_cc, E1=_e1, E2=_e2)
 
 
 @claim("jac:so3:right-definition",
@@ -411,8 +414,8 @@ _JAC = {_b: B_w, _cc: C_w, _e1: E1_w, _e2: E2_w}
 def jac_so3_definition():
     delta = _D[:3, 0]
     R, dR = _so3_derivative(delta)
-    Jr = _at(jac.so3_right(W, _b, _cc) * delta, _JAC)
-    Jl = _at(jac.so3_left(W, _b, _cc) * delta, _JAC)
+    Jr = _at(jac.so3_right_jacobian(W, _SO3J) * delta, _JAC)
+    Jl = _at(jac.so3_left_jacobian(W, _SO3J) * delta, _JAC)
     _equal(R.transpose() * dR, _scaled(_hat(Jr)), "Rᵀ dR − (J_r δ)~")
     _equal(dR * R.transpose(), _scaled(_hat(Jl)), "dR Rᵀ − (J_l δ)~")
 
@@ -423,11 +426,13 @@ def jac_so3_definition():
               r"$J_l(-\omega) = J_r(\omega)$ for symbolic coefficients.")
 def jac_so3_left_right():
     a = sp.Symbol("a", real=True)
-    R = _at(so3_exp.rodrigues(W, a, _b), {a: A_w, _b: B_w})
-    _equal(_scaled(_at(jac.so3_left(W, _b, _cc), _JAC)), R * _at(jac.so3_right(W, _b, _cc), _JAC), "J_l − R J_r")
+    R = _at(so3_exp.exp(W, lc.Given(A=a, B=_b)), {a: A_w, _b: B_w})
+    Jl, Jr = jac.so3_left_jacobian(W, _SO3J), jac.so3_right_jacobian(W, _SO3J)
+    _equal(_scaled(_at(Jl, _JAC)), R * _at(Jr, _JAC), "J_l − R J_r")
     b, cc = sp.symbols("b cc", real=True)
     wg = pz.vector("w")
-    ck.require_equal(jac.so3_left(-wg, b, cc), jac.so3_right(wg, b, cc), "J_l(−ω) − J_r(ω)")
+    bc = lc.Given(B=b, C=cc)
+    ck.require_equal(jac.so3_left_jacobian(-wg, bc), jac.so3_right_jacobian(wg, bc), "J_l(−ω) − J_r(ω)")
 
 
 @claim("jac:so3:inverse",
@@ -439,8 +444,9 @@ def jac_so3_left_right():
 def jac_so3_inverse():
     d = sp.Symbol("D", real=True)
     I2 = _scaled(_dm(sp.eye(3)), 2)
-    _equal(_at(jac.so3_left(W, _b, _cc), _JAC) * _at(jac.so3_left_inverse(W, d), {d: D_w}), I2, "J_l J_l⁻¹ − I")
-    _equal(_at(jac.so3_right(W, _b, _cc), _JAC) * _at(jac.so3_right_inverse(W, d), {d: D_w}), I2, "J_r J_r⁻¹ − I")
+    Jli, Jri = (f(W, lc.Given(D=d)) for f in (jac.so3_left_jacobian_inverse, jac.so3_right_jacobian_inverse))
+    _equal(_at(jac.so3_left_jacobian(W, _SO3J), _JAC) * _at(Jli, {d: D_w}), I2, "J_l J_l⁻¹ − I")
+    _equal(_at(jac.so3_right_jacobian(W, _SO3J), _JAC) * _at(Jri, {d: D_w}), I2, "J_r J_r⁻¹ − I")
 
 
 # --- Jacobians of SE(3) ---------------------------------------------------------------------------
@@ -469,13 +475,13 @@ def jac_se3_definition():
         dp += p.diff(vi) * di
     sub = {b: B_w, cc: C_w, b1: dB_w, c1: dC_w}
     p, dp = _at(p, sub), _at(dp, sub)                       # DEN p, DEN dp
-    R = _at(so3_exp.rodrigues(W, a, b), {a: A_w, b: B_w})  # DEN R
+    R = _at(so3_exp.exp(W, lc.Given(A=a, B=b)), {a: A_w, b: B_w})  # DEN R
     T = Matrix.vstack(W, v)
-    Jr, Jl = jac.se3_left(-T, _b, _cc, _e1, _e2), jac.se3_left(T, _b, _cc, _e1, _e2)
-    ck.require_equal(Jr[:3, :], Matrix.hstack(jac.so3_right(W, _b, _cc), sp.zeros(3)), "J_r rotation rows")
-    ck.require_equal(Jl[:3, :], Matrix.hstack(jac.so3_left(W, _b, _cc), sp.zeros(3)), "J_l rotation rows")
+    Jr, Jl = jac.se3_right_jacobian(T, _SE3J), jac.se3_left_jacobian(T, _SE3J)
+    ck.require_equal(Jr[:3, :], Matrix.hstack(jac.so3_right_jacobian(W, _SO3J), sp.zeros(3)), "J_r rotation rows")
+    ck.require_equal(Jl[:3, :], Matrix.hstack(jac.so3_left_jacobian(W, _SO3J), sp.zeros(3)), "J_l rotation rows")
     _equal(R.transpose() * dp, _scaled(_at(Jr[3:, :] * delta, _JAC)), "Rᵀ dp − (J_r δ)_v")
-    dRRt = _hat(_at(jac.so3_left(W, _b, _cc) * dw, _JAC))   # DEN (J_l(ω) δω)~
+    dRRt = _hat(_at(jac.so3_left_jacobian(W, _SO3J) * dw, _JAC))   # DEN (J_l(ω) δω)~
     _equal(_scaled(dp), dRRt * p + _scaled(_at(Jl[3:, :] * delta, _JAC)), "dp − dR Rᵀ p − (J_l δ)_v")
 
 
@@ -500,8 +506,8 @@ def jac_se3_left_right():
     b, cc, e1, e2 = sp.symbols("b cc e1 e2", real=True)
     T = pz.vector("T", 6)
     w, v = T[:3, 0], T[3:, 0]
-    Jr = jac.se3_left(-T, b, cc, e1, e2)
-    ck.require_equal(Jr[:3, :3], jac.so3_right(w, b, cc), "J_r(T) rotation block")
+    Jr = jac.se3_right_jacobian(T, lc.Given(B=b, C_wide=cc, E1=e1, E2=e2))
+    ck.require_equal(Jr[:3, :3], jac.so3_right_jacobian(w, lc.Given(B=b, C=cc)), "J_r(T) rotation block")
     ck.require_equal(Jr[3:, :3], jac.Q_block(-w, -v, b, cc, e1, e2), "J_r(T) lower-left block")
 
 
