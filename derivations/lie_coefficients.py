@@ -250,15 +250,17 @@ class Floating:
         xg, _, _, B = self._main(x)
         return floating("E2", x, (B - 3 * self._C_main(x)) / xg)
 
-    def F(self, y, c):
-        """θ/‖s‖ = atan2(√y, c)/√y; below y < c²/100 (θ < 0.1, c > 0) its series
-        P(y/c²)/c, so that its derivatives at s = 0 are exact (atan2(√y, c)/√y cancels in them)."""
+    def F(self, y, c, th=None):
+        """θ/‖s‖ = atan2(√y, c)/√y (``th``: that θ, if the caller has it, so that it is computed
+        once); below y < c²/100 (θ < 0.1, c > 0) its series P(y/c²)/c, so that its derivatives at
+        s = 0 are exact (atan2(√y, c)/√y cancels in them)."""
         sig = sp.sqrt(guarded(y))
         # where the series is selected tan²θ < 1/100, so c = 2 cos θ > 1.99: Max(c, 1) changes
         # nothing there and keeps the unselected side finite (for c ≤ 0 as well)
         ci = 1 / sp.Max(c, 1)
         series = polynomial("P", y * ci**2) * ci
-        return sp.Piecewise((series, sp.StrictLessThan(y, ATAN * c**2)), (sp.atan2(sig, c) / sig, True))
+        main = (sp.atan2(sig, c) if th is None else th) / sig
+        return sp.Piecewise((series, sp.StrictLessThan(y, ATAN * c**2)), (main, True))
 
 
 class Closed:
@@ -285,7 +287,7 @@ class Closed:
     def E2(self, x):
         return COEFFICIENTS["E2"].closed.subs(theta, sp.sqrt(x))
 
-    def F(self, y, c):
+    def F(self, y, c, th=None):
         return sp.atan2(sp.sqrt(y), c) / sp.sqrt(y)
 
 

@@ -107,7 +107,6 @@ def log_parts(R: Matrix, coefficients=lc.FLOATING):
     sign of s_k are selected by one 3-way choice each, so the formula is evaluated once."""
     s, c, M = skew_part(R), cos_part(R), symmetric_part(R)
     y = s.dot(s)
-    F = coefficients.F(y, c)
     k0 = sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2])
     k1 = R[1, 1] >= R[2, 2]
 
@@ -131,6 +130,7 @@ def log_parts(R: Matrix, coefficients=lc.FLOATING):
     inv_u = log_near_pi(1, c, sp.Matrix([1]), d, 1, lc.guarded)[0]             # 1/‖u‖
     sig = sp.Piecewise((sign * s.dot(u) * inv_u, near_pi), (sp.sqrt(lc.guarded(y)), True))
     th = sp.atan2(sig, c)                                                       # atan2(2 sin θ, 2 cos θ)
+    F = coefficients.F(y, c, th)  # used for c ≥ 0, where sig = √max(y, GUARD): θ computed once
     # both branches are a scalar times a vector, θ sign(s_k)/‖u‖ · u near π and F · s otherwise:
     # the choice is made on the scalar and on the vector, and the three products are shared
     g = sp.Piecewise((th * sign * inv_u, near_pi), (F, True))

@@ -172,7 +172,7 @@ class Unknowns:
         return sp.Piecewise((self._f("D", x), x < lc.NEAR), ((1 - th / 2 * cot_half) / x, True))
     def E1(self, x): return self._f("E1", x)
     def E2(self, x): return self._f("E2", x)
-    def F(self, y, c): return self._f("F", y, c)
+    def F(self, y, c, th=None): return self._f("F", y, c)
 
 
 @functools.lru_cache(maxsize=None)

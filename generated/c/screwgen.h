@@ -269,7 +269,7 @@ void sg_so3_exp_f(const float w[3], float R[9]);
  *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
  *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 90.
+ *   Operations after CSE: 89.
  *   in  R: 3x3 row-major
  *   out w: 3-vector
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -293,7 +293,7 @@ void sg_se3_exp_f(const float T[6], float H[16]);
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
  *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 144.
+ *   Operations after CSE: 143.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
  *   Outputs may alias inputs: every input is read before any output is written.

@@ -970,7 +970,7 @@ def _build_so3_log():
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 90.
+    Operations after CSE: 89.
     in  R: 3x3 row-major
     out w: 3-vector
     casadi.Function so3_log: inputs R (3x3) -> outputs w (3x1); called by name, it returns a dict of the outputs by name.
@@ -1013,13 +1013,14 @@ def _build_so3_log():
     sg_t20 = (_square(sg_t0) + _square(sg_t14) + _square(sg_t9))
     sg_t21 = _casadi.sqrt(_casadi.if_else(sg_t20 < _n22, _n22, sg_t20))
     sg_t22 = (_n0 + sg_t17)
-    sg_t23 = _casadi.if_else(sg_t22 < _n7, _n7, sg_t22)
-    sg_t24 = (sg_t20 * (1 / _casadi.constpow(sg_t23, 2)))
-    sg_t25 = _casadi.if_else(sg_t19, (sg_t18 * _casadi.atan2(_casadi.if_else(sg_t19, (sg_t18 * ((sg_t0 * sg_t8) + (sg_t13 * sg_t9) + (sg_t14 * sg_t16))), sg_t21), sg_t22)), _casadi.if_else((sg_t20 < (_casadi.SX(0.01) * _square(sg_t22))), ((1 / sg_t23) * (_n7 + (sg_t24 * (_casadi.SX(-0.3333333333333333) + (sg_t24 * (_casadi.SX(0.2) + (sg_t24 * (_casadi.SX(-0.14285714285714285) + (sg_t24 * (_casadi.SX(0.1111111111111111) + (sg_t24 * (_casadi.SX(-0.09090909090909091) + (sg_t24 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t24))))))))))))))), ((1 / sg_t21) * _casadi.atan2(sg_t21, sg_t22))))
+    sg_t23 = _casadi.atan2(_casadi.if_else(sg_t19, (sg_t18 * ((sg_t0 * sg_t8) + (sg_t13 * sg_t9) + (sg_t14 * sg_t16))), sg_t21), sg_t22)
+    sg_t24 = _casadi.if_else(sg_t22 < _n7, _n7, sg_t22)
+    sg_t25 = (sg_t20 * (1 / _casadi.constpow(sg_t24, 2)))
+    sg_t26 = _casadi.if_else(sg_t19, (sg_t18 * sg_t23), _casadi.if_else((sg_t20 < (_casadi.SX(0.01) * _square(sg_t22))), ((1 / sg_t24) * (_n7 + (sg_t25 * (_casadi.SX(-0.3333333333333333) + (sg_t25 * (_casadi.SX(0.2) + (sg_t25 * (_casadi.SX(-0.14285714285714285) + (sg_t25 * (_casadi.SX(0.1111111111111111) + (sg_t25 * (_casadi.SX(-0.09090909090909091) + (sg_t25 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t25))))))))))))))), (sg_t23 * (1 / sg_t21))))
     w = _casadi.SX.zeros(3, 1)
-    w[0, 0] = (sg_t25 * _casadi.if_else(sg_t19, sg_t16, sg_t14))
-    w[1, 0] = (sg_t25 * _casadi.if_else(sg_t19, sg_t8, sg_t0))
-    w[2, 0] = (sg_t25 * _casadi.if_else(sg_t19, sg_t13, sg_t9))
+    w[0, 0] = (sg_t26 * _casadi.if_else(sg_t19, sg_t16, sg_t14))
+    w[1, 0] = (sg_t26 * _casadi.if_else(sg_t19, sg_t8, sg_t0))
+    w[2, 0] = (sg_t26 * _casadi.if_else(sg_t19, sg_t13, sg_t9))
     return ("so3_log", [R], [w],
             ["R"], ["w"])
 
@@ -1101,7 +1102,7 @@ def _build_se3_log():
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 144.
+    Operations after CSE: 143.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     casadi.Function se3_log: inputs H (4x4) -> outputs T (6x1); called by name, it returns a dict of the outputs by name.
@@ -1152,7 +1153,7 @@ def _build_se3_log():
     sg_t25 = _casadi.atan2(sg_t23, sg_t24)
     sg_t26 = _casadi.if_else(sg_t24 < _n7, _n7, sg_t24)
     sg_t27 = (sg_t21 * (1 / _casadi.constpow(sg_t26, 2)))
-    sg_t28 = _casadi.if_else(sg_t20, (sg_t19 * sg_t25), _casadi.if_else((sg_t21 < (_casadi.SX(0.01) * _square(sg_t24))), ((1 / sg_t26) * (_n7 + (sg_t27 * (_casadi.SX(-0.3333333333333333) + (sg_t27 * (_casadi.SX(0.2) + (sg_t27 * (_casadi.SX(-0.14285714285714285) + (sg_t27 * (_casadi.SX(0.1111111111111111) + (sg_t27 * (_casadi.SX(-0.09090909090909091) + (sg_t27 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t27))))))))))))))), ((1 / sg_t22) * _casadi.atan2(sg_t22, sg_t24))))
+    sg_t28 = _casadi.if_else(sg_t20, (sg_t19 * sg_t25), _casadi.if_else((sg_t21 < (_casadi.SX(0.01) * _square(sg_t24))), ((1 / sg_t26) * (_n7 + (sg_t27 * (_casadi.SX(-0.3333333333333333) + (sg_t27 * (_casadi.SX(0.2) + (sg_t27 * (_casadi.SX(-0.14285714285714285) + (sg_t27 * (_casadi.SX(0.1111111111111111) + (sg_t27 * (_casadi.SX(-0.09090909090909091) + (sg_t27 * (_casadi.SX(0.07692307692307693) + (_casadi.SX(-0.06666666666666667) * sg_t27))))))))))))))), (sg_t25 * (1 / sg_t22))))
     sg_t29 = _casadi.if_else(sg_t20, sg_t16, sg_t14)
     sg_t30 = _casadi.if_else(sg_t20, sg_t8, sg_t0)
     sg_t31 = (sg_t28 * _casadi.if_else(sg_t20, sg_t13, sg_t9))

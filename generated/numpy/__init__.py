@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "81d40e0c9352208d"
+_DIGEST = "52027d4b7c2898c6"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1742,7 +1742,7 @@ def so3_log(R):
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
     Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 90.
+    Operations after CSE: 89.
     in  R: 3x3 row-major
     out w: 3-vector
     Returns new arrays; the inputs are never written.
@@ -1803,12 +1803,13 @@ def _block_so3_log(sg_s, sg_e, R, sg_out_w):
     sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9)
     sg_t21 = numpy.sqrt(numpy.maximum(1/1000000000000000000000000000000000000, sg_t20))
     sg_t22 = sg_t17 - 1
-    sg_t23 = numpy.maximum(1, sg_t22)
-    sg_t24 = sg_t20/(sg_t23*sg_t23)
-    sg_t25 = numpy.where(sg_t19, sg_t18*numpy.arctan2(numpy.where(sg_t19, sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16), sg_t21), sg_t22), numpy.where(numpy.less(sg_t20, (1/100)*(sg_t22*sg_t22)), (sg_t24*(sg_t24*(sg_t24*(sg_t24*(sg_t24*(sg_t24*(1/13 - 1/15*sg_t24) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t23, numpy.arctan2(sg_t21, sg_t22)/sg_t21))
-    sg_v_w_0 = sg_t25*numpy.where(sg_t19, sg_t16, sg_t14)
-    sg_v_w_1 = sg_t25*numpy.where(sg_t19, sg_t8, sg_t0)
-    sg_v_w_2 = sg_t25*numpy.where(sg_t19, sg_t13, sg_t9)
+    sg_t23 = numpy.arctan2(numpy.where(sg_t19, sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16), sg_t21), sg_t22)
+    sg_t24 = numpy.maximum(1, sg_t22)
+    sg_t25 = sg_t20/(sg_t24*sg_t24)
+    sg_t26 = numpy.where(sg_t19, sg_t18*sg_t23, numpy.where(numpy.less(sg_t20, (1/100)*(sg_t22*sg_t22)), (sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1/13 - 1/15*sg_t25) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t24, sg_t23/sg_t21))
+    sg_v_w_0 = sg_t26*numpy.where(sg_t19, sg_t16, sg_t14)
+    sg_v_w_1 = sg_t26*numpy.where(sg_t19, sg_t8, sg_t0)
+    sg_v_w_2 = sg_t26*numpy.where(sg_t19, sg_t13, sg_t9)
     if sg_one:
         sg_out_w[sg_s] = (sg_v_w_0, sg_v_w_1, sg_v_w_2, )
         return
@@ -1929,7 +1930,7 @@ def se3_log(H):
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
     Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 144.
+    Operations after CSE: 143.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector
     Returns new arrays; the inputs are never written.
@@ -1998,7 +1999,7 @@ def _block_se3_log(sg_s, sg_e, H, sg_out_T):
     sg_t25 = numpy.arctan2(sg_t23, sg_t24)
     sg_t26 = numpy.maximum(1, sg_t24)
     sg_t27 = sg_t21/(sg_t26*sg_t26)
-    sg_t28 = numpy.where(sg_t20, sg_t19*sg_t25, numpy.where(numpy.less(sg_t21, (1/100)*(sg_t24*sg_t24)), (sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1/13 - 1/15*sg_t27) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t26, numpy.arctan2(sg_t22, sg_t24)/sg_t22))
+    sg_t28 = numpy.where(sg_t20, sg_t19*sg_t25, numpy.where(numpy.less(sg_t21, (1/100)*(sg_t24*sg_t24)), (sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1/13 - 1/15*sg_t27) - 1/11) + 1/9) - 1/7) + 1/5) - 1/3) + 1)/sg_t26, sg_t25/sg_t22))
     sg_t29 = numpy.where(sg_t20, sg_t16, sg_t14)
     sg_t30 = numpy.where(sg_t20, sg_t8, sg_t0)
     sg_t31 = sg_t28*numpy.where(sg_t20, sg_t13, sg_t9)
