@@ -3,6 +3,8 @@
     screwgen generate                         the chapter's kernels into ./generated
     screwgen generate my_kernels.py --out DIR [--name NAME] [--prefix PREFIX] [--no-build]
     screwgen list [my_kernels.py]             kernels with their operation counts
+    screwgen robot SOURCE --frame F [--frame F2 ...] [--name NAME] --out DIR [--no-build]
+                                              a URDF's or PoE description's kernels
 """
 from __future__ import annotations
 
@@ -51,18 +53,42 @@ def _generate(args, ap) -> int:
         dt = time.perf_counter() - t0
         print(f"screwgen: {len(ks)} kernels -> {out}/ in {dt:.2f} s: {changes.summary()}")
         if not args.no_build:
-            try:
-                path, built = build.build_loops(out)
-            except RuntimeError as e:
-                # Still a usable tree: the NumPy module falls back to pure NumPy.
-                print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
-                      file=sys.stderr)
-            else:
-                print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
+            _build(out)
     return 0
 
 
-COMMANDS = {"generate": _generate, "list": _list}
+def _build(out: Path) -> None:
+    try:
+        path, built = build.build_loops(out)
+    except RuntimeError as e:
+        # Still a usable tree: the NumPy module falls back to pure NumPy.
+        print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
+              file=sys.stderr)
+    else:
+        print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
+
+
+def _robot(args, ap) -> int:
+    """`screwgen robot`: the description is read and checked, and every kernel derived, before
+    anything is written (an error leaves the output folder as it was)."""
+    from . import robot
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a folder")
+    t0 = time.perf_counter()
+    ks, target, rb = robot.load(args.source, args.frame, args.name)
+    with fsio.locked(out):
+        changes = gen.generate(ks, out, target)
+        dt = time.perf_counter() - t0
+        print(f"screwgen: robot {rb.name}: {rb.n} coordinates, {len(rb.listed)} links, {len(ks)} kernels -> "
+              f"{out}/ in {dt:.2f} s: {changes.summary()}")
+        if not args.no_build:
+            _build(out)
+    return 0
+
+
+COMMANDS = {"generate": _generate, "list": _list, "robot": _robot}
 
 
 def _message(e: BaseException) -> str:
@@ -86,6 +112,12 @@ def main(argv: list[str] | None = None) -> int:
                    help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
     ls = sub.add_parser("list", help="list kernels and their operation counts")
     ls.add_argument("module", nargs="?")
+    r = sub.add_parser("robot", help="kernels of a robot (URDF or JSON product of exponentials)")
+    r.add_argument("source", help="a URDF file, or a .json product-of-exponentials description")
+    r.add_argument("--frame", action="append", default=[], help="a link whose pose and Jacobians to generate")
+    r.add_argument("--name", default=None, help="the robot's C prefix (default: its name in the description)")
+    r.add_argument("--out", required=True, help="output folder")
+    r.add_argument("--no-build", action="store_true", help="do not compile the NumPy module's batch loops")
     args = ap.parse_args(argv)
 
     # Every subcommand's failures end here: one line on stderr and exit status 2, no traceback

@@ -32,6 +32,10 @@ class Target:
     name: str  # file stem of the C header/source, e.g. "screwgen"
     prefix: str  # C function prefix, e.g. "sg"
     source: str  # what the banner names as the source of the kernels
+    # Optional: comment lines for the C header and the NumPy module, and named constants the NumPy
+    # module publishes (an int also becomes `#define PREFIX_NAME value` in the C header).
+    notes: tuple[str, ...] = ()
+    constants: tuple[tuple[str, object], ...] = ()
 
     @property
     def banner(self) -> str:

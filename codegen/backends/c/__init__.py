@@ -124,7 +124,9 @@ class CBackend(Backend):
         header = f"{target.name}.h"
         return {
             f"c/{header}": env.get_template("header.h.j2").render(
-                banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels).encode(),
+                banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels,
+                notes=[ascii_text(n) for n in target.notes],
+                defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)]).encode(),
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
                 banner=ascii_text(target.banner), header=header, kernels=kernels).encode(),
         }

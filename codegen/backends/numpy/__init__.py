@@ -104,4 +104,5 @@ class NumPyBackend(Backend):
             banner=target.banner, functions=[py_function(low) for low in lowered],
             runtime=runtime_text(_HERE / "runtime.py", "# -- runtime --"),
             digest=loops.digest(files, target), loops_module=loops.LOOPS_MODULE,
-            c_source=f"c/{target.name}.c").encode()}
+            c_source=f"c/{target.name}.c", notes=[docstring_text(n) for n in target.notes],
+            constants=[(k, repr(v)) for k, v in target.constants]).encode()}

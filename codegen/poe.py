@@ -1,0 +1,102 @@
+"""JSON product of exponentials → :class:`~screwgen.codegen.robot.Robot` (DESIGN § Robot chains).
+
+    {"name": "arm", "frame": "tool", "joints": ["j1", ...], "M": [[...4 rows...]],
+     "S": [[w1, w2, w3, v1, v2, v3], ...]}          (or "B": body-frame axes instead of "S")
+
+H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M = M e^{[B_1] q_1} … e^{[B_n] q_n}, twist order (ω, v). Any
+nonzero screw axis is accepted (helical ones too): X = a X̂ with X̂ unit (|ω̂| = 1, or ω = 0 and
+|v̂| = 1) is the joint exp([X̂] a q). As a tree, joint i carries link i (named after the joint), with
+origin I for S (the axes are already in the frame of the product before them) and origin M before the
+first joint for B; the frame is the last link, after M (S) or the last joint (B). ``fk`` returns the
+frame's pose. M must be a rigid transformation (R orthonormal to 1e-9, last row 0 0 0 1).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import sympy as sp
+
+from screwgen.derivations import chain
+
+from .robot import Joint, Robot, RobotError, check_name, check_names, exact_pose, finite, robot_name, snap
+
+MAX_BYTES = 2**20
+
+
+def read(path: str | Path, name: str | None = None) -> Robot:
+    path = Path(path)
+    if not path.is_file():
+        raise RobotError(f"no such robot description: {path}")
+    if path.stat().st_size > MAX_BYTES:
+        raise RobotError(f"{path.name}: larger than {MAX_BYTES} bytes")
+    try:
+        doc = json.loads(path.read_bytes())
+    except (ValueError, UnicodeDecodeError) as e:
+        raise RobotError(f"{path.name}: not valid JSON ({type(e).__name__})") from None
+    return from_dict(doc, name, path.name)
+
+
+def _matrix(value, rows: int, cols: int, what: str) -> list[list[float]]:
+    if not isinstance(value, list) or len(value) != rows or any(
+            not isinstance(r, list) or len(r) != cols for r in value):
+        raise RobotError(f"{what}: needs {rows} rows of {cols} numbers")
+    for r in value:
+        for x in r:
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise RobotError(f"{what}: entries must be numbers")
+    return [[finite(x, what) for x in r] for r in value]
+
+
+def from_dict(doc, name: str | None = None, what: str = "PoE") -> Robot:
+    if not isinstance(doc, dict):
+        raise RobotError(f"{what}: the description must be a JSON object")
+    unknown = sorted(k for k in doc if k not in ("name", "frame", "joints", "M", "S", "B"))
+    if unknown:
+        raise RobotError(f"{what}: unknown key(s) {', '.join(check_name(k, f'{what}: key') for k in unknown)}")
+    if ("S" in doc) == ("B" in doc):
+        raise RobotError(f"{what}: give exactly one of \"S\" (space-frame axes) and \"B\" (body-frame axes)")
+    form = "S" if "S" in doc else "B"
+    rname = robot_name(name if name is not None else doc.get("name"), f"{what}: \"name\"")
+    frame = check_name(doc.get("frame"), f"{what}: \"frame\"")
+    joints = doc.get("joints")
+    if not isinstance(joints, list) or not joints:
+        raise RobotError(f"{what}: \"joints\" must be a non-empty list of names")
+    check_names(joints, f"{what}: \"joints\"")
+    if len(set(joints)) != len(joints) or frame in joints:
+        raise RobotError(f"{what}: \"joints\" and \"frame\" must be distinct names")
+    axes = _matrix(doc[form], len(joints), 6, f"{what}: \"{form}\" (one row (w, v) per joint)")
+    Mf = _matrix(doc.get("M"), 4, 4, f"{what}: \"M\"")
+    R = [row[:3] for row in Mf[:3]]
+    if Mf[3] != [0.0, 0.0, 0.0, 1.0] or any(
+            abs(sum(R[k][i] * R[k][j] for k in range(3)) - (i == j)) > 1e-9 for i in range(3) for j in range(3)) \
+            or _det(R) < 0:
+        raise RobotError(f"{what}: \"M\" is not a rigid transformation (orthonormal R, det 1, last row 0 0 0 1)")
+    M, notes = exact_pose(R, [row[3] for row in Mf[:3]], "M")
+    links = ["base"] + list(joints) + ([frame] if form == "S" else [])
+    if form == "B":
+        links[-1] = frame  # the last joint carries the frame itself
+        links = ["base"] + list(joints[:-1]) + [frame]
+    if len(set(links)) != len(links):
+        raise RobotError(f"{what}: the name \"base\" is taken by the root")
+    out: list[Joint | None] = [None]
+    for i, (jn, row) in enumerate(zip(joints, axes)):
+        if all(x == 0 for x in row):
+            raise RobotError(f"{what}: joint {jn}: the screw axis is zero")
+        unit, a = chain.unit_screw(sp.Matrix([snap(x) for x in row]))
+        if not a.is_Integer:
+            a = sp.Float(math.sqrt(float(a**2)), 17)
+            unit = sp.Matrix([snap(float(x)) for x in unit])
+        origin = M if (form == "B" and i == 0) else sp.eye(4)
+        out.append(Joint(jn, i, i + 1, origin, unit, i, a, sp.Integer(0)))
+    if form == "S":
+        out.append(Joint("M", len(joints), len(joints) + 1, M, None))
+    limits = tuple((-math.pi, math.pi) for _ in joints)
+    return Robot(rname, tuple(links), tuple(out), tuple(joints), limits, (len(links) - 1,), tuple(notes),
+                 f"PoE description of robot {rname} ({form} axes)")
+
+
+def _det(R) -> float:
+    return (R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
+            + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]))

@@ -1,0 +1,145 @@
+r"""Kinematic chains as products of exponentials (PoE), built from the chapter's derivations.
+
+A joint moves its child by exp([X] θ) after a constant transform O (its origin), with X = (ω, v) a
+unit screw axis in the joint's own frame, twist order (ω, v) (Prop. 5): |ω| = 1 for a revolute or
+helical joint, ω = 0 and |v| = 1 for a prismatic one. θ is a joint coordinate, or for a mimic joint
+an affine function a q_k + b of one. A link's pose in the root frame composes along the tree
+(eq. 4.5, the chain rule):
+
+    H_child = H_parent O exp([X] θ),
+
+which equals e^{[S] θ} H_parent O with the space screw axis S = Ad_{H_parent O} X (claim
+``chain:joint-poe``); along one branch this is the product of exponentials
+H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M = M e^{[B_1] q_1} … e^{[B_n] q_n}.
+
+Jacobians (claim ``chain:jacobian-space``): the column of J_s for a coordinate is the sum, over the
+joints that move the frame and follow that coordinate, of a · Ad_{H_parent O} X (eq. 4.8), so that
+ḢH⁻¹ = (J_s q̇)~; J_b = Ad_{H⁻¹} J_s gives H⁻¹Ḣ = (J_b q̇)~ (claim ``chain:jacobian-body``), and the
+joint torques that exert the wrench W_b (at the frame, in its axes) are τ = J_bᵀ W_bᵀ = J_sᵀ W_sᵀ
+(power invariance, Prop. 6; claim ``chain:torques``).
+
+Scale: poses are composed incrementally (each joint's local transform O exp([X]θ) first, a small
+expression in sin θ and cos θ, then one product with the parent's pose), never expanded, so every
+link costs one 4×4 product and CSE shares the whole tree.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import sympy as sp
+
+from . import se3, so3_exp, twist
+
+Matrix = sp.Matrix
+
+
+def split(X: Matrix):
+    """(ω, v) of a screw axis X = (ω, v)."""
+    return X[:3, 0], X[3:, 0]
+
+
+def joint_exp(X: Matrix, theta, c=None, s=None) -> Matrix:
+    """exp([X] θ) for a unit screw axis X = (ω, v) (eq. 4.6 integrated), in closed form in c = cos θ,
+    s = sin θ: one sincos per joint, no guards.
+
+    |ω| = 1: R = I + s ω̃ + (1 − c) ω̃² (Rodrigues, :func:`.so3_exp.quadratic` with ω·ω = 1) and
+    p = (θ I + (1 − c) ω̃ + (θ − s) ω̃²) v = θ v + ω × ((1 − c) v + (θ − s) ω × v) (the V of
+    :mod:`.se3_exp` with A = s/θ, B = (1 − c)/θ², C = (θ − s)/θ³, times θ).
+    ω = 0: R = I, p = θ v (a prismatic joint, |v| = 1).
+
+    The precondition |ω| ∈ {0, 1} (and |v| = 1 when ω = 0) is the caller's: readers normalise axes
+    and put the scale into θ."""
+    w, v = split(X)
+    if c is None:
+        c, s = sp.cos(theta), sp.sin(theta)
+    if all(e == 0 for e in w):
+        return se3.from_rp(sp.eye(3), theta * v)
+    R = so3_exp.quadratic(w, s, 1 - c, x=sp.Integer(1))
+    if all(e == 0 for e in v):
+        p = sp.zeros(3, 1)
+    else:
+        p = theta * v + w.cross((1 - c) * v + (theta - s) * w.cross(v))
+    return se3.from_rp(R, p)
+
+
+def local_transform(origin: Matrix, X: Matrix, theta, c=None, s=None) -> Matrix:
+    """O exp([X] θ): the child's pose in the parent's frame (a fixed joint: θ = 0, just O)."""
+    if theta == 0 and c is None:
+        return Matrix(origin)
+    return se3.compose(origin, joint_exp(X, theta, c, s))
+
+
+def compose_tree(parents: Sequence[int], locals_: Sequence[Matrix]) -> list[Matrix]:
+    """Poses of the links of a tree in the root frame, H_i = H_parent(i) L_i (eq. 4.5), in one pass;
+    ``parents[i]`` is the index of link i's parent (earlier in the list) or −1 for the root's
+    children (whose parent pose is I, so H_i = L_i)."""
+    out: list[Matrix] = []
+    for p, L in zip(parents, locals_):
+        if p >= len(out):
+            raise ValueError(f"compose_tree: parent {p} comes after its child {len(out)}")
+        out.append(Matrix(L) if p < 0 else se3.compose(out[p], L))
+    return out
+
+
+def space_axis(H_joint: Matrix, X: Matrix) -> Matrix:
+    """S = Ad_{H_joint} X: the joint's screw axis in the root frame (eq. 4.8, blockwise), with
+    H_joint = H_parent O the pose of the joint's frame (exp([X]θ) leaves its own axis fixed)."""
+    return twist.twist_transform(H_joint, X)
+
+
+def jacobian_space(n: int, columns: Sequence[tuple[int, sp.Expr, Matrix]]) -> Matrix:
+    """J_s (6×n) from (coordinate k, rate factor a, space axis S) of every joint that moves the
+    frame: column k is Σ a S, so that ḢH⁻¹ = (J_s q̇)~ (a = dθ/dq_k: 1, or a mimic's multiplier)."""
+    J = sp.zeros(6, n)
+    for k, a, S in columns:
+        J[:, k] += S if a == 1 else a * S
+    return J
+
+
+def jacobian_body(H: Matrix, J_s: Matrix) -> Matrix:
+    """J_b = Ad_{H⁻¹} J_s (eq. 4.8 with the inverse of H after Prop. 3), H⁻¹Ḣ = (J_b q̇)~."""
+    H_inv = se3.inverse(H)
+    return Matrix.hstack(*[twist.twist_transform(H_inv, J_s[:, k]) for k in range(J_s.shape[1])])
+
+
+def twists(J_s: Matrix, J_b: Matrix, q_dot: Matrix) -> tuple[Matrix, Matrix]:
+    """(T_s, T_b) = (J_s q̇, J_b q̇): the spatial and body twists of the frame (Prop. 5)."""
+    return J_s * q_dot, J_b * q_dot
+
+
+def torques(J_b: Matrix, W_b: Matrix) -> Matrix:
+    """τ = J_bᵀ W_bᵀ: the joint torques whose power τ·q̇ equals the power W_b T_b of the wrench
+    (Prop. 6) for every q̇."""
+    Wc = W_b if W_b.shape[1] == 1 else W_b.T
+    return J_b.T * Wc
+
+
+def poe_space(S: Sequence[Matrix], q: Sequence, M: Matrix) -> Matrix:
+    """H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M, space-frame unit screw axes."""
+    H = sp.eye(4)
+    for Si, qi in zip(S, q):
+        H = se3.compose(H, joint_exp(Si, qi))
+    return se3.compose(H, M)
+
+
+def poe_body(M: Matrix, B: Sequence[Matrix], q: Sequence) -> Matrix:
+    """H(q) = M e^{[B_1] q_1} … e^{[B_n] q_n}, body-frame unit screw axes."""
+    H = Matrix(M)
+    for Bi, qi in zip(B, q):
+        H = se3.compose(H, joint_exp(Bi, qi))
+    return H
+
+
+def unit_screw(X: Matrix) -> tuple[Matrix, sp.Expr]:
+    """(X̂, a) with X = a X̂ and X̂ a unit screw axis (|ω̂| = 1, or ω = 0 and |v̂| = 1):
+    exp([X] q) = exp([X̂] a q), so a scales the coordinate. a = 0 (X = 0) is the caller's error."""
+    w, v = split(X)
+    n2 = w.dot(w)
+    if n2 == 0:
+        n2 = v.dot(v)
+    a = sp.sqrt(n2)
+    return (X / a if a != 1 else Matrix(X)), a
+
+
+__all__ = ["joint_exp", "local_transform", "compose_tree", "space_axis", "jacobian_space",
+           "jacobian_body", "twists", "torques", "poe_space", "poe_body", "unit_screw"]
