@@ -87,20 +87,26 @@ def _ops(temps, reduced) -> int:
     return sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
 
 
-def undistribute(e: sp.Expr) -> sp.Expr:
+def undistribute(e: sp.Expr, _memo: dict | None = None) -> sp.Expr:
     """Undo SymPy's automatic distribution of a rational factor over a sum: ½(a − b) is stored as
     a/2 − b/2 (three operations), printed here as (a − b)/2 (two). Only a coefficient common to
-    every term is pulled out, so the value is unchanged and so, up to rounding, is the evaluation."""
+    every term is pulled out, so the value is unchanged and so, up to rounding, is the evaluation.
+    Each distinct subexpression is visited once (a robot chain repeats its subtrees many times)."""
     if e.is_Atom:
         return e
-    args = [undistribute(a) for a in e.args]
-    e = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
-    if isinstance(e, sp.Add):
-        coeffs = [t.as_coeff_Mul()[0] for t in e.args]
+    memo = {} if _memo is None else _memo
+    hit = memo.get(e)
+    if hit is not None:
+        return hit
+    args = [undistribute(a, memo) for a in e.args]
+    out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+    if isinstance(out, sp.Add):
+        coeffs = [t.as_coeff_Mul()[0] for t in out.args]
         c = abs(coeffs[0])
         if c.is_Rational and c != 1 and c != 0 and all(abs(x) == c for x in coeffs):
-            return sp.Mul(c, sp.Add(*[t / c for t in e.args]), evaluate=False)
-    return e
+            out = sp.Mul(c, sp.Add(*[t / c for t in out.args]), evaluate=False)
+    memo[e] = out
+    return out
 
 
 def count_ops(e: sp.Expr) -> int:

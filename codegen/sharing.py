@@ -16,6 +16,7 @@ measures it in ulp.
 """
 from __future__ import annotations
 
+import functools
 from collections import Counter
 
 import sympy as sp
@@ -45,14 +46,16 @@ def _occurrences(e: sp.Expr, out: list) -> None:
         _occurrences(a, out)
 
 
-def _pairs(e: sp.Expr) -> set:
-    """The pairs a rewrite could share: ("mul", a, b) or ("add", a, b, relative sign)."""
+@functools.lru_cache(maxsize=1 << 16)
+def _pairs(e: sp.Expr) -> frozenset:
+    """The pairs a rewrite could share: ("mul", a, b) or ("add", a, b, relative sign). Cached: most
+    expressions are unchanged from one round of :func:`share_pairs` to the next."""
     if isinstance(e, sp.Mul):
         fs = sorted(_factors(e)[1], key=_key)
-        return {("mul", fs[i], fs[j]) for i in range(len(fs)) for j in range(i + 1, len(fs))}
+        return frozenset(("mul", fs[i], fs[j]) for i in range(len(fs)) for j in range(i + 1, len(fs)))
     ts = sorted((_signed(t) for t in e.args), key=lambda st: _key(st[1]))
-    return {("add", ts[i][1], ts[j][1], ts[i][0] * ts[j][0])
-            for i in range(len(ts)) for j in range(i + 1, len(ts))}
+    return frozenset(("add", ts[i][1], ts[j][1], ts[i][0] * ts[j][0])
+                     for i in range(len(ts)) for j in range(i + 1, len(ts)))
 
 
 def _rewrite(e: sp.Expr, pair: tuple, s: sp.Symbol) -> sp.Expr:
