@@ -59,13 +59,6 @@ def random_q(rb: robot.Robot, n: int, seed: int = 0) -> np.ndarray:
     return lo + (hi - lo) * rng.random((n, rb.n))
 
 
-def q_all(rb: robot.Robot, q: np.ndarray) -> dict[str, float]:
-    """Every movable joint's angle, mimics included: q_all = A q + b."""
-    A, b, names = rb.affine()
-    vals = np.asarray(A) @ q + np.asarray(b)
-    return dict(zip(names, vals))
-
-
 # ----------------------------------------------------------------------------------------------
 # Pinocchio
 # ----------------------------------------------------------------------------------------------
@@ -76,8 +69,22 @@ def angular_first(J: np.ndarray) -> np.ndarray:
     return np.concatenate([J[3:6], J[0:3]], axis=0)
 
 
+def urdf_mimics(urdf: Path) -> dict[str, tuple[str, float, float]]:
+    """joint -> (mimicked joint, multiplier, offset), read with the standard library: the oracle's
+    own reading of <mimic>, independent of screwgen's reader (fixed joints' mimics do not apply)."""
+    import xml.etree.ElementTree as ET
+
+    out = {}
+    for j in ET.parse(urdf).getroot().iter("joint"):
+        m = j.find("mimic")
+        if m is not None and j.get("type") != "fixed":
+            out[j.get("name")] = (m.get("joint"), float(m.get("multiplier", 1)), float(m.get("offset", 0)))
+    return out
+
+
 class PinocchioOracle:
-    """Poses and Jacobians from Pinocchio for q (screwgen's coordinates, mimics expanded)."""
+    """Poses and Jacobians from Pinocchio for q (screwgen's coordinates, in the order JOINTS), with
+    the mimic joints expanded by the oracle itself from the URDF's <mimic> tags."""
 
     def __init__(self, urdf: Path, rb: robot.Robot):
         import pinocchio as pin
@@ -86,21 +93,34 @@ class PinocchioOracle:
         self.model = pin.buildModelFromUrdf(str(urdf))
         self.data = self.model.createData()
         self.rb = rb
-        A, b, names = rb.affine()
-        self.A, self.b = np.asarray(A), np.asarray(b)
-        # each of our movable joints -> its Pinocchio joint (idx_q, nq, idx_v)
-        self.slots = []
-        for nm in names:
-            jid = self.model.getJointId(nm)
-            assert jid < self.model.njoints, f"Pinocchio has no joint {nm}"
-            j = self.model.joints[jid]
-            self.slots.append((j.idx_q, j.nq, j.idx_v))
+        self.mimics = urdf_mimics(urdf)
+        names = [self.model.names[i] for i in range(1, self.model.njoints)]
+        self.slots = []  # each Pinocchio joint: (name, idx_q, nq, idx_v)
+        for i, nm in enumerate(names, start=1):
+            j = self.model.joints[i]
+            self.slots.append((nm, j.idx_q, j.nq, j.idx_v))
         assert self.model.nv == len(names)
+        # θ = A q + b over Pinocchio's joints, from the oracle's own expansion (it is affine)
+        b = self.angles(np.zeros(rb.n))
+        self.A = np.stack([self.angles(e) - b for e in np.eye(rb.n)], axis=1)
+        self.b = b
+
+    def angles(self, q: np.ndarray) -> np.ndarray:
+        """Every Pinocchio joint's angle: its coordinate, or multiplier × (its target's angle) + offset."""
+        coords = dict(zip(self.rb.coordinates, q))
+
+        def angle(nm, depth=0):
+            assert depth < 50, "mimic cycle"
+            if nm in self.mimics:
+                target, m, o = self.mimics[nm]
+                return m * angle(target, depth + 1) + o
+            return coords[nm]
+
+        return np.array([angle(nm) for nm, _, _, _ in self.slots])
 
     def config(self, q: np.ndarray) -> np.ndarray:
-        th = self.A @ q + self.b
         qp = np.zeros(self.model.nq)
-        for (iq, nq, _), t in zip(self.slots, th):
+        for (_, iq, nq, _), t in zip(self.slots, self.angles(q)):
             if nq == 2:  # continuous: (cos θ, sin θ)
                 qp[iq:iq + 2] = np.cos(t), np.sin(t)
             else:
@@ -115,7 +135,7 @@ class PinocchioOracle:
     def _per_coordinate(self, J_pin: np.ndarray) -> np.ndarray:
         """Pinocchio's columns are per movable joint (v index); ours per independent coordinate."""
         J_pin = np.reshape(J_pin, (6, -1))  # a one-column Jacobian comes back as a vector
-        cols = np.stack([J_pin[:, iv] for _, _, iv in self.slots], axis=1)
+        cols = np.stack([J_pin[:, iv] for _, _, _, iv in self.slots], axis=1)
         return cols @ self.A
 
     def pose(self, q: np.ndarray, name: str) -> np.ndarray:

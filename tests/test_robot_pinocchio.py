@@ -121,7 +121,7 @@ def test_twists_match_pinocchio_frame_velocity_and_torques_its_power(case):
         for k in range(len(Q)):
             qp = oracle.config(Q[k])
             vp = np.zeros(oracle.model.nv)
-            vp[[iv for _, _, iv in oracle.slots]] = oracle.A @ Qd[k]
+            vp[[iv for _, _, _, iv in oracle.slots]] = oracle.A @ Qd[k]
             pin.forwardKinematics(oracle.model, oracle.data, qp, vp)
             pin.updateFramePlacements(oracle.model, oracle.data)
             ws = angular_first(pin.getFrameVelocity(oracle.model, oracle.data, fid, pin.ReferenceFrame.WORLD).vector)
@@ -184,7 +184,7 @@ def test_generated_module_publishes_the_orders(case):
 def test_robot_c_compiles_strictly(case, cc, tmp_path):
     g = case[0]
     src = g.out / "c" / f"{g.robot.name}.c"
-    flags = STRICT + (M4 if cc.startswith("arm") else []) + ["-O2"]
+    flags = STRICT + (M4 if cc.startswith("arm") else []) + ["-O1"]  # -O1: the flow analyses, half the time
     obj = tmp_path / "robot.o"
     run([tool(cc), *flags, "-c", src, "-o", obj])
     nm = "arm-none-eabi-nm" if cc.startswith("arm") else "nm"
