@@ -85,8 +85,8 @@ def from_dict(doc, name: str | None = None, what: str = "PoE") -> Robot:
         if all(x == 0 for x in row):
             raise RobotError(f"{what}: joint {jn}: the screw axis is zero")
         unit, a = chain.unit_screw(sp.Matrix([snap(x) for x in row]))
-        if not a.is_Integer:
-            a = sp.Float(math.sqrt(float(a**2)), 17)
+        if not a.is_Integer:  # a float norm: 1 within 1e-12 is 1 (no multiplication by 1.0 in the code)
+            a = snap(math.sqrt(float(a**2)))
             unit = sp.Matrix([snap(float(x)) for x in unit])
         origin = M if (form == "B" and i == 0) else sp.eye(4)
         out.append(Joint(jn, i, i + 1, origin, unit, i, a, sp.Integer(0)))

@@ -162,10 +162,12 @@ def test_float_kernels_are_within_a_few_float_ulps_of_double(case):
     for frame in frames:
         d = getattr(g.np, g.ids[frame] + "_jacobians")(Q32.astype(np.float64))
         f = getattr(g.np, g.ids[frame] + "_jacobians")(Q32)
+        # J_b = Ad_{H⁻¹} J_s subtracts terms of the size of the reach: ulps are of that size
+        reach = 1 + np.max(np.linalg.norm(d[0][:, :3, 3], axis=-1))
         for a, b, what in zip(f, d, ("H", "J_s", "J_b")):
             assert a.dtype == np.float32
             err = np.max(np.abs(a - b) / (1 + np.abs(b)))
-            assert err <= 16 * eps, f"{frame} {what}: {err / eps:.1f} float eps"
+            assert err <= 8 * eps * reach, f"{frame} {what}: {err / eps:.1f} float eps"
 
 
 def test_generated_module_publishes_the_orders(case):
