@@ -171,3 +171,12 @@ def test_not_json_is_rejected(tmp_path, capsys):
     src.write_text("{ not json")
     assert cli.main(["robot", str(src), "--out", str(tmp_path / "o")]) == 2
     assert "r.json: not valid JSON" in capsys.readouterr().err
+
+
+def test_robot_kernels_name_registered_claims(case):
+    from screwgen.derivations import claims
+
+    ids = {c.id for c in claims.all_claims()}
+    for k in case[0].kernels:
+        assert k.claims and set(k.claims) <= ids, (k.name, set(k.claims) - ids)
+        assert "chain:joint-poe" in k.claims

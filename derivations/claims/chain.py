@@ -1,0 +1,128 @@
+r"""Claims of the robot chains (:mod:`screwgen.derivations.chain`): the joint exponential in closed
+form, a URDF joint as a product-of-exponentials factor, the Jacobians of a chain and the joint
+torques of a wrench. Each proof calls the functions the robot kernels are generated from."""
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import chain, se3, twist, wrench
+from .. import parameterisations as pz
+from . import checker as ck, claim
+
+Matrix = sp.Matrix
+
+
+_th, _c, _s = sp.symbols("theta c s", real=True)
+
+
+def _d_dtheta(E: Matrix) -> Matrix:
+    """d/dθ of an expression in θ, c = cos θ, s = sin θ (c' = −s, s' = c)."""
+    return E.diff(_th) + E.diff(_c) * (-_s) + E.diff(_s) * _c
+
+
+def _axes():
+    """(X, constraints, generators): a revolute/helical axis (ω unit modulo |ω|² − 1, v generic) and a
+    prismatic one (ω = 0, v unit modulo |v|² − 1), each with c² + s² − 1."""
+    w, v = pz.vector("w"), pz.vector("v")
+    circle = _c**2 + _s**2 - 1
+    return [(Matrix.vstack(w, v), [circle, w.dot(w) - 1], [_c, _s, *w]),
+            (Matrix.vstack(sp.zeros(3, 1), v), [circle, v.dot(v) - 1], [_c, _s, *v])]
+
+
+@claim("chain:joint-exp",
+       r"$e^{[X]\theta} = \begin{pmatrix} I + \sin\theta\,\tilde\omega + (1-\cos\theta)\tilde\omega^2 & "
+       r"(\theta I + (1-\cos\theta)\tilde\omega + (\theta-\sin\theta)\tilde\omega^2) v \\ 0 & 1\end{pmatrix}$ "
+       r"for a unit screw axis $X = (\omega, v)$, $|\omega| = 1$ (revolute, helical); $e^{[X]\theta} = "
+       r"\begin{pmatrix} I & \theta v \\ 0 & 1\end{pmatrix}$ for $\omega = 0$, $|v| = 1$ (prismatic)",
+       method="`chain.joint_exp` with c = cos θ, s = sin θ as symbols solves dE/dθ = X̃ E, E(0) = I (the ODE of "
+              "exp(θX̃), whose solution is unique), modulo c² + s² − 1 and |ω|² − 1 (|v|² − 1 for a prismatic "
+              "axis); v generic, so any pitch; and the joint's motion leaves its axis fixed, Ad_{E} X = X.",
+       budget=2.0)
+def joint_exp():
+    for X, constraints, gens in _axes():
+        E = chain.joint_exp(X, _th, _c, _s)
+        ck.require_zero_modulo((_d_dtheta(E) - se3.hat(X) * E).expand(), constraints, gens, "dE/dθ − X̃E")
+        ck.require_equal(chain.joint_exp(X, sp.Integer(0), sp.Integer(1), sp.Integer(0)), sp.eye(4), "E(0) = I")
+        ck.require_zero_modulo((twist.twist_transform(E, X) - X).expand(), constraints, gens, "Ad_E X − X")
+
+
+def _blocks(name: str = "g") -> Matrix:
+    """[[R, p], [0, 1]] with R and p generic symbols (for identities that need no orthogonality)."""
+    return se3.from_rp(Matrix(3, 3, lambda i, j: sp.Symbol(f"{name}r{i}{j}", real=True)), pz.vector(name + "p"))
+
+
+@claim("chain:joint-poe",
+       r"a URDF joint moves its child by $H_{child} = H_{parent}\, O\, e^{[X]\theta}$ (origin $O$, axis $X$ in the "
+       r"joint frame); this is $e^{[S]\theta} H_{parent} O$ with the screw axis $S = Ad_{H_{parent} O} X = "
+       r"Ad_{H_{child}} X$, the product-of-exponentials factor of the joint",
+       method="With G = H_parent O: `chain.space_axis`(G, X) is Ad_G X (generic blocks), and G X̃ G⁻¹ = S̃ "
+              "(adjoint:conjugation); so Y = G e^{[X]θ} G⁻¹ solves dY/dθ = G X̃ e^{[X]θ} G⁻¹ = S̃ Y, Y(0) = I, the "
+              "ODE whose unique solution is e^{[S]θ} (claim chain:joint-exp, which also gives Ad_{e^{[X]θ}} X = X, "
+              "hence Ad_{H_child} X = Ad_G X); `chain.compose_tree` composes H_parent O e^{[X]θ} (generic matrices).",
+       uses=("chain:joint-exp", "adjoint:conjugation"))
+def joint_poe():
+    G, X = _blocks(), pz.twist("x")
+    ck.require_equal(chain.space_axis(G, X), twist.adjoint(G) * X, "space_axis is Ad_G X")
+    O, Hp = (Matrix(4, 4, lambda i, j, n=n: sp.Symbol(f"{n}{i}{j}", real=True)) for n in "ob")
+    Xr = Matrix.vstack(pz.vector("w"), sp.zeros(3, 1))
+    ck.require_equal(chain.compose_tree([-1, 0], [Hp, chain.local_transform(O, Xr, _th, _c, _s)])[1],
+                     Hp * O * chain.joint_exp(Xr, _th, _c, _s), "H_child = H_parent O e^{[X]θ}")
+
+
+@claim("chain:jacobian-space",
+       r"for $H = e^{[S_1]q_1} e^{[S_2]q_2} e^{[S_3]q_3} M$: $\frac{\partial H}{\partial q_i} H^{-1} = "
+       r"(Ad_{e^{[S_1]q_1}\cdots e^{[S_{i-1}]q_{i-1}}} S_i)^\sim$, the $i$-th column of $J_s$, so "
+       r"$\dot H H^{-1} = (J_s \dot q)^\sim$",
+       method="In the free algebra of E_i = e^{[S_i]q_i}, M, S̃_i (noncommutative symbols): the product rule with "
+              "∂E_i/∂q_i = S̃_i E_i (claim chain:joint-exp) gives ∂H/∂q_i H⁻¹ = P_i S̃_i P_i⁻¹ with P_i = E_1 … E_{i−1} "
+              "exactly; P S̃ P⁻¹ = (Ad_P S)~ (adjoint:conjugation) = (`chain.space_axis`(P, S))~ (chain:joint-poe), "
+              "which `chain.jacobian_space` places in column i (a mimic's coordinate: Σ a S, generic symbols).",
+       uses=("chain:joint-exp", "chain:joint-poe", "adjoint:conjugation"))
+def jacobian_space():
+    E = sp.symbols("E1 E2 E3", commutative=False)
+    S = sp.symbols("S1 S2 S3", commutative=False)
+    M = sp.Symbol("M", commutative=False)
+    H_inv = M**-1 * E[2]**-1 * E[1]**-1 * E[0]**-1
+    for i in range(3):
+        dH = sp.Mul(*[S[k] * E[k] if k == i else E[k] for k in range(3)], M)
+        P = sp.Mul(*E[:i])
+        P_inv = sp.Mul(*[e**-1 for e in reversed(E[:i])])
+        ck.require_zero(sp.expand(dH * H_inv - P * S[i] * P_inv), f"∂H/∂q_{i + 1} H⁻¹ − P S̃ P⁻¹")
+    a = sp.Symbol("a", real=True)
+    Sa, Sb = pz.twist("sa"), pz.twist("sb")
+    J = chain.jacobian_space(2, [(1, 1, Sa), (1, a, Sb), (0, 1, Sb)])
+    ck.require_equal(J, Matrix.hstack(Sb, Sa + a * Sb), "columns per coordinate")
+
+
+@claim("chain:jacobian-body",
+       r"$J_b = Ad_{H^{-1}} J_s$ gives $H^{-1}\dot H = (J_b \dot q)^\sim$, and $J_s = Ad_H J_b$",
+       method="`chain.jacobian_body`(H, J) is Ad_{H⁻¹} J column by column (generic blocks); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
+              "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I for H with a "
+              "quaternion rotation (rational identity), so Ad_H J_b = J_s.",
+       uses=("adjoint:conjugation", "se3:inverse"), budget=2.0)
+def jacobian_body():
+    G = _blocks()
+    J = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
+    ck.require_equal(chain.jacobian_body(G, J), twist.adjoint(se3.inverse(G)) * J, "J_b = Ad_{H⁻¹} J_s")
+    H = pz.homogeneous("h")
+    ck.require_equal(ck.prod(twist.adjoint(H), twist.adjoint(se3.inverse(H))), sp.eye(6), "Ad_H Ad_{H⁻¹} = I")
+
+
+@claim("chain:torques",
+       r"the joint torques that exert the wrench $W_b$ at the frame are $\tau = J_b^\top W_b^\top = J_s^\top W_s^\top$: "
+       r"$\tau \cdot \dot q = W_b T_b$ for every $\dot q$ (power invariance, Prop. 6)",
+       method="Generic J_b (6×2), q̇, W_b: `chain.torques`(J_b, W_b)·q̇ = `wrench.power`(W_b, J_b q̇), a polynomial "
+              "identity. In the space frame W_s = Ad_{H⁻¹}ᵀ W_b (`wrench.wrench_transform`(H⁻¹, W_b), eq. 4.10, generic "
+              "blocks) and J_s = Ad_H J_b, so J_sᵀ W_s = J_bᵀ (Ad_{H⁻¹} Ad_H)ᵀ W_b = J_bᵀ W_b (generic A, C: "
+              "`chain.torques`(A J_b, C W_b) = J_bᵀ (Aᵀ C) W_b; Ad_{H⁻¹} = Ad_H⁻¹ by chain:jacobian-body).",
+       uses=("power:invariance", "eq:4.10", "chain:jacobian-body"))
+def torques():
+    J_b = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
+    qd, W_b = pz.vector("qd", 2), pz.vector("w", 6)
+    tau = chain.torques(J_b, W_b)
+    ck.require_equal(tau.dot(qd), wrench.power(W_b, J_b * qd), "τ·q̇ = W_b T_b")
+    G = _blocks()
+    ck.require_equal(wrench.wrench_transform(se3.inverse(G), W_b), twist.adjoint(se3.inverse(G)).T * W_b,
+                     "W_s = Ad_{H⁻¹}ᵀ W_b")
+    A, C = (Matrix(6, 6, lambda i, j, n=n: sp.Symbol(f"{n}{i}{j}", real=True)) for n in "ac")
+    ck.require_equal(chain.torques(A * J_b, C * W_b), J_b.T * (A.T * C) * W_b, "J_sᵀ W_s")
