@@ -20,19 +20,17 @@ import sympy as sp
 
 from screwgen.derivations import chain
 
-from .robot import Joint, Robot, RobotError, check_name, check_names, exact_pose, finite, robot_name, snap
+from .robot import (Joint, Robot, RobotError, check_name, check_names, exact_pose, finite, read_bounded, robot_name,
+                    snap)
 
 MAX_BYTES = 2**20
 
 
 def read(path: str | Path, name: str | None = None) -> Robot:
     path = Path(path)
-    if not path.is_file():
-        raise RobotError(f"no such robot description: {path}")
-    if path.stat().st_size > MAX_BYTES:
-        raise RobotError(f"{path.name}: larger than {MAX_BYTES} bytes")
+    data = read_bounded(path, MAX_BYTES)
     try:
-        doc = json.loads(path.read_bytes())
+        doc = json.loads(data)
     except (ValueError, UnicodeDecodeError) as e:
         raise RobotError(f"{path.name}: not valid JSON ({type(e).__name__})") from None
     return from_dict(doc, name, path.name)

@@ -197,6 +197,16 @@ def unit_axis(xyz: list[float], what: str) -> tuple[sp.Matrix, list[str]]:
     return sp.Matrix([snap(x) for x in u]), notes
 
 
+def read_bounded(path: str | Path, max_bytes: int) -> bytes:
+    """The bytes of a description file, refused if missing or larger than ``max_bytes``."""
+    path = Path(path)
+    if not path.is_file():
+        raise RobotError(f"no such robot description: {path}")
+    if path.stat().st_size > max_bytes:
+        raise RobotError(f"{path.name}: larger than {max_bytes} bytes")
+    return path.read_bytes()
+
+
 def check_name(name, what: str) -> str:
     if not isinstance(name, str) or not _SAFE_NAME.match(name):
         raise RobotError(f"{what}: name {_show(name)} is not allowed (use at most {MAX_NAME} of "

@@ -29,7 +29,8 @@ from xml.etree.ElementTree import ParseError
 
 import sympy as sp
 
-from .robot import Joint, Robot, RobotError, check_names, exact_pose, finite, robot_name, rpy_matrix, unit_axis
+from .robot import (Joint, Robot, RobotError, check_names, exact_pose, finite, read_bounded, robot_name, rpy_matrix,
+                    unit_axis)
 
 #: Largest URDF accepted (a humanoid's is about 100 kB).
 MAX_BYTES = 8 * 2**20
@@ -39,11 +40,7 @@ UNSUPPORTED = ("planar", "floating")
 
 def read(path: str | Path, name: str | None = None) -> Robot:
     path = Path(path)
-    if not path.is_file():
-        raise RobotError(f"no such robot description: {path}")
-    if path.stat().st_size > MAX_BYTES:
-        raise RobotError(f"{path.name}: larger than {MAX_BYTES} bytes")
-    return parse(path.read_bytes(), name, what=path.name)
+    return parse(read_bounded(path, MAX_BYTES), name, what=path.name)
 
 
 def _numbers(el, attr: str, n: int, default: list[float], what: str) -> list[float]:

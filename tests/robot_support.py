@@ -51,6 +51,26 @@ def generate(source: Path, frames: list[str], out: Path, name: str | None = None
                      _load(tag + "_ca", out / "casadi" / "__init__.py"), ks)
 
 
+def backends(g: Generated, name: str) -> dict:
+    """Kernel ``name`` on a batch through the compiled loops, pure NumPy, and CasADi (row by row):
+    label -> callable returning an array or a tuple of arrays, as the NumPy module does."""
+    f = getattr(g.np, name)
+
+    def pure(*a):
+        with g.np.use_compiled_loops(False):
+            return f(*a)
+
+    fc = getattr(g.ca, name)
+
+    def casadi(*args):
+        rows = [fc(*row) for row in zip(*args)]
+        rows = [r if isinstance(r, tuple) else (r,) for r in rows]
+        out = tuple(np.stack([np.array(r[i]) for r in rows]) for i in range(len(rows[0])))
+        return out if len(out) > 1 else out[0]
+
+    return {"loops": f, "pure": pure, "casadi": casadi}
+
+
 def random_q(rb: robot.Robot, n: int, seed: int = 0) -> np.ndarray:
     """n configurations uniform within each coordinate's limits."""
     rng = np.random.default_rng(seed)

@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from robot_support import PinocchioOracle, angular_first, generate, random_q, robot_file
+from robot_support import PinocchioOracle, angular_first, backends, generate, random_q, robot_file
 
 from test_c_strict import M4, STRICT, assert_only_libm_and_runtime, run, tool, undefined_symbols
 
@@ -53,27 +53,6 @@ def test_pinocchio_oracle_on_a_hand_derived_joint(tmp_path):
     np.testing.assert_allclose(J_b[:, 0], [0, 0, 1, 0, 0, 0], atol=1e-15)
 
 
-def _backends(g, name):
-    """(label, callable on a batch) for the compiled loops, pure NumPy and CasADi."""
-    f = getattr(g.np, name)
-
-    def pure(*a):
-        with g.np.use_compiled_loops(False):
-            return f(*a)
-
-    fc = getattr(g.ca, name)
-
-    def casadi(*args):
-        outs = []
-        for row in zip(*args):
-            r = fc(*row)
-            r = r if isinstance(r, tuple) else (r,)
-            outs.append([np.array(x) for x in r])
-        return tuple(np.stack([o[i] for o in outs]) for i in range(len(outs[0])))
-
-    return [("loops", f), ("pure", pure), ("casadi", casadi)]
-
-
 def _close(a, b, tol, what):
     a, b = np.asarray(a, float), np.asarray(b, float)
     assert a.shape == b.shape, f"{what}: shape {a.shape} != {b.shape}"
@@ -87,7 +66,7 @@ def test_jacobians_match_pinocchio_in_every_backend(case):
     Q = random_q(g.robot, N, seed=1)
     for frame in frames:
         want = [oracle.jacobians(q, frame) for q in Q]
-        for label, f in _backends(g, g.ids[frame] + "_jacobians"):
+        for label, f in backends(g, g.ids[frame] + "_jacobians").items():
             H, J_s, J_b = f(Q)
             for got, k, what in ((H, 0, "H"), (J_s, 1, "J_s"), (J_b, 2, "J_b")):
                 _close(np.reshape(got, (N,) + want[0][k].shape), [w[k] for w in want], tol, f"{label} {frame} {what}")

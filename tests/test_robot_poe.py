@@ -9,7 +9,7 @@ import modern_robotics as mr
 import numpy as np
 import pytest
 
-from robot_support import generate
+from robot_support import backends, generate
 
 from screwgen.codegen import cli
 
@@ -66,23 +66,6 @@ def _mr(desc, q):
     return T, J_s, J_b
 
 
-def _backends(g, name):
-    f = getattr(g.np, name)
-
-    def pure(*a):
-        with g.np.use_compiled_loops(False):
-            return f(*a)
-
-    fc = getattr(g.ca, name)
-
-    def casadi(*args):
-        rows = [fc(*row) for row in zip(*args)]
-        rows = [r if isinstance(r, tuple) else (r,) for r in rows]
-        return tuple(np.stack([np.array(r[i]) for r in rows]) for i in range(len(rows[0])))
-
-    return {"loops": f, "pure": pure, "casadi": casadi}
-
-
 def test_poe_matches_modern_robotics(case):
     g, desc = case
     rng = np.random.default_rng(11)
@@ -91,17 +74,17 @@ def test_poe_matches_modern_robotics(case):
     W = rng.standard_normal((10, 6))
     F = g.ids[desc["frame"]]
     want = [_mr(desc, q) for q in Q]
-    for label, f in _backends(g, F + "_jacobians").items():
+    for label, f in backends(g, F + "_jacobians").items():
         H, J_s, J_b = (np.reshape(x, (10,) + w.shape) for x, w in zip(f(Q), want[0]))
         for k in range(10):
             for a, b, what in ((H[k], want[k][0], "H"), (J_s[k], want[k][1], "J_s"), (J_b[k], want[k][2], "J_b")):
                 err = np.max(np.abs(a - b))
                 assert err <= 1e-12, f"{label} {what}: {err}"
-    twists = _backends(g, F + "_twists")
-    torques = _backends(g, F + "_torques")
+    twists = backends(g, F + "_twists")
+    torques = backends(g, F + "_torques")
     for label in ("loops", "pure", "casadi"):
         T_s, T_b = (np.reshape(x, (10, 6)) for x in twists[label](Q, Qd))
-        tau = np.reshape(torques[label](Q, W)[0] if label == "casadi" else torques[label](Q, W), (10, -1))
+        tau = np.reshape(torques[label](Q, W), (10, -1))
         for k in range(10):
             np.testing.assert_allclose(T_s[k], want[k][1] @ Qd[k], atol=1e-12, rtol=0)
             np.testing.assert_allclose(T_b[k], want[k][2] @ Qd[k], atol=1e-12, rtol=0)
