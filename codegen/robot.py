@@ -295,6 +295,10 @@ class _Stack(Shape):
     def numpy_shape(self) -> tuple[int, ...]:
         return (self.count, 4, 4)
 
+    @property
+    def text(self) -> str:
+        return f"{self.count} poses 4x4 one after the other, row-major, each last row fixed (0 0 0 1)"
+
 
 def _declare(name: str, func, annotations: dict, doc: str, outputs: tuple[str, ...], equation: str,
              claims: tuple[str, ...]) -> Kernel:

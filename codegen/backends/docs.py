@@ -40,6 +40,8 @@ class KernelDoc:
 
 
 def shape_text(shape) -> str:
+    if getattr(shape, "text", None):  # a shape that describes itself (a robot's stack of poses)
+        return shape.text
     if shape.scalar:
         return "scalar"
     if shape.vector:
