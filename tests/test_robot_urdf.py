@@ -28,10 +28,9 @@ SINK = f"""<?xml version="1.0"?>
   <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
   <link name="l1"/><link name="l1b"/><link name="l2"/><link name="l3"/><link name="l4"/><link name="l5"/>
   <link name="tool"/><link name="s1"/><link name="s2"/>
-  <joint name="side" type="revolute">
-    <parent link="base"/><child link="s1"/><origin xyz="0 0.3 0" rpy="0 0 0.7"/><axis xyz="0 0 1"/>
-    <mimic joint="a" multiplier="0.5" offset="-0.2"/><limit lower="-1" upper="1" {LIMIT}/>
-  </joint>
+  <joint name="side" type="revolute"><parent link="base"/><child link="s1"/>
+    <origin xyz="0 0.3 0" rpy="0 0 0.7"/><axis xyz="0 0 1"/><mimic joint="a" multiplier="0.5" offset="-0.2"/>
+    <limit lower="-1" upper="1" {LIMIT}/></joint>
   <joint name="side2" type="revolute">
     <parent link="s1"/><child link="s2"/><origin xyz="0.2 0 0"/><axis xyz="0 1 0"/>
     <mimic joint="m1" multiplier="-1.5"/><limit lower="-1" upper="1" {LIMIT}/>
