@@ -270,15 +270,16 @@ class Chain:
 
     def jacobians(self, link: int):
         H = self.poses[link]
-        cols = []
+        cols_s, cols_b = [], []
         node = link
         while self.robot.joints[node] is not None:
             j = self.robot.joints[node]
             if j.coordinate is not None:
-                cols.append((j.coordinate, j.scale, self.space_axis(node)))
+                cols_s.append((j.coordinate, j.scale, self.space_axis(node)))
+                cols_b.append((j.coordinate, j.scale, chain.body_axis(H, self.poses[node], j.axis)))
             node = j.parent
-        J_s = chain.jacobian_space(self.robot.n, cols[::-1])
-        return H, J_s, chain.jacobian_body(H, J_s)
+        n = self.robot.n
+        return H, chain.jacobian_space(n, cols_s[::-1]), chain.jacobian_space(n, cols_b[::-1])
 
 
 def _pose_stack(count: int) -> Shape:

@@ -14,7 +14,8 @@ H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M = M e^{[B_1] q_1} … e^{[B_n] q_n}.
 
 Jacobians (claim ``chain:jacobian-space``): the column of J_s for a coordinate is the sum, over the
 joints that move the frame and follow that coordinate, of a · Ad_{H_parent O} X (eq. 4.8), so that
-ḢH⁻¹ = (J_s q̇)~; J_b = Ad_{H⁻¹} J_s gives H⁻¹Ḣ = (J_b q̇)~ (claim ``chain:jacobian-body``), and the
+ḢH⁻¹ = (J_s q̇)~; J_b = Ad_{H⁻¹} J_s gives H⁻¹Ḣ = (J_b q̇)~ (claim ``chain:jacobian-body``; its columns are formed per joint
+by :func:`body_axis`, from the lever between the joint and the frame), and the
 joint torques that exert the wrench W_b (at the frame, in its axes) are τ = J_bᵀ W_bᵀ = J_sᵀ W_sᵀ
 (power invariance, Prop. 6; claim ``chain:torques``).
 
@@ -96,6 +97,18 @@ def jacobian_space(n: int, columns: Sequence[tuple[int, sp.Expr, Matrix]]) -> Ma
     return J
 
 
+def body_axis(H: Matrix, H_joint: Matrix, X: Matrix) -> Matrix:
+    """B = Ad_{H⁻¹} Ad_{H_joint} X, the joint's screw axis in the frame H (a column of J_b), blockwise:
+    with ω_s = R_j ω, B = (Rᵀ ω_s, Rᵀ((p_j − p) × ω_s + R_j v)). The lever p_j − p is formed first, so
+    no two terms of the size of the frame's distance from the root cancel (and a revolute joint,
+    v = 0, costs one cross product and two rotations)."""
+    R, p = se3.rotation(H), se3.translation(H)
+    Rj, pj = se3.rotation(H_joint), se3.translation(H_joint)
+    w, v = split(X)
+    ws = Rj * w
+    return Matrix.vstack(R.T * ws, R.T * ((pj - p).cross(ws) + Rj * v))
+
+
 def jacobian_body(H: Matrix, J_s: Matrix) -> Matrix:
     """J_b = Ad_{H⁻¹} J_s (eq. 4.8 with the inverse of H after Prop. 3), H⁻¹Ḣ = (J_b q̇)~."""
     H_inv = se3.inverse(H)
@@ -142,4 +155,4 @@ def unit_screw(X: Matrix) -> tuple[Matrix, sp.Expr]:
 
 
 __all__ = ["joint_exp", "local_transform", "compose_tree", "space_axis", "jacobian_space",
-           "jacobian_body", "twists", "torques", "poe_space", "poe_body", "unit_screw"]
+           "jacobian_body", "body_axis", "twists", "torques", "poe_space", "poe_body", "unit_screw"]

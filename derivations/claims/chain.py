@@ -96,14 +96,25 @@ def jacobian_space():
 
 @claim("chain:jacobian-body",
        r"$J_b = Ad_{H^{-1}} J_s$ gives $H^{-1}\dot H = (J_b \dot q)^\sim$, and $J_s = Ad_H J_b$",
-       method="`chain.jacobian_body`(H, J) is Ad_{H⁻¹} J column by column (generic blocks); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
-              "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I for H with a "
-              "quaternion rotation (rational identity), so Ad_H J_b = J_s.",
-       uses=("adjoint:conjugation", "se3:inverse"), budget=2.0)
+       method="`chain.jacobian_body`(H, J) is Ad_{H⁻¹} J column by column (generic blocks), and the kernels' "
+              "column `chain.body_axis`(H, G, X) = Ad_{H⁻¹} `chain.space_axis`(G, X) for H with a quaternion "
+              "rotation, G generic blocks, X generic (rational identities); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
+              "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I "
+              "(chain:adjoint-inverse), so Ad_H J_b = J_s.",
+       uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=2.0)
 def jacobian_body():
     G = _blocks()
     J = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
     ck.require_equal(chain.jacobian_body(G, J), twist.adjoint(se3.inverse(G)) * J, "J_b = Ad_{H⁻¹} J_s")
+    H, X = pz.homogeneous("h"), pz.twist("x")
+    ck.require_equal(ck.canon(chain.body_axis(H, G, X)),
+                     ck.prod(twist.adjoint(se3.inverse(H)), chain.space_axis(G, X)), "body_axis")
+
+
+@claim("chain:adjoint-inverse", r"(lemma) $Ad_{H^{-1}} = Ad_H^{-1}$",
+       method="H with a quaternion rotation: `twist.adjoint`(H) `twist.adjoint`(`se3.inverse`(H)) = I, a rational "
+              "identity.", uses=("se3:inverse",))
+def adjoint_inverse():
     H = pz.homogeneous("h")
     ck.require_equal(ck.prod(twist.adjoint(H), twist.adjoint(se3.inverse(H))), sp.eye(6), "Ad_H Ad_{H⁻¹} = I")
 
@@ -114,8 +125,8 @@ def jacobian_body():
        method="Generic J_b (6×2), q̇, W_b: `chain.torques`(J_b, W_b)·q̇ = `wrench.power`(W_b, J_b q̇), a polynomial "
               "identity. In the space frame W_s = Ad_{H⁻¹}ᵀ W_b (`wrench.wrench_transform`(H⁻¹, W_b), eq. 4.10, generic "
               "blocks) and J_s = Ad_H J_b, so J_sᵀ W_s = J_bᵀ (Ad_{H⁻¹} Ad_H)ᵀ W_b = J_bᵀ W_b (generic A, C: "
-              "`chain.torques`(A J_b, C W_b) = J_bᵀ (Aᵀ C) W_b; Ad_{H⁻¹} = Ad_H⁻¹ by chain:jacobian-body).",
-       uses=("power:invariance", "eq:4.10", "chain:jacobian-body"))
+              "`chain.torques`(A J_b, C W_b) = J_bᵀ (Aᵀ C) W_b; Ad_{H⁻¹} = Ad_H⁻¹ by chain:adjoint-inverse).",
+       uses=("power:invariance", "eq:4.10", "chain:jacobian-body", "chain:adjoint-inverse"))
 def torques():
     J_b = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
     qd, W_b = pz.vector("qd", 2), pz.vector("w", 6)
