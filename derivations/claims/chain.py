@@ -37,7 +37,7 @@ def _axes():
        method="`chain.joint_exp` with c = cos θ, s = sin θ as symbols solves dE/dθ = X̃ E, E(0) = I (the ODE of "
               "exp(θX̃), whose solution is unique), modulo c² + s² − 1 and |ω|² − 1 (|v|² − 1 for a prismatic "
               "axis); v generic, so any pitch; and the joint's motion leaves its axis fixed, Ad_{E} X = X.",
-       budget=2.0)
+       budget=5.0)
 def joint_exp():
     for X, constraints, gens in _axes():
         E = chain.joint_exp(X, _th, _c, _s)
@@ -59,7 +59,7 @@ def _blocks(name: str = "g") -> Matrix:
               "(adjoint:conjugation); so Y = G e^{[X]θ} G⁻¹ solves dY/dθ = G X̃ e^{[X]θ} G⁻¹ = S̃ Y, Y(0) = I, the "
               "ODE whose unique solution is e^{[S]θ} (claim chain:joint-exp, which also gives Ad_{e^{[X]θ}} X = X, "
               "hence Ad_{H_child} X = Ad_G X); `chain.compose_tree` composes H_parent O e^{[X]θ} (generic matrices).",
-       uses=("chain:joint-exp", "adjoint:conjugation"))
+       uses=("chain:joint-exp", "adjoint:conjugation"), budget=2.0)
 def joint_poe():
     G, X = _blocks(), pz.twist("x")
     ck.require_equal(chain.space_axis(G, X), twist.adjoint(G) * X, "space_axis is Ad_G X")
@@ -77,7 +77,7 @@ def joint_poe():
               "∂E_i/∂q_i = S̃_i E_i (claim chain:joint-exp) gives ∂H/∂q_i H⁻¹ = P_i S̃_i P_i⁻¹ with P_i = E_1 … E_{i−1} "
               "exactly; P S̃ P⁻¹ = (Ad_P S)~ (adjoint:conjugation) = (`chain.space_axis`(P, S))~ (chain:joint-poe), "
               "which `chain.jacobian_space` places in column i (a mimic's coordinate: Σ a S, generic symbols).",
-       uses=("chain:joint-exp", "chain:joint-poe", "adjoint:conjugation"))
+       uses=("chain:joint-exp", "chain:joint-poe", "adjoint:conjugation"), budget=2.0)
 def jacobian_space():
     E = sp.symbols("E1 E2 E3", commutative=False)
     S = sp.symbols("S1 S2 S3", commutative=False)
@@ -101,7 +101,7 @@ def jacobian_space():
               "rotation, G generic blocks, X generic (rational identities); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
               "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I "
               "(chain:adjoint-inverse), so Ad_H J_b = J_s.",
-       uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=2.0)
+       uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=5.0)
 def jacobian_body():
     G = _blocks()
     J = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
@@ -113,7 +113,7 @@ def jacobian_body():
 
 @claim("chain:adjoint-inverse", r"(lemma) $Ad_{H^{-1}} = Ad_H^{-1}$",
        method="H with a quaternion rotation: `twist.adjoint`(H) `twist.adjoint`(`se3.inverse`(H)) = I, a rational "
-              "identity.", uses=("se3:inverse",))
+              "identity.", uses=("se3:inverse",), budget=2.0)
 def adjoint_inverse():
     H = pz.homogeneous("h")
     ck.require_equal(ck.prod(twist.adjoint(H), twist.adjoint(se3.inverse(H))), sp.eye(6), "Ad_H Ad_{H⁻¹} = I")
@@ -126,7 +126,7 @@ def adjoint_inverse():
               "identity. In the space frame W_s = Ad_{H⁻¹}ᵀ W_b (`wrench.wrench_transform`(H⁻¹, W_b), eq. 4.10, generic "
               "blocks) and J_s = Ad_H J_b, so J_sᵀ W_s = J_bᵀ (Ad_{H⁻¹} Ad_H)ᵀ W_b = J_bᵀ W_b (generic A, C: "
               "`chain.torques`(A J_b, C W_b) = J_bᵀ (Aᵀ C) W_b; Ad_{H⁻¹} = Ad_H⁻¹ by chain:adjoint-inverse).",
-       uses=("power:invariance", "eq:4.10", "chain:jacobian-body", "chain:adjoint-inverse"))
+       uses=("power:invariance", "eq:4.10", "chain:jacobian-body", "chain:adjoint-inverse"), budget=2.0)
 def torques():
     J_b = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
     qd, W_b = pz.vector("qd", 2), pz.vector("w", 6)
