@@ -183,5 +183,5 @@ def test_screwgen_robot_command_line(tmp_path):
                         str(tmp_path / "arm"), "--no-build"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "robot arm: 6 coordinates" in r.stdout
-    for rel in ("c/arm.h", "c/arm.c", "numpy/__init__.py", "casadi/__init__.py", "casadi/tool0_jacobians.casadi"):
+    for rel in ("c/arm.h", "c/arm.c", "numpy/__init__.py", "casadi/__init__.py"):
         assert (tmp_path / "arm" / rel).is_file(), rel

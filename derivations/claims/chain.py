@@ -37,7 +37,7 @@ def _axes():
        method="`chain.joint_exp` with c = cos θ, s = sin θ as symbols solves dE/dθ = X̃ E, E(0) = I (the ODE of "
               "exp(θX̃), whose solution is unique), modulo c² + s² − 1 and |ω|² − 1 (|v|² − 1 for a prismatic "
               "axis); v generic, so any pitch; and the joint's motion leaves its axis fixed, Ad_{E} X = X.",
-       budget=5.0)
+       budget=2.0)
 def joint_exp():
     for X, constraints, gens in _axes():
         E = chain.joint_exp(X, _th, _c, _s)
@@ -101,7 +101,7 @@ def jacobian_space():
               "rotation, G generic blocks, X generic (rational identities); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
               "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I "
               "(chain:adjoint-inverse), so Ad_H J_b = J_s.",
-       uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=5.0)
+       uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=2.0)
 def jacobian_body():
     G = _blocks()
     J = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
