@@ -34,9 +34,10 @@ def _axes():
        r"(\theta I + (1-\cos\theta)\tilde\omega + (\theta-\sin\theta)\tilde\omega^2) v \\ 0 & 1\end{pmatrix}$ "
        r"for a unit screw axis $X = (\omega, v)$, $|\omega| = 1$ (revolute, helical); $e^{[X]\theta} = "
        r"\begin{pmatrix} I & \theta v \\ 0 & 1\end{pmatrix}$ for $\omega = 0$, $|v| = 1$ (prismatic)",
-       method="`chain.joint_exp` with c = cos θ, s = sin θ as symbols solves dE/dθ = X̃ E, E(0) = I (the ODE of "
-              "exp(θX̃), whose solution is unique), modulo c² + s² − 1 and |ω|² − 1 (|v|² − 1 for a prismatic "
-              "axis); v generic, so any pitch; and the joint's motion leaves its axis fixed, Ad_{E} X = X.",
+       method=r"`chain.joint_exp` with $c = \cos\theta$, $s = \sin\theta$ as symbols solves $dE/d\theta = \tilde X E$, "
+              r"$E(0) = I$ (the ODE of $\exp(\theta\tilde X)$, whose solution is unique), modulo $c^2 + s^2 - 1$ and "
+              r"$|\omega|^2 - 1$ ($|v|^2 - 1$ for a prismatic axis); $v$ generic, so any pitch; and the joint's motion "
+              r"leaves its axis fixed, $Ad_E X = X$.",
        budget=2.0)
 def joint_exp():
     for X, constraints, gens in _axes():
@@ -55,10 +56,11 @@ def _blocks(name: str = "g") -> Matrix:
        r"a URDF joint moves its child by $H_{child} = H_{parent}\, O\, e^{[X]\theta}$ (origin $O$, axis $X$ in the "
        r"joint frame); this is $e^{[S]\theta} H_{parent} O$ with the screw axis $S = Ad_{H_{parent} O} X = "
        r"Ad_{H_{child}} X$, the product-of-exponentials factor of the joint",
-       method="With G = H_parent O: `chain.space_axis`(G, X) is Ad_G X (generic blocks), and G X̃ G⁻¹ = S̃ "
-              "(adjoint:conjugation); so Y = G e^{[X]θ} G⁻¹ solves dY/dθ = G X̃ e^{[X]θ} G⁻¹ = S̃ Y, Y(0) = I, the "
-              "ODE whose unique solution is e^{[S]θ} (claim chain:joint-exp, which also gives Ad_{e^{[X]θ}} X = X, "
-              "hence Ad_{H_child} X = Ad_G X); `chain.compose_tree` composes H_parent O e^{[X]θ} (generic matrices).",
+       method=r"With $G = H_{parent} O$: `chain.space_axis`$(G, X)$ is $Ad_G X$ (generic blocks), and "
+              r"$G \tilde X G^{-1} = \tilde S$ (adjoint:conjugation); so $Y = G e^{[X]\theta} G^{-1}$ solves "
+              r"$dY/d\theta = G \tilde X e^{[X]\theta} G^{-1} = \tilde S Y$, $Y(0) = I$, the ODE whose unique solution is "
+              r"$e^{[S]\theta}$ (chain:joint-exp, which also gives $Ad_{e^{[X]\theta}} X = X$, hence "
+              r"$Ad_{H_{child}} X = Ad_G X$); `chain.compose_tree` composes $H_{parent} O e^{[X]\theta}$ (generic matrices).",
        uses=("chain:joint-exp", "adjoint:conjugation"), budget=2.0)
 def joint_poe():
     G, X = _blocks(), pz.twist("x")
@@ -73,10 +75,11 @@ def joint_poe():
        r"for $H = e^{[S_1]q_1} e^{[S_2]q_2} e^{[S_3]q_3} M$: $\frac{\partial H}{\partial q_i} H^{-1} = "
        r"(Ad_{e^{[S_1]q_1}\cdots e^{[S_{i-1}]q_{i-1}}} S_i)^\sim$, the $i$-th column of $J_s$, so "
        r"$\dot H H^{-1} = (J_s \dot q)^\sim$",
-       method="In the free algebra of E_i = e^{[S_i]q_i}, M, S̃_i (noncommutative symbols): the product rule with "
-              "∂E_i/∂q_i = S̃_i E_i (claim chain:joint-exp) gives ∂H/∂q_i H⁻¹ = P_i S̃_i P_i⁻¹ with P_i = E_1 … E_{i−1} "
-              "exactly; P S̃ P⁻¹ = (Ad_P S)~ (adjoint:conjugation) = (`chain.space_axis`(P, S))~ (chain:joint-poe), "
-              "which `chain.jacobian_space` places in column i (a mimic's coordinate: Σ a S, generic symbols).",
+       method=r"In the free algebra of $E_i = e^{[S_i]q_i}$, $M$, $\tilde S_i$ (noncommutative symbols): the product "
+              r"rule with $\partial E_i/\partial q_i = \tilde S_i E_i$ (chain:joint-exp) gives $\partial H/\partial q_i\, "
+              r"H^{-1} = P_i \tilde S_i P_i^{-1}$ with $P_i = E_1 \cdots E_{i-1}$ exactly; $P \tilde S P^{-1} = "
+              r"(Ad_P S)^\sim$ (adjoint:conjugation) $=$ (`chain.space_axis`$(P, S))^\sim$ (chain:joint-poe), which "
+              r"`chain.jacobian_space` places in column $i$ (a mimic's coordinate: $\sum a S$, generic symbols).",
        uses=("chain:joint-exp", "chain:joint-poe", "adjoint:conjugation"), budget=2.0)
 def jacobian_space():
     E = sp.symbols("E1 E2 E3", commutative=False)
@@ -96,11 +99,11 @@ def jacobian_space():
 
 @claim("chain:jacobian-body",
        r"$J_b = Ad_{H^{-1}} J_s$ gives $H^{-1}\dot H = (J_b \dot q)^\sim$, and $J_s = Ad_H J_b$",
-       method="`chain.jacobian_body`(H, J) is Ad_{H⁻¹} J column by column (generic blocks), and the kernels' "
-              "column `chain.body_axis`(H, G, X) = Ad_{H⁻¹} `chain.space_axis`(G, X) for H with a quaternion "
-              "rotation, G generic blocks, X generic (rational identities); H⁻¹ (ḢH⁻¹) H = H⁻¹Ḣ and "
-              "H⁻¹ T̃ H = (Ad_{H⁻¹} T)~ (adjoint:conjugation) give H⁻¹Ḣ = (J_b q̇)~; Ad_H Ad_{H⁻¹} = I "
-              "(chain:adjoint-inverse), so Ad_H J_b = J_s.",
+       method=r"`chain.jacobian_body`$(H, J)$ is $Ad_{H^{-1}} J$ column by column (generic blocks), and the kernels' "
+              r"column `chain.body_axis`$(H, G, X) = Ad_{H^{-1}}$ `chain.space_axis`$(G, X)$ for $H$ with a quaternion "
+              r"rotation, $G$ generic blocks, $X$ generic (rational identities); $H^{-1} (\dot H H^{-1}) H = H^{-1}\dot H$ "
+              r"and $H^{-1} \tilde T H = (Ad_{H^{-1}} T)^\sim$ (adjoint:conjugation) give $H^{-1}\dot H = (J_b \dot q)^\sim$; "
+              r"$Ad_H Ad_{H^{-1}} = I$ (chain:adjoint-inverse), so $Ad_H J_b = J_s$.",
        uses=("adjoint:conjugation", "se3:inverse", "chain:joint-poe", "chain:adjoint-inverse"), budget=2.0)
 def jacobian_body():
     G = _blocks()
@@ -112,8 +115,8 @@ def jacobian_body():
 
 
 @claim("chain:adjoint-inverse", r"(lemma) $Ad_{H^{-1}} = Ad_H^{-1}$",
-       method="H with a quaternion rotation: `twist.adjoint`(H) `twist.adjoint`(`se3.inverse`(H)) = I, a rational "
-              "identity.", uses=("se3:inverse",), budget=2.0)
+       method=r"$H$ with a quaternion rotation: `twist.adjoint`$(H)$ `twist.adjoint`(`se3.inverse`$(H)) = I$, a rational "
+       "identity.", uses=("se3:inverse",), budget=2.0)
 def adjoint_inverse():
     H = pz.homogeneous("h")
     ck.require_equal(ck.prod(twist.adjoint(H), twist.adjoint(se3.inverse(H))), sp.eye(6), "Ad_H Ad_{H⁻¹} = I")
@@ -122,10 +125,11 @@ def adjoint_inverse():
 @claim("chain:torques",
        r"the joint torques that exert the wrench $W_b$ at the frame are $\tau = J_b^\top W_b^\top = J_s^\top W_s^\top$: "
        r"$\tau \cdot \dot q = W_b T_b$ for every $\dot q$ (power invariance, Prop. 6)",
-       method="Generic J_b (6×2), q̇, W_b: `chain.torques`(J_b, W_b)·q̇ = `wrench.power`(W_b, J_b q̇), a polynomial "
-              "identity. In the space frame W_s = Ad_{H⁻¹}ᵀ W_b (`wrench.wrench_transform`(H⁻¹, W_b), eq. 4.10, generic "
-              "blocks) and J_s = Ad_H J_b, so J_sᵀ W_s = J_bᵀ (Ad_{H⁻¹} Ad_H)ᵀ W_b = J_bᵀ W_b (generic A, C: "
-              "`chain.torques`(A J_b, C W_b) = J_bᵀ (Aᵀ C) W_b; Ad_{H⁻¹} = Ad_H⁻¹ by chain:adjoint-inverse).",
+       method=r"Generic $J_b$ ($6\times 2$), $\dot q$, $W_b$: `chain.torques`$(J_b, W_b)\cdot\dot q$ = `wrench.power`"
+              r"$(W_b, J_b \dot q)$, a polynomial identity. In the space frame $W_s = Ad_{H^{-1}}^\top W_b$ "
+              r"(`wrench.wrench_transform`$(H^{-1}, W_b)$, eq. 4.10, generic blocks) and $J_s = Ad_H J_b$, so "
+              r"$J_s^\top W_s = J_b^\top (Ad_{H^{-1}} Ad_H)^\top W_b = J_b^\top W_b$ (generic $A$, $C$: `chain.torques`"
+              r"$(A J_b, C W_b) = J_b^\top (A^\top C) W_b$; $Ad_{H^{-1}} = Ad_H^{-1}$ by chain:adjoint-inverse).",
        uses=("power:invariance", "eq:4.10", "chain:jacobian-body", "chain:adjoint-inverse"), budget=2.0)
 def torques():
     J_b = Matrix(6, 2, lambda i, j: sp.Symbol(f"j{i}{j}", real=True))
