@@ -1,28 +1,61 @@
-# screwgen: `make` sets up .venv, installs, regenerates generated/ and proves the chapter's claims.
-# `make test` runs the tests; `make bench` the benchmarks; `make check` the claims alone.
+# screwgen: `make` sets up .venv, installs, regenerates generated/ and proves the chapter's claims,
+# each step only when its inputs changed. `make test` runs the tests; `make bench` the benchmarks;
+# `make check` the proofs alone (always).
 PY      ?= python3
 VENV    := .venv
 PYTHON  := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
+# The exact versions make and CI install; pyproject.toml holds the ranges the package accepts.
+LOCK    := constraints.txt
 
-.PHONY: all setup generate check test bench clean
+.PHONY: all setup generate prove check test bench clean
 
-all: generate check
+all: generate prove
 
-$(STAMP): pyproject.toml setup.py
+$(STAMP): pyproject.toml setup.py $(LOCK)
+	@echo "make: creating $(VENV) with $(PY) -m venv"
 	$(PY) -m venv $(VENV)
-	$(PYTHON) -m pip install --quiet --upgrade pip
-	$(PYTHON) -m pip install --quiet -e '.[test]'
+	@echo "make: installing pip, then screwgen (editable) with the test oracles, versions from $(LOCK);"
+	@echo "make: about 900 MB (CasADi 280, Pinocchio 400, SymPy 90, NumPy 75), a minute or more"
+	$(PYTHON) -m pip install --quiet --progress-bar off -c $(LOCK) --upgrade pip
+	$(PYTHON) -m pip install --quiet --progress-bar off -c $(LOCK) -e '.[test]'
 	touch $(STAMP)
+	@echo "make: $(VENV) ready"
 
 setup: $(STAMP)
 
+# Digests of a step's inputs and outputs, kept in .venv (a new venv redoes both steps): a step runs
+# only when its digest differs from the one recorded after it last succeeded. Contents, not times,
+# so a checkout or a touch that changes nothing costs nothing. The sources are those of kernels
+# and claims alike (derivations/, codegen/), with the lock: the output depends on the versions.
+SOURCES    = find derivations codegen -name __pycache__ -prune -o -type f \( -name '*.py' -o -name '*.j2' \) -print
+GENERATED  = find generated/c generated/numpy generated/casadi -name __pycache__ -prune -o -type f ! -path '*/.build-*' -print
+REPORT     = find generated/report -type f
+digest     = { $(SOURCES); echo $(LOCK); $(1); } | LC_ALL=C sort | tr '\n' '\0' | xargs -0 sha256sum | sha256sum | cut -c1-64
+GEN_DIGEST := $(VENV)/.generated.sha256
+PROOF_DIGEST := $(VENV)/.proven.sha256
+
 # Regenerates generated/ and compiles screwgen.numpy's batch loops (numpy/_loops.c) in place.
 generate: $(STAMP)
-	$(PYTHON) -m screwgen.codegen
+	@if [ "$$($(call digest,$(GENERATED)))" = "$$(cat $(GEN_DIGEST) 2>/dev/null)" ]; then \
+	  echo "make: generated/ is current (sources and outputs unchanged since the last generation)"; \
+	else \
+	  echo "$(PYTHON) -m screwgen.codegen" && $(PYTHON) -m screwgen.codegen && \
+	  $(call digest,$(GENERATED)) > $(GEN_DIGEST); \
+	fi
 
-check: $(STAMP) generate
+# Re-proves only when a derivation, a claim or the report changed.
+prove: $(STAMP) generate
+	@if [ "$$($(call digest,$(REPORT)))" = "$$(cat $(PROOF_DIGEST) 2>/dev/null)" ]; then \
+	  echo "make: claims are proven (sources and report unchanged since the last proof; make check re-runs them)"; \
+	else \
+	  $(MAKE) --no-print-directory check; \
+	fi
+
+# The proofs, always: writes generated/report/ (claims.md, claims.json).
+check: $(STAMP)
 	$(PYTHON) -m screwgen.codegen.report --out generated/report
+	@$(call digest,$(REPORT)) > $(PROOF_DIGEST)
 
 test: $(STAMP)
 	$(PYTHON) -m pytest -q
@@ -39,4 +72,4 @@ bench: $(STAMP) $(PEERS)
 	$(PYTHON) -m bench
 
 clean:
-	rm -rf $(VENV) .venv-peers build *.egg-info .pytest_cache .hypothesis generated/numpy/_loops*.so
+	rm -rf $(VENV) .venv-peers build dist *.egg-info .pytest_cache .hypothesis generated/numpy/_loops*.so

@@ -1,0 +1,107 @@
+"""The Makefile's steps run only when their inputs changed: a second `make` does nothing, fast.
+
+Run on a copy of the tree whose `.venv/bin/python` is a stand-in that records how it was called,
+so the test sees which steps ran without regenerating or proving anything, and leaves the tree
+under test alone.
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from harness import ROOT
+
+GENERATE = "-m screwgen.codegen"
+PROVE = "-m screwgen.codegen.report --out generated/report"
+
+
+@pytest.fixture
+def tree(tmp_path) -> Path:
+    if shutil.which("make") is None:
+        pytest.fail("`make` is not installed: apt-get install make")
+    ignore = shutil.ignore_patterns("__pycache__", "*.so", ".build-*")
+    for d in ("derivations", "codegen", "generated"):
+        shutil.copytree(ROOT / d, tmp_path / d, ignore=ignore)
+    for f in ("Makefile", "pyproject.toml", "setup.py", "constraints.txt"):
+        shutil.copy2(ROOT / f, tmp_path / f)
+    bin_ = tmp_path / ".venv" / "bin"
+    bin_.mkdir(parents=True)
+    (bin_ / "python").write_text('#!/bin/sh\necho "$*" >> "$(dirname "$0")/../calls"\n')
+    (bin_ / "python").chmod(0o755)
+    (tmp_path / ".venv" / ".installed").touch()  # newer than pyproject.toml, setup.py, the lock
+    return tmp_path
+
+
+def make(tree: Path, *args: str) -> tuple[list[str], str, float]:
+    """The stand-in's calls during one `make`, make's output, and the seconds it took."""
+    calls = tree / ".venv" / "calls"
+    before = calls.read_text().splitlines() if calls.exists() else []
+    t0 = time.perf_counter()
+    out = subprocess.run(["make", "-C", str(tree), *args], capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    assert out.returncode == 0, out.stdout + out.stderr
+    after = calls.read_text().splitlines() if calls.exists() else []
+    return after[len(before):], out.stdout, dt
+
+
+def test_second_make_does_nothing_in_under_3_s(tree):
+    calls, _, _ = make(tree)
+    assert calls == [GENERATE, PROVE]  # a fresh venv: both steps
+    calls, out, dt = make(tree)
+    assert calls == [] and dt < 3.0, (calls, dt)
+    assert "generated/ is current" in out and "claims are proven" in out
+
+
+def test_a_changed_derivation_regenerates_and_reproves(tree):
+    make(tree)
+    with open(tree / "derivations" / "se3.py", "a") as f:
+        f.write("\n# an edit\n")
+    assert make(tree)[0] == [GENERATE, PROVE]
+    assert make(tree)[0] == []
+
+
+def test_a_new_claim_module_reproves(tree):
+    make(tree)
+    (tree / "derivations" / "claims" / "extra.py").write_text('"""more claims"""\n')
+    assert make(tree)[0] == [GENERATE, PROVE]
+
+
+def test_a_touched_but_unchanged_file_costs_nothing(tree):
+    make(tree)
+    (tree / "codegen" / "c99.py").touch()
+    (tree / "pyproject.toml").touch()  # would reinstall: older .installed
+    (tree / ".venv" / ".installed").touch()
+    assert make(tree)[0] == []
+
+
+def test_an_edited_generated_file_is_regenerated_alone(tree):
+    make(tree)
+    with open(tree / "generated" / "c" / "screwgen.h", "a") as f:
+        f.write("/* by hand */\n")
+    assert make(tree)[0] == [GENERATE]
+
+
+def test_an_edited_report_is_reproved_alone(tree):
+    make(tree)
+    (tree / "generated" / "report" / "claims.md").write_text("stale\n")
+    assert make(tree)[0] == [PROVE]
+
+
+def test_a_changed_lock_reinstalls_regenerates_and_reproves(tree):
+    make(tree)
+    with open(tree / "constraints.txt", "a") as f:
+        f.write("# a comment\n")
+    stub = tree / ".venv" / "bin" / "python"
+    calls = make(tree, f"PY={stub}")[0]  # the stand-in creates the venv too
+    assert calls[0] == "-m venv .venv" and "-m pip install" in calls[2] and "-c constraints.txt -e .[test]" in calls[2]
+    assert calls[3:] == [GENERATE, PROVE]
+
+
+def test_make_check_always_proves_and_never_regenerates(tree):
+    make(tree)
+    assert make(tree, "check")[0] == [PROVE]
+    assert make(tree, "check")[0] == [PROVE]
