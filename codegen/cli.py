@@ -5,15 +5,18 @@
     screwgen list [my_kernels.py]             kernels with their operation counts
     screwgen robot SOURCE --frame F [--frame F2 ...] [--name NAME] --out DIR [--no-build]
                                               a URDF's or PoE description's kernels
+    screwgen c-sources DIR                    copy the installed screwgen.h/screwgen.c into DIR
+    screwgen --version
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from importlib.metadata import version
 from pathlib import Path
 
-from . import build, fsio
+from . import build, csources, fsio
 from . import generate as gen
 from .lowering import lower
 from .registry import kernels_of
@@ -88,7 +91,14 @@ def _robot(args, ap) -> int:
     return 0
 
 
-COMMANDS = {"generate": _generate, "list": _list, "robot": _robot}
+def _c_sources(args, ap) -> int:
+    written = csources.copy_c_sources(args.dir)
+    print(f"screwgen: C sources in {args.dir}/ ({csources.source_dir()}): "
+          + (", ".join(written) + " written" if written else "already current"))
+    return 0
+
+
+COMMANDS = {"generate": _generate, "list": _list, "robot": _robot, "c-sources": _c_sources}
 
 
 def _message(e: BaseException) -> str:
@@ -102,6 +112,7 @@ def _message(e: BaseException) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="screwgen", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"screwgen {version('screwgen')}")
     sub = ap.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("generate", help="write C99, NumPy and CasADi code")
     g.add_argument("module", nargs="?", help="a Python file of @kernel functions (default: the chapter)")
@@ -118,6 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--name", default=None, help="the robot's C prefix (default: its name in the description)")
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--no-build", action="store_true", help="do not compile the NumPy module's batch loops")
+    cs = sub.add_parser("c-sources", help="copy the installed C sources (screwgen.h, screwgen.c) into DIR")
+    cs.add_argument("dir", help="destination folder (created if missing)")
     args = ap.parse_args(argv)
 
     # Every subcommand's failures end here: one line on stderr and exit status 2, no traceback
