@@ -15,6 +15,7 @@ from setuptools import Extension, setup
 
 # import name -> folder; the top level of the repository is fixed, the import namespace is one.
 ROOTS = {"screwgen.derivations": "derivations", "screwgen.codegen": "codegen",
+         "screwgen.conventions": "conventions",
          "screwgen.numpy": "generated/numpy", "screwgen.casadi": "generated/casadi",
          "screwgen.c": "generated/c", "screwgen.report": "generated/report"}
 

@@ -25,7 +25,7 @@ VERSION = re.search(r'^version = "(.+)"$', (ROOT / "pyproject.toml").read_text()
 SCREWGEN = Path(sys.executable).with_name("screwgen")
 # import package -> source folder: the wheel's layout (setup.py)
 LAYOUT = {"screwgen/codegen": "codegen", "screwgen/derivations": "derivations",
-          "screwgen/numpy": "generated/numpy",
+          "screwgen/conventions": "conventions", "screwgen/numpy": "generated/numpy",
           "screwgen/casadi": "generated/casadi"}
 TREE = ("derivations", "codegen", "conventions", "generated", "tests", "docs")
 TOP_FILES = ("pyproject.toml", "setup.py", "MANIFEST.in", "LICENSE", "README.md", "Makefile", "constraints.txt")
