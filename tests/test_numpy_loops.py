@@ -352,7 +352,7 @@ def test_build_of_a_folder_that_is_not_a_tree_is_a_clear_error(tmp_path):
 
 def test_setup_py_builds_the_extension_as_screwgen_codegen_build_does():
     """pip's build (setup.py) and make's (build.py) must not drift apart."""
-    text = (Path(build.__file__).resolve().parents[1] / "setup.py").read_text()
+    text = (GENERATED.parent / "setup.py").read_text()  # the source tree, also under a wheel install
     assert f"extra_compile_args={list(build.COMPILE_ARGS)!r}".replace("'", '"') in text
     assert f'"screwgen.numpy.{build.LOOPS_MODULE}"' in text
     assert '"generated/numpy/_loops.c", "generated/c/screwgen.c"' in text
