@@ -3,6 +3,7 @@ other library's for the same object (twists, wrenches, Adjoint, ad, Jacobians of
 a chain, log, storage of SE(3) with quaternions, Featherstone's Plücker transforms)."""
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -12,7 +13,7 @@ import pytest
 
 import screwgen.conventions as cv
 import screwgen.numpy as sg
-from harness import SAMPLE_SETS, assert_close, hat3, poses, vectors
+from harness import ROOT, SAMPLE_SETS, assert_close, hat3, poses, vectors
 
 sets = pytest.mark.parametrize("set_name", SAMPLE_SETS)
 
@@ -155,3 +156,9 @@ def test_importing_it_needs_neither_sympy_nor_casadi():
     code = "import sys, screwgen.conventions, screwgen.numpy; print(sorted({'sympy', 'casadi'} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_conventions_page_example_runs():
+    page = (ROOT / "docs" / "conventions.md").read_text()
+    (block,) = re.findall(r"```python\n(.*?)```", page, re.S)
+    exec(block, {})
