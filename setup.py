@@ -21,11 +21,14 @@ ROOTS = {"screwgen.derivations": "derivations", "screwgen.codegen": "codegen",
 
 
 def subpackages(name: str, folder: str) -> dict[str, str]:
-    """name -> folder for the folder and every folder below it that holds files."""
+    """name -> folder for the folder and every folder below it that holds files (not caches or
+    hidden folders such as a build's temporaries)."""
     out = {name: folder}
     for sub in sorted(Path(folder).rglob("*")):
-        if sub.is_dir() and sub.name != "__pycache__" and any(p.is_file() for p in sub.iterdir()):
-            out[".".join((name, *sub.relative_to(folder).parts))] = sub.as_posix()
+        parts = sub.relative_to(folder).parts
+        if (sub.is_dir() and not any(p == "__pycache__" or p.startswith(".") for p in parts)
+                and any(p.is_file() for p in sub.iterdir())):
+            out[".".join((name, *parts))] = sub.as_posix()
     return out
 
 
