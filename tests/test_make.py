@@ -56,52 +56,34 @@ def test_second_make_does_nothing_in_under_3_s(tree):
     assert "generated/ is current" in out and "claims are proven" in out
 
 
-def test_a_changed_derivation_regenerates_and_reproves(tree):
-    make(tree)
-    with open(tree / "derivations" / "se3.py", "a") as f:
-        f.write("\n# an edit\n")
-    assert make(tree)[0] == [GENERATE, PROVE]
-    assert make(tree)[0] == []
+def append(path: Path, text: str) -> None:
+    with open(path, "a") as f:
+        f.write(text)
 
 
-def test_a_new_claim_module_reproves(tree):
-    make(tree)
-    (tree / "derivations" / "claims" / "extra.py").write_text('"""more claims"""\n')
-    assert make(tree)[0] == [GENERATE, PROVE]
-
-
-def test_a_touched_but_unchanged_file_costs_nothing(tree):
-    make(tree)
-    (tree / "codegen" / "c99.py").touch()
-    (tree / "pyproject.toml").touch()  # would reinstall: older .installed
-    (tree / ".venv" / ".installed").touch()
-    assert make(tree)[0] == []
-
-
-def test_an_edited_generated_file_is_regenerated_alone(tree):
-    make(tree)
-    with open(tree / "generated" / "c" / "screwgen.h", "a") as f:
-        f.write("/* by hand */\n")
-    assert make(tree)[0] == [GENERATE]
-
-
-def test_an_edited_report_is_reproved_alone(tree):
-    make(tree)
-    (tree / "generated" / "report" / "claims.md").write_text("stale\n")
-    assert make(tree)[0] == [PROVE]
-
-
-def test_a_changed_lock_reinstalls_regenerates_and_reproves(tree):
-    make(tree)
-    with open(tree / "constraints.txt", "a") as f:
-        f.write("# a comment\n")
+def test_each_change_reruns_exactly_the_steps_that_depend_on_it(tree):
+    """One sequence (each `make` costs a fraction of a second): what changed -> what ran."""
     stub = tree / ".venv" / "bin" / "python"
-    calls = make(tree, f"PY={stub}")[0]  # the stand-in creates the venv too
-    assert calls[0] == "-m venv .venv" and "-m pip install" in calls[2] and "-c constraints.txt -e .[test]" in calls[2]
-    assert calls[3:] == [GENERATE, PROVE]
-
-
-def test_make_check_always_proves_and_never_regenerates(tree):
     make(tree)
+    steps = [
+        ("touch a source and pyproject.toml (older .installed: reinstalls)",
+         lambda: [(tree / "codegen" / "c99.py").touch(), (tree / "pyproject.toml").touch(),
+                  (tree / ".venv" / ".installed").touch()], []),
+        ("edit generated/c by hand", lambda: append(tree / "generated" / "c" / "screwgen.h", "/* */\n"), [GENERATE]),
+        ("edit the report", lambda: (tree / "generated" / "report" / "claims.md").write_text("stale\n"), [PROVE]),
+        ("edit a derivation", lambda: append(tree / "derivations" / "se3.py", "\n# an edit\n"), [GENERATE, PROVE]),
+        ("add a claims module", lambda: (tree / "derivations" / "claims" / "extra.py").write_text('"""more"""\n'),
+         [GENERATE, PROVE]),
+        ("nothing", lambda: None, []),
+    ]
+    for what, change, expected in steps:
+        change()
+        assert make(tree)[0] == expected, what
+    # `make check` proves, always, and never regenerates
     assert make(tree, "check")[0] == [PROVE]
     assert make(tree, "check")[0] == [PROVE]
+    # a changed lock: a new venv (the stand-in creates it too), then both steps
+    append(tree / "constraints.txt", "# a comment\n")
+    calls = make(tree, f"PY={stub}")[0]
+    assert calls[0] == "-m venv .venv" and "-c constraints.txt -e .[test]" in calls[2]
+    assert calls[3:] == [GENERATE, PROVE]

@@ -4,7 +4,9 @@ declares ranges, the lock exact versions inside them; `screwgen --version`; `scr
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import io
 import json
 import os
 import re
@@ -20,6 +22,7 @@ import pytest
 from packaging.requirements import Requirement
 
 from harness import GENERATED, ROOT
+from screwgen.codegen import cli
 
 VERSION = re.search(r'^version = "(.+)"$', (ROOT / "pyproject.toml").read_text(), re.M).group(1)
 SCREWGEN = Path(sys.executable).with_name("screwgen")
@@ -128,7 +131,11 @@ def test_version_is_the_package_version():
 
 
 def c_sources(dest: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(SCREWGEN), "c-sources", str(dest)], capture_output=True, text=True)
+    """`screwgen c-sources DEST`, in this process (the entry point itself: test_version...)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = cli.main(["c-sources", str(dest)])
+    return subprocess.CompletedProcess(["screwgen", "c-sources", str(dest)], code, out.getvalue(), err.getvalue())
 
 
 def test_c_sources_copies_the_installed_header_and_source(tmp_path):
