@@ -96,7 +96,8 @@ def test_sdist_has_what_its_tests_and_make_need(dists):
         names = {n.split("/", 1)[1] for n in t.getnames() if "/" in n}
     for p in ("tests/conftest.py", "tests/harness.py", "LICENSE", "Makefile", "constraints.txt",
               "generated/c/screwgen.h", "generated/c/screwgen.c", "generated/numpy/_loops.c",
-              "generated/report/claims.md", "generated/report/claims.json"):
+              "generated/report/claims.md", "generated/report/claims.json",
+              "conventions/__init__.py", "docs/conventions.md"):
         assert p in names, p
     assert {p.relative_to(ROOT).as_posix() for p in (ROOT / "tests").glob("*.py")} <= names
 
