@@ -22,6 +22,10 @@ from .lowering import lower
 from .registry import kernels_of
 
 
+#: Optional dependencies (import name -> the extra that installs it), imported only when used.
+EXTRAS = {"casadi": "casadi"}
+
+
 def _kernels(module: str | None):
     if module is None:
         return gen.chapter_kernels(), gen.CHAPTER_TARGET
@@ -142,6 +146,12 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as e:
         print(f"screwgen: error: {_message(e)}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as e:
+        if e.name not in EXTRAS:
+            raise
+        print(f"screwgen: error: `screwgen {args.cmd}` needs {e.name}, an optional dependency: "
+              f"pip install 'screwgen[{EXTRAS[e.name]}]' (nothing was written)", file=sys.stderr)
         return 2
 
 
