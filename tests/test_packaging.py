@@ -53,7 +53,8 @@ def dists(tmp_path_factory) -> dict[str, Path | str]:
     tmp = tmp_path_factory.mktemp("dist")
     src = copy_tree(tmp / "src")
     out = subprocess.run([sys.executable, "-m", "build", "--no-isolation", "--outdir", str(tmp / "dist"), str(src)],
-                         capture_output=True, text=True, env={**os.environ, "CC": "false"})
+                         capture_output=True, text=True, env={**os.environ, "CC": "false"},
+                         cwd=tmp)  # not the repository: its build/ folder would shadow the `build` package
     assert out.returncode == 0, out.stdout + out.stderr
     (sdist,) = (tmp / "dist").glob("*.tar.gz")
     (wheel,) = (tmp / "dist").glob("*.whl")
