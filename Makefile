@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml setup.py $(LOCK)
 	@echo "make: creating $(VENV) with $(PY) -m venv"
 	$(PY) -m venv $(VENV)
 	@echo "make: installing pip, then screwgen (editable) with the test oracles, versions from $(LOCK);"
-	@echo "make: about 900 MB (CasADi 280, Pinocchio 400, SymPy 90, NumPy 75), a minute or more"
+	@echo "make: about 870 MB (CasADi 277, Pinocchio and its libraries 380, SymPy 86, NumPy 73), a minute or more"
 	$(PYTHON) -m pip install --quiet --progress-bar off -c $(LOCK) --upgrade pip
 	$(PYTHON) -m pip install --quiet --progress-bar off -c $(LOCK) -e '.[test]'
 	touch $(STAMP)
@@ -26,9 +26,10 @@ setup: $(STAMP)
 
 # Digests of a step's inputs and outputs, kept in .venv (a new venv redoes both steps): a step runs
 # only when its digest differs from the one recorded after it last succeeded. Contents, not times,
-# so a checkout or a touch that changes nothing costs nothing. The sources are those of kernels
-# and claims alike (derivations/, codegen/), with the lock: the output depends on the versions.
-SOURCES    = find derivations codegen -name __pycache__ -prune -o -type f \( -name '*.py' -o -name '*.j2' \) -print
+# so a checkout or a touch that changes nothing costs nothing. The sources are every file of
+# derivations/ and codegen/ (Python, templates, the C runtime the NumPy loops include), kernels and
+# claims alike, with the lock: the output depends on the versions.
+SOURCES    = find derivations codegen -name __pycache__ -prune -o -type f ! -name '*.pyc' -print
 GENERATED  = find generated/c generated/numpy generated/casadi -name __pycache__ -prune -o -type f ! -path '*/.build-*' -print
 REPORT     = find generated/report -type f
 digest     = { $(SOURCES); echo $(LOCK); $(1); } | LC_ALL=C sort | tr '\n' '\0' | xargs -0 sha256sum | sha256sum | cut -c1-64

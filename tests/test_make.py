@@ -64,14 +64,18 @@ def append(path: Path, text: str) -> None:
 def test_each_change_reruns_exactly_the_steps_that_depend_on_it(tree):
     """One sequence (each `make` costs a fraction of a second): what changed -> what ran."""
     stub = tree / ".venv" / "bin" / "python"
+    codegen_file = sorted((tree / "codegen").glob("*.py"))[0]
+    derivation = sorted((tree / "derivations").glob("*.py"))[0]
     make(tree)
     steps = [
         ("touch a source and pyproject.toml (older .installed: reinstalls)",
-         lambda: [(tree / "codegen" / "c99.py").touch(), (tree / "pyproject.toml").touch(),
+         lambda: [codegen_file.touch(), (tree / "pyproject.toml").touch(),
                   (tree / ".venv" / ".installed").touch()], []),
         ("edit generated/c by hand", lambda: append(tree / "generated" / "c" / "screwgen.h", "/* */\n"), [GENERATE]),
         ("edit the report", lambda: (tree / "generated" / "report" / "claims.md").write_text("stale\n"), [PROVE]),
-        ("edit a derivation", lambda: append(tree / "derivations" / "se3.py", "\n# an edit\n"), [GENERATE, PROVE]),
+        ("edit a derivation", lambda: append(derivation, "\n# an edit\n"), [GENERATE, PROVE]),
+        ("edit a non-Python input (a template)",
+         lambda: append(sorted((tree / "codegen").rglob("*.j2"))[0], "{# an edit #}\n"), [GENERATE, PROVE]),
         ("add a claims module", lambda: (tree / "derivations" / "claims" / "extra.py").write_text('"""more"""\n'),
          [GENERATE, PROVE]),
         ("nothing", lambda: None, []),
