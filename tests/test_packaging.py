@@ -84,11 +84,13 @@ def test_wheel_ships_the_c_sources_the_report_and_the_license(dists):
 
 
 def test_wheel_holds_every_module_of_the_source_tree(dists):
-    """A new subpackage (a folder under codegen/, say) cannot be left out of the wheel."""
+    """A new subpackage (a folder under codegen/, say) or a data file beside the code (a
+    template, the C runtime of the NumPy loops) cannot be left out of the wheel."""
     files = wheel_files(dists["wheel"])
     for pkg, folder in LAYOUT.items():
         for p in sorted((ROOT / folder).rglob("*")):
-            if p.suffix in (".py", ".j2") and "__pycache__" not in p.parts:
+            if (p.suffix in (".py", ".j2", ".c", ".casadi") and "__pycache__" not in p.parts
+                    and p != GENERATED / "numpy" / "_loops.c"):  # compiled into the extension
                 assert f"{pkg}/{p.relative_to(ROOT / folder).as_posix()}" in files, p
 
 
