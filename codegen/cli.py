@@ -107,6 +107,8 @@ COMMANDS = {"generate": _generate, "list": _list, "robot": _robot, "c-sources": 
 
 def _message(e: BaseException) -> str:
     """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
+    if isinstance(e, ModuleNotFoundError) and e.name in EXTRAS:
+        return f"{e.name} is not installed, an optional dependency: pip install 'screwgen[{EXTRAS[e.name]}]'"
     if isinstance(e, OSError) and e.filename is not None:
         return f"{e.filename}: {e.strerror or e}"
     if isinstance(e, (ValueError, FileNotFoundError, gen.UserModuleError)):
@@ -146,12 +148,6 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as e:
         print(f"screwgen: error: {_message(e)}", file=sys.stderr)
-        return 2
-    except ModuleNotFoundError as e:
-        if e.name not in EXTRAS:
-            raise
-        print(f"screwgen: error: `screwgen {args.cmd}` needs {e.name}, an optional dependency: "
-              f"pip install 'screwgen[{EXTRAS[e.name]}]' (nothing was written)", file=sys.stderr)
         return 2
 
 

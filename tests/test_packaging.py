@@ -195,5 +195,6 @@ def test_generate_without_casadi_says_which_extra_and_writes_nothing(tmp_path):
             f"sys.exit(main(['generate', {str(tmp_path / 'mine.py')!r}, '--out', {str(tmp_path / 'out')!r}]))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 2, out.stderr
-    assert "screwgen: error: `screwgen generate` needs casadi" in out.stderr and "screwgen[casadi]" in out.stderr
+    assert "screwgen: error: casadi is not installed, an optional dependency: pip install 'screwgen[casadi]'" \
+        in out.stderr
     assert "Traceback" not in out.stderr and not (tmp_path / "out").exists()
