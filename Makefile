@@ -30,7 +30,7 @@ setup: $(STAMP)
 # derivations/ and codegen/ (Python, templates, the C runtime the NumPy loops include), kernels and
 # claims alike, with the lock: the output depends on the versions.
 SOURCES    = find derivations codegen -name __pycache__ -prune -o -type f ! -name '*.pyc' -print
-GENERATED  = find generated/c generated/numpy generated/casadi -name __pycache__ -prune -o -type f ! -path '*/.build-*' -print
+GENERATED  = find generated -path generated/report -prune -o -name __pycache__ -prune -o -type f ! -path '*/.build-*' ! -name '.screwgen.lock' -print
 REPORT     = find generated/report -type f
 digest     = { $(SOURCES); echo $(LOCK); $(1); } | LC_ALL=C sort | tr '\n' '\0' | xargs -0 sha256sum | sha256sum | cut -c1-64
 GEN_DIGEST := $(VENV)/.generated.sha256
