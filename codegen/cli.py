@@ -22,10 +22,6 @@ from .lowering import lower
 from .registry import kernels_of
 
 
-#: Optional dependencies (import name -> the extra that installs it), imported only when used.
-EXTRAS = {"casadi": "casadi"}
-
-
 def _kernels(module: str | None):
     if module is None:
         return gen.chapter_kernels(), gen.CHAPTER_TARGET
@@ -107,8 +103,6 @@ COMMANDS = {"generate": _generate, "list": _list, "robot": _robot, "c-sources": 
 
 def _message(e: BaseException) -> str:
     """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
-    if isinstance(e, ModuleNotFoundError) and e.name in EXTRAS:
-        return f"{e.name} is not installed, an optional dependency: pip install 'screwgen[{EXTRAS[e.name]}]'"
     if isinstance(e, OSError) and e.filename is not None:
         return f"{e.filename}: {e.strerror or e}"
     if isinstance(e, (ValueError, FileNotFoundError, gen.UserModuleError)):

@@ -184,17 +184,16 @@ def test_c_sources_refuses_a_file_as_destination(tmp_path):
     assert out.returncode == 2 and "is not a folder" in out.stderr
 
 
-def test_generate_without_casadi_says_which_extra_and_writes_nothing(tmp_path):
-    """CasADi is the `casadi` extra: without it, a clear error instead of a traceback."""
+def test_generate_needs_no_casadi(tmp_path):
+    """CasADi is the `casadi` extra: generation writes the CasADi module as Python without it."""
     (tmp_path / "mine.py").write_text(
         'from screwgen.codegen import kernel, SE3, Vec3\nfrom screwgen.derivations import se3\n\n\n'
         '@kernel(outputs=("p_j",), equation="eq:4.4")\ndef act(H: SE3, p: Vec3) -> Vec3:\n'
         '    """H p."""\n    return se3.act(H, p)\n')
     code = ("import sys; sys.modules['casadi'] = None\n"  # import casadi now fails as if absent
             "from screwgen.codegen.cli import main\n"
-            f"sys.exit(main(['generate', {str(tmp_path / 'mine.py')!r}, '--out', {str(tmp_path / 'out')!r}]))")
+            f"sys.exit(main(['generate', {str(tmp_path / 'mine.py')!r}, '--out', {str(tmp_path / 'out')!r}, '--no-build']))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert out.returncode == 2, out.stderr
-    assert "screwgen: error: casadi is not installed, an optional dependency: pip install 'screwgen[casadi]'" \
-        in out.stderr
-    assert "Traceback" not in out.stderr and not (tmp_path / "out").exists()
+    assert out.returncode == 0, out.stderr
+    for f in ("c/mine.h", "numpy/__init__.py", "casadi/__init__.py"):
+        assert (tmp_path / "out" / f).is_file(), f
