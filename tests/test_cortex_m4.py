@@ -185,3 +185,38 @@ def test_any_generated_tree_name_and_prefix(tmp_path):
     e = cortex_m4.errors(run)
     assert e["se3_act"]["bitwise"] and e["so3_log"]["m4_host"] <= M4_VS_HOST_ULPS
     assert run.function_bytes["se3_act"] > 0
+
+
+@pytest.fixture(scope="module")
+def ur5_m4(tmp_path_factory):
+    """UR5 from example-robot-data (frame tool0): every float kernel of its generated tree (the C
+    part only, rendered in memory: a few seconds)."""
+    require_tools()
+    from robot_support import robot_file
+    from screwgen.codegen import robot
+    from screwgen.codegen.generate import render
+    ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"])
+    d = tmp_path_factory.mktemp("ur5")
+    for rel, data in render(ks, target).items():
+        if rel.startswith("c/"):
+            (d / rel).parent.mkdir(parents=True, exist_ok=True)
+            (d / rel).write_bytes(data)
+    return cortex_m4.build_and_run(d, target.name, ks, prefix=target.prefix, workdir=d / "build"), ks
+
+
+#: A robot kernel chains six joints' sinf/cosf (newlib's vs glibc's): measured at most 8 ulps M4 vs
+#: host (tool0_torques, a sum of six products) and 7 vs the double kernel, over 3 x 64 random sets.
+ROBOT_M4_VS_HOST_ULPS = 12
+
+
+@pytest.mark.parametrize("reference, bound", [("host", ROBOT_M4_VS_HOST_ULPS), ("host_double", FLOAT_VS_DOUBLE_ULPS)])
+def test_a_robots_float_kernels_on_the_m4_are_within_ulps_of(ur5_m4, reference, bound):
+    run, ks = ur5_m4
+    assert [k.name for k in ks] == ["fk", "tool0_pose", "tool0_jacobians", "tool0_twists", "tool0_torques"]
+    for k in ks:
+        for a, got, ref in zip(k.outputs, run.m4[k.name], getattr(run, reference)[k.name]):
+            assert got.shape == (run.sets, a.shape.size) and np.isfinite(got).all(), k.name
+            u = cortex_m4.scaled_ulps(got, ref, ref)
+            assert u.max() <= bound, f"ur5 {k.name}.{a.name}: M4 and {reference} differ by {u.max():.3g} ulps"
+    # the robot's kernels do real work on the M4: more than a handful of instructions each
+    assert all(run.instructions[k.name] > 100 for k in ks)
