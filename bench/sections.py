@@ -8,7 +8,7 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import c_kernels, cortex_m4, forms, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen
+from . import c_kernels, cortex_m4, forms, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen, robot
 
 
 class Section(NamedTuple):
@@ -32,6 +32,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("memory", "NumPy broadcasting: peak memory", memory.section),
     Section("pinocchio", "Pinocchio (Python bindings) vs screwgen from Python", pinocchio_ref.section),
     Section("regen", "Regenerating every kernel", regen.section),
+    Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd)",
+            robot.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
             cortex_m4.section),
     Section("accuracy", "Accuracy", accuracy),
