@@ -21,6 +21,7 @@ import shutil
 import statistics
 import subprocess
 from pathlib import Path
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -49,6 +50,20 @@ def _array(values) -> str:
     return "{" + ", ".join(_lit(v) for v in values) + "}"
 
 
+class ExtraVariant(NamedTuple):
+    """One more variant, from another translation unit ``source`` in the build folder compiled with
+    ``compile`` (a command without -c/-o) and the executable linked by ``link`` with ``libs``. Per kernel k it
+    defines (C linkage) ``setup_V_k(void)``, ``run_V_k(long iters)`` (as the others: over the
+    pool, a barrier after every call), ``dump_V_k(void)`` (prints ``out k V`` and the outputs on
+    input set 0 in screwgen's layout) and ``V_k``, one call, for callgrind."""
+
+    variant: str
+    source: str
+    compile: list
+    link: list
+    libs: list
+
+
 def _float_casadi(f: ca.Function) -> ca.Function:
     """The same expression graph under the name ``<name>_f`` (generated with casadi_real=float)."""
     sx = f.sx_in()
@@ -60,23 +75,30 @@ class Build:
 
     def __init__(self, lows: list[Lowered], casadi_functions: dict[str, ca.Function],
                  c_files: dict[str, bytes], workdir: Path, seed: int = 20240, name: str = "screwgen",
-                 prefix: str = "sg", reference=None):
+                 prefix: str = "sg", reference=None, extra=None):
         """``c_files`` hold the generated ``name.{h,c}`` (functions ``prefix_k``); ``reference(low,
-        pool)`` gives the outputs on input set 0 that verify() checks (default: screwgen's NumPy)."""
+        pool)`` gives the outputs on input set 0 that verify() checks (default: screwgen's NumPy).
+        ``extra``: more variants from another translation unit (an ExtraVariant)."""
         self.lows = lows
+        self.extra = extra
+        self.variants = VARIANTS + ((extra.variant,) if extra else ())
         self.name, self.prefix = name, prefix
         self.reference = reference or numpy_reference
         self.funcs = casadi_functions
         self.dir = Path(workdir)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.exe = self.dir / "bench_driver"
-        rng = np.random.default_rng(seed)
-        # per kernel, per input: (POOL, rows, cols)
-        self.pool = {low.kernel.name: inputs.batches(low.kernel, POOL, rng) for low in lows}
+        self.pool = self.draw_pool(lows, seed)
         for rel, data in c_files.items():
             (self.dir / Path(rel).name).write_bytes(data)
         self._casadi_sources()
         (self.dir / "bench_driver.c").write_text(self._driver())
+
+    @staticmethod
+    def draw_pool(lows: list[Lowered], seed: int = 20240) -> dict[str, list[np.ndarray]]:
+        """The input pool a build with this seed uses: per kernel, per input, (POOL, rows, cols)."""
+        rng = np.random.default_rng(seed)
+        return {low.kernel.name: inputs.batches(low.kernel, POOL, rng) for low in lows}
 
     def _casadi_sources(self):
         names = [low.kernel.name for low in self.lows]
@@ -101,16 +123,18 @@ class Build:
             "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
             " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }",
             "static void *work(casadi_int n, size_t sz) { return calloc((size_t)(n > 0 ? n : 1), sz); }",
-            "typedef struct { const char *name; void (*setup)(void); void (*run[4])(long); void (*dump)(void); } bench_t;",
+            "typedef struct { const char *name; void (*setup)(void); "
+            f"void (*run[{len(self.variants)}])(long); void (*dump)(void); }} bench_t;",
         ]
         for low in self.lows:
             out.append(self._kernel_block(low))
         out.append("static const bench_t benches[] = {")
         for low in self.lows:
             n = low.kernel.name
-            out.append(f'  {{"{n}", setup_{n}, {{run_sg_d_{n}, run_cas_d_{n}, run_sg_f_{n}, run_cas_f_{n}}}, dump_{n}}},')
+            runs = ", ".join(f"run_{v}_{n}" for v in self.variants)
+            out.append(f'  {{"{n}", setup_{n}, {{{runs}}}, dump_{n}}},')
         out.append("};")
-        out.append(driver_main(VARIANTS, RUNS, RUN_NS))
+        out.append(driver_main(self.variants, RUNS, RUN_NS))
         return "\n".join(out) + "\n"
 
     def _kernel_block(self, low: Lowered) -> str:
@@ -147,6 +171,10 @@ class Build:
                      f" sink = {csink}; }}")
         # setup: CasADi's work arrays from <name>_work, the arg/res pointer tables
         S = [f"static void setup_{n}(void) {{", "  casadi_int na, nr, ni, nw;"]
+        if self.extra:
+            v = self.extra.variant
+            L.append(f"void run_{v}_{n}(long iters); void dump_{v}_{n}(void); void setup_{v}_{n}(void);")
+            S.append(f"  setup_{v}_{n}();")
         for t, ct, suffix in (("d", "double", ""), ("f", "float", "_f")):
             S.append(f"  {n}{suffix}_work(&na, &nr, &ni, &nw);")
             S.append(f'  if (na > {sz_arg} || nr > {sz_res}) {{ fprintf(stderr, "{n}: arg/res too small\\n"); exit(2); }}')
@@ -161,6 +189,8 @@ class Build:
         L.extend(S)
         # dump: every variant once on input set 0, outputs in their native layout
         D = [f"static void dump_{n}(void) {{"]
+        if self.extra:  # it prints its own line, in screwgen's layout
+            D.append(f"  dump_{self.extra.variant}_{n}();")
         for v in VARIANTS:
             impl, t = v.split("_")
             D.append(f"  run_{impl}_{t}_{n}(1);")
@@ -180,7 +210,11 @@ class Build:
             o = s[:-2] + ".o"
             _run([CC, *CFLAGS, "-c", s, "-o", o], self.dir)
             objs.append(o)
-        _run([CC, *CFLAGS, *objs, "-o", self.exe.name, "-lm"], self.dir)
+        if self.extra:
+            _run([*self.extra.compile, "-c", self.extra.source, "-o", "extra.o"], self.dir)
+            objs.append("extra.o")
+        link, libs = (self.extra.link, self.extra.libs) if self.extra else ([CC], [])
+        _run([*link, *CFLAGS, *objs, "-o", self.exe.name, *libs, "-lm"], self.dir)
 
     # -- running -----------------------------------------------------------------------------
     def verify(self) -> dict[str, dict[str, float]]:
@@ -190,8 +224,8 @@ class Build:
         for low in self.lows:
             n = low.kernel.name
             ref = self.reference(low, self.pool[n])
-            errors[n] = {v: _rel_err(got[(n, v)] if v.startswith("sg") else row_major(got[(n, v)], low), ref)
-                         for v in VARIANTS}
+            errors[n] = {v: _rel_err(got[(n, v)] if not v.startswith("cas") else row_major(got[(n, v)], low), ref)
+                         for v in self.variants}
         return errors
 
     def time(self) -> dict[str, dict[str, float]]:
@@ -220,7 +254,8 @@ class Build:
         for n in names:
             res[n] = {}
             p = self.prefix
-            for v, fn in (("sg_d", f"{p}_{n}"), ("cas_d", n), ("sg_f", f"{p}_{n}_f"), ("cas_f", f"{n}_f")):
+            extra = ((self.extra.variant, f"{self.extra.variant}_{n}"),) if self.extra else ()
+            for v, fn in (("sg_d", f"{p}_{n}"), ("cas_d", n), ("sg_f", f"{p}_{n}_f"), ("cas_f", f"{n}_f"), *extra):
                 if fn in incl:
                     res[n][v] = incl[fn] / CALLGRIND_CALLS
         return res

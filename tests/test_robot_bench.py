@@ -65,7 +65,7 @@ def test_the_naive_chain_matches_pinocchio(label, rel, frame):
 
 def _row(**kw):
     m = {"ops": 300, "cas_ops": 400, "errors": {"sg_d": 1e-16, "cas_d": 0.0},
-         "ns": {"sg_d": 80.0, "cas_d": 120.0, "sg_f": 60.0, "cas_f": 100.0},
+         "ns": {"sg_d": 80.0, "cas_d": 120.0, "sg_f": 60.0, "cas_f": 100.0, "pin_d": 200.0},
          "ir": {"sg_d": 1500.0, "cas_d": 1400.0}, "libm_ir": 1000.0}
     m.update(kw)
     case = type("Case", (), {"label": "toy", "frame": "tip", "joints": 6, "robot": type("R", (), {"n": 6})})()
@@ -77,9 +77,10 @@ def test_the_table_says_pass_and_fail_per_target():
     row = next(ln for ln in text.splitlines() if ln.startswith("| toy"))
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[5] == "0.75 PASS"  # 300 / 400 ≤ 0.8
-    assert cells[8] == "**FAIL**"  # 1500 instructions > CasADi's 1400
-    assert cells[11] == "1.50 PASS"  # ns: CasADi / ours
-    assert cells[13] == "67%"  # libm's 1000 of our 1500 instructions
+    assert cells[9] == "**FAIL**"  # 1500 instructions > CasADi's 1400
+    assert cells[13] == "1.50 PASS"  # ns: CasADi / ours
+    assert cells[14] == "2.5 **FAIL**"  # Pinocchio only 2.5x slower than ours
+    assert cells[16] == "67%"  # libm's 1000 of our 1500 instructions
     assert "0.90 **FAIL**" in br.markdown([_row(ops=360)])
 
 
@@ -87,7 +88,7 @@ def test_one_executable_runs_both_and_they_agree(tmp_path):
     """UR5's build: screwgen's ur5_* C (name and prefix not the chapter's) and CasADi's C, checked
     against the naive chain in double; the Ir counts come from the kernels' own functions."""
     label, rel, frame = br.ROBOTS[0]
-    case = br.RobotCase(label, robot_file(rel), frame, tmp_path)
+    case = br.RobotCase(label, robot_file(rel), frame, tmp_path, pinocchio=False)  # g++ on Pinocchio: 40 s
     n = case.low.kernel.name
     assert n == "tool0_jacobians" and (tmp_path / "ur5.c").is_file()
     e = case.build.verify()[n]
@@ -96,4 +97,20 @@ def test_one_executable_runs_both_and_they_agree(tmp_path):
     cg = case.build.callgrind([n])
     if cg is not None:
         assert set(cg[n]) == {"sg_d", "cas_d", "sg_f", "cas_f"}
-        assert 0 < case._libm_ir() < cg[n]["sg_d"]  # six sincos calls, inside the kernel's count
+        assert 0 < case.libm_ir() < cg[n]["sg_d"]  # six sincos calls, inside the kernel's count
+
+
+@pytest.mark.parametrize("label, rel, frame", br.ROBOTS)
+def test_pinocchio_configuration_and_columns_are_the_oracles(label, rel, frame):
+    """The C++ variant's q table and column map: the same as the test oracle's (mimic joints
+    expanded, continuous joints as cos/sin)."""
+    import pinocchio as pin
+    robot = rb.read(robot_file(rel))
+    oracle = PinocchioOracle(robot_file(rel), robot)
+    A, config = br.pinocchio_coordinates(robot, pin.buildModelFromUrdf(str(robot_file(rel))))
+    assert A.shape == (oracle.model.nv, robot.n)
+    for q in random_q(robot, 3, seed=5):
+        np.testing.assert_allclose(config(q), oracle.config(q), atol=1e-15)
+        # column k of Pinocchio's velocity Jacobian, mapped to our coordinates
+        J = np.arange(6 * oracle.model.nv, dtype=float).reshape(6, -1)
+        np.testing.assert_allclose(J @ A, oracle._per_coordinate(J), atol=1e-12)
