@@ -236,19 +236,18 @@ class RobotCase:
 
     def libm_ir(self) -> float:
         """Instructions per call of ours inside libm's sin and cos (double, GCC merges them into
-        sincos), from callgrind on a build of the two C implementations only: both call them once
-        per joint angle (checked), so half of the run's total per call."""
+        sincos), from callgrind on a build of the two C implementations only: the run's total
+        shared in proportion to the sin/cos calls in each one's source (equal, or nearly: one per
+        joint angle)."""
         n, p = self.low.kernel.name, self.target.prefix
         calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body(src, fn)))
                  for src, fn in (((self.workdir / f"{self.target.name}.c").read_text(), f"{p}_{n}"),
                                  ((self.workdir / "cas_d.c").read_text(), "casadi_f0"))]
-        if calls[0] != calls[1]:
-            raise RuntimeError(f"bench robot: sin/cos calls differ, ours {calls[0]}, CasADi's {calls[1]}")
         plain = self.build if self.build.extra is None else self._build(self.workdir / "libm", None)
         if plain is not self.build:
             plain.callgrind([n])
         total = sum(v for f, v in plain.inclusive.items() if f.lstrip("_").split("_")[0] in ("sin", "cos", "sincos"))
-        return total / 2 / c_kernels.CALLGRIND_CALLS
+        return total * calls[0] / sum(calls) / c_kernels.CALLGRIND_CALLS
 
 
 def verdict(ok: bool) -> str:
