@@ -32,7 +32,7 @@ SECTIONS: tuple[Section, ...] = (
     Section("memory", "NumPy broadcasting: peak memory", memory.section),
     Section("pinocchio", "Pinocchio (Python bindings) vs screwgen from Python", pinocchio_ref.section),
     Section("regen", "Regenerating every kernel", regen.section),
-    Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd)",
+    Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd) and Pinocchio's C++",
             robot.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
             cortex_m4.section),
