@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from importlib.metadata import version
@@ -140,6 +141,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:  # the writes undo themselves (fsio); say so rather than a traceback
         print("screwgen: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `screwgen list | head`: the reader left, which is not an error
+        # point stdout at /dev/null so the interpreter's final flush does not fail again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except Exception as e:
         print(f"screwgen: error: {_message(e)}", file=sys.stderr)
         return 2

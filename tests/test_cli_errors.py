@@ -122,3 +122,15 @@ def test_the_standalone_build_reports_a_broken_tree_in_one_line(tmp_path, capsys
     (tmp_path / ".screwgen-x.json").unlink()
     assert build.main([str(tmp_path)]) == 2
     assert "is not a generated tree" in capsys.readouterr().err
+
+
+def test_a_reader_that_leaves_early_is_not_an_error():
+    # `screwgen list | head -1`: the pipe closes after one line; exit 0, nothing on stderr
+    exe = Path(sys.executable).parent / "screwgen"
+    r = subprocess.run(f"'{exe}' list | head -1", shell=True, capture_output=True, text=True, timeout=120,
+                       executable="/bin/bash")
+    assert r.stdout.startswith("so3_hat") and r.stdout.count("\n") == 1, r.stdout
+    assert r.stderr == "", r.stderr
+    r = subprocess.run(f"set -o pipefail; '{exe}' list | head -1 >/dev/null", shell=True, capture_output=True,
+                       text=True, timeout=120, executable="/bin/bash")
+    assert r.returncode == 0 and r.stderr == "", (r.returncode, r.stderr)
