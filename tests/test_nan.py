@@ -78,18 +78,23 @@ def _call(backend: str, k, batch, call_c):
     raise AssertionError(backend)  # pragma: no cover
 
 
+def lost_nan(k, backend: str, call_c, call=None) -> np.ndarray:
+    """(samples, entries, outputs) bool: a NaN put in the input entry did not reach an output entry
+    that depends on it. ``call(backend, k, batch)`` runs the backend (default: the real ones)."""
+    inputs, entries = _inputs(k), _entries(k)
+    batch = _with(k, inputs, [(ai, j, np.nan) for ai, j in entries])
+    got = _flat((call or _call)(backend, k, batch, call_c)).reshape(len(inputs), len(entries), -1)
+    return dependence(k.name) & ~np.isnan(got)
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 def test_nan_in_any_entry_reaches_every_output_that_depends_on_it(k, backend, call_c):
-    inputs, entries = _inputs(k), _entries(k)
-    dep = dependence(k.name)
-    assert dep.any(), f"{k.name}: no output moved when its inputs were moved"
-    got = _flat(_call(backend, k, _with(k, inputs, [(ai, j, np.nan) for ai, j in entries]), call_c))
-    got = got.reshape(len(inputs), len(entries), -1)
-    lost = dep & ~np.isnan(got)
+    assert dependence(k.name).any(), f"{k.name}: no output moved when its inputs were moved"
+    lost = lost_nan(k, backend, call_c)
     if lost.any():
         s, e, o = np.argwhere(lost)[0]
-        ai, j = entries[e]
+        ai, j = _entries(k)[e]
         raise AssertionError(
             f"{k.name} ({backend}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // PER_SET]}) "
-            f"gives {got[s, e, o]!r} in output entry {o} (of {lost.sum()} that lost the NaN)")
+            f"is lost in output entry {o} (of {lost.sum()} that lost the NaN)")

@@ -37,15 +37,21 @@ def test_every_dtype_computes_in_float64_on_both_paths(name, numpy_path):
     fn = getattr(sg, name)
     rng = np.random.default_rng(sum(map(ord, name)))
     shapes = [np.shape(x) for x in samples(k, "random", n=1)[0]]
-    for dtype, draw in DRAWS.items():
+    for dtype in DRAWS:
         for batch in ((5,), ()):
-            args = [draw(rng, batch + shape) for shape in shapes]
-            got = _tuple(fn(*args))
-            with np.errstate(all="ignore"):
-                want = _tuple(fn(*[a.astype(np.float64) for a in args]))
-            for g, w in zip(got, want):
-                assert g.dtype == np.float64, f"{name}({dtype}) returned {g.dtype} on the {numpy_path} path"
-                np.testing.assert_array_equal(g, w, err_msg=f"{name}({dtype}), {numpy_path}")
+            check_dtype(fn, dtype, batch, shapes, rng, f"{name}({dtype}), {numpy_path} path")
+
+
+def check_dtype(fn, dtype: str, batch: tuple, shapes: list, rng, what: str) -> None:
+    """fn on arguments of ``dtype`` (drawn from DRAWS, batch shape ``batch``) returns float64, bit for
+    bit its result on the same values as float64; an AssertionError says what differs."""
+    args = [DRAWS[dtype](rng, batch + shape) for shape in shapes]
+    got = _tuple(fn(*args))
+    with np.errstate(all="ignore"):
+        want = _tuple(fn(*[a.astype(np.float64) for a in args]))
+    for g, w in zip(got, want):
+        assert g.dtype == np.float64, f"{what}: returned {g.dtype}"
+        np.testing.assert_array_equal(g, w, err_msg=what)
 
 
 @pytest.mark.parametrize("name", KERNEL_IDS)
