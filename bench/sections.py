@@ -8,7 +8,7 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import c_kernels, cortex_m4, forms, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen, robot
+from . import c_kernels, cortex_m4, forms, hardening, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen, robot
 
 
 class Section(NamedTuple):
@@ -37,6 +37,7 @@ SECTIONS: tuple[Section, ...] = (
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
             cortex_m4.section),
     Section("accuracy", "Accuracy", accuracy),
+    Section("hardening", "Hardening: cases tried and failures, derivative errors near θ = 0", hardening.section),
 )
 
 
