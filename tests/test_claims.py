@@ -16,7 +16,7 @@ import sympy as sp
 
 from screwgen.codegen import report, report_html
 from screwgen.derivations import parameterisations as pz
-from screwgen.derivations import se3, so3, twist
+from screwgen.derivations import lie_coefficients as lc, se3, se3_exp, so3, so3_exp, twist
 from screwgen.derivations import claims as C
 from screwgen.derivations.claims import checker as ck
 
@@ -126,6 +126,36 @@ def test_right_inverse_passes_the_same_harness():
         H = pz.homogeneous("h")
         ck.require_equal(ck.prod(H, se3.inverse(H)), sp.eye(4))
     assert _check(proof).status == C.PROVEN
+
+
+# the log claims prove the functions the kernels are generated from, as assembled: a wrong
+# so3_exp.log / se3_exp.log (the pieces of the log left intact) is refuted
+def _so3_log_of_transpose(R, coefficients=lc.FLOATING):  # log Rᵀ = −ω: the classic sign slip
+    return _so3_log(R.T, coefficients)
+
+
+def _so3_log_unsigned_near_pi(R, coefficients=lc.FLOATING):  # sign(s_k) dropped: right for c ≥ 0 only
+    return _so3_log(R, coefficients).replace(
+        lambda e: isinstance(e, sp.Piecewise) and e.args[0][0] == -1, lambda e: sp.S.One)
+
+
+def _se3_log_without_V_inverse(H, coefficients=lc.FLOATING):  # v = p, V⁻¹ forgotten
+    return sp.Matrix.vstack(so3_exp.log(se3.rotation(H), coefficients), se3.translation(H))
+
+
+_so3_log, _se3_log = so3_exp.log, se3_exp.log
+
+
+@pytest.mark.parametrize("cid, module, wrong", [
+    ("log:so3:inverse", so3_exp, _so3_log_of_transpose),
+    ("log:so3:inverse", so3_exp, _so3_log_unsigned_near_pi),
+    ("log:se3:inverse", se3_exp, _se3_log_without_V_inverse),
+], ids=["so3-transpose", "so3-unsigned-near-pi", "se3-no-V-inverse"])
+def test_log_claims_refute_a_wrong_assembled_log(monkeypatch, cid, module, wrong):
+    assert C.check(C.get(cid)).status == C.PROVEN
+    monkeypatch.setattr(module, "log", wrong)
+    r = C.check(C.get(cid))
+    assert r.status == C.FAILED and "Refuted" in r.error, r.error
 
 
 def test_a_proof_that_checks_nothing_fails():

@@ -7,8 +7,10 @@ n·n − 1), θ a free positive symbol, and c = cos θ, s = sin θ as symbols re
 θ, cos θ and sin θ are algebraically independent apart from c² + s² = 1, so an identity between
 functions of θ built from them holds iff it holds in Q(θ)[c, s, n]/(c² + s² − 1, n·n − 1): the
 Gröbner remainder decides it. Half-angle identities use (sin θ/2, cos θ/2) symbols the same way.
+The log claims take the logs as the kernels assemble them, one regime (one choice of every branch)
+at a time, and compute the branch in the field of fractions of these symbols (:func:`_branch`).
 
-*Generic ω, half-angle tangent* (Jacobian claims and log:se3:inverse): ω = w a generic vector,
+*Generic ω, half-angle tangent* (Jacobian claims): ω = w a generic vector,
 x = θ² = w·w, and τ = tan(θ/2)/θ a free symbol; then (t = θτ = tan(θ/2), the rational
 parameterisation of the circle) sin θ = 2θτ/(1 + xτ²), cos θ = (1 − xτ²)/(1 + xτ²), and every
 coefficient (A, B, C, D, their x-derivatives, E1, E2) becomes a rational function of x and τ alone
@@ -27,6 +29,7 @@ closed forms (``sympy.diff``), so no square root is ever differentiated.
 from __future__ import annotations
 
 import sympy as sp
+from sympy.polys.fields import field
 from sympy.polys.matrices import DomainMatrix
 
 from .. import jacobians as jac
@@ -264,38 +267,149 @@ def _R():
     return so3_exp.exp(th * n, lc.Given(A=A_, B=B_))
 
 
+class _Exact(lc.Closed):
+    """The coefficients the log claims assemble the logs with: the closed forms (F = atan2(√y, c)/√y),
+    and D in the θ and cot(θ/2) the SE(3) log passes (the kernels' main form, no guard, no series)."""
+
+    def D(self, x, th=None, cot_half=None, near=None):
+        return (1 - th / 2 * cot_half) / x
+
+
+EXACT = _Exact()
+
+
+def _stored(cond):
+    """``cond`` as a Piecewise stores it (Piecewise canonicalises relational conditions)."""
+    return sp.Piecewise((1, cond), (0, True)).args[0][1]
+
+
+def _regimes(R):
+    """The regimes of ``so3_exp.log`` at R = exp(θ ñ): (name, the truth value of each branch
+    condition there, the square root the regime takes: ‖s‖ = 2 sin θ for c ≥ 0, ‖u‖ = 2(1 − cos θ)
+    |n_k| = 2(1 − cos θ) σ n_k near π with σ = sign(s_k) = sign(n_k), Max(2 − c, 1) = 2 − c there)."""
+    cc = so3_exp.cos_part(R)
+    near = _stored(cc < 0)
+    k0, k1 = _stored(sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2])), _stored(R[1, 1] >= R[2, 2])
+    neg = [_stored(R[i, j] < R[j, i]) for i, j in ((2, 1), (0, 2), (1, 0))]  # s_k < 0
+    yield "c ≥ 0", {near: False}, 2 * s, {}
+    unguard = {sp.Max(2 - cc, 1): 2 - cc}  # se3_exp.cot_half's for c < 0
+    for k in range(3):
+        for sg in (1, -1):
+            truth = {near: True, k0: k == 0, k1: k == 1, **{ng: j == k and sg < 0 for j, ng in enumerate(neg)}}
+            yield f"c < 0, k = {k}, sign {sg}", truth, 2 * (1 - c) * sg * n[k], unguard
+
+
+def _selected(p, truth):
+    """The branch of Piecewise ``p`` that the conditions' truth values select (the first true one)."""
+    for e, cond in p.args:
+        if cond == sp.true or truth.get(cond) is True:
+            return e
+        if truth.get(cond) is not False:
+            raise ck.Undecided(f"the regime does not decide {cond}")
+    raise ck.Undecided(f"no branch of {p} is selected")
+
+
+_FIELD_GENS = (*GENS, th, *pz.vector("v"))
+#: Rational functions of the log claims' symbols (sparse, kept cancelled)
+_FIELD = field(_FIELD_GENS, sp.QQ)[0]
+_GEN = dict(zip(_FIELD_GENS, _FIELD.gens))
+# c² + s² − 1 and n·n − 1 have coprime leading monomials c², n0² (lex, c > s > n): a Gröbner basis
+_BASIS = [_FIELD.from_expr(g).numer for g in CONSTRAINTS]
+
+
+def _branch(x, truth, root, maxes):
+    """``x`` (an expression of so3_exp.log_parts(R)) in one regime of :func:`_regimes`, as exact
+    rational functions (:data:`_FIELD`): every Piecewise replaced by the branch its conditions select
+    (only selected branches are walked), the guards Max(e, GUARD) by e (inactive: e ≥ GUARD) and
+    ``maxes`` by their values, every √· by the regime's root and atan2 by θ; returned with the
+    radicands and the atan2 arguments so replaced (which the caller proves: radicand = root², atan2
+    of (2 sin θ, 2 cos θ)). One pass over the distinct subexpressions, which the log's expressions
+    share heavily (a walk of the tree, or SymPy's expansion of it, would be far longer)."""
+    bases, atans, memo = set(), set(), {}
+    root = _FIELD.from_expr(root)
+
+    def walk(e):
+        if e in memo:
+            return memo[e]
+        if isinstance(e, sp.Piecewise):
+            out = walk(_selected(e, truth))
+        elif e in maxes:
+            out = walk(maxes[e])
+        elif isinstance(e, sp.Max):
+            rest = [a for a in e.args if a != lc.GUARD]
+            if len(rest) != 1:
+                raise ck.Undecided(f"a Max that is not a guard: {e}")
+            out = walk(rest[0])
+        elif isinstance(e, sp.Pow) and e.exp.is_Rational and e.exp.q == 2:
+            bases.add(walk(e.base))
+            out = root**int(2 * e.exp)
+        elif isinstance(e, sp.Pow) and e.exp.is_Integer:
+            out = walk(e.base)**int(e.exp)
+        elif isinstance(e, sp.atan2):
+            atans.add(tuple(walk(a) for a in e.args))
+            out = _GEN[th]
+        elif isinstance(e, sp.Add):
+            out = sum((walk(a) for a in e.args), _FIELD.zero)
+        elif isinstance(e, sp.Mul):
+            out = _FIELD.one
+            for a in e.args:
+                out *= walk(a)
+        elif e in _GEN:
+            out = _GEN[e]
+        elif e.is_Rational:
+            out = _FIELD.from_expr(e)
+        else:
+            raise ck.Undecided(f"not a rational function of the claim's symbols: {e}")
+        memo[e] = out
+        return out
+
+    out = [walk(e) for e in x] if isinstance(x, sp.MatrixBase) else [walk(x)]
+    return out, bases, atans
+
+
+def _vanishes(xs, what):
+    """Decide that each rational function in ``xs`` vanishes modulo the constraints: its (cancelled)
+    numerator's remainder modulo the basis is 0."""
+    for e in xs:
+        r = e.numer.rem(_BASIS)
+        ck.require(r == 0, f"{what}: remainder {r.as_expr()}, not 0" if r else what)
+
+
+def _justify(bases, atans, root, what):
+    """The substitutions of :func:`_branch` hold in the regime: each radicand is root², each atan2
+    is of (2 sin θ, 2 cos θ)."""
+    root = _FIELD.from_expr(root)
+    _vanishes([b - root**2 for b in bases], f"{what}: radicand")
+    _vanishes([y - 2 * _GEN[s] for y, _ in atans] + [x - 2 * _GEN[c] for _, x in atans], f"{what}: atan2")
+
+
 @claim("log:so3:inverse",
        r"$\log(\exp(\tilde\omega)) = \omega$ for $\|\omega\| < \pi$, and at $\|\omega\| = \pi$ it is $\pm\omega$",
-       method=r"$R = \exp(\theta\tilde n)$: $s = (R - R^\top)^\vee = 2\sin\theta\, n$ and $c = \mathrm{tr}\,R -"
-              r" 1 = 2\cos\theta$ modulo the constraints, so $\|s\| = 2\sin\theta \ge 0$ and "
-              r"$\mathrm{atan2}(\|s\|, c) = \theta$ on $[0, \pi]$ (atan2's definition); the main branch "
-              r"$(\theta/\|s\|)\,s = \theta n$; near $\pi$, $M = R + R^\top - cI = 2(1 - \cos\theta)\, n "
-              r"n^\top$, $R_{kk} = \cos\theta + (1 - \cos\theta) n_k^2$ (largest $R_{kk}$ $\Leftrightarrow$ "
-              r"largest $n_k^2$), $(2 - c) M_{kk} = (2(1 - \cos\theta) n_k)^2$, $s_k = 2\sin\theta\, n_k$, "
-              r"$s \cdot u = 2\sin\theta \cdot 2(1 - \cos\theta) n_k$ (so $\mathrm{sign}(s_k)\, s \cdot u/\|u\| = "
-              r"2\sin\theta$, the near-$\pi$ argument of atan2), so "
-              r"the near-$\pi$ formula gives $\theta\,\mathrm{sign}(n_k)^2 n = \theta n$ for $0 < \theta < "
-              r"\pi$; at $\theta = \pi$, $R(\pi n) = R(-\pi n)$.")
+       method=r"`so3_log`'s function as assembled, `so3_exp.log`$(R)$ with closed-form coefficients "
+              r"($F = \mathrm{atan2}(\sqrt y, c)/\sqrt y$), at $R = \exp(\theta\tilde n)$, walked regime by "
+              r"regime ($c = \mathrm{tr}\,R - 1 \ge 0$; $c < 0$ with the largest $R_{kk}$, $k = 0, 1, 2$, and "
+              r"$\sigma = \mathrm{sign}(s_k) = \pm 1$): each Piecewise replaced by the branch its conditions "
+              r"select there (a condition the regime does not decide fails the proof). Modulo $c^2 + s^2 - 1$, "
+              r"$n\cdot n - 1$: $s = (R - R^\top)^\vee = 2\sin\theta\, n$ and $R_{kk} = \cos\theta + (1 - "
+              r"\cos\theta) n_k^2$ (largest $R_{kk}$ $\Leftrightarrow$ largest $n_k^2 \ge 1/3$; $\mathrm{sign}"
+              r"(s_k) = \mathrm{sign}(n_k)$ for $0 < \theta < \pi$); each radicand is the square of the "
+              r"regime's root, $\|s\| = 2\sin\theta \ge 0$, near $\pi$ $\|u\| = 2(1 - \cos\theta)\sigma n_k$ "
+              r"($\|u\|^2 \ge 4/3$, so its guard is inactive); each atan2 is of $(2\sin\theta, 2\cos\theta)$, "
+              r"so $\theta$ on $(0, \pi]$ (atan2's definition); then the branch is $\theta n$ (its numerator "
+              r"in the field of fractions, reduced). At $\theta = \pi$, $R(\pi n) = R(-\pi n)$: the regime "
+              r"$\sigma = 1$ of the axis with $n_k > 0$. The series branch of $F$ (below $\theta = 0.1$) is "
+              r"series:main-forms'.", budget=2.0)
 def log_so3_inverse():
     R = _R()
     S = so3_exp.skew_part(R)
-    cc = so3_exp.cos_part(R)
-    M = so3_exp.symmetric_part(R)
     _zero(S - 2 * s * n, "vee(R − Rᵀ) − 2 sin θ n")
-    _zero(cc - 2 * c, "tr R − 1 − 2 cos θ")
-    _zero(S.dot(S) - 4 * s**2, "‖s‖² − 4 sin²θ")
-    _zero(th / (2 * s) * S - th * n, "main branch")
-    _zero(M - 2 * (1 - c) * n * n.T, "R + Rᵀ − cI")
     for k in range(3):
         _zero(R[k, k] - c - (1 - c) * n[k]**2, f"R_{k}{k}")
-        _zero((2 - cc) * M[k, k] - (2 * (1 - c) * n[k])**2, f"‖u‖² for k = {k}")
-        # with ‖u‖ = 2(1 − cos θ)|n_k| and sign(s_k) = sign(n_k), the formula is θ n:
-        r = sp.Symbol("r", positive=True)  # r = 2(1 − cos θ)|n_k|, sign(n_k) n_k = |n_k|
-        wpi = so3_exp.log_near_pi(th, cc, M[:, k], M[k, k], 1)
-        ck.require_equal(wpi.subs(sp.sqrt((2 - cc) * M[k, k]), r), th / r * M[:, k], f"formula k = {k}")
-        _zero(M[:, k] - 2 * (1 - c) * n[k] * n, f"u for k = {k}")
-        # so sign(s_k) s·u/‖u‖ = sign(n_k) 4 sin θ (1 − cos θ) n_k/(2(1 − cos θ)|n_k|) = 2 sin θ
-        _zero(S.dot(M[:, k]) - 2 * s * (2 * (1 - c) * n[k]), f"s·u for k = {k}")
+    w = so3_exp.log(R, EXACT)
+    for what, truth, root, maxes in _regimes(R):
+        wb, bases, atans = _branch(w, truth, root, maxes)
+        _justify(bases, atans, root, what)
+        _vanishes([e - _FIELD.from_expr(th * x) for e, x in zip(wb, n)], what)
     Rpi = so3_exp.exp(sp.pi * n, lc.Given(A=0, B=2 / sp.pi**2))
     ck.require_equal(Rpi, so3_exp.exp(-sp.pi * n, lc.Given(A=0, B=2 / sp.pi**2)), "R(πn) = R(−πn)")
 
@@ -330,17 +444,26 @@ def exp_se3_closed_form():
 
 
 @claim("log:se3:inverse", r"$\log(\exp(\tilde T)) = T$ for $\|\omega\| < \pi$",
-       method=r"$\omega$ from log:so3:inverse; $v$: $V^{-1}(Vv) = v$ with $p = Vv = v + \omega \times (Bv + "
-              r"C\,\omega \times v)$ and $V^{-1}p = p + \omega \times (D\,\omega \times p - \tfrac12 p)$ (the "
-              r"kernels' functions; $V^{-1}$ as the matrix of its columns $V^{-1}e_k$, it is linear in $p$), "
-              r"for generic $\omega$, $v$ and $\tau = \tan(\theta/2)/\theta$: exact polynomials after "
-              r"multiplying by the square of the coefficients' common denominator (closed-form $B$, $C$, $D$).", uses=("log:so3:inverse",))
+       method=r"`se3_log`'s function as assembled, `se3_exp.log`$(H)$ at $H = \exp(\tilde T)$, $T = (\theta "
+              r"n, v)$ (generic $v$), with closed-form coefficients ($D = (1 - \frac\theta2\cot\frac\theta2)"
+              r"/\theta^2$ in the $\theta$ and $\cot\frac\theta2$ it passes, `se3_exp.cot_half`): its $\omega$ is "
+              r"`so3_exp.log`$(R)$ (log:so3:inverse); its $v$ walked through the same regimes, with the same "
+              r"checks of the radicands and atan2 arguments; the guards inactive (near $\pi$ $\max(2 - c, 1) = "
+              r"2 - c$, $\|u\|^2 \ge 4/3$; for $c \ge 0$ $4\sin^2\theta \ge$ GUARD, $\theta > 10^{-18}$, far inside "
+              r"the range $\theta < 0.198$ where the kernel's $D$ is its series); then the branch is $v$ modulo $c^2 + s^2 - 1$, $n\cdot n - 1$ (its "
+              r"numerator in the field of fractions, reduced). $D$'s series branch is series:main-forms'.",
+       budget=5.0, uses=("log:so3:inverse",))
 def log_se3_inverse():
-    b, cc, d = sp.symbols("b cc D", real=True)
-    p = _at(se3_exp.V_times(W, _V, b, cc), {b: B_w, cc: C_w})                      # DEN V v
-    e = sp.eye(3)
-    Vi = Matrix.hstack(*(se3_exp.V_inverse_times(W, e[:, k], d) for k in range(3)))
-    _equal(_at(Vi, {d: D_w}) * p, _scaled(_dm(_V), 2), "V⁻¹ V v − v")
+    v = pz.vector("v")
+    H = se3_exp.exp(Matrix.vstack(th * n, v), lc.Given(A=A_, B=B_, C=C_))
+    R = se3.rotation(H)
+    ck.require_equal(R, _R(), "the rotation of exp(T̃) is log:so3:inverse's R")
+    T, w = se3_exp.log(H, EXACT), so3_exp.log(R, EXACT)
+    ck.require_equal(T[:3, 0], w, "ω = so3_log(R) (log:so3:inverse)")
+    for what, truth, root, maxes in _regimes(R):
+        vb, bases, atans = _branch(T[3:, 0], truth, root, maxes)
+        _justify(bases, atans, root, what)
+        _vanishes([e - _GEN[x] for e, x in zip(vb, v)], what)
 
 
 @claim("log:se3:screw",
