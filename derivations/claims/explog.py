@@ -473,7 +473,7 @@ def log_se3_inverse():
               r" twist with $\omega \ne 0$): `screw_axis`$(T) = (r, n, \lambda)$ (general branch), and $H = "
               r"\exp(\tilde T)$ maps $r$ to $r + \lambda\theta n$ and $n$ to $n$, modulo $n\cdot n - 1$, "
               r"$r\cdot n$, $c^2 + s^2 - 1$; with $\log\circ\exp = \mathrm{id}$ (log:se3:inverse) the screw of "
-              r"`se3_log`$(H)$ is $H$'s own.")
+              r"`se3_log`$(H)$ is $H$'s own.", uses=("log:se3:inverse",))
 def log_se3_screw():
     r = pz.vector("r")
     lam = sp.Symbol("lambda", real=True)
