@@ -292,7 +292,7 @@ void sg_se3_exp_f(const float T[6], float H[16]);
 /* sg_se3_log, sg_se3_log_f
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
- *   Rests on claims: log:se3:inverse, log:so3:inverse, jac:so3:inverse, log:se3:screw, series:limits, series:truncation, series:main-forms.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, series:limits, series:truncation, series:main-forms.
  *   Operations after CSE: 143.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector
