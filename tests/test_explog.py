@@ -347,7 +347,7 @@ def test_finite_everywhere(k):
 
 def test_casadi_gradients_finite_at_0_and_pi():
     ca = pytest.importorskip("casadi")
-    from screwgen.codegen.casadi_backend import casadi_function
+    from screwgen.codegen.backends.casadi.translate import casadi_function
 
     for name, points in [("so3_exp", [np.zeros(3), [math.pi, 0, 0]]),
                          ("se3_exp", [np.zeros(6), [math.pi, 0, 0, 1, 2, 3]]),
