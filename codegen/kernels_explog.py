@@ -20,12 +20,12 @@ so3_exp = kernel("so3_exp", outputs=("R",),
     so3_exp_module.exp)
 so3_log = kernel("so3_log", outputs=("w",),
                  equation="log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π)",
-                 claims=("log:so3:inverse", "exp:so3:rodrigues", "series:main-forms"))(
+                 claims=("log:so3:inverse", "exp:so3:rodrigues", "series:main-forms", "log:atan2:quadrants"))(
     so3_exp_module.log)
 se3_exp = kernel("se3_exp", outputs=("H",), equation="exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]]",
                  claims=("exp:se3:closed-form", "exp:so3:rodrigues") + _SERIES)(se3_exp_module.exp)
 se3_log = kernel("se3_log", outputs=("T",), equation="log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π",
-                 claims=("log:se3:inverse", "log:so3:inverse") + _SERIES)(se3_exp_module.log)
+                 claims=("log:se3:inverse", "log:so3:inverse", "log:atan2:quadrants") + _SERIES)(se3_exp_module.log)
 se3_ad = kernel("se3_ad", outputs=("ad",), equation="ad_T = [[ω̃, 0], [ṽ, ω̃]] (derivative of eq. 4.8)",
                 claims=("ad:se3",))(se3_exp_module.ad)
 

@@ -158,6 +158,27 @@ def test_log_claims_refute_a_wrong_assembled_log(monkeypatch, cid, module, wrong
     assert r.status == C.FAILED and "Refuted" in r.error, r.error
 
 
+@pytest.mark.parametrize("region, wrong", [
+    (2, lambda x, y: sp.pi - sp.atan(y / -x)),  # quadrant III with quadrant II's +π
+    (3, lambda x, y: sp.pi / 2 - sp.atan(y / x)),  # the reciprocal's atan, not its complement
+    (1, lambda x, y: sp.pi + sp.atan(y / -x)),  # π + atan(y/x) is right; with y/|x| it is not
+], ids=["quadrant-III-sign", "upper-half-plane", "quadrant-II-abs"])
+def test_atan2_claim_refutes_a_wrong_quadrant_formula(monkeypatch, region, wrong):
+    from screwgen.derivations.claims import explog
+
+    right = explog.atan2_quadrants
+
+    def patched():
+        x, y, regions = right()
+        where, point, _ = regions[region]
+        return x, y, regions[:region] + ((where, point, wrong(x, y)),) + regions[region + 1:]
+
+    assert C.check(C.get("log:atan2:quadrants")).status == C.PROVEN
+    monkeypatch.setattr(explog, "atan2_quadrants", patched)
+    r = C.check(C.get("log:atan2:quadrants"))
+    assert r.status == C.FAILED and "Refuted" in r.error, r.error
+
+
 def test_a_proof_that_checks_nothing_fails():
     assert _check(lambda: None).status == C.FAILED
 

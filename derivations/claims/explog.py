@@ -261,6 +261,42 @@ def series_main_forms():
                "c > NEAR_COS implies θ² < x_s")
 
 
+def atan2_quadrants():
+    """(region, its base point, the formula the generated C's atan2 uses there) for claim
+    log:atan2:quadrants: x, y real symbols; each region an open half-plane or quadrant."""
+    x, y = sp.symbols("x y", real=True)
+    half = sp.pi / 2
+    return x, y, (
+        ("x > 0", (1, 0), sp.atan(y / x)),
+        ("x < 0, y > 0", (-1, 1), sp.pi - sp.atan(y / -x)),
+        ("x < 0, y < 0", (-1, -1), -sp.pi - sp.atan(y / -x)),
+        ("y > 0", (0, 1), half - sp.atan(x / y)),
+        ("y < 0", (0, -1), -half - sp.atan(x / y)),
+    )
+
+
+@claim("log:atan2:quadrants",
+       r"$\operatorname{atan2}(y, x) = \arctan\frac{y}{|x|}$ for $x > 0$, "
+       r"$\operatorname{sgn}(y)\,\pi - \arctan\frac{y}{|x|}$ for $x < 0 \ne y$, and "
+       r"$\operatorname{sgn}(y)\,\frac\pi2 - \arctan\frac{x}{y}$ for $y \ne 0$: the generated C's atan2 in "
+       r"double, which calls $\arctan$ of a quotient of magnitude $\le 1$ ($|y| \le |x|$: the first two; "
+       r"else the third)",
+       method=r"On each region (the half-planes $x > 0$, $y > 0$, $y < 0$ and the quadrants $x < 0$, "
+              r"$y \gtrless 0$: open and connected) both sides are smooth; `sympy.diff` gives equal "
+              r"gradients ($\partial_x = -y/(x^2+y^2)$, $\partial_y = x/(x^2+y^2)$), and the two sides "
+              r"agree exactly at one point of the region ($(1, 0)$, $(-1, \pm1)$, $(0, \pm1)$), so they "
+              r"agree on all of it. On the boundary $y = \pm0$, $x < 0$ the C takes IEEE's "
+              r"$\operatorname{atan2}(\pm0, x) = \pm\pi$ from the sign of zero, and leaves $0/0$ and "
+              r"$\infty/\infty$ to libm; those and the rounding (within 1.5 ulp) are tested "
+              r"(tests/test_c_atan2.py), not proven.")
+def log_atan2_quadrants():
+    x, y, regions = atan2_quadrants()
+    for where, (x0, y0), f in regions:
+        for v in (x, y):
+            ck.require_equal(sp.diff(f, v), sp.diff(sp.atan2(y, x), v), f"∂{v} on {where}")
+        ck.require_equal(f.subs({x: x0, y: y0}), sp.atan2(y0, x0), f"value at ({x0}, {y0}) on {where}")
+
+
 # --- log of SO(3) ----------------------------------------------------------------------------------
 
 def _R():

@@ -3,6 +3,18 @@
 
 #include <math.h>
 
+static double sg__atan2(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    if (ay <= ax) {
+        const double a = atan(y / ax);
+        if (a != a)
+            return atan2(y, x); /* 0/0 or inf/inf */
+        return signbit(x) ? copysign(3.141592653589793116, y) - (a - copysign(1.2246467991473532e-16, y)) : a;
+    }
+    return copysign(1.5707963267948966192, y) - (atan(x / y) - copysign(6.123233995736766036e-17, y));
+}
+
 /* sg_so3_hat: documented in screwgen.h. */
 void sg_so3_hat(const double w[3], double W[9])
 {
@@ -1025,7 +1037,7 @@ void sg_so3_log(const double R[9], double w[3])
     const double sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
     const double sg_t21 = sqrt(((sg_t20 < 1.0e-36) ? (1.0e-36) : (sg_t20)));
     const double sg_t22 = sg_t17 - 1;
-    const double sg_t23 = atan2(((sg_t19) ? (sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t21)), sg_t22);
+    const double sg_t23 = sg__atan2(((sg_t19) ? (sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t21)), sg_t22);
     const double sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
     const double sg_t25 = sg_t20/(sg_t24*sg_t24);
     const double sg_t26 = ((sg_t19) ? (sg_t18*sg_t23) : (((sg_t20 < (1.0/100.0)*(sg_t22*sg_t22)) ? ((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0/13.0 - 1.0/15.0*sg_t25) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t24) : (sg_t23/sg_t21))));
@@ -1221,7 +1233,7 @@ void sg_se3_log(const double H[16], double T[6])
     const double sg_t22 = sqrt(((sg_t21 < 1.0e-36) ? (1.0e-36) : (sg_t21)));
     const double sg_t23 = ((sg_t20) ? (sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t22));
     const double sg_t24 = sg_t17 - 1;
-    const double sg_t25 = atan2(sg_t23, sg_t24);
+    const double sg_t25 = sg__atan2(sg_t23, sg_t24);
     const double sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
     const double sg_t27 = sg_t21/(sg_t26*sg_t26);
     const double sg_t28 = ((sg_t20) ? (sg_t19*sg_t25) : (((sg_t21 < (1.0/100.0)*(sg_t24*sg_t24)) ? ((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0/13.0 - 1.0/15.0*sg_t27) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t26) : (sg_t25/sg_t22))));

@@ -268,7 +268,7 @@ void sg_so3_exp_f(const float w[3], float R[9]);
 /* sg_so3_log, sg_so3_log_f
  *   w with exp(w~) = R and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of Rodrigues, |w| <= pi (atan2; axis from R + R^T near pi).
- *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+ *   Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms, log:atan2:quadrants.
  *   Operations after CSE: 89.
  *   in  R: 3x3 row-major
  *   out w: 3-vector
@@ -292,7 +292,7 @@ void sg_se3_exp_f(const float T[6], float H[16]);
 /* sg_se3_log, sg_se3_log_f
  *   T = (w, v) with exp(T~) = H and |w| <= pi, accurate up to and at theta = pi.
  *   Chapter: log of eq. 4.6: (log R, V^-1 p), |w| <= pi.
- *   Rests on claims: log:se3:inverse, log:so3:inverse, series:limits, series:truncation, series:main-forms.
+ *   Rests on claims: log:se3:inverse, log:so3:inverse, log:atan2:quadrants, series:limits, series:truncation, series:main-forms.
  *   Operations after CSE: 143.
  *   in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
  *   out T: 6-vector

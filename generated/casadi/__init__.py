@@ -969,7 +969,7 @@ def _build_so3_log():
     """w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π.
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
-    Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+    Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms, log:atan2:quadrants.
     Operations after CSE: 89.
     in  R: 3x3 row-major
     out w: 3-vector
@@ -1101,7 +1101,7 @@ def _build_se3_log():
     """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π.
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
-    Rests on claims: log:se3:inverse, log:so3:inverse, series:limits, series:truncation, series:main-forms.
+    Rests on claims: log:se3:inverse, log:so3:inverse, log:atan2:quadrants, series:limits, series:truncation, series:main-forms.
     Operations after CSE: 143.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector

@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "5803f4227a749b18"
+_DIGEST = "ee837b708bf9662e"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1741,7 +1741,7 @@ def so3_log(R):
     """w with exp(w̃) = R and ‖w‖ ≤ π, accurate up to and at θ = π.
 
     Chapter: log of Rodrigues, ‖w‖ ≤ π (atan2; axis from R + Rᵀ near π).
-    Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms.
+    Rests on claims: log:so3:inverse, exp:so3:rodrigues, series:main-forms, log:atan2:quadrants.
     Operations after CSE: 89.
     in  R: 3x3 row-major
     out w: 3-vector
@@ -1929,7 +1929,7 @@ def se3_log(H):
     """T = (ω, v) with exp(T̃) = H and ‖ω‖ ≤ π, accurate up to and at θ = π.
 
     Chapter: log of eq. 4.6: (log R, V⁻¹ p), ‖ω‖ ≤ π.
-    Rests on claims: log:se3:inverse, log:so3:inverse, series:limits, series:truncation, series:main-forms.
+    Rests on claims: log:se3:inverse, log:so3:inverse, log:atan2:quadrants, series:limits, series:truncation, series:main-forms.
     Operations after CSE: 143.
     in  H: 4x4 row-major, last row fixed (0 0 0 1) (fixed entries not read)
     out T: 6-vector

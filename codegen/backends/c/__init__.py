@@ -10,7 +10,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from ..base import Backend, environment, kernel_names
+from ..base import Backend, environment, kernel_names, runtime_text
 from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text
@@ -33,11 +33,16 @@ def c_function(model: FunctionModel, prefix: str, single: bool) -> CFunction:
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, str(s)) for s, _ in model.temps)
-    pr = ScrewgenC99Printer(names, single)
+    pr = ScrewgenC99Printer(names, single, prefix)
     temps = tuple((_ctype(e, scalar), str(s), pr.doprint(e)) for s, e in model.temps)
     stores = tuple((f"{st.output}[{st.index}]", _literal(st.value, single) if st.value.is_Integer
                     else pr.doprint(st.value)) for st in model.stores)
     return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, temps, stores)
+
+
+def uses_runtime(model: FunctionModel) -> bool:
+    """Whether the kernel calls the runtime's atan2 (runtime.c)."""
+    return any(e.has(sp.atan2) for _, e in model.temps) or any(st.value.has(sp.atan2) for st in model.stores)
 
 
 def _ctype(e: sp.Expr, scalar: str) -> str:
@@ -115,9 +120,10 @@ class CBackend(Backend):
 
     def render(self, lowered, target, files):
         env = environment(_HERE)
-        kernels = []
+        kernels, runtime = [], False
         for low in lowered:
             model = function_model(low, "sg_o")
+            runtime = runtime or uses_runtime(model)
             kernels.append({"double": c_function(model, target.prefix, False),
                             "single": c_function(model, target.prefix, True),
                             "doc": doc_lines(model)})
@@ -128,5 +134,7 @@ class CBackend(Backend):
                 notes=[ascii_text(n) for n in target.notes],
                 defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)]).encode(),
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
-                banner=ascii_text(target.banner), header=header, kernels=kernels).encode(),
+                banner=ascii_text(target.banner), header=header, kernels=kernels,
+                runtime=runtime_text(_HERE / "runtime.c", "/* -- runtime -- */").replace("sg__", f"{target.prefix}__")
+                if runtime else "").encode(),
         }

@@ -3,7 +3,8 @@
 Only the few ``_print_*`` methods that strict, embeddable C needs are overridden:
 integer powers become products (``x*x``, never ``pow``), irrational constants become literals
 (``M_PI`` is not C99), infinity is ``HUGE_VAL``/``HUGE_VALF`` of the right type (-Wdouble-promotion),
-Piecewise is a one-line conditional, and input entries print as array reads ``H[5]``.
+Piecewise is a one-line conditional, atan2 in double calls the generated file's own
+``prefix__atan2`` (through atan: ``runtime.c``), and input entries print as array reads ``H[5]``.
 """
 from __future__ import annotations
 
@@ -20,13 +21,14 @@ from ..base import NamedSymbols
 class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
     """C99 printer for one precision; ``names`` maps each symbol to the C expression for it."""
 
-    def __init__(self, names: dict[sp.Symbol, str], single: bool = False):
+    def __init__(self, names: dict[sp.Symbol, str], single: bool = False, prefix: str = "sg"):
         settings = {"math_macros": {}}
         if single:
             settings["type_aliases"] = {real: float32}
         super().__init__(settings)
         self.names = names
         self.single = single
+        self.prefix = prefix
 
     # -- leaves -----------------------------------------------------------------------------
     def _literal(self, value) -> str:
@@ -78,6 +80,10 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
             one = "1.0F" if self.single else "1.0"
             return f"({one}/{sqrt}({self._print(b)}))"
         return super()._print_Pow(expr)
+
+    def _print_atan2(self, expr):
+        y, x = (self._print(a) for a in expr.args)
+        return f"atan2f({y}, {x})" if self.single else f"{self.prefix}__atan2({y}, {x})"
 
     def _print_Max(self, expr):
         return self._nan_select(expr.args, "<")
