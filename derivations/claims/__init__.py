@@ -92,8 +92,10 @@ FAILED = "failed"
 STATUSES = (PROVEN, FALSE, DEFINITION)
 #: Hard limit in seconds per claim: no budget is larger.
 LIMIT = 5.0
-#: Limit in seconds for all claims together (``make check`` fails beyond it).
-TOTAL_LIMIT = 20.0
+#: Limit in seconds for all claims together (``make check`` fails beyond it): about twice what they
+#: take alone (13 s for 97), since CPU time too grows by half when the other core is busy (a
+#: shared core's caches and execution units): 19.8 s measured so under load.
+TOTAL_LIMIT = 30.0
 #: The budgets a claim may declare; a claim whose proof takes more CPU time than its budget fails.
 #: CPU time, not wall-clock time: a machine shared with other jobs must not fail a proof.
 BUDGETS = (1.0, 2.0, LIMIT)

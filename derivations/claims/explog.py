@@ -203,7 +203,7 @@ def series_limits():
        method=r"Exact rationals: $2|a_N| x_s^N \le 2^{-54}|a_0|$, and the ratios $|a_{k+1}| x_s/|a_k| \le "
               r"\tfrac12$ for the next six terms, so the tail is below twice its first term (the ratios "
               r"decrease: the factorial coefficients' exactly, $D$'s and $F$'s towards $x_s/(2\pi)^2$ and "
-              r"$x_s/4$).")
+              r"$x_s/4$).", budget=2.0)
 def series_truncation():
     for name, coef in lc.COEFFICIENTS.items():
         N = lc.n_terms(name)
