@@ -75,10 +75,12 @@ class Build:
 
     def __init__(self, lows: list[Lowered], casadi_functions: dict[str, ca.Function],
                  c_files: dict[str, bytes], workdir: Path, seed: int = 20240, name: str = "screwgen",
-                 prefix: str = "sg", reference=None, extra=None):
+                 prefix: str = "sg", reference=None, extra=None, cflags=None, pool=None):
         """``c_files`` hold the generated ``name.{h,c}`` (functions ``prefix_k``); ``reference(low,
         pool)`` gives the outputs on input set 0 that verify() checks (default: screwgen's NumPy).
-        ``extra``: more variants from another translation unit (an ExtraVariant)."""
+        ``extra``: more variants from another translation unit (an ExtraVariant). ``cflags``: the
+        flags of every C translation unit and the link (default CFLAGS). ``pool``: the inputs, as
+        draw_pool returns them (default: draw_pool with ``seed``)."""
         self.lows = lows
         self.extra = extra
         self.variants = VARIANTS + ((extra.variant,) if extra else ())
@@ -88,7 +90,8 @@ class Build:
         self.dir = Path(workdir)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.exe = self.dir / "bench_driver"
-        self.pool = self.draw_pool(lows, seed)
+        self.cflags = list(CFLAGS if cflags is None else cflags)
+        self.pool = self.draw_pool(lows, seed) if pool is None else pool
         for rel, data in c_files.items():
             (self.dir / Path(rel).name).write_bytes(data)
         self._casadi_sources()
@@ -208,13 +211,13 @@ class Build:
         objs = []
         for s in srcs:
             o = s[:-2] + ".o"
-            _run([CC, *CFLAGS, "-c", s, "-o", o], self.dir)
+            _run([CC, *self.cflags, "-c", s, "-o", o], self.dir)
             objs.append(o)
         if self.extra:
             _run([*self.extra.compile, "-c", self.extra.source, "-o", "extra.o"], self.dir)
             objs.append("extra.o")
         link, libs = (self.extra.link, self.extra.libs) if self.extra else ([CC], [])
-        _run([*link, *CFLAGS, *objs, "-o", self.exe.name, *libs, "-lm"], self.dir)
+        _run([*link, *self.cflags, *objs, "-o", self.exe.name, *libs, "-lm"], self.dir)
 
     # -- running -----------------------------------------------------------------------------
     def verify(self) -> dict[str, dict[str, float]]:
