@@ -8,7 +8,8 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import c_kernels, cortex_m4, forms, hardening, memory, numpy_batch, op_counts, peers, pinocchio_ref, regen, robot
+from . import (c_kernels, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers, pinocchio_ref,
+               regen, robot)
 
 
 class Section(NamedTuple):
@@ -27,6 +28,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("forms", "Forms", forms.section),
     Section("c", "Generated C vs CasADi's C code generator (ns/call)", c_kernels.section),
     Section("callgrind", "Instruction counts (callgrind)", c_kernels.callgrind_section),
+    Section("explog", "exp and log: instructions per call beside CasADi's C and Pinocchio's C++ "
+            "(-O2 -march=x86-64-v3)", explog.section),
     Section("peers", "SymForce and wrenfold: the same SE(3) kernels", peers.section),
     Section("numpy", "NumPy batched throughput", numpy_batch.section),
     Section("memory", "NumPy broadcasting: peak memory", memory.section),
