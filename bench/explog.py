@@ -308,8 +308,8 @@ def markdown(lows, results: list[dict]) -> str:
         "calls, each call one non-inlined function that stores the result.\n\n"
         f"Pools: *standard* is the bench's (uniform random rotations, standard normal ω and translations); "
         f"the two stratified pools have θ = |ω| uniform in the logs' general branch (0.2, 2π/3) and near-π "
-        f"branch [2π/3, π) (input set 0: π − 1e-6), translations standard normal. {pools_text}. About 61 % of "
-        "uniform random rotations have θ ≥ 2π/3.\n\n"
+        f"branch [2π/3, π) (input set 0: π − 1e-6), translations standard normal. Rotation angles of so3_log's "
+        f"inputs: {pools_text}. About 61 % of uniform random rotations have θ ≥ 2π/3.\n\n"
         "*libm*: instructions per call inside libm (atan2, atan, sincos, sin, cos, acos, sqrt and their "
         "internal helpers) and their share of the call, for screwgen's double kernel and Pinocchio's, each "
         "from one more callgrind run collecting only inside that function (`--toggle-collect`): for screwgen "
@@ -331,7 +331,7 @@ def markdown(lows, results: list[dict]) -> str:
 
 
 def _angle(t: float) -> str:
-    return f"π − {math.pi - t:.0e}" if math.pi - t < 1e-3 else f"{math.degrees(t):.0f}°"
+    return f"π − {math.pi - t:.1g}" if math.pi - t < 1e-3 else f"{math.degrees(t):.0f}°"
 
 
 def section(ctx) -> str:
