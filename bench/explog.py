@@ -200,17 +200,16 @@ def pinocchio_errors(build: Build) -> dict[str, float]:
 
 
 # -- measuring -----------------------------------------------------------------------------------
-def libm_ir(build: Build, fn: str) -> float | None:
-    """Instructions per call of the function ``fn`` (``sg_k``: screwgen's double kernel k;
-    ``pin_d_k``: Pinocchio's) spent inside libm (LIBM's functions and their internal helpers:
-    ``__sincos_fma``, ``__ieee754_atan2_fma``, ...), from a callgrind run of kernel k's variants that
+def libm_ir(build: Build, n: str, fn: str) -> float | None:
+    """Instructions per call of the function ``fn`` (``sg_n``: screwgen's double kernel n;
+    ``pin_d_n``: Pinocchio's) spent inside libm (LIBM's functions and their internal helpers:
+    ``__sincos_fma``, ``__ieee754_atan2_fma``, ...), from a callgrind run of kernel n's variants that
     collects only inside ``fn`` and what it calls (``--toggle-collect``), so the other variants'
     libm calls are not counted. The run's self counts of those functions add up to the
     inclusive count of the kernel's libm calls (callgrind_annotate leaves the inclusive lines of a
     toggled run out)."""
     if shutil.which("valgrind") is None:
         return None
-    n = fn.split("_", 1 if fn.startswith(build.prefix + "_") else 2)[-1]
     out = build.dir / f"callgrind.libm.{fn}"
     _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", f"--toggle-collect={fn}",
           str(build.exe), "cg", str(c_kernels.CALLGRIND_CALLS), n], build.dir)
@@ -249,7 +248,7 @@ def measure(lows, casadi_functions: dict, c_files: dict, workdir: Path, pinocchi
                 errors[n]["pin_d all"] = e
         ir = build.callgrind(list(KERNELS))
         fns = {"sg_d": build.prefix + "_{}", **({"pin_d": "pin_d_{}"} if pinocchio else {})}
-        libm = None if ir is None else {n: {v: libm_ir(build, fn.format(n)) for v, fn in fns.items()} for n in KERNELS}
+        libm = None if ir is None else {n: {v: libm_ir(build, n, fn.format(n)) for v, fn in fns.items()} for n in KERNELS}
         results.append({"pool": name, "angles": angles(pool), "errors": errors, "ir": ir, "libm": libm,
                         "build": build})
     return results
