@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import c_kernels, numpy_batch, report
+from . import c_kernels, explog, numpy_batch, report
 from .context import ROOT, Context
 from .sections import SECTIONS, log, render
 
@@ -27,7 +27,8 @@ def header(ctx: Context, seconds: float) -> str:
         f"- Machine: {m['cpu']}, `nproc` = {m['nproc']}, {m['os']} (shared and noisy: trust medians, ratios and "
         "callgrind counts over absolute ns)",
         f"- Compiler: `{m['cc']}`, flags `{' '.join(c_kernels.CFLAGS)}` for every translation unit (screwgen.c, "
-        "CasADi's generated C, the driver); separate objects, no LTO, linked into one executable",
+        "CasADi's generated C, the driver); separate objects, no LTO, linked into one executable (the exp and log "
+        f"section has its own flags, `{' '.join(explog.CFLAGS)}`, for every translation unit, Pinocchio's C++ included)",
         f"- Python {m['python']}, NumPy {m['numpy']}, SymPy {m['sympy']}, CasADi {m['casadi']}",
         f"- C timing: `clock_gettime(CLOCK_MONOTONIC)`, {c_kernels.POOL} random valid input sets per kernel (SE3 "
         f"arguments are real rigid transforms), compiler barrier after every call, median of {c_kernels.RUNS} runs",
