@@ -101,12 +101,42 @@ def undistribute(e: sp.Expr, _memo: dict | None = None) -> sp.Expr:
     args = [undistribute(a, memo) for a in e.args]
     out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
     if isinstance(out, sp.Add):
-        coeffs = [t.as_coeff_Mul()[0] for t in out.args]
-        c = abs(coeffs[0])
-        if c.is_Rational and c != 1 and c != 0 and all(abs(x) == c for x in coeffs):
-            out = sp.Mul(c, sp.Add(*[t / c for t in out.args]), evaluate=False)
+        out = _factor_common(out)
     memo[e] = out
     return out
+
+
+def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
+    """``e`` with each rational coefficient c (|c| ≠ 1) that two or more of its terms share pulled
+    out of them: c·a + c·b + d → c·(a + b) + d. When the shared terms are all negative, −c is
+    pulled out, so that the sum left is the one SymPy distributed the number over: a series'
+    innermost Horner step a_{N−2} + a_{N−1} x with x = ω·ω is stored as a_{N−2} + a_{N−1}·w0² +
+    a_{N−1}·w1² + a_{N−1}·w2², and becomes a_{N−2} + a_{N−1}·(w0² + w1² + w2²), whose sum CSE
+    then shares with the temporary that holds x (plain Horner in x). When every term shares c
+    (½(a − b)), the positive c is pulled out, as always."""
+    groups: dict[sp.Rational, list[sp.Expr]] = {}
+    for t in e.args:
+        c = t.as_coeff_Mul()[0]
+        if c.is_Rational and c != 0 and abs(c) != 1:
+            groups.setdefault(abs(c), []).append(t)
+    if len(groups) == 1:
+        (c, ts), = groups.items()
+        if len(ts) == len(e.args):
+            return sp.Mul(c, sp.Add(*[t / c for t in ts]), evaluate=False)
+    rest = list(e.args)
+    factored = []
+    for c, ts in groups.items():
+        if len(ts) < 2:
+            continue
+        if all(t.could_extract_minus_sign() for t in ts):
+            c = -c
+        factored.append(sp.Mul(c, sp.Add(*[t / c for t in ts]), evaluate=False))
+        for t in ts:
+            rest.remove(t)
+    if not factored:
+        return e
+    # an Add keeps an unevaluated c·(sum) term as it is (Add.flatten re-creates it unevaluated)
+    return sp.Add(*rest, *factored)
 
 
 def count_ops(e: sp.Expr) -> int:

@@ -82,3 +82,77 @@ def test_lowered_code_is_the_kernels_expression(k):
             vals = [mpmath.mpf(float(v)) for v in rng.uniform(-1.5, 1.5, len(args))]
             for i, (g, w) in enumerate(zip(f_got(*vals), f_want(*vals))):
                 assert abs(g - w) <= mpmath.mpf(10) ** -30 * max(1, abs(w)), (k.name, i, g, w)
+
+
+# --- series: plain Horner in the temporary that holds x ------------------------------------------
+
+def _code(low):
+    """Every printed expression of a lowered kernel: (the temporary it defines or None, expression)."""
+    return list(low.temps) + [(None, e) for _, es in low.outputs for e in es]
+
+
+def _redistributed(low):
+    """The places where a number is multiplied into each term of a sum that a temporary holds
+    (c·t0 + c·t1 + c·t2 with T = t0 + t1 + t2), or that sum is recomputed whole (c·(t0 + t1 + t2)),
+    instead of one product c·T."""
+    sums = [(s, e) for s, e in low.temps if isinstance(e, sp.Add)]
+    found = []
+    for owner, expr in _code(low):
+        for sub in sp.preorder_traversal(expr):
+            for s, total in sums:
+                if s == owner:
+                    continue
+                if isinstance(sub, sp.Add):
+                    terms = set(sub.args)
+                    for c in {t.as_coeff_Mul()[0] for t in sub.args}:
+                        if c.is_Rational and abs(c) != 1 and all(c * u in terms for u in total.args):
+                            found.append((owner, s, c, sub))
+                if isinstance(sub, sp.Mul) and sub.as_coeff_Mul()[1] in (total, -total):
+                    found.append((owner, s, sub))
+    return found
+
+
+@pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
+def test_no_number_is_distributed_over_a_sum_a_temporary_holds(k):
+    """SymPy stores c·(t0 + t1 + t2) as c·t0 + c·t1 + c·t2; the lowering must print c·T when a
+    temporary T holds the sum (the innermost Horner step of every series, x = ω·ω)."""
+    assert _redistributed(lower(k)) == []
+
+
+def test_the_check_finds_a_distributed_number():
+    """The check above can fail: on hand-made code with the distribution left in."""
+    t0, t1, t2, t3, t4 = sp.symbols("sg_t0:5", real=True)
+    temps = ((t0, a * a), (t1, b * b), (t2, t0 + t1), (t3, 2 + sp.Rational(1, 7) * t0 + sp.Rational(1, 7) * t1),
+             (t4, sp.Mul(3, t0 + t1, evaluate=False)))
+    low = type("L", (), {"temps": temps, "outputs": ((None, (t2 * t3 * t4,)),)})()
+    assert [f[0] for f in _redistributed(low)] == [t3, t4]
+
+
+def _horner_factors(e):
+    """The polynomial factors of degree ≥ 4 in a Piecewise branch: the series (no other branch of
+    a kernel is a polynomial of that degree)."""
+    out = []
+    for f in sp.Mul.make_args(e):
+        syms = sorted(f.free_symbols, key=str)
+        if syms and not f.is_Symbol and f.is_polynomial(*syms) and sp.Poly(f, *syms).total_degree() >= 4:
+            out.append(f)
+    return out
+
+
+def test_every_series_is_plain_horner_in_one_temporary():
+    """Each series branch of every chapter kernel, as lowered (so as C, NumPy and CasADi print
+    it), is exactly ``polynomial(name, T)``: a_0 + T (a_1 + T (… + a_{N−1} T)) in the one
+    temporary T that holds x, so its floating-point evaluation is the plain Horner scheme's; and
+    every coefficient's series occurs in some kernel."""
+    from screwgen.derivations.lie_coefficients import COEFFICIENTS, polynomial
+    seen = set()
+    for k in KERNELS:
+        low = lower(k)
+        for _, expr in _code(low):
+            for pw in expr.atoms(sp.Piecewise):
+                for f in _horner_factors(pw.args[0].expr):
+                    (T,) = f.free_symbols if len(f.free_symbols) == 1 else (None,)
+                    names = [n for n in COEFFICIENTS if T is not None and f == polynomial(n, T)]
+                    assert names, (k.name, f)
+                    seen.update(names)
+    assert seen == set(COEFFICIENTS), set(COEFFICIENTS) - seen

@@ -257,7 +257,7 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
  *   R = exp(w~) = I + (sin theta/theta) w~ + ((1 - cos theta)/theta^2) w~^2, with A, B of ``coefficients`` at x = w.w.
  *   Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley-Hamilton).
  *   Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
- *   Operations after CSE: 69.
+ *   Operations after CSE: 61.
  *   in  w: 3-vector
  *   out R: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -281,7 +281,7 @@ void sg_so3_log_f(const float R[9], float w[3]);
  *   H = exp(T~) with T = (w, v).
  *   Chapter: exp of eq. 4.6: [[exp(w~), V v], [0, 1]].
  *   Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 117.
+ *   Operations after CSE: 105.
  *   in  T: 6-vector
  *   out H: 4x4 row-major, last row fixed (0 0 0 1)
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -317,7 +317,7 @@ void sg_se3_ad_f(const float T[6], float ad[36]);
  *   exp((w + delta)~) = exp((J_l delta)~) exp(w~) to first order.
  *   Chapter: J_l(w) = I + B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 72.
+ *   Operations after CSE: 64.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -329,7 +329,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9]);
  *   exp((w + delta)~) = exp(w~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(w) = I - B w~ + C w~^2.
  *   Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 72.
+ *   Operations after CSE: 64.
  *   in  w: 3-vector
  *   out J: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -341,7 +341,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9]);
  *   The inverse of the left Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_l(w)^-1 = I - 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 50.
+ *   Operations after CSE: 46.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -353,7 +353,7 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   The inverse of the right Jacobian of SO(3) (finite for |w| < 2pi).
  *   Chapter: J_r(w)^-1 = I + 1?2 w~ + D w~^2.
  *   Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 50.
+ *   Operations after CSE: 46.
  *   in  w: 3-vector
  *   out J_inv: 3x3 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -365,7 +365,7 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9]);
  *   exp((T + delta)~) = exp((J_l delta)~) exp(T~) to first order.
  *   Chapter: J_l(T) = [[J_l(w), 0], [Q, J_l(w)]].
  *   Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 200.
+ *   Operations after CSE: 184.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -377,7 +377,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36]);
  *   exp((T + delta)~) = exp(T~) exp((J_r delta)~) to first order.
  *   Chapter: J_r(T) = J_l(-T).
  *   Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 200.
+ *   Operations after CSE: 184.
  *   in  T: 6-vector
  *   out J: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -389,7 +389,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36]);
  *   The inverse of the left Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_l(T)^-1 = [[J^-1, 0], [-J^-1QJ^-1, J^-1]].
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 318.
+ *   Operations after CSE: 298.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.
@@ -401,7 +401,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36]);
  *   The inverse of the right Jacobian of SE(3) (finite for |w| < 2pi).
  *   Chapter: J_r(T)^-1 = J_l(-T)^-1.
  *   Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
- *   Operations after CSE: 318.
+ *   Operations after CSE: 298.
  *   in  T: 6-vector
  *   out J_inv: 6x6 row-major
  *   Outputs may alias inputs: every input is read before any output is written.

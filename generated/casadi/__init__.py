@@ -916,7 +916,7 @@ def _build_so3_exp():
 
     Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
     Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 69.
+    Operations after CSE: 61.
     in  w: 3-vector
     out R: 3x3 row-major
     casadi.Function so3_exp: inputs w (3x1) -> outputs R (3x3); called by name, it returns a dict of the outputs by name.
@@ -936,13 +936,11 @@ def _build_so3_exp():
     sg_t7 = (_n7 * sg_t6)
     sg_t8 = _casadi.sin(sg_t7)
     _n10 = _casadi.SX(2.0)
-    _n11 = _casadi.SX(-2.08767569878681e-09)
-    sg_t9 = _casadi.if_else(sg_t4, (_n7 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n11 * sg_t0) + (_n11 * sg_t1) + (_n11 * sg_t2)))))))))), (_n10 * (1 / sg_t5) * _square(sg_t8)))
-    _n13 = _casadi.SX(1.0)
-    _n14 = _casadi.SX(-1.0)
-    sg_t10 = (_n13 + (_n14 * sg_t3 * sg_t9))
-    _n16 = _casadi.SX(-2.505210838544172e-08)
-    sg_t11 = _casadi.if_else(sg_t4, (_n13 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_n10 * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7)))
+    sg_t9 = _casadi.if_else(sg_t4, (_n7 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t3)))))))))), (_n10 * (1 / sg_t5) * _square(sg_t8)))
+    _n12 = _casadi.SX(1.0)
+    _n13 = _casadi.SX(-1.0)
+    sg_t10 = (_n12 + (_n13 * sg_t3 * sg_t9))
+    sg_t11 = _casadi.if_else(sg_t4, (_n12 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_casadi.SX(-2.505210838544172e-08) * sg_t3)))))))))), (_n10 * sg_t8 * (1 / sg_t6) * _casadi.cos(sg_t7)))
     sg_t12 = (sg_t11 * w_2)
     sg_t13 = (sg_t9 * w_0)
     sg_t14 = (sg_t13 * w_1)
@@ -953,12 +951,12 @@ def _build_so3_exp():
     sg_t19 = (sg_t18 * w_2)
     R = _casadi.SX.zeros(3, 3)
     R[0, 0] = (sg_t10 + (sg_t0 * sg_t9))
-    R[0, 1] = (sg_t14 + (_n14 * sg_t12))
+    R[0, 1] = (sg_t14 + (_n13 * sg_t12))
     R[0, 2] = (sg_t15 + sg_t16)
     R[1, 0] = (sg_t12 + sg_t14)
     R[1, 1] = (sg_t10 + (sg_t1 * sg_t9))
-    R[1, 2] = (sg_t19 + (_n14 * sg_t17))
-    R[2, 0] = (sg_t16 + (_n14 * sg_t15))
+    R[1, 2] = (sg_t19 + (_n13 * sg_t17))
+    R[2, 0] = (sg_t16 + (_n13 * sg_t15))
     R[2, 1] = (sg_t17 + sg_t19)
     R[2, 2] = (sg_t10 + (sg_t2 * sg_t9))
     return ("so3_exp", [w], [R],
@@ -1030,7 +1028,7 @@ def _build_se3_exp():
 
     Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
     Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 117.
+    Operations after CSE: 105.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
     casadi.Function se3_exp: inputs T (6x1) -> outputs H (4x4); called by name, it returns a dict of the outputs by name.
@@ -1054,45 +1052,42 @@ def _build_se3_exp():
     sg_t8 = (_n8 * sg_t7)
     sg_t9 = _casadi.sin(sg_t8)
     _n11 = _casadi.SX(2.0)
-    _n12 = _casadi.SX(-2.08767569878681e-09)
-    sg_t10 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (_n11 * sg_t6 * _square(sg_t9)))
-    _n14 = _casadi.SX(1.0)
-    _n15 = _casadi.SX(-1.0)
-    sg_t11 = (_n14 + (_n15 * sg_t10 * sg_t3))
+    sg_t10 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t3)))))))))), (_n11 * sg_t6 * _square(sg_t9)))
+    _n13 = _casadi.SX(1.0)
+    _n14 = _casadi.SX(-1.0)
+    sg_t11 = (_n13 + (_n14 * sg_t10 * sg_t3))
     sg_t12 = (_n11 * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8))
-    _n18 = _casadi.SX(-2.505210838544172e-08)
-    sg_t13 = _casadi.if_else(sg_t4, (_n14 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_n18 * sg_t0) + (_n18 * sg_t1) + (_n18 * sg_t2)))))))))), sg_t12)
+    sg_t13 = _casadi.if_else(sg_t4, (_n13 + (sg_t3 * (_casadi.SX(-0.16666666666666666) + (sg_t3 * (_casadi.SX(0.008333333333333333) + (sg_t3 * (_casadi.SX(-0.0001984126984126984) + (sg_t3 * (_casadi.SX(2.7557319223985893e-06) + (_casadi.SX(-2.505210838544172e-08) * sg_t3)))))))))), sg_t12)
     sg_t14 = (T_2 * sg_t13)
     sg_t15 = (T_0 * sg_t10)
     sg_t16 = (T_1 * sg_t15)
     sg_t17 = (T_1 * sg_t13)
     sg_t18 = (T_2 * sg_t15)
-    _n25 = _casadi.SX(-1.6059043836821613e-10)
-    sg_t19 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), (sg_t6 * (_n14 + (_n15 * sg_t12))))
-    sg_t20 = ((T_5 * sg_t10) + (sg_t19 * ((T_0 * T_4) + (_n15 * T_1 * T_3))))
-    sg_t21 = ((T_4 * sg_t10) + (sg_t19 * ((T_2 * T_3) + (_n15 * T_0 * T_5))))
+    sg_t19 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_casadi.SX(-1.6059043836821613e-10) * sg_t3)))))))))), (sg_t6 * (_n13 + (_n14 * sg_t12))))
+    sg_t20 = ((T_5 * sg_t10) + (sg_t19 * ((T_0 * T_4) + (_n14 * T_1 * T_3))))
+    sg_t21 = ((T_4 * sg_t10) + (sg_t19 * ((T_2 * T_3) + (_n14 * T_0 * T_5))))
     sg_t22 = (T_0 * sg_t13)
-    sg_t23 = ((T_3 * sg_t10) + (sg_t19 * ((T_1 * T_5) + (_n15 * T_2 * T_4))))
+    sg_t23 = ((T_3 * sg_t10) + (sg_t19 * ((T_1 * T_5) + (_n14 * T_2 * T_4))))
     sg_t24 = (T_1 * T_2)
     sg_t25 = (sg_t10 * sg_t24)
-    _n33 = _casadi.SX(0.0)
+    _n30 = _casadi.SX(0.0)
     H = _casadi.SX.zeros(4, 4)
     H[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
-    H[0, 1] = (sg_t16 + (_n15 * sg_t14))
+    H[0, 1] = (sg_t16 + (_n14 * sg_t14))
     H[0, 2] = (sg_t17 + sg_t18)
-    H[0, 3] = (T_3 + (T_1 * sg_t20) + (_n15 * T_2 * sg_t21))
+    H[0, 3] = (T_3 + (T_1 * sg_t20) + (_n14 * T_2 * sg_t21))
     H[1, 0] = (sg_t14 + sg_t16)
     H[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
-    H[1, 2] = (sg_t25 + (_n15 * sg_t22))
-    H[1, 3] = (T_4 + (T_2 * sg_t23) + (_n15 * T_0 * sg_t20))
-    H[2, 0] = (sg_t18 + (_n15 * sg_t17))
+    H[1, 2] = (sg_t25 + (_n14 * sg_t22))
+    H[1, 3] = (T_4 + (T_2 * sg_t23) + (_n14 * T_0 * sg_t20))
+    H[2, 0] = (sg_t18 + (_n14 * sg_t17))
     H[2, 1] = (sg_t22 + sg_t25)
     H[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
-    H[2, 3] = (T_5 + (T_0 * sg_t21) + (_n15 * T_1 * sg_t23))
-    H[3, 0] = _n33
-    H[3, 1] = _n33
-    H[3, 2] = _n33
-    H[3, 3] = _n14
+    H[2, 3] = (T_5 + (T_0 * sg_t21) + (_n14 * T_1 * sg_t23))
+    H[3, 0] = _n30
+    H[3, 1] = _n30
+    H[3, 2] = _n30
+    H[3, 3] = _n13
     return ("se3_exp", [T], [H],
             ["T"], ["H"])
 
@@ -1244,7 +1239,7 @@ def _build_so3_left_jacobian():
 
     Chapter: J_l(w) = I + B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 72.
+    Operations after CSE: 64.
     in  w: 3-vector
     out J: 3x3 row-major
     casadi.Function so3_left_jacobian: inputs w (3x1) -> outputs J (3x3); called by name, it returns a dict of the outputs by name.
@@ -1265,12 +1260,10 @@ def _build_so3_left_jacobian():
     sg_t8 = (_n8 * sg_t7)
     sg_t9 = _casadi.sin(sg_t8)
     _n11 = _casadi.SX(1.0)
-    _n12 = _casadi.SX(-1.6059043836821613e-10)
-    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
-    _n14 = _casadi.SX(-1.0)
-    sg_t11 = (_n11 + (_n14 * sg_t10 * sg_t3))
-    _n16 = _casadi.SX(-2.08767569878681e-09)
-    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
+    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_casadi.SX(-1.6059043836821613e-10) * sg_t3)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
+    _n13 = _casadi.SX(-1.0)
+    sg_t11 = (_n11 + (_n13 * sg_t10 * sg_t3))
+    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t3)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
     sg_t13 = (sg_t12 * w_2)
     sg_t14 = (sg_t10 * w_0)
     sg_t15 = (sg_t14 * w_1)
@@ -1281,12 +1274,12 @@ def _build_so3_left_jacobian():
     sg_t20 = (sg_t19 * w_2)
     J = _casadi.SX.zeros(3, 3)
     J[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
-    J[0, 1] = (sg_t15 + (_n14 * sg_t13))
+    J[0, 1] = (sg_t15 + (_n13 * sg_t13))
     J[0, 2] = (sg_t16 + sg_t17)
     J[1, 0] = (sg_t13 + sg_t15)
     J[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
-    J[1, 2] = (sg_t20 + (_n14 * sg_t18))
-    J[2, 0] = (sg_t17 + (_n14 * sg_t16))
+    J[1, 2] = (sg_t20 + (_n13 * sg_t18))
+    J[2, 0] = (sg_t17 + (_n13 * sg_t16))
     J[2, 1] = (sg_t18 + sg_t20)
     J[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
     return ("so3_left_jacobian", [w], [J],
@@ -1298,7 +1291,7 @@ def _build_so3_right_jacobian():
 
     Chapter: J_r(w) = I − B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 72.
+    Operations after CSE: 64.
     in  w: 3-vector
     out J: 3x3 row-major
     casadi.Function so3_right_jacobian: inputs w (3x1) -> outputs J (3x3); called by name, it returns a dict of the outputs by name.
@@ -1319,12 +1312,10 @@ def _build_so3_right_jacobian():
     sg_t8 = (_n8 * sg_t7)
     sg_t9 = _casadi.sin(sg_t8)
     _n11 = _casadi.SX(1.0)
-    _n12 = _casadi.SX(-1.6059043836821613e-10)
-    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_n12 * sg_t0) + (_n12 * sg_t1) + (_n12 * sg_t2)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
-    _n14 = _casadi.SX(-1.0)
-    sg_t11 = (_n11 + (_n14 * sg_t10 * sg_t3))
-    _n16 = _casadi.SX(-2.08767569878681e-09)
-    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_n16 * sg_t0) + (_n16 * sg_t1) + (_n16 * sg_t2)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
+    sg_t10 = _casadi.if_else(sg_t4, (_casadi.SX(0.16666666666666666) + (sg_t3 * (_casadi.SX(-0.008333333333333333) + (sg_t3 * (_casadi.SX(0.0001984126984126984) + (sg_t3 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t3 * (_casadi.SX(2.505210838544172e-08) + (_casadi.SX(-1.6059043836821613e-10) * sg_t3)))))))))), (sg_t6 * (_n11 + (_casadi.SX(-2.0) * sg_t9 * (1 / sg_t7) * _casadi.cos(sg_t8)))))
+    _n13 = _casadi.SX(-1.0)
+    sg_t11 = (_n11 + (_n13 * sg_t10 * sg_t3))
+    sg_t12 = _casadi.if_else(sg_t4, (_n8 + (sg_t3 * (_casadi.SX(-0.041666666666666664) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(-2.48015873015873e-05) + (sg_t3 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t3)))))))))), (_casadi.SX(2.0) * sg_t6 * _square(sg_t9)))
     sg_t13 = (sg_t12 * w_2)
     sg_t14 = (sg_t10 * w_0)
     sg_t15 = (sg_t14 * w_1)
@@ -1336,12 +1327,12 @@ def _build_so3_right_jacobian():
     J = _casadi.SX.zeros(3, 3)
     J[0, 0] = (sg_t11 + (sg_t0 * sg_t10))
     J[0, 1] = (sg_t13 + sg_t15)
-    J[0, 2] = (sg_t17 + (_n14 * sg_t16))
-    J[1, 0] = (sg_t15 + (_n14 * sg_t13))
+    J[0, 2] = (sg_t17 + (_n13 * sg_t16))
+    J[1, 0] = (sg_t15 + (_n13 * sg_t13))
     J[1, 1] = (sg_t11 + (sg_t1 * sg_t10))
     J[1, 2] = (sg_t18 + sg_t20)
     J[2, 0] = (sg_t16 + sg_t17)
-    J[2, 1] = (sg_t20 + (_n14 * sg_t18))
+    J[2, 1] = (sg_t20 + (_n13 * sg_t18))
     J[2, 2] = (sg_t11 + (sg_t10 * sg_t2))
     return ("so3_right_jacobian", [w], [J],
             ["w"], ["J"])
@@ -1352,7 +1343,7 @@ def _build_so3_left_jacobian_inverse():
 
     Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 50.
+    Operations after CSE: 46.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     casadi.Function so3_left_jacobian_inverse: inputs w (3x1) -> outputs J_inv (3x3); called by name, it returns a dict of the outputs by name.
@@ -1370,8 +1361,7 @@ def _build_so3_left_jacobian_inverse():
     sg_t5 = (_n5 * _casadi.sqrt(sg_t4))
     _n7 = _casadi.SX(1.0)
     _n8 = _casadi.SX(-1.0)
-    _n9 = _casadi.SX(5.284190138687493e-10)
-    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_n9 * sg_t0) + (_n9 * sg_t1) + (_n9 * sg_t2)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
+    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_casadi.SX(5.284190138687493e-10) * sg_t3)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
     sg_t7 = (_n7 + (_n8 * sg_t3 * sg_t6))
     sg_t8 = (_n5 * w_2)
     sg_t9 = (sg_t6 * w_0)
@@ -1400,7 +1390,7 @@ def _build_so3_right_jacobian_inverse():
 
     Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 50.
+    Operations after CSE: 46.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     casadi.Function so3_right_jacobian_inverse: inputs w (3x1) -> outputs J_inv (3x3); called by name, it returns a dict of the outputs by name.
@@ -1418,8 +1408,7 @@ def _build_so3_right_jacobian_inverse():
     sg_t5 = (_n5 * _casadi.sqrt(sg_t4))
     _n7 = _casadi.SX(1.0)
     _n8 = _casadi.SX(-1.0)
-    _n9 = _casadi.SX(5.284190138687493e-10)
-    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_n9 * sg_t0) + (_n9 * sg_t1) + (_n9 * sg_t2)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
+    sg_t6 = _casadi.if_else((sg_t3 < _casadi.SX(0.04)), (_casadi.SX(0.08333333333333333) + (sg_t3 * (_casadi.SX(0.001388888888888889) + (sg_t3 * (_casadi.SX(3.306878306878307e-05) + (sg_t3 * (_casadi.SX(8.267195767195768e-07) + (sg_t3 * (_casadi.SX(2.08767569878681e-08) + (_casadi.SX(5.284190138687493e-10) * sg_t3)))))))))), ((1 / sg_t4) * (_n7 + (_n8 * sg_t5 * (1 / _casadi.tan(sg_t5))))))
     sg_t7 = (_n7 + (_n8 * sg_t3 * sg_t6))
     sg_t8 = (_n5 * w_2)
     sg_t9 = (sg_t6 * w_0)
@@ -1448,7 +1437,7 @@ def _build_se3_left_jacobian():
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 200.
+    Operations after CSE: 184.
     in  T: 6-vector
     out J: 6x6 row-major
     casadi.Function se3_left_jacobian: inputs T (6x1) -> outputs J (6x6); called by name, it returns a dict of the outputs by name.
@@ -1477,16 +1466,14 @@ def _build_se3_left_jacobian():
     _n14 = _casadi.SX(1.0)
     _n15 = _casadi.SX(-1.0)
     sg_t12 = (sg_t7 * (_n14 + (_n15 * sg_t11)))
-    _n17 = _casadi.SX(3.868170170630684e-23)
-    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n17 * sg_t0) + (_n17 * sg_t1) + (_n17 * sg_t2)))))))))))))))))))), sg_t12)
+    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t4)))))))))))))))))))), sg_t12)
     sg_t14 = (_n14 + (_n15 * sg_t13 * sg_t4))
     sg_t15 = (sg_t14 + (sg_t0 * sg_t13))
     sg_t16 = (sg_t4 < _casadi.SX(0.04))
     sg_t17 = _square(sg_t10)
     sg_t18 = (sg_t17 * sg_t7)
     sg_t19 = (_n12 * sg_t18)
-    _n25 = _casadi.SX(-2.08767569878681e-09)
-    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), sg_t19)
+    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t4)))))))))), sg_t19)
     sg_t21 = (T_2 * sg_t20)
     sg_t22 = (T_0 * sg_t13)
     sg_t23 = (T_1 * sg_t22)
@@ -1509,12 +1496,10 @@ def _build_se3_left_jacobian():
     sg_t40 = (_n12 * sg_t13)
     sg_t41 = (T_0 * T_3)
     sg_t42 = (sg_t39 + sg_t41)
-    _n49 = _casadi.SX(-1.4183290625645841e-24)
-    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n49 * sg_t0) + (_n49 * sg_t1) + (_n49 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
+    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t4)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
     sg_t44 = (sg_t42 * sg_t43)
     sg_t45 = (sg_t13 * ((T_0 * T_4) + (T_1 * T_3)))
-    _n53 = _casadi.SX(1.376489471727567e-10)
-    sg_t46 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n53 * sg_t0) + (_n53 * sg_t1) + (_n53 * sg_t2)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
+    sg_t46 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_casadi.SX(1.376489471727567e-10) * sg_t4)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
     sg_t47 = (T_2 * sg_t46)
     sg_t48 = (T_0 * sg_t43)
     sg_t49 = (T_1 * sg_t48)
@@ -1527,28 +1512,28 @@ def _build_se3_left_jacobian():
     sg_t56 = (T_0 * sg_t46)
     sg_t57 = (T_3 * sg_t20)
     sg_t58 = (sg_t31 * sg_t43)
-    _n67 = _casadi.SX(0.0)
-    _n68 = (_n15 * sg_t41)
-    _n69 = (_n15 * sg_t0)
+    _n63 = _casadi.SX(0.0)
+    _n64 = (_n15 * sg_t41)
+    _n65 = (_n15 * sg_t0)
     J = _casadi.SX.zeros(6, 6)
     J[0, 0] = sg_t15
     J[0, 1] = sg_t24
     J[0, 2] = sg_t27
-    J[0, 3] = _n67
-    J[0, 4] = _n67
-    J[0, 5] = _n67
+    J[0, 3] = _n63
+    J[0, 4] = _n63
+    J[0, 5] = _n63
     J[1, 0] = sg_t28
     J[1, 1] = sg_t29
     J[1, 2] = sg_t33
-    J[1, 3] = _n67
-    J[1, 4] = _n67
-    J[1, 5] = _n67
+    J[1, 3] = _n63
+    J[1, 4] = _n63
+    J[1, 5] = _n63
     J[2, 0] = sg_t34
     J[2, 1] = sg_t35
     J[2, 2] = sg_t36
-    J[2, 3] = _n67
-    J[2, 4] = _n67
-    J[2, 5] = _n67
+    J[2, 3] = _n63
+    J[2, 4] = _n63
+    J[2, 5] = _n63
     J[3, 0] = ((_n15 * sg_t3 * sg_t44) + (_n15 * sg_t39 * sg_t40))
     J[3, 1] = (sg_t45 + (_n15 * sg_t50) + (sg_t42 * (sg_t49 + (_n15 * sg_t47))))
     J[3, 2] = (sg_t51 + sg_t52 + (sg_t42 * (sg_t53 + sg_t54)))
@@ -1556,14 +1541,14 @@ def _build_se3_left_jacobian():
     J[3, 4] = sg_t24
     J[3, 5] = sg_t27
     J[4, 0] = (sg_t45 + sg_t50 + (sg_t42 * (sg_t47 + sg_t49)))
-    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t2))))
+    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n64)) + (sg_t44 * (_n65 + (_n15 * sg_t2))))
     J[4, 2] = (sg_t55 + (_n15 * sg_t57) + (sg_t42 * (sg_t58 + (_n15 * sg_t56))))
     J[4, 3] = sg_t28
     J[4, 4] = sg_t29
     J[4, 5] = sg_t33
     J[5, 0] = (sg_t52 + (_n15 * sg_t51) + (sg_t42 * (sg_t54 + (_n15 * sg_t53))))
     J[5, 1] = (sg_t55 + sg_t57 + (sg_t42 * (sg_t56 + sg_t58)))
-    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t1))))
+    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n64)) + (sg_t44 * (_n65 + (_n15 * sg_t1))))
     J[5, 3] = sg_t34
     J[5, 4] = sg_t35
     J[5, 5] = sg_t36
@@ -1576,7 +1561,7 @@ def _build_se3_right_jacobian():
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 200.
+    Operations after CSE: 184.
     in  T: 6-vector
     out J: 6x6 row-major
     casadi.Function se3_right_jacobian: inputs T (6x1) -> outputs J (6x6); called by name, it returns a dict of the outputs by name.
@@ -1605,16 +1590,14 @@ def _build_se3_right_jacobian():
     _n14 = _casadi.SX(1.0)
     _n15 = _casadi.SX(-1.0)
     sg_t12 = (sg_t7 * (_n14 + (_n15 * sg_t11)))
-    _n17 = _casadi.SX(3.868170170630684e-23)
-    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n17 * sg_t0) + (_n17 * sg_t1) + (_n17 * sg_t2)))))))))))))))))))), sg_t12)
+    sg_t13 = _casadi.if_else(sg_t5, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t4)))))))))))))))))))), sg_t12)
     sg_t14 = (_n14 + (_n15 * sg_t13 * sg_t4))
     sg_t15 = (sg_t14 + (sg_t0 * sg_t13))
     sg_t16 = (sg_t4 < _casadi.SX(0.04))
     sg_t17 = _square(sg_t10)
     sg_t18 = (sg_t17 * sg_t7)
     sg_t19 = (_n12 * sg_t18)
-    _n25 = _casadi.SX(-2.08767569878681e-09)
-    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n25 * sg_t0) + (_n25 * sg_t1) + (_n25 * sg_t2)))))))))), sg_t19)
+    sg_t20 = _casadi.if_else(sg_t16, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_casadi.SX(0.001388888888888889) + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t4)))))))))), sg_t19)
     sg_t21 = (T_2 * sg_t20)
     sg_t22 = (T_0 * sg_t13)
     sg_t23 = (T_1 * sg_t22)
@@ -1637,13 +1620,11 @@ def _build_se3_right_jacobian():
     sg_t40 = (_n12 * sg_t13)
     sg_t41 = (T_0 * T_3)
     sg_t42 = (sg_t39 + sg_t41)
-    _n49 = _casadi.SX(-1.4183290625645841e-24)
-    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n49 * sg_t0) + (_n49 * sg_t1) + (_n49 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
+    sg_t43 = _casadi.if_else(sg_t5, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t4)))))))))))))))))))), (sg_t7 * (sg_t19 + (_casadi.SX(-3.0) * sg_t12))))
     sg_t44 = (sg_t42 * sg_t43)
     sg_t45 = (T_5 * sg_t20)
     sg_t46 = (sg_t13 * ((T_0 * T_4) + (T_1 * T_3)))
-    _n54 = _casadi.SX(1.376489471727567e-10)
-    sg_t47 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n54 * sg_t0) + (_n54 * sg_t1) + (_n54 * sg_t2)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
+    sg_t47 = _casadi.if_else(sg_t16, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_casadi.SX(1.376489471727567e-10) * sg_t4)))))))))), (sg_t7 * (sg_t11 + (_casadi.SX(-4.0) * sg_t18))))
     sg_t48 = (T_2 * sg_t47)
     sg_t49 = (T_0 * sg_t43)
     sg_t50 = (T_1 * sg_t49)
@@ -1655,28 +1636,28 @@ def _build_se3_right_jacobian():
     sg_t56 = (T_0 * sg_t47)
     sg_t57 = (sg_t13 * ((T_1 * T_5) + (T_2 * T_4)))
     sg_t58 = (sg_t31 * sg_t43)
-    _n67 = _casadi.SX(0.0)
-    _n68 = (_n15 * sg_t41)
-    _n69 = (_n15 * sg_t0)
+    _n63 = _casadi.SX(0.0)
+    _n64 = (_n15 * sg_t41)
+    _n65 = (_n15 * sg_t0)
     J = _casadi.SX.zeros(6, 6)
     J[0, 0] = sg_t15
     J[0, 1] = sg_t24
     J[0, 2] = sg_t27
-    J[0, 3] = _n67
-    J[0, 4] = _n67
-    J[0, 5] = _n67
+    J[0, 3] = _n63
+    J[0, 4] = _n63
+    J[0, 5] = _n63
     J[1, 0] = sg_t28
     J[1, 1] = sg_t29
     J[1, 2] = sg_t33
-    J[1, 3] = _n67
-    J[1, 4] = _n67
-    J[1, 5] = _n67
+    J[1, 3] = _n63
+    J[1, 4] = _n63
+    J[1, 5] = _n63
     J[2, 0] = sg_t34
     J[2, 1] = sg_t35
     J[2, 2] = sg_t36
-    J[2, 3] = _n67
-    J[2, 4] = _n67
-    J[2, 5] = _n67
+    J[2, 3] = _n63
+    J[2, 4] = _n63
+    J[2, 5] = _n63
     J[3, 0] = ((_n15 * sg_t3 * sg_t44) + (_n15 * sg_t39 * sg_t40))
     J[3, 1] = (sg_t45 + sg_t46 + (sg_t42 * (sg_t48 + sg_t50)))
     J[3, 2] = (sg_t51 + (_n15 * sg_t54) + (sg_t42 * (sg_t53 + (_n15 * sg_t52))))
@@ -1684,14 +1665,14 @@ def _build_se3_right_jacobian():
     J[3, 4] = sg_t24
     J[3, 5] = sg_t27
     J[4, 0] = (sg_t46 + (_n15 * sg_t45) + (sg_t42 * (sg_t50 + (_n15 * sg_t48))))
-    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t2))))
+    J[4, 1] = ((sg_t40 * ((_n15 * sg_t38) + _n64)) + (sg_t44 * (_n65 + (_n15 * sg_t2))))
     J[4, 2] = (sg_t55 + sg_t57 + (sg_t42 * (sg_t56 + sg_t58)))
     J[4, 3] = sg_t28
     J[4, 4] = sg_t29
     J[4, 5] = sg_t33
     J[5, 0] = (sg_t51 + sg_t54 + (sg_t42 * (sg_t52 + sg_t53)))
     J[5, 1] = (sg_t57 + (_n15 * sg_t55) + (sg_t42 * (sg_t58 + (_n15 * sg_t56))))
-    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n68)) + (sg_t44 * (_n69 + (_n15 * sg_t1))))
+    J[5, 2] = ((sg_t40 * ((_n15 * sg_t37) + _n64)) + (sg_t44 * (_n65 + (_n15 * sg_t1))))
     J[5, 3] = sg_t34
     J[5, 4] = sg_t35
     J[5, 5] = sg_t36
@@ -1704,7 +1685,7 @@ def _build_se3_left_jacobian_inverse():
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 318.
+    Operations after CSE: 298.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     casadi.Function se3_left_jacobian_inverse: inputs T (6x1) -> outputs J_inv (6x6); called by name, it returns a dict of the outputs by name.
@@ -1730,8 +1711,7 @@ def _build_se3_left_jacobian_inverse():
     _n11 = _casadi.SX(1.0)
     _n12 = _casadi.SX(-1.0)
     _n13 = _casadi.SX(0.001388888888888889)
-    _n14 = _casadi.SX(5.284190138687493e-10)
-    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_n14 * sg_t0) + (_n14 * sg_t1) + (_n14 * sg_t2)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
+    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_casadi.SX(5.284190138687493e-10) * sg_t4)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
     sg_t11 = (_n11 + (_n12 * sg_t10 * sg_t4))
     sg_t12 = (sg_t11 + (sg_t0 * sg_t10))
     sg_t13 = (_n9 * T_2)
@@ -1752,31 +1732,27 @@ def _build_se3_left_jacobian_inverse():
     sg_t28 = (sg_t11 + (sg_t1 * sg_t10))
     sg_t29 = (sg_t4 < _casadi.SX(4.0))
     sg_t30 = _casadi.sin(sg_t9)
-    _n36 = _casadi.SX(2.0)
-    sg_t31 = (_n36 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    _n35 = _casadi.SX(2.0)
+    sg_t31 = (_n35 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
     sg_t32 = (sg_t7 * (_n11 + (_n12 * sg_t31)))
-    _n39 = _casadi.SX(3.868170170630684e-23)
-    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n39 * sg_t0) + (_n39 * sg_t1) + (_n39 * sg_t2)))))))))))))))))))), sg_t32)
+    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t4)))))))))))))))))))), sg_t32)
     sg_t34 = (sg_t33 * ((T_1 * T_5) + (T_2 * T_4)))
     sg_t35 = _square(sg_t30)
     sg_t36 = (sg_t35 * sg_t7)
-    _n44 = _casadi.SX(1.376489471727567e-10)
-    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n44 * sg_t0) + (_n44 * sg_t1) + (_n44 * sg_t2)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
+    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_casadi.SX(1.376489471727567e-10) * sg_t4)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
     sg_t38 = (T_0 * sg_t37)
-    sg_t39 = (_n36 * sg_t36)
-    _n48 = _casadi.SX(-1.4183290625645841e-24)
-    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n48 * sg_t0) + (_n48 * sg_t1) + (_n48 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
+    sg_t39 = (_n35 * sg_t36)
+    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t4)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
     sg_t41 = (T_2 * T_5)
     sg_t42 = (T_0 * T_3)
     sg_t43 = (T_1 * T_4)
     sg_t44 = (sg_t42 + sg_t43)
     sg_t45 = (sg_t41 + sg_t44)
-    _n55 = _casadi.SX(-2.08767569878681e-09)
-    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n55 * sg_t0) + (_n55 * sg_t1) + (_n55 * sg_t2)))))))))), sg_t39)
+    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t4)))))))))), sg_t39)
     sg_t47 = (T_3 * sg_t46)
     sg_t48 = (sg_t23 * sg_t40)
     sg_t49 = (sg_t34 + (_n12 * sg_t47) + (sg_t45 * (sg_t48 + (_n12 * sg_t38))))
-    sg_t50 = (_n36 * sg_t33)
+    sg_t50 = (_n35 * sg_t33)
     sg_t51 = (sg_t40 * sg_t45)
     sg_t52 = ((_n12 * sg_t3 * sg_t51) + (_n12 * sg_t44 * sg_t50))
     sg_t53 = (T_4 * sg_t46)
@@ -1786,9 +1762,9 @@ def _build_se3_left_jacobian_inverse():
     sg_t57 = (T_2 * sg_t56)
     sg_t58 = (sg_t53 + sg_t54 + (sg_t45 * (sg_t55 + sg_t57)))
     sg_t59 = ((_n12 * sg_t12 * sg_t58) + (_n12 * sg_t16 * sg_t49) + (_n12 * sg_t19 * sg_t52))
-    _n70 = (_n12 * sg_t41)
-    _n71 = (_n12 * sg_t1)
-    sg_t60 = ((sg_t50 * (_n70 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n71)))
+    _n65 = (_n12 * sg_t41)
+    _n66 = (_n12 * sg_t1)
+    sg_t60 = ((sg_t50 * (_n65 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n66)))
     sg_t61 = (sg_t34 + sg_t47 + (sg_t45 * (sg_t38 + sg_t48)))
     sg_t62 = (sg_t33 * ((T_0 * T_4) + (T_1 * T_3)))
     sg_t63 = (T_2 * sg_t37)
@@ -1798,7 +1774,7 @@ def _build_se3_left_jacobian_inverse():
     sg_t67 = ((_n12 * sg_t12 * sg_t66) + (_n12 * sg_t16 * sg_t60) + (_n12 * sg_t19 * sg_t61))
     sg_t68 = (sg_t62 + sg_t65 + (sg_t45 * (sg_t63 + sg_t64)))
     sg_t69 = (sg_t54 + (_n12 * sg_t53) + (sg_t45 * (sg_t57 + (_n12 * sg_t55))))
-    sg_t70 = ((sg_t50 * (_n70 + (_n12 * sg_t43))) + (sg_t51 * (_n71 + (_n12 * sg_t2))))
+    sg_t70 = ((sg_t50 * (_n65 + (_n12 * sg_t43))) + (sg_t51 * (_n66 + (_n12 * sg_t2))))
     sg_t71 = ((_n12 * sg_t12 * sg_t70) + (_n12 * sg_t16 * sg_t68) + (_n12 * sg_t19 * sg_t69))
     sg_t72 = ((_n12 * sg_t20 * sg_t58) + (_n12 * sg_t21 * sg_t49) + (_n12 * sg_t25 * sg_t52))
     sg_t73 = ((_n12 * sg_t20 * sg_t66) + (_n12 * sg_t21 * sg_t60) + (_n12 * sg_t25 * sg_t61))
@@ -1806,26 +1782,26 @@ def _build_se3_left_jacobian_inverse():
     sg_t75 = ((_n12 * sg_t26 * sg_t58) + (_n12 * sg_t27 * sg_t49) + (_n12 * sg_t28 * sg_t52))
     sg_t76 = ((_n12 * sg_t26 * sg_t66) + (_n12 * sg_t27 * sg_t60) + (_n12 * sg_t28 * sg_t61))
     sg_t77 = ((_n12 * sg_t26 * sg_t70) + (_n12 * sg_t27 * sg_t68) + (_n12 * sg_t28 * sg_t69))
-    _n90 = _casadi.SX(0.0)
+    _n85 = _casadi.SX(0.0)
     J_inv = _casadi.SX.zeros(6, 6)
     J_inv[0, 0] = sg_t12
     J_inv[0, 1] = sg_t16
     J_inv[0, 2] = sg_t19
-    J_inv[0, 3] = _n90
-    J_inv[0, 4] = _n90
-    J_inv[0, 5] = _n90
+    J_inv[0, 3] = _n85
+    J_inv[0, 4] = _n85
+    J_inv[0, 5] = _n85
     J_inv[1, 0] = sg_t20
     J_inv[1, 1] = sg_t21
     J_inv[1, 2] = sg_t25
-    J_inv[1, 3] = _n90
-    J_inv[1, 4] = _n90
-    J_inv[1, 5] = _n90
+    J_inv[1, 3] = _n85
+    J_inv[1, 4] = _n85
+    J_inv[1, 5] = _n85
     J_inv[2, 0] = sg_t26
     J_inv[2, 1] = sg_t27
     J_inv[2, 2] = sg_t28
-    J_inv[2, 3] = _n90
-    J_inv[2, 4] = _n90
-    J_inv[2, 5] = _n90
+    J_inv[2, 3] = _n85
+    J_inv[2, 4] = _n85
+    J_inv[2, 5] = _n85
     J_inv[3, 0] = ((sg_t12 * sg_t71) + (sg_t20 * sg_t67) + (sg_t26 * sg_t59))
     J_inv[3, 1] = ((sg_t16 * sg_t71) + (sg_t21 * sg_t67) + (sg_t27 * sg_t59))
     J_inv[3, 2] = ((sg_t19 * sg_t71) + (sg_t25 * sg_t67) + (sg_t28 * sg_t59))
@@ -1853,7 +1829,7 @@ def _build_se3_right_jacobian_inverse():
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 318.
+    Operations after CSE: 298.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     casadi.Function se3_right_jacobian_inverse: inputs T (6x1) -> outputs J_inv (6x6); called by name, it returns a dict of the outputs by name.
@@ -1879,8 +1855,7 @@ def _build_se3_right_jacobian_inverse():
     _n11 = _casadi.SX(1.0)
     _n12 = _casadi.SX(-1.0)
     _n13 = _casadi.SX(0.001388888888888889)
-    _n14 = _casadi.SX(5.284190138687493e-10)
-    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_n14 * sg_t0) + (_n14 * sg_t1) + (_n14 * sg_t2)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
+    sg_t10 = _casadi.if_else(sg_t5, (_casadi.SX(0.08333333333333333) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(3.306878306878307e-05) + (sg_t4 * (_casadi.SX(8.267195767195768e-07) + (sg_t4 * (_casadi.SX(2.08767569878681e-08) + (_casadi.SX(5.284190138687493e-10) * sg_t4)))))))))), (sg_t7 * (_n11 + (_n12 * sg_t9 * (1 / _casadi.tan(sg_t9))))))
     sg_t11 = (_n11 + (_n12 * sg_t10 * sg_t4))
     sg_t12 = (sg_t11 + (sg_t0 * sg_t10))
     sg_t13 = (_n9 * T_2)
@@ -1901,31 +1876,27 @@ def _build_se3_right_jacobian_inverse():
     sg_t28 = (sg_t11 + (sg_t10 * sg_t2))
     sg_t29 = (sg_t4 < _casadi.SX(4.0))
     sg_t30 = _casadi.sin(sg_t9)
-    _n36 = _casadi.SX(2.0)
-    sg_t31 = (_n36 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
+    _n35 = _casadi.SX(2.0)
+    sg_t31 = (_n35 * sg_t30 * (1 / sg_t8) * _casadi.cos(sg_t9))
     sg_t32 = (sg_t7 * (_n11 + (_n12 * sg_t31)))
-    _n39 = _casadi.SX(3.868170170630684e-23)
-    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_n39 * sg_t0) + (_n39 * sg_t1) + (_n39 * sg_t2)))))))))))))))))))), sg_t32)
+    sg_t33 = _casadi.if_else(sg_t29, (_casadi.SX(0.16666666666666666) + (sg_t4 * (_casadi.SX(-0.008333333333333333) + (sg_t4 * (_casadi.SX(0.0001984126984126984) + (sg_t4 * (_casadi.SX(-2.7557319223985893e-06) + (sg_t4 * (_casadi.SX(2.505210838544172e-08) + (sg_t4 * (_casadi.SX(-1.6059043836821613e-10) + (sg_t4 * (_casadi.SX(7.647163731819816e-13) + (sg_t4 * (_casadi.SX(-2.8114572543455206e-15) + (sg_t4 * (_casadi.SX(8.22063524662433e-18) + (sg_t4 * (_casadi.SX(-1.9572941063391263e-20) + (_casadi.SX(3.868170170630684e-23) * sg_t4)))))))))))))))))))), sg_t32)
     sg_t34 = (sg_t33 * ((T_1 * T_5) + (T_2 * T_4)))
     sg_t35 = _square(sg_t30)
     sg_t36 = (sg_t35 * sg_t7)
-    _n44 = _casadi.SX(1.376489471727567e-10)
-    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_n44 * sg_t0) + (_n44 * sg_t1) + (_n44 * sg_t2)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
+    sg_t37 = _casadi.if_else(sg_t5, (_casadi.SX(-0.08333333333333333) + (sg_t4 * (_casadi.SX(0.005555555555555556) + (sg_t4 * (_casadi.SX(-0.00014880952380952382) + (sg_t4 * (_casadi.SX(2.204585537918871e-06) + (sg_t4 * (_casadi.SX(-2.08767569878681e-08) + (_casadi.SX(1.376489471727567e-10) * sg_t4)))))))))), (sg_t7 * (sg_t31 + (_casadi.SX(-4.0) * sg_t36))))
     sg_t38 = (T_0 * sg_t37)
-    sg_t39 = (_n36 * sg_t36)
-    _n48 = _casadi.SX(-1.4183290625645841e-24)
-    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_n48 * sg_t0) + (_n48 * sg_t1) + (_n48 * sg_t2)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
+    sg_t39 = (_n35 * sg_t36)
+    sg_t40 = _casadi.if_else(sg_t29, (_casadi.SX(-0.016666666666666666) + (sg_t4 * (_casadi.SX(0.0007936507936507937) + (sg_t4 * (_casadi.SX(-1.6534391534391536e-05) + (sg_t4 * (_casadi.SX(2.0041686708353376e-07) + (sg_t4 * (_casadi.SX(-1.6059043836821615e-09) + (sg_t4 * (_casadi.SX(9.17659647818378e-12) + (sg_t4 * (_casadi.SX(-3.936040156083729e-14) + (sg_t4 * (_casadi.SX(1.3153016394598927e-16) + (sg_t4 * (_casadi.SX(-3.523129391410427e-19) + (sg_t4 * (_casadi.SX(7.736340341261368e-22) + (_casadi.SX(-1.4183290625645841e-24) * sg_t4)))))))))))))))))))), (sg_t7 * (sg_t39 + (_casadi.SX(-3.0) * sg_t32))))
     sg_t41 = (T_1 * T_4)
     sg_t42 = (T_0 * T_3)
     sg_t43 = (T_2 * T_5)
     sg_t44 = (sg_t42 + sg_t43)
     sg_t45 = (sg_t41 + sg_t44)
-    _n55 = _casadi.SX(-2.08767569878681e-09)
-    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_n55 * sg_t0) + (_n55 * sg_t1) + (_n55 * sg_t2)))))))))), sg_t39)
+    sg_t46 = _casadi.if_else(sg_t5, (_n9 + (sg_t4 * (_casadi.SX(-0.041666666666666664) + (sg_t4 * (_n13 + (sg_t4 * (_casadi.SX(-2.48015873015873e-05) + (sg_t4 * (_casadi.SX(2.755731922398589e-07) + (_casadi.SX(-2.08767569878681e-09) * sg_t4)))))))))), sg_t39)
     sg_t47 = (T_3 * sg_t46)
     sg_t48 = (sg_t23 * sg_t40)
     sg_t49 = (sg_t34 + (_n12 * sg_t47) + (sg_t45 * (sg_t48 + (_n12 * sg_t38))))
-    sg_t50 = (_n36 * sg_t33)
+    sg_t50 = (_n35 * sg_t33)
     sg_t51 = (sg_t40 * sg_t45)
     sg_t52 = ((_n12 * sg_t3 * sg_t51) + (_n12 * sg_t44 * sg_t50))
     sg_t53 = (T_5 * sg_t46)
@@ -1935,9 +1906,9 @@ def _build_se3_right_jacobian_inverse():
     sg_t57 = (T_1 * sg_t56)
     sg_t58 = (sg_t53 + sg_t54 + (sg_t45 * (sg_t55 + sg_t57)))
     sg_t59 = ((_n12 * sg_t12 * sg_t58) + (_n12 * sg_t16 * sg_t52) + (_n12 * sg_t19 * sg_t49))
-    _n70 = (_n12 * sg_t41)
-    _n71 = (_n12 * sg_t1)
-    sg_t60 = ((sg_t50 * (_n70 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n71)))
+    _n65 = (_n12 * sg_t41)
+    _n66 = (_n12 * sg_t1)
+    sg_t60 = ((sg_t50 * (_n65 + (_n12 * sg_t42))) + (sg_t51 * ((_n12 * sg_t0) + _n66)))
     sg_t61 = (sg_t34 + sg_t47 + (sg_t45 * (sg_t38 + sg_t48)))
     sg_t62 = (sg_t33 * ((T_0 * T_5) + (T_2 * T_3)))
     sg_t63 = (T_1 * sg_t37)
@@ -1947,7 +1918,7 @@ def _build_se3_right_jacobian_inverse():
     sg_t67 = ((_n12 * sg_t12 * sg_t66) + (_n12 * sg_t16 * sg_t61) + (_n12 * sg_t19 * sg_t60))
     sg_t68 = (sg_t62 + sg_t65 + (sg_t45 * (sg_t63 + sg_t64)))
     sg_t69 = (sg_t54 + (_n12 * sg_t53) + (sg_t45 * (sg_t57 + (_n12 * sg_t55))))
-    sg_t70 = ((sg_t50 * (_n70 + (_n12 * sg_t43))) + (sg_t51 * (_n71 + (_n12 * sg_t2))))
+    sg_t70 = ((sg_t50 * (_n65 + (_n12 * sg_t43))) + (sg_t51 * (_n66 + (_n12 * sg_t2))))
     sg_t71 = ((_n12 * sg_t12 * sg_t70) + (_n12 * sg_t16 * sg_t69) + (_n12 * sg_t19 * sg_t68))
     sg_t72 = ((_n12 * sg_t20 * sg_t58) + (_n12 * sg_t21 * sg_t52) + (_n12 * sg_t25 * sg_t49))
     sg_t73 = ((_n12 * sg_t20 * sg_t66) + (_n12 * sg_t21 * sg_t61) + (_n12 * sg_t25 * sg_t60))
@@ -1955,26 +1926,26 @@ def _build_se3_right_jacobian_inverse():
     sg_t75 = ((_n12 * sg_t26 * sg_t58) + (_n12 * sg_t27 * sg_t52) + (_n12 * sg_t28 * sg_t49))
     sg_t76 = ((_n12 * sg_t26 * sg_t66) + (_n12 * sg_t27 * sg_t61) + (_n12 * sg_t28 * sg_t60))
     sg_t77 = ((_n12 * sg_t26 * sg_t70) + (_n12 * sg_t27 * sg_t69) + (_n12 * sg_t28 * sg_t68))
-    _n90 = _casadi.SX(0.0)
+    _n85 = _casadi.SX(0.0)
     J_inv = _casadi.SX.zeros(6, 6)
     J_inv[0, 0] = sg_t12
     J_inv[0, 1] = sg_t16
     J_inv[0, 2] = sg_t19
-    J_inv[0, 3] = _n90
-    J_inv[0, 4] = _n90
-    J_inv[0, 5] = _n90
+    J_inv[0, 3] = _n85
+    J_inv[0, 4] = _n85
+    J_inv[0, 5] = _n85
     J_inv[1, 0] = sg_t20
     J_inv[1, 1] = sg_t21
     J_inv[1, 2] = sg_t25
-    J_inv[1, 3] = _n90
-    J_inv[1, 4] = _n90
-    J_inv[1, 5] = _n90
+    J_inv[1, 3] = _n85
+    J_inv[1, 4] = _n85
+    J_inv[1, 5] = _n85
     J_inv[2, 0] = sg_t26
     J_inv[2, 1] = sg_t27
     J_inv[2, 2] = sg_t28
-    J_inv[2, 3] = _n90
-    J_inv[2, 4] = _n90
-    J_inv[2, 5] = _n90
+    J_inv[2, 3] = _n85
+    J_inv[2, 4] = _n85
+    J_inv[2, 5] = _n85
     J_inv[3, 0] = ((sg_t12 * sg_t71) + (sg_t20 * sg_t59) + (sg_t26 * sg_t67))
     J_inv[3, 1] = ((sg_t16 * sg_t71) + (sg_t21 * sg_t59) + (sg_t27 * sg_t67))
     J_inv[3, 2] = ((sg_t19 * sg_t71) + (sg_t25 * sg_t59) + (sg_t28 * sg_t67))

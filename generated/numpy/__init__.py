@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "ee837b708bf9662e"
+_DIGEST = "0f75b7095a200b36"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 
@@ -1660,7 +1660,7 @@ def so3_exp(w):
 
     Chapter: Rodrigues (exp of eq. 4.6's rotation block, Cayley–Hamilton).
     Rests on claims: exp:so3:cayley-hamilton, exp:so3:rodrigues, series:main-forms.
-    Operations after CSE: 69.
+    Operations after CSE: 61.
     in  w: 3-vector
     out R: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -1701,9 +1701,9 @@ def _block_so3_exp(sg_s, sg_e, w, sg_out_R):
     sg_t6 = numpy.sqrt(sg_t5)
     sg_t7 = (1/2)*sg_t6
     sg_t8 = numpy.sin(sg_t7)
-    sg_t9 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*(sg_t8*sg_t8)/sg_t5)
+    sg_t9 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - 1/479001600*sg_t3) - 1/40320) + 1/720) - 1/24) + 1/2, 2*(sg_t8*sg_t8)/sg_t5)
     sg_t10 = -sg_t3*sg_t9 + 1
-    sg_t11 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - ((1/39916800)*sg_t0 + (1/39916800)*sg_t1 + (1/39916800)*sg_t2)) - 1/5040) + 1/120) - 1/6) + 1, 2*sg_t8*numpy.cos(sg_t7)/sg_t6)
+    sg_t11 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - 1/39916800*sg_t3) - 1/5040) + 1/120) - 1/6) + 1, 2*sg_t8*numpy.cos(sg_t7)/sg_t6)
     sg_t12 = sg_t11*w_2
     sg_t13 = sg_t9*w_0
     sg_t14 = sg_t13*w_1
@@ -1825,7 +1825,7 @@ def se3_exp(T):
 
     Chapter: exp of eq. 4.6: [[exp(ω̃), V v], [0, 1]].
     Rests on claims: exp:se3:closed-form, exp:so3:rodrigues, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 117.
+    Operations after CSE: 105.
     in  T: 6-vector
     out H: 4x4 row-major, last row fixed (0 0 0 1)
     Returns new arrays; the inputs are never written.
@@ -1870,16 +1870,16 @@ def _block_se3_exp(sg_s, sg_e, T, sg_out_H):
     sg_t7 = numpy.sqrt(sg_t5)
     sg_t8 = (1/2)*sg_t7
     sg_t9 = numpy.sin(sg_t8)
-    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - 1/479001600*sg_t3) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
     sg_t11 = -sg_t10*sg_t3 + 1
     sg_t12 = 2*sg_t9*numpy.cos(sg_t8)/sg_t7
-    sg_t13 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - ((1/39916800)*sg_t0 + (1/39916800)*sg_t1 + (1/39916800)*sg_t2)) - 1/5040) + 1/120) - 1/6) + 1, sg_t12)
+    sg_t13 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/362880 - 1/39916800*sg_t3) - 1/5040) + 1/120) - 1/6) + 1, sg_t12)
     sg_t14 = T_2*sg_t13
     sg_t15 = T_0*sg_t10
     sg_t16 = T_1*sg_t15
     sg_t17 = T_1*sg_t13
     sg_t18 = T_2*sg_t15
-    sg_t19 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - sg_t12))
+    sg_t19 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - 1/6227020800*sg_t3) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - sg_t12))
     sg_t20 = T_5*sg_t10 + sg_t19*(T_0*T_4 - T_1*T_3)
     sg_t21 = T_4*sg_t10 + sg_t19*(-T_0*T_5 + T_2*T_3)
     sg_t22 = T_0*sg_t13
@@ -2154,7 +2154,7 @@ def so3_left_jacobian(w):
 
     Chapter: J_l(w) = I + B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 72.
+    Operations after CSE: 64.
     in  w: 3-vector
     out J: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2196,9 +2196,9 @@ def _block_so3_left_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t7 = numpy.sqrt(sg_t5)
     sg_t8 = (1/2)*sg_t7
     sg_t9 = numpy.sin(sg_t8)
-    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - 1/6227020800*sg_t3) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
     sg_t11 = -sg_t10*sg_t3 + 1
-    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - 1/479001600*sg_t3) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
     sg_t13 = sg_t12*w_2
     sg_t14 = sg_t10*w_0
     sg_t15 = sg_t14*w_1
@@ -2237,7 +2237,7 @@ def so3_right_jacobian(w):
 
     Chapter: J_r(w) = I − B w̃ + C w̃².
     Rests on claims: jac:so3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 72.
+    Operations after CSE: 64.
     in  w: 3-vector
     out J: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2279,9 +2279,9 @@ def _block_so3_right_jacobian(sg_s, sg_e, w, sg_out_J):
     sg_t7 = numpy.sqrt(sg_t5)
     sg_t8 = (1/2)*sg_t7
     sg_t9 = numpy.sin(sg_t8)
-    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - ((1/6227020800)*sg_t0 + (1/6227020800)*sg_t1 + (1/6227020800)*sg_t2)) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
+    sg_t10 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/39916800 - 1/6227020800*sg_t3) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t6*(1 - 2*sg_t9*numpy.cos(sg_t8)/sg_t7))
     sg_t11 = -sg_t10*sg_t3 + 1
-    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
+    sg_t12 = numpy.where(sg_t4, sg_t3*(sg_t3*(sg_t3*(sg_t3*(1/3628800 - 1/479001600*sg_t3) - 1/40320) + 1/720) - 1/24) + 1/2, 2*sg_t6*(sg_t9*sg_t9))
     sg_t13 = sg_t12*w_2
     sg_t14 = sg_t10*w_0
     sg_t15 = sg_t14*w_1
@@ -2320,7 +2320,7 @@ def so3_left_jacobian_inverse(w):
 
     Chapter: J_l(w)⁻¹ = I − ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, jac:so3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 50.
+    Operations after CSE: 46.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2358,7 +2358,7 @@ def _block_so3_left_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t3 = sg_t0 + sg_t1 + sg_t2
     sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
     sg_t5 = (1/2)*numpy.sqrt(sg_t4)
-    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t3 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
     sg_t7 = -sg_t3*sg_t6 + 1
     sg_t8 = (1/2)*w_2
     sg_t9 = sg_t6*w_0
@@ -2398,7 +2398,7 @@ def so3_right_jacobian_inverse(w):
 
     Chapter: J_r(w)⁻¹ = I + ½ w̃ + D w̃².
     Rests on claims: jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 50.
+    Operations after CSE: 46.
     in  w: 3-vector
     out J_inv: 3x3 row-major
     Returns new arrays; the inputs are never written.
@@ -2436,7 +2436,7 @@ def _block_so3_right_jacobian_inverse(sg_s, sg_e, w, sg_out_J_inv):
     sg_t3 = sg_t0 + sg_t1 + sg_t2
     sg_t4 = numpy.maximum(1/1000000000000000000000000000000000000, sg_t3)
     sg_t5 = (1/2)*numpy.sqrt(sg_t4)
-    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
+    sg_t6 = numpy.where(numpy.less(sg_t3, 1/25), sg_t3*(sg_t3*(sg_t3*(sg_t3*((691/1307674368000)*sg_t3 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, (-sg_t5/numpy.tan(sg_t5) + 1)/sg_t4)
     sg_t7 = -sg_t3*sg_t6 + 1
     sg_t8 = (1/2)*w_2
     sg_t9 = sg_t6*w_0
@@ -2476,7 +2476,7 @@ def se3_left_jacobian(T):
 
     Chapter: J_l(T) = [[J_l(ω), 0], [Q, J_l(ω)]].
     Rests on claims: jac:se3:right-definition, jac:se3:left-right, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 200.
+    Operations after CSE: 184.
     in  T: 6-vector
     out J: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2524,14 +2524,14 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t10 = numpy.sin(sg_t9)
     sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
     sg_t12 = sg_t7*(1 - sg_t11)
-    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
+    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t4 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
     sg_t14 = -sg_t13*sg_t4 + 1
     sg_t15 = sg_t0*sg_t13 + sg_t14
     sg_t16 = numpy.less(sg_t4, 1/25)
     sg_t17 = (sg_t10*sg_t10)
     sg_t18 = sg_t17*sg_t7
     sg_t19 = 2*sg_t18
-    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
+    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - 1/479001600*sg_t4) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
     sg_t21 = T_2*sg_t20
     sg_t22 = T_0*sg_t13
     sg_t23 = T_1*sg_t22
@@ -2554,10 +2554,10 @@ def _block_se3_left_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t40 = 2*sg_t13
     sg_t41 = T_0*T_3
     sg_t42 = sg_t39 + sg_t41
-    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t4) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
     sg_t44 = sg_t42*sg_t43
     sg_t45 = sg_t13*(T_0*T_4 + T_1*T_3)
-    sg_t46 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t46 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t4 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
     sg_t47 = T_2*sg_t46
     sg_t48 = T_0*sg_t43
     sg_t49 = T_1*sg_t48
@@ -2654,7 +2654,7 @@ def se3_right_jacobian(T):
 
     Chapter: J_r(T) = J_l(−T).
     Rests on claims: jac:se3:right-definition, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 200.
+    Operations after CSE: 184.
     in  T: 6-vector
     out J: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2702,14 +2702,14 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t10 = numpy.sin(sg_t9)
     sg_t11 = 2*sg_t10*numpy.cos(sg_t9)/sg_t8
     sg_t12 = sg_t7*(1 - sg_t11)
-    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
+    sg_t13 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t4 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t12)
     sg_t14 = -sg_t13*sg_t4 + 1
     sg_t15 = sg_t0*sg_t13 + sg_t14
     sg_t16 = numpy.less(sg_t4, 1/25)
     sg_t17 = (sg_t10*sg_t10)
     sg_t18 = sg_t17*sg_t7
     sg_t19 = 2*sg_t18
-    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
+    sg_t20 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - 1/479001600*sg_t4) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t19)
     sg_t21 = T_2*sg_t20
     sg_t22 = T_0*sg_t13
     sg_t23 = T_1*sg_t22
@@ -2732,11 +2732,11 @@ def _block_se3_right_jacobian(sg_s, sg_e, T, sg_out_J):
     sg_t40 = 2*sg_t13
     sg_t41 = T_0*T_3
     sg_t42 = sg_t39 + sg_t41
-    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
+    sg_t43 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t4) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t12 + sg_t19))
     sg_t44 = sg_t42*sg_t43
     sg_t45 = T_5*sg_t20
     sg_t46 = sg_t13*(T_0*T_4 + T_1*T_3)
-    sg_t47 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
+    sg_t47 = numpy.where(sg_t16, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t4 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t11 - 4*sg_t18))
     sg_t48 = T_2*sg_t47
     sg_t49 = T_0*sg_t43
     sg_t50 = T_1*sg_t49
@@ -2832,7 +2832,7 @@ def se3_left_jacobian_inverse(T):
 
     Chapter: J_l(T)⁻¹ = [[J⁻¹, 0], [−J⁻¹QJ⁻¹, J⁻¹]].
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 318.
+    Operations after CSE: 298.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -2877,7 +2877,7 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t7 = (1.0/(sg_t6))
     sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
-    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t4 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
     sg_t11 = -sg_t10*sg_t4 + 1
     sg_t12 = sg_t0*sg_t10 + sg_t11
     sg_t13 = (1/2)*T_2
@@ -2900,20 +2900,20 @@ def _block_se3_left_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t30 = numpy.sin(sg_t9)
     sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
     sg_t32 = sg_t7*(1 - sg_t31)
-    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
+    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t4 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
     sg_t34 = sg_t33*(T_1*T_5 + T_2*T_4)
     sg_t35 = (sg_t30*sg_t30)
     sg_t36 = sg_t35*sg_t7
-    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
+    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t4 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
     sg_t38 = T_0*sg_t37
     sg_t39 = 2*sg_t36
-    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
+    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t4) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
     sg_t41 = T_2*T_5
     sg_t42 = T_0*T_3
     sg_t43 = T_1*T_4
     sg_t44 = sg_t42 + sg_t43
     sg_t45 = sg_t41 + sg_t44
-    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
+    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - 1/479001600*sg_t4) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
     sg_t47 = T_3*sg_t46
     sg_t48 = sg_t23*sg_t40
     sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47
@@ -3029,7 +3029,7 @@ def se3_right_jacobian_inverse(T):
 
     Chapter: J_r(T)⁻¹ = J_l(−T)⁻¹.
     Rests on claims: jac:se3:inverse, jac:so3:inverse, series:limits, series:truncation, series:main-forms.
-    Operations after CSE: 318.
+    Operations after CSE: 298.
     in  T: 6-vector
     out J_inv: 6x6 row-major
     Returns new arrays; the inputs are never written.
@@ -3074,7 +3074,7 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t7 = (1.0/(sg_t6))
     sg_t8 = numpy.sqrt(sg_t6)
     sg_t9 = (1/2)*sg_t8
-    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t0 + (691/1307674368000)*sg_t1 + ((691/1307674368000)*sg_t2 + 1/47900160)) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
+    sg_t10 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((691/1307674368000)*sg_t4 + 1/47900160) + 1/1209600) + 1/30240) + 1/720) + 1/12, sg_t7*(-sg_t9/numpy.tan(sg_t9) + 1))
     sg_t11 = -sg_t10*sg_t4 + 1
     sg_t12 = sg_t0*sg_t10 + sg_t11
     sg_t13 = (1/2)*T_2
@@ -3097,20 +3097,20 @@ def _block_se3_right_jacobian_inverse(sg_s, sg_e, T, sg_out_J_inv):
     sg_t30 = numpy.sin(sg_t9)
     sg_t31 = 2*sg_t30*numpy.cos(sg_t9)/sg_t8
     sg_t32 = sg_t7*(1 - sg_t31)
-    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t0 + (1/25852016738884976640000)*sg_t1 + (1/25852016738884976640000)*sg_t2 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
+    sg_t33 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/25852016738884976640000)*sg_t4 - 1/51090942171709440000) + 1/121645100408832000) - 1/355687428096000) + 1/1307674368000) - 1/6227020800) + 1/39916800) - 1/362880) + 1/5040) - 1/120) + 1/6, sg_t32)
     sg_t34 = sg_t33*(T_1*T_5 + T_2*T_4)
     sg_t35 = (sg_t30*sg_t30)
     sg_t36 = sg_t35*sg_t7
-    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t0 + (1/7264857600)*sg_t1 + (1/7264857600)*sg_t2 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
+    sg_t37 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*((1/7264857600)*sg_t4 - 1/47900160) + 1/453600) - 1/6720) + 1/180) - 1/12, sg_t7*(sg_t31 - 4*sg_t36))
     sg_t38 = T_0*sg_t37
     sg_t39 = 2*sg_t36
-    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - ((1/705055001969590272000000)*sg_t0 + (1/705055001969590272000000)*sg_t1 + (1/705055001969590272000000)*sg_t2)) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
+    sg_t40 = numpy.where(sg_t29, sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/1292600836944248832000 - 1/705055001969590272000000*sg_t4) - 1/2838385676206080000) + 1/7602818775552000) - 1/25406244864000) + 1/108972864000) - 1/622702080) + 1/4989600) - 1/60480) + 1/1260) - 1/60, sg_t7*(-3*sg_t32 + sg_t39))
     sg_t41 = T_1*T_4
     sg_t42 = T_0*T_3
     sg_t43 = T_2*T_5
     sg_t44 = sg_t42 + sg_t43
     sg_t45 = sg_t41 + sg_t44
-    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - ((1/479001600)*sg_t0 + (1/479001600)*sg_t1 + (1/479001600)*sg_t2)) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
+    sg_t46 = numpy.where(sg_t5, sg_t4*(sg_t4*(sg_t4*(sg_t4*(1/3628800 - 1/479001600*sg_t4) - 1/40320) + 1/720) - 1/24) + 1/2, sg_t39)
     sg_t47 = T_3*sg_t46
     sg_t48 = sg_t23*sg_t40
     sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47
