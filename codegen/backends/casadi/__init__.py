@@ -39,4 +39,5 @@ class CasadiBackend(Backend):
                for low in lowered]
         return {"casadi/__init__.py": environment(_HERE).get_template("module.py.j2").render(
             banner=docstring_text(target.banner), functions=fns,
+            notes=[docstring_text(n) for n in target.notes], constants=[(k, repr(v)) for k, v in target.constants],
             runtime=runtime_text(_HERE / "runtime.py", "# -- runtime --")).encode()}
