@@ -159,6 +159,8 @@ def test_generated_module_publishes_the_orders(case):
     header = (g.out / "c" / f"{rb.name}.h").read_text()
     assert f"#define {rb.name}_NQ {rb.n}\n" in header and f"#define {rb.name}_NLINKS {len(rb.links)}\n" in header
     assert "JOINTS (q order): " + ", ".join(rb.coordinates) in header
+    for k in ("JOINTS", "LINKS", "FRAMES", "NQ", "NLINKS"):  # the CasADi module: the same values
+        assert getattr(g.ca, k) == getattr(g.np, k), k
 
 
 @pytest.mark.parametrize("cc", ["gcc", "clang", "arm-none-eabi-gcc"])

@@ -9,7 +9,7 @@ import modern_robotics as mr
 import numpy as np
 import pytest
 
-from robot_support import backends, generate
+from robot_support import assert_banner_regenerates, assert_constants_agree, backends, generate
 
 from screwgen.codegen import cli
 
@@ -116,6 +116,23 @@ def test_poe_publishes_joints_and_frame(case):
     g, desc = case
     assert g.np.JOINTS == tuple(desc["joints"]) and g.np.FRAMES == {desc["frame"]: desc["frame"]}
     assert g.np.LINKS == (desc["frame"],)
+
+
+def test_every_backend_publishes_the_same_constants(case):
+    g, desc = case
+    n = len(desc["joints"])
+    assert_constants_agree(g, {"JOINTS": tuple(desc["joints"]), "LINKS": (desc["frame"],),
+                               "FRAMES": {desc["frame"]: desc["frame"]}, "NQ": n, "NLINKS": 1})
+
+
+def test_banner_names_the_command_that_regenerates_the_files(tmp_path, monkeypatch, capsys):
+    """Generated with the default frame and name; the banner's command spells both out."""
+    src = tmp_path / "odd.json"
+    src.write_text(json.dumps(CASES["odd_body"]))
+    out = tmp_path / "out"
+    assert cli.main(["robot", str(src), "--out", str(out), "--no-build"]) == 0
+    cmd = assert_banner_regenerates(out, tmp_path, tmp_path / "again", monkeypatch)
+    assert cmd == "screwgen robot odd.json --frame tip --name odd --out DIR"
 
 
 BAD = {
