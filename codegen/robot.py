@@ -110,14 +110,21 @@ class Robot:
 # numbers: checked, snapped, exact
 # ----------------------------------------------------------------------------------------------
 
+#: A number as text: a C-locale decimal, as urdfdom's strToDouble reads it (Python's float() also
+#: takes "1_000", non-ASCII digits, "infinity" and "nan", which urdfdom, ROS and Pinocchio refuse).
+_DECIMAL = re.compile(r"\s*[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\s*")
+
+
 def finite(value: str | float, what: str) -> float:
-    """A finite float from text or a number, or a RobotError naming ``what``."""
+    """A finite float from text (a decimal, :data:`_DECIMAL`) or a number, or a RobotError naming ``what``."""
     try:
         x = float(value)
     except (TypeError, ValueError):
         raise RobotError(f"{what}: {_show(value)} is not a number") from None
     if not math.isfinite(x):
         raise RobotError(f"{what}: {_show(value)} is not a finite number")
+    if isinstance(value, str) and not _DECIMAL.fullmatch(value):
+        raise RobotError(f"{what}: {_show(value)} is not a number (write a decimal such as -1.5e-3)")
     return x
 
 

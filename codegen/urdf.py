@@ -9,14 +9,21 @@ Semantics (the URDF specification's):
   fixed joints are frames merged into the chain. planar and floating joints are not supported.
 * ``<mimic joint multiplier offset>``: θ = multiplier θ_joint + offset (defaults 1, 0), resolved
   through chains of mimics to an independent coordinate, so q_all = A q + b; on a fixed joint it
-  does not apply and is ignored, as are limits there.
+  is checked and does not apply.
+* ``<limit lower upper effort velocity>``: required on revolute and prismatic joints, effort and
+  velocity required wherever a ``<limit>`` is, lower and upper 0 when missing: urdfdom's rules
+  (``urdf_parser/src/joint.cpp``), so that a URDF screwgen accepts is one that ROS and Pinocchio
+  load too. The limits do not enter the kinematics (q is not clamped); lower and upper set the
+  range that tests sample (a full turn, or 1 m, when empty).
 * Joints and links are separate namespaces (a joint may share its link's name).
 
 Rejected, naming the element: a document over :data:`MAX_BYTES`, a DTD, entities or external
 references (defusedxml), malformed XML, a root element other than ``<robot>``, missing names, parent or
 child links, duplicate names, unknown links, two parents, several roots or none (a cycle), unknown or
-unsupported joint types, zero axes, non-finite or malformed numbers, a mimic of an unknown or fixed
-joint, mimic cycles, names outside the safe characters of :mod:`.robot`.
+unsupported joint types, zero axes or an ``<axis>`` without xyz, a revolute or prismatic joint
+without ``<limit>``, a ``<limit>`` without effort or velocity, a ``<mimic>`` without joint,
+non-finite or malformed numbers, a mimic of an unknown or fixed joint, mimic cycles, names outside
+the safe characters of :mod:`.robot`.
 """
 from __future__ import annotations
 
@@ -51,6 +58,23 @@ def _numbers(el, attr: str, n: int, default: list[float], what: str) -> list[flo
     if len(parts) != n:
         raise RobotError(f"{what}: {attr} needs {n} numbers, got {len(parts)}")
     return [finite(p, f"{what} {attr}") for p in parts]
+
+
+def _limit(lim, jtype: str, w: str) -> tuple[float, float] | None:
+    """(lower, upper) of a revolute or prismatic joint, by urdfdom's rules (urdf_parser/src/joint.cpp):
+    those two types need a <limit>; a <limit>, on any joint, needs effort and velocity (numbers,
+    unused here); lower and upper default to 0. On other joints a <limit> is checked and unused."""
+    if lim is None:
+        if jtype in ("revolute", "prismatic"):
+            raise RobotError(f"{w}: a {jtype} joint needs a <limit> (effort and velocity; lower and upper, "
+                             "default 0), as urdfdom, and so ROS and Pinocchio, require")
+        return None
+    for attr in ("effort", "velocity"):
+        if lim.get(attr) is None:
+            raise RobotError(f"{w} <limit>: no {attr} (urdfdom requires effort and velocity)")
+        finite(lim.get(attr), f"{w} <limit {attr}>")
+    bounds = (finite(lim.get("lower", "0"), f"{w} <limit lower>"), finite(lim.get("upper", "0"), f"{w} <limit upper>"))
+    return bounds if jtype in ("revolute", "prismatic") else None
 
 
 def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
@@ -118,20 +142,23 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
         rpy = _numbers(o, "rpy", 3, [0.0, 0.0, 0.0], f"{w} <origin>")
         axis = None
         if jtype != "fixed":
-            axis = _numbers(el.find("axis"), "xyz", 3, [1.0, 0.0, 0.0], f"{w} <axis>")
+            ax = el.find("axis")
+            if ax is not None and ax.get("xyz") is None:  # urdfdom: an <axis> without xyz is zero
+                raise RobotError(f"{w} <axis>: no xyz (urdfdom reads it as the zero axis; a missing "
+                                 "<axis> is (1, 0, 0))")
+            axis = _numbers(ax, "xyz", 3, [1.0, 0.0, 0.0], f"{w} <axis>")
+        # <mimic> and <limit> are checked on every joint, as urdfdom does, and apply where they can
         mimic = None
         m = el.find("mimic")
-        if m is not None and jtype != "fixed":  # a mimic on a fixed joint does not apply
+        if m is not None:
             target = m.get("joint")
             if target is None:
                 raise RobotError(f"{w}: <mimic> has no joint")
             mimic = (target, finite(m.get("multiplier", "1"), f"{w} <mimic multiplier>"),
                      finite(m.get("offset", "0"), f"{w} <mimic offset>"))
-        limit = None
-        lim = el.find("limit")
-        if lim is not None and jtype in ("revolute", "prismatic"):  # limits apply to these only
-            limit = (finite(lim.get("lower", "0"), f"{w} <limit lower>"),
-                     finite(lim.get("upper", "0"), f"{w} <limit upper>"))
+            if jtype == "fixed":  # a fixed joint has no angle to follow another's
+                mimic = None
+        limit = _limit(el.find("limit"), jtype, w)
         joints[jn] = dict(type=jtype, parent=ends["parent"], child=ends["child"], xyz=xyz, rpy=rpy,
                           axis=axis, mimic=mimic, limit=limit)
         order.append(jn)

@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robot_support import PinocchioOracle, generate, random_q
+from robot_support import PinocchioOracle, assert_banner_regenerates, assert_constants_agree, generate, random_q
 
-from screwgen.codegen import cli
+from screwgen.codegen import cli, robot
+from screwgen.codegen import generate as gen
 from screwgen.codegen import urdf as reader
 
 LIMIT = 'effort="1" velocity="1"'
@@ -111,6 +112,33 @@ def test_sink_matches_pinocchio(sink):
             assert np.max(np.abs(Hs[k, i] - oracle.pose(Q[k], link))) < 1e-9, link
 
 
+def test_every_backend_publishes_the_same_constants(sink):
+    """Read off SINK by hand: coordinates in tree order (mimics left out), links depth first from
+    the root with children in document order (side before a), the frames as requested."""
+    g, _ = sink
+    assert_constants_agree(g, {
+        "JOINTS": ("a", "l2", "slide", "b"),
+        "LINKS": ("base", "s1", "s2", "l1", "l1b", "l2", "l3", "l4", "l5", "tool"),
+        "FRAMES": {"tool": "tool", "s2": "s2", "l2": "l2"},
+        "NQ": 4, "NLINKS": 10})
+
+
+def test_banner_names_the_command_that_regenerates_the_files(sink, tmp_path, monkeypatch):
+    g, src = sink
+    cmd = assert_banner_regenerates(g.out, src.parent, tmp_path / "again", monkeypatch)
+    assert cmd == "screwgen robot sink.urdf --frame tool --frame s2 --frame l2 --name sink --out DIR"
+
+
+def test_banner_says_source_for_a_file_name_unsafe_in_a_comment_or_a_shell(tmp_path):
+    for name in ("arm.urdf", "my arm.urdf", "-arm.urdf", "arm*.urdf"):
+        src = tmp_path / name
+        src.write_text(_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c"), name="x-1"))
+        ks, target, _ = robot.load(src, ["c"])
+        first = gen.render(ks, target)["c/x_1.h"].decode().splitlines()[0]
+        expected = "screwgen robot arm.urdf" if name == "arm.urdf" else "screwgen robot SOURCE"
+        assert f"regenerate with `{expected} --frame c --name x_1 --out DIR`" in first, first
+
+
 def test_joint_and_link_sharing_a_name_is_applied_once(sink):
     """Link l2 is carried by joint l2: its pose is l1b's times one rotation (urdf2casadi applies it twice)."""
     g, _ = sink
@@ -154,9 +182,16 @@ def _robot(body: str, name: str = "r") -> str:
     return f'<robot name="{name}">{body}</robot>'
 
 
-def _j(name, parent, child, type_="revolute", extra=""):
+def _j(name, parent, child, type_="revolute", extra="", limit=f'<limit {LIMIT}/>'):
+    """A joint; a revolute or prismatic one with the <limit> urdfdom requires, unless ``limit`` says otherwise."""
+    limit = limit if type_ in ("revolute", "prismatic") else ""
     return (f'<joint name="{name}" type="{type_}"><parent link="{parent}"/><child link="{child}"/>'
-            f'<axis xyz="0 0 1"/>{extra}</joint>')
+            f'<axis xyz="0 0 1"/>{limit}{extra}</joint>')
+
+
+def _one(type_="revolute", extra="", limit=f'<limit {LIMIT}/>'):
+    """a -j1-> b -j2-> c with j1 as given."""
+    return _robot(L3 + _j("j1", "a", "b", type_, extra, limit) + _j("j2", "b", "c"))
 
 
 L3 = '<link name="a"/><link name="b"/><link name="c"/>'
@@ -205,6 +240,75 @@ BAD = {
                           "joint j1: no <parent link=...>"),
     "unknown frame": (_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c")), "no link or frame named 'x'"),
 }
+# What urdfdom refuses too (urdf_parser/src/joint.cpp; checked through Pinocchio below)
+URDFDOM = {
+    "revolute without limit": (_one(limit=""), "joint j1: a revolute joint needs a <limit> (effort and velocity"),
+    "prismatic without limit": (_one("prismatic", limit=""), "joint j1: a prismatic joint needs a <limit>"),
+    "limit without effort": (_one(limit='<limit velocity="1" lower="-1" upper="1"/>'),
+                             "joint j1 <limit>: no effort (urdfdom requires effort and velocity)"),
+    "limit without velocity": (_one("prismatic", limit='<limit effort="1"/>'), "joint j1 <limit>: no velocity"),
+    "limit of a continuous joint without effort": (_one("continuous", '<limit velocity="1"/>'),
+                                                   "joint j1 <limit>: no effort"),
+    "limit of a fixed joint without velocity": (_one("fixed", '<limit effort="1"/>'), "joint j1 <limit>: no velocity"),
+    "effort not a number": (_one(limit='<limit effort="a lot" velocity="1"/>'),
+                            "joint j1 <limit effort>: 'a lot' is not a number"),
+    "lower not finite": (_one(limit=f'<limit lower="-inf" {LIMIT}/>'), "joint j1 <limit lower>: '-inf' is not a finite"),
+    "upper not a number": (_one(limit=f'<limit upper="1,5" {LIMIT}/>'), "joint j1 <limit upper>: '1,5' is not a number"),
+    "mimic of a fixed joint without joint": (_one("fixed", "<mimic/>"), "joint j1: <mimic> has no joint"),
+    "digit separators": (_one(extra='<origin xyz="1_0 0 0"/>'), "joint j1 <origin> xyz: '1_0' is not a number"),
+    "non-ASCII digits": (_one(extra='<origin xyz="\u0661 0 0"/>'), "joint j1 <origin> xyz: '\u0661' is not a number"),
+    "infinity spelled out": (_one(extra='<mimic joint="j2" multiplier="Infinity"/>'),
+                             "joint j1 <mimic multiplier>: 'Infinity' is not a finite number"),
+}
+BAD.update(URDFDOM)
+# What urdfdom accepts and makes a zero axis of (Pinocchio then turns q into a scaling cos q I)
+AXIS_WITHOUT_XYZ = _one(extra="<axis/>").replace('<axis xyz="0 0 1"/>', "", 1)
+BAD["axis without xyz"] = (AXIS_WITHOUT_XYZ, "joint j1 <axis>: no xyz (urdfdom reads it as the zero axis")
+
+
+def test_urdfdom_reads_an_axis_without_xyz_as_zero(capfd):
+    """Why screwgen refuses it rather than taking the (1, 0, 0) of a missing <axis>: the other
+    tools read a different, degenerate joint."""
+    import pinocchio as pin
+
+    model = pin.buildModelFromXML(AXIS_WITHOUT_XYZ)
+    np.testing.assert_array_equal(model.joints[1].extract().axis, [0, 0, 0])
+    capfd.readouterr()
+
+
+@pytest.mark.parametrize("case", sorted(URDFDOM))
+def test_urdfdom_refuses_them_too(case, capfd):
+    """The independent reference for these rules: Pinocchio's URDF reader, which is urdfdom."""
+    import pinocchio as pin
+
+    with pytest.raises(ValueError, match="does not contain a valid URDF model"):
+        pin.buildModelFromXML(URDFDOM[case][0])
+    capfd.readouterr()  # urdfdom's own log lines
+
+
+@pytest.mark.parametrize("case", ["continuous without limit", "limit without lower and upper",
+                                  "limit of a fixed joint", "a leading plus and spaces"])
+def test_what_urdfdom_accepts_of_limits_and_numbers_is_accepted(case, capfd):
+    """Accepted by both readers; lower and upper default to 0 in both (urdfdom's defaults); an
+    empty range leaves the sampling range a full turn."""
+    import pinocchio as pin
+
+    text = {"continuous without limit": _one("continuous"),
+            "limit without lower and upper": _one(),
+            "limit of a fixed joint": _one("fixed", f'<limit lower="1" upper="2" {LIMIT}/>'),
+            "a leading plus and spaces": _one(limit=f'<limit lower=" +.5e0" upper="2." {LIMIT}/>'),
+            }[case]
+    model = pin.buildModelFromXML(text)
+    rb = reader.parse(text.encode())
+    first = model.joints[1]
+    assert rb.coordinates == tuple(model.names[i] for i in range(1, model.njoints) if model.joints[i].nq > 0)
+    if case == "limit without lower and upper":
+        assert (model.lowerPositionLimit[first.idx_q], model.upperPositionLimit[first.idx_q]) == (0, 0)
+        assert rb.limits[0] == (-np.pi, np.pi)
+    if case == "a leading plus and spaces":
+        assert (model.lowerPositionLimit[first.idx_q], model.upperPositionLimit[first.idx_q]) == (0.5, 2)
+        assert rb.limits[0] == (0.5, 2.0)
+    capfd.readouterr()
 
 
 @pytest.mark.parametrize("case", sorted(BAD))
