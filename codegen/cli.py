@@ -101,6 +101,31 @@ def _c_sources(args, ap) -> int:
 
 COMMANDS = {"generate": _generate, "list": _list, "robot": _robot, "c-sources": _c_sources}
 
+# --help text, under 80 columns (argparse does not rewrap it)
+ROBOT_DESCRIPTION = """\
+A robot's kinematics as C99, NumPy and CasADi: fk (every link's pose, in the
+order LINKS) and, for each --frame F, F_pose (H), F_jacobians (H, J_s, J_b;
+rows (w, v); H_dot H^-1 = (J_s q_dot)~, H^-1 H_dot = (J_b q_dot)~), F_twists
+and F_torques. Poses are in the root link's frame.
+
+q holds the independent joint coordinates (mimic joints follow theirs; fixed
+joints are frames) in the order JOINTS, which every output publishes: the
+NumPy and CasADi modules as JOINTS, LINKS, FRAMES, NQ, NLINKS, the C header
+in its comment and as NAME_NQ, NAME_NLINKS."""
+
+ROBOT_EPILOG = """\
+examples:
+  screwgen robot panda.urdf --frame panda_hand --out build/panda
+  screwgen robot arm.json --out build/arm
+    arm.json: {"name": "arm", "frame": "tool", "joints": ["j1", ...],
+               "M": 4x4 home pose of the frame,
+               "S": [[w, v], ...] space-frame screw axes, or "B": body-frame}
+
+A broken or hostile description is refused with a message naming the
+element, exit status 2, and nothing written. The URDF's tree is checked as
+urdfdom (ROS, Pinocchio) checks it, and for what urdfdom lets through (zero
+axes, mimic cycles, mimics of unknown joints)."""
+
 
 def _message(e: BaseException) -> str:
     """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
@@ -124,12 +149,19 @@ def main(argv: list[str] | None = None) -> int:
                    help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
     ls = sub.add_parser("list", help="list kernels and their operation counts")
     ls.add_argument("module", nargs="?")
-    r = sub.add_parser("robot", help="kernels of a robot (URDF or JSON product of exponentials)")
-    r.add_argument("source", help="a URDF file, or a .json product-of-exponentials description")
-    r.add_argument("--frame", action="append", default=[], help="a link whose pose and Jacobians to generate")
-    r.add_argument("--name", default=None, help="the robot's C prefix (default: its name in the description)")
-    r.add_argument("--out", required=True, help="output folder")
-    r.add_argument("--no-build", action="store_true", help="do not compile the NumPy module's batch loops")
+    r = sub.add_parser("robot", help="kernels of a robot (URDF or JSON product of exponentials)",
+                       description=ROBOT_DESCRIPTION, epilog=ROBOT_EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    r.add_argument("source", help="a URDF file (expanded from xacro), or a .json product-of-exponentials "
+                   "description")
+    r.add_argument("--frame", action="append", default=[], metavar="LINK",
+                   help="a link whose pose, Jacobians, twists and torques to generate; repeat it for more "
+                        "(a URDF needs one; a .json description's frame is the default)")
+    r.add_argument("--name", default=None, help="C prefix and file stem: OUT/c/NAME.h, NAME_fk, ... (default: "
+                   "the robot's name in the description, as an identifier)")
+    r.add_argument("--out", required=True, help="output folder: OUT/c/NAME.{h,c}, OUT/numpy/, OUT/casadi/")
+    r.add_argument("--no-build", action="store_true",
+                   help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
     cs = sub.add_parser("c-sources", help="copy the installed C sources (screwgen.h, screwgen.c) into DIR")
     cs.add_argument("dir", help="destination folder (created if missing)")
     args = ap.parse_args(argv)

@@ -339,7 +339,11 @@ def kernels(robot: Robot, frames: list[str]) -> tuple[list[Kernel], dict[str, st
     """The robot's kernels (``fk`` then, per frame, pose, jacobians, twists, torques) and the
     frame name → identifier map."""
     if not frames:
-        raise RobotError(f"robot {robot.name}: name at least one frame (--frame)")
+        parents = {j.parent for j in robot.joints if j is not None}
+        leaves = [ln for i, ln in enumerate(robot.links) if i not in parents]
+        raise RobotError(f"robot {robot.name}: name at least one frame: --frame LINK, any link, as often as "
+                         f"needed; the links at the tips of the tree are {', '.join(leaves[:20])}"
+                         + (f" and {len(leaves) - 20} more" if len(leaves) > 20 else ""))
     taken = {"fk"}
     ids: dict[str, str] = {}
     for f in frames:

@@ -18,12 +18,12 @@ Semantics (the URDF specification's):
 * Joints and links are separate namespaces (a joint may share its link's name).
 
 Rejected, naming the element: a document over :data:`MAX_BYTES`, a DTD, entities or external
-references (defusedxml), malformed XML, a root element other than ``<robot>``, missing names, parent or
-child links, duplicate names, unknown links, two parents, several roots or none (a cycle), unknown or
-unsupported joint types, zero axes or an ``<axis>`` without xyz, a revolute or prismatic joint
-without ``<limit>``, a ``<limit>`` without effort or velocity, a ``<mimic>`` without joint,
-non-finite or malformed numbers, a mimic of an unknown or fixed joint, mimic cycles, names outside
-the safe characters of :mod:`.robot`.
+references (defusedxml), malformed XML, an unexpanded xacro file, a root element other than
+``<robot>``, missing names, parent or child links, duplicate names, unknown links, two parents,
+several roots or none (a cycle), unknown or unsupported joint types, zero axes or an ``<axis>``
+without xyz, a revolute or prismatic joint without ``<limit>``, a ``<limit>`` without effort or
+velocity, a ``<mimic>`` without joint, non-finite or malformed numbers, a mimic of an unknown or
+fixed joint, mimic cycles, names outside the safe characters of :mod:`.robot`.
 """
 from __future__ import annotations
 
@@ -43,6 +43,8 @@ from .robot import (Joint, Robot, RobotError, check_names, exact_pose, finite, r
 MAX_BYTES = 8 * 2**20
 MOVABLE = ("revolute", "continuous", "prismatic")
 UNSUPPORTED = ("planar", "floating")
+#: How ElementTree spells an element in the xacro namespace (xmlns:xacro="http://www.ros.org/wiki/xacro").
+XACRO = "{http://www.ros.org/wiki/xacro}"
 
 
 def read(path: str | Path, name: str | None = None) -> Robot:
@@ -90,6 +92,9 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
         raise RobotError(f"{what}: external references are not allowed in a URDF") from None
     except ParseError as e:
         raise RobotError(f"{what}: not well-formed XML ({e})") from None
+    if any(str(el.tag).startswith(XACRO) for el in root.iter()):  # before its links go missing in macros
+        raise RobotError(f"{what}: a xacro file (elements in the xacro namespace): expand it to a URDF first, "
+                         "xacro FILE > robot.urdf (ROS's xacro, also on PyPI)")
     if root.tag != "robot":
         raise RobotError(f"{what}: the root element is <{_tag(root.tag)}>, not <robot>")
     rname = robot_name(name if name is not None else root.get("name"), f"{what}: <robot name>")

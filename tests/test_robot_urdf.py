@@ -261,6 +261,9 @@ URDFDOM = {
                              "joint j1 <mimic multiplier>: 'Infinity' is not a finite number"),
 }
 BAD.update(URDFDOM)
+BAD["xacro"] = ('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="l" value="1"/>'
+                '<xacro:macro name="arm"><link name="a"/></xacro:macro><xacro:arm/></robot>',
+                "bad.urdf: a xacro file (elements in the xacro namespace): expand it to a URDF first, xacro FILE")
 # What urdfdom accepts and makes a zero axis of (Pinocchio then turns q into a scaling cos q I)
 AXIS_WITHOUT_XYZ = _one(extra="<axis/>").replace('<axis xyz="0 0 1"/>', "", 1)
 BAD["axis without xyz"] = (AXIS_WITHOUT_XYZ, "joint j1 <axis>: no xyz (urdfdom reads it as the zero axis")
@@ -354,3 +357,30 @@ def test_a_failed_robot_leaves_an_existing_tree_untouched(tmp_path, capsys):
     bad.write_text(BAD["mimic cycle"][0])
     assert cli.main(["robot", str(bad), "--frame", "c", "--out", str(out)]) == 2
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_no_frame_names_the_links_at_the_tips(tmp_path, capsys):
+    src = tmp_path / "tree.urdf"
+    src.write_text(_robot(L3 + '<link name="d"/>' + _j("j1", "a", "b") + _j("j2", "b", "c") + _j("j3", "a", "d")))
+    assert cli.main(["robot", str(src), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "robot r: name at least one frame: --frame LINK, any link, as often as needed; the links at the tips " \
+           "of the tree are c, d\n" in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_robot_help_names_every_kernel_and_constant(capsys, tmp_path):
+    """The --help a newcomer reads first lists what the command writes: the kernels robot.kernels
+    makes for a frame F, and the constants every module publishes."""
+    with pytest.raises(SystemExit) as e:
+        cli.main(["robot", "--help"])
+    assert e.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    src = tmp_path / "r.urdf"
+    src.write_text(_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c")))
+    ks, target, _ = robot.load(src, ["c"])
+    for k in ks:
+        assert (k.name if k.name == "fk" else "F_" + k.name.split("_", 1)[1]) in text, k.name
+    for name, _ in target.constants:
+        assert name in text, name
+    assert "NAME_NQ, NAME_NLINKS" in text and "--frame LINK" in text and "OUT/c/NAME.{h,c}" in text
