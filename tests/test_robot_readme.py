@@ -24,8 +24,14 @@ def blocks(lang: str) -> list[str]:
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     d = tmp_path_factory.mktemp("readme_robot")
-    (d / "panda.urdf").write_bytes(robot_file("panda_description/urdf/panda.urdf").read_bytes())
-    cmd = blocks("sh")[0].split("#")[0].split()
+    copy, command = blocks("sh")[0].splitlines()
+    # the copy's source, in this venv (which need not be the checkout's .venv), is the Panda
+    cp, pattern, dest = copy.split()
+    assert cp == "cp" and dest == "." and pattern.startswith(".venv/")
+    found = list(Path(sys.prefix).glob(pattern[len(".venv/"):]))
+    assert found == [robot_file("panda_description/urdf/panda.urdf")], found
+    (d / "panda.urdf").write_bytes(found[0].read_bytes())
+    cmd = command.split("#")[0].split()
     assert cmd[0] == ".venv/bin/screwgen"
     exe = Path(sys.executable).with_name("screwgen")
     r = subprocess.run([str(exe), *cmd[1:]], cwd=d, capture_output=True, text=True)
