@@ -48,7 +48,12 @@ def _generate(args, ap) -> int:
     if out.exists() and not out.is_dir():  # before the module is imported: fail fast
         raise ValueError(f"--out {out} exists and is not a folder")
     ks, target = _kernels(args.module)
-    target = gen.Target(args.name or target.name, args.prefix, target.source)
+    regenerate = target.regenerate
+    if args.module is not None:  # the command line that regenerates these files, options included
+        opts = (f" --name {args.name}" if args.name else "") + (f" --prefix {args.prefix}" if args.prefix != "sg" else "")
+        regenerate = (f"change the declarations and run `screwgen generate {Path(args.module).name}{opts} --out DIR`, "
+                      "DIR the folder that holds c/, numpy/ and casadi/")
+    target = gen.Target(args.name or target.name, args.prefix, target.source, regenerate=regenerate)
     # One lock over writing and building: a concurrent run neither interleaves its files with
     # ours nor compiles a tree half of which is the other's.
     with fsio.locked(out):
@@ -137,7 +142,9 @@ def _message(e: BaseException) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="screwgen", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        prog="screwgen", description="Rigid-body kinematics kernels as C99, NumPy and CasADi code: the chapter's, "
+        "your own @kernel functions', or a robot's from its URDF.")
     ap.add_argument("--version", action="version", version=f"screwgen {version('screwgen')}")
     sub = ap.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("generate", help="write C99, NumPy and CasADi code")

@@ -157,3 +157,32 @@ def test_cli_reports_bad_module_without_traceback(tmp_path):
     r = subprocess.run([str(exe), "generate", "bad.py", "--out", "o"], cwd=tmp_path, capture_output=True,
                        text=True, timeout=120)
     assert r.returncode != 0 and "Traceback" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("options", [[], ["--name", "kin", "--prefix", "kn"]], ids=["defaults", "name-and-prefix"])
+def test_banner_names_the_command_that_regenerates_the_files(tmp_path, monkeypatch, options):
+    """Every file's first line names the `screwgen generate` command (with the options that change
+    the output) that regenerates it, byte for byte; not the chapter's `make`."""
+    import re
+
+    from screwgen.codegen import cli
+
+    (tmp_path / "mod.py").write_text(USER_MODULE)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["generate", "mod.py", *options, "--out", "first", "--no-build"]) == 0
+    commands = set()
+    for path in sorted((tmp_path / "first").rglob("*")):
+        if path.suffix in (".h", ".c", ".py"):
+            first = path.read_text().splitlines()[0]
+            assert "`make`" not in first, (path, first)
+            m = re.search(r"run `(screwgen generate [^`]+ --out DIR)`, DIR the folder that holds", first)
+            assert m, (path, first)
+            commands.add(m.group(1))
+    assert commands == {" ".join(["screwgen generate mod.py", *options, "--out DIR"])}
+    args = [str(tmp_path / "again") if a == "DIR" else a for a in commands.pop().split()[1:]]
+    assert cli.main(args + ["--no-build"]) == 0
+    first = {p.relative_to(tmp_path / "first"): p.read_bytes() for p in (tmp_path / "first").rglob("*")
+             if p.is_file() and not p.name.startswith(".screwgen")}
+    again = {p.relative_to(tmp_path / "again"): p.read_bytes() for p in (tmp_path / "again").rglob("*")
+             if p.is_file() and not p.name.startswith(".screwgen")}
+    assert first == again and len(first) >= 5

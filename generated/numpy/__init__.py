@@ -14,8 +14,8 @@ Broadcasting never copies an argument to the full batch shape: a repeated pose i
 0, and arguments broadcast against each other in several batch axes are gathered block by block.
 
 The computation runs in compiled loops over the generated C (c/screwgen.c, the
-_loops extension built by `make`, `pip install` or `screwgen generate`); with no build, or
-SCREWGEN_PURE_NUMPY=1 in the environment, the same expressions run in pure NumPy.
+_loops extension built by `make`, `pip install`, `screwgen generate` or `screwgen robot`);
+with no build, or SCREWGEN_PURE_NUMPY=1 in the environment, the same expressions run in pure NumPy.
 compiled_loops() tells which; use_compiled_loops(False) switches to pure NumPy (also as
 `with use_compiled_loops(False):`).
 """

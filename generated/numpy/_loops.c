@@ -6,8 +6,8 @@
  * whose rows are contiguous; an input may repeat one row (row stride 0, a broadcast). For one row,
  * any C-contiguous buffer of the right size will do (a (4, 4) array for an SE3).
  *
- * Built together with ../c/screwgen.c by `make`, `pip install` or `screwgen generate`. The Python
- * module checks DIGEST against its own and uses pure NumPy when this build is stale. */
+ * Built together with ../c/screwgen.c by `make`, `pip install`, `screwgen generate` or `screwgen robot`.
+ * The Python module checks DIGEST against its own and uses pure NumPy when this build is stale. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
