@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pytest
 from packaging.requirements import Requirement
+from packaging.utils import canonicalize_name
 
 from harness import GENERATED, ROOT
 from screwgen.codegen import cli
@@ -126,6 +127,39 @@ def test_dependencies_are_ranges_and_the_lock_pins_versions_inside_them():
     for name in ("sympy", "casadi"):  # the printed code depends on them: bounded above by the next major
         (r,) = [r for r in reqs if r.name == name]
         assert any(s.operator == "<" for s in r.specifier)
+
+
+def requirements_of(name: str, extras: set[str]) -> list[Requirement]:
+    """An installed distribution's requirements, with those of the given extras ("" the base)."""
+    return [r for r in map(Requirement, requires(name) or [])
+            if r.marker is None or any(r.marker.evaluate({"extra": e}) for e in extras)]
+
+
+def test_each_lower_bound_is_accepted_by_everything_the_tests_install():
+    """.ci/run tests the wheel with NumPy, SymPy and CasADi at their `>=` bounds, beside the
+    oracles: a bound that some dependency of screwgen[test] refuses cannot be installed, so it
+    is a claim nobody can test (numpy>=1.24 was, while Pinocchio 4.1's cmeel-boost needs 2.0)."""
+    own = {canonicalize_name(r.name): r for r in requirements_of("screwgen", {"", "casadi", "test"})
+           if canonicalize_name(r.name) != "screwgen"}
+    needs, seen, todo = [], {"screwgen"}, [("screwgen", {"", "casadi", "test"})]
+    while todo:  # every requirement of every installed distribution screwgen[test] pulls in
+        name, extras = todo.pop()
+        for r in requirements_of(name, extras):
+            key = canonicalize_name(r.name)
+            if name != "screwgen":
+                needs.append((name, r))
+            if key not in seen:
+                seen.add(key)
+                todo.append((r.name, {""} | r.extras))
+    assert {"pin", "cmeel-boost", "casadi", "modern-robotics"} <= seen
+    checked = set()
+    for key, mine in own.items():
+        for low in (s.version for s in mine.specifier if s.operator == ">="):
+            for name, r in needs:
+                if canonicalize_name(r.name) == key:
+                    assert r.specifier.contains(low, prereleases=True), f"{mine}, but {name} needs {r}"
+                    checked.add(key)
+    assert {"numpy", "mpmath"} <= checked  # the closure was walked: numpy has dependants
 
 
 def test_version_is_the_package_version():
