@@ -97,7 +97,9 @@ LIMIT = 5.0
 #: shared core's caches and execution units): 19.8 s measured so under load.
 TOTAL_LIMIT = 30.0
 #: The budgets a claim may declare; a claim whose proof takes more CPU time than its budget fails.
-#: CPU time, not wall-clock time: a machine shared with other jobs must not fail a proof.
+#: CPU time, not wall-clock time: a machine shared with other jobs must not fail a proof. A claim's
+#: budget leaves room for the lowest SymPy CI tests (1.13, up to twice as slow as 1.14 on some
+#: proofs: eq:4.8 0.6–1.3 s there, 0.3–0.5 s on 1.14) and for a busy machine.
 BUDGETS = (1.0, 2.0, LIMIT)
 
 _ID = re.compile(r"^[a-z0-9:._-]+$")

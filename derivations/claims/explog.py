@@ -458,7 +458,7 @@ def log_so3_inverse():
        method=r"$H(\varphi)$ = `exp_closed`$((\varphi n, (\varphi/\theta) v))$ solves $\frac{dH}{d\varphi} = "
               r"(\tilde T/\theta) H$, $H(0) = I$ (the ODE of $\exp(s\tilde T)$ with $\varphi = s\theta$), "
               r"modulo $n\cdot n - 1$ and $S^2 + C^2 - 1$; and $V v = v + \omega \times (B v + C\,\omega \times"
-              r" v)$.")
+              r" v)$.", budget=2.0)
 def exp_se3_closed_form():
     phi = sp.Symbol("phi", positive=True)
     S, Cc = sp.symbols("S C", real=True)

@@ -196,7 +196,7 @@ def se3_transpose():
               r"$4\times 4$ matrices, $MM^{-1} = I$ for $M = H(q, p)$), and the reversed chain is the same "
               r"telescoping product read from $\Psi_1$ to $\Psi_n$. (The middle term of the printed second chain, "
               r"${H_n^1}^\top$, is eq:4.5:transpose.)",
-       uses=("se3:inverse",))
+       uses=("se3:inverse",), budget=2.0)
 def eq_4_5():
     M = pz.homogeneous("m")
     ck.require_equal(ck.prod(M, se3.inverse(M)), sp.eye(4), r"$M M^{-1} = I$")
@@ -213,7 +213,7 @@ def eq_4_5():
        method=r"$H_1^n H_n^1 = M_n^{-1} M_1 M_1^{-1} M_n = I$ ($M_1 = H(q, p)$, $M_n$ generic, associativity), and "
               r"the inverse of a product reverses it: `se3.inverse`$(H_1 H_2)$ = `se3.inverse`$(H_2)$ "
               r"`se3.inverse`$(H_1)$ ($H_1 = H(q, p)$, $H_2$ with a generic block, cancels exactly).",
-       uses=("eq:4.5", "se3:inverse", "se3:transpose"))
+       uses=("eq:4.5", "se3:inverse", "se3:transpose"), budget=2.0)
 def eq_4_5_transpose():
     M1, N, Ni = pz.homogeneous("m"), sy.generic("n", 4, 4), sy.generic("k", 4, 4)  # Ni stands for M_n^{-1}
     ck.require_equal(ck.prod(Ni, ck.prod(M1, se3.inverse(M1)), N), ck.prod(Ni, N),

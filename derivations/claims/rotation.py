@@ -243,7 +243,7 @@ def _():
               r"(eq. 4.1); the step $R_k^1 R_{k+1}^k = R_{k+1}^1$ is $A_1 A_k^\top A_k A_{k+1}^\top = A_1 A_{k+1}^\top$ "
               "($A_k = R(q)$, $A_1, A_{k+1}$ generic), the transpose reverses a product (generic matrices), and "
               r"$R_l^k = (R_k^l)^\top = (R_k^l)^{-1}$ (so3:inverse).",
-       uses=("eq:4.1", "so3:inverse"))
+       uses=("eq:4.1", "so3:inverse"), budget=2.0)
 def so3_chain():
     A1, Ak, Ak1 = sy.generic("a"), pz.rotation("q"), sy.generic("b")
     ck.require_equal(ck.prod(Ak.T, Ak), sp.eye(3), "A_k^T A_k = I")
@@ -473,7 +473,7 @@ def table_spatial():
        statement=r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
        r"$\dot p^j = R_i^j(w_i^{i,j} \wedge p^i) = R_i^j(R_j^i\tilde w_i^{j,j}R_i^j)p^i = \tilde w_i^{j,j}p^j$",
        method=r"Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
-       uses=("pdot:rotation", "so3:rate"))
+       uses=("pdot:rotation", "so3:rate"), budget=2.0)
 def table_body():
     R, R_dot, _ = pz.rotation_jet_omega("q")
     p_i = pz.vector("p")

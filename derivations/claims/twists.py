@@ -194,7 +194,7 @@ def _printed_adjoint(R_j_k: Matrix, p_j_k: Matrix, R_i_k: Matrix) -> Matrix:
               r"H_k^j$ (associativity, generic matrices) $= H_j^k \tilde T_i^{j,j} H_k^j = (Ad_{H_j^k} T_i^{j,j})^\sim$ "
               r"(adjoint:conjugation, with $\tilde T_i^{j,j} \in se(3)$ by prop:4). `twist.adjoint` has the corrected "
               "blocks (generic $R$, $p$).",
-       uses=("adjoint:conjugation", "eq:4.5", "prop:4", "twist:remark:expressed-frame"))
+       uses=("adjoint:conjugation", "eq:4.5", "prop:4", "twist:remark:expressed-frame"), budget=2.0)
 def eq_4_8():
     G = sy.generic_homogeneous("g")
     Ht = sy.of_t("h")
@@ -253,7 +253,7 @@ def _():
             r"expressed in a frame fixed to the body does depend on which body frame is used: "
             r"$\tilde T_4^{4,1} = H_3^4 \tilde T_3^{3,1} H_4^3$, i.e. $T_4^{4,1} = Ad_{H_3^4} T_3^{3,1}$; checked for "
             r"$H_4^3$ the translation by $(1, 0, 0)$ and a rotation about $\hat z$, where the two differ.",
-       uses=("eq:4.5", "se3:inverse"))
+       uses=("eq:4.5", "se3:inverse"), budget=2.0)
 def twist_remark_body_frame():
     Ht, C = sy.of_t("h"), sy.generic_homogeneous("c")
     ck.require_equal((Ht * C).diff(sy.t), Ht.diff(sy.t) * C, "H_dot_4^1 = H_dot_3^1 H_4^3")
@@ -304,7 +304,7 @@ def _():
               r"H_1^3 H_2^1$; $\dot H_3^2 = H_1^2 \dot H_3^1$ (product rule, $H_1^2$ constant); "
               r"$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (eq:4.5 corrected); so it is $\dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ "
               "(associativity, generic matrices).",
-       uses=("eq:4.5",))
+       uses=("eq:4.5",), budget=2.0)
 def twist_remark_expressed_frame():
     Ht, G = sy.of_t("h"), sy.generic_homogeneous("g")
     ck.require_equal((G * Ht).diff(sy.t), G * Ht.diff(sy.t), "H_dot_3^2 = H_1^2 H_dot_3^1")
