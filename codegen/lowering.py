@@ -66,10 +66,14 @@ def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...]
     that still repeat are shared (:func:`~screwgen.codegen.sharing.share_pairs`), if that is
     cheaper. Returns (operations, temporaries, reduced expressions)."""
     best = None
-    for pre in (lambda e: e, undistribute):
+    memo: dict = {}
+    undistributed = [undistribute(e, memo) for e in flat]
+    for inputs in (flat, undistributed):
+        if best is not None and all(u is e for u, e in zip(undistributed, flat)):
+            break  # nothing to undistribute (a robot's Float coefficients): the same CSE again
         temps_gen = sp.numbered_symbols("sg_t", real=True)
         # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
-        replacements, reduced = sp.cse([pre(e) for e in flat], symbols=temps_gen, order="none")
+        replacements, reduced = sp.cse(list(inputs), symbols=temps_gen, order="none")
         temps = tuple((s, undistribute(e)) for s, e in replacements)
         reduced = [undistribute(e) for e in reduced]
         ops = _ops(temps, reduced)
