@@ -34,6 +34,33 @@ from . import se3, so3_exp, twist
 Matrix = sp.Matrix
 
 
+def product(A: Matrix, B: Matrix) -> Matrix:
+    """A B with the very entries SymPy's ``A * B`` gives: each one Add of the products A_ik B_kj of
+    the stored (nonzero) entries, k ascending, an entry that sums to 0 left 0.
+
+    Why not ``A * B``: SymPy's product of matrices of expressions first tests 0·A_ik == 0 for
+    every entry of both factors (so that 0·∞ gives NaN), an assumption query (is A_ik finite?)
+    over each new expression tree; along a 60-link chain that query was most of the derivation's
+    time. Every entry here is finite (real symbols, sin, cos, constants), so the test is always
+    passed and can be left out. Beyond 8 inner terms SymPy visits k in a hash-table order, not
+    ascending: there ``A * B`` itself is used."""
+    if A.cols != B.rows or A.cols > 8:
+        return A * B
+    rows_b: dict[int, list] = {}
+    for (k, j), b in B.todok().items():
+        rows_b.setdefault(k, []).append((j, b))
+    terms: dict[tuple[int, int], list] = {}
+    for (i, k), a in sorted(A.todok().items()):
+        for j, b in rows_b.get(k, ()):
+            terms.setdefault((i, j), []).append(a * b)
+    flat = [sp.S.Zero] * (A.rows * B.cols)
+    for (i, j), ts in terms.items():
+        e = sp.Add(*ts)
+        if e:  # as SymPy: a sum that is 0 (or 0.0) is not stored
+            flat[i * B.cols + j] = e
+    return Matrix(A.rows, B.cols, flat)
+
+
 def split(X: Matrix):
     """(ω, v) of a screw axis X = (ω, v)."""
     return X[:3, 0], X[3:, 0]
@@ -67,7 +94,7 @@ def local_transform(origin: Matrix, X: Matrix, theta, c=None, s=None) -> Matrix:
     """O exp([X] θ): the child's pose in the parent's frame (a fixed joint: θ = 0, just O)."""
     if theta == 0 and c is None:
         return Matrix(origin)
-    return se3.compose(origin, joint_exp(X, theta, c, s))
+    return product(origin, joint_exp(X, theta, c, s))  # se3.compose
 
 
 def compose_tree(parents: Sequence[int], locals_: Sequence[Matrix]) -> list[Matrix]:
@@ -78,7 +105,7 @@ def compose_tree(parents: Sequence[int], locals_: Sequence[Matrix]) -> list[Matr
     for p, L in zip(parents, locals_):
         if p >= len(out):
             raise ValueError(f"compose_tree: parent {p} comes after its child {len(out)}")
-        out.append(Matrix(L) if p < 0 else se3.compose(out[p], L))
+        out.append(Matrix(L) if p < 0 else product(out[p], L))  # se3.compose
     return out
 
 
@@ -105,8 +132,8 @@ def body_axis(H: Matrix, H_joint: Matrix, X: Matrix) -> Matrix:
     R, p = se3.rotation(H), se3.translation(H)
     Rj, pj = se3.rotation(H_joint), se3.translation(H_joint)
     w, v = split(X)
-    ws = Rj * w
-    return Matrix.vstack(R.T * ws, R.T * ((pj - p).cross(ws) + Rj * v))
+    ws = product(Rj, w)
+    return Matrix.vstack(product(R.T, ws), product(R.T, (pj - p).cross(ws) + product(Rj, v)))
 
 
 def jacobian_body(H: Matrix, J_s: Matrix) -> Matrix:
@@ -117,29 +144,29 @@ def jacobian_body(H: Matrix, J_s: Matrix) -> Matrix:
 
 def twists(J_s: Matrix, J_b: Matrix, q_dot: Matrix) -> tuple[Matrix, Matrix]:
     """(T_s, T_b) = (J_s q̇, J_b q̇): the spatial and body twists of the frame (Prop. 5)."""
-    return J_s * q_dot, J_b * q_dot
+    return product(J_s, q_dot), product(J_b, q_dot)
 
 
 def torques(J_b: Matrix, W_b: Matrix) -> Matrix:
     """τ = J_bᵀ W_bᵀ: the joint torques whose power τ·q̇ equals the power W_b T_b of the wrench
     (Prop. 6) for every q̇."""
     Wc = W_b if W_b.shape[1] == 1 else W_b.T
-    return J_b.T * Wc
+    return product(J_b.T, Wc)
 
 
 def poe_space(S: Sequence[Matrix], q: Sequence, M: Matrix) -> Matrix:
     """H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M, space-frame unit screw axes."""
     H = sp.eye(4)
     for Si, qi in zip(S, q):
-        H = se3.compose(H, joint_exp(Si, qi))
-    return se3.compose(H, M)
+        H = product(H, joint_exp(Si, qi))  # se3.compose
+    return product(H, M)
 
 
 def poe_body(M: Matrix, B: Sequence[Matrix], q: Sequence) -> Matrix:
     """H(q) = M e^{[B_1] q_1} … e^{[B_n] q_n}, body-frame unit screw axes."""
     H = Matrix(M)
     for Bi, qi in zip(B, q):
-        H = se3.compose(H, joint_exp(Bi, qi))
+        H = product(H, joint_exp(Bi, qi))  # se3.compose
     return H
 
 
@@ -154,5 +181,5 @@ def unit_screw(X: Matrix) -> tuple[Matrix, sp.Expr]:
     return (X / a if a != 1 else Matrix(X)), a
 
 
-__all__ = ["joint_exp", "local_transform", "compose_tree", "space_axis", "jacobian_space",
+__all__ = ["product", "joint_exp", "local_transform", "compose_tree", "space_axis", "jacobian_space",
            "jacobian_body", "body_axis", "twists", "torques", "poe_space", "poe_body", "unit_screw"]
