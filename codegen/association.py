@@ -9,12 +9,28 @@ the NumPy kernels perform the same operations in the same order.
 """
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 from sympy.printing.precedence import PRECEDENCE
 
 
+@functools.lru_cache(maxsize=1 << 16)
+def _ordered_terms(expr: sp.Add, order: str | None) -> tuple[sp.Expr, ...]:
+    return tuple(expr.as_ordered_terms(order=order))
+
+
 class BalancedSums:
     """Printer mixin: ``_print_Add`` as (sum of positive terms) − (sum of negated negative terms)."""
+
+    def _as_ordered_terms(self, expr, order=None):
+        """SymPy's order of the terms, computed once per sum for every printer (C double and
+        float, NumPy) and every time a sum is printed: ``as_ordered_terms`` builds each term's
+        monomial over all the sum's symbols, the dearest step of printing a robot's kernels."""
+        order = order or self.order
+        if order in ("old", "none"):
+            return super()._as_ordered_terms(expr, order=order)
+        return list(_ordered_terms(expr, order))
 
     def _print_Add(self, expr, order=None):
         terms = self._as_ordered_terms(expr, order=order)

@@ -6,6 +6,7 @@ the count of what is printed.
 """
 from __future__ import annotations
 
+import functools
 import weakref
 from dataclasses import dataclass
 
@@ -24,8 +25,8 @@ class Lowered:
     outputs: tuple[tuple[Argument, tuple[sp.Expr, ...]], ...]
     op_count: int
 
-    @property
-    def used_inputs(self) -> set[sp.Symbol]:
+    @functools.cached_property  # a Lowered is immutable; the C model asks once per input entry
+    def used_inputs(self) -> frozenset[sp.Symbol]:
         free = set()
         for _, e in self.temps:
             free |= e.free_symbols
@@ -33,7 +34,7 @@ class Lowered:
             for e in es:
                 free |= e.free_symbols
         temps = {s for s, _ in self.temps}
-        return free - temps
+        return frozenset(free - temps)
 
 
 _LOWERED: weakref.WeakKeyDictionary[Kernel, Lowered] = weakref.WeakKeyDictionary()
