@@ -43,9 +43,16 @@ def product(A: Matrix, B: Matrix) -> Matrix:
     over each new expression tree; along a 60-link chain that query was most of the derivation's
     time. Every entry here is finite (real symbols, sin, cos, constants), so the test is always
     passed and can be left out. Beyond 8 inner terms SymPy visits k in a hash-table order, not
-    ascending: there ``A * B`` itself is used."""
-    if A.cols != B.rows or A.cols > 8:
+    ascending; the order matters to an Add only where like terms or numbers are summed (floating
+    point), so there ``A * B`` itself is used, unless B's entries are distinct symbols that A does
+    not contain (J_s q̇): then every product A_ik b_k is a distinct term and no order matters."""
+    if A.cols != B.rows:
         return A * B
+    if A.cols > 8:
+        b = list(B)
+        if not (all(isinstance(x, sp.Symbol) for x in b) and len(set(b)) == len(b)
+                and not A.free_symbols & set(b)):
+            return A * B
     rows_b: dict[int, list] = {}
     for (k, j), b in B.todok().items():
         rows_b.setdefault(k, []).append((j, b))
