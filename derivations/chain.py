@@ -51,7 +51,7 @@ def product(A: Matrix, B: Matrix) -> Matrix:
     if A.cols > 8:
         b = list(B)
         if not (all(isinstance(x, sp.Symbol) for x in b) and len(set(b)) == len(b)
-                and not A.free_symbols & set(b)):
+                and not _mentions(A, set(b))):
             return A * B
     rows_b: dict[int, list] = {}
     for (k, j), b in B.todok().items():
@@ -66,6 +66,21 @@ def product(A: Matrix, B: Matrix) -> Matrix:
         if e:  # as SymPy: a sum that is 0 (or 0.0) is not stored
             flat[i * B.cols + j] = e
     return Matrix(A.rows, B.cols, flat)
+
+
+def _mentions(A: Matrix, symbols: set) -> bool:
+    """Whether an entry of A contains one of ``symbols``; each distinct subexpression visited once
+    (``free_symbols`` walks a chain's shared subtrees once per occurrence)."""
+    seen: set = set()
+    stack = list(A)
+    while stack:
+        e = stack.pop()
+        if e in symbols:
+            return True
+        if not e.is_Atom and e not in seen:
+            seen.add(e)
+            stack.extend(e.args)
+    return False
 
 
 def split(X: Matrix):
