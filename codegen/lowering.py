@@ -6,6 +6,7 @@ the count of what is printed.
 """
 from __future__ import annotations
 
+import functools
 import weakref
 from dataclasses import dataclass
 
@@ -24,8 +25,8 @@ class Lowered:
     outputs: tuple[tuple[Argument, tuple[sp.Expr, ...]], ...]
     op_count: int
 
-    @property
-    def used_inputs(self) -> set[sp.Symbol]:
+    @functools.cached_property  # a Lowered is immutable; the C model asks once per input entry
+    def used_inputs(self) -> frozenset[sp.Symbol]:
         free = set()
         for _, e in self.temps:
             free |= e.free_symbols
@@ -33,7 +34,7 @@ class Lowered:
             for e in es:
                 free |= e.free_symbols
         temps = {s for s, _ in self.temps}
-        return free - temps
+        return frozenset(free - temps)
 
 
 _LOWERED: weakref.WeakKeyDictionary[Kernel, Lowered] = weakref.WeakKeyDictionary()
@@ -66,10 +67,14 @@ def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...]
     that still repeat are shared (:func:`~screwgen.codegen.sharing.share_pairs`), if that is
     cheaper. Returns (operations, temporaries, reduced expressions)."""
     best = None
-    for pre in (lambda e: e, undistribute):
+    memo: dict = {}
+    undistributed = [undistribute(e, memo) for e in flat]
+    for inputs in (flat, undistributed):
+        if best is not None and all(u is e for u, e in zip(undistributed, flat)):
+            break  # nothing to undistribute (a robot's Float coefficients): the same CSE again
         temps_gen = sp.numbered_symbols("sg_t", real=True)
         # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
-        replacements, reduced = sp.cse([pre(e) for e in flat], symbols=temps_gen, order="none")
+        replacements, reduced = sp.cse(list(inputs), symbols=temps_gen, order="none")
         temps = tuple((s, undistribute(e)) for s, e in replacements)
         reduced = [undistribute(e) for e in reduced]
         ops = _ops(temps, reduced)
