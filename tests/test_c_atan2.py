@@ -33,7 +33,7 @@ def lib(tmp_path_factory):
     src = d / "atan2_test.c"
     src.write_text(C_SOURCE.read_text() + WRAPPERS)
     so = d / "atan2_test.so"
-    # the flags of a careful user (the strict set, -O2), and prototypes for the wrappers
+    # the flags of a careful user (the strict set, -O2); the test's wrappers need no prototypes
     flags = [f for f in STRICT if f != "-Werror"] + ["-O2", "-fPIC", "-shared", f"-I{C_SOURCE.parent}",
                                                    "-Wno-missing-prototypes"]
     r = subprocess.run([tool("gcc"), *flags, str(src), "-o", str(so), "-lm"], capture_output=True, text=True)
@@ -63,8 +63,8 @@ def points(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     mag = 10.0 ** rng.uniform(-150, 150, n)
     ang = rng.uniform(-np.pi, np.pi, n)
     y, x = mag * np.sin(ang), mag * np.cos(ang)
-    k = n // 4  # a quarter on and next to the diagonals |y| = |x|
-    x[:k] = y[:k] * rng.choice([-1.0, 1.0], k) * (1 + rng.choice([0.0, 1e-16, -1e-16, 1e-7, -1e-7], k))
+    k = n // 4  # a quarter on the diagonals |y| = |x|, an ulp off them and further
+    x[:k] = y[:k] * rng.choice([-1.0, 1.0], k) * (1 + rng.choice([0.0, 2.220446049250313e-16, -1.1102230246251565e-16, 1e-7, -1e-7], k))
     k2 = n // 8  # and next to the axes: tiny y over x, tiny x over y
     y[k:k + k2] = x[k:k + k2] * 10.0 ** rng.uniform(-12, -1, k2) * rng.choice([-1.0, 1.0], k2)
     x[k + k2:k + 2 * k2] = y[k + k2:k + 2 * k2] * 10.0 ** rng.uniform(-12, -1, k2) * rng.choice([-1.0, 1.0], k2)
