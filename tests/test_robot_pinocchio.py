@@ -45,7 +45,7 @@ def test_pinocchio_oracle_on_a_hand_derived_joint(tmp_path):
     urdf.write_text('<robot name="one"><link name="a"/><link name="b"/>'
                     '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
                     '<origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
-    from screwgen.codegen import urdf as reader
+    from screwgen.codegen.robots import urdf as reader
 
     oracle = PinocchioOracle(urdf, reader.read(urdf))
     _, J_s, J_b = oracle.jacobians(np.zeros(1), "b")

@@ -13,7 +13,7 @@ from robot_support import PinocchioOracle, assert_banner_regenerates, assert_con
 
 from screwgen.codegen import cli, robot
 from screwgen.codegen import generate as gen
-from screwgen.codegen import urdf as reader
+from screwgen.codegen.robots import urdf as reader
 
 LIMIT = 'effort="1" velocity="1"'
 

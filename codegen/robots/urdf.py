@@ -1,4 +1,4 @@
-"""URDF → :class:`~screwgen.codegen.robot.Robot`, checked as urdfdom checks and for what it misses.
+"""URDF → :class:`~screwgen.derivations.mechanism.Mechanism`, checked as urdfdom checks and for what it misses.
 
 Semantics (the URDF specification's):
 
@@ -23,21 +23,19 @@ references (defusedxml), malformed XML, an unexpanded xacro file, a root element
 several roots or none (a cycle), unknown or unsupported joint types, zero axes or an ``<axis>``
 without xyz, a revolute or prismatic joint without ``<limit>``, a ``<limit>`` without effort or
 velocity, a ``<mimic>`` without joint, non-finite or malformed numbers, a mimic of an unknown or
-fixed joint, mimic cycles, names outside the safe characters of :mod:`.robot`.
+fixed joint, mimic cycles, names outside the safe characters of :mod:`.common`.
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import defusedxml
 import defusedxml.ElementTree as DET
 from xml.etree.ElementTree import ParseError
 
-import sympy as sp
+from screwgen.derivations.mechanism import Mechanism
 
-from .robot import (Joint, Robot, RobotError, check_names, exact_pose, finite, read_bounded, robot_name, rpy_matrix,
-                    unit_axis)
+from .common import JointSpec, RobotError, assemble, check_names, finite, read_bounded, robot_name, show
 
 #: Largest URDF accepted (a humanoid's is about 100 kB).
 MAX_BYTES = 8 * 2**20
@@ -47,7 +45,7 @@ UNSUPPORTED = ("planar", "floating")
 XACRO = "{http://www.ros.org/wiki/xacro}"
 
 
-def read(path: str | Path, name: str | None = None) -> Robot:
+def read(path: str | Path, name: str | None = None) -> Mechanism:
     path = Path(path)
     return parse(read_bounded(path, MAX_BYTES), name, what=path.name)
 
@@ -79,7 +77,7 @@ def _limit(lim, jtype: str, w: str) -> tuple[float, float] | None:
     return bounds if jtype in ("revolute", "prismatic") else None
 
 
-def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
+def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Mechanism:
     if len(data) > MAX_BYTES:
         raise RobotError(f"{what}: larger than {MAX_BYTES} bytes")
     try:
@@ -112,8 +110,6 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
     if not links:
         raise RobotError(f"{what}: no <link>")
 
-    joints = {}
-    order = []
     jnames = [el.get("name") for el in root.findall("joint")]
     if any(n is None for n in jnames):
         raise RobotError(f"{what}: a <joint> has no name")
@@ -121,7 +117,7 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
     dup = sorted({n for n in jnames if jnames.count(n) > 1})
     if dup:
         raise RobotError(f"{what}: duplicate joint name(s) {', '.join(dup)}")
-    parent_of: dict[str, str] = {}
+    joints = []
     for el in root.findall("joint"):
         jn = el.get("name")
         w = f"{what}: joint {jn}"
@@ -135,13 +131,7 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
             e = el.find(end)
             if e is None or e.get("link") is None:
                 raise RobotError(f"{w}: no <{end} link=...>")
-            ln = e.get("link")
-            if ln not in links:
-                raise RobotError(f"{w}: {end} link {_show(ln)} is not a <link> of the robot")
-            ends[end] = ln
-        if ends["child"] in parent_of:
-            raise RobotError(f"{w}: link {ends['child']} has two parents (joints {parent_of[ends['child']]} and {jn})")
-        parent_of[ends["child"]] = jn
+            ends[end] = e.get("link")
         o = el.find("origin")
         xyz = _numbers(o, "xyz", 3, [0.0, 0.0, 0.0], f"{w} <origin>")
         rpy = _numbers(o, "rpy", 3, [0.0, 0.0, 0.0], f"{w} <origin>")
@@ -164,86 +154,9 @@ def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Robot:
             if jtype == "fixed":  # a fixed joint has no angle to follow another's
                 mimic = None
         limit = _limit(el.find("limit"), jtype, w)
-        joints[jn] = dict(type=jtype, parent=ends["parent"], child=ends["child"], xyz=xyz, rpy=rpy,
-                          axis=axis, mimic=mimic, limit=limit)
-        order.append(jn)
-
-    roots = [ln for ln in links if ln not in parent_of]
-    if len(roots) > 1:
-        raise RobotError(f"{what}: several root links ({', '.join(roots[:10])}): every link but one needs a parent joint")
-    if not roots:
-        raise RobotError(f"{what}: no root link: the joints form a cycle")
-    # tree order: depth first from the root, children in document order
-    children: dict[str, list[str]] = {ln: [] for ln in links}
-    for jn in order:
-        children[joints[jn]["parent"]].append(jn)
-    tree: list[str] = []  # links
-    via: list[str | None] = []
-    stack = [(roots[0], None)]
-    while stack:
-        ln, jn = stack.pop()
-        tree.append(ln)
-        via.append(jn)
-        stack.extend((joints[c]["child"], c) for c in reversed(children[ln]))
-    if len(tree) != len(links):
-        lost = [ln for ln in links if ln not in tree]
-        raise RobotError(f"{what}: links {', '.join(lost[:10])} are in a cycle, not reachable from the root {roots[0]}")
-
-    # independent coordinates and mimics
-    def resolve(jn: str, seen: tuple[str, ...]) -> tuple[str, float, float]:
-        mim = joints[jn]["mimic"]
-        if mim is None:
-            return jn, 1.0, 0.0
-        target, a, b = mim
-        w = f"{what}: joint {jn} <mimic>"
-        if target not in joints:
-            raise RobotError(f"{w}: mimics {_show(target)}, which is not a joint of the robot")
-        if joints[target]["type"] == "fixed":
-            raise RobotError(f"{w}: mimics {target}, a fixed joint")
-        if target in seen:
-            raise RobotError(f"{w}: mimic cycle {' -> '.join(seen + (target,))}")
-        base, a2, b2 = resolve(target, seen + (target,))
-        return base, a * a2, a * b2 + b
-
-    movable_in_tree = [jn for jn in via if jn is not None and joints[jn]["type"] != "fixed"]
-    coords = [jn for jn in movable_in_tree if joints[jn]["mimic"] is None]
-    mimics = [jn for jn in movable_in_tree if joints[jn]["mimic"] is not None]
-    index = {jn: i for i, jn in enumerate(coords)}
-    limits = []
-    for jn in coords:
-        # the sampling range of tests: the limits where given and not empty, else one turn (or 1 m)
-        lim = joints[jn]["limit"]
-        if lim is None or lim[1] <= lim[0]:
-            lim = (-1.0, 1.0) if joints[jn]["type"] == "prismatic" else (-math.pi, math.pi)
-        limits.append(lim)
-
-    notes: list[str] = []
-    out_joints: list[Joint | None] = [None]
-    pos = {ln: i for i, ln in enumerate(tree)}
-    for ln, jn in zip(tree[1:], via[1:]):
-        j = joints[jn]
-        w = f"joint {jn}"
-        R, rn = rpy_matrix(j["rpy"])
-        notes.extend(f"{w}: rpy {t}" for t in rn)
-        H, hn = exact_pose(R, j["xyz"], w)
-        notes.extend(hn)
-        axis = coord = None
-        scale, offset = sp.Integer(1), sp.Integer(0)
-        if j["type"] != "fixed":
-            u, an = unit_axis(j["axis"], f"{what}: {w} <axis>")
-            notes.extend(n.replace(f"{what}: ", "") for n in an)
-            zero = sp.zeros(3, 1)
-            axis = sp.Matrix.vstack(zero, u) if j["type"] == "prismatic" else sp.Matrix.vstack(u, zero)
-            base, a, b = resolve(jn, (jn,))
-            coord = index[base]
-            scale, offset = _exact(a), _exact(b)
-        out_joints.append(Joint(jn, pos[j["parent"]], pos[ln], H, axis, coord, scale, offset))
-    return Robot(rname, tuple(tree), tuple(out_joints), tuple(coords), tuple(limits),
-                 tuple(range(len(tree))), tuple(notes), f"the URDF of robot {rname}", tuple(mimics))
-
-
-def _exact(x: float) -> sp.Expr:
-    return sp.Integer(int(x)) if x == int(x) else sp.Float(x, 17)
+        joints.append(JointSpec(jn, jtype, ends["parent"], ends["child"], tuple(xyz), tuple(rpy),
+                                axis=None if axis is None else tuple(axis), mimic=mimic, limit=limit))
+    return assemble(rname, links, joints, what, f"the URDF of robot {rname}")
 
 
 def _tag(tag) -> str:
@@ -255,8 +168,3 @@ def _show_type(t) -> str:
     if t is None:
         return "(none given)"
     return repr(t) if len(t) <= 30 and t.replace("_", "").isalnum() else "(not a name)"
-
-
-def _show(v) -> str:
-    from .robot import _show as show
-    return show(v)

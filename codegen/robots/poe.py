@@ -1,4 +1,4 @@
-"""JSON product of exponentials → :class:`~screwgen.codegen.robot.Robot` (DESIGN § Robot chains).
+"""JSON product of exponentials → :class:`~screwgen.derivations.mechanism.Mechanism` (DESIGN § Robot chains).
 
     {"name": "arm", "frame": "tool", "joints": ["j1", ...], "M": [[...4 rows...]],
      "S": [[w1, w2, w3, v1, v2, v3], ...]}          (or "B": body-frame axes instead of "S")
@@ -13,20 +13,16 @@ frame's pose. M must be a rigid transformation (R orthonormal to 1e-9, last row 
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
-import sympy as sp
+from screwgen.derivations.mechanism import Mechanism
 
-from screwgen.derivations import chain
-
-from .robot import (Joint, Robot, RobotError, check_name, check_names, exact_pose, finite, read_bounded, robot_name,
-                    snap)
+from .common import JointSpec, RobotError, assemble, check_name, check_names, finite, read_bounded, robot_name
 
 MAX_BYTES = 2**20
 
 
-def read(path: str | Path, name: str | None = None) -> Robot:
+def read(path: str | Path, name: str | None = None) -> Mechanism:
     path = Path(path)
     data = read_bounded(path, MAX_BYTES)
     try:
@@ -47,7 +43,7 @@ def _matrix(value, rows: int, cols: int, what: str) -> list[list[float]]:
     return [[finite(x, what) for x in r] for r in value]
 
 
-def from_dict(doc, name: str | None = None, what: str = "PoE") -> Robot:
+def from_dict(doc, name: str | None = None, what: str = "PoE") -> Mechanism:
     if not isinstance(doc, dict):
         raise RobotError(f"{what}: the description must be a JSON object")
     unknown = sorted(k for k in doc if k not in ("name", "frame", "joints", "M", "S", "B"))
@@ -71,28 +67,24 @@ def from_dict(doc, name: str | None = None, what: str = "PoE") -> Robot:
             abs(sum(R[k][i] * R[k][j] for k in range(3)) - (i == j)) > 1e-9 for i in range(3) for j in range(3)) \
             or _det(R) < 0:
         raise RobotError(f"{what}: \"M\" is not a rigid transformation (orthonormal R, det 1, last row 0 0 0 1)")
-    M, notes = exact_pose(R, [row[3] for row in Mf[:3]], "M")
     links = ["base"] + list(joints) + ([frame] if form == "S" else [])
     if form == "B":
-        links[-1] = frame  # the last joint carries the frame itself
-        links = ["base"] + list(joints[:-1]) + [frame]
+        links = ["base"] + list(joints[:-1]) + [frame]  # the last joint carries the frame itself
     if len(set(links)) != len(links):
         raise RobotError(f"{what}: the name \"base\" is taken by the root")
-    out: list[Joint | None] = [None]
+    home = dict(xyz=tuple(row[3] for row in Mf[:3]), rotation=tuple(map(tuple, R)), label="M")
+    specs = []
     for i, (jn, row) in enumerate(zip(joints, axes)):
-        if all(x == 0 for x in row):
-            raise RobotError(f"{what}: joint {jn}: the screw axis is zero")
-        unit, a = chain.unit_screw(sp.Matrix([snap(x) for x in row]))
-        if not a.is_Integer:  # a float norm: 1 within 1e-12 is 1 (no multiplication by 1.0 in the code)
-            a = snap(math.sqrt(float(a**2)))
-            unit = sp.Matrix([snap(float(x)) for x in unit])
-        origin = M if (form == "B" and i == 0) else sp.eye(4)
-        out.append(Joint(jn, i, i + 1, origin, unit, i, a, sp.Integer(0)))
+        # B: the frame's home pose M comes before the first joint; S: every axis is already in
+        # the frame of the product before it (origin I)
+        origin = home if form == "B" and i == 0 else dict(rotation=_I)
+        specs.append(JointSpec(jn, "screw", links[i], links[i + 1], axis=tuple(row), **origin))
     if form == "S":
-        out.append(Joint("M", len(joints), len(joints) + 1, M, None))
-    limits = tuple((-math.pi, math.pi) for _ in joints)
-    return Robot(rname, tuple(links), tuple(out), tuple(joints), limits, (len(links) - 1,), tuple(notes),
-                 f"PoE description of robot {rname} ({form} axes)")
+        specs.append(JointSpec("M", "fixed", links[-2], links[-1], **home))
+    return assemble(rname, links, specs, what, f"PoE description of robot {rname} ({form} axes)", listed=[links[-1]])
+
+
+_I = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
 def _det(R) -> float:

@@ -1,0 +1,38 @@
+"""What a robot's generated files say about it: the generate Target (name, prefix, published
+constants, the notes of the header and module docstrings) and the banner's regenerating command."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from screwgen.derivations.mechanism import Mechanism
+
+from .. import generate as gen
+from .common import SAFE_NAME
+
+
+def command(source: str | Path, robot: Mechanism, ids: dict[str, str]) -> str:
+    """``screwgen robot SOURCE --frame F ... --name NAME --out DIR``, which regenerates these files.
+    SOURCE is the description's file name (its folder would make the files depend on where they
+    were generated), or the word SOURCE when that name is not safe in a comment and a shell."""
+    name = Path(source).name
+    shown = name if SAFE_NAME.match(name) and not name.startswith("-") else "SOURCE"
+    frames = "".join(f" --frame {f}" for f in ids)
+    return f"screwgen robot {shown}{frames} --name {robot.name} --out DIR"
+
+
+def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) -> gen.Target:
+    """The generate Target: name and prefix the robot's name; the orders as constants and comments;
+    the banner names ``command``, the ``screwgen robot`` command line that regenerates the files."""
+    lines = [f"Robot {robot.name}: {robot.n} independent joint coordinates q, {len(robot.listed)} links.",
+             "JOINTS (q order): " + ", ".join(robot.coordinates)]
+    if robot.mimics:
+        lines.append("Mimic joints (q_all = A q + b, not in q): " + ", ".join(robot.mimics))
+    lines.append("LINKS (fk order): " + ", ".join(robot.links[i] for i in robot.listed))
+    lines.append("FRAMES (name -> kernel prefix): " + ", ".join(f"{k} -> {v}" for k, v in ids.items()))
+    lines.append("Poses in the root link's frame; twists (w, v), wrenches (tau, F).")
+    lines.extend(robot.notes)
+    constants = (("JOINTS", tuple(robot.coordinates)), ("LINKS", tuple(robot.links[i] for i in robot.listed)),
+                 ("FRAMES", dict(ids)), ("NQ", robot.n), ("NLINKS", len(robot.listed)))
+    command = command or "screwgen robot SOURCE --out DIR"
+    return gen.Target(robot.name, robot.name, robot.source, notes=tuple(lines), constants=constants,
+                      origin=robot.source, regenerate=f"regenerate with `{command}`, DIR the folder that holds c/, numpy/ and casadi/")

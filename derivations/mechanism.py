@@ -1,0 +1,109 @@
+r"""A mechanism: a tree of links carried by joints, its independent coordinates and the mimic map.
+
+The model every robot algorithm reads (the tree evaluator :mod:`.tree`, the kernels, the dynamics),
+built by a description reader (``screwgen.codegen.robots``), never by hand-parsing text here.
+
+Links are in tree order: a link's parent comes before it, ``links[0]`` is the root. Each link but
+the root is carried by one :class:`Joint`: its origin O (a constant 4×4 transform from the parent
+link's frame to the joint's frame, exact SymPy constants), a unit screw axis X = (ω, v) in the
+joint's frame (|ω| = 1 for a revolute or helical joint, ω = 0 and |v| = 1 for a prismatic one;
+``None`` for a fixed joint), and its angle θ = a q_k + b of the independent coordinate q_k. So
+the child's pose is H_child = H_parent O exp([X] θ) (:mod:`.chain`), and every movable joint's
+angle is affine in q: q_all = A q + b (the mimic map, :meth:`Mechanism.affine`).
+
+A link may carry an :class:`Inertial` (mass, centre of mass, rotational inertia), as the
+description gives it; the kinematics do not read it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+
+class MechanismError(ValueError):
+    """A mechanism that cannot become code; the message names the element."""
+
+
+@dataclass(frozen=True)
+class Inertial:
+    """A link's mass properties as the description writes them.
+
+    ``com`` is the centre of mass in the link's frame. ``inertia`` is the symmetric 3×3 rotational
+    inertia about the centre of mass, written in the axes ``axes``: the columns of ``axes`` are
+    those axes in the link's frame (URDF: the rotation of ``<inertial><origin rpy>``, the identity
+    when it is omitted). :meth:`inertia_in_link` gives R I Rᵀ, the same tensor in the link's axes.
+    Plain floats, as read; nothing here checks that they are physical."""
+
+    mass: float
+    com: tuple[float, float, float]
+    inertia: tuple[tuple[float, float, float], ...]  # 3x3, about the centre of mass, in ``axes``
+    axes: tuple[tuple[float, float, float], ...] = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+    def inertia_in_link(self) -> tuple[tuple[float, float, float], ...]:
+        """R I Rᵀ with R = ``axes``: the tensor about the centre of mass in the link's axes."""
+        R, Ic = self.axes, self.inertia
+        RI = [[sum(R[i][k] * Ic[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+        return tuple(tuple(sum(RI[i][k] * R[j][k] for k in range(3)) for j in range(3)) for i in range(3))
+
+
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    parent: int  # link index
+    child: int  # link index
+    origin: sp.Matrix  # 4x4, exact constants
+    axis: sp.Matrix | None  # unit screw (ω, v) in the joint's frame; None for a fixed joint
+    coordinate: int | None = None  # index into q; None for a fixed joint
+    scale: sp.Expr = sp.Integer(1)  # θ = scale q_k + offset
+    offset: sp.Expr = sp.Integer(0)
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    name: str  # the identifier used as C prefix and target name
+    links: tuple[str, ...]  # tree order: a link's parent comes before it; links[0] is the root
+    joints: tuple[Joint | None, ...]  # joints[i] carries links[i]; None for the root
+    coordinates: tuple[str, ...]  # the independent joint coordinates, q order
+    limits: tuple[tuple[float, float], ...]  # per coordinate, for sampling
+    listed: tuple[int, ...]  # the links fk returns, in order
+    notes: tuple[str, ...] = ()  # what the reader snapped or merged (for generated comments)
+    source: str = ""  # plain description of where it came from (never raw file text)
+    mimics: tuple[str, ...] = field(default=())  # names of the mimic joints, in tree order
+    inertials: tuple[Inertial | None, ...] = ()  # inertials[i] of links[i] (empty: none given)
+
+    @property
+    def n(self) -> int:
+        return len(self.coordinates)
+
+    def link_index(self, name: str) -> int:
+        try:
+            return self.links.index(name)
+        except ValueError:
+            raise MechanismError(f"robot {self.name}: no link or frame named {name!r}; frames are the "
+                                 f"links: {', '.join(self.links)}") from None
+
+    def inertial(self, link: int) -> Inertial | None:
+        return self.inertials[link] if self.inertials else None
+
+    def chain_to(self, link: int) -> list[Joint]:
+        """The joints from the root to ``link``, root first."""
+        out = []
+        while self.joints[link] is not None:
+            j = self.joints[link]
+            out.append(j)
+            link = j.parent
+        return out[::-1]
+
+    def affine(self) -> tuple[list[list[float]], list[float], list[str]]:
+        """q_all = A q + b over the movable joints (names returned in tree order)."""
+        names, A, b = [], [], []
+        for j in self.joints:
+            if j is None or j.coordinate is None:
+                continue
+            row = [0.0] * self.n
+            row[j.coordinate] = float(j.scale)
+            names.append(j.name)
+            A.append(row)
+            b.append(float(j.offset))
+        return A, b, names
