@@ -7,8 +7,11 @@ status, and a proof that SymPy settles. Statuses:
     the statement as printed is true; the decorated function proves it.
 ``false-as-written``
     the statement as printed is false; the decorated function proves the *corrected* statement
-    (``correction=``) and a second function, registered with ``@<claim>.counterexample``, exhibits
-    exact numbers for which the printed statement fails, verified exactly by SymPy.
+    (``correction=``) and a second function refutes the printed one: registered with
+    ``@<claim>.counterexample``, it exhibits exact numbers for which the printed statement fails,
+    verified exactly by SymPy (``checker.refute_equal``, ``refute_zero``); registered with
+    ``@<claim>.type_argument``, it states the exactly decided fact of shape or type that the
+    printed statement contradicts (``checker.refute``: a 2×2 matrix is not an element of SO(3)).
 ``definition``
     the text defines something; the decorated function checks that the definition is well formed
     (it may check nothing).
@@ -63,6 +66,14 @@ whose proof and counterexample take more CPU time than its budget FAILS (and so 
 check``, naming it), as does a run of all claims over :data:`TOTAL_LIMIT`. The report writes the
 budget, not the measured time, so that it is byte-reproducible.
 
+A chapter's statement is its words verbatim (LaTeX spelling aside; `` … `` marks an elision),
+checked against the chapter by the quote test; ``paraphrase=True`` says that the statement is the
+report's words for what the chapter says, and the report labels it so. ``assumes`` names the
+hypotheses that the text leaves out and the proof needs (orthonormal axes where the text says unit
+vectors, ``w ≠ 0`` where an axis is taken). ``uses`` names every claim the proof relies on: a proof
+that calls another claim's proof or statement function (``checker.statement_of``) without naming
+it fails, and so does every claim on a cycle of ``uses`` (a circular argument).
+
 ``line`` is the line of the chapter file on which the claim is printed: the report files the claim
 under that section (:mod:`.chapter`), in the chapter's order. ``origin`` says whether the chapter
 states the claim or screwgen does (a lemma, a convention, an exp/log/Jacobian form), and a
@@ -75,6 +86,7 @@ API: :func:`claim`, :class:`Claim`, :class:`Result`, :func:`all_claims`, :func:`
 """
 from __future__ import annotations
 
+import functools
 import importlib
 import pkgutil
 import re
@@ -90,6 +102,8 @@ FALSE = "false-as-written"
 DEFINITION = "definition"
 FAILED = "failed"
 STATUSES = (PROVEN, FALSE, DEFINITION)
+#: The two ways a false-as-written statement is refuted (``Claim.refutation_kind``).
+COUNTEREXAMPLE, TYPE_ARGUMENT = "exact counterexample", "shape or type argument"
 #: Hard limit in seconds per claim: no budget is larger.
 LIMIT = 5.0
 #: Limit in seconds for all claims together (``make check`` fails beyond it): about twice what they
@@ -122,6 +136,9 @@ class Claim:
     origin: str = chapter.CHAPTER  # who states it: the chapter, or screwgen
     kind: str | None = None  # for a false-as-written claim of the chapter: chapter.KINDS
     note: str | None = None  # a warning for the reader (what the statement does not say)
+    paraphrase: bool = False  # a chapter's statement in the report's words, not the chapter's
+    assumes: str | None = None  # hypotheses the text leaves out and the proof needs
+    refutation_kind: str | None = None  # COUNTEREXAMPLE or TYPE_ARGUMENT (false-as-written only)
 
     @property
     def section(self) -> chapter.Section:
@@ -129,10 +146,29 @@ class Claim:
         return chapter.section_of(self.line)
 
     def counterexample(self, func: Callable[[], str]) -> Callable[[], str]:
-        """Decorator: register the exact counterexample of a false-as-written claim."""
+        """Decorator: register the exact counterexample of a false-as-written claim (it returns
+        ``checker.refute_equal`` or ``refute_zero``)."""
+        return self._refuted_by(func, checker.ExactCounterexample, COUNTEREXAMPLE)
+
+    def type_argument(self, func: Callable[[], str]) -> Callable[[], str]:
+        """Decorator: register the shape or type argument that refutes a false-as-written claim (it
+        returns ``checker.refute``): where the printed statement is ill-typed, there are no numbers."""
+        return self._refuted_by(func, checker.TypeArgument, TYPE_ARGUMENT)
+
+    def _refuted_by(self, func, cls, kind: str):
         if self.status != FALSE:
-            raise ValueError(f"claim {self.id}: only a false-as-written claim has a counterexample")
-        self.refutation = func
+            raise ValueError(f"claim {self.id}: only a false-as-written claim has a {kind}")
+        recorded = checker.statement_of(self.id)(func)
+
+        @functools.wraps(func)
+        def refutation():
+            out = recorded()
+            if not isinstance(out, cls):
+                raise checker.Undecided(f"claim {self.id} declares a {kind}, but its function returned "
+                                        f"{type(out).__name__}")
+            return out
+
+        self.refutation, self.refutation_kind = refutation, kind
         return func
 
 
@@ -153,7 +189,7 @@ class Result:
 def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | None = None,
           method: str = "", budget: float = 1.0, uses: tuple[str, ...] = (), line: int | None = None,
           origin: str | None = None, kind: str | None = None, note: str | None = None,
-          register: bool = True):
+          paraphrase: bool = False, assumes: str | None = None, register: bool = True):
     """Declare a claim; the decorated function is its proof (of the correction, if FALSE).
 
     ``uses`` names the claims the proof rests on (for a false-as-written claim, its correction);
@@ -162,8 +198,10 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
     ``chapter.CHAPTER`` (the default for a claim with a line) or ``chapter.SCREWGEN`` (the default
     without one: a lemma, a convention or a form of screwgen's); ``kind`` (one of ``chapter.KINDS``)
     says what sort of erratum a false-as-written claim of the chapter is, and is given exactly for
-    those. ``note`` is a warning for the reader: what a true statement does not say. ``register=False`` builds a claim without adding it to the registry (tests use it to
-    feed the checker deliberately wrong claims)."""
+    those. ``note`` is a warning for the reader: what a true statement does not say. ``paraphrase``
+    (claims of the chapter only) says the statement is not the chapter's words; ``assumes`` states
+    the hypotheses the text leaves out. ``register=False`` builds a claim without adding it to the
+    registry (tests use it to feed the checker deliberately wrong claims)."""
     if not isinstance(id, str) or not _ID.match(id):
         raise ValueError(f"bad claim id {id!r}")
     if status not in STATUSES:
@@ -186,10 +224,13 @@ def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | No
         raise ValueError(f"claim {id}: an erratum of the chapter has a kind, one of {chapter.KINDS}")
     if not erratum and kind is not None:
         raise ValueError(f"claim {id}: only a false-as-written claim of the chapter has a kind")
+    if paraphrase and origin != chapter.CHAPTER:
+        raise ValueError(f"claim {id}: only a claim of the chapter quotes or paraphrases it")
 
     def wrap(func) -> Claim:
-        c = Claim(id, statement, func, status, correction, method, budget, func.__module__, tuple(uses),
-                  line=line, origin=origin, kind=kind, note=note)
+        c = Claim(id, statement, checker.statement_of(id)(func), status, correction, method, budget,
+                  func.__module__, tuple(uses), line=line, origin=origin, kind=kind, note=note,
+                  paraphrase=paraphrase, assumes=assumes)
         if register:
             if id in _REGISTRY:
                 raise ValueError(f"claim {id} registered twice ({_REGISTRY[id].module}, {c.module})")
@@ -238,9 +279,14 @@ def check(c: Claim) -> Result:
         if c.status == FALSE:
             if c.refutation is None:
                 raise checker.Undecided("false-as-written but no counterexample registered")
-            cex = c.refutation()
+            with checker.counting() as refuting:
+                cex = c.refutation()
+            count.claims |= refuting.claims
             if not isinstance(cex, checker.Counterexample):
                 raise checker.Undecided("the counterexample must be built by a checker.refute_* helper")
+        undeclared = sorted(count.claims - {c.id} - set(c.uses))
+        if undeclared:
+            raise checker.Undecided(f"the proof relies on claim(s) {undeclared} it does not name in uses")
         status, error = c.status, None
     except Exception as e:  # noqa: BLE001 - any failure is reported, never swallowed as proven
         status, error = FAILED, f"{type(e).__name__}: {e}"
@@ -252,9 +298,35 @@ def check(c: Claim) -> Result:
     return Result(c, status, seconds, str(cex) if cex is not None else None, error, cpu)
 
 
+def cycles(claims) -> dict[str, list[str]]:
+    """The claims that lie on a cycle of ``uses`` (a circular argument), each with one such cycle
+    (ids, from the claim back to itself)."""
+    by_id = {c.id: c for c in claims}
+    out: dict[str, list[str]] = {}
+    for start in by_id:
+        stack, seen = [(start, [start])], set()
+        while stack:
+            cid, path = stack.pop()
+            for u in by_id[cid].uses if cid in by_id else ():
+                if u == start:
+                    out[start] = path + [start]
+                    stack = []
+                    break
+                if u not in seen:
+                    seen.add(u)
+                    stack.append((u, path + [u]))
+    return out
+
+
 def check_all(claims=None) -> list[Result]:
-    """Check every claim; a claim whose lemma (``uses``) failed or is missing fails too."""
-    results = [check(c) for c in (all_claims() if claims is None else claims)]
+    """Check every claim; a claim whose lemma (``uses``) failed or is missing fails too, and so does
+    every claim on a cycle of ``uses``."""
+    claims = all_claims() if claims is None else claims
+    results = [check(c) for c in claims]
+    circular = cycles(claims)
+    results = [Result(r.claim, FAILED, r.seconds, r.counterexample,
+                      f"rests on a circular argument: {' -> '.join(circular[r.claim.id])}", r.cpu)
+               if r.claim.id in circular and r.status != FAILED else r for r in results]
     by_id = {r.claim.id: r for r in results}
     changed = True
     while changed:
@@ -272,5 +344,6 @@ def check_all(claims=None) -> list[Result]:
     return results
 
 
-__all__ = ["claim", "Claim", "Result", "all_claims", "get", "check", "check_all", "checker",
-           "chapter", "PROVEN", "FALSE", "DEFINITION", "FAILED", "LIMIT", "TOTAL_LIMIT"]
+__all__ = ["claim", "Claim", "Result", "all_claims", "get", "check", "check_all", "cycles", "checker",
+           "chapter", "PROVEN", "FALSE", "DEFINITION", "FAILED", "COUNTEREXAMPLE", "TYPE_ARGUMENT",
+           "LIMIT", "TOTAL_LIMIT"]

@@ -6,12 +6,21 @@ symbols at which the expression is non-zero and raises :class:`Refuted` with tha
 wrong claim fails loudly. :func:`require_zero_modulo` decides a polynomial identity on a variety
 (c² + s² = 1, |q|² = 1) by the remainder modulo a Gröbner basis. Numbers are never a proof.
 
-Counterexamples: :func:`refute_equal` (and friends) verify with exact arithmetic that the
-statement as printed fails at the given numbers, and return the :class:`Counterexample` text.
+Refutations of a statement as printed: :func:`refute_equal` and :func:`refute_zero` verify with
+exact arithmetic that it fails at the given numbers (an :class:`ExactCounterexample`); :func:`refute`
+states an exactly decided structural fact that contradicts it, a shape or type argument (a
+:class:`TypeArgument`: a 2×2 matrix is not in SO(3), a product of two columns is undefined). The two
+are reported under their own names: a type argument is not called a counterexample.
+
+Dependencies: :func:`statement_of` registers a function as (part of) a claim's statement or proof;
+while a proof runs inside :func:`counting`, every call of such a function of another claim is
+recorded (``count.claims``), so that a proof which relies on a claim it does not declare in
+``uses`` is caught.
 """
 from __future__ import annotations
 
 import contextlib
+import functools
 
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
@@ -26,11 +35,21 @@ class Undecided(AssertionError):
 
 
 class Counterexample(str):
-    """The text of a verified counterexample."""
+    """The text of a verified refutation of a statement as printed (one of the two kinds below)."""
+
+
+class ExactCounterexample(Counterexample):
+    """Exact numbers at which the printed statement fails, verified with exact arithmetic."""
+
+
+class TypeArgument(Counterexample):
+    """An exactly decided fact of shape or type that the printed statement contradicts."""
 
 
 class _Count:
-    n = 0
+    def __init__(self) -> None:
+        self.n = 0  # decisive checks made
+        self.claims: set[str] = set()  # claims whose statement functions were called
 
 
 _COUNTERS: list[_Count] = []
@@ -38,7 +57,8 @@ _COUNTERS: list[_Count] = []
 
 @contextlib.contextmanager
 def counting():
-    """Count the decisive checks a proof makes (a proof that checks nothing is not a proof)."""
+    """Count the decisive checks a proof makes (a proof that checks nothing is not a proof), and
+    record the claims whose :func:`statement_of` functions it calls."""
     c = _Count()
     _COUNTERS.append(c)
     try:
@@ -50,6 +70,21 @@ def counting():
 def _counted() -> None:
     for c in _COUNTERS:
         c.n += 1
+
+
+def statement_of(claim_id: str):
+    """Decorator: ``func`` proves or builds (part of) claim ``claim_id``'s statement. A proof that
+    calls it relies on that claim, and must name it in ``uses`` (every claim's proof and
+    counterexample are registered so by the registry; helpers shared between proofs by this)."""
+    def wrap(func):
+        @functools.wraps(func)
+        def recorded(*args, **kwargs):
+            for c in _COUNTERS:
+                c.claims.add(claim_id)
+            return func(*args, **kwargs)
+        recorded.statement_of = claim_id
+        return recorded
+    return wrap
 
 
 def _entries(x):
@@ -166,18 +201,19 @@ def _nonzero_exact(d) -> bool:
 
 def refute_equal(printed, correct, description: str) -> Counterexample:
     """Verify exactly that ``printed`` (the statement as printed, evaluated at numbers) differs
-    from ``correct`` (the true value at the same numbers); return the counterexample text."""
+    from ``correct`` (the true value at the same numbers); return the counterexample text (a
+    :class:`TypeArgument` when the two differ in shape)."""
     _counted()
     if isinstance(printed, sp.MatrixBase) and isinstance(correct, sp.MatrixBase):
         if printed.shape != correct.shape:
-            return Counterexample(description + f" (shapes {printed.shape} and {correct.shape} differ)")
+            return TypeArgument(description + f" (shapes {printed.shape} and {correct.shape} differ)")
         diff = [printed[i] - correct[i] for i in range(len(printed))]
     else:
         diff = [sp.sympify(printed) - sp.sympify(correct)]
     if not any(_nonzero_exact(d) for d in diff):
         raise Undecided(f"the counterexample does not refute: both sides equal {printed}")
-    return Counterexample(f"{description} The printed form gives ${tex(printed)}$, "
-                          f"the true value is ${tex(correct)}$.")
+    return ExactCounterexample(f"{description} The printed form gives ${tex(printed)}$, "
+                               f"the true value is ${tex(correct)}$.")
 
 
 def refute_zero(expr, description: str) -> Counterexample:
@@ -186,16 +222,16 @@ def refute_zero(expr, description: str) -> Counterexample:
     entries = [e for _, e in _entries(expr)]
     if not any(_nonzero_exact(e) for e in entries):
         raise Undecided(f"the counterexample does not refute: {expr} is zero")
-    return Counterexample(f"{description} It is ${tex(expr)}$, not zero.")
+    return ExactCounterexample(f"{description} It is ${tex(expr)}$, not zero.")
 
 
-def refute(condition: bool, description: str) -> Counterexample:
-    """A printed statement that is a structural fact (shape, membership) and fails: ``condition``
-    is the exactly decided fact that contradicts it."""
+def refute(condition: bool, description: str) -> TypeArgument:
+    """A shape or type argument against a printed statement (a shape, a set against an element, a
+    group against a vector space): ``condition`` is the exactly decided fact that contradicts it."""
     _counted()
     if condition is not True:
-        raise Undecided(f"the counterexample does not refute: {description}")
-    return Counterexample(description)
+        raise Undecided(f"the argument does not refute: {description}")
+    return TypeArgument(description)
 
 
 def canon(x):
@@ -243,6 +279,7 @@ def in_se3_algebra(M: sp.Matrix) -> sp.Matrix:
     return sp.Matrix(list(is_skew(M[:3, :3])) + list(M[3, :]))
 
 
-__all__ = ["Refuted", "Undecided", "Counterexample", "counting", "numerator", "witness",
+__all__ = ["Refuted", "Undecided", "Counterexample", "ExactCounterexample", "TypeArgument", "counting",
+           "statement_of", "numerator", "witness",
            "require_zero", "require_equal", "require_equal_polynomials", "require_zero_modulo", "require", "refute_equal",
            "refute_zero", "refute", "canon", "prod", "det", "tex", "is_skew", "in_se3_algebra"]

@@ -60,7 +60,7 @@ def eq_4_3_dimensions():
     ck.require_zero_modulo(R.T * R - sp.eye(2), [pz.unit_circle(c, s)], (c, s), "in SO(2)")
 
 
-@eq_4_3_dimensions.counterexample
+@eq_4_3_dimensions.type_argument
 def _():
     R, o = pz.planar_rotation(0, 1), Matrix([1, 0])
     return ck.refute(R.shape == (2, 2) and o.shape == (2, 1),
@@ -97,7 +97,7 @@ def eq_4_4():
     ck.require_equal(ck.prod(R.T, R), sp.eye(3), "R in SO(3)")
 
 
-@eq_4_4.counterexample
+@eq_4_4.type_argument
 def _():
     a, b = sp.eye(4), sy.translation(1, 0, 0)
     return ck.refute(a != b and a[3, :] == b[3, :],

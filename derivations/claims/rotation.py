@@ -227,7 +227,7 @@ def so2_subgroup():
     ck.require_equal(pz.embed_planar(R1 * R2), E1 * E2, "embedding is a homomorphism")
 
 
-@so2_subgroup.counterexample
+@so2_subgroup.type_argument
 def _():
     R = pz.planar_rotation(0, 1)
     ck.require_equal(R.T * R, sp.eye(2), "R in SO(2)")

@@ -88,7 +88,7 @@ def thm_1():
     _existence(lambda X: (X[:3, :], X[3:, :]), screw.screw_axis, "t")
 
 
-@thm_1.counterexample
+@thm_1.type_argument
 def _():
     H, T = sp.eye(4), pz.twist("t")
     return ck.refute(H.shape == (4, 4) and T.shape == (6, 1),
@@ -189,7 +189,7 @@ def thm_2():
     _existence(lambda X: (X[3:, :], X[:3, :]), screw.wrench_axis, "w")
 
 
-@thm_2.counterexample
+@thm_2.type_argument
 def _():
     H, W = sp.eye(4), pz.vector("w", 6)
     return ck.refute(H.shape == (4, 4) and W.shape == (6, 1),

@@ -107,7 +107,7 @@ def eq_4_10_derivation():
     ck.require_equal(W * (A * T), (A.T * W.T).T * T, "(Ad^T W^T)^T T")
 
 
-@eq_4_10_derivation.counterexample
+@eq_4_10_derivation.type_argument
 def _():
     A, W, T = sp.eye(6), Matrix([[1, 0, 0, 0, 0, 0]]), Matrix([1, 0, 0, 0, 0, 0])
     col = A.T * W.T
