@@ -3,6 +3,8 @@
     python -m bench                 # everything (a few minutes at most)
     python -m bench --out FILE      # write elsewhere
     python -m bench --skip numpy    # skip a section (repeatable); the names are in bench/sections.py
+    python -m bench --only claims   # run only this section (repeatable); prints it, writes no file
+                                    # unless --out is given (BENCHMARKS.md keeps every section)
 """
 from __future__ import annotations
 
@@ -43,16 +45,22 @@ def header(ctx: Context, seconds: float) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(ROOT / "BENCHMARKS.md"))
-    ap.add_argument("--skip", action="append", default=[], choices=[s.name for s in SECTIONS])
+    names = [s.name for s in SECTIONS]
+    ap.add_argument("--out", default=None, help="the file to write (default BENCHMARKS.md; none with --only)")
+    group = ap.add_mutually_exclusive_group()
+    group.add_argument("--skip", action="append", default=[], choices=names, help="leave a section out")
+    group.add_argument("--only", action="append", default=[], choices=names, help="run only this section")
     args = ap.parse_args(argv)
+    out = args.out if args.out is not None or args.only else str(ROOT / "BENCHMARKS.md")
     t0 = time.perf_counter()
     with Context() as ctx:
-        body = [render(s, ctx) for s in SECTIONS if s.name not in args.skip]
+        chosen = [s for s in SECTIONS if (s.name in args.only if args.only else s.name not in args.skip)]
+        body = [render(s, ctx) for s in chosen]
         text = header(ctx, time.perf_counter() - t0) + "\n\n" + "\n".join(body)
     print(text)
-    Path(args.out).write_text(text)
-    log(f"wrote {args.out} in {time.perf_counter() - t0:.0f} s")
+    if out is not None:
+        Path(out).write_text(text)
+        log(f"wrote {out} in {time.perf_counter() - t0:.0f} s")
     return 0
 
 

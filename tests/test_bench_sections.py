@@ -57,3 +57,19 @@ def test_skip_leaves_a_section_out_and_refuses_unknown_names(toy, tmp_path, caps
         bench_main.main(["--out", str(out), "--skip", "nonsense"])
     assert e.value.code == 2
     assert "invalid choice: 'nonsense'" in capsys.readouterr().err
+
+
+def test_only_runs_the_named_sections_and_writes_no_file_unless_asked(toy, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(bench_main, "ROOT", tmp_path)  # where BENCHMARKS.md would be written
+    assert bench_main.main(["--only", "three", "--only", "one"]) == 0
+    text = capsys.readouterr().out
+    assert "## First" in text and "## Third" in text and "## Second" not in text
+    assert text.index("## First") < text.index("## Third")  # in SECTIONS' order, not the options'
+    assert not (tmp_path / "BENCHMARKS.md").exists()  # one section must not replace the whole file
+    out = tmp_path / "one.md"
+    bench_main.main(["--only", "one", "--out", str(out)])
+    assert "## First" in out.read_text() and "## Third" not in out.read_text()
+    with pytest.raises(SystemExit) as e:
+        bench_main.main(["--only", "one", "--skip", "two"])
+    assert e.value.code == 2
