@@ -7,11 +7,13 @@ chapter's sections in its order; ``claims.html`` is the same document rendered, 
 as MathML (:mod:`.report_html`).
 
 The files are byte-reproducible: claims in the chapter's order, JSON with sorted keys, and the time
-of a claim written as its budget (``"< 1 s"``), never the measured time, which goes to stdout only.
-Writes are all-or-nothing (screwgen.codegen.fsio.write_tree). Exits non-zero, naming the claim, if
-any claim failed, reached a status other than the one it declares or took more CPU time than its
-budget; if all claims took more than their total limit; or if a kernel names a claim that does not
-exist.
+of a claim written as its budget, never the measured time, which goes to stdout only (a line per
+claim as it is settled; ``--quiet`` silences them). The proofs run in a pool of processes, one per
+core (``--jobs N``). Time decides nothing: a claim over its budget gets a warning, and
+``make bench`` reports the times. The report is written only by a run in which every claim reached
+the status it declares, all-or-nothing (screwgen.codegen.fsio.write_tree); otherwise it exits
+non-zero, naming the claim, and leaves the report as it was. The same if a kernel names a claim
+that does not exist.
 """
 from __future__ import annotations
 
@@ -204,41 +206,67 @@ def render(results: list[registry.Result], kernels: dict[str, list[str]] | None 
             "claims.html": report_html.render(markdown)}
 
 
-def build(out: Path | None = None, stream=sys.stdout) -> tuple[list[registry.Result], list[str]]:
-    """Check every claim, print timings, write the report into ``out`` (if given).
-    Returns the results and a list of problems (empty when all is well)."""
+def _line(r: registry.Result, width: int) -> str:
+    flag = "" if r.ok else "  <-- " + (r.error or f"expected {r.claim.status}").splitlines()[0]
+    return f"{r.claim.id:<{width}}  {r.status:<16}  {r.cpu:6.2f} s CPU  {r.seconds:6.2f} s{flag}"
+
+
+def build(out: Path | None = None, stream=None, *, jobs: int | None = None,
+          quiet: bool = False) -> tuple[list[registry.Result], list[str]]:
+    """Check every claim (in ``jobs`` processes, default one per core), print a line per claim as
+    it is settled (none if ``quiet``), and write the report into ``out`` (if given) only when every
+    claim reached the status it declares. Returns the results and a list of problems (empty when
+    all is well; otherwise nothing was written). The measured times go to ``stream`` only; a claim
+    over its budget gets a warning there, never a problem."""
+    stream = sys.stdout if stream is None else stream
+    say = (lambda text: None) if quiet else (lambda text: print(text, file=stream, flush=True))
     t0 = time.perf_counter()
     claims = registry.all_claims()
-    results = registry.check_all(claims)
-    total = time.perf_counter() - t0
+    jobs = registry.cores() if jobs is None else jobs
+    width = max(len(c.id) for c in claims)
+    say(f"report: proving {len(claims)} claims in {min(jobs, len(claims))} process(es)")
+    digits = len(str(len(claims)))
+    results = registry.check_all(claims, jobs=jobs, progress=lambda r, done, total: say(
+        f"[{done:>{digits}}/{total}] {_line(r, width)}"))
+    wall = time.perf_counter() - t0
     kernels = kernels_by_claim()
     known = {c.id for c in claims}
     problems = [f"kernel(s) {', '.join(ks)} name unknown claim {cid}" for cid, ks in sorted(kernels.items())
                 if cid not in known]
-    width = max(len(r.claim.id) for r in results)
     for r in results:
-        flag = "" if r.ok else "  <-- " + (r.error or f"expected {r.claim.status}").splitlines()[0]
-        print(f"{r.claim.id:<{width}}  {r.status:<16}  {r.cpu:6.2f} s CPU  {r.seconds:6.2f} s{flag}", file=stream)
         if not r.ok:
             problems.append(f"claim {r.claim.id}: {r.error or 'unexpected status ' + r.status}")
+            if r.status == registry.FAILED and r.error and r.error.startswith("rests on"):
+                say(f"report: {_line(r, width)}")  # failed through a lemma, after its own proof passed
     cpu = sum(r.cpu for r in results)
     slowest = max(results, key=lambda r: r.cpu)
-    print(f"{len(results)} claims in {cpu:.2f} s CPU, {total:.2f} s (max {slowest.cpu:.2f} s CPU, "
-          f"{slowest.claim.id})", file=stream)
-    if cpu > registry.TOTAL_LIMIT:
-        problems.append(f"the claims took {cpu:.2f} s of CPU time, over the limit of {registry.TOTAL_LIMIT:g} s")
-    if out is not None:
-        write_tree(out, {name: text.encode("utf-8") for name, text in render(results, kernels).items()})
+    say(f"report: {len(results)} claims in {cpu:.2f} s CPU, {wall:.2f} s wall on {min(jobs, len(claims))} "
+        f"process(es) (max {slowest.cpu:.2f} s CPU, {slowest.claim.id})")
+    over = [r for r in results if r.over_budget]
+    for r in over:  # the benchmark's business (bench/claims.py); printed even when quiet
+        print(f"warning: claim {r.claim.id} took {r.cpu:.2f} s CPU, over its budget of {r.claim.budget:g} s "
+              "(a benchmark's figure: the verdict stands)", file=stream)
+    if out is not None and not problems:
+        files = render(results, kernels)
+        write_tree(out, {name: text.encode("utf-8") for name, text in files.items()})
+        say(f"report: wrote {', '.join(sorted(files))} in {out}")
     return results, problems
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("generated/report"), help="output directory")
+    ap.add_argument("--jobs", "-j", type=int, default=None,
+                    help="processes that run the proofs (default: one per core this process may use)")
+    ap.add_argument("--quiet", "-q", action="store_true", help="print only warnings and errors")
     args = ap.parse_args(argv)
-    _, problems = build(args.out)
+    if args.jobs is not None and args.jobs < 1:
+        ap.error(f"--jobs must be at least 1, not {args.jobs}")
+    _, problems = build(args.out, jobs=args.jobs, quiet=args.quiet)
     for p in problems:
         print("ERROR:", p, file=sys.stderr)
+    if problems:
+        print(f"ERROR: {len(problems)} problem(s); {args.out} is left as it was", file=sys.stderr)
     return 1 if problems else 0
 
 

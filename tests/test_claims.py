@@ -6,9 +6,10 @@ import html
 import io
 import json
 import re
+import os
 import shutil
 import subprocess
-import time
+import sys
 from pathlib import Path
 
 import pytest
@@ -33,7 +34,6 @@ def results():
 def test_claim_reaches_its_status(results, cid):
     r = results[cid]
     assert r.ok, f"{cid}: {r.status}, expected {r.claim.status}: {r.error}"
-    assert r.cpu <= r.claim.budget <= C.LIMIT  # CPU time: a machine busy with other jobs does not fail it
     if r.claim.status == C.FALSE:
         assert r.counterexample and r.claim.correction
 
@@ -291,21 +291,133 @@ def test_body_frame_remark_warns_that_body_twists_depend_on_the_body_frame(resul
     assert c.note and "does depend on which body frame" in c.note and "Ad_{H_3^4}" in c.note
 
 
-def test_a_claim_over_its_budget_fails(monkeypatch, tmp_path, capsys):
+class _Clock:
+    """A CPU clock that a proof moves forward: a proof as slow as it likes, at no cost."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def process_time(self):
+        return self.now
+
+    def perf_counter(self):
+        return self.now
+
+
+def _over_budget_claim(clock):
     def slow():
-        t = time.process_time()
-        while time.process_time() - t < 1.05:  # CPU time, the clock budgets are held to
-            pass
+        clock.now += 7.0  # over the largest budget
         ck.require(True, "done")
-    c = C.claim("test:slow", "slow", register=False)(slow)
+    return C.claim("test:slow", "slow", register=False)(slow)
+
+
+def test_a_claim_over_its_budget_is_proven_with_a_warning(monkeypatch, tmp_path, capsys):
+    clock = _Clock()
+    monkeypatch.setattr(C, "time", clock)
+    c = _over_budget_claim(clock)
     r = C.check(c)
-    assert r.status == C.FAILED and "over its budget of 1 s" in r.error
+    assert (r.status, r.error, r.cpu) == (C.PROVEN, None, 7.0) and r.ok and r.over_budget
     monkeypatch.setattr(C, "all_claims", lambda: [c])
-    monkeypatch.setattr(C, "check_all", lambda claims: [r])
-    _, problems = report.build(None, stream=io.StringIO())
-    assert any(p.startswith("claim test:slow: took") for p in problems), problems
-    assert report.main(["--out", str(tmp_path)]) == 1  # make check fails, naming the claim
-    assert "ERROR: claim test:slow: took" in capsys.readouterr().err
+    monkeypatch.setattr(report, "kernels_by_claim", dict)
+    out = io.StringIO()
+    results, problems = report.build(None, stream=out)
+    assert problems == [] and [r.status for r in results] == [C.PROVEN]
+    assert "warning: claim test:slow took 7.00 s CPU, over its budget of 1 s" in out.getvalue()
+    assert report.main(["--out", str(tmp_path), "--quiet"]) == 0  # make check passes
+    assert json.loads((tmp_path / "claims.json").read_text())[0]["status"] == C.PROVEN
+    captured = capsys.readouterr()
+    assert "warning: claim test:slow" in captured.out and "[1/1]" not in captured.out  # quiet: warnings only
+    assert captured.err == ""
+
+
+def test_a_failed_run_says_so_and_leaves_the_report_as_it_was(monkeypatch, tmp_path, capsys):
+    bad = C.claim("test:lemma", "wrong lemma", register=False)(lambda: ck.require_equal(sp.eye(2), sp.zeros(2)))
+    good = C.claim("test:dep", "rests on it", register=False, uses=("test:lemma",))(
+        lambda: ck.require_equal(sp.eye(2), sp.eye(2)))
+    monkeypatch.setattr(C, "_REGISTRY", {**C._REGISTRY, "test:lemma": bad, "test:dep": good})
+    monkeypatch.setattr(C, "all_claims", lambda: [bad, good])
+    monkeypatch.setattr(report, "kernels_by_claim", dict)
+    before = {name: f"the previous {name}\n" for name in ("claims.json", "claims.md", "claims.html")}
+    for name, text in before.items():
+        (tmp_path / name).write_text(text)
+    assert report.main(["--out", str(tmp_path)]) == 1
+    assert {p.name: p.read_text() for p in tmp_path.iterdir()} == before
+    err = capsys.readouterr().err
+    assert "ERROR: claim test:lemma: Refuted" in err and "ERROR: claim test:dep: rests on failed" in err
+    assert f"{tmp_path} is left as it was" in err
+
+
+# --- the proofs in a pool of processes -------------------------------------------------------
+
+POOLED = ["se3:inverse", "eq:4.9", "eq:4.11", "twist:remark:expressed-frame", "log:atan2:quadrants",
+          "so3:inverse", "eq:4.1", "power:invariance"]
+
+
+def test_the_pool_gives_the_serial_results_in_the_same_order():
+    claims = [C.get(cid) for cid in POOLED]
+    assert any(c.status == C.FALSE for c in claims) and any(c.uses for c in claims)
+    key = lambda rs: [(r.claim.id, r.status, r.counterexample, r.error) for r in rs]
+    serial = C.check_all(claims, jobs=1)
+    assert key(C.check_all(claims, jobs=2)) == key(serial) == key(C.check_all(claims, jobs=3))
+    assert [r.claim for r in serial] == claims and all(r.ok for r in serial)
+
+
+def test_in_the_pool_a_claim_whose_lemma_failed_fails(monkeypatch):
+    lemma = C.get("se3:inverse")
+    dependents = [c for c in CLAIMS if lemma.id in c.uses][:2]
+    assert dependents
+    monkeypatch.setattr(lemma, "proof", lambda: ck.require_equal(sp.eye(2), sp.zeros(2)))  # seen by forked workers
+    results = C.check_all([lemma, *dependents], jobs=2)
+    assert [r.status for r in results] == [C.FAILED] * (1 + len(dependents))
+    assert all("rests on failed" in r.error and lemma.id in r.error for r in results[1:])
+
+
+def test_jobs_must_be_positive():
+    with pytest.raises(ValueError, match="jobs"):
+        C.check_all([], jobs=0)
+
+
+# --- make check's command on a machine several times slower ----------------------------------
+
+SLOW_CLOCKS = """# Every clock of the time module runs {factor} times fast: each proof looks {factor} times slower.
+import time
+
+def _slowed(clock):
+    origin = clock()
+    return lambda: origin + {factor} * (clock() - origin)
+
+for _name in ("process_time", "perf_counter", "monotonic", "time", "thread_time"):
+    setattr(time, _name, _slowed(getattr(time, _name)))
+    _ns = getattr(time, _name + "_ns")
+    setattr(time, _name + "_ns", lambda _ns=_ns, _o=_ns(): _o + {factor} * (_ns() - _o))
+"""
+
+
+def _make_check_command() -> list[str]:
+    """The command `make check` runs, from the Makefile, with $(PYTHON) this interpreter."""
+    makefile = (ROOT / "Makefile").read_text()
+    recipe = makefile.split("\ncheck:", 1)[1].split("\n\n", 1)[0]
+    (line,) = [ln.strip() for ln in recipe.splitlines() if "screwgen.codegen.report" in ln]
+    words = line.split()
+    assert words[0] == "$(PYTHON)" and "--out" in words, line
+    return [sys.executable, *words[1:]]
+
+
+def test_make_check_on_a_machine_ten_times_slower_writes_the_same_report(tmp_path):
+    """Every clock of the proof run, in every worker, made 10 times slower: the claims go over
+    their budgets (warnings), the verdicts and the report's bytes stay those checked in."""
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(SLOW_CLOCKS.format(factor=10))
+    out = tmp_path / "report"
+    cmd = _make_check_command()
+    cmd[cmd.index("--out") + 1] = str(out)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(hook), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    run = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    assert "over its budget" in run.stdout, "the clocks were not slowed: no claim went over its budget"
+    for name in ("claims.json", "claims.md", "claims.html"):
+        assert (out / name).read_bytes() == (ROOT / "generated" / "report" / name).read_bytes(), name
 
 
 # --- the report as a document ----------------------------------------------------------------

@@ -47,7 +47,7 @@ the Markdown report and its MathML rendering show one notation. Shared proof obj
 matrices, translations, functions of time) are in :mod:`.symbols`, exact polynomial matrices in
 :mod:`.polynomials`.
 
-Speed (each claim within its budget of CPU time, at most 5 s, all of them within 20 s): build objects from
+Speed (a benchmark, never a verdict): build objects from
 :mod:`screwgen.derivations.parameterisations` (rational quaternion rotations, rates Ṙ = R ω̃ at an
 instant, planar (c, s) modulo c² + s² − 1), multiply with ``ck.prod`` (exact sparse polynomial /
 rational-function arithmetic, far faster than expanding SymPy expressions), use generic symbol
@@ -61,10 +61,16 @@ decisive check at all is a failure, never silently proven. A counterexample must
 of :func:`checker.refute_equal` (or another ``refute_*``), which verifies with exact arithmetic
 that the printed statement fails.
 
-``budget`` (seconds, default 1, at most :data:`LIMIT`) is the time the claim is held to: a claim
-whose proof and counterexample take more CPU time than its budget FAILS (and so does ``make
-check``, naming it), as does a run of all claims over :data:`TOTAL_LIMIT`. The report writes the
-budget, not the measured time, so that it is byte-reproducible.
+``budget`` (seconds of CPU time, one of :data:`BUDGETS`, default 1) is what the claim's proof and
+counterexample take on the reference machine, with room to spare: ``make bench`` (bench/claims.py)
+reports each claim's CPU time beside it and names the claims over it, and ``make check`` prints a
+warning for them. Time never decides a verdict: a claim is proven, false as written or a definition
+when its proof says so, on any machine however slow or busy, and FAILED only when its proof (or a
+lemma's) failed. The report prints the budget, never a measured time, so that it is
+byte-reproducible.
+
+:func:`check_all` runs the claims in a pool of processes, one per core by default; the results are
+the serial run's, in the same order.
 
 A chapter's statement is its words verbatim (LaTeX spelling aside; `` … `` marks an elision),
 checked against the chapter by the quote test; ``paraphrase=True`` says that the statement is the
@@ -81,15 +87,19 @@ false-as-written claim of the chapter has a ``kind``: a typo or index slip, nota
 or a false mathematical statement.
 
 API: :func:`claim`, :class:`Claim`, :class:`Result`, :func:`all_claims`, :func:`get`,
-:func:`check`, :func:`check_all`, constants :data:`PROVEN`, :data:`FALSE`, :data:`DEFINITION`,
-:data:`FAILED`, :data:`LIMIT`.
+:func:`check`, :func:`check_all`, :func:`cores`, constants :data:`PROVEN`, :data:`FALSE`,
+:data:`DEFINITION`, :data:`FAILED`, :data:`LIMIT`, :data:`TOTAL_LIMIT`, :data:`BUDGETS`.
 """
 from __future__ import annotations
 
+import concurrent.futures
 import functools
 import importlib
+import multiprocessing
+import os
 import pkgutil
 import re
+import sys
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -104,16 +114,14 @@ FAILED = "failed"
 STATUSES = (PROVEN, FALSE, DEFINITION)
 #: The two ways a false-as-written statement is refuted (``Claim.refutation_kind``).
 COUNTEREXAMPLE, TYPE_ARGUMENT = "exact counterexample", "shape or type argument"
-#: Hard limit in seconds per claim: no budget is larger.
+#: The largest budget a claim may declare (seconds of CPU time on the reference machine).
 LIMIT = 5.0
-#: Limit in seconds for all claims together (``make check`` fails beyond it): about twice what they
-#: take alone (13 s for 97), since CPU time too grows by half when the other core is busy (a
-#: shared core's caches and execution units): 19.8 s measured so under load.
+#: The budget of all claims together (seconds of CPU time on the reference machine: 13 s for 97
+#: claims idle, 20 s with the other core busy), for ``make bench`` to hold the total to.
 TOTAL_LIMIT = 30.0
-#: The budgets a claim may declare; a claim whose proof takes more CPU time than its budget fails.
-#: CPU time, not wall-clock time: a machine shared with other jobs must not fail a proof. A claim's
-#: budget leaves room for the lowest SymPy CI tests (1.13, up to twice as slow as 1.14 on some
-#: proofs: eq:4.8 0.6–1.3 s there, 0.3–0.5 s on 1.14) and for a busy machine.
+#: The budgets a claim may declare: its CPU time on the reference machine with room to spare (for
+#: the lowest SymPy CI tests, 1.13, up to twice as slow as 1.14 on some proofs, and for a busy
+#: machine). A benchmark's figure, never a verdict's.
 BUDGETS = (1.0, 2.0, LIMIT)
 
 _ID = re.compile(r"^[a-z0-9:._-]+$")
@@ -176,14 +184,19 @@ class Claim:
 class Result:
     claim: Claim
     status: str  # PROVEN, FALSE, DEFINITION, or FAILED
-    seconds: float  # wall-clock time
+    seconds: float  # wall-clock time of the proof (and counterexample)
     counterexample: str | None = None
     error: str | None = None
-    cpu: float = 0.0  # CPU time of this process, the time held to the claim's budget
+    cpu: float = 0.0  # CPU time of the process that ran it, the time bench compares with the budget
 
     @property
     def ok(self) -> bool:
         return self.status == self.claim.status and self.error is None
+
+    @property
+    def over_budget(self) -> bool:
+        """Took more CPU time than the claim's budget: a benchmark's warning, not a failure."""
+        return self.cpu > self.claim.budget
 
 
 def claim(id: str, statement: str, *, status: str = PROVEN, correction: str | None = None,
@@ -268,7 +281,8 @@ def _sort_key(id: str):
 
 
 def check(c: Claim) -> Result:
-    """Run a claim's proof (and counterexample); never raises. A failure of any kind is FAILED."""
+    """Run a claim's proof (and counterexample); never raises. A failure of any kind is FAILED;
+    the time it took is measured, never judged."""
     t0, c0 = time.perf_counter(), time.process_time()
     cex = None
     try:
@@ -293,8 +307,6 @@ def check(c: Claim) -> Result:
         if not isinstance(e, (checker.Refuted, checker.Undecided)):
             error += "\n" + traceback.format_exc(limit=3)
     seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
-    if status != FAILED and cpu > c.budget:
-        status, error = FAILED, f"took {cpu:.2f} s of CPU time, over its budget of {c.budget:g} s"
     return Result(c, status, seconds, str(cex) if cex is not None else None, error, cpu)
 
 
@@ -318,11 +330,69 @@ def cycles(claims) -> dict[str, list[str]]:
     return out
 
 
-def check_all(claims=None) -> list[Result]:
-    """Check every claim; a claim whose lemma (``uses``) failed or is missing fails too, and so does
-    every claim on a cycle of ``uses``."""
-    claims = all_claims() if claims is None else claims
-    results = [check(c) for c in claims]
+def cores() -> int:
+    """The cores this process may run on (``taskset`` and cgroup CPU sets respected)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def _check_registered(cid: str) -> tuple:
+    """A pool worker's job: the claim registered under ``cid``, checked; the result as plain data
+    (a Claim holds its proof function, which pickle cannot name: the decorator replaced it)."""
+    r = check(get(cid))
+    return r.status, r.seconds, r.counterexample, r.error, r.cpu
+
+
+def _context():
+    # fork on Linux: the workers start with the registry the parent imported (and any claim a
+    # caller patched) instead of importing SymPy and every claim again; spawn elsewhere.
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if sys.platform.startswith("linux") and "fork" in methods
+                                       else "spawn")
+
+
+def _check_in_pool(claims: list[Claim], jobs: int, progress) -> list[Result]:
+    results: dict[str, Result] = {}
+    # the dearest first (by budget), so that no long proof starts last and runs alone
+    order = sorted(claims, key=lambda c: -c.budget)
+    with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=_context()) as pool:
+        futures = {pool.submit(_check_registered, c.id): c for c in order}
+        for future in concurrent.futures.as_completed(futures):
+            c = futures[future]
+            try:
+                status, seconds, cex, error, cpu = future.result()
+            except Exception as e:  # noqa: BLE001 - a worker that died: the claim is not proven
+                status, seconds, cex, error, cpu = FAILED, 0.0, None, f"the proof's process failed: {e!r}", 0.0
+            results[c.id] = Result(c, status, seconds, cex, error, cpu)
+            if progress is not None:
+                progress(results[c.id], len(results), len(claims))
+    return [results[c.id] for c in claims]
+
+
+def check_all(claims=None, *, jobs: int | None = None, progress=None) -> list[Result]:
+    """Check every claim (in the given order; default all, in the chapter's); a claim whose lemma
+    (``uses``) failed or is missing fails too, and so does every claim on a cycle of ``uses``.
+
+    ``jobs`` processes run the proofs (default :func:`cores`); 1 runs them here, one after the
+    other. Every proof is independent of the others' results (a lemma's verdict is applied after),
+    so the results are the same, in the same order, for any ``jobs``. Claims not in the registry
+    (built with ``register=False``) are checked here. ``progress(result, done, total)`` is called as
+    each claim is settled, in the order they finish."""
+    claims = list(all_claims() if claims is None else claims)
+    jobs = cores() if jobs is None else jobs
+    if jobs < 1:
+        raise ValueError(f"jobs must be at least 1, not {jobs}")
+    registered = all(_REGISTRY.get(c.id) is c for c in claims)
+    if jobs > 1 and len(claims) > 1 and registered:
+        results = _check_in_pool(claims, min(jobs, len(claims)), progress)
+    else:
+        results = []
+        for c in claims:
+            results.append(check(c))
+            if progress is not None:
+                progress(results[-1], len(results), len(claims))
     circular = cycles(claims)
     results = [Result(r.claim, FAILED, r.seconds, r.counterexample,
                       f"rests on a circular argument: {' -> '.join(circular[r.claim.id])}", r.cpu)
@@ -344,6 +414,6 @@ def check_all(claims=None) -> list[Result]:
     return results
 
 
-__all__ = ["claim", "Claim", "Result", "all_claims", "get", "check", "check_all", "cycles", "checker",
+__all__ = ["claim", "Claim", "Result", "all_claims", "get", "check", "check_all", "cycles", "cores", "checker",
            "chapter", "PROVEN", "FALSE", "DEFINITION", "FAILED", "COUNTEREXAMPLE", "TYPE_ARGUMENT",
-           "LIMIT", "TOTAL_LIMIT"]
+           "LIMIT", "TOTAL_LIMIT", "BUDGETS"]
