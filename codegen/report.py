@@ -26,7 +26,7 @@ from pathlib import Path
 
 from screwgen.derivations import claims as registry
 
-from screwgen.derivations.claims.chapter import CHAPTER, CHAPTER_FILE, KIND_PLURALS, KIND_TITLES, KINDS
+from screwgen.derivations.claims.chapter import CHAPTER, CHAPTER_FILE, CHAPTER_SHA256, KIND_PLURALS, KIND_TITLES, KINDS
 
 from . import report_html
 from .chapter import CHAPTER_MODULES as KERNEL_MODULES
@@ -57,9 +57,9 @@ def kernels_by_claim() -> dict[str, list[str]]:
     return {c: sorted(set(ks)) for c, ks in out.items()}
 
 
-def bucket(claim: registry.Claim) -> str:
-    b = claim.budget
-    return f"< {int(b) if float(b).is_integer() else b} s"
+def budget(seconds: float) -> str:
+    """A claim's CPU-time budget as the Markdown prints it ("1 s")."""
+    return f"{int(seconds) if float(seconds).is_integer() else seconds} s"
 
 
 def entry(result: registry.Result, kernels: dict[str, list[str]]) -> dict:
@@ -76,7 +76,7 @@ def entry(result: registry.Result, kernels: dict[str, list[str]]) -> dict:
         "correction": c.correction,
         "counterexample": result.counterexample,
         "method": method,
-        "seconds": bucket(c),
+        "seconds": c.budget,  # the budget, never a measured time: the same bytes on every machine
         "kernels": kernels.get(c.id, []),
         "origin": c.origin,
         "section": c.section.name,
@@ -125,9 +125,11 @@ METHOD_NOTE = (
     "quaternion, polynomial remainders, exact polynomial rings); numbers appear only in counterexamples, where "
     "the failure of the printed statement is verified with exact arithmetic. A claim is read as the chapter's "
     "reader would read it, a universal claim only where the text states one; a compound sentence is split so "
-    "that only its wrong part is false. *Line* is the line of `seed/" + CHAPTER_FILE + "` on which the claim "
-    "is printed; *time* is the CPU-time budget the claim is held to (`make check` fails a claim over it and "
-    "prints the measured times)."
+    "that only its wrong part is false. *Line* is the line of the chapter's file `" + CHAPTER_FILE + "` "
+    "(SHA-256 `" + CHAPTER_SHA256 + "`) on which the claim is printed. *Budget* is the CPU time that "
+    "`make bench` holds the claim's proof and counterexample to, naming those over it: a benchmark's figure, "
+    "no part of the verdict. A slower or busier machine takes longer, reaches the same verdicts and writes "
+    "this same report."
 )
 
 
@@ -167,13 +169,13 @@ def render_markdown(entries: list[dict]) -> str:
     if failed:
         lines += ["## FAILED", ""] + [f"- [`{e['id']}`](#{_anchor(e['id'])}): {e['method']}" for e in failed] + [""]
     for title, group in sections(entries):
-        lines += [f"## {title}", "", "| claim | line | origin | status | time | kernels |",
+        lines += [f"## {title}", "", "| claim | line | origin | status | budget | kernels |",
                   "| --- | --- | --- | --- | --- | --- |"]
         for e in group:
             ks = ", ".join(f"`{k}`" for k in e["kernels"]) or "—"
             status = e["status"] + (f" ({e['kind']})" if e["kind"] else "")
             lines.append(f"| [`{e['id']}`](#{_anchor(e['id'])}) | {e['line'] or '—'} | {e['origin']} | {status} | "
-                         f"{e['seconds']} | {ks} |")
+                         f"{budget(e['seconds'])} | {ks} |")
         lines.append("")
         for e in group:
             lines += [f'<a id="{_anchor(e["id"])}"></a>', "", f"### `{e['id']}`", ""]
@@ -192,7 +194,7 @@ def render_markdown(entries: list[dict]) -> str:
                 lines += [f"**Note.** {e['note']}", ""]
             if e["counterexample"]:
                 lines += [f"**Counterexample.** {e['counterexample']}", ""]
-            lines += [f"**Method.** {e['method']}", "", f"**Time.** {e['seconds']}", "",
+            lines += [f"**Method.** {e['method']}", "", f"**Budget.** {budget(e['seconds'])} of CPU time", "",
                       "**Kernels resting on it.** " + (", ".join(f"`{k}`" for k in e["kernels"]) or "none"), ""]
     return "\n".join(lines).rstrip("\n") + "\n"
 

@@ -3,14 +3,19 @@
 ``call_c(kernel, *inputs, single=False)`` takes and returns NumPy arrays shaped like the NumPy
 backend's; ctypes signatures come from the kernel registry, so new kernels are covered as soon as
 they are registered (see ``harness.py`` for ``call_numpy``, ``call_casadi``, ``call_sympy``).
+``chapter_lines`` is the chapter's text, from the file ``$SCREWGEN_CHAPTER`` names.
 """
 from __future__ import annotations
 
+import hashlib
+import os
 import shutil
+from pathlib import Path
 
 import pytest
 
 import harness
+from screwgen.derivations.claims.chapter import CHAPTER_FILE, CHAPTER_SHA256
 
 
 @pytest.fixture(scope="session")
@@ -54,3 +59,25 @@ def numpy_path(request):
         if request.param == "compiled" and not sg.compiled_loops():
             pytest.fail("screwgen.numpy's compiled loops are not built: run `make`")
         yield request.param
+
+
+@pytest.fixture(scope="session")
+def chapter_lines() -> list[str]:
+    """The chapter's lines (``lines[k - 1]`` is line k), read from the file that the environment
+    variable SCREWGEN_CHAPTER names, checked to be the text whose SHA-256 the report records.
+    The chapter is not part of the repository (it is not ours to copy): without the variable the
+    test that needs it is skipped, saying so; `.ci/run` sets it where the file exists."""
+    path = os.environ.get("SCREWGEN_CHAPTER")
+    if not path:
+        pytest.skip(f"SCREWGEN_CHAPTER is not set: it names the chapter's file ({CHAPTER_FILE}), which the "
+                    "repository does not hold; set it to check the report's quotes and line numbers")
+    return read_chapter(Path(path))  # a variable naming a missing or different file is an error
+
+
+def read_chapter(path: Path) -> list[str]:
+    """The lines of the chapter's file at ``path``, refused unless its SHA-256 is CHAPTER_SHA256."""
+    data = path.read_bytes()
+    digest = hashlib.sha256(data).hexdigest()
+    assert digest == CHAPTER_SHA256, (f"{path} is not the chapter the claims' lines are for: SHA-256 {digest}, "
+                                      f"expected {CHAPTER_SHA256} (chapter.CHAPTER_SHA256)")
+    return data.decode("utf-8").split("\n")

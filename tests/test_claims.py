@@ -2,6 +2,7 @@
 kernels cite existing claims, and generated/report is a fresh regeneration."""
 from __future__ import annotations
 
+import contextlib
 import html
 import io
 import json
@@ -347,6 +348,29 @@ def test_a_failed_run_says_so_and_leaves_the_report_as_it_was(monkeypatch, tmp_p
     assert f"{tmp_path} is left as it was" in err
 
 
+def test_a_proof_resting_on_an_undeclared_claim_fails(monkeypatch):
+    class Count:  # what checker.counting() yields, with the other claims' statements a proof called
+        n, claims = 1, ("se3:inverse", "test:self")
+
+    monkeypatch.setattr(ck, "counting", lambda: contextlib.nullcontext(Count()))
+    c = C.claim("test:self", "x", register=False)(lambda: None)
+    r = C.check(c)
+    assert r.status == C.FAILED and "relies on claim(s) ['se3:inverse'] not declared in uses" in r.error
+    c = C.claim("test:self", "x", register=False, uses=("se3:inverse",))(lambda: None)
+    assert C.check(c).status == C.PROVEN
+
+
+def test_claims_on_a_cycle_of_uses_fail():
+    ok = lambda: ck.require_equal(sp.eye(2), sp.eye(2))
+    a = C.claim("test:a", "a", register=False, uses=("test:b",))(ok)
+    b = C.claim("test:b", "b", register=False, uses=("test:a",))(ok)
+    after = C.claim("test:after", "rests on the cycle", register=False, uses=("test:a",))(ok)
+    alone = C.claim("test:alone", "on nothing", register=False)(ok)
+    rs = C.check_all([a, b, after, alone])
+    assert [r.status for r in rs] == [C.FAILED, C.FAILED, C.FAILED, C.PROVEN]
+    assert "circular" in rs[0].error and "circular" in rs[1].error and "rests on failed" in rs[2].error
+
+
 # --- the proofs in a pool of processes -------------------------------------------------------
 
 POOLED = ["se3:inverse", "eq:4.9", "eq:4.11", "twist:remark:expressed-frame", "log:atan2:quadrants",
@@ -525,18 +549,9 @@ def test_latex_is_written_in_raw_strings():
                 raise AssertionError(f"{name}.py:{tok.start[0]}: LaTeX in a plain string: {s[:60]}")
 
 
-def _chapter_lines() -> list[str]:
-    """The chapter file, from the shared folder beside the repository (where the project keeps it)."""
-    from screwgen.derivations.claims.chapter import CHAPTER_FILE
-    for folder in (ROOT.parent / "shared" / "seed", ROOT / "seed"):
-        if (folder / CHAPTER_FILE).exists():
-            return (folder / CHAPTER_FILE).read_text(encoding="utf-8").split("\n")
-    raise AssertionError(f"{CHAPTER_FILE} not found in ../shared/seed/ or seed/ beside the repository")
-
-
-def test_line_references_point_into_the_chapter():
+def test_line_references_point_into_the_chapter(chapter_lines):
     from screwgen.derivations.claims import chapter
-    lines = _chapter_lines()
+    lines = chapter_lines
     assert len(lines) == chapter.LAST_LINE
     assert chapter.SECTIONS == tuple(sorted(chapter.SECTIONS, key=lambda s: s.line))
     for s in chapter.SECTIONS:
@@ -550,6 +565,14 @@ def test_line_references_point_into_the_chapter():
                        ("angvel:change-frame:wording", "from  $\\Psi_i$  to  $\\Psi_j$"),
                        ("thm:1", "any element of SE(3)"), ("eq:4.9", "H_l^l"), ("pdot:rotation:frame", "in the frame  $\\Psi_i$")]:
         assert words in lines[C.get(cid).line - 1], cid
+
+
+def test_a_chapter_file_with_other_bytes_is_refused(tmp_path):
+    from conftest import read_chapter
+    other = tmp_path / "chapter.md"
+    other.write_text("# 4 Rigid body spatial kinematics\n")
+    with pytest.raises(AssertionError, match="not the chapter the claims' lines are for"):
+        read_chapter(other)
 
 
 def test_one_notation_latex():

@@ -11,6 +11,9 @@ from dataclasses import dataclass
 
 #: The chapter's file name (line references are into this file).
 CHAPTER_FILE = "chapter4-rigid-body-spatial-kinematics.md"
+#: The SHA-256 of the chapter's file whose lines the claims name (the report prints it, so that a
+#: reader can tell which text the line numbers are for; the quote test checks the file it reads).
+CHAPTER_SHA256 = "a7c768690ebace2aec83f1d27f88ec679c1a6be40dd975095f6921c1c1c37703"
 
 #: Who states the claim: the chapter, or screwgen (a lemma, a convention, a kernel's own form).
 CHAPTER, SCREWGEN = "chapter", "screwgen"
@@ -79,5 +82,5 @@ def order(line: int | None) -> tuple[int, int]:
     return (1, 0) if line is None else (0, line)
 
 
-__all__ = ["CHAPTER_FILE", "CHAPTER", "SCREWGEN", "ORIGINS", "TYPO", "NOTATION", "FALSE", "KINDS",
+__all__ = ["CHAPTER_FILE", "CHAPTER_SHA256", "CHAPTER", "SCREWGEN", "ORIGINS", "TYPO", "NOTATION", "FALSE", "KINDS",
            "KIND_TITLES", "KIND_PLURALS", "Section", "SECTIONS", "BEYOND", "LAST_LINE", "section_of", "order"]
