@@ -101,9 +101,22 @@ def test_sdist_has_what_its_tests_and_make_need(dists):
     for p in ("tests/conftest.py", "tests/harness.py", "LICENSE", "Makefile", "constraints.txt",
               "generated/c/screwgen.h", "generated/c/screwgen.c", "generated/numpy/_loops.c",
               "generated/report/claims.md", "generated/report/claims.json",
-              "conventions/__init__.py", "docs/conventions.md"):
+              "conventions/__init__.py", "docs/conventions.md", "docs/design.md"):
         assert p in names, p
     assert {p.relative_to(ROOT).as_posix() for p in (ROOT / "tests").glob("*.py")} <= names
+
+
+def test_the_table_tests_pass_in_the_unpacked_sdist_alone(dists, tmp_path):
+    """The sdist unpacked into an empty folder, nothing beside it: the tests that check
+    docs/design.md's and README's kernel tables pass there (they read nothing outside it)."""
+    with tarfile.open(dists["sdist"]) as t:
+        # the "data" filter where this Python has it (3.10.12, 3.11.4 on): no links out, no absolute paths
+        t.extractall(tmp_path / "empty", **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
+    (top,) = (tmp_path / "empty").iterdir()
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_tables.py"],
+                         cwd=top, capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    assert " passed" in run.stdout and "skipped" not in run.stdout, run.stdout[-500:]
 
 
 def test_build_prints_no_setuptools_warning(dists):

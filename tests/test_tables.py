@@ -1,5 +1,5 @@
-"""README's and DESIGN's kernel tables agree with the registry: the same set of names, and in
-DESIGN's tables the input and output sizes wherever a row states them."""
+"""README's and docs/design.md's kernel tables agree with the registry: the same set of names, and
+in the design's tables the input and output sizes wherever a row states them."""
 from __future__ import annotations
 
 import re
@@ -8,7 +8,7 @@ import pytest
 
 from harness import KERNELS, ROOT
 
-DESIGN = ROOT.parent / "shared" / "DESIGN.md"
+DESIGN = ROOT / "docs" / "design.md"
 README = ROOT / "README.md"
 BY_NAME = {k.name: k for k in KERNELS}
 
@@ -87,9 +87,9 @@ def check_design(text: str, kernels: dict) -> list[str]:
         problems.append(f"named twice: {sorted({n for n in named if named.count(n) > 1})}")
     missing, unknown = set(kernels) - set(named), set(named) - set(kernels)
     if missing:
-        problems.append(f"registered but not in DESIGN's tables: {sorted(missing)}")
+        problems.append(f"registered but not in the design's tables: {sorted(missing)}")
     if unknown:
-        problems.append(f"in DESIGN's tables but not registered: {sorted(unknown)}")
+        problems.append(f"in the design's tables but not registered: {sorted(unknown)}")
     for names, ins, outs in rows:
         for name, i_cell, o_cell in zip(names, _alternatives(ins, len(names)), _alternatives(outs, len(names))):
             k = kernels.get(name)
@@ -111,9 +111,9 @@ def readme_names(text: str) -> set[str]:
 
 
 def test_design_tables_match_the_registry():
-    assert DESIGN.is_file(), "DESIGN.md is expected at ../shared/DESIGN.md from the repository root"
+    assert DESIGN.is_file(), f"the project's design document {DESIGN} is missing"
     problems = check_design(DESIGN.read_text(encoding="utf-8"), BY_NAME)
-    assert not problems, "DESIGN's kernel tables disagree with the registry:\n" + "\n".join(problems)
+    assert not problems, "docs/design.md's kernel tables disagree with the registry:\n" + "\n".join(problems)
 
 
 def test_readme_names_every_kernel():
