@@ -1,4 +1,4 @@
-"""The Makefile's steps run only when their inputs changed: a second `make` does nothing, fast.
+"""The Makefile's steps run only when their inputs changed: a second `make` runs nothing.
 
 Run on a copy of the tree whose `.venv/bin/python` is a stand-in that records how it was called,
 so the test sees which steps ran without regenerating or proving anything, and leaves the tree
@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-import time
 from pathlib import Path
 
 import pytest
@@ -36,24 +35,36 @@ def tree(tmp_path) -> Path:
     return tmp_path
 
 
-def make(tree: Path, *args: str) -> tuple[list[str], str, float]:
-    """The stand-in's calls during one `make`, make's output, and the seconds it took."""
+def make(tree: Path, *args: str) -> tuple[list[str], str]:
+    """The stand-in's calls during one `make`, and make's output."""
     calls = tree / ".venv" / "calls"
     before = calls.read_text().splitlines() if calls.exists() else []
-    t0 = time.perf_counter()
     out = subprocess.run(["make", "-C", str(tree), *args], capture_output=True, text=True)
-    dt = time.perf_counter() - t0
     assert out.returncode == 0, out.stdout + out.stderr
     after = calls.read_text().splitlines() if calls.exists() else []
-    return after[len(before):], out.stdout, dt
+    return after[len(before):], out.stdout
 
 
-def test_second_make_does_nothing_in_under_3_s(tree):
-    calls, _, _ = make(tree)
+def test_second_make_runs_nothing(tree):
+    calls, _ = make(tree)
     assert calls == [GENERATE, PROVE]  # a fresh venv: both steps
-    calls, out, dt = make(tree)
-    assert calls == [] and dt < 3.0, (calls, dt)
+    calls, out = make(tree)
+    assert calls == [], calls  # no Python at all: only the digests, whatever the machine's speed
     assert "generated/ is current" in out and "claims are proven" in out
+
+
+def test_a_failed_proof_run_is_not_recorded_as_proven(tree):
+    """`make check` that fails (a claim failed: the report command exits 1) fails make, and the
+    next `make` proves again instead of calling the claims proven."""
+    stub = tree / ".venv" / "bin" / "python"
+    make(tree)
+    (tree / "derivations" / "claims" / "extra.py").write_text('"""more"""\n')
+    ok = stub.read_text()
+    stub.write_text(ok + 'case "$*" in *screwgen.codegen.report*) exit 1;; esac\n')
+    out = subprocess.run(["make", "-C", str(tree)], capture_output=True, text=True)
+    assert out.returncode != 0
+    stub.write_text(ok)
+    assert make(tree)[0] == [PROVE]
 
 
 def append(path: Path, text: str) -> None:
