@@ -8,8 +8,8 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import (c_kernels, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers, pinocchio_ref,
-               regen, robot)
+from . import (c_kernels, claims, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers,
+               pinocchio_ref, regen, robot)
 
 
 class Section(NamedTuple):
@@ -35,6 +35,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("memory", "NumPy broadcasting: peak memory", memory.section),
     Section("pinocchio", "Pinocchio (Python bindings) vs screwgen from Python", pinocchio_ref.section),
     Section("regen", "Regenerating every kernel", regen.section),
+    Section("claims", "Proving the claims: make check on one core and on all, each claim against its budget",
+            claims.section),
     Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd) and Pinocchio's C++",
             robot.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",

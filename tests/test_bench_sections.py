@@ -18,7 +18,7 @@ from bench import sections  # noqa: E402
 def test_section_names_are_unique_and_every_one_callable():
     names = [s.name for s in sections.SECTIONS]
     assert len(names) == len(set(names))
-    assert {"ops", "forms", "c", "callgrind", "explog", "peers", "numpy", "memory", "pinocchio", "regen", "m4",
+    assert {"ops", "forms", "c", "callgrind", "explog", "peers", "numpy", "memory", "pinocchio", "regen", "claims", "m4",
             "accuracy"} <= set(names)
     assert all(callable(s.run) and s.title for s in sections.SECTIONS)
 
