@@ -2,7 +2,6 @@
 kernels cite existing claims, and generated/report is a fresh regeneration."""
 from __future__ import annotations
 
-import contextlib
 import html
 import io
 import json
@@ -348,15 +347,12 @@ def test_a_failed_run_says_so_and_leaves_the_report_as_it_was(monkeypatch, tmp_p
     assert f"{tmp_path} is left as it was" in err
 
 
-def test_a_proof_resting_on_an_undeclared_claim_fails(monkeypatch):
-    class Count:  # what checker.counting() yields, with the other claims' statements a proof called
-        n, claims = 1, ("se3:inverse", "test:self")
-
-    monkeypatch.setattr(ck, "counting", lambda: contextlib.nullcontext(Count()))
-    c = C.claim("test:self", "x", register=False)(lambda: None)
+def test_a_proof_resting_on_an_undeclared_claim_fails():
+    lemma = C.get("se3:inverse")
+    c = C.claim("test:self", "x", register=False)(lambda: lemma.proof())
     r = C.check(c)
-    assert r.status == C.FAILED and "relies on claim(s) ['se3:inverse'] not declared in uses" in r.error
-    c = C.claim("test:self", "x", register=False, uses=("se3:inverse",))(lambda: None)
+    assert r.status == C.FAILED and "relies on claim(s) ['se3:inverse']" in r.error, r.error
+    c = C.claim("test:self", "x", register=False, uses=("se3:inverse",))(lambda: lemma.proof())
     assert C.check(c).status == C.PROVEN
 
 
@@ -368,7 +364,7 @@ def test_claims_on_a_cycle_of_uses_fail():
     alone = C.claim("test:alone", "on nothing", register=False)(ok)
     rs = C.check_all([a, b, after, alone])
     assert [r.status for r in rs] == [C.FAILED, C.FAILED, C.FAILED, C.PROVEN]
-    assert "circular" in rs[0].error and "circular" in rs[1].error and "rests on failed" in rs[2].error
+    assert "circular" in rs[0].error and "circular" in rs[1].error and "rests on failed" in rs[2].error, rs
 
 
 # --- the proofs in a pool of processes -------------------------------------------------------
