@@ -33,10 +33,33 @@ ANGLES = [0.0, 1e-12, 1e-8, 1e-6, 1e-4, 0.3, 1.0, 2.0, math.pi / 2, 3.0, math.pi
 
 # --- helpers --------------------------------------------------------------------------------------
 
+EPS = np.finfo(float).eps
+#: Pinocchio's Taylor threshold for its Jacobians' coefficients (TaylorSeriesExpansion<double>::
+#: precision<3>() = ε^¼ ≈ 1.2e-4): below it a series, above it the closed form.
+PIN_TAYLOR = EPS ** 0.25
+
+
 def pin_tol(th, scale=1.0):
-    """Pinocchio's Jacobians cancel between its Taylor threshold and θ ≈ 0.01 (≈ 1e-13 at θ = 1e-4,
-    where ours are within 1 ulp of a 50-digit reference: bench/accuracy.py)."""
-    return (1e-14 + 1e-17 / max(th, 1e-300)) * scale
+    """How far Pinocchio's J_r (Jexp3, Jexp6) may be from the exact value, ours being within an ulp
+    or two of it. Below PIN_TAYLOR its series for b = −(1 − cos θ)/θ² is −1/2 − θ²/24 (the θ² term's
+    sign flipped), off by θ²/12 times ŵ's entries (≤ θ): θ³/12, 8.3e-14 at θ = 1e-4, whatever the
+    CPU. Above it, 1 − cos θ carries cos θ's rounding (ε/4), divided by θ² and times ŵ: ε/(4θ)."""
+    model = th**3 / 12 if th < PIN_TAYLOR else EPS / (4 * th)
+    return (1e-14 + 2 * model) * scale
+
+
+def pin_log_tol(th, scale=1.0):
+    """How far Pinocchio's Jlog3(R), Jlog6(H) may be from the exact J_r⁻¹: they read θ and the axis
+    back from R, and near θ = π that costs ≈ 1.5 ε/(π − θ)² (against a 50-digit J_r⁻¹: 24 ε at
+    π − 0.15, 1.8e4 ε at π − 0.01; ours 1 ε at both); elsewhere as pin_tol."""
+    return pin_tol(th, scale) + 4 * EPS / (math.pi - th) ** 2 * scale
+
+
+def log_tol(th, base):
+    """How far log R may be from ω when R = exp(ω̃) is right to an ulp or two: ``base`` where the log
+    is well conditioned, and near θ = π the axis is fixed by (R − Rᵀ)/2 = sin θ ñ only, to
+    ε/sin θ ≈ ε/(π − θ): ω to θ ε/(π − θ), times a few for the entries' roundings."""
+    return base + 4 * EPS * th / (math.pi - th)
 
 
 def assert_close(a, b, tol, what=""):
@@ -130,11 +153,12 @@ def pin_twist(T):
 @pytest.mark.parametrize("w", samples(), ids=lambda w: f"{np.linalg.norm(w):.3g}")
 def test_so3_exp_oracles(w):
     R = exp3(w)
-    assert_close(R, pin.exp3(w), 4e-16, "pin.exp3")
+    assert_close(R, pin.exp3(w), 4 * EPS, "pin.exp3")  # entries ≤ 1, each side within 2 ulp
     th = np.linalg.norm(w)
-    if th > 1e-5:  # MR returns I below its NearZero threshold (1e-6), and cancels like ε/θ above
-        assert_close(R, mr.MatrixExp3(mr.VecToso3(w)), 1e-15 + 1e-16 / th, "mr.MatrixExp3")
-    assert_close(R.T @ R, np.eye(3), 1e-15, "orthogonal")
+    if th > 1e-5:  # MR returns I below its NearZero threshold (1e-6); its unit-axis Rodrigues is a few ulp off
+        assert_close(R, mr.MatrixExp3(mr.VecToso3(w)), 8 * EPS, "mr.MatrixExp3")
+    # sums of three products of entries each within an ulp or two: a few ε, however the BLAS rounds
+    assert_close(R.T @ R, np.eye(3), 8 * EPS, "orthogonal")
 
 
 @pytest.mark.parametrize("w", samples(), ids=lambda w: f"{np.linalg.norm(w):.3g}")
@@ -143,8 +167,8 @@ def test_so3_log_inverts_exp(w):
     got = log3(R)
     th = np.linalg.norm(w)
     if th < math.pi - 1e-5:
-        assert_close(got, w, 2e-15, "log exp")
-        assert_close(got, pin.log3(R), 2e-14, "pin.log3")  # Pinocchio itself loses ~30 ulp near θ = 3
+        assert_close(got, w, log_tol(th, 2e-15), "log exp")
+        assert_close(got, pin.log3(R), pin_log_tol(th), "pin.log3")  # Pinocchio loses ~ε/(π − θ)² near π
     else:  # near π the axis is determined to ~ε/(π − θ): compare exp(log R) with R, and ‖ω‖
         assert_close(exp3(got), R, 2e-15, "exp log near π")
         assert abs(np.linalg.norm(got) - th) <= 1e-10 or abs(np.linalg.norm(got) - th) < 2e-15
@@ -169,9 +193,9 @@ def test_se3_log_inverts_exp(T):
     th = np.linalg.norm(T[:3])
     scale = max(1.0, np.abs(T[3:]).max())
     if th < math.pi - 1e-5:
-        assert_close(got, T, 4e-15 * scale, "log exp")
+        assert_close(got, T, log_tol(th, 4e-15) * scale, "log exp")
         m = pin.log6(pin.SE3(H))
-        assert_close(got, np.r_[m.angular, m.linear], 2e-14 * scale, "pin.log6")  # pin: ~30 ulp near 3
+        assert_close(got, np.r_[m.angular, m.linear], pin_log_tol(th, scale), "pin.log6")  # as pin.log3
         if th > 1e-5:
             assert_close(got, mr.se3ToVec(mr.MatrixLog6(H)), (1e-14 + 1e-15 / th) * scale / (math.pi - th),
                          "mr.MatrixLog6")  # MR uses acos: ε/(π − θ) near π
@@ -233,10 +257,10 @@ def test_so3_jacobians(w):
     th = np.linalg.norm(w)
     assert_close(Jr, pin.Jexp3(w), pin_tol(th), "pin.Jexp3")
     assert_close(Jl, pin.Jexp3(-w), pin_tol(th), "J_l(w) = J_r(−w)")
-    assert_close(Jri, pin.Jlog3(R), pin_tol(th), "pin.Jlog3")
-    assert_close(Jl, R @ Jr, 1e-15, "J_l = R J_r")
-    assert_close(Jr @ Jri, np.eye(3), 1e-15, "J_r J_r⁻¹")
-    assert_close(Jl @ Jli, np.eye(3), 1e-15, "J_l J_l⁻¹")
+    assert_close(Jri, pin.Jlog3(R), pin_log_tol(th), "pin.Jlog3")
+    assert_close(Jl, R @ Jr, 8 * EPS, "J_l = R J_r")  # products of three entries ≤ 1.6, as "orthogonal"
+    assert_close(Jr @ Jri, np.eye(3), 16 * EPS, "J_r J_r⁻¹")
+    assert_close(Jl @ Jli, np.eye(3), 16 * EPS, "J_l J_l⁻¹")
     assert_close(Jr, _fd(lambda x: _pinlog3(R.T @ exp3(x)), w), 1e-8, "FD J_r")
     assert_close(Jl, _fd(lambda x: _pinlog3(exp3(x) @ R.T), w), 1e-8, "FD J_l")
 
@@ -250,7 +274,7 @@ def test_se3_jacobians(T):
     Hi = np.linalg.inv(H)
     th, scale = np.linalg.norm(T[:3]), max(1.0, np.abs(T[3:]).max())
     assert_close(Jr, P6 @ pin.Jexp6(pin_twist(T)) @ P6, pin_tol(th, scale), "pin.Jexp6")
-    assert_close(Jri, P6 @ pin.Jlog6(pin.SE3(H)) @ P6, pin_tol(th, scale) * 10, "pin.Jlog6")
+    assert_close(Jri, P6 @ pin.Jlog6(pin.SE3(H)) @ P6, pin_log_tol(th, scale) * 10, "pin.Jlog6")
     Ad = P6 @ pin.SE3(H).action @ P6
     assert_close(Jl, Ad @ Jr, 1e-14, "J_l = Ad J_r")
     assert_close(Jr @ Jri, np.eye(6), 1e-14, "J_r J_r⁻¹")
@@ -297,12 +321,12 @@ def test_round_trips(th, n, v):
     w = th * n
     T = np.r_[w, v]
     R = exp3(w)
-    assert_close(exp3(log3(R)), R, 2e-15, "exp log R")
+    assert_close(exp3(log3(R)), R, 16 * EPS, "exp log R")  # exp is well conditioned: exp's, log's and R's ulps
     H = exp6(T)
     assert_close(exp6(log6(H)), H, 1e-14 * max(1, np.abs(v).max()), "exp log H")
     if th < math.pi - 1e-6:
-        assert_close(log3(R), w, 4e-15, "log exp w")
-        assert_close(log6(H), T, 1e-14 * max(1, np.abs(v).max()), "log exp T")
+        assert_close(log3(R), w, log_tol(th, 4e-15), "log exp w")
+        assert_close(log6(H), T, log_tol(th, 1e-14) * max(1, np.abs(v).max()), "log exp T")
 
 
 @settings(max_examples=40, deadline=None)
@@ -310,8 +334,8 @@ def test_round_trips(th, n, v):
 def test_jacobian_identities(th, n):
     w = th * np.asarray(n) / np.linalg.norm(n)
     Jr, Jri = numeric("so3_right_jacobian")(w), numeric("so3_right_jacobian_inverse")(w)
-    assert_close(Jr @ Jri, np.eye(3), 2e-15, "J_r J_r⁻¹")
-    assert_close(numeric("so3_left_jacobian")(w), exp3(w) @ Jr, 2e-15, "J_l = R J_r")
+    assert_close(Jr @ Jri, np.eye(3), 16 * EPS, "J_r J_r⁻¹")  # entries up to 2.5 at θ = π, as above
+    assert_close(numeric("so3_left_jacobian")(w), exp3(w) @ Jr, 16 * EPS, "J_l = R J_r")
 
 
 # --- finiteness, gradients, op counts ---------------------------------------------------------------
