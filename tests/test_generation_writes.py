@@ -103,6 +103,17 @@ def test_when_undoing_fails_too_the_previous_files_are_kept_and_named(tmp_path, 
 
 def test_ctrl_c_during_the_renames_is_held_until_the_new_tree_is_complete(tmp_path, monkeypatch):
     import signal
+    # Python's own Ctrl-C handler, as in a terminal: a process started with SIGINT ignored (in the
+    # background of a script, under some CI runners) would not raise KeyboardInterrupt at all
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _ctrl_c_during_the_renames(tmp_path, monkeypatch)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _ctrl_c_during_the_renames(tmp_path, monkeypatch):
+    import signal
     generate(SMALL, tmp_path, TARGET)
     new_files = render(NEW_KERNELS, TARGET)
     real_replace = os.replace
@@ -123,6 +134,7 @@ _SIGTERM_SCRIPT = textwrap.dedent("""
     from pathlib import Path
     import screwgen.codegen.fsio as fsio
     root = Path(sys.argv[1])
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # even if this process was started with it ignored
     real = os.replace
     def replace(src, dst):
         os.kill(os.getpid(), signal.SIGTERM)  # default handler: the process ends when it arrives
