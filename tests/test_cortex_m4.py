@@ -1,12 +1,11 @@
 """The chapter's float kernels run on an emulated Cortex-M4 (QEMU's mps2-an386, with its FPU) and
 give the host's results to a few float ulps; the instruction counter counts instructions.
 
-Runs wherever ``qemu-system-arm`` is installed; without it the module is skipped, except under CI
-(``CI=true``), where a missing emulator fails: .ci/run installs it.
+Needs ``qemu-system-arm`` and the ARM compilers (README's test prerequisites; .ci/run installs
+them): without one, each test fails, naming the Debian package to install.
 """
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 import sys
@@ -29,17 +28,13 @@ M4_VS_HOST_ULPS = 8
 #: Each float result vs the double kernel on the same inputs, same unit: float rounding, including
 #: the cancellation of a dot product (power).
 FLOAT_VS_DOUBLE_ULPS = 64
-IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
 def require_tools():
-    """Skip without the emulator, except under CI; fail without the compilers (as test_c_strict)."""
+    """Fail without the emulator or the compilers, with the install command (as test_c_strict)."""
     missing = cortex_m4.missing_tools()
     if missing:
-        why = "missing " + ", ".join(missing)
-        if IN_CI or any(not m.startswith(cortex_m4.QEMU) for m in missing):
-            pytest.fail(why)
-        pytest.skip(why)
+        pytest.fail("missing " + ", ".join(missing))
 
 
 @pytest.fixture(scope="module")
