@@ -353,53 +353,65 @@ _GEN = dict(zip(_FIELD_GENS, _FIELD.gens))
 _BASIS = [_FIELD.from_expr(g).numer for g in CONSTRAINTS]
 
 
-def _branch(x, truth, root, maxes):
+def _branch(x, truth, root, maxes, shared=None):
     """``x`` (an expression of so3_exp.log_parts(R)) in one regime of :func:`_regimes`, as exact
     rational functions (:data:`_FIELD`): every Piecewise replaced by the branch its conditions select
     (only selected branches are walked), the guards Max(e, GUARD) by e (inactive: e ≥ GUARD) and
     ``maxes`` by their values, every √· by the regime's root and atan2 by θ; returned with the
     radicands and the atan2 arguments so replaced (which the caller proves: radicand = root², atan2
     of (2 sin θ, 2 cos θ)). One pass over the distinct subexpressions, which the log's expressions
-    share heavily (a walk of the tree, or SymPy's expansion of it, would be far longer)."""
+    share heavily (a walk of the tree, or SymPy's expansion of it, would be far longer). ``shared``
+    (a dict, kept by the caller across the regimes of one expression) holds the values of the
+    subexpressions that no regime changes (no Piecewise, Max, √· or atan2 inside): each is computed
+    once, not once per regime."""
     bases, atans, memo = set(), set(), {}
+    shared = {} if shared is None else shared
     root = _FIELD.from_expr(root)
 
     def walk(e):
+        """(the value of e in this regime, whether the regime changes it)."""
+        if e in shared:
+            return shared[e], False
         if e in memo:
-            return memo[e]
+            return memo[e], True
+        dependent = True
         if isinstance(e, sp.Piecewise):
-            out = walk(_selected(e, truth))
+            out = walk(_selected(e, truth))[0]
         elif e in maxes:
-            out = walk(maxes[e])
+            out = walk(maxes[e])[0]
         elif isinstance(e, sp.Max):
             rest = [a for a in e.args if a != lc.GUARD]
             if len(rest) != 1:
                 raise ck.Undecided(f"a Max that is not a guard: {e}")
-            out = walk(rest[0])
+            out = walk(rest[0])[0]
         elif isinstance(e, sp.Pow) and e.exp.is_Rational and e.exp.q == 2:
-            bases.add(walk(e.base))
+            bases.add(walk(e.base)[0])
             out = root**int(2 * e.exp)
-        elif isinstance(e, sp.Pow) and e.exp.is_Integer:
-            out = walk(e.base)**int(e.exp)
         elif isinstance(e, sp.atan2):
-            atans.add(tuple(walk(a) for a in e.args))
+            atans.add(tuple(walk(a)[0] for a in e.args))
             out = _GEN[th]
-        elif isinstance(e, sp.Add):
-            out = sum((walk(a) for a in e.args), _FIELD.zero)
-        elif isinstance(e, sp.Mul):
-            out = _FIELD.one
-            for a in e.args:
-                out *= walk(a)
+        elif isinstance(e, sp.Pow) and e.exp.is_Integer:
+            base, dependent = walk(e.base)
+            out = base**int(e.exp)
+        elif isinstance(e, (sp.Add, sp.Mul)):
+            parts = [walk(a) for a in e.args]
+            dependent = any(d for _, d in parts)
+            if isinstance(e, sp.Add):
+                out = sum((v for v, _ in parts), _FIELD.zero)
+            else:
+                out = _FIELD.one
+                for v, _ in parts:
+                    out *= v
         elif e in _GEN:
-            out = _GEN[e]
+            out, dependent = _GEN[e], False
         elif e.is_Rational:
-            out = _FIELD.from_expr(e)
+            out, dependent = _FIELD.from_expr(e), False
         else:
             raise ck.Undecided(f"not a rational function of the claim's symbols: {e}")
-        memo[e] = out
-        return out
+        (memo if dependent else shared)[e] = out
+        return out, dependent
 
-    out = [walk(e) for e in x] if isinstance(x, sp.MatrixBase) else [walk(x)]
+    out = [walk(e)[0] for e in x] if isinstance(x, sp.MatrixBase) else [walk(x)[0]]
     return out, bases, atans
 
 
@@ -442,8 +454,9 @@ def log_so3_inverse():
     for k in range(3):
         _zero(R[k, k] - c - (1 - c) * n[k]**2, f"R_{k}{k}")
     w = so3_exp.log(R, EXACT)
+    shared = {}
     for what, truth, root, maxes in _regimes(R):
-        wb, bases, atans = _branch(w, truth, root, maxes)
+        wb, bases, atans = _branch(w, truth, root, maxes, shared)
         _justify(bases, atans, root, what)
         _vanishes([e - _FIELD.from_expr(th * x) for e, x in zip(wb, n)], what)
     Rpi = so3_exp.exp(sp.pi * n, lc.Given(A=0, B=2 / sp.pi**2))
@@ -496,8 +509,9 @@ def log_se3_inverse():
     ck.require_equal(R, _R(), "the rotation of exp(T̃) is log:so3:inverse's R")
     T, w = se3_exp.log(H, EXACT), so3_exp.log(R, EXACT)
     ck.require_equal(T[:3, 0], w, "ω = so3_log(R) (log:so3:inverse)")
+    shared = {}
     for what, truth, root, maxes in _regimes(R):
-        vb, bases, atans = _branch(T[3:, 0], truth, root, maxes)
+        vb, bases, atans = _branch(T[3:, 0], truth, root, maxes, shared)
         _justify(bases, atans, root, what)
         _vanishes([e - _GEN[x] for e, x in zip(vb, v)], what)
 
