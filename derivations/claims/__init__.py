@@ -338,11 +338,26 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
-def _check_registered(cid: str) -> tuple:
-    """A pool worker's job: the claim registered under ``cid``, checked; the result as plain data
-    (a Claim holds its proof function, which pickle cannot name: the decorator replaced it)."""
-    r = check(get(cid))
-    return r.status, r.seconds, r.counterexample, r.error, r.cpu
+def _check_registered(ids: tuple[str, ...]) -> list[tuple]:
+    """A pool worker's job: the claims registered under ``ids``, checked one after the other; each
+    result as plain data (a Claim holds its proof function, which pickle cannot name: the
+    decorator replaced it)."""
+    return [(r.status, r.seconds, r.counterexample, r.error, r.cpu) for r in (check(get(cid)) for cid in ids)]
+
+
+def _jobs_of(claims: list[Claim], jobs: int) -> list[list[Claim]]:
+    """The claims cut into the pool's jobs: runs of consecutive claims of one module, each about a
+    quarter of a worker's share (by budget), so that claims sharing a module's lemmas and caches
+    (its symbols, one series that several claims expand) mostly compute them once, and the jobs
+    are still many enough to keep every worker busy."""
+    share = max(max(c.budget for c in claims), sum(c.budget for c in claims) / (4 * jobs))
+    out: list[list[Claim]] = []
+    for c in claims:
+        if out and out[-1][0].module == c.module and sum(x.budget for x in out[-1]) + c.budget <= share:
+            out[-1].append(c)
+        else:
+            out.append([c])
+    return out
 
 
 def _context():
@@ -355,19 +370,20 @@ def _context():
 
 def _check_in_pool(claims: list[Claim], jobs: int, progress) -> list[Result]:
     results: dict[str, Result] = {}
-    # the dearest first (by budget), so that no long proof starts last and runs alone
-    order = sorted(claims, key=lambda c: -c.budget)
+    # by module, and the dearest jobs first (by budget), so that no long one starts last and runs alone
+    order = sorted(_jobs_of(claims, jobs), key=lambda job: -sum(c.budget for c in job))
     with concurrent.futures.ProcessPoolExecutor(max_workers=jobs, mp_context=_context()) as pool:
-        futures = {pool.submit(_check_registered, c.id): c for c in order}
+        futures = {pool.submit(_check_registered, tuple(c.id for c in job)): job for job in order}
         for future in concurrent.futures.as_completed(futures):
-            c = futures[future]
+            job = futures[future]
             try:
-                status, seconds, cex, error, cpu = future.result()
-            except Exception as e:  # noqa: BLE001 - a worker that died: the claim is not proven
-                status, seconds, cex, error, cpu = FAILED, 0.0, None, f"the proof's process failed: {e!r}", 0.0
-            results[c.id] = Result(c, status, seconds, cex, error, cpu)
-            if progress is not None:
-                progress(results[c.id], len(results), len(claims))
+                done = future.result()
+            except Exception as e:  # noqa: BLE001 - a worker that died: its claims are not proven
+                done = [(FAILED, 0.0, None, f"the proof's process failed: {e!r}", 0.0)] * len(job)
+            for c, (status, seconds, cex, error, cpu) in zip(job, done):
+                results[c.id] = Result(c, status, seconds, cex, error, cpu)
+                if progress is not None:
+                    progress(results[c.id], len(results), len(claims))
     return [results[c.id] for c in claims]
 
 
