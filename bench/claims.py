@@ -59,7 +59,8 @@ def measure(jobs: int, cpus: set[int] | None = None) -> dict:
 def main() -> str:
     from screwgen.derivations import claims as registry
     cores = registry.cores()
-    one = measure(1, {min(os.sched_getaffinity(0))})
+    pin = hasattr(os, "sched_getaffinity")  # Linux: one CPU of those this process may use
+    one = measure(1, {min(os.sched_getaffinity(0))} if pin else None)
     every = measure(cores)
     lines = [
         "`make check`'s proof run (`screwgen.codegen.report.build`: every claim proven, the report written into a "
@@ -69,7 +70,7 @@ def main() -> str:
         "| run | processes | wall (s) | CPU (s) | CPU / wall | sum of the claims' CPU (s) |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
-    for name, m in (("one core", one), (f"all {cores} cores", every)):
+    for name, m in (("one core" if pin else "one process", one), (f"all {cores} cores", every)):
         lines.append(f"| {name} | {m['jobs']} | {m['wall']:.1f} | {m['cpu']:.1f} | {m['cpu'] / m['wall']:.2f} | "
                      f"{sum(c['cpu'] for c in m['claims']):.1f} |")
     lines.append("")
