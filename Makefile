@@ -53,7 +53,8 @@ prove: $(STAMP) generate
 	  $(MAKE) --no-print-directory check; \
 	fi
 
-# The proofs, always: writes generated/report/ (claims.md, claims.json).
+# The proofs, always, in a process per core, a line per claim: writes generated/report/ (claims.md,
+# claims.json, claims.html) when every claim reached its status; otherwise fails and leaves it.
 check: $(STAMP)
 	$(PYTHON) -m screwgen.codegen.report --out generated/report
 	@$(call digest,$(REPORT)) > $(PROOF_DIGEST)
