@@ -4,9 +4,15 @@ A claim names the line of the chapter file (``chapter4-rigid-body-spatial-kinema
 its statement is printed (``line=``); its section is the last heading at or above that line
 (:data:`SECTIONS`). A claim without a line is screwgen's own (exp, log, Jacobians, series) and is
 filed under :data:`BEYOND`, after the chapter's sections.
+
+A claim of the chapter quotes it: its statement is the chapter's words verbatim, up to the spelling
+of the LaTeX (:func:`tokens`: ``\hat{x}_1`` is ``\hat x_1``, ``\intercal`` is ``\top``, spacing and
+``**bold**`` do not count), with `` … `` where words are left out; :func:`find_quote` finds it at its
+line. A statement that is not the chapter's words is declared a paraphrase (``paraphrase=True``).
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 #: The chapter's file name (line references are into this file).
@@ -82,5 +88,89 @@ def order(line: int | None) -> tuple[int, int]:
     return (1, 0) if line is None else (0, line)
 
 
+#: Marks words of the chapter left out of a quote.
+ELISION = " … "
+#: How far from its line a quote's pieces may lie (a sentence before its display, a display after it).
+QUOTE_BEFORE, QUOTE_AFTER = 4, 8
+
+_TOKEN = re.compile(r"\\[A-Za-z]+|\\.|\S")
+#: LaTeX spellings of one symbol.
+_ALIASES = {r"\intercal": r"\top", r"\land": r"\wedge", r"\lor": r"\vee", r"\ne": r"\neq",
+            r"\le": r"\leq", r"\ge": r"\geq", r"\to": r"\rightarrow", r"\lbrace": r"\{",
+            r"\rbrace": r"\}", r"\vert": "|"}
+#: Spacing and sizing, which do not change what is written.
+_LAYOUT = {r"\left", r"\right", r"\big", r"\Big", r"\bigl", r"\bigr", r"\quad", r"\qquad",
+           r"\,", r"\;", r"\:", r"\!", r"\ ", r"\displaystyle", r"\textstyle", "{", "}", "$", "&"}
+#: Operator names written either as a command or as letters (``\det R`` or ``det R``).
+_OPERATORS = {r"\det", r"\sin", r"\cos", r"\tan", r"\exp", r"\log"}
+
+
+_ENV = re.compile(r"\\(begin|end)\{([a-z*]+)\}|\\\\")
+
+
+def _unsplit(text: str) -> str:
+    """A ``split`` environment is a layout of one formula: its line breaks (not its matrices'
+    rows) and the environment itself dropped."""
+    out, pos, depth = [], 0, 0  # depth: environments open inside the outermost split
+    for m in _ENV.finditer(text):
+        begin, name = m.group(1) == "begin", m.group(2)
+        if name == "split" and (depth == 0 if begin else depth == 1):
+            out.append(text[pos:m.start()] + " ")
+            pos, depth = m.end(), 1 if begin else 0
+        elif depth == 1 and m.group(0) == r"\\":
+            out.append(text[pos:m.start()] + " ")
+            pos = m.end()
+        elif depth and name:
+            depth += 1 if begin else -1
+    return "".join(out) + text[pos:]
+
+
+def tokens(text: str) -> list[str]:
+    """The symbols of a text of prose and LaTeX, without its spelling: whitespace, braces, ``$``,
+    ``**``, alignment marks, spacing and sizing commands and the layout of a ``split`` dropped,
+    aliases merged, operator names spelled as letters."""
+    text = _unsplit(text.replace("**", ""))
+    out: list[str] = []
+    for t in _TOKEN.findall(text):
+        t = _ALIASES.get(t, t)
+        if t in _LAYOUT:
+            continue
+        out.extend(t[1:]) if t in _OPERATORS else out.append(t)
+    return out
+
+
+def quoted_lines(statement: str, lines: list[str], line: int) -> set[int] | str:
+    """Where ``statement`` quotes the chapter (``lines``, the file split at newlines) at ``line``: its
+    pieces (split at :data:`ELISION`) occur in order within :data:`QUOTE_BEFORE` lines before and
+    :data:`QUOTE_AFTER` after it, one of them on it. The set of lines the pieces lie on if so, else
+    what is missing."""
+    first, last = max(1, line - QUOTE_BEFORE), min(len(lines), line + QUOTE_AFTER)
+    text, where = [], []
+    for k in range(first, last + 1):
+        ts = tokens(lines[k - 1])
+        text += ts
+        where += [k] * len(ts)
+    pos, found = 0, set()
+    for piece in statement.split(ELISION):
+        want = tokens(piece)
+        if not want:
+            return f"an empty piece in {statement!r}"
+        for start in range(pos, len(text) - len(want) + 1):
+            if text[start:start + len(want)] == want:
+                break
+        else:
+            return f"{piece!r} is not in lines {first}-{last} (after the previous piece)"
+        found |= set(where[start:start + len(want)])
+        pos = start + len(want)
+    return found if line in found else f"no piece of the quote is on line {line}"
+
+
+def find_quote(statement: str, lines: list[str], line: int) -> str | None:
+    """None if ``statement`` quotes the chapter at ``line`` (:func:`quoted_lines`), else what is missing."""
+    where = quoted_lines(statement, lines, line)
+    return where if isinstance(where, str) else None
+
+
 __all__ = ["CHAPTER_FILE", "CHAPTER_SHA256", "CHAPTER", "SCREWGEN", "ORIGINS", "TYPO", "NOTATION", "FALSE", "KINDS",
-           "KIND_TITLES", "KIND_PLURALS", "Section", "SECTIONS", "BEYOND", "LAST_LINE", "section_of", "order"]
+           "KIND_TITLES", "KIND_PLURALS", "Section", "SECTIONS", "BEYOND", "LAST_LINE", "section_of", "order",
+           "ELISION", "tokens", "quoted_lines", "find_quote"]

@@ -50,9 +50,12 @@ class _Count:
     def __init__(self) -> None:
         self.n = 0  # decisive checks made
         self.claims: set[str] = set()  # claims whose statement functions were called
+        self.base = len(_ACTIVE)  # statement functions running when counting began
 
 
 _COUNTERS: list[_Count] = []
+#: The claims whose statement functions are running, outermost first.
+_ACTIVE: list[str] = []
 
 
 @contextlib.contextmanager
@@ -80,8 +83,15 @@ def statement_of(claim_id: str):
         @functools.wraps(func)
         def recorded(*args, **kwargs):
             for c in _COUNTERS:
-                c.claims.add(claim_id)
-            return func(*args, **kwargs)
+                # a call made inside another claim's statement function is that claim's reliance, not
+                # this proof's (the proof names the other claim, which names its own)
+                if len(set(_ACTIVE[c.base:])) <= 1:
+                    c.claims.add(claim_id)
+            _ACTIVE.append(claim_id)
+            try:
+                return func(*args, **kwargs)
+            finally:
+                _ACTIVE.pop()
         recorded.statement_of = claim_id
         return recorded
     return wrap
