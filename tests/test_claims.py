@@ -268,14 +268,14 @@ def test_every_claim_has_its_place_and_kind():
 @pytest.mark.parametrize("cid, status, kind", [
     ("se3:transpose", C.PROVEN, None),             # "not equal" means "not in general"
     ("rot:planar:combination", C.PROVEN, None),    # the display is right ...
-    ("rot:planar:coefficients", C.FALSE, "typo"),  # ... the prose's y_2 is not
+    ("rot:planar:coefficients", C.FALSE, "notation"),  # ... the words' y_2 is not
     ("eq:4.5", C.PROVEN, None),                    # the chain rule is right ...
     ("eq:4.5:transpose", C.FALSE, "false"),        # ... the transpose as inverse is not
-    ("pdot:rotation:frame", C.FALSE, "typo"),      # the rate is in Ψj, not Ψi
-    ("angvel:change-frame", C.PROVEN, None),       # correct formulas ...
-    ("eq:4.10", C.PROVEN, None),
-    ("angvel:change-frame:wording", C.FALSE, "notation"),  # ... reversed prose, judged alike
-    ("eq:4.10:direction", C.FALSE, "notation"),
+    ("pdot:rotation:frame", C.FALSE, "notation"),  # the words say Ψi; the display is the rate in Ψj
+    ("angvel:change-frame", C.PROVEN, None),       # a correct formula ...
+    ("angvel:change-frame:wording", C.FALSE, "notation"),  # ... reversed prose, judged alike with
+    ("eq:4.10:direction", C.FALSE, "notation"),    # ... the wrench's, whose formula
+    ("eq:4.10", C.FALSE, "typo"),                  # has lost a subscript (W^j)
     ("eq:4.11", C.FALSE, "false"),                 # w = 0 counted here ...
     ("thm:1", C.FALSE, "notation"),                # ... and thm:1 only for SE(3) vs se(3)
     ("eq:4.12", C.FALSE, "false"),

@@ -446,7 +446,7 @@ def _justify(bases, atans, root, what):
               r"so $\theta$ on $(0, \pi]$ (atan2's definition); then the branch is $\theta n$ (its numerator "
               r"in the field of fractions, reduced). At $\theta = \pi$, $R(\pi n) = R(-\pi n)$: the regime "
               r"$\sigma = 1$ of the axis with $n_k > 0$. The series branch of $F$ (below $\theta = 0.1$) is "
-              r"series:main-forms'.", budget=2.0)
+              r"series:main-forms'.", budget=2.0, uses=("series:main-forms",))
 def log_so3_inverse():
     R = _R()
     S = so3_exp.skew_part(R)
@@ -501,7 +501,7 @@ def exp_se3_closed_form():
               r"2 - c$, $\|u\|^2 \ge 4/3$; for $c \ge 0$ $4\sin^2\theta \ge$ GUARD, $\theta > 10^{-18}$, far inside "
               r"the range $\theta < 0.198$ where the kernel's $D$ is its series); then the branch is $v$ modulo $c^2 + s^2 - 1$, $n\cdot n - 1$ (its "
               r"numerator in the field of fractions, reduced). $D$'s series branch is series:main-forms'.",
-       budget=5.0, uses=("log:so3:inverse",))
+       budget=5.0, uses=("log:so3:inverse", "series:main-forms"))
 def log_se3_inverse():
     v = pz.vector("v")
     H = se3_exp.exp(Matrix.vstack(th * n, v), lc.Given(A=A_, B=B_, C=C_))

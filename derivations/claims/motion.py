@@ -11,53 +11,123 @@ import sympy as sp
 from .. import parameterisations as pz
 from .. import se3
 from . import symbols as sy
-from . import FALSE, checker as ck, claim
+from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
 
+_PSI_I = (r"the axes of $\Psi_i$ are orthonormal (the text asks for 'right-handed coordinate frames', line 125, and "
+          r"names orthonormality only at line 149): then the coordinates $p^i = (x, y)$ are the coefficients of "
+          r"$p - o_i$ on the axes (rot:planar:combination)")
 
 
-
-
+def _planar_change():
+    """A planar Ψi with origin o and axes x̂ = (c, s), ŷ = (−s, c) expressed in Ψj: the point with
+    Ψi coordinates u is o + u₀x̂ + u₁ŷ in Ψj (its coefficients on orthonormal axes)."""
+    c, s = sp.symbols("c s", real=True)
+    o = pz.vector("o", 2)
+    xh, yh = Matrix([c, s]), Matrix([-s, c])
+    point = lambda u: o + u[0] * xh + u[1] * yh
+    B = point(Matrix([0, 0]))
+    A = Matrix.hstack(point(Matrix([1, 0])) - B, point(Matrix([0, 1])) - B)
+    return point, A, B, o, (xh, yh), (c, s)
 
 
 @claim("eq:4.3", line=129,
-       statement=r"$p^j = Ap^i + B$ (4.3); with $p = o_i$: $B = o_i^j$; with $p = \hat x_i$: $(x_i^j - B) = A_1$; with "
-       r"$p = y_i$: $(y_i^j - B) = A_2$; if the frames are orthonormal, $p^j = R_i^j p^i + o_i^j$",
-       method=r"Planar $\Psi_i$ with origin $o$ and axes $(c, s)$, $(-s, c)$ expressed in $\Psi_j$; a point with "
-              r"$\Psi_i$ coordinates $(x, y)$ is $o + x\hat x_i + y\hat y_i$ in $\Psi_j$ (eq. 4.1's reasoning), "
-              "which is affine: $B$ = its value at $(0, 0)$ is $o_i^j$, the columns of $A$ are the images of the unit "
-              "points minus $B$, and $A$ equals the inner-product matrix $R_i^j$, in $SO(2)$ modulo $c^2+s^2-1$. "
-              r"('$p = y_i$' is read as the tip of $\hat y_i$, like '$p = \hat x_i$'.)")
+       statement=r"Suppose that the physical point p expressed in the frame $\Psi_j$ can be described as function of "
+                 r"p expressed in $\Psi_i$ in as follows … $p^j = Ap^i + B$",
+       assumes=_PSI_I,
+       method=r"Proven in the sense of the supposition: such $A$ and $B$ exist. A planar $\Psi_i$ with origin $o$ and "
+              r"axes $(c, s)$, $(-s, c)$ expressed in $\Psi_j$; the point with $\Psi_i$ coordinates $u$ is "
+              r"$o + u_1\hat x_i + u_2\hat y_i$ in $\Psi_j$, and that equals $Au + B$ for $A$ the matrix of the axes "
+              r"as columns and $B = o$, a polynomial identity in $u$.",
+       uses=("rot:planar:combination",))
 def eq_4_3():
-    c, s = sp.symbols("c s", real=True)
-    o, xy = pz.vector("o", 2), pz.vector("x", 2)
-    xh, yh = Matrix([c, s]), Matrix([-s, c])  # axes of Ψi in Ψj
-    point = lambda u: o + u[0] * xh + u[1] * yh  # p^j of the point with p^i = u
-    B = point(Matrix([0, 0]))
-    A = Matrix.hstack(point(Matrix([1, 0])) - B, point(Matrix([0, 1])) - B)
+    point, A, B, _, _, _ = _planar_change()
+    u = pz.vector("x", 2)
+    ck.require_equal(point(u), A * u + B, "p^j = A p^i + B")
+
+
+@claim("eq:4.3:origin", line=137,
+       statement=r"To calculate B let's assume that point p is coincident with the origin $o_i$ of the frame $\Psi_i$ … "
+                 r"$p = o_i \implies p^i = o_i^i = \begin{pmatrix} 0 \\ 0 \end{pmatrix}$ … "
+                 r"$p^{j} = Ap^{i} + B = A \begin{pmatrix} 0 \\ 0 \end{pmatrix} + B \implies B = o_{i}^{j}$ … "
+                 r"Thus, we get that $B = o_i^j$ is the position of the origin of frame $\Psi_i$ expressed in frame "
+                 r"$\Psi_j$",
+       method=r"In eq:4.3's parameterisation the point with $\Psi_i$ coordinates $(0, 0)$ is $o_i$, and $A\cdot 0 + B = "
+              r"B$ is its $\Psi_j$ coordinates $o_i^j$, identically.",
+       uses=("eq:4.3",))
+def eq_4_3_origin():
+    point, A, B, o, _, _ = _planar_change()
+    ck.require_equal(A * sp.zeros(2, 1) + B, point(sp.zeros(2, 1)), "A 0 + B = p^j at p = o_i")
     ck.require_equal(B, o, "B = o_i^j")
-    ck.require_equal(point(xy), A * xy + B, "p^j = A p^i + B")
+
+
+@claim("eq:4.3:columns", line=143, kind="typo",
+       statement=r"If we suppose $p = \hat{x}_i$, then $p^i = 1 \cdot \hat{x}_i + 0 \cdot \hat{y}_i = x_i^i = "
+                 r"\begin{pmatrix} 1 \\ 0 \end{pmatrix}$ … $(p^{j} - B) = Ap^{i} \implies (x_{i}^{j} - B) = A_{1}$ … "
+                 r"If we suppose $p = y_i$, then $p^i = \hat{y}_i^i = \begin{pmatrix} 0 \\ 1 \end{pmatrix}$ … "
+                 r"$(p^j - B) = Ap^i \implies (y_i^j - B) = A_2$",
+       status=FALSE,
+       correction=r"with the hats: for $p = \hat x_i$ (the point $o_i + \hat x_i$), $p^i = \hat x_i^i = "
+                  r"\begin{pmatrix} 1 \\ 0 \end{pmatrix}$ and $(\hat x_i^j - B) = A_1$; for $p = \hat y_i$, $p^i = "
+                  r"\hat y_i^i = \begin{pmatrix} 0 \\ 1 \end{pmatrix}$ and $(\hat y_i^j - B) = A_2$: the columns of $A$ are "
+                  r"the axes of $\Psi_i$ expressed in $\Psi_j$ ($1 \cdot \hat x_i + 0 \cdot \hat y_i$ is the vector "
+                  r"$p - o_i$, whose coordinates are $p^i$; and the sentence after the display lacks its subject: "
+                  r"'where $A_2$ is the second column of A')",
+       method=r"In eq:4.3's parameterisation the points $o_i + \hat x_i$ and $o_i + \hat y_i$ have $\Psi_i$ coordinates "
+              r"$(1, 0)$, $(0, 1)$, and their $\Psi_j$ coordinates minus $B$ are the columns of $A$ and the axes "
+              r"$\hat x_i^j = (c, s)$, $\hat y_i^j = (-s, c)$, identically.",
+       uses=("eq:4.3", "eq:4.3:origin"))
+def eq_4_3_columns():
+    point, A, B, _, (xh, yh), _ = _planar_change()
+    ck.require_equal(point(Matrix([1, 0])) - B, A[:, 0], r"$\hat x_i^j - B = A_1$")
+    ck.require_equal(point(Matrix([0, 1])) - B, A[:, 1], r"$\hat y_i^j - B = A_2$")
+    ck.require_equal(Matrix.hstack(xh, yh), A, r"the columns of $A$ are the axes of $\Psi_i$ in $\Psi_j$")
+
+
+@eq_4_3_columns.type_argument
+def _():
+    d = pz.vector("d", 2)
+    x_i = d.dot(Matrix([1, 0])).subs({d[0]: 1, d[1]: 0})  # line 24's x_i at p = o_i + x̂_i: a number
+    A1 = Matrix([1, 0])
+    return ck.refute(not isinstance(x_i, sp.MatrixBase) and x_i == 1 and A1.shape == (2, 1),
+                     r"As printed, $x_i$ and $y_i$ are the chapter's coordinates of $p$ (line 24), numbers: at "
+                     r"$p = o_i + \hat x_i$, $x_i = 1$ and $y_i = 0$. A number is not the pair $p^i = (1, 0)$, "
+                     r"'$p = y_i$' sets a point equal to a number, and $(x_i^j - B)$, $(y_i^j - B)$ are not the columns "
+                     r"$A_1$, $A_2$ of $A$, 2-vectors: the hats of $\hat x_i$, $\hat y_i$ (the unit vectors, as "
+                     r"'$p = \hat x_i$' and '$\hat y_i^i$' print them) are lost.")
+
+
+@claim("eq:4.3:orthonormal", line=151,
+       statement=r"It could further be seen that if the frame are orthonormal we have … "
+                 r"$p^j = Ap^i + B \implies p^j = R_i^j p^i + o_i^j$",
+       method=r"With the columns of $A$ the axes of $\Psi_i$ in $\Psi_j$ (eq:4.3:columns, corrected), $A$ is the "
+              r"inner-product matrix $R_i^j$ of eq. 4.1 (its entries $\langle \hat x_i, \hat x_j\rangle$, ... with "
+              r"$\hat x_j = (1, 0)$, $\hat y_j = (0, 1)$), in $SO(2)$ modulo $c^2 + s^2 - 1$, and $B = o_i^j$ "
+              r"(eq:4.3:origin).",
+       uses=("eq:4.3:origin", "eq:4.3:columns"))
+def eq_4_3_orthonormal():
+    _, A, B, o, (xh, yh), (c, s) = _planar_change()
     ej = (Matrix([1, 0]), Matrix([0, 1]))  # axes of Ψj in Ψj
     R = Matrix(2, 2, lambda r, k: (xh, yh)[k].dot(ej[r]))
     ck.require_equal(A, R, "A = R_i^j")
     ck.require_zero_modulo(R.T * R - sp.eye(2), [pz.unit_circle(c, s)], (c, s), "A orthogonal")
     ck.require_zero_modulo(R.det() - 1, [pz.unit_circle(c, s)], (c, s), "det A = 1")
+    ck.require_equal(B, o, "B = o_i^j")
 
 
-@claim("eq:4.3:dimensions", line=153, kind="typo",
-       statement=r"(planar case) $p^j = Ap^i + B \implies p^j = R_i^j p^i + o_i^j$ where $R_i^j \in SO(3)$ is a rotation "
-       r"matrix and $o_i^j \in \mathbb{R}^3$ is a position vector",
+@claim("eq:4.3:dimensions", line=153, kind="notation",
+       statement=r"where $R_i^j \in SO(3)$ is a rotation matrix and $o_i^j \in \mathbb{R}^3$ is a position vector",
        status=FALSE,
        correction=r"in the plane $R_i^j \in SO(2)$ and $o_i^j \in \mathbb{R}^2$ (in space, $SO(3)$ and $\mathbb{R}^3$)",
-       method=r"The planar derivation (eq:4.3) gives a $2\times 2$ $A = R_i^j \in SO(2)$ and a 2-vector $B$.",
-       uses=("eq:4.3",))
+       method=r"The planar derivation (eq:4.3:orthonormal) gives a $2\times 2$ $A = R_i^j \in SO(2)$ and a 2-vector "
+              r"$B = o_i^j$. The slip is in the words after the display, which is right.",
+       uses=("eq:4.3:orthonormal",))
 def eq_4_3_dimensions():
-    c, s = sp.symbols("c s", real=True)
-    R = pz.planar_rotation(c, s)
-    ck.require(R.shape == (2, 2), "the planar R_i^j is 2x2")
-    ck.require_zero_modulo(R.T * R - sp.eye(2), [pz.unit_circle(c, s)], (c, s), "in SO(2)")
+    _, A, B, _, _, (c, s) = _planar_change()
+    ck.require(A.shape == (2, 2) and B.shape == (2, 1), "the planar R_i^j is 2x2, o_i^j a 2-vector")
+    ck.require_zero_modulo(A.T * A - sp.eye(2), [pz.unit_circle(c, s)], (c, s), "in SO(2)")
 
 
 @eq_4_3_dimensions.type_argument
@@ -69,25 +139,42 @@ def _():
                      r"$SO(3) \subset \mathbb{R}^{3\times 3}$, and $o_i^j = (1, 0) \notin \mathbb{R}^3$.")
 
 
-@claim("se3:homogeneous", line=163,
-       statement=r"$H_i^j := \begin{pmatrix} R_i^j & o_i^j \\ 0 & 1\end{pmatrix}$, $p^j = R_i^j p^i + o_i^j \implies "
-       r"P^j = H_i^j P^i$ with $P = (p, 1)$",
-       method="Block multiplication with generic $R$, $o$, $p$: `se3.from_rp` times $(p, 1)$ is "
-              "$(Rp + o, 1)$ and `se3.act` is $Rp + o$.")
-def se3_homogeneous():
+@claim("point:homogeneous", line=159,
+       statement=r"$p = \begin{pmatrix} p_x \\ p_y \\ p_z \end{pmatrix} \implies P := \begin{pmatrix} p_x \\ p_y \\ p_z \\ 1 "
+                 r"\end{pmatrix}$",
+       status=DEFINITION,
+       method=r"Definition of the homogeneous coordinates $P = (p, 1)$ of a point.")
+def point_homogeneous():
+    """Nothing to prove."""
+
+
+@ck.statement_of("se3:homogeneous")
+def _homogeneous_change():
+    """P^j = H P^i is p^j = R p^i + o with P = (p, 1), for generic blocks."""
     R, o, p = sy.generic("r"), pz.vector("o"), pz.vector("p")
     H = se3.from_rp(R, o)
     ck.require_equal(H * Matrix.vstack(p, Matrix([1])), Matrix.vstack(R * p + o, Matrix([1])), "P^j = H P^i")
     ck.require_equal(se3.act(H, p), R * p + o, "se3.act")
 
 
-@claim("eq:4.4", line=167, kind="notation",
+@claim("se3:homogeneous", line=163,
+       statement=r"$H_i^j := \begin{pmatrix} R_i^j & o_i^j \\ 0 & 1 \end{pmatrix}$ … $p^j = R_i^j p^i + o_i^j \implies "
+       r"P^j = \begin{pmatrix} R_i^j & o_i^j \\ 0 & 1 \end{pmatrix} P^i = H_i^j P^i$",
+       method="Block multiplication with generic $R$, $o$, $p$ and $P = (p, 1)$ (point:homogeneous): `se3.from_rp` "
+              "times $(p, 1)$ is $(Rp + o, 1)$ and `se3.act` is $Rp + o$.",
+       uses=("point:homogeneous",))
+def se3_homogeneous():
+    _homogeneous_change()
+
+
+@claim("eq:4.4", line=167, kind="typo",
        statement=r"$H_i^j := \left\{ \begin{pmatrix} R_i^j & p_i^j \\ 0 & 1 \end{pmatrix} s.t.\ R_i^j \in SO(3), "
        r"p_i^j \in \mathbb{R}^3 \right\}$",
        status=FALSE,
        correction=r"$SE(3) := \left\{ \begin{pmatrix} R & p \\ 0 & 1 \end{pmatrix} s.t.\ R \in SO(3), "
                   r"p \in \mathbb{R}^3 \right\}$, and $H_i^j \in SE(3)$",
-       method="The set is named $SE(3)$ (Prop. 3); $H_i^j$ is one of its elements. Checked: `se3.from_rp` of "
+       method="The set is named $SE(3)$ (Prop. 3, the sentence before it); $H_i^j$ is one of its elements (its "
+              r"translation named $o_i^j$ at line 163, $p_i^j$ here, the set's bound name). Checked: `se3.from_rp` of "
               r"$R(q)$, $p$ has the block form with $R(q) \in SO(3)$.",
        uses=("prop:3",))
 def eq_4_4():
@@ -133,7 +220,7 @@ def se3_identity():
 
 
 @claim("se3:inverse-element", line=176,
-       statement=r"Inverse element existence: $\forall H \in SE(3)\ \exists H^{-1} \in SE(3)$: $HH^{-1} = H^{-1}H = I$",
+       statement=r"Inverse element existence: $\forall H \in SE(3) \quad \exists H^{-1} \in SE(3) \colon HH^{-1} = H^{-1}H = I$",
        method=r"$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\top \in SO(3)$ (so3:inverse).",
        uses=("se3:inverse", "so3:inverse"))
 def se3_inverse_element():
@@ -190,12 +277,13 @@ def se3_transpose():
 
 
 @claim("eq:4.5", line=184,
-       statement=r"The chain rule: $H_n^1 = H_2^1 H_3^2 \dots H_n^{n-1},\ H_1^n = H_{n-1}^n \dots H_2^3 H_1^2$",
+       statement=r"The chain rule, thanks to the introduced construction and extension to 4-vectors, holds … "
+                 r"$H_n^1 = H_2^1 H_3^2 \dots H_n^{n-1}, \ H_1^n =$ … $= H_{n-1}^n \dots H_2^3 H_1^2$",
        method=r"By induction on $n$. With absolute poses $M_k$ of the frames, $H_k^l = M_l^{-1} M_k$; the step "
               r"$H_k^1 H_{k+1}^k = H_{k+1}^1$ is $(AM)(M^{-1}B) = A(MM^{-1})B = AB$ (associativity of generic "
               r"$4\times 4$ matrices, $MM^{-1} = I$ for $M = H(q, p)$), and the reversed chain is the same "
-              r"telescoping product read from $\Psi_1$ to $\Psi_n$. (The middle term of the printed second chain, "
-              r"${H_n^1}^\top$, is eq:4.5:transpose.)",
+              r"telescoping product read from $\Psi_1$ to $\Psi_n$. (For the middle term of the printed second chain, "
+              r"left out here, see eq:4.5:transpose.)",
        uses=("se3:inverse",), budget=2.0)
 def eq_4_5():
     M = pz.homogeneous("m")
@@ -206,10 +294,12 @@ def eq_4_5():
 
 
 @claim("eq:4.5:transpose", line=184, kind="false",
-       statement=r"$H_1^n = {H_n^1}^\top$ (the middle term of eq. 4.5's second chain)",
+       statement=r"$H_1^n = H_n^{1 \top}$",
        status=FALSE,
        correction=r"$H_1^n = (H_n^1)^{-1} = H_{n-1}^n \dots H_2^3 H_1^2$, with $H_k^{k+1} = (H_{k+1}^k)^{-1}$; "
                   r"the transpose is the inverse only for a pure rotation (se3:transpose)",
+       note=r"The middle term of (4.5)'s second chain, $H_1^n = H_n^{1 \top} = H_{n-1}^n \dots H_2^3 H_1^2$; the "
+            r"rotations' chain rule (line 75) has ${R_n^1}^\top$ there, right for rotations.",
        method=r"$H_1^n H_n^1 = M_n^{-1} M_1 M_1^{-1} M_n = I$ ($M_1 = H(q, p)$, $M_n$ generic, associativity), and "
               r"the inverse of a product reverses it: `se3.inverse`$(H_1 H_2)$ = `se3.inverse`$(H_2)$ "
               r"`se3.inverse`$(H_1)$ ($H_1 = H(q, p)$, $H_2$ with a generic block, cancels exactly).",

@@ -16,7 +16,9 @@ from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
-
+_ORTHONORMAL_1 = (r"the axes $\hat x_1$, $\hat y_1$ of $\Psi_1$ are orthogonal: the text says only that they are unit "
+                  r"vectors (line 34), and for unit vectors at another angle the inner products are not the "
+                  r"coefficients (checked: $\hat x_1 = (1, 0)$, $\hat y_1 = (\frac35, \frac45)$, $p - o_1 = (1, 0)$)")
 
 
 def _planar_frame(name: str):
@@ -27,39 +29,97 @@ def _planar_frame(name: str):
 
 # --- Angular position ---------------------------------------------------------------------------
 
+@claim("rot:common-origin", line=15, kind="typo",
+       statement=r"$o = o_1 = 0_2$ is the origins of the coordinate systems",
+       status=FALSE,
+       correction=r"$o = o_1 = o_2$: the two frames share their origin $o$ (as line 42 uses it: $o_1 = o_2$)",
+       method=r"With unit axes $(c_k, s_k)$, $(-s_k, c_k)$ (rows of $A_k$) and origins $o_k$, $p^k = A_k(p - o_k)$ "
+              r"(rot:coordinates): $p^2 - R_1^2 p^1 = A_2(o_1 - o_2)$ modulo $c_k^2 + s_k^2 - 1$, zero exactly when "
+              r"$o_1 = o_2$ ($A_2$ is invertible): the rotation of the section is about the common origin.",
+       uses=("rot:coordinates",))
+def rot_common_origin():
+    xh1, yh1, circle1, cs1 = _planar_frame("1")
+    xh2, yh2, circle2, cs2 = _planar_frame("2")
+    A1, A2 = Matrix.vstack(xh1.T, yh1.T), Matrix.vstack(xh2.T, yh2.T)
+    p, o1, o2 = pz.vector("p", 2), pz.vector("a", 2), pz.vector("b", 2)
+    R12 = A2 * A1.T  # the inner-product matrix of rot:planar:derivation
+    ck.require_zero_modulo(A2 * (p - o2) - R12 * A1 * (p - o1) - A2 * (o1 - o2), [circle1, circle2], cs1 + cs2,
+                           r"$p^2 - R_1^2 p^1 = A_2(o_1 - o_2)$")
+    ck.require_zero_modulo(A2.T * A2 - sp.eye(2), [circle2], cs2, r"$A_2$ invertible: $A_2^\top A_2 = I$")
+
+
+@rot_common_origin.type_argument
+def _():
+    d = pz.vector("d", 2)  # o's coordinates in a frame with origin o are (0, 0) whatever its axes
+    xh, yh, _, _ = _planar_frame("1")
+    zero = Matrix([d.dot(xh), d.dot(yh)]).subs({x: 0 for x in d})
+    return ck.refute(zero == sp.zeros(2, 1),
+                     r"As printed, $0_2$ is the zero of $\mathbb{R}^2$, the pair $(0, 0)$: the coordinates of $o$ in "
+                     r"either frame, not a point of $\varepsilon(2)$ like $o$ and $o_1$; the origins of the two "
+                     r"coordinate systems are $o_1$ and $o_2$ (line 42: 'since $o_1 = o_2$').")
+
+
 @claim("rot:coordinates", line=24,
-       statement=r"$x_i = \langle (p-o), \hat x_i \rangle \in \mathbb{R}$, $y_i = \langle (p-o), \hat y_i \rangle \in \mathbb{R}$, $\forall i$",
+       statement=r"$x_i = \langle (p-o), \hat{x}_i \rangle \in \mathbb{R}, \ \forall i$ … "
+                 r"$y_i = \langle (p-o), \hat{y}_i \rangle \in \mathbb{R}, \ \forall i$",
        status=DEFINITION,
        method="Definition of coordinates by inner products with the frame's unit axes.")
 def rot_coordinates():
     """Nothing to prove: coordinates are defined as inner products."""
 
 
+@claim("rot:planar:p1", line=32,
+       statement=r"$p^{1} := \begin{pmatrix} x_{1} \\ y_{1} \end{pmatrix} = \begin{pmatrix} \langle (p - o_{1}), "
+                 r"\hat{x}_{1} \rangle \\ \langle (p - o_{1}), \hat{y}_{1} \rangle \end{pmatrix}$",
+       status=DEFINITION,
+       method=r"Definition: the coordinates of rot:coordinates in $\Psi_1$, as a column.", uses=("rot:coordinates",))
+def rot_planar_p1():
+    """Nothing to prove."""
+
+
+@claim("rot:planar:p2", line=40,
+       statement=r"$p^{2} = \begin{pmatrix} x_{2} \\ y_{2} \end{pmatrix} = \begin{pmatrix} \langle (p - o_{2}), "
+                 r"\hat{x}_{2} \rangle \\ \langle (p - o_{2}), \hat{y}_{2} \rangle \end{pmatrix}$",
+       status=DEFINITION,
+       method=r"Definition: the coordinates of rot:coordinates in $\Psi_2$, as a column.", uses=("rot:coordinates",))
+def rot_planar_p2():
+    """Nothing to prove."""
+
+
+@ck.statement_of("rot:planar:combination")
 def _planar_combination():
-    """(p − o₁) = x₁x̂₁ + y₁ŷ₁ with x₁, y₁ the inner products, modulo c² + s² − 1."""
+    """(p − o₁) = x₁x̂₁ + y₁ŷ₁ with x₁, y₁ the inner products, modulo c² + s² − 1; and the axes'
+    orthogonality is needed: unit axes at another angle give another vector."""
     xh, yh, circle, cs = _planar_frame("1")
     d = pz.vector("d", 2)  # p − o₁ in ambient coordinates
     x1, y1 = d.dot(xh), d.dot(yh)
     ck.require_zero_modulo(x1 * xh + y1 * yh - d, [circle], cs, r"$p - o_1 = x_1\hat x_1 + y_1\hat y_1$")
+    xs, ys, ds = Matrix([1, 0]), Matrix([sp.Rational(3, 5), sp.Rational(4, 5)]), Matrix([1, 0])  # unit, not orthogonal
+    ck.require(ds.dot(xs) * xs + ds.dot(ys) * ys != ds and ys.dot(ys) == 1, "orthogonality is needed")
 
 
 @claim("rot:planar:combination", line=36,
-       statement=r"$(p-o_1) = (x_1\ y_1)\begin{pmatrix}\hat x_1\\ \hat y_1\end{pmatrix} = x_1\hat x_1 + y_1\hat y_1$, "
-                 r"$\hat x_1, \hat y_1 \in \varepsilon_*(2)$",
+       statement=r"$(p - o_1) = (x_1 \quad y_1) \begin{pmatrix} \hat{x}_1 \\ \hat{y}_1 \end{pmatrix} = x_1 \hat{x}_1 "
+                 r"+ y_1 \hat{y}_1$ … $\hat{x}_1, \hat{y}_1 \in \varepsilon_*(2)$",
+       assumes=_ORTHONORMAL_1,
        method=r"Axes $\hat x_1 = (c, s)$, $\hat y_1 = (-s, c)$ and a generic $p - o_1$ in ambient coordinates, "
               r"$x_1$, $y_1$ its inner products with the axes; $x_1\hat x_1 + y_1\hat y_1 - (p - o_1)$ reduces to 0 "
-              r"modulo $c^2 + s^2 - 1$. (The coefficients named around it are rot:planar:coefficients.)")
+              r"modulo $c^2 + s^2 - 1$. (For the coefficients named in the sentence before it, see "
+              r"rot:planar:coefficients.)",
+       note=r"The display goes on '$x_1, x_2 \in \mathbb{R}$': true as printed (both are real numbers), though "
+            r"$y_1$ is meant.")
 def rot_planar_combination():
     _planar_combination()
 
 
-@claim("rot:planar:coefficients", line=34, kind="typo",
-       statement=r"the basis vectors $\hat x_1$ and $\hat y_1$ with coefficients $x_1, y_2 \in \mathbb{R}$ "
-                 r"respectively form a linear combination (and, after the display, '$x_1, x_2 \in \mathbb{R}$')",
+@claim("rot:planar:coefficients", line=34, kind="notation",
+       statement=r"the basis vectors $\hat{x}_1$ and $\hat{y}_1$ with coefficients $x_1, y_2 \in \mathbb{R}$ "
+                 r"respectively forms a linear combination",
        status=FALSE,
        correction=r"the coefficients are $x_1, y_1 \in \mathbb{R}$: $(p-o_1) = x_1\hat x_1 + y_1\hat y_1$ with "
                   r"$x_1 = \langle p-o_1, \hat x_1\rangle$, $y_1 = \langle p-o_1, \hat y_1\rangle$",
-       method=r"The index slip is in the prose around the display: the display itself (rot:planar:combination) "
+       assumes=_ORTHONORMAL_1,
+       method=r"The index slip is in the words before the display: the display itself (rot:planar:combination) "
               r"uses $x_1, y_1$, which the same reduction modulo $c^2 + s^2 - 1$ proves.",
        uses=("rot:planar:combination",))
 def rot_planar_coefficients():
@@ -78,13 +138,15 @@ def _():
 
 
 @claim("rot:planar:derivation", line=44,
-       statement=r"$p^2 = \begin{pmatrix} \langle x_1\hat x_1 + y_1\hat y_1, \hat x_2\rangle \\ \langle x_1\hat x_1 + y_1\hat y_1, \hat y_2\rangle\end{pmatrix}"
-       r" = \begin{pmatrix} x_1\langle\hat x_1,\hat x_2\rangle + y_1\langle\hat y_1,\hat x_2\rangle \\ x_1\langle\hat x_1,\hat y_2\rangle + y_1\langle\hat y_1,\hat y_2\rangle\end{pmatrix}"
-       r" = \begin{pmatrix}\langle\hat x_1,\hat x_2\rangle & \langle\hat y_1,\hat x_2\rangle\\ \langle\hat x_1,\hat y_2\rangle & \langle\hat y_1,\hat y_2\rangle\end{pmatrix}\begin{pmatrix}x_1\\y_1\end{pmatrix} = R_1^2 p^1$, "
-       r"using $o_1 = o_2$ so $(p - o_2) = (p - o_1)$",
+       statement=r"since $o_1 = o_2$ we have that $(p - o_2) = (p - o_1)$ … "
+       r"$p^2 = \begin{pmatrix} \langle x_1 \hat{x}_1 + y_1 \hat{y}_1, \hat{x}_2 \rangle \\ \langle x_1 \hat{x}_1 + y_1 \hat{y}_1, \hat{y}_2 \rangle \end{pmatrix}"
+       r" = \begin{pmatrix} x_1 \langle \hat{x}_1, \hat{x}_2 \rangle + y_1 \langle \hat{y}_1, \hat{x}_2 \rangle \\ x_1 \langle \hat{x}_1, \hat{y}_2 \rangle + y_1 \langle \hat{y}_1, \hat{y}_2 \rangle \end{pmatrix}"
+       r" = \begin{pmatrix} \langle \hat{x}_1, \hat{x}_2 \rangle & \langle \hat{y}_1, \hat{x}_2 \rangle \\ \langle \hat{x}_1, \hat{y}_2 \rangle & \langle \hat{y}_1, \hat{y}_2 \rangle \end{pmatrix} \begin{pmatrix} x_1 \\ y_1 \end{pmatrix} = R_1^2 p^1$",
+       assumes=_ORTHONORMAL_1,
        method="Two planar frames with axes $(c_k, s_k)$, $(-s_k, c_k)$ and a generic $p - o$; each equality of "
-              r"the chain is checked, the first modulo $c_1^2 + s_1^2 - 1$ (it uses $p - o = x_1\hat x_1 + y_1\hat y_1$), "
-              "the others as polynomial identities (linearity of the inner product).")
+              r"the chain is checked, the first modulo $c_1^2 + s_1^2 - 1$ (it uses $p - o = x_1\hat x_1 + y_1\hat y_1$, "
+              "rot:planar:combination), the others as polynomial identities (linearity of the inner product).",
+       uses=("rot:planar:combination",))
 def rot_planar_derivation():
     xh1, yh1, circle1, cs1 = _planar_frame("1")
     xh2, yh2, circle2, cs2 = _planar_frame("2")
@@ -101,12 +163,14 @@ def rot_planar_derivation():
 
 
 @claim("rot:planar", line=48,
-       statement=r"$R_1^2 = \begin{pmatrix} \cos\theta & \sin\theta \\ -\sin\theta & \cos\theta \end{pmatrix}$ "
-       r"(for $\Psi_2$ rotated by $\theta$ with respect to $\Psi_1$), an element of $SO(2)$",
-       method=r"$\hat x_1 = (1, 0)$, $\hat y_1 = (0, 1)$, $\hat x_2 = (c, s)$, $\hat y_2 = (-s, c)$ "
-              r"($\Psi_2$ is $\Psi_1$ rotated counter-clockwise by $\theta$; the figure is not part of the "
-              "text, this is the reading that matches the printed signs). The inner-product matrix equals the "
-              r"printed one identically; $R^\top R = I$ and $\det R = 1$ modulo $c^2 + s^2 - 1$.")
+       statement=r"In this particular example $R_1^2$ equals to … "
+                 r"$R_1^2 = \begin{pmatrix} \cos \theta & \sin \theta \\ -\sin \theta & \cos \theta \end{pmatrix}$",
+       assumes=r"$\Psi_2$ is $\Psi_1$ rotated counter-clockwise by $\theta$ (the text says 'rotated with respect to "
+               r"each other of an angle $\theta$' and leaves the sense to Fig. 4.1, which the file does not contain; "
+               r"this sense matches the printed signs)",
+       method=r"$\hat x_1 = (1, 0)$, $\hat y_1 = (0, 1)$, $\hat x_2 = (c, s)$, $\hat y_2 = (-s, c)$: the "
+              r"inner-product matrix equals the printed one identically; it is in $SO(2)$ (line 15: the rotation "
+              r"matrices 'happen to belong to' $SO(2)$): $R^\top R = I$ and $\det R = 1$ modulo $c^2 + s^2 - 1$.")
 def rot_planar():
     c, s = sp.symbols("c s", real=True)
     xh1, yh1, xh2, yh2 = Matrix([1, 0]), Matrix([0, 1]), Matrix([c, s]), Matrix([-s, c])
@@ -123,6 +187,8 @@ def rot_planar():
        r"\langle\hat x_i,\hat y_j\rangle & \langle\hat y_i,\hat y_j\rangle & \langle\hat z_i,\hat y_j\rangle\\"
        r"\langle\hat x_i,\hat z_j\rangle & \langle\hat y_i,\hat z_j\rangle & \langle\hat z_i,\hat z_j\rangle\end{pmatrix}"
        r"\begin{pmatrix} x_i\\ y_i\\ z_i\end{pmatrix} = R_i^j p^i$",
+       assumes=r"the axes of $\Psi_i$ are orthonormal (the text says 'right-handed coordinate frames' and names "
+               r"orthogonality only in the next sentence, line 54); the axes of $\Psi_j$ may be any",
        method=r"Axes of $\Psi_i$ as the rows of $A_i = R(q)$ (any orthonormal right-handed frame), axes of $\Psi_j$ "
               "as the rows of a generic $A_j$, $p - o$ generic, all in a common frame; $p^i = A_i(p - o)$, "
               "$p^j = A_j(p - o)$; `so3.rotation_from_axes` gives the inner-product matrix and "
@@ -189,9 +255,9 @@ def so3_inverse():
 
 
 @claim("prop:1", line=61,
-       statement=r"The set of $3\times 3$ rotation matrices such that $R^{-1} = R^\top$ and $\det R = 1$ together with the "
-       r"matrix multiplication forms the special orthogonal group $SO(3) := \{R \in \mathbb{R}^{3\times 3}; "
-       r"R^{-1} = R^\top, \det R = 1\}$",
+       statement=r"The set of $3 \times 3$ rotation matrices such that $R^{-1} = R^{\top}$ and $\det R = 1$ together "
+       r"with the matrix multiplication forms the special orthogonal group $SO(3)$: … "
+       r"$SO(3) := \{ R \in \mathbb{R}^{3 \times 3}; R^{-1} = R^{\top}, \det R = 1 \}$",
        method="The four group axioms, each a claim: so3:closure, so3:associativity, so3:identity, so3:inverse. "
               r"Also checked here: every $R(q)$, $q \ne 0$, is in the set.",
        uses=("so3:closure", "so3:associativity", "so3:identity", "so3:inverse"))
@@ -268,6 +334,7 @@ def _require_body_kernel():
     ck.require_equal(so3.angular_velocity_body(A, B), so3.vee(A.T * B), r"the kernel is $(R^\top\dot R)^\vee$")
 
 
+@ck.statement_of("pdot:rotation")
 def _rotated_point_rate():
     """d/dt (R p) = Ṙ p + R ṗ (generic functions of t), = Ṙ p for a constant p."""
     R, p, t = sy.of_t("r", 3, 3), sy.of_t("p", 3, 1), sy.t
@@ -276,15 +343,16 @@ def _rotated_point_rate():
     ck.require_equal((R * pc).diff(t), R.diff(t) * pc, r"$p^i$ constant")
 
 
-@claim("pdot:rotation:frame", line=84, kind="typo",
-       statement=r"Considering eq. 4.1 it is possible to derive the position rate of the point $p$ in the frame "
-                 r"$\Psi_i$: $\dot p^j = \dots$",
+@claim("pdot:rotation:frame", line=84, kind="notation",
+       statement=r"Considering eq. 4.1 it is possible to derive the position rate of the point p in the frame "
+                 r"$\Psi_i$",
        status=FALSE,
        correction=r"the position rate of $p$ in the frame $\Psi_j$: $\dot p^j = \dot R_i^j p^i$; in $\Psi_i$, to "
                   r"which $p$ is fixed, its rate is $\dot p^i = 0$",
        method=r"$R_i^j$ and $p^i$ generic functions of $t$: $\frac{d}{dt}(R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i$ "
               r"is an identity of `diff`, and with $p^i$ constant it is $\dot R_i^j p^i$: the rate derived is that of "
-              r"$p^j$, the coordinates in $\Psi_j$.",
+              r"$p^j$, the coordinates in $\Psi_j$. The slip is in the words: the display after them (pdot:rotation, "
+              r"corrected) is the rate in $\Psi_j$.",
        uses=("pdot:rotation",))
 def pdot_rotation_frame():
     _rotated_point_rate()
@@ -299,7 +367,8 @@ def _():
 
 
 @claim("pdot:rotation", line=86, kind="typo",
-       statement=r"$\dot p^j = (R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, since $\dot p^i = 0$",
+       statement=r"$\dot{p}^{j} = (R_{i}^{j} p^{i}) = \dot{R}_{i}^{j} p^{i} + R_{i}^{j} \dot{p}^{i} = \dot{R}_{i}^{j} p^{i}$ "
+                 r"… since $\dot{p}^i$ =0",
        status=FALSE,
        correction=r"$\dot p^j = \frac{d}{dt}(R_i^j p^i) = \dot R_i^j p^i + R_i^j \dot p^i = \dot R_i^j p^i$, "
                   r"since $\dot p^i = 0$ (the overdot on $(R_i^j p^i)$ is missing: as printed the rate equals the position)",
@@ -318,8 +387,10 @@ def _():
 
 
 @claim("eq:4.2", line=90, kind="typo",
-       statement=r"Taking into account that $p^i = R_i^i p^j$: $\dot p^j = \dot R_i^j R_i^i p^j = \tilde w_i^{j,j} p^j "
-       r"\Longrightarrow \tilde w_i^{j,j} = \dot R_i^j R_i^i$",
+       statement=r"Taking into account that $p^i = R^i_i p^j$, we can come up with … "
+       r"$\dot{p}^j = \dot{R}_i^j R_i^i p^j = \tilde{w}_i^{j,j} p^j, \Longrightarrow \tilde{w}_i^{j,j} = \dot{R}_i^j R_i^i$",
+       assumes=r"the axes of $\Psi_i$ and $\Psi_j$ are orthonormal (the text says 'unit axis', line 84), so that "
+               r"$R_j^i = (R_i^j)^{-1} = (R_i^j)^\top$",
        status=FALSE,
        correction=r"$p^i = R_j^i p^j$, $\dot p^j = \dot R_i^j R_j^i p^j = \tilde w_i^{j,j} p^j \Longrightarrow "
                   r"\tilde w_i^{j,j} = \dot R_i^j R_j^i = \dot R_i^j (R_i^j)^\top$",
@@ -328,7 +399,7 @@ def _():
               r"`so3.angular_velocity_spatial` is the vee of $\dot R R^\top$, skew by prop:2.",
        uses=("prop:2", "so3:rate", "so3:inverse"))
 def eq_4_2():
-    R, R_dot, _ = pz.rotation_jet_omega("q")
+    R, R_dot, _ = sy.rotation_jet_omega("q")
     p_j = pz.vector("p")
     p_i = R.T * p_j
     ck.require_equal(R * p_i, p_j, "p^i = R_j^i p^j inverts p^j = R_i^j p^i")
@@ -349,14 +420,14 @@ def _():
 
 
 @claim("prop:2", line=94, budget=2.0, statement=
-       r"If a rotation matrix $R(t) \in SO(3)$ is a differentiable function of time, $\dot RR^\top$ and "
-       r"$R^\top\dot R$ are skew-symmetric and belong to the Lie algebra "
-       r"$so(3) := \{\tilde w \in \mathbb{R}^{3\times 3}\ s.t.\ -\tilde w = \tilde w^\top\}$",
+       r"If a rotation matrix $R(t) \in SO(3)$ is a differentiable function of time, in this case $\dot{R}R^{\top}$ "
+       r"and $R^{\top}\dot{R}$ are skew-symmetric and belonging to Lie algebra so(3): … "
+       r"$so(3) := \{ \tilde{w} \in \mathbb{R}^{3 \times 3} \ s.t. \ -\tilde{w} = \tilde{w}^{\top} \}$",
        method="Every differentiable $R(t)$ is $R(q(t))$ for a differentiable unnormalised quaternion; "
               r"with $q, \dot q$ independent symbols and $\dot R = \sum_k \partial R/\partial q_k\, \dot q_k$, "
               r"$\dot RR^\top + (\dot RR^\top)^\top$ and $R^\top\dot R + (R^\top\dot R)^\top$ cancel to 0.")
 def prop_2():  # budget: the general quaternion rate is the one heavy expression here
-    R, R_dot = pz.rotation_jet("q")
+    R, R_dot = sy.rotation_jet("q")
     R_dot = ck.canon(R_dot)
     ck.require_zero(ck.is_skew(ck.prod(R_dot, R.T)), "R_dot R^T skew")
     ck.require_zero(ck.is_skew(ck.prod(R.T, R_dot)), "R^T R_dot skew")
@@ -395,7 +466,7 @@ def so3_algebra():
               r"gives back $\dot RR^\top$ / $R^\top \dot R$.",
        uses=("prop:2", "so3:algebra"))
 def angvel_vectors():
-    R, R_dot = pz.rotation_jet("q")  # the general rate: this is where the vectors come from
+    R, R_dot = sy.rotation_jet("q")  # the general rate: this is where the vectors come from
     _require_spatial_kernel()
     _require_body_kernel()
     R_dot = ck.canon(R_dot)
@@ -403,9 +474,10 @@ def angvel_vectors():
         ck.require_equal(so3.hat(so3.vee(W)), W, what)
 
 
+@ck.statement_of("angvel:change-frame")
 def _change_frame():
     """On the quaternion jet: R_j^i w_i^{j,j} (the kernel) is w_i^{i,j} = vee(Rᵀ Ṙ)."""
-    R, R_dot, w = pz.rotation_jet_omega("q")
+    R, R_dot, w = sy.rotation_jet_omega("q")
     _require_spatial_kernel()
     w_jj = so3.vee(ck.prod(R_dot, R.T))
     ck.require_equal(ck.prod(so3.change_frame_angular_velocity(R, w_jj)), so3.vee(ck.prod(R.T, R_dot)),
@@ -417,20 +489,20 @@ def _change_frame():
        method=r"On the quaternion jet ($\dot R = R\tilde\omega$, so3:rate), `so3.change_frame_angular_velocity` "
               r"($R_j^i w_i^{j,j}$) equals `angular_velocity_body` exactly. It maps the expression in $\Psi_j$ to the "
               r"one in $\Psi_i$; the sentence that introduces it names the frames the other way round "
-              r"(angvel:change-frame:wording).",
+              r"(see angvel:change-frame:wording).",
        uses=("so3:rate",))
 def angvel_change_frame():
     _change_frame()
 
 
 @claim("angvel:change-frame:wording", line=102, kind="notation",
-       statement=r"To change the reference frame for angular velocity from $\Psi_i$ to $\Psi_j$ use "
+       statement=r"To change the reference frame for angular velocity from $\Psi_i$ to $\Psi_j$ use the following … "
                  r"$w_i^{i,j} = R_j^i w_i^{j,j}$",
        status=FALSE,
        correction=r"$R_j^i$ changes the frame in which the angular velocity is expressed from $\Psi_j$ to $\Psi_i$: "
                   r"$w_i^{i,j} = R_j^i w_i^{j,j}$; from $\Psi_i$ to $\Psi_j$ use $w_i^{j,j} = R_i^j w_i^{i,j}$",
        method=r"The formula is angvel:change-frame; the reverse map is its inverse, $R_i^j R_j^i = I$ (so3:inverse). "
-              r"The same slip, with a correct formula, as eq:4.10:direction.",
+              r"The same slip, with a correct formula, as the wrenches' (see eq:4.10:direction).",
        uses=("angvel:change-frame", "so3:inverse"))
 def angvel_change_frame_wording():
     _change_frame()
@@ -450,14 +522,15 @@ def _():
 
 
 @claim("table:4.1:spatial", line=107,
-       statement=r"Table 4.1, $\Psi_j$ frame: $\tilde w_i^{j,j} := \dot R_i^j R_j^i$, $\dot R_i^j = \tilde w_i^{j,j} R_i^j$, "
-       r"$\dot p^j = (w_i^{j,j} \wedge R_i^j)p^i = \tilde w_i^{j,j}R_i^jp^i = \tilde w_i^{j,j}p^j$",
-       method=r"Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
+       statement=r"$\tilde{w}_i^{j,j} := \dot{R}_i^j R_j^i$ … $\dot{R}_i^j = \tilde{w}_i^{j,j} R_i^j$ … "
+       r"$\dot{p}^j = (w_i^{j,j} \wedge R_i^j)p^i = \tilde{w}_i^{j,j}R_i^jp^i = \tilde{w}_i^{j,j}p^j$ … $\Psi_j$ frame",
+       method=r"The row of Table 4.1 for the $\Psi_j$ frame, its cells separated by … above. Quaternion jet "
+              r"$\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_spatial`: each equality cancels to 0 "
               r"($w \wedge R$ is read column-wise, $= \tilde w R$; $\dot p^j = \dot R p^i$ by pdot:rotation "
               "corrected).",
        uses=("pdot:rotation", "so3:rate"))
 def table_spatial():
-    R, R_dot, _ = pz.rotation_jet_omega("q")
+    R, R_dot, _ = sy.rotation_jet_omega("q")
     p_i = pz.vector("p")
     _require_spatial_kernel()
     W = ck.prod(R_dot, R.T)
@@ -470,12 +543,13 @@ def table_spatial():
 
 
 @claim("table:4.1:body", line=108,
-       statement=r"Table 4.1, $\Psi_i$ frame: $\tilde w_i^{i,j} := R_j^i \dot R_i^j$, $\dot R_i^j = R_i^j \tilde w_i^{i,j}$, "
-       r"$\dot p^j = R_i^j(w_i^{i,j} \wedge p^i) = R_i^j(R_j^i\tilde w_i^{j,j}R_i^j)p^i = \tilde w_i^{j,j}p^j$",
-       method=r"Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
+       statement=r"$\tilde{w}_i^{i,j} := R_j^i \dot{R}_i^j$ … $\dot{R}_i^j = R_i^j \tilde{w}_i^{i,j}$ … "
+       r"$\dot{p}^{j} = R_{i}^{j}(w_{i}^{i,j} \wedge p^{i}) = R_{i}^{j}(R_{j}^{i}\tilde{w}_{i}^{j,j}R_{i}^{j})p^{i} = "
+       r"\tilde{w}_{i}^{j,j}p^{j}$ … $\Psi_i$ frame",
+       method=r"The row of Table 4.1 for the $\Psi_i$ frame, its cells separated by … above. Quaternion jet $\dot R = R\tilde\omega$ (so3:rate), $R_j^i = R^\top$, $w = $ `angular_velocity_body`: each equality cancels to 0.",
        uses=("pdot:rotation", "so3:rate"), budget=2.0)
 def table_body():
-    R, R_dot, _ = pz.rotation_jet_omega("q")
+    R, R_dot, _ = sy.rotation_jet_omega("q")
     p_i = pz.vector("p")
     _require_body_kernel()
     W = ck.prod(R.T, R_dot)

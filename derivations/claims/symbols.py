@@ -1,6 +1,8 @@
 """Objects the claims are proven on, written once: generic matrices of symbols (an identity that needs
 no orthogonality, proven for them, holds for every matrix), homogeneous matrices with a generic block,
-translations, and matrices of functions of time (for the product rule).
+translations, matrices of functions of time (for the product rule), and rotations and poses with
+their rates at an instant, registered as the claims that justify them (a proof built on a rate
+Ṙ = R ω̃ relies on so3:rate: every rate is of that form).
 """
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import sympy as sp
 
 from .. import parameterisations as pz
 from .. import se3
+from . import checker as ck
 
 Matrix = sp.Matrix
 #: Time, for claims about rates.
@@ -39,4 +42,12 @@ def of_t(name: str, rows: int = 4, cols: int = 4) -> Matrix:
     return Matrix(rows, cols, lambda i, j: sp.Function(f"{name}{i}{j}", real=True)(t))
 
 
-__all__ = ["t", "generic", "generic_homogeneous", "homogeneous", "translation", "of_t"]
+#: R(q(t)) and its general rate Ṙ (q, q̇ symbols): every differentiable rotation, as prop:2 argues.
+rotation_jet = ck.statement_of("prop:2")(pz.rotation_jet)
+#: R(q) and Ṙ = R ω̃ (ω symbols): every rate, by so3:rate.
+rotation_jet_omega = ck.statement_of("so3:rate")(pz.rotation_jet_omega)
+#: H(q, p) and Ḣ with Ṙ = R ω̃, ṗ symbols: every rate of a pose, by so3:rate.
+homogeneous_jet = ck.statement_of("so3:rate")(pz.homogeneous_jet)
+
+__all__ = ["t", "generic", "generic_homogeneous", "homogeneous", "translation", "of_t", "rotation_jet",
+           "rotation_jet_omega", "homogeneous_jet"]

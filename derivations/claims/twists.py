@@ -4,6 +4,10 @@ Rates at an instant: H(q, p) with Ṙ = R ω̃ and ṗ independent symbols (so3:
 composition with a constant frame is proven step by step from lemmas (the inverse of a product,
 eq:4.5 corrected; the Adjoint as a conjugation, adjoint:conjugation), each step a cheap identity,
 instead of expanding products of two rational rotations.
+
+The order of the argument: eq. 4.7 defines the twist in Ψj and in Ψi, Prop. 5 what its parts are
+in any frame Ψk; eq. 4.8 follows from that (the velocity field of the body), eq. 4.9 is eq. 4.8 as a
+conjugation, and the remarks use eq. 4.9.
 """
 from __future__ import annotations
 
@@ -16,20 +20,23 @@ from . import DEFINITION, FALSE, checker as ck, claim
 
 Matrix = sp.Matrix
 
-
-
-
-
-
-
-
-
-
 _Z = Matrix([0, 0, 1])
 
 
+@claim("twist:change-of-coordinates", line=193,
+       statement=r"It can be expressed in two random frames $\Psi_i$ and $\Psi_j$ and a homogeneous matrix $H_i^j$ "
+                 r"can be used for a change of Cartesian coordinates from $P^i$ to $P^j$ … $P^j = H_i^j P^i$",
+       method="The change of coordinates of se3:homogeneous (the same block multiplication).",
+       uses=("se3:homogeneous",))
+def twist_change_of_coordinates():
+    from .motion import _homogeneous_change
+    _homogeneous_change()
+
+
 @claim("twist:point-rate", line=199,
-       statement=r"$\dot P^j = \dot H_i^j P^i + H_i^j \dot P^i = \dot H_i^j P^i$ for $P$ fixed in $\Psi_i$ ($\dot P^i = 0$)",
+       statement=r"If the physical point P is fixed with respect to $\Psi_i$ then we have that $\dot{P}^i = 0$ and time "
+                 r"rate of change for $P^j$ gives … "
+                 r"$\dot{P}^{j} = \dot{H}_{i}^{j} P^{i} + H_{i}^{j} \dot{P}^{i} = \dot{H}_{i}^{j} P^{i}$",
        method="$H$ and $P$ generic functions of $t$: the product rule is an identity of `diff`.")
 def twist_point_rate():
     H, P = sy.of_t("h"), sy.of_t("P", 4, 1)
@@ -39,8 +46,8 @@ def twist_point_rate():
 
 
 @claim("prop:4", line=203, kind="false",
-       statement=r"If a homogeneous matrix $H(t) \in SE(3)$ is a differentiable function of time, then the products "
-       r"$\dot HH^\top$ and $H^\top\dot H$ belong to the Lie algebra $se(3)$",
+       statement=r"If a homogeneous matrix $H(t) \in SE(3)$ is a differentiable function of time, it could be shown "
+       r"that then the products $\dot{H}H^{\top}$ and $H^{\top}\dot{H}$ belong to Lie algebra se(3)",
        status=FALSE,
        correction=r"$\dot HH^{-1}$ and $H^{-1}\dot H$ belong to $se(3)$",
        method=r"$H(q, p)$ with $\dot R = R\tilde\omega$, $\dot p$ symbols (every rate, so3:rate): "
@@ -48,7 +55,7 @@ def twist_point_rate():
               "exactly.",
        uses=("so3:rate", "se3:inverse"))
 def prop_4():
-    H, H_dot = pz.homogeneous_jet("h")
+    H, H_dot = sy.homogeneous_jet("h")
     Hi = se3.inverse(H)
     ck.require_zero(ck.in_se3_algebra(ck.prod(H_dot, Hi)), "H_dot H^-1 in se(3)")
     ck.require_zero(ck.in_se3_algebra(ck.prod(Hi, H_dot)), "H^-1 H_dot in se(3)")
@@ -77,8 +84,9 @@ def eq_4_6():
 
 
 @claim("eq:4.7", line=209,
-       statement=r"$\tilde T_i^{j,j} = \dot H_i^j H_j^i = \begin{pmatrix} \tilde w_i^{j,j} & v_i^{j,j} \\ 0 & 0 \end{pmatrix}$, "
-       r"$\tilde T_i^{i,j} = H_j^i \dot H_i^j = \begin{pmatrix} \tilde w_i^{i,j} & v_i^{i,j} \\ 0 & 0 \end{pmatrix}$",
+       statement=r"$\tilde{T}_{i}^{j,j} = \dot{H}_{i}^{j} H_{j}^{i} = \begin{pmatrix} \tilde{w}_{i}^{j,j} & v_{i}^{j,j} \\ 0 & 0 "
+       r"\end{pmatrix}$ … $\tilde{T}_i^{i,j} = H_j^i \dot{H}_i^j = \begin{pmatrix} \tilde{w}_i^{i,j} & v_i^{i,j} \\ 0 & 0 "
+       r"\end{pmatrix}$",
        method=r"Generic blocks $R, \dot R, p, \dot p$: $\dot H H^{-1} = \begin{pmatrix}\dot RR^\top & \dot p - "
               r"\dot RR^\top p\\ 0 & 0\end{pmatrix}$ and $H^{-1}\dot H = \begin{pmatrix} R^\top\dot R & "
               r"R^\top\dot p\\ 0 & 0\end{pmatrix}$, whose rotation blocks are $\tilde w_i^{j,j}$, $\tilde w_i^{i,j}$ "
@@ -112,7 +120,7 @@ def eq_4_7():
               r"$R^\top \dot p = v_i^{i,j}$.",
        uses=("eq:4.7", "so3:rate"))
 def twist_velocity_meaning():
-    H, Hd = pz.homogeneous_jet("h")
+    H, Hd = sy.homogeneous_jet("h")
     R, p, Rd, pd = H[:3, :3], H[:3, 3], Hd[:3, :3], Hd[:3, 3]
     T_jj = se3.vee(ck.prod(Hd, se3.inverse(H)))
     T_ij = se3.vee(ck.prod(se3.inverse(H), Hd))
@@ -134,9 +142,24 @@ def _():
                            r"$R_j^i v_i^{j,j}$.")
 
 
+@claim("twist:same-twist", line=213,
+       statement=r"$\tilde{T}_i^{i,j} \in se(3)$ is the same twist but expressed in $\Psi_i$",
+       method=r"$\tilde T_i^{j,j} = \dot H_i^j H_j^i$ expressed in $\Psi_i$ by eq. 4.9 (corrected, $k = i$, $l = j$) is "
+              r"$H_j^i (\dot H_i^j H_j^i) (H_j^i)^{-1} = H_j^i \dot H_i^j (H_j^i (H_j^i)^{-1}) = H_j^i \dot H_i^j = "
+              r"\tilde T_i^{i,j}$: associativity (generic matrices) and $H_j^i (H_j^i)^{-1} = I$ for $H_j^i$ = "
+              r"`se3.inverse`$(H(q, p))$ (exact).",
+       uses=("eq:4.7", "eq:4.9", "se3:inverse"))
+def twist_same_twist():
+    Hi = se3.inverse(pz.homogeneous("h"))  # H_j^i
+    ck.require_equal(ck.prod(Hi, se3.inverse(Hi)), sp.eye(4), r"$H_j^i (H_j^i)^{-1} = I$")
+    A, B, C = (sy.generic(n, 4, 4) for n in "abc")  # H_j^i, H_dot_i^j, (H_j^i)^{-1}
+    ck.require_equal(ck.prod(A, ck.prod(B, A), C), ck.prod(A, B, ck.prod(A, C)), "associativity")
+
+
 @claim("prop:5", line=215,
-       statement=r"the twist of a body fixed with a frame $\Psi_i$ with respect to a frame $\Psi_j$ and expressed in the "
-       r"frame $\Psi_k$ can be represented as $T_i^{k,j} = \begin{pmatrix} w_i^{k,j} \\ v_i^{k,j}\end{pmatrix} \in \mathbb{R}^6$",
+       statement=r"In a general case, the twist of a body fixed with a frame $\Psi_i$ with respect to a frame $\Psi_j$ "
+       r"and expressed in the frame $\Psi_k$ can be represented as $T_i^{k,j} \in \mathbb{R}^6$ in a vector form … "
+       r"$T_i^{k,j} = \begin{pmatrix} w_i^{k,j} \\ v_i^{k,j} \end{pmatrix}$",
        status=DEFINITION,
        method=r"Definition of the vector form, angular part first. Checked: `se3.vee` returns $(\omega, v)$ in that "
               "order.")
@@ -148,21 +171,25 @@ def prop_5():
 
 
 @claim("prop:5:velocity", line=219,
-       statement=r"$v_i^{k,j} \in \mathbb{R}^3$ denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ "
-       r"relative to frame $\Psi_j$ that passes through the origin of frame $\Psi_k$",
-       method=r"For $\Psi_k$ fixed relative to $\Psi_j$ ($H_j^k = H(q, p)$ constant) and $T_i^{j,j} = (\omega, v)$: the "
-              "body point at $o_k$ is at $p_k^j$ = the translation of `se3.inverse`$(H_j^k)$, its velocity is "
-              r"$v + \omega \times p_k^j$ (the velocity field $\tilde T_i^{j,j} P^j$), and expressed in $\Psi_k$ it is "
-              "the linear part of `twist_transform`$(H_j^k, T_i^{j,j})$, exactly.",
-       uses=("eq:4.8", "se3:inverse"))
+       statement=r"where $w_i^{k,j} \in \mathbb{R}^3$ is the angular velocity of body fixed with a frame $\Psi_i$ relative "
+       r"to body fixed with a frame $\Psi_j$ expressed in coordinate frame $\Psi_k$, and $v_i^{k,j} \in \mathbb{R}^3$ "
+       r"denotes the instantaneous lateral velocity of a point fixed in frame $\Psi_i$ relative to frame $\Psi_j$ "
+       r"that passes through the origin of frame $\Psi_k$",
+       status=DEFINITION,
+       method=r"Definition of the parts of $T_i^{k,j}$ in any frame $\Psi_k$. Checked: for $k = j$ and $k = i$ it gives "
+              r"the twists of eq. 4.7 ($H(q, p)$, $\dot R = R\tilde\omega$, $\dot p$ symbols): the body point at $o_j$ has "
+              r"velocity $\dot R p^i + \dot p$ with $p^i = -R^\top p$, the linear part of $\dot H H^{-1}$; the one at "
+              r"$o_i$ has velocity $\dot p$, in $\Psi_i$ $R^\top\dot p$, the linear part of $H^{-1}\dot H$; the angular "
+              r"velocity $\omega^{j,j}$ in $\Psi_i$ is $R^\top\omega^{j,j}$, the angular part of $H^{-1}\dot H$.",
+       uses=("eq:4.7", "so3:rate"))
 def prop_5_velocity():
-    G, T = pz.homogeneous("g"), pz.twist("t")
-    w, v = T[:3, :], T[3:, :]
-    x = se3.inverse(G)[:3, 3]  # o_k in Ψj
-    ck.require_equal(ck.prod(se3.hat(T), Matrix.vstack(x, Matrix([1])))[:3, :], ck.canon(v + w.cross(x)),
-                     "velocity field")
-    ck.require_equal(ck.prod(G[:3, :3], v + w.cross(x)), ck.canon(twist.twist_transform(G, T)[3:, :]),
-                     "expressed in Psi_k")
+    H, Hd = sy.homogeneous_jet("h")
+    R, p, Rd, pd = H[:3, :3], H[:3, 3], Hd[:3, :3], Hd[:3, 3]
+    T_jj = se3.vee(ck.prod(Hd, se3.inverse(H)))
+    T_ij = se3.vee(ck.prod(se3.inverse(H), Hd))
+    ck.require_equal(ck.canon(ck.prod(Rd, -R.T * p) + pd), T_jj[3:, :], "k = j: the body point at o_j")
+    ck.require_equal(ck.prod(R.T, pd), T_ij[3:, :], "k = i: the body point at o_i, in Psi_i")
+    ck.require_equal(ck.prod(R.T, T_jj[:3, :]), T_ij[:3, :], "k = i: the angular velocity in Psi_i")
 
 
 @claim("adjoint:conjugation", line=221, origin="screwgen",
@@ -182,31 +209,67 @@ def _printed_adjoint(R_j_k: Matrix, p_j_k: Matrix, R_i_k: Matrix) -> Matrix:
     return A
 
 
-@claim("eq:4.8", line=223, kind="typo",
-       statement=r"an Adjoint matrix $Ad_{H_i^k}$ of $H_j^k$ can be used to change the coordinate frame: "
-       r"$T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = \begin{pmatrix} R_j^k & 0\\ \tilde p_j^k R_i^k & R_j^k \end{pmatrix} T_i^{j,j}$",
+@claim("eq:4.8:name", line=221, kind="notation",
+       statement=r"a matrix called an Adjoint matrix $Ad_{H_i^k}$ of $H_j^k$ can be used to change the coordinate "
+                 r"frame in which the twist in vector form is expressed",
        status=FALSE,
-       correction=r"the Adjoint $Ad_{H_j^k}$ of $H_j^k$: $T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = "
-                  r"\begin{pmatrix} R_j^k & 0\\ \tilde p_j^k R_j^k & R_j^k \end{pmatrix} T_i^{j,j}$",
-       method=r"For $\Psi_k$ fixed relative to $\Psi_j$ (so $T_i^{k,j} = T_i^{k,k}$, twist:remark:expressed-frame) and "
-              r"$H_i^k = H_j^k H_i^j$: $\dot H_i^k = H_j^k \dot H_i^j$ (product rule, generic functions of $t$), "
-              r"$H_k^i = H_i^j{}^{-1} H_j^k{}^{-1}$ (eq:4.5 corrected), so $\tilde T_i^{k,k} = H_j^k (\dot H_i^j H_j^i) "
-              r"H_k^j$ (associativity, generic matrices) $= H_j^k \tilde T_i^{j,j} H_k^j = (Ad_{H_j^k} T_i^{j,j})^\sim$ "
-              r"(adjoint:conjugation, with $\tilde T_i^{j,j} \in se(3)$ by prop:4). `twist.adjoint` has the corrected "
-              "blocks (generic $R$, $p$).",
-       uses=("adjoint:conjugation", "eq:4.5", "prop:4", "twist:remark:expressed-frame"), budget=2.0)
-def eq_4_8():
-    G = sy.generic_homogeneous("g")
-    Ht = sy.of_t("h")
-    ck.require_equal((G * Ht).diff(sy.t), G * Ht.diff(sy.t), "H_dot_i^k = H_j^k H_dot_i^j")
-    A, B, C, D = (sy.generic(n, 4, 4) for n in "abcd")  # H_j^k, H_dot_i^j, H_j^i, H_k^j
-    ck.require_equal(ck.prod(ck.prod(A, B), ck.prod(C, D)), ck.prod(A, ck.prod(B, C), D), "associativity")
+       correction=r"the Adjoint matrix $Ad_{H_j^k}$ of $H_j^k$, as (4.8) writes it, changes the frame in which the "
+                  r"twist is expressed from $\Psi_j$ to $\Psi_k$",
+       method=r"The display after the words uses $Ad_{H_j^k}$ (eq:4.8, corrected): the Adjoint of the change of "
+              r"coordinates from $\Psi_j$ to $\Psi_k$, a function of $H_j^k$ alone; checked: `twist.adjoint` of "
+              r"$H(q, p)$ is built from its blocks only (the corrected (4.8) matrix). The slip is in the words.",
+       uses=("eq:4.8",))
+def eq_4_8_name():
     R, p = sy.generic("r"), pz.vector("p")
-    Ad = sp.zeros(6, 6)
-    Ad[:3, :3], Ad[3:, 3:], Ad[3:, :3] = R, R, so3.hat(p) * R
-    ck.require_equal(twist.adjoint(se3.from_rp(R, p)), Ad, "Ad blocks")
-    T = pz.twist("t")
-    ck.require_equal(twist.twist_transform(se3.from_rp(R, p), T), Ad * T, "twist_transform kernel")
+    ck.require_equal(twist.adjoint(se3.from_rp(R, p)), _adjoint_blocks(R, p), r"$Ad_{H_j^k}$ from $R_j^k$, $p_j^k$")
+
+
+@eq_4_8_name.counterexample
+def _():
+    H_j_k, H_i_j = sp.eye(4), sy.translation(1, 0, 0)  # Ψk = Ψj; the body frame Ψi shifted by (1, 0, 0)
+    H_i_k = H_j_k * H_i_j
+    T = Matrix([0, 0, 1, 0, 0, 0])  # T_i^{j,j}: a rotation about the z axis of Ψj
+    return ck.refute_equal(twist.adjoint(H_i_k) * T, twist.adjoint(H_j_k) * T,
+                           r"$\Psi_k = \Psi_j$ ($H_j^k = I$), $\Psi_i$ shifted by $(1, 0, 0)$ ($H_i^k$ the translation), "
+                           r"$T_i^{j,j} = (0, 0, 1, 0, 0, 0)$: $T_i^{k,j} = T_i^{j,j}$, and $Ad_{H_i^k}$ applied to it "
+                           r"should give it back.")
+
+
+def _adjoint_blocks(R: Matrix, p: Matrix) -> Matrix:
+    """(4.8) corrected: [[R, 0], [p̃ R, R]]."""
+    A = sp.zeros(6, 6)
+    A[:3, :3], A[3:, 3:], A[3:, :3] = R, R, so3.hat(p) * R
+    return A
+
+
+@claim("eq:4.8", line=223, kind="typo",
+       statement=r"$T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = \begin{pmatrix} R_j^k & 0\\ \tilde{p}_j^k R_i^k & R_j^k "
+                 r"\end{pmatrix} T_i^{j,j}$",
+       status=FALSE,
+       correction=r"$T_i^{k,j} = Ad_{H_j^k} T_i^{j,j} = \begin{pmatrix} R_j^k & 0\\ \tilde p_j^k R_j^k & R_j^k "
+                  r"\end{pmatrix} T_i^{j,j}$",
+       method=r"From Prop. 5's meaning of the parts (prop:5:velocity), at an instant, with $H_j^k = H(q, p)$ and "
+              r"$T_i^{j,j} = (w, v)$ generic: the angular velocity in $\Psi_k$ is $R_j^k w$; the origin of $\Psi_k$ is at "
+              r"$x$ = the translation of `se3.inverse`$(H_j^k)$ in $\Psi_j$, the body point there moves with "
+              r"$v + w \times x$ relative to $\Psi_j$ (the velocity field $\dot P^j = \tilde T_i^{j,j} P^j$ of "
+              r"twist:point-rate and eq. 4.7), and in $\Psi_k$ that velocity is $R_j^k(v + w \times x)$ (a vector's "
+              r"coordinates change by the rotation, se3:homogeneous). Together they are the corrected matrix times "
+              r"$T_i^{j,j}$, exactly; `twist.adjoint` and `twist_transform` are that matrix and product (generic "
+              r"$R$, $p$).",
+       uses=("prop:5:velocity", "twist:point-rate", "eq:4.7", "se3:inverse", "se3:homogeneous"), budget=2.0)
+def eq_4_8():
+    G, T = pz.homogeneous("g"), pz.twist("t")
+    w, v = T[:3, :], T[3:, :]
+    R, p = G[:3, :3], G[:3, 3]
+    x = se3.inverse(G)[:3, 3]  # o_k in Ψj
+    ck.require_equal(ck.prod(se3.hat(T), Matrix.vstack(x, Matrix([1])))[:3, :], ck.canon(v + w.cross(x)),
+                     r"the velocity field at $o_k$: $v + w \times x$")
+    ck.require_equal(ck.canon(_adjoint_blocks(R, p) * T), ck.canon(Matrix.vstack(R * w, R * (v + w.cross(x)))),
+                     r"$T_i^{k,j} = (R w, R(v + w \times x))$ = the corrected (4.8) times $T_i^{j,j}$")
+    Rg, pg = sy.generic("r"), pz.vector("p")
+    ck.require_equal(twist.adjoint(se3.from_rp(Rg, pg)), _adjoint_blocks(Rg, pg), "Ad blocks")
+    ck.require_equal(twist.twist_transform(se3.from_rp(Rg, pg), T), _adjoint_blocks(Rg, pg) * T,
+                     "twist_transform kernel")
 
 
 @eq_4_8.counterexample
@@ -228,7 +291,13 @@ def _():
        uses=("adjoint:conjugation", "eq:4.8"))
 def eq_4_9():
     H, M = sy.generic_homogeneous("h"), sy.generic("m", 4, 4)
-    ck.require_equal(twist.twist_transform_matrix(H, M), H * M * se3.inverse(H), "kernel is H T~ H^-1")
+    ck.require_equal(twist.twist_transform_matrix(H, M), _expressed_in(H, M), "kernel is H T~ H^-1")
+
+
+@ck.statement_of("eq:4.9")
+def _expressed_in(H_l_k: Matrix, T_l: Matrix) -> Matrix:
+    """eq. 4.9 corrected: the twist T̃_i^{l,j} (matrix form) expressed in Ψk, H_l^k T̃ H_k^l."""
+    return ck.prod(H_l_k, T_l, se3.inverse(H_l_k))
 
 
 @eq_4_9.counterexample
@@ -242,9 +311,19 @@ def _():
 
 # --- Remarks about twists --------------------------------------------------------------------
 
+@claim("twist:remark:spatial", line=233,
+       statement=r"The twist of $\Psi_3$ with respect to $\Psi_1$ expressed in the frame $\Psi_1$ is defined as … "
+                 r"$\tilde{T}_3^{1,1} = \dot{H}_3^1 H_1^3$",
+       status=DEFINITION,
+       method=r"Definition: eq. 4.7 with $i = 3$, $j = 1$.")
+def twist_remark_spatial():
+    """Nothing to prove."""
+
+
 @claim("twist:remark:body-frame", line=239,
-       statement=r"For $H_3^4$ constant: $\tilde T_4^{1,1} = \tilde T_3^{1,1}$: 'we can talk about the movement of the "
-                 r"green body without taking into account which frames we use fixed to it'",
+       statement=r"This shows that we can talk about the movement of the green body without taking into account which "
+                 r"frames we use fixed to it since the twists $\tilde{T}_4^{1,1} = \tilde{T}_3^{1,1}$ are equal",
+       assumes=r"$H_3^4$ is constant (line 231: the body is rigid)",
        method=r"$H_4^1 = H_3^1 H_4^3$ (chain rule); $\dot H_4^1 = \dot H_3^1 H_4^3$ (product rule with $H_4^3$ "
               r"constant, generic functions of $t$); $H_1^4 = H_3^4 H_1^3$ (eq:4.5); "
               r"$\dot H_3^1 H_4^3 H_3^4 H_1^3 = \dot H_3^1 H_1^3$ since $H_4^3 H_3^4 = I$ ($H_4^3 = H(q, p)$, exact) "
@@ -273,12 +352,12 @@ def twist_remark_body_frame():
 
 
 @claim("twist:remark:body-frame:derivation", line=237, kind="typo",
-       statement=r"$\tilde T_4^{1,1} = \dot H_4^1 H_1^4 = (H_3^1 \dot H_4^3) H_1^4 = (\dot H_3^1 H_4^3 + H_3^1 \dot H_4^3) H_1^4 "
-       r"= \dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3 = \tilde T_3^{1,1}$",
+       statement=r"$\tilde{T}_4^{1,1} = \dot{H}_4^1 H_1^4 = (H_3^1 \dot{H}_4^3) H_1^4 = (\dot{H}_3^1 H_4^3 + H_3^1 \dot{H}_4^3) "
+       r"H_1^4 = \dot{H}_3^1 H_4^3 H_1^4 = \dot{H}_3^1 H_1^3 = \tilde{T}_3^{1,1}$",
        status=FALSE,
        correction=r"$\tilde T_4^{1,1} = \dot H_4^1 H_1^4 = \frac{d}{dt}(H_3^1 H_4^3) H_1^4 = (\dot H_3^1 H_4^3 + "
                   r"H_3^1 \dot H_4^3) H_1^4 = \dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3 = \tilde T_3^{1,1}$ "
-                  r"(the second step, as printed, is $H_3^1 \dot H_4^3 = 0$)",
+                  r"(the overdot of the second step is on the wrong factor: as printed it is $H_3^1 \dot H_4^3 = 0$)",
        method="Each step of the corrected chain is a step of twist:remark:body-frame; the last equality "
               r"$\dot H_3^1 H_4^3 H_1^4 = \dot H_3^1 H_1^3$ uses $H_4^3 H_1^4 = H_4^3 H_3^4 H_1^3 = H_1^3$.",
        uses=("twist:remark:body-frame",))
@@ -299,13 +378,20 @@ def _():
 
 
 @claim("twist:remark:expressed-frame", line=250,
-       statement=r"For $H_1^2$ constant: $\tilde T_3^{2,1} = \tilde T_3^{2,2}$",
-       method=r"$\tilde T_3^{2,1} := H_1^2 \tilde T_3^{1,1} H_2^1$ (eq. 4.9 corrected with $l = 1$) $= H_1^2 \dot H_3^1 "
-              r"H_1^3 H_2^1$; $\dot H_3^2 = H_1^2 \dot H_3^1$ (product rule, $H_1^2$ constant); "
-              r"$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (eq:4.5 corrected); so it is $\dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ "
-              "(associativity, generic matrices).",
-       uses=("eq:4.5",), budget=2.0)
+       statement=r"This shows that the twists $\tilde{T}_3^{2,1} = \tilde{T}_3^{2,2}$ are equal",
+       assumes=r"$H_1^2$ is constant (line 246)",
+       method=r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{1,1} H_2^1$ (eq. 4.9 corrected with $l = 1$, checked on "
+              r"$H(q, p)$ and a generic $\dot H_3^1$ against $H_1^2 \dot H_3^1 H_1^3 H_2^1$); "
+              r"$\dot H_3^2 = H_1^2 \dot H_3^1$ (product rule, $H_1^2$ constant); "
+              r"$H_1^3 H_2^1 = (H_1^2 H_3^1)^{-1} = H_2^3$ (the inverse of a product, eq:4.5:transpose corrected); so it "
+              r"is $\dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ (associativity, generic matrices).",
+       uses=("eq:4.9", "eq:4.5:transpose"), budget=2.0)
 def twist_remark_expressed_frame():
+    G, H31 = sy.generic_homogeneous("g"), sy.generic_homogeneous("k")  # H_1^2, H_3^1
+    H31_dot = sy.generic("d", 4, 4)
+    H31_dot[3, :] = sp.zeros(1, 4)
+    ck.require_equal(_expressed_in(G, ck.prod(H31_dot, se3.inverse(H31))),
+                     ck.prod(G, H31_dot, se3.inverse(H31), se3.inverse(G)), r"$H_1^2 \tilde T_3^{1,1} H_2^1$")
     Ht, G = sy.of_t("h"), sy.generic_homogeneous("g")
     ck.require_equal((G * Ht).diff(sy.t), G * Ht.diff(sy.t), "H_dot_3^2 = H_1^2 H_dot_3^1")
     A, B, D, E = (sy.generic(n, 4, 4) for n in "abde")  # H_1^2, H_dot_3^1, H_1^3, H_2^1
@@ -313,18 +399,19 @@ def twist_remark_expressed_frame():
 
 
 @claim("twist:remark:expressed-frame:derivation", line=248, kind="typo",
-       statement=r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{i,1} H_2^i = H_1^2 \tilde T_3^{1,1} H_2^1 = H_1^2 \dot H_3^1 H_1^3 H_2^1 "
-       r"= (H_1^2 \dot H_3^1) H_1^3 H_2^1 = \dot H_3^2 H_2^3 = \tilde T_3^{2,2}$",
+       statement=r"$\tilde{T}_3^{2,1} = H_1^2 \tilde{T}_3^{i,1} H_2^i = H_1^2 \tilde{T}_3^{1,1} H_2^1 = H_1^2 \dot{H}_3^1 H_1^3 "
+       r"H_2^1 = H_1^2 \dot{H}_3^1 H_1^3 H_2^1 =$ … $= (H_1^2 \dot{H}_3^1) H_1^3 H_2^1 = \dot{H}_3^2 H_2^3 = "
+       r"\tilde{T}_3^{2,2}$",
        status=FALSE,
        correction=r"$\tilde T_3^{2,1} = H_1^2 \tilde T_3^{1,1} H_2^1 = H_1^2 \dot H_3^1 H_1^3 H_2^1 = "
                   r"(H_1^2 \dot H_3^1) H_1^3 H_2^1 = \dot H_3^2 H_2^3 = \tilde T_3^{2,2}$ (the first step holds for "
                   r"$i = 1$ only; the free index $i$ is a typo)",
        method="The corrected chain is twist:remark:expressed-frame. As printed the first step has a free index $i$; "
               r"for $i = 2$ it claims $\tilde T_3^{2,1} = H_1^2 \tilde T_3^{2,1}$.",
-       uses=("twist:remark:expressed-frame",))
+       uses=("twist:remark:expressed-frame", "eq:4.9"))
 def twist_remark_expressed_frame_derivation():
-    H, T = pz.homogeneous("h"), pz.twist("t")  # i = 1: H_1^2 T~^{1,1} H_2^1 is eq. 4.9 (corrected)
-    ck.require_equal(twist.twist_transform_matrix(H, se3.hat(T)), H * se3.hat(T) * se3.inverse(H), "i = 1")
+    H, T = sy.generic_homogeneous("h"), pz.twist("t")  # i = 1: H_1^2 T~^{1,1} H_2^1 is eq. 4.9 (corrected)
+    ck.require_equal(twist.twist_transform_matrix(H, se3.hat(T)), _expressed_in(H, se3.hat(T)), "i = 1")
 
 
 @twist_remark_expressed_frame_derivation.counterexample
@@ -334,6 +421,34 @@ def _():
     return ck.refute_equal(H12 * T * sp.eye(4), T,
                            r"$i = 2$, $H_1^2 = R_z(\pi/2)$ (no translation), $T_3^{2,1} = (1, 0, 0, 0, 0, 0)$: "
                            r"$H_1^2 \tilde T_3^{2,1} H_2^2 \ne \tilde T_3^{2,1}$.")
+
+
+@claim("twist:notation", line=252,
+       statement=r"Thus, we can consider the motion of any body without taking into account which frames we use fixed to "
+                 r"it. To conclude, we use the following notation for a twist between rigid bodies A and B $T_A^{F,B}$, "
+                 r"where F indicates a frame of reference",
+       method=r"The two remarks together, for any frames: with $\tilde T_a^{F,b} := H_b^F (\dot H_a^b H_b^a) H_F^b$ "
+              r"(eq. 4.7 in $\Psi_b$ expressed in $\Psi_F$, eq. 4.9 corrected), frames $\Psi_a, \Psi_{a'}$ fixed to A "
+              r"($H_{a'}^a$ constant) and $\Psi_b, \Psi_{b'}$ fixed to B ($H_b^{b'}$ constant): "
+              r"$\tilde T_{a'}^{F,b} = \tilde T_a^{F,b}$ and $\tilde T_a^{F,b'} = \tilde T_a^{F,b}$, identities in the "
+              r"free algebra of the matrices and their inverses (noncommutative symbols; the inverse of a product "
+              r"reverses it, eq:4.5:transpose corrected), with $\dot H_{a'}^b = \dot H_a^b H_{a'}^a$ and "
+              r"$\dot H_a^{b'} = H_b^{b'} \dot H_a^b$ (product rule, generic functions of $t$).",
+       note=r"F is a given frame, and the twist is 'between bodies' only for it: when F is itself fixed to A, choosing "
+            r"another frame of A as F changes the twist's coordinates by $Ad$ (see twist:remark:body-frame's note).",
+       uses=("eq:4.7", "eq:4.9", "eq:4.5:transpose", "twist:remark:body-frame", "twist:remark:expressed-frame"))
+def twist_notation():
+    Ht, C = sy.of_t("h"), sy.generic_homogeneous("c")
+    ck.require_equal((Ht * C).diff(sy.t), Ht.diff(sy.t) * C, r"$\dot H_{a'}^b = \dot H_a^b H_{a'}^a$")
+    ck.require_equal((C * Ht).diff(sy.t), C * Ht.diff(sy.t), r"$\dot H_a^{b'} = H_b^{b'} \dot H_a^b$")
+    H, Hd, Ca, Cb, F = sp.symbols("H Hdot C_a C_b F", commutative=False)  # H_a^b, its rate, H_a'^a, H_b^b', H_b^F
+
+    def twist_in_F(H_ab, H_ab_dot, H_bF):
+        return H_bF * H_ab_dot * H_ab**-1 * H_bF**-1
+
+    T = twist_in_F(H, Hd, F)
+    ck.require_zero(sp.expand(twist_in_F(H * Ca, Hd * Ca, F) - T), r"another frame of A: $\tilde T_{a'}^{F,b}$")
+    ck.require_zero(sp.expand(twist_in_F(Cb * H, Cb * Hd, F * Cb**-1) - T), r"another frame of B: $\tilde T_a^{F,b'}$")
 
 
 @claim("twist:transform-blockwise", line=223, origin="screwgen",
