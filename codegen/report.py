@@ -2,9 +2,13 @@
 ``claims.json``, ``claims.md`` and ``claims.html`` (``python -m screwgen.codegen.report --out generated/report``).
 
 ``claims.md`` leads with the counts (the chapter's claims by verdict and erratum kind, each counted
-once, then screwgen's own), summarises the errata by kind, then gives every claim grouped by the
-chapter's sections in its order; ``claims.html`` is the same document rendered, with its formulas
-as MathML (:mod:`.report_html`).
+once, then screwgen's own), in a sentence and as a table, and its contents; it summarises the errata by
+kind, then gives every claim grouped by the chapter's sections in its order; ``claims.html`` is the
+same document rendered, with its formulas as MathML and the contents as its navigation
+(:mod:`.report_html`). A claim of the chapter is headed *As printed* when its statement is the
+chapter's words and *Paraphrased* when it is the report's; a printed statement is refuted by an
+*exact counterexample* or, where it is ill-typed, by a *shape or type argument*, each under its own
+name.
 
 The files are byte-reproducible: claims in the chapter's order, JSON with sorted keys, and the time
 of a claim written as its budget, never the measured time, which goes to stdout only (a line per
@@ -83,6 +87,9 @@ def entry(result: registry.Result, kernels: dict[str, list[str]]) -> dict:
         "line": c.line,
         "kind": c.kind,
         "note": c.note,
+        "paraphrase": c.paraphrase,
+        "assumes": c.assumes,
+        "refutation": c.refutation_kind,
     }
 
 
@@ -102,22 +109,51 @@ def is_erratum(e: dict) -> bool:
     return e["origin"] == CHAPTER and e["status"] == registry.FALSE
 
 
-def headline(entries: list[dict]) -> list[str]:
-    """The counts, each claim counted once: the chapter's by verdict and erratum kind, then screwgen's."""
+def _counts(entries: list[dict]) -> dict:
     ours = [e for e in entries if e["origin"] == CHAPTER]
     theirs = [e for e in entries if e["origin"] != CHAPTER]
-    count = lambda es, s: sum(e["status"] == s for e in es)
     errata = [e for e in ours if is_erratum(e)]
-    kinds = ", ".join(f"{sum(e['kind'] == k for e in errata)} {KIND_PLURALS[k]}" for k in reversed(KINDS))
-    failed = count(entries, registry.FAILED)
+    count = lambda es, s: sum(e["status"] == s for e in es)
+    return {
+        "ours": ours, "theirs": theirs, "errata": errata,
+        "proven": count(ours, registry.PROVEN), "definitions": count(ours, registry.DEFINITION),
+        "kinds": {k: sum(e["kind"] == k for e in errata) for k in KINDS},
+        "exact": sum(e["refutation"] == registry.COUNTEREXAMPLE for e in errata),
+        "typed": sum(e["refutation"] == registry.TYPE_ARGUMENT for e in errata),
+        "paraphrased": sum(bool(e["paraphrase"]) for e in ours),
+        "theirs_proven": count(theirs, registry.PROVEN),
+        "failed": count(entries, registry.FAILED),
+    }
+
+
+def headline(entries: list[dict]) -> list[str]:
+    """The counts, each claim counted once: the chapter's by verdict and erratum kind, then screwgen's."""
+    n = _counts(entries)
+    kinds = ", ".join(f"{n['kinds'][k]} {KIND_PLURALS[k]}" for k in reversed(KINDS))
     return [
-        f"The chapter makes {len(ours)} claims, checked as printed: {count(ours, registry.PROVEN)} are proven, "
-        f"{count(ours, registry.DEFINITION)} are definitions, and {len(errata)} are errata ({kinds}), each "
-        f"with an exact counterexample and a proven correction. screwgen adds {len(theirs)} claims of its own "
-        f"(lemmas, the degenerate-case conventions, and the exponential, logarithm and Jacobians its kernels use): "
-        f"{count(theirs, registry.PROVEN)} proven."
-        + (f" **{failed} FAILED.**" if failed else ""),
+        f"The chapter makes {len(n['ours'])} claims, checked as printed: {n['proven']} are proven, "
+        f"{n['definitions']} are definitions, and {len(n['errata'])} are errata ({kinds}), each with a proven "
+        f"correction and a refutation of the printed statement: {n['exact']} by an exact counterexample, "
+        f"{n['typed']} by a shape or type argument. screwgen adds {len(n['theirs'])} claims of its own (lemmas, "
+        f"the degenerate-case conventions, and the exponential, logarithm and Jacobians its kernels use): "
+        f"{n['theirs_proven']} proven."
+        + (f" **{n['failed']} FAILED.**" if n["failed"] else ""),
     ]
+
+
+def counts_table(entries: list[dict]) -> list[str]:
+    """The counts of :func:`headline` as a table."""
+    n = _counts(entries)
+    rows = [("the chapter's claims, proven as printed", n["proven"]),
+            ("the chapter's definitions", n["definitions"])]
+    rows += [(f"errata: {KIND_PLURALS[k]}", n["kinds"][k]) for k in reversed(KINDS)]
+    rows += [("the chapter's claims in all", len(n["ours"])),
+             ("errata refuted by an exact counterexample", n["exact"]),
+             ("errata refuted by a shape or type argument", n["typed"]),
+             ("statements paraphrased, not quoted", n["paraphrased"]),
+             ("screwgen's own claims, proven", n["theirs_proven"]),
+             ("failed", n["failed"])]
+    return ["| claims | count |", "| --- | --- |"] + [f"| {what} | {k} |" for what, k in rows]
 
 
 METHOD_NOTE = (
@@ -125,12 +161,29 @@ METHOD_NOTE = (
     "quaternion, polynomial remainders, exact polynomial rings); numbers appear only in counterexamples, where "
     "the failure of the printed statement is verified with exact arithmetic. A claim is read as the chapter's "
     "reader would read it, a universal claim only where the text states one; a compound sentence is split so "
-    "that only its wrong part is false. *Line* is the line of the chapter's file `" + CHAPTER_FILE + "` "
+    "that only its wrong part is false. *As printed* heads the chapter's own words (… marks words left out, and "
+    "the LaTeX is respelled at most); *Paraphrased* heads a statement in the report's words; *Assumed* names a "
+    "hypothesis the text leaves out and the proof needs. *Line* is the line of the chapter's file `" + CHAPTER_FILE + "` "
     "(SHA-256 `" + CHAPTER_SHA256 + "`) on which the claim is printed. *Budget* is the CPU time that "
     "`make bench` holds the claim's proof and counterexample to, naming those over it: a benchmark's figure, "
     "no part of the verdict. A slower or busier machine takes longer, reaches the same verdicts and writes "
     "this same report."
 )
+
+
+def _section_anchor(title: str) -> str:
+    return "section-" + "-".join("".join(ch if ch.isalnum() else " " for ch in title.lower()).split())
+
+
+ERRATA_TITLE = "Errata"
+
+
+def contents(entries: list[dict]) -> list[str]:
+    """The contents: the errata by kind, then the sections, each with its count of claims."""
+    errata = [e for e in entries if is_erratum(e)]
+    lines = [f"- [{ERRATA_TITLE}](#{_section_anchor(ERRATA_TITLE)}) ({len(errata)})"]
+    lines += [f"- [{title}](#{_section_anchor(title)}) ({len(group)})" for title, group in sections(entries)]
+    return lines
 
 
 def sections(entries: list[dict]) -> list[tuple[str, list[dict]]]:
@@ -150,13 +203,25 @@ def render_markdown(entries: list[dict]) -> str:
         "",
         *headline(entries),
         "",
+        *counts_table(entries),
+        "",
         METHOD_NOTE,
         "",
-        "## Errata",
+        "## Contents",
+        "",
+        *contents(entries),
+        "",
+        f'<a id="{_section_anchor(ERRATA_TITLE)}"></a>',
+        "",
+        f"## {ERRATA_TITLE}",
         "",
         "Each erratum is counted once, under the most serious of its slips. A *false mathematical statement* "
-        "changes a result; a slip of *notation or wording* leaves the formula beside it right; a *typo or index "
-        "slip* is in a formula whose intended form is plain from the text around it.",
+        "changes a result; a slip of *notation or wording* is in the words around a formula that is right; a "
+        "*typo or index slip* is in a formula (a wrong or lost index, a lost overdot or hat, a symbol that changes "
+        "name within a few lines) whose intended form is plain from the text around it. Each printed statement is "
+        "refuted by exact numbers at which it fails (an *exact counterexample*) or, where it is ill-typed (a "
+        "$2\\times 2$ matrix said to be in $SO(3)$, a pose where a velocity is meant), by a *shape or type "
+        "argument*.",
         "",
     ]
     errata = [e for e in entries if is_erratum(e)]
@@ -169,7 +234,8 @@ def render_markdown(entries: list[dict]) -> str:
     if failed:
         lines += ["## FAILED", ""] + [f"- [`{e['id']}`](#{_anchor(e['id'])}): {e['method']}" for e in failed] + [""]
     for title, group in sections(entries):
-        lines += [f"## {title}", "", "| claim | line | origin | status | budget | kernels |",
+        lines += [f'<a id="{_section_anchor(title)}"></a>', "", f"## {title}", "",
+                  "| claim | line | origin | status | budget | kernels |",
                   "| --- | --- | --- | --- | --- | --- |"]
         for e in group:
             ks = ", ".join(f"`{k}`" for k in e["kernels"]) or "—"
@@ -180,8 +246,10 @@ def render_markdown(entries: list[dict]) -> str:
         for e in group:
             lines += [f'<a id="{_anchor(e["id"])}"></a>', "", f"### `{e['id']}`", ""]
             who = "the chapter" if e["origin"] == CHAPTER else "screwgen"
-            label = "As printed" if e["origin"] == CHAPTER else "Statement"
+            label = "Statement" if e["origin"] != CHAPTER else "Paraphrased" if e["paraphrase"] else "As printed"
             lines += [f"*Stated by {who}: {_where(e)}.*", "", f"**{label}.** {e['statement']}", ""]
+            if e["assumes"]:
+                lines += [f"**Assumed (the text leaves it out).** {e['assumes']}", ""]
             if e["correction"]:
                 lines += [f"**Corrected.** {e['correction']}", ""]
             verdict = VERDICT.get(e["status"], e["status"])
@@ -193,7 +261,8 @@ def render_markdown(entries: list[dict]) -> str:
             if e["note"]:
                 lines += [f"**Note.** {e['note']}", ""]
             if e["counterexample"]:
-                lines += [f"**Counterexample.** {e['counterexample']}", ""]
+                name = "Shape or type argument" if e["refutation"] == registry.TYPE_ARGUMENT else "Counterexample"
+                lines += [f"**{name}.** {e['counterexample']}", ""]
             lines += [f"**Method.** {e['method']}", "", f"**Budget.** {budget(e['seconds'])} of CPU time", "",
                       "**Kernels resting on it.** " + (", ".join(f"`{k}`" for k in e["kernels"]) or "none"), ""]
     return "\n".join(lines).rstrip("\n") + "\n"

@@ -5,7 +5,8 @@ gives the same bytes.
 
 Only the Markdown that the report writes is understood: ``#``–``###`` headings, paragraphs,
 ``- `` lists, pipe tables, raw ``<a id>`` anchors, and inline ``**bold**``, ``*italic*``,
-```code``` , ``[text](#anchor)`` and ``$math$``.
+```code``` , ``[text](#anchor)`` and ``$math$``. The section headed ``## Contents`` (a list of links)
+becomes the page's ``<nav>``; the table after the headline, the counts, is set apart (``class="counts"``).
 """
 from __future__ import annotations
 
@@ -25,8 +26,13 @@ table { border-collapse: collapse; margin: 1rem 0; }
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; vertical-align: top; }
 td:not(:last-child) { white-space: nowrap; }
 math { font-size: 1.05em; }
+nav ul { columns: 2; list-style: none; padding-left: 0; }
+table.counts td:last-child { text-align: right; }
 math[display="block"] { margin: 0.5rem 0; }
 """.strip()
+
+#: The heading of the contents, rendered as the page's navigation.
+CONTENTS = "## Contents"
 
 # a code span, or an inline formula (the report writes no `$` inside code and no escaped `\$`)
 _TOKEN = re.compile(r"`([^`]*)`|\$([^$]+)\$")
@@ -82,13 +88,16 @@ def body(markdown: str) -> list[str]:
     """The HTML lines of the report's Markdown (block structure)."""
     out: list[str] = []
     lines = [ln for ln in markdown.splitlines() if not ln.startswith("<!--")]
-    i = 0
+    i, tables, in_nav = 0, 0, False
     while i < len(lines):
         ln = lines[i]
         if not ln.strip():
             i += 1
         elif ln.startswith("#"):
             level = len(ln) - len(ln.lstrip("#"))
+            in_nav = ln == CONTENTS  # its list follows, and closes it
+            if in_nav:
+                out.append('<nav aria-label="Contents">')
             out.append(f"<h{level}>{inline(ln[level:].strip())}</h{level}>")
             i += 1
         elif re.fullmatch(r'<a id="[A-Za-z0-9_-]+"></a>', ln):
@@ -100,7 +109,8 @@ def body(markdown: str) -> list[str]:
                 rows.append(lines[i])
                 i += 1
             head, rest = _cells(rows[0]), [r for r in rows[1:] if not set(r) <= set("|- ")]
-            out.append("<table>")
+            out.append('<table class="counts">' if tables == 0 else "<table>")
+            tables += 1
             out.append("<tr>" + "".join(f"<th>{inline(c)}</th>" for c in head) + "</tr>")
             out += ["<tr>" + "".join(f"<td>{inline(c)}</td>" for c in _cells(r)) + "</tr>" for r in rest]
             out.append("</table>")
@@ -110,6 +120,9 @@ def body(markdown: str) -> list[str]:
                 out.append(f"<li>{inline(lines[i][2:])}</li>")
                 i += 1
             out.append("</ul>")
+            if in_nav:
+                out.append("</nav>")
+                in_nav = False
         else:
             para = []
             while i < len(lines) and lines[i].strip() and not lines[i].startswith(("#", "| ", "- ", "<a id")):
@@ -138,4 +151,4 @@ def render(markdown: str) -> str:
     ]) + "\n"
 
 
-__all__ = ["formula", "inline", "body", "render"]
+__all__ = ["CONTENTS", "formula", "inline", "body", "render"]
