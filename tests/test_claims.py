@@ -496,6 +496,9 @@ out.textContent = JSON.stringify({
   stacked: fracs.filter(f => f.children.length == 2 && box(f.children[0]).bottom <= box(f.children[1]).top + 1).length,
   claims: [...document.querySelectorAll('h3 > code')].filter(seen).map(c => c.textContent),
   anchors: [...document.querySelectorAll('a[id^="claim-"]')].map(a => a.id),
+  contents: [...document.querySelectorAll('nav a')].map(a => [a.getAttribute('href').slice(1), seen(a),
+             !!document.getElementById(a.getAttribute('href').slice(1))]),
+  counts: [...document.querySelectorAll('table.counts tr')].filter(seen).map(r => r.textContent.trim()),
 });
 </script>"""
 
@@ -522,6 +525,10 @@ def test_html_report_renders_every_claim_and_formula_in_a_browser(tmp_path):
     ids = [e["id"] for e in _entries()]
     assert seen["claims"] == ids
     assert seen["anchors"] == [report._anchor(i) for i in ids]
+    # the contents, every link shown and its target on the page; the counts table, every row shown
+    assert seen["contents"] and all(shown and target for _, shown, target in seen["contents"]), seen["contents"]
+    rows = [ln for ln in md.split("\n## ")[0].splitlines() if ln.startswith("| ") and not ln.startswith("| ---")]
+    assert len(seen["counts"]) == len(rows) > 5
 
 
 def test_html_formula_that_cannot_be_rendered_is_an_error():

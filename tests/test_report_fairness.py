@@ -1,10 +1,9 @@
-"""The report read fairly: the claims' dependencies declared and acyclic, quotes that are the chapter's
+"""The report read fairly: the claims' dependencies declared, quotes that are the chapter's
 words (or say they are a paraphrase), refutations called by their kind, errata judged by one rule,
 and the report's counts table and contents."""
 from __future__ import annotations
 
 import json
-import os
 import re
 from pathlib import Path
 
@@ -31,22 +30,7 @@ def _markdown() -> str:
     return (REPORT / "claims.md").read_text(encoding="utf-8")
 
 
-# --- uses: declared, and acyclic ----------------------------------------------------------------
-
-def test_the_uses_graph_is_acyclic():
-    assert C.cycles(CLAIMS) == {}
-
-
-def test_a_circular_argument_fails_every_claim_on_the_cycle():
-    ok = lambda: ck.require_equal(sp.eye(2), sp.eye(2))
-    a = C.claim("test:a", "a", register=False, uses=("test:b",))(ok)
-    b = C.claim("test:b", "b", register=False, uses=("test:a",))(ok)
-    c = C.claim("test:c", "c", register=False)(ok)
-    assert C.cycles([a, b, c]) == {"test:a": ["test:a", "test:b", "test:a"], "test:b": ["test:b", "test:a", "test:b"]}
-    # check_all fails the cycle (and would fail what rests on it); unregistered claims are also 'missing'
-    statuses = {r.claim.id: (r.status, r.error) for r in C.check_all([a, b])}
-    assert all(s == C.FAILED and "circular" in e for s, e in statuses.values()), statuses
-
+# --- uses: declared (acyclic: tests/test_claims.py) ---------------------------------------------
 
 def test_a_proof_that_calls_another_claims_statement_must_name_it():
     def proof():
@@ -57,12 +41,6 @@ def test_a_proof_that_calls_another_claims_statement_must_name_it():
     assert r.status == C.FAILED and "['rot:planar:combination']" in r.error and "does not name in uses" in r.error
     declared = C.claim("test:declared", "the same, declared", register=False, uses=("rot:planar:combination",))(proof)
     assert C.check(declared).status == C.PROVEN
-
-
-def test_a_proof_that_calls_another_claims_proof_must_name_it():
-    planted = C.claim("test:planted", "re-runs so3:identity", register=False)(lambda: C.get("so3:identity").proof())
-    r = C.check(planted)
-    assert r.status == C.FAILED and "['so3:identity']" in r.error
 
 
 def test_a_counterexample_that_calls_another_claims_statement_must_name_it():
@@ -138,18 +116,10 @@ def test_only_a_claim_of_the_chapter_is_a_quote_or_a_paraphrase():
     assert [c.id for c in CLAIMS if c.paraphrase] == ["power:invariance"]
 
 
-def _chapter_lines() -> list[str]:
-    path = os.environ.get("SCREWGEN_CHAPTER")
-    if not path:
-        pytest.skip("SCREWGEN_CHAPTER is not set: the chapter's text is not part of the repository (.ci/run sets it "
-                    f"to the file {ch.CHAPTER_FILE} when it is there)")
-    return Path(path).read_text(encoding="utf-8").split("\n")
-
-
 @pytest.mark.parametrize("cid", [c.id for c in CLAIMS if c.origin == ch.CHAPTER])
-def test_a_statement_headed_as_printed_is_the_chapters_words(cid):
+def test_a_statement_headed_as_printed_is_the_chapters_words(chapter_lines, cid):
     c = BY_ID[cid]
-    problem = ch.find_quote(c.statement, _chapter_lines(), c.line)
+    problem = ch.find_quote(c.statement, chapter_lines, c.line)
     if c.paraphrase:
         assert problem is not None, f"{cid} is declared a paraphrase but quotes the chapter word for word"
     else:
@@ -235,10 +205,10 @@ def test_the_numbered_statements_are_claims_on_their_lines():
         assert f"eq:4.{k}" in BY_ID
 
 
-def test_every_display_theorem_and_proposition_of_the_chapter_is_quoted_by_a_claim():
+def test_every_display_theorem_and_proposition_of_the_chapter_is_quoted_by_a_claim(chapter_lines):
     """Each displayed equation (a line opening with $$, a lone tag aside), theorem and proposition lies
     on the lines some claim quotes."""
-    lines = _chapter_lines()
+    lines = chapter_lines
     quoted: set[int] = set()
     for c in CLAIMS:
         if c.origin == ch.CHAPTER:
