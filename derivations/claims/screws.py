@@ -250,7 +250,7 @@ def thm_2_degenerate():
        statement=r"Analog to the twist, Fig. 4.6b shows how a wrench can be visualized. The first element of the "
                  r"equation (4.12) is representing a pure force applied along the line passing through r. The second is "
                  r"instead a pure torque, which does not need to be associated with a point on an axis of motion",
-       assumes=r"$F \ne 0$, for a line along $F$ (for $F = 0$ there is no first element: see thm:2:degenerate)",
+       assumes=r"$F \ne 0$, for a line along $F$ (for $F = 0$ the first element is zero and there is no line: see thm:2:degenerate)",
        method=r"A force $F$ applied at a point $x$ is the pure force $(0, F)$ in a frame at $x$ with the axes of "
               r"$\Psi$; in $\Psi$ it is `wrench_transform` (eq. 4.10, corrected) of it by the translation by $-x$: "
               r"$(x \wedge F, F)$, and for every $x = r + \mu F$ on the line through $r$ along $F$ that is "
