@@ -220,7 +220,8 @@ def se3_identity():
 
 
 @claim("se3:inverse-element", line=176,
-       statement=r"Inverse element existence: $\forall H \in SE(3) \quad \exists H^{-1} \in SE(3) \colon HH^{-1} = H^{-1}H = I$",
+       statement=r"Inverse element existence: $\forall H \in SE(3) \quad \exists H^{-1} \in SE(3) \colon "
+                 r"HH^{-1} = H^{-1}H = I$",
        method=r"$H^{-1}$ = `se3.inverse`$(H)$ (se3:inverse) has the block form with $R^\top \in SO(3)$ (so3:inverse).",
        uses=("se3:inverse", "so3:inverse"))
 def se3_inverse_element():

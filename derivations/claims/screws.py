@@ -219,7 +219,8 @@ def _():
     H, W = sp.eye(4), pz.vector("w", 6)
     return ck.refute((H + H)[3, 3] == 2 and (H + H).det() == 16 and W.shape == (6, 1),
                      r"$SE(3)$ is a group of $4\times 4$ matrices, not a vector space ($I_4 + I_4 = 2 I_4$ is not in it: "
-                     r"its last row is $(0, 0, 0, 2)$, its determinant 16), so it has no dual $SE^*(3)$; the wrenches $(\tau, F) \in \mathbb{R}^6$ split "
+                     r"its last row is $(0, 0, 0, 2)$, its determinant 16), so it has no dual $SE^*(3)$; the wrenches "
+                     r"$(\tau, F) \in \mathbb{R}^6$ split "
                      r"by (4.12) are the dual $se^*(3)$ of the Lie algebra.")
 
 
@@ -250,7 +251,8 @@ def thm_2_degenerate():
        statement=r"Analog to the twist, Fig. 4.6b shows how a wrench can be visualized. The first element of the "
                  r"equation (4.12) is representing a pure force applied along the line passing through r. The second is "
                  r"instead a pure torque, which does not need to be associated with a point on an axis of motion",
-       assumes=r"$F \ne 0$, for a line along $F$ (for $F = 0$ the first element is zero and there is no line: see thm:2:degenerate)",
+       assumes=r"$F \ne 0$, for a line along $F$ (for $F = 0$ the first element is zero and there is no line: see "
+               r"thm:2:degenerate)",
        method=r"A force $F$ applied at a point $x$ is the pure force $(0, F)$ in a frame at $x$ with the axes of "
               r"$\Psi$; in $\Psi$ it is `wrench_transform` (eq. 4.10, corrected) of it by the translation by $-x$: "
               r"$(x \wedge F, F)$, and for every $x = r + \mu F$ on the line through $r$ along $F$ that is "

@@ -165,7 +165,8 @@ def _():
                   r"Ad_{H_i^j}^\top {W_b^j}^\top$ for the wrench on any body $b$ (eq. 4.10, corrected); from $\Psi_i$ "
                   r"to $\Psi_j$ use $Ad_{H_j^i}^\top$",
        method=r"Power invariance fixes the transform: with $T_b^{j,a} = Ad_{H_i^j} T_b^{i,a}$, ${W_b^i}^\top = "
-              r"Ad_{H_i^j}^\top {W_b^j}^\top$ (eq:4.10, corrected); and $Ad_{H_j^i}^\top$ inverts $Ad_{H_i^j}^\top$ ($H(q, p)$, "
+              r"Ad_{H_i^j}^\top {W_b^j}^\top$ (eq:4.10, corrected); and $Ad_{H_j^i}^\top$ inverts "
+              r"$Ad_{H_i^j}^\top$ ($H(q, p)$, "
               r"exact). The same slip, with a correct formula, as the angular velocity's (see "
               r"angvel:change-frame:wording).",
        uses=("eq:4.10", "power:invariance", "adjoint:conjugation"))
