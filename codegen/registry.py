@@ -1,4 +1,5 @@
-"""The kernel registry: a kernel is one typed function, registered with ``kernel``.
+"""The kernel registry: a kernel is one typed function, registered with ``kernel`` (or, declared as
+data, a :class:`KernelSpec` registered with ``declare``).
 
     from screwgen.codegen import kernel, SE3, Vec3
 
@@ -141,20 +142,27 @@ def _result_shapes(kname: str, hint) -> tuple[Shape, ...]:
                      f"got {hint!r}")
 
 
-def _inputs(kname: str, func, hints) -> tuple[Argument, ...]:
-    """The parameters without a default, each with its type; rates bound to their argument."""
-    ins: list[Argument] = []
+def _parameters(kname: str, func, hints) -> tuple[tuple[str, Shape], ...]:
+    """The parameters without a default, each with its annotated type."""
+    ins: list[tuple[str, Shape]] = []
     for p in inspect.signature(func).parameters.values():
         if p.default is not inspect.Parameter.empty or p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
             continue  # not an input: the kernel is the function at its default
         if p.kind is p.KEYWORD_ONLY:
             raise ValueError(f"kernel {kname}: keyword-only argument {p.name!r} needs a default "
                              "(inputs are positional)")
-        shape = hints.get(p.name)
+        ins.append((p.name, hints.get(p.name)))
+    return tuple(ins)
+
+
+def _inputs(kname: str, params) -> tuple[Argument, ...]:
+    """Each input with its type, checked; rates bound to their argument."""
+    ins: list[Argument] = []
+    for pname, shape in params:
         if not isinstance(shape, Shape):
-            raise ValueError(f"kernel {kname}: argument {p.name!r} needs a shape annotation "
+            raise ValueError(f"kernel {kname}: argument {pname!r} needs a shape annotation "
                              "(Vec3, Mat3, SE3, Scalar, ...)")
-        name = validate_identifier(p.name, f"kernel {kname}: argument")
+        name = validate_identifier(pname, f"kernel {kname}: argument")
         if shape.kind == "rate":
             shape = _bind_rate(kname, name, shape, {a.name: a.shape for a in ins})
         ins.append(Argument(name, shape))
@@ -182,11 +190,70 @@ def _bind_rate(kname: str, name: str, shape: Shape, before: dict[str, Shape]) ->
     return group_rate
 
 
+@dataclass(frozen=True)
+class KernelSpec:
+    """A kernel declared as data: its name, typed inputs and outputs (name, shape), the function
+    that derives the outputs (called positionally with one SymPy matrix, or a scalar, per input; it
+    returns one matrix per output), a one-line summary, the chapter equation and the claims it rests
+    on. :func:`declare` registers it; ``@kernel`` builds one from a function's signature."""
+
+    name: str
+    inputs: tuple[tuple[str, Shape], ...]
+    outputs: tuple[tuple[str, Shape], ...]
+    func: typing.Callable
+    summary: str = ""
+    equation: str = ""
+    claims: tuple[str, ...] = ()
+
+
+def declare(spec: KernelSpec, module: str | None = None) -> Kernel:
+    """The kernel of ``spec``, checked as ``@kernel`` checks a declaration. It belongs to the module
+    that calls ``declare`` (or ``module``)."""
+    owner = module if module is not None else sys._getframe(1).f_globals.get("__name__", "")
+    k = _register(spec, owner)
+    k.__name__ = k.__qualname__ = k.name
+    k.__doc__ = spec.summary
+    return k
+
+
+def _register(spec: KernelSpec, owner: str) -> Kernel:
+    kname = validate_identifier(spec.name, "kernel name")
+    ins = _inputs(kname, spec.inputs)
+    shapes = tuple(s for _, s in spec.outputs)
+    if not all(isinstance(s, Shape) for s in shapes):
+        raise ValueError(f"kernel {kname}: every output needs a shape (Vec3, Mat3, SE3, Scalar, ...)")
+    if any(not s.bound or s.rate_of is not None for s in shapes):
+        raise ValueError(f"kernel {kname}: a rate of an argument is an input type, not an output")
+    outs = tuple(Argument(validate_identifier(o, f"kernel {kname}: output"), s) for o, s in spec.outputs)
+    names = [a.name for a in ins] + [a.name for a in outs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"kernel {kname}: argument and output names must be distinct: {names}")
+    # Entry i of a vector p is the symbol p_i: an argument named p_0 would be the same symbol.
+    entries: dict[str, str] = {}
+    for a in ins:
+        for e in _symbol_matrix(a):
+            if isinstance(e, sp.Symbol):
+                if str(e) in entries:
+                    raise ValueError(f"kernel {kname}: argument {a.name!r} clashes with "
+                                     f"argument {entries[str(e)]!r} (both give the symbol {e})")
+                entries[str(e)] = a.name
+    for a in outs:
+        if a.name in entries:
+            raise ValueError(f"kernel {kname}: output {a.name!r} clashes with an entry of "
+                             f"argument {entries[a.name]!r}")
+    for c in spec.claims:
+        if not isinstance(c, str) or not re.match(r"^[a-z0-9:._-]+$", c):
+            raise ValueError(f"kernel {kname}: bad claim id {c!r}")
+    return Kernel(kname, spec.func, ins, outs, spec.equation, tuple(spec.claims), spec.summary, owner)
+
+
 def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",), equation: str = "",
            claims: tuple[str, ...] = (), module: str | None = None):
     """Declare a kernel. ``outputs`` names the results; ``equation`` is the chapter equation
     (e.g. ``"eq:4.8"``) and ``claims`` the claim ids the derivation rests on. The kernel belongs
-    to the module that applies ``kernel`` (or ``module``), which may not be the function's own."""
+    to the module that applies ``kernel`` (or ``module``), which may not be the function's own.
+    The function's signature is the :class:`KernelSpec`: its parameters without defaults, their
+    annotations, the return annotation, and the first line of its docstring as the summary."""
     if isinstance(outputs, str):
         outputs = (outputs,)
 
@@ -194,7 +261,8 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
         owner = module if module is not None else sys._getframe(1).f_globals.get("__name__", "")
         kname = validate_identifier(func.__name__ if name is None else name, "kernel name")
         hints = typing.get_type_hints(func, include_extras=True)
-        ins = _inputs(kname, func, hints)
+        params = _parameters(kname, func, hints)
+        _inputs(kname, params)  # the inputs' errors before the outputs'
         if "return" not in hints:
             raise ValueError(f"kernel {kname}: a return annotation gives the output shapes")
         shapes = _result_shapes(kname, hints["return"])
@@ -203,29 +271,9 @@ def kernel(name: str | None = None, *, outputs: tuple[str, ...] | str = ("out",)
         if len(shapes) != len(outputs):
             raise ValueError(f"kernel {kname}: {len(shapes)} output shape(s) but "
                              f"{len(outputs)} output name(s) {outputs!r}")
-        outs = tuple(Argument(validate_identifier(o, f"kernel {kname}: output"), s)
-                     for o, s in zip(outputs, shapes))
-        names = [a.name for a in ins] + [a.name for a in outs]
-        if len(set(names)) != len(names):
-            raise ValueError(f"kernel {kname}: argument and output names must be distinct: {names}")
-        # Entry i of a vector p is the symbol p_i: an argument named p_0 would be the same symbol.
-        entries: dict[str, str] = {}
-        for a in ins:
-            for e in _symbol_matrix(a):
-                if isinstance(e, sp.Symbol):
-                    if str(e) in entries:
-                        raise ValueError(f"kernel {kname}: argument {a.name!r} clashes with "
-                                         f"argument {entries[str(e)]!r} (both give the symbol {e})")
-                    entries[str(e)] = a.name
-        for a in outs:
-            if a.name in entries:
-                raise ValueError(f"kernel {kname}: output {a.name!r} clashes with an entry of "
-                                 f"argument {entries[a.name]!r}")
-        for c in claims:
-            if not isinstance(c, str) or not re.match(r"^[a-z0-9:._-]+$", c):
-                raise ValueError(f"kernel {kname}: bad claim id {c!r}")
         summary = (func.__doc__ or "").strip().splitlines()[0] if func.__doc__ else ""
-        k = Kernel(kname, func, ins, outs, equation, tuple(claims), summary, owner)
+        k = _register(KernelSpec(kname, params, tuple(zip(outputs, shapes)), func, summary, equation,
+                                 tuple(claims)), owner)
         functools.update_wrapper(k, func, updated=())
         k.__name__ = k.__qualname__ = kname  # the kernel's name, whatever the function is called
         return k

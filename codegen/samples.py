@@ -9,7 +9,7 @@ are standard normal with their fixed entries set.
 
 Sample sets (the edge cases the tests run every kernel on, after manif and Sophus):
 
-identity            rotations I, translations and vectors 0, rates 0, scalars 1
+identity            rotations I, translations and vectors 0, rates 0, scalars 1, joint coordinates 0
 near_identity       rotation angles and vector entries of size 1e-8
 random              uniform random rotations (unit quaternions), standard normal vectors
 large_translation   random rotations, translations, linear velocities and forces of size 1e3
@@ -17,6 +17,9 @@ large_translation   random rotations, translations, linear velocities and forces
 theta_pi            rotations by exactly π (about the coordinate axes first), angular vectors of
                     length π, twists and wrenches whose first three entries have length π
 theta_pi_minus/plus the same at π ∓ 1e-9 and π + 1e-9
+
+A mechanism's joint coordinates (``JointVector``) stay within each coordinate's range in every
+set (:func:`joint_vector`).
 
 Deterministic: a set, a kernel and a seed give the same values on every machine.
 """
@@ -168,6 +171,29 @@ def _matrix(s: Shape, rng, set_name, i, values) -> np.ndarray:
     return v
 
 
+def joint_vector(s: Shape, rng, set_name: str = "random") -> np.ndarray:
+    """A mechanism's q within each coordinate's range [lower, upper] (``JointVector``): 0 (the
+    identity set), 1e-8-sized (near identity), uniform (random, large translation), ±π (or the
+    nearest value in range) and π ∓ 1e-9 (the θ = π sets); each clipped into its range."""
+    lo, hi = np.array(s.lower), np.array(s.upper)
+    if set_name in ("random", "large_translation"):
+        return lo + (hi - lo) * rng.random(s.rows)
+    if set_name == "identity":
+        q = np.zeros(s.rows)
+    elif set_name == "near_identity":
+        q = 1e-8 * rng.normal(size=s.rows)
+    else:
+        q = _ANGLE[set_name] * rng.choice((-1.0, 1.0), size=s.rows)
+    return np.clip(q, lo, hi)
+
+
+def joint_vectors(s: Shape, n: int, rng) -> np.ndarray:
+    """``n`` configurations (n, rows) uniform within each coordinate's range, at once: the random
+    set's distribution, for large batches."""
+    lo, hi = np.array(s.lower), np.array(s.upper)
+    return lo + (hi - lo) * rng.random((n, s.rows))
+
+
 def _scalar(s: Shape, rng, set_name, i, values) -> np.ndarray:
     return np.array(1.0 if set_name == "identity" else float(vector(rng, 1, set_name)[0]))
 
@@ -185,6 +211,8 @@ DRAW = {
     "wrench": lambda s, rng, set_name, i, values: vector(rng, s.rows, set_name),
     "vector": lambda s, rng, set_name, i, values: vector(rng, s.rows, set_name),
     "matrix": _matrix,
+    "joints": lambda s, rng, set_name, i, values: joint_vector(s, rng, set_name),
+    "poses": lambda s, rng, set_name, i, values: np.concatenate([pose(rng, set_name, i) for _ in range(s.count)]),
 }
 
 

@@ -19,6 +19,11 @@ Meaning (``kind``)
     (``SO3``), a rigid transform (``SE3``), an element of so(3) or se(3) in matrix form, an angular
     vector ω (``Angular``: an angular velocity or a rotation vector), a twist (ω, v), a wrench
     (τ, F), a point or any vector, a scalar, or any matrix. It never changes the generated code.
+Robots
+    ``JointVector(n, lower, upper)`` is a mechanism's joint coordinates q, each within its range
+    [lower_i, upper_i] (finite: where a joint has no limit, the range a sampler draws from, a full
+    turn), and ``Poses(count)`` a stack of ``count`` rigid transforms (4·count rows, each last row
+    (0, 0, 0, 1); NumPy (count, 4, 4)).
 Rates
     ``Rate("R")`` is the time derivative of the argument named ``R``: the registry binds it to the
     rate type of R's group, ``SO3Rate`` (Ṙ = ω̃ R, a plain 3x3) or ``SE3Rate`` (Ḣ = T̃ H, last
@@ -27,13 +32,14 @@ Rates
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import sympy as sp
 
 #: The meanings a shape can carry (``Shape.kind``).
 KINDS = ("matrix", "vector", "scalar", "rotation", "pose", "so3", "se3", "angular", "twist",
-         "wrench", "rate")
+         "wrench", "rate", "joints", "poses")
 
 
 @dataclass(frozen=True)
@@ -138,9 +144,49 @@ SO3Rate = Mat(3, 3, "SO3Rate", kind="rate")
 #: The time rate Ḣ = T̃ H of an SE(3) element: last row (0, 0, 0, 0) (``SE3Rate.of("H")``).
 SE3Rate = Mat(4, 4, "SE3Rate", last_row=(0, 0, 0, 0), kind="rate")
 
+
+
+@dataclass(frozen=True)
+class _JointVector(Shape):
+    lower: tuple[float, ...] = ()
+    upper: tuple[float, ...] = ()
+
+    def __post_init__(self):
+        super().__post_init__()
+        if not (len(self.lower) == len(self.upper) == self.rows) or not all(
+                math.isfinite(a) and math.isfinite(b) and a <= b for a, b in zip(self.lower, self.upper)):
+            raise ValueError(f"shape {self.name}: a finite range lower <= upper for each of the {self.rows} "
+                             "coordinates")
+
+
+def JointVector(n: int, lower, upper, name: str | None = None) -> Shape:
+    """A mechanism's n joint coordinates q (a vector), coordinate i within [lower[i], upper[i]]."""
+    return _JointVector(name or f"Joints{n}", n, 1, vector=True, kind="joints",
+                        lower=tuple(float(x) for x in lower), upper=tuple(float(x) for x in upper))
+
+
+@dataclass(frozen=True)
+class _Poses(Shape):
+    count: int = 1
+
+    @property
+    def numpy_shape(self) -> tuple[int, ...]:
+        return (self.count, 4, 4)
+
+    @property
+    def text(self) -> str:
+        return f"{self.count} poses 4x4 one after the other, row-major, each last row fixed (0 0 0 1)"
+
+
+def Poses(count: int) -> Shape:
+    """``count`` poses (eq. 4.4) stacked: 4·count rows of 4, each last row fixed (0, 0, 0, 1)."""
+    fixed = tuple((4 * i + 3, c, v) for i in range(count) for c, v in enumerate((0, 0, 0, 1)))
+    return _Poses(f"SE3x{count}", 4 * count, 4, fixed, kind="poses", count=count)
+
+
 #: The rate type of each group a rate can be bound to, by the group's kind.
 RATE_OF_KIND = {"rotation": SO3Rate, "pose": SE3Rate}
 
 __all__ = ["KINDS", "Shape", "Mat", "Vec", "Rate", "Scalar", "Vec3", "Vec6", "Mat3", "Mat4", "Mat6",
            "Mat3x6", "SO3", "SE3", "so3", "se3", "Angular", "Twist", "Wrench", "SO3Rate", "SE3Rate",
-           "RATE_OF_KIND"]
+           "JointVector", "Poses", "RATE_OF_KIND"]

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from screwgen.codegen import build, robot
+from screwgen.codegen import build, robot, samples
+from screwgen.codegen.robots import kernels as robot_kernels
 from screwgen.codegen import generate as gen
 
 ROBOTS = Path(sys.prefix) / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / \
@@ -133,11 +134,8 @@ def backends(g: Generated, name: str) -> dict:
 
 
 def random_q(rb: robot.Robot, n: int, seed: int = 0) -> np.ndarray:
-    """n configurations uniform within each coordinate's limits."""
-    rng = np.random.default_rng(seed)
-    lo = np.array([a for a, _ in rb.limits])
-    hi = np.array([b for _, b in rb.limits])
-    return lo + (hi - lo) * rng.random((n, rb.n))
+    """n configurations uniform within each coordinate's range: the sampler's, for the kernels' q type."""
+    return samples.joint_vectors(robot_kernels.joint_vector(rb), n, np.random.default_rng(seed))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -4,49 +4,20 @@ chapter's. The math is :mod:`screwgen.derivations.tree` over :mod:`screwgen.deri
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
 from screwgen.derivations import chain
 from screwgen.derivations.mechanism import Mechanism
 from screwgen.derivations.tree import Tree
 
-from ..registry import Kernel, kernel
-from ..types import SE3, Mat, Shape, Vec, Vec6
+from ..registry import Kernel, KernelSpec, declare
+from ..types import SE3, JointVector, Mat, Poses, Shape, Twist, Vec, Wrench
 from .common import RobotError, identifier
 
 #: Claims each robot kernel rests on (screwgen.derivations.claims.chain and the chapter's).
 CLAIMS_POSE = ("chain:joint-poe", "eq:4.5")
 CLAIMS_JACOBIAN = CLAIMS_POSE + ("chain:jacobian-space", "chain:jacobian-body", "eq:4.8")
 CLAIMS_TORQUE = CLAIMS_JACOBIAN + ("chain:torques", "power:invariance")
-
-
-def _pose_stack(count: int) -> Shape:
-    """count 4x4 poses stacked (4·count rows), each last row fixed (0, 0, 0, 1); NumPy (count, 4, 4)."""
-    fixed = tuple((4 * i + 3, c, v) for i in range(count) for c, v in enumerate((0, 0, 0, 1)))
-    return _Stack(f"SE3x{count}", 4 * count, 4, fixed, count=count)
-
-
-@dataclass(frozen=True)
-class _Stack(Shape):
-    count: int = 1
-
-    @property
-    def numpy_shape(self) -> tuple[int, ...]:
-        return (self.count, 4, 4)
-
-    @property
-    def text(self) -> str:
-        return f"{self.count} poses 4x4 one after the other, row-major, each last row fixed (0 0 0 1)"
-
-
-def _declare(name: str, func, annotations: dict, doc: str, outputs: tuple[str, ...], equation: str,
-             claims: tuple[str, ...]) -> Kernel:
-    func.__name__ = func.__qualname__ = name
-    func.__annotations__ = annotations
-    func.__doc__ = doc
-    return kernel(name, outputs=outputs, equation=equation, claims=claims)(func)
 
 
 def _frame_functions(tree_for, link: int):
@@ -93,32 +64,37 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
         return cache[key]
 
     n, L = robot.n, len(robot.listed)
-    Q = Vec(n)
-    out: list[Kernel] = []
+    Q = joint_vector(robot)
+    specs: list[KernelSpec] = []
 
     def fk(q):
         c = tree_for(q)
         return sp.Matrix.vstack(*[c.poses[i] for i in robot.listed])
 
-    out.append(_declare("fk", fk, {"q": Q, "return": _pose_stack(L)},
-                        f"Poses of the {L} links in the root frame, in the order LINKS, at q (order JOINTS).",
-                        ("H",), "eq:4.5", CLAIMS_POSE))
+    specs.append(KernelSpec("fk", (("q", Q),), (("H", Poses(L)),), fk,
+                            f"Poses of the {L} links in the root frame, in the order LINKS, at q (order JOINTS).",
+                            "eq:4.5", CLAIMS_POSE))
     for fname, ident in ids.items():
         pose, jacobians, twists, torques = _frame_functions(tree_for, robot.link_index(fname))
-        out.append(_declare(f"{ident}_pose", pose, {"q": Q, "return": SE3},
-                            f"Pose H of frame {fname} in the root frame at q (order JOINTS).",
-                            ("H",), "eq:4.5", CLAIMS_POSE))
-        out.append(_declare(f"{ident}_jacobians", jacobians,
-                            {"q": Q, "return": tuple[SE3, Mat(6, n), Mat(6, n)]},
-                            f"Pose H of frame {fname}, spatial Jacobian J_s (H_dot H^-1 = (J_s q_dot)~) and "
-                            f"body Jacobian J_b (H^-1 H_dot = (J_b q_dot)~); rows (w, v), one column per "
-                            "coordinate of JOINTS.", ("H", "J_s", "J_b"), "eq:4.8", CLAIMS_JACOBIAN))
-        out.append(_declare(f"{ident}_twists", twists, {"q": Q, "q_dot": Q, "return": tuple[Vec6, Vec6]},
-                            f"Spatial twist T_s = J_s q_dot (from H_dot H^-1) and body twist T_b = J_b q_dot "
-                            f"(from H^-1 H_dot) of frame {fname}, order (w, v).",
-                            ("T_s", "T_b"), "Prop. 5", CLAIMS_JACOBIAN))
-        out.append(_declare(f"{ident}_torques", torques, {"q": Q, "W_b": Vec6, "return": Vec(n)},
-                            f"Joint torques tau = J_b^T W_b with which the robot exerts the wrench W_b = (tau, F) "
-                            f"(about the origin of frame {fname}, in its axes); = J_s^T W_s.",
-                            ("tau",), "Prop. 6", CLAIMS_TORQUE))
-    return out, ids
+        specs.append(KernelSpec(f"{ident}_pose", (("q", Q),), (("H", SE3),), pose,
+                                f"Pose H of frame {fname} in the root frame at q (order JOINTS).", "eq:4.5",
+                                CLAIMS_POSE))
+        specs.append(KernelSpec(f"{ident}_jacobians", (("q", Q),), (("H", SE3), ("J_s", Mat(6, n)), ("J_b", Mat(6, n))),
+                                jacobians,
+                                f"Pose H of frame {fname}, spatial Jacobian J_s (H_dot H^-1 = (J_s q_dot)~) and "
+                                f"body Jacobian J_b (H^-1 H_dot = (J_b q_dot)~); rows (w, v), one column per "
+                                "coordinate of JOINTS.", "eq:4.8", CLAIMS_JACOBIAN))
+        specs.append(KernelSpec(f"{ident}_twists", (("q", Q), ("q_dot", Vec(n))), (("T_s", Twist), ("T_b", Twist)),
+                                twists,
+                                f"Spatial twist T_s = J_s q_dot (from H_dot H^-1) and body twist T_b = J_b q_dot "
+                                f"(from H^-1 H_dot) of frame {fname}, order (w, v).", "Prop. 5", CLAIMS_JACOBIAN))
+        specs.append(KernelSpec(f"{ident}_torques", (("q", Q), ("W_b", Wrench)), (("tau", Vec(n)),), torques,
+                                f"Joint torques tau = J_b^T W_b with which the robot exerts the wrench W_b = (tau, F) "
+                                f"(about the origin of frame {fname}, in its axes); = J_s^T W_s.", "Prop. 6",
+                                CLAIMS_TORQUE))
+    return [declare(s) for s in specs], ids
+
+
+def joint_vector(robot: Mechanism) -> Shape:
+    """The type of the robot's q: n coordinates, each within its sampling range."""
+    return JointVector(robot.n, [lo for lo, _ in robot.limits], [hi for _, hi in robot.limits], f"Joints{robot.n}")
