@@ -26,7 +26,7 @@ from .robots.target import command, target
 #: The mechanism a reader builds, under the name the robot command's users know.
 Robot = Mechanism
 
-__all__ = ["Joint", "Robot", "RobotError", "command", "kernels", "load", "read", "target"]
+__all__ = ["Joint", "Robot", "RobotError", "command", "from_mechanism", "kernels", "load", "read", "target"]
 
 
 def read(source: str | Path, name: str | None = None) -> Robot:
@@ -40,7 +40,12 @@ def read(source: str | Path, name: str | None = None) -> Robot:
 def load(source: str | Path, frames: list[str] | None = None, name: str | None = None):
     """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``.
     A PoE description's one frame is the default."""
-    robot = read(source, name)
+    return from_mechanism(read(source, name), frames, source)
+
+
+def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE"):
+    """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
+    name the banner's command names."""
     if not frames and robot.source.startswith("PoE"):
         frames = [robot.links[robot.listed[-1]]]
     ks, ids = kernels(robot, list(frames or []))

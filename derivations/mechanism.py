@@ -9,13 +9,15 @@ link's frame to the joint's frame, exact SymPy constants), a unit screw axis X =
 joint's frame (|ω| = 1 for a revolute or helical joint, ω = 0 and |v| = 1 for a prismatic one;
 ``None`` for a fixed joint), and its angle θ = a q_k + b of the independent coordinate q_k. So
 the child's pose is H_child = H_parent O exp([X] θ) (:mod:`.chain`), and every movable joint's
-angle is affine in q: q_all = A q + b (the mimic map, :meth:`Mechanism.affine`).
+angle is affine in q: q_all = A q + b (the mimic map, :meth:`Mechanism.affine`). Each coordinate
+has its :class:`Limits` (position, velocity, effort), as the description gives them.
 
 A link may carry an :class:`Inertial` (mass, centre of mass, rotational inertia), as the
 description gives it; the kinematics do not read it.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -48,6 +50,23 @@ class Inertial:
 
 
 @dataclass(frozen=True)
+class Limits:
+    """One coordinate's limits as the description gives them, in q's units (rad or m, per second;
+    N m or N): position ``lower`` ≤ q ≤ ``upper`` (±inf for a continuous joint, or where the
+    description gives none), ``velocity`` and ``effort`` bounds on |q̇| and |τ| (inf where none)."""
+
+    lower: float = -math.inf
+    upper: float = math.inf
+    velocity: float = math.inf
+    effort: float = math.inf
+
+    @property
+    def continuous(self) -> bool:
+        """No position limit at all (a continuous joint)."""
+        return self.lower == -math.inf and self.upper == math.inf
+
+
+@dataclass(frozen=True)
 class Joint:
     name: str
     parent: int  # link index
@@ -65,7 +84,7 @@ class Mechanism:
     links: tuple[str, ...]  # tree order: a link's parent comes before it; links[0] is the root
     joints: tuple[Joint | None, ...]  # joints[i] carries links[i]; None for the root
     coordinates: tuple[str, ...]  # the independent joint coordinates, q order
-    limits: tuple[tuple[float, float], ...]  # per coordinate, for sampling
+    limits: tuple[Limits, ...]  # per coordinate, q order
     listed: tuple[int, ...]  # the links fk returns, in order
     notes: tuple[str, ...] = ()  # what the reader snapped or merged (for generated comments)
     source: str = ""  # plain description of where it came from (never raw file text)
@@ -82,6 +101,24 @@ class Mechanism:
         except ValueError:
             raise MechanismError(f"robot {self.name}: no link or frame named {name!r}; frames are the "
                                  f"links: {', '.join(self.links)}") from None
+
+    def coordinate_joint(self, k: int) -> Joint:
+        """The joint that is coordinate k (not a mimic of it)."""
+        return next(j for j in self.joints if j is not None and j.name == self.coordinates[k]
+                    and j.coordinate == k)
+
+    def sampling_ranges(self) -> tuple[tuple[float, float], ...]:
+        """Per coordinate, a finite range valid q are drawn from (tests, benchmarks): its limits
+        where they are finite and not empty, else one turn, (-π, π), or for a prismatic joint 1 m."""
+        out = []
+        for k, lim in enumerate(self.limits):
+            if math.isfinite(lim.lower) and math.isfinite(lim.upper) and lim.lower < lim.upper:
+                out.append((lim.lower, lim.upper))
+            elif all(w == 0 for w in self.coordinate_joint(k).axis[:3]):  # a prismatic joint: ω = 0
+                out.append((-1.0, 1.0))
+            else:
+                out.append((-math.pi, math.pi))
+        return tuple(out)
 
     def inertial(self, link: int) -> Inertial | None:
         return self.inertials[link] if self.inertials else None

@@ -54,19 +54,52 @@ def generate(source: Path, frames: list[str], out: Path, name: str | None = None
                      _load(tag + "_ca", out / "casadi" / "__init__.py"), ks, target)
 
 
+def header_arrays(header: str, prefix: str) -> dict[str, tuple[float, ...]]:
+    """The header's ``static const double PREFIX_X[n] = {...};`` arrays, read back as floats
+    (HUGE_VAL as inf), each checked against its float twin ``PREFIX_X_F`` (the same values rounded
+    to float)."""
+    def values(text):
+        text = text.replace("(-HUGE_VALF)", "-inf").replace("HUGE_VALF", "inf")
+        text = text.replace("(-HUGE_VAL)", "-inf").replace("HUGE_VAL", "inf")
+        return tuple(float(x.strip().rstrip("F")) for x in text.split(","))
+
+    doubles = {k: (int(n), values(v)) for k, n, v in
+               re.findall(rf"^static const double {prefix}_(\w+)\[(\d+)\] = \{{(.*?)\}};$", header, re.M | re.S)}
+    floats = {k: (int(n), values(v)) for k, n, v in
+              re.findall(rf"^static const float {prefix}_(\w+)_F\[(\d+)\] = \{{(.*?)\}};$", header, re.M | re.S)}
+    assert set(doubles) == set(floats), (doubles, floats)
+    for k, (n, d) in doubles.items():
+        assert len(d) == n and floats[k][0] == n, k
+        np.testing.assert_array_equal(np.float32(d), np.float32(floats[k][1]), err_msg=k)
+    return {k: d for k, (_, d) in doubles.items()}
+
+
 def assert_constants_agree(g: Generated, expected: dict) -> None:
     """The NumPy module, the CasADi module and the C header publish exactly the constants
     ``expected`` (name -> value, written by the test from the description), with those values:
-    every one as a module attribute, the integers as ``#define NAME_X``."""
+    every one as a module attribute (a tuple of floats as a read-only NumPy array, a CasADi DM
+    column), the integers as ``#define NAME_X``, the tuples of floats as static const arrays in
+    double and float."""
     header = (g.out / "c" / f"{g.robot.name}.h").read_text()
     defines = {k: int(v) for k, v in re.findall(rf"^#define {g.robot.name}_(\w+) (-?\d+)$", header, re.M)}
     assert defines == {k: v for k, v in expected.items() if isinstance(v, int)}, defines
+    floats = {k: v for k, v in expected.items() if isinstance(v, tuple) and v and isinstance(v[0], float)}
+    assert header_arrays(header, g.robot.name) == floats
+    import casadi as ca
+
     for label, mod in (("numpy", g.np), ("casadi", g.ca)):
         published = {k for k in vars(mod) if k.isupper() and not k.startswith("_")}
         assert published == set(expected), (label, published ^ set(expected))
         for k, v in expected.items():
             got = getattr(mod, k)
-            assert type(got) is type(v) and got == v, (label, k, got, v)
+            if k in floats and label == "numpy":
+                assert type(got) is np.ndarray and got.dtype == np.float64 and not got.flags.writeable, k
+                np.testing.assert_array_equal(got, v, err_msg=k)
+            elif k in floats:
+                assert type(got) is ca.DM and got.shape == (len(v), 1), k
+                np.testing.assert_array_equal(np.array(got).ravel(), v, err_msg=k)
+            else:
+                assert type(got) is type(v) and got == v, (label, k, got, v)
     # documented where a reader of the module looks: its docstring names them, and the q order
     for mod in (g.np, g.ca):
         assert "JOINTS (q order): " + ", ".join(expected["JOINTS"]) in mod.__doc__

@@ -121,8 +121,10 @@ def test_poe_publishes_joints_and_frame(case):
 def test_every_backend_publishes_the_same_constants(case):
     g, desc = case
     n = len(desc["joints"])
+    inf = (float("inf"),) * n  # a PoE description gives no limits
     assert_constants_agree(g, {"JOINTS": tuple(desc["joints"]), "LINKS": (desc["frame"],),
-                               "FRAMES": {desc["frame"]: desc["frame"]}, "NQ": n, "NLINKS": 1})
+                               "FRAMES": {desc["frame"]: desc["frame"]}, "NQ": n, "NLINKS": 1,
+                               "Q_LOWER": tuple(-x for x in inf), "Q_UPPER": inf, "V_MAX": inf, "EFFORT_MAX": inf})
 
 
 def test_banner_names_the_command_that_regenerates_the_files(tmp_path, monkeypatch, capsys):

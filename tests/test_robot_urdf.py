@@ -89,7 +89,7 @@ def test_sink_reader_semantics(sink):
     notes = " ".join(rb.notes)
     assert "fix1: rpy pitch 1.57079632679 taken as 1 pi/2" in notes
     assert "slide: translation entries within 1e-12" in notes
-    assert rb.limits[rb.coordinates.index("slide")] == (-0.3, 0.4)
+    assert rb.sampling_ranges()[rb.coordinates.index("slide")] == (-0.3, 0.4)
     header = (g.out / "c" / "sink.h").read_text()
     assert "fix1: rpy pitch 1.57079632679 taken as 1 pi/2" in header  # the comment says what was snapped
 
@@ -120,7 +120,10 @@ def test_every_backend_publishes_the_same_constants(sink):
         "JOINTS": ("a", "l2", "slide", "b"),
         "LINKS": ("base", "s1", "s2", "l1", "l1b", "l2", "l3", "l4", "l5", "tool"),
         "FRAMES": {"tool": "tool", "s2": "s2", "l2": "l2"},
-        "NQ": 4, "NLINKS": 10})
+        "NQ": 4, "NLINKS": 10,
+        # a, l2 (continuous, no <limit>: none at all), slide, b; every <limit> effort and velocity 1
+        "Q_LOWER": (-2.0, -np.inf, -0.3, -1.5), "Q_UPPER": (2.0, np.inf, 0.4, 1.5),
+        "V_MAX": (1.0, np.inf, 1.0, 1.0), "EFFORT_MAX": (1.0, np.inf, 1.0, 1.0)})
 
 
 def test_banner_names_the_command_that_regenerates_the_files(sink, tmp_path, monkeypatch):
@@ -307,10 +310,10 @@ def test_what_urdfdom_accepts_of_limits_and_numbers_is_accepted(case, capfd):
     assert rb.coordinates == tuple(model.names[i] for i in range(1, model.njoints) if model.joints[i].nq > 0)
     if case == "limit without lower and upper":
         assert (model.lowerPositionLimit[first.idx_q], model.upperPositionLimit[first.idx_q]) == (0, 0)
-        assert rb.limits[0] == (-np.pi, np.pi)
+        assert rb.sampling_ranges()[0] == (-np.pi, np.pi)
     if case == "a leading plus and spaces":
         assert (model.lowerPositionLimit[first.idx_q], model.upperPositionLimit[first.idx_q]) == (0.5, 2)
-        assert rb.limits[0] == (0.5, 2.0)
+        assert rb.sampling_ranges()[0] == (0.5, 2.0)
     capfd.readouterr()
 
 

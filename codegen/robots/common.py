@@ -23,7 +23,7 @@ from pathlib import Path
 import sympy as sp
 
 from screwgen.derivations import chain
-from screwgen.derivations.mechanism import Joint, Mechanism, MechanismError
+from screwgen.derivations.mechanism import Joint, Limits, Mechanism, MechanismError
 
 from ..registry import validate_identifier
 
@@ -225,8 +225,9 @@ class JointSpec:
     The origin is ``xyz`` with the rotation ``rpy`` (URDF's Rz Ry Rx) or ``rotation`` (a matrix);
     ``axis`` is 3 numbers in the joint's frame for a revolute, continuous or prismatic joint, the
     6 numbers (ω, v) of any screw for a ``screw`` joint, None for a fixed one. ``mimic`` is
-    (joint, multiplier, offset): θ = multiplier θ_joint + offset. ``limit`` is (lower, upper) as
-    the description gives them, None where it gives none. ``label`` names the origin in notes."""
+    (joint, multiplier, offset): θ = multiplier θ_joint + offset. ``limit`` is the joint's
+    :class:`~screwgen.derivations.mechanism.Limits` as the description gives them (a continuous
+    joint's position limits ±inf), None where it gives none. ``label`` names the origin in notes."""
 
     name: str
     type: str
@@ -237,8 +238,19 @@ class JointSpec:
     rotation: tuple[tuple[float, ...], ...] | None = None
     axis: tuple[float, ...] | None = None
     mimic: tuple[str, float, float] | None = None
-    limit: tuple[float, float] | None = None
+    limit: Limits | None = None
     label: str | None = None
+
+
+def check_limits(lim: Limits, what: str) -> None:
+    """A range lower ≤ upper (an empty one, lower = upper, is as given), velocity and effort ≥ 0
+    (Pinocchio refuses negative ones too; urdfdom reads them)."""
+    for attr in ("velocity", "effort"):
+        if getattr(lim, attr) < 0:
+            raise RobotError(f"{what}: {attr} {getattr(lim, attr)!r} is negative (a bound on |q_dot| or "
+                             "|tau| is >= 0)")
+    if lim.lower > lim.upper:
+        raise RobotError(f"{what}: lower {lim.lower!r} is above upper {lim.upper!r}")
 
 
 def assemble(name: str, links: list[str], joints: list[JointSpec], what: str, source: str,
@@ -247,7 +259,8 @@ def assemble(name: str, links: list[str], joints: list[JointSpec], what: str, so
     root, every other link one parent joint, no cycle; links in tree order (depth first from the
     root, children in the order of ``joints``); the independent coordinates (movable joints that are
     not mimics, tree order) with their sampling ranges; every mimic resolved to an affine function of
-    one coordinate; constants exact (snapped where the notes say). ``listed``: the links ``fk``
+    one coordinate, each coordinate's limits those of its joint; constants exact (snapped where the
+    notes say). ``listed``: the links ``fk``
     returns (default all, tree order). Errors name the element, prefixed ``what``."""
     known = set(links)
     parent_of: dict[str, str] = {}
@@ -303,13 +316,10 @@ def assemble(name: str, links: list[str], joints: list[JointSpec], what: str, so
     coords = [j for j in movable if j.mimic is None]
     mimics = [j.name for j in movable if j.mimic is not None]
     index = {j.name: i for i, j in enumerate(coords)}
-    limits = []
-    for j in coords:
-        # the sampling range of tests: the limits where given and not empty, else one turn (or 1 m)
-        lim = j.limit
-        if lim is None or lim[1] <= lim[0]:
-            lim = (-1.0, 1.0) if j.type == "prismatic" else (-math.pi, math.pi)
-        limits.append(lim)
+    for j in movable:
+        if j.limit is not None:
+            check_limits(j.limit, f"{what}: joint {j.name} <limit>")
+    limits = [j.limit or Limits() for j in coords]
 
     notes = list(notes or [])
     out: list[Joint | None] = [None]

@@ -97,4 +97,5 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
 
 def joint_vector(robot: Mechanism) -> Shape:
     """The type of the robot's q: n coordinates, each within its sampling range."""
-    return JointVector(robot.n, [lo for lo, _ in robot.limits], [hi for _, hi in robot.limits], f"Joints{robot.n}")
+    ranges = robot.sampling_ranges()
+    return JointVector(robot.n, [lo for lo, _ in ranges], [hi for _, hi in ranges], f"Joints{robot.n}")

@@ -2,6 +2,7 @@
 constants, the notes of the header and module docstrings) and the banner's regenerating command."""
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from screwgen.derivations.mechanism import Mechanism
@@ -20,6 +21,27 @@ def command(source: str | Path, robot: Mechanism, ids: dict[str, str]) -> str:
     return f"screwgen robot {shown}{frames} --name {robot.name} --out DIR"
 
 
+def limit_notes(robot: Mechanism) -> list[str]:
+    """What the published limits are, and which coordinates have none."""
+    lines = ["Limits per coordinate (q order), as the description gives them: Q_LOWER <= q <= Q_UPPER "
+             "(rad or m), |q_dot| <= V_MAX, |tau| <= EFFORT_MAX (N m or N); inf where none is given "
+             "(C: NAME_Q_LOWER, ... double, NAME_Q_LOWER_F, ... float, inf as HUGE_VAL)."]
+    continuous = [c for c, lim in zip(robot.coordinates, robot.limits) if lim.continuous]
+    if continuous:
+        lines.append("Continuous joints (no position limits, Q_LOWER -inf and Q_UPPER inf): " + ", ".join(continuous))
+    empty = [c for c, lim in zip(robot.coordinates, robot.limits) if lim.lower == lim.upper]
+    if empty:
+        lines.append("Joints whose position range is empty (lower = upper, as given; urdfdom's default 0 when "
+                     "omitted): " + ", ".join(empty))
+    unlimited = [c for c, lim in zip(robot.coordinates, robot.limits)
+                 if lim.velocity == math.inf or lim.effort == math.inf]
+    if unlimited:
+        lines.append("No velocity or effort limit given (inf): " + ", ".join(unlimited))
+    if robot.mimics:
+        lines.append("A mimic joint's own limits are not published: it follows its coordinate (q_all = A q + b).")
+    return lines
+
+
 def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) -> gen.Target:
     """The generate Target: name and prefix the robot's name; the orders as constants and comments;
     the banner names ``command``, the ``screwgen robot`` command line that regenerates the files."""
@@ -30,9 +52,14 @@ def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) ->
     lines.append("LINKS (fk order): " + ", ".join(robot.links[i] for i in robot.listed))
     lines.append("FRAMES (name -> kernel prefix): " + ", ".join(f"{k} -> {v}" for k, v in ids.items()))
     lines.append("Poses in the root link's frame; twists (w, v), wrenches (tau, F).")
+    lines.extend(limit_notes(robot))
     lines.extend(robot.notes)
     constants = (("JOINTS", tuple(robot.coordinates)), ("LINKS", tuple(robot.links[i] for i in robot.listed)),
-                 ("FRAMES", dict(ids)), ("NQ", robot.n), ("NLINKS", len(robot.listed)))
+                 ("FRAMES", dict(ids)), ("NQ", robot.n), ("NLINKS", len(robot.listed)),
+                 ("Q_LOWER", tuple(lim.lower for lim in robot.limits)),
+                 ("Q_UPPER", tuple(lim.upper for lim in robot.limits)),
+                 ("V_MAX", tuple(lim.velocity for lim in robot.limits)),
+                 ("EFFORT_MAX", tuple(lim.effort for lim in robot.limits)))
     command = command or "screwgen robot SOURCE --out DIR"
     return gen.Target(robot.name, robot.name, robot.source, notes=tuple(lines), constants=constants,
                       origin=robot.source, regenerate=f"regenerate with `{command}`, DIR the folder that holds c/, numpy/ and casadi/")

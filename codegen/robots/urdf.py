@@ -13,8 +13,10 @@ Semantics (the URDF specification's):
 * ``<limit lower upper effort velocity>``: required on revolute and prismatic joints, effort and
   velocity required wherever a ``<limit>`` is, lower and upper 0 when missing: urdfdom's rules
   (``urdf_parser/src/joint.cpp``), so that a URDF screwgen accepts is one that ROS and Pinocchio
-  load too. The limits do not enter the kinematics (q is not clamped); lower and upper set the
-  range that tests sample (a full turn, or 1 m, when empty).
+  load too. A continuous joint has no position limits (±inf) and, without a ``<limit>``, no velocity
+  or effort limit (inf), as in Pinocchio. The limits do not enter the kinematics (q is not
+  clamped); they are published per coordinate, and lower and upper set the range that tests
+  sample (a full turn, or 1 m, when empty).
 * Joints and links are separate namespaces (a joint may share its link's name).
 
 Rejected, naming the element: a document over :data:`MAX_BYTES`, a DTD, entities or external
@@ -22,7 +24,7 @@ references (defusedxml), malformed XML, an unexpanded xacro file, a root element
 ``<robot>``, missing names, parent or child links, duplicate names, unknown links, two parents,
 several roots or none (a cycle), unknown or unsupported joint types, zero axes or an ``<axis>``
 without xyz, a revolute or prismatic joint without ``<limit>``, a ``<limit>`` without effort or
-velocity, a ``<mimic>`` without joint, non-finite or malformed numbers, a mimic of an unknown or
+velocity, a negative effort or velocity (Pinocchio refuses them too) or lower above upper, a ``<mimic>`` without joint, non-finite or malformed numbers, a mimic of an unknown or
 fixed joint, mimic cycles, names outside the safe characters of :mod:`.common`.
 """
 from __future__ import annotations
@@ -33,7 +35,7 @@ import defusedxml
 import defusedxml.ElementTree as DET
 from xml.etree.ElementTree import ParseError
 
-from screwgen.derivations.mechanism import Mechanism
+from screwgen.derivations.mechanism import Limits, Mechanism
 
 from .common import JointSpec, RobotError, assemble, check_names, finite, read_bounded, robot_name, show
 
@@ -60,21 +62,26 @@ def _numbers(el, attr: str, n: int, default: list[float], what: str) -> list[flo
     return [finite(p, f"{what} {attr}") for p in parts]
 
 
-def _limit(lim, jtype: str, w: str) -> tuple[float, float] | None:
-    """(lower, upper) of a revolute or prismatic joint, by urdfdom's rules (urdf_parser/src/joint.cpp):
-    those two types need a <limit>; a <limit>, on any joint, needs effort and velocity (numbers,
-    unused here); lower and upper default to 0. On other joints a <limit> is checked and unused."""
+def _limit(lim, jtype: str, w: str) -> Limits | None:
+    """The joint's limits by urdfdom's rules (urdf_parser/src/joint.cpp): a revolute or prismatic
+    joint needs a <limit>; a <limit>, on any joint, needs effort and velocity; lower and upper
+    default to 0 and do not apply to a continuous joint (±inf). A fixed joint's <limit> is checked
+    and unused; a continuous joint without one has no limits (inf), as in Pinocchio."""
     if lim is None:
         if jtype in ("revolute", "prismatic"):
             raise RobotError(f"{w}: a {jtype} joint needs a <limit> (effort and velocity; lower and upper, "
                              "default 0), as urdfdom, and so ROS and Pinocchio, require")
-        return None
+        return None if jtype == "fixed" else Limits()
     for attr in ("effort", "velocity"):
         if lim.get(attr) is None:
             raise RobotError(f"{w} <limit>: no {attr} (urdfdom requires effort and velocity)")
-        finite(lim.get(attr), f"{w} <limit {attr}>")
-    bounds = (finite(lim.get("lower", "0"), f"{w} <limit lower>"), finite(lim.get("upper", "0"), f"{w} <limit upper>"))
-    return bounds if jtype in ("revolute", "prismatic") else None
+    effort, velocity = (finite(lim.get(a), f"{w} <limit {a}>") for a in ("effort", "velocity"))
+    lower, upper = (finite(lim.get(a, "0"), f"{w} <limit {a}>") for a in ("lower", "upper"))
+    if jtype == "fixed":
+        return None
+    if jtype == "continuous":
+        return Limits(velocity=velocity, effort=effort)
+    return Limits(lower, upper, velocity, effort)
 
 
 def parse(data: bytes, name: str | None = None, what: str = "URDF") -> Mechanism:

@@ -13,7 +13,7 @@ import sympy as sp
 from ..base import Backend, environment, kernel_names, runtime_text
 from . import reserved as r
 from .model import FunctionModel, function_model
-from .printer import ScrewgenC99Printer, ascii_text
+from .printer import ScrewgenC99Printer, ascii_text, literal
 
 _HERE = Path(__file__).parent
 
@@ -128,11 +128,16 @@ class CBackend(Backend):
                             "single": c_function(model, target.prefix, True),
                             "doc": doc_lines(model)})
         header = f"{target.name}.h"
+        # a tuple of floats (a robot's limits) is a static const array in double and in float (_F)
+        arrays = [(f"{target.prefix}_{k}", [literal(x, False) for x in v], [literal(x, True) for x in v])
+                  for k, v in target.constants
+                  if isinstance(v, tuple) and v and all(isinstance(x, float) for x in v)]
         return {
             f"c/{header}": env.get_template("header.h.j2").render(
                 banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels,
                 notes=[ascii_text(n) for n in target.notes],
-                defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)]).encode(),
+                defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)],
+                arrays=arrays, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f)).encode(),
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
                 banner=ascii_text(target.banner), header=header, kernels=kernels,
                 runtime=runtime_text(_HERE / "runtime.c", "/* -- runtime -- */").replace("sg__", f"{target.prefix}__")

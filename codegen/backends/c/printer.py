@@ -8,8 +8,10 @@ Piecewise is a one-line conditional, atan2 in double calls the generated file's 
 """
 from __future__ import annotations
 
+import math
 import unicodedata
 
+import numpy as np
 import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
@@ -112,6 +114,23 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
         for e, c in reversed(expr.args[:-1]):
             out = f"(({self._print(c)}) ? ({self._print(e)}) : ({out}))"
         return out
+
+
+def literal(x: float, single: bool) -> str:
+    """A finite or infinite float as a C literal of the type: the shortest decimal that reads back
+    as the same double (or float, suffix F), ±HUGE_VAL(F) for ±inf and beyond float's range."""
+    if single:
+        with np.errstate(over="ignore"):
+            f = np.float32(x)
+        text, huge, suffix = str(f), "HUGE_VALF", "F"
+        x = float(f)
+    else:
+        text, huge, suffix = repr(float(x)), "HUGE_VAL", ""
+    if math.isinf(x):
+        return huge if x > 0 else f"(-{huge})"
+    if "." not in text and "e" not in text:
+        text += ".0"
+    return text + suffix
 
 
 _ASCII = {"ω": "w", "τ": "tau", "λ": "lambda", "θ": "theta", "π": "pi", "Ψ": "Psi", "ε": "eps",

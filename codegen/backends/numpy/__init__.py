@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import builtins
 import keyword
+import math
 import unicodedata
 from dataclasses import dataclass
 from pathlib import Path
@@ -105,4 +106,19 @@ class NumPyBackend(Backend):
             runtime=runtime_text(_HERE / "runtime.py", "# -- runtime --"),
             digest=loops.digest(files, target), loops_module=loops.LOOPS_MODULE,
             c_source=f"c/{target.name}.c", notes=[docstring_text(n) for n in target.notes],
-            constants=[(k, repr(v)) for k, v in target.constants]).encode()}
+            constants=[(k, constant_text(v, "numpy.array(({}))", "numpy.inf")) for k, v in target.constants],
+            frozen=[k for k, v in target.constants if float_tuple(v)]).encode()}
+
+
+def float_tuple(value) -> bool:
+    """A constant that is a tuple of floats (a robot's limits): published as an array."""
+    return isinstance(value, tuple) and bool(value) and all(isinstance(x, float) for x in value)
+
+
+def constant_text(value, array: str, inf: str) -> str:
+    """A module constant as Python text: its repr, or for a tuple of floats ``array`` around the
+    entries, infinities spelled ``inf``."""
+    if not float_tuple(value):
+        return repr(value)
+    items = [repr(x) if math.isfinite(x) else ("-" if x < 0 else "") + inf for x in value]
+    return array.format(", ".join(items) + ("," if len(items) == 1 and array.endswith("))") else ""))
