@@ -10,20 +10,21 @@
 """
 from __future__ import annotations
 
-import argparse
 import os
+import signal
 import sys
 import time
-from importlib.metadata import version
-from pathlib import Path
 
-from . import build, csources, fsio
-from . import generate as gen
-from .lowering import lower
-from .registry import kernels_of
+# SymPy and the generator are imported inside main(), where Ctrl-C is answered: a user who
+# interrupts the first second (the imports) gets the same one line and exit status 130.
 
 
 def _kernels(module: str | None):
+    from pathlib import Path
+
+    from . import generate as gen
+    from .registry import kernels_of
+
     if module is None:
         return gen.chapter_kernels(), gen.CHAPTER_TARGET
     mod = gen.load_user_module(module)
@@ -35,6 +36,8 @@ def _kernels(module: str | None):
 
 
 def _list(args, ap) -> int:
+    from .lowering import lower
+
     ks, _ = _kernels(args.module)
     for k in ks:
         print(f"{k.name:32s} {lower(k).op_count:6d} ops  {k.equation}")
@@ -42,6 +45,11 @@ def _list(args, ap) -> int:
 
 
 def _generate(args, ap) -> int:
+    from pathlib import Path
+
+    from . import fsio
+    from . import generate as gen
+
     if args.module is not None and args.out is None:
         ap.error("--out is required with a user module")
     out = Path(args.out or "generated")
@@ -66,7 +74,9 @@ def _generate(args, ap) -> int:
     return 0
 
 
-def _build(out: Path) -> None:
+def _build(out, quiet: bool = False) -> None:
+    from . import build
+
     try:
         path, built = build.build_loops(out)
     except RuntimeError as e:
@@ -74,30 +84,53 @@ def _build(out: Path) -> None:
         print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
               file=sys.stderr)
     else:
-        print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
+        if not quiet:
+            print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
 
 
 def _robot(args, ap) -> int:
     """`screwgen robot`: the description is read and checked, and every kernel derived, before
-    anything is written (an error leaves the output folder as it was)."""
-    from . import robot
+    anything is written (an error leaves the output folder as it was). A line per stage (parsed,
+    derived, lowered kernel k of N, written, loops compiled) unless --quiet."""
+    from pathlib import Path
+
+    from . import fsio, robot
+    from . import generate as gen
+    from .lowering import lower
+
+    def say(text: str) -> None:
+        if not args.quiet:
+            print(f"screwgen: robot {text}", flush=True)
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     t0 = time.perf_counter()
     ks, target, rb = robot.load(args.source, args.frame, args.name)
+    frames = dict(target.constants)["FRAMES"]
+    say(f"{rb.name}: parsed {Path(args.source).name}: {rb.n} coordinates, {len(rb.links)} links; "
+        f"{len(ks)} kernels for frame{'s' if len(frames) > 1 else ''} {', '.join(frames)}")
+    t = time.perf_counter()
+    for k in ks:
+        k.symbolic()
+    say(f"{rb.name}: derived {len(ks)} kernels in {time.perf_counter() - t:.1f} s")
+    for i, k in enumerate(ks, 1):
+        t = time.perf_counter()
+        ops = lower(k).op_count
+        say(f"{rb.name}: lowered kernel {i} of {len(ks)}, {k.name}: {ops} operations in {time.perf_counter() - t:.1f} s")
     with fsio.locked(out):
         changes = gen.generate(ks, out, target)
         dt = time.perf_counter() - t0
-        print(f"screwgen: robot {rb.name}: {rb.n} coordinates, {len(rb.listed)} links, {len(ks)} kernels -> "
-              f"{out}/ in {dt:.2f} s: {changes.summary()}")
+        say(f"{rb.name}: {rb.n} coordinates, {len(rb.listed)} links, {len(ks)} kernels -> {out}/ in {dt:.2f} s: "
+            f"{changes.summary()}")
         if not args.no_build:
-            _build(out)
+            _build(out, args.quiet)
     return 0
 
 
 def _c_sources(args, ap) -> int:
+    from . import csources
+
     written = csources.copy_c_sources(args.dir)
     print(f"screwgen: C sources in {args.dir}/ ({csources.source_dir()}): "
           + (", ".join(written) + " written" if written else "already current"))
@@ -111,12 +144,15 @@ ROBOT_DESCRIPTION = """\
 A robot's kinematics as C99, NumPy and CasADi: fk (every link's pose, in the
 order LINKS) and, for each --frame F, F_pose (H), F_jacobians (H, J_s, J_b;
 rows (w, v); H_dot H^-1 = (J_s q_dot)~, H^-1 H_dot = (J_b q_dot)~), F_twists
-and F_torques. Poses are in the root link's frame.
+and F_torques. Poses are in the root link's frame (a floating-base robot's
+too: its base is the root link).
 
 q holds the independent joint coordinates (mimic joints follow theirs; fixed
 joints are frames) in the order JOINTS, which every output publishes: the
-NumPy and CasADi modules as JOINTS, LINKS, FRAMES, NQ, NLINKS, the C header
-in its comment and as NAME_NQ, NAME_NLINKS."""
+NumPy and CasADi modules as JOINTS, LINKS, FRAMES, NQ, NLINKS and the limits
+per coordinate Q_LOWER, Q_UPPER, V_MAX, EFFORT_MAX (arrays; inf where none),
+the C header in its comment, as NAME_NQ, NAME_NLINKS, and as static const
+arrays NAME_Q_LOWER, ... (double) and NAME_Q_LOWER_F, ... (float)."""
 
 ROBOT_EPILOG = """\
 examples:
@@ -136,12 +172,46 @@ def _message(e: BaseException) -> str:
     """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
     if isinstance(e, OSError) and e.filename is not None:
         return f"{e.filename}: {e.strerror or e}"
-    if isinstance(e, (ValueError, FileNotFoundError, gen.UserModuleError)):
+    gen = sys.modules.get(__package__ + ".generate")
+    if isinstance(e, (ValueError, FileNotFoundError)) or (gen is not None and isinstance(e, gen.UserModuleError)):
         return str(e)
     return f"{type(e).__name__}: {e}"
 
 
+def _interrupted(*_) -> int:
+    print("screwgen: interrupted", file=sys.stderr)
+    return 130
+
+
+def _quiet_exit(*_) -> None:
+    """Ctrl-C once the work is done (Python's own shutdown): the same line, exit status 130."""
+    os.write(2, b"screwgen: interrupted\n")
+    os._exit(130)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The command; ``argv`` None is the program's own command line (the ``screwgen`` script), and
+    then a Ctrl-C after main returns, in Python's shutdown, also ends with the one line and 130."""
+    if argv is None:  # from here on Ctrl-C is a KeyboardInterrupt: the writes undo themselves (fsio)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # in argparse, or between the lines that handle it
+        return _interrupted()
+    finally:
+        if argv is None and signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            for stream in (sys.stdout, sys.stderr):
+                try:
+                    stream.flush()
+                except (OSError, ValueError):
+                    pass
+            signal.signal(signal.SIGINT, _quiet_exit)
+
+
+def _main(argv: list[str] | None) -> int:
+    import argparse
+    from importlib.metadata import version
+
     ap = argparse.ArgumentParser(
         prog="screwgen", description="Rigid-body kinematics kernels as C99, NumPy and CasADi code: the chapter's, "
         "your own @kernel functions', or a robot's from its URDF.")
@@ -169,6 +239,9 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--out", required=True, help="output folder: OUT/c/NAME.{h,c}, OUT/numpy/, OUT/casadi/")
     r.add_argument("--no-build", action="store_true",
                    help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
+    r.add_argument("--quiet", action="store_true",
+                   help="print nothing but warnings and errors (by default a line per stage: parsed, derived, "
+                        "lowered kernel k of N, written, loops compiled)")
     cs = sub.add_parser("c-sources", help="copy the installed C sources (screwgen.h, screwgen.c) into DIR")
     cs.add_argument("dir", help="destination folder (created if missing)")
     args = ap.parse_args(argv)
@@ -178,8 +251,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return COMMANDS[args.cmd](args, ap)
     except KeyboardInterrupt:  # the writes undo themselves (fsio); say so rather than a traceback
-        print("screwgen: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
     except BrokenPipeError:  # `screwgen list | head`: the reader left, which is not an error
         # point stdout at /dev/null so the interpreter's final flush does not fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

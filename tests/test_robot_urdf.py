@@ -218,7 +218,7 @@ BAD = {
                      "joint j1: unknown joint type 'hinge'"),
     "planar": (_robot(L3 + _j("j1", "a", "b", "planar") + _j("j2", "b", "c")), "joint j1: type planar is not supported"),
     "floating": (_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c", "floating")),
-                 "joint j2: type floating is not supported"),
+                 "joint j2: a floating joint: screwgen generates a floating-base robot relative to its root link"),
     "zero axis": (_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c").replace('xyz="0 0 1"', 'xyz="0 0 0"')),
                   "joint j2 <axis>: the axis is zero"),
     "nan": (_robot(L3 + _j("j1", "a", "b", extra='<origin xyz="0 nan 0"/>') + _j("j2", "b", "c")),
@@ -262,6 +262,31 @@ URDFDOM = {
     "non-ASCII digits": (_one(extra='<origin xyz="\u0661 0 0"/>'), "joint j1 <origin> xyz: '\u0661' is not a number"),
     "infinity spelled out": (_one(extra='<mimic joint="j2" multiplier="Infinity"/>'),
                              "joint j1 <mimic multiplier>: 'Infinity' is not a finite number"),
+    # the document as TinyXML2 gives it to urdfdom: attribute values as written (never white space
+    # normalised), numbers separated by spaces only, nothing after a number
+    "tab-separated numbers": (_one(extra='<origin xyz="0\t0\t1"/>'),
+                              "joint j1 <origin> xyz: '0\\t0\\t1' is not a number: urdfdom separates numbers by spaces"),
+    "newline-separated numbers": (_one(extra='<origin xyz="0\n0 1"/>'), "joint j1 <origin> xyz: '0\\n0' is not a number"),
+    "no-break space between numbers": (_one(extra='<origin rpy="0\u00a00 1"/>'),
+                                       "joint j1 <origin> rpy: '0\\xa00' is not a number: urdfdom separates"),
+    "a tab as a character reference": (_one(extra='<origin xyz="0&#9;0 1"/>'), "'0\\t0' is not a number"),
+    "a tab after the last number": (_one(extra='<origin xyz="0 0 1\t"/>'),
+                                    "joint j1 <origin> xyz: '1\\t' is not a number: nothing may follow it"),
+    "a space after a number": (_one(limit='<limit lower="1 " upper="2" effort="1" velocity="1"/>'),
+                               "joint j1 <limit lower>: '1 ' is not a number: nothing may follow it, not even"),
+    "hexadecimal": (_one(extra='<origin xyz="0x1 0 0"/>'), "joint j1 <origin> xyz: '0x1' is not a number"),
+    "an exponent without digits": (_one(extra='<origin xyz="1e 0 0"/>'), "joint j1 <origin> xyz: '1e' is not a number"),
+    "version 2.0": (_one().replace('<robot name="r">', '<robot name="r" version="2.0">'),
+                    "<robot version='2.0'>: urdfdom reads version 1.0 only"),
+    "version without a minor number": (_one().replace('<robot name="r">', '<robot name="r" version="1">'),
+                                       "<robot version='1'>: urdfdom reads version 1.0 only"),
+    "no robot name": (_one().replace('<robot name="r">', "<robot>"), "no <robot name> (urdfdom requires one"),
+    "dynamics without damping or friction": (_one(extra="<dynamics/>"),
+                                             "joint j1 <dynamics>: neither damping nor friction"),
+    "safety controller without k_velocity": (_one(extra='<safety_controller k_position="1"/>'),
+                                             "joint j1 <safety_controller>: no k_velocity"),
+    "calibration not a number": (_one(extra='<calibration rising="abc"/>'),
+                                 "joint j1 <calibration rising>: 'abc' is not a number"),
 }
 BAD.update(URDFDOM)
 BAD["xacro"] = ('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="l" value="1"/>'
@@ -293,7 +318,8 @@ def test_urdfdom_refuses_them_too(case, capfd):
 
 
 @pytest.mark.parametrize("case", ["continuous without limit", "limit without lower and upper",
-                                  "limit of a fixed joint", "a leading plus and spaces"])
+                                  "limit of a fixed joint", "a leading plus and spaces",
+                                  "white space before a vector's number", "a newline before a number", "version 1.0"])
 def test_what_urdfdom_accepts_of_limits_and_numbers_is_accepted(case, capfd):
     """Accepted by both readers; lower and upper default to 0 in both (urdfdom's defaults); an
     empty range leaves the sampling range a full turn."""
@@ -303,6 +329,9 @@ def test_what_urdfdom_accepts_of_limits_and_numbers_is_accepted(case, capfd):
             "limit without lower and upper": _one(),
             "limit of a fixed joint": _one("fixed", f'<limit lower="1" upper="2" {LIMIT}/>'),
             "a leading plus and spaces": _one(limit=f'<limit lower=" +.5e0" upper="2." {LIMIT}/>'),
+            "white space before a vector's number": _one(extra='<origin xyz="0 0 \t1" rpy="  0 0 0  "/>'),
+            "a newline before a number": _one(limit=f'<limit lower="\n-1" upper="2" {LIMIT}/>'),
+            "version 1.0": _one().replace('<robot name="r">', '<robot name="r" version="1.0">'),
             }[case]
     model = pin.buildModelFromXML(text)
     rb = reader.parse(text.encode())
@@ -314,6 +343,11 @@ def test_what_urdfdom_accepts_of_limits_and_numbers_is_accepted(case, capfd):
     if case == "a leading plus and spaces":
         assert (model.lowerPositionLimit[first.idx_q], model.upperPositionLimit[first.idx_q]) == (0.5, 2)
         assert rb.sampling_ranges()[0] == (0.5, 2.0)
+    if case == "white space before a vector's number":
+        np.testing.assert_array_equal(model.jointPlacements[1].translation, [0, 0, 1])
+        assert rb.joints[1].origin[2, 3] == 1
+    if case == "a newline before a number":
+        assert model.lowerPositionLimit[first.idx_q] == rb.limits[0].lower == -1
     capfd.readouterr()
 
 

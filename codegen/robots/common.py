@@ -23,7 +23,7 @@ from pathlib import Path
 import sympy as sp
 
 from screwgen.derivations import chain
-from screwgen.derivations.mechanism import Joint, Limits, Mechanism, MechanismError
+from screwgen.derivations.mechanism import Inertial, Joint, Limits, Mechanism, MechanismError
 
 from ..registry import validate_identifier
 
@@ -34,8 +34,13 @@ MAX_NAME = 100
 SAFE_NAME = re.compile(r"^[A-Za-z0-9_.\-/:]{1,%d}$" % MAX_NAME)
 #: Numbers this close to 0 or ±1 are taken as exact (URDFs write cos(π/2) as 4.9e-12).
 SNAP_CONSTANT = 1e-12
-#: rpy angles this close to a multiple of π/2 are taken as exact.
+#: rpy angles this close to a multiple k π/2 of a quarter turn, |k| <= QUARTER_TURNS, are taken as exact.
 SNAP_ANGLE = 1e-9
+#: Two full turns: the quarter turns a URDF writes (±π/2, π, 3π/2, 2π, ...); a larger angle is as given.
+QUARTER_TURNS = 8
+#: Integers up to this are exact in float and double and fit any C int: exact constants. A
+#: larger integer-valued number (1e12) is a floating constant, printed as a floating literal.
+EXACT_INTEGER = 2**24
 #: The joint types :func:`assemble` knows: a screw joint (PoE) has a 6-vector axis (ω, v) of any pitch.
 MOVABLE = ("revolute", "continuous", "prismatic", "screw")
 
@@ -53,6 +58,8 @@ def finite(value: str | float, what: str) -> float:
     """A finite float from text (a decimal, :data:`_DECIMAL`) or a number, or a RobotError naming ``what``."""
     try:
         x = float(value)
+    except OverflowError:  # an integer beyond the largest double
+        raise RobotError(f"{what}: {show(value)} is not a finite number (beyond the largest double)") from None
     except (TypeError, ValueError):
         raise RobotError(f"{what}: {show(value)} is not a number") from None
     if not math.isfinite(x):
@@ -73,7 +80,7 @@ def snap(x: float) -> sp.Expr:
     for v in (0, 1, -1):
         if abs(x - v) <= SNAP_CONSTANT:
             return sp.Integer(v)
-    return sp.Float(x, 17) if x != int(x) else sp.Integer(int(x))
+    return exact(x)
 
 
 def snapped_any(xs) -> bool:
@@ -81,14 +88,19 @@ def snapped_any(xs) -> bool:
 
 
 def exact(x: float) -> sp.Expr:
-    """x as an exact constant, unsnapped (a mimic's multiplier and offset)."""
-    return sp.Integer(int(x)) if x == int(x) else sp.Float(x, 17)
+    """The double x as a constant, unsnapped: an Integer if it is one of at most :data:`EXACT_INTEGER`,
+    else a Float of its 17 significant digits (which print as floating literals)."""
+    if not math.isfinite(x):
+        raise ValueError(f"{x!r} is not a finite number")
+    return sp.Integer(int(x)) if x == int(x) and abs(x) <= EXACT_INTEGER else sp.Float(x, 17)
 
 
 def quarter_turn(a: float) -> int | None:
-    """k if a is within SNAP_ANGLE of k π/2, else None."""
+    """k if a is within SNAP_ANGLE of k π/2 with |k| <= QUARTER_TURNS (up to two turns), else None."""
+    if not abs(a) <= (QUARTER_TURNS + 0.5) * math.pi / 2:
+        return None
     k = round(a / (math.pi / 2))
-    return k if abs(a - k * math.pi / 2) <= SNAP_ANGLE else None
+    return k if abs(k) <= QUARTER_TURNS and abs(a - k * math.pi / 2) <= SNAP_ANGLE else None
 
 
 def _cos_sin(a: float) -> tuple[float, float, bool]:
@@ -109,6 +121,8 @@ def rpy_matrix(rpy: tuple[float, float, float]) -> tuple[list[list[float]], list
         c, s, moved = _cos_sin(a)
         if moved:
             notes.append(f"{name} {a!r} taken as {quarter_turn(a)} pi/2")
+        elif abs(a) > 2 * math.pi:
+            notes.append(f"{name} {a!r} (more than a turn) taken as given")
         cs.append((c, s))
     (cr, sr), (cp, sp_), (cy, sy) = cs
     R = [[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
@@ -133,23 +147,49 @@ def exact_pose(R: list[list[float]], p: list[float], what: str) -> tuple[sp.Matr
     return H, notes
 
 
+def scaled(xs: list[float]) -> tuple[list[float], int]:
+    """(y, e) with x = y 2^e and the largest |y| in [0.5, 1): exact (a power of two), so that
+    squares neither overflow nor underflow. xs not all zero."""
+    e = math.frexp(max(abs(x) for x in xs))[1]
+    return [math.ldexp(x, -e) for x in xs], e
+
+
 def unit_axis(xyz: list[float], what: str) -> tuple[sp.Matrix, list[str]]:
-    """The axis normalised, entries near 0/±1 exact; a zero axis is an error."""
-    n = math.sqrt(sum(x * x for x in xyz))
-    if n == 0:
+    """The axis normalised, entries near 0/±1 exact; a zero axis is an error. Scaled by a power of
+    two first: any nonzero finite axis has a direction (1e-300 and 1e300 alike), and an ordinary
+    one gives the very bits of x / |x|."""
+    if all(x == 0 for x in xyz):
         raise RobotError(f"{what}: the axis is zero")
-    u = [x / n for x in xyz]
+    y, _ = scaled(xyz)
+    n = math.sqrt(sum(x * x for x in y))
+    u = [x / n for x in y]
     notes = [f"{what}: axis entries within {SNAP_CONSTANT:g} of 0 or +-1 taken as exact"] if snapped_any(u) else []
     return sp.Matrix([snap(x) for x in u]), notes
 
 
+#: A screw row whose largest entry is outside [1/SCREW_RANGE, SCREW_RANGE] is scaled by a power of
+#: two before its entries are snapped (snapping is absolute: a tiny screw would become zero).
+SCREW_RANGE = 2.0**20
+
+
 def unit_screw(row: list[float], what: str) -> tuple[sp.Matrix, sp.Expr]:
-    """X = a X̂ as (X̂, a): X̂ unit (|ω̂| = 1, or ω = 0 and |v̂| = 1), entries snapped; a zero screw is an error."""
+    """X = a X̂ as (X̂, a): X̂ unit (|ω̂| = 1, or ω = 0 and |v̂| = 1), entries snapped; a zero screw
+    is an error, and so is one whose length a is not a finite double."""
     if all(x == 0 for x in row):
         raise RobotError(f"{what}: the screw axis is zero")
+    e = 0
+    if not 1 / SCREW_RANGE <= max(abs(x) for x in row) <= SCREW_RANGE:
+        row, e = scaled(row)
     unit, a = chain.unit_screw(sp.Matrix([snap(x) for x in row]))
-    if not a.is_Integer:  # a float norm: 1 within 1e-12 is 1 (no multiplication by 1.0 in the code)
-        a = snap(math.sqrt(float(a**2)))
+    if not a.is_Integer or e:  # a float norm: 1 within 1e-12 is 1 (no multiplication by 1.0 in the code)
+        try:
+            length = math.ldexp(math.sqrt(float(a**2)), e)
+        except OverflowError:
+            length = math.inf
+        if not math.isfinite(length) or length == 0:
+            raise RobotError(f"{what}: the screw axis's length is not a finite nonzero double "
+                             f"(|w| or, for w = 0, |v| of {show(row)} times 2^{e})")
+        a = sp.Integer(1) if abs(length - 1) <= SNAP_CONSTANT else exact(length)  # a length is never 0
         unit = sp.Matrix([snap(float(x)) for x in unit])
     return unit, a
 
@@ -254,14 +294,16 @@ def check_limits(lim: Limits, what: str) -> None:
 
 
 def assemble(name: str, links: list[str], joints: list[JointSpec], what: str, source: str,
-             listed: list[str] | None = None, notes: list[str] | None = None) -> Mechanism:
+             listed: list[str] | None = None, notes: list[str] | None = None,
+             inertials: dict[str, Inertial | None] | None = None) -> Mechanism:
     """The mechanism of ``links`` (names, in the description's order) joined by ``joints``: one
     root, every other link one parent joint, no cycle; links in tree order (depth first from the
     root, children in the order of ``joints``); the independent coordinates (movable joints that are
     not mimics, tree order) with their sampling ranges; every mimic resolved to an affine function of
     one coordinate, each coordinate's limits those of its joint; constants exact (snapped where the
     notes say). ``listed``: the links ``fk``
-    returns (default all, tree order). Errors name the element, prefixed ``what``."""
+    returns (default all, tree order); ``inertials``: link name -> its inertial, kept on the link.
+    Errors name the element, prefixed ``what``."""
     known = set(links)
     parent_of: dict[str, str] = {}
     byname: dict[str, JointSpec] = {}
@@ -344,9 +386,13 @@ def assemble(name: str, links: list[str], joints: list[JointSpec], what: str, so
                 zero = sp.zeros(3, 1)
                 axis = sp.Matrix.vstack(zero, u) if j.type == "prismatic" else sp.Matrix.vstack(u, zero)
             base, a, b = resolve(j.name, (j.name,))
+            if not (math.isfinite(a) and math.isfinite(b)):  # multipliers multiplied along the mimics
+                raise RobotError(f"{what}: joint {j.name} <mimic>: its angle through the mimics, "
+                                 f"{a!r} * {base} + {b!r}, is beyond the largest double")
             coord = index[base]
             scale, offset = exact(a) if length is None else length * exact(a), exact(b)
         out.append(Joint(j.name, pos[j.parent], pos[ln], H, axis, coord, scale, offset))
     shown = tuple(range(len(tree))) if listed is None else tuple(pos[ln] for ln in listed)
+    kept = tuple((inertials or {}).get(ln) for ln in tree) if inertials else ()
     return Mechanism(name, tuple(tree), tuple(out), tuple(j.name for j in coords), tuple(limits), shown,
-                     tuple(notes), source, tuple(mimics))
+                     tuple(notes), source, tuple(mimics), kept)

@@ -42,6 +42,9 @@ def _frame_functions(tree_for, link: int):
 def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str, str]]:
     """The robot's kernels (``fk`` then, per frame, pose, jacobians, twists, torques) and the
     frame name → identifier map."""
+    if robot.n == 0:
+        raise RobotError(f"robot {robot.name}: no movable joints (every joint is fixed): each link's pose is a "
+                         "constant and there is no q for kernels to take; nothing to generate")
     if not frames:
         parents = {j.parent for j in robot.joints if j is not None}
         leaves = [ln for i, ln in enumerate(robot.links) if i not in parents]

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from screwgen.derivations.mechanism import Mechanism
 
-from .common import JointSpec, RobotError, assemble, check_name, check_names, finite, read_bounded, robot_name
+from .common import JointSpec, RobotError, assemble, check_name, check_names, finite, read_bounded, robot_name, show
 
 MAX_BYTES = 2**20
 
@@ -29,6 +29,8 @@ def read(path: str | Path, name: str | None = None) -> Mechanism:
         doc = json.loads(data)
     except (ValueError, UnicodeDecodeError) as e:
         raise RobotError(f"{path.name}: not valid JSON ({type(e).__name__})") from None
+    except RecursionError:
+        raise RobotError(f"{path.name}: not a description: JSON nested too deeply") from None
     return from_dict(doc, name, path.name)
 
 
@@ -36,11 +38,11 @@ def _matrix(value, rows: int, cols: int, what: str) -> list[list[float]]:
     if not isinstance(value, list) or len(value) != rows or any(
             not isinstance(r, list) or len(r) != cols for r in value):
         raise RobotError(f"{what}: needs {rows} rows of {cols} numbers")
-    for r in value:
-        for x in r:
+    for i, r in enumerate(value):
+        for j, x in enumerate(r):
             if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise RobotError(f"{what}: entries must be numbers")
-    return [[finite(x, what) for x in r] for r in value]
+                raise RobotError(f"{what}: entry [{i}][{j}] must be a number, not {show(x)}")
+    return [[finite(x, f"{what}: entry [{i}][{j}]") for j, x in enumerate(r)] for i, r in enumerate(value)]
 
 
 def from_dict(doc, name: str | None = None, what: str = "PoE") -> Mechanism:

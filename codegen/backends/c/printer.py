@@ -20,6 +20,10 @@ from ...association import BalancedSums
 from ..base import NamedSymbols
 
 
+_FLT_MAX = float(np.finfo(np.float32).max)
+_FLT_TRUE_MIN = float(np.finfo(np.float32).smallest_subnormal)
+
+
 class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
     """C99 printer for one precision; ``names`` maps each symbol to the C expression for it."""
 
@@ -55,6 +59,23 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
         if max(abs(expr.p), expr.q) >= 10**8:
             return self._literal(expr)
         return super()._print_Rational(expr)
+
+    def _print_Integer(self, expr):
+        # beyond 2^24 an integer is not exact in float and may not fit a C int (gcc truncates it, or
+        # -Wconversion stops the float build): a floating literal of the kernel's type
+        if abs(expr.p) > 2**24:
+            return self._print_Float(sp.Float(float(expr.p) if abs(expr.p) < 2**1024 else math.inf, 17))
+        return super()._print_Integer(expr)
+
+    def _print_Float(self, expr):
+        # a constant beyond the type's range is its infinity, one too small for it zero (the
+        # compiler would refuse the literal or warn): what the arithmetic would give
+        x = float(expr)
+        if math.isinf(x) or (self.single and abs(x) > _FLT_MAX):
+            return self._print_Infinity(expr) if x > 0 else self._print_NegativeInfinity(expr)
+        if self.single and 0 < abs(x) < _FLT_TRUE_MIN / 2:
+            return "-0.0F" if x < 0 else "0.0F"
+        return super()._print_Float(expr)
 
     def _print_Infinity(self, expr):
         return "HUGE_VALF" if self.single else "HUGE_VAL"

@@ -8,6 +8,8 @@ as small as the lowering made it); a node used once is written inline.
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import sympy as sp
@@ -82,7 +84,8 @@ class _Printer:
                 return f"{CA}.SX({CA}.inf)"
             if e is -sp.oo:
                 return f"{CA}.SX(-{CA}.inf)"
-            return f"{CA}.SX({float(e)!r})"
+            x = float(e) if not e.is_Integer or abs(e.p) < 2**1024 else math.copysign(math.inf, e.p)
+            return f"{CA}.SX({x!r})" if math.isfinite(x) else f"{CA}.SX({'-' if x < 0 else ''}{CA}.inf)"
         if isinstance(e, (sp.Add, sp.Mul)):
             op = " + " if isinstance(e, sp.Add) else " * "
             return "(" + op.join(self(a) for a in e.args) + ")"  # Python folds left

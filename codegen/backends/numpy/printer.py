@@ -6,6 +6,8 @@ so a printer for another NumPy-like module is a subclass that sets ``_module``:
 """
 from __future__ import annotations
 
+import math
+
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
@@ -30,6 +32,18 @@ class ScrewgenNumPyPrinter(NamedSymbols, BalancedSums, NumPyPrinter):
     def __init__(self, names: dict[sp.Symbol, str]):
         super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
         self.names = names
+
+    def _print_Integer(self, expr):
+        # beyond 2^24 a floating literal, as in C: a Python float scalar takes the array's type
+        # (NumPy's promotion rules), where a large Python int would not fit float32
+        if abs(expr.p) > 2**24:
+            x = float(expr.p) if abs(expr.p) < 2**1024 else math.inf
+            return repr(x) if math.isfinite(x) else ("-" if x < 0 else "") + f"{self._module}.inf"
+        return super()._print_Integer(expr)
+
+    def _print_Float(self, expr):
+        x = float(expr)  # beyond the largest double: its infinity, as the arithmetic would give
+        return super()._print_Float(expr) if math.isfinite(x) else ("-" if x < 0 else "") + f"{self._module}.inf"
 
     def _print_Pow(self, expr, rational=False):
         b, e = expr.args
