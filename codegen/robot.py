@@ -39,14 +39,14 @@ def read(source: str | Path, name: str | None = None) -> Robot:
 
 def load(source: str | Path, frames: list[str] | None = None, name: str | None = None):
     """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``.
-    A PoE description's one frame is the default."""
+    A PoE description's one frame is the default, and so is the one tip of a tree that has one."""
     return from_mechanism(read(source, name), frames, source)
 
 
 def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE"):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
     name the banner's command names."""
-    if not frames and robot.source.startswith("PoE"):
-        frames = [robot.links[robot.listed[-1]]]
+    if not frames and (robot.source.startswith("PoE") or len(robot.tips()) == 1):
+        frames = [robot.links[robot.listed[-1]]] if robot.source.startswith("PoE") else list(robot.tips())
     ks, ids = kernels(robot, list(frames or []))
     return ks, target(robot, ids, command(source, robot, ids)), robot

@@ -17,6 +17,7 @@ description gives it; the kinematics do not read it.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 
@@ -99,8 +100,16 @@ class Mechanism:
         try:
             return self.links.index(name)
         except ValueError:
-            raise MechanismError(f"robot {self.name}: no link or frame named {name!r}; frames are the "
-                                 f"links: {', '.join(self.links)}") from None
+            close = difflib.get_close_matches(str(name), self.links, n=3, cutoff=0.6)
+            hint = (f"did you mean {' or '.join(close)}?" if close else
+                    "frames are the links: " + ", ".join(self.links[:20])
+                    + (f" and {len(self.links) - 20} more" if len(self.links) > 20 else ""))
+            raise MechanismError(f"robot {self.name}: no link or frame named {name!r}; {hint}") from None
+
+    def tips(self) -> tuple[str, ...]:
+        """The links at the tips of the tree (no child), in tree order."""
+        parents = {j.parent for j in self.joints if j is not None}
+        return tuple(ln for i, ln in enumerate(self.links) if i not in parents)
 
     def coordinate_joint(self, k: int) -> Joint:
         """The joint that is coordinate k (not a mimic of it)."""

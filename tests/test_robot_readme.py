@@ -67,7 +67,8 @@ def test_python_examples_run(workdir):
             'opti.solver("ipopt")', 'opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})')
         exec(src, ns)
         q = np.ravel(ns["sol"].value(ns["q"]))
-        H = ns["panda"].panda_hand_pose(q)
+        H = ns["panda"].hand_pose(q)
+        assert np.all(q >= ns["panda_ca"].Q_LOWER.full().ravel() - 1e-9) and np.all(q <= ns["panda"].Q_UPPER + 1e-9)
         np.testing.assert_allclose(H[:3, 3], [0.4, 0.1, 0.5], atol=1e-6)
     finally:
         os.chdir(here)

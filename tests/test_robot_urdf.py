@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robot_support import PinocchioOracle, assert_banner_regenerates, assert_constants_agree, generate, random_q
+from robot_support import (PinocchioOracle, assert_banner_regenerates, assert_constants_agree, generate, random_q,
+                           robot_file)
 
 from screwgen.codegen import cli, robot
 from screwgen.codegen import generate as gen
@@ -421,3 +422,49 @@ def test_robot_help_names_every_kernel_and_constant(capsys, tmp_path):
     for name, _ in target.constants:
         assert name in text, name
     assert "NAME_NQ, NAME_NLINKS" in text and "--frame LINK" in text and "OUT/c/NAME.{h,c}" in text
+
+
+# ----------------------------------------------------------------------------------------------
+# what a new user meets: frame names, the default frame, the floating base
+# ----------------------------------------------------------------------------------------------
+
+def test_a_frame_that_is_not_a_link_gets_the_closest_names(tmp_path, capsys):
+    src = robot_file("panda_description/urdf/panda.urdf")
+    assert cli.main(["robot", str(src), "--frame", "panda_hnd", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "robot panda: no link or frame named 'panda_hnd'; did you mean panda_hand or panda_hand_tcp or " in err, err
+    assert cli.main(["robot", str(src), "--frame", "zzz", "--out", str(tmp_path / "out")]) == 2
+    assert "no link or frame named 'zzz'; frames are the links: panda_link0, panda_link1" in capsys.readouterr().err
+
+
+def test_a_tree_with_one_tip_needs_no_frame(tmp_path, monkeypatch):
+    src = tmp_path / "chain.urdf"
+    src.write_text(_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c")))
+    out = tmp_path / "out"
+    assert cli.main(["robot", str(src), "--out", str(out), "--no-build", "--quiet"]) == 0
+    cmd = assert_banner_regenerates(out, tmp_path, tmp_path / "again", monkeypatch)
+    assert cmd == "screwgen robot chain.urdf --frame c --name r --out DIR"
+
+
+def test_frame_names_keep_the_robots_name_once_where_no_link_would_collide():
+    def ids(links, frames, name="arm"):
+        body = "".join(f'<link name="{ln}"/>' for ln in links)
+        body += "".join(_j(f"j{i}", links[0], ln, "continuous") for i, ln in enumerate(links[1:]))
+        _, target, _ = robot.from_mechanism(reader.parse(_robot(body, name).encode()), frames)
+        return dict(target.constants)["FRAMES"]
+
+    assert ids(["base", "arm_hand", "arm_tool"], ["arm_hand", "arm_tool"]) == {"arm_hand": "hand", "arm_tool": "tool"}
+    # another link would give the same identifier: kept whole
+    assert ids(["base", "arm_hand", "hand"], ["arm_hand"]) == {"arm_hand": "arm_hand"}
+    # what is left is not an identifier, or the name is the robot's name only
+    assert ids(["base", "arm_0", "arm_"], ["arm_0", "arm_"]) == {"arm_0": "arm_0", "arm_": "arm_"}
+    # another robot's name: nothing to remove
+    assert ids(["base", "arm_hand"], ["arm_hand"], name="leg") == {"arm_hand": "arm_hand"}
+
+
+def test_the_header_says_poses_are_relative_to_the_root_link():
+    src = robot_file("solo_description/robots/solo.urdf")  # a quadruped: a floating base
+    rb = reader.read(src)
+    _, target, _ = robot.from_mechanism(rb, [rb.tips()[0]])
+    assert (f"Poses in the frame of the root link, {rb.links[0]} (a floating-base robot's relative to its base: "
+            "the base's own pose is not in q)") in "\n".join(target.notes)

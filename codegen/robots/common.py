@@ -6,8 +6,9 @@ checks its own format's rules and hands :func:`assemble` one :class:`JointSpec` 
 Names. Joint, link and frame names are written into generated comments and string constants only
 if they use the characters ``A-Z a-z 0-9 _ . - / :`` (at most 100); any other name is rejected,
 listing it. A frame's identifier (the F in kernel names) is its name with every character outside
-``[A-Za-z0-9_]`` replaced by ``_``, prefixed with ``f_`` if it does not start with a letter or is
-reserved, and suffixed ``_2``, ``_3``, … if two frames would share one.
+``[A-Za-z0-9_]`` replaced by ``_``, without a leading ``ROBOT_`` (the robot's name, which the C names
+carry already) where no other link would give the same identifier, prefixed with ``f_`` if it does
+not start with a letter or is reserved, and suffixed ``_2``, ``_3``, … if two frames would share one.
 
 Numbers. A number in a description's text is a C-locale decimal; constants within
 :data:`SNAP_CONSTANT` of 0 or ±1 and rpy angles within :data:`SNAP_ANGLE` of a multiple of π/2 are
@@ -224,9 +225,16 @@ def check_names(names, what: str) -> None:
                          + (f" and {len(bad) - 10} more" if len(bad) > 10 else ""))
 
 
-def identifier(name: str, taken: set[str]) -> str:
-    """The identifier for a frame name (module docstring), distinct from ``taken`` (updated)."""
-    base = re.sub(r"[^A-Za-z0-9_]", "_", name)
+def identifier(name: str, taken: set[str], robot: str | None = None, links=()) -> str:
+    """The identifier for a frame name (module docstring), distinct from ``taken`` (updated). A name
+    that starts with the robot's name and ``_`` (panda_hand of robot panda) loses that prefix, which
+    the C names carry already (panda_hand_pose, not panda_panda_hand_pose), unless what is left is
+    not an identifier or another link of the robot would have it."""
+    base = _plain(name)
+    if robot and base.startswith(robot + "_"):
+        short = base[len(robot) + 1:]
+        if short[:1].isalpha() and not any(_plain(ln) == short for ln in links if ln != name):
+            base = short
     candidate = base
     try:
         validate_identifier(candidate + "_pose", "frame")
@@ -238,6 +246,10 @@ def identifier(name: str, taken: set[str]) -> str:
         k += 1
     taken.add(candidate)
     return candidate
+
+
+def _plain(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_]", "_", name)
 
 
 def robot_name(raw: str | None, what: str) -> str:

@@ -46,8 +46,7 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
         raise RobotError(f"robot {robot.name}: no movable joints (every joint is fixed): each link's pose is a "
                          "constant and there is no q for kernels to take; nothing to generate")
     if not frames:
-        parents = {j.parent for j in robot.joints if j is not None}
-        leaves = [ln for i, ln in enumerate(robot.links) if i not in parents]
+        leaves = robot.tips()
         raise RobotError(f"robot {robot.name}: name at least one frame: --frame LINK, any link, as often as "
                          f"needed; the links at the tips of the tree are {', '.join(leaves[:20])}"
                          + (f" and {len(leaves) - 20} more" if len(leaves) > 20 else ""))
@@ -57,7 +56,7 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
         robot.link_index(f)
         if f in ids:
             raise RobotError(f"robot {robot.name}: frame {f!r} requested twice")
-        ids[f] = identifier(f, taken)
+        ids[f] = identifier(f, taken, robot.name, robot.links)
     cache: dict[tuple, Tree] = {}
 
     def tree_for(q) -> Tree:

@@ -51,7 +51,8 @@ def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) ->
         lines.append("Mimic joints (q_all = A q + b, not in q): " + ", ".join(robot.mimics))
     lines.append("LINKS (fk order): " + ", ".join(robot.links[i] for i in robot.listed))
     lines.append("FRAMES (name -> kernel prefix): " + ", ".join(f"{k} -> {v}" for k, v in ids.items()))
-    lines.append("Poses in the root link's frame; twists (w, v), wrenches (tau, F).")
+    lines.append(f"Poses in the frame of the root link, {robot.links[0]} (a floating-base robot's relative to its "
+                 "base: the base's own pose is not in q); twists (w, v), wrenches (tau, F).")
     lines.extend(limit_notes(robot))
     lines.extend(robot.notes)
     constants = (("JOINTS", tuple(robot.coordinates)), ("LINKS", tuple(robot.links[i] for i in robot.listed)),
