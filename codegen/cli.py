@@ -163,9 +163,12 @@ examples:
                "S": [[w, v], ...] space-frame screw axes, or "B": body-frame}
 
 A broken or hostile description is refused with a message naming the
-element, exit status 2, and nothing written. The URDF's tree is checked as
-urdfdom (ROS, Pinocchio) checks it, and for what urdfdom lets through (zero
-axes, mimic cycles, mimics of unknown joints)."""
+element, exit status 2, and nothing written; Ctrl-C, exit status 130. The
+URDF is read as urdfdom (ROS, Pinocchio) reads it, and checked for what
+urdfdom lets through (zero axes, mimic cycles, mimics of unknown joints).
+Without --frame, a tree with one tip generates that tip; a name that is not
+a link gets the closest ones. A floating-base robot is relative to its root
+link (its base); an explicit floating joint is refused."""
 
 
 def _message(e: BaseException) -> str:

@@ -25,7 +25,8 @@ def robot_file(rel: str) -> Path:
     return p
 
 
-def _load(name: str, init: Path):
+def load_module(name: str, init: Path):
+    """The generated module ``init`` (an ``__init__.py``) imported by path under ``name``."""
     spec = importlib.util.spec_from_file_location(name, init, submodule_search_locations=[str(init.parent)])
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
@@ -50,8 +51,8 @@ def generate(source: Path, frames: list[str], out: Path, name: str | None = None
     build.build_loops(out)
     ids = dict(target.constants)["FRAMES"]
     tag = f"robot_{rb.name}_{abs(hash(str(out)))}"
-    return Generated(rb, ids, out, _load(tag + "_np", out / "numpy" / "__init__.py"),
-                     _load(tag + "_ca", out / "casadi" / "__init__.py"), ks, target)
+    return Generated(rb, ids, out, load_module(tag + "_np", out / "numpy" / "__init__.py"),
+                     load_module(tag + "_ca", out / "casadi" / "__init__.py"), ks, target)
 
 
 def header_arrays(header: str, prefix: str) -> dict[str, tuple[float, ...]]:

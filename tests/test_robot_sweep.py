@@ -7,13 +7,12 @@ rendered), and the NumPy module evaluated in pure NumPy (the C and CasADi of the
 are checked against it on UR5, Panda and Talos in tests/test_robot_pinocchio.py)."""
 from __future__ import annotations
 
-import importlib.util
 import sys
 
 import numpy as np
 import pytest
 
-from robot_support import ROBOTS, PinocchioOracle, random_q
+from robot_support import ROBOTS, PinocchioOracle, load_module, random_q
 
 from screwgen.codegen import generate as gen
 from screwgen.codegen import robot
@@ -50,14 +49,8 @@ def _module(files: dict[str, bytes], tmp_path, tag: str):
     for rel, data in files.items():
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / rel).write_bytes(data)
-    init = tmp_path / "numpy" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(tag, init, submodule_search_locations=[str(init.parent)])
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[tag] = mod
-    try:
-        spec.loader.exec_module(mod)
-    finally:
-        del sys.modules[tag]
+    mod = load_module(tag, tmp_path / "numpy" / "__init__.py")
+    del sys.modules[tag]
     assert not mod.compiled_loops()  # pure NumPy: nothing was built
     return mod
 
