@@ -73,7 +73,8 @@ def test_robot_kernels_carry_the_robots_types():
     ks, ids = robot_kernels.kernels(robot, ["tool"])
     by = {k.name: k for k in ks}
     q = by["fk"].inputs[0].shape
-    assert q.kind == "joints" and q.rows == 3 and q.lower == (-np.pi,) * 3 and q.upper == (np.pi,) * 3
+    # no limits in a PoE description: one turn for the revolute joints, 1 m for the prismatic j3
+    assert q.kind == "joints" and q.rows == 3 and q.lower == (-np.pi, -np.pi, -1.0) and q.upper == (np.pi, np.pi, 1.0)
     assert by["fk"].outputs[0].shape == Poses(1) and Poses(1).numpy_shape == (1, 4, 4)
     assert [a.shape for a in by["tool_jacobians"].outputs] == [SE3, Mat(6, 3), Mat(6, 3)]
     assert [a.shape for a in by["tool_twists"].inputs] == [q, Vec(3)]

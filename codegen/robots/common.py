@@ -257,7 +257,7 @@ def robot_name(raw: str | None, what: str) -> str:
     if raw is None:
         raise RobotError(f"{what}: no robot name (give --name)")
     check_name(raw, what)
-    ident = re.sub(r"[^A-Za-z0-9_]", "_", raw)
+    ident = _plain(raw)
     if not ident[0].isalpha():
         ident = "robot_" + ident
     try:
