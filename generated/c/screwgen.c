@@ -15,6 +15,111 @@ static double sg__atan2(double y, double x)
     return copysign(1.5707963267948966192, y) - (atan(x / y) - copysign(6.123233995736766036e-17, y));
 }
 
+/* pi/2 = PIO2[0] + PIO2[1] + PIO2[2] + PIO2[3]; sin r = r + r^3 P(r^2), cos r = 1 - r^2/2 + r^4 Q(r^2) on
+ * |r| <= pi/4; quadrant table (codegen/backends/c/minimax.py computes them) */
+static const double sg__pio2[4] = {0x1.921fb544p+0, 0x1.0b4611a6p-34, 0x1.3198a2ep-69, 0x1.b839a252049c1p-104};
+static const double sg__sin_p[6] = {-0.1666666666666663, 0.00833333333332184, -0.00019841269829358528,
+                                    2.7557313538514234e-06, -2.5050734389257543e-08, 1.5895433289345236e-10};
+static const double sg__cos_q[6] = {0.041666666666666595, -0.0013888888888873342, 2.480158728900208e-05,
+                                    -2.755731421703886e-07, 2.0875705396029103e-09, -1.1358749239915402e-11};
+static const double sg__quadrant[4] = {1.0, 0.0, -1.0, 0.0};
+
+typedef struct { double s, c; } sg__sincos_t;
+
+/* libm's, out of line: the common path then needs no stack frame */
+#if defined(__GNUC__)
+__attribute__((noinline, cold))
+#endif
+static sg__sincos_t sg__sincos_libm(double x)
+{
+    sg__sincos_t out;
+    out.s = sin(x);
+    out.c = cos(x);
+    return out;
+}
+
+/* sin x and cos x: own for 2^-1022 <= |x| <= 2^20 pi/2, libm's otherwise */
+static sg__sincos_t sg__sincos(double x)
+{
+    const double *P = sg__sin_p, *Q = sg__cos_q;
+    sg__sincos_t out;
+    const double ax = fabs(x);
+    if (!(ax >= 0x1p-1022 && ax <= 0x1.921fb54442d18p+20)) {
+        out = sg__sincos_libm(x); /* +-0, subnormal, beyond the range, +-inf, NaN */
+    } else {
+        const double fn = (x * 0.6366197723675814 + 0x1.8p52) - 0x1.8p52; /* n = the integer nearest 2x/pi */
+        const unsigned long n = (unsigned long)(long)fn;
+        /* r = x - n pi/2 = hi + lo: n PIO2[k] exact for k < 3 (33 bits each, |n| <= 2^20), a exact,
+         * t + tl = t2 + t3 and (a - hi) - t exact */
+        const double a = x - fn * sg__pio2[0];
+        const double t2 = fn * sg__pio2[1], t3 = fn * sg__pio2[2];
+        const double t = t2 + t3, tl = t3 - (t - t2);
+        const double hi = a - t;
+        const double lo = (((a - hi) - t) - tl) - fn * sg__pio2[3];
+        const double z = hi * hi, z2 = z * z;
+        /* Estrin's scheme: a shorter chain of dependent operations than Horner's */
+        const double p = (P[0] + P[1] * z) + z2 * ((P[2] + P[3] * z) + z2 * (P[4] + P[5] * z));
+        const double q = (Q[0] + Q[1] * z) + z2 * ((Q[2] + Q[3] * z) + z2 * (Q[4] + Q[5] * z));
+        const double hz = 0.5 * z, w = 1.0 - hz;
+        /* sin(hi + lo) = sin hi + lo cos hi, cos(hi + lo) = cos hi - lo sin hi to the last bit;
+         * (1 - w) - hz is the rounding error of w = 1 - hz */
+        const double s = hi + (hi * z * p + lo * w);
+        const double c = w + (((1.0 - w) - hz) + (z2 * q - hi * lo));
+        const double A = sg__quadrant[n & 3], B = sg__quadrant[(n + 3) & 3];
+        out.s = A * s + B * c;
+        out.c = A * c - B * s;
+    }
+    return out;
+}
+
+/* as sincos, in float: pi/2 in parts of 14 bits for |n| <= 2^10, Horner (the M4 runs it in order) */
+static const float sg__pio2f[4] = {0x1.9218p+0F, 0x1.ed5p-14F, 0x1.10bp-30F, 0x1.184698p-44F};
+static const float sg__sin_pf[3] = {-0.16666655F, 0.008332189F, -0.00019518292F};
+static const float sg__cos_qf[3] = {0.041666646F, -0.001388731F, 2.4432327e-05F};
+static const float sg__quadrantf[4] = {1.0F, 0.0F, -1.0F, 0.0F};
+
+typedef struct { float s, c; } sg__sincosf_t;
+
+#if defined(__GNUC__)
+__attribute__((noinline, cold))
+#endif
+static sg__sincosf_t sg__sincosf_libm(float x)
+{
+    sg__sincosf_t out;
+    out.s = sinf(x);
+    out.c = cosf(x);
+    return out;
+}
+
+/* sinf x and cosf x: own for 2^-126 <= |x| <= 2^10 pi/2, libm's otherwise */
+static sg__sincosf_t sg__sincosf(float x)
+{
+    const float *P = sg__sin_pf, *Q = sg__cos_qf;
+    sg__sincosf_t out;
+    const float ax = fabsf(x);
+    if (!(ax >= 0x1p-126F && ax <= 0x1.921fb4p+10F)) {
+        out = sg__sincosf_libm(x);
+    } else {
+        const float fn = (x * 0.63661975F + 0x1.8p23F) - 0x1.8p23F;
+        const unsigned long n = (unsigned long)(long)fn;
+        const float a = x - fn * sg__pio2f[0];
+        const float t2 = fn * sg__pio2f[1], t3 = fn * sg__pio2f[2];
+        const float t = t2 + t3, tl = t3 - (t - t2);
+        const float hi = a - t;
+        const float lo = (((a - hi) - t) - tl) - fn * sg__pio2f[3];
+        const float z = hi * hi;
+        const float p = P[0] + z * (P[1] + z * P[2]);
+        const float q = Q[0] + z * (Q[1] + z * Q[2]);
+        const float hz = 0.5F * z, w = 1.0F - hz;
+        const float s = hi + (hi * z * p + lo * w);
+        const float c = w + (((1.0F - w) - hz) + (z * z * q - hi * lo));
+        const float A = sg__quadrantf[n & 3], B = sg__quadrantf[(n + 3) & 3];
+        out.s = A * s + B * c;
+        out.c = A * c - B * s;
+    }
+    return out;
+}
+
 /* sg_so3_hat: documented in screwgen.h. */
 void sg_so3_hat(const double w[3], double W[9])
 {
@@ -936,10 +1041,11 @@ void sg_so3_exp(const double w[3], double R[9])
     const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
     const double sg_t6 = sqrt(sg_t5);
     const double sg_t7 = (1.0/2.0)*sg_t6;
-    const double sg_t8 = sin(sg_t7);
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t7);
+    const double sg_t8 = sg_sc0.s;
     const double sg_t9 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*(sg_t8*sg_t8)/sg_t5));
     const double sg_t10 = -sg_t3*sg_t9 + 1;
-    const double sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1) : (2*sg_t8*cos(sg_t7)/sg_t6));
+    const double sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1) : (2*sg_t8*sg_sc0.c/sg_t6));
     const double sg_t12 = sg_t11*w[2];
     const double sg_t13 = sg_t9*w[0];
     const double sg_t14 = sg_t13*w[1];
@@ -979,10 +1085,11 @@ void sg_so3_exp_f(const float w[3], float R[9])
     const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
     const float sg_t6 = sqrtf(sg_t5);
     const float sg_t7 = (1.0F/2.0F)*sg_t6;
-    const float sg_t8 = sinf(sg_t7);
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t7);
+    const float sg_t8 = sg_sc0.s;
     const float sg_t9 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*(sg_t8*sg_t8)/sg_t5));
     const float sg_t10 = -sg_t3*sg_t9 + 1;
-    const float sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1) : (2*sg_t8*cosf(sg_t7)/sg_t6));
+    const float sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1) : (2*sg_t8*sg_sc0.c/sg_t6));
     const float sg_t12 = sg_t11*w[2];
     const float sg_t13 = sg_t9*w[0];
     const float sg_t14 = sg_t13*w[1];
@@ -1099,10 +1206,11 @@ void sg_se3_exp(const double T[6], double H[16])
     const double sg_t6 = (1.0/sg_t5);
     const double sg_t7 = sqrt(sg_t5);
     const double sg_t8 = (1.0/2.0)*sg_t7;
-    const double sg_t9 = sin(sg_t8);
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
     const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
     const double sg_t11 = -sg_t10*sg_t3 + 1;
-    const double sg_t12 = 2*sg_t9*cos(sg_t8)/sg_t7;
+    const double sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
     const double sg_t13 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1) : (sg_t12));
     const double sg_t14 = T[2]*sg_t13;
     const double sg_t15 = T[0]*sg_t10;
@@ -1158,10 +1266,11 @@ void sg_se3_exp_f(const float T[6], float H[16])
     const float sg_t6 = (1.0F/sg_t5);
     const float sg_t7 = sqrtf(sg_t5);
     const float sg_t8 = (1.0F/2.0F)*sg_t7;
-    const float sg_t9 = sinf(sg_t8);
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
     const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
     const float sg_t11 = -sg_t10*sg_t3 + 1;
-    const float sg_t12 = 2*sg_t9*cosf(sg_t8)/sg_t7;
+    const float sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
     const float sg_t13 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1) : (sg_t12));
     const float sg_t14 = T[2]*sg_t13;
     const float sg_t15 = T[0]*sg_t10;
@@ -1453,8 +1562,9 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     const double sg_t6 = (1.0/sg_t5);
     const double sg_t7 = sqrt(sg_t5);
     const double sg_t8 = (1.0/2.0)*sg_t7;
-    const double sg_t9 = sin(sg_t8);
-    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*cos(sg_t8)/sg_t7)));
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
+    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
     const double sg_t11 = -sg_t10*sg_t3 + 1;
     const double sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
     const double sg_t13 = sg_t12*w[2];
@@ -1497,8 +1607,9 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     const float sg_t6 = (1.0F/sg_t5);
     const float sg_t7 = sqrtf(sg_t5);
     const float sg_t8 = (1.0F/2.0F)*sg_t7;
-    const float sg_t9 = sinf(sg_t8);
-    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*cosf(sg_t8)/sg_t7)));
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
+    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
     const float sg_t11 = -sg_t10*sg_t3 + 1;
     const float sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
     const float sg_t13 = sg_t12*w[2];
@@ -1541,8 +1652,9 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     const double sg_t6 = (1.0/sg_t5);
     const double sg_t7 = sqrt(sg_t5);
     const double sg_t8 = (1.0/2.0)*sg_t7;
-    const double sg_t9 = sin(sg_t8);
-    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*cos(sg_t8)/sg_t7)));
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
+    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
     const double sg_t11 = -sg_t10*sg_t3 + 1;
     const double sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
     const double sg_t13 = sg_t12*w[2];
@@ -1585,8 +1697,9 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     const float sg_t6 = (1.0F/sg_t5);
     const float sg_t7 = sqrtf(sg_t5);
     const float sg_t8 = (1.0F/2.0F)*sg_t7;
-    const float sg_t9 = sinf(sg_t8);
-    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*cosf(sg_t8)/sg_t7)));
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
+    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
     const float sg_t11 = -sg_t10*sg_t3 + 1;
     const float sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
     const float sg_t13 = sg_t12*w[2];
@@ -1786,8 +1899,9 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t7 = (1.0/sg_t6);
     const double sg_t8 = sqrt(sg_t6);
     const double sg_t9 = (1.0/2.0)*sg_t8;
-    const double sg_t10 = sin(sg_t9);
-    const double sg_t11 = 2*sg_t10*cos(sg_t9)/sg_t8;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
+    const double sg_t10 = sg_sc0.s;
+    const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const double sg_t12 = sg_t7*(1 - sg_t11);
     const double sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t12));
     const double sg_t14 = -sg_t13*sg_t4 + 1;
@@ -1913,8 +2027,9 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t7 = (1.0F/sg_t6);
     const float sg_t8 = sqrtf(sg_t6);
     const float sg_t9 = (1.0F/2.0F)*sg_t8;
-    const float sg_t10 = sinf(sg_t9);
-    const float sg_t11 = 2*sg_t10*cosf(sg_t9)/sg_t8;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
+    const float sg_t10 = sg_sc0.s;
+    const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const float sg_t12 = sg_t7*(1 - sg_t11);
     const float sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t12));
     const float sg_t14 = -sg_t13*sg_t4 + 1;
@@ -2040,8 +2155,9 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t7 = (1.0/sg_t6);
     const double sg_t8 = sqrt(sg_t6);
     const double sg_t9 = (1.0/2.0)*sg_t8;
-    const double sg_t10 = sin(sg_t9);
-    const double sg_t11 = 2*sg_t10*cos(sg_t9)/sg_t8;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
+    const double sg_t10 = sg_sc0.s;
+    const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const double sg_t12 = sg_t7*(1 - sg_t11);
     const double sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t12));
     const double sg_t14 = -sg_t13*sg_t4 + 1;
@@ -2167,8 +2283,9 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t7 = (1.0F/sg_t6);
     const float sg_t8 = sqrtf(sg_t6);
     const float sg_t9 = (1.0F/2.0F)*sg_t8;
-    const float sg_t10 = sinf(sg_t9);
-    const float sg_t11 = 2*sg_t10*cosf(sg_t9)/sg_t8;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
+    const float sg_t10 = sg_sc0.s;
+    const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const float sg_t12 = sg_t7*(1 - sg_t11);
     const float sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t12));
     const float sg_t14 = -sg_t13*sg_t4 + 1;
@@ -2314,8 +2431,9 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t27 = -sg_t22 + sg_t24;
     const double sg_t28 = sg_t1*sg_t10 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
-    const double sg_t30 = sin(sg_t9);
-    const double sg_t31 = 2*sg_t30*cos(sg_t9)/sg_t8;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
+    const double sg_t30 = sg_sc0.s;
+    const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
     const double sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t32));
     const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
@@ -2460,8 +2578,9 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t27 = -sg_t22 + sg_t24;
     const float sg_t28 = sg_t1*sg_t10 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
-    const float sg_t30 = sinf(sg_t9);
-    const float sg_t31 = 2*sg_t30*cosf(sg_t9)/sg_t8;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
+    const float sg_t30 = sg_sc0.s;
+    const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
     const float sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t32));
     const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
@@ -2606,8 +2725,9 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t27 = sg_t22 + sg_t24;
     const double sg_t28 = sg_t10*sg_t2 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
-    const double sg_t30 = sin(sg_t9);
-    const double sg_t31 = 2*sg_t30*cos(sg_t9)/sg_t8;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
+    const double sg_t30 = sg_sc0.s;
+    const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
     const double sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t32));
     const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
@@ -2752,8 +2872,9 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t27 = sg_t22 + sg_t24;
     const float sg_t28 = sg_t10*sg_t2 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
-    const float sg_t30 = sinf(sg_t9);
-    const float sg_t31 = 2*sg_t30*cosf(sg_t9)/sg_t8;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
+    const float sg_t30 = sg_sc0.s;
+    const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
     const float sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t32));
     const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);

@@ -5,12 +5,13 @@ Each kernel exists in double (``prefix_k``) and float (``prefix_k_f``), printed 
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
 
-from ..base import Backend, environment, kernel_names, runtime_text
+from ..base import Backend, environment, kernel_names
 from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text, literal
@@ -34,15 +35,63 @@ def c_function(model: FunctionModel, prefix: str, single: bool) -> CFunction:
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, str(s)) for s, _ in model.temps)
     pr = ScrewgenC99Printer(names, single, prefix)
-    temps = tuple((_ctype(e, scalar), str(s), pr.doprint(e)) for s, e in model.temps)
+    temps = []
+    for s, e in model.temps:
+        # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
+        # declared before the first temporary that reads it (a's own terms come before that one)
+        for a in trig_arguments(e):
+            if a not in pr.sincos:
+                local = f"sg_sc{len(pr.sincos)}"
+                temps.append((f"{prefix}__{SINCOS[single]}_t", local, f"{prefix}__{SINCOS[single]}({pr.doprint(a)})"))
+                pr.sincos[a] = local
+        temps.append((_ctype(e, scalar), str(s), pr.doprint(e)))
     stores = tuple((f"{st.output}[{st.index}]", _literal(st.value, single) if st.value.is_Integer
                     else pr.doprint(st.value)) for st in model.stores)
-    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, temps, stores)
+    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, tuple(temps), stores)
 
 
-def uses_runtime(model: FunctionModel) -> bool:
-    """Whether the kernel calls the runtime's atan2 (runtime.c)."""
-    return any(e.has(sp.atan2) for _, e in model.temps) or any(st.value.has(sp.atan2) for st in model.stores)
+#: the runtime's sincos in double and float (runtime.c)
+SINCOS = {False: "sincos", True: "sincosf"}
+
+
+def trig_arguments(e: sp.Expr) -> list[sp.Expr]:
+    """The arguments of the sines and cosines in ``e``, each once, in a fixed order (every model
+    entry is a Symbol or an expression of Symbols, so the order of SymPy's sort is deterministic)."""
+    return sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
+
+
+def runtime_parts(model: FunctionModel) -> set[str]:
+    """The sections of runtime.c the kernel's double and float functions call."""
+    exprs = [e for _, e in model.temps] + [st.value for st in model.stores]
+    parts = set()
+    if any(e.has(sp.atan2) for e in exprs):
+        parts.add("atan2")  # the float functions call atan2f
+    if any(e.has(sp.sin, sp.cos) for e in exprs):
+        parts |= {"sincos", "sincosf"}
+    return parts
+
+
+RUNTIME_PARTS = ("atan2", "sincos", "sincosf")  # in runtime.c's order
+
+
+def runtime_sections(path: Path) -> dict[str, str]:
+    """runtime.c's sections by name: the text after each line ``/* -- runtime: NAME -- */`` up to the
+    next (what comes before the first says what the file is, for its readers)."""
+    text = path.read_text()
+    parts = re.split(r"^/\* -- runtime: (\w+) -- \*/\n", text, flags=re.M)
+    if len(parts) < 3:
+        raise RuntimeError(f"{path} has no line '/* -- runtime: NAME -- */'")
+    found = dict(zip(parts[1::2], parts[2::2]))
+    if tuple(found) != RUNTIME_PARTS:
+        raise RuntimeError(f"{path}: sections {tuple(found)}, expected {RUNTIME_PARTS}")
+    return found
+
+
+def runtime_text(parts: set[str], prefix: str) -> str:
+    """The sections ``parts`` of runtime.c, in its order, sg__ renamed to ``prefix``__."""
+    sections = runtime_sections(_HERE / "runtime.c")
+    text = "\n".join(sections[p].strip("\n") + "\n" for p in RUNTIME_PARTS if p in parts)
+    return text.replace("sg__", f"{prefix}__")
 
 
 def _ctype(e: sp.Expr, scalar: str) -> str:
@@ -120,10 +169,10 @@ class CBackend(Backend):
 
     def render(self, lowered, target, files):
         env = environment(_HERE)
-        kernels, runtime = [], False
+        kernels, runtime = [], set()
         for low in lowered:
             model = function_model(low, "sg_o")
-            runtime = runtime or uses_runtime(model)
+            runtime |= runtime_parts(model)
             kernels.append({"double": c_function(model, target.prefix, False),
                             "single": c_function(model, target.prefix, True),
                             "doc": doc_lines(model)})
@@ -140,6 +189,5 @@ class CBackend(Backend):
                 arrays=arrays, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f)).encode(),
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
                 banner=ascii_text(target.banner), header=header, kernels=kernels,
-                runtime=runtime_text(_HERE / "runtime.c", "/* -- runtime -- */").replace("sg__", f"{target.prefix}__")
-                if runtime else "").encode(),
+                runtime=runtime_text(runtime, target.prefix) if runtime else "").encode(),
         }

@@ -35,6 +35,8 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
         self.names = names
         self.single = single
         self.prefix = prefix
+        #: argument -> the local holding the runtime's sincos of it (c_function declares them)
+        self.sincos: dict[sp.Expr, str] = {}
 
     # -- leaves -----------------------------------------------------------------------------
     def _literal(self, value) -> str:
@@ -107,6 +109,18 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
     def _print_atan2(self, expr):
         y, x = (self._print(a) for a in expr.args)
         return f"atan2f({y}, {x})" if self.single else f"{self.prefix}__atan2({y}, {x})"
+
+    def _print_sin(self, expr):
+        return self._trig(expr, "s", "sin")
+
+    def _print_cos(self, expr):
+        return self._trig(expr, "c", "cos")
+
+    def _trig(self, expr, field: str, libm: str) -> str:
+        local = self.sincos.get(expr.args[0])
+        if local is not None:
+            return f"{local}.{field}"
+        return f"{libm}{'f' if self.single else ''}({self._print(expr.args[0])})"
 
     def _print_Max(self, expr):
         return self._nan_select(expr.args, "<")
