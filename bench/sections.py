@@ -9,7 +9,7 @@ import traceback
 from typing import Callable, NamedTuple
 
 from . import (c_kernels, claims, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers,
-               pinocchio_ref, regen, robot)
+               pinocchio_ref, regen, robot, trig)
 
 
 class Section(NamedTuple):
@@ -30,6 +30,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("callgrind", "Instruction counts (callgrind)", c_kernels.callgrind_section),
     Section("explog", "exp and log: instructions per call beside CasADi's C and Pinocchio's C++ "
             "(-O2 -march=x86-64-v3)", explog.section),
+    Section("trig", "sin and cos: the C runtime's sincos beside libm's (accuracy, instructions, latency and "
+            "throughput, the Cortex-M4)", trig.section),
     Section("peers", "SymForce and wrenfold: the same SE(3) kernels", peers.section),
     Section("numpy", "NumPy batched throughput", numpy_batch.section),
     Section("memory", "NumPy broadcasting: peak memory", memory.section),

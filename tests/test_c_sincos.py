@@ -1,8 +1,8 @@
 """The generated C's own sine and cosine (codegen/backends/c/runtime.c: Cody–Waite reduction by π/2 in
 four parts, minimax polynomials on |r| ≤ π/4, the quadrant's sign and swap) against long-double
 sinl/cosl (double) and double sin/cos (float): within 1 ulp over the whole range, its ends, the
-doubles and floats nearest multiples of π/2 and their neighbours; exactly libm's where libm is
-used (zeros, subnormals, beyond the range, infinities, NaN). Claims trig:sincos:quadrants and
+doubles and floats nearest multiples of π/2 and their neighbours; exactly libm's on zeros (sign included), subnormals, and where libm is used (beyond the range,
+infinities, NaN). Claims trig:sincos:quadrants and
 trig:sincos:reduction prove the identities; this checks their floating-point evaluation, the
 constants, and the float build's single precision.
 
@@ -149,28 +149,30 @@ def special(dtype, big: float) -> np.ndarray:
 
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_special_values_are_libms_bit_for_bit(lib, precision):
-    """Where the runtime hands over to libm (and at the edges where it does not), the results are
-    libm's, sign of zero and NaN included."""
+    """Zeros (sign included), subnormals, past the range's end, huge, infinities and NaN: exactly
+    libm's (the runtime hands |x| beyond the range, infinities and NaN to libm; it computes zeros and
+    subnormals itself, sin x = x and cos x = 1 as libm's); at the range's end and the smallest
+    normals, within an ulp of libm's."""
     dtype, name, big = (np.float64, "test_sincos", MAX) if precision == "double" else (np.float32, "test_sincosf", MAXF)
+    bits = np.uint64 if dtype is np.float64 else np.uint32
     x = special(dtype, big)
     own = call(lib, name, x)
     ref = call(lib, "test_libm" if precision == "double" else "test_libmf", x)
+    exact = (np.abs(x) < np.finfo(dtype).tiny) | ~(np.abs(x) <= big)
     for what, a, b in zip(("sin", "cos"), own, ref):
-        handed = ~((np.abs(x) >= np.finfo(dtype).tiny) & (np.abs(x) <= big))
-        assert np.array_equal(a[handed].view(np.uint64 if dtype is np.float64 else np.uint32),
-                              b[handed].view(np.uint64 if dtype is np.float64 else np.uint32)), (what, x[handed], a[handed], b[handed])
-        # at the edges the runtime keeps: the same number to 1 ulp, same sign
-        ok = ~handed
-        assert np.all(np.abs(a[ok] - b[ok]) <= 2 * np.spacing(np.abs(b[ok]))), (what, x[ok], a[ok], b[ok])
-    assert np.signbit(own[0][x == 0]).tolist() == np.signbit(x[x == 0]).tolist()  # sin(±0) = ±0
+        assert np.array_equal(a[exact].view(bits), b[exact].view(bits)), (what, x[exact], a[exact], b[exact])
+        assert np.all(np.abs(a[~exact] - b[~exact]) <= np.spacing(np.abs(b[~exact]))), (what, x[~exact], a[~exact], b[~exact])
+    assert np.signbit(own[0][x == 0]).tolist() == np.signbit(x[x == 0]).tolist() == [False, True]  # sin(±0) = ±0
 
 
 # -- the constants ---------------------------------------------------------------------------
 
 def _array(text: str, name: str) -> list[float]:
-    m = re.search(rf"static const (?:double|float) {name}\[\d+\] = \{{([^}}]*)\}};", text)
+    """The values of the C array ``name`` in ``text``, flattened (``{{1, 0}, ...}`` too)."""
+    m = re.search(rf"static const (?:double|float) {name}(?:\[\d+\])+ = \{{(.*?)\}};", text, re.S)
     assert m, name
-    return [float.fromhex(v.rstrip("F")) if "0x" in v else float(v.rstrip("F")) for v in m.group(1).replace("\n", " ").split(",")]
+    vals = m.group(1).replace("{", " ").replace("}", " ").replace("\n", " ").split(",")
+    return [float.fromhex(v.strip().rstrip("F")) if "0x" in v else float(v.strip().rstrip("F")) for v in vals]
 
 
 @pytest.fixture(scope="module")
@@ -220,11 +222,13 @@ def test_polynomials_are_within_their_error(sections, precision, section, suffix
 
 def test_the_quadrant_table_is_the_claims(sections):
     from screwgen.derivations.claims import trig
-    assert _array(sections["sincos"], "sg__quadrant") == list(trig.QUADRANT)
-    assert _array(sections["sincosf"], "sg__quadrantf") == list(trig.QUADRANT)
+    flat = [float(v) for pair in trig.QUADRANT for v in pair]
+    assert _array(sections["sincos"], "sg__quadrant") == flat
+    assert _array(sections["sincosf"], "sg__quadrantf") == flat
 
 
-@pytest.mark.parametrize("wrong", [(1, 0, 1, 0), (1, 0, -1, 1), (0, 1, 0, -1)], ids=["sign", "swap", "shift"])
+@pytest.mark.parametrize("wrong", [((1, 0), (0, 1), (1, 0), (0, -1)), ((1, 0), (1, 0), (-1, 0), (0, -1)),
+                                   ((0, 1), (-1, 0), (0, -1), (1, 0))], ids=["sign", "swap", "shift"])
 def test_the_quadrant_claim_refutes_a_wrong_table(monkeypatch, wrong):
     from screwgen.derivations.claims import trig
     assert C.check(C.get("trig:sincos:quadrants")).status == C.PROVEN

@@ -11,20 +11,21 @@ import sympy as sp
 
 from . import checker as ck, claim
 
-#: the runtime's quadrant table: A_n = Q[n mod 4], B_n = Q[(n + 3) mod 4]
-QUADRANT = (1, 0, -1, 0)
+#: the runtime's quadrant table: (A_n, B_n) = QUADRANT[n mod 4]
+QUADRANT = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 
 def quadrant_formulas():
     """(q, A, B) for q = n mod 4: sin x = A sin r + B cos r, cos x = A cos r − B sin r, as the
     runtime takes A and B from its table."""
-    return tuple((q, QUADRANT[q], QUADRANT[(q + 3) % 4]) for q in range(4))
+    return tuple((q, *QUADRANT[q]) for q in range(4))
 
 
 @claim("trig:sincos:quadrants",
        r"For $x = n\frac\pi2 + r$ with $n$ an integer, $\sin x = A_n \sin r + B_n \cos r$ and "
-       r"$\cos x = A_n \cos r - B_n \sin r$, where $A_n = Q_{n \bmod 4}$, $B_n = Q_{(n + 3) \bmod 4}$, "
-       r"$Q = (1, 0, -1, 0)$: the quadrant's sign and swap in the generated C's sincos (double and float)",
+       r"$\cos x = A_n \cos r - B_n \sin r$, where $(A_n, B_n) = Q_{n \bmod 4}$, "
+       r"$Q = ((1, 0), (0, 1), (-1, 0), (0, -1))$: the quadrant's sign and swap in the generated C's sincos "
+       r"(double and float)",
        method=r"For each residue $q$ of $n = 4m + q$ ($m$ an integer symbol), `sympy.expand_trig` of "
               r"$\sin(r + n\pi/2)$ and $\cos(r + n\pi/2)$ (SymPy drops the period $2\pi m$) equals the "
               r"formula with the table's $A$, $B$; and the table is $A_n = \cos(n\pi/2)$, "
@@ -46,16 +47,16 @@ def trig_sincos_quadrants():
        r"With $n$ the integer nearest $2x/\pi$, $r = x - n\frac\pi2$ has $|r| \le \frac\pi4$; and with "
        r"$\frac\pi2 = C_1 + C_2 + C_3 + C_4 + \delta$, the generated C's "
        r"$a = x - nC_1$, $t = t_2 + t_3 - t_l$ ($t_k = nC_k$), $h = a - t + \varepsilon$, "
-       r"$l = ((a - h) - t) - t_l - nC_4$ give $h + l = r + n\delta$ for every rounding error "
+       r"$l = -(((h - a) + t) + t_l + nC_4)$ give $h + l = r + n\delta$ for every rounding error "
        r"$\varepsilon$ of $h$: the reduction's case split (the polynomials' interval) and its "
        r"bookkeeping",
        method=r"$r = \frac\pi2 (2x/\pi - n)$ identically, and $|2x/\pi - n| \le \frac12$ by the choice of $n$. "
               r"The sum $h + l$ is expanded with $h$'s rounding error $\varepsilon$ a free symbol: it "
               r"cancels, leaving $x - n(C_1 + C_2 + C_3 + C_4)$. That the steps the C takes as exact are "
               r"exact ($nC_1, nC_2, nC_3$ for $|n| \le 2^{20}$ in double and $2^{10}$ in float, whose "
-              r"parts have 33 and 14 significant bits; $a$; $(a - h) - t$; $t_l$), that $\delta$ is "
-              r"small enough, and the range check that sends every other $x$ (zeros, subnormals, "
-              r"$|x|$ beyond the range, infinities, NaN) to libm are measured (tests/test_c_sincos.py), "
+              r"parts have 33 and 14 significant bits; $a$; $(h - a) + t$; $t_l$), that $\delta$ is "
+              r"small enough, the signs of zeros, and the range check that sends every other $x$ "
+              r"($|x|$ beyond the range, infinities, NaN) to libm are measured (tests/test_c_sincos.py), "
               r"not proven.")
 def trig_sincos_reduction():
     x = sp.Symbol("x", real=True)
@@ -68,7 +69,7 @@ def trig_sincos_reduction():
     tl = (t2 + t3) - t
     a = x - n * c1
     h = a - t + eps
-    lo = ((a - h) - t) - tl - n * c4
+    lo = -(((h - a) + t) + tl + n * c4)
     ck.require_equal(sp.expand(h + lo), sp.expand(x - n * (c1 + c2 + c3 + c4)), "h + l = x − n(C1 + C2 + C3 + C4)")
     ck.require_equal(sp.expand(x - n * (c1 + c2 + c3 + c4)), sp.expand(r.subs(sp.pi, 2 * (c1 + c2 + c3 + c4 + delta)) + n * delta),
                      "x − n(C1 + ... + C4) = r + nδ")

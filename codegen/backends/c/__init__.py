@@ -30,7 +30,8 @@ class CFunction:
     stores: tuple[tuple[str, str], ...]  # (target, expression)
 
 
-def c_function(model: FunctionModel, prefix: str, single: bool) -> CFunction:
+def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool = True) -> CFunction:
+    """The kernel in one precision; ``own_sincos``: sin and cos from the runtime's sincos (else libm's)."""
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, str(s)) for s, _ in model.temps)
@@ -39,7 +40,7 @@ def c_function(model: FunctionModel, prefix: str, single: bool) -> CFunction:
     for s, e in model.temps:
         # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
         # declared before the first temporary that reads it (a's own terms come before that one)
-        for a in trig_arguments(e):
+        for a in trig_arguments(e) if own_sincos else ():
             if a not in pr.sincos:
                 local = f"sg_sc{len(pr.sincos)}"
                 temps.append((f"{prefix}__{SINCOS[single]}_t", local, f"{prefix}__{SINCOS[single]}({pr.doprint(a)})"))
@@ -60,13 +61,13 @@ def trig_arguments(e: sp.Expr) -> list[sp.Expr]:
     return sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
 
 
-def runtime_parts(model: FunctionModel) -> set[str]:
+def runtime_parts(model: FunctionModel, own_sincos: bool = True) -> set[str]:
     """The sections of runtime.c the kernel's double and float functions call."""
     exprs = [e for _, e in model.temps] + [st.value for st in model.stores]
     parts = set()
     if any(e.has(sp.atan2) for e in exprs):
         parts.add("atan2")  # the float functions call atan2f
-    if any(e.has(sp.sin, sp.cos) for e in exprs):
+    if own_sincos and any(e.has(sp.sin, sp.cos) for e in exprs):
         parts |= {"sincos", "sincosf"}
     return parts
 
@@ -151,10 +152,19 @@ def check_c_names(backend: Backend, kernels, target, macros: frozenset[str], too
     return functions
 
 
+#: Kernels whose C keeps libm's sin and cos: a static decision, from bench/trig.py's timings of
+#: each kernel both ways (the runtime's sincos is taken wherever it is not slower).
+LIBM_SINCOS: frozenset[str] = frozenset()
+
+
 class CBackend(Backend):
     name = "c"
     reserved_groups = C_GROUPS
-    reserved_prefixes = ("sg_",)  # the lowering's temporaries sg_tN, the output locals sg_oN
+    reserved_prefixes = ("sg_",)  # the lowering's temporaries sg_tN, the output locals sg_oN, sg_scN
+
+    def __init__(self, libm_sincos: frozenset[str] = LIBM_SINCOS):
+        #: the kernels printed with libm's sin and cos (the bench renders every kernel both ways)
+        self.libm_sincos = libm_sincos
 
     def check(self, kernels, target):
         functions = check_c_names(self, kernels, target, r.toolchain_macros(False),
@@ -172,9 +182,10 @@ class CBackend(Backend):
         kernels, runtime = [], set()
         for low in lowered:
             model = function_model(low, "sg_o")
-            runtime |= runtime_parts(model)
-            kernels.append({"double": c_function(model, target.prefix, False),
-                            "single": c_function(model, target.prefix, True),
+            own = model.kernel not in self.libm_sincos
+            runtime |= runtime_parts(model, own)
+            kernels.append({"double": c_function(model, target.prefix, False, own),
+                            "single": c_function(model, target.prefix, True, own),
                             "doc": doc_lines(model)})
         header = f"{target.name}.h"
         # a tuple of floats (a robot's limits) is a static const array in double and in float (_F)

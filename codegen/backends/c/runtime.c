@@ -30,9 +30,9 @@
  * (codegen/backends/c/minimax.py computes the coefficients), the tail entering to first order, and
  * sin x, cos x follow by the quadrant's sign and swap (claims trig:sincos:quadrants and
  * trig:sincos:reduction). Within 1 ulp in double and float (tests/test_c_sincos.py; bench/trig.py
- * over 10^6 points and every float of the range). Zeros, subnormals, |x| beyond the range (double
- * 2^20 pi/2 = 1.6e6, float 2^10 pi/2 = 1608), infinities and NaN go to libm, so those results are
- * libm's bit for bit. The float version does no double operation (the Cortex-M4's FPU is single).
+ * over 10^6 points and every float of the range); sin(+-0) = +-0, sin x = x and cos x = 1 for
+ * subnormal x, as libm's. |x| beyond the range (double 2^20 pi/2 = 1.6e6, float 2^10 pi/2 = 1608),
+ * infinities and NaN go to libm, so those results are libm's bit for bit. The float version does no double operation (the Cortex-M4's FPU is single).
  */
 #include <math.h>
 
@@ -51,13 +51,14 @@ static double sg__atan2(double y, double x)
 
 /* -- runtime: sincos -- */
 /* pi/2 = PIO2[0] + PIO2[1] + PIO2[2] + PIO2[3]; sin r = r + r^3 P(r^2), cos r = 1 - r^2/2 + r^4 Q(r^2) on
- * |r| <= pi/4; quadrant table (codegen/backends/c/minimax.py computes them) */
+ * |r| <= pi/4 (codegen/backends/c/minimax.py computes them); sin x = A sin r + B cos r,
+ * cos x = A cos r - B sin r with (A, B) = sg__quadrant[n mod 4] for x = n pi/2 + r */
 static const double sg__pio2[4] = {0x1.921fb544p+0, 0x1.0b4611a6p-34, 0x1.3198a2ep-69, 0x1.b839a252049c1p-104};
 static const double sg__sin_p[6] = {-0.1666666666666663, 0.00833333333332184, -0.00019841269829358528,
                                     2.7557313538514234e-06, -2.5050734389257543e-08, 1.5895433289345236e-10};
 static const double sg__cos_q[6] = {0.041666666666666595, -0.0013888888888873342, 2.480158728900208e-05,
                                     -2.755731421703886e-07, 2.0875705396029103e-09, -1.1358749239915402e-11};
-static const double sg__quadrant[4] = {1.0, 0.0, -1.0, 0.0};
+static const double sg__quadrant[4][2] = {{1.0, -0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}};
 
 typedef struct { double s, c; } sg__sincos_t;
 
@@ -73,24 +74,29 @@ static sg__sincos_t sg__sincos_libm(double x)
     return out;
 }
 
-/* sin x and cos x: own for 2^-1022 <= |x| <= 2^20 pi/2, libm's otherwise */
-static sg__sincos_t sg__sincos(double x)
+/* sin x and cos x: own for |x| <= 2^20 pi/2 (+-0 and subnormals included: the signs of zeros are
+ * kept to the end, the table's -0.0 among them), libm's otherwise; inlined (a call would save and
+ * restore the caller's vector registers) */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline sg__sincos_t sg__sincos(double x)
 {
     const double *P = sg__sin_p, *Q = sg__cos_q;
     sg__sincos_t out;
     const double ax = fabs(x);
-    if (!(ax >= 0x1p-1022 && ax <= 0x1.921fb54442d18p+20)) {
-        out = sg__sincos_libm(x); /* +-0, subnormal, beyond the range, +-inf, NaN */
+    if (!(ax <= 0x1.921fb54442d18p+20)) {
+        out = sg__sincos_libm(x); /* beyond the range, +-inf, NaN */
     } else {
         const double fn = (x * 0.6366197723675814 + 0x1.8p52) - 0x1.8p52; /* n = the integer nearest 2x/pi */
         const unsigned long n = (unsigned long)(long)fn;
         /* r = x - n pi/2 = hi + lo: n PIO2[k] exact for k < 3 (33 bits each, |n| <= 2^20), a exact,
-         * t + tl = t2 + t3 and (a - hi) - t exact */
+         * t + tl = t2 + t3 and (hi - a) + t exact */
         const double a = x - fn * sg__pio2[0];
         const double t2 = fn * sg__pio2[1], t3 = fn * sg__pio2[2];
         const double t = t2 + t3, tl = t3 - (t - t2);
         const double hi = a - t;
-        const double lo = (((a - hi) - t) - tl) - fn * sg__pio2[3];
+        const double lo = -(((hi - a) + t) + tl + fn * sg__pio2[3]); /* -0 for x = +-0 */
         const double z = hi * hi, z2 = z * z;
         /* Estrin's scheme: a shorter chain of dependent operations than Horner's */
         const double p = (P[0] + P[1] * z) + z2 * ((P[2] + P[3] * z) + z2 * (P[4] + P[5] * z));
@@ -98,9 +104,9 @@ static sg__sincos_t sg__sincos(double x)
         const double hz = 0.5 * z, w = 1.0 - hz;
         /* sin(hi + lo) = sin hi + lo cos hi, cos(hi + lo) = cos hi - lo sin hi to the last bit;
          * (1 - w) - hz is the rounding error of w = 1 - hz */
-        const double s = hi + (hi * z * p + lo * w);
-        const double c = w + (((1.0 - w) - hz) + (z2 * q - hi * lo));
-        const double A = sg__quadrant[n & 3], B = sg__quadrant[(n + 3) & 3];
+        const double s = hi - (-(hi * z) * p - lo * w); /* so that sin(+-0) = +-0 */
+        const double c = w + (z2 * q + (((1.0 - w) - hz) - hi * lo));
+        const double A = sg__quadrant[n & 3][0], B = sg__quadrant[n & 3][1];
         out.s = A * s + B * c;
         out.c = A * c - B * s;
     }
@@ -112,7 +118,7 @@ static sg__sincos_t sg__sincos(double x)
 static const float sg__pio2f[4] = {0x1.9218p+0F, 0x1.ed5p-14F, 0x1.10bp-30F, 0x1.184698p-44F};
 static const float sg__sin_pf[3] = {-0.16666655F, 0.008332189F, -0.00019518292F};
 static const float sg__cos_qf[3] = {0.041666646F, -0.001388731F, 2.4432327e-05F};
-static const float sg__quadrantf[4] = {1.0F, 0.0F, -1.0F, 0.0F};
+static const float sg__quadrantf[4][2] = {{1.0F, -0.0F}, {0.0F, 1.0F}, {-1.0F, 0.0F}, {0.0F, -1.0F}};
 
 typedef struct { float s, c; } sg__sincosf_t;
 
@@ -127,13 +133,16 @@ static sg__sincosf_t sg__sincosf_libm(float x)
     return out;
 }
 
-/* sinf x and cosf x: own for 2^-126 <= |x| <= 2^10 pi/2, libm's otherwise */
-static sg__sincosf_t sg__sincosf(float x)
+/* sinf x and cosf x: own for |x| <= 2^10 pi/2, libm's otherwise */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline sg__sincosf_t sg__sincosf(float x)
 {
     const float *P = sg__sin_pf, *Q = sg__cos_qf;
     sg__sincosf_t out;
     const float ax = fabsf(x);
-    if (!(ax >= 0x1p-126F && ax <= 0x1.921fb4p+10F)) {
+    if (!(ax <= 0x1.921fb4p+10F)) {
         out = sg__sincosf_libm(x);
     } else {
         const float fn = (x * 0.63661975F + 0x1.8p23F) - 0x1.8p23F;
@@ -142,14 +151,14 @@ static sg__sincosf_t sg__sincosf(float x)
         const float t2 = fn * sg__pio2f[1], t3 = fn * sg__pio2f[2];
         const float t = t2 + t3, tl = t3 - (t - t2);
         const float hi = a - t;
-        const float lo = (((a - hi) - t) - tl) - fn * sg__pio2f[3];
+        const float lo = -(((hi - a) + t) + tl + fn * sg__pio2f[3]);
         const float z = hi * hi;
         const float p = P[0] + z * (P[1] + z * P[2]);
         const float q = Q[0] + z * (Q[1] + z * Q[2]);
         const float hz = 0.5F * z, w = 1.0F - hz;
-        const float s = hi + (hi * z * p + lo * w);
-        const float c = w + (((1.0F - w) - hz) + (z * z * q - hi * lo));
-        const float A = sg__quadrantf[n & 3], B = sg__quadrantf[(n + 3) & 3];
+        const float s = hi - (-(hi * z) * p - lo * w);
+        const float c = w + (z * z * q + (((1.0F - w) - hz) - hi * lo));
+        const float A = sg__quadrantf[n & 3][0], B = sg__quadrantf[n & 3][1];
         out.s = A * s + B * c;
         out.c = A * c - B * s;
     }
