@@ -152,6 +152,19 @@ def check_c_names(backend: Backend, kernels, target, macros: frozenset[str], too
     return functions
 
 
+#: The inline header's kernels: those that call no function and take at most this many operations
+INLINE_MAX_OPS = 100
+
+
+def inlinable(model: FunctionModel, c_double: CFunction) -> bool:
+    """Whether the kernel goes into the inline header as static inline definitions: no call (no
+    sqrt, trig, atan2: only arithmetic and selects) and at most INLINE_MAX_OPS operations."""
+    exprs = [e for _, e in model.temps] + [st.value for st in model.stores]
+    calls = any(isinstance(f, sp.Function) or (isinstance(f, sp.Pow) and not f.exp.is_Integer)
+                for e in exprs for f in sp.preorder_traversal(e))
+    return not calls and model.doc.op_count <= INLINE_MAX_OPS
+
+
 #: Kernels whose C keeps libm's sin and cos: a static decision, from bench/trig.py's timings of
 #: each kernel both ways (the runtime's sincos is taken wherever it is not slower).
 LIBM_SINCOS: frozenset[str] = frozenset()
@@ -184,20 +197,27 @@ class CBackend(Backend):
             model = function_model(low, "sg_o")
             own = model.kernel not in self.libm_sincos
             runtime |= runtime_parts(model, own)
-            kernels.append({"double": c_function(model, target.prefix, False, own),
+            double = c_function(model, target.prefix, False, own)
+            kernels.append({"double": double,
                             "single": c_function(model, target.prefix, True, own),
+                            "inline": inlinable(model, double),
                             "doc": doc_lines(model)})
         header = f"{target.name}.h"
         # a tuple of floats (a robot's limits) is a static const array in double and in float (_F)
         arrays = [(f"{target.prefix}_{k}", [literal(x, False) for x in v], [literal(x, True) for x in v])
                   for k, v in target.constants
                   if isinstance(v, tuple) and v and all(isinstance(x, float) for x in v)]
+        common = dict(banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels,
+                      notes=[ascii_text(n) for n in target.notes],
+                      defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)],
+                      arrays=arrays, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f))
+        inline = {}
+        if any(k["inline"] for k in kernels):
+            inline[f"c/{target.name}_inline.h"] = env.get_template("header.h.j2").render(
+                inline=True, header=header, source=f"{target.name}.c", max_ops=INLINE_MAX_OPS, **common).encode()
         return {
-            f"c/{header}": env.get_template("header.h.j2").render(
-                banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels,
-                notes=[ascii_text(n) for n in target.notes],
-                defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)],
-                arrays=arrays, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f)).encode(),
+            f"c/{header}": env.get_template("header.h.j2").render(inline=False, **common).encode(),
+            **inline,
             f"c/{target.name}.c": env.get_template("source.c.j2").render(
                 banner=ascii_text(target.banner), header=header, kernels=kernels,
                 runtime=runtime_text(runtime, target.prefix) if runtime else "").encode(),
