@@ -414,3 +414,127 @@ def driver_main(variants, runs: int, run_ns: float) -> str:
     alternating run by run. Expects ``benches``, a ``bench_t`` array of {name, setup, run[], dump}."""
     return (_MAIN.replace("@NV@", str(len(variants))).replace("@VARIANTS@", ", ".join(f'"{v}"' for v in variants))
             .replace("@RUNS@", str(runs)).replace("@RUN_NS@", repr(run_ns)))
+
+
+# -- the inline header: a call through screwgen.h vs the same kernel inlined from screwgen_inline.h ---
+#: kernel -> (the state it updates in place, the call with STATE and IN for the pool's set j)
+INLINE_CHAINS = {
+    "se3_compose": (16, "sg_se3_compose(STATE, IN, STATE)"),   # H <- H H_j: a chain of poses
+    "se3_inverse": (16, "sg_se3_inverse(STATE, STATE)"),       # H <- H^-1
+    "se3_act": (3, "sg_se3_act(IN, STATE, STATE)"),            # p <- H_j p
+    "twist_transform": (6, "sg_twist_transform(IN, STATE, STATE)"),  # T <- Ad_{H_j} T
+}
+INLINE_CFLAGS = ["-O2", "-march=x86-64-v3"]
+
+
+def _inline_driver(lows, pool, header: str, tag: str) -> str:
+    """A translation unit including ``header``: per kernel a loop ``loop_TAG_k(iters)`` that updates
+    a state in place through the kernel (each call needs the previous one's result, so none can be
+    skipped or hoisted; in-place use is part of every kernel's contract), and ``dump_TAG_k``."""
+    L = [f'#include "{header}"', "#include <stdio.h>", "#include <string.h>", f"#define POOL {POOL}"]
+    for low in lows:
+        n = low.kernel.name
+        size, call = INLINE_CHAINS[n]
+        a = low.inputs[0][0]
+        L.append(f"static const double {tag}_{n}_in[POOL][{a.shape.size}] = "
+                 f"{{{', '.join(_array(v.reshape(-1)) for v in pool[n][0])}}};")
+        L.append(f"static double {tag}_{n}_state[{size}];")
+        body = call.replace("STATE", "s").replace("IN", f"{tag}_{n}_in[i & (POOL - 1)]")
+        L.append(f"void loop_{tag}_{n}(long iters);")
+        L.append(f"void loop_{tag}_{n}(long iters) {{ double s[{size}]; memcpy(s, {tag}_{n}_in[1], sizeof s);"
+                 f" for (long i = 0; i < iters; i++) {{ {body}; }} memcpy({tag}_{n}_state, s, sizeof s); }}")
+        L.append(f"void dump_{tag}_{n}(void);")
+        L.append(f"void dump_{tag}_{n}(void) {{ loop_{tag}_{n}(POOL); printf(\"out {n} {tag}\");"
+                 f" for (int e = 0; e < {size}; e++) printf(\" %.17g\", {tag}_{n}_state[e]); printf(\"\\n\"); }}")
+    return "\n".join(L) + "\n"
+
+
+def inline_measure(lows, c_files: dict[str, bytes], workdir: Path) -> dict:
+    """Per kernel of INLINE_KERNELS: callgrind instructions and median ns per call of the loop that
+    calls it through screwgen.h (``call``) and inlined from screwgen_inline.h (``inline``), and
+    whether the two give the same outputs."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for rel, data in c_files.items():
+        (workdir / Path(rel).name).write_bytes(data)
+    lows = [low for low in lows if low.kernel.name in INLINE_CHAINS]
+    pool = Build.draw_pool(lows, seed=20261223)
+    (workdir / "inl.c").write_text(_inline_driver(lows, pool, "screwgen_inline.h", "inline"))
+    (workdir / "lib.c").write_text(_inline_driver(lows, pool, "screwgen.h", "call"))
+    names = [low.kernel.name for low in lows]
+    main = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>",
+            "#include <time.h>",
+            "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
+            " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }"]
+    for n in names:
+        main.append(f"void loop_inline_{n}(long); void loop_call_{n}(long); void dump_inline_{n}(void); void dump_call_{n}(void);")
+    main.append("typedef void (*loop_t)(long);")
+    main.append("static const struct { const char *name; loop_t f[2]; void (*d[2])(void); } ks[] = {"
+                + ", ".join(f'{{"{n}", {{loop_call_{n}, loop_inline_{n}}}, {{dump_call_{n}, dump_inline_{n}}}}}' for n in names) + "};")
+    main.append(r"""
+int main(int argc, char **argv) {
+  const char *mode = argc > 1 ? argv[1] : "time";
+  int nk = (int)(sizeof ks / sizeof ks[0]);
+  if (!strcmp(mode, "dump")) { for (int k = 0; k < nk; k++) { ks[k].d[0](); ks[k].d[1](); } return 0; }
+  if (!strcmp(mode, "cg")) { long c = atol(argv[2]); for (int k = 0; k < nk; k++) { ks[k].f[0](c); ks[k].f[1](c); } return 0; }
+  for (int k = 0; k < nk; k++) {
+    long iters = 1000; double t;
+    for (;;) { double t0 = now_ns(); ks[k].f[0](iters); t = now_ns() - t0; if (t > 1e6) break; iters *= 2; }
+    iters = (long)((double)iters * (2e6 / t)) + 1;
+    for (int r = 0; r < 15; r++) for (int v = 0; v < 2; v++) {
+      int vv = (v + r) % 2; double t0 = now_ns(); ks[k].f[vv](iters);
+      printf("time %s %s %d %.4f\n", ks[k].name, vv ? "inline" : "call", r, (now_ns() - t0) / (double)iters);
+    }
+  }
+  return 0;
+}""")
+    (workdir / "inline_main.c").write_text("\n".join(main) + "\n")
+    objs = []
+    for s in ("screwgen.c", "inl.c", "lib.c", "inline_main.c"):
+        _run([CC, *INLINE_CFLAGS, "-c", s, "-o", s[:-2] + ".o"], workdir)
+        objs.append(s[:-2] + ".o")
+    _run([CC, *INLINE_CFLAGS, *objs, "-o", "inline_bench", "-lm"], workdir)
+    exe = workdir / "inline_bench"
+    out = dumped_outputs(_run([str(exe), "dump"], workdir))
+    same = {n: float(np.max(np.abs(out[(n, "inline")] - out[(n, "call")]) / np.maximum(1, np.abs(out[(n, "call")]))))
+            for n in names}
+    ns: dict[tuple[str, str], list[float]] = {}
+    for p in map(str.split, _run([str(exe), "time"], workdir).splitlines()):
+        if p and p[0] == "time":
+            ns.setdefault((p[1], p[2]), []).append(float(p[4]))
+    ir = None
+    if shutil.which("valgrind") and shutil.which("callgrind_annotate"):
+        cg = workdir / "callgrind.inline"
+        _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}", str(exe), "cg", str(CALLGRIND_CALLS)], workdir)
+        text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(cg)], workdir)
+        incl = {}
+        for line in text.splitlines():
+            m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
+            if m:
+                incl[m.group(2)] = max(incl.get(m.group(2), 0), int(m.group(1).replace(",", "")))
+        ir = {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
+    return {"names": names, "same": same, "ns": {k: statistics.median(v) for k, v in ns.items()}, "ir": ir,
+            "ops": {low.kernel.name: low.op_count for low in lows}}
+
+
+def inline_markdown(res: dict) -> str:
+    rows = []
+    ir, ns = res["ir"] or {}, res["ns"]
+    for n in res["names"]:
+        def c(v):
+            return f"{ir[(n, v)]:.0f}" if (n, v) in ir else ""
+        rows.append([n, res["ops"][n], c("call"), c("inline"), f"{ns[(n, 'call')]:.2f}", f"{ns[(n, 'inline')]:.2f}",
+                     f"{ns[(n, 'call')] / ns[(n, 'inline')]:.2f}", f"{res['same'][n]:.0e}"])
+    return ("A user's loop that updates a state in place through a kernel (H ← H H_j, H ← H⁻¹, p ← H_j p, "
+            f"T ← Ad_(H_j) T over a pool of {POOL} random rigid transforms: each call needs the previous one's result), "
+            "once through `screwgen.h` (a call into screwgen.c, another translation unit) and once with the kernel "
+            f"inlined from `screwgen_inline.h`; every translation unit `{' '.join(INLINE_CFLAGS)}`. Instructions per "
+            "iteration (callgrind, the loop's own included) and median ns per iteration of 15 alternating runs; "
+            "*max rel. diff.*: the two final states (FMA contraction may round an inlined kernel differently).\n\n"
+            + table(["kernel", "ops", "instr. (call)", "instr. (inline)", "ns (call)", "ns (inline)", "call / inline",
+                     "max rel. diff."], rows))
+
+
+def inline_section(ctx) -> str:
+    c_files = {r: d for r, d in ctx.files.items() if r.startswith("c/")}
+    return inline_markdown(inline_measure(ctx.lows, c_files, ctx.workdir / "inline"))

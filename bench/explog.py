@@ -26,8 +26,8 @@ from .report import table
 KERNELS = ("so3_exp", "so3_log", "se3_exp", "se3_log")
 #: the issue's flags, for every translation unit (valgrind 3.19 runs AVX2/FMA but not AVX-512)
 CFLAGS = ["-O2", "-march=x86-64-v3"]
-#: the issue's targets: screwgen's double kernel on the standard pool, instructions per call
-TARGETS = {"se3_log": 280, "so3_exp": 212}
+#: the targets: screwgen's double kernel on the standard pool, instructions per call
+TARGETS = {"se3_log": 280, "so3_exp": 180, "se3_exp": 225}
 GENERAL = (0.2, 2 * math.pi / 3)  # θ range of the logs' general branch
 NEAR_PI = (2 * math.pi / 3, math.pi)  # θ range of the near-π branch (half-open)
 NEAR_PI_EDGE = math.pi - 1e-6

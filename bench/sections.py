@@ -28,6 +28,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("forms", "Forms", forms.section),
     Section("c", "Generated C vs CasADi's C code generator (ns/call)", c_kernels.section),
     Section("callgrind", "Instruction counts (callgrind)", c_kernels.callgrind_section),
+    Section("inline", "The inline header: a call through screwgen.h vs the kernel inlined from screwgen_inline.h",
+            c_kernels.inline_section),
     Section("explog", "exp and log: instructions per call beside CasADi's C and Pinocchio's C++ "
             "(-O2 -march=x86-64-v3)", explog.section),
     Section("trig", "sin and cos: the C runtime's sincos beside libm's (accuracy, instructions, latency and "

@@ -128,11 +128,11 @@ def test_the_report_says_what_was_added_replaced_and_removed(tmp_path):
     assert first.added == sorted(render(SMALL, A, backends=BACKS)) and not first.replaced and not first.removed
     changes = generate(FEWER, tmp_path, A, backends=BACKS)
     assert changes.removed == ["extra/power.txt"]
-    assert changes.replaced == ["c/alpha.c", "c/alpha.h", "casadi/__init__.py", "numpy/__init__.py",
-                                "numpy/_loops.c"]
+    assert changes.replaced == ["c/alpha.c", "c/alpha.h", "c/alpha_inline.h", "casadi/__init__.py",
+                                "numpy/__init__.py", "numpy/_loops.c"]
     assert changes.added == []
     text = changes.summary()
-    assert "replaced 5 (c/alpha.c, " in text and "removed 1 (extra/power.txt)" in text
+    assert "replaced 6 (c/alpha.c, " in text and "removed 1 (extra/power.txt)" in text
     assert _generate(FEWER, tmp_path, A).summary() == "no file changed"
 
 
@@ -217,7 +217,7 @@ def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
     assert cli.main(["generate", str(mod), "--out", str(out)]) == 0
     said = capsys.readouterr()
     assert "compiled loops built" in said.out, said.out + said.err
-    assert "added 5 (c/mod.c, c/mod.h, casadi/__init__.py, numpy/__init__.py, numpy/_loops.c)" in said.out
+    assert "added 6 (c/mod.c, c/mod.h, c/mod_inline.h, casadi/__init__.py, numpy/__init__.py, numpy/_loops.c)" in said.out
     assert (out / "c" / "main.c").read_bytes() == b"int main(void) { return 0; }\n"
 
 

@@ -58,7 +58,7 @@ static const double sg__sin_p[6] = {-0.1666666666666663, 0.00833333333332184, -0
                                     2.7557313538514234e-06, -2.5050734389257543e-08, 1.5895433289345236e-10};
 static const double sg__cos_q[6] = {0.041666666666666595, -0.0013888888888873342, 2.480158728900208e-05,
                                     -2.755731421703886e-07, 2.0875705396029103e-09, -1.1358749239915402e-11};
-static const double sg__quadrant[4][2] = {{1.0, -0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}};
+static const double sg__quadrant[4][2] = { {1.0, -0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0} };
 
 typedef struct { double s, c; } sg__sincos_t;
 
@@ -118,7 +118,7 @@ static inline sg__sincos_t sg__sincos(double x)
 static const float sg__pio2f[4] = {0x1.9218p+0F, 0x1.ed5p-14F, 0x1.10bp-30F, 0x1.184698p-44F};
 static const float sg__sin_pf[3] = {-0.16666655F, 0.008332189F, -0.00019518292F};
 static const float sg__cos_qf[3] = {0.041666646F, -0.001388731F, 2.4432327e-05F};
-static const float sg__quadrantf[4][2] = {{1.0F, -0.0F}, {0.0F, 1.0F}, {-1.0F, 0.0F}, {0.0F, -1.0F}};
+static const float sg__quadrantf[4][2] = { {1.0F, -0.0F}, {0.0F, 1.0F}, {-1.0F, 0.0F}, {0.0F, -1.0F} };
 
 typedef struct { float s, c; } sg__sincosf_t;
 
