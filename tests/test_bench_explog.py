@@ -113,13 +113,15 @@ def test_the_check_would_see_a_layout_slip(near_pi):
 
 
 def test_counts_are_real(near_pi):
-    """Every variant was counted; libm is part of screwgen's count, and Pinocchio's log3 spends
-    well over twice screwgen's libm instructions (three atan2, an acos and a sin against one atan2)."""
+    """Every variant was counted; libm is part of screwgen's count for the logs (atan) and none of it
+    for the exps (sin and cos are the C runtime's own), and Pinocchio's log3 spends well over twice
+    screwgen's libm instructions (three atan2, an acos and a sin against one atan2)."""
     ir, libm = near_pi["ir"], near_pi["libm"]
     for n in explog.KERNELS:
         assert set(ir[n]) == set(c_kernels.VARIANTS) | {"pin_d"}
         assert all(50 < x < 5000 for x in ir[n].values())
-        assert 0 < libm[n]["sg_d"] < ir[n]["sg_d"] and 0 < libm[n]["pin_d"] < ir[n]["pin_d"]
+        assert (0 < libm[n]["sg_d"] < ir[n]["sg_d"]) if n.endswith("log") else libm[n]["sg_d"] == 0
+        assert 0 < libm[n]["pin_d"] < ir[n]["pin_d"]
     assert libm["so3_log"]["pin_d"] > 2.5 * libm["so3_log"]["sg_d"]
 
 
@@ -147,7 +149,8 @@ def test_the_table_has_the_rows_and_judges_the_targets(lows, near_pi):
             cells = _row(explog.markdown(lows, [standard]), n, "standard")
             verdicts[(n, ir)] = cells[head.index("target (sg double, standard)")]
     assert verdicts == {("se3_log", 280): "≤ 280: PASS", ("se3_log", 281): "≤ 280: **FAIL**",
-                        ("so3_exp", 212): "≤ 212: PASS", ("so3_exp", 213): "≤ 212: **FAIL**"}
+                        ("so3_exp", 180): "≤ 180: PASS", ("so3_exp", 181): "≤ 180: **FAIL**",
+                        ("se3_exp", 225): "≤ 225: PASS", ("se3_exp", 226): "≤ 225: **FAIL**"}
 
     broken = copy.deepcopy(standard)
     broken["errors"]["se3_log"]["pin_d all"] = 1e-6
