@@ -242,16 +242,7 @@ class Build:
         """Instructions per call (callgrind Ir, inclusive) per kernel and variant; None without valgrind."""
         if shutil.which("valgrind") is None or shutil.which("callgrind_annotate") is None:
             return None
-        cg_out = self.dir / "callgrind.out"
-        _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg_out}", str(self.exe), "cg",
-              str(CALLGRIND_CALLS), *names], self.dir)
-        text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(cg_out)], self.dir)
-        incl = {}
-        for line in text.splitlines():
-            m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
-            if m:
-                # a function inlined from several source files has a line per file: the total is the largest
-                incl[m.group(2)] = max(incl.get(m.group(2), 0), int(m.group(1).replace(",", "")))
+        incl = callgrind_inclusive([str(self.exe), "cg", str(CALLGRIND_CALLS), *names], self.dir)
         self.inclusive = incl  # every function's inclusive Ir over the run (bench/robot.py reads libm's)
         res = {}
         for n in names:
@@ -262,6 +253,23 @@ class Build:
                 if fn in incl:
                     res[n][v] = incl[fn] / CALLGRIND_CALLS
         return res
+
+
+def callgrind_inclusive(cmd: list[str], cwd: Path, tag: str = "out") -> dict[str, int] | None:
+    """Every function's inclusive instruction count (callgrind Ir) over a run of ``cmd``; None
+    without valgrind."""
+    if shutil.which("valgrind") is None or shutil.which("callgrind_annotate") is None:
+        return None
+    out = Path(cwd) / f"callgrind.{tag}"
+    _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", *cmd], cwd)
+    text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)], cwd)
+    incl: dict[str, int] = {}
+    for line in text.splitlines():
+        m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
+        if m:
+            # a function inlined from several source files has a line per file: the total is the largest
+            incl[m.group(2)] = max(incl.get(m.group(2), 0), int(m.group(1).replace(",", "")))
+    return incl
 
 
 # -- reading a driver's output (this one's and bench/peers.py's) ---------------------------------
@@ -502,17 +510,9 @@ int main(int argc, char **argv) {
     for p in map(str.split, _run([str(exe), "time"], workdir).splitlines()):
         if p and p[0] == "time":
             ns.setdefault((p[1], p[2]), []).append(float(p[4]))
-    ir = None
-    if shutil.which("valgrind") and shutil.which("callgrind_annotate"):
-        cg = workdir / "callgrind.inline"
-        _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}", str(exe), "cg", str(CALLGRIND_CALLS)], workdir)
-        text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(cg)], workdir)
-        incl = {}
-        for line in text.splitlines():
-            m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
-            if m:
-                incl[m.group(2)] = max(incl.get(m.group(2), 0), int(m.group(1).replace(",", "")))
-        ir = {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
+    incl = callgrind_inclusive([str(exe), "cg", str(CALLGRIND_CALLS)], workdir, "inline")
+    ir = None if incl is None else {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names
+                                    for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
     return {"names": names, "same": same, "ns": {k: statistics.median(v) for k, v in ns.items()}, "ir": ir,
             "ops": {low.kernel.name: low.op_count for low in lows}}
 

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import re
 import shutil
 import statistics
 import subprocess
@@ -193,17 +192,9 @@ def build_x86(workdir: Path, groups: list[tuple[str, str, object, np.ndarray, bo
 
 def callgrind(exe: Path, names: list[str]) -> dict[str, float] | None:
     """Instructions per call (callgrind Ir, inclusive) of each function in ``names``."""
-    if shutil.which("valgrind") is None or shutil.which("callgrind_annotate") is None:
-        return None
-    out = exe.parent / "callgrind.trig"
-    _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(exe), "cg", str(CALLGRIND_CALLS)], exe.parent)
-    text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)], exe.parent)
-    incl: dict[str, int] = {}
-    for line in text.splitlines():
-        m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
-        if m:
-            incl[m.group(2)] = max(incl.get(m.group(2), 0), int(m.group(1).replace(",", "")))
-    return {n: incl[n] / CALLGRIND_CALLS for n in names if n in incl}
+    from .c_kernels import callgrind_inclusive
+    incl = callgrind_inclusive([str(exe), "cg", str(CALLGRIND_CALLS)], exe.parent, "trig")
+    return None if incl is None else {n: incl[n] / CALLGRIND_CALLS for n in names if n in incl}
 
 
 def timings(exe: Path) -> dict[tuple[str, str], float]:
