@@ -253,3 +253,20 @@ def test_m4_float_sincos_uses_no_double_arithmetic(tmp_path):
     assert "test_m4" in mine, sorted(blocks)
     for name, body in mine.items():
         assert not re.search(r"__aeabi_d|\.f64|R_ARM_\w+\s+(sin|cos|sincos)$", body, re.M), (name, body)
+
+
+# -- the bench's accuracy program ------------------------------------------------------------
+
+def test_the_bench_accuracy_program_measures_what_it_says(tmp_path):
+    """bench/trig.py's C program, on a small sample: every case there, the runtime's within 1 ulp,
+    glibc's too, and the worst case it names is a point of its range."""
+    import sys
+    sys.path.insert(0, str(ROOT))
+    from bench import trig
+    acc = trig.accuracy(tmp_path, n=4096, stride=65537)
+    cases = {f"{p}_{f}_{w}_{c}" for p, cs in (("double", ("uniform_range", "uniform_8", "log_uniform", "near_k_pi_2")),
+                                               ("float", ("all",))) for c in cs for f in ("sin", "cos") for w in ("own", "libm")}
+    assert set(acc) == cases
+    for key, r in acc.items():
+        assert r["n"] > 1000 and 0 <= r["mean"] <= r["max"] <= BOUND, (key, r)
+        assert abs(r["at"]) <= (MAX if key.startswith("double") else float(MAXF)), (key, r)
