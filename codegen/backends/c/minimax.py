@@ -3,15 +3,16 @@ reduction, and the minimax polynomials on the reduced interval |r| ≤ π/4, in 
 
     python -m screwgen.codegen.backends.c.minimax      # prints the C constants runtime.c holds
 
-Not run by the generator: runtime.c is static text, and tests/test_c_sincos.py checks that its
-constants are the ones this script computes.
+Not run by the generator: runtime.c is static text. tests/test_c_sincos.py checks its π/2 parts
+against :func:`pio2_parts`, its polynomial degrees against :data:`FORMATS` and the printed
+coefficients' error against mpmath; this script's output is what runtime.c holds.
 
 With z = r², the kernels are
 
     sin r = r + r³ P(z),          P ≈ (sin √z − √z) / z^(3/2)
     cos r = 1 − z/2 + z² Q(z),    Q ≈ (cos √z − 1 + z/2) / z²
 
-P and Q are fitted by the Remez exchange algorithm (mpmath, 60 digits) for the least maximum
+P and Q are fitted by the Remez exchange algorithm (mpmath, 40 digits) for the least maximum
 *relative* error of sin r and cos r over z ∈ [0, Z], Z = (π/4 (1 + 2⁻²⁰))² (the reduction's rounded
 quotient may land a hair past π/4). The coefficients are then rounded to the target precision one
 at a time, lowest degree first, each time refitting the higher ones to what the rounded lower ones
@@ -19,8 +20,9 @@ left (the low coefficients weigh most, so their rounding error is absorbed by th
 than added to theirs). The figure each fit reports is the maximum relative error of the rounded
 polynomial, evaluated exactly, over a dense grid.
 
-π/2 = C1 + C2 + C3 + C4: C1, C2, C3 carry SPLIT_BITS significant bits each (so n Ck is exact for
-|n| < 2^(p − SPLIT_BITS), p the precision's 53 or 24), C4 is the rest rounded to p bits.
+π/2 = C1 + C2 + C3 + C4: C1, C2, C3 carry ``split_bits`` significant bits each (so n Ck is exact for
+|n| ≤ 2^(p − split_bits), p the precision's 53 or 24: below it n has few enough bits, at it n is a
+power of two), C4 is the rest rounded to p bits.
 """
 from __future__ import annotations
 
@@ -197,7 +199,7 @@ def main() -> None:
     mp.mp.dps = DPS
     for fmt in ("double", "float"):
         c = constants(fmt)
-        print(f"/* {fmt}: |n| < 2^{c['n_bits']}, P error 2^{float(mp.log(c['err_p'], 2)):.1f}, "
+        print(f"/* {fmt}: |n| <= 2^{c['n_bits']}, P error 2^{float(mp.log(c['err_p'], 2)):.1f}, "
               f"Q error 2^{float(mp.log(c['err_q'], 2)):.1f} (relative, of sin r and cos r) */")
         for i, x in enumerate(c["pio2"], 1):
             print(f"PIO2_{i} {hex_literal(x, fmt)}")
