@@ -97,7 +97,7 @@ def test_one_executable_runs_both_and_they_agree(tmp_path):
     cg = case.build.callgrind([n])
     if cg is not None:
         assert set(cg[n]) == {"sg_d", "cas_d", "sg_f", "cas_f"}
-        assert 0 < case.libm_ir() < cg[n]["sg_d"]  # six sincos calls, inside the kernel's count
+        assert case.libm_ir() == 0  # its six (sin, cos) pairs are the C runtime's sincos, not libm's
 
 
 @pytest.mark.parametrize("label, rel, frame", br.ROBOTS)
