@@ -323,7 +323,8 @@ def markdown(lows, results: list[dict]) -> str:
         "and nine square roots per call at any angle. `log6` is `log3` plus a `sincos` and the V⁻¹ p "
         "product; `exp3` / `exp6` are one square root and one `sincos`, with series below a threshold. "
         "screwgen's kernels select with `?:` on values both of whose arms are computed (one inverse "
-        "tangent per log, one `sincos` per exp), so their counts hardly depend on the pool. Sophus and manif are not "
+        "tangent per log, one `sincos` per exp: the generated file's own, inlined, so the exps spend nothing in libm; "
+        "bench/trig.py compares it with libm's), so their counts hardly depend on the pool. Sophus and manif are not "
         "installable as C++ from our registries (Sophus's headers ship only inside the source archive of the "
         "`sophuspy` binding): not compared.\n\n"
         + table(HEADER, rows) + "\n\nBefore any count: " + check)
