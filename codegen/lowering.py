@@ -12,6 +12,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from screwgen.derivations.steps import live
+
+from . import straightline
 from .registry import Argument, Kernel
 from .sharing import share_pairs
 
@@ -50,7 +53,7 @@ def lower(k: Kernel) -> Lowered:
 
 def _lower(k: Kernel) -> Lowered:
     sym = k.symbolic()
-    ops, temps, reduced = cse([e for _, m in sym.outputs for e in m])
+    ops, temps, reduced = cse([e for _, m in sym.outputs for e in m], sym.steps)
     outs = []
     pos = 0
     for a, m in sym.outputs:
@@ -60,22 +63,30 @@ def _lower(k: Kernel) -> Lowered:
     return Lowered(k, sym.inputs, temps, tuple(outs), ops)
 
 
-def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...], list[sp.Expr]]:
+def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+        ) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...], list[sp.Expr]]:
     """CSE done two ways and the cheaper kept: on the expressions as SymPy stores them, and after
     :func:`undistribute` (sums with a common rational factor kept whole). Neither wins everywhere:
     ½(a − b) shares better whole, 2ab + 2ac better distributed. Then pairs of factors and terms
     that still repeat are shared (:func:`~screwgen.codegen.sharing.share_pairs`), if that is
-    cheaper. Returns (operations, temporaries, reduced expressions)."""
+    cheaper. Returns (operations, temporaries, reduced expressions).
+
+    ``steps`` are the definitions the expressions are written in (a derivation built as steps,
+    :mod:`screwgen.derivations.steps`): those the expressions need become temporaries, shared by
+    CSE with everything else, and the others are dropped. Expressions deeper than
+    :data:`~screwgen.codegen.straightline.MAX_DEPTH` are cut into temporaries first, so that no
+    temporary or output is deeper."""
+    defs, flat = straightline.split_deep(live(steps, flat), flat)
     best = None
     memo: dict = {}
     undistributed = [undistribute(e, memo) for e in flat]
-    for inputs in (flat, undistributed):
-        if best is not None and all(u is e for u, e in zip(undistributed, flat)):
+    undistributed_defs = tuple((s, undistribute(e, memo)) for s, e in defs)
+    for d, inputs in ((defs, flat), (undistributed_defs, undistributed)):
+        if best is not None and all(u is e for u, e in zip(undistributed, flat)) and all(
+                u[1] is e[1] for u, e in zip(undistributed_defs, defs)):
             break  # nothing to undistribute (a robot's Float coefficients): the same CSE again
-        temps_gen = sp.numbered_symbols("sg_t", real=True)
-        # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
-        replacements, reduced = sp.cse(list(inputs), symbols=temps_gen, order="none")
-        temps = tuple((s, undistribute(e)) for s, e in replacements)
+        temps, reduced = _cse(d, inputs)
+        temps = tuple((s, undistribute(e)) for s, e in temps)
         reduced = [undistribute(e) for e in reduced]
         ops = _ops(temps, reduced)
         if best is None or ops < best[0]:
@@ -88,6 +99,21 @@ def cse(flat: list[sp.Expr]) -> tuple[int, tuple[tuple[sp.Symbol, sp.Expr], ...]
     return (ops, temps, reduced) if ops < best[0] else best
 
 
+def _cse(defs, flat):
+    """SymPy's CSE of the definitions and expressions together: (temporaries, reduced
+    expressions), the definitions among the temporaries in dependency order, renamed with them."""
+    temps_gen = sp.numbered_symbols("sg_t", real=True)
+    # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
+    replacements, reduced = sp.cse([e for _, e in defs] + list(flat), symbols=temps_gen, order="none")
+    if not defs:
+        return tuple(replacements), reduced
+    merged = dict(replacements)
+    merged.update((s, e) for (s, _), e in zip(defs, reduced))
+    temps = straightline.dependency_order(merged, [s for s, _ in defs] + [s for s, _ in replacements])
+    temps, outs = straightline.substitute_aliases(temps, reduced[len(defs):])
+    return straightline.rename(temps, outs)
+
+
 def _ops(temps, reduced) -> int:
     return sum(count_ops(e) for _, e in temps) + sum(count_ops(e) for e in reduced)
 
@@ -96,19 +122,28 @@ def undistribute(e: sp.Expr, _memo: dict | None = None) -> sp.Expr:
     """Undo SymPy's automatic distribution of a rational factor over a sum: ½(a − b) is stored as
     a/2 − b/2 (three operations), printed here as (a − b)/2 (two). Only a coefficient common to
     every term is pulled out, so the value is unchanged and so, up to rounding, is the evaluation.
-    Each distinct subexpression is visited once (a robot chain repeats its subtrees many times)."""
+    Each distinct subexpression is visited once (a robot chain repeats its subtrees many times),
+    bottom up without recursion."""
     if e.is_Atom:
         return e
     memo = {} if _memo is None else _memo
-    hit = memo.get(e)
-    if hit is not None:
-        return hit
-    args = [undistribute(a, memo) for a in e.args]
-    out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
-    if isinstance(out, sp.Add):
-        out = _factor_common(out)
-    memo[e] = out
-    return out
+    stack = [e]
+    while stack:
+        x = stack[-1]
+        if x in memo:
+            stack.pop()
+            continue
+        todo = [a for a in x.args if not a.is_Atom and a not in memo]
+        if todo:
+            stack.extend(todo)
+            continue
+        stack.pop()
+        args = [a if a.is_Atom else memo[a] for a in x.args]
+        out = x.func(*args) if any(a is not b for a, b in zip(args, x.args)) else x
+        if isinstance(out, sp.Add):
+            out = _factor_common(out)
+        memo[x] = out
+    return memo[e]
 
 
 def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
@@ -148,13 +183,37 @@ def count_ops(e: sp.Expr) -> int:
     """Floating-point operations as the printers emit them: + - * / and a function call each 1;
     x**n for an integer n > 0 is n-1 multiplications, for n < 0 one more (the division); sqrt 1;
     a comparison, a logical operator and each branch of a Piecewise 1. A negation folded into
-    a subtraction is free; a leading negation costs 1."""
+    a subtraction is free; a leading negation costs 1. A subexpression that occurs twice is
+    counted twice (it is printed twice); each distinct one is analysed once, without recursion."""
     if e.is_Atom:
         return 0
+    memo: dict = {}
+    plans: dict = {}
+    stack = [e]
+    while stack:
+        x = stack[-1]
+        if x in memo:
+            stack.pop()
+            continue
+        plan = plans.get(x)
+        if plan is None:
+            plan = plans[x] = _plan(x)
+        todo = [c for c in plan[1] if not c.is_Atom and c not in memo]
+        if todo:
+            stack.extend(todo)
+            continue
+        stack.pop()
+        own, parts = plan
+        memo[x] = own + sum(0 if c.is_Atom else memo[c] for c in parts)
+    return memo[e]
+
+
+def _plan(e: sp.Expr) -> tuple[int, list]:
+    """(operations of ``e``'s own node, the subexpressions whose operations add to them)."""
     if isinstance(e, sp.Add):
         terms = e.args
         n = len(terms) - 1 + (1 if all(t.could_extract_minus_sign() for t in terms) else 0)
-        return n + sum(count_ops(-t if t.could_extract_minus_sign() else t) for t in terms)
+        return n, [-t if t.could_extract_minus_sign() else t for t in terms]
     if isinstance(e, sp.Mul):
         coeff, rest = e.as_coeff_Mul()
         num, den = [], []
@@ -165,22 +224,22 @@ def count_ops(e: sp.Expr) -> int:
                 num.append(f)
         if abs(coeff) != 1:
             num.append(abs(coeff))
-        n = max(len(num) - 1, 0) + sum(count_ops(f) for f in num)
+        n = max(len(num) - 1, 0)
         if den:
-            n += len(den) + sum(count_ops(f) for f in den)  # one division, len-1 multiplications
+            n += len(den)  # one division, len-1 multiplications
         if coeff == -1:
             n += 1
-        return n
+        return n, num + den
     if isinstance(e, sp.Pow):
         b, x = e.args
         if x.is_Integer:
-            return count_ops(b) + abs(int(x)) - 1 + (1 if x < 0 else 0)
+            return abs(int(x)) - 1 + (1 if x < 0 else 0), [b]
         if x == sp.Rational(1, 2):
-            return count_ops(b) + 1
+            return 1, [b]
         if x == -sp.Rational(1, 2):
-            return count_ops(b) + 2
-        return count_ops(b) + count_ops(x) + 1
+            return 2, [b]
+        return 1, [b, x]
     if isinstance(e, sp.Piecewise):
-        return sum(count_ops(ex) + count_ops(c) for ex, c in e.args) + len(e.args) - 1
+        return len(e.args) - 1, [part for ex, c in e.args for part in (ex, c)]
     # a function call, a relation or a logical operator
-    return 1 + sum(count_ops(a) for a in e.args)
+    return 1, list(e.args)

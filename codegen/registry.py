@@ -32,6 +32,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from screwgen.derivations import steps
+
 from .types import RATE_OF_KIND, Shape
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # whole names only: fullmatch, never a trailing newline
@@ -58,10 +60,21 @@ class Argument:
 
 @dataclass(frozen=True)
 class Symbolic:
-    """A kernel evaluated on generic symbols."""
+    """A kernel evaluated on generic symbols. A derivation built as steps
+    (:mod:`screwgen.derivations.steps`) gives its outputs in step symbols, and ``steps`` holds their
+    definitions in order (each in the inputs and the steps before it); otherwise ``steps`` is empty
+    and the outputs are plain expressions in the inputs."""
 
     inputs: tuple[tuple[Argument, sp.Matrix], ...]  # each input as a matrix of symbols/constants
     outputs: tuple[tuple[Argument, sp.Matrix], ...]
+    steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+
+    def inline(self) -> tuple[tuple[Argument, sp.Matrix], ...]:
+        """The outputs as plain expressions in the inputs (the steps substituted; small kernels:
+        the expressions grow with the depth of the recursion the steps kept flat)."""
+        if not self.steps:
+            return self.outputs
+        return tuple((a, steps.inline(m, self.steps)) for a, m in self.outputs)
 
 
 @dataclass(eq=False)
@@ -89,13 +102,17 @@ class Kernel:
             ins = self.input_symbols()
             values = [m[0, 0] if a.shape.scalar else m for a, m in ins]
             result = self.func(*values)
+            defs: tuple = ()
+            if isinstance(result, steps.Stepped):
+                defs = result.definitions
+                result = result.values[0] if len(result.values) == 1 else result.values
             if len(self.outputs) == 1 and not isinstance(result, tuple):
                 result = (result,)
             if not isinstance(result, tuple) or len(result) != len(self.outputs):
                 raise ValueError(f"kernel {self.name}: returned {type(result).__name__}, "
                                  f"expected {len(self.outputs)} output(s)")
-            outs = tuple((a, _as_matrix(self.name, a, r)) for a, r in zip(self.outputs, result))
-            self._symbolic = Symbolic(ins, outs)
+            outs = tuple((a, _as_matrix(self.name, a, r, defs)) for a, r in zip(self.outputs, result))
+            self._symbolic = Symbolic(ins, outs, defs)
         return self._symbolic
 
 
@@ -113,7 +130,7 @@ def _symbol_matrix(arg: Argument) -> sp.Matrix:
     return sp.Matrix(s.rows, s.cols, entry)
 
 
-def _as_matrix(kname: str, arg: Argument, value) -> sp.Matrix:
+def _as_matrix(kname: str, arg: Argument, value, defs=()) -> sp.Matrix:
     s = arg.shape
     if s.scalar:
         m = sp.Matrix([[sp.sympify(value)]]) if not isinstance(value, sp.MatrixBase) else sp.Matrix(value)
@@ -123,7 +140,7 @@ def _as_matrix(kname: str, arg: Argument, value) -> sp.Matrix:
         raise ValueError(f"kernel {kname}: output {arg.name} has shape {m.shape}, "
                          f"declared {s.name} {(s.rows, s.cols)}")
     for i, j, v in s.fixed:
-        if sp.expand(m[i, j] - v) != 0:
+        if m[i, j] != v and sp.expand(steps.inline(m[i, j], defs) - v) != 0:
             raise ValueError(f"kernel {kname}: output {arg.name}[{i},{j}] is {m[i, j]}, "
                              f"but {s.name} fixes it to {v}")
         m[i, j] = sp.Integer(v)

@@ -28,6 +28,8 @@ from collections import Counter
 
 import sympy as sp
 
+from .straightline import dependency_order, rename
+
 _key = sp.default_sort_key
 
 
@@ -46,12 +48,14 @@ def _factors(e: sp.Mul) -> tuple[int, list[sp.Expr]]:
 
 def _occurrences(e: sp.Expr, out: list) -> None:
     """Every sum and product in ``e``, in preorder, a repeated subtree once per occurrence."""
-    if e.is_Atom:
-        return
-    if isinstance(e, (sp.Add, sp.Mul)):
-        out.append(e)
-    for a in e.args:
-        _occurrences(a, out)
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        if x.is_Atom:
+            continue
+        if isinstance(x, (sp.Add, sp.Mul)):
+            out.append(x)
+        stack.extend(reversed(x.args))
 
 
 @functools.lru_cache(maxsize=1 << 16)
@@ -77,17 +81,45 @@ def _pair_counts(e: sp.Expr) -> Counter:
 @functools.lru_cache(maxsize=1 << 16)
 def _subtrees(e: sp.Expr) -> frozenset:
     """The symbols and numbers anywhere in ``e`` (what an ``xreplace`` of a temporary can hit)."""
-    if e.is_Atom:
-        return frozenset((e,))
-    return frozenset().union(*(_subtrees(a) for a in e.args))
+    atoms: set = set()
+    seen: set = set()
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        if x.is_Atom:
+            atoms.add(x)
+        elif x not in seen:
+            seen.add(x)
+            stack.extend(x.args)
+    return frozenset(atoms)
 
 
 def _rewrite(e: sp.Expr, pair: tuple, s: sp.Symbol) -> sp.Expr:
     """``e`` with every occurrence of ``pair`` replaced by the symbol ``s`` (bottom up); ``e``
-    itself (the same object) where ``pair`` does not occur."""
-    if e.is_Atom:
-        return e
-    args = [_rewrite(a, pair, s) for a in e.args]
+    itself (the same object) where ``pair`` does not occur. Without recursion: each distinct
+    subexpression is rewritten once."""
+    done: dict = {}
+    stack = [e]
+    while stack:
+        x = stack[-1]
+        if x in done:
+            stack.pop()
+            continue
+        if x.is_Atom:
+            done[x] = x
+            stack.pop()
+            continue
+        todo = [a for a in x.args if a not in done]
+        if todo:
+            stack.extend(todo)
+            continue
+        stack.pop()
+        done[x] = _rewrite_node(x, [done[a] for a in x.args], pair, s)
+    return done[e]
+
+
+def _rewrite_node(e: sp.Expr, args: list, pair: tuple, s: sp.Symbol) -> sp.Expr:
+    """``e`` with its arguments rewritten to ``args``, then ``pair`` in ``e`` itself replaced."""
     if any(x is not y for x, y in zip(args, e.args)):
         e = e.func(*args)
     if pair[0] == "mul" and isinstance(e, sp.Mul):
@@ -253,19 +285,5 @@ def share_pairs(temps, outputs, name: str = "sg_t"):
                     index.set(u, new)
     defs = {sym_of[k]: e for k, e in sorted(index.expr.items()) if k[0] == 0}
     outs = [index.expr[(1, i)] for i in range(n_outs)]
-    placed: list[sp.Symbol] = []
-    seen: set = set()
-
-    def place(x):
-        if x in seen or x not in defs:
-            return
-        seen.add(x)
-        for f in sorted(defs[x].free_symbols, key=_key):
-            place(f)
-        placed.append(x)
-
-    for x in order:
-        place(x)
-    names = dict(zip(placed, sp.numbered_symbols(name, real=True)))
-    new_temps = tuple((names[x], defs[x].xreplace(names)) for x in placed)
-    return new_temps, [o.xreplace(names) for o in outs]
+    # each definition after those it uses, in the order they were made
+    return rename(dependency_order(defs, order), outs, name)

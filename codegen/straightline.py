@@ -1,0 +1,153 @@
+"""Straight-line code as the lowering hands it on: definitions in dependency order, no aliases, and
+no expression deeper than :data:`MAX_DEPTH`.
+
+Everything after the lowering walks expressions recursively: SymPy's CSE, its printers, the
+CasADi source printer, Python's own compiler for the generated modules. So the lowering
+guarantees a bound on the depth of every temporary and output (:func:`split_deep`): a deeper
+expression, which a derivation not written in steps can give (a user's kernel nesting a function
+300 times, a product of 300 exponentials), is cut into temporaries of at most that depth. The
+walks here are iterative, so they run on expressions of any depth.
+
+The bound is far above what the chapter's kernels reach (31 before CSE), so their code is never
+cut, and low enough that a printer's recursion (a few frames per level) stays well inside
+Python's default limit.
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import sympy as sp
+
+#: The deepest expression handed to CSE and the printers (levels of nested operations).
+MAX_DEPTH = 64
+
+_key = sp.default_sort_key
+
+
+def height(e: sp.Expr, memo: dict | None = None) -> int:
+    """Levels of nested operations in ``e`` (an atom: 0), without recursion."""
+    memo = {} if memo is None else memo
+    stack = [e]
+    while stack:
+        x = stack[-1]
+        if x in memo:
+            stack.pop()
+            continue
+        if x.is_Atom or not x.args:
+            memo[x] = 0
+            stack.pop()
+            continue
+        pending = [a for a in x.args if a not in memo]
+        if pending:
+            stack.extend(pending)
+            continue
+        stack.pop()
+        memo[x] = 1 + max(memo[a] for a in x.args)
+    return memo[e]
+
+
+def split_deep(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr],
+               max_depth: int = MAX_DEPTH, prefix: str = "sg_d"):
+    """(definitions, exprs) with every subexpression that would make an expression deeper than
+    ``max_depth`` made a temporary of its own (named ``prefix0``, ``prefix1``, …), defined just
+    before its first user. Returns the inputs themselves (the same objects) when nothing is that
+    deep."""
+    memo: dict = {}
+    fresh = sp.numbered_symbols(prefix, real=True)
+    for _ in range(8):  # a rebuilt sum or product can re-associate (2·(a + b) → 2a + 2b): cut again
+        if all(height(r, memo) <= max_depth for r in [e for _, e in definitions] + list(exprs)):
+            return definitions, exprs
+        definitions, exprs = _cut(definitions, exprs, max_depth, fresh, memo)
+    raise ValueError(f"an expression could not be cut to depth {max_depth}")
+
+
+def _cut(definitions, exprs, max_depth, fresh, memo):
+    new: dict = {}  # subexpression -> (rebuilt, its height after the cuts)
+    cut: dict = {}  # subexpression -> the temporary that holds it
+    pending_defs: list = []
+
+    def rebuild(root: sp.Expr) -> sp.Expr:
+        stack = [root]
+        while stack:
+            x = stack[-1]
+            if x in new:
+                stack.pop()
+                continue
+            if x.is_Atom or not x.args:
+                new[x] = (x, 0)
+                stack.pop()
+                continue
+            todo = [a for a in x.args if a not in new]
+            if todo:
+                stack.extend(todo)
+                continue
+            stack.pop()
+            args = []
+            for a in x.args:
+                r, h = new[a]
+                if h >= max_depth:  # this child would make x too deep: it becomes a temporary
+                    s = cut.get(a)
+                    if s is None:
+                        s = cut[a] = next(fresh)
+                        pending_defs.append((s, r))
+                    r, h = s, 0
+                args.append(r)
+            rebuilt = x.func(*args) if any(r is not a for r, a in zip(args, x.args)) else x
+            new[x] = (rebuilt, height(rebuilt, memo))
+        return new[root][0]
+
+    out_defs: list = []
+    for s, e in definitions:
+        r = rebuild(e)
+        out_defs.extend(pending_defs)
+        pending_defs.clear()
+        out_defs.append((s, r))
+    out_exprs = [rebuild(e) for e in exprs]
+    out_defs.extend(pending_defs)
+    return tuple(out_defs), out_exprs
+
+
+def dependency_order(defs: dict, order: Iterable[sp.Symbol]) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
+    """The definitions ``defs`` (symbol -> expression) listed so that each comes after the
+    definitions it uses: in ``order``, each preceded by those of its dependencies not yet listed
+    (depth first, in sort-key order). Definitions not reached from ``order`` are left out."""
+    placed: list = []
+    seen: set = set()
+    for root in order:
+        if root in seen or root not in defs:
+            continue
+        seen.add(root)
+        stack = [(root, iter(sorted(defs[root].free_symbols, key=_key)))]
+        while stack:
+            x, deps = stack[-1]
+            for f in deps:
+                if f not in seen and f in defs:
+                    seen.add(f)
+                    stack.append((f, iter(sorted(defs[f].free_symbols, key=_key))))
+                    break
+            else:
+                stack.pop()
+                placed.append(x)
+    return tuple((x, defs[x]) for x in placed)
+
+
+def substitute_aliases(temps: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr]):
+    """(temps, exprs) without the temporaries defined as a bare symbol or number: their users
+    read what they stand for instead."""
+    alias: dict = {}
+    kept = []
+    for s, e in temps:
+        e = e.xreplace(alias) if alias else e
+        if e.is_Symbol or e.is_Number:
+            alias[s] = e
+        else:
+            kept.append((s, e))
+    if not alias:
+        return tuple(temps), list(exprs)
+    return tuple(kept), [e.xreplace(alias) for e in exprs]
+
+
+def rename(temps: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr], name: str = "sg_t"):
+    """The temporaries renamed ``name0``, ``name1``, … in their order, and their users with them."""
+    names = dict(zip((s for s, _ in temps), sp.numbered_symbols(name, real=True)))
+    return tuple((names[s], e.xreplace(names)) for s, e in temps), [e.xreplace(names) for e in exprs]
