@@ -9,7 +9,7 @@ import traceback
 from typing import Callable, NamedTuple
 
 from . import (c_kernels, claims, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers,
-               pinocchio_ref, regen, robot, trig)
+               pinocchio_ref, regen, robot, scale, trig)
 
 
 class Section(NamedTuple):
@@ -43,6 +43,8 @@ SECTIONS: tuple[Section, ...] = (
             claims.section),
     Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd) and Pinocchio's C++",
             robot.section),
+    Section("scale", "Robot generation against the chain's depth: CPU time, memory, operations, C compile time",
+            scale.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
             cortex_m4.section),
     Section("accuracy", "Accuracy", accuracy),

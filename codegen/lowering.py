@@ -73,10 +73,11 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
 
     ``steps`` are the definitions the expressions are written in (a derivation built as steps,
     :mod:`screwgen.derivations.steps`): those the expressions need become temporaries, shared by
-    CSE with everything else, and the others are dropped. Expressions deeper than
+    CSE with everything else (a step read once is written into its reader), and the others are
+    dropped. Expressions deeper than
     :data:`~screwgen.codegen.straightline.MAX_DEPTH` are cut into temporaries first, so that no
     temporary or output is deeper."""
-    defs, flat = straightline.split_deep(live(steps, flat), flat)
+    defs, flat = straightline.split_deep(*straightline.inline_single_use(live(steps, flat), flat))
     best = None
     memo: dict = {}
     undistributed = [undistribute(e, memo) for e in flat]
@@ -96,12 +97,17 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
     temps = tuple((s, undistribute(e)) for s, e in temps)
     reduced = [undistribute(e) for e in reduced]
     ops = _ops(temps, reduced)
-    return (ops, temps, reduced) if ops < best[0] else best
+    if ops < best[0]:
+        return ops, temps, reduced
+    if defs:  # the steps' and CSE's temporaries, renamed in order as share_pairs renames its own
+        return (best[0], *straightline.rename(best[1], best[2]))
+    return best
 
 
 def _cse(defs, flat):
     """SymPy's CSE of the definitions and expressions together: (temporaries, reduced
-    expressions), the definitions among the temporaries in dependency order, renamed with them."""
+    expressions), the definitions among the temporaries in dependency order (still named as the
+    steps and CSE named them)."""
     temps_gen = sp.numbered_symbols("sg_t", real=True)
     # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
     replacements, reduced = sp.cse([e for _, e in defs] + list(flat), symbols=temps_gen, order="none")
@@ -110,8 +116,7 @@ def _cse(defs, flat):
     merged = dict(replacements)
     merged.update((s, e) for (s, _), e in zip(defs, reduced))
     temps = straightline.dependency_order(merged, [s for s, _ in defs] + [s for s, _ in replacements])
-    temps, outs = straightline.substitute_aliases(temps, reduced[len(defs):])
-    return straightline.rename(temps, outs)
+    return straightline.substitute_aliases(temps, reduced[len(defs):])
 
 
 def _ops(temps, reduced) -> int:

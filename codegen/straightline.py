@@ -14,12 +14,16 @@ Python's default limit.
 """
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable, Sequence
 
 import sympy as sp
 
 #: The deepest expression handed to CSE and the printers (levels of nested operations).
 MAX_DEPTH = 64
+#: A step read once is written into its reader only while it is at most this deep (a chain of
+#: steps each read once would otherwise become one expression as deep as the chain).
+INLINE_DEPTH = 12
 
 _key = sp.default_sort_key
 
@@ -105,6 +109,46 @@ def _cut(definitions, exprs, max_depth, fresh, memo):
     out_exprs = [rebuild(e) for e in exprs]
     out_defs.extend(pending_defs)
     return tuple(out_defs), out_exprs
+
+
+def inline_single_use(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr]):
+    """(definitions, exprs) with each definition that is read in one place only written into its
+    reader instead: a temporary read once shares nothing, and inside its reader CSE, the rewrites
+    and pair sharing see the whole expression (a hand-written recursion would not name it either).
+    A place is a distinct subexpression: one that occurs twice is computed once, by CSE. Only
+    definitions at most :data:`INLINE_DEPTH` deep (after their own readings are written in) are
+    written into their readers. Returns the inputs themselves when no definition is read once."""
+    uses: Counter = Counter()
+    seen: set = set()
+    for root in [e for _, e in definitions] + list(exprs):
+        if root.is_Symbol:
+            uses[root] += 1
+        stack = [root]
+        while stack:
+            x = stack.pop()
+            if x.is_Atom or x in seen:
+                continue
+            seen.add(x)
+            for a in x.args:
+                if a.is_Symbol:
+                    uses[a] += 1
+                else:
+                    stack.append(a)
+    once = {s for s, _ in definitions if uses[s] == 1}
+    if not once:
+        return definitions, exprs
+    sub: dict = {}
+    kept = []
+    memo: dict = {}
+    for s, e in definitions:  # a definition reads only those before it: one pass substitutes all
+        e = e.xreplace(sub) if sub else e
+        if s in once and height(e, memo) <= INLINE_DEPTH:
+            sub[s] = e
+        else:
+            kept.append((s, e))
+    if not sub:
+        return definitions, exprs
+    return tuple(kept), [e.xreplace(sub) for e in exprs]
 
 
 def dependency_order(defs: dict, order: Iterable[sp.Symbol]) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:

@@ -119,15 +119,17 @@ def local_transform(origin: Matrix, X: Matrix, theta, c=None, s=None) -> Matrix:
     return product(origin, joint_exp(X, theta, c, s))  # se3.compose
 
 
-def compose_tree(parents: Sequence[int], locals_: Sequence[Matrix]) -> list[Matrix]:
+def compose_tree(parents: Sequence[int], locals_: Sequence[Matrix], bind=None) -> list[Matrix]:
     """Poses of the links of a tree in the root frame, H_i = H_parent(i) L_i (eq. 4.5), in one pass;
     ``parents[i]`` is the index of link i's parent (earlier in the list) or −1 for the root's
-    children (whose parent pose is I, so H_i = L_i)."""
+    children (whose parent pose is I, so H_i = L_i). ``bind`` (a :meth:`.steps.Steps.bind`) is
+    applied to each pose composed, so that the next ones are written in its symbols."""
     out: list[Matrix] = []
     for p, L in zip(parents, locals_):
         if p >= len(out):
             raise ValueError(f"compose_tree: parent {p} comes after its child {len(out)}")
-        out.append(Matrix(L) if p < 0 else product(out[p], L))  # se3.compose
+        H = Matrix(L) if p < 0 else product(out[p], L)  # se3.compose
+        out.append(H if bind is None or p < 0 else bind(H))
     return out
 
 

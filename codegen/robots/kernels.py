@@ -8,6 +8,7 @@ import sympy as sp
 
 from screwgen.derivations import chain
 from screwgen.derivations.mechanism import Mechanism
+from screwgen.derivations.steps import Steps
 from screwgen.derivations.tree import Tree
 
 from ..registry import Kernel, KernelSpec, declare
@@ -23,18 +24,22 @@ CLAIMS_TORQUE = CLAIMS_JACOBIAN + ("chain:torques", "power:invariance")
 def _frame_functions(tree_for, link: int):
     """The derivations of one frame's kernels (their parameters are the kernels' arguments)."""
     def pose(q):
-        return tree_for(q).poses[link]
+        t = tree_for(q)
+        return t.steps.result(t.poses[link])
 
     def jacobians(q):
-        return tree_for(q).jacobians(link)
+        t = tree_for(q)
+        return t.steps.result(*t.jacobians(link))
 
     def twists(q, q_dot):
-        _, J_s, J_b = tree_for(q).jacobians(link)
-        return chain.twists(J_s, J_b, q_dot)
+        t = tree_for(q)
+        _, J_s, J_b = t.jacobians(link)
+        return t.steps.result(*chain.twists(J_s, J_b, q_dot))
 
     def torques(q, W_b):
-        _, _, J_b = tree_for(q).jacobians(link)
-        return chain.torques(J_b, W_b)
+        t = tree_for(q)
+        _, _, J_b = t.jacobians(link)
+        return t.steps.result(chain.torques(J_b, W_b))
 
     return pose, jacobians, twists, torques
 
@@ -62,7 +67,7 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
     def tree_for(q) -> Tree:
         key = tuple(q)
         if key not in cache:
-            cache[key] = Tree(robot, q)
+            cache[key] = Tree(robot, q, Steps())  # the kernels share its steps
         return cache[key]
 
     n, L = robot.n, len(robot.listed)
@@ -70,8 +75,8 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
     specs: list[KernelSpec] = []
 
     def fk(q):
-        c = tree_for(q)
-        return sp.Matrix.vstack(*[c.poses[i] for i in robot.listed])
+        t = tree_for(q)
+        return t.steps.result(sp.Matrix.vstack(*[t.poses[i] for i in robot.listed]))
 
     specs.append(KernelSpec("fk", (("q", Q),), (("H", Poses(L)),), fk,
                             f"Poses of the {L} links in the root frame, in the order LINKS, at q (order JOINTS).",

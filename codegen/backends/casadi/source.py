@@ -26,6 +26,9 @@ _RELATIONS = {sp.StrictLessThan: "<", sp.LessThan: "<=", sp.StrictGreaterThan: "
               sp.Equality: "==", sp.Unequality: "!="}
 _FOLDS = {sp.Min: "fmin", sp.Max: "fmax", sp.And: "logic_and", sp.Or: "logic_or"}
 CA = "_casadi"
+#: the most terms or factors one line of the generated source folds (Python compiles a chain of
+#: binary operators recursively; a few thousand exceed its limit)
+FOLD = 256
 
 
 @dataclass(frozen=True)
@@ -88,7 +91,13 @@ class _Printer:
             return f"{CA}.SX({x!r})" if math.isfinite(x) else f"{CA}.SX({'-' if x < 0 else ''}{CA}.inf)"
         if isinstance(e, (sp.Add, sp.Mul)):
             op = " + " if isinstance(e, sp.Add) else " * "
-            return "(" + op.join(self(a) for a in e.args) + ")"  # Python folds left
+            args = [self(a) for a in e.args]
+            code = "(" + op.join(args[:FOLD]) + ")"  # Python folds left
+            for i in range(FOLD, len(args), FOLD):
+                # a longer fold goes on from a local: the same left fold, the same SX graph, but
+                # no Python expression nests deeper than Python's compiler recurses
+                code = "(" + op.join([self._named(code)] + args[i:i + FOLD]) + ")"
+            return code
         if isinstance(e, sp.Pow):
             b, x = e.args
             cb = self(b)
