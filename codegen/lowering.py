@@ -54,6 +54,11 @@ def lower(k: Kernel) -> Lowered:
 def _lower(k: Kernel) -> Lowered:
     sym = k.symbolic()
     ops, temps, reduced = cse([e for _, m in sym.outputs for e in m], sym.steps)
+    # what the rewrites made deeper (c·(a + b) is one level more than ca + cb) cut again: no
+    # temporary or output is deeper than MAX_DEPTH (the same code, the same objects, when none is)
+    cut, reduced = straightline.split_deep(temps, reduced, keep=True)
+    if cut is not temps:
+        temps, reduced = straightline.rename(cut, reduced)
     outs = []
     pos = 0
     for a, m in sym.outputs:
@@ -105,14 +110,16 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
 
 
 def _cse(defs, flat):
-    """SymPy's CSE of the definitions and expressions together: (temporaries, reduced
-    expressions), the definitions among the temporaries in dependency order (still named as the
-    steps and CSE named them)."""
+    """CSE of the definitions and expressions together: (temporaries, reduced expressions), the
+    definitions among the temporaries in dependency order (still named as the steps and CSE named
+    them). Code without definitions goes through SymPy's ``cse``; code in steps through
+    :func:`~screwgen.codegen.straightline.tree_cse`."""
     temps_gen = sp.numbered_symbols("sg_t", real=True)
-    # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
-    replacements, reduced = sp.cse([e for _, e in defs] + list(flat), symbols=temps_gen, order="none")
     if not defs:
+        # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
+        replacements, reduced = sp.cse(list(flat), symbols=temps_gen, order="none")
         return tuple(replacements), reduced
+    replacements, reduced = straightline.tree_cse([e for _, e in defs] + list(flat), temps_gen)
     merged = dict(replacements)
     merged.update((s, e) for (s, _), e in zip(defs, reduced))
     temps = straightline.dependency_order(merged, [s for s, _ in defs] + [s for s, _ in replacements])
@@ -173,7 +180,7 @@ def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
     for c, ts in groups.items():
         if len(ts) < 2:
             continue
-        if all(t.could_extract_minus_sign() for t in ts):
+        if all(_negative(t) for t in ts):
             c = -c
         factored.append(sp.Mul(c, sp.Add(*[t / c for t in ts]), evaluate=False))
         for t in ts:
@@ -184,6 +191,16 @@ def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
     return sp.Add(*rest, *factored)
 
 
+def _negative(t: sp.Expr) -> bool:
+    """``t.could_extract_minus_sign()`` without building −t for a product (SymPy's Mul compares
+    itself with its negation first, which only matters for a complex infinite coefficient)."""
+    if t.is_Mul:
+        c = t.args[0]
+        return bool(c.is_Number and c.is_extended_negative)
+    return t.could_extract_minus_sign()
+
+
+@functools.lru_cache(maxsize=1 << 16)
 def count_ops(e: sp.Expr) -> int:
     """Floating-point operations as the printers emit them: + - * / and a function call each 1;
     x**n for an integer n > 0 is n-1 multiplications, for n < 0 one more (the division); sqrt 1;
@@ -217,8 +234,12 @@ def _plan(e: sp.Expr) -> tuple[int, list]:
     """(operations of ``e``'s own node, the subexpressions whose operations add to them)."""
     if isinstance(e, sp.Add):
         terms = e.args
-        n = len(terms) - 1 + (1 if all(t.could_extract_minus_sign() for t in terms) else 0)
-        return n, [-t if t.could_extract_minus_sign() else t for t in terms]
+        neg = [_negative(t) for t in terms]
+        n = len(terms) - 1 + (1 if all(neg) else 0)
+        # a negative term costs what its negation costs (the sign folds into a subtraction): the
+        # same factors, less the leading negation of a coefficient −1
+        n -= sum(1 for t, m in zip(terms, neg) if m and t.is_Mul and t.args[0] == -1)
+        return n, list(terms)
     if isinstance(e, sp.Mul):
         coeff, rest = e.as_coeff_Mul()
         num, den = [], []

@@ -51,21 +51,28 @@ def height(e: sp.Expr, memo: dict | None = None) -> int:
 
 
 def split_deep(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr],
-               max_depth: int = MAX_DEPTH, prefix: str = "sg_d"):
+               max_depth: int = MAX_DEPTH, prefix: str = "sg_d", keep: bool = False):
     """(definitions, exprs) with every subexpression that would make an expression deeper than
     ``max_depth`` made a temporary of its own (named ``prefix0``, ``prefix1``, …), defined just
     before its first user. Returns the inputs themselves (the same objects) when nothing is that
-    deep."""
+    deep. ``keep``: sums and products around a cut keep their form as it is (an unevaluated
+    c·(a + b) is not distributed again), as code already lowered needs."""
     memo: dict = {}
     fresh = sp.numbered_symbols(prefix, real=True)
     for _ in range(8):  # a rebuilt sum or product can re-associate (2·(a + b) → 2a + 2b): cut again
         if all(height(r, memo) <= max_depth for r in [e for _, e in definitions] + list(exprs)):
             return definitions, exprs
-        definitions, exprs = _cut(definitions, exprs, max_depth, fresh, memo)
+        definitions, exprs = _cut(definitions, exprs, max_depth, fresh, memo, keep)
     raise ValueError(f"an expression could not be cut to depth {max_depth}")
 
 
-def _cut(definitions, exprs, max_depth, fresh, memo):
+def _rebuilt(x: sp.Expr, args: list, keep: bool) -> sp.Expr:
+    if keep and isinstance(x, (sp.Add, sp.Mul)):
+        return x.func(*args, evaluate=False)
+    return x.func(*args)
+
+
+def _cut(definitions, exprs, max_depth, fresh, memo, keep):
     new: dict = {}  # subexpression -> (rebuilt, its height after the cuts)
     cut: dict = {}  # subexpression -> the temporary that holds it
     pending_defs: list = []
@@ -96,7 +103,7 @@ def _cut(definitions, exprs, max_depth, fresh, memo):
                         pending_defs.append((s, r))
                     r, h = s, 0
                 args.append(r)
-            rebuilt = x.func(*args) if any(r is not a for r, a in zip(args, x.args)) else x
+            rebuilt = _rebuilt(x, args, keep) if any(r is not a for r, a in zip(args, x.args)) else x
             new[x] = (rebuilt, height(rebuilt, memo))
         return new[root][0]
 
@@ -151,6 +158,61 @@ def inline_single_use(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: S
     return tuple(kept), [e.xreplace(sub) for e in exprs]
 
 
+def tree_cse(exprs: Sequence[sp.Expr], symbols: Iterable[sp.Symbol]):
+    """Common subexpressions of ``exprs`` made temporaries, SymPy's ``tree_cse`` without its
+    optimisations pass and without recursion: a subexpression reached twice (a repeated one's own
+    parts are not counted again) becomes the next of ``symbols``. Returns (replacements in
+    dependency order, reduced expressions), as ``sympy.cse`` does.
+
+    SymPy's ``cse`` also runs ``opt_cse`` first, which shares parts of sums and products; on code
+    written as steps that is :func:`~screwgen.codegen.sharing.share_pairs`'s job, and ``opt_cse``
+    was the dearest part of CSE there."""
+    repeated: set = set()
+    seen: set = set()
+    names: set = set()
+    stack = list(exprs)
+    while stack:
+        x = stack.pop()
+        if x.is_Atom:
+            if x.is_Symbol:
+                names.add(x.name)
+            continue
+        if x in seen:
+            repeated.add(x)
+            continue
+        seen.add(x)
+        stack.extend(x.args)
+    fresh = (t for t in symbols if t.name not in names)
+    done: dict = {}
+    replacements: list = []
+    reduced = []
+    for root in exprs:
+        stack = [root]
+        while stack:  # post-order, arguments left to right: the temporaries in SymPy's order
+            x = stack[-1]
+            if x in done:
+                stack.pop()
+                continue
+            if x.is_Atom or not x.args:
+                done[x] = x
+                stack.pop()
+                continue
+            todo = [a for a in x.args if a not in done]
+            if todo:
+                stack.extend(reversed(todo))
+                continue
+            stack.pop()
+            args = [done[a] for a in x.args]
+            new = x.func(*args) if any(a is not b for a, b in zip(args, x.args)) else x
+            if x in repeated:
+                t = next(fresh)
+                replacements.append((t, new))
+                new = t
+            done[x] = new
+        reduced.append(done[root])
+    return replacements, reduced
+
+
 def dependency_order(defs: dict, order: Iterable[sp.Symbol]) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
     """The definitions ``defs`` (symbol -> expression) listed so that each comes after the
     definitions it uses: in ``order``, each preceded by those of its dependencies not yet listed
@@ -175,14 +237,19 @@ def dependency_order(defs: dict, order: Iterable[sp.Symbol]) -> tuple[tuple[sp.S
     return tuple((x, defs[x]) for x in placed)
 
 
+def _negated_atom(e: sp.Expr) -> bool:
+    return e.is_Mul and len(e.args) == 2 and e.args[0] is sp.S.NegativeOne and e.args[1].is_Atom
+
+
 def substitute_aliases(temps: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence[sp.Expr]):
-    """(temps, exprs) without the temporaries defined as a bare symbol or number: their users
-    read what they stand for instead."""
+    """(temps, exprs) without the temporaries defined as a bare symbol or number, or as −x for a
+    symbol x (CSE names a −x that repeats, an operation that a sum reading x saves by subtracting):
+    their users read what they stand for instead."""
     alias: dict = {}
     kept = []
     for s, e in temps:
         e = e.xreplace(alias) if alias else e
-        if e.is_Symbol or e.is_Number:
+        if e.is_Symbol or e.is_Number or _negated_atom(e):
             alias[s] = e
         else:
             kept.append((s, e))

@@ -98,6 +98,16 @@ def nested_sin(x: Scalar) -> Scalar:
     return y
 
 
+@kernel(outputs=("y",))
+def thirds(c: Vec3) -> Scalar:
+    """y = y c0/3 + c1/3 + 1/5, N times, from y = c2 (1/3 shared by two terms: the lowering
+    writes (y c0 + c1)/3, one level deeper per step than SymPy stores it)."""
+    y = c[2]
+    for _ in range(N):
+        y = y * c[0] / 3 + c[1] / 3 + sp.Rational(1, 5)
+    return y
+
+
 @kernel(outputs=("p",))
 def horner(x: Scalar, c: Vec3) -> Scalar:
     """p = (p c0 + c1) c2 - x, N times, from p = x."""
@@ -114,15 +124,18 @@ def wide_sum(c: Vec3) -> Scalar:
 '''
 
 
-def _reference(x: float, cv: list[float], n: int) -> tuple[float, float, float]:
+def _reference(x: float, cv: list[float], n: int) -> tuple[float, float, float, float]:
     y = x
     for _ in range(n):
         y = math.sin(y) / 2 + x
+    t = cv[2]
+    for _ in range(n):
+        t = (t * cv[0] + cv[1]) / 3 + 0.2
     p = x
     for _ in range(n):
         p = (p * cv[0] + cv[1]) * cv[2] - x
     s = math.fsum(cv[k % 3] * cv[(k + 1) % 3] * (k + 1) / 7 for k in range(4 * n))
-    return y, p, s
+    return y, p, s, t
 
 
 def _load(name: str, init: Path):
@@ -151,17 +164,62 @@ def test_a_user_module_with_very_deep_expressions_generates_and_runs(tmp_path):
     xs = rng.uniform(-1, 1, 8)
     cs = rng.uniform(0.4, 0.9, (8, 3))
     want = np.array([_reference(float(xv), list(cv), n) for xv, cv in zip(xs, cs)])
-    got_np = [npm.nested_sin(xs), npm.horner(xs, cs), npm.wide_sum(cs)]
-    for k in range(3):
+    got_np = [npm.nested_sin(xs), npm.horner(xs, cs), npm.wide_sum(cs), npm.thirds(cs)]
+    for k in range(4):
         np.testing.assert_allclose(got_np[k], want[:, k], rtol=1e-12, atol=1e-14)
-    f32 = [npm.nested_sin(xs.astype(np.float32)), npm.horner(xs.astype(np.float32), cs.astype(np.float32)),
-           npm.wide_sum(cs.astype(np.float32))]
-    for k in range(3):
+    x32, c32 = xs.astype(np.float32), cs.astype(np.float32)
+    f32 = [npm.nested_sin(x32), npm.horner(x32, c32), npm.wide_sum(c32), npm.thirds(c32)]
+    for k in range(4):
         assert f32[k].dtype == np.float32
         np.testing.assert_allclose(f32[k], want[:, k], rtol=2e-4, atol=2e-4)
     for i in range(3):
-        got = [float(cam.nested_sin(xs[i])), float(cam.horner(xs[i], cs[i])), float(cam.wide_sum(cs[i]))]
+        got = [float(cam.nested_sin(xs[i])), float(cam.horner(xs[i], cs[i])), float(cam.wide_sum(cs[i])),
+               float(cam.thirds(cs[i]))]
         np.testing.assert_allclose(got, want[i], rtol=1e-12, atol=1e-14)
     # the C is what the loops run; every temporary of bounded depth, so the files stay readable
     text = (out / "c" / "deep.c").read_text()
     assert "sg_t" in text and max(line.count("(") for line in text.splitlines()) < 4 * MAX_DEPTH
+
+
+def _planar_poe(n: int) -> dict:
+    """n revolute joints about z through (0.01 i, 0.02 sin i, 0) and a tool 0.1 above the last."""
+    S = [[0, 0, 1, 0.02 * math.sin(i), -0.01 * i, 0] for i in range(n)]
+    return {"name": f"planar{n}", "frame": "tool", "joints": [f"j{i}" for i in range(n)],
+            "M": [[1, 0, 0, 0.01 * n], [0, 1, 0, 0], [0, 0, 1, 0.1], [0, 0, 0, 1]], "S": S}
+
+
+def test_a_300_joint_chain_generates_and_agrees_with_modern_robotics(tmp_path):
+    """A product of 300 exponentials (each link's pose nested in the next, 600 levels written out):
+    generated through ``screwgen robot`` with every kernel, NumPy and CasADi agree with Modern
+    Robotics' FKinSpace and JacobianSpace."""
+    import json
+
+    import modern_robotics as mr
+
+    n = 300
+    desc = _planar_poe(n)
+    (tmp_path / "chain.json").write_text(json.dumps(desc))
+    exe = Path(sys.executable).parent / "screwgen"
+    r = subprocess.run([str(exe), "robot", "chain.json", "--out", "out", "--no-build"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout + r.stderr
+    out = tmp_path / "out"
+    npm = _load("planar300_np", out / "numpy" / "__init__.py")
+    cam = _load("planar300_ca", out / "casadi" / "__init__.py")
+    rng = np.random.default_rng(5)
+    Q = rng.uniform(-0.3, 0.3, (3, n))
+    S = np.array(desc["S"], float).T
+    M = np.array(desc["M"], float)
+    for q in Q:
+        H = mr.FKinSpace(M, S, q)
+        J_s = mr.JacobianSpace(S, q)
+        J_b = mr.Adjoint(mr.TransInv(H)) @ J_s
+        np.testing.assert_allclose(npm.fk(q)[0], H, atol=1e-12)
+        for got in (npm.tool_jacobians(q), [np.array(m) for m in cam.tool_jacobians(q)]):
+            np.testing.assert_allclose(got[0], H, atol=1e-12)
+            np.testing.assert_allclose(got[1], J_s, atol=1e-12)
+            np.testing.assert_allclose(got[2], J_b, atol=1e-12)
+        q_dot = rng.normal(size=n)
+        T_s, T_b = npm.tool_twists(q, q_dot)
+        np.testing.assert_allclose(T_s, J_s @ q_dot, atol=1e-11)
+        np.testing.assert_allclose(T_b, J_b @ q_dot, atol=1e-11)

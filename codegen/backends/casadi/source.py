@@ -29,6 +29,22 @@ CA = "_casadi"
 #: the most terms or factors one line of the generated source folds (Python compiles a chain of
 #: binary operators recursively; a few thousand exceed its limit)
 FOLD = 256
+#: code nested deeper than this (in parentheses) goes into a local: Python's parser refuses 200
+NEST = 100
+
+
+def _nesting(code: str) -> int:
+    """The deepest nesting of parentheses in ``code`` (at most its count of them)."""
+    if code.count("(") <= NEST:
+        return code.count("(")
+    depth = deepest = 0
+    for ch in code:
+        if ch == "(":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch == ")":
+            depth -= 1
+    return deepest
 
 
 @dataclass(frozen=True)
@@ -68,7 +84,7 @@ class _Printer:
         if e in self.done:
             return self.done[e]
         code = self._code(e)
-        if self.uses.get(e, 0) > 1 and not isinstance(e, sp.Symbol):
+        if (self.uses.get(e, 0) > 1 or _nesting(code) > NEST) and not isinstance(e, sp.Symbol):
             local = f"_n{len(self.lines)}"
             self.lines.append(f"{local} = {code}")
             code = local
