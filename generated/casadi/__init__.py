@@ -796,9 +796,9 @@ def _build_screw_axis():
     T_5 = T[5, 0]
     _n0 = _casadi.fabs(T_0)
     _n1 = _casadi.fabs(T_1)
-    _n2 = _casadi.if_else(_casadi.logic_or(_n0 < _n1, _n1 != _n1), _n1, _n0)
+    _n2 = _casadi.if_else(_n0 < _n1, _n1, _casadi.if_else(_n1 <= _n0, _n0, (_n0 + _n1)))
     _n3 = _casadi.fabs(T_2)
-    _n4 = _casadi.if_else(_casadi.logic_or(_n2 < _n3, _n3 != _n3), _n3, _n2)
+    _n4 = _casadi.if_else(_n2 < _n3, _n3, _casadi.if_else(_n3 <= _n2, _n2, (_n2 + _n3)))
     sg_t0 = _n4
     _n6 = _casadi.SX(0.0)
     sg_t1 = (sg_t0 == _n6)
@@ -815,9 +815,9 @@ def _build_screw_axis():
     sg_t7 = (sg_t2 * _casadi.if_else(sg_t1, _n8, (1 / sg_t6)))
     _n19 = _casadi.fabs(T_3)
     _n20 = _casadi.fabs(T_4)
-    _n21 = _casadi.if_else(_casadi.logic_or(_n19 < _n20, _n20 != _n20), _n20, _n19)
+    _n21 = _casadi.if_else(_n19 < _n20, _n20, _casadi.if_else(_n20 <= _n19, _n19, (_n19 + _n20)))
     _n22 = _casadi.fabs(T_5)
-    _n23 = _casadi.if_else(_casadi.logic_or(_n21 < _n22, _n22 != _n22), _n22, _n21)
+    _n23 = _casadi.if_else(_n21 < _n22, _n22, _casadi.if_else(_n22 <= _n21, _n21, (_n21 + _n22)))
     sg_t8 = _n23
     sg_t9 = (sg_t8 == _n6)
     sg_t10 = _casadi.if_else(sg_t9, _n8, (1 / sg_t8))
@@ -864,9 +864,9 @@ def _build_wrench_axis():
     W_5 = W[5, 0]
     _n0 = _casadi.fabs(W_3)
     _n1 = _casadi.fabs(W_4)
-    _n2 = _casadi.if_else(_casadi.logic_or(_n0 < _n1, _n1 != _n1), _n1, _n0)
+    _n2 = _casadi.if_else(_n0 < _n1, _n1, _casadi.if_else(_n1 <= _n0, _n0, (_n0 + _n1)))
     _n3 = _casadi.fabs(W_5)
-    _n4 = _casadi.if_else(_casadi.logic_or(_n2 < _n3, _n3 != _n3), _n3, _n2)
+    _n4 = _casadi.if_else(_n2 < _n3, _n3, _casadi.if_else(_n3 <= _n2, _n2, (_n2 + _n3)))
     sg_t0 = _n4
     _n6 = _casadi.SX(0.0)
     sg_t1 = (sg_t0 == _n6)
@@ -883,9 +883,9 @@ def _build_wrench_axis():
     sg_t7 = (sg_t2 * _casadi.if_else(sg_t1, _n8, (1 / sg_t6)))
     _n19 = _casadi.fabs(W_0)
     _n20 = _casadi.fabs(W_1)
-    _n21 = _casadi.if_else(_casadi.logic_or(_n19 < _n20, _n20 != _n20), _n20, _n19)
+    _n21 = _casadi.if_else(_n19 < _n20, _n20, _casadi.if_else(_n20 <= _n19, _n19, (_n19 + _n20)))
     _n22 = _casadi.fabs(W_2)
-    _n23 = _casadi.if_else(_casadi.logic_or(_n21 < _n22, _n22 != _n22), _n22, _n21)
+    _n23 = _casadi.if_else(_n21 < _n22, _n22, _casadi.if_else(_n22 <= _n21, _n21, (_n21 + _n22)))
     sg_t8 = _n23
     sg_t9 = (sg_t8 == _n6)
     sg_t10 = _casadi.if_else(sg_t9, _n8, (1 / sg_t8))

@@ -24,7 +24,7 @@ FUNCS = {
 }
 _RELATIONS = {sp.StrictLessThan: "<", sp.LessThan: "<=", sp.StrictGreaterThan: ">", sp.GreaterThan: ">=",
               sp.Equality: "==", sp.Unequality: "!="}
-_FOLDS = {sp.Min: "fmin", sp.Max: "fmax", sp.And: "logic_and", sp.Or: "logic_or"}
+_FOLDS = {sp.And: "logic_and", sp.Or: "logic_or"}
 CA = "_casadi"
 #: the most terms or factors one line of the generated source folds (Python compiles a chain of
 #: binary operators recursively; a few thousand exceed its limit)
@@ -166,17 +166,21 @@ class _Printer:
 
     def _nan_select(self, e) -> str:
         """Max or Min as if_else, never fmax/fmin: a NaN argument is returned, not dropped
-        (``if_else(x < c, c, x)`` keeps a NaN x; fmax(NaN, c) is c)."""
-        op = "<" if isinstance(e, sp.Max) else ">"
+        (fmax(NaN, c) is c). Against a number c, ``if_else(x < c, c, x)`` keeps a NaN x. Between
+        two expressions, ``if_else(a < b, b, if_else(b <= a, a, a + b))``: both comparisons are
+        false only when one side is NaN, and then a + b is NaN (a test ``b != b`` would not do:
+        CasADi simplifies a node compared with itself to false)."""
+        less, not_more = ("<", "<=") if isinstance(e, sp.Max) else (">", ">=")
         nums = [a for a in e.args if a.is_number]
         rest = [a for a in e.args if not a.is_number]
         out = self._named(self(rest[0]) if rest else self(nums.pop()))
         for b in rest[1:]:
             cb = self._named(self(b))
-            out = self._named(f"{CA}.if_else({CA}.logic_or({out} {op} {cb}, {cb} != {cb}), {cb}, {out})")
+            out = self._named(f"{CA}.if_else({out} {less} {cb}, {cb}, "
+                              f"{CA}.if_else({cb} {not_more} {out}, {out}, ({out} + {cb})))")
         for c in nums:
             cc = self(c)
-            out = f"{CA}.if_else({out} {op} {cc}, {cc}, {out})"
+            out = f"{CA}.if_else({out} {less} {cc}, {cc}, {out})"
         return out
 
 
