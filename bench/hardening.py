@@ -9,7 +9,6 @@ raised, so the table shows how many of how many.
 """
 from __future__ import annotations
 
-import contextlib
 import sys
 import tempfile
 from pathlib import Path
@@ -38,14 +37,16 @@ def _fails(fn, *args) -> bool:
 
 # --- NaN injections -------------------------------------------------------------------------------
 
-def nan_counts(kernels, call_c, call=None) -> tuple[int, int]:
-    """(cases, failures): one case per kernel × input entry × sample × backend; a failure is a case
-    whose NaN is lost in an output entry that depends on it."""
+def nan_counts(kernels, ways=None) -> tuple[int, int]:
+    """(cases, failures): one case per kernel × input entry × sample × way a backend runs
+    (``harness.WAYS`` unless given); a failure is a case whose NaN is lost in an output entry that
+    depends on it."""
+    import harness
     import test_nan
     tried = failed = 0
     for k in kernels:
-        for backend in test_nan.BACKENDS:
-            lost = test_nan.lost_nan(k, backend, call_c, call)
+        for way in harness.WAYS if ways is None else ways:
+            lost = test_nan.lost_nan(k, way)
             tried += lost.shape[0] * lost.shape[1]
             failed += int(lost.any(axis=2).sum())
     return tried, failed
@@ -57,7 +58,7 @@ def dtype_counts(kernels, fn_of=None) -> tuple[int, int]:
     """(cases, failures): kernel × dtype × batch shape (5,) and () × NumPy path (compiled, pure)."""
     import screwgen.numpy as sg
     import test_numpy_dtypes as td
-    from harness import samples
+    from screwgen.codegen.samples import samples
     fn_of = fn_of or (lambda k: getattr(sg, k.name))
     tried = failed = 0
     for path in ("compiled", "pure"):
@@ -172,30 +173,18 @@ def derivative_errors(names=None, derivatives=None) -> dict[str, tuple[float, fl
 
 # --- the section ------------------------------------------------------------------------------------
 
-@contextlib.contextmanager
-def _c_caller(workdir: Path):
-    """call_c for generated/c/screwgen.c compiled into a shared library (as the tests' fixture)."""
-    import harness
-    so = workdir / "hardening" / "libscrewgen.so"
-    so.parent.mkdir(parents=True, exist_ok=True)
-    harness.compile_shared(harness.C_SOURCE, so)
-    lib = harness.CLibrary(so, harness.KERNELS)
-    yield lambda k, *inputs, single=False: lib.call(k, *inputs, single=single)
-
-
 def section(ctx) -> str:
     import harness
     import test_derivatives as tdv
     import test_nan
     kernels = harness.KERNELS
-    with _c_caller(ctx.workdir) as call_c:
-        nan = nan_counts(kernels, call_c)
+    nan = nan_counts(kernels)
     derivs = derivative_errors()
     d_tried = sum(v[2] for v in derivs.values())
     d_failed = sum(v[3] for v in derivs.values())
     rows = [
         (f"NaN injections ({len(kernels)} kernels × every input entry × {len(test_nan.SETS)} samples × "
-         f"{len(test_nan.BACKENDS)} backends)", *nan),
+         f"{len(harness.WAYS)} ways of running the backends: {', '.join(w.label for w in harness.WAYS)})", *nan),
         (f"dtypes ({len(kernels)} kernels × 7 dtypes × 2 batch shapes × 2 NumPy paths)", *dtype_counts(kernels)),
         ("names (reserved and malformed kernel, output, argument and target names)", *name_counts()),
         (f"concurrent runs ({CONCURRENT_RUNS} × 2 concurrent writers of 16 writes; a mixed tree fails)",

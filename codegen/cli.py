@@ -24,6 +24,7 @@ def _kernels(module: str | None):
 
     from . import generate as gen
     from .registry import kernels_of
+    from .target import Target
 
     if module is None:
         return gen.chapter_kernels(), gen.CHAPTER_TARGET
@@ -32,7 +33,7 @@ def _kernels(module: str | None):
     if not ks:
         raise ValueError(f"{module} declares no kernels (decorate functions with @kernel)")
     stem = Path(module).stem
-    return ks, gen.Target(stem, "sg", Path(module).name)
+    return ks, Target(stem, "sg", Path(module).name)
 
 
 def _list(args, ap) -> int:
@@ -49,6 +50,7 @@ def _generate(args, ap) -> int:
 
     from . import fsio
     from . import generate as gen
+    from .target import Target, regenerate_with
 
     if args.module is not None and args.out is None:
         ap.error("--out is required with a user module")
@@ -59,9 +61,8 @@ def _generate(args, ap) -> int:
     regenerate = target.regenerate
     if args.module is not None:  # the command line that regenerates these files, options included
         opts = (f" --name {args.name}" if args.name else "") + (f" --prefix {args.prefix}" if args.prefix != "sg" else "")
-        regenerate = (f"change the declarations and run `screwgen generate {Path(args.module).name}{opts} --out DIR`, "
-                      "DIR the folder that holds c/, numpy/ and casadi/")
-    target = gen.Target(args.name or target.name, args.prefix, target.source, regenerate=regenerate)
+        regenerate = regenerate_with(f"screwgen generate {Path(args.module).name}{opts} --out DIR")
+    target = Target(args.name or target.name, args.prefix, target.source, regenerate=regenerate)
     # One lock over writing and building: a concurrent run neither interleaves its files with
     # ours nor compiles a tree half of which is the other's.
     with fsio.locked(out):
@@ -78,14 +79,15 @@ def _build(out, quiet: bool = False) -> None:
     from . import build
 
     try:
-        path, built = build.build_loops(out)
-    except RuntimeError as e:
-        # Still a usable tree: the NumPy module falls back to pure NumPy.
-        print(f"screwgen: warning: {e}\nscrewgen: the NumPy module will run in pure NumPy",
+        made = build.build(out)
+    except build.BuildError as e:
+        # Still a usable tree: the backend says what its files do without the build.
+        print(f"screwgen: warning: {e}" + (f"\nscrewgen: {e.backend.without_build}" if e.backend.without_build else ""),
               file=sys.stderr)
     else:
         if not quiet:
-            print(f"screwgen: compiled loops {'built' if built else 'up to date'}: {path}")
+            for m in made:
+                print(f"screwgen: {m.what} {'built' if m.built else 'up to date'}: {m.path}")
 
 
 def _robot(args, ap) -> int:

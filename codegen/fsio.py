@@ -10,8 +10,8 @@ which lasts microseconds).
 ``locked`` makes runs into one folder take turns (an ``fcntl.flock`` on ``DIR/.screwgen.lock``;
 ``msvcrt.locking`` where there is no fcntl), and
 ``remove_leftovers`` deletes what a killed run leaves behind: its ``.NAME.XXXXXXXX.tmp`` files,
-``.NAME.<12 hex>.old`` backups and ``numpy/.build-XXXXXXXX`` folders (only names of exactly those
-shapes, which screwgen alone makes). That includes the backups a failed undo keeps and names: the
+``.NAME.<12 hex>.old`` backups and the ``.build-XXXXXXXX`` folders a backend's build makes beside
+what it builds (only names of exactly those shapes, which screwgen alone makes). That includes the backups a failed undo keeps and names: the
 previous generation's bytes, which the next run into the folder replaces by a whole new tree.
 """
 from __future__ import annotations
@@ -210,9 +210,11 @@ def locked(root: str | Path, timeout: float = 600.0):
                 root.rmdir()  # only if empty: a run that wrote nothing leaves no folder
 
 
-# The names _temporary (mkstemp's 8 letters), write_tree's backups and build.py's build folders get.
+#: the prefix of a build's temporary folder (``tempfile.TemporaryDirectory(prefix=BUILD_PREFIX)``)
+BUILD_PREFIX = ".build-"
+# The names _temporary (mkstemp's 8 letters), write_tree's backups and the build folders get.
 _LEFTOVER_FILE = re.compile(r"\..+\.([a-z0-9_]{8}\.tmp|[0-9a-f]{12}\.old)")
-_LEFTOVER_DIR = re.compile(r"\.build-[a-z0-9_]{8}")
+_LEFTOVER_DIR = re.compile(re.escape(BUILD_PREFIX) + r"[a-z0-9_]{8}")
 
 
 def remove_leftovers(root: str | Path, subfolders: Iterable[str]) -> list[str]:

@@ -177,8 +177,8 @@ def write_outputs(root: str | Path, target: str, files: dict[str, bytes], source
         if not _is_relative(rel) or Path(rel).name.startswith(PREFIX):
             raise ValueError(f"output path {rel!r} is not a plain relative path")
     with fsio.locked(root):
-        changes = Changes(cleaned=fsio.remove_leftovers(
-            root, {Path(rel).parent.as_posix() for rel in files} | {"numpy"}))
+        # a build's leftovers lie beside what it builds, in a folder of the files it is built from
+        changes = Changes(cleaned=fsio.remove_leftovers(root, {Path(rel).parent.as_posix() for rel in files}))
         own = _load(root, target)
         recorded = dict(own[0]) if own else {}
         if own and None not in (own[1], source) and own[1] != source:

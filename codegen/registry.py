@@ -40,15 +40,12 @@ _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # whole names only: fullmatch, ne
 
 
 def validate_identifier(name: str, what: str) -> str:
-    """Names reach generated C and Python: accept only plain identifiers, never pasted text."""
+    """Names reach generated C and Python: accept only plain identifiers, never pasted text. Which
+    identifiers a language or its generated code reserves is for the backends to say, when
+    rendering with them (:func:`screwgen.codegen.backends.base.check_names`)."""
     if not isinstance(name, str) or not _IDENT.fullmatch(name):
         raise ValueError(f"{what} {name!r} is not a valid identifier (letters, digits, '_'; "
                          "starting with a letter)")
-    from .backends import BACKENDS, reserved_by  # each backend says what it reserves
-
-    why = reserved_by(name, BACKENDS)
-    if why is not None:
-        raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
     return name
 
 

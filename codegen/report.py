@@ -22,7 +22,6 @@ that does not exist.
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import sys
 import time
@@ -33,9 +32,8 @@ from screwgen.derivations import claims as registry
 from screwgen.derivations.claims.chapter import CHAPTER, CHAPTER_FILE, CHAPTER_SHA256, KIND_PLURALS, KIND_TITLES, KINDS
 
 from . import report_html
-from .chapter import CHAPTER_MODULES as KERNEL_MODULES
+from .chapter import chapter_kernels
 from .fsio import write_tree
-from .registry import kernels_of
 
 VERDICT = {
     registry.PROVEN: "proven as printed",
@@ -48,16 +46,9 @@ VERDICT = {
 def kernels_by_claim() -> dict[str, list[str]]:
     """Claim id -> names of the kernels whose derivation rests on it."""
     out: dict[str, list[str]] = {}
-    for name in KERNEL_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as e:
-            if e.name == name:
-                continue  # an optional kernel module that does not exist (yet)
-            raise
-        for k in kernels_of(module):
-            for c in k.claims:
-                out.setdefault(c, []).append(k.name)
+    for k in chapter_kernels():
+        for c in k.claims:
+            out.setdefault(c, []).append(k.name)
     return {c: sorted(set(ks)) for c, ks in out.items()}
 
 

@@ -1,39 +1,32 @@
-"""Session fixtures: the generated C compiled once into a shared library, and the callers.
-
-``call_c(kernel, *inputs, single=False)`` takes and returns NumPy arrays shaped like the NumPy
-backend's; ctypes signatures come from the kernel registry, so new kernels are covered as soon as
-they are registered (see ``harness.py`` for ``call_numpy``, ``call_casadi``, ``call_sympy``).
-``chapter_lines`` is the chapter's text, from the file ``$SCREWGEN_CHAPTER`` names.
+"""Session fixtures: the generated C compiled once into a shared library, and the callers of
+``harness.py`` as fixtures (``call_c(kernel, *inputs, single=False)`` takes and returns NumPy
+arrays shaped like the NumPy backend's; ctypes signatures come from the kernel registry, so new
+kernels are covered as soon as they are registered). ``chapter_lines`` is the chapter's text,
+from the file ``$SCREWGEN_CHAPTER`` names.
 """
 from __future__ import annotations
 
 import hashlib
 import os
-import shutil
 from pathlib import Path
 
 import pytest
 
 import harness
+from screwgen.codegen.cbridge import CLibrary
 from screwgen.derivations.claims.chapter import CHAPTER_FILE, CHAPTER_SHA256
 
 
 @pytest.fixture(scope="session")
-def c_library(tmp_path_factory) -> harness.CLibrary:
+def c_library() -> CLibrary:
     """generated/c/screwgen.c built with ``cc -O2 -shared -fPIC -std=c99``, once per session."""
-    if shutil.which("cc") is None:
-        pytest.fail("no C compiler `cc` on PATH: install gcc (apt-get install gcc)")
-    out = tmp_path_factory.mktemp("clib") / "libscrewgen.so"
-    harness.compile_shared(harness.C_SOURCE, out)
-    return harness.CLibrary(out, harness.KERNELS)
+    return harness.c_library()
 
 
 @pytest.fixture(scope="session")
 def call_c(c_library):
     """call_c(kernel, *inputs, single=False) -> array or tuple of arrays."""
-    def call(k, *inputs, single=False):
-        return c_library.call(k, *inputs, single=single)
-    return call
+    return harness.call_c
 
 
 @pytest.fixture(scope="session")

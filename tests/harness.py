@@ -1,31 +1,37 @@
-"""The test harness: the kernel registry, valid sample inputs, and one caller per backend.
+"""The test harness: the kernel registry, and the one map from each backend to the ways its
+generated code is called (:data:`CALLERS`), which every test comparing the backends iterates.
 
 Everything here is generic over the registry (``chapter_kernels()``), so a kernel added to
-``codegen/kernels*.py`` is compiled, called and compared without touching the tests.
+``codegen/kernels*.py`` is compiled, called and compared without touching the tests; a backend
+added to :data:`CALLERS` (one line) is compared with SymPy and the other backends by every test
+that iterates it.
 
-    call_c(k, *inputs, single=False)   the generated C (ctypes on a shared library built once)
-    call_numpy(k, *inputs)             screwgen.numpy (numpy_paths: compiled loops and pure NumPy)
-    call_casadi(k, *inputs)            screwgen.casadi, numbers in
-    call_sympy(k, *inputs)             the kernel's own SymPy expressions, evaluated in mpmath
+    CALLERS["c"]        C double and float (ctypes on generated/c/screwgen.c, compiled once)
+    CALLERS["numpy"]    screwgen.numpy through its compiled loops and in pure NumPy
+    CALLERS["casadi"]   screwgen.casadi, numbers in
+    call_sympy(k, *inputs)   the kernel's own SymPy expressions, evaluated in mpmath (the reference)
 
 All take and return NumPy arrays shaped like the NumPy backend's: a leading batch shape, then the
-argument's trailing shape ((), (n,) or (r, c)); several outputs come back as a tuple.
-
-Samples (``samples(k, name)``, :mod:`screwgen.codegen.samples`) are *valid* inputs for the kernel,
-drawn by each argument's type: rigid transforms for SE3, rotations for SO3, the rate of a motion
-through the argument a rate is declared the rate of (Ṙ = ω̃R, Ḣ = T̃H), skew matrices for so3/se3.
+argument's trailing shape ((), (n,) or (r, c)); several outputs come back as a tuple. Valid sample
+inputs are :func:`screwgen.codegen.samples.samples` (drawn by each argument's type).
 """
 from __future__ import annotations
 
+import atexit
 import functools
+import importlib
+import shutil
+import tempfile
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 import mpmath
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen import cbridge
 from screwgen.codegen import samples as sampling
+from screwgen.codegen.cbridge import CLibrary, batched, compile_shared
 from screwgen.codegen.chapter import chapter_kernels
 from screwgen.codegen.registry import Argument, Kernel
 
@@ -82,43 +88,40 @@ def assert_outputs_close(k: Kernel, actual, expected, rtol=RTOL_DOUBLE, what="",
 
 
 # --------------------------------------------------------------------------------------------
-# samples: screwgen.codegen.samples, keyed by each argument's type (shared with bench/inputs.py)
+# the backends' callers
 # --------------------------------------------------------------------------------------------
 
-hat3, hat6, rodrigues, quat_to_rot, rp, unit = (
-    sampling.hat3, sampling.hat6, sampling.rodrigues, sampling.quat_to_rot, sampling.rp, sampling.unit)
-SAMPLE_SETS = sampling.SAMPLE_SETS
-samples = sampling.samples
-stack = sampling.stack
+@functools.cache
+def c_library() -> CLibrary:
+    """generated/c/screwgen.c built with ``cc -O2 -shared -fPIC -std=c99``, once per process."""
+    if shutil.which("cc") is None:
+        raise RuntimeError("no C compiler `cc` on PATH: install gcc (apt-get install gcc)")
+    tmp = Path(tempfile.mkdtemp(prefix="screwgen-clib-"))
+    atexit.register(shutil.rmtree, tmp, True)
+    return CLibrary(compile_shared(C_SOURCE, tmp / "libscrewgen.so"), KERNELS)
 
 
-# --------------------------------------------------------------------------------------------
-# C (screwgen.codegen.cbridge), and the batching the per-sample callers share
-# --------------------------------------------------------------------------------------------
+def call_c(k: Kernel, *inputs, single: bool = False):
+    """sg_k (or sg_k_f, inputs rounded to float) on the inputs."""
+    return c_library().call(k, *inputs, single=single)
 
-compile_shared = cbridge.compile_shared
-CLibrary = cbridge.CLibrary
-_batched = cbridge.batched
-
-
-# --------------------------------------------------------------------------------------------
-# NumPy, CasADi, SymPy
-# --------------------------------------------------------------------------------------------
 
 def call_numpy(k: Kernel, *inputs):
     import screwgen.numpy as sg
     return getattr(sg, k.name)(*inputs)
 
 
+def call_numpy_path(k: Kernel, *inputs, compiled: bool):
+    """screwgen.numpy's kernel through its compiled loops, or in pure NumPy."""
+    import screwgen.numpy as sg
+    assert sg._BUILT is not None or not compiled, "screwgen.numpy's compiled loops are not built: run `make`"
+    with sg.use_compiled_loops(compiled):
+        return getattr(sg, k.name)(*inputs)
+
+
 def numpy_paths(k: Kernel, *inputs) -> list[tuple[str, object]]:
     """The NumPy kernel's result in its compiled loops and in pure NumPy: [(path, result), ...]."""
-    import screwgen.numpy as sg
-    assert sg._BUILT is not None, "screwgen.numpy's compiled loops are not built: run `make`"
-    out = []
-    for path in ("compiled", "pure"):
-        with sg.use_compiled_loops(path == "compiled"):
-            out.append((f"NumPy {path}", getattr(sg, k.name)(*inputs)))
-    return out
+    return [(w.label, w.call(k, *inputs)) for w in CALLERS["numpy"] if not w.single]
 
 
 def casadi_function(k: Kernel):
@@ -143,7 +146,7 @@ def call_casadi(k: Kernel, *inputs):
         res = res if isinstance(res, (tuple, list)) else (res,)
         return [casadi_to_numpy(r, a) for r, a in zip(res, k.outputs)]
 
-    return _batched(k, inputs, one)
+    return batched(k, inputs, one)
 
 
 @functools.lru_cache(maxsize=None)
@@ -178,16 +181,61 @@ def call_sympy(k: Kernel, *inputs, dps: int = 40):
             pos += n
         return res
 
-    return _batched(k, inputs, one)
+    return batched(k, inputs, one)
+
+
+def module_caller(name: str) -> Callable:
+    """call(k, *inputs) -> the generated module ``name``'s kernel ``k`` on the inputs (a module with
+    the NumPy module's calling convention: arrays in, broadcast, arrays out)."""
+    def call(k: Kernel, *inputs):
+        return getattr(importlib.import_module(name), k.name)(*inputs)
+    return call
+
+
+def _float32(call: Callable) -> Callable:
+    """``call`` on the inputs as float32 (the kernel's float version where it has one)."""
+    return lambda k, *inputs: call(k, *[np.asarray(x, dtype=np.float32) for x in inputs])
+
+
+@dataclass(frozen=True)
+class Way:
+    """One way a backend's generated code runs: a label for messages, whether it computes in float
+    (inputs rounded to float; compare with float tolerances), and call(k, *inputs) -> outputs."""
+
+    label: str
+    single: bool
+    call: Callable
+
+
+def _numpy(compiled: bool) -> Callable:
+    return functools.partial(call_numpy_path, compiled=compiled)
+
+
+#: backend name (as in screwgen.codegen.backends.BACKENDS) -> the ways its generated code runs.
+#: Every test comparing the backends iterates it (:data:`WAYS`), so a backend added here is
+#: checked by all of them. The "numpy loops" backend runs as the NumPy module's compiled path.
+CALLERS: dict[str, tuple[Way, ...]] = {
+    "c": (Way("C double", False, call_c), Way("C float", True, functools.partial(call_c, single=True))),
+    "numpy": (Way("NumPy compiled", False, _numpy(True)), Way("NumPy pure", False, _numpy(False)),
+              Way("NumPy compiled float32", True, _float32(_numpy(True))),
+              Way("NumPy pure float32", True, _float32(_numpy(False)))),
+    "casadi": (Way("CasADi", False, call_casadi),),
+}
+#: backends that another's caller runs
+RUN_BY = {"numpy loops": "numpy"}
+#: every way of every backend, in the order of CALLERS
+WAYS: tuple[Way, ...] = tuple(w for ways in CALLERS.values() for w in ways)
+#: the ways that compute in double
+DOUBLE_WAYS: tuple[Way, ...] = tuple(w for w in WAYS if not w.single)
 
 
 def poses(set_name: str, n: int = 4, seed: int = 0) -> list[np.ndarray]:
     """Rigid transforms from a sample set (4x4, last row 0 0 0 1)."""
-    rng = np.random.default_rng([seed, SAMPLE_SETS.index(set_name), 7])
+    rng = np.random.default_rng([seed, sampling.SAMPLE_SETS.index(set_name), 7])
     return [sampling.pose(rng, set_name, i) for i in range(n)]
 
 
 def vectors(set_name: str, size: int, n: int = 4, seed: int = 0) -> list[np.ndarray]:
     """Generic vectors (twists, wrenches, points) from a sample set."""
-    rng = np.random.default_rng([seed, SAMPLE_SETS.index(set_name), 11 + size])
+    rng = np.random.default_rng([seed, sampling.SAMPLE_SETS.index(set_name), 11 + size])
     return [sampling.vector(rng, size, set_name) for _ in range(n)]

@@ -48,7 +48,7 @@ class Generated:
 def generate(source: Path, frames: list[str], out: Path, name: str | None = None) -> Generated:
     ks, target, rb = robot.load(source, frames, name)
     gen.generate(ks, out, target)
-    build.build_loops(out)
+    build.build(out)
     ids = dict(target.constants)["FRAMES"]
     tag = f"robot_{rb.name}_{abs(hash(str(out)))}"
     return Generated(rb, ids, out, load_module(tag + "_np", out / "numpy" / "__init__.py"),

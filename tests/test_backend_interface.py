@@ -1,10 +1,17 @@
-"""The backend interface: a backend from outside codegen/ renders every kernel; documentation
-facts are written once and worded per backend; the NumPy printer prints its own module's name;
-the loops' digest is recomputed from the C, not parsed out of it."""
+"""The backend interface: a backend written from outside codegen/ renders, registers and reserves
+names; added to the lists a real backend is on, it is generated, packaged, installed and tested by
+the generic tests; a backend reads the files of the backends it requires and no others;
+documentation facts are written once and worded per backend; the NumPy printer prints its own
+module's name; the loops' digest is recomputed from the C, not parsed out of it."""
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,57 +19,128 @@ import sympy as sp
 
 import screwgen.codegen.backends as backends
 import screwgen.numpy as sg
-from harness import GENERATED, KERNELS, assert_outputs_close, samples, stack
-from screwgen.codegen import Vec3, build, kernel
-from screwgen.codegen.backends import BACKENDS, kernel_doc
+from harness import GENERATED, KERNELS, ROOT, assert_outputs_close
+from screwgen.codegen import Vec3, kernel
+from screwgen.codegen.backends import BACKENDS, Backend, kernel_doc
 from screwgen.codegen.backends.c import doc_lines as c_doc_lines
 from screwgen.codegen.backends.c.model import function_model
 from screwgen.codegen.backends.c.printer import ascii_text
+from screwgen.codegen.backends.numpy import build
+from screwgen.codegen.backends.numpy.loops import NumPyLoopsBackend
 from screwgen.codegen.backends.numpy.printer import ScrewgenNumPyPrinter
 from screwgen.codegen.generate import CHAPTER_TARGET, Target, chapter_kernels, render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.samples import samples, stack
 
-# A backend as a user would write one: it imports only the public interface, prints each kernel
-# as a plain Python function over tuples with SymPy's own Python printer, and reserves a name.
-TOY_BACKEND = '''
-from sympy.printing.pycode import PythonCodePrinter
+# A backend as a user would write one, in the three files of a backend's folder (codegen/backends/
+# README.md): each kernel a NumPy function of its lowered expressions over whole arrays; with its
+# printer's module "jax.numpy" it is a JAX backend. It imports screwgen's interface by absolute
+# names, so it works from outside the package too.
+TOY_FILES = {
+    "__init__.py": '''"""The toy backend: ``toy/__init__.py``, each kernel a NumPy function of its lowered
+expressions over whole arrays (no compiled path, no shape checks)."""
+from __future__ import annotations
+
+from pathlib import Path
 
 from screwgen.codegen.backends import Backend
+from screwgen.codegen.backends.base import environment
+from screwgen.codegen.backends.docs import kernel_doc
+from screwgen.codegen.backends.python_text import PYTHON_GROUPS, docstring_text, py_function
+
+from .printer import ToyPrinter
+
+_HERE = Path(__file__).parent
 
 
 class ToyBackend(Backend):
     name = "toy"
-    reserved = frozenset({"banana"})
-    reserved_why = "the toy's own"
+    reserved_groups = PYTHON_GROUPS + (("the toy's own", frozenset({"banana", "numpy"})),)
+    reserved_prefixes = ("sg_",)  # the lowering's temporaries, the module's locals
 
     def render(self, lowered, target, files):
-        assert f"c/{target.name}.h" in files  # the earlier backends' files are there to read
-        pr = PythonCodePrinter({"fully_qualified_modules": True})
-        lines = ["import math", ""]
-        for low in lowered:
-            k = low.kernel
-            lines.append(f"def {k.name}({', '.join(a.name for a, _ in low.inputs)}):")
-            for a, m in low.inputs:
-                for i, e in enumerate(m):
-                    if e.is_Symbol:
-                        lines.append(f"    {e} = {a.name}[{i}]")
-            for s, e in low.temps:
-                lines.append(f"    {s} = {pr.doprint(e)}")
-            outs = ", ".join("(" + "".join(pr.doprint(e) + ", " for e in es) + ")" for _, es in low.outputs)
-            lines.append(f"    return ({outs},)")
-            lines.append("")
-        return {f"toy/{target.name}.py": "\\n".join(lines).encode()}
-'''
+        functions = [py_function(low, ToyPrinter, tuple(kernel_doc(low).facts())) for low in lowered]
+        text = environment(_HERE).get_template("module.py.j2").render(
+            banner=docstring_text(target.banner), functions=functions)
+        return {"toy/__init__.py": text.encode()}
+''',
+    "printer.py": '''"""The toy's printer: NumPy's, printing its own module's name (a JAX printer's is "jax.numpy")."""
+from screwgen.codegen.backends.numpy.printer import ScrewgenNumPyPrinter
+
+
+class ToyPrinter(ScrewgenNumPyPrinter):
+    _module = "numpy"
+''',
+    "templates/module.py.j2": '''"""{{ banner }}
+
+Toy kernels: NumPy functions of the lowered expressions over whole arrays, broadcasting over
+leading axes.
+"""
+import numpy
+
+__all__ = [{% for fn in functions %}"{{ fn.name }}"{{ ", " if not loop.last }}{% endfor %}]
+{% for fn in functions %}
+
+
+def {{ fn.name }}({% for name, shape, size in fn.inputs %}{{ name }}{{ ", " if not loop.last }}{% endfor %}):
+    """{{ fn.summary }}
+{% for line in fn.doc %}
+
+    {{ line }}{% endfor %}
+    """
+{% for name, shape, size in fn.inputs %}
+    {{ name }} = numpy.asarray({{ name }}, dtype=float)
+    {{ name }} = {{ name }}.reshape({{ name }}.shape[:{{ name }}.ndim - {{ shape | length }}] + ({{ size }},))
+{% endfor %}
+    sg_batch = numpy.broadcast_shapes({% for name, shape, size in fn.inputs %}{{ name }}.shape[:-1], {% endfor %})
+{% for local, arg, idx in fn.loads %}
+    {{ local }} = {{ arg }}[..., {{ idx }}]
+{% endfor %}
+    with numpy.errstate(all="ignore"):  # both sides of a branch are evaluated
+{% for name, expr in fn.temps %}
+        {{ name }} = {{ expr }}
+{% endfor %}
+{% for name, shape, size in fn.outputs %}
+        sg_out_{{ name }} = numpy.stack([{% for out, idx, expr in fn.stores if out == name %}numpy.broadcast_to({{ expr }}, sg_batch), {% endfor %}], axis=-1).reshape(sg_batch + {{ shape }})
+{% endfor %}
+    return {% for name, shape, size in fn.outputs %}sg_out_{{ name }}{{ ", " if not loop.last }}{% endfor %}
+
+{% endfor %}
+''',
+}
+
+# What adding the toy to screwgen takes besides its folder: one line in each list a backend is on,
+# file -> [(the text after which, the text added)]; an extra (its runtime dependency), had it one,
+# in pyproject.toml's optional dependencies and constraints.txt.
+TOY_EDITS = {
+    "codegen/backends/__init__.py": [
+        ("from .numpy.loops import NumPyLoopsBackend\n", "from .toy import ToyBackend\n"),
+        ("NumPyBackend(), CasadiBackend()", ", ToyBackend()"),
+    ],
+    "setup.py": [('         "screwgen.conventions": "conventions",\n', '         "screwgen.toy": "generated/toy",\n')],
+    "tests/harness.py": [('    "casadi": (Way("CasADi", False, call_casadi),),\n',
+                          '    "toy": (Way("toy", False, module_caller("screwgen.toy")),),\n')],
+}
+
+
+def write_toy(folder: Path) -> Path:
+    for rel, text in TOY_FILES.items():
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        (folder / rel).write_text(text)
+    return folder
 
 
 @pytest.fixture(scope="module")
 def toy(tmp_path_factory):
-    d = tmp_path_factory.mktemp("toy")
-    (d / "toy_backend.py").write_text(TOY_BACKEND)
-    spec = importlib.util.spec_from_file_location("toy_backend", d / "toy_backend.py")
+    """The toy backend imported from a folder outside screwgen, as a package of its own."""
+    d = write_toy(tmp_path_factory.mktemp("outside") / "toy_backend")
+    spec = importlib.util.spec_from_file_location("toy_backend", d / "__init__.py",
+                                                  submodule_search_locations=[str(d)])
     mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod
     spec.loader.exec_module(mod)
-    return mod.ToyBackend()
+    yield mod.ToyBackend()
+    del sys.modules[spec.name]
 
 
 @pytest.fixture(scope="module")
@@ -70,35 +148,39 @@ def chapter_files():
     return render(chapter_kernels(), CHAPTER_TARGET)
 
 
-def _exec(source: bytes) -> dict:
-    ns: dict = {}
-    exec(compile(source, "toy", "exec"), ns)
-    return ns
+def _load(source: bytes, name: str):
+    mod = type(sys)(name)
+    exec(compile(source, name, "exec"), vars(mod))
+    return mod
 
 
 def test_a_backend_from_outside_codegen_renders_every_chapter_kernel(toy, chapter_files):
     files = render(chapter_kernels(), CHAPTER_TARGET, backends=BACKENDS + (toy,))
     assert {rel: v for rel, v in files.items() if not rel.startswith("toy/")} == chapter_files
-    ns = _exec(files["toy/screwgen.py"])
+    assert files["toy/__init__.py"].startswith(f'"""{CHAPTER_TARGET.banner}'.encode())
+    mod = _load(files["toy/__init__.py"], "toy_module")
     for k in KERNELS:
-        (inputs,) = samples(k, "random", n=1, seed=7)
-        got = ns[k.name](*[tuple(x.reshape(-1)) for x in inputs])
-        got = tuple(np.array(g).reshape(a.shape.numpy_shape) for g, a in zip(got, k.outputs))
-        assert_outputs_close(k, got, getattr(sg, k.name)(*inputs), rtol=1e-13, what="toy backend")
+        batch = stack(samples(k, "random", n=3, seed=7))
+        assert_outputs_close(k, getattr(mod, k.name)(*batch), getattr(sg, k.name)(*batch), rtol=1e-13,
+                             what="toy backend")
+        one = [x[0] for x in batch]
+        assert_outputs_close(k, getattr(mod, k.name)(*one), getattr(sg, k.name)(*one), rtol=1e-13,
+                             what="toy backend, one sample")
 
 
-def test_a_registered_backend_renders_by_default_and_its_names_are_checked(toy, monkeypatch):
+def test_a_registered_backend_renders_by_default_and_its_names_are_checked_when_rendering(toy, monkeypatch):
     monkeypatch.setattr(backends, "BACKENDS", BACKENDS)  # restored after the test
     backends.register(toy)
     with pytest.raises(ValueError, match="already registered"):
         backends.register(toy)
     small = [k for k in KERNELS if k.name == "se3_act"]
-    assert "toy/screwgen.py" in render(small, CHAPTER_TARGET)
+    assert "toy/__init__.py" in render(small, CHAPTER_TARGET)
 
+    @kernel(outputs=("y",))
+    def peel(banana: Vec3) -> Vec3:  # declared: the registry checks that names are identifiers
+        return banana
     with pytest.raises(ValueError, match=r"argument 'banana' is reserved in generated code \(toy: the toy's own\)"):
-        @kernel(outputs=("y",))
-        def peel(banana: Vec3) -> Vec3:  # declared while the toy is registered: refused at once
-            return banana
+        render([peel], Target("peels", "pl", "the tests"))
 
 
 def test_a_name_a_backend_reserves_is_refused_when_rendering_with_it(toy):
@@ -109,6 +191,129 @@ def test_a_name_a_backend_reserves_is_refused_when_rendering_with_it(toy):
     render([peel], target)  # the built-in backends do not mind
     with pytest.raises(ValueError, match=r"output 'banana' is reserved in generated code \(toy: the toy's own\)"):
         render([peel], target, backends=BACKENDS + (toy,))
+
+
+# --------------------------------------------------------------------------------------------
+# a backend reads the files of the backends it requires, and no others
+# --------------------------------------------------------------------------------------------
+
+class Reader(Backend):
+    """Renders the names of the files it is given (which it cannot change)."""
+
+    def __init__(self, name, requires=()):
+        self.name, self.requires = name, tuple(requires)
+
+    def render(self, lowered, target, files):
+        with pytest.raises(TypeError):
+            files["x"] = b""
+        return {f"{self.name}.txt": "\n".join(sorted(files)).encode()}
+
+
+def test_a_backend_is_given_the_files_of_the_backends_it_requires_and_no_others():
+    small = [k for k in KERNELS if k.name == "se3_act"]
+    files = render(small, CHAPTER_TARGET, backends=BACKENDS + (Reader("none"), Reader("c_only", ["c"]),
+                                                               Reader("two", ["casadi", "none"])))
+    assert files["none.txt"] == b""
+    assert files["c_only.txt"] == b"c/screwgen.c\nc/screwgen.h"
+    assert files["two.txt"] == b"casadi/__init__.py\nnone.txt"
+    assert {b.name: b.requires for b in BACKENDS} == {"c": (), "numpy loops": ("c",), "numpy": ("c",), "casadi": ()}
+
+
+def test_a_backend_without_what_it_requires_is_a_clear_error(monkeypatch):
+    small = [k for k in KERNELS if k.name == "se3_act"]
+    with pytest.raises(ValueError, match=r"backend 'numpy loops' requires backend 'c' rendered before it "
+                                         r"\(rendering 'numpy loops'\): add 'c' ahead of 'numpy loops'"):
+        render(small, CHAPTER_TARGET, backends=[NumPyLoopsBackend()])
+    c = [b for b in BACKENDS if b.name == "c"]
+    with pytest.raises(ValueError, match="requires backend 'c' rendered before it"):
+        render(small, CHAPTER_TARGET, backends=[NumPyLoopsBackend(), *c])  # after it is too late
+    assert set(render(small, CHAPTER_TARGET, backends=[*c, NumPyLoopsBackend()])) == {
+        "c/screwgen.h", "c/screwgen.c", "numpy/_loops.c"}
+    monkeypatch.setattr(backends, "BACKENDS", BACKENDS)
+    with pytest.raises(ValueError, match=r"backend 'late' requires 'nobody', which no registered backend is"):
+        backends.register(Reader("late", ["nobody"]))
+
+
+# --------------------------------------------------------------------------------------------
+# generated, packaged, installed and tested through the lists a real backend is on
+# --------------------------------------------------------------------------------------------
+
+def _run(cmd, cwd, env=None, timeout=900) -> str:
+    r = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                       env={**os.environ, **(env or {})})
+    assert r.returncode == 0, f"{' '.join(map(str, cmd))}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    return r.stdout
+
+
+def _install(src: Path, site: Path, tmp: Path) -> Path:
+    """Build the wheel of ``src`` (CC=false: without the optional compiled loops, which keeps this
+    fast) and install it into ``site`` as pip installs screwgen; returns the wheel."""
+    dist = tmp / f"dist-{site.name}"
+    _run([sys.executable, "-m", "build", "--no-isolation", "--wheel", "--outdir", dist, src], tmp, {"CC": "false"})
+    (wheel,) = dist.glob("*.whl")
+    _run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-compile", "--target", site, wheel], tmp)
+    return wheel
+
+
+def _changes(src: Path) -> tuple[list[str], dict[str, int]]:
+    """Files of ``src`` new against this tree, and the changed ones with the number of lines they
+    gained (not generated/, which `make` writes, nor what a build leaves)."""
+    new, changed = [], {}
+    for p in sorted(src.rglob("*")):
+        rel = p.relative_to(src).as_posix()
+        if not p.is_file() or rel.startswith(("generated/", "build/")) or "__pycache__" in rel or ".egg-info/" in rel:
+            continue
+        mine = ROOT / rel
+        if not mine.is_file():
+            new.append(rel)
+        elif mine.read_bytes() != p.read_bytes():
+            changed[rel] = len(p.read_text().splitlines()) - len(mine.read_text().splitlines())
+    return new, changed
+
+
+def test_a_backend_added_like_a_real_one_is_generated_packaged_installed_and_tested(tmp_path):
+    """The toy added to a copy of this tree as a built-in backend is, in the README's order: its
+    three files in codegen/backends/toy/ and its line in BACKENDS; `python -m screwgen.codegen`
+    (what `make` runs) writes generated/toy/; a line in setup.py ships it as screwgen.toy beside
+    the toy's templates, and a line in the tests' callers has the generic cross-backend tests, run
+    from the installed wheel, select it by name and pass."""
+    from test_packaging import copy_tree
+
+    src = copy_tree(tmp_path / "src")
+    write_toy(src / "codegen" / "backends" / "toy")
+
+    def edit(rel):
+        text = (src / rel).read_text()
+        for after, added in TOY_EDITS[rel]:
+            assert text.count(after) == 1, f"{rel}: the text the toy's edit follows has moved: {after!r}"
+            text = text.replace(after, after + added)
+        (src / rel).write_text(text)
+
+    edit("codegen/backends/__init__.py")
+    site = tmp_path / "site"
+    _install(src, site, tmp_path)
+    said = _run([sys.executable, "-m", "screwgen.codegen", "--no-build"], src, {"PYTHONPATH": site})
+    assert "added 1 (toy/__init__.py)" in said, said
+    edit("setup.py")  # generated/toy exists now: setup.py maps it to screwgen.toy
+    edit("tests/harness.py")
+    new, changed = _changes(src)
+    assert new == sorted(f"codegen/backends/toy/{rel}" for rel in TOY_FILES), new
+    assert changed == {"codegen/backends/__init__.py": 1, "setup.py": 1, "tests/harness.py": 1}, changed
+    site2 = tmp_path / "site2"
+    wheel = _install(src, site2, tmp_path)
+    with zipfile.ZipFile(wheel) as z:
+        names = set(z.namelist())
+    assert {"screwgen/toy/__init__.py", "screwgen/codegen/backends/toy/__init__.py",
+            "screwgen/codegen/backends/toy/printer.py",
+            "screwgen/codegen/backends/toy/templates/module.py.j2"} <= names, sorted(names)
+    assert (site2 / "screwgen" / "toy" / "__init__.py").read_bytes() == \
+        (src / "generated" / "toy" / "__init__.py").read_bytes()
+
+    # the cross-backend tests' toy cases: every kernel against SymPy on the random samples (the
+    # other sample sets, NaN and fixed entries are the same loop over CALLERS, left out for time)
+    out = _run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_backends.py",
+                "-k", "toy and random"], src, {"PYTHONPATH": site2})
+    assert re.search(rf"\b{len(KERNELS)} passed, \d+ deselected in", out), out[-2000:]
 
 
 # --------------------------------------------------------------------------------------------

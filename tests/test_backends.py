@@ -1,34 +1,30 @@
-"""Every registered kernel: C (double, float), NumPy and CasADi agree with the SymPy expressions.
+"""Every registered kernel in every backend of ``harness.CALLERS`` (C double and float, NumPy compiled
+and pure, in float64 and float32, CasADi) agrees with the SymPy expressions.
 
 The reference is the kernel's own symbolic output (``k.symbolic()``) evaluated in mpmath with 40
-digits at the very inputs given to the backends, so a disagreement is an emitter bug (printing,
-CSE, storage order, precision), never a sampling artefact. Inputs are valid for the kernel (rigid
+digits at the very inputs given to the backends (rounded to float for the float versions), so a
+disagreement is an emitter bug (printing, CSE, storage order, precision), never a sampling
+artefact. Inputs are valid for the kernel (rigid
 transforms, rotations, rates of a motion) and come from the sample sets identity, near identity
 (1e-8), random, large translations (1e3) and rotations by π and π ± 1e-9.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import casadi as ca
 import numpy as np
 import pytest
 
-from harness import (KERNEL_IDS, KERNELS, RTOL_FLOAT, SAMPLE_SETS, as_tuple, assert_close,
-                     assert_outputs_close, call_casadi, call_numpy, call_sympy, casadi_function,
-                     casadi_to_numpy, numpy_paths, samples, stack)
+from harness import (CALLERS, KERNEL_IDS, KERNELS, RTOL_FLOAT, as_tuple, assert_close, assert_outputs_close,
+                     call_numpy, call_sympy, casadi_function, casadi_to_numpy)
+from screwgen.codegen.samples import SAMPLE_SETS, samples, stack
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 multi_input = pytest.mark.parametrize("k", [k for k in KERNELS if len(k.inputs) > 1],
                                       ids=[k.name for k in KERNELS if len(k.inputs) > 1])
-
-
-@pytest.fixture(scope="session")
-def every_backend(call_c):
-    """every_backend(k, *inputs) -> [(name, outputs)]: C double, NumPy on each path, CasADi."""
-    def run(k, *inputs):
-        return [("C double", call_c(k, *inputs)), *numpy_paths(k, *inputs), ("CasADi", call_casadi(k, *inputs))]
-    return run
+by_backend = pytest.mark.parametrize("backend", list(CALLERS))
 
 
 def _float_scale(inputs, outputs) -> float:
@@ -44,26 +40,34 @@ def _float_scale(inputs, outputs) -> float:
 # values
 # --------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("set_name", SAMPLE_SETS)
-@by_kernel
-def test_every_backend_equals_the_sympy_expression(k, set_name, every_backend):
+@functools.lru_cache(maxsize=None)
+def _reference(k, set_name: str, single: bool):
+    """(inputs, the SymPy expressions at them): the sample set's batch, rounded to float if ``single``."""
     batch = stack(samples(k, set_name))
-    ref = call_sympy(k, *batch)
-    for name, out in every_backend(k, *batch):
-        assert_outputs_close(k, out, ref, what=f"{name}, {set_name}")
+    if single:
+        batch = tuple(x.astype(np.float32).astype(np.float64) for x in batch)
+    return batch, call_sympy(k, *batch)
 
 
 @pytest.mark.parametrize("set_name", SAMPLE_SETS)
 @by_kernel
-def test_c_float_equals_c_double_on_the_same_inputs(k, set_name, call_c):
-    """sg_k_f against sg_k on the float-rounded inputs (sg_k itself is checked against SymPy)."""
-    for inputs in samples(k, set_name):
-        rounded = tuple(x.astype(np.float32).astype(np.float64) for x in inputs)
-        ref = as_tuple(call_c(k, *rounded))
-        got = as_tuple(call_c(k, *rounded, single=True))
-        scale = _float_scale(rounded, ref)
-        for a, g, r in zip(k.outputs, got, ref):
-            assert_close(g, r, RTOL_FLOAT, scale=scale, what=f"{k.name}.{a.name} float, {set_name}")
+@by_backend
+def test_every_backend_equals_the_sympy_expression(backend, k, set_name):
+    """In double to 1e-12 of the outputs' scale; in float to 1e-5 of the inputs' and outputs' scale
+    (a float kernel computes on the rounded inputs, and its products' rounding shows up relative to
+    them: Ḣ H⁻¹ with |p| = 1e3 loses three digits of v)."""
+    for way in CALLERS[backend]:
+        batch, ref = _reference(k, set_name, way.single)
+        got = way.call(k, *batch)
+        if not way.single:
+            assert_outputs_close(k, got, ref, what=f"{way.label}, {set_name}")
+            continue
+        for i in range(len(batch[0])):  # each sample on its own scale
+            ins = [x[i] for x in batch]
+            r = tuple(o[i] for o in as_tuple(ref))
+            scale = _float_scale(ins, r)
+            for a, g, e in zip(k.outputs, as_tuple(got), r):
+                assert_close(g[i], e, RTOL_FLOAT, scale=scale, what=f"{k.name}.{a.name} {way.label}, {set_name}")
 
 
 def test_assert_close_fails_on_nan_and_on_mismatch():
@@ -82,7 +86,8 @@ def test_assert_close_fails_on_nan_and_on_mismatch():
 
 
 @by_kernel
-def test_nan_in_gives_nan_out(k, every_backend):
+@by_backend
+def test_nan_in_gives_nan_out(backend, k):
     """NumPy's convention (DESIGN): a NaN in an entry the kernel reads reaches an output."""
     sym = k.symbolic()
     used = set()
@@ -97,22 +102,24 @@ def test_nan_in_gives_nan_out(k, every_backend):
         bad = [v.copy() for v in inputs]
         flat = bad[[b.name for b in k.inputs].index(a.name)].reshape(-1)
         flat[read[0]] = np.nan
-        for name, out in every_backend(k, *bad):
-            assert any(np.isnan(o).any() for o in as_tuple(out)), f"{k.name}: NaN in {a.name} lost by {name}"
+        for way in CALLERS[backend]:
+            out = way.call(k, *bad)
+            assert any(np.isnan(o).any() for o in as_tuple(out)), f"{k.name}: NaN in {a.name} lost by {way.label}"
 
 
 @pytest.mark.parametrize("k", [k for k in KERNELS if any(a.shape.fixed for a in k.inputs)],
                          ids=[k.name for k in KERNELS if any(a.shape.fixed for a in k.inputs)])
-def test_fixed_entries_of_inputs_are_not_read(k, call_c, every_backend):
+@by_backend
+def test_fixed_entries_of_inputs_are_not_read(backend, k):
     """The last row of an SE(3) input (and of Ḣ, T̃) is fixed by the math: garbage there changes nothing."""
     (inputs,) = samples(k, "random", n=1)
-    clean = call_c(k, *inputs)
     dirty = [x.copy() for x in inputs]
     for a, x in zip(k.inputs, dirty):
         for i, j, _ in a.shape.fixed:
             x[i, j] = np.nan
-    for name, out in every_backend(k, *dirty):
-        assert_outputs_close(k, out, clean, rtol=1e-15, what=f"{name} with NaN in fixed entries")
+    for way in CALLERS[backend]:
+        clean = way.call(k, *inputs)
+        assert_outputs_close(k, way.call(k, *dirty), clean, rtol=0.0, what=f"{way.label} with NaN in fixed entries")
 
 
 # --------------------------------------------------------------------------------------------

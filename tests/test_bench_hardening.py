@@ -12,7 +12,7 @@ if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed p
     sys.path.insert(0, str(ROOT))
 
 from bench import hardening  # noqa: E402
-from harness import BY_NAME, call_numpy  # noqa: E402
+from harness import BY_NAME, WAYS, Way, call_numpy  # noqa: E402
 import test_names  # noqa: E402
 
 
@@ -21,15 +21,13 @@ def test_a_backend_that_drops_nans_is_counted():
     kernel whose outputs all depend on its inputs; the NumPy backend fails none."""
     k = BY_NAME["so3_hat"]
 
-    def numpy_backend(backend, k, batch, call_c):
-        return call_numpy(k, *batch)
+    numpy_backend = Way("NumPy", False, call_numpy)
+    dropping = Way("dropping", False, lambda k, *batch: np.nan_to_num(call_numpy(k, *batch), nan=0.0))
 
-    def dropping(backend, k, batch, call_c):
-        return np.nan_to_num(call_numpy(k, *batch), nan=0.0)
-
-    tried, failed = hardening.nan_counts([k], None, numpy_backend)
-    assert tried == 3 * 5 * 5 and failed == 0  # 3 entries × 5 samples × 5 backends
-    assert hardening.nan_counts([k], None, dropping) == (tried, tried)
+    tried, failed = hardening.nan_counts([k], [numpy_backend] * 2)
+    assert tried == 3 * 5 * 2 and failed == 0  # 3 entries × 5 samples × 2 ways
+    assert hardening.nan_counts([k], [dropping, numpy_backend]) == (tried, tried // 2)
+    assert hardening.nan_counts([k])[0] == 3 * 5 * len(WAYS)  # every way of every backend by default
 
 
 def test_a_kernel_computing_in_its_arguments_dtype_is_counted():

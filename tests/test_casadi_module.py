@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 
 import screwgen.casadi as sgc
-from harness import GENERATED, KERNEL_IDS, KERNELS, samples
+from harness import GENERATED, KERNEL_IDS, KERNELS
 from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.samples import samples
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 

@@ -1,4 +1,6 @@
-"""Names and annotations refused by the registry and the backends, and why."""
+"""Names and annotations refused by the registry and the backends, and why: the registry refuses
+what is not an identifier when a kernel is declared; the backends refuse what they reserve when a
+generation renders with them; the chapter's C names are refused where files are written."""
 from __future__ import annotations
 
 import ctypes
@@ -13,7 +15,7 @@ import pytest
 from harness import GENERATED
 from screwgen.codegen import SE3, Scalar, Vec3, kernel, validate_identifier
 from screwgen.codegen.fsio import write_tree
-from screwgen.codegen.generate import Target, render
+from screwgen.codegen.generate import Target, generate, render
 
 TARGET = Target("mine", "sg", "the tests")
 
@@ -25,6 +27,7 @@ def test_kernel_rejects_bad_kernel_names(bad):
         @kernel(bad, outputs=("y",))
         def f(p: Vec3) -> Vec3:
             return p
+        render([f], TARGET)
 
 
 @pytest.mark.parametrize("bad", ["y; exit(1)", "float", "const", "y z", "def"])
@@ -33,13 +36,25 @@ def test_kernel_rejects_bad_output_names(bad):
         @kernel(outputs=(bad,))
         def good_name(p: Vec3) -> Vec3:
             return p
+        render([good_name], TARGET)
 
 
 def test_kernel_rejects_bad_argument_names():
     ns: dict = {}
     exec("def f(H: SE3, static: Vec3) -> Vec3:\n    return static\n", {"SE3": SE3, "Vec3": Vec3}, ns)
-    with pytest.raises(ValueError, match="reserved"):
-        kernel("ok_name")(ns["f"])
+    with pytest.raises(ValueError, match=r"argument 'static' is reserved in generated code \(c: a C keyword\)"):
+        render([kernel("ok_name")(ns["f"])], TARGET)
+
+
+def test_the_registry_refuses_only_what_is_not_an_identifier():
+    """Reserved words depend on the backends a generation renders with: declared, then refused
+    when rendering, naming the backend."""
+    k = _declare(name="int")
+    assert k.name == "int"
+    with pytest.raises(ValueError, match=r"kernel name 'int' is reserved in generated code \(c: a C keyword\)"):
+        render([k], TARGET)
+    with pytest.raises(ValueError, match="kernel name 'in t' is not a valid identifier"):
+        kernel("in t", outputs=("y",))(k.func)
 
 
 def test_kernel_rejects_bad_annotations():
@@ -122,7 +137,7 @@ def _declare(name="k", arg="p", out="y", doc="A kernel."):
 ])
 def test_a_kernel_named_like_what_a_python_module_uses_is_refused(name, backend, why):
     with pytest.raises(ValueError, match=rf"kernel name {name!r} is reserved in generated code \({backend}: .*{why}"):
-        _declare(name=name)
+        render([_declare(name=name)], TARGET)
 
 
 @pytest.mark.parametrize("arg,backend,why", [
@@ -136,7 +151,7 @@ def test_an_argument_named_like_a_c_or_python_h_macro_is_refused_without_asking_
     from screwgen.codegen.backends.c import reserved
     monkeypatch.setattr(reserved, "toolchain_macros", lambda python: frozenset())  # the fixed lists alone
     with pytest.raises(ValueError, match=rf"argument {arg!r} is reserved in generated code \({backend}: .*{why}"):
-        _declare(arg=arg)
+        render([_declare(arg=arg)], TARGET)
 
 
 def test_an_argument_named_like_a_macro_of_this_toolchain_is_refused_when_rendering():
@@ -179,9 +194,11 @@ def test_an_output_name_ending_in_a_newline_is_refused():
 
 
 @pytest.mark.parametrize("name", ["screwgen", "Screwgen"])
-def test_a_target_named_like_screwgens_own_header_is_refused(name):
+def test_a_target_named_like_screwgens_own_header_is_refused(name, tmp_path):
     with pytest.raises(ValueError, match=r"target name .* is screwgen's own .*include guard SCREWGEN_H"):
-        render([_declare()], Target(name, "my", "the tests"))
+        generate([_declare()], tmp_path / "out", Target(name, "my", "the tests"))
+    assert not (tmp_path / "out").exists()
+    render([_declare()], Target(name, "my", "the tests"))  # in memory: nothing is linked with anything
 
 
 @pytest.mark.parametrize("name", ["Python", "stdint", "math", "string"])
@@ -193,7 +210,8 @@ def test_a_target_named_like_a_system_header_is_refused(name):
 def test_a_kernel_named_like_screwgens_own_needs_its_own_prefix_and_then_links_with_it(tmp_path):
     act = _declare(name="se3_act")
     with pytest.raises(ValueError, match=r"kernel 'se3_act' with prefix 'sg' .* multiple definition"):
-        render([act], TARGET)
+        generate([act], tmp_path / "out", TARGET)
+    assert not (tmp_path / "out").exists()
     write_tree(tmp_path, render([act], Target("mine", "my", "the tests")))
     so = tmp_path / "both.so"
     r = subprocess.run(["cc", "-std=c99", "-shared", "-fPIC", "-I", str(GENERATED / "c"), "-o", str(so),

@@ -1,5 +1,6 @@
 """NaN in, NaN out: a NaN in any input entry of any kernel reaches every output entry that depends
-on that entry, in every backend (C double and float, NumPy compiled and pure, CasADi).
+on that entry, in every way every backend runs (``harness.WAYS``: C double and float, NumPy
+compiled and pure in float64 and float32, CasADi).
 
 Which output entries depend on which input entry is found without screwgen's expressions: an
 entry depends on an input entry if moving that input entry by a small amount moves it (NumPy
@@ -14,11 +15,11 @@ import functools
 import numpy as np
 import pytest
 
-from harness import BY_NAME, KERNEL_IDS, KERNELS, as_tuple, call_casadi, call_numpy, numpy_paths, samples
+from harness import BY_NAME, KERNEL_IDS, KERNELS, WAYS, Way, as_tuple, call_numpy
+from screwgen.codegen.samples import samples
 
 SETS = ("identity", "near_identity", "random", "theta_pi_minus", "theta_pi")
 PER_SET = 1
-BACKENDS = ("C double", "C float", "NumPy compiled", "NumPy pure", "CasADi")
 DELTAS = (1e-6, -3.7e-7)
 
 
@@ -67,34 +68,23 @@ def dependence(name: str) -> np.ndarray:
     return dep
 
 
-def _call(backend: str, k, batch, call_c):
-    if backend.startswith("C"):
-        return call_c(k, *batch, single=backend == "C float")
-    if backend == "CasADi":
-        return call_casadi(k, *batch)
-    for path, out in numpy_paths(k, *batch):
-        if path == backend:
-            return out
-    raise AssertionError(backend)  # pragma: no cover
-
-
-def lost_nan(k, backend: str, call_c, call=None) -> np.ndarray:
+def lost_nan(k, way: Way) -> np.ndarray:
     """(samples, entries, outputs) bool: a NaN put in the input entry did not reach an output entry
-    that depends on it. ``call(backend, k, batch)`` runs the backend (default: the real ones)."""
+    that depends on it, running the kernel ``way``."""
     inputs, entries = _inputs(k), _entries(k)
     batch = _with(k, inputs, [(ai, j, np.nan) for ai, j in entries])
-    got = _flat((call or _call)(backend, k, batch, call_c)).reshape(len(inputs), len(entries), -1)
+    got = _flat(way.call(k, *batch)).reshape(len(inputs), len(entries), -1)
     return dependence(k.name) & ~np.isnan(got)
 
 
-@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("way", WAYS, ids=[w.label for w in WAYS])
 @pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
-def test_nan_in_any_entry_reaches_every_output_that_depends_on_it(k, backend, call_c):
+def test_nan_in_any_entry_reaches_every_output_that_depends_on_it(k, way):
     assert dependence(k.name).any(), f"{k.name}: no output moved when its inputs were moved"
-    lost = lost_nan(k, backend, call_c)
+    lost = lost_nan(k, way)
     if lost.any():
         s, e, o = np.argwhere(lost)[0]
         ai, j = _entries(k)[e]
         raise AssertionError(
-            f"{k.name} ({backend}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // PER_SET]}) "
+            f"{k.name} ({way.label}): NaN in {k.inputs[ai].name}[{j}] of sample {s} ({SETS[s // PER_SET]}) "
             f"is lost in output entry {o} (of {lost.sum()} that lost the NaN)")

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import screwgen.numpy as sg
-from harness import BY_NAME, KERNEL_IDS, KERNELS, assert_close, samples, stack
+from harness import BY_NAME, KERNEL_IDS, KERNELS, assert_close
+from screwgen.codegen.samples import samples, stack
 
 # dtype -> how its arguments are drawn (values chosen so that their own type overflows)
 DRAWS = {

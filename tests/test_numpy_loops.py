@@ -21,8 +21,9 @@ import pytest
 
 import screwgen.numpy as sg
 from harness import (BY_NAME, GENERATED, KERNEL_IDS, KERNELS, RTOL_FLOAT, as_tuple, assert_close,
-                     assert_outputs_close, samples, stack)
-from screwgen.codegen import build
+                     assert_outputs_close)
+from screwgen.codegen.backends.numpy import build
+from screwgen.codegen.samples import samples, stack
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 

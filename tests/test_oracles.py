@@ -20,7 +20,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from harness import BY_NAME, SAMPLE_SETS, as_tuple, assert_close, call_numpy, poses, vectors
+from harness import BY_NAME, DOUBLE_WAYS, as_tuple, assert_close, call_numpy, poses, vectors
+from screwgen.codegen.samples import SAMPLE_SETS
 
 K = BY_NAME
 P = np.block([[np.zeros((3, 3)), np.eye(3)], [np.eye(3), np.zeros((3, 3))]])  # (v, ω) <-> (ω, v)
@@ -28,12 +29,10 @@ P = np.block([[np.zeros((3, 3)), np.eye(3)], [np.eye(3), np.zeros((3, 3))]])  # 
 sets = pytest.mark.parametrize("set_name", SAMPLE_SETS)
 
 
-@pytest.fixture(params=["numpy", "c"])
-def backend(request, call_c):
-    """Each oracle is checked against the NumPy kernels and the C (double) kernels."""
-    if request.param == "numpy":
-        return lambda name, *xs: call_numpy(K[name], *xs)
-    return lambda name, *xs: call_c(K[name], *xs)
+@pytest.fixture(params=DOUBLE_WAYS, ids=[w.label for w in DOUBLE_WAYS])
+def backend(request):
+    """Each oracle is checked against every backend's double kernels (harness.CALLERS)."""
+    return lambda name, *xs: request.param.call(K[name], *xs)
 
 
 def _scale(H):

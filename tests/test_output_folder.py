@@ -324,7 +324,7 @@ def _killed_run(root: Path, where: str, sig: int, files: dict[str, bytes]) -> No
         from setuptools.command.build_ext import build_ext
         from screwgen.codegen import build
         build_ext.run = lambda self: os.kill(os.getpid(), sig)
-        build.build_loops(root)
+        build.build(root)
     write_outputs(root, "alpha", files)
 
 
@@ -382,15 +382,16 @@ def test_a_run_that_cannot_get_the_lock_in_time_fails_clearly(tmp_path, capsys):
 
 def test_a_build_after_a_killed_build_removes_its_build_folder(tmp_path):
     from screwgen.codegen import build
+    from screwgen.codegen.backends.numpy.build import is_current
     root = tmp_path / "out"
     _generate(SMALL, root, A)
 
     def killed_build():
         from setuptools.command.build_ext import build_ext
         build_ext.run = lambda self: os.kill(os.getpid(), signal.SIGKILL)
-        build.build_loops(root)
+        build.build(root)
     assert _status(_fork(killed_build)) == -signal.SIGKILL
     assert [p.name[:7] for p in (root / "numpy").iterdir() if p.is_dir()] == [".build-"]
-    build.build_loops(root)
+    build.build(root)
     assert not [p for p in (root / "numpy").iterdir() if p.is_dir()]
-    assert build.is_current(root)
+    assert is_current(root)

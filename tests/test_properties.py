@@ -14,7 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import screwgen.numpy as sg
-from harness import BY_NAME, as_tuple, assert_close, call_casadi, hat3, quat_to_rot, rodrigues, rp
+from harness import BY_NAME, WAYS, as_tuple, assert_close
+from screwgen.codegen.samples import hat3, quat_to_rot, rodrigues, rp
 
 SETTINGS = settings(max_examples=40, deadline=None)
 
@@ -191,15 +192,12 @@ DEGENERATE = [
 ]
 
 
-@pytest.mark.parametrize("backend", ["c", "c_float", "numpy", "casadi"])
+@pytest.mark.parametrize("way", WAYS, ids=[w.label for w in WAYS])
 @pytest.mark.parametrize("name,x,point,direction,pitch", DEGENERATE,
                          ids=[f"{d[0]}-{i}" for i, d in enumerate(DEGENERATE)])
-def test_degenerate_axes(name, x, point, direction, pitch, backend, call_c):
-    k = BY_NAME[name]
-    f = {"c": lambda *a: call_c(k, *a), "c_float": lambda *a: call_c(k, *a, single=True),
-         "numpy": getattr(sg, name), "casadi": lambda *a: call_casadi(k, *a)}[backend]
-    r, d, lam = as_tuple(f(x))
-    rtol = 1e-6 if backend == "c_float" else 1e-15
+def test_degenerate_axes(name, x, point, direction, pitch, way):
+    r, d, lam = as_tuple(way.call(BY_NAME[name], x))
+    rtol = 1e-6 if way.single else 1e-15
     assert_close(r, np.array(point, float), rtol=rtol, what="point")
     assert_close(d, np.array(direction, float), rtol=rtol, what="direction")
     assert_close(lam, pitch, rtol=rtol, what="pitch")

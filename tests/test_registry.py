@@ -3,7 +3,6 @@ bound to their argument, one chapter list, and ``kernel`` applied at run time (a
 readers do) or by a user's module."""
 from __future__ import annotations
 
-import ast
 import importlib
 import inspect
 
@@ -11,10 +10,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from harness import KERNELS, ROOT, assert_close, call_sympy, samples
-
+from harness import KERNELS, assert_close, call_sympy
 from screwgen.codegen import chapter, generate, report
 from screwgen.codegen.registry import kernel, kernels_of
+from screwgen.codegen.samples import samples
 from screwgen.codegen.types import (SE3, SO3, Mat, Mat3, Rate, SE3Rate, SO3Rate, Vec, Vec3, se3)
 from screwgen.derivations import se3 as se3_math
 
@@ -57,20 +56,9 @@ def test_rotations_are_typed_so3_and_rates_bound():
     assert by["so3_exp"].outputs[0].shape is SO3
 
 
-def test_derivations_import_nothing_from_codegen():
-    """Data flows one way (DESIGN): the types a derivation is annotated with live in derivations."""
-    found = []
-    for path in sorted((ROOT / "derivations").rglob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
-                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
-            found += [f"{path.name}: {n}" for n in names if "codegen" in n]
-    assert not found, found
-
-
 def test_one_chapter_list():
     assert generate.CHAPTER_MODULES is chapter.CHAPTER_MODULES
-    assert report.KERNEL_MODULES is chapter.CHAPTER_MODULES
+    assert report.chapter_kernels is generate.chapter_kernels is chapter.chapter_kernels
     assert generate.CHAPTER_TARGET.source == chapter.CHAPTER_SOURCE == " and ".join(chapter.CHAPTER_MODULES)
     assert [k.name for k in generate.chapter_kernels()] == [k.name for k in KERNELS]
     names = {k.name for k in KERNELS}

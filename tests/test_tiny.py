@@ -21,8 +21,8 @@ import mpmath
 import numpy as np
 import pytest
 
-from harness import (BY_NAME, KERNEL_IDS, KERNELS, SAMPLE_SETS, as_tuple, call_casadi, casadi_function,
-                     numpy_paths, samples)
+from harness import BY_NAME, KERNEL_IDS, KERNELS, WAYS, as_tuple, casadi_function
+from screwgen.codegen.samples import SAMPLE_SETS, samples
 
 AXES = ("screw_axis", "wrench_axis")
 TINY_DOUBLE = (2.3e-308, 1e-200, 1.6e-162, 3e-158, 7.1e-155, 1e-150, 1e200)
@@ -79,19 +79,15 @@ def _assert_matches(name, got, X, rtol, what):
 
 
 @pytest.mark.parametrize("name", AXES)
-def test_axis_of_tiny_and_huge_vectors_in_every_backend(name, call_c):
+def test_axis_of_tiny_and_huge_vectors_in_every_backend(name):
     k = BY_NAME[name]
     rng = np.random.default_rng(5)
-    for X in _cases(name, TINY_DOUBLE, rng):
-        _assert_matches(name, call_c(k, X), X, 1e-14, "C double")
-        for path, out in numpy_paths(k, X):
-            _assert_matches(name, out, X, 1e-14, path)
-        _assert_matches(name, call_casadi(k, X), X, 1e-14, "CasADi")
-    for X in _cases(name, TINY_FLOAT, rng):
-        X = X.astype(np.float32).astype(np.float64)
-        _assert_matches(name, call_c(k, X, single=True), X, 3e-6, "C float")
-        for path, out in numpy_paths(k, X.astype(np.float32)):
-            _assert_matches(name, out, X, 3e-6, f"{path} float32")
+    doubles, floats = _cases(name, TINY_DOUBLE, rng), _cases(name, TINY_FLOAT, rng)
+    for way in WAYS:
+        for X in floats if way.single else doubles:
+            if way.single:
+                X = X.astype(np.float32).astype(np.float64)
+            _assert_matches(name, way.call(k, X), X, 3e-6 if way.single else 1e-14, way.label)
 
 
 @pytest.mark.parametrize("name", AXES)
@@ -187,17 +183,14 @@ def test_exp_is_finite_while_theta_squared_is_and_nan_beyond(name, call_c):
             x = np.zeros(n)
             x[:3] = th * axis
             x[3:] = 1.0
-            outs = [np.asarray(o) for o in as_tuple(call_c(k, x, single=single))]
             with np.errstate(over="ignore", invalid="ignore"):  # θ² overflows outside the domain
-                outs += [np.asarray(o) for _, r in numpy_paths(k, x.astype(np.float32 if single else np.float64))
-                         for o in as_tuple(r)]
-            if not single:
-                outs += [np.asarray(o) for o in as_tuple(call_casadi(k, x))]
-            for o in outs:
+                outs = [(w.label, np.asarray(o)) for w in WAYS if w.single == single
+                        for o in as_tuple(w.call(k, x))]
+            for label, o in outs:
                 if th in inside:
-                    assert np.all(np.isfinite(o)), f"{name} at |w| = {th:g}: {o}"
+                    assert np.all(np.isfinite(o)), f"{name} ({label}) at |w| = {th:g}: {o}"
                 else:
-                    assert np.all(np.isnan(o[..., :3, :3] if o.ndim >= 2 else o)), f"{name} at |w| = {th:g}: {o}"
+                    assert np.all(np.isnan(o[..., :3, :3] if o.ndim >= 2 else o)), f"{name} ({label}) at |w| = {th:g}: {o}"
             if name == "so3_exp" and th in inside:
                 R = np.asarray(as_tuple(call_c(k, x, single=single))[0])
                 tol = 1e-6 if single else 1e-14

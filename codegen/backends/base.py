@@ -1,13 +1,16 @@
-"""What every backend is: a name, the identifiers it reserves, and ``render``."""
+"""What every backend is: a name, the identifiers it reserves, ``render``, and optionally the
+backends whose files it reads (``requires``) and a ``build`` step for what it rendered."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Iterable, Mapping
 
 import jinja2
 
+from ..target import Target
+
 if TYPE_CHECKING:
-    from ..generate import Target
     from ..lowering import Lowered
 
 
@@ -23,12 +26,29 @@ class NamedSymbols:
             raise ValueError(f"symbol {expr} has no name in the {self.language} code") from None
 
 
+@dataclass(frozen=True)
+class Built:
+    """What a backend's ``build`` made in a generated tree: ``what`` it is ("compiled loops"), its
+    path, and whether it was built now (False: it was current)."""
+
+    what: str
+    path: Path
+    built: bool
+
+
 class Backend:
     """One target language or runtime. Subclasses set ``name`` and ``reserved`` and implement
-    ``render``; ``reserved_prefixes`` and ``reserved_why`` say what else they keep for themselves."""
+    ``render``; ``reserved_prefixes`` and ``reserved_why`` say what else they keep for themselves;
+    ``requires`` and ``build`` are for a backend whose output is made from another's or compiled."""
 
     #: short name, used in messages ("c", "numpy", ...)
     name: str = ""
+    #: the backends whose rendered files ``render`` reads (they render before it); no others' are
+    #: passed to it
+    requires: tuple[str, ...] = ()
+    #: what the generated files do when ``build`` fails, said with its error (e.g. "the NumPy
+    #: module will run in pure NumPy")
+    without_build: str = ""
     #: identifiers that must not name a kernel, argument or output: the language's keywords, the
     #: toolchain's macros and functions, the generated code's own names
     reserved: frozenset[str] = frozenset()
@@ -39,10 +59,17 @@ class Backend:
     #: more reserved names, each group with its reason: (why, names)
     reserved_groups: tuple[tuple[str, frozenset[str]], ...] = ()
 
-    def render(self, lowered: list[Lowered], target: Target, files: dict[str, bytes]) -> dict[str, bytes]:
-        """The files this backend generates (relative path -> bytes); ``files`` holds what the
-        backends before it rendered, read-only."""
+    def render(self, lowered: list[Lowered], target: Target, files: Mapping[str, bytes]) -> dict[str, bytes]:
+        """The files this backend generates (relative path -> bytes); ``files`` holds, read-only,
+        what the backends it ``requires`` rendered."""
         raise NotImplementedError
+
+    def build(self, tree: Path, force: bool = False) -> list[Built]:
+        """Compile what this backend wrote into the generated tree ``tree`` unless it is current
+        (``force``: even then); [] when the backend has nothing to build there (the default).
+        Raises RuntimeError when a build fails, leaving the previous one in place. Called by
+        :mod:`screwgen.codegen.build` holding ``fsio.locked(tree)``."""
+        return []
 
     def why_reserved(self, name: str, prefixes: bool = True) -> str | None:
         """Why ``name`` cannot reach this backend's output, or None when it can (``prefixes``:
@@ -91,11 +118,12 @@ def runtime_text(path: Path, start: str) -> str:
 
 
 def check_names(kernels, target: Target, backends: Iterable[Backend]) -> None:
-    """Raise ValueError naming the first kernel, argument or output name that one of ``backends``
-    reserves (a registered backend may reserve names that the registry, at declaration, did not
-    know of), then let each backend check the names together."""
+    """Raise ValueError naming the first name reaching generated code (the target's name and C
+    prefix, each kernel, argument and output name) that one of ``backends`` reserves, then let each
+    backend check the names together. The registry checks only that names are identifiers: what is
+    reserved depends on the backends a generation renders with."""
     backends = tuple(backends)
-    for what, name in kernel_names(kernels):
+    for what, name in [("target name", target.name), ("C prefix", target.prefix)] + kernel_names(kernels):
         why = reserved_by(name, backends)
         if why is not None:
             raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
@@ -106,5 +134,5 @@ def check_names(kernels, target: Target, backends: Iterable[Backend]) -> None:
 def kernel_names(kernels) -> list[tuple[str, str]]:
     """(what, name) for every name of ``kernels`` that reaches generated code."""
     return [(what, name) for k in kernels for what, name in
-            [("kernel", k.name)] + [(f"kernel {k.name}: argument", a.name) for a in k.inputs]
+            [("kernel name", k.name)] + [(f"kernel {k.name}: argument", a.name) for a in k.inputs]
             + [(f"kernel {k.name}: output", a.name) for a in k.outputs]]

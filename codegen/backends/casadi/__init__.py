@@ -10,7 +10,7 @@ from pathlib import Path
 
 from ..base import Backend, environment, runtime_text
 from ..docs import kernel_doc
-from ..numpy import PYTHON_GROUPS, constant_text, docstring_text
+from ..python_text import PYTHON_GROUPS, constants, docstring_text, notes
 from .source import casadi_source
 
 _HERE = Path(__file__).parent
@@ -39,6 +39,5 @@ class CasadiBackend(Backend):
                for low in lowered]
         return {"casadi/__init__.py": environment(_HERE).get_template("module.py.j2").render(
             banner=docstring_text(target.banner), functions=fns,
-            notes=[docstring_text(n) for n in target.notes], constants=[(k, constant_text(v, "_casadi.DM([{}])", "_casadi.inf"))
-                                                                   for k, v in target.constants],
+            notes=notes(target), constants=constants(target, "_casadi.DM([{}])", "_casadi.inf"),
             runtime=runtime_text(_HERE / "runtime.py", "# -- runtime --")).encode()}

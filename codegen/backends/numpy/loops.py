@@ -1,38 +1,30 @@
 """The compiled batch loops of the NumPy backend: ``numpy/_loops.c``, a CPython extension that
 applies each generated C kernel (``prefix_k`` / ``prefix_k_f``) over rows of the arrays' buffers.
 
-It is built from the generated C, so it renders after the C backend and takes the C's
-:func:`digest` from the files already rendered; the NumPy module and
-:mod:`screwgen.codegen.build` compute the same digest with the same function, and the extension
-carries it, so a build of other generated code is refused. The static part of the extension
-(argument checks) is :file:`loops_runtime.c`, included verbatim.
+It is compiled with the generated C, and carries the C's :func:`digest` so that the NumPy module
+refuses an extension built from other C: so it requires the C backend and reads the C it rendered.
+The NumPy module and the build (:mod:`.build`) compute the same digest with the same function.
+The static part of the extension (argument checks) is :file:`loops_runtime.c`, included verbatim.
 """
 from __future__ import annotations
 
-import hashlib
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..base import Backend, environment, runtime_text
+from ..base import Backend, Built, environment, runtime_text
 from ..c import C_GROUPS, check_c_names
 from ..c import reserved as r
 from ..c.model import Param
 from ..c.printer import ascii_text
+from .build import LOOPS_MODULE, build_loops, c_digest, has_loops
 
 _HERE = Path(__file__).parent
 
-#: The extension module's name, next to the generated numpy/__init__.py.
-LOOPS_MODULE = "_loops"
 
-
-def digest(files: dict[str, bytes], target) -> str:
+def digest(files, target) -> str:
     """The digest of the generated C (header, then source) that the loops are built from."""
     return c_digest(files[f"c/{target.name}.h"], files[f"c/{target.name}.c"])
-
-
-def c_digest(header: bytes, source: bytes) -> str:
-    return hashlib.sha256(b"\0".join((header, source))).hexdigest()[:16]
 
 
 @dataclass(frozen=True)
@@ -61,6 +53,8 @@ def loop_functions(lows, prefix: str) -> list[LoopFunction]:
 
 class NumPyLoopsBackend(Backend):
     name = "numpy loops"
+    requires = ("c",)
+    without_build = "the NumPy module will run in pure NumPy"
     reserved_groups = C_GROUPS + (
         ("a name <Python.h> brings (<stdio.h>, <stdlib.h>, <errno.h>, method flags)", r.HOSTED),
         ("the compiled loops' own attribute", frozenset({"DIGEST", LOOPS_MODULE})),
@@ -87,3 +81,9 @@ class NumPyLoopsBackend(Backend):
             module=LOOPS_MODULE, functions=fns, digest=digest(files, target), runtime=runtime,
             max_args=max(len(f.args) for f in fns))
         return {f"numpy/{LOOPS_MODULE}.c": text.encode()}
+
+    def build(self, tree, force=False):
+        if not has_loops(tree):
+            return []
+        path, built = build_loops(tree, force)
+        return [Built("compiled loops", path, built)]
