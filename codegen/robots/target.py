@@ -7,7 +7,7 @@ from pathlib import Path
 
 from screwgen.derivations.mechanism import Mechanism
 
-from .. import generate as gen
+from ..target import Target, regenerate_with
 from .common import SAFE_NAME
 
 
@@ -42,7 +42,7 @@ def limit_notes(robot: Mechanism) -> list[str]:
     return lines
 
 
-def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) -> gen.Target:
+def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) -> Target:
     """The generate Target: name and prefix the robot's name; the orders as constants and comments;
     the banner names ``command``, the ``screwgen robot`` command line that regenerates the files."""
     lines = [f"Robot {robot.name}: {robot.n} independent joint coordinates q, {len(robot.listed)} links.",
@@ -62,5 +62,5 @@ def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) ->
                  ("V_MAX", tuple(lim.velocity for lim in robot.limits)),
                  ("EFFORT_MAX", tuple(lim.effort for lim in robot.limits)))
     command = command or "screwgen robot SOURCE --out DIR"
-    return gen.Target(robot.name, robot.name, robot.source, notes=tuple(lines), constants=constants,
-                      origin=robot.source, regenerate=f"regenerate with `{command}`, DIR the folder that holds c/, numpy/ and casadi/")
+    return Target(robot.name, robot.name, robot.source, notes=tuple(lines), constants=constants,
+                  origin=robot.source, regenerate=regenerate_with(command, change=None))
