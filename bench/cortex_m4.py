@@ -8,7 +8,7 @@ float and written as exact hexadecimal float literals, so both builds read the s
 - prints the float kernel's outputs on every set as bit patterns; on the host it also prints the
   double kernel's outputs on the same inputs (the float results' reference);
 - on the M4 only, counts instructions: the SysTick counter under ``-icount shift=0`` (one guest
-  instruction = 1 ns of virtual time, SysTick ticks at the 25 MHz processor clock, so one tick
+  instruction = one nanosecond of virtual time, SysTick ticks at the 25 MHz processor clock, so one tick
   per 40 instructions, calibrated at run time on a loop of known length). A loop calls the kernel
   CALLS times through a volatile function pointer, and the same loop calling an empty function of
   the same signature is subtracted and its one instruction (``bx lr``) added back: the figure is

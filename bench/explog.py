@@ -1,6 +1,6 @@
 """exp and log (so3_exp, so3_log, se3_exp, se3_log; eq. 4.5 and its inverse) in callgrind
 instructions per call, beside CasADi's C of the same Functions and Pinocchio's C++ ``exp3``,
-``log3``, ``exp6``, ``log6``, every translation unit built with ``-O2 -march=x86-64-v3`` (issue 10).
+``log3``, ``exp6``, ``log6``, every translation unit built with ``-O2 -march=x86-64-v3``.
 
 One executable per input pool, all with the same flags (bench/c_kernels.py's Build, Pinocchio as
 its extra variant): the bench's standard pool (the headline), and two angle-stratified pools of
@@ -22,12 +22,11 @@ import numpy as np
 from . import c_kernels
 from .c_kernels import POOL, Build, ExtraVariant, _array, _rel_err, _run
 from .report import table
+from .targets import INSTRUCTION_TARGETS
 
 KERNELS = ("so3_exp", "so3_log", "se3_exp", "se3_log")
-#: the issue's flags, for every translation unit (valgrind 3.19 runs AVX2/FMA but not AVX-512)
+#: the flags of every translation unit (valgrind 3.19 runs AVX2/FMA but not AVX-512)
 CFLAGS = ["-O2", "-march=x86-64-v3"]
-#: the targets: screwgen's double kernel on the standard pool, instructions per call
-TARGETS = {"se3_log": 280, "so3_exp": 180, "se3_exp": 225}
 GENERAL = (0.2, 2 * math.pi / 3)  # θ range of the logs' general branch
 NEAR_PI = (2 * math.pi / 3, math.pi)  # θ range of the near-π branch (half-open)
 NEAR_PI_EDGE = math.pi - 1e-6
@@ -277,9 +276,9 @@ def markdown(lows, results: list[dict]) -> str:
             ir = (r["ir"] or {}).get(n)
             e = r["errors"][n]
             target = ""
-            if n in TARGETS and r["pool"] == "standard" and ir:
-                ok = ir["sg_d"] <= TARGETS[n]
-                target = f"≤ {TARGETS[n]}: {'PASS' if ok else '**FAIL**'}"
+            if n in INSTRUCTION_TARGETS and r["pool"] == "standard" and ir:
+                ok = ir["sg_d"] <= INSTRUCTION_TARGETS[n]
+                target = f"≤ {INSTRUCTION_TARGETS[n]}: {'PASS' if ok else '**FAIL**'}"
             libm = (r["libm"] or {}).get(n, {})
 
             def share(v):
@@ -300,7 +299,7 @@ def markdown(lows, results: list[dict]) -> str:
         "Instructions per call (callgrind `Ir`, inclusive, over "
         f"{c_kernels.CALLGRIND_CALLS} calls cycling through the pool's {POOL} input sets) of the exponentials "
         "and logarithms. **This section has its own flags:** every translation unit (screwgen's C, CasADi's C "
-        f"of the same Functions, the driver, Pinocchio's C++) is built with `{' '.join(CFLAGS)}` (the issue's; "
+        f"of the same Functions, the driver, Pinocchio's C++) is built with `{' '.join(CFLAGS)}` ("
         "valgrind 3.19 cannot run AVX-512), one executable per pool. Pinocchio: `exp3`, `log3`, `exp6`, `log6` "
         "from the pin wheel's headers, header-only, `-DNDEBUG`, Eigen from the casadi wheel; its inputs held in "
         "its own types (Eigen column-major `Matrix3d`, `SE3`, `Motion` = (v, ω)), converted once before the "

@@ -11,13 +11,7 @@ import sympy as sp
 
 from screwgen.codegen.lowering import Lowered, cse
 
-#: Operation-count targets: the floor that SymForce, wrenfold and CasADi reach (issues 2 and 4).
-TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27,
-           "so3_exp": 44, "se3_exp": 88, "se3_log": 81}
-#: Peers' logarithms have no θ → π branch, their exps no series below θ = 0.2 (exact derivatives
-#: at 0); ours must, so their targets apply to the general branch and the table reports the price
-#: of the other branches beside it.
-MAIN_BRANCH_TARGETS = {"se3_log", "so3_exp", "se3_exp"}
+from .targets import MAIN_BRANCH_TARGETS, TARGETS
 
 
 def main_branch_ops(low: Lowered) -> int:

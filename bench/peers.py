@@ -60,11 +60,10 @@ from . import inputs
 # as the C table: literals, errors, runs, the driver's main() and reading its output
 from .c_kernels import _array, _rel_err, _run, driver_main, dumped_outputs, numpy_reference, row_major, timed_samples
 from .op_counter import emitted_ops, function_body
+from .targets import TARGETS
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNELS = ("se3_compose", "se3_inverse", "se3_act", "se3_adjoint")
-#: The issue's targets: "the floor that SymForce, wrenfold and CasADi all reach".
-TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27}
 SYMFORCE_VERSION = "0.12.0"
 WRENFOLD_VERSION = "0.5.3"
 DEFAULT_PEERS_PYTHON = ROOT / ".venv-peers" / "bin" / "python"
@@ -391,10 +390,10 @@ def markdown(rows: list[dict]) -> str:
         "",
         table(["kernel", "target", "screwgen", "SymForce", "wrenfold", "target met (reported)"], ops_rows),
         "",
-        ("Above the issue's target (so not \"the floor they all reach\" for this formulation): " + "; ".join(over)
+        ("Above the target (so not \"the floor they all reach\" for this formulation): " + "; ".join(over)
          + ". wrenfold computes each negated translation component once as its own temporary "
          "and adds products, where screwgen and SymForce print subtractions."
-         if over else "Every peer meets the issue's targets."),
+         if over else "Every peer meets the targets."),
         "",
         (f"**ns per call**, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms; the three implementations "
         f"alternate run by run in one process over a pool of {POOL} random rigid transforms (column-major "

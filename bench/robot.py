@@ -26,6 +26,7 @@ from . import c_kernels
 from .op_counter import function_body
 from .op_counts import casadi_arithmetic
 from .report import table
+from .targets import ROBOT_OPS_RATIO, ROBOT_SPEEDUP
 
 ROBOT_DATA = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
 #: (label, URDF in example-robot-data, frame)
@@ -34,9 +35,6 @@ ROBOTS = (
     ("Panda", "panda_description/urdf/panda.urdf", "panda_rightfinger"),  # through the mimic finger joint
     ("Talos", "talos_data/robots/talos_full_v2.urdf", "gripper_left_fingertip_3_link"),
 )
-#: the issue's targets
-OPS_TARGET = 0.8  # ours ≤ 0.8 × CasADi's cse'd count
-PIN_TARGET = 3.0  # ours ≥ 3× faster than Pinocchio
 
 
 def _dm(M) -> ca.DM:
@@ -265,12 +263,12 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
         floor = "" if not m["libm_ir"] or "sg_d" not in ir else f"{m['libm_ir'] / ir['sg_d']:.0%}"
         pin = ns.get("pin_d")
         body.append([case.label, f"{case.robot.n} ({case.joints} on the chain)", case.frame,
-                     m["ops"], m["cas_ops"], f"{r_ops:.2f} {verdict(r_ops <= OPS_TARGET)}",
+                     m["ops"], m["cas_ops"], f"{r_ops:.2f} {verdict(r_ops <= ROBOT_OPS_RATIO)}",
                      fmt(ir.get("sg_d"), ".0f"), fmt(ir.get("cas_d"), ".0f"), fmt(ir.get("pin_d"), ".0f"),
                      verdict(ir.get("sg_d", 1) <= ir.get("cas_d", 0)),
                      f"{ns['sg_d']:.1f}", f"{ns['cas_d']:.1f}", fmt(pin, ".1f"),
                      f"{ns['cas_d'] / ns['sg_d']:.2f} {verdict(ns['sg_d'] <= ns['cas_d'])}",
-                     "" if pin is None else f"{pin / ns['sg_d']:.1f} {verdict(pin >= PIN_TARGET * ns['sg_d'])}",
+                     "" if pin is None else f"{pin / ns['sg_d']:.1f} {verdict(pin >= ROBOT_SPEEDUP * ns['sg_d'])}",
                      f"{ns['sg_f']:.1f} / {ns['cas_f']:.1f}", floor,
                      " / ".join(f"{m['errors'][v]:.0e}" for v in ("sg_d", "cas_d", "pin_d") if v in m["errors"])])
     head = ["robot", "q", "frame", "ops", "CasADi cse'd ops", "ratio (≤ 0.8)", "Ir sg", "Ir CasADi",

@@ -120,7 +120,7 @@ def owner(root: str | Path, rel: str) -> str | None:
 @dataclass(eq=False)
 class Changes:
     """What one generation did to its folder, by relative path. As a sequence it is the sorted
-    paths that changed (added, replaced or removed), which is what ``generate`` used to return."""
+    paths that changed (added, replaced or removed)."""
     added: list[str] = field(default_factory=list)
     replaced: list[str] = field(default_factory=list)
     removed: list[str] = field(default_factory=list)

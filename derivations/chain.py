@@ -178,22 +178,6 @@ def torques(J_b: Matrix, W_b: Matrix) -> Matrix:
     return product(J_b.T, Wc)
 
 
-def poe_space(S: Sequence[Matrix], q: Sequence, M: Matrix) -> Matrix:
-    """H(q) = e^{[S_1] q_1} … e^{[S_n] q_n} M, space-frame unit screw axes."""
-    H = sp.eye(4)
-    for Si, qi in zip(S, q):
-        H = product(H, joint_exp(Si, qi))  # se3.compose
-    return product(H, M)
-
-
-def poe_body(M: Matrix, B: Sequence[Matrix], q: Sequence) -> Matrix:
-    """H(q) = M e^{[B_1] q_1} … e^{[B_n] q_n}, body-frame unit screw axes."""
-    H = Matrix(M)
-    for Bi, qi in zip(B, q):
-        H = product(H, joint_exp(Bi, qi))  # se3.compose
-    return H
-
-
 def unit_screw(X: Matrix) -> tuple[Matrix, sp.Expr]:
     """(X̂, a) with X = a X̂ and X̂ a unit screw axis (|ω̂| = 1, or ω = 0 and |v̂| = 1):
     exp([X] q) = exp([X̂] a q), so a scales the coordinate. a = 0 (X = 0) is the caller's error."""
@@ -206,4 +190,4 @@ def unit_screw(X: Matrix) -> tuple[Matrix, sp.Expr]:
 
 
 __all__ = ["product", "joint_exp", "local_transform", "compose_tree", "space_axis", "jacobian_space",
-           "jacobian_body", "body_axis", "twists", "torques", "poe_space", "poe_body", "unit_screw"]
+           "jacobian_body", "body_axis", "twists", "torques", "unit_screw"]

@@ -84,11 +84,6 @@ def symmetric_part(R: Matrix) -> Matrix:
     return sp.Matrix(3, 3, lambda i, j: (2 * R[i, i] - c) if i == j else R[i, j] + R[j, i])
 
 
-def sign_of(e) -> sp.Expr:
-    """−1 if e < 0 else 1 (never 0: at e = 0 either sign must still give a unit axis)."""
-    return sp.Piecewise((-1, e < 0), (1, True))
-
-
 def log_near_pi(th, c, u: Matrix, d, sign, guard=lambda e: e) -> Matrix:
     """θ sign(s_k) u/‖u‖ with u = M[:, k], d = M_kk: ‖u‖² = 4(1 − cos θ)² n_k² = (2 − c) M_kk (one
     product instead of three squares), and sign(n_k) = sign(s_k) for 0 < θ < π (at θ = π, s = 0 and

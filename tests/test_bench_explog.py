@@ -1,7 +1,7 @@
 """bench/explog.py: its stratified pools hold the angles they claim, one real build (the near-π
 pool, Pinocchio's C++ included) agrees with screwgen's NumPy variant by variant, the comparison
-would see a convention slip in Pinocchio's layout conversion, and the table judges the issue's
-targets from the counts it was given."""
+would see a convention slip in Pinocchio's layout conversion, and the table judges the instruction
+targets (bench/targets.py) from the counts it was given."""
 from __future__ import annotations
 
 import copy
@@ -17,6 +17,7 @@ if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed p
     sys.path.insert(0, str(ROOT))
 
 from bench import c_kernels, explog  # noqa: E402
+from bench.targets import INSTRUCTION_TARGETS  # noqa: E402
 
 
 def expm(X):
@@ -143,7 +144,7 @@ def test_the_table_has_the_rows_and_judges_the_targets(lows, near_pi):
     standard = copy.deepcopy({k: v for k, v in near_pi.items() if k != "build"})
     standard["pool"] = "standard"
     verdicts = {}
-    for n, target in explog.TARGETS.items():
+    for n, target in INSTRUCTION_TARGETS.items():
         for ir in (target, target + 1):
             standard["ir"][n]["sg_d"] = float(ir)
             cells = _row(explog.markdown(lows, [standard]), n, "standard")

@@ -25,7 +25,6 @@ from screwgen.codegen.backends import BACKENDS
 from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
 from screwgen.codegen.lowering import lower
 
-MANAGED = ("c", "numpy", "casadi")
 
 
 @pytest.fixture(scope="module")
@@ -33,16 +32,51 @@ def rendered() -> dict[str, bytes]:
     return render(chapter_kernels(), CHAPTER_TARGET)
 
 
-GENERATED_KINDS = {".c", ".h", ".py", ".casadi"}  # not the compiled extension; .casadi: stale old output
+GENERATED_KINDS = {".c", ".h", ".py"}  # not the compiled extension built beside them
 
 
-def _checked_in() -> dict[str, bytes]:
+def _checked_in(folders) -> dict[str, bytes]:
     files = {}
-    for sub in MANAGED:
+    for sub in sorted(folders):
         for p in sorted((GENERATED / sub).iterdir()):
             if p.is_file() and not p.name.startswith(".") and p.suffix in GENERATED_KINDS:
                 files[p.relative_to(GENERATED).as_posix()] = p.read_bytes()
     return files
+
+
+# --------------------------------------------------------------------------------------------
+# (a) current and complete
+# --------------------------------------------------------------------------------------------
+
+def test_checked_in_generated_tree_is_up_to_date(rendered):
+    """generated/ holds exactly what the declarations render to, in every backend's folder."""
+    have = _checked_in({rel.split("/")[0] for rel in rendered})
+    problems = [f"missing from generated/: {rel}" for rel in sorted(set(rendered) - set(have))]
+    problems += [f"stale file in generated/ (no kernel produces it): {rel}" for rel in sorted(set(have) - set(rendered))]
+    for rel in sorted(set(have) & set(rendered)):
+        if have[rel] != rendered[rel]:
+            diff = difflib.unified_diff(have[rel].decode().splitlines(), rendered[rel].decode().splitlines(),
+                                        f"generated/{rel} (checked in)", f"generated/{rel} (regenerated)",
+                                        lineterm="", n=2)
+            problems.append("\n".join(list(diff)[:80]))
+    assert not problems, "generated/ is stale; run `.venv/bin/python -m screwgen.codegen`\n" + "\n".join(problems)
+
+
+def test_every_backend_renders_every_kernel(rendered):
+    """Each backend's files name every kernel (as a word, or after a prefix_ in C), and together
+    they are the tree that render() gives."""
+    lows = [lower(k) for k in KERNELS]
+    files: dict[str, bytes] = {}
+    by_backend: dict[str, dict[str, bytes]] = {}
+    for b in BACKENDS:
+        given = {rel: data for name in b.requires for rel, data in by_backend[name].items()}
+        out = by_backend[b.name] = b.render(lows, CHAPTER_TARGET, given)
+        text = b"".join(out[rel] for rel in sorted(out))
+        missing = [k.name for k in KERNELS if not re.search(rb"(?<![A-Za-z0-9])%s(?![A-Za-z0-9])" % k.name.encode(), text)]
+        assert out and not missing, f"backend {b.name} renders nothing for {missing}"
+        assert not set(out) & set(files), f"backend {b.name} overwrites {set(out) & set(files)}"
+        files.update(out)
+    assert files == rendered
 
 
 # --------------------------------------------------------------------------------------------

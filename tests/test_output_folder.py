@@ -187,8 +187,8 @@ def test_the_checked_in_manifest_is_current():
     """make writes generated/.screwgen-screwgen.json deterministically; a fresh clone has it. It
     records exactly the checked-in outputs (which test_generated checks against the declarations)."""
     outputs = {p.relative_to(GENERATED).as_posix(): p.read_bytes()
-               for sub in ("c", "numpy", "casadi") for p in sorted((GENERATED / sub).iterdir())
-               if p.is_file() and p.suffix in {".c", ".h", ".py", ".casadi"}}
+               for sub in sorted(GENERATED.iterdir()) if sub.is_dir() and sub.name != "report"  # the proofs'
+               for p in sorted(sub.iterdir()) if p.is_file() and p.suffix in {".c", ".h", ".py", ".casadi"}}
     want = manifest_bytes(CHAPTER_TARGET.name, {rel: digest(b) for rel, b in outputs.items()}, CHAPTER_TARGET.source)
     assert (GENERATED / manifest_name("screwgen")).read_bytes() == want
 
@@ -203,7 +203,8 @@ def test_a_broken_manifest_is_an_error_naming_it(tmp_path):
 
 
 def test_the_build_compiles_its_own_targets_c_beside_a_users(tmp_path, capsys):
-    """A user's c/main.c does not make the tree unbuildable (the build used to want one c/*.c)."""
+    """A user's c/main.c does not make the tree unbuildable: the build compiles the C its target
+    wrote (the manifest names it), not the one c/*.c there is."""
     mod = tmp_path / "mod.py"
     mod.write_text(textwrap.dedent('''\
         from screwgen.codegen import kernel, Vec3, Scalar

@@ -120,7 +120,7 @@ def test_the_table_tests_pass_in_the_unpacked_sdist_alone(dists, tmp_path):
 
 
 def test_build_prints_no_setuptools_warning(dists):
-    """Installing used to print 40 lines about a data folder missing from `packages`."""
+    """No setuptools warning about a data folder missing from `packages` (setup.py finds them all)."""
     log = dists["log"]
     for bad in ("Warning:", "Package would be ignored", "SetuptoolsDeprecationWarning", "is absent from"):
         assert bad not in log, log

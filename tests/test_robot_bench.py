@@ -1,5 +1,5 @@
 """bench/robot.py: the naive CasADi chain it times against is the same kinematics as Pinocchio's,
-and its table states the issue's targets."""
+and its table states the targets of bench/targets.py."""
 from __future__ import annotations
 
 import sys

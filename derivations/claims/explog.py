@@ -1,4 +1,4 @@
-r"""Claims of the exponential, logarithm and Jacobians of SO(3) and SE(3) (issue 4).
+r"""Claims of the exponential, logarithm and Jacobians of SO(3) and SE(3).
 
 Two parameterisations, both exact (decisive) and both free of square roots:
 
@@ -99,7 +99,6 @@ DEN = sp.lcm([sp.denom(sp.together(e)) for e in (A_w, B_w, C_w, D_w, dA_w, dB_w,
 _V, _D = pz.vector("v"), pz.vector("d", 6)
 #: The polynomial ring of the Jacobian proofs: generic ω = w, τ, v, δ, common scale DEN.
 _POLY = Polynomials(tuple(W) + (tau,) + tuple(_V) + tuple(_D), DEN)
-RING = _POLY.ring
 _dm, _at, _scaled, _hat = _POLY.matrix, _POLY.at, _POLY.scaled, _POLY.hat
 _equal = ck.require_equal_polynomials
 

@@ -1,0 +1,15 @@
+"""What the benchmarks hold screwgen to, in one place: each section reads the targets it judges."""
+
+#: Operations after CSE: the floor that SymForce, wrenfold and CasADi reach for the same maps.
+TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 27,
+           "so3_exp": 44, "se3_exp": 88, "se3_log": 81}
+#: Peers' logarithms have no θ → π branch, their exps no series below θ = 0.2 (exact derivatives
+#: at 0); ours must, so their targets apply to the general branch and the table reports the price
+#: of the other branches beside it.
+MAIN_BRANCH_TARGETS = {"se3_log", "so3_exp", "se3_exp"}
+#: Instructions per call of the double kernel on the standard pool (callgrind, -O2 -march=x86-64-v3).
+INSTRUCTION_TARGETS = {"se3_log": 280, "so3_exp": 180, "se3_exp": 225}
+#: A robot kernel's operations after CSE beside CasADi's cse'd count of the same Function: at most.
+ROBOT_OPS_RATIO = 0.8
+#: A robot kernel's speed beside Pinocchio's: at least.
+ROBOT_SPEEDUP = 3.0
