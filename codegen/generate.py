@@ -12,8 +12,8 @@ from __future__ import annotations
 import importlib.util
 import sys
 import traceback
-from types import MappingProxyType
 from pathlib import Path
+from types import MappingProxyType
 
 from . import backends as _backends
 from .backends.base import check_names

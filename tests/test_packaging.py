@@ -4,6 +4,7 @@ declares ranges, the lock exact versions inside them; `screwgen --version`; `scr
 """
 from __future__ import annotations
 
+import ast
 import contextlib
 import hashlib
 import io
@@ -27,10 +28,11 @@ from screwgen.codegen import cli
 
 VERSION = re.search(r'^version = "(.+)"$', (ROOT / "pyproject.toml").read_text(), re.M).group(1)
 SCREWGEN = Path(sys.executable).with_name("screwgen")
-# import package -> source folder: the wheel's layout (setup.py)
-LAYOUT = {"screwgen/codegen": "codegen", "screwgen/derivations": "derivations",
-          "screwgen/conventions": "conventions", "screwgen/numpy": "generated/numpy",
-          "screwgen/casadi": "generated/casadi"}
+# import package -> source folder: the wheel's layout, setup.py's ROOTS (a backend's generated
+# package among them)
+_ROOTS = next(n.value for n in ast.parse((ROOT / "setup.py").read_text()).body
+              if isinstance(n, ast.Assign) and [t.id for t in n.targets] == ["ROOTS"])
+LAYOUT = {name.replace(".", "/"): folder for name, folder in ast.literal_eval(_ROOTS).items()}
 TREE = ("derivations", "codegen", "conventions", "generated", "tests", "docs")
 TOP_FILES = ("pyproject.toml", "setup.py", "MANIFEST.in", "LICENSE", "README.md", "Makefile", "constraints.txt")
 
