@@ -55,6 +55,11 @@ def test_the_registry_refuses_only_what_is_not_an_identifier():
         render([k], TARGET)
     with pytest.raises(ValueError, match="kernel name 'in t' is not a valid identifier"):
         kernel("in t", outputs=("y",))(k.func)
+    # what picks names for the default backends (a robot reader) asks them
+    from screwgen.codegen.backends import check_identifier
+    assert check_identifier("tool_pose", "frame") == "tool_pose"
+    with pytest.raises(ValueError, match=r"frame 'sg_x_pose' is reserved in generated code \(c: names starting"):
+        check_identifier("sg_x_pose", "frame")
 
 
 def test_kernel_rejects_bad_annotations():

@@ -10,6 +10,7 @@ members, added with :func:`register` (or passed to ``render``); nothing outside 
 """
 from __future__ import annotations
 
+from ..registry import validate_identifier
 from .base import Backend, Built, reserved_by
 from .c import CBackend
 from .casadi import CasadiBackend
@@ -19,6 +20,17 @@ from .numpy.loops import NumPyLoopsBackend
 
 #: The backends, in rendering order: C first (the loops and the NumPy module require it).
 BACKENDS: tuple[Backend, ...] = (CBackend(), NumPyLoopsBackend(), NumPyBackend(), CasadiBackend())
+
+
+def check_identifier(name: str, what: str) -> str:
+    """``name`` if it is an identifier that no backend of :data:`BACKENDS` reserves, else
+    ValueError: for code that picks names for the default backends (a robot reader prefixes a frame
+    whose name is reserved)."""
+    validate_identifier(name, what)
+    why = reserved_by(name, BACKENDS)
+    if why is not None:
+        raise ValueError(f"{what} {name!r} is reserved in generated code ({why})")
+    return name
 
 
 def register(backend: Backend) -> None:
@@ -35,5 +47,5 @@ def register(backend: Backend) -> None:
     BACKENDS = BACKENDS + (backend,)
 
 
-__all__ = ["BACKENDS", "Backend", "Built", "KernelDoc", "kernel_doc", "register", "reserved_by",
+__all__ = ["BACKENDS", "Backend", "Built", "KernelDoc", "check_identifier", "kernel_doc", "register", "reserved_by",
            "CBackend", "NumPyLoopsBackend", "NumPyBackend", "CasadiBackend"]

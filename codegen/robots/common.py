@@ -26,7 +26,7 @@ import sympy as sp
 from screwgen.derivations import chain
 from screwgen.derivations.mechanism import Inertial, Joint, Limits, Mechanism, MechanismError
 
-from ..registry import validate_identifier
+from ..backends import check_identifier
 
 #: The error every reader raises: a description that cannot become code, the element named.
 RobotError = MechanismError
@@ -237,7 +237,7 @@ def identifier(name: str, taken: set[str], robot: str | None = None, links=()) -
             base = short
     candidate = base
     try:
-        validate_identifier(candidate + "_pose", "frame")
+        check_identifier(candidate + "_pose", "frame")
     except ValueError:
         candidate = base = "f_" + base
     k = 2
@@ -261,9 +261,9 @@ def robot_name(raw: str | None, what: str) -> str:
     if not ident[0].isalpha():
         ident = "robot_" + ident
     try:
-        return validate_identifier(ident, "robot name")
+        return check_identifier(ident, "robot name")
     except ValueError:
-        return validate_identifier(ident + "_robot", "robot name")
+        return check_identifier(ident + "_robot", "robot name")
 
 
 # ----------------------------------------------------------------------------------------------
