@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from screwgen.codegen import report, report_html
+from screwgen.codegen import claims_html, claims_report
 from screwgen.derivations import parameterisations as pz
 from screwgen.derivations import lie_coefficients as lc, se3, se3_exp, so3, so3_exp, twist
 from screwgen.derivations import claims as C
@@ -67,18 +67,18 @@ def test_lemmas_exist_and_are_acyclic():
 
 def test_every_kernel_claim_exists():
     ids = {c.id for c in CLAIMS}
-    unknown = {cid: ks for cid, ks in report.kernels_by_claim().items() if cid not in ids}
+    unknown = {cid: ks for cid, ks in claims_report.kernels_by_claim().items() if cid not in ids}
     assert not unknown, unknown
 
 
 def test_report_is_fresh(results):
     """generated/report is exactly what the registry gives now (``make`` regenerates it)."""
-    files = report.render([results[c.id] for c in CLAIMS])
+    files = claims_report.render([results[c.id] for c in CLAIMS])
     for name, text in files.items():
         path = ROOT / "generated" / "report" / name
-        assert path.exists(), f"{path} missing: run `python -m screwgen.codegen.report --out generated/report`"
+        assert path.exists(), f"{path} missing: run `python -m screwgen.codegen.claims_report --out generated/report`"
         assert path.read_text(encoding="utf-8") == text, f"{path} is stale"
-    assert files == report.render([results[c.id] for c in CLAIMS]), "rendering is not deterministic"
+    assert files == claims_report.render([results[c.id] for c in CLAIMS]), "rendering is not deterministic"
 
 
 # --- the checker can fail ---------------------------------------------------------------------
@@ -318,12 +318,12 @@ def test_a_claim_over_its_budget_is_proven_with_a_warning(monkeypatch, tmp_path,
     r = C.check(c)
     assert (r.status, r.error, r.cpu) == (C.PROVEN, None, 7.0) and r.ok and r.over_budget
     monkeypatch.setattr(C, "all_claims", lambda: [c])
-    monkeypatch.setattr(report, "kernels_by_claim", dict)
+    monkeypatch.setattr(claims_report, "kernels_by_claim", dict)
     out = io.StringIO()
-    results, problems = report.build(None, stream=out)
+    results, problems = claims_report.build(None, stream=out)
     assert problems == [] and [r.status for r in results] == [C.PROVEN]
     assert "warning: claim test:slow took 7.00 s CPU, over its budget of 1 s" in out.getvalue()
-    assert report.main(["--out", str(tmp_path), "--quiet"]) == 0  # make check passes
+    assert claims_report.main(["--out", str(tmp_path), "--quiet"]) == 0  # make check passes
     assert json.loads((tmp_path / "claims.json").read_text())[0]["status"] == C.PROVEN
     captured = capsys.readouterr()
     assert "warning: claim test:slow" in captured.out and "[1/1]" not in captured.out  # quiet: warnings only
@@ -336,11 +336,11 @@ def test_a_failed_run_says_so_and_leaves_the_report_as_it_was(monkeypatch, tmp_p
         lambda: ck.require_equal(sp.eye(2), sp.eye(2)))
     monkeypatch.setattr(C, "_REGISTRY", {**C._REGISTRY, "test:lemma": bad, "test:dep": good})
     monkeypatch.setattr(C, "all_claims", lambda: [bad, good])
-    monkeypatch.setattr(report, "kernels_by_claim", dict)
+    monkeypatch.setattr(claims_report, "kernels_by_claim", dict)
     before = {name: f"the previous {name}\n" for name in ("claims.json", "claims.md", "claims.html")}
     for name, text in before.items():
         (tmp_path / name).write_text(text)
-    assert report.main(["--out", str(tmp_path)]) == 1
+    assert claims_report.main(["--out", str(tmp_path)]) == 1
     assert {p.name: p.read_text() for p in tmp_path.iterdir()} == before
     err = capsys.readouterr().err
     assert "ERROR: claim test:lemma: Refuted" in err and "ERROR: claim test:dep: rests on failed" in err
@@ -417,7 +417,7 @@ def _make_check_command() -> list[str]:
     """The command `make check` runs, from the Makefile, with $(PYTHON) this interpreter."""
     makefile = (ROOT / "Makefile").read_text()
     recipe = makefile.split("\ncheck:", 1)[1].split("\n\n", 1)[0]
-    (line,) = [ln.strip() for ln in recipe.splitlines() if "screwgen.codegen.report" in ln]
+    (line,) = [ln.strip() for ln in recipe.splitlines() if "screwgen.codegen.claims_report" in ln]
     words = line.split()
     assert words[0] == "$(PYTHON)" and "--out" in words, line
     return [sys.executable, *words[1:]]
@@ -518,13 +518,13 @@ def test_html_report_renders_every_claim_and_formula_in_a_browser(tmp_path):
     assert m, f"no probe output from the browser: {run.stderr[-2000:]}"
     seen = json.loads(html.unescape(m.group(1)))
     md = (ROOT / "generated" / "report" / "claims.md").read_text(encoding="utf-8")
-    formulas = sum(1 for t in report_html._TOKEN.finditer(md) if t.group(2) is not None)
+    formulas = sum(1 for t in claims_html._TOKEN.finditer(md) if t.group(2) is not None)
     assert seen["maths"] == formulas and seen["mathml"] == formulas
     assert seen["unrendered"] == []
     assert seen["fractions"] > 0 and seen["stacked"] == seen["fractions"]  # laid out as MathML, not text
     ids = [e["id"] for e in _entries()]
     assert seen["claims"] == ids
-    assert seen["anchors"] == [report._anchor(i) for i in ids]
+    assert seen["anchors"] == [claims_report._anchor(i) for i in ids]
     # the contents, every link shown and its target on the page; the counts table, every row shown
     assert seen["contents"] and all(shown and target for _, shown, target in seen["contents"]), seen["contents"]
     rows = [ln for ln in md.split("\n## ")[0].splitlines() if ln.startswith("| ") and not ln.startswith("| ---")]
@@ -532,9 +532,9 @@ def test_html_report_renders_every_claim_and_formula_in_a_browser(tmp_path):
 
 
 def test_html_formula_that_cannot_be_rendered_is_an_error():
-    assert report_html.formula(r"\frac{a}{b}").startswith("<math")
+    assert claims_html.formula(r"\frac{a}{b}").startswith("<math")
     with pytest.raises(ValueError, match="cannot render"):
-        report_html.formula(r"\notacommand x")
+        claims_html.formula(r"\notacommand x")
 
 
 def test_latex_is_written_in_raw_strings():

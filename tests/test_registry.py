@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 
 from harness import KERNELS, assert_close, call_sympy
-from screwgen.codegen import chapter, generate, report
+from screwgen.codegen import chapter, claims_report, generate
 from screwgen.codegen.registry import kernel, kernels_of
 from screwgen.codegen.samples import samples
 from screwgen.codegen.types import (SE3, SO3, Mat, Mat3, Rate, SE3Rate, SO3Rate, Vec, Vec3, se3)
@@ -58,11 +58,11 @@ def test_rotations_are_typed_so3_and_rates_bound():
 
 def test_one_chapter_list():
     assert generate.CHAPTER_MODULES is chapter.CHAPTER_MODULES
-    assert report.chapter_kernels is generate.chapter_kernels is chapter.chapter_kernels
+    assert claims_report.chapter_kernels is generate.chapter_kernels is chapter.chapter_kernels
     assert generate.CHAPTER_TARGET.source == chapter.CHAPTER_SOURCE == " and ".join(chapter.CHAPTER_MODULES)
     assert [k.name for k in generate.chapter_kernels()] == [k.name for k in KERNELS]
     names = {k.name for k in KERNELS}
-    assert {k for ks in report.kernels_by_claim().values() for k in ks} == names
+    assert {k for ks in claims_report.kernels_by_claim().values() for k in ks} == names
 
 
 # --------------------------------------------------------------------------------------------

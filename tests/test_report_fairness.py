@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from screwgen.codegen import report, report_html
+from screwgen.codegen import claims_html, claims_report
 from screwgen.derivations.claims import chapter as ch
 from screwgen.derivations import claims as C
 from screwgen.derivations.claims import checker as ck
@@ -223,7 +223,7 @@ def test_every_display_theorem_and_proposition_of_the_chapter_is_quoted_by_a_cla
 # --- the report: labels, counts table, contents ---------------------------------------------------------
 
 def _section(md: str, cid: str) -> str:
-    start = md.index(f'<a id="{report._anchor(cid)}"></a>')
+    start = md.index(f'<a id="{claims_report._anchor(cid)}"></a>')
     return md[start:md.index("**Kernels resting on it.**", start)]
 
 
@@ -287,4 +287,4 @@ def test_the_html_has_the_contents_as_navigation_and_the_counts_table_first():
     ids = set(re.findall(r'<a id="([\w-]+)"></a>', page))
     assert targets and set(targets) <= ids
     assert page.index('<table class="counts">') < page.index("<nav") and page.count('<table class="counts">') == 1
-    assert report_html.render(_markdown()) == page
+    assert claims_html.render(_markdown()) == page
