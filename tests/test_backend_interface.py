@@ -309,11 +309,13 @@ def test_a_backend_added_like_a_real_one_is_generated_packaged_installed_and_tes
     assert (site2 / "screwgen" / "toy" / "__init__.py").read_bytes() == \
         (src / "generated" / "toy" / "__init__.py").read_bytes()
 
-    # the cross-backend tests' toy cases: every kernel against SymPy on the random samples (the
-    # other sample sets, NaN and fixed entries are the same loop over CALLERS, left out for time)
-    out = _run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_backends.py",
-                "-k", "toy and random"], src, {"PYTHONPATH": site2})
-    assert re.search(rf"\b{len(KERNELS)} passed, \d+ deselected in", out), out[-2000:]
+    # the cross-backend tests' toy cases of four kernels (se3_act, se3_act_jacobians, so3_exp,
+    # screw_axis: plain, guarded, several outputs) on the random samples: against SymPy, NaN in,
+    # fixed entries (4 + 4 + 2); the rest is the same loop over CALLERS, and every kernel of the
+    # toy is compared with NumPy above
+    out = _run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_backends.py", "-k",
+                "toy and (se3_act or so3_exp or screw_axis) and (random or nan or fixed)"], src, {"PYTHONPATH": site2})
+    assert re.search(r"\b10 passed, \d+ deselected in", out), out[-2000:]
 
 
 # --------------------------------------------------------------------------------------------

@@ -2,9 +2,9 @@
 and pure, in float64 and float32, CasADi) agrees with the SymPy expressions.
 
 The reference is the kernel's own symbolic output (``k.symbolic()``) evaluated in mpmath with 40
-digits at the very inputs given to the backends (rounded to float for the float versions), so a
-disagreement is an emitter bug (printing, CSE, storage order, precision), never a sampling
-artefact. Inputs are valid for the kernel (rigid
+digits at the very inputs given to the backends, so a disagreement is an emitter bug (printing,
+CSE, storage order, precision), never a sampling artefact; a float version is compared with its
+backend's double version on the float-rounded inputs. Inputs are valid for the kernel (rigid
 transforms, rotations, rates of a motion) and come from the sample sets identity, near identity
 (1e-8), random, large translations (1e3) and rotations by π and π ± 1e-9.
 """
@@ -41,11 +41,9 @@ def _float_scale(inputs, outputs) -> float:
 # --------------------------------------------------------------------------------------------
 
 @functools.lru_cache(maxsize=None)
-def _reference(k, set_name: str, single: bool):
-    """(inputs, the SymPy expressions at them): the sample set's batch, rounded to float if ``single``."""
+def _reference(k, set_name: str):
+    """(the sample set's batch, the SymPy expressions at it)."""
     batch = stack(samples(k, set_name))
-    if single:
-        batch = tuple(x.astype(np.float32).astype(np.float64) for x in batch)
     return batch, call_sympy(k, *batch)
 
 
@@ -53,21 +51,30 @@ def _reference(k, set_name: str, single: bool):
 @by_kernel
 @by_backend
 def test_every_backend_equals_the_sympy_expression(backend, k, set_name):
-    """In double to 1e-12 of the outputs' scale; in float to 1e-5 of the inputs' and outputs' scale
-    (a float kernel computes on the rounded inputs, and its products' rounding shows up relative to
-    them: Ḣ H⁻¹ with |p| = 1e3 loses three digits of v)."""
+    """Every way the backend runs in double, to 1e-12 of the outputs' scale."""
+    batch, ref = _reference(k, set_name)
     for way in CALLERS[backend]:
-        batch, ref = _reference(k, set_name, way.single)
-        got = way.call(k, *batch)
         if not way.single:
-            assert_outputs_close(k, got, ref, what=f"{way.label}, {set_name}")
-            continue
-        for i in range(len(batch[0])):  # each sample on its own scale
-            ins = [x[i] for x in batch]
-            r = tuple(o[i] for o in as_tuple(ref))
-            scale = _float_scale(ins, r)
-            for a, g, e in zip(k.outputs, as_tuple(got), r):
-                assert_close(g[i], e, RTOL_FLOAT, scale=scale, what=f"{k.name}.{a.name} {way.label}, {set_name}")
+            assert_outputs_close(k, way.call(k, *batch), ref, what=f"{way.label}, {set_name}")
+
+
+@pytest.mark.parametrize("set_name", SAMPLE_SETS)
+@by_kernel
+@pytest.mark.parametrize("backend", [b for b, ways in CALLERS.items() if any(w.single for w in ways)])
+def test_every_float_version_equals_its_double_version_on_the_same_inputs(backend, k, set_name):
+    """A backend's float kernel (sg_k_f; NumPy on float32) against its double one on the
+    float-rounded inputs (the double one is checked against SymPy), to 1e-5 of the inputs' and
+    outputs' scale."""
+    ways = CALLERS[backend]
+    double = next(w for w in ways if not w.single)
+    for way in (w for w in ways if w.single):
+        for inputs in samples(k, set_name):
+            rounded = tuple(x.astype(np.float32).astype(np.float64) for x in inputs)
+            ref = as_tuple(double.call(k, *rounded))
+            got = as_tuple(way.call(k, *rounded))
+            scale = _float_scale(rounded, ref)
+            for a, g, r in zip(k.outputs, got, ref):
+                assert_close(g, r, RTOL_FLOAT, scale=scale, what=f"{k.name}.{a.name} {way.label}, {set_name}")
 
 
 def test_assert_close_fails_on_nan_and_on_mismatch():
