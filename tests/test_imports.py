@@ -4,8 +4,9 @@ modules, and no module imports one of a higher layer (``derivations`` imports no
 
 An edge is every ``import`` / ``from … import`` a module's source holds, read with ``ast``: at
 module level, inside a function (a lazy import), or for type checkers alone (``if TYPE_CHECKING``),
-since each says the importer depends on the imported. ``importlib.import_module("name")`` with a
-literal name is an edge too; an import by a computed name is allowed only where listed in
+since each says the importer depends on the imported. ``importlib.import_module(name)`` with a
+literal name (or ``a if c else b`` of literals, relative to ``__name__``) is an edge too; an import
+by a computed name is allowed only where listed in
 :data:`BY_NAME` (the chapter's kernel modules, named by ``chapter.CHAPTER_MODULES``, are edges of
 ``chapter``; the claims package imports its own plug-ins, which import it, by scanning its folder).
 Importing a submodule also runs its parents' ``__init__``; that is Python's, not an edge.
@@ -85,6 +86,27 @@ def _dynamic(node: ast.Call) -> ast.expr | None:
     return None
 
 
+def _literals(node: ast.expr) -> list[str] | None:
+    """The names an import-by-name argument can be when they are literals: a string, or either
+    side of ``a if c else b``; None when one is computed."""
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return [node.value]
+    if isinstance(node, ast.IfExp):
+        a, b = _literals(node.body), _literals(node.orelse)
+        return None if a is None or b is None else a + b
+    return None
+
+
+def _absolute(name: str, anchor: str) -> str:
+    """``name`` (``.sub`` relative to the package ``anchor``, as import_module's ``package``) as an
+    absolute module name."""
+    level = len(name) - len(name.lstrip("."))
+    if not level:
+        return name
+    parts = anchor.split(".")
+    return ".".join(parts[:len(parts) - (level - 1)] + ([name[level:]] if name[level:] else []))
+
+
 def imports(name: str, path: Path, is_pkg: bool, known) -> tuple[list[Edge], list[int], list[str]]:
     """(edges to our modules, lines importing by a computed name, names imported from outside)."""
     tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
@@ -101,10 +123,11 @@ def imports(name: str, path: Path, is_pkg: bool, known) -> tuple[list[Edge], lis
                 base = ".".join(up + ([node.module] if node.module else []))
             targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names]
         elif isinstance(node, ast.Call) and (arg := _dynamic(node)) is not None:
-            if isinstance(arg, ast.Constant) and isinstance(arg.value, str):
-                targets = [arg.value]
-            else:
+            names = _literals(arg)
+            if names is None:
                 computed.append(node.lineno)
+            else:  # relative to the package argument, which is the module's own __name__ here
+                targets = [_absolute(n, name) for n in names]
         for t in targets:
             ours = _known(t, known)
             if ours is not None and ours != name:
@@ -256,13 +279,14 @@ def test_lazy_type_checking_relative_and_literal_by_name_imports_are_edges(tmp_p
         "__init__.py": "",
         "a.py": "def f():\n    from . import b\n",  # lazy
         "b.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .sub.c import X\n",
-        "sub/__init__.py": "",
+        "sub/__init__.py": "import importlib\n\n\ndef get(x):\n    return importlib.import_module('.c' if x else '..d', __name__)\n",
         "sub/c.py": "import importlib\nm = importlib.import_module('top.d')\nfrom ..d import name_in_d\n",
         "d.py": "import numpy\nfrom top.sub import c\nname = 'x'\nimportlib.import_module(name)\n",
     }
     edges, computed, foreign = graph(_package(tmp_path, files))
     got = {m: sorted({e.target for e in es}) for m, es in edges.items() if es}
-    assert got == {"top.a": ["top.b"], "top.b": ["top.sub.c"], "top.sub.c": ["top.d"], "top.d": ["top.sub.c"]}
+    assert got == {"top.a": ["top.b"], "top.b": ["top.sub.c"], "top.sub": ["top.d", "top.sub.c"],
+                   "top.sub.c": ["top.d"], "top.d": ["top.sub.c"]}
     assert computed == {"top.d": [4]} and foreign == []
     assert cycles(edges) == [["top.d", "top.sub.c"]]
 
