@@ -36,7 +36,7 @@ DEPTHS = (6, 12, 24, 48, 96)
 #: the tree: branches from the root, joints per branch
 TREE = (50, 3)
 SEED = 20240516
-#: the issue's targets, CPU seconds of `screwgen robot … --no-build`
+#: the targets, CPU seconds of `screwgen robot … --no-build`
 TARGETS = {24: 30.0, 48: 60.0, "tree": 60.0}
 GROWTH_TARGET = 6.0  # 48 joints cost at most 6x the time of 12
 

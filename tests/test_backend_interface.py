@@ -214,7 +214,7 @@ def test_a_backend_is_given_the_files_of_the_backends_it_requires_and_no_others(
     files = render(small, CHAPTER_TARGET, backends=BACKENDS + (Reader("none"), Reader("c_only", ["c"]),
                                                                Reader("two", ["casadi", "none"])))
     assert files["none.txt"] == b""
-    assert files["c_only.txt"] == b"c/screwgen.c\nc/screwgen.h"
+    assert files["c_only.txt"] == b"c/screwgen.c\nc/screwgen.h\nc/screwgen_inline.h"
     assert files["two.txt"] == b"casadi/__init__.py\nnone.txt"
     assert {b.name: b.requires for b in BACKENDS} == {"c": (), "numpy loops": ("c",), "numpy": ("c",), "casadi": ()}
 
@@ -228,7 +228,7 @@ def test_a_backend_without_what_it_requires_is_a_clear_error(monkeypatch):
     with pytest.raises(ValueError, match="requires backend 'c' rendered before it"):
         render(small, CHAPTER_TARGET, backends=[NumPyLoopsBackend(), *c])  # after it is too late
     assert set(render(small, CHAPTER_TARGET, backends=[*c, NumPyLoopsBackend()])) == {
-        "c/screwgen.h", "c/screwgen.c", "numpy/_loops.c"}
+        "c/screwgen.h", "c/screwgen.c", "c/screwgen_inline.h", "numpy/_loops.c"}
     monkeypatch.setattr(backends, "BACKENDS", BACKENDS)
     with pytest.raises(ValueError, match=r"backend 'late' requires 'nobody', which no registered backend is"):
         backends.register(Reader("late", ["nobody"]))
