@@ -1,13 +1,18 @@
 """Robot chains: pose + J_s + J_b of one frame (the ``FRAME_jacobians`` kernel, eq. 4.8) for a
 6-DoF arm, a 7-DoF arm with a mimic finger and a humanoid, screwgen's generated C beside CasADi's C
-for the same chain built naively in SX and Pinocchio's C++, in one executable per robot
-(bench/c_kernels.py's Build, Pinocchio as its extra variant).
+for the same chain built in SX as a careful user builds it, and Pinocchio's C++, in one executable
+per robot (bench/c_kernels.py's Build, Pinocchio as its extra variant).
 
-The naive chain is what a CasADi user writes: per joint on the way to the frame, its fixed origin
-times the joint's exponential (Rodrigues for a revolute axis, a translation for a prismatic one,
-θ = scale q + offset for a mimic joint), multiplied out from the root; the Jacobians by
-``ca.jacobian`` of H, column k = (∂H/∂q_k H⁻¹)∨ for J_s and (H⁻¹ ∂H/∂q_k)∨ for J_b (eq. 4.8);
-then ``casadi.cse``. Its double evaluation is the reference the build is checked against.
+The careful chain (:func:`careful_function`, the baseline): one pass from the root, the fixed
+joints' constant transforms multiplied together (in double) before the product; per movable joint
+its frame's pose (R_i, p_i), the geometric column S_i = (R_i a_i, p_i × R_i a_i + R_i v_i) of its
+unit screw (a_i, v_i), times a mimic's multiplier, and its motion by Rodrigues
+R = c I + s [a]× + (1 − c) a aᵀ (CasADi folds the zeros and ones of an axis-aligned a: the
+elementary rotation); J_b = Ad_{H⁻¹} J_s column by column, (Rᵀ ω, Rᵀ (v + ω × p)); the constants
+the mechanism's, so snapped as screwgen snaps them; then ``casadi.cse``. The naive chain
+(:func:`naive_function`, a second column): per-joint 4×4 transforms multiplied out and the
+Jacobians by ``ca.jacobian`` of H. Its double evaluation is the reference every build is checked
+against (it shares no construction with the others).
 """
 from __future__ import annotations
 
@@ -26,14 +31,14 @@ from . import c_kernels
 from .op_counter import function_body
 from .op_counts import casadi_arithmetic
 from .report import table
-from .targets import ROBOT_OPS_RATIO, ROBOT_SPEEDUP
+from .targets import ROBOT_IR_RATIO, ROBOT_OPS, ROBOT_OPS_RATIO, ROBOT_SPEEDUP
 
 ROBOT_DATA = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
 #: (label, URDF in example-robot-data, frame)
 ROBOTS = (
     ("UR5", "ur_description/urdf/ur5_robot.urdf", "tool0"),
-    ("Panda", "panda_description/urdf/panda.urdf", "panda_rightfinger"),  # through the mimic finger joint
-    ("Talos", "talos_data/robots/talos_full_v2.urdf", "gripper_left_fingertip_3_link"),
+    ("Panda", "panda_description/urdf/panda.urdf", "panda_hand"),  # q has the finger, its mimic off the chain
+    ("Talos", "talos_data/robots/talos_full_v2.urdf", "gripper_left_base_link"),
 )
 
 
@@ -41,12 +46,16 @@ def _dm(M) -> ca.DM:
     return ca.DM(np.array(M, dtype=float))
 
 
+def _skew(w) -> ca.DM:
+    return _dm([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+
 def joint_exp(axis: np.ndarray, th: ca.SX) -> ca.SX:
     """exp(ξ̂ θ) of a unit screw ξ = (ω, v) as a 4x4 SX: Rodrigues and its translation (eq. 4.5)."""
     w, v = axis[:3], axis[3:]
     H = ca.SX.eye(4)
     if np.any(w):
-        W = _dm([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+        W = _skew(w)
         W2 = W @ W
         s, c = ca.sin(th), ca.cos(th)
         H[:3, :3] = ca.SX.eye(3) + s * W + (1 - c) * W2
@@ -60,8 +69,50 @@ def _vee(X: ca.SX) -> ca.SX:
     return ca.vertcat(X[2, 1], X[0, 2], X[1, 0], X[0, 3], X[1, 3], X[2, 3])
 
 
+def _outputs(name: str, q: ca.SX, H: ca.SX, J_s: ca.SX, J_b: ca.SX) -> ca.Function:
+    # dense: screwgen's outputs are full arrays (SX.eye's structural zeros would otherwise be dropped)
+    outs = ca.cse([ca.densify(X) for X in (H, J_s, J_b)])
+    return ca.Function(name, [q], outs, ["q"], ["H", "J_s", "J_b"])
+
+
+def careful_function(robot: rb.Robot, frame: str, name: str) -> ca.Function:
+    """The chain root → ``frame`` in SX as a careful CasADi user writes it (module docstring):
+    outputs H, J_s, J_b, cse'd."""
+    q = ca.SX.sym("q", robot.n)
+    R, p = ca.SX.eye(3), ca.SX.zeros(3, 1)
+    C = np.eye(4)  # the constant transform since the last movable joint, not yet applied
+    cols = [ca.SX.zeros(6, 1) for _ in range(robot.n)]
+    for j in robot.chain_to(robot.link_index(frame)):
+        C = C @ np.array(j.origin, dtype=float)
+        if j.coordinate is None:
+            continue
+        R, p = R @ _dm(C[:3, :3]), p + R @ _dm(C[:3, 3])  # the joint's frame
+        C = np.eye(4)
+        X = np.array(j.axis, dtype=float).reshape(-1)
+        a, v = X[:3], X[3:]
+        th = float(j.scale) * q[j.coordinate] + float(j.offset)
+        z, u = R @ _dm(a), R @ _dm(v)
+        cols[j.coordinate] += float(j.scale) * ca.vertcat(z, ca.cross(p, z) + u)
+        if np.any(a):  # revolute (helical when v has a part along a)
+            c, s = ca.cos(th), ca.sin(th)
+            if np.any(v):
+                W = _skew(a)
+                p = p + R @ ((th * ca.DM.eye(3) + (1 - c) * W + (th - s) * (W @ W)) @ _dm(v))
+            R = R @ (c * ca.SX.eye(3) + s * _skew(a) + (1 - c) * _dm(np.outer(a, a)))
+        else:  # prismatic
+            p = p + th * u
+    R, p = R @ _dm(C[:3, :3]), p + R @ _dm(C[:3, 3])
+    H = ca.SX.eye(4)
+    H[:3, :3], H[:3, 3] = R, p
+    J_s = ca.horzcat(*cols)
+    w, v = J_s[:3, :], J_s[3:, :]
+    J_b = ca.vertcat(R.T @ w, R.T @ (v + ca.cross(w, ca.repmat(p, 1, robot.n))))
+    return _outputs(name, q, H, J_s, J_b)
+
+
 def naive_function(robot: rb.Robot, frame: str, name: str) -> ca.Function:
-    """The chain root → ``frame`` in SX as a CasADi user writes it, outputs H, J_s, J_b, cse'd."""
+    """The chain root → ``frame`` in SX as a CasADi user writes it first: outputs H, J_s, J_b by
+    ``ca.jacobian`` of H, cse'd."""
     q = ca.SX.sym("q", robot.n)
     H = ca.SX.eye(4)
     for j in robot.chain_to(robot.link_index(frame)):
@@ -79,13 +130,11 @@ def naive_function(robot: rb.Robot, frame: str, name: str) -> ca.Function:
         Dk = ca.reshape(dH[:, k], 4, 4)
         cols_s.append(_vee(Dk @ Hinv))
         cols_b.append(_vee(Hinv @ Dk))
-    # dense: screwgen's outputs are full arrays (SX.eye's structural zeros would otherwise be dropped)
-    outs = ca.cse([ca.densify(X) for X in (H, ca.horzcat(*cols_s), ca.horzcat(*cols_b))])
-    return ca.Function(name, [q], outs, ["q"], ["H", "J_s", "J_b"])
+    return _outputs(name, q, H, ca.horzcat(*cols_s), ca.horzcat(*cols_b))
 
 
 def naive_reference(f: ca.Function):
-    """Build's ``reference``: the naive chain in double on input set 0, row-major, concatenated."""
+    """Build's ``reference``: a CasADi chain in double on input set 0, row-major, concatenated."""
     def reference(low, pool):
         outs = f(pool[0][0].reshape(-1))
         outs = outs if isinstance(outs, (list, tuple)) else [outs]
@@ -125,7 +174,7 @@ def pinocchio_coordinates(robot: rb.Robot, model) -> tuple[np.ndarray, callable]
     return A, config
 
 
-_PIN_CPP = r"""// Generated by bench/robot.py: Pinocchio's forward kinematics and frame Jacobians, as a user calls them.
+_PIN_CPP = r"""// Generated by bench/robot.py: Pinocchio's frame pose and Jacobians, as a careful user calls them.
 #include <cstdio>
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -150,10 +199,7 @@ extern "C" void setup_pin_d_@K@(void) {
   Jb = pinocchio::Data::Matrix6x::Zero(6, model.nv);
 }
 extern "C" __attribute__((noinline)) void pin_d_@K@(int j) {
-  pinocchio::computeJointJacobians(model, *data, qs[j]);  // forwardKinematics included
-  pinocchio::updateFramePlacement(model, *data, fid);
-  pinocchio::getFrameJacobian(model, *data, fid, pinocchio::LOCAL, Jb);
-  pinocchio::getFrameJacobian(model, *data, fid, pinocchio::WORLD, Js);
+@CALLS@
 }
 extern "C" void run_pin_d_@K@(long iters) {
   for (long i = 0; i < iters; i++) { pin_d_@K@((int)(i & (@POOL@ - 1))); BARRIER(); }
@@ -179,6 +225,27 @@ extern "C" void dump_pin_d_@K@(void) {
 """
 
 
+#: Pinocchio's calls for H, J_s, J_b of one frame: one forward pass over the whole model and the
+#: frame's two Jacobians read from it, when the model has at most twice the frame's support (an arm)
+PIN_WHOLE = """  pinocchio::computeJointJacobians(model, *data, qs[j]);  // forwardKinematics included
+  pinocchio::updateFramePlacement(model, *data, fid);
+  pinocchio::getFrameJacobian(model, *data, fid, pinocchio::LOCAL, Jb);
+  pinocchio::getFrameJacobian(model, *data, fid, pinocchio::WORLD, Js);"""
+#: otherwise (a humanoid's arm) the frame's support only, two passes: a forward pass over it (its joints'
+#: placements, J_s), the frame's placement, and the backward pass from the frame (J_b)
+PIN_SUPPORT = """  pinocchio::computeFrameJacobian(model, *data, qs[j], fid, pinocchio::WORLD, Js);
+  pinocchio::updateFramePlacement(model, *data, fid);
+  pinocchio::computeFrameJacobian(model, *data, qs[j], fid, pinocchio::LOCAL, Jb);"""
+
+
+def pinocchio_calls(model, frame: str) -> str:
+    """:data:`PIN_WHOLE` or :data:`PIN_SUPPORT` for ``frame`` of the Pinocchio ``model``, whichever
+    visits fewer joints (one pass over the model, or two over the frame's support)."""
+    import pinocchio as pin
+    joint = model.frames[model.getFrameId(frame, pin.BODY)].parentJoint
+    return PIN_WHOLE if model.njoints - 1 <= 2 * (len(model.supports[joint]) - 1) else PIN_SUPPORT
+
+
 def pinocchio_variant(robot: rb.Robot, urdf: Path, frame: str, kernel: str, pool_q: np.ndarray,
                       workdir: Path) -> c_kernels.ExtraVariant:
     """The C++ translation unit for Pinocchio's ``pin_d`` variant, its model saved as text."""
@@ -191,7 +258,8 @@ def pinocchio_variant(robot: rb.Robot, urdf: Path, frame: str, kernel: str, pool
     src = (_PIN_CPP.replace("@POOL@", str(len(pool_q))).replace("@NQ@", str(model.nq))
            .replace("@NV@", str(model.nv)).replace("@N@", str(robot.n)).replace("@Q@", rows)
            .replace("@A@", ", ".join(map(repr, A.reshape(-1).tolist()))).replace("@K@", kernel)
-           .replace("@MODEL@", str(workdir / "pin_model.txt")).replace("@FRAME@", frame))
+           .replace("@MODEL@", str(workdir / "pin_model.txt")).replace("@FRAME@", frame)
+           .replace("@CALLS@", pinocchio_calls(model, frame)))
     (workdir / "pin.cpp").write_text(src)
     lib = CMEEL / "lib"
     return c_kernels.ExtraVariant(
@@ -200,27 +268,32 @@ def pinocchio_variant(robot: rb.Robot, urdf: Path, frame: str, kernel: str, pool
 
 
 class RobotCase:
-    """One robot: its jacobians kernel lowered, the naive CasADi Function, the compiled build
-    (with Pinocchio's C++ as a fifth variant unless ``pinocchio`` is False)."""
+    """One robot: its jacobians kernel lowered, the careful and the naive CasADi Functions, the
+    compiled build of ours beside the careful chain (with Pinocchio's C++ as a fifth variant
+    unless ``pinocchio`` is False) and, unless ``naive`` is False, a second build beside the
+    naive chain (for its instructions)."""
 
-    def __init__(self, label: str, urdf: Path, frame: str, workdir: Path, pinocchio: bool = True):
+    def __init__(self, label: str, urdf: Path, frame: str, workdir: Path, pinocchio: bool = True,
+                 naive: bool = True):
         self.label, self.frame, self.workdir = label, frame, Path(workdir)
         ks, self.target, self.robot = rb.load(urdf, [frame])
         ident = dict(self.target.constants)["FRAMES"][frame]
         kernel = next(k for k in ks if k.name == f"{ident}_jacobians")
         self.low = lower(kernel)
-        self.casadi = naive_function(self.robot, frame, kernel.name)
+        self.casadi = careful_function(self.robot, frame, kernel.name)
+        self.naive = naive_function(self.robot, frame, kernel.name)
         self.joints = sum(1 for j in self.robot.chain_to(self.robot.link_index(frame)) if j.coordinate is not None)
         self.c_files = {r: d for r, d in render([kernel], self.target, [self.low]).items() if r.startswith("c/")}
         pool = c_kernels.Build.draw_pool([self.low])[kernel.name]
         extra = pinocchio_variant(self.robot, urdf, frame, kernel.name, pool[0].reshape(len(pool[0]), -1),
                                   self.workdir) if pinocchio else None
-        self.build = self._build(self.workdir, extra)
+        self.build = self._build(self.workdir, self.casadi, extra)
+        self.naive_build = self._build(self.workdir / "naive", self.naive, None) if naive else None
 
-    def _build(self, wd: Path, extra) -> c_kernels.Build:
-        b = c_kernels.Build([self.low], {self.low.kernel.name: self.casadi}, self.c_files, wd,
+    def _build(self, wd: Path, casadi: ca.Function, extra) -> c_kernels.Build:
+        b = c_kernels.Build([self.low], {self.low.kernel.name: casadi}, self.c_files, wd,
                             name=self.target.name, prefix=self.target.prefix,
-                            reference=naive_reference(self.casadi), extra=extra)
+                            reference=naive_reference(self.naive), extra=extra)
         b.compile()
         return b
 
@@ -229,21 +302,29 @@ class RobotCase:
         errors = self.build.verify()[n]
         cg = self.build.callgrind([n])
         ns = self.build.time()[n]
-        return {"ops": self.low.op_count, "cas_ops": casadi_arithmetic(self.casadi), "errors": errors,
-                "ns": ns, "ir": None if cg is None else cg[n], "libm_ir": self.libm_ir() if cg else None}
+        naive_ir = None
+        if cg is not None and self.naive_build is not None:
+            errors["naive_d"] = self.naive_build.verify()[n]["cas_d"]
+            naive_ir = self.naive_build.callgrind([n])[n].get("cas_d")
+        return {"ops": self.low.op_count, "cas_ops": casadi_arithmetic(self.casadi),
+                "naive_ops": casadi_arithmetic(self.naive), "errors": errors, "ns": ns,
+                "ir": None if cg is None else cg[n], "naive_ir": naive_ir,
+                "libm_ir": self.libm_ir() if cg else None}
 
     def libm_ir(self) -> float:
         """Instructions per call of ours inside libm's sin and cos (double, GCC merges them into
-        sincos), from callgrind on a build of the two C implementations only: the run's total
+        sincos), from callgrind on a build of ours and one CasADi chain only: the run's total
         shared in proportion to the sin/cos calls in each one's source (equal, or nearly: one per
         joint angle)."""
         n, p = self.low.kernel.name, self.target.prefix
-        calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body(src, fn)))
-                 for src, fn in (((self.workdir / f"{self.target.name}.c").read_text(), f"{p}_{n}"),
-                                 ((self.workdir / "cas_d.c").read_text(), "casadi_f0"))]
-        plain = self.build if self.build.extra is None else self._build(self.workdir / "libm", None)
-        if plain is not self.build:
+        plain = self.naive_build
+        if plain is None:
+            plain = self._build(self.workdir / "libm", self.casadi, None)
+        if not hasattr(plain, "inclusive"):
             plain.callgrind([n])
+        calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body(src, fn)))
+                 for src, fn in (((plain.dir / f"{self.target.name}.c").read_text(), f"{p}_{n}"),
+                                 ((plain.dir / "cas_d.c").read_text(), "casadi_f0"))]
         total = sum(v for f, v in plain.inclusive.items() if f.lstrip("_").split("_")[0] in ("sin", "cos", "sincos"))
         return total * calls[0] / sum(calls) / c_kernels.CALLGRIND_CALLS
 
@@ -252,41 +333,58 @@ def verdict(ok: bool) -> str:
     return "PASS" if ok else "**FAIL**"
 
 
+def _ratio(a, b, target: float) -> str:
+    """a / b with its verdict (a ≤ target × b), or "" when either is missing."""
+    if a is None or b is None:
+        return ""
+    return f"{a / b:.2f} {verdict(a <= target * b)}"
+
+
 def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
-    def fmt(x, spec):
+    def fmt(x, spec=".0f"):
         return "" if x is None else format(x, spec)
 
     body = []
     for case, m in rows:
         ir, ns = m["ir"] or {}, m["ns"]
-        r_ops = m["ops"] / m["cas_ops"]
-        floor = "" if not m["libm_ir"] or "sg_d" not in ir else f"{m['libm_ir'] / ir['sg_d']:.0%}"
-        pin = ns.get("pin_d")
+        sg, cas, pin = ir.get("sg_d"), ir.get("cas_d"), ir.get("pin_d")
+        floor = "" if not m["libm_ir"] or sg is None else f"{m['libm_ir'] / sg:.0%}"
+        issue = ROBOT_OPS.get(case.label)
         body.append([case.label, f"{case.robot.n} ({case.joints} on the chain)", case.frame,
-                     m["ops"], m["cas_ops"], f"{r_ops:.2f} {verdict(r_ops <= ROBOT_OPS_RATIO)}",
-                     fmt(ir.get("sg_d"), ".0f"), fmt(ir.get("cas_d"), ".0f"), fmt(ir.get("pin_d"), ".0f"),
-                     verdict(ir.get("sg_d", 1) <= ir.get("cas_d", 0)),
-                     f"{ns['sg_d']:.1f}", f"{ns['cas_d']:.1f}", fmt(pin, ".1f"),
-                     f"{ns['cas_d'] / ns['sg_d']:.2f} {verdict(ns['sg_d'] <= ns['cas_d'])}",
-                     "" if pin is None else f"{pin / ns['sg_d']:.1f} {verdict(pin >= ROBOT_SPEEDUP * ns['sg_d'])}",
+                     m["ops"], m["cas_ops"], _ratio(m["ops"], m["cas_ops"], ROBOT_OPS_RATIO),
+                     "" if issue is None else f"≤ {issue} {verdict(m['ops'] <= issue)}", m["naive_ops"],
+                     fmt(sg), fmt(cas), _ratio(sg, cas, ROBOT_IR_RATIO), fmt(m["naive_ir"]), fmt(pin),
+                     "" if sg is None or pin is None else f"{pin / sg:.1f} {verdict(pin >= ROBOT_SPEEDUP * sg)}",
+                     f"{ns['sg_d']:.1f}", f"{ns['cas_d']:.1f}", fmt(ns.get("pin_d"), ".1f"),
+                     f"{ns['cas_d'] / ns['sg_d']:.2f}",
+                     "" if "pin_d" not in ns else f"{ns['pin_d'] / ns['sg_d']:.1f}",
                      f"{ns['sg_f']:.1f} / {ns['cas_f']:.1f}", floor,
-                     " / ".join(f"{m['errors'][v]:.0e}" for v in ("sg_d", "cas_d", "pin_d") if v in m["errors"])])
-    head = ["robot", "q", "frame", "ops", "CasADi cse'd ops", "ratio (≤ 0.8)", "Ir sg", "Ir CasADi",
-            "Ir Pinocchio", "Ir sg ≤ CasADi", "ns sg", "ns CasADi", "ns Pinocchio", "CasADi/sg (≥ 1)",
-            "Pinocchio/sg (≥ 3)", "ns float sg / CasADi", "libm sincos share of Ir sg",
-            "max rel. err. sg / CasADi / Pinocchio"]
+                     " / ".join(f"{m['errors'][v]:.0e}" for v in ("sg_d", "cas_d", "naive_d", "pin_d")
+                                if v in m["errors"])])
+    head = ["robot", "q", "frame", "ops sg", "ops careful", "sg/careful (≤ 0.8)", "issue's target",
+            "ops naive", "Ir sg", "Ir careful", "sg/careful (≤ 0.75)", "Ir naive", "Ir Pinocchio",
+            "Pinocchio/sg (≥ 3)", "ns sg", "ns careful", "ns Pinocchio", "careful/sg", "Pinocchio/sg",
+            "ns float sg / careful", "libm sincos share of Ir sg",
+            "max rel. err. sg / careful / naive / Pinocchio"]
     return ("Pose + J_s + J_b of one frame (kernel `FRAME_jacobians`), double unless marked, one executable per "
-            "robot: screwgen's generated C, CasADi's C of the same chain written naively in SX (product of "
-            "per-joint 4x4 transforms, Jacobians from `ca.jacobian` of H) passed through `casadi.cse`, and "
-            "Pinocchio's C++ (pin wheel headers, header-only, `-O2 -DNDEBUG`; `computeJointJacobians` + "
-            "`updateFramePlacement` + `getFrameJacobian` LOCAL and WORLD: the whole tree's kinematics, which "
-            "a humanoid pays for). *ops*: arithmetic after CSE (ours: the lowered kernel; CasADi's: its "
-            "cse'd Function's arithmetic instructions). *Ir*: callgrind instructions per call. ns: median of "
-            f"{c_kernels.RUNS} runs, the variants alternating. *libm sincos share*: callgrind instructions "
-            "inside libm's sincos per call of ours (GCC merges each sin/cos pair), over ours: the floor no "
-            "rearrangement of the arithmetic removes. Every variant was first checked on one input set "
-            "against the naive chain evaluated by CasADi in double (*max rel. err.*; Pinocchio's 1e-11 "
-            "where the URDF reader snapped near-quarter-turn origins).\n\n" + table(head, body))
+            "robot: screwgen's generated C; CasADi's C of the same chain built in SX as a careful user builds it "
+            "(*careful*: one pass from the root, fixed joints' constants multiplied together first, each joint's "
+            "geometric column (R_i a_i, p_i × R_i a_i), its motion by Rodrigues c I + s [a]× + (1 − c) a aᵀ, "
+            "J_b = Ad_{H⁻¹} J_s, the mechanism's snapped constants, `casadi.cse`) and, for operations and "
+            "instructions, the first chain a CasADi user writes (*naive*: per-joint 4×4 transforms multiplied "
+            "out, Jacobians by `ca.jacobian` of H, `casadi.cse`); Pinocchio's C++ (pin wheel headers, "
+            "header-only, `-O2 -DNDEBUG`; whichever visits fewer joints: one pass over the model, "
+            "`computeJointJacobians`, `updateFramePlacement`, `getFrameJacobian` LOCAL and WORLD (UR5, Panda), "
+            "or two over the frame's support, `computeFrameJacobian` WORLD, `updateFramePlacement`, "
+            "`computeFrameJacobian` LOCAL (Talos)). *ops*: arithmetic after CSE (ours: the "
+            "lowered kernel; CasADi's: its cse'd Function's arithmetic instructions); *issue's target*: the "
+            "issue's absolute numbers, 0.8 × its own careful chain (373 / 487 / 620, with Rodrigues as "
+            "I + s W + (1 − c) W², which CasADi does not fold). *Ir*: callgrind instructions per call. ns: median "
+            f"of {c_kernels.RUNS} runs, the variants alternating. *libm sincos share*: callgrind instructions "
+            "inside libm's sincos per call of ours (GCC merges each sin/cos pair), over ours. Every variant was "
+            "first checked on one input set against the naive chain evaluated by CasADi in double (*max rel. "
+            "err.*; Pinocchio's 1e-11 where the URDF reader snapped near-quarter-turn origins).\n\n"
+            + table(head, body))
 
 
 def section(ctx) -> str:

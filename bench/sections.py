@@ -41,7 +41,7 @@ SECTIONS: tuple[Section, ...] = (
     Section("regen", "Regenerating every kernel", regen.section),
     Section("claims", "Proving the claims: make check on one core and on all, each claim against its budget",
             claims.section),
-    Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (naive SX chain, cse'd) and Pinocchio's C++",
+    Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (a careful SX chain, cse'd) and Pinocchio's C++",
             robot.section),
     Section("scale", "Robot generation against the chain's depth: CPU time, memory, operations, C compile time",
             scale.section),

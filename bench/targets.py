@@ -9,7 +9,13 @@ TARGETS = {"se3_compose": 63, "se3_inverse": 18, "se3_act": 18, "se3_adjoint": 2
 MAIN_BRANCH_TARGETS = {"se3_log", "so3_exp", "se3_exp"}
 #: Instructions per call of the double kernel on the standard pool (callgrind, -O2 -march=x86-64-v3).
 INSTRUCTION_TARGETS = {"se3_log": 280, "so3_exp": 180, "se3_exp": 225}
-#: A robot kernel's operations after CSE beside CasADi's cse'd count of the same Function: at most.
+#: A frame's pose + J_s + J_b: operations after CSE beside the careful CasADi chain's cse'd count
+#: (bench/robot.py), at most; instructions per call beside that chain's C, at most.
 ROBOT_OPS_RATIO = 0.8
-#: A robot kernel's speed beside Pinocchio's: at least.
+ROBOT_IR_RATIO = 0.75
+#: Pinocchio's instructions per call for the same pose and Jacobians beside ours: at least.
 ROBOT_SPEEDUP = 3.0
+#: Absolute operation targets for UR5 tool0, Panda panda_hand, Talos gripper_left_base_link:
+#: 0.8 × the careful chain of the issue, 373 / 487 / 620 (Rodrigues as I + s W + (1 − c) W², which
+#: leaves 1 − (1 − c) where c I + s W + (1 − c) a aᵀ folds to c).
+ROBOT_OPS = {"UR5": 298, "Panda": 390, "Talos": 496}
