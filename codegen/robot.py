@@ -9,7 +9,8 @@ The readers (:mod:`.robots.urdf`, :mod:`.robots.poe`) build a mechanism
 non-root link with the joint that carries it (origin O, unit screw axis X in the joint's frame, and
 its angle θ = a q_k + b of an independent coordinate q_k, or θ = 0 for a fixed joint). The math is
 :mod:`screwgen.derivations.tree`; the kernels per requested frame F are ``fk``, ``F_pose``,
-``F_jacobians``, ``F_twists`` and ``F_torques`` (DESIGN § Robot chains, :mod:`.robots.kernels`).
+``F_jacobians``, ``F_twists`` and ``F_torques`` (DESIGN § Robot chains, :mod:`.robots.kernels`),
+with ``tick`` on request and every kernel's (cos, sin) variant ``_cs``.
 Names are checked and made identifiers as :mod:`.robots.common` says.
 """
 from __future__ import annotations
@@ -18,7 +19,7 @@ from pathlib import Path
 
 from screwgen.derivations.mechanism import Joint, Mechanism
 
-from .robots import poe, urdf
+from .robots import cos_sin, poe, urdf
 from .robots.common import RobotError
 from .robots.kernels import kernels
 from .robots.target import command, target
@@ -37,16 +38,19 @@ def read(source: str | Path, name: str | None = None) -> Robot:
     return urdf.read(path, name)
 
 
-def load(source: str | Path, frames: list[str] | None = None, name: str | None = None):
-    """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``.
-    A PoE description's one frame is the default, and so is the one tip of a tree that has one."""
-    return from_mechanism(read(source, name), frames, source)
+def load(source: str | Path, frames: list[str] | None = None, name: str | None = None, cs: bool = True,
+         tick: bool = False):
+    """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``
+    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``). A PoE description's one frame is the default,
+    and so is the one tip of a tree that has one."""
+    return from_mechanism(read(source, name), frames, source, cs, tick)
 
 
-def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE"):
+def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE", cs: bool = True,
+                   tick: bool = False):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
     name the banner's command names."""
     if not frames and (robot.source.startswith("PoE") or len(robot.tips()) == 1):
         frames = [robot.links[robot.listed[-1]]] if robot.source.startswith("PoE") else list(robot.tips())
-    ks, ids = kernels(robot, list(frames or []))
-    return ks, target(robot, ids, command(source, robot, ids)), robot
+    ks, ids = kernels(robot, list(frames or []), cs, tick)
+    return ks, target(robot, ids, command(source, robot, ids, cs, tick), cs), robot

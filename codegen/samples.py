@@ -19,7 +19,8 @@ theta_pi            rotations by exactly π (about the coordinate axes first), a
 theta_pi_minus/plus the same at π ∓ 1e-9 and π + 1e-9
 
 A mechanism's joint coordinates (``JointVector``) stay within each coordinate's range in every
-set (:func:`joint_vector`).
+set (:func:`joint_vector`), and so do those given by their cosines and sines (``CosSinVector``,
+:func:`cos_sin` of the same draw).
 
 Deterministic: a set, a kernel and a seed give the same values on every machine.
 """
@@ -176,15 +177,25 @@ def joint_vector(s: Shape, rng, set_name: str = "random") -> np.ndarray:
     identity set), 1e-8-sized (near identity), uniform (random, large translation), ±π (or the
     nearest value in range) and π ∓ 1e-9 (the θ = π sets); each clipped into its range."""
     lo, hi = np.array(s.lower), np.array(s.upper)
+    n = len(lo)
     if set_name in ("random", "large_translation"):
-        return lo + (hi - lo) * rng.random(s.rows)
+        return lo + (hi - lo) * rng.random(n)
     if set_name == "identity":
-        q = np.zeros(s.rows)
+        q = np.zeros(n)
     elif set_name == "near_identity":
-        q = 1e-8 * rng.normal(size=s.rows)
+        q = 1e-8 * rng.normal(size=n)
     else:
-        q = _ANGLE[set_name] * rng.choice((-1.0, 1.0), size=s.rows)
+        q = _ANGLE[set_name] * rng.choice((-1.0, 1.0), size=n)
     return np.clip(q, lo, hi)
+
+
+def cos_sin(revolute: Sequence[bool], q: np.ndarray) -> np.ndarray:
+    """The ``CosSinVector`` of q (trailing axis): (cos q_k, sin q_k) for a revolute coordinate,
+    q_k for another, in q order."""
+    q = np.asarray(q, dtype=np.float64)
+    parts = [np.stack([np.cos(q[..., k]), np.sin(q[..., k])], axis=-1) if r else q[..., k:k + 1]
+             for k, r in enumerate(revolute)]
+    return np.concatenate(parts, axis=-1)
 
 
 def joint_vectors(s: Shape, n: int, rng) -> np.ndarray:
@@ -212,6 +223,7 @@ DRAW = {
     "vector": lambda s, rng, set_name, i, values: vector(rng, s.rows, set_name),
     "matrix": _matrix,
     "joints": lambda s, rng, set_name, i, values: joint_vector(s, rng, set_name),
+    "joints_cs": lambda s, rng, set_name, i, values: cos_sin(s.revolute, joint_vector(s, rng, set_name)),
     "poses": lambda s, rng, set_name, i, values: np.concatenate([pose(rng, set_name, i) for _ in range(s.count)]),
 }
 

@@ -22,8 +22,10 @@ Meaning (``kind``)
 Robots
     ``JointVector(n, lower, upper)`` is a mechanism's joint coordinates q, each within its range
     [lower_i, upper_i] (finite: where a joint has no limit, the range a sampler draws from, a full
-    turn), and ``Poses(count)`` a stack of ``count`` rigid transforms (4·count rows, each last row
-    (0, 0, 0, 1); NumPy (count, 4, 4)).
+    turn), ``CosSinVector(revolute, lower, upper)`` the same coordinates given by the cosine and sine
+    of each revolute one (two entries, cos q_k then sin q_k) and by q_k itself for the others (one
+    entry), in q order, and ``Poses(count)`` a stack of ``count`` rigid transforms (4·count rows,
+    each last row (0, 0, 0, 1); NumPy (count, 4, 4)).
 Rates
     ``Rate("R")`` is the time derivative of the argument named ``R``: the registry binds it to the
     rate type of R's group, ``SO3Rate`` (Ṙ = ω̃ R, a plain 3x3) or ``SE3Rate`` (Ḣ = T̃ H, last
@@ -39,7 +41,7 @@ import sympy as sp
 
 #: The meanings a shape can carry (``Shape.kind``).
 KINDS = ("matrix", "vector", "scalar", "rotation", "pose", "so3", "se3", "angular", "twist",
-         "wrench", "rate", "joints", "poses")
+         "wrench", "rate", "joints", "joints_cs", "poses")
 
 
 @dataclass(frozen=True)
@@ -166,6 +168,31 @@ def JointVector(n: int, lower, upper, name: str | None = None) -> Shape:
 
 
 @dataclass(frozen=True)
+class _CosSinVector(_JointVector):
+    revolute: tuple[bool, ...] = ()
+
+    def __post_init__(self):
+        if len(self.revolute) != len(self.lower) or self.rows != len(self.lower) + sum(self.revolute):
+            raise ValueError(f"shape {self.name}: two entries per revolute coordinate, one per other")
+        Shape.__post_init__(self)
+
+    @property
+    def text(self) -> str:
+        return (f"{self.rows}-vector: per coordinate in q order (cos q_k, sin q_k) if revolute, else q_k "
+                f"({sum(self.revolute)} revolute of {len(self.revolute)})")
+
+
+def CosSinVector(revolute, lower, upper, name: str | None = None) -> Shape:
+    """A mechanism's coordinates given as (cos q_k, sin q_k) for each ``revolute[k]`` and as q_k for
+    the others, in q order (2 + 2 + 1 + ... entries); q_k drawn within [lower[k], upper[k]]."""
+    revolute = tuple(bool(r) for r in revolute)
+    m = len(revolute) + sum(revolute)
+    return _CosSinVector(name or f"CosSin{m}", m, 1, vector=True, kind="joints_cs",
+                         lower=tuple(float(x) for x in lower), upper=tuple(float(x) for x in upper),
+                         revolute=revolute)
+
+
+@dataclass(frozen=True)
 class _Poses(Shape):
     count: int = 1
 
@@ -189,4 +216,4 @@ RATE_OF_KIND = {"rotation": SO3Rate, "pose": SE3Rate}
 
 __all__ = ["KINDS", "Shape", "Mat", "Vec", "Rate", "Scalar", "Vec3", "Vec6", "Mat3", "Mat4", "Mat6",
            "Mat3x6", "SO3", "SE3", "so3", "se3", "Angular", "Twist", "Wrench", "SO3Rate", "SE3Rate",
-           "JointVector", "Poses", "RATE_OF_KIND"]
+           "JointVector", "CosSinVector", "Poses", "RATE_OF_KIND"]

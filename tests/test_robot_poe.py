@@ -122,9 +122,13 @@ def test_every_backend_publishes_the_same_constants(case):
     g, desc = case
     n = len(desc["joints"])
     inf = (float("inf"),) * n  # a PoE description gives no limits
+    # UR5's revolute screws take (cos, sin) inputs (the odd chain's helical screw does not)
+    cs = {} if desc["name"] == "odd" else {
+        "NCS": 2 * n, "CS_JOINTS": tuple(f"{f} {j}" for j in desc["joints"] for f in ("cos", "sin"))}
     assert_constants_agree(g, {"JOINTS": tuple(desc["joints"]), "LINKS": (desc["frame"],),
                                "FRAMES": {desc["frame"]: desc["frame"]}, "NQ": n, "NLINKS": 1,
-                               "Q_LOWER": tuple(-x for x in inf), "Q_UPPER": inf, "V_MAX": inf, "EFFORT_MAX": inf})
+                               "Q_LOWER": tuple(-x for x in inf), "Q_UPPER": inf, "V_MAX": inf, "EFFORT_MAX": inf,
+                               **cs})
 
 
 def test_banner_names_the_command_that_regenerates_the_files(tmp_path, monkeypatch, capsys):
@@ -181,4 +185,5 @@ def test_robot_kernels_name_registered_claims(case):
     ids = {c.id for c in claims.all_claims()}
     for k in case[0].kernels:
         assert k.claims and set(k.claims) <= ids, (k.name, set(k.claims) - ids)
-        assert "chain:joint-poe" in k.claims
+        assert "chain:joint-poe" in k.claims or k.name == "cos_sin"  # cos_sin: the (cos, sin) input alone
+        assert ("chain:cos-sin" in k.claims) == (k.name.endswith("_cs") or k.name == "cos_sin")

@@ -418,7 +418,9 @@ def test_robot_help_names_every_kernel_and_constant(capsys, tmp_path):
     src.write_text(_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c")))
     ks, target, _ = robot.load(src, ["c"])
     for k in ks:
-        assert (k.name if k.name == "fk" else "F_" + k.name.split("_", 1)[1]) in text, k.name
+        name = k.name[:-3] if k.name.endswith("_cs") else k.name
+        assert (name if name in ("fk", "cos_sin") else "F_" + name.split("_", 1)[1]) in text, k.name
+    assert "K_cs" in text
     for name, _ in target.constants:
         assert name in text, name
     assert "NAME_NQ, NAME_NLINKS" in text and "--frame LINK" in text and "OUT/c/NAME.{h,c}" in text

@@ -1,6 +1,11 @@
 """A mechanism's kernels: ``fk`` and, per requested frame F, ``F_pose``, ``F_jacobians``,
 ``F_twists`` and ``F_torques`` (DESIGN § Robot chains), declared in the kernel registry like the
 chapter's. The math is :mod:`screwgen.derivations.tree` over :mod:`screwgen.derivations.chain`.
+
+On request ``tick``, the requested frames' poses and Jacobians in one kernel (:mod:`.tick`); and
+for every kernel K its (cos, sin) variant ``K_cs`` with the kernel ``cos_sin`` that computes
+their input (:mod:`.cos_sin`), unless the mechanism is refused for them or they are not wanted.
+Both are built from the kernels' specifications, whatever the kernels are.
 """
 from __future__ import annotations
 
@@ -13,7 +18,9 @@ from screwgen.derivations.tree import Tree
 
 from ..registry import Kernel, KernelSpec, declare
 from ..types import SE3, JointVector, Mat, Poses, Shape, Twist, Vec, Wrench
+from . import cos_sin
 from .common import RobotError, identifier
+from .tick import tick_spec
 
 #: Claims each robot kernel rests on (screwgen.derivations.claims.chain and the chapter's).
 CLAIMS_POSE = ("chain:joint-poe", "eq:4.5")
@@ -44,9 +51,11 @@ def _frame_functions(tree_for, link: int):
     return pose, jacobians, twists, torques
 
 
-def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str, str]]:
-    """The robot's kernels (``fk`` then, per frame, pose, jacobians, twists, torques) and the
-    frame name → identifier map."""
+def kernels(robot: Mechanism, frames: list[str], cs: bool = True,
+            tick: bool = False) -> tuple[list[Kernel], dict[str, str]]:
+    """The robot's kernels (``fk`` then, per frame, pose, jacobians, twists, torques; ``tick`` if
+    asked; then ``cos_sin`` and every kernel's ``_cs`` variant if ``cs`` and the mechanism allows
+    them, :func:`.cos_sin.refusal`) and the frame name → identifier map."""
     if robot.n == 0:
         raise RobotError(f"robot {robot.name}: no movable joints (every joint is fixed): each link's pose is a "
                          "constant and there is no q for kernels to take; nothing to generate")
@@ -73,6 +82,7 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
     n, L = robot.n, len(robot.listed)
     Q = joint_vector(robot)
     specs: list[KernelSpec] = []
+    members: list[tuple[str, KernelSpec]] = []  # what tick returns
 
     def fk(q):
         t = tree_for(q)
@@ -91,6 +101,7 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
                                 f"Pose H of frame {fname}, spatial Jacobian J_s (H_dot H^-1 = (J_s q_dot)~) and "
                                 f"body Jacobian J_b (H^-1 H_dot = (J_b q_dot)~); rows (w, v), one column per "
                                 "coordinate of JOINTS.", "eq:4.8", CLAIMS_JACOBIAN))
+        members.append((ident, specs[-1]))
         specs.append(KernelSpec(f"{ident}_twists", (("q", Q), ("q_dot", Vec(n))), (("T_s", Twist), ("T_b", Twist)),
                                 twists,
                                 f"Spatial twist T_s = J_s q_dot (from H_dot H^-1) and body twist T_b = J_b q_dot "
@@ -99,6 +110,11 @@ def kernels(robot: Mechanism, frames: list[str]) -> tuple[list[Kernel], dict[str
                                 f"Joint torques tau = J_b^T W_b with which the robot exerts the wrench W_b = (tau, F) "
                                 f"(about the origin of frame {fname}, in its axes); = J_s^T W_s.", "Prop. 6",
                                 CLAIMS_TORQUE))
+    if tick:
+        specs.append(tick_spec(members))
+    if cs and cos_sin.refusal(robot) is None:
+        variants = cos_sin.CosSin(robot)
+        specs += [cos_sin.cos_sin_spec(robot, Q)] + [variants.spec(s) for s in specs]
     return [declare(s) for s in specs], ids
 
 

@@ -8,17 +8,33 @@ from pathlib import Path
 from screwgen.derivations.mechanism import Mechanism
 
 from ..target import Target, regenerate_with
+from . import cos_sin
 from .common import SAFE_NAME
 
 
-def command(source: str | Path, robot: Mechanism, ids: dict[str, str]) -> str:
-    """``screwgen robot SOURCE --frame F ... --name NAME --out DIR``, which regenerates these files.
-    SOURCE is the description's file name (its folder would make the files depend on where they
-    were generated), or the word SOURCE when that name is not safe in a comment and a shell."""
+def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool = True, tick: bool = False) -> str:
+    """``screwgen robot SOURCE --frame F ... --name NAME [--tick] [--no-cs] --out DIR``, which
+    regenerates these files. SOURCE is the description's file name (its folder would make the files
+    depend on where they were generated), or the word SOURCE when that name is not safe in a comment
+    and a shell."""
     name = Path(source).name
     shown = name if SAFE_NAME.match(name) and not name.startswith("-") else "SOURCE"
     frames = "".join(f" --frame {f}" for f in ids)
-    return f"screwgen robot {shown}{frames} --name {robot.name} --out DIR"
+    flags = (" --tick" if tick else "") + ("" if cs else " --no-cs")
+    return f"screwgen robot {shown}{frames} --name {robot.name}{flags} --out DIR"
+
+
+def cos_sin_notes(robot: Mechanism, cs: bool = True) -> tuple[list[str], tuple]:
+    """The notes and constants that say how the ``_cs`` kernels take their input, or why there are none."""
+    if not cs:
+        return [], ()
+    why = cos_sin.refusal(robot)
+    if why is not None:
+        return [f"No (cos, sin) kernels (_cs): {why}."], ()
+    entries = cos_sin.layout(robot)
+    return ([f"(cos, sin) kernels: each kernel K also as K_cs, which takes cs ({len(entries)} entries, NCS) in place of "
+             "q: per coordinate of JOINTS cos q_k, sin q_k if it is revolute, else q_k (CS_JOINTS); cos_sin(q) computes "
+             "it."], (("NCS", len(entries)), ("CS_JOINTS", entries)))
 
 
 def limit_notes(robot: Mechanism) -> list[str]:
@@ -42,9 +58,10 @@ def limit_notes(robot: Mechanism) -> list[str]:
     return lines
 
 
-def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) -> Target:
+def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs: bool = True) -> Target:
     """The generate Target: name and prefix the robot's name; the orders as constants and comments;
-    the banner names ``command``, the ``screwgen robot`` command line that regenerates the files."""
+    the banner names ``command``, the ``screwgen robot`` command line that regenerates the files;
+    ``cs``: the ``_cs`` kernels were asked for (their layout, or why there are none)."""
     lines = [f"Robot {robot.name}: {robot.n} independent joint coordinates q, {len(robot.listed)} links.",
              "JOINTS (q order): " + ", ".join(robot.coordinates)]
     if robot.mimics:
@@ -54,13 +71,15 @@ def target(robot: Mechanism, ids: dict[str, str], command: str | None = None) ->
     lines.append(f"Poses in the frame of the root link, {robot.links[0]} (a floating-base robot's relative to its "
                  "base: the base's own pose is not in q); twists (w, v), wrenches (tau, F).")
     lines.extend(limit_notes(robot))
+    cs_lines, cs_constants = cos_sin_notes(robot, cs)
+    lines.extend(cs_lines)
     lines.extend(robot.notes)
     constants = (("JOINTS", tuple(robot.coordinates)), ("LINKS", tuple(robot.links[i] for i in robot.listed)),
                  ("FRAMES", dict(ids)), ("NQ", robot.n), ("NLINKS", len(robot.listed)),
                  ("Q_LOWER", tuple(lim.lower for lim in robot.limits)),
                  ("Q_UPPER", tuple(lim.upper for lim in robot.limits)),
                  ("V_MAX", tuple(lim.velocity for lim in robot.limits)),
-                 ("EFFORT_MAX", tuple(lim.effort for lim in robot.limits)))
+                 ("EFFORT_MAX", tuple(lim.effort for lim in robot.limits))) + cs_constants
     command = command or "screwgen robot SOURCE --out DIR"
     return Target(robot.name, robot.name, robot.source, notes=tuple(lines), constants=constants,
                   origin=robot.source, regenerate=regenerate_with(command, change=None))

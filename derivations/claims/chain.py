@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .. import chain, se3, twist, wrench
+from .. import chain, cos_sin, se3, twist, wrench
 from .. import parameterisations as pz
 from . import checker as ck, claim
 
@@ -141,3 +141,17 @@ def torques():
                      "W_s = Ad_{H⁻¹}ᵀ W_b")
     A, C = (Matrix(6, 6, lambda i, j, n=n: sp.Symbol(f"{n}{i}{j}", real=True)) for n in "ac")
     ck.require_equal(chain.torques(A * J_b, C * W_b), J_b.T * (A.T * C) * W_b, "J_sᵀ W_s")
+
+
+@claim("chain:cos-sin",
+       r"for $a \in \{1, -1\}$, $\cos(a q + b) = \cos b \cos q - a \sin b \sin q$ and "
+       r"$\sin(a q + b) = a \cos b \sin q + \sin b \cos q$: a kernel of a revolute coordinate $q$ is the "
+       r"same kernel of $(\cos q, \sin q)$ (the robot kernels' `_cs` variants)",
+       method=r"`cos_sin.angle_sum` at $c = \cos q$, $s = \sin q$ minus `sympy.expand_trig` of $\cos(a q + b)$ "
+              r"and $\sin(a q + b)$ ($q$, $b$ symbols) is 0 for $a = 1$ and $a = -1$.")
+def cos_sin_inputs():
+    q, b = sp.symbols("q b", real=True)
+    for a in (1, -1):
+        for f in (sp.cos, sp.sin):
+            ck.require_equal(sp.expand_trig(cos_sin.angle_sum(f, a, b, sp.cos(q), sp.sin(q))),
+                             sp.expand_trig(f(a * q + b)), f"{f.__name__}({a} q + b)")
