@@ -393,3 +393,110 @@ def section(ctx) -> str:
         case = RobotCase(label, ROBOT_DATA / rel, frame, ctx.workdir / "robot" / label.lower())
         rows.append((case, case.measure()))
     return markdown(rows)
+
+
+# -- (cos, sin) inputs and one call per tick ----------------------------------------------------
+#: (label, URDF, frames): a frame of an arm; a hand and its two fingers; a humanoid's two grippers
+TICK_ROBOTS = (
+    ("UR5", "ur_description/urdf/ur5_robot.urdf", ("tool0",)),
+    ("Panda", "panda_description/urdf/panda.urdf", ("panda_hand", "panda_leftfinger", "panda_rightfinger")),
+    ("Talos", "talos_data/robots/talos_full_v2.urdf", ("gripper_left_base_link", "gripper_right_base_link")),
+)
+
+
+class TickCase:
+    """One robot's kernels for the frames: each frame's jacobians and their ``_cs`` variants,
+    ``cos_sin``, ``tick`` and ``tick_cs``, in one build (CasADi's C of the same kernels beside
+    them, the build's check: screwgen's C against it in double)."""
+
+    def __init__(self, label: str, urdf: Path, frames, workdir: Path):
+        from screwgen.codegen.backends.casadi.translate import casadi_function
+
+        self.label, self.frames = label, tuple(frames)
+        ks, self.target, self.robot = rb.load(urdf, list(frames), tick=True)
+        ids = dict(self.target.constants)["FRAMES"]
+        self.jac = [f"{ids[f]}_jacobians" for f in frames]
+        wanted = self.jac + [n + "_cs" for n in self.jac] + ["cos_sin", "tick", "tick_cs"]
+        by = {k.name: k for k in ks}
+        self.lows = {n: lower(by[n]) for n in wanted}
+        lows = list(self.lows.values())
+        c_files = {r: d for r, d in render([low.kernel for low in lows], self.target, lows).items()
+                   if r.startswith("c/")}
+        funcs = {n: casadi_function(low) for n, low in self.lows.items()}
+
+        def reference(low, pool):
+            outs = funcs[low.kernel.name](*[v[0].T.reshape(-1) for v in pool])
+            outs = outs if isinstance(outs, (list, tuple)) else [outs]
+            return np.concatenate([np.asarray(o).reshape(-1) for o in outs])
+
+        # -fno-ipa-icf: a tick of one frame is that frame's jacobians, which gcc would fold into one
+        # function, counting both kernels' calls in one function's instructions
+        self.build = c_kernels.Build(lows, funcs, c_files, Path(workdir), name=self.target.name,
+                                     prefix=self.target.prefix, reference=reference,
+                                     cflags=c_kernels.CFLAGS + ["-fno-ipa-icf"])
+        self.build.compile()
+
+    def measure(self) -> dict:
+        names = list(self.lows)
+        errors = self.build.verify()
+        return {"ops": {n: low.op_count for n, low in self.lows.items()}, "ns": self.build.time(),
+                "ir": self.build.callgrind(names), "err": max(e["sg_d"] for e in errors.values())}
+
+
+def cs_tick_markdown(rows: list[tuple[TickCase, dict]]) -> str:
+    def ir(m, n):
+        return None if m["ir"] is None else m["ir"][n].get("sg_d")
+
+    def ns(m, n):
+        return m["ns"][n]["sg_d"]
+
+    def both(m, f, names):
+        parts = [f(m, n) for n in names]
+        return None if any(p is None for p in parts) else sum(parts)
+
+    def fmt(x, spec=".0f"):
+        return "" if x is None else format(x, spec)
+
+    def ratio(a, b):
+        return "" if a is None or b is None else f"{a / b:.2f}"
+
+    cs_rows, tick_rows = [], []
+    for case, m in rows:
+        for n in case.jac[:1]:
+            cs = n + "_cs"
+            cs_rows.append([case.label, n, m["ops"][n], m["ops"][cs], m["ops"]["cos_sin"],
+                            fmt(ir(m, n)), fmt(ir(m, cs)), fmt(ir(m, "cos_sin")),
+                            ratio(both(m, ir, [cs, "cos_sin"]), ir(m, n)),
+                            f"{ns(m, n):.1f}", f"{ns(m, cs):.1f}", f"{ns(m, 'cos_sin'):.1f}",
+                            ratio(ns(m, cs) + ns(m, "cos_sin"), ns(m, n))])
+        sep_ops, sep_ir, sep_ns = (sum(m["ops"][n] for n in case.jac), both(m, ir, case.jac),
+                                   sum(ns(m, n) for n in case.jac))
+        tick_rows.append([case.label, ", ".join(case.frames), sep_ops, m["ops"]["tick"], fmt(sep_ir),
+                          fmt(ir(m, "tick")), ratio(ir(m, "tick"), sep_ir), f"{sep_ns:.1f}",
+                          f"{ns(m, 'tick'):.1f}", ratio(ns(m, "tick"), sep_ns), m["ops"]["tick_cs"],
+                          fmt(both(m, ir, ["tick_cs", "cos_sin"])), fmt(ir(m, "tick_cs")),
+                          f"{m['err']:.0e}"])
+    cs_head = ["robot", "kernel K", "ops K", "ops K_cs", "ops cos_sin", "Ir K", "Ir K_cs", "Ir cos_sin",
+               "(K_cs + cos_sin) / K", "ns K", "ns K_cs", "ns cos_sin", "(K_cs + cos_sin) / K"]
+    tick_head = ["robot", "frames", "ops, separate", "ops tick", "Ir, separate", "Ir tick", "tick / separate",
+                 "ns, separate", "ns tick", "tick / separate", "ops tick_cs", "Ir tick_cs + cos_sin",
+                 "Ir tick_cs", "max rel. err."]
+    return ("Screwgen's C only, double, one executable per robot, callgrind instructions (*Ir*) and the median ns "
+            f"of {c_kernels.RUNS} runs of each kernel, the kernels alternating. **(cos, sin) inputs**: a frame's "
+            "`F_jacobians` (K) beside `F_jacobians_cs` (K_cs), which takes cs = (cos q_k, sin q_k | q_k), and "
+            "`cos_sin`, the trig pass that computes cs from q: K_cs alone is what a controller pays that reads "
+            "(cos, sin) from its encoders or shares one trig pass among its kernels, K_cs + cos_sin what one "
+            "pays that computes them for this kernel only.\n\n" + table(cs_head, cs_rows)
+            + "\n\n**One call per tick**: `tick` (the pose, J_s and J_b of every frame, one call) beside the "
+            "frames' `F_jacobians` called one after the other (*separate*: the sums of their operations, "
+            "instructions and ns); `tick_cs` is its (cos, sin) variant. Every kernel was first checked on one "
+            "input set against CasADi's evaluation of its own expressions (*max rel. err.*).\n\n"
+            + table(tick_head, tick_rows))
+
+
+def cs_tick_section(ctx) -> str:
+    rows = []
+    for label, rel, frames in TICK_ROBOTS:
+        case = TickCase(label, ROBOT_DATA / rel, frames, ctx.workdir / "robot_tick" / label.lower())
+        rows.append((case, case.measure()))
+    return cs_tick_markdown(rows)

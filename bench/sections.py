@@ -43,6 +43,7 @@ SECTIONS: tuple[Section, ...] = (
             claims.section),
     Section("robot", "Robot chains: pose + J_s + J_b, screwgen's C vs CasADi's C (a careful SX chain, cse'd) and Pinocchio's C++",
             robot.section),
+    Section("robot-cs-tick", "Robot kernels from (cos, sin) inputs, and one call per control tick", robot.cs_tick_section),
     Section("scale", "Robot generation against the chain's depth: CPU time, memory, operations, C compile time",
             scale.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",

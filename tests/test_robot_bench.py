@@ -170,3 +170,23 @@ def test_pinocchio_configuration_and_columns_are_the_oracles(label, rel, frame):
         # column k of Pinocchio's velocity Jacobian, mapped to our coordinates
         J = np.arange(6 * oracle.model.nv, dtype=float).reshape(6, -1)
         np.testing.assert_allclose(J @ A, oracle._per_coordinate(J), atol=1e-12)
+
+
+def test_the_cs_and_tick_build_runs_every_kernel_and_they_agree(tmp_path):
+    """UR5's kernels for the (cos, sin) and tick section in one build, each checked against CasADi's
+    evaluation of its own expressions; the table reads the instructions and ns of each."""
+    label, rel, frames = br.TICK_ROBOTS[0]
+    case = br.TickCase(label, robot_file(rel), frames, tmp_path)
+    assert set(case.lows) == {"tool0_jacobians", "tool0_jacobians_cs", "cos_sin", "tick", "tick_cs"}
+    errors = case.build.verify()
+    assert all(e["sg_d"] <= 1e-12 and e["sg_f"] <= 1e-5 for e in errors.values()), errors
+    ops = {n: low.op_count for n, low in case.lows.items()}
+    m = {"ops": ops, "err": 1e-16, "ir": {n: {"sg_d": 100.0 + i} for i, n in enumerate(ops)},
+         "ns": {n: {"sg_d": 10.0 + i} for i, n in enumerate(ops)}}
+    text = br.cs_tick_markdown([(case, m)])
+    cs_row = next(ln for ln in text.splitlines() if ln.startswith("| UR5 | tool0_jacobians"))
+    cells = [c.strip() for c in cs_row.strip("|").split("|")]
+    assert cells[5:9] == ["100", "101", "102", f"{(101 + 102) / 100:.2f}"]
+    tick_row = next(ln for ln in text.splitlines() if ln.startswith("| UR5 | tool0 |"))
+    cells = [c.strip() for c in tick_row.strip("|").split("|")]
+    assert cells[2:7] == [str(ops["tool0_jacobians"]), str(ops["tick"]), "100", "103", "1.03"]
