@@ -312,21 +312,21 @@ class RobotCase:
                 "libm_ir": self.libm_ir() if cg else None}
 
     def libm_ir(self) -> float:
-        """Instructions per call of ours inside libm's sin and cos (double, GCC merges them into
-        sincos), from callgrind on a build of ours and one CasADi chain only: the run's total
-        shared in proportion to the sin/cos calls in each one's source (equal, or nearly: one per
-        joint angle)."""
-        n, p = self.low.kernel.name, self.target.prefix
+        """Instructions per call of the careful chain inside libm's sin and cos (double; GCC merges
+        each pair into sincos), from callgrind on the build beside the naive chain, where every
+        libm call is CasADi's (ours calls the C runtime's own sincos): that build's libm total per
+        sin/cos call in the naive chain's source, times the calls in the careful chain's source
+        (one per joint angle in both)."""
+        n = self.low.kernel.name
         plain = self.naive_build
         if plain is None:
-            plain = self._build(self.workdir / "libm", self.casadi, None)
+            plain = self._build(self.workdir / "libm", self.naive, None)
         if not hasattr(plain, "inclusive"):
             plain.callgrind([n])
-        calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body(src, fn)))
-                 for src, fn in (((plain.dir / f"{self.target.name}.c").read_text(), f"{p}_{n}"),
-                                 ((plain.dir / "cas_d.c").read_text(), "casadi_f0"))]
+        calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body((d / "cas_d.c").read_text(), "casadi_f0")))
+                 for d in (plain.dir, self.build.dir)]
         total = sum(v for f, v in plain.inclusive.items() if f.lstrip("_").split("_")[0] in ("sin", "cos", "sincos"))
-        return total * calls[0] / sum(calls) / c_kernels.CALLGRIND_CALLS
+        return total / calls[0] * calls[1] / c_kernels.CALLGRIND_CALLS
 
 
 def verdict(ok: bool) -> str:
@@ -348,7 +348,7 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
     for case, m in rows:
         ir, ns = m["ir"] or {}, m["ns"]
         sg, cas, pin = ir.get("sg_d"), ir.get("cas_d"), ir.get("pin_d")
-        floor = "" if not m["libm_ir"] or sg is None else f"{m['libm_ir'] / sg:.0%}"
+        floor = "" if not m["libm_ir"] or cas is None else f"{m['libm_ir'] / cas:.0%}"
         issue = ROBOT_OPS.get(case.label)
         body.append([case.label, f"{case.robot.n} ({case.joints} on the chain)", case.frame,
                      m["ops"], m["cas_ops"], _ratio(m["ops"], m["cas_ops"], ROBOT_OPS_RATIO),
@@ -364,7 +364,7 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
     head = ["robot", "q", "frame", "ops sg", "ops careful", "sg/careful (≤ 0.8)", "issue's target",
             "ops naive", "Ir sg", "Ir careful", "sg/careful (≤ 0.75)", "Ir naive", "Ir Pinocchio",
             "Pinocchio/sg (≥ 3)", "ns sg", "ns careful", "ns Pinocchio", "careful/sg", "Pinocchio/sg",
-            "ns float sg / careful", "libm sincos share of Ir sg",
+            "ns float sg / careful", "libm sincos share of Ir careful",
             "max rel. err. sg / careful / naive / Pinocchio"]
     return ("Pose + J_s + J_b of one frame (kernel `FRAME_jacobians`), double unless marked, one executable per "
             "robot: screwgen's generated C; CasADi's C of the same chain built in SX as a careful user builds it "
@@ -381,7 +381,8 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
             "issue's absolute numbers, 0.8 × its own careful chain (373 / 487 / 620, with Rodrigues as "
             "I + s W + (1 − c) W², which CasADi does not fold). *Ir*: callgrind instructions per call. ns: median "
             f"of {c_kernels.RUNS} runs, the variants alternating. *libm sincos share*: callgrind instructions "
-            "inside libm's sincos per call of ours (GCC merges each sin/cos pair), over ours. Every variant was "
+            "inside libm's sincos per call of the careful chain (GCC merges each sin/cos pair) over its total; ours "
+            "computes its sines and cosines with the generated file's own sincos (no libm call). Every variant was "
             "first checked on one input set against the naive chain evaluated by CasADi in double (*max rel. "
             "err.*; Pinocchio's 1e-11 where the URDF reader snapped near-quarter-turn origins).\n\n"
             + table(head, body))

@@ -4,6 +4,7 @@ targets of bench/targets.py."""
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -124,7 +125,7 @@ def test_the_table_says_pass_and_fail_per_target():
     assert c[10] == "1.07 **FAIL**"  # 1500 instructions > 0.75 × CasADi's 1400
     assert c[13] == "2.5 **FAIL**"  # Pinocchio only 2.5x more instructions than ours
     assert c[17] == "1.50"  # ns: careful CasADi / ours
-    assert c[20] == "67%"  # libm's 1000 of our 1500 instructions
+    assert c[20] == "71%"  # libm's 1000 of the careful chain's 1400 instructions
     c = cells(br.markdown([_row(ops=360, ir={"sg_d": 1000.0, "cas_d": 1400.0, "pin_d": 3000.0})]))
     assert (c[5], c[10], c[13]) == ("0.90 **FAIL**", "0.71 PASS", "3.0 PASS")
     assert cells(br.markdown([_row(ops=298)]))[6] == "≤ 298 PASS"
@@ -145,7 +146,9 @@ def test_one_executable_runs_both_and_they_agree(tmp_path):
     cg = case.build.callgrind([n])
     if cg is not None:
         assert set(cg[n]) == {"sg_d", "cas_d", "sg_f", "cas_f"}
-        assert case.libm_ir() == 0  # its six (sin, cos) pairs are the C runtime's sincos, not libm's
+        assert 0 < case.libm_ir() < cg[n]["cas_d"]  # the careful chain's six libm sincos, inside its count
+        body = br.function_body((tmp_path / "ur5.c").read_text(), f"ur5_{n}")
+        assert "sincos(q[0])" in body and not re.search(r"\b(?:sin|cos)\(", body)  # ours: the C runtime's
 
 
 def test_pinocchio_calls_visit_the_fewer_joints():
