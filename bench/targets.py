@@ -16,6 +16,6 @@ ROBOT_IR_RATIO = 0.75
 #: Pinocchio's instructions per call for the same pose and Jacobians beside ours: at least.
 ROBOT_SPEEDUP = 3.0
 #: Absolute operation targets for UR5 tool0, Panda panda_hand, Talos gripper_left_base_link:
-#: 0.8 × the careful chain of the issue, 373 / 487 / 620 (Rodrigues as I + s W + (1 − c) W², which
-#: leaves 1 − (1 − c) where c I + s W + (1 − c) a aᵀ folds to c).
+#: 0.8 × the careful chain written with Rodrigues as I + s W + (1 − c) W², 373 / 487 / 620
+#: (which leaves 1 − (1 − c) where c I + s W + (1 − c) a aᵀ folds to c).
 ROBOT_OPS = {"UR5": 298, "Panda": 390, "Talos": 496}

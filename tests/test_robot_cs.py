@@ -203,9 +203,11 @@ def test_a_cs_input_of_the_wrong_shape_is_refused_naming_kernel_and_argument(cas
 
 def test_nan_in_cs_gives_nan_out_where_nan_in_q_does(case):
     """NaN as a coordinate's cs entries (both for a revolute one) gives NaN in the very output entries
-    that NaN as that coordinate of q gives NaN in; NaN in one of them, in some of those."""
+    that NaN as that coordinate of q gives NaN in, in each backend; NaN in one of them, in some of
+    those."""
     g = case
     jac = next(k.name for k in g.kernels if k.name.endswith("_jacobians_cs"))
+    of_q = backends(g, jac[:-3])
     pos = 0
     for k, r in enumerate(cos_sin.revolute(g.robot)):
         entries = [pos, pos + 1] if r else [pos]
@@ -213,11 +215,11 @@ def test_nan_in_cs_gives_nan_out_where_nan_in_q_does(case):
         q = random_q(g.robot, 1, seed=k)
         cs = g.np.cos_sin(q)
         q[0, k] = np.nan
-        want = [np.isnan(x) for x in getattr(g.np, jac[:-3])(q)]
-        for nan_at in [entries] + ([[e] for e in entries] if r else []):
-            c = cs.copy()
-            c[0, nan_at] = np.nan
-            for label, f in backends(g, jac).items():
+        for label, f in backends(g, jac).items():
+            want = [np.isnan(x) for x in of_q[label](q)]
+            for nan_at in [entries] + ([[e] for e in entries] if r else []):
+                c = cs.copy()
+                c[0, nan_at] = np.nan
                 got = [np.isnan(np.reshape(x, w.shape)) for x, w in zip(f(c), want)]
                 if len(nan_at) == len(entries):
                     assert all((a == b).all() for a, b in zip(got, want)), (label, k)

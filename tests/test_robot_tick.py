@@ -38,7 +38,7 @@ def case(request, tmp_path_factory):
 
     out = d / "out"
     gen.generate(ks, out, target)
-    build.build_loops(out)
+    build.build(out)
     tag = f"tick_{rb.name}_{abs(hash(str(out)))}"
     ids = dict(target.constants)["FRAMES"]
     return Generated(rb, ids, out, load_module(tag + "_np", out / "numpy" / "__init__.py"),

@@ -27,6 +27,7 @@ import sympy as sp
 
 from screwgen.derivations.cos_sin import angle_sum
 from screwgen.derivations.mechanism import Joint, Mechanism
+from screwgen.derivations.steps import Stepped, free_symbols, live
 
 from ..registry import KernelSpec
 from ..types import CosSinVector, Shape, Vec
@@ -137,7 +138,6 @@ class CosSin:
         in ``cs``; a revolute coordinate left outside a cosine or sine is an error naming it."""
         rules = self._rules(q, cs)
         if hasattr(result, "definitions"):  # derivation steps: their values and ordered definitions
-            from screwgen.derivations.steps import Stepped, live
             defs = tuple((s, self._rewrite(e, rules)) for s, e in live(result.definitions, _flat(result.values)))
             out = Stepped(tuple(self._rewrite(v, rules) for v in result.values), defs)
             left = [e for _, e in defs] + _flat(out.values)
@@ -146,7 +146,7 @@ class CosSin:
                 else self._rewrite(result, rules)
             left = _flat(out if isinstance(out, tuple) else (out,))
         angles = {q[k] for k, r in enumerate(self.revolute) if r}
-        stray = sorted((str(s) for s in _symbols(left) if s in angles), key=str)
+        stray = sorted((str(s) for e in left for s in free_symbols(e) if s in angles), key=str)
         if stray:
             k = next(k for k in range(q.rows) if str(q[k]) == stray[0])
             raise ValueError(f"kernel {kernel}: coordinate {self.robot.coordinates[k]} enters other than through "
@@ -225,19 +225,6 @@ def _trig(e: sp.Expr) -> set:
         stack.extend(x.args)
     return found
 
-
-def _symbols(exprs) -> set:
-    out: set = set()
-    seen: set = set()
-    stack = list(exprs)
-    while stack:
-        x = stack.pop()
-        if x.is_Symbol:
-            out.add(x)
-        elif not x.is_Atom and x not in seen:
-            seen.add(x)
-            stack.extend(x.args)
-    return out
 
 
 def _flat(values) -> list:

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from screwgen.derivations.steps import Stepped
+
 from ..registry import KernelSpec
 
 #: The tick kernel's name.
@@ -49,7 +51,6 @@ def tick_spec(members: Sequence[tuple[str, KernelSpec]], name: str = TICK_KERNEL
                 r = r.values
             values.extend(r if isinstance(r, tuple) else (r,))
         if stepped:
-            from screwgen.derivations.steps import Stepped
             return Stepped(tuple(values), tuple(definitions.items()))
         return tuple(values)
 
