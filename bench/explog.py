@@ -229,9 +229,10 @@ def _libm_name(f: str) -> bool:
 
 
 def measure(lows, casadi_functions: dict, c_files: dict, workdir: Path, pinocchio: bool = True,
-            pool_names=POOLS, cflags=CFLAGS) -> list[dict]:
+            pool_names=POOLS, cflags=CFLAGS, timing: bool = True) -> list[dict]:
     """One build per pool of the four kernels (of ``lows``: every chapter kernel's for the standard
-    pool, see pools()), every variant: errors, callgrind counts, libm instructions."""
+    pool, see pools()), every variant: errors, callgrind counts, libm instructions, branches and
+    mispredictions (callgrind's branch simulator) and, if ``timing``, median ns per call."""
     all_pools = pools(lows, pool_names)
     lows = [low for low in lows if low.kernel.name in KERNELS]
     results = []
@@ -249,8 +250,37 @@ def measure(lows, casadi_functions: dict, c_files: dict, workdir: Path, pinocchi
         fns = {"sg_d": build.prefix + "_{}", **({"pin_d": "pin_d_{}"} if pinocchio else {})}
         libm = None if ir is None else {n: {v: libm_ir(build, n, fn.format(n)) for v, fn in fns.items()} for n in KERNELS}
         results.append({"pool": name, "angles": angles(pool), "errors": errors, "ir": ir, "libm": libm,
-                        "build": build})
+                        "branches": branch_counts(build), "ns": build.time() if timing else None, "build": build})
     return results
+
+
+def branch_counts(build: Build, names=KERNELS) -> dict[str, dict[str, dict[str, float]]] | None:
+    """Per kernel and variant, per call: instructions (``Ir``), conditional branches (``Bc``) and
+    mispredicted ones (``Bcm``), from one callgrind run with its branch simulator
+    (``--branch-sim=yes``: a table of 2-bit counters per branch address, no history, so it
+    counts what a branch costs when its outcome follows the data rather than a pattern); None
+    without valgrind."""
+    if shutil.which("valgrind") is None or shutil.which("callgrind_annotate") is None:
+        return None
+    out = build.dir / "callgrind.branches"
+    _run(["valgrind", "--tool=callgrind", "--branch-sim=yes", f"--callgrind-out-file={out}",
+          str(build.exe), "cg", str(c_kernels.CALLGRIND_CALLS), *names], build.dir)
+    text = _run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", "--show=Ir,Bc,Bcm", str(out)], build.dir)
+    incl: dict[str, tuple[int, ...]] = {}
+    for line in text.splitlines():
+        m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?([\d,.]+)\s+(?:\([^)]*\)\s+)?([\d,.]+)\s+"
+                     r"(?:\([^)]*\)\s+)?\S*?:?(\w+)(?:\s|$)", line)
+        if m:
+            vals = tuple(0 if x == "." else int(x.replace(",", "")) for x in m.groups()[:3])
+            incl[m.group(4)] = max(incl.get(m.group(4), (0, 0, 0)), vals)
+    p, res = build.prefix, {}
+    for n in names:
+        fns = {"sg_d": f"{p}_{n}", "cas_d": n, "sg_f": f"{p}_{n}_f", "cas_f": f"{n}_f"}
+        if build.extra:
+            fns[build.extra.variant] = f"{build.extra.variant}_{n}"
+        res[n] = {v: dict(zip(("ir", "bc", "bcm"), (x / c_kernels.CALLGRIND_CALLS for x in incl[fn])))
+                  for v, fn in fns.items() if fn in incl}
+    return res
 
 
 def mismatches(r: dict) -> list[str]:
@@ -321,12 +351,51 @@ def markdown(lows, results: list[dict]) -> str:
         "θ / sin θ times R's antisymmetric part, and selects among them: three `atan2`, one `acos`, one `sin` "
         "and nine square roots per call at any angle. `log6` is `log3` plus a `sincos` and the V⁻¹ p "
         "product; `exp3` / `exp6` are one square root and one `sincos`, with series below a threshold. "
-        "screwgen's kernels select with `?:` on values both of whose arms are computed (one inverse "
-        "tangent per log, one `sincos` per exp: the generated file's own, inlined, so the exps spend nothing in libm; "
-        "bench/trig.py compares it with libm's), so their counts hardly depend on the pool. Sophus and manif are not "
+        "screwgen's kernels branch once per regime and compute only that regime's formula (one inverse "
+        "tangent per log, none in the logs' series near 0; one `sincos` per exp, none in its series: the "
+        "generated file's own, inlined, so the exps spend nothing in libm; bench/trig.py compares it with "
+        "libm's), so their counts depend on the pool only through the regime it falls in. Sophus and manif are not "
         "installable as C++ from our registries (Sophus's headers ship only inside the source archive of the "
         "`sophuspy` binding): not compared.\n\n"
         + table(HEADER, rows) + "\n\nBefore any count: " + check)
+
+
+BRANCH_VARIANTS = (("sg_d", "screwgen"), ("cas_d", "CasADi"), ("pin_d", "Pinocchio"))
+
+
+def branches_markdown(results: list[dict]) -> str:
+    """Instructions, conditional branches, mispredicted branches and ns per call, side by side from
+    one build per pool; the last two columns: screwgen's double kernel over the best peer's."""
+    rows = []
+    for n in KERNELS:
+        for r in results:
+            b, ns = (r.get("branches") or {}).get(n), (r.get("ns") or {}).get(n, {})
+            if not b:
+                continue
+            cells = [n, r["pool"]]
+            for v, _ in BRANCH_VARIANTS:
+                x = b.get(v)
+                cells += ["", "", "", ""] if x is None else [
+                    f"{x['ir']:.0f}", f"{x['bc']:.1f}", f"{x['bcm']:.2f}", f"{ns[v]:.1f}" if v in ns else ""]
+            peers = [v for v, _ in BRANCH_VARIANTS[1:] if v in b]
+            best_ir = min(b[v]["ir"] for v in peers) if peers else None
+            best_ns = min(ns[v] for v in peers if v in ns) if any(v in ns for v in peers) else None
+            cells.append(f"{b['sg_d']['ir'] / best_ir:.2f}" if best_ir else "")
+            cells.append(f"{ns['sg_d'] / best_ns:.2f}" if best_ns and "sg_d" in ns else "")
+            rows.append(cells)
+    if not rows:
+        return ""
+    head = ["kernel", "pool"] + [f"{label} {what}" for _, label in BRANCH_VARIANTS
+                                 for what in ("instr.", "branches", "mispredicted", "ns")]
+    head += ["sg / best peer: instr.", "sg / best peer: ns"]
+    return ("**Branches and time** (double). From the same builds: instructions, conditional branches and "
+            "mispredicted branches per call from one more callgrind run with its branch simulator "
+            "(`--branch-sim=yes`: 2-bit counters per branch, no history, so a branch whose outcome follows the "
+            "data mispredicts; a CPU's predictor also learns the pool's 8-call cycle), and the median ns per "
+            f"call of {c_kernels.RUNS} alternating runs. screwgen's C computes each regime's condition once and "
+            "branches once to a straight-line block per regime (near π or not, the series near 0 or not), so "
+            "a call computes only its regime's formula; selects between values at hand stay `?:`.\n\n"
+            + table(head, rows))
 
 
 def _angle(t: float) -> str:
@@ -335,4 +404,5 @@ def _angle(t: float) -> str:
 
 def section(ctx) -> str:
     c_files = {r: d for r, d in ctx.files.items() if r.startswith("c/")}
-    return markdown(ctx.lows, measure(ctx.lows, ctx.casadi_functions, c_files, ctx.workdir / "explog"))
+    results = measure(ctx.lows, ctx.casadi_functions, c_files, ctx.workdir / "explog")
+    return markdown(ctx.lows, results) + "\n\n" + branches_markdown(results)

@@ -15,6 +15,7 @@ from ..base import Backend, environment, kernel_names
 from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text, literal
+from .regimes import Block, Branch, Temp, regimes
 
 _HERE = Path(__file__).parent
 
@@ -26,29 +27,53 @@ class CFunction:
     name: str
     scalar: str  # "double" or "float"
     model: FunctionModel
-    temps: tuple[tuple[str, str, str], ...]  # (C type, name, expression)
+    lines: tuple[tuple[int, str], ...]  # the body's statements before the stores, (nesting depth, text)
     stores: tuple[tuple[str, str], ...]  # (target, expression)
 
 
-def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool = True) -> CFunction:
-    """The kernel in one precision; ``own_sincos``: sin and cos from the runtime's sincos (else libm's)."""
+def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool = True,
+               branches: bool = True) -> CFunction:
+    """The kernel in one precision; ``own_sincos``: sin and cos from the runtime's sincos (else libm's).
+    ``branches``: the temporaries by regime (regimes.py: one ``if`` per regime, straight-line code in
+    it); False: in order, every select a ``?:``."""
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, str(s)) for s, _ in model.temps)
     pr = ScrewgenC99Printer(names, single, prefix)
-    temps = []
-    for s, e in model.temps:
-        # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
-        # declared before the first temporary that reads it (a's own terms come before that one)
-        for a in trig_arguments(e) if own_sincos else ():
-            if a not in pr.sincos:
-                local = f"sg_sc{len(pr.sincos)}"
-                temps.append((f"{prefix}__{SINCOS[single]}_t", local, f"{prefix}__{SINCOS[single]}({pr.doprint(a)})"))
-                pr.sincos[a] = local
-        temps.append((_ctype(e, scalar), str(s), pr.doprint(e)))
+    lines: list[tuple[int, str]] = []
+
+    def block(b: Block, depth: int):
+        outer = dict(pr.sincos)  # a sincos local declared in this block is not seen after it
+        for item in b.items:
+            if isinstance(item, Branch):
+                for s, e in item.declared:
+                    lines.append((depth, f"{_ctype(e, scalar)} {s};"))
+                pr.decided = {}
+                lines.append((depth, f"if ({pr.doprint(item.cond)}) {{"))
+                block(item.then, depth + 1)
+                lines.append((depth, "} else {"))
+                block(item.orelse, depth + 1)
+                lines.append((depth, "}"))
+                continue
+            # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
+            # declared before the first temporary that reads it (a's own terms come before that one)
+            for a in trig_arguments(item.resolved()) if own_sincos else ():
+                if a not in pr.sincos:
+                    local = f"sg_sc{len(pr.sincos)}"
+                    lines.append((depth, f"const {prefix}__{SINCOS[single]}_t {local} = "
+                                         f"{prefix}__{SINCOS[single]}({pr.doprint(a)});"))
+                    pr.sincos[a] = local
+            pr.decided = dict(item.decided)
+            text = f"{item.symbol} = {pr.doprint(item.expr)};"
+            lines.append((depth, text if item.assign else f"const {_ctype(item.expr, scalar)} {text}"))
+        pr.sincos.clear()
+        pr.sincos.update(outer)
+
+    outputs = [st.value for st in model.stores if not st.value.is_number]
+    block(regimes(model.temps, outputs) if branches else Block(tuple(Temp(s, e, False) for s, e in model.temps)), 0)
     stores = tuple((f"{st.output}[{st.index}]", _literal(st.value, single) if st.value.is_Integer
                     else pr.doprint(st.value)) for st in model.stores)
-    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, tuple(temps), stores)
+    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, tuple(lines), stores)
 
 
 #: the runtime's sincos in double and float (runtime.c)
@@ -175,9 +200,11 @@ class CBackend(Backend):
     reserved_groups = C_GROUPS
     reserved_prefixes = ("sg_",)  # the lowering's temporaries sg_tN, the output locals sg_oN, sg_scN
 
-    def __init__(self, libm_sincos: frozenset[str] = LIBM_SINCOS):
+    def __init__(self, libm_sincos: frozenset[str] = LIBM_SINCOS, branches: bool = True):
         #: the kernels printed with libm's sin and cos (the bench renders every kernel both ways)
         self.libm_sincos = libm_sincos
+        #: the regimes as branches (False: every select a ?:, which the tests compare bitwise)
+        self.branches = branches
 
     def check(self, kernels, target):
         functions = check_c_names(self, kernels, target, r.toolchain_macros(False),
@@ -197,9 +224,9 @@ class CBackend(Backend):
             model = function_model(low, "sg_o")
             own = model.kernel not in self.libm_sincos
             runtime |= runtime_parts(model, own)
-            double = c_function(model, target.prefix, False, own)
+            double = c_function(model, target.prefix, False, own, self.branches)
             kernels.append({"double": double,
-                            "single": c_function(model, target.prefix, True, own),
+                            "single": c_function(model, target.prefix, True, own, self.branches),
                             "inline": inlinable(model, double),
                             "doc": doc_lines(model)})
         header = f"{target.name}.h"

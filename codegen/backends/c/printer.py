@@ -37,6 +37,9 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
         self.prefix = prefix
         #: argument -> the local holding the runtime's sincos of it (c_function declares them)
         self.sincos: dict[sp.Expr, str] = {}
+        #: condition -> sp.true/sp.false: the regimes of the enclosing branches (regimes.py); a
+        #: select they decide prints as its arm
+        self.decided: dict = {}
 
     # -- leaves -----------------------------------------------------------------------------
     def _literal(self, value) -> str:
@@ -145,8 +148,18 @@ class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
     def _print_Piecewise(self, expr):
         if expr.args[-1].cond != True:  # noqa: E712 (SymPy's true)
             raise ValueError("a Piecewise needs a final 'True' branch to be printed as C")
-        out = self._print(expr.args[-1].expr)
-        for e, c in reversed(expr.args[:-1]):
+        args = []
+        for e, c in expr.args:  # the conditions the enclosing regimes decide are left out
+            value = c.xreplace(self.decided) if self.decided else c
+            if value == False:  # noqa: E712
+                continue
+            args.append((e, c))
+            if value == True:  # noqa: E712
+                break
+        if len(args) == 1:  # in parentheses, as the select's value was
+            return f"({self._print(args[0][0])})"
+        out = self._print(args[-1][0])
+        for e, c in reversed(args[:-1]):
             out = f"(({self._print(c)}) ? ({self._print(e)}) : ({out}))"
         return out
 
