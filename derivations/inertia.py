@@ -275,6 +275,32 @@ def moving(parents, origins, axes, bodies) -> Moving:
     return Moving(tuple(m_parents), tuple(m_origins), tuple(m_axes), tuple(lumped), root, tuple(rides))
 
 
+def exact(x: float) -> sp.Expr:
+    """A description's number as a SymPy constant: an integer exactly (so that 0 and ±1 fold), any
+    other double as the Float of the same value."""
+    return sp.Integer(int(x)) if x == int(x) else sp.Float(x, 17)
+
+
+def of_description(inertial) -> Inertial:
+    """The body of a :class:`.mechanism.Inertial` (floats as read: mass, centre of mass, the tensor in
+    the axes ``axes``) in the link's frame, R I Rᵀ (:func:`from_urdf`); None for None."""
+    if inertial is None:
+        return None
+    R = Matrix(3, 3, [exact(x) for row in inertial.axes for x in row])
+    I = Matrix(3, 3, [exact(x) for row in inertial.inertia for x in row])
+    return from_urdf(exact(inertial.mass), Matrix([exact(x) for x in inertial.com]), R, I)
+
+
+def of_mechanism(mech) -> tuple[Moving, tuple]:
+    """The moving links of a :class:`.mechanism.Mechanism` (:func:`moving`) and its moving joints in
+    the same order (each carries its coordinate: θ = scale q_k + offset)."""
+    joints = mech.joints
+    axes = [None] + [j.axis if j.coordinate is not None else None for j in joints[1:]]
+    tree = moving([-1] + [j.parent for j in joints[1:]], [None] + [j.origin for j in joints[1:]], axes,
+                  [of_description(mech.inertial(i)) for i in range(len(mech.links))])
+    return tree, tuple(j for j in joints[1:] if j.coordinate is not None)
+
+
 __all__ = ["Inertial", "of_points", "zero", "point_mass", "tensor", "rotate", "from_urdf", "transform", "parallel_axis",
            "about_origin", "lump", "spatial_inertia", "second_moment", "PSD_TOLERANCE", "physical_violations",
-           "Moving", "moving"]
+           "Moving", "moving", "exact", "of_description", "of_mechanism"]
