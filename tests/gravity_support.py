@@ -1,4 +1,4 @@
-"""Shared by the gravity and inertia tests: the derivations evaluated on numbers, the two oracles
+"""Shared by the gravity and inertia tests: the gravity kernels evaluated on numbers, the two oracles
 (Pinocchio, iDynTree: each with its own URDF parser) and the hand-made URDFs of each inertial case.
 
 Quarter turns. screwgen takes an rpy angle within 1e-9 of k·π/2 as exactly k·π/2 (documented in its
@@ -11,16 +11,12 @@ from __future__ import annotations
 
 import math
 import re
-import xml.etree.ElementTree as ET
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import sympy as sp
 
 from screwgen.codegen import robot
-from screwgen.codegen.robots.common import rpy_matrix
-from screwgen.derivations.mechanism import Inertial
 
 from robot_support import PinocchioOracle, urdf_mimics
 
@@ -28,35 +24,12 @@ SNAP_ANGLE = 1e-9
 
 
 # ----------------------------------------------------------------------------------------------
-# the description with its inertials
+# the description, and the oracles' copy of it
 # ----------------------------------------------------------------------------------------------
 
-def urdf_inertials(path: Path, links: tuple[str, ...]) -> tuple[Inertial | None, ...]:
-    """Each link's <inertial> as urdfdom reads it (origin xyz, rpy as the tensor's axes; an omitted
-    origin is the identity), read with the standard library: the tests' own reading."""
-    found = {}
-    for link in ET.parse(path).getroot().iter("link"):
-        el = link.find("inertial")
-        if el is None:
-            continue
-        o = el.find("origin")
-        xyz = [float(x) for x in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
-        rpy = [float(x) for x in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
-        R, _ = rpy_matrix(tuple(rpy))
-        i = el.find("inertia")
-        ixx, ixy, ixz, iyy, iyz, izz = (float(i.get(k)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
-        I = ((ixx, ixy, ixz), (ixy, iyy, iyz), (ixz, iyz, izz))
-        found[link.get("name")] = Inertial(float(el.find("mass").get("value")), tuple(xyz), I,
-                                           tuple(tuple(r) for r in R))
-    return tuple(found.get(n) for n in links)
-
-
 def load(path: Path) -> robot.Robot:
-    """The mechanism of a URDF, with its inertials."""
-    mech = robot.read(path)
-    if not mech.inertials:
-        mech = replace(mech, inertials=urdf_inertials(path, mech.links))
-    return mech
+    """The mechanism of a description, with its inertials (screwgen's reader)."""
+    return robot.read(path)
 
 
 def snapped_urdf(path: Path, out_dir: Path) -> Path:
