@@ -8,8 +8,8 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import (c_kernels, claims, cortex_m4, explog, forms, hardening, memory, numpy_batch, op_counts, peers,
-               pinocchio_ref, regen, robot, scale, trig)
+from . import (c_kernels, claims, cortex_m4, dynamics, explog, forms, hardening, memory, numpy_batch, op_counts,
+               peers, pinocchio_ref, regen, robot, scale, trig)
 
 
 class Section(NamedTuple):
@@ -46,6 +46,8 @@ SECTIONS: tuple[Section, ...] = (
     Section("robot-cs-tick", "Robot kernels from (cos, sin) inputs, and one call per control tick", robot.cs_tick_section),
     Section("scale", "Robot generation against the chain's depth: CPU time, memory, operations, C compile time",
             scale.section),
+    Section("dynamics", "Robot dynamics: the gravity torque, screwgen's C vs CasADi's C (the barycentric recursion "
+            "by hand in SX, cse'd) and Pinocchio's C++", dynamics.section),
     Section("m4", "Cortex-M4 on an emulator: instructions per call, flash, float results vs the host",
             cortex_m4.section),
     Section("accuracy", "Accuracy", accuracy),

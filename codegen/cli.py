@@ -108,7 +108,9 @@ def _robot(args, ap) -> int:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     t0 = time.perf_counter()
-    ks, target, rb = robot.load(args.source, args.frame, args.name, cs=not args.no_cs, tick=args.tick)
+    ks, target, rb = robot.load(args.source, args.frame, args.name, cs=not args.no_cs, tick=args.tick,
+                                gravity=args.gravity, payload=args.payload,
+                                allow_nonphysical=args.allow_nonphysical_inertia)
     frames = dict(target.constants)["FRAMES"]
     say(f"{rb.name}: parsed {Path(args.source).name}: {rb.n} coordinates, {len(rb.links)} links; "
         f"{len(ks)} kernels for frame{'s' if len(frames) > 1 else ''} {', '.join(frames)}")
@@ -249,6 +251,17 @@ def _main(argv: list[str] | None) -> int:
                         "(a URDF needs one; a .json description's frame is the default)")
     r.add_argument("--name", default=None, help="C prefix and file stem: OUT/c/NAME.h, NAME_fk, ... (default: "
                    "the robot's name in the description, as an identifier)")
+    r.add_argument("--gravity", action="store_true",
+                   help="also the gravity kernels: gravity_torque (q, g) -> tau_g, potential_energy (q, g) -> U, "
+                        "com (q) -> c, J_c; g the acceleration of gravity in the root frame, an input; publishes "
+                        "MASS and INERTIALS (the links' inertials must be physical)")
+    r.add_argument("--payload", default=None, metavar="LINK",
+                   help="with --gravity (implied): gravity_torque_payload and potential_energy_payload, which "
+                        "add a point mass m_p at c_p (inputs; c_p in LINK's axes, from its origin)")
+    r.add_argument("--allow-nonphysical-inertia", action="store_true",
+                   help="generate the gravity kernels even when a link's inertial is not physical (negative "
+                        "mass, a tensor not positive semidefinite or breaking the triangle inequality); the "
+                        "files' notes name the links")
     r.add_argument("--out", required=True, help="output folder: OUT/c/NAME.{h,c}, OUT/numpy/, OUT/casadi/")
     r.add_argument("--tick", action="store_true",
                    help="add the kernel tick: the pose and Jacobians of every --frame in one call, from one trig and "

@@ -15,11 +15,13 @@ Names are checked and made identifiers as :mod:`.robots.common` says.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from screwgen.derivations.mechanism import Joint, Mechanism
 
-from .robots import cos_sin, poe, urdf
+from .robots import cos_sin, inertials, poe, urdf
+from .robots import gravity as gravity_kernels
 from .robots.common import RobotError
 from .robots.kernels import kernels
 from .robots.target import command, target
@@ -39,18 +41,34 @@ def read(source: str | Path, name: str | None = None) -> Robot:
 
 
 def load(source: str | Path, frames: list[str] | None = None, name: str | None = None, cs: bool = True,
-         tick: bool = False):
+         tick: bool = False, gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False):
     """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``
-    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``). A PoE description's one frame is the default,
-    and so is the one tip of a tree that has one."""
-    return from_mechanism(read(source, name), frames, source, cs, tick)
+    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``; ``gravity``, ``payload``, ``allow_nonphysical``:
+    ``--gravity``, ``--payload P``, ``--allow-nonphysical-inertia``). A PoE description's one frame is
+    the default, and so is the one tip of a tree that has one."""
+    return from_mechanism(read(source, name), frames, source, cs, tick, gravity, payload, allow_nonphysical)
 
 
 def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE", cs: bool = True,
-                   tick: bool = False):
+                   tick: bool = False, gravity: bool = False, payload: str | None = None,
+                   allow_nonphysical: bool = False):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
-    name the banner's command names."""
+    name the banner's command names. ``gravity`` (or a ``payload`` frame) adds the gravity kernels
+    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`)."""
     if not frames and (robot.source.startswith("PoE") or len(robot.tips()) == 1):
         frames = [robot.links[robot.listed[-1]]] if robot.source.startswith("PoE") else list(robot.tips())
     ks, ids = kernels(robot, list(frames or []), cs, tick)
-    return ks, target(robot, ids, command(source, robot, ids, cs, tick), cs), robot
+    extra, notes, constants = [], [], ()
+    gravity = gravity or payload is not None
+    if gravity:
+        notes = inertials.check(robot, allow_nonphysical)
+        if payload is not None:
+            robot.link_index(payload)
+        model = gravity_kernels.Model(robot, payload)
+        extra = gravity_kernels.kernels(robot, payload, model=model)
+        constants, more = gravity_kernels.publish(model, payload)
+        notes = more + notes
+    t = target(robot, ids, command(source, robot, ids, cs, tick, gravity, payload, allow_nonphysical), cs)
+    if extra:
+        t = replace(t, notes=t.notes + tuple(notes), constants=t.constants + constants)
+    return ks + extra, t, robot

@@ -14,9 +14,10 @@ from screwgen.derivations import chain, gravity, inertia
 from screwgen.derivations.mechanism import Mechanism
 from screwgen.derivations.tree import Tree
 
-from ..registry import Kernel, kernel
+from ..registry import Kernel, KernelSpec, declare
 from ..types import Mat, Scalar, Vec, Vec3
 from .common import RobotError
+from .kernels import joint_vector
 
 #: Claims the gravity kernels rest on (screwgen.derivations.claims.gravity and the chapter's).
 CLAIMS_INERTIA = ("inertia:urdf-frame", "inertia:lump")
@@ -25,14 +26,6 @@ CLAIMS_TORQUE = CLAIMS_INERTIA + ("gravity:torque-sum", "gravity:barycentric-ste
 CLAIMS_ENERGY = CLAIMS_INERTIA + ("gravity:barycentric", "gravity:gradient")
 CLAIMS_COM = CLAIMS_ENERGY + ("chain:joint-poe", "chain:jacobian-space")
 CLAIMS_PAYLOAD = ("gravity:payload",)
-
-
-def _declare(name: str, func, annotations: dict, doc: str, outputs: tuple[str, ...], equation: str,
-             claims: tuple[str, ...]) -> Kernel:
-    func.__name__ = func.__qualname__ = name
-    func.__annotations__ = annotations
-    func.__doc__ = doc
-    return kernel(name, outputs=outputs, equation=equation, claims=claims)(func)
 
 
 class Model:
@@ -86,14 +79,14 @@ class Model:
         return b.first_moment() / M, gravity.com_jacobian(self.mech.n, b, poses, axes, self.coordinates)
 
 
-def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest") -> list[Kernel]:
+def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest",
+            model: Model | None = None) -> list[Kernel]:
     """gravity_torque, potential_energy, com, and with ``payload`` (a link's name) their payload
     variants, of ``mech``. ``frames`` is the recursion's choice of frame per joint
     (:meth:`.gravity.Barycentric.torques`; the tests try each)."""
     n = mech.n
-    model = Model(mech, payload, frames)
-    Q = Vec(n)
-    out = []
+    model = model or Model(mech, payload, frames)
+    Q = joint_vector(mech)
 
     def gravity_torque(q, g):
         return model.torque(q, g)
@@ -104,16 +97,18 @@ def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest
     def com(q):
         return model.com(q)
 
-    out.append(_declare("gravity_torque", gravity_torque, {"q": Q, "g": Vec3, "return": Vec(n)},
-                        "Joint torques tau_g = dU/dq = -sum_i J_ci^T m_i g that hold the robot still against "
-                        "gravity g (the acceleration of gravity in the root frame, e.g. (0, 0, -9.81)): "
-                        "M(q) q_ddot + C q_dot + tau_g = tau.", ("tau_g",), "Prop. 6", CLAIMS_TORQUE))
-    out.append(_declare("potential_energy", potential_energy, {"q": Q, "g": Vec3, "return": Scalar},
-                        "Potential energy U = -sum_i m_i g . c_i of the moving links in gravity g (zero at the "
-                        "root frame's origin).", ("U",), "Prop. 6", CLAIMS_ENERGY))
-    out.append(_declare("com", com, {"q": Q, "return": tuple[Vec3, Mat(3, n)]},
-                        "Centre of mass c of the moving links in the root frame and its Jacobian J_c = dc/dq "
-                        "(one column per coordinate of JOINTS).", ("c", "J_c"), "eq:4.8", CLAIMS_COM))
+    specs = [
+        KernelSpec("gravity_torque", (("q", Q), ("g", Vec3)), (("tau_g", Vec(n)),), gravity_torque,
+                   "Joint torques tau_g = dU/dq = -sum_i J_ci^T m_i g that hold the robot still against gravity g "
+                   "(the acceleration of gravity in the root frame, e.g. (0, 0, -9.81)): "
+                   "M(q) q_ddot + C q_dot + tau_g = tau.", "Prop. 6", CLAIMS_TORQUE),
+        KernelSpec("potential_energy", (("q", Q), ("g", Vec3)), (("U", Scalar),), potential_energy,
+                   "Potential energy U = -sum_i m_i g . c_i of the moving links in gravity g (zero at the root "
+                   "frame's origin).", "Prop. 6", CLAIMS_ENERGY),
+        KernelSpec("com", (("q", Q),), (("c", Vec3), ("J_c", Mat(3, n))), com,
+                   "Centre of mass c of the moving links in the root frame and its Jacobian J_c = dc/dq (one "
+                   "column per coordinate of JOINTS).", "eq:4.8", CLAIMS_COM),
+    ]
     if payload is not None:
         def gravity_torque_payload(q, g, m_p, c_p):
             return model.torque(q, g, m_p, c_p)
@@ -121,12 +116,46 @@ def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest
         def potential_energy_payload(q, g, m_p, c_p):
             return model.energy(q, g, m_p, c_p)
 
-        ann = {"q": Q, "g": Vec3, "m_p": Scalar, "c_p": Vec3}
-        out.append(_declare("gravity_torque_payload", gravity_torque_payload, {**ann, "return": Vec(n)},
-                            f"gravity_torque with a payload: a point mass m_p at c_p (in the axes and from the "
-                            f"origin of frame {payload}); m_p = 0 gives gravity_torque's torques.",
-                            ("tau_g",), "Prop. 6", CLAIMS_TORQUE + CLAIMS_PAYLOAD))
-        out.append(_declare("potential_energy_payload", potential_energy_payload, {**ann, "return": Scalar},
-                            f"potential_energy with a payload: a point mass m_p at c_p (in the axes and from the "
-                            f"origin of frame {payload}).", ("U",), "Prop. 6", CLAIMS_ENERGY + CLAIMS_PAYLOAD))
-    return out
+        ins = (("q", Q), ("g", Vec3), ("m_p", Scalar), ("c_p", Vec3))
+        specs.append(KernelSpec("gravity_torque_payload", ins, (("tau_g", Vec(n)),), gravity_torque_payload,
+                                f"gravity_torque with a payload: a point mass m_p at c_p (in the axes and from the "
+                                f"origin of frame {payload}); m_p = 0 gives gravity_torque's torques.", "Prop. 6",
+                                CLAIMS_TORQUE + CLAIMS_PAYLOAD))
+        specs.append(KernelSpec("potential_energy_payload", ins, (("U", Scalar),), potential_energy_payload,
+                                f"potential_energy with a payload: a point mass m_p at c_p (in the axes and from the "
+                                f"origin of frame {payload}).", "Prop. 6", CLAIMS_ENERGY + CLAIMS_PAYLOAD))
+    return [declare(sp_) for sp_ in specs]
+
+
+def _number(x) -> float:
+    return float(sp.Float(x, 17))
+
+
+def publish(model: Model, payload: str | None = None) -> tuple[tuple, list[str]]:
+    """(constants, notes) for the generated files: ``MASS`` (the moving links' mass), ``INERTIALS``
+    (per moving link after lumping, in its frame: (link, mass, centre of mass, 3×3 inertia about it))
+    and what a reader of the header needs to know: g an input, the root's group unused, the payload."""
+    mech, tree = model.mech, model.tree
+    links = [mech.links[j.child] for j in model.joints]
+    inertials = tuple((link, _number(b.mass), tuple(_number(x) for x in b.com),
+                       tuple(tuple(_number(b.inertia[i, k]) for k in range(3)) for i in range(3)))
+                      for link, b in zip(links, tree.bodies))
+    mass = _number(model.mass)
+    notes = [f"Gravity: g is an input, the acceleration of gravity in the root frame ({mech.links[0]}'s), e.g. "
+             "(0, 0, -9.81) when its z axis points up. MASS = sum of the moving links' masses (kg).",
+             "INERTIALS (per moving link, its fixed children lumped in; in the link's frame): link, mass, centre of "
+             "mass, rotational inertia about it:"]
+    for link, m, c, I in inertials:
+        notes.append(f"  {link}: {m!r}, ({', '.join(map(repr, c))}), ({'; '.join(', '.join(map(repr, r)) for r in I)})")
+    root = tree.root
+    if root.mass != 0 or root.inertia != sp.zeros(3, 3):
+        fixed = [mech.links[i] for i, (k, _) in enumerate(tree.rides) if k < 0 and i > 0
+                 and mech.inertial(i) is not None]
+        with_ = f" with the links fixed to it ({', '.join(fixed)})" if fixed else ""
+        notes.append(f"The root link {mech.links[0]}'s inertia{with_}, {_number(root.mass)!r} kg, is unused: on a "
+                     "fixed base it never moves.")
+    if payload is not None:
+        k = tree.rides[mech.link_index(payload)][0]
+        notes.append(f"Payload (the _payload kernels): a point mass m_p at c_p, in the axes and from the origin of "
+                     f"frame {payload} (which moves with link {links[k]}).")
+    return (("MASS", mass), ("INERTIALS", inertials)), notes

@@ -15,9 +15,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from screwgen.derivations.mechanism import Mechanism
 
 from .common import JointSpec, RobotError, assemble, check_name, check_names, finite, read_bounded, robot_name, show
+from .inertials import poe_block
 
 MAX_BYTES = 2**20
 
@@ -48,7 +51,7 @@ def _matrix(value, rows: int, cols: int, what: str) -> list[list[float]]:
 def from_dict(doc, name: str | None = None, what: str = "PoE") -> Mechanism:
     if not isinstance(doc, dict):
         raise RobotError(f"{what}: the description must be a JSON object")
-    unknown = sorted(k for k in doc if k not in ("name", "frame", "joints", "M", "S", "B"))
+    unknown = sorted(k for k in doc if k not in ("name", "frame", "joints", "M", "S", "B", "inertials"))
     if unknown:
         raise RobotError(f"{what}: unknown key(s) {', '.join(check_name(k, f'{what}: key') for k in unknown)}")
     if ("S" in doc) == ("B" in doc):
@@ -83,7 +86,16 @@ def from_dict(doc, name: str | None = None, what: str = "PoE") -> Mechanism:
         specs.append(JointSpec(jn, "screw", links[i], links[i + 1], axis=tuple(row), **origin))
     if form == "S":
         specs.append(JointSpec("M", "fixed", links[-2], links[-1], **home))
-    return assemble(rname, links, specs, what, f"PoE description of robot {rname} ({form} axes)", listed=[links[-1]])
+    inertials = None
+    if "inertials" in doc:  # each link's pose at q = 0: the origins composed (joints at 0)
+        poses = {links[0]: np.eye(4)}
+        for s in specs:
+            O = np.eye(4)
+            O[:3, :3], O[:3, 3] = np.array(s.rotation, dtype=float), np.array(s.xyz, dtype=float)
+            poses[s.child] = poses[s.parent] @ O
+        inertials = poe_block(doc["inertials"], links, poses, what)
+    return assemble(rname, links, specs, what, f"PoE description of robot {rname} ({form} axes)", listed=[links[-1]],
+                    inertials=inertials)
 
 
 _I = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))

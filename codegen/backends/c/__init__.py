@@ -234,10 +234,13 @@ class CBackend(Backend):
         arrays = [(f"{target.prefix}_{k}", [literal(x, False) for x in v], [literal(x, True) for x in v])
                   for k, v in target.constants
                   if isinstance(v, tuple) and v and all(isinstance(x, float) for x in v)]
+        # a float (a robot's mass) is a static const double and float (_F)
+        scalars = [(f"{target.prefix}_{k}", literal(v, False), literal(v, True))
+                   for k, v in target.constants if isinstance(v, float)]
         common = dict(banner=ascii_text(target.banner), guard=f"{target.name.upper()}_H", kernels=kernels,
                       notes=[ascii_text(n) for n in target.notes],
                       defines=[(f"{target.prefix}_{k}", v) for k, v in target.constants if isinstance(v, int)],
-                      arrays=arrays, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f))
+                      arrays=arrays, scalars=scalars, math_h=any("HUGE_VAL" in x for _, d, f in arrays for x in d + f))
         inline = {}
         if any(k["inline"] for k in kernels):
             inline[f"c/{target.name}_inline.h"] = env.get_template("header.h.j2").render(
