@@ -18,7 +18,7 @@ import sympy as sp
 
 from screwgen.codegen import robot
 
-from robot_support import PinocchioOracle, urdf_mimics
+from robot_support import Generated, PinocchioOracle, load_module, urdf_mimics
 
 SNAP_ANGLE = 1e-9
 
@@ -30,6 +30,22 @@ SNAP_ANGLE = 1e-9
 def load(path: Path) -> robot.Robot:
     """The mechanism of a description, with its inertials (screwgen's reader)."""
     return robot.read(path)
+
+
+def generate(source: Path, frames: list[str], out: Path, payload: str | None = None,
+             allow_nonphysical: bool = False) -> Generated:
+    """``screwgen robot SOURCE --frame F ... --gravity [--payload P] --out OUT``, the loops built, both
+    modules loaded."""
+    from screwgen.codegen import build
+    from screwgen.codegen import generate as gen
+
+    ks, target, rb = robot.load(source, frames, None, gravity=True, payload=payload,
+                                allow_nonphysical=allow_nonphysical)
+    gen.generate(ks, out, target)
+    build.build_loops(out)
+    tag = f"gravity_{rb.name}_{abs(hash(str(out)))}"
+    return Generated(rb, dict(target.constants)["FRAMES"], out, load_module(tag + "_np", out / "numpy" / "__init__.py"),
+                     load_module(tag + "_ca", out / "casadi" / "__init__.py"), ks, target)
 
 
 def snapped_urdf(path: Path, out_dir: Path) -> Path:
