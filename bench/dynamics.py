@@ -129,7 +129,11 @@ def snapped_urdf(path: Path, out_dir: Path) -> Path:
     def fix(m):
         vals = []
         for a in m.group(2).split():
-            x = float(a)
+            try:
+                x = float(a)
+            except ValueError:  # not a number: left as it is
+                vals.append(a)
+                continue
             k = round(x / (math.pi / 2))
             vals.append(repr(k * (math.pi / 2)) if abs(x - k * math.pi / 2) <= 1e-9 else a)
         return f'{m.group(1)}"{" ".join(vals)}"'

@@ -146,9 +146,19 @@ class Barycentric:
                 h += self.h_up[k]
         return h
 
-    def root_moment(self, k: int, H_k: Matrix) -> Matrix:
-        """The first moment of the subtree of joint k in the root frame, H_k the pose of link k."""
-        return se3.rotation(H_k) * self.h_post[k] + self.mass[k] * se3.translation(H_k)
+    def joint_rotations(self) -> list[Matrix]:
+        """R_k: the orientation in the root frame of each joint's frame before its motion
+        (R_k = R_parent R_O, the parent's after its own motion: R_parent = R_{parent's joint} R_E)."""
+        tree, step = self.tree, self.step
+        pre: list[Matrix] = []
+        post: list[Matrix] = []
+        for k in range(tree.n):
+            RO = se3.rotation(tree.origins[k])
+            p = tree.parents[k]
+            pre.append(RO if p < 0 else step(f"Rj{k}", chain.product(post[p], RO)))
+            RE = se3.rotation(self.E[k])
+            post.append(pre[k] if RE == sp.eye(3) else step(f"R{k}", chain.product(pre[k], RE)))
+        return pre
 
     # -- with g ----------------------------------------------------------------------------------
     def torques(self, g: Matrix, frames: str = "cheapest") -> list[sp.Expr]:
@@ -221,18 +231,20 @@ def coordinate_torques(n: int, coordinates: Sequence[tuple[int, sp.Expr]], tau: 
     return out
 
 
-def com_jacobian(n: int, bary: Barycentric, poses: Sequence[Matrix], axes: Sequence[Matrix],
-                 coordinates: Sequence[tuple[int, sp.Expr]]) -> Matrix:
-    """J_c (3×n) = ∂c/∂q of the moving links' centre of mass: column k is Σ a (ω_j × h_j + M_j v_j)
-    / M over the joints j of coordinate k, with S_j = (ω_j, v_j) joint j's space axis, h_j and M_j
-    the first moment (root frame) and mass of its subtree, M the total mass (the velocity of the
-    subtree's first moment under S_j, over M: Σ_i m_i J_{x_i} / M)."""
+def com_jacobian(n: int, bary: Barycentric, coordinates: Sequence[tuple[int, sp.Expr]]) -> Matrix:
+    """J_c (3×n) = ∂c/∂q of the moving links' centre of mass: column k is Σ a R_j (X_ω × h_j + M_j X_v)
+    / M over the joints j of coordinate k, with R_j the orientation of joint j's frame (before its
+    motion) in the root frame, h_j and M_j its subtree's first moment about that frame's origin (in
+    its axes) and mass, M the total mass: the velocity of the subtree's first moment under the unit
+    twist X_j (each point x moves at ω × (x − p_j) + v), over M; Σ_i m_i J_{x_i} / M."""
     M = bary.total_mass
+    R = bary.joint_rotations()
     J = sp.zeros(3, n)
-    for j, ((k, a), S) in enumerate(zip(coordinates, axes)):
-        h = bary.root_moment(j, poses[j])
-        w, v = S[:3, 0], S[3:, 0]
-        J[:, k] += a * (w.cross(h) + bary.mass[j] * v)
+    for j, (k, a) in enumerate(coordinates):
+        X = bary.tree.axes[j]
+        w, v = X[:3, 0], X[3:, 0]
+        col = chain.product(R[j], w.cross(bary.h_pre[j]) + bary.mass[j] * v)
+        J[:, k] += col if a == 1 else a * col
     return J / M if M != 0 else J
 
 

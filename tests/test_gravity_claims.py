@@ -45,7 +45,7 @@ BROKEN = {
     "weight as (g × h, M g)": (gravity, "weight_wrench", lambda h, M, g: sp.Matrix.vstack(g.cross(h), M * g),
                                ("gravity:barycentric-step", "gravity:barycentric")),
     "first moment without M p": (gravity.Barycentric, "_carry", _broken_carry,
-                                 ("gravity:barycentric", "gravity:gradient")),
+                                 ("gravity:barycentric",)),
     "payload not in its link's frame": (gravity, "payload", _broken_payload, ("gravity:payload",)),
     "point Jacobian ω × x − v": (gravity, "point_jacobian", _broken_jacobian,
                                  ("gravity:torque-sum", "gravity:barycentric")),

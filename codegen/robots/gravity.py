@@ -12,7 +12,6 @@ import sympy as sp
 
 from screwgen.derivations import chain, gravity, inertia
 from screwgen.derivations.mechanism import Mechanism
-from screwgen.derivations.tree import Tree
 
 from ..registry import Kernel, KernelSpec, declare
 from ..types import Mat, Scalar, Vec, Vec3
@@ -24,7 +23,7 @@ CLAIMS_INERTIA = ("inertia:urdf-frame", "inertia:lump")
 CLAIMS_TORQUE = CLAIMS_INERTIA + ("gravity:torque-sum", "gravity:barycentric-step", "gravity:barycentric",
                                   "gravity:gradient", "chain:joint-exp", "eq:4.10", "power:invariance")
 CLAIMS_ENERGY = CLAIMS_INERTIA + ("gravity:barycentric", "gravity:gradient")
-CLAIMS_COM = CLAIMS_ENERGY + ("chain:joint-poe", "chain:jacobian-space")
+CLAIMS_COM = CLAIMS_ENERGY + ("chain:joint-exp",)
 CLAIMS_PAYLOAD = ("gravity:payload",)
 
 
@@ -73,10 +72,7 @@ class Model:
             raise RobotError(f"robot {self.mech.name}: its moving links have no mass, so no centre of mass "
                              "(give the links <inertial> elements)")
         b = self.barycentric(q)
-        t = Tree(self.mech, q)
-        poses = [t.poses[j.child] for j in self.joints]
-        axes = [t.space_axis(j.child) for j in self.joints]
-        return b.first_moment() / M, gravity.com_jacobian(self.mech.n, b, poses, axes, self.coordinates)
+        return b.first_moment() / M, gravity.com_jacobian(self.mech.n, b, self.coordinates)
 
 
 def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest",

@@ -353,8 +353,7 @@ def gradient():
     bary = gravity.Barycentric(tree, E)
     U, h, M = bary.potential_energy(g), bary.first_moment(), bary.total_mass
     tau = bary.torques(g)
-    poses, axes = _poses_axes(tree, E)
-    J_c = gravity.com_jacobian(3, bary, poses, axes, [(k, sp.Integer(1)) for k in range(3)])
+    J_c = gravity.com_jacobian(3, bary, [(k, sp.Integer(1)) for k in range(3)])
     entries = [U, *h, *tau, *(M * J_c)]
     syms = _symbols_of(entries, cons)
     R = ring(syms, QQ, grevlex)[0]
