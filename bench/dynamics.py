@@ -361,9 +361,47 @@ def markdown(rows: list[tuple[Case, dict]]) -> str:
             + table(head, body))
 
 
+#: (label, URDF, frames, payload, CPU-time target in s): generating the gravity family with the
+#: kinematics kernels, `screwgen robot ... --payload P --no-build` (which implies --gravity)
+GENERATION = (
+    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", ("panda_hand",), "panda_hand", 10.0),
+    ("Talos (humanoid, 32 coordinates)", "talos_data/robots/talos_full_v2.urdf",
+     ("gripper_left_fingertip_3_link", "gripper_right_fingertip_3_link"), "gripper_left_base_link", 60.0),
+)
+
+
+def generation_time(rel: str, frames, payload: str, out: Path) -> tuple[float, float]:
+    """(CPU seconds, wall seconds) of ``screwgen robot URDF --frame F ... --payload P --out OUT
+    --no-build`` in a child process (its user + system time, from the kernel's accounting)."""
+    import resource
+    import subprocess
+    import sys
+
+    exe = Path(sys.executable).with_name("screwgen")
+    cmd = [str(exe), "robot", str(ROBOT_DATA / rel), *[a for f in frames for a in ("--frame", f)],
+           "--payload", payload, "--out", str(out), "--no-build", "--quiet"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall
+
+
+def generation_markdown(rows) -> str:
+    body = [[label, ", ".join(frames), payload, f"{cpu:.1f}", f"{wall:.1f}", f"{target:.0f} {verdict(cpu <= target)}"]
+            for (label, _, frames, payload, target), (cpu, wall) in rows]
+    return ("Generating the gravity family with the kinematics kernels: `screwgen robot URDF --frame F ... "
+            "--payload P --no-build` (fk, each frame's pose, Jacobians, twists and torques, gravity_torque, "
+            "potential_energy, com and the payload variants; derived, lowered and written), CPU time of the "
+            "child process (user + system).\n\n"
+            + table(["robot", "frames", "payload", "CPU s", "wall s", "target CPU s"], body))
+
+
 def section(ctx) -> str:
     rows = []
     for label, rel, payload in ROBOTS:
         case = Case(label, ROBOT_DATA / rel, payload, ctx.workdir / "dynamics" / label.lower().replace(" ", "_"))
         rows.append((case, case.measure()))
-    return markdown(rows)
+    gen = [(g, generation_time(g[1], g[2], g[3], ctx.workdir / "dynamics" / f"gen{i}")) for i, g in enumerate(GENERATION)]
+    return markdown(rows) + "\n\n" + generation_markdown(gen)

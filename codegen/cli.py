@@ -117,6 +117,11 @@ def _robot(args, ap) -> int:
     refused = robot.cos_sin.refusal(rb) if not args.no_cs else None
     if refused is not None:
         say(f"{rb.name}: no (cos, sin) kernels (_cs): {refused}")
+    for note in target.notes:  # what --gravity found in the inertials
+        if note.startswith("The root link"):
+            say(f"{rb.name}: {note}")
+        elif note.startswith("Nonphysical inertia"):
+            print(f"screwgen: warning: robot {rb.name}: {note}", file=sys.stderr, flush=True)
     t = time.perf_counter()
     for k in ks:
         k.symbolic()

@@ -68,7 +68,11 @@ def test_allow_nonphysical_inertia_generates_and_says_which(tmp_path, capsys, wh
     inertial, words = BROKEN[what]
     status, out = _run(tmp_path, _with_inertial(ARM, "l2", inertial), "--frame", "l4", "--gravity",
                        "--allow-nonphysical-inertia")
-    assert status == 0, capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert status == 0, err
+    # a warning even under --quiet, on stderr
+    assert re.search(rf"screwgen: warning: robot rotated: Nonphysical inertia generated anyway [^\n]*link l2: [^\n]*{words}",
+                     err), err
     header = (out / "c" / "rotated.h").read_text()
     assert re.search(rf"Nonphysical inertia generated anyway \(--allow-nonphysical-inertia\): link l2: [^\n]*{words}",
                      header)
@@ -88,6 +92,15 @@ def test_every_broken_link_is_counted(tmp_path, capsys):
     status, out = _run(tmp_path, text, "--frame", "l4", "--gravity")
     err = capsys.readouterr().err
     assert status == 2 and "link l2" in err and "1 more link: l3" in err, err
+
+
+def test_the_root_groups_unused_inertia_is_said(tmp_path, capsys):
+    src = tmp_path / "fc.urdf"
+    src.write_text(gs.hand_made("fixed_child"))
+    assert cli.main(["robot", str(src), "--frame", "l3", "--gravity", "--out", str(tmp_path / "o"), "--no-build"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"screwgen: robot fixed_child: The root link base's inertia with the links fixed to it \(plate\), "
+                     r"[0-9.]+ kg, is unused: on a fixed base it never moves\.", out), out
 
 
 def test_payload_frames(tmp_path, capsys):

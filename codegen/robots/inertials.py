@@ -6,7 +6,8 @@ a finite symmetric tensor, positive semidefinite, whose principal moments satisf
 inequality. URDF's readers do not check this (urdfdom, and Pinocchio after it, load a negative mass
 or a tensor no body has without a word); screwgen refuses such a link when gravity or dynamics
 kernels are asked for (``--allow-nonphysical-inertia`` generates anyway, and the files say which
-links broke which rule). Kinematics never read the inertials, so they are not checked then.
+links broke which rule). Kinematics never read the inertials, so they are not checked then; nor are the root link's and
+those of the links fixed to it, which never move on a fixed base (the files say they are unused).
 
 PoE JSON: an optional ``"inertials"`` object, one entry per link (the links are ``"base"``, the
 joints' links named after the joints, and the frame)::
@@ -31,12 +32,15 @@ from .common import RobotError, check_name, finite, show, snap
 _KEYS = ("mass", "com", "inertia", "frame")
 
 
-def violations(mech: Mechanism) -> list[tuple[str, list[str]]]:
-    """(link, rules it breaks) for every link whose inertial is not physical."""
+def violations(mech: Mechanism, used_only: bool = True) -> list[tuple[str, list[str]]]:
+    """(link, rules it breaks) for every link whose inertial is not physical; with ``used_only``,
+    of the links whose inertia the kernels use: not the root link's and its fixed children's, which
+    never move on a fixed base."""
+    rides = inertia.of_mechanism(mech)[0].rides if used_only else None
     out = []
     for i, link in enumerate(mech.links):
         el = mech.inertial(i)
-        if el is None:
+        if el is None or (rides is not None and rides[i][0] < 0):
             continue
         broken = inertia.physical_violations(el.mass, [list(r) for r in el.inertia])
         if broken:
