@@ -123,14 +123,17 @@ class Barycentric:
                 self.mass[k] += self.mass[j]
                 h[k] = h[k] + self.h_up[j]
             self.h_post[k] = step(f"h{k}", h[k])
-            self.h_pre[k] = self._carry(self.E[k], self.h_post[k], self.mass[k], f"hpre{k}")
-            self.h_up[k] = self._carry(tree.origins[k], self.h_pre[k], self.mass[k], f"hup{k}")
+            # h_pre is one rotation of a named h_post (so not named itself: its readers, h_up and
+            # the joint's torque, share its products better written out)
+            self.h_pre[k] = self._carry(self.E[k], self.h_post[k], self.mass[k])
+            self.h_up[k] = step(f"hup{k}", self._carry(tree.origins[k], self.h_pre[k], self.mass[k]))
 
-    def _carry(self, H: Matrix, h: Matrix, M, name: str) -> Matrix:
+    @staticmethod
+    def _carry(H: Matrix, h: Matrix, M) -> Matrix:
         """The first moment h of a subtree of mass M in the frame H maps it to: R h + M p
         (the first moment of the points R x + p)."""
         R, p = se3.rotation(H), se3.translation(H)
-        return self.step(name, chain.product(R, h) + M * p)
+        return chain.product(R, h) + M * p
 
     # -- results without g ----------------------------------------------------------------------
     @property

@@ -42,7 +42,7 @@ def generate(source: Path, frames: list[str], out: Path, payload: str | None = N
     ks, target, rb = robot.load(source, frames, None, gravity=True, payload=payload,
                                 allow_nonphysical=allow_nonphysical)
     gen.generate(ks, out, target)
-    build.build_loops(out)
+    build.build(out)
     tag = f"gravity_{rb.name}_{abs(hash(str(out)))}"
     return Generated(rb, dict(target.constants)["FRAMES"], out, load_module(tag + "_np", out / "numpy" / "__init__.py"),
                      load_module(tag + "_ca", out / "casadi" / "__init__.py"), ks, target)

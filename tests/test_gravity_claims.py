@@ -19,9 +19,10 @@ def test_proven_as_they_stand(cid):
     assert r.status == claims.PROVEN and r.error is None, r.error
 
 
-def _broken_carry(self, H, h, M, name):
+@staticmethod
+def _broken_carry(H, h, M):
     R = H[:3, :3]
-    return self.step(name, R * h)  # the subtree's mass times the offset left out
+    return R * h  # the subtree's mass times the offset left out
 
 
 def _broken_payload(tree, frame, m, c):

@@ -12,6 +12,7 @@ import sympy as sp
 
 from screwgen.derivations import chain, gravity, inertia
 from screwgen.derivations.mechanism import Mechanism
+from screwgen.derivations.steps import Steps
 
 from ..registry import Kernel, KernelSpec, declare
 from ..types import Mat, Scalar, Vec, Vec3
@@ -29,7 +30,9 @@ CLAIMS_PAYLOAD = ("gravity:payload",)
 
 class Model:
     """The moving links of a mechanism with their lumped bodies, and the recursion per set of
-    symbols (shared by the kernels)."""
+    symbols (shared by the kernels), built as steps (:mod:`screwgen.derivations.steps`): each
+    link's subtree first moment, each joint's g and rotation bound once, so no expression is deeper
+    than one joint's step whatever the depth of the tree."""
 
     def __init__(self, mech: Mechanism, payload: str | None = None, frames: str = "cheapest"):
         self.mech, self.frames = mech, frames
@@ -56,23 +59,26 @@ class Model:
             if m_p is not None:
                 load = gravity.payload(self.tree, self.payload, m_p, c_p)
                 loads = [load] if load is not None else []
-            self._cache[key] = gravity.Barycentric(self.tree, self.motions(q), loads)
+            steps = Steps()
+            self._cache[key] = steps, gravity.Barycentric(self.tree, self.motions(q), loads,
+                                                          lambda name, v: steps.bind(v))
         return self._cache[key]
 
-    def torque(self, q, g, m_p=None, c_p=None) -> sp.Matrix:
-        b = self.barycentric(q, m_p, c_p)
-        return gravity.coordinate_torques(self.mech.n, self.coordinates, b.torques(g, self.frames))
+    def torque(self, q, g, m_p=None, c_p=None):
+        steps, b = self.barycentric(q, m_p, c_p)
+        return steps.result(gravity.coordinate_torques(self.mech.n, self.coordinates, b.torques(g, self.frames)))
 
-    def energy(self, q, g, m_p=None, c_p=None) -> sp.Expr:
-        return self.barycentric(q, m_p, c_p).potential_energy(g)
+    def energy(self, q, g, m_p=None, c_p=None):
+        steps, b = self.barycentric(q, m_p, c_p)
+        return steps.result(b.potential_energy(g))
 
-    def com(self, q) -> tuple[sp.Matrix, sp.Matrix]:
+    def com(self, q):
         M = self.mass
         if M == 0:
             raise RobotError(f"robot {self.mech.name}: its moving links have no mass, so no centre of mass "
                              "(give the links <inertial> elements)")
-        b = self.barycentric(q)
-        return b.first_moment() / M, gravity.com_jacobian(self.mech.n, b, self.coordinates)
+        steps, b = self.barycentric(q)
+        return steps.result(b.first_moment() / M, gravity.com_jacobian(self.mech.n, b, self.coordinates))
 
 
 def kernels(mech: Mechanism, payload: str | None = None, frames: str = "cheapest",
