@@ -42,6 +42,8 @@ from screwgen.derivations import inertia
 from . import c_kernels
 from .op_counts import casadi_arithmetic
 from .report import table
+from .targets import (GRAVITY_CASADI_RATIO as CASADI_TARGET, GRAVITY_GENERATION_S, GRAVITY_OPS_TARGETS as OPS_TARGET,
+                      GRAVITY_PAYLOAD_OPS_TARGETS as PAYLOAD_OPS_TARGET, GRAVITY_PIN_SPEEDUP as PIN_TARGET)
 from .robot import CMEEL, CXX, EIGEN, PIN_DEFINES, ROBOT_DATA
 
 #: (label, URDF in example-robot-data, payload frame)
@@ -50,11 +52,6 @@ ROBOTS = (
     ("Panda", "panda_description/urdf/panda.urdf", "panda_hand"),  # the fingers: one coordinate and its mimic
     ("Talos left arm", "talos_data/robots/talos_left_arm.urdf", "arm_left_7_link"),
 )
-#: the issue's targets: operations after CSE with g an input, without and with a payload
-OPS_TARGET = {"UR5": 74, "Panda": 158, "Talos left arm": 147}
-PAYLOAD_OPS_TARGET = {"UR5": 148, "Panda": 191, "Talos left arm": 170}
-CASADI_TARGET = 0.85  # ours ≤ 0.85 × CasADi's C, instructions and ns
-PIN_TARGET = 7.0  # ours ≥ 7× fewer ns than Pinocchio
 KERNELS = ("gravity_torque", "gravity_torque_payload")
 
 
@@ -364,9 +361,11 @@ def markdown(rows: list[tuple[Case, dict]]) -> str:
 #: (label, URDF, frames, payload, CPU-time target in s): generating the gravity family with the
 #: kinematics kernels, `screwgen robot ... --payload P --no-build` (which implies --gravity)
 GENERATION = (
-    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", ("panda_hand",), "panda_hand", 10.0),
+    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", ("panda_hand",), "panda_hand",
+     GRAVITY_GENERATION_S["arm"]),
     ("Talos (humanoid, 32 coordinates)", "talos_data/robots/talos_full_v2.urdf",
-     ("gripper_left_fingertip_3_link", "gripper_right_fingertip_3_link"), "gripper_left_base_link", 60.0),
+     ("gripper_left_fingertip_3_link", "gripper_right_fingertip_3_link"), "gripper_left_base_link",
+     GRAVITY_GENERATION_S["humanoid"]),
 )
 
 

@@ -19,3 +19,12 @@ ROBOT_SPEEDUP = 3.0
 #: 0.8 × the careful chain written with Rodrigues as I + s W + (1 − c) W², 373 / 487 / 620
 #: (which leaves 1 − (1 − c) where c I + s W + (1 − c) a aᵀ folds to c).
 ROBOT_OPS = {"UR5": 298, "Panda": 390, "Talos": 496}
+#: Gravity torques (section dynamics), per robot: operations after CSE with g an input, without and
+#: with a payload; instructions and ns at most this ratio of CasADi's C of the hand-written recursion;
+#: at least this many times fewer ns than Pinocchio's computeGeneralizedGravity.
+GRAVITY_OPS_TARGETS = {"UR5": 74, "Panda": 158, "Talos left arm": 147}
+GRAVITY_PAYLOAD_OPS_TARGETS = {"UR5": 148, "Panda": 191, "Talos left arm": 170}
+GRAVITY_CASADI_RATIO = 0.85
+GRAVITY_PIN_SPEEDUP = 7.0
+#: CPU seconds to generate the gravity family with the kinematics kernels: a 7-DoF arm, a humanoid.
+GRAVITY_GENERATION_S = {"arm": 10.0, "humanoid": 60.0}
