@@ -2,7 +2,7 @@
 potential_energy agree with Pinocchio to 1e-12 (fixed base, random in-range q, several g), or it is
 refused for the reason listed here, in one line, naming the link.
 
-The two kernels are generated in memory (lowered, the NumPy module rendered and run in pure NumPy;
+The two kernels are generated in memory (lowered, the C and NumPy files rendered, NumPy run in pure NumPy;
 the C and CasADi of the same lowered code are checked against it in tests/test_gravity_robot.py).
 Pinocchio reads a copy of the URDF whose near-quarter-turn angles are written as the nearest double
 of k·π/2 (screwgen's reader takes them as exact), so that 1e-12 compares the gravity."""
@@ -19,7 +19,7 @@ from test_robot_sweep import REFUSED as KINEMATICS_REFUSED
 
 from screwgen.codegen import generate as gen
 from screwgen.codegen import robot
-from screwgen.codegen.backends import NumPyBackend
+from screwgen.codegen.backends import CBackend, NumPyBackend
 
 URDFS = sorted(p.relative_to(ROBOTS).as_posix() for p in ROBOTS.rglob("*.urdf"))
 _TRIANGLE = "the principal moments break the triangle inequality (I1 + I2 >= I3)"
@@ -27,11 +27,11 @@ _PSD = "the inertia tensor is not positive semidefinite"
 #: Refused with --gravity (beyond what the kinematics refuse): a link whose inertia the kernels use
 #: and no rigid body has (the root link's own and its fixed children's are unused, not checked).
 NONPHYSICAL = {
-    "allegro_hand_description/urdf/allegro_left_hand.urdf": ("link_3.0", _TRIANGLE),
+    "allegro_hand_description/urdf/allegro_left_hand.urdf": ("link_11.0", _TRIANGLE),
     "allegro_hand_description/urdf/allegro_right_hand.urdf": ("link_3.0", _TRIANGLE),
     "hyq_description/robots/hyq_no_sensors.urdf": ("lf_foot", _TRIANGLE),
-    "icub_description/robots/icub.urdf": ("r_hip_2", _PSD),
-    "icub_description/robots/icub_reduced.urdf": ("r_hip_2", _PSD),
+    "icub_description/robots/icub.urdf": ("l_ankle_2", _PSD),
+    "icub_description/robots/icub_reduced.urdf": ("l_ankle_2", _PSD),
     "pr2_description/urdf/pr2.urdf": ("sensor_mount_link", _TRIANGLE),
     "romeo_description/urdf/romeo_laas_small.urdf": ("LShoulderYaw_link", _TRIANGLE),
     "romeo_description/urdf/romeo_small.urdf": ("RShoulderYawLink", _TRIANGLE),
@@ -45,7 +45,7 @@ def test_the_package_holds_what_this_sweep_expects():
 
 
 def _kernels_module(ks, target, tmp_path, tag):
-    files = gen.render(ks, target, backends=[NumPyBackend()])
+    files = gen.render(ks, target, backends=[CBackend(), NumPyBackend()])
     for rel, data in files.items():
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / rel).write_bytes(data)

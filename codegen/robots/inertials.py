@@ -57,8 +57,9 @@ def check(mech: Mechanism, allow_nonphysical: bool = False) -> list[str]:
         return []
     if not allow_nonphysical:
         link, rules = bad[0]
-        more = f" ({len(bad) - 1} more link{'s' if len(bad) > 2 else ''}: {', '.join(b for b, _ in bad[1:6])})" \
-            if len(bad) > 1 else ""
+        others = [b for b, _ in bad[1:]]
+        listed = ", ".join(others[:5]) + (f" and {len(others) - 5} more" if len(others) > 5 else "")
+        more = f" ({len(others)} more link{'s' if len(others) > 1 else ''}: {listed})" if others else ""
         raise RobotError(f"robot {mech.name}: link {link} <inertial>: {'; '.join(rules)}: no rigid body has that "
                          f"mass or inertia{more}; fix the description, or give --allow-nonphysical-inertia to "
                          "generate anyway")
