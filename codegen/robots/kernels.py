@@ -24,7 +24,8 @@ from .tick import tick_spec
 
 #: Claims each robot kernel rests on (screwgen.derivations.claims.chain and the chapter's).
 CLAIMS_POSE = ("chain:joint-poe", "eq:4.5")
-CLAIMS_JACOBIAN = CLAIMS_POSE + ("chain:jacobian-space", "chain:jacobian-body", "eq:4.8")
+CLAIMS_JACOBIAN = CLAIMS_POSE + ("chain:jacobian-space", "chain:jacobian-body", "chain:tip-column", "chain:lever",
+                                 "eq:4.8")
 CLAIMS_TORQUE = CLAIMS_JACOBIAN + ("chain:torques", "power:invariance")
 
 

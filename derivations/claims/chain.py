@@ -6,6 +6,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .. import chain, cos_sin, se3, twist, wrench
+from .. import jacobian_columns as jc
 from .. import parameterisations as pz
 from . import checker as ck, claim
 
@@ -155,3 +156,42 @@ def cos_sin_inputs():
         for f in (sp.cos, sp.sin):
             ck.require_equal(sp.expand_trig(cos_sin.angle_sum(f, a, b, sp.cos(q), sp.sin(q))),
                              sp.expand_trig(f(a * q + b)), f"{f.__name__}({a} q + b)")
+
+
+@claim("chain:tip-column",
+       r"for a frame of pose $H = H_j G$, $H_j$ the pose of a joint's frame and $G$ the frame's pose in the joint's "
+       r"child link: the joint's column of $J_b$ is $Ad_{H^{-1}} Ad_{H_j} X = Ad_{G^{-1}} X = (R_G^\top \omega, "
+       r"R_G^\top (v + \omega \times p_G))$; and the frame's pose in the joint's parent link is $O\, e^{[X]\theta} G$",
+       method=r"$G$ with a quaternion rotation, $X$ generic: `jacobian_columns.tip_column`$(G, X)$ equals "
+              r"$Ad_{G^{-1}} X$ (`twist.adjoint`, `se3.inverse`), a rational identity. $H_j$ with a quaternion "
+              r"rotation, $G$ generic blocks: $Ad_{H_j G} = Ad_{H_j} Ad_G$, so with $Ad_{H^{-1}} = Ad_H^{-1}$ "
+              r"(chain:adjoint-inverse) $Ad_{H^{-1}} Ad_{H_j} = Ad_G^{-1} = Ad_{G^{-1}}$: the root side's column "
+              r"(chain:jacobian-body). The pose in the parent link: $H = H_p O E G$ (eq. 4.5) and associativity "
+              r"(se3:associativity).",
+       uses=("chain:jacobian-body", "chain:adjoint-inverse", "se3:inverse", "eq:4.5", "se3:associativity"),
+       budget=2.0)
+def tip_column():
+    G, X = pz.homogeneous("g"), pz.twist("x")
+    ck.require_equal(ck.canon(jc.tip_column(G, X)), ck.prod(twist.adjoint(se3.inverse(G)), X), "tip_column = Ad_{G⁻¹} X")
+    Hj, Gb = pz.homogeneous("h"), _blocks()
+    ck.require_equal(ck.canon(twist.adjoint(ck.prod(Hj, Gb))), ck.prod(twist.adjoint(Hj), twist.adjoint(Gb)),
+                     "Ad_{H_j G} = Ad_{H_j} Ad_G")
+
+
+@claim("chain:lever",
+       r"a joint's space axis $(z, p_j \times z + R_j v)$, $z = R_j \omega$, is unchanged when its origin $p_j = p_a + "
+       r"R_a t$ is replaced by its anchor's $p_a$, for an offset $t$ along the axis ($t \times R_O \omega = 0$, "
+       r"$R_j = R_a R_O$): the anchor's origin is a point of the axis",
+       method=r"Generic $R_a$, $R_O$ ($3\times 3$), $p_a$, $X$ and $\lambda$, $t = \lambda R_O \omega$: "
+              r"`jacobian_columns.space_column`$(R_a R_O, p_a + R_a t, X)$ = `space_column`$(R_a R_O, p_a, X)$, a "
+              r"polynomial identity ($R_a t = \lambda z$ and $z \times z = 0$); `jacobian_columns.on_axis` is "
+              r"$t \times R_O \omega = 0$, decided exactly, and holds for $t = \lambda R_O \omega$.",
+       uses=("chain:joint-poe",))
+def lever():
+    Ra, Ro = (Matrix(3, 3, lambda i, j, n=n: sp.Symbol(f"{n}{i}{j}", real=True)) for n in ("a", "o"))
+    pa, X, lam = pz.vector("pa"), pz.twist("x"), sp.Symbol("lambda", real=True)
+    t = lam * (Ro * X[:3, 0])
+    Rj = Ra * Ro
+    ck.require_equal(jc.space_column(Rj, pa + Ra * t, X), jc.space_column(Rj, pa, X), "p_j × z = p_a × z")
+    offset = se3.from_rp(Ro, t)
+    ck.require(jc.on_axis(offset, X), "on_axis holds for an offset along the axis")
