@@ -3,7 +3,8 @@ printed code, so that screwgen's generated C and a peer's C++ are counted alike.
 
 The rule: each binary ``+ - * /`` and each math-function call counts 1; a negation counts 1,
 except the leading one of a sum that also has a positive term (``-a*b + c*d`` is ``c*d - a*b``, an
-exact rewrite the compiler may make); a ``*`` or ``/`` between two numeric literals is a constant
+exact rewrite the compiler may make); a sign before a numeric literal is part of the literal
+(``-0.5*x`` is one multiplication); a ``*`` or ``/`` between two numeric literals is a constant
 and free. Only assignments to a temporary (``const T name = ...``) or to an output element
 (``out[3] = ...``, ``out(1, 2) = ...``) are counted; control flow is not parsed (no ternaries).
 """
@@ -63,9 +64,13 @@ class _Ops:
         self.i += 1
         return self.t[self.i - 1]
 
+    def literal_next(self) -> bool:
+        """Whether a sign and then a numeric literal come next (-0.5: a negative literal)."""
+        return self.i + 1 < len(self.t) and self.t[self.i + 1][0] == "num"
+
     def sum(self) -> int:
         neg = [False]
-        if self.peek() in ("-", "+"):
+        if self.peek() in ("-", "+") and not self.literal_next():
             neg[0] = self.take()[1] == "-"
         ops = [self.term()]
         while self.peek() in ("+", "-"):
@@ -86,6 +91,9 @@ class _Ops:
 
     def factor(self) -> tuple[int, bool]:
         kind, tok = self.take()
+        if (tok == "-" or tok == "+") and self.i < len(self.t) and self.t[self.i][0] == "num":
+            self.take()
+            return 0, True  # a signed literal is a constant
         if tok == "-" or tok == "+":
             f, _ = self.factor()
             return f + (tok == "-"), False

@@ -14,7 +14,7 @@ import sympy as sp
 
 from screwgen.derivations.steps import live
 
-from . import straightline
+from . import association, straightline
 from .registry import Argument, Kernel
 from .sharing import share_pairs
 
@@ -54,11 +54,15 @@ def lower(k: Kernel) -> Lowered:
 def _lower(k: Kernel) -> Lowered:
     sym = k.symbolic()
     ops, temps, reduced = cse([e for _, m in sym.outputs for e in m], sym.steps)
-    # what the rewrites made deeper (c·(a + b) is one level more than ca + cb) cut again: no
-    # temporary or output is deeper than MAX_DEPTH (the same code, the same objects, when none is)
+    # the order of evaluation, decided here for every backend: each sum and product a binary node
+    temps, reduced = association.associate(temps, reduced)
+    # no temporary or output deeper than MAX_DEPTH (the same code, the same objects, when none is)
     cut, reduced = straightline.split_deep(temps, reduced, keep=True)
     if cut is not temps:
-        temps, reduced = straightline.rename(cut, reduced)
+        names = dict(zip((s for s, _ in cut), sp.numbered_symbols("sg_t", real=True)))
+        temps, reduced = association.associate(cut, reduced, names)
+    if _ops(temps, reduced) != ops:
+        raise AssertionError(f"kernel {k.name!r}: the association changed the operation count")
     outs = []
     pos = 0
     for a, m in sym.outputs:
@@ -105,7 +109,9 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
     if ops < best[0]:
         return ops, temps, reduced
     if defs:  # the steps' and CSE's temporaries, renamed in order as share_pairs renames its own
-        return (best[0], *straightline.rename(best[1], best[2]))
+        # (a rename rebuilds, and SymPy distributes a number over a sum again: undistribute after)
+        temps, reduced = straightline.rename(best[1], best[2])
+        return best[0], tuple((s, undistribute(e)) for s, e in temps), [undistribute(e) for e in reduced]
     return best
 
 

@@ -67,8 +67,11 @@ def split_deep(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], exprs: Sequence
 
 
 def _rebuilt(x: sp.Expr, args: list, keep: bool) -> sp.Expr:
-    if keep and isinstance(x, (sp.Add, sp.Mul)):
-        return x.func(*args, evaluate=False)
+    if keep:  # unevaluated: code already lowered keeps its sums', products' and powers' form
+        try:
+            return x.func(*args, evaluate=False)
+        except TypeError:
+            pass
     return x.func(*args)
 
 

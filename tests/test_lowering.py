@@ -139,6 +139,13 @@ def _horner_factors(e):
     return out
 
 
+def _evaluated(e):
+    """``e`` rebuilt bottom up with SymPy's evaluation (the binary nodes flattened again)."""
+    if e.is_Atom:
+        return e
+    return e.func(*[_evaluated(a) for a in e.args])
+
+
 def test_every_series_is_plain_horner_in_one_temporary():
     """Each series branch of every chapter kernel, as lowered (so as C, NumPy and CasADi print
     it), is exactly ``polynomial(name, T)``: a_0 + T (a_1 + T (… + a_{N−1} T)) in the one
@@ -150,7 +157,9 @@ def test_every_series_is_plain_horner_in_one_temporary():
         low = lower(k)
         for _, expr in _code(low):
             for pw in expr.atoms(sp.Piecewise):
-                for f in _horner_factors(pw.args[0].expr):
+                # the lowered form is binary (screwgen.codegen.association): read back as SymPy's
+                # sums and products, whose two-term sums a + T·(…) it cannot associate otherwise
+                for f in _horner_factors(_evaluated(pw.args[0].expr)):
                     (T,) = f.free_symbols if len(f.free_symbols) == 1 else (None,)
                     names = [n for n in COEFFICIENTS if T is not None and f == polynomial(n, T)]
                     assert names, (k.name, f)

@@ -26,6 +26,10 @@ from bench.peers import reported_sg  # noqa: E402
     ("a/b/c", 2),
     ("2*3*x", 1),                 # 2*3 is a compile-time constant
     ("x*2*3", 2),                 # (x*2)*3: not reassociated
+    ("-0.5*x", 1),                # a negative literal, not a negation
+    ("-0.5*x - 2*y", 3),
+    ("a*(-2.0)", 1),
+    ("-(0.5*x)", 2),
     ("0.5f*x + 1.0e-3*y", 3),
     ("sqrt(x*x + y*y)", 4),
     ("std::sin(a)*std::cos(a)", 3),

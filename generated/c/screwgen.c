@@ -172,9 +172,9 @@ void sg_so3_hat_f(const float w[3], float W[9])
 /* sg_so3_vee: documented in screwgen.h. */
 void sg_so3_vee(const double W[9], double w[3])
 {
-    const double sg_o0 = (1.0/2.0)*(-W[5] + W[7]);
+    const double sg_o0 = (1.0/2.0)*(W[7] - W[5]);
     const double sg_o1 = (1.0/2.0)*(W[2] - W[6]);
-    const double sg_o2 = (1.0/2.0)*(-W[1] + W[3]);
+    const double sg_o2 = (1.0/2.0)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -183,9 +183,9 @@ void sg_so3_vee(const double W[9], double w[3])
 /* sg_so3_vee_f: documented in screwgen.h. */
 void sg_so3_vee_f(const float W[9], float w[3])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-W[5] + W[7]);
+    const float sg_o0 = (1.0F/2.0F)*(W[7] - W[5]);
     const float sg_o1 = (1.0F/2.0F)*(W[2] - W[6]);
-    const float sg_o2 = (1.0F/2.0F)*(-W[1] + W[3]);
+    const float sg_o2 = (1.0F/2.0F)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -564,9 +564,9 @@ void sg_se3_hat_f(const float T[6], float T_hat[16])
 /* sg_se3_vee: documented in screwgen.h. */
 void sg_se3_vee(const double T_hat[16], double T[6])
 {
-    const double sg_o0 = (1.0/2.0)*(-T_hat[6] + T_hat[9]);
+    const double sg_o0 = (1.0/2.0)*(T_hat[9] - T_hat[6]);
     const double sg_o1 = (1.0/2.0)*(T_hat[2] - T_hat[8]);
-    const double sg_o2 = (1.0/2.0)*(-T_hat[1] + T_hat[4]);
+    const double sg_o2 = (1.0/2.0)*(T_hat[4] - T_hat[1]);
     const double sg_o3 = T_hat[3];
     const double sg_o4 = T_hat[7];
     const double sg_o5 = T_hat[11];
@@ -581,9 +581,9 @@ void sg_se3_vee(const double T_hat[16], double T[6])
 /* sg_se3_vee_f: documented in screwgen.h. */
 void sg_se3_vee_f(const float T_hat[16], float T[6])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-T_hat[6] + T_hat[9]);
+    const float sg_o0 = (1.0F/2.0F)*(T_hat[9] - T_hat[6]);
     const float sg_o1 = (1.0F/2.0F)*(T_hat[2] - T_hat[8]);
-    const float sg_o2 = (1.0F/2.0F)*(-T_hat[1] + T_hat[4]);
+    const float sg_o2 = (1.0F/2.0F)*(T_hat[4] - T_hat[1]);
     const float sg_o3 = T_hat[3];
     const float sg_o4 = T_hat[7];
     const float sg_o5 = T_hat[11];
@@ -681,9 +681,9 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o6 = H[8];
     const double sg_o7 = H[9];
     const double sg_o8 = H[10];
-    const double sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const double sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const double sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const double sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const double sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const double sg_o11 = H[7]*H[10] - H[6]*H[11];
     const double sg_o12 = H[0];
     const double sg_o13 = H[1];
     const double sg_o14 = H[2];
@@ -693,9 +693,9 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o18 = H[4];
     const double sg_o19 = H[5];
     const double sg_o20 = H[6];
-    const double sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const double sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const double sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const double sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const double sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const double sg_o23 = H[3]*H[6] - H[2]*H[7];
     const double sg_o24 = H[8];
     const double sg_o25 = H[9];
     const double sg_o26 = H[10];
@@ -749,9 +749,9 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o6 = H[8];
     const float sg_o7 = H[9];
     const float sg_o8 = H[10];
-    const float sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const float sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const float sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const float sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const float sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const float sg_o11 = H[7]*H[10] - H[6]*H[11];
     const float sg_o12 = H[0];
     const float sg_o13 = H[1];
     const float sg_o14 = H[2];
@@ -761,9 +761,9 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o18 = H[4];
     const float sg_o19 = H[5];
     const float sg_o20 = H[6];
-    const float sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const float sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const float sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const float sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const float sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const float sg_o23 = H[3]*H[6] - H[2]*H[7];
     const float sg_o24 = H[8];
     const float sg_o25 = H[9];
     const float sg_o26 = H[10];
@@ -904,70 +904,27 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
 {
     const double sg_t0 = ((((((fabs(T[0]) < fabs(T[1])) || (fabs(T[1]) != fabs(T[1]))) ? (fabs(T[1])) : (fabs(T[0]))) < fabs(T[2])) || (fabs(T[2]) != fabs(T[2]))) ? (fabs(T[2])) : ((((fabs(T[0]) < fabs(T[1])) || (fabs(T[1]) != fabs(T[1]))) ? (fabs(T[1])) : (fabs(T[0])))));
     const int sg_t1 = sg_t0 == 0;
-    double sg_t2;
-    double sg_t3;
-    double sg_t4;
-    double sg_t5;
-    double sg_o0;
-    double sg_o1;
-    double sg_o2;
-    double sg_o3;
-    double sg_o4;
-    double sg_o5;
-    double sg_o6;
-    if (sg_t1) {
-        sg_t2 = (1);
-        sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
-        sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
-        sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const double sg_t7 = sg_t2*(1);
-        const double sg_t8 = ((((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3]))) < fabs(T[5])) || (fabs(T[5]) != fabs(T[5]))) ? (fabs(T[5])) : ((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3])))));
-        const int sg_t9 = sg_t8 == 0;
-        sg_o0 = (0);
-        sg_o1 = (0);
-        sg_o2 = (0);
-        double sg_t10;
-        double sg_t11;
-        double sg_t12;
-        double sg_t13;
-        double sg_t14;
-        if (sg_t9) {
-            sg_t10 = (1);
-            sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
-            sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
-            sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = (1);
-        } else {
-            sg_t10 = ((1.0/sg_t8));
-            sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
-            sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
-            sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
-        }
-        sg_o3 = (sg_t11*sg_t14);
-        sg_o4 = (sg_t12*sg_t14);
-        sg_o5 = (sg_t13*sg_t14);
-        if (sg_t8 > 0) {
-            sg_o6 = (HUGE_VAL);
-        } else {
-            sg_o6 = (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3));
-        }
-    } else {
-        sg_t2 = ((1.0/sg_t0));
-        sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
-        sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
-        sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
-        const double sg_t7 = sg_t2*((1.0/sg_t6));
-        const double sg_t15 = ((1.0/sqrt(sg_t6)));
-        sg_o0 = (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4));
-        sg_o1 = (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5));
-        sg_o2 = (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5));
-        sg_o3 = (sg_t15*sg_t5);
-        sg_o4 = (sg_t15*sg_t4);
-        sg_o5 = (sg_t15*sg_t3);
-        sg_o6 = (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3));
-    }
+    const double sg_t2 = ((sg_t1) ? (1) : ((1.0/sg_t0)));
+    const double sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
+    const double sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
+    const double sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
+    const double sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
+    const double sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0/sg_t6)));
+    const double sg_t8 = ((((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3]))) < fabs(T[5])) || (fabs(T[5]) != fabs(T[5]))) ? (fabs(T[5])) : ((((fabs(T[3]) < fabs(T[4])) || (fabs(T[4]) != fabs(T[4]))) ? (fabs(T[4])) : (fabs(T[3])))));
+    const int sg_t9 = sg_t8 == 0;
+    const double sg_t10 = ((sg_t9) ? (1) : ((1.0/sg_t8)));
+    const double sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
+    const double sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
+    const double sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
+    const double sg_t14 = ((sg_t9) ? (1) : ((1.0/(sqrt(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13)))));
+    const double sg_t15 = ((sg_t1) ? (1) : ((1.0/(sqrt(sg_t6)))));
+    const double sg_o0 = ((sg_t1) ? (0) : (sg_t7*(T[5]*sg_t4 - T[4]*sg_t3)));
+    const double sg_o1 = ((sg_t1) ? (0) : (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5)));
+    const double sg_o2 = ((sg_t1) ? (0) : (sg_t7*(T[4]*sg_t5 - T[3]*sg_t4)));
+    const double sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const double sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const double sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const double sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VAL) : (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -982,70 +939,27 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
 {
     const float sg_t0 = ((((((fabsf(T[0]) < fabsf(T[1])) || (fabsf(T[1]) != fabsf(T[1]))) ? (fabsf(T[1])) : (fabsf(T[0]))) < fabsf(T[2])) || (fabsf(T[2]) != fabsf(T[2]))) ? (fabsf(T[2])) : ((((fabsf(T[0]) < fabsf(T[1])) || (fabsf(T[1]) != fabsf(T[1]))) ? (fabsf(T[1])) : (fabsf(T[0])))));
     const int sg_t1 = sg_t0 == 0;
-    float sg_t2;
-    float sg_t3;
-    float sg_t4;
-    float sg_t5;
-    float sg_o0;
-    float sg_o1;
-    float sg_o2;
-    float sg_o3;
-    float sg_o4;
-    float sg_o5;
-    float sg_o6;
-    if (sg_t1) {
-        sg_t2 = (1);
-        sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
-        sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
-        sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const float sg_t7 = sg_t2*(1);
-        const float sg_t8 = ((((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3]))) < fabsf(T[5])) || (fabsf(T[5]) != fabsf(T[5]))) ? (fabsf(T[5])) : ((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3])))));
-        const int sg_t9 = sg_t8 == 0;
-        sg_o0 = (0);
-        sg_o1 = (0);
-        sg_o2 = (0);
-        float sg_t10;
-        float sg_t11;
-        float sg_t12;
-        float sg_t13;
-        float sg_t14;
-        if (sg_t9) {
-            sg_t10 = (1);
-            sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
-            sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
-            sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = (1);
-        } else {
-            sg_t10 = ((1.0F/sg_t8));
-            sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
-            sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
-            sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
-        }
-        sg_o3 = (sg_t11*sg_t14);
-        sg_o4 = (sg_t12*sg_t14);
-        sg_o5 = (sg_t13*sg_t14);
-        if (sg_t8 > 0) {
-            sg_o6 = (HUGE_VALF);
-        } else {
-            sg_o6 = (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3));
-        }
-    } else {
-        sg_t2 = ((1.0F/sg_t0));
-        sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
-        sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
-        sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
-        const float sg_t7 = sg_t2*((1.0F/sg_t6));
-        const float sg_t15 = ((1.0F/sqrtf(sg_t6)));
-        sg_o0 = (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4));
-        sg_o1 = (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5));
-        sg_o2 = (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5));
-        sg_o3 = (sg_t15*sg_t5);
-        sg_o4 = (sg_t15*sg_t4);
-        sg_o5 = (sg_t15*sg_t3);
-        sg_o6 = (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3));
-    }
+    const float sg_t2 = ((sg_t1) ? (1) : ((1.0F/sg_t0)));
+    const float sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
+    const float sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
+    const float sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
+    const float sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
+    const float sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0F/sg_t6)));
+    const float sg_t8 = ((((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3]))) < fabsf(T[5])) || (fabsf(T[5]) != fabsf(T[5]))) ? (fabsf(T[5])) : ((((fabsf(T[3]) < fabsf(T[4])) || (fabsf(T[4]) != fabsf(T[4]))) ? (fabsf(T[4])) : (fabsf(T[3])))));
+    const int sg_t9 = sg_t8 == 0;
+    const float sg_t10 = ((sg_t9) ? (1) : ((1.0F/sg_t8)));
+    const float sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
+    const float sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
+    const float sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
+    const float sg_t14 = ((sg_t9) ? (1) : ((1.0F/(sqrtf(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13)))));
+    const float sg_t15 = ((sg_t1) ? (1) : ((1.0F/(sqrtf(sg_t6)))));
+    const float sg_o0 = ((sg_t1) ? (0) : (sg_t7*(T[5]*sg_t4 - T[4]*sg_t3)));
+    const float sg_o1 = ((sg_t1) ? (0) : (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5)));
+    const float sg_o2 = ((sg_t1) ? (0) : (sg_t7*(T[4]*sg_t5 - T[3]*sg_t4)));
+    const float sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const float sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const float sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const float sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VALF) : (sg_t7*(T[3]*sg_t5 + T[4]*sg_t4 + T[5]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -1060,70 +974,27 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
 {
     const double sg_t0 = ((((((fabs(W[3]) < fabs(W[4])) || (fabs(W[4]) != fabs(W[4]))) ? (fabs(W[4])) : (fabs(W[3]))) < fabs(W[5])) || (fabs(W[5]) != fabs(W[5]))) ? (fabs(W[5])) : ((((fabs(W[3]) < fabs(W[4])) || (fabs(W[4]) != fabs(W[4]))) ? (fabs(W[4])) : (fabs(W[3])))));
     const int sg_t1 = sg_t0 == 0;
-    double sg_t2;
-    double sg_t3;
-    double sg_t4;
-    double sg_t5;
-    double sg_o0;
-    double sg_o1;
-    double sg_o2;
-    double sg_o3;
-    double sg_o4;
-    double sg_o5;
-    double sg_o6;
-    if (sg_t1) {
-        sg_t2 = (1);
-        sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
-        sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
-        sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const double sg_t7 = sg_t2*(1);
-        const double sg_t8 = ((((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0]))) < fabs(W[2])) || (fabs(W[2]) != fabs(W[2]))) ? (fabs(W[2])) : ((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0])))));
-        const int sg_t9 = sg_t8 == 0;
-        sg_o0 = (0);
-        sg_o1 = (0);
-        sg_o2 = (0);
-        double sg_t10;
-        double sg_t11;
-        double sg_t12;
-        double sg_t13;
-        double sg_t14;
-        if (sg_t9) {
-            sg_t10 = (1);
-            sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
-            sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
-            sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = (1);
-        } else {
-            sg_t10 = ((1.0/sg_t8));
-            sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
-            sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
-            sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
-        }
-        sg_o3 = (sg_t11*sg_t14);
-        sg_o4 = (sg_t12*sg_t14);
-        sg_o5 = (sg_t13*sg_t14);
-        if (sg_t8 > 0) {
-            sg_o6 = (HUGE_VAL);
-        } else {
-            sg_o6 = (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3));
-        }
-    } else {
-        sg_t2 = ((1.0/sg_t0));
-        sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
-        sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
-        sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
-        const double sg_t7 = sg_t2*((1.0/sg_t6));
-        const double sg_t15 = ((1.0/sqrt(sg_t6)));
-        sg_o0 = (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4));
-        sg_o1 = (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5));
-        sg_o2 = (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5));
-        sg_o3 = (sg_t15*sg_t5);
-        sg_o4 = (sg_t15*sg_t4);
-        sg_o5 = (sg_t15*sg_t3);
-        sg_o6 = (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3));
-    }
+    const double sg_t2 = ((sg_t1) ? (1) : ((1.0/sg_t0)));
+    const double sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
+    const double sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
+    const double sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
+    const double sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
+    const double sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0/sg_t6)));
+    const double sg_t8 = ((((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0]))) < fabs(W[2])) || (fabs(W[2]) != fabs(W[2]))) ? (fabs(W[2])) : ((((fabs(W[0]) < fabs(W[1])) || (fabs(W[1]) != fabs(W[1]))) ? (fabs(W[1])) : (fabs(W[0])))));
+    const int sg_t9 = sg_t8 == 0;
+    const double sg_t10 = ((sg_t9) ? (1) : ((1.0/sg_t8)));
+    const double sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
+    const double sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
+    const double sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
+    const double sg_t14 = ((sg_t9) ? (1) : ((1.0/(sqrt(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13)))));
+    const double sg_t15 = ((sg_t1) ? (1) : ((1.0/(sqrt(sg_t6)))));
+    const double sg_o0 = ((sg_t1) ? (0) : (sg_t7*(W[2]*sg_t4 - W[1]*sg_t3)));
+    const double sg_o1 = ((sg_t1) ? (0) : (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5)));
+    const double sg_o2 = ((sg_t1) ? (0) : (sg_t7*(W[1]*sg_t5 - W[0]*sg_t4)));
+    const double sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const double sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const double sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const double sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VAL) : (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -1138,70 +1009,27 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
 {
     const float sg_t0 = ((((((fabsf(W[3]) < fabsf(W[4])) || (fabsf(W[4]) != fabsf(W[4]))) ? (fabsf(W[4])) : (fabsf(W[3]))) < fabsf(W[5])) || (fabsf(W[5]) != fabsf(W[5]))) ? (fabsf(W[5])) : ((((fabsf(W[3]) < fabsf(W[4])) || (fabsf(W[4]) != fabsf(W[4]))) ? (fabsf(W[4])) : (fabsf(W[3])))));
     const int sg_t1 = sg_t0 == 0;
-    float sg_t2;
-    float sg_t3;
-    float sg_t4;
-    float sg_t5;
-    float sg_o0;
-    float sg_o1;
-    float sg_o2;
-    float sg_o3;
-    float sg_o4;
-    float sg_o5;
-    float sg_o6;
-    if (sg_t1) {
-        sg_t2 = (1);
-        sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
-        sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
-        sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const float sg_t7 = sg_t2*(1);
-        const float sg_t8 = ((((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0]))) < fabsf(W[2])) || (fabsf(W[2]) != fabsf(W[2]))) ? (fabsf(W[2])) : ((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0])))));
-        const int sg_t9 = sg_t8 == 0;
-        sg_o0 = (0);
-        sg_o1 = (0);
-        sg_o2 = (0);
-        float sg_t10;
-        float sg_t11;
-        float sg_t12;
-        float sg_t13;
-        float sg_t14;
-        if (sg_t9) {
-            sg_t10 = (1);
-            sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
-            sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
-            sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = (1);
-        } else {
-            sg_t10 = ((1.0F/sg_t8));
-            sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
-            sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
-            sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
-        }
-        sg_o3 = (sg_t11*sg_t14);
-        sg_o4 = (sg_t12*sg_t14);
-        sg_o5 = (sg_t13*sg_t14);
-        if (sg_t8 > 0) {
-            sg_o6 = (HUGE_VALF);
-        } else {
-            sg_o6 = (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3));
-        }
-    } else {
-        sg_t2 = ((1.0F/sg_t0));
-        sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
-        sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
-        sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
-        const float sg_t7 = sg_t2*((1.0F/sg_t6));
-        const float sg_t15 = ((1.0F/sqrtf(sg_t6)));
-        sg_o0 = (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4));
-        sg_o1 = (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5));
-        sg_o2 = (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5));
-        sg_o3 = (sg_t15*sg_t5);
-        sg_o4 = (sg_t15*sg_t4);
-        sg_o5 = (sg_t15*sg_t3);
-        sg_o6 = (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3));
-    }
+    const float sg_t2 = ((sg_t1) ? (1) : ((1.0F/sg_t0)));
+    const float sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
+    const float sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
+    const float sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
+    const float sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
+    const float sg_t7 = sg_t2*((sg_t1) ? (1) : ((1.0F/sg_t6)));
+    const float sg_t8 = ((((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0]))) < fabsf(W[2])) || (fabsf(W[2]) != fabsf(W[2]))) ? (fabsf(W[2])) : ((((fabsf(W[0]) < fabsf(W[1])) || (fabsf(W[1]) != fabsf(W[1]))) ? (fabsf(W[1])) : (fabsf(W[0])))));
+    const int sg_t9 = sg_t8 == 0;
+    const float sg_t10 = ((sg_t9) ? (1) : ((1.0F/sg_t8)));
+    const float sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
+    const float sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
+    const float sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
+    const float sg_t14 = ((sg_t9) ? (1) : ((1.0F/(sqrtf(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13)))));
+    const float sg_t15 = ((sg_t1) ? (1) : ((1.0F/(sqrtf(sg_t6)))));
+    const float sg_o0 = ((sg_t1) ? (0) : (sg_t7*(W[2]*sg_t4 - W[1]*sg_t3)));
+    const float sg_o1 = ((sg_t1) ? (0) : (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5)));
+    const float sg_o2 = ((sg_t1) ? (0) : (sg_t7*(W[1]*sg_t5 - W[0]*sg_t4)));
+    const float sg_o3 = ((sg_t1) ? (sg_t11*sg_t14) : (sg_t15*sg_t5));
+    const float sg_o4 = ((sg_t1) ? (sg_t12*sg_t14) : (sg_t15*sg_t4));
+    const float sg_o5 = ((sg_t1) ? (sg_t13*sg_t14) : (sg_t15*sg_t3));
+    const float sg_o6 = ((sg_t1 && sg_t8 > 0) ? (HUGE_VALF) : (sg_t7*(W[0]*sg_t5 + W[1]*sg_t4 + W[2]*sg_t3)));
     point[0] = sg_o0;
     point[1] = sg_o1;
     point[2] = sg_o2;
@@ -1214,26 +1042,19 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
 /* sg_so3_exp: documented in screwgen.h. */
 void sg_so3_exp(const double w[3], double R[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
-    double sg_t9;
-    double sg_t11;
-    if (sg_t4) {
-        sg_t9 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
-    } else {
-        const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t6 = sqrt(sg_t5);
-        const double sg_t7 = (1.0/2.0)*sg_t6;
-        const sg__sincos_t sg_sc0 = sg__sincos(sg_t7);
-        const double sg_t8 = sg_sc0.s;
-        sg_t9 = (2*(sg_t8*sg_t8)/sg_t5);
-        sg_t11 = (2*sg_t8*sg_sc0.c/sg_t6);
-    }
-    const double sg_t10 = -sg_t3*sg_t9 + 1;
+    const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t6 = sqrt(sg_t5);
+    const double sg_t7 = (1.0/2.0)*sg_t6;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t7);
+    const double sg_t8 = sg_sc0.s;
+    const double sg_t9 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*(sg_t8*sg_t8)/sg_t5));
+    const double sg_t10 = 1 - sg_t3*sg_t9;
+    const double sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - (1.0/39916800.0)*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1) : (2*sg_t8*sg_sc0.c/sg_t6));
     const double sg_t12 = sg_t11*w[2];
     const double sg_t13 = sg_t9*w[0];
     const double sg_t14 = sg_t13*w[1];
@@ -1243,12 +1064,12 @@ void sg_so3_exp(const double w[3], double R[9])
     const double sg_t18 = sg_t9*w[1];
     const double sg_t19 = sg_t18*w[2];
     const double sg_o0 = sg_t0*sg_t9 + sg_t10;
-    const double sg_o1 = -sg_t12 + sg_t14;
+    const double sg_o1 = sg_t14 - sg_t12;
     const double sg_o2 = sg_t15 + sg_t16;
     const double sg_o3 = sg_t12 + sg_t14;
     const double sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const double sg_o5 = -sg_t17 + sg_t19;
-    const double sg_o6 = -sg_t15 + sg_t16;
+    const double sg_o5 = sg_t19 - sg_t17;
+    const double sg_o6 = sg_t16 - sg_t15;
     const double sg_o7 = sg_t17 + sg_t19;
     const double sg_o8 = sg_t10 + sg_t2*sg_t9;
     R[0] = sg_o0;
@@ -1265,26 +1086,19 @@ void sg_so3_exp(const double w[3], double R[9])
 /* sg_so3_exp_f: documented in screwgen.h. */
 void sg_so3_exp_f(const float w[3], float R[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
-    float sg_t9;
-    float sg_t11;
-    if (sg_t4) {
-        sg_t9 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
-    } else {
-        const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t6 = sqrtf(sg_t5);
-        const float sg_t7 = (1.0F/2.0F)*sg_t6;
-        const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t7);
-        const float sg_t8 = sg_sc0.s;
-        sg_t9 = (2*(sg_t8*sg_t8)/sg_t5);
-        sg_t11 = (2*sg_t8*sg_sc0.c/sg_t6);
-    }
-    const float sg_t10 = -sg_t3*sg_t9 + 1;
+    const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t6 = sqrtf(sg_t5);
+    const float sg_t7 = (1.0F/2.0F)*sg_t6;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t7);
+    const float sg_t8 = sg_sc0.s;
+    const float sg_t9 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*(sg_t8*sg_t8)/sg_t5));
+    const float sg_t10 = 1 - sg_t3*sg_t9;
+    const float sg_t11 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - (1.0F/39916800.0F)*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1) : (2*sg_t8*sg_sc0.c/sg_t6));
     const float sg_t12 = sg_t11*w[2];
     const float sg_t13 = sg_t9*w[0];
     const float sg_t14 = sg_t13*w[1];
@@ -1294,12 +1108,12 @@ void sg_so3_exp_f(const float w[3], float R[9])
     const float sg_t18 = sg_t9*w[1];
     const float sg_t19 = sg_t18*w[2];
     const float sg_o0 = sg_t0*sg_t9 + sg_t10;
-    const float sg_o1 = -sg_t12 + sg_t14;
+    const float sg_o1 = sg_t14 - sg_t12;
     const float sg_o2 = sg_t15 + sg_t16;
     const float sg_o3 = sg_t12 + sg_t14;
     const float sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const float sg_o5 = -sg_t17 + sg_t19;
-    const float sg_o6 = -sg_t15 + sg_t16;
+    const float sg_o5 = sg_t19 - sg_t17;
+    const float sg_o6 = sg_t16 - sg_t15;
     const float sg_o7 = sg_t17 + sg_t19;
     const float sg_o8 = sg_t10 + sg_t2*sg_t9;
     R[0] = sg_o0;
@@ -1317,51 +1131,35 @@ void sg_so3_exp_f(const float w[3], float R[9])
 void sg_so3_log(const double R[9], double w[3])
 {
     const double sg_t0 = R[2] - R[6];
+    const double sg_t1 = R[1] + R[3];
+    const int sg_t2 = R[0] >= R[4] && R[0] >= R[8];
+    const double sg_t3 = -R[4];
     const double sg_t4 = R[0] + R[8];
-    const double sg_t9 = -R[1] + R[3];
-    const double sg_t14 = -R[5] + R[7];
+    const double sg_t5 = 1 - (sg_t3 + sg_t4);
+    const int sg_t6 = R[4] >= R[8];
+    const double sg_t7 = R[5] + R[7];
+    const double sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
+    const double sg_t9 = R[3] - R[1];
+    const double sg_t10 = R[2] + R[6];
+    const double sg_t11 = R[0] - R[8];
+    const double sg_t12 = 1 - (R[4] + sg_t11);
+    const double sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
+    const double sg_t14 = R[7] - R[5];
+    const double sg_t15 = sg_t11 + sg_t3 + 1;
+    const double sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
     const double sg_t17 = R[4] + sg_t4;
+    const double sg_t18 = ((sg_t2) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t6) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrt((((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36) ? (1.0e-36) : ((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
     const int sg_t19 = sg_t17 < 1;
+    const double sg_t20 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
+    const double sg_t21 = sqrt(((sg_t20 < 1.0e-36) ? (1.0e-36) : (sg_t20)));
     const double sg_t22 = sg_t17 - 1;
-    double sg_o0;
-    double sg_o1;
-    double sg_o2;
-    if (sg_t19) {
-        const double sg_t1 = R[1] + R[3];
-        const int sg_t2 = R[0] >= R[4] && R[0] >= R[8];
-        const double sg_t3 = -R[4];
-        const double sg_t5 = 1 - (sg_t3 + sg_t4);
-        const int sg_t6 = R[4] >= R[8];
-        const double sg_t7 = R[5] + R[7];
-        const double sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
-        const double sg_t10 = R[2] + R[6];
-        const double sg_t11 = R[0] - R[8];
-        const double sg_t12 = 1 - (R[4] + sg_t11);
-        const double sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
-        const double sg_t15 = sg_t11 + sg_t3 + 1;
-        const double sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
-        const double sg_t18 = ((sg_t2) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t6) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrt((((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36) ? (1.0e-36) : ((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
-        const double sg_t23 = sg__atan2((sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)), sg_t22);
-        const double sg_t26 = (sg_t18*sg_t23);
-        sg_o0 = sg_t26*(sg_t16);
-        sg_o1 = sg_t26*(sg_t8);
-        sg_o2 = sg_t26*(sg_t13);
-    } else {
-        const double sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
-        double sg_t26;
-        if (sg_t20 < (1.0/100.0)*(sg_t22*sg_t22)) {
-            const double sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
-            const double sg_t25 = sg_t20/(sg_t24*sg_t24);
-            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0/13.0 - 1.0/15.0*sg_t25) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t24));
-        } else {
-            const double sg_t21 = sqrt(((sg_t20 < 1.0e-36) ? (1.0e-36) : (sg_t20)));
-            const double sg_t23 = sg__atan2((sg_t21), sg_t22);
-            sg_t26 = ((sg_t23/sg_t21));
-        }
-        sg_o0 = sg_t26*(sg_t14);
-        sg_o1 = sg_t26*(sg_t0);
-        sg_o2 = sg_t26*(sg_t9);
-    }
+    const double sg_t23 = sg__atan2(((sg_t19) ? (sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t21)), sg_t22);
+    const double sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
+    const double sg_t25 = sg_t20/(sg_t24*sg_t24);
+    const double sg_t26 = ((sg_t19) ? (sg_t18*sg_t23) : (((sg_t20 < (1.0/100.0)*(sg_t22*sg_t22)) ? ((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0/13.0 - (1.0/15.0)*sg_t25) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t24) : (sg_t23/sg_t21))));
+    const double sg_o0 = sg_t26*((sg_t19) ? (sg_t16) : (sg_t14));
+    const double sg_o1 = sg_t26*((sg_t19) ? (sg_t8) : (sg_t0));
+    const double sg_o2 = sg_t26*((sg_t19) ? (sg_t13) : (sg_t9));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -1371,51 +1169,35 @@ void sg_so3_log(const double R[9], double w[3])
 void sg_so3_log_f(const float R[9], float w[3])
 {
     const float sg_t0 = R[2] - R[6];
+    const float sg_t1 = R[1] + R[3];
+    const int sg_t2 = R[0] >= R[4] && R[0] >= R[8];
+    const float sg_t3 = -R[4];
     const float sg_t4 = R[0] + R[8];
-    const float sg_t9 = -R[1] + R[3];
-    const float sg_t14 = -R[5] + R[7];
+    const float sg_t5 = 1 - (sg_t3 + sg_t4);
+    const int sg_t6 = R[4] >= R[8];
+    const float sg_t7 = R[5] + R[7];
+    const float sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
+    const float sg_t9 = R[3] - R[1];
+    const float sg_t10 = R[2] + R[6];
+    const float sg_t11 = R[0] - R[8];
+    const float sg_t12 = 1 - (R[4] + sg_t11);
+    const float sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
+    const float sg_t14 = R[7] - R[5];
+    const float sg_t15 = sg_t11 + sg_t3 + 1;
+    const float sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
     const float sg_t17 = R[4] + sg_t4;
+    const float sg_t18 = ((sg_t2) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t6) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrtf((((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36F) ? (1.0e-36F) : ((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
     const int sg_t19 = sg_t17 < 1;
+    const float sg_t20 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
+    const float sg_t21 = sqrtf(((sg_t20 < 1.0e-36F) ? (1.0e-36F) : (sg_t20)));
     const float sg_t22 = sg_t17 - 1;
-    float sg_o0;
-    float sg_o1;
-    float sg_o2;
-    if (sg_t19) {
-        const float sg_t1 = R[1] + R[3];
-        const int sg_t2 = R[0] >= R[4] && R[0] >= R[8];
-        const float sg_t3 = -R[4];
-        const float sg_t5 = 1 - (sg_t3 + sg_t4);
-        const int sg_t6 = R[4] >= R[8];
-        const float sg_t7 = R[5] + R[7];
-        const float sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
-        const float sg_t10 = R[2] + R[6];
-        const float sg_t11 = R[0] - R[8];
-        const float sg_t12 = 1 - (R[4] + sg_t11);
-        const float sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
-        const float sg_t15 = sg_t11 + sg_t3 + 1;
-        const float sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
-        const float sg_t18 = ((sg_t2) ? (((R[5] > R[7]) ? (-1) : (1))) : (((sg_t6) ? (((R[2] < R[6]) ? (-1) : (1))) : (((R[1] > R[3]) ? (-1) : (1))))))/sqrtf((((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36F) ? (1.0e-36F) : ((3 - sg_t17)*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
-        const float sg_t23 = atan2f((sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)), sg_t22);
-        const float sg_t26 = (sg_t18*sg_t23);
-        sg_o0 = sg_t26*(sg_t16);
-        sg_o1 = sg_t26*(sg_t8);
-        sg_o2 = sg_t26*(sg_t13);
-    } else {
-        const float sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
-        float sg_t26;
-        if (sg_t20 < (1.0F/100.0F)*(sg_t22*sg_t22)) {
-            const float sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
-            const float sg_t25 = sg_t20/(sg_t24*sg_t24);
-            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0F/13.0F - 1.0F/15.0F*sg_t25) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t24));
-        } else {
-            const float sg_t21 = sqrtf(((sg_t20 < 1.0e-36F) ? (1.0e-36F) : (sg_t20)));
-            const float sg_t23 = atan2f((sg_t21), sg_t22);
-            sg_t26 = ((sg_t23/sg_t21));
-        }
-        sg_o0 = sg_t26*(sg_t14);
-        sg_o1 = sg_t26*(sg_t0);
-        sg_o2 = sg_t26*(sg_t9);
-    }
+    const float sg_t23 = atan2f(((sg_t19) ? (sg_t18*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t21)), sg_t22);
+    const float sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
+    const float sg_t25 = sg_t20/(sg_t24*sg_t24);
+    const float sg_t26 = ((sg_t19) ? (sg_t18*sg_t23) : (((sg_t20 < (1.0F/100.0F)*(sg_t22*sg_t22)) ? ((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0F/13.0F - (1.0F/15.0F)*sg_t25) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t24) : (sg_t23/sg_t21))));
+    const float sg_o0 = sg_t26*((sg_t19) ? (sg_t16) : (sg_t14));
+    const float sg_o1 = sg_t26*((sg_t19) ? (sg_t8) : (sg_t0));
+    const float sg_o2 = sg_t26*((sg_t19) ? (sg_t13) : (sg_t9));
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -1424,51 +1206,42 @@ void sg_so3_log_f(const float R[9], float w[3])
 /* sg_se3_exp: documented in screwgen.h. */
 void sg_se3_exp(const double T[6], double H[16])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
-    const double sg_t24 = T[1]*T[2];
-    double sg_t10;
-    double sg_t13;
-    double sg_t19;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
-        sg_t19 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-    } else {
-        const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t6 = (1.0/sg_t5);
-        const double sg_t7 = sqrt(sg_t5);
-        const double sg_t8 = (1.0/2.0)*sg_t7;
-        const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
-        const double sg_t9 = sg_sc0.s;
-        sg_t10 = (2*sg_t6*(sg_t9*sg_t9));
-        const double sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
-        sg_t13 = (sg_t12);
-        sg_t19 = (sg_t6*(1 - sg_t12));
-    }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t6 = (1.0/sg_t5);
+    const double sg_t7 = sqrt(sg_t5);
+    const double sg_t8 = (1.0/2.0)*sg_t7;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
+    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
+    const double sg_t11 = 1 - sg_t10*sg_t3;
+    const double sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
+    const double sg_t13 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - (1.0/39916800.0)*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1) : (sg_t12));
     const double sg_t14 = T[2]*sg_t13;
     const double sg_t15 = T[0]*sg_t10;
     const double sg_t16 = T[1]*sg_t15;
     const double sg_t17 = T[1]*sg_t13;
     const double sg_t18 = T[2]*sg_t15;
+    const double sg_t19 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - sg_t12)));
     const double sg_t20 = T[5]*sg_t10 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
-    const double sg_t21 = T[4]*sg_t10 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const double sg_t21 = T[4]*sg_t10 + sg_t19*(T[2]*T[3] - T[0]*T[5]);
     const double sg_t22 = T[0]*sg_t13;
     const double sg_t23 = T[3]*sg_t10 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
+    const double sg_t24 = T[1]*T[2];
     const double sg_t25 = sg_t10*sg_t24;
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t14 + sg_t16;
+    const double sg_o1 = sg_t16 - sg_t14;
     const double sg_o2 = sg_t17 + sg_t18;
     const double sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const double sg_o4 = sg_t14 + sg_t16;
     const double sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o6 = -sg_t22 + sg_t25;
+    const double sg_o6 = sg_t25 - sg_t22;
     const double sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
-    const double sg_o8 = -sg_t17 + sg_t18;
+    const double sg_o8 = sg_t18 - sg_t17;
     const double sg_o9 = sg_t22 + sg_t25;
     const double sg_o10 = sg_t10*sg_t2 + sg_t11;
     const double sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
@@ -1493,51 +1266,42 @@ void sg_se3_exp(const double T[6], double H[16])
 /* sg_se3_exp_f: documented in screwgen.h. */
 void sg_se3_exp_f(const float T[6], float H[16])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
-    const float sg_t24 = T[1]*T[2];
-    float sg_t10;
-    float sg_t13;
-    float sg_t19;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
-        sg_t19 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-    } else {
-        const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t6 = (1.0F/sg_t5);
-        const float sg_t7 = sqrtf(sg_t5);
-        const float sg_t8 = (1.0F/2.0F)*sg_t7;
-        const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
-        const float sg_t9 = sg_sc0.s;
-        sg_t10 = (2*sg_t6*(sg_t9*sg_t9));
-        const float sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
-        sg_t13 = (sg_t12);
-        sg_t19 = (sg_t6*(1 - sg_t12));
-    }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t6 = (1.0F/sg_t5);
+    const float sg_t7 = sqrtf(sg_t5);
+    const float sg_t8 = (1.0F/2.0F)*sg_t7;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
+    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
+    const float sg_t11 = 1 - sg_t10*sg_t3;
+    const float sg_t12 = 2*sg_t9*sg_sc0.c/sg_t7;
+    const float sg_t13 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - (1.0F/39916800.0F)*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1) : (sg_t12));
     const float sg_t14 = T[2]*sg_t13;
     const float sg_t15 = T[0]*sg_t10;
     const float sg_t16 = T[1]*sg_t15;
     const float sg_t17 = T[1]*sg_t13;
     const float sg_t18 = T[2]*sg_t15;
+    const float sg_t19 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - sg_t12)));
     const float sg_t20 = T[5]*sg_t10 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
-    const float sg_t21 = T[4]*sg_t10 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const float sg_t21 = T[4]*sg_t10 + sg_t19*(T[2]*T[3] - T[0]*T[5]);
     const float sg_t22 = T[0]*sg_t13;
     const float sg_t23 = T[3]*sg_t10 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
+    const float sg_t24 = T[1]*T[2];
     const float sg_t25 = sg_t10*sg_t24;
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t14 + sg_t16;
+    const float sg_o1 = sg_t16 - sg_t14;
     const float sg_o2 = sg_t17 + sg_t18;
     const float sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const float sg_o4 = sg_t14 + sg_t16;
     const float sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o6 = -sg_t22 + sg_t25;
+    const float sg_o6 = sg_t25 - sg_t22;
     const float sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
-    const float sg_o8 = -sg_t17 + sg_t18;
+    const float sg_o8 = sg_t18 - sg_t17;
     const float sg_o9 = sg_t22 + sg_t25;
     const float sg_o10 = sg_t10*sg_t2 + sg_t11;
     const float sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
@@ -1563,71 +1327,44 @@ void sg_se3_exp_f(const float T[6], float H[16])
 void sg_se3_log(const double H[16], double T[6])
 {
     const double sg_t0 = H[2] - H[8];
+    const double sg_t1 = H[1] + H[4];
+    const int sg_t2 = H[0] >= H[5] && H[0] >= H[10];
+    const double sg_t3 = -H[5];
     const double sg_t4 = H[0] + H[10];
-    const double sg_t9 = -H[1] + H[4];
-    const double sg_t14 = -H[6] + H[9];
+    const double sg_t5 = 1 - (sg_t3 + sg_t4);
+    const int sg_t6 = H[5] >= H[10];
+    const double sg_t7 = H[6] + H[9];
+    const double sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
+    const double sg_t9 = H[4] - H[1];
+    const double sg_t10 = H[2] + H[8];
+    const double sg_t11 = H[0] - H[10];
+    const double sg_t12 = 1 - (H[5] + sg_t11);
+    const double sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
+    const double sg_t14 = H[9] - H[6];
+    const double sg_t15 = sg_t11 + sg_t3 + 1;
+    const double sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
     const double sg_t17 = H[5] + sg_t4;
+    const double sg_t18 = 3 - sg_t17;
+    const double sg_t19 = ((sg_t2) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t6) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrt(((sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36) ? (1.0e-36) : (sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
     const int sg_t20 = sg_t17 < 1;
+    const double sg_t21 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
+    const double sg_t22 = sqrt(((sg_t21 < 1.0e-36) ? (1.0e-36) : (sg_t21)));
+    const double sg_t23 = ((sg_t20) ? (sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t22));
     const double sg_t24 = sg_t17 - 1;
-    double sg_t23;
-    double sg_t25;
-    double sg_t28;
-    double sg_t29;
-    double sg_t30;
-    double sg_t31;
-    double sg_t32;
-    double sg_t33;
-    if (sg_t20) {
-        const double sg_t1 = H[1] + H[4];
-        const int sg_t2 = H[0] >= H[5] && H[0] >= H[10];
-        const double sg_t3 = -H[5];
-        const double sg_t5 = 1 - (sg_t3 + sg_t4);
-        const int sg_t6 = H[5] >= H[10];
-        const double sg_t7 = H[6] + H[9];
-        const double sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
-        const double sg_t10 = H[2] + H[8];
-        const double sg_t11 = H[0] - H[10];
-        const double sg_t12 = 1 - (H[5] + sg_t11);
-        const double sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
-        const double sg_t15 = sg_t11 + sg_t3 + 1;
-        const double sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
-        const double sg_t18 = 3 - sg_t17;
-        const double sg_t19 = ((sg_t2) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t6) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrt(((sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36) ? (1.0e-36) : (sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
-        sg_t23 = (sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16));
-        sg_t25 = sg__atan2(sg_t23, sg_t24);
-        sg_t28 = (sg_t19*sg_t25);
-        sg_t29 = (sg_t16);
-        sg_t30 = (sg_t8);
-        sg_t31 = sg_t28*(sg_t13);
-        sg_t32 = (sg_t25*sg_t25);
-        sg_t33 = ((-1.0/2.0*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) + 1)/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
-    } else {
-        const double sg_t21 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
-        const double sg_t22 = sqrt(((sg_t21 < 1.0e-36) ? (1.0e-36) : (sg_t21)));
-        sg_t23 = (sg_t22);
-        sg_t25 = sg__atan2(sg_t23, sg_t24);
-        sg_t29 = (sg_t14);
-        sg_t30 = (sg_t0);
-        sg_t32 = (sg_t25*sg_t25);
-        if (sg_t21 < (1.0/100.0)*(sg_t24*sg_t24)) {
-            const double sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
-            const double sg_t27 = sg_t21/(sg_t26*sg_t26);
-            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0/13.0 - 1.0/15.0*sg_t27) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t26));
-        } else {
-            sg_t28 = ((sg_t25/sg_t22));
-        }
-        sg_t31 = sg_t28*(sg_t9);
-        if (sg_t17 > 2961.0/1000.0) {
-            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*((5.2841901386874932e-10)*sg_t32 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-        } else {
-            sg_t33 = ((-1.0/2.0*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36) ? (1.0e-36) : (sg_t23))) + 1)/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
-        }
-    }
+    const double sg_t25 = sg__atan2(sg_t23, sg_t24);
+    const double sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
+    const double sg_t27 = sg_t21/(sg_t26*sg_t26);
+    const double sg_t28 = ((sg_t20) ? (sg_t19*sg_t25) : (((sg_t21 < (1.0/100.0)*(sg_t24*sg_t24)) ? ((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0/13.0 - (1.0/15.0)*sg_t27) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t26) : (sg_t25/sg_t22))));
+    const double sg_t29 = ((sg_t20) ? (sg_t16) : (sg_t14));
+    const double sg_t30 = ((sg_t20) ? (sg_t8) : (sg_t0));
+    const double sg_t31 = sg_t28*((sg_t20) ? (sg_t13) : (sg_t9));
+    const double sg_t32 = sg_t25*sg_t25;
+    const double sg_t33 = ((sg_t17 > 2961.0/1000.0) ? (sg_t32*(sg_t32*(sg_t32*(sg_t32*(5.2841901386874932e-10*sg_t32 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0) : ((1 - (1.0/2.0)*sg_t25*((sg_t20) ? (sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) : ((sg_t17 + 1)/((sg_t23 < 1.0e-36) ? (1.0e-36) : (sg_t23)))))/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32))));
     const double sg_t34 = sg_t28*sg_t29;
     const double sg_t35 = sg_t28*sg_t30;
-    const double sg_t36 = -1.0/2.0*H[11] + sg_t33*(-H[3]*sg_t35 + H[7]*sg_t34);
-    const double sg_t37 = -1.0/2.0*H[7] + sg_t33*(H[3]*sg_t31 - H[11]*sg_t34);
-    const double sg_t38 = -1.0/2.0*H[3] + sg_t33*(-H[7]*sg_t31 + H[11]*sg_t35);
+    const double sg_t36 = sg_t33*(H[7]*sg_t34 - H[3]*sg_t35) - (1.0/2.0)*H[11];
+    const double sg_t37 = sg_t33*(H[3]*sg_t31 - H[11]*sg_t34) - (1.0/2.0)*H[7];
+    const double sg_t38 = sg_t33*(H[11]*sg_t35 - H[7]*sg_t31) - (1.0/2.0)*H[3];
     const double sg_o0 = sg_t34;
     const double sg_o1 = sg_t35;
     const double sg_o2 = sg_t31;
@@ -1646,71 +1383,44 @@ void sg_se3_log(const double H[16], double T[6])
 void sg_se3_log_f(const float H[16], float T[6])
 {
     const float sg_t0 = H[2] - H[8];
+    const float sg_t1 = H[1] + H[4];
+    const int sg_t2 = H[0] >= H[5] && H[0] >= H[10];
+    const float sg_t3 = -H[5];
     const float sg_t4 = H[0] + H[10];
-    const float sg_t9 = -H[1] + H[4];
-    const float sg_t14 = -H[6] + H[9];
+    const float sg_t5 = 1 - (sg_t3 + sg_t4);
+    const int sg_t6 = H[5] >= H[10];
+    const float sg_t7 = H[6] + H[9];
+    const float sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
+    const float sg_t9 = H[4] - H[1];
+    const float sg_t10 = H[2] + H[8];
+    const float sg_t11 = H[0] - H[10];
+    const float sg_t12 = 1 - (H[5] + sg_t11);
+    const float sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
+    const float sg_t14 = H[9] - H[6];
+    const float sg_t15 = sg_t11 + sg_t3 + 1;
+    const float sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
     const float sg_t17 = H[5] + sg_t4;
+    const float sg_t18 = 3 - sg_t17;
+    const float sg_t19 = ((sg_t2) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t6) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrtf(((sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36F) ? (1.0e-36F) : (sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
     const int sg_t20 = sg_t17 < 1;
+    const float sg_t21 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
+    const float sg_t22 = sqrtf(((sg_t21 < 1.0e-36F) ? (1.0e-36F) : (sg_t21)));
+    const float sg_t23 = ((sg_t20) ? (sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16)) : (sg_t22));
     const float sg_t24 = sg_t17 - 1;
-    float sg_t23;
-    float sg_t25;
-    float sg_t28;
-    float sg_t29;
-    float sg_t30;
-    float sg_t31;
-    float sg_t32;
-    float sg_t33;
-    if (sg_t20) {
-        const float sg_t1 = H[1] + H[4];
-        const int sg_t2 = H[0] >= H[5] && H[0] >= H[10];
-        const float sg_t3 = -H[5];
-        const float sg_t5 = 1 - (sg_t3 + sg_t4);
-        const int sg_t6 = H[5] >= H[10];
-        const float sg_t7 = H[6] + H[9];
-        const float sg_t8 = ((sg_t2) ? (sg_t1) : (((sg_t6) ? (sg_t5) : (sg_t7))));
-        const float sg_t10 = H[2] + H[8];
-        const float sg_t11 = H[0] - H[10];
-        const float sg_t12 = 1 - (H[5] + sg_t11);
-        const float sg_t13 = ((sg_t2) ? (sg_t10) : (((sg_t6) ? (sg_t7) : (sg_t12))));
-        const float sg_t15 = sg_t11 + sg_t3 + 1;
-        const float sg_t16 = ((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t1) : (sg_t10))));
-        const float sg_t18 = 3 - sg_t17;
-        const float sg_t19 = ((sg_t2) ? (((H[6] > H[9]) ? (-1) : (1))) : (((sg_t6) ? (((H[2] < H[8]) ? (-1) : (1))) : (((H[1] > H[4]) ? (-1) : (1))))))/sqrtf(((sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))) < 1.0e-36F) ? (1.0e-36F) : (sg_t18*((sg_t2) ? (sg_t15) : (((sg_t6) ? (sg_t5) : (sg_t12)))))));
-        sg_t23 = (sg_t19*(sg_t0*sg_t8 + sg_t13*sg_t9 + sg_t14*sg_t16));
-        sg_t25 = atan2f(sg_t23, sg_t24);
-        sg_t28 = (sg_t19*sg_t25);
-        sg_t29 = (sg_t16);
-        sg_t30 = (sg_t8);
-        sg_t31 = sg_t28*(sg_t13);
-        sg_t32 = (sg_t25*sg_t25);
-        sg_t33 = ((-1.0F/2.0F*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) + 1)/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
-    } else {
-        const float sg_t21 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
-        const float sg_t22 = sqrtf(((sg_t21 < 1.0e-36F) ? (1.0e-36F) : (sg_t21)));
-        sg_t23 = (sg_t22);
-        sg_t25 = atan2f(sg_t23, sg_t24);
-        sg_t29 = (sg_t14);
-        sg_t30 = (sg_t0);
-        sg_t32 = (sg_t25*sg_t25);
-        if (sg_t21 < (1.0F/100.0F)*(sg_t24*sg_t24)) {
-            const float sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
-            const float sg_t27 = sg_t21/(sg_t26*sg_t26);
-            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0F/13.0F - 1.0F/15.0F*sg_t27) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t26));
-        } else {
-            sg_t28 = ((sg_t25/sg_t22));
-        }
-        sg_t31 = sg_t28*(sg_t9);
-        if (sg_t17 > 2961.0F/1000.0F) {
-            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*((5.28419014e-10F)*sg_t32 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-        } else {
-            sg_t33 = ((-1.0F/2.0F*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36F) ? (1.0e-36F) : (sg_t23))) + 1)/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
-        }
-    }
+    const float sg_t25 = atan2f(sg_t23, sg_t24);
+    const float sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
+    const float sg_t27 = sg_t21/(sg_t26*sg_t26);
+    const float sg_t28 = ((sg_t20) ? (sg_t19*sg_t25) : (((sg_t21 < (1.0F/100.0F)*(sg_t24*sg_t24)) ? ((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0F/13.0F - (1.0F/15.0F)*sg_t27) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t26) : (sg_t25/sg_t22))));
+    const float sg_t29 = ((sg_t20) ? (sg_t16) : (sg_t14));
+    const float sg_t30 = ((sg_t20) ? (sg_t8) : (sg_t0));
+    const float sg_t31 = sg_t28*((sg_t20) ? (sg_t13) : (sg_t9));
+    const float sg_t32 = sg_t25*sg_t25;
+    const float sg_t33 = ((sg_t17 > 2961.0F/1000.0F) ? (sg_t32*(sg_t32*(sg_t32*(sg_t32*(5.28419014e-10F*sg_t32 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F) : ((1 - (1.0F/2.0F)*sg_t25*((sg_t20) ? (sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) : ((sg_t17 + 1)/((sg_t23 < 1.0e-36F) ? (1.0e-36F) : (sg_t23)))))/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32))));
     const float sg_t34 = sg_t28*sg_t29;
     const float sg_t35 = sg_t28*sg_t30;
-    const float sg_t36 = -1.0F/2.0F*H[11] + sg_t33*(-H[3]*sg_t35 + H[7]*sg_t34);
-    const float sg_t37 = -1.0F/2.0F*H[7] + sg_t33*(H[3]*sg_t31 - H[11]*sg_t34);
-    const float sg_t38 = -1.0F/2.0F*H[3] + sg_t33*(-H[7]*sg_t31 + H[11]*sg_t35);
+    const float sg_t36 = sg_t33*(H[7]*sg_t34 - H[3]*sg_t35) - (1.0F/2.0F)*H[11];
+    const float sg_t37 = sg_t33*(H[3]*sg_t31 - H[11]*sg_t34) - (1.0F/2.0F)*H[7];
+    const float sg_t38 = sg_t33*(H[11]*sg_t35 - H[7]*sg_t31) - (1.0F/2.0F)*H[3];
     const float sg_o0 = sg_t34;
     const float sg_o1 = sg_t35;
     const float sg_o2 = sg_t31;
@@ -1852,27 +1562,20 @@ void sg_se3_ad_f(const float T[6], float ad[36])
 /* sg_so3_left_jacobian: documented in screwgen.h. */
 void sg_so3_left_jacobian(const double w[3], double J[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
-    double sg_t10;
-    double sg_t12;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t12 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-    } else {
-        const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t6 = (1.0/sg_t5);
-        const double sg_t7 = sqrt(sg_t5);
-        const double sg_t8 = (1.0/2.0)*sg_t7;
-        const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
-        const double sg_t9 = sg_sc0.s;
-        sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
-        sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
-    }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t6 = (1.0/sg_t5);
+    const double sg_t7 = sqrt(sg_t5);
+    const double sg_t8 = (1.0/2.0)*sg_t7;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
+    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
+    const double sg_t11 = 1 - sg_t10*sg_t3;
+    const double sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
     const double sg_t13 = sg_t12*w[2];
     const double sg_t14 = sg_t10*w[0];
     const double sg_t15 = sg_t14*w[1];
@@ -1882,12 +1585,12 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     const double sg_t19 = sg_t10*w[1];
     const double sg_t20 = sg_t19*w[2];
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t13 + sg_t15;
+    const double sg_o1 = sg_t15 - sg_t13;
     const double sg_o2 = sg_t16 + sg_t17;
     const double sg_o3 = sg_t13 + sg_t15;
     const double sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o5 = -sg_t18 + sg_t20;
-    const double sg_o6 = -sg_t16 + sg_t17;
+    const double sg_o5 = sg_t20 - sg_t18;
+    const double sg_o6 = sg_t17 - sg_t16;
     const double sg_o7 = sg_t18 + sg_t20;
     const double sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
@@ -1904,27 +1607,20 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
 /* sg_so3_left_jacobian_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_f(const float w[3], float J[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
-    float sg_t10;
-    float sg_t12;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t12 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-    } else {
-        const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t6 = (1.0F/sg_t5);
-        const float sg_t7 = sqrtf(sg_t5);
-        const float sg_t8 = (1.0F/2.0F)*sg_t7;
-        const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
-        const float sg_t9 = sg_sc0.s;
-        sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
-        sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
-    }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t6 = (1.0F/sg_t5);
+    const float sg_t7 = sqrtf(sg_t5);
+    const float sg_t8 = (1.0F/2.0F)*sg_t7;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
+    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
+    const float sg_t11 = 1 - sg_t10*sg_t3;
+    const float sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
     const float sg_t13 = sg_t12*w[2];
     const float sg_t14 = sg_t10*w[0];
     const float sg_t15 = sg_t14*w[1];
@@ -1934,12 +1630,12 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     const float sg_t19 = sg_t10*w[1];
     const float sg_t20 = sg_t19*w[2];
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t13 + sg_t15;
+    const float sg_o1 = sg_t15 - sg_t13;
     const float sg_o2 = sg_t16 + sg_t17;
     const float sg_o3 = sg_t13 + sg_t15;
     const float sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o5 = -sg_t18 + sg_t20;
-    const float sg_o6 = -sg_t16 + sg_t17;
+    const float sg_o5 = sg_t20 - sg_t18;
+    const float sg_o6 = sg_t17 - sg_t16;
     const float sg_o7 = sg_t18 + sg_t20;
     const float sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
@@ -1956,27 +1652,20 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
 /* sg_so3_right_jacobian: documented in screwgen.h. */
 void sg_so3_right_jacobian(const double w[3], double J[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
-    double sg_t10;
-    double sg_t12;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t12 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-    } else {
-        const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t6 = (1.0/sg_t5);
-        const double sg_t7 = sqrt(sg_t5);
-        const double sg_t8 = (1.0/2.0)*sg_t7;
-        const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
-        const double sg_t9 = sg_sc0.s;
-        sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
-        sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
-    }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t6 = (1.0/sg_t5);
+    const double sg_t7 = sqrt(sg_t5);
+    const double sg_t8 = (1.0/2.0)*sg_t7;
+    const sg__sincos_t sg_sc0 = sg__sincos(sg_t8);
+    const double sg_t9 = sg_sc0.s;
+    const double sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
+    const double sg_t11 = 1 - sg_t10*sg_t3;
+    const double sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (2*sg_t6*(sg_t9*sg_t9)));
     const double sg_t13 = sg_t12*w[2];
     const double sg_t14 = sg_t10*w[0];
     const double sg_t15 = sg_t14*w[1];
@@ -1987,12 +1676,12 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     const double sg_t20 = sg_t19*w[2];
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
     const double sg_o1 = sg_t13 + sg_t15;
-    const double sg_o2 = -sg_t16 + sg_t17;
-    const double sg_o3 = -sg_t13 + sg_t15;
+    const double sg_o2 = sg_t17 - sg_t16;
+    const double sg_o3 = sg_t15 - sg_t13;
     const double sg_o4 = sg_t1*sg_t10 + sg_t11;
     const double sg_o5 = sg_t18 + sg_t20;
     const double sg_o6 = sg_t16 + sg_t17;
-    const double sg_o7 = -sg_t18 + sg_t20;
+    const double sg_o7 = sg_t20 - sg_t18;
     const double sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -2008,27 +1697,20 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
 /* sg_so3_right_jacobian_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_f(const float w[3], float J[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
-    float sg_t10;
-    float sg_t12;
-    if (sg_t4) {
-        sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t12 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-    } else {
-        const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t6 = (1.0F/sg_t5);
-        const float sg_t7 = sqrtf(sg_t5);
-        const float sg_t8 = (1.0F/2.0F)*sg_t7;
-        const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
-        const float sg_t9 = sg_sc0.s;
-        sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
-        sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
-    }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t6 = (1.0F/sg_t5);
+    const float sg_t7 = sqrtf(sg_t5);
+    const float sg_t8 = (1.0F/2.0F)*sg_t7;
+    const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t8);
+    const float sg_t9 = sg_sc0.s;
+    const float sg_t10 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7)));
+    const float sg_t11 = 1 - sg_t10*sg_t3;
+    const float sg_t12 = ((sg_t4) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (2*sg_t6*(sg_t9*sg_t9)));
     const float sg_t13 = sg_t12*w[2];
     const float sg_t14 = sg_t10*w[0];
     const float sg_t15 = sg_t14*w[1];
@@ -2039,12 +1721,12 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     const float sg_t20 = sg_t19*w[2];
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
     const float sg_o1 = sg_t13 + sg_t15;
-    const float sg_o2 = -sg_t16 + sg_t17;
-    const float sg_o3 = -sg_t13 + sg_t15;
+    const float sg_o2 = sg_t17 - sg_t16;
+    const float sg_o3 = sg_t15 - sg_t13;
     const float sg_o4 = sg_t1*sg_t10 + sg_t11;
     const float sg_o5 = sg_t18 + sg_t20;
     const float sg_o6 = sg_t16 + sg_t17;
-    const float sg_o7 = -sg_t18 + sg_t20;
+    const float sg_o7 = sg_t20 - sg_t18;
     const float sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -2060,35 +1742,30 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
 /* sg_so3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
+    const double sg_t6 = ((sg_t3 < 1.0/25.0) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.2841901386874932e-10*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0) : ((1 - sg_t5/tan(sg_t5))/sg_t4));
+    const double sg_t7 = 1 - sg_t3*sg_t6;
     const double sg_t8 = (1.0/2.0)*w[2];
-    const double sg_t11 = (1.0/2.0)*w[1];
-    const double sg_t13 = (1.0/2.0)*w[0];
-    double sg_t6;
-    if (sg_t3 < 1.0/25.0) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.2841901386874932e-10)*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-    } else {
-        const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
-        sg_t6 = ((-sg_t5/tan(sg_t5) + 1)/sg_t4);
-    }
-    const double sg_t7 = -sg_t3*sg_t6 + 1;
     const double sg_t9 = sg_t6*w[0];
     const double sg_t10 = sg_t9*w[1];
+    const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t12 = sg_t9*w[2];
+    const double sg_t13 = (1.0/2.0)*w[0];
     const double sg_t14 = sg_t6*w[1];
     const double sg_t15 = sg_t14*w[2];
     const double sg_o0 = sg_t0*sg_t6 + sg_t7;
     const double sg_o1 = sg_t10 + sg_t8;
-    const double sg_o2 = -sg_t11 + sg_t12;
+    const double sg_o2 = sg_t12 - sg_t11;
     const double sg_o3 = sg_t10 - sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
     const double sg_o5 = sg_t13 + sg_t15;
     const double sg_o6 = sg_t11 + sg_t12;
-    const double sg_o7 = -sg_t13 + sg_t15;
+    const double sg_o7 = sg_t15 - sg_t13;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2104,35 +1781,30 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
 /* sg_so3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
+    const float sg_t6 = ((sg_t3 < 1.0F/25.0F) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.28419014e-10F*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F) : ((1 - sg_t5/tanf(sg_t5))/sg_t4));
+    const float sg_t7 = 1 - sg_t3*sg_t6;
     const float sg_t8 = (1.0F/2.0F)*w[2];
-    const float sg_t11 = (1.0F/2.0F)*w[1];
-    const float sg_t13 = (1.0F/2.0F)*w[0];
-    float sg_t6;
-    if (sg_t3 < 1.0F/25.0F) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.28419014e-10F)*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-    } else {
-        const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
-        sg_t6 = ((-sg_t5/tanf(sg_t5) + 1)/sg_t4);
-    }
-    const float sg_t7 = -sg_t3*sg_t6 + 1;
     const float sg_t9 = sg_t6*w[0];
     const float sg_t10 = sg_t9*w[1];
+    const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t12 = sg_t9*w[2];
+    const float sg_t13 = (1.0F/2.0F)*w[0];
     const float sg_t14 = sg_t6*w[1];
     const float sg_t15 = sg_t14*w[2];
     const float sg_o0 = sg_t0*sg_t6 + sg_t7;
     const float sg_o1 = sg_t10 + sg_t8;
-    const float sg_o2 = -sg_t11 + sg_t12;
+    const float sg_o2 = sg_t12 - sg_t11;
     const float sg_o3 = sg_t10 - sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
     const float sg_o5 = sg_t13 + sg_t15;
     const float sg_o6 = sg_t11 + sg_t12;
-    const float sg_o7 = -sg_t13 + sg_t15;
+    const float sg_o7 = sg_t15 - sg_t13;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2148,25 +1820,20 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
 /* sg_so3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
+    const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
+    const double sg_t6 = ((sg_t3 < 1.0/25.0) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.2841901386874932e-10*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0) : ((1 - sg_t5/tan(sg_t5))/sg_t4));
+    const double sg_t7 = 1 - sg_t3*sg_t6;
     const double sg_t8 = (1.0/2.0)*w[2];
-    const double sg_t11 = (1.0/2.0)*w[1];
-    const double sg_t13 = (1.0/2.0)*w[0];
-    double sg_t6;
-    if (sg_t3 < 1.0/25.0) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.2841901386874932e-10)*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-    } else {
-        const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
-        const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
-        sg_t6 = ((-sg_t5/tan(sg_t5) + 1)/sg_t4);
-    }
-    const double sg_t7 = -sg_t3*sg_t6 + 1;
     const double sg_t9 = sg_t6*w[0];
     const double sg_t10 = sg_t9*w[1];
+    const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t12 = sg_t9*w[2];
+    const double sg_t13 = (1.0/2.0)*w[0];
     const double sg_t14 = sg_t6*w[1];
     const double sg_t15 = sg_t14*w[2];
     const double sg_o0 = sg_t0*sg_t6 + sg_t7;
@@ -2174,8 +1841,8 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_o2 = sg_t11 + sg_t12;
     const double sg_o3 = sg_t10 + sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const double sg_o5 = -sg_t13 + sg_t15;
-    const double sg_o6 = -sg_t11 + sg_t12;
+    const double sg_o5 = sg_t15 - sg_t13;
+    const double sg_o6 = sg_t12 - sg_t11;
     const double sg_o7 = sg_t13 + sg_t15;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
@@ -2192,25 +1859,20 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
 /* sg_so3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
+    const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
+    const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
+    const float sg_t6 = ((sg_t3 < 1.0F/25.0F) ? (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.28419014e-10F*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F) : ((1 - sg_t5/tanf(sg_t5))/sg_t4));
+    const float sg_t7 = 1 - sg_t3*sg_t6;
     const float sg_t8 = (1.0F/2.0F)*w[2];
-    const float sg_t11 = (1.0F/2.0F)*w[1];
-    const float sg_t13 = (1.0F/2.0F)*w[0];
-    float sg_t6;
-    if (sg_t3 < 1.0F/25.0F) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.28419014e-10F)*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-    } else {
-        const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
-        const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
-        sg_t6 = ((-sg_t5/tanf(sg_t5) + 1)/sg_t4);
-    }
-    const float sg_t7 = -sg_t3*sg_t6 + 1;
     const float sg_t9 = sg_t6*w[0];
     const float sg_t10 = sg_t9*w[1];
+    const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t12 = sg_t9*w[2];
+    const float sg_t13 = (1.0F/2.0F)*w[0];
     const float sg_t14 = sg_t6*w[1];
     const float sg_t15 = sg_t14*w[2];
     const float sg_o0 = sg_t0*sg_t6 + sg_t7;
@@ -2218,8 +1880,8 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_o2 = sg_t11 + sg_t12;
     const float sg_o3 = sg_t10 + sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const float sg_o5 = -sg_t13 + sg_t15;
-    const float sg_o6 = -sg_t11 + sg_t12;
+    const float sg_o5 = sg_t15 - sg_t13;
+    const float sg_o6 = sg_t12 - sg_t11;
     const float sg_o7 = sg_t13 + sg_t15;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
@@ -2236,9 +1898,9 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
 /* sg_se3_left_jacobian: documented in screwgen.h. */
 void sg_se3_left_jacobian(const double T[6], double J[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2249,94 +1911,80 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
     const double sg_t10 = sg_sc0.s;
     const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
+    const double sg_t12 = sg_t7*(1 - sg_t11);
+    const double sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t12));
+    const double sg_t14 = 1 - sg_t13*sg_t4;
+    const double sg_t15 = sg_t0*sg_t13 + sg_t14;
     const int sg_t16 = sg_t4 < 1.0/25.0;
-    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t17 = sg_t10*sg_t10;
     const double sg_t18 = sg_t17*sg_t7;
     const double sg_t19 = 2*sg_t18;
+    const double sg_t20 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (sg_t19));
+    const double sg_t21 = T[2]*sg_t20;
+    const double sg_t22 = T[0]*sg_t13;
+    const double sg_t23 = T[1]*sg_t22;
+    const double sg_t24 = sg_t23 - sg_t21;
+    const double sg_t25 = T[1]*sg_t20;
+    const double sg_t26 = T[2]*sg_t22;
+    const double sg_t27 = sg_t25 + sg_t26;
+    const double sg_t28 = sg_t21 + sg_t23;
+    const double sg_t29 = sg_t1*sg_t13 + sg_t14;
+    const double sg_t30 = T[0]*sg_t20;
     const double sg_t31 = T[1]*T[2];
+    const double sg_t32 = sg_t13*sg_t31;
+    const double sg_t33 = sg_t32 - sg_t30;
+    const double sg_t34 = sg_t26 - sg_t25;
+    const double sg_t35 = sg_t30 + sg_t32;
+    const double sg_t36 = sg_t13*sg_t2 + sg_t14;
     const double sg_t37 = T[1]*T[4];
     const double sg_t38 = T[2]*T[5];
     const double sg_t39 = sg_t37 + sg_t38;
+    const double sg_t40 = 2*sg_t13;
     const double sg_t41 = T[0]*T[3];
     const double sg_t42 = sg_t39 + sg_t41;
-    double sg_t13;
-    double sg_t43;
-    if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
-    } else {
-        const double sg_t12 = sg_t7*(1 - sg_t11);
-        sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
-    }
-    const double sg_t14 = -sg_t13*sg_t4 + 1;
-    const double sg_t15 = sg_t0*sg_t13 + sg_t14;
-    const double sg_t22 = T[0]*sg_t13;
-    const double sg_t23 = T[1]*sg_t22;
-    const double sg_t26 = T[2]*sg_t22;
-    const double sg_t29 = sg_t1*sg_t13 + sg_t14;
-    const double sg_t32 = sg_t13*sg_t31;
-    const double sg_t36 = sg_t13*sg_t2 + sg_t14;
-    const double sg_t40 = 2*sg_t13;
+    const double sg_t43 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(sg_t19 - 3*sg_t12)));
     const double sg_t44 = sg_t42*sg_t43;
     const double sg_t45 = sg_t13*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t46 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t47 = T[2]*sg_t46;
     const double sg_t48 = T[0]*sg_t43;
     const double sg_t49 = T[1]*sg_t48;
-    const double sg_t52 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t54 = T[2]*sg_t48;
-    const double sg_t55 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t58 = sg_t31*sg_t43;
-    const double sg_o0 = sg_t15;
-    const double sg_o4 = sg_t29;
-    const double sg_o8 = sg_t36;
-    const double sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
-    const double sg_o12 = sg_t15;
-    const double sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
-    const double sg_o19 = sg_t29;
-    const double sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
-    const double sg_o26 = sg_t36;
-    double sg_t20;
-    double sg_t46;
-    if (sg_t16) {
-        sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
-    } else {
-        sg_t20 = (sg_t19);
-        sg_t46 = (sg_t7*(sg_t11 - 4*sg_t18));
-    }
-    const double sg_t21 = T[2]*sg_t20;
-    const double sg_t24 = -sg_t21 + sg_t23;
-    const double sg_t25 = T[1]*sg_t20;
-    const double sg_t27 = sg_t25 + sg_t26;
-    const double sg_t28 = sg_t21 + sg_t23;
-    const double sg_t30 = T[0]*sg_t20;
-    const double sg_t33 = -sg_t30 + sg_t32;
-    const double sg_t34 = -sg_t25 + sg_t26;
-    const double sg_t35 = sg_t30 + sg_t32;
-    const double sg_t47 = T[2]*sg_t46;
     const double sg_t50 = T[5]*sg_t20;
     const double sg_t51 = T[4]*sg_t20;
+    const double sg_t52 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t53 = T[1]*sg_t46;
+    const double sg_t54 = T[2]*sg_t48;
+    const double sg_t55 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
     const double sg_t56 = T[0]*sg_t46;
     const double sg_t57 = T[3]*sg_t20;
+    const double sg_t58 = sg_t31*sg_t43;
+    const double sg_o0 = sg_t15;
     const double sg_o1 = sg_t24;
     const double sg_o2 = sg_t27;
     const double sg_o3 = sg_t28;
+    const double sg_o4 = sg_t29;
     const double sg_o5 = sg_t33;
     const double sg_o6 = sg_t34;
     const double sg_o7 = sg_t35;
-    const double sg_o10 = sg_t42*(-sg_t47 + sg_t49) + sg_t45 - sg_t50;
+    const double sg_o8 = sg_t36;
+    const double sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
+    const double sg_o10 = sg_t42*(sg_t49 - sg_t47) + sg_t45 - sg_t50;
     const double sg_o11 = sg_t42*(sg_t53 + sg_t54) + sg_t51 + sg_t52;
+    const double sg_o12 = sg_t15;
     const double sg_o13 = sg_t24;
     const double sg_o14 = sg_t27;
     const double sg_o15 = sg_t42*(sg_t47 + sg_t49) + sg_t45 + sg_t50;
-    const double sg_o17 = sg_t42*(-sg_t56 + sg_t58) + sg_t55 - sg_t57;
+    const double sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
+    const double sg_o17 = sg_t42*(sg_t58 - sg_t56) + sg_t55 - sg_t57;
     const double sg_o18 = sg_t28;
+    const double sg_o19 = sg_t29;
     const double sg_o20 = sg_t33;
-    const double sg_o21 = sg_t42*(-sg_t53 + sg_t54) + sg_t52 - sg_t51;
+    const double sg_o21 = sg_t42*(sg_t54 - sg_t53) + sg_t52 - sg_t51;
     const double sg_o22 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
+    const double sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const double sg_o24 = sg_t34;
     const double sg_o25 = sg_t35;
+    const double sg_o26 = sg_t36;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2378,9 +2026,9 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
 /* sg_se3_left_jacobian_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_f(const float T[6], float J[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2391,94 +2039,80 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
     const float sg_t10 = sg_sc0.s;
     const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
+    const float sg_t12 = sg_t7*(1 - sg_t11);
+    const float sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t12));
+    const float sg_t14 = 1 - sg_t13*sg_t4;
+    const float sg_t15 = sg_t0*sg_t13 + sg_t14;
     const int sg_t16 = sg_t4 < 1.0F/25.0F;
-    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t17 = sg_t10*sg_t10;
     const float sg_t18 = sg_t17*sg_t7;
     const float sg_t19 = 2*sg_t18;
+    const float sg_t20 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (sg_t19));
+    const float sg_t21 = T[2]*sg_t20;
+    const float sg_t22 = T[0]*sg_t13;
+    const float sg_t23 = T[1]*sg_t22;
+    const float sg_t24 = sg_t23 - sg_t21;
+    const float sg_t25 = T[1]*sg_t20;
+    const float sg_t26 = T[2]*sg_t22;
+    const float sg_t27 = sg_t25 + sg_t26;
+    const float sg_t28 = sg_t21 + sg_t23;
+    const float sg_t29 = sg_t1*sg_t13 + sg_t14;
+    const float sg_t30 = T[0]*sg_t20;
     const float sg_t31 = T[1]*T[2];
+    const float sg_t32 = sg_t13*sg_t31;
+    const float sg_t33 = sg_t32 - sg_t30;
+    const float sg_t34 = sg_t26 - sg_t25;
+    const float sg_t35 = sg_t30 + sg_t32;
+    const float sg_t36 = sg_t13*sg_t2 + sg_t14;
     const float sg_t37 = T[1]*T[4];
     const float sg_t38 = T[2]*T[5];
     const float sg_t39 = sg_t37 + sg_t38;
+    const float sg_t40 = 2*sg_t13;
     const float sg_t41 = T[0]*T[3];
     const float sg_t42 = sg_t39 + sg_t41;
-    float sg_t13;
-    float sg_t43;
-    if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
-    } else {
-        const float sg_t12 = sg_t7*(1 - sg_t11);
-        sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
-    }
-    const float sg_t14 = -sg_t13*sg_t4 + 1;
-    const float sg_t15 = sg_t0*sg_t13 + sg_t14;
-    const float sg_t22 = T[0]*sg_t13;
-    const float sg_t23 = T[1]*sg_t22;
-    const float sg_t26 = T[2]*sg_t22;
-    const float sg_t29 = sg_t1*sg_t13 + sg_t14;
-    const float sg_t32 = sg_t13*sg_t31;
-    const float sg_t36 = sg_t13*sg_t2 + sg_t14;
-    const float sg_t40 = 2*sg_t13;
+    const float sg_t43 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(sg_t19 - 3*sg_t12)));
     const float sg_t44 = sg_t42*sg_t43;
     const float sg_t45 = sg_t13*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t46 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t47 = T[2]*sg_t46;
     const float sg_t48 = T[0]*sg_t43;
     const float sg_t49 = T[1]*sg_t48;
-    const float sg_t52 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t54 = T[2]*sg_t48;
-    const float sg_t55 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t58 = sg_t31*sg_t43;
-    const float sg_o0 = sg_t15;
-    const float sg_o4 = sg_t29;
-    const float sg_o8 = sg_t36;
-    const float sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
-    const float sg_o12 = sg_t15;
-    const float sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
-    const float sg_o19 = sg_t29;
-    const float sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
-    const float sg_o26 = sg_t36;
-    float sg_t20;
-    float sg_t46;
-    if (sg_t16) {
-        sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
-    } else {
-        sg_t20 = (sg_t19);
-        sg_t46 = (sg_t7*(sg_t11 - 4*sg_t18));
-    }
-    const float sg_t21 = T[2]*sg_t20;
-    const float sg_t24 = -sg_t21 + sg_t23;
-    const float sg_t25 = T[1]*sg_t20;
-    const float sg_t27 = sg_t25 + sg_t26;
-    const float sg_t28 = sg_t21 + sg_t23;
-    const float sg_t30 = T[0]*sg_t20;
-    const float sg_t33 = -sg_t30 + sg_t32;
-    const float sg_t34 = -sg_t25 + sg_t26;
-    const float sg_t35 = sg_t30 + sg_t32;
-    const float sg_t47 = T[2]*sg_t46;
     const float sg_t50 = T[5]*sg_t20;
     const float sg_t51 = T[4]*sg_t20;
+    const float sg_t52 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t53 = T[1]*sg_t46;
+    const float sg_t54 = T[2]*sg_t48;
+    const float sg_t55 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
     const float sg_t56 = T[0]*sg_t46;
     const float sg_t57 = T[3]*sg_t20;
+    const float sg_t58 = sg_t31*sg_t43;
+    const float sg_o0 = sg_t15;
     const float sg_o1 = sg_t24;
     const float sg_o2 = sg_t27;
     const float sg_o3 = sg_t28;
+    const float sg_o4 = sg_t29;
     const float sg_o5 = sg_t33;
     const float sg_o6 = sg_t34;
     const float sg_o7 = sg_t35;
-    const float sg_o10 = sg_t42*(-sg_t47 + sg_t49) + sg_t45 - sg_t50;
+    const float sg_o8 = sg_t36;
+    const float sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
+    const float sg_o10 = sg_t42*(sg_t49 - sg_t47) + sg_t45 - sg_t50;
     const float sg_o11 = sg_t42*(sg_t53 + sg_t54) + sg_t51 + sg_t52;
+    const float sg_o12 = sg_t15;
     const float sg_o13 = sg_t24;
     const float sg_o14 = sg_t27;
     const float sg_o15 = sg_t42*(sg_t47 + sg_t49) + sg_t45 + sg_t50;
-    const float sg_o17 = sg_t42*(-sg_t56 + sg_t58) + sg_t55 - sg_t57;
+    const float sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
+    const float sg_o17 = sg_t42*(sg_t58 - sg_t56) + sg_t55 - sg_t57;
     const float sg_o18 = sg_t28;
+    const float sg_o19 = sg_t29;
     const float sg_o20 = sg_t33;
-    const float sg_o21 = sg_t42*(-sg_t53 + sg_t54) + sg_t52 - sg_t51;
+    const float sg_o21 = sg_t42*(sg_t54 - sg_t53) + sg_t52 - sg_t51;
     const float sg_o22 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
+    const float sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const float sg_o24 = sg_t34;
     const float sg_o25 = sg_t35;
+    const float sg_o26 = sg_t36;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2520,9 +2154,9 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
 /* sg_se3_right_jacobian: documented in screwgen.h. */
 void sg_se3_right_jacobian(const double T[6], double J[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2533,94 +2167,80 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
     const double sg_t10 = sg_sc0.s;
     const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
+    const double sg_t12 = sg_t7*(1 - sg_t11);
+    const double sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t12));
+    const double sg_t14 = 1 - sg_t13*sg_t4;
+    const double sg_t15 = sg_t0*sg_t13 + sg_t14;
     const int sg_t16 = sg_t4 < 1.0/25.0;
-    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t17 = sg_t10*sg_t10;
     const double sg_t18 = sg_t17*sg_t7;
     const double sg_t19 = 2*sg_t18;
+    const double sg_t20 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (sg_t19));
+    const double sg_t21 = T[2]*sg_t20;
+    const double sg_t22 = T[0]*sg_t13;
+    const double sg_t23 = T[1]*sg_t22;
+    const double sg_t24 = sg_t21 + sg_t23;
+    const double sg_t25 = T[1]*sg_t20;
+    const double sg_t26 = T[2]*sg_t22;
+    const double sg_t27 = sg_t26 - sg_t25;
+    const double sg_t28 = sg_t23 - sg_t21;
+    const double sg_t29 = sg_t1*sg_t13 + sg_t14;
+    const double sg_t30 = T[0]*sg_t20;
     const double sg_t31 = T[1]*T[2];
+    const double sg_t32 = sg_t13*sg_t31;
+    const double sg_t33 = sg_t30 + sg_t32;
+    const double sg_t34 = sg_t25 + sg_t26;
+    const double sg_t35 = sg_t32 - sg_t30;
+    const double sg_t36 = sg_t13*sg_t2 + sg_t14;
     const double sg_t37 = T[1]*T[4];
     const double sg_t38 = T[2]*T[5];
     const double sg_t39 = sg_t37 + sg_t38;
+    const double sg_t40 = 2*sg_t13;
     const double sg_t41 = T[0]*T[3];
     const double sg_t42 = sg_t39 + sg_t41;
-    double sg_t13;
-    double sg_t43;
-    if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
-    } else {
-        const double sg_t12 = sg_t7*(1 - sg_t11);
-        sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
-    }
-    const double sg_t14 = -sg_t13*sg_t4 + 1;
-    const double sg_t15 = sg_t0*sg_t13 + sg_t14;
-    const double sg_t22 = T[0]*sg_t13;
-    const double sg_t23 = T[1]*sg_t22;
-    const double sg_t26 = T[2]*sg_t22;
-    const double sg_t29 = sg_t1*sg_t13 + sg_t14;
-    const double sg_t32 = sg_t13*sg_t31;
-    const double sg_t36 = sg_t13*sg_t2 + sg_t14;
-    const double sg_t40 = 2*sg_t13;
+    const double sg_t43 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(sg_t19 - 3*sg_t12)));
     const double sg_t44 = sg_t42*sg_t43;
+    const double sg_t45 = T[5]*sg_t20;
     const double sg_t46 = sg_t13*(T[0]*T[4] + T[1]*T[3]);
+    const double sg_t47 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const double sg_t48 = T[2]*sg_t47;
     const double sg_t49 = T[0]*sg_t43;
     const double sg_t50 = T[1]*sg_t49;
     const double sg_t51 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t53 = T[2]*sg_t49;
-    const double sg_t57 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t58 = sg_t31*sg_t43;
-    const double sg_o0 = sg_t15;
-    const double sg_o4 = sg_t29;
-    const double sg_o8 = sg_t36;
-    const double sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
-    const double sg_o12 = sg_t15;
-    const double sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
-    const double sg_o19 = sg_t29;
-    const double sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
-    const double sg_o26 = sg_t36;
-    double sg_t20;
-    double sg_t47;
-    if (sg_t16) {
-        sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
-    } else {
-        sg_t20 = (sg_t19);
-        sg_t47 = (sg_t7*(sg_t11 - 4*sg_t18));
-    }
-    const double sg_t21 = T[2]*sg_t20;
-    const double sg_t24 = sg_t21 + sg_t23;
-    const double sg_t25 = T[1]*sg_t20;
-    const double sg_t27 = -sg_t25 + sg_t26;
-    const double sg_t28 = -sg_t21 + sg_t23;
-    const double sg_t30 = T[0]*sg_t20;
-    const double sg_t33 = sg_t30 + sg_t32;
-    const double sg_t34 = sg_t25 + sg_t26;
-    const double sg_t35 = -sg_t30 + sg_t32;
-    const double sg_t45 = T[5]*sg_t20;
-    const double sg_t48 = T[2]*sg_t47;
     const double sg_t52 = T[1]*sg_t47;
+    const double sg_t53 = T[2]*sg_t49;
     const double sg_t54 = T[4]*sg_t20;
     const double sg_t55 = T[3]*sg_t20;
     const double sg_t56 = T[0]*sg_t47;
+    const double sg_t57 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t58 = sg_t31*sg_t43;
+    const double sg_o0 = sg_t15;
     const double sg_o1 = sg_t24;
     const double sg_o2 = sg_t27;
     const double sg_o3 = sg_t28;
+    const double sg_o4 = sg_t29;
     const double sg_o5 = sg_t33;
     const double sg_o6 = sg_t34;
     const double sg_o7 = sg_t35;
+    const double sg_o8 = sg_t36;
+    const double sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const double sg_o10 = sg_t42*(sg_t48 + sg_t50) + sg_t45 + sg_t46;
-    const double sg_o11 = sg_t42*(-sg_t52 + sg_t53) + sg_t51 - sg_t54;
+    const double sg_o11 = sg_t42*(sg_t53 - sg_t52) + sg_t51 - sg_t54;
+    const double sg_o12 = sg_t15;
     const double sg_o13 = sg_t24;
     const double sg_o14 = sg_t27;
-    const double sg_o15 = sg_t42*(-sg_t48 + sg_t50) + sg_t46 - sg_t45;
+    const double sg_o15 = sg_t42*(sg_t50 - sg_t48) + sg_t46 - sg_t45;
+    const double sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const double sg_o17 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const double sg_o18 = sg_t28;
+    const double sg_o19 = sg_t29;
     const double sg_o20 = sg_t33;
     const double sg_o21 = sg_t42*(sg_t52 + sg_t53) + sg_t51 + sg_t54;
-    const double sg_o22 = sg_t42*(-sg_t56 + sg_t58) + sg_t57 - sg_t55;
+    const double sg_o22 = sg_t42*(sg_t58 - sg_t56) + sg_t57 - sg_t55;
+    const double sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const double sg_o24 = sg_t34;
     const double sg_o25 = sg_t35;
+    const double sg_o26 = sg_t36;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2662,9 +2282,9 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
 /* sg_se3_right_jacobian_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_f(const float T[6], float J[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2675,94 +2295,80 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
     const float sg_t10 = sg_sc0.s;
     const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
+    const float sg_t12 = sg_t7*(1 - sg_t11);
+    const float sg_t13 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t12));
+    const float sg_t14 = 1 - sg_t13*sg_t4;
+    const float sg_t15 = sg_t0*sg_t13 + sg_t14;
     const int sg_t16 = sg_t4 < 1.0F/25.0F;
-    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t17 = sg_t10*sg_t10;
     const float sg_t18 = sg_t17*sg_t7;
     const float sg_t19 = 2*sg_t18;
+    const float sg_t20 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (sg_t19));
+    const float sg_t21 = T[2]*sg_t20;
+    const float sg_t22 = T[0]*sg_t13;
+    const float sg_t23 = T[1]*sg_t22;
+    const float sg_t24 = sg_t21 + sg_t23;
+    const float sg_t25 = T[1]*sg_t20;
+    const float sg_t26 = T[2]*sg_t22;
+    const float sg_t27 = sg_t26 - sg_t25;
+    const float sg_t28 = sg_t23 - sg_t21;
+    const float sg_t29 = sg_t1*sg_t13 + sg_t14;
+    const float sg_t30 = T[0]*sg_t20;
     const float sg_t31 = T[1]*T[2];
+    const float sg_t32 = sg_t13*sg_t31;
+    const float sg_t33 = sg_t30 + sg_t32;
+    const float sg_t34 = sg_t25 + sg_t26;
+    const float sg_t35 = sg_t32 - sg_t30;
+    const float sg_t36 = sg_t13*sg_t2 + sg_t14;
     const float sg_t37 = T[1]*T[4];
     const float sg_t38 = T[2]*T[5];
     const float sg_t39 = sg_t37 + sg_t38;
+    const float sg_t40 = 2*sg_t13;
     const float sg_t41 = T[0]*T[3];
     const float sg_t42 = sg_t39 + sg_t41;
-    float sg_t13;
-    float sg_t43;
-    if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
-    } else {
-        const float sg_t12 = sg_t7*(1 - sg_t11);
-        sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
-    }
-    const float sg_t14 = -sg_t13*sg_t4 + 1;
-    const float sg_t15 = sg_t0*sg_t13 + sg_t14;
-    const float sg_t22 = T[0]*sg_t13;
-    const float sg_t23 = T[1]*sg_t22;
-    const float sg_t26 = T[2]*sg_t22;
-    const float sg_t29 = sg_t1*sg_t13 + sg_t14;
-    const float sg_t32 = sg_t13*sg_t31;
-    const float sg_t36 = sg_t13*sg_t2 + sg_t14;
-    const float sg_t40 = 2*sg_t13;
+    const float sg_t43 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(sg_t19 - 3*sg_t12)));
     const float sg_t44 = sg_t42*sg_t43;
+    const float sg_t45 = T[5]*sg_t20;
     const float sg_t46 = sg_t13*(T[0]*T[4] + T[1]*T[3]);
+    const float sg_t47 = ((sg_t16) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F) : (sg_t7*(sg_t11 - 4*sg_t18)));
+    const float sg_t48 = T[2]*sg_t47;
     const float sg_t49 = T[0]*sg_t43;
     const float sg_t50 = T[1]*sg_t49;
     const float sg_t51 = sg_t13*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t53 = T[2]*sg_t49;
-    const float sg_t57 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t58 = sg_t31*sg_t43;
-    const float sg_o0 = sg_t15;
-    const float sg_o4 = sg_t29;
-    const float sg_o8 = sg_t36;
-    const float sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
-    const float sg_o12 = sg_t15;
-    const float sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
-    const float sg_o19 = sg_t29;
-    const float sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
-    const float sg_o26 = sg_t36;
-    float sg_t20;
-    float sg_t47;
-    if (sg_t16) {
-        sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
-    } else {
-        sg_t20 = (sg_t19);
-        sg_t47 = (sg_t7*(sg_t11 - 4*sg_t18));
-    }
-    const float sg_t21 = T[2]*sg_t20;
-    const float sg_t24 = sg_t21 + sg_t23;
-    const float sg_t25 = T[1]*sg_t20;
-    const float sg_t27 = -sg_t25 + sg_t26;
-    const float sg_t28 = -sg_t21 + sg_t23;
-    const float sg_t30 = T[0]*sg_t20;
-    const float sg_t33 = sg_t30 + sg_t32;
-    const float sg_t34 = sg_t25 + sg_t26;
-    const float sg_t35 = -sg_t30 + sg_t32;
-    const float sg_t45 = T[5]*sg_t20;
-    const float sg_t48 = T[2]*sg_t47;
     const float sg_t52 = T[1]*sg_t47;
+    const float sg_t53 = T[2]*sg_t49;
     const float sg_t54 = T[4]*sg_t20;
     const float sg_t55 = T[3]*sg_t20;
     const float sg_t56 = T[0]*sg_t47;
+    const float sg_t57 = sg_t13*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t58 = sg_t31*sg_t43;
+    const float sg_o0 = sg_t15;
     const float sg_o1 = sg_t24;
     const float sg_o2 = sg_t27;
     const float sg_o3 = sg_t28;
+    const float sg_o4 = sg_t29;
     const float sg_o5 = sg_t33;
     const float sg_o6 = sg_t34;
     const float sg_o7 = sg_t35;
+    const float sg_o8 = sg_t36;
+    const float sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const float sg_o10 = sg_t42*(sg_t48 + sg_t50) + sg_t45 + sg_t46;
-    const float sg_o11 = sg_t42*(-sg_t52 + sg_t53) + sg_t51 - sg_t54;
+    const float sg_o11 = sg_t42*(sg_t53 - sg_t52) + sg_t51 - sg_t54;
+    const float sg_o12 = sg_t15;
     const float sg_o13 = sg_t24;
     const float sg_o14 = sg_t27;
-    const float sg_o15 = sg_t42*(-sg_t48 + sg_t50) + sg_t46 - sg_t45;
+    const float sg_o15 = sg_t42*(sg_t50 - sg_t48) + sg_t46 - sg_t45;
+    const float sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const float sg_o17 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const float sg_o18 = sg_t28;
+    const float sg_o19 = sg_t29;
     const float sg_o20 = sg_t33;
     const float sg_o21 = sg_t42*(sg_t52 + sg_t53) + sg_t51 + sg_t54;
-    const float sg_o22 = sg_t42*(-sg_t56 + sg_t58) + sg_t57 - sg_t55;
+    const float sg_o22 = sg_t42*(sg_t58 - sg_t56) + sg_t57 - sg_t55;
+    const float sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const float sg_o24 = sg_t34;
     const float sg_o25 = sg_t35;
+    const float sg_o26 = sg_t36;
     J[0] = sg_o0;
     J[1] = sg_o1;
     J[2] = sg_o2;
@@ -2804,9 +2410,9 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
 /* sg_se3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[2]*T[2]);
-    const double sg_t2 = (T[1]*T[1]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[2]*T[2];
+    const double sg_t2 = T[1]*T[1];
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0/25.0;
@@ -2814,55 +2420,75 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t7 = (1.0/sg_t6);
     const double sg_t8 = sqrt(sg_t6);
     const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.2841901386874932e-10*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0) : (sg_t7*(1 - sg_t9/tan(sg_t9))));
+    const double sg_t11 = 1 - sg_t10*sg_t4;
+    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
     const double sg_t13 = (1.0/2.0)*T[2];
+    const double sg_t14 = T[0]*sg_t10;
+    const double sg_t15 = T[1]*sg_t14;
+    const double sg_t16 = sg_t13 + sg_t15;
     const double sg_t17 = (1.0/2.0)*T[1];
+    const double sg_t18 = T[2]*sg_t14;
+    const double sg_t19 = sg_t18 - sg_t17;
+    const double sg_t20 = sg_t15 - sg_t13;
+    const double sg_t21 = sg_t10*sg_t2 + sg_t11;
     const double sg_t22 = (1.0/2.0)*T[0];
     const double sg_t23 = T[1]*T[2];
+    const double sg_t24 = sg_t10*sg_t23;
+    const double sg_t25 = sg_t22 + sg_t24;
+    const double sg_t26 = sg_t17 + sg_t18;
+    const double sg_t27 = sg_t24 - sg_t22;
+    const double sg_t28 = sg_t1*sg_t10 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
     const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
     const double sg_t30 = sg_sc0.s;
     const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
-    const double sg_t35 = (sg_t30*sg_t30);
+    const double sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t32));
+    const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t35 = sg_t30*sg_t30;
     const double sg_t36 = sg_t35*sg_t7;
+    const double sg_t37 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0) : (sg_t7*(sg_t31 - 4*sg_t36)));
+    const double sg_t38 = T[0]*sg_t37;
     const double sg_t39 = 2*sg_t36;
+    const double sg_t40 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(sg_t39 - 3*sg_t32)));
     const double sg_t41 = T[2]*T[5];
     const double sg_t42 = T[0]*T[3];
     const double sg_t43 = T[1]*T[4];
     const double sg_t44 = sg_t42 + sg_t43;
     const double sg_t45 = sg_t41 + sg_t44;
-    double sg_t10;
-    double sg_t37;
-    double sg_t46;
-    if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.2841901386874932e-10)*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-    } else {
-        sg_t10 = (sg_t7*(-sg_t9/tan(sg_t9) + 1));
-        sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
-        sg_t46 = (sg_t39);
-    }
-    const double sg_t11 = -sg_t10*sg_t4 + 1;
-    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
-    const double sg_t14 = T[0]*sg_t10;
-    const double sg_t15 = T[1]*sg_t14;
-    const double sg_t16 = sg_t13 + sg_t15;
-    const double sg_t18 = T[2]*sg_t14;
-    const double sg_t19 = -sg_t17 + sg_t18;
-    const double sg_t20 = -sg_t13 + sg_t15;
-    const double sg_t21 = sg_t10*sg_t2 + sg_t11;
-    const double sg_t24 = sg_t10*sg_t23;
-    const double sg_t25 = sg_t22 + sg_t24;
-    const double sg_t26 = sg_t17 + sg_t18;
-    const double sg_t27 = -sg_t22 + sg_t24;
-    const double sg_t28 = sg_t1*sg_t10 + sg_t11;
-    const double sg_t38 = T[0]*sg_t37;
+    const double sg_t46 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (sg_t39));
     const double sg_t47 = T[3]*sg_t46;
+    const double sg_t48 = sg_t23*sg_t40;
+    const double sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
+    const double sg_t50 = 2*sg_t33;
+    const double sg_t51 = sg_t40*sg_t45;
+    const double sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const double sg_t53 = T[4]*sg_t46;
+    const double sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t55 = T[1]*sg_t37;
+    const double sg_t56 = T[0]*sg_t40;
+    const double sg_t57 = T[2]*sg_t56;
+    const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
+    const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
+    const double sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
+    const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
+    const double sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const double sg_t63 = T[2]*sg_t37;
+    const double sg_t64 = T[1]*sg_t56;
     const double sg_t65 = T[5]*sg_t46;
+    const double sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
+    const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
+    const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
+    const double sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const double sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
+    const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
+    const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
+    const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
+    const double sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t68 + sg_t25*sg_t69);
+    const double sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t49 + sg_t28*sg_t52);
+    const double sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t60 + sg_t28*sg_t61);
+    const double sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t68 + sg_t28*sg_t69);
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -2872,60 +2498,24 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_o6 = sg_t26;
     const double sg_o7 = sg_t27;
     const double sg_o8 = sg_t28;
-    const double sg_o12 = sg_t12;
-    const double sg_o13 = sg_t16;
-    const double sg_o14 = sg_t19;
-    const double sg_o18 = sg_t20;
-    const double sg_o19 = sg_t21;
-    const double sg_o20 = sg_t25;
-    const double sg_o24 = sg_t26;
-    const double sg_o25 = sg_t27;
-    const double sg_o26 = sg_t28;
-    double sg_t33;
-    double sg_t40;
-    if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
-    } else {
-        sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
-    }
-    const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t48 = sg_t23*sg_t40;
-    const double sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
-    const double sg_t50 = 2*sg_t33;
-    const double sg_t51 = sg_t40*sg_t45;
-    const double sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
-    const double sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t56 = T[0]*sg_t40;
-    const double sg_t57 = T[2]*sg_t56;
-    const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
-    const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
-    const double sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
-    const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
-    const double sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t64 = T[1]*sg_t56;
-    const double sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
-    const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
-    const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const double sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const double sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
-    const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
-    const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
-    const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
-    const double sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t68 + sg_t25*sg_t69);
-    const double sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t49 + sg_t28*sg_t52);
-    const double sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t60 + sg_t28*sg_t61);
-    const double sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t68 + sg_t28*sg_t69);
     const double sg_o9 = sg_t12*sg_t71 + sg_t20*sg_t67 + sg_t26*sg_t59;
     const double sg_o10 = sg_t16*sg_t71 + sg_t21*sg_t67 + sg_t27*sg_t59;
     const double sg_o11 = sg_t19*sg_t71 + sg_t25*sg_t67 + sg_t28*sg_t59;
+    const double sg_o12 = sg_t12;
+    const double sg_o13 = sg_t16;
+    const double sg_o14 = sg_t19;
     const double sg_o15 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t26*sg_t72;
     const double sg_o16 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t27*sg_t72;
     const double sg_o17 = sg_t19*sg_t74 + sg_t25*sg_t73 + sg_t28*sg_t72;
+    const double sg_o18 = sg_t20;
+    const double sg_o19 = sg_t21;
+    const double sg_o20 = sg_t25;
     const double sg_o21 = sg_t12*sg_t77 + sg_t20*sg_t76 + sg_t26*sg_t75;
     const double sg_o22 = sg_t16*sg_t77 + sg_t21*sg_t76 + sg_t27*sg_t75;
     const double sg_o23 = sg_t19*sg_t77 + sg_t25*sg_t76 + sg_t28*sg_t75;
+    const double sg_o24 = sg_t26;
+    const double sg_o25 = sg_t27;
+    const double sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -2967,9 +2557,9 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
 /* sg_se3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[2]*T[2]);
-    const float sg_t2 = (T[1]*T[1]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[2]*T[2];
+    const float sg_t2 = T[1]*T[1];
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0F/25.0F;
@@ -2977,55 +2567,75 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t7 = (1.0F/sg_t6);
     const float sg_t8 = sqrtf(sg_t6);
     const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.28419014e-10F*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F) : (sg_t7*(1 - sg_t9/tanf(sg_t9))));
+    const float sg_t11 = 1 - sg_t10*sg_t4;
+    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
     const float sg_t13 = (1.0F/2.0F)*T[2];
+    const float sg_t14 = T[0]*sg_t10;
+    const float sg_t15 = T[1]*sg_t14;
+    const float sg_t16 = sg_t13 + sg_t15;
     const float sg_t17 = (1.0F/2.0F)*T[1];
+    const float sg_t18 = T[2]*sg_t14;
+    const float sg_t19 = sg_t18 - sg_t17;
+    const float sg_t20 = sg_t15 - sg_t13;
+    const float sg_t21 = sg_t10*sg_t2 + sg_t11;
     const float sg_t22 = (1.0F/2.0F)*T[0];
     const float sg_t23 = T[1]*T[2];
+    const float sg_t24 = sg_t10*sg_t23;
+    const float sg_t25 = sg_t22 + sg_t24;
+    const float sg_t26 = sg_t17 + sg_t18;
+    const float sg_t27 = sg_t24 - sg_t22;
+    const float sg_t28 = sg_t1*sg_t10 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
     const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
     const float sg_t30 = sg_sc0.s;
     const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
-    const float sg_t35 = (sg_t30*sg_t30);
+    const float sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t32));
+    const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t35 = sg_t30*sg_t30;
     const float sg_t36 = sg_t35*sg_t7;
+    const float sg_t37 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F) : (sg_t7*(sg_t31 - 4*sg_t36)));
+    const float sg_t38 = T[0]*sg_t37;
     const float sg_t39 = 2*sg_t36;
+    const float sg_t40 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(sg_t39 - 3*sg_t32)));
     const float sg_t41 = T[2]*T[5];
     const float sg_t42 = T[0]*T[3];
     const float sg_t43 = T[1]*T[4];
     const float sg_t44 = sg_t42 + sg_t43;
     const float sg_t45 = sg_t41 + sg_t44;
-    float sg_t10;
-    float sg_t37;
-    float sg_t46;
-    if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.28419014e-10F)*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-    } else {
-        sg_t10 = (sg_t7*(-sg_t9/tanf(sg_t9) + 1));
-        sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
-        sg_t46 = (sg_t39);
-    }
-    const float sg_t11 = -sg_t10*sg_t4 + 1;
-    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
-    const float sg_t14 = T[0]*sg_t10;
-    const float sg_t15 = T[1]*sg_t14;
-    const float sg_t16 = sg_t13 + sg_t15;
-    const float sg_t18 = T[2]*sg_t14;
-    const float sg_t19 = -sg_t17 + sg_t18;
-    const float sg_t20 = -sg_t13 + sg_t15;
-    const float sg_t21 = sg_t10*sg_t2 + sg_t11;
-    const float sg_t24 = sg_t10*sg_t23;
-    const float sg_t25 = sg_t22 + sg_t24;
-    const float sg_t26 = sg_t17 + sg_t18;
-    const float sg_t27 = -sg_t22 + sg_t24;
-    const float sg_t28 = sg_t1*sg_t10 + sg_t11;
-    const float sg_t38 = T[0]*sg_t37;
+    const float sg_t46 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (sg_t39));
     const float sg_t47 = T[3]*sg_t46;
+    const float sg_t48 = sg_t23*sg_t40;
+    const float sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
+    const float sg_t50 = 2*sg_t33;
+    const float sg_t51 = sg_t40*sg_t45;
+    const float sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const float sg_t53 = T[4]*sg_t46;
+    const float sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t55 = T[1]*sg_t37;
+    const float sg_t56 = T[0]*sg_t40;
+    const float sg_t57 = T[2]*sg_t56;
+    const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
+    const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
+    const float sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
+    const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
+    const float sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const float sg_t63 = T[2]*sg_t37;
+    const float sg_t64 = T[1]*sg_t56;
     const float sg_t65 = T[5]*sg_t46;
+    const float sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
+    const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
+    const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
+    const float sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const float sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
+    const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
+    const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
+    const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
+    const float sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t68 + sg_t25*sg_t69);
+    const float sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t49 + sg_t28*sg_t52);
+    const float sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t60 + sg_t28*sg_t61);
+    const float sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t68 + sg_t28*sg_t69);
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
@@ -3035,60 +2645,24 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_o6 = sg_t26;
     const float sg_o7 = sg_t27;
     const float sg_o8 = sg_t28;
-    const float sg_o12 = sg_t12;
-    const float sg_o13 = sg_t16;
-    const float sg_o14 = sg_t19;
-    const float sg_o18 = sg_t20;
-    const float sg_o19 = sg_t21;
-    const float sg_o20 = sg_t25;
-    const float sg_o24 = sg_t26;
-    const float sg_o25 = sg_t27;
-    const float sg_o26 = sg_t28;
-    float sg_t33;
-    float sg_t40;
-    if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
-    } else {
-        sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
-    }
-    const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t48 = sg_t23*sg_t40;
-    const float sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
-    const float sg_t50 = 2*sg_t33;
-    const float sg_t51 = sg_t40*sg_t45;
-    const float sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
-    const float sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t56 = T[0]*sg_t40;
-    const float sg_t57 = T[2]*sg_t56;
-    const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
-    const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
-    const float sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
-    const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
-    const float sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t64 = T[1]*sg_t56;
-    const float sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
-    const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
-    const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const float sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const float sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
-    const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
-    const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
-    const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
-    const float sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t68 + sg_t25*sg_t69);
-    const float sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t49 + sg_t28*sg_t52);
-    const float sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t60 + sg_t28*sg_t61);
-    const float sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t68 + sg_t28*sg_t69);
     const float sg_o9 = sg_t12*sg_t71 + sg_t20*sg_t67 + sg_t26*sg_t59;
     const float sg_o10 = sg_t16*sg_t71 + sg_t21*sg_t67 + sg_t27*sg_t59;
     const float sg_o11 = sg_t19*sg_t71 + sg_t25*sg_t67 + sg_t28*sg_t59;
+    const float sg_o12 = sg_t12;
+    const float sg_o13 = sg_t16;
+    const float sg_o14 = sg_t19;
     const float sg_o15 = sg_t12*sg_t74 + sg_t20*sg_t73 + sg_t26*sg_t72;
     const float sg_o16 = sg_t16*sg_t74 + sg_t21*sg_t73 + sg_t27*sg_t72;
     const float sg_o17 = sg_t19*sg_t74 + sg_t25*sg_t73 + sg_t28*sg_t72;
+    const float sg_o18 = sg_t20;
+    const float sg_o19 = sg_t21;
+    const float sg_o20 = sg_t25;
     const float sg_o21 = sg_t12*sg_t77 + sg_t20*sg_t76 + sg_t26*sg_t75;
     const float sg_o22 = sg_t16*sg_t77 + sg_t21*sg_t76 + sg_t27*sg_t75;
     const float sg_o23 = sg_t19*sg_t77 + sg_t25*sg_t76 + sg_t28*sg_t75;
+    const float sg_o24 = sg_t26;
+    const float sg_o25 = sg_t27;
+    const float sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -3130,9 +2704,9 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
 /* sg_se3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0/25.0;
@@ -3140,55 +2714,75 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t7 = (1.0/sg_t6);
     const double sg_t8 = sqrt(sg_t6);
     const double sg_t9 = (1.0/2.0)*sg_t8;
+    const double sg_t10 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.2841901386874932e-10*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0) : (sg_t7*(1 - sg_t9/tan(sg_t9))));
+    const double sg_t11 = 1 - sg_t10*sg_t4;
+    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
     const double sg_t13 = (1.0/2.0)*T[2];
+    const double sg_t14 = T[0]*sg_t10;
+    const double sg_t15 = T[1]*sg_t14;
+    const double sg_t16 = sg_t15 - sg_t13;
     const double sg_t17 = (1.0/2.0)*T[1];
+    const double sg_t18 = T[2]*sg_t14;
+    const double sg_t19 = sg_t17 + sg_t18;
+    const double sg_t20 = sg_t13 + sg_t15;
+    const double sg_t21 = sg_t1*sg_t10 + sg_t11;
     const double sg_t22 = (1.0/2.0)*T[0];
     const double sg_t23 = T[1]*T[2];
+    const double sg_t24 = sg_t10*sg_t23;
+    const double sg_t25 = sg_t24 - sg_t22;
+    const double sg_t26 = sg_t18 - sg_t17;
+    const double sg_t27 = sg_t22 + sg_t24;
+    const double sg_t28 = sg_t10*sg_t2 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
     const sg__sincos_t sg_sc0 = sg__sincos(sg_t9);
     const double sg_t30 = sg_sc0.s;
     const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
-    const double sg_t35 = (sg_t30*sg_t30);
+    const double sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0) : (sg_t32));
+    const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
+    const double sg_t35 = sg_t30*sg_t30;
     const double sg_t36 = sg_t35*sg_t7;
+    const double sg_t37 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0) : (sg_t7*(sg_t31 - 4*sg_t36)));
+    const double sg_t38 = T[0]*sg_t37;
     const double sg_t39 = 2*sg_t36;
+    const double sg_t40 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0) : (sg_t7*(sg_t39 - 3*sg_t32)));
     const double sg_t41 = T[1]*T[4];
     const double sg_t42 = T[0]*T[3];
     const double sg_t43 = T[2]*T[5];
     const double sg_t44 = sg_t42 + sg_t43;
     const double sg_t45 = sg_t41 + sg_t44;
-    double sg_t10;
-    double sg_t37;
-    double sg_t46;
-    if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.2841901386874932e-10)*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-    } else {
-        sg_t10 = (sg_t7*(-sg_t9/tan(sg_t9) + 1));
-        sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
-        sg_t46 = (sg_t39);
-    }
-    const double sg_t11 = -sg_t10*sg_t4 + 1;
-    const double sg_t12 = sg_t0*sg_t10 + sg_t11;
-    const double sg_t14 = T[0]*sg_t10;
-    const double sg_t15 = T[1]*sg_t14;
-    const double sg_t16 = -sg_t13 + sg_t15;
-    const double sg_t18 = T[2]*sg_t14;
-    const double sg_t19 = sg_t17 + sg_t18;
-    const double sg_t20 = sg_t13 + sg_t15;
-    const double sg_t21 = sg_t1*sg_t10 + sg_t11;
-    const double sg_t24 = sg_t10*sg_t23;
-    const double sg_t25 = -sg_t22 + sg_t24;
-    const double sg_t26 = -sg_t17 + sg_t18;
-    const double sg_t27 = sg_t22 + sg_t24;
-    const double sg_t28 = sg_t10*sg_t2 + sg_t11;
-    const double sg_t38 = T[0]*sg_t37;
+    const double sg_t46 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0) : (sg_t39));
     const double sg_t47 = T[3]*sg_t46;
+    const double sg_t48 = sg_t23*sg_t40;
+    const double sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
+    const double sg_t50 = 2*sg_t33;
+    const double sg_t51 = sg_t40*sg_t45;
+    const double sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const double sg_t53 = T[5]*sg_t46;
+    const double sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const double sg_t55 = T[2]*sg_t37;
+    const double sg_t56 = T[0]*sg_t40;
+    const double sg_t57 = T[1]*sg_t56;
+    const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
+    const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
+    const double sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
+    const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
+    const double sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t63 = T[1]*sg_t37;
+    const double sg_t64 = T[2]*sg_t56;
     const double sg_t65 = T[4]*sg_t46;
+    const double sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
+    const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
+    const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
+    const double sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const double sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
+    const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
+    const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
+    const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
+    const double sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t69 + sg_t25*sg_t68);
+    const double sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t52 + sg_t28*sg_t49);
+    const double sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t61 + sg_t28*sg_t60);
+    const double sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t69 + sg_t28*sg_t68);
     const double sg_o0 = sg_t12;
     const double sg_o1 = sg_t16;
     const double sg_o2 = sg_t19;
@@ -3198,60 +2792,24 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_o6 = sg_t26;
     const double sg_o7 = sg_t27;
     const double sg_o8 = sg_t28;
-    const double sg_o12 = sg_t12;
-    const double sg_o13 = sg_t16;
-    const double sg_o14 = sg_t19;
-    const double sg_o18 = sg_t20;
-    const double sg_o19 = sg_t21;
-    const double sg_o20 = sg_t25;
-    const double sg_o24 = sg_t26;
-    const double sg_o25 = sg_t27;
-    const double sg_o26 = sg_t28;
-    double sg_t33;
-    double sg_t40;
-    if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
-        sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
-    } else {
-        sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
-    }
-    const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
-    const double sg_t48 = sg_t23*sg_t40;
-    const double sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
-    const double sg_t50 = 2*sg_t33;
-    const double sg_t51 = sg_t40*sg_t45;
-    const double sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
-    const double sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
-    const double sg_t56 = T[0]*sg_t40;
-    const double sg_t57 = T[1]*sg_t56;
-    const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
-    const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
-    const double sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
-    const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
-    const double sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
-    const double sg_t64 = T[2]*sg_t56;
-    const double sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
-    const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
-    const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const double sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const double sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
-    const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
-    const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
-    const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
-    const double sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t69 + sg_t25*sg_t68);
-    const double sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t52 + sg_t28*sg_t49);
-    const double sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t61 + sg_t28*sg_t60);
-    const double sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t69 + sg_t28*sg_t68);
     const double sg_o9 = sg_t12*sg_t71 + sg_t20*sg_t59 + sg_t26*sg_t67;
     const double sg_o10 = sg_t16*sg_t71 + sg_t21*sg_t59 + sg_t27*sg_t67;
     const double sg_o11 = sg_t19*sg_t71 + sg_t25*sg_t59 + sg_t28*sg_t67;
+    const double sg_o12 = sg_t12;
+    const double sg_o13 = sg_t16;
+    const double sg_o14 = sg_t19;
     const double sg_o15 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t26*sg_t73;
     const double sg_o16 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t27*sg_t73;
     const double sg_o17 = sg_t19*sg_t74 + sg_t25*sg_t72 + sg_t28*sg_t73;
+    const double sg_o18 = sg_t20;
+    const double sg_o19 = sg_t21;
+    const double sg_o20 = sg_t25;
     const double sg_o21 = sg_t12*sg_t77 + sg_t20*sg_t75 + sg_t26*sg_t76;
     const double sg_o22 = sg_t16*sg_t77 + sg_t21*sg_t75 + sg_t27*sg_t76;
     const double sg_o23 = sg_t19*sg_t77 + sg_t25*sg_t75 + sg_t28*sg_t76;
+    const double sg_o24 = sg_t26;
+    const double sg_o25 = sg_t27;
+    const double sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -3293,9 +2851,9 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
 /* sg_se3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0F/25.0F;
@@ -3303,55 +2861,75 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t7 = (1.0F/sg_t6);
     const float sg_t8 = sqrtf(sg_t6);
     const float sg_t9 = (1.0F/2.0F)*sg_t8;
+    const float sg_t10 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.28419014e-10F*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F) : (sg_t7*(1 - sg_t9/tanf(sg_t9))));
+    const float sg_t11 = 1 - sg_t10*sg_t4;
+    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
     const float sg_t13 = (1.0F/2.0F)*T[2];
+    const float sg_t14 = T[0]*sg_t10;
+    const float sg_t15 = T[1]*sg_t14;
+    const float sg_t16 = sg_t15 - sg_t13;
     const float sg_t17 = (1.0F/2.0F)*T[1];
+    const float sg_t18 = T[2]*sg_t14;
+    const float sg_t19 = sg_t17 + sg_t18;
+    const float sg_t20 = sg_t13 + sg_t15;
+    const float sg_t21 = sg_t1*sg_t10 + sg_t11;
     const float sg_t22 = (1.0F/2.0F)*T[0];
     const float sg_t23 = T[1]*T[2];
+    const float sg_t24 = sg_t10*sg_t23;
+    const float sg_t25 = sg_t24 - sg_t22;
+    const float sg_t26 = sg_t18 - sg_t17;
+    const float sg_t27 = sg_t22 + sg_t24;
+    const float sg_t28 = sg_t10*sg_t2 + sg_t11;
     const int sg_t29 = sg_t4 < 4;
     const sg__sincosf_t sg_sc0 = sg__sincosf(sg_t9);
     const float sg_t30 = sg_sc0.s;
     const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
-    const float sg_t35 = (sg_t30*sg_t30);
+    const float sg_t33 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F) : (sg_t32));
+    const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
+    const float sg_t35 = sg_t30*sg_t30;
     const float sg_t36 = sg_t35*sg_t7;
+    const float sg_t37 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F) : (sg_t7*(sg_t31 - 4*sg_t36)));
+    const float sg_t38 = T[0]*sg_t37;
     const float sg_t39 = 2*sg_t36;
+    const float sg_t40 = ((sg_t29) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F) : (sg_t7*(sg_t39 - 3*sg_t32)));
     const float sg_t41 = T[1]*T[4];
     const float sg_t42 = T[0]*T[3];
     const float sg_t43 = T[2]*T[5];
     const float sg_t44 = sg_t42 + sg_t43;
     const float sg_t45 = sg_t41 + sg_t44;
-    float sg_t10;
-    float sg_t37;
-    float sg_t46;
-    if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.28419014e-10F)*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-    } else {
-        sg_t10 = (sg_t7*(-sg_t9/tanf(sg_t9) + 1));
-        sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
-        sg_t46 = (sg_t39);
-    }
-    const float sg_t11 = -sg_t10*sg_t4 + 1;
-    const float sg_t12 = sg_t0*sg_t10 + sg_t11;
-    const float sg_t14 = T[0]*sg_t10;
-    const float sg_t15 = T[1]*sg_t14;
-    const float sg_t16 = -sg_t13 + sg_t15;
-    const float sg_t18 = T[2]*sg_t14;
-    const float sg_t19 = sg_t17 + sg_t18;
-    const float sg_t20 = sg_t13 + sg_t15;
-    const float sg_t21 = sg_t1*sg_t10 + sg_t11;
-    const float sg_t24 = sg_t10*sg_t23;
-    const float sg_t25 = -sg_t22 + sg_t24;
-    const float sg_t26 = -sg_t17 + sg_t18;
-    const float sg_t27 = sg_t22 + sg_t24;
-    const float sg_t28 = sg_t10*sg_t2 + sg_t11;
-    const float sg_t38 = T[0]*sg_t37;
+    const float sg_t46 = ((sg_t5) ? (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F) : (sg_t39));
     const float sg_t47 = T[3]*sg_t46;
+    const float sg_t48 = sg_t23*sg_t40;
+    const float sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
+    const float sg_t50 = 2*sg_t33;
+    const float sg_t51 = sg_t40*sg_t45;
+    const float sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const float sg_t53 = T[5]*sg_t46;
+    const float sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const float sg_t55 = T[2]*sg_t37;
+    const float sg_t56 = T[0]*sg_t40;
+    const float sg_t57 = T[1]*sg_t56;
+    const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
+    const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
+    const float sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
+    const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
+    const float sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t63 = T[1]*sg_t37;
+    const float sg_t64 = T[2]*sg_t56;
     const float sg_t65 = T[4]*sg_t46;
+    const float sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
+    const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
+    const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
+    const float sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const float sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
+    const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
+    const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
+    const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
+    const float sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t69 + sg_t25*sg_t68);
+    const float sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t52 + sg_t28*sg_t49);
+    const float sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t61 + sg_t28*sg_t60);
+    const float sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t69 + sg_t28*sg_t68);
     const float sg_o0 = sg_t12;
     const float sg_o1 = sg_t16;
     const float sg_o2 = sg_t19;
@@ -3361,60 +2939,24 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_o6 = sg_t26;
     const float sg_o7 = sg_t27;
     const float sg_o8 = sg_t28;
-    const float sg_o12 = sg_t12;
-    const float sg_o13 = sg_t16;
-    const float sg_o14 = sg_t19;
-    const float sg_o18 = sg_t20;
-    const float sg_o19 = sg_t21;
-    const float sg_o20 = sg_t25;
-    const float sg_o24 = sg_t26;
-    const float sg_o25 = sg_t27;
-    const float sg_o26 = sg_t28;
-    float sg_t33;
-    float sg_t40;
-    if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
-        sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
-    } else {
-        sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
-    }
-    const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
-    const float sg_t48 = sg_t23*sg_t40;
-    const float sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
-    const float sg_t50 = 2*sg_t33;
-    const float sg_t51 = sg_t40*sg_t45;
-    const float sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
-    const float sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
-    const float sg_t56 = T[0]*sg_t40;
-    const float sg_t57 = T[1]*sg_t56;
-    const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
-    const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
-    const float sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
-    const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
-    const float sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
-    const float sg_t64 = T[2]*sg_t56;
-    const float sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
-    const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
-    const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const float sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const float sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
-    const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
-    const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
-    const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
-    const float sg_t74 = -(sg_t20*sg_t70 + sg_t21*sg_t69 + sg_t25*sg_t68);
-    const float sg_t75 = -(sg_t26*sg_t58 + sg_t27*sg_t52 + sg_t28*sg_t49);
-    const float sg_t76 = -(sg_t26*sg_t66 + sg_t27*sg_t61 + sg_t28*sg_t60);
-    const float sg_t77 = -(sg_t26*sg_t70 + sg_t27*sg_t69 + sg_t28*sg_t68);
     const float sg_o9 = sg_t12*sg_t71 + sg_t20*sg_t59 + sg_t26*sg_t67;
     const float sg_o10 = sg_t16*sg_t71 + sg_t21*sg_t59 + sg_t27*sg_t67;
     const float sg_o11 = sg_t19*sg_t71 + sg_t25*sg_t59 + sg_t28*sg_t67;
+    const float sg_o12 = sg_t12;
+    const float sg_o13 = sg_t16;
+    const float sg_o14 = sg_t19;
     const float sg_o15 = sg_t12*sg_t74 + sg_t20*sg_t72 + sg_t26*sg_t73;
     const float sg_o16 = sg_t16*sg_t74 + sg_t21*sg_t72 + sg_t27*sg_t73;
     const float sg_o17 = sg_t19*sg_t74 + sg_t25*sg_t72 + sg_t28*sg_t73;
+    const float sg_o18 = sg_t20;
+    const float sg_o19 = sg_t21;
+    const float sg_o20 = sg_t25;
     const float sg_o21 = sg_t12*sg_t77 + sg_t20*sg_t75 + sg_t26*sg_t76;
     const float sg_o22 = sg_t16*sg_t77 + sg_t21*sg_t75 + sg_t27*sg_t76;
     const float sg_o23 = sg_t19*sg_t77 + sg_t25*sg_t75 + sg_t28*sg_t76;
+    const float sg_o24 = sg_t26;
+    const float sg_o25 = sg_t27;
+    const float sg_o26 = sg_t28;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
     J_inv[2] = sg_o2;
@@ -3466,21 +3008,21 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
     const double sg_o6 = H2[2];
     const double sg_o7 = H2[6];
     const double sg_o8 = H2[10];
-    const double sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const double sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const double sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const double sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const double sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const double sg_o12 = H2[0];
     const double sg_o13 = H2[4];
     const double sg_o14 = H2[8];
-    const double sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const double sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const double sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const double sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const double sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const double sg_o18 = H2[1];
     const double sg_o19 = H2[5];
     const double sg_o20 = H2[9];
-    const double sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const double sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const double sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const double sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const double sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const double sg_o24 = H2[2];
     const double sg_o25 = H2[6];
     const double sg_o26 = H2[10];
@@ -3571,21 +3113,21 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
     const float sg_o6 = H2[2];
     const float sg_o7 = H2[6];
     const float sg_o8 = H2[10];
-    const float sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const float sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const float sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const float sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const float sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const float sg_o12 = H2[0];
     const float sg_o13 = H2[4];
     const float sg_o14 = H2[8];
-    const float sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const float sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const float sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const float sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const float sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const float sg_o18 = H2[1];
     const float sg_o19 = H2[5];
     const float sg_o20 = H2[9];
-    const float sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const float sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const float sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const float sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const float sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const float sg_o24 = H2[2];
     const float sg_o25 = H2[6];
     const float sg_o26 = H2[10];
@@ -3666,21 +3208,21 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
 /* sg_se3_act_jacobians: documented in screwgen.h. */
 void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9])
 {
-    const double sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const double sg_o0 = H[2]*p[1] - H[1]*p[2];
     const double sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const double sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const double sg_o2 = H[1]*p[0] - H[0]*p[1];
     const double sg_o3 = H[0];
     const double sg_o4 = H[1];
     const double sg_o5 = H[2];
-    const double sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const double sg_o6 = H[6]*p[1] - H[5]*p[2];
     const double sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const double sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const double sg_o8 = H[5]*p[0] - H[4]*p[1];
     const double sg_o9 = H[4];
     const double sg_o10 = H[5];
     const double sg_o11 = H[6];
-    const double sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const double sg_o12 = H[10]*p[1] - H[9]*p[2];
     const double sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const double sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const double sg_o14 = H[9]*p[0] - H[8]*p[1];
     const double sg_o15 = H[8];
     const double sg_o16 = H[9];
     const double sg_o17 = H[10];
@@ -3725,21 +3267,21 @@ void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18],
 /* sg_se3_act_jacobians_f: documented in screwgen.h. */
 void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9])
 {
-    const float sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const float sg_o0 = H[2]*p[1] - H[1]*p[2];
     const float sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const float sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const float sg_o2 = H[1]*p[0] - H[0]*p[1];
     const float sg_o3 = H[0];
     const float sg_o4 = H[1];
     const float sg_o5 = H[2];
-    const float sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const float sg_o6 = H[6]*p[1] - H[5]*p[2];
     const float sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const float sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const float sg_o8 = H[5]*p[0] - H[4]*p[1];
     const float sg_o9 = H[4];
     const float sg_o10 = H[5];
     const float sg_o11 = H[6];
-    const float sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const float sg_o12 = H[10]*p[1] - H[9]*p[2];
     const float sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const float sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const float sg_o14 = H[9]*p[0] - H[8]*p[1];
     const float sg_o15 = H[8];
     const float sg_o16 = H[9];
     const float sg_o17 = H[10];

@@ -76,18 +76,18 @@ static inline void sg_so3_hat_f(const float w[3], float W[9])
  */
 static inline void sg_so3_vee(const double W[9], double w[3])
 {
-    const double sg_o0 = (1.0/2.0)*(-W[5] + W[7]);
+    const double sg_o0 = (1.0/2.0)*(W[7] - W[5]);
     const double sg_o1 = (1.0/2.0)*(W[2] - W[6]);
-    const double sg_o2 = (1.0/2.0)*(-W[1] + W[3]);
+    const double sg_o2 = (1.0/2.0)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
 }
 static inline void sg_so3_vee_f(const float W[9], float w[3])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-W[5] + W[7]);
+    const float sg_o0 = (1.0F/2.0F)*(W[7] - W[5]);
     const float sg_o1 = (1.0F/2.0F)*(W[2] - W[6]);
-    const float sg_o2 = (1.0F/2.0F)*(-W[1] + W[3]);
+    const float sg_o2 = (1.0F/2.0F)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -528,9 +528,9 @@ static inline void sg_se3_hat_f(const float T[6], float T_hat[16])
  */
 static inline void sg_se3_vee(const double T_hat[16], double T[6])
 {
-    const double sg_o0 = (1.0/2.0)*(-T_hat[6] + T_hat[9]);
+    const double sg_o0 = (1.0/2.0)*(T_hat[9] - T_hat[6]);
     const double sg_o1 = (1.0/2.0)*(T_hat[2] - T_hat[8]);
-    const double sg_o2 = (1.0/2.0)*(-T_hat[1] + T_hat[4]);
+    const double sg_o2 = (1.0/2.0)*(T_hat[4] - T_hat[1]);
     const double sg_o3 = T_hat[3];
     const double sg_o4 = T_hat[7];
     const double sg_o5 = T_hat[11];
@@ -543,9 +543,9 @@ static inline void sg_se3_vee(const double T_hat[16], double T[6])
 }
 static inline void sg_se3_vee_f(const float T_hat[16], float T[6])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-T_hat[6] + T_hat[9]);
+    const float sg_o0 = (1.0F/2.0F)*(T_hat[9] - T_hat[6]);
     const float sg_o1 = (1.0F/2.0F)*(T_hat[2] - T_hat[8]);
-    const float sg_o2 = (1.0F/2.0F)*(-T_hat[1] + T_hat[4]);
+    const float sg_o2 = (1.0F/2.0F)*(T_hat[4] - T_hat[1]);
     const float sg_o3 = T_hat[3];
     const float sg_o4 = T_hat[7];
     const float sg_o5 = T_hat[11];
@@ -665,9 +665,9 @@ static inline void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o6 = H[8];
     const double sg_o7 = H[9];
     const double sg_o8 = H[10];
-    const double sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const double sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const double sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const double sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const double sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const double sg_o11 = H[7]*H[10] - H[6]*H[11];
     const double sg_o12 = H[0];
     const double sg_o13 = H[1];
     const double sg_o14 = H[2];
@@ -677,9 +677,9 @@ static inline void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o18 = H[4];
     const double sg_o19 = H[5];
     const double sg_o20 = H[6];
-    const double sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const double sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const double sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const double sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const double sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const double sg_o23 = H[3]*H[6] - H[2]*H[7];
     const double sg_o24 = H[8];
     const double sg_o25 = H[9];
     const double sg_o26 = H[10];
@@ -731,9 +731,9 @@ static inline void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o6 = H[8];
     const float sg_o7 = H[9];
     const float sg_o8 = H[10];
-    const float sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const float sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const float sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const float sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const float sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const float sg_o11 = H[7]*H[10] - H[6]*H[11];
     const float sg_o12 = H[0];
     const float sg_o13 = H[1];
     const float sg_o14 = H[2];
@@ -743,9 +743,9 @@ static inline void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o18 = H[4];
     const float sg_o19 = H[5];
     const float sg_o20 = H[6];
-    const float sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const float sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const float sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const float sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const float sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const float sg_o23 = H[3]*H[6] - H[2]*H[7];
     const float sg_o24 = H[8];
     const float sg_o25 = H[9];
     const float sg_o26 = H[10];
@@ -1227,21 +1227,21 @@ static inline void sg_se3_compose_jacobians(const double H1[16], const double H2
     const double sg_o6 = H2[2];
     const double sg_o7 = H2[6];
     const double sg_o8 = H2[10];
-    const double sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const double sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const double sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const double sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const double sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const double sg_o12 = H2[0];
     const double sg_o13 = H2[4];
     const double sg_o14 = H2[8];
-    const double sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const double sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const double sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const double sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const double sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const double sg_o18 = H2[1];
     const double sg_o19 = H2[5];
     const double sg_o20 = H2[9];
-    const double sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const double sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const double sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const double sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const double sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const double sg_o24 = H2[2];
     const double sg_o25 = H2[6];
     const double sg_o26 = H2[10];
@@ -1330,21 +1330,21 @@ static inline void sg_se3_compose_jacobians_f(const float H1[16], const float H2
     const float sg_o6 = H2[2];
     const float sg_o7 = H2[6];
     const float sg_o8 = H2[10];
-    const float sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const float sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const float sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const float sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const float sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const float sg_o12 = H2[0];
     const float sg_o13 = H2[4];
     const float sg_o14 = H2[8];
-    const float sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const float sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const float sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const float sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const float sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const float sg_o18 = H2[1];
     const float sg_o19 = H2[5];
     const float sg_o20 = H2[9];
-    const float sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const float sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const float sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const float sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const float sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const float sg_o24 = H2[2];
     const float sg_o25 = H2[6];
     const float sg_o26 = H2[10];
@@ -1435,21 +1435,21 @@ static inline void sg_se3_compose_jacobians_f(const float H1[16], const float H2
  */
 static inline void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9])
 {
-    const double sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const double sg_o0 = H[2]*p[1] - H[1]*p[2];
     const double sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const double sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const double sg_o2 = H[1]*p[0] - H[0]*p[1];
     const double sg_o3 = H[0];
     const double sg_o4 = H[1];
     const double sg_o5 = H[2];
-    const double sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const double sg_o6 = H[6]*p[1] - H[5]*p[2];
     const double sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const double sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const double sg_o8 = H[5]*p[0] - H[4]*p[1];
     const double sg_o9 = H[4];
     const double sg_o10 = H[5];
     const double sg_o11 = H[6];
-    const double sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const double sg_o12 = H[10]*p[1] - H[9]*p[2];
     const double sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const double sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const double sg_o14 = H[9]*p[0] - H[8]*p[1];
     const double sg_o15 = H[8];
     const double sg_o16 = H[9];
     const double sg_o17 = H[10];
@@ -1492,21 +1492,21 @@ static inline void sg_se3_act_jacobians(const double H[16], const double p[3], d
 }
 static inline void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9])
 {
-    const float sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const float sg_o0 = H[2]*p[1] - H[1]*p[2];
     const float sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const float sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const float sg_o2 = H[1]*p[0] - H[0]*p[1];
     const float sg_o3 = H[0];
     const float sg_o4 = H[1];
     const float sg_o5 = H[2];
-    const float sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const float sg_o6 = H[6]*p[1] - H[5]*p[2];
     const float sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const float sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const float sg_o8 = H[5]*p[0] - H[4]*p[1];
     const float sg_o9 = H[4];
     const float sg_o10 = H[5];
     const float sg_o11 = H[6];
-    const float sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const float sg_o12 = H[10]*p[1] - H[9]*p[2];
     const float sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const float sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const float sg_o14 = H[9]*p[0] - H[8]*p[1];
     const float sg_o15 = H[8];
     const float sg_o16 = H[9];
     const float sg_o17 = H[10];

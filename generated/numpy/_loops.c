@@ -17,7 +17,7 @@
 #include "screwgen.h"
 
 /* Internal names are sg__*: a kernel is sg_<letter>..., so they cannot clash. */
-static const char sg__digest[] = "8979e4b2fa74d5e1";
+static const char sg__digest[] = "38d2b4f43cff7724";
 enum { sg__max_args = 4 };
 
 typedef void (*sg__loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);

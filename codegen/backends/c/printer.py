@@ -16,7 +16,7 @@ import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 
-from ...association import BalancedSums
+from ...association import Spelling
 from ..base import NamedSymbols
 
 
@@ -24,7 +24,7 @@ _FLT_MAX = float(np.finfo(np.float32).max)
 _FLT_TRUE_MIN = float(np.finfo(np.float32).smallest_subnormal)
 
 
-class ScrewgenC99Printer(NamedSymbols, BalancedSums, C99CodePrinter):
+class ScrewgenC99Printer(NamedSymbols, Spelling, C99CodePrinter):
     """C99 printer for one precision; ``names`` maps each symbol to the C expression for it."""
 
     def __init__(self, names: dict[sp.Symbol, str], single: bool = False, prefix: str = "sg"):

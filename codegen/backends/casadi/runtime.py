@@ -15,8 +15,21 @@ class _Kernel(_casadi.Function):
     """A kernel as a ``casadi.Function`` whose ``__doc__`` is the kernel's own."""
 
     def __init__(self, build):
-        super().__init__(*build())
+        super().__init__(*_built(build))
         self.__doc__ = build.__doc__
+
+
+def _built(build):
+    """``build()`` with CasADi's on-the-fly simplifications off (and the caller's setting back
+    after): SX would otherwise rewrite the kernel's operations as it builds them (a·(1/b) into
+    a/b, x − (x + y) into −y, c₁·(c₂·x) into (c₁c₂)·x), each a different rounding from the C's and
+    NumPy's, which compute the kernel's operations in the order written here."""
+    before = _casadi.GlobalOptions.getSimplificationOnTheFly()
+    _casadi.GlobalOptions.setSimplificationOnTheFly(False)
+    try:
+        return build()
+    finally:
+        _casadi.GlobalOptions.setSimplificationOnTheFly(before)
 
 
 def load(name):

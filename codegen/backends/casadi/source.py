@@ -1,10 +1,12 @@
 """The Python source that builds a kernel's ``casadi.Function`` over SX from its lowered expressions.
 
-Each SymPy node becomes one CasADi call: sums and products fold left over their arguments in
-SymPy's order, x**2 is x*x, other integer powers ``constpow``, square roots ``sqrt``, Piecewise
-nested ``if_else``, Min/Max a NaN-keeping ``if_else`` (never ``fmin``/``fmax``), numbers ``SX`` constants. A node used more than once
-is built once, into a local ``_nK`` (CasADi's SX does not merge equal nodes; sharing keeps the graph
-as small as the lowering made it); a node used once is written inline.
+Each node of the lowered code becomes one CasADi operation, grouped as the lowering associated it
+(:mod:`screwgen.codegen.association`): a binary sum ``a + b`` or ``a - b``, a binary product
+``a * b``, ``a / b`` or ``-a``, 1/x, square roots ``sqrt``, Piecewise nested ``if_else``, Min/Max
+a NaN-keeping ``if_else`` (never ``fmin``/``fmax``), numbers ``SX`` constants. So the Function
+performs the C's and NumPy's operations in their order. A node used more than once is built
+once, into a local ``_nK`` (CasADi's SX does not merge equal nodes; sharing keeps the graph as
+small as the lowering made it); a node used once is written inline.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ...association import is_neg, is_reciprocal
 from ...lowering import Lowered
 
 #: SymPy functions and the CasADi functions they become
@@ -56,6 +59,18 @@ class CasadiSource:
     outputs: tuple[tuple[str, int, int, tuple[tuple[int, int, str], ...]], ...]  # name, rows, cols, entries
 
 
+def _signed_pair(e: sp.Add) -> tuple:
+    """A binary sum's operands, a negated one second (spelled as a subtraction)."""
+    a, b = e.args
+    return (b, a) if is_neg(a) and not is_neg(b) else (a, b)
+
+
+def _quotient_pair(e: sp.Mul) -> tuple:
+    """A binary product's operands, a reciprocal second (spelled as a division)."""
+    a, b = e.args
+    return (b, a) if is_reciprocal(a) and not is_reciprocal(b) else (a, b)
+
+
 def _children(e) -> list:
     """The SymPy sub-expressions that ``e``'s CasADi call is built from, in order."""
     if isinstance(e, sp.Symbol) or e.is_Number or e.is_NumberSymbol or e in (sp.true, sp.false):
@@ -65,6 +80,14 @@ def _children(e) -> list:
         if x.is_Integer or x in (sp.Rational(1, 2), -sp.Rational(1, 2)):
             return [b]
         return [b, x]
+    if isinstance(e, sp.Add) and len(e.args) == 2:
+        a, b = _signed_pair(e)
+        return [a, b.args[1] if is_neg(b) else b]
+    if isinstance(e, sp.Mul) and len(e.args) == 2:
+        if e.args[0] is sp.S.NegativeOne:
+            return [e.args[1]]
+        a, b = _quotient_pair(e)
+        return [a, b.args[0] if is_reciprocal(b) else b]
     if isinstance(e, sp.Piecewise):
         out = [e.args[-1].expr]
         for ex, c in reversed(e.args[:-1]):
@@ -105,7 +128,19 @@ class _Printer:
                 return f"{CA}.SX(-{CA}.inf)"
             x = float(e) if not e.is_Integer or abs(e.p) < 2**1024 else math.copysign(math.inf, e.p)
             return f"{CA}.SX({x!r})" if math.isfinite(x) else f"{CA}.SX({'-' if x < 0 else ''}{CA}.inf)"
-        if isinstance(e, (sp.Add, sp.Mul)):
+        if isinstance(e, sp.Add) and len(e.args) == 2:  # the lowering's binary nodes
+            a, b = _signed_pair(e)
+            if is_neg(b):
+                return f"({self(a)} - {self(b.args[1])})"
+            return f"({self(a)} + {self(b)})"
+        if isinstance(e, sp.Mul) and len(e.args) == 2:
+            if e.args[0] is sp.S.NegativeOne:
+                return f"(-{self(e.args[1])})"
+            a, b = _quotient_pair(e)
+            if is_reciprocal(b):
+                return f"({self(a)} / {self(b.args[0])})"
+            return f"({self(a)} * {self(b)})"
+        if isinstance(e, (sp.Add, sp.Mul)):  # a constant subexpression, as SymPy holds it
             op = " + " if isinstance(e, sp.Add) else " * "
             args = [self(a) for a in e.args]
             code = "(" + op.join(args[:FOLD]) + ")"  # Python folds left

@@ -29,4 +29,4 @@ def builder_source(low: Lowered, summary: str = "", doc: tuple[str, ...] = ()) -
 def casadi_function(low: Lowered) -> ca.Function:
     namespace = {"_casadi": ca, "_square": runtime._square}
     exec(compile(builder_source(low), f"<casadi builder of {low.kernel.name}>", "exec"), namespace)
-    return ca.Function(*namespace[f"_build_{low.kernel.name}"]())
+    return ca.Function(*runtime._built(namespace[f"_build_{low.kernel.name}"]))

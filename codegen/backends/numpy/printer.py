@@ -11,11 +11,11 @@ import math
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from ...association import BalancedSums
+from ...association import Spelling
 from ..base import NamedSymbols
 
 
-class ScrewgenNumPyPrinter(NamedSymbols, BalancedSums, NumPyPrinter):
+class ScrewgenNumPyPrinter(NamedSymbols, Spelling, NumPyPrinter):
     """NumPy printer; ``names`` maps each symbol to the Python expression for it."""
 
     _module = "numpy"
