@@ -172,9 +172,9 @@ void sg_so3_hat_f(const float w[3], float W[9])
 /* sg_so3_vee: documented in screwgen.h. */
 void sg_so3_vee(const double W[9], double w[3])
 {
-    const double sg_o0 = (1.0/2.0)*(-W[5] + W[7]);
+    const double sg_o0 = (1.0/2.0)*(W[7] - W[5]);
     const double sg_o1 = (1.0/2.0)*(W[2] - W[6]);
-    const double sg_o2 = (1.0/2.0)*(-W[1] + W[3]);
+    const double sg_o2 = (1.0/2.0)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -183,9 +183,9 @@ void sg_so3_vee(const double W[9], double w[3])
 /* sg_so3_vee_f: documented in screwgen.h. */
 void sg_so3_vee_f(const float W[9], float w[3])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-W[5] + W[7]);
+    const float sg_o0 = (1.0F/2.0F)*(W[7] - W[5]);
     const float sg_o1 = (1.0F/2.0F)*(W[2] - W[6]);
-    const float sg_o2 = (1.0F/2.0F)*(-W[1] + W[3]);
+    const float sg_o2 = (1.0F/2.0F)*(W[3] - W[1]);
     w[0] = sg_o0;
     w[1] = sg_o1;
     w[2] = sg_o2;
@@ -564,9 +564,9 @@ void sg_se3_hat_f(const float T[6], float T_hat[16])
 /* sg_se3_vee: documented in screwgen.h. */
 void sg_se3_vee(const double T_hat[16], double T[6])
 {
-    const double sg_o0 = (1.0/2.0)*(-T_hat[6] + T_hat[9]);
+    const double sg_o0 = (1.0/2.0)*(T_hat[9] - T_hat[6]);
     const double sg_o1 = (1.0/2.0)*(T_hat[2] - T_hat[8]);
-    const double sg_o2 = (1.0/2.0)*(-T_hat[1] + T_hat[4]);
+    const double sg_o2 = (1.0/2.0)*(T_hat[4] - T_hat[1]);
     const double sg_o3 = T_hat[3];
     const double sg_o4 = T_hat[7];
     const double sg_o5 = T_hat[11];
@@ -581,9 +581,9 @@ void sg_se3_vee(const double T_hat[16], double T[6])
 /* sg_se3_vee_f: documented in screwgen.h. */
 void sg_se3_vee_f(const float T_hat[16], float T[6])
 {
-    const float sg_o0 = (1.0F/2.0F)*(-T_hat[6] + T_hat[9]);
+    const float sg_o0 = (1.0F/2.0F)*(T_hat[9] - T_hat[6]);
     const float sg_o1 = (1.0F/2.0F)*(T_hat[2] - T_hat[8]);
-    const float sg_o2 = (1.0F/2.0F)*(-T_hat[1] + T_hat[4]);
+    const float sg_o2 = (1.0F/2.0F)*(T_hat[4] - T_hat[1]);
     const float sg_o3 = T_hat[3];
     const float sg_o4 = T_hat[7];
     const float sg_o5 = T_hat[11];
@@ -681,9 +681,9 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o6 = H[8];
     const double sg_o7 = H[9];
     const double sg_o8 = H[10];
-    const double sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const double sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const double sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const double sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const double sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const double sg_o11 = H[7]*H[10] - H[6]*H[11];
     const double sg_o12 = H[0];
     const double sg_o13 = H[1];
     const double sg_o14 = H[2];
@@ -693,9 +693,9 @@ void sg_se3_adjoint(const double H[16], double Ad[36])
     const double sg_o18 = H[4];
     const double sg_o19 = H[5];
     const double sg_o20 = H[6];
-    const double sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const double sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const double sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const double sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const double sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const double sg_o23 = H[3]*H[6] - H[2]*H[7];
     const double sg_o24 = H[8];
     const double sg_o25 = H[9];
     const double sg_o26 = H[10];
@@ -749,9 +749,9 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o6 = H[8];
     const float sg_o7 = H[9];
     const float sg_o8 = H[10];
-    const float sg_o9 = -H[4]*H[11] + H[7]*H[8];
-    const float sg_o10 = -H[5]*H[11] + H[7]*H[9];
-    const float sg_o11 = -H[6]*H[11] + H[7]*H[10];
+    const float sg_o9 = H[7]*H[8] - H[4]*H[11];
+    const float sg_o10 = H[7]*H[9] - H[5]*H[11];
+    const float sg_o11 = H[7]*H[10] - H[6]*H[11];
     const float sg_o12 = H[0];
     const float sg_o13 = H[1];
     const float sg_o14 = H[2];
@@ -761,9 +761,9 @@ void sg_se3_adjoint_f(const float H[16], float Ad[36])
     const float sg_o18 = H[4];
     const float sg_o19 = H[5];
     const float sg_o20 = H[6];
-    const float sg_o21 = -H[0]*H[7] + H[3]*H[4];
-    const float sg_o22 = -H[1]*H[7] + H[3]*H[5];
-    const float sg_o23 = -H[2]*H[7] + H[3]*H[6];
+    const float sg_o21 = H[3]*H[4] - H[0]*H[7];
+    const float sg_o22 = H[3]*H[5] - H[1]*H[7];
+    const float sg_o23 = H[3]*H[6] - H[2]*H[7];
     const float sg_o24 = H[8];
     const float sg_o25 = H[9];
     const float sg_o26 = H[10];
@@ -942,7 +942,7 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
             sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
             sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
             sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
+            sg_t14 = ((1.0/(sqrt(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13))));
         }
         sg_o3 = (sg_t11*sg_t14);
         sg_o4 = (sg_t12*sg_t14);
@@ -957,12 +957,12 @@ void sg_screw_axis(const double T[6], double point[3], double direction[3], doub
         sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
         sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
         sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+        const double sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
         const double sg_t7 = sg_t2*((1.0/sg_t6));
-        const double sg_t15 = ((1.0/sqrt(sg_t6)));
-        sg_o0 = (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4));
+        const double sg_t15 = ((1.0/(sqrt(sg_t6))));
+        sg_o0 = (sg_t7*(T[5]*sg_t4 - T[4]*sg_t3));
         sg_o1 = (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5));
-        sg_o2 = (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5));
+        sg_o2 = (sg_t7*(T[4]*sg_t5 - T[3]*sg_t4));
         sg_o3 = (sg_t15*sg_t5);
         sg_o4 = (sg_t15*sg_t4);
         sg_o5 = (sg_t15*sg_t3);
@@ -1020,7 +1020,7 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
             sg_t11 = ((T[3]*sg_t10 < -1) ? (-1) : (T[3]*sg_t10));
             sg_t12 = ((T[4]*sg_t10 < -1) ? (-1) : (T[4]*sg_t10));
             sg_t13 = ((T[5]*sg_t10 < -1) ? (-1) : (T[5]*sg_t10));
-            sg_t14 = ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
+            sg_t14 = ((1.0F/(sqrtf(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13))));
         }
         sg_o3 = (sg_t11*sg_t14);
         sg_o4 = (sg_t12*sg_t14);
@@ -1035,12 +1035,12 @@ void sg_screw_axis_f(const float T[6], float point[3], float direction[3], float
         sg_t3 = ((T[2]*sg_t2 < -1) ? (-1) : (T[2]*sg_t2));
         sg_t4 = ((T[1]*sg_t2 < -1) ? (-1) : (T[1]*sg_t2));
         sg_t5 = ((T[0]*sg_t2 < -1) ? (-1) : (T[0]*sg_t2));
-        const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+        const float sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
         const float sg_t7 = sg_t2*((1.0F/sg_t6));
-        const float sg_t15 = ((1.0F/sqrtf(sg_t6)));
-        sg_o0 = (sg_t7*(-T[4]*sg_t3 + T[5]*sg_t4));
+        const float sg_t15 = ((1.0F/(sqrtf(sg_t6))));
+        sg_o0 = (sg_t7*(T[5]*sg_t4 - T[4]*sg_t3));
         sg_o1 = (sg_t7*(T[3]*sg_t3 - T[5]*sg_t5));
-        sg_o2 = (sg_t7*(-T[3]*sg_t4 + T[4]*sg_t5));
+        sg_o2 = (sg_t7*(T[4]*sg_t5 - T[3]*sg_t4));
         sg_o3 = (sg_t15*sg_t5);
         sg_o4 = (sg_t15*sg_t4);
         sg_o5 = (sg_t15*sg_t3);
@@ -1098,7 +1098,7 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
             sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
             sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
             sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = ((1.0/sqrt((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
+            sg_t14 = ((1.0/(sqrt(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13))));
         }
         sg_o3 = (sg_t11*sg_t14);
         sg_o4 = (sg_t12*sg_t14);
@@ -1113,12 +1113,12 @@ void sg_wrench_axis(const double W[6], double point[3], double direction[3], dou
         sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
         sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
         sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const double sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+        const double sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
         const double sg_t7 = sg_t2*((1.0/sg_t6));
-        const double sg_t15 = ((1.0/sqrt(sg_t6)));
-        sg_o0 = (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4));
+        const double sg_t15 = ((1.0/(sqrt(sg_t6))));
+        sg_o0 = (sg_t7*(W[2]*sg_t4 - W[1]*sg_t3));
         sg_o1 = (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5));
-        sg_o2 = (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5));
+        sg_o2 = (sg_t7*(W[1]*sg_t5 - W[0]*sg_t4));
         sg_o3 = (sg_t15*sg_t5);
         sg_o4 = (sg_t15*sg_t4);
         sg_o5 = (sg_t15*sg_t3);
@@ -1176,7 +1176,7 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
             sg_t11 = ((W[0]*sg_t10 < -1) ? (-1) : (W[0]*sg_t10));
             sg_t12 = ((W[1]*sg_t10 < -1) ? (-1) : (W[1]*sg_t10));
             sg_t13 = ((W[2]*sg_t10 < -1) ? (-1) : (W[2]*sg_t10));
-            sg_t14 = ((1.0F/sqrtf((sg_t11*sg_t11) + (sg_t12*sg_t12) + (sg_t13*sg_t13))));
+            sg_t14 = ((1.0F/(sqrtf(sg_t11*sg_t11 + sg_t12*sg_t12 + sg_t13*sg_t13))));
         }
         sg_o3 = (sg_t11*sg_t14);
         sg_o4 = (sg_t12*sg_t14);
@@ -1191,12 +1191,12 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
         sg_t3 = ((W[5]*sg_t2 < -1) ? (-1) : (W[5]*sg_t2));
         sg_t4 = ((W[4]*sg_t2 < -1) ? (-1) : (W[4]*sg_t2));
         sg_t5 = ((W[3]*sg_t2 < -1) ? (-1) : (W[3]*sg_t2));
-        const float sg_t6 = (sg_t3*sg_t3) + (sg_t4*sg_t4) + (sg_t5*sg_t5);
+        const float sg_t6 = sg_t3*sg_t3 + sg_t4*sg_t4 + sg_t5*sg_t5;
         const float sg_t7 = sg_t2*((1.0F/sg_t6));
-        const float sg_t15 = ((1.0F/sqrtf(sg_t6)));
-        sg_o0 = (sg_t7*(-W[1]*sg_t3 + W[2]*sg_t4));
+        const float sg_t15 = ((1.0F/(sqrtf(sg_t6))));
+        sg_o0 = (sg_t7*(W[2]*sg_t4 - W[1]*sg_t3));
         sg_o1 = (sg_t7*(W[0]*sg_t3 - W[2]*sg_t5));
-        sg_o2 = (sg_t7*(-W[0]*sg_t4 + W[1]*sg_t5));
+        sg_o2 = (sg_t7*(W[1]*sg_t5 - W[0]*sg_t4));
         sg_o3 = (sg_t15*sg_t5);
         sg_o4 = (sg_t15*sg_t4);
         sg_o5 = (sg_t15*sg_t3);
@@ -1214,16 +1214,16 @@ void sg_wrench_axis_f(const float W[6], float point[3], float direction[3], floa
 /* sg_so3_exp: documented in screwgen.h. */
 void sg_so3_exp(const double w[3], double R[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
     double sg_t9;
     double sg_t11;
     if (sg_t4) {
         sg_t9 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
+        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - (1.0/39916800.0)*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
     } else {
         const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
         const double sg_t6 = sqrt(sg_t5);
@@ -1233,7 +1233,7 @@ void sg_so3_exp(const double w[3], double R[9])
         sg_t9 = (2*(sg_t8*sg_t8)/sg_t5);
         sg_t11 = (2*sg_t8*sg_sc0.c/sg_t6);
     }
-    const double sg_t10 = -sg_t3*sg_t9 + 1;
+    const double sg_t10 = 1 - sg_t3*sg_t9;
     const double sg_t12 = sg_t11*w[2];
     const double sg_t13 = sg_t9*w[0];
     const double sg_t14 = sg_t13*w[1];
@@ -1243,12 +1243,12 @@ void sg_so3_exp(const double w[3], double R[9])
     const double sg_t18 = sg_t9*w[1];
     const double sg_t19 = sg_t18*w[2];
     const double sg_o0 = sg_t0*sg_t9 + sg_t10;
-    const double sg_o1 = -sg_t12 + sg_t14;
+    const double sg_o1 = sg_t14 - sg_t12;
     const double sg_o2 = sg_t15 + sg_t16;
     const double sg_o3 = sg_t12 + sg_t14;
     const double sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const double sg_o5 = -sg_t17 + sg_t19;
-    const double sg_o6 = -sg_t15 + sg_t16;
+    const double sg_o5 = sg_t19 - sg_t17;
+    const double sg_o6 = sg_t16 - sg_t15;
     const double sg_o7 = sg_t17 + sg_t19;
     const double sg_o8 = sg_t10 + sg_t2*sg_t9;
     R[0] = sg_o0;
@@ -1265,16 +1265,16 @@ void sg_so3_exp(const double w[3], double R[9])
 /* sg_so3_exp_f: documented in screwgen.h. */
 void sg_so3_exp_f(const float w[3], float R[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
     float sg_t9;
     float sg_t11;
     if (sg_t4) {
         sg_t9 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
+        sg_t11 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - (1.0F/39916800.0F)*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
     } else {
         const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
         const float sg_t6 = sqrtf(sg_t5);
@@ -1284,7 +1284,7 @@ void sg_so3_exp_f(const float w[3], float R[9])
         sg_t9 = (2*(sg_t8*sg_t8)/sg_t5);
         sg_t11 = (2*sg_t8*sg_sc0.c/sg_t6);
     }
-    const float sg_t10 = -sg_t3*sg_t9 + 1;
+    const float sg_t10 = 1 - sg_t3*sg_t9;
     const float sg_t12 = sg_t11*w[2];
     const float sg_t13 = sg_t9*w[0];
     const float sg_t14 = sg_t13*w[1];
@@ -1294,12 +1294,12 @@ void sg_so3_exp_f(const float w[3], float R[9])
     const float sg_t18 = sg_t9*w[1];
     const float sg_t19 = sg_t18*w[2];
     const float sg_o0 = sg_t0*sg_t9 + sg_t10;
-    const float sg_o1 = -sg_t12 + sg_t14;
+    const float sg_o1 = sg_t14 - sg_t12;
     const float sg_o2 = sg_t15 + sg_t16;
     const float sg_o3 = sg_t12 + sg_t14;
     const float sg_o4 = sg_t1*sg_t9 + sg_t10;
-    const float sg_o5 = -sg_t17 + sg_t19;
-    const float sg_o6 = -sg_t15 + sg_t16;
+    const float sg_o5 = sg_t19 - sg_t17;
+    const float sg_o6 = sg_t16 - sg_t15;
     const float sg_o7 = sg_t17 + sg_t19;
     const float sg_o8 = sg_t10 + sg_t2*sg_t9;
     R[0] = sg_o0;
@@ -1318,8 +1318,8 @@ void sg_so3_log(const double R[9], double w[3])
 {
     const double sg_t0 = R[2] - R[6];
     const double sg_t4 = R[0] + R[8];
-    const double sg_t9 = -R[1] + R[3];
-    const double sg_t14 = -R[5] + R[7];
+    const double sg_t9 = R[3] - R[1];
+    const double sg_t14 = R[7] - R[5];
     const double sg_t17 = R[4] + sg_t4;
     const int sg_t19 = sg_t17 < 1;
     const double sg_t22 = sg_t17 - 1;
@@ -1347,12 +1347,12 @@ void sg_so3_log(const double R[9], double w[3])
         sg_o1 = sg_t26*(sg_t8);
         sg_o2 = sg_t26*(sg_t13);
     } else {
-        const double sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
+        const double sg_t20 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
         double sg_t26;
         if (sg_t20 < (1.0/100.0)*(sg_t22*sg_t22)) {
             const double sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
             const double sg_t25 = sg_t20/(sg_t24*sg_t24);
-            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0/13.0 - 1.0/15.0*sg_t25) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t24));
+            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0/13.0 - (1.0/15.0)*sg_t25) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t24));
         } else {
             const double sg_t21 = sqrt(((sg_t20 < 1.0e-36) ? (1.0e-36) : (sg_t20)));
             const double sg_t23 = sg__atan2((sg_t21), sg_t22);
@@ -1372,8 +1372,8 @@ void sg_so3_log_f(const float R[9], float w[3])
 {
     const float sg_t0 = R[2] - R[6];
     const float sg_t4 = R[0] + R[8];
-    const float sg_t9 = -R[1] + R[3];
-    const float sg_t14 = -R[5] + R[7];
+    const float sg_t9 = R[3] - R[1];
+    const float sg_t14 = R[7] - R[5];
     const float sg_t17 = R[4] + sg_t4;
     const int sg_t19 = sg_t17 < 1;
     const float sg_t22 = sg_t17 - 1;
@@ -1401,12 +1401,12 @@ void sg_so3_log_f(const float R[9], float w[3])
         sg_o1 = sg_t26*(sg_t8);
         sg_o2 = sg_t26*(sg_t13);
     } else {
-        const float sg_t20 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
+        const float sg_t20 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
         float sg_t26;
         if (sg_t20 < (1.0F/100.0F)*(sg_t22*sg_t22)) {
             const float sg_t24 = ((sg_t22 < 1) ? (1) : (sg_t22));
             const float sg_t25 = sg_t20/(sg_t24*sg_t24);
-            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0F/13.0F - 1.0F/15.0F*sg_t25) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t24));
+            sg_t26 = (((sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(sg_t25*(1.0F/13.0F - (1.0F/15.0F)*sg_t25) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t24));
         } else {
             const float sg_t21 = sqrtf(((sg_t20 < 1.0e-36F) ? (1.0e-36F) : (sg_t20)));
             const float sg_t23 = atan2f((sg_t21), sg_t22);
@@ -1424,9 +1424,9 @@ void sg_so3_log_f(const float R[9], float w[3])
 /* sg_se3_exp: documented in screwgen.h. */
 void sg_se3_exp(const double T[6], double H[16])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
     const double sg_t24 = T[1]*T[2];
@@ -1435,7 +1435,7 @@ void sg_se3_exp(const double T[6], double H[16])
     double sg_t19;
     if (sg_t4) {
         sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t3) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - 1.0/39916800.0*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
+        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/362880.0 - (1.0/39916800.0)*sg_t3) - 1.0/5040.0) + 1.0/120.0) - 1.0/6.0) + 1);
         sg_t19 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0/39916800.0 - 1.6059043836821615e-10*sg_t3) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
     } else {
         const double sg_t5 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
@@ -1449,26 +1449,26 @@ void sg_se3_exp(const double T[6], double H[16])
         sg_t13 = (sg_t12);
         sg_t19 = (sg_t6*(1 - sg_t12));
     }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t11 = 1 - sg_t10*sg_t3;
     const double sg_t14 = T[2]*sg_t13;
     const double sg_t15 = T[0]*sg_t10;
     const double sg_t16 = T[1]*sg_t15;
     const double sg_t17 = T[1]*sg_t13;
     const double sg_t18 = T[2]*sg_t15;
     const double sg_t20 = T[5]*sg_t10 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
-    const double sg_t21 = T[4]*sg_t10 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const double sg_t21 = T[4]*sg_t10 + sg_t19*(T[2]*T[3] - T[0]*T[5]);
     const double sg_t22 = T[0]*sg_t13;
     const double sg_t23 = T[3]*sg_t10 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
     const double sg_t25 = sg_t10*sg_t24;
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t14 + sg_t16;
+    const double sg_o1 = sg_t16 - sg_t14;
     const double sg_o2 = sg_t17 + sg_t18;
     const double sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const double sg_o4 = sg_t14 + sg_t16;
     const double sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o6 = -sg_t22 + sg_t25;
+    const double sg_o6 = sg_t25 - sg_t22;
     const double sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
-    const double sg_o8 = -sg_t17 + sg_t18;
+    const double sg_o8 = sg_t18 - sg_t17;
     const double sg_o9 = sg_t22 + sg_t25;
     const double sg_o10 = sg_t10*sg_t2 + sg_t11;
     const double sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
@@ -1493,9 +1493,9 @@ void sg_se3_exp(const double T[6], double H[16])
 /* sg_se3_exp_f: documented in screwgen.h. */
 void sg_se3_exp_f(const float T[6], float H[16])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
     const float sg_t24 = T[1]*T[2];
@@ -1504,7 +1504,7 @@ void sg_se3_exp_f(const float T[6], float H[16])
     float sg_t19;
     if (sg_t4) {
         sg_t10 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/3628800.0F - 2.0876757e-9F*sg_t3) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - 1.0F/39916800.0F*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
+        sg_t13 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/362880.0F - (1.0F/39916800.0F)*sg_t3) - 1.0F/5040.0F) + 1.0F/120.0F) - 1.0F/6.0F) + 1);
         sg_t19 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(1.0F/39916800.0F - 1.60590438e-10F*sg_t3) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
     } else {
         const float sg_t5 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
@@ -1518,26 +1518,26 @@ void sg_se3_exp_f(const float T[6], float H[16])
         sg_t13 = (sg_t12);
         sg_t19 = (sg_t6*(1 - sg_t12));
     }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t11 = 1 - sg_t10*sg_t3;
     const float sg_t14 = T[2]*sg_t13;
     const float sg_t15 = T[0]*sg_t10;
     const float sg_t16 = T[1]*sg_t15;
     const float sg_t17 = T[1]*sg_t13;
     const float sg_t18 = T[2]*sg_t15;
     const float sg_t20 = T[5]*sg_t10 + sg_t19*(T[0]*T[4] - T[1]*T[3]);
-    const float sg_t21 = T[4]*sg_t10 + sg_t19*(-T[0]*T[5] + T[2]*T[3]);
+    const float sg_t21 = T[4]*sg_t10 + sg_t19*(T[2]*T[3] - T[0]*T[5]);
     const float sg_t22 = T[0]*sg_t13;
     const float sg_t23 = T[3]*sg_t10 + sg_t19*(T[1]*T[5] - T[2]*T[4]);
     const float sg_t25 = sg_t10*sg_t24;
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t14 + sg_t16;
+    const float sg_o1 = sg_t16 - sg_t14;
     const float sg_o2 = sg_t17 + sg_t18;
     const float sg_o3 = T[1]*sg_t20 + T[3] - T[2]*sg_t21;
     const float sg_o4 = sg_t14 + sg_t16;
     const float sg_o5 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o6 = -sg_t22 + sg_t25;
+    const float sg_o6 = sg_t25 - sg_t22;
     const float sg_o7 = T[2]*sg_t23 + T[4] - T[0]*sg_t20;
-    const float sg_o8 = -sg_t17 + sg_t18;
+    const float sg_o8 = sg_t18 - sg_t17;
     const float sg_o9 = sg_t22 + sg_t25;
     const float sg_o10 = sg_t10*sg_t2 + sg_t11;
     const float sg_o11 = T[0]*sg_t21 + T[5] - T[1]*sg_t23;
@@ -1564,8 +1564,8 @@ void sg_se3_log(const double H[16], double T[6])
 {
     const double sg_t0 = H[2] - H[8];
     const double sg_t4 = H[0] + H[10];
-    const double sg_t9 = -H[1] + H[4];
-    const double sg_t14 = -H[6] + H[9];
+    const double sg_t9 = H[4] - H[1];
+    const double sg_t14 = H[9] - H[6];
     const double sg_t17 = H[5] + sg_t4;
     const int sg_t20 = sg_t17 < 1;
     const double sg_t24 = sg_t17 - 1;
@@ -1599,35 +1599,35 @@ void sg_se3_log(const double H[16], double T[6])
         sg_t29 = (sg_t16);
         sg_t30 = (sg_t8);
         sg_t31 = sg_t28*(sg_t13);
-        sg_t32 = (sg_t25*sg_t25);
-        sg_t33 = ((-1.0/2.0*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) + 1)/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
+        sg_t32 = sg_t25*sg_t25;
+        sg_t33 = ((1 - (1.0/2.0)*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))))/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
     } else {
-        const double sg_t21 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
+        const double sg_t21 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
         const double sg_t22 = sqrt(((sg_t21 < 1.0e-36) ? (1.0e-36) : (sg_t21)));
         sg_t23 = (sg_t22);
         sg_t25 = sg__atan2(sg_t23, sg_t24);
         sg_t29 = (sg_t14);
         sg_t30 = (sg_t0);
-        sg_t32 = (sg_t25*sg_t25);
+        sg_t32 = sg_t25*sg_t25;
         if (sg_t21 < (1.0/100.0)*(sg_t24*sg_t24)) {
             const double sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
             const double sg_t27 = sg_t21/(sg_t26*sg_t26);
-            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0/13.0 - 1.0/15.0*sg_t27) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t26));
+            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0/13.0 - (1.0/15.0)*sg_t27) - 1.0/11.0) + 1.0/9.0) - 1.0/7.0) + 1.0/5.0) - 1.0/3.0) + 1)/sg_t26));
         } else {
             sg_t28 = ((sg_t25/sg_t22));
         }
         sg_t31 = sg_t28*(sg_t9);
         if (sg_t17 > 2961.0/1000.0) {
-            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*((5.2841901386874932e-10)*sg_t32 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
+            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*(5.2841901386874932e-10*sg_t32 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
         } else {
-            sg_t33 = ((-1.0/2.0*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36) ? (1.0e-36) : (sg_t23))) + 1)/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
+            sg_t33 = ((1 - (1.0/2.0)*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36) ? (1.0e-36) : (sg_t23))))/((sg_t32 < 1.0e-36) ? (1.0e-36) : (sg_t32)));
         }
     }
     const double sg_t34 = sg_t28*sg_t29;
     const double sg_t35 = sg_t28*sg_t30;
-    const double sg_t36 = -1.0/2.0*H[11] + sg_t33*(-H[3]*sg_t35 + H[7]*sg_t34);
-    const double sg_t37 = -1.0/2.0*H[7] + sg_t33*(H[3]*sg_t31 - H[11]*sg_t34);
-    const double sg_t38 = -1.0/2.0*H[3] + sg_t33*(-H[7]*sg_t31 + H[11]*sg_t35);
+    const double sg_t36 = sg_t33*(H[7]*sg_t34 - H[3]*sg_t35) - (1.0/2.0)*H[11];
+    const double sg_t37 = sg_t33*(H[3]*sg_t31 - H[11]*sg_t34) - (1.0/2.0)*H[7];
+    const double sg_t38 = sg_t33*(H[11]*sg_t35 - H[7]*sg_t31) - (1.0/2.0)*H[3];
     const double sg_o0 = sg_t34;
     const double sg_o1 = sg_t35;
     const double sg_o2 = sg_t31;
@@ -1647,8 +1647,8 @@ void sg_se3_log_f(const float H[16], float T[6])
 {
     const float sg_t0 = H[2] - H[8];
     const float sg_t4 = H[0] + H[10];
-    const float sg_t9 = -H[1] + H[4];
-    const float sg_t14 = -H[6] + H[9];
+    const float sg_t9 = H[4] - H[1];
+    const float sg_t14 = H[9] - H[6];
     const float sg_t17 = H[5] + sg_t4;
     const int sg_t20 = sg_t17 < 1;
     const float sg_t24 = sg_t17 - 1;
@@ -1682,35 +1682,35 @@ void sg_se3_log_f(const float H[16], float T[6])
         sg_t29 = (sg_t16);
         sg_t30 = (sg_t8);
         sg_t31 = sg_t28*(sg_t13);
-        sg_t32 = (sg_t25*sg_t25);
-        sg_t33 = ((-1.0F/2.0F*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))) + 1)/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
+        sg_t32 = sg_t25*sg_t25;
+        sg_t33 = ((1 - (1.0F/2.0F)*sg_t25*(sg_t23/((sg_t18 < 1) ? (1) : (sg_t18))))/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
     } else {
-        const float sg_t21 = (sg_t0*sg_t0) + (sg_t14*sg_t14) + (sg_t9*sg_t9);
+        const float sg_t21 = sg_t0*sg_t0 + sg_t14*sg_t14 + sg_t9*sg_t9;
         const float sg_t22 = sqrtf(((sg_t21 < 1.0e-36F) ? (1.0e-36F) : (sg_t21)));
         sg_t23 = (sg_t22);
         sg_t25 = atan2f(sg_t23, sg_t24);
         sg_t29 = (sg_t14);
         sg_t30 = (sg_t0);
-        sg_t32 = (sg_t25*sg_t25);
+        sg_t32 = sg_t25*sg_t25;
         if (sg_t21 < (1.0F/100.0F)*(sg_t24*sg_t24)) {
             const float sg_t26 = ((sg_t24 < 1) ? (1) : (sg_t24));
             const float sg_t27 = sg_t21/(sg_t26*sg_t26);
-            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0F/13.0F - 1.0F/15.0F*sg_t27) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t26));
+            sg_t28 = (((sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(sg_t27*(1.0F/13.0F - (1.0F/15.0F)*sg_t27) - 1.0F/11.0F) + 1.0F/9.0F) - 1.0F/7.0F) + 1.0F/5.0F) - 1.0F/3.0F) + 1)/sg_t26));
         } else {
             sg_t28 = ((sg_t25/sg_t22));
         }
         sg_t31 = sg_t28*(sg_t9);
         if (sg_t17 > 2961.0F/1000.0F) {
-            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*((5.28419014e-10F)*sg_t32 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
+            sg_t33 = (sg_t32*(sg_t32*(sg_t32*(sg_t32*(5.28419014e-10F*sg_t32 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
         } else {
-            sg_t33 = ((-1.0F/2.0F*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36F) ? (1.0e-36F) : (sg_t23))) + 1)/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
+            sg_t33 = ((1 - (1.0F/2.0F)*sg_t25*((sg_t17 + 1)/((sg_t23 < 1.0e-36F) ? (1.0e-36F) : (sg_t23))))/((sg_t32 < 1.0e-36F) ? (1.0e-36F) : (sg_t32)));
         }
     }
     const float sg_t34 = sg_t28*sg_t29;
     const float sg_t35 = sg_t28*sg_t30;
-    const float sg_t36 = -1.0F/2.0F*H[11] + sg_t33*(-H[3]*sg_t35 + H[7]*sg_t34);
-    const float sg_t37 = -1.0F/2.0F*H[7] + sg_t33*(H[3]*sg_t31 - H[11]*sg_t34);
-    const float sg_t38 = -1.0F/2.0F*H[3] + sg_t33*(-H[7]*sg_t31 + H[11]*sg_t35);
+    const float sg_t36 = sg_t33*(H[7]*sg_t34 - H[3]*sg_t35) - (1.0F/2.0F)*H[11];
+    const float sg_t37 = sg_t33*(H[3]*sg_t31 - H[11]*sg_t34) - (1.0F/2.0F)*H[7];
+    const float sg_t38 = sg_t33*(H[11]*sg_t35 - H[7]*sg_t31) - (1.0F/2.0F)*H[3];
     const float sg_o0 = sg_t34;
     const float sg_o1 = sg_t35;
     const float sg_o2 = sg_t31;
@@ -1852,9 +1852,9 @@ void sg_se3_ad_f(const float T[6], float ad[36])
 /* sg_so3_left_jacobian: documented in screwgen.h. */
 void sg_so3_left_jacobian(const double w[3], double J[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
     double sg_t10;
@@ -1872,7 +1872,7 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
         sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
         sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
     }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t11 = 1 - sg_t10*sg_t3;
     const double sg_t13 = sg_t12*w[2];
     const double sg_t14 = sg_t10*w[0];
     const double sg_t15 = sg_t14*w[1];
@@ -1882,12 +1882,12 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
     const double sg_t19 = sg_t10*w[1];
     const double sg_t20 = sg_t19*w[2];
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const double sg_o1 = -sg_t13 + sg_t15;
+    const double sg_o1 = sg_t15 - sg_t13;
     const double sg_o2 = sg_t16 + sg_t17;
     const double sg_o3 = sg_t13 + sg_t15;
     const double sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const double sg_o5 = -sg_t18 + sg_t20;
-    const double sg_o6 = -sg_t16 + sg_t17;
+    const double sg_o5 = sg_t20 - sg_t18;
+    const double sg_o6 = sg_t17 - sg_t16;
     const double sg_o7 = sg_t18 + sg_t20;
     const double sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
@@ -1904,9 +1904,9 @@ void sg_so3_left_jacobian(const double w[3], double J[9])
 /* sg_so3_left_jacobian_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_f(const float w[3], float J[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
     float sg_t10;
@@ -1924,7 +1924,7 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
         sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
         sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
     }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t11 = 1 - sg_t10*sg_t3;
     const float sg_t13 = sg_t12*w[2];
     const float sg_t14 = sg_t10*w[0];
     const float sg_t15 = sg_t14*w[1];
@@ -1934,12 +1934,12 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
     const float sg_t19 = sg_t10*w[1];
     const float sg_t20 = sg_t19*w[2];
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
-    const float sg_o1 = -sg_t13 + sg_t15;
+    const float sg_o1 = sg_t15 - sg_t13;
     const float sg_o2 = sg_t16 + sg_t17;
     const float sg_o3 = sg_t13 + sg_t15;
     const float sg_o4 = sg_t1*sg_t10 + sg_t11;
-    const float sg_o5 = -sg_t18 + sg_t20;
-    const float sg_o6 = -sg_t16 + sg_t17;
+    const float sg_o5 = sg_t20 - sg_t18;
+    const float sg_o6 = sg_t17 - sg_t16;
     const float sg_o7 = sg_t18 + sg_t20;
     const float sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
@@ -1956,9 +1956,9 @@ void sg_so3_left_jacobian_f(const float w[3], float J[9])
 /* sg_so3_right_jacobian: documented in screwgen.h. */
 void sg_so3_right_jacobian(const double w[3], double J[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0/25.0;
     double sg_t10;
@@ -1976,7 +1976,7 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
         sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
         sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
     }
-    const double sg_t11 = -sg_t10*sg_t3 + 1;
+    const double sg_t11 = 1 - sg_t10*sg_t3;
     const double sg_t13 = sg_t12*w[2];
     const double sg_t14 = sg_t10*w[0];
     const double sg_t15 = sg_t14*w[1];
@@ -1987,12 +1987,12 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
     const double sg_t20 = sg_t19*w[2];
     const double sg_o0 = sg_t0*sg_t10 + sg_t11;
     const double sg_o1 = sg_t13 + sg_t15;
-    const double sg_o2 = -sg_t16 + sg_t17;
-    const double sg_o3 = -sg_t13 + sg_t15;
+    const double sg_o2 = sg_t17 - sg_t16;
+    const double sg_o3 = sg_t15 - sg_t13;
     const double sg_o4 = sg_t1*sg_t10 + sg_t11;
     const double sg_o5 = sg_t18 + sg_t20;
     const double sg_o6 = sg_t16 + sg_t17;
-    const double sg_o7 = -sg_t18 + sg_t20;
+    const double sg_o7 = sg_t20 - sg_t18;
     const double sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -2008,9 +2008,9 @@ void sg_so3_right_jacobian(const double w[3], double J[9])
 /* sg_so3_right_jacobian_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_f(const float w[3], float J[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const int sg_t4 = sg_t3 < 1.0F/25.0F;
     float sg_t10;
@@ -2028,7 +2028,7 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
         sg_t10 = (sg_t6*(1 - 2*sg_t9*sg_sc0.c/sg_t7));
         sg_t12 = (2*sg_t6*(sg_t9*sg_t9));
     }
-    const float sg_t11 = -sg_t10*sg_t3 + 1;
+    const float sg_t11 = 1 - sg_t10*sg_t3;
     const float sg_t13 = sg_t12*w[2];
     const float sg_t14 = sg_t10*w[0];
     const float sg_t15 = sg_t14*w[1];
@@ -2039,12 +2039,12 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
     const float sg_t20 = sg_t19*w[2];
     const float sg_o0 = sg_t0*sg_t10 + sg_t11;
     const float sg_o1 = sg_t13 + sg_t15;
-    const float sg_o2 = -sg_t16 + sg_t17;
-    const float sg_o3 = -sg_t13 + sg_t15;
+    const float sg_o2 = sg_t17 - sg_t16;
+    const float sg_o3 = sg_t15 - sg_t13;
     const float sg_o4 = sg_t1*sg_t10 + sg_t11;
     const float sg_o5 = sg_t18 + sg_t20;
     const float sg_o6 = sg_t16 + sg_t17;
-    const float sg_o7 = -sg_t18 + sg_t20;
+    const float sg_o7 = sg_t20 - sg_t18;
     const float sg_o8 = sg_t10*sg_t2 + sg_t11;
     J[0] = sg_o0;
     J[1] = sg_o1;
@@ -2060,22 +2060,22 @@ void sg_so3_right_jacobian_f(const float w[3], float J[9])
 /* sg_so3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const double sg_t8 = (1.0/2.0)*w[2];
     const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t13 = (1.0/2.0)*w[0];
     double sg_t6;
     if (sg_t3 < 1.0/25.0) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.2841901386874932e-10)*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
+        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.2841901386874932e-10*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
     } else {
         const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
         const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
-        sg_t6 = ((-sg_t5/tan(sg_t5) + 1)/sg_t4);
+        sg_t6 = ((1 - sg_t5/tan(sg_t5))/sg_t4);
     }
-    const double sg_t7 = -sg_t3*sg_t6 + 1;
+    const double sg_t7 = 1 - sg_t3*sg_t6;
     const double sg_t9 = sg_t6*w[0];
     const double sg_t10 = sg_t9*w[1];
     const double sg_t12 = sg_t9*w[2];
@@ -2083,12 +2083,12 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_t15 = sg_t14*w[2];
     const double sg_o0 = sg_t0*sg_t6 + sg_t7;
     const double sg_o1 = sg_t10 + sg_t8;
-    const double sg_o2 = -sg_t11 + sg_t12;
+    const double sg_o2 = sg_t12 - sg_t11;
     const double sg_o3 = sg_t10 - sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
     const double sg_o5 = sg_t13 + sg_t15;
     const double sg_o6 = sg_t11 + sg_t12;
-    const double sg_o7 = -sg_t13 + sg_t15;
+    const double sg_o7 = sg_t15 - sg_t13;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2104,22 +2104,22 @@ void sg_so3_left_jacobian_inverse(const double w[3], double J_inv[9])
 /* sg_so3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const float sg_t8 = (1.0F/2.0F)*w[2];
     const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t13 = (1.0F/2.0F)*w[0];
     float sg_t6;
     if (sg_t3 < 1.0F/25.0F) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.28419014e-10F)*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
+        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.28419014e-10F*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
     } else {
         const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
         const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
-        sg_t6 = ((-sg_t5/tanf(sg_t5) + 1)/sg_t4);
+        sg_t6 = ((1 - sg_t5/tanf(sg_t5))/sg_t4);
     }
-    const float sg_t7 = -sg_t3*sg_t6 + 1;
+    const float sg_t7 = 1 - sg_t3*sg_t6;
     const float sg_t9 = sg_t6*w[0];
     const float sg_t10 = sg_t9*w[1];
     const float sg_t12 = sg_t9*w[2];
@@ -2127,12 +2127,12 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_t15 = sg_t14*w[2];
     const float sg_o0 = sg_t0*sg_t6 + sg_t7;
     const float sg_o1 = sg_t10 + sg_t8;
-    const float sg_o2 = -sg_t11 + sg_t12;
+    const float sg_o2 = sg_t12 - sg_t11;
     const float sg_o3 = sg_t10 - sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
     const float sg_o5 = sg_t13 + sg_t15;
     const float sg_o6 = sg_t11 + sg_t12;
-    const float sg_o7 = -sg_t13 + sg_t15;
+    const float sg_o7 = sg_t15 - sg_t13;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
     J_inv[1] = sg_o1;
@@ -2148,22 +2148,22 @@ void sg_so3_left_jacobian_inverse_f(const float w[3], float J_inv[9])
 /* sg_so3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
 {
-    const double sg_t0 = (w[0]*w[0]);
-    const double sg_t1 = (w[1]*w[1]);
-    const double sg_t2 = (w[2]*w[2]);
+    const double sg_t0 = w[0]*w[0];
+    const double sg_t1 = w[1]*w[1];
+    const double sg_t2 = w[2]*w[2];
     const double sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const double sg_t8 = (1.0/2.0)*w[2];
     const double sg_t11 = (1.0/2.0)*w[1];
     const double sg_t13 = (1.0/2.0)*w[0];
     double sg_t6;
     if (sg_t3 < 1.0/25.0) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.2841901386874932e-10)*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
+        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.2841901386874932e-10*sg_t3 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
     } else {
         const double sg_t4 = ((sg_t3 < 1.0e-36) ? (1.0e-36) : (sg_t3));
         const double sg_t5 = (1.0/2.0)*sqrt(sg_t4);
-        sg_t6 = ((-sg_t5/tan(sg_t5) + 1)/sg_t4);
+        sg_t6 = ((1 - sg_t5/tan(sg_t5))/sg_t4);
     }
-    const double sg_t7 = -sg_t3*sg_t6 + 1;
+    const double sg_t7 = 1 - sg_t3*sg_t6;
     const double sg_t9 = sg_t6*w[0];
     const double sg_t10 = sg_t9*w[1];
     const double sg_t12 = sg_t9*w[2];
@@ -2174,8 +2174,8 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
     const double sg_o2 = sg_t11 + sg_t12;
     const double sg_o3 = sg_t10 + sg_t8;
     const double sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const double sg_o5 = -sg_t13 + sg_t15;
-    const double sg_o6 = -sg_t11 + sg_t12;
+    const double sg_o5 = sg_t15 - sg_t13;
+    const double sg_o6 = sg_t12 - sg_t11;
     const double sg_o7 = sg_t13 + sg_t15;
     const double sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
@@ -2192,22 +2192,22 @@ void sg_so3_right_jacobian_inverse(const double w[3], double J_inv[9])
 /* sg_so3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
 {
-    const float sg_t0 = (w[0]*w[0]);
-    const float sg_t1 = (w[1]*w[1]);
-    const float sg_t2 = (w[2]*w[2]);
+    const float sg_t0 = w[0]*w[0];
+    const float sg_t1 = w[1]*w[1];
+    const float sg_t2 = w[2]*w[2];
     const float sg_t3 = sg_t0 + sg_t1 + sg_t2;
     const float sg_t8 = (1.0F/2.0F)*w[2];
     const float sg_t11 = (1.0F/2.0F)*w[1];
     const float sg_t13 = (1.0F/2.0F)*w[0];
     float sg_t6;
     if (sg_t3 < 1.0F/25.0F) {
-        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*((5.28419014e-10F)*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
+        sg_t6 = (sg_t3*(sg_t3*(sg_t3*(sg_t3*(5.28419014e-10F*sg_t3 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
     } else {
         const float sg_t4 = ((sg_t3 < 1.0e-36F) ? (1.0e-36F) : (sg_t3));
         const float sg_t5 = (1.0F/2.0F)*sqrtf(sg_t4);
-        sg_t6 = ((-sg_t5/tanf(sg_t5) + 1)/sg_t4);
+        sg_t6 = ((1 - sg_t5/tanf(sg_t5))/sg_t4);
     }
-    const float sg_t7 = -sg_t3*sg_t6 + 1;
+    const float sg_t7 = 1 - sg_t3*sg_t6;
     const float sg_t9 = sg_t6*w[0];
     const float sg_t10 = sg_t9*w[1];
     const float sg_t12 = sg_t9*w[2];
@@ -2218,8 +2218,8 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
     const float sg_o2 = sg_t11 + sg_t12;
     const float sg_o3 = sg_t10 + sg_t8;
     const float sg_o4 = sg_t1*sg_t6 + sg_t7;
-    const float sg_o5 = -sg_t13 + sg_t15;
-    const float sg_o6 = -sg_t11 + sg_t12;
+    const float sg_o5 = sg_t15 - sg_t13;
+    const float sg_o6 = sg_t12 - sg_t11;
     const float sg_o7 = sg_t13 + sg_t15;
     const float sg_o8 = sg_t2*sg_t6 + sg_t7;
     J_inv[0] = sg_o0;
@@ -2236,9 +2236,9 @@ void sg_so3_right_jacobian_inverse_f(const float w[3], float J_inv[9])
 /* sg_se3_left_jacobian: documented in screwgen.h. */
 void sg_se3_left_jacobian(const double T[6], double J[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2250,7 +2250,7 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_t10 = sg_sc0.s;
     const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const int sg_t16 = sg_t4 < 1.0/25.0;
-    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t17 = sg_t10*sg_t10;
     const double sg_t18 = sg_t17*sg_t7;
     const double sg_t19 = 2*sg_t18;
     const double sg_t31 = T[1]*T[2];
@@ -2262,14 +2262,14 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     double sg_t13;
     double sg_t43;
     if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
+        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
         sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
     } else {
         const double sg_t12 = sg_t7*(1 - sg_t11);
         sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
+        sg_t43 = (sg_t7*(sg_t19 - 3*sg_t12));
     }
-    const double sg_t14 = -sg_t13*sg_t4 + 1;
+    const double sg_t14 = 1 - sg_t13*sg_t4;
     const double sg_t15 = sg_t0*sg_t13 + sg_t14;
     const double sg_t22 = T[0]*sg_t13;
     const double sg_t23 = T[1]*sg_t22;
@@ -2289,29 +2289,29 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_o0 = sg_t15;
     const double sg_o4 = sg_t29;
     const double sg_o8 = sg_t36;
-    const double sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
+    const double sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const double sg_o12 = sg_t15;
-    const double sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
+    const double sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const double sg_o19 = sg_t29;
-    const double sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
+    const double sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const double sg_o26 = sg_t36;
     double sg_t20;
     double sg_t46;
     if (sg_t16) {
         sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
+        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
     } else {
         sg_t20 = (sg_t19);
         sg_t46 = (sg_t7*(sg_t11 - 4*sg_t18));
     }
     const double sg_t21 = T[2]*sg_t20;
-    const double sg_t24 = -sg_t21 + sg_t23;
+    const double sg_t24 = sg_t23 - sg_t21;
     const double sg_t25 = T[1]*sg_t20;
     const double sg_t27 = sg_t25 + sg_t26;
     const double sg_t28 = sg_t21 + sg_t23;
     const double sg_t30 = T[0]*sg_t20;
-    const double sg_t33 = -sg_t30 + sg_t32;
-    const double sg_t34 = -sg_t25 + sg_t26;
+    const double sg_t33 = sg_t32 - sg_t30;
+    const double sg_t34 = sg_t26 - sg_t25;
     const double sg_t35 = sg_t30 + sg_t32;
     const double sg_t47 = T[2]*sg_t46;
     const double sg_t50 = T[5]*sg_t20;
@@ -2325,15 +2325,15 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
     const double sg_o5 = sg_t33;
     const double sg_o6 = sg_t34;
     const double sg_o7 = sg_t35;
-    const double sg_o10 = sg_t42*(-sg_t47 + sg_t49) + sg_t45 - sg_t50;
+    const double sg_o10 = sg_t42*(sg_t49 - sg_t47) + sg_t45 - sg_t50;
     const double sg_o11 = sg_t42*(sg_t53 + sg_t54) + sg_t51 + sg_t52;
     const double sg_o13 = sg_t24;
     const double sg_o14 = sg_t27;
     const double sg_o15 = sg_t42*(sg_t47 + sg_t49) + sg_t45 + sg_t50;
-    const double sg_o17 = sg_t42*(-sg_t56 + sg_t58) + sg_t55 - sg_t57;
+    const double sg_o17 = sg_t42*(sg_t58 - sg_t56) + sg_t55 - sg_t57;
     const double sg_o18 = sg_t28;
     const double sg_o20 = sg_t33;
-    const double sg_o21 = sg_t42*(-sg_t53 + sg_t54) + sg_t52 - sg_t51;
+    const double sg_o21 = sg_t42*(sg_t54 - sg_t53) + sg_t52 - sg_t51;
     const double sg_o22 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const double sg_o24 = sg_t34;
     const double sg_o25 = sg_t35;
@@ -2378,9 +2378,9 @@ void sg_se3_left_jacobian(const double T[6], double J[36])
 /* sg_se3_left_jacobian_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_f(const float T[6], float J[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2392,7 +2392,7 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_t10 = sg_sc0.s;
     const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const int sg_t16 = sg_t4 < 1.0F/25.0F;
-    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t17 = sg_t10*sg_t10;
     const float sg_t18 = sg_t17*sg_t7;
     const float sg_t19 = 2*sg_t18;
     const float sg_t31 = T[1]*T[2];
@@ -2404,14 +2404,14 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     float sg_t13;
     float sg_t43;
     if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
+        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
         sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
     } else {
         const float sg_t12 = sg_t7*(1 - sg_t11);
         sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
+        sg_t43 = (sg_t7*(sg_t19 - 3*sg_t12));
     }
-    const float sg_t14 = -sg_t13*sg_t4 + 1;
+    const float sg_t14 = 1 - sg_t13*sg_t4;
     const float sg_t15 = sg_t0*sg_t13 + sg_t14;
     const float sg_t22 = T[0]*sg_t13;
     const float sg_t23 = T[1]*sg_t22;
@@ -2431,29 +2431,29 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_o0 = sg_t15;
     const float sg_o4 = sg_t29;
     const float sg_o8 = sg_t36;
-    const float sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
+    const float sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const float sg_o12 = sg_t15;
-    const float sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
+    const float sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const float sg_o19 = sg_t29;
-    const float sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
+    const float sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const float sg_o26 = sg_t36;
     float sg_t20;
     float sg_t46;
     if (sg_t16) {
         sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
+        sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
     } else {
         sg_t20 = (sg_t19);
         sg_t46 = (sg_t7*(sg_t11 - 4*sg_t18));
     }
     const float sg_t21 = T[2]*sg_t20;
-    const float sg_t24 = -sg_t21 + sg_t23;
+    const float sg_t24 = sg_t23 - sg_t21;
     const float sg_t25 = T[1]*sg_t20;
     const float sg_t27 = sg_t25 + sg_t26;
     const float sg_t28 = sg_t21 + sg_t23;
     const float sg_t30 = T[0]*sg_t20;
-    const float sg_t33 = -sg_t30 + sg_t32;
-    const float sg_t34 = -sg_t25 + sg_t26;
+    const float sg_t33 = sg_t32 - sg_t30;
+    const float sg_t34 = sg_t26 - sg_t25;
     const float sg_t35 = sg_t30 + sg_t32;
     const float sg_t47 = T[2]*sg_t46;
     const float sg_t50 = T[5]*sg_t20;
@@ -2467,15 +2467,15 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
     const float sg_o5 = sg_t33;
     const float sg_o6 = sg_t34;
     const float sg_o7 = sg_t35;
-    const float sg_o10 = sg_t42*(-sg_t47 + sg_t49) + sg_t45 - sg_t50;
+    const float sg_o10 = sg_t42*(sg_t49 - sg_t47) + sg_t45 - sg_t50;
     const float sg_o11 = sg_t42*(sg_t53 + sg_t54) + sg_t51 + sg_t52;
     const float sg_o13 = sg_t24;
     const float sg_o14 = sg_t27;
     const float sg_o15 = sg_t42*(sg_t47 + sg_t49) + sg_t45 + sg_t50;
-    const float sg_o17 = sg_t42*(-sg_t56 + sg_t58) + sg_t55 - sg_t57;
+    const float sg_o17 = sg_t42*(sg_t58 - sg_t56) + sg_t55 - sg_t57;
     const float sg_o18 = sg_t28;
     const float sg_o20 = sg_t33;
-    const float sg_o21 = sg_t42*(-sg_t53 + sg_t54) + sg_t52 - sg_t51;
+    const float sg_o21 = sg_t42*(sg_t54 - sg_t53) + sg_t52 - sg_t51;
     const float sg_o22 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const float sg_o24 = sg_t34;
     const float sg_o25 = sg_t35;
@@ -2520,9 +2520,9 @@ void sg_se3_left_jacobian_f(const float T[6], float J[36])
 /* sg_se3_right_jacobian: documented in screwgen.h. */
 void sg_se3_right_jacobian(const double T[6], double J[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t1 + sg_t2;
     const double sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2534,7 +2534,7 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t10 = sg_sc0.s;
     const double sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const int sg_t16 = sg_t4 < 1.0/25.0;
-    const double sg_t17 = (sg_t10*sg_t10);
+    const double sg_t17 = sg_t10*sg_t10;
     const double sg_t18 = sg_t17*sg_t7;
     const double sg_t19 = 2*sg_t18;
     const double sg_t31 = T[1]*T[2];
@@ -2546,14 +2546,14 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     double sg_t13;
     double sg_t43;
     if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
+        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
         sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
     } else {
         const double sg_t12 = sg_t7*(1 - sg_t11);
         sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
+        sg_t43 = (sg_t7*(sg_t19 - 3*sg_t12));
     }
-    const double sg_t14 = -sg_t13*sg_t4 + 1;
+    const double sg_t14 = 1 - sg_t13*sg_t4;
     const double sg_t15 = sg_t0*sg_t13 + sg_t14;
     const double sg_t22 = T[0]*sg_t13;
     const double sg_t23 = T[1]*sg_t22;
@@ -2573,17 +2573,17 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_o0 = sg_t15;
     const double sg_o4 = sg_t29;
     const double sg_o8 = sg_t36;
-    const double sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
+    const double sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const double sg_o12 = sg_t15;
-    const double sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
+    const double sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const double sg_o19 = sg_t29;
-    const double sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
+    const double sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const double sg_o26 = sg_t36;
     double sg_t20;
     double sg_t47;
     if (sg_t16) {
         sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
-        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
+        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
     } else {
         sg_t20 = (sg_t19);
         sg_t47 = (sg_t7*(sg_t11 - 4*sg_t18));
@@ -2591,12 +2591,12 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_t21 = T[2]*sg_t20;
     const double sg_t24 = sg_t21 + sg_t23;
     const double sg_t25 = T[1]*sg_t20;
-    const double sg_t27 = -sg_t25 + sg_t26;
-    const double sg_t28 = -sg_t21 + sg_t23;
+    const double sg_t27 = sg_t26 - sg_t25;
+    const double sg_t28 = sg_t23 - sg_t21;
     const double sg_t30 = T[0]*sg_t20;
     const double sg_t33 = sg_t30 + sg_t32;
     const double sg_t34 = sg_t25 + sg_t26;
-    const double sg_t35 = -sg_t30 + sg_t32;
+    const double sg_t35 = sg_t32 - sg_t30;
     const double sg_t45 = T[5]*sg_t20;
     const double sg_t48 = T[2]*sg_t47;
     const double sg_t52 = T[1]*sg_t47;
@@ -2610,15 +2610,15 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
     const double sg_o6 = sg_t34;
     const double sg_o7 = sg_t35;
     const double sg_o10 = sg_t42*(sg_t48 + sg_t50) + sg_t45 + sg_t46;
-    const double sg_o11 = sg_t42*(-sg_t52 + sg_t53) + sg_t51 - sg_t54;
+    const double sg_o11 = sg_t42*(sg_t53 - sg_t52) + sg_t51 - sg_t54;
     const double sg_o13 = sg_t24;
     const double sg_o14 = sg_t27;
-    const double sg_o15 = sg_t42*(-sg_t48 + sg_t50) + sg_t46 - sg_t45;
+    const double sg_o15 = sg_t42*(sg_t50 - sg_t48) + sg_t46 - sg_t45;
     const double sg_o17 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const double sg_o18 = sg_t28;
     const double sg_o20 = sg_t33;
     const double sg_o21 = sg_t42*(sg_t52 + sg_t53) + sg_t51 + sg_t54;
-    const double sg_o22 = sg_t42*(-sg_t56 + sg_t58) + sg_t57 - sg_t55;
+    const double sg_o22 = sg_t42*(sg_t58 - sg_t56) + sg_t57 - sg_t55;
     const double sg_o24 = sg_t34;
     const double sg_o25 = sg_t35;
     J[0] = sg_o0;
@@ -2662,9 +2662,9 @@ void sg_se3_right_jacobian(const double T[6], double J[36])
 /* sg_se3_right_jacobian_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_f(const float T[6], float J[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t1 + sg_t2;
     const float sg_t4 = sg_t0 + sg_t3;
     const int sg_t5 = sg_t4 < 4;
@@ -2676,7 +2676,7 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t10 = sg_sc0.s;
     const float sg_t11 = 2*sg_t10*sg_sc0.c/sg_t8;
     const int sg_t16 = sg_t4 < 1.0F/25.0F;
-    const float sg_t17 = (sg_t10*sg_t10);
+    const float sg_t17 = sg_t10*sg_t10;
     const float sg_t18 = sg_t17*sg_t7;
     const float sg_t19 = 2*sg_t18;
     const float sg_t31 = T[1]*T[2];
@@ -2688,14 +2688,14 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     float sg_t13;
     float sg_t43;
     if (sg_t5) {
-        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
+        sg_t13 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
         sg_t43 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
     } else {
         const float sg_t12 = sg_t7*(1 - sg_t11);
         sg_t13 = (sg_t12);
-        sg_t43 = (sg_t7*(-3*sg_t12 + sg_t19));
+        sg_t43 = (sg_t7*(sg_t19 - 3*sg_t12));
     }
-    const float sg_t14 = -sg_t13*sg_t4 + 1;
+    const float sg_t14 = 1 - sg_t13*sg_t4;
     const float sg_t15 = sg_t0*sg_t13 + sg_t14;
     const float sg_t22 = T[0]*sg_t13;
     const float sg_t23 = T[1]*sg_t22;
@@ -2715,17 +2715,17 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_o0 = sg_t15;
     const float sg_o4 = sg_t29;
     const float sg_o8 = sg_t36;
-    const float sg_o9 = -sg_t3*sg_t44 - sg_t39*sg_t40;
+    const float sg_o9 = -(sg_t3*sg_t44 + sg_t39*sg_t40);
     const float sg_o12 = sg_t15;
-    const float sg_o16 = sg_t40*(-sg_t38 - sg_t41) + sg_t44*(-sg_t0 - sg_t2);
+    const float sg_o16 = sg_t40*(-(sg_t38 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t2));
     const float sg_o19 = sg_t29;
-    const float sg_o23 = sg_t40*(-sg_t37 - sg_t41) + sg_t44*(-sg_t0 - sg_t1);
+    const float sg_o23 = sg_t40*(-(sg_t37 + sg_t41)) + sg_t44*(-(sg_t0 + sg_t1));
     const float sg_o26 = sg_t36;
     float sg_t20;
     float sg_t47;
     if (sg_t16) {
         sg_t20 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
-        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
+        sg_t47 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
     } else {
         sg_t20 = (sg_t19);
         sg_t47 = (sg_t7*(sg_t11 - 4*sg_t18));
@@ -2733,12 +2733,12 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_t21 = T[2]*sg_t20;
     const float sg_t24 = sg_t21 + sg_t23;
     const float sg_t25 = T[1]*sg_t20;
-    const float sg_t27 = -sg_t25 + sg_t26;
-    const float sg_t28 = -sg_t21 + sg_t23;
+    const float sg_t27 = sg_t26 - sg_t25;
+    const float sg_t28 = sg_t23 - sg_t21;
     const float sg_t30 = T[0]*sg_t20;
     const float sg_t33 = sg_t30 + sg_t32;
     const float sg_t34 = sg_t25 + sg_t26;
-    const float sg_t35 = -sg_t30 + sg_t32;
+    const float sg_t35 = sg_t32 - sg_t30;
     const float sg_t45 = T[5]*sg_t20;
     const float sg_t48 = T[2]*sg_t47;
     const float sg_t52 = T[1]*sg_t47;
@@ -2752,15 +2752,15 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
     const float sg_o6 = sg_t34;
     const float sg_o7 = sg_t35;
     const float sg_o10 = sg_t42*(sg_t48 + sg_t50) + sg_t45 + sg_t46;
-    const float sg_o11 = sg_t42*(-sg_t52 + sg_t53) + sg_t51 - sg_t54;
+    const float sg_o11 = sg_t42*(sg_t53 - sg_t52) + sg_t51 - sg_t54;
     const float sg_o13 = sg_t24;
     const float sg_o14 = sg_t27;
-    const float sg_o15 = sg_t42*(-sg_t48 + sg_t50) + sg_t46 - sg_t45;
+    const float sg_o15 = sg_t42*(sg_t50 - sg_t48) + sg_t46 - sg_t45;
     const float sg_o17 = sg_t42*(sg_t56 + sg_t58) + sg_t55 + sg_t57;
     const float sg_o18 = sg_t28;
     const float sg_o20 = sg_t33;
     const float sg_o21 = sg_t42*(sg_t52 + sg_t53) + sg_t51 + sg_t54;
-    const float sg_o22 = sg_t42*(-sg_t56 + sg_t58) + sg_t57 - sg_t55;
+    const float sg_o22 = sg_t42*(sg_t58 - sg_t56) + sg_t57 - sg_t55;
     const float sg_o24 = sg_t34;
     const float sg_o25 = sg_t35;
     J[0] = sg_o0;
@@ -2804,9 +2804,9 @@ void sg_se3_right_jacobian_f(const float T[6], float J[36])
 /* sg_se3_left_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[2]*T[2]);
-    const double sg_t2 = (T[1]*T[1]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[2]*T[2];
+    const double sg_t2 = T[1]*T[1];
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0/25.0;
@@ -2823,7 +2823,7 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t30 = sg_sc0.s;
     const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
-    const double sg_t35 = (sg_t30*sg_t30);
+    const double sg_t35 = sg_t30*sg_t30;
     const double sg_t36 = sg_t35*sg_t7;
     const double sg_t39 = 2*sg_t36;
     const double sg_t41 = T[2]*T[5];
@@ -2835,27 +2835,27 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     double sg_t37;
     double sg_t46;
     if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.2841901386874932e-10)*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
+        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.2841901386874932e-10*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
+        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
         sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
     } else {
-        sg_t10 = (sg_t7*(-sg_t9/tan(sg_t9) + 1));
+        sg_t10 = (sg_t7*(1 - sg_t9/tan(sg_t9)));
         sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
         sg_t46 = (sg_t39);
     }
-    const double sg_t11 = -sg_t10*sg_t4 + 1;
+    const double sg_t11 = 1 - sg_t10*sg_t4;
     const double sg_t12 = sg_t0*sg_t10 + sg_t11;
     const double sg_t14 = T[0]*sg_t10;
     const double sg_t15 = T[1]*sg_t14;
     const double sg_t16 = sg_t13 + sg_t15;
     const double sg_t18 = T[2]*sg_t14;
-    const double sg_t19 = -sg_t17 + sg_t18;
-    const double sg_t20 = -sg_t13 + sg_t15;
+    const double sg_t19 = sg_t18 - sg_t17;
+    const double sg_t20 = sg_t15 - sg_t13;
     const double sg_t21 = sg_t10*sg_t2 + sg_t11;
     const double sg_t24 = sg_t10*sg_t23;
     const double sg_t25 = sg_t22 + sg_t24;
     const double sg_t26 = sg_t17 + sg_t18;
-    const double sg_t27 = -sg_t22 + sg_t24;
+    const double sg_t27 = sg_t24 - sg_t22;
     const double sg_t28 = sg_t1*sg_t10 + sg_t11;
     const double sg_t38 = T[0]*sg_t37;
     const double sg_t47 = T[3]*sg_t46;
@@ -2884,32 +2884,32 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
     double sg_t33;
     double sg_t40;
     if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
+        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
         sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
     } else {
         sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
+        sg_t40 = (sg_t7*(sg_t39 - 3*sg_t32));
     }
     const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
     const double sg_t48 = sg_t23*sg_t40;
-    const double sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
+    const double sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
     const double sg_t50 = 2*sg_t33;
     const double sg_t51 = sg_t40*sg_t45;
-    const double sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
+    const double sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const double sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t56 = T[0]*sg_t40;
     const double sg_t57 = T[2]*sg_t56;
     const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
     const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
-    const double sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
+    const double sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
     const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
     const double sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const double sg_t64 = T[1]*sg_t56;
-    const double sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
+    const double sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
     const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
     const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const double sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const double sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
+    const double sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const double sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
     const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
     const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
     const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
@@ -2967,9 +2967,9 @@ void sg_se3_left_jacobian_inverse(const double T[6], double J_inv[36])
 /* sg_se3_left_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[2]*T[2]);
-    const float sg_t2 = (T[1]*T[1]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[2]*T[2];
+    const float sg_t2 = T[1]*T[1];
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0F/25.0F;
@@ -2986,7 +2986,7 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t30 = sg_sc0.s;
     const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
-    const float sg_t35 = (sg_t30*sg_t30);
+    const float sg_t35 = sg_t30*sg_t30;
     const float sg_t36 = sg_t35*sg_t7;
     const float sg_t39 = 2*sg_t36;
     const float sg_t41 = T[2]*T[5];
@@ -2998,27 +2998,27 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     float sg_t37;
     float sg_t46;
     if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.28419014e-10F)*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
+        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.28419014e-10F*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
+        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
         sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
     } else {
-        sg_t10 = (sg_t7*(-sg_t9/tanf(sg_t9) + 1));
+        sg_t10 = (sg_t7*(1 - sg_t9/tanf(sg_t9)));
         sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
         sg_t46 = (sg_t39);
     }
-    const float sg_t11 = -sg_t10*sg_t4 + 1;
+    const float sg_t11 = 1 - sg_t10*sg_t4;
     const float sg_t12 = sg_t0*sg_t10 + sg_t11;
     const float sg_t14 = T[0]*sg_t10;
     const float sg_t15 = T[1]*sg_t14;
     const float sg_t16 = sg_t13 + sg_t15;
     const float sg_t18 = T[2]*sg_t14;
-    const float sg_t19 = -sg_t17 + sg_t18;
-    const float sg_t20 = -sg_t13 + sg_t15;
+    const float sg_t19 = sg_t18 - sg_t17;
+    const float sg_t20 = sg_t15 - sg_t13;
     const float sg_t21 = sg_t10*sg_t2 + sg_t11;
     const float sg_t24 = sg_t10*sg_t23;
     const float sg_t25 = sg_t22 + sg_t24;
     const float sg_t26 = sg_t17 + sg_t18;
-    const float sg_t27 = -sg_t22 + sg_t24;
+    const float sg_t27 = sg_t24 - sg_t22;
     const float sg_t28 = sg_t1*sg_t10 + sg_t11;
     const float sg_t38 = T[0]*sg_t37;
     const float sg_t47 = T[3]*sg_t46;
@@ -3047,32 +3047,32 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
     float sg_t33;
     float sg_t40;
     if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
+        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
         sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
     } else {
         sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
+        sg_t40 = (sg_t7*(sg_t39 - 3*sg_t32));
     }
     const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
     const float sg_t48 = sg_t23*sg_t40;
-    const float sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
+    const float sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
     const float sg_t50 = 2*sg_t33;
     const float sg_t51 = sg_t40*sg_t45;
-    const float sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
+    const float sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const float sg_t54 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t56 = T[0]*sg_t40;
     const float sg_t57 = T[2]*sg_t56;
     const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
     const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t49 + sg_t19*sg_t52);
-    const float sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
+    const float sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
     const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
     const float sg_t62 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const float sg_t64 = T[1]*sg_t56;
-    const float sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
+    const float sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
     const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t60 + sg_t19*sg_t61);
     const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const float sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const float sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
+    const float sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const float sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
     const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t68 + sg_t19*sg_t69);
     const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t49 + sg_t25*sg_t52);
     const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t60 + sg_t25*sg_t61);
@@ -3130,9 +3130,9 @@ void sg_se3_left_jacobian_inverse_f(const float T[6], float J_inv[36])
 /* sg_se3_right_jacobian_inverse: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
 {
-    const double sg_t0 = (T[0]*T[0]);
-    const double sg_t1 = (T[1]*T[1]);
-    const double sg_t2 = (T[2]*T[2]);
+    const double sg_t0 = T[0]*T[0];
+    const double sg_t1 = T[1]*T[1];
+    const double sg_t2 = T[2]*T[2];
     const double sg_t3 = sg_t0 + sg_t2;
     const double sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0/25.0;
@@ -3149,7 +3149,7 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     const double sg_t30 = sg_sc0.s;
     const double sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const double sg_t32 = sg_t7*(1 - sg_t31);
-    const double sg_t35 = (sg_t30*sg_t30);
+    const double sg_t35 = sg_t30*sg_t30;
     const double sg_t36 = sg_t35*sg_t7;
     const double sg_t39 = 2*sg_t36;
     const double sg_t41 = T[1]*T[4];
@@ -3161,26 +3161,26 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     double sg_t37;
     double sg_t46;
     if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.2841901386874932e-10)*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.376489471727567e-10)*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
+        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.2841901386874932e-10*sg_t4 + 1.0/47900160.0) + 1.0/1209600.0) + 1.0/30240.0) + 1.0/720.0) + 1.0/12.0);
+        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.376489471727567e-10*sg_t4 - 1.0/47900160.0) + 1.0/453600.0) - 1.0/6720.0) + 1.0/180.0) - 1.0/12.0);
         sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0/3628800.0 - 2.0876756987868099e-9*sg_t4) - 1.0/40320.0) + 1.0/720.0) - 1.0/24.0) + 1.0/2.0);
     } else {
-        sg_t10 = (sg_t7*(-sg_t9/tan(sg_t9) + 1));
+        sg_t10 = (sg_t7*(1 - sg_t9/tan(sg_t9)));
         sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
         sg_t46 = (sg_t39);
     }
-    const double sg_t11 = -sg_t10*sg_t4 + 1;
+    const double sg_t11 = 1 - sg_t10*sg_t4;
     const double sg_t12 = sg_t0*sg_t10 + sg_t11;
     const double sg_t14 = T[0]*sg_t10;
     const double sg_t15 = T[1]*sg_t14;
-    const double sg_t16 = -sg_t13 + sg_t15;
+    const double sg_t16 = sg_t15 - sg_t13;
     const double sg_t18 = T[2]*sg_t14;
     const double sg_t19 = sg_t17 + sg_t18;
     const double sg_t20 = sg_t13 + sg_t15;
     const double sg_t21 = sg_t1*sg_t10 + sg_t11;
     const double sg_t24 = sg_t10*sg_t23;
-    const double sg_t25 = -sg_t22 + sg_t24;
-    const double sg_t26 = -sg_t17 + sg_t18;
+    const double sg_t25 = sg_t24 - sg_t22;
+    const double sg_t26 = sg_t18 - sg_t17;
     const double sg_t27 = sg_t22 + sg_t24;
     const double sg_t28 = sg_t10*sg_t2 + sg_t11;
     const double sg_t38 = T[0]*sg_t37;
@@ -3210,32 +3210,32 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
     double sg_t33;
     double sg_t40;
     if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.868170170630684e-23)*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
+        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.868170170630684e-23*sg_t4 - 1.9572941063391261e-20) + 8.2206352466243297e-18) - 2.8114572543455208e-15) + 7.6471637318198165e-13) - 1.6059043836821615e-10) + 1.0/39916800.0) - 1.0/362880.0) + 1.0/5040.0) - 1.0/120.0) + 1.0/6.0);
         sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.7363403412613681e-22 - 1.4183290625645841e-24*sg_t4) - 3.523129391410427e-19) + 1.3153016394598928e-16) - 3.9360401560837291e-14) + 9.1765964781837798e-12) - 1.6059043836821615e-9) + 1.0/4989600.0) - 1.0/60480.0) + 1.0/1260.0) - 1.0/60.0);
     } else {
         sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
+        sg_t40 = (sg_t7*(sg_t39 - 3*sg_t32));
     }
     const double sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
     const double sg_t48 = sg_t23*sg_t40;
-    const double sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
+    const double sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
     const double sg_t50 = 2*sg_t33;
     const double sg_t51 = sg_t40*sg_t45;
-    const double sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
+    const double sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const double sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const double sg_t56 = T[0]*sg_t40;
     const double sg_t57 = T[1]*sg_t56;
     const double sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
     const double sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
-    const double sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
+    const double sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
     const double sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
     const double sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const double sg_t64 = T[2]*sg_t56;
-    const double sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
+    const double sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
     const double sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
     const double sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const double sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const double sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
+    const double sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const double sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
     const double sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
     const double sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
     const double sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
@@ -3293,9 +3293,9 @@ void sg_se3_right_jacobian_inverse(const double T[6], double J_inv[36])
 /* sg_se3_right_jacobian_inverse_f: documented in screwgen.h. */
 void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
 {
-    const float sg_t0 = (T[0]*T[0]);
-    const float sg_t1 = (T[1]*T[1]);
-    const float sg_t2 = (T[2]*T[2]);
+    const float sg_t0 = T[0]*T[0];
+    const float sg_t1 = T[1]*T[1];
+    const float sg_t2 = T[2]*T[2];
     const float sg_t3 = sg_t0 + sg_t2;
     const float sg_t4 = sg_t1 + sg_t3;
     const int sg_t5 = sg_t4 < 1.0F/25.0F;
@@ -3312,7 +3312,7 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     const float sg_t30 = sg_sc0.s;
     const float sg_t31 = 2*sg_t30*sg_sc0.c/sg_t8;
     const float sg_t32 = sg_t7*(1 - sg_t31);
-    const float sg_t35 = (sg_t30*sg_t30);
+    const float sg_t35 = sg_t30*sg_t30;
     const float sg_t36 = sg_t35*sg_t7;
     const float sg_t39 = 2*sg_t36;
     const float sg_t41 = T[1]*T[4];
@@ -3324,26 +3324,26 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     float sg_t37;
     float sg_t46;
     if (sg_t5) {
-        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((5.28419014e-10F)*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
-        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*((1.37648947e-10F)*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
+        sg_t10 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(5.28419014e-10F*sg_t4 + 1.0F/47900160.0F) + 1.0F/1209600.0F) + 1.0F/30240.0F) + 1.0F/720.0F) + 1.0F/12.0F);
+        sg_t37 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.37648947e-10F*sg_t4 - 1.0F/47900160.0F) + 1.0F/453600.0F) - 1.0F/6720.0F) + 1.0F/180.0F) - 1.0F/12.0F);
         sg_t46 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(1.0F/3628800.0F - 2.0876757e-9F*sg_t4) - 1.0F/40320.0F) + 1.0F/720.0F) - 1.0F/24.0F) + 1.0F/2.0F);
     } else {
-        sg_t10 = (sg_t7*(-sg_t9/tanf(sg_t9) + 1));
+        sg_t10 = (sg_t7*(1 - sg_t9/tanf(sg_t9)));
         sg_t37 = (sg_t7*(sg_t31 - 4*sg_t36));
         sg_t46 = (sg_t39);
     }
-    const float sg_t11 = -sg_t10*sg_t4 + 1;
+    const float sg_t11 = 1 - sg_t10*sg_t4;
     const float sg_t12 = sg_t0*sg_t10 + sg_t11;
     const float sg_t14 = T[0]*sg_t10;
     const float sg_t15 = T[1]*sg_t14;
-    const float sg_t16 = -sg_t13 + sg_t15;
+    const float sg_t16 = sg_t15 - sg_t13;
     const float sg_t18 = T[2]*sg_t14;
     const float sg_t19 = sg_t17 + sg_t18;
     const float sg_t20 = sg_t13 + sg_t15;
     const float sg_t21 = sg_t1*sg_t10 + sg_t11;
     const float sg_t24 = sg_t10*sg_t23;
-    const float sg_t25 = -sg_t22 + sg_t24;
-    const float sg_t26 = -sg_t17 + sg_t18;
+    const float sg_t25 = sg_t24 - sg_t22;
+    const float sg_t26 = sg_t18 - sg_t17;
     const float sg_t27 = sg_t22 + sg_t24;
     const float sg_t28 = sg_t10*sg_t2 + sg_t11;
     const float sg_t38 = T[0]*sg_t37;
@@ -3373,32 +3373,32 @@ void sg_se3_right_jacobian_inverse_f(const float T[6], float J_inv[36])
     float sg_t33;
     float sg_t40;
     if (sg_t29) {
-        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*((3.86817017e-23F)*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
+        sg_t33 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(3.86817017e-23F*sg_t4 - 1.95729411e-20F) + 8.22063525e-18F) - 2.81145725e-15F) + 7.64716373e-13F) - 1.60590438e-10F) + 1.0F/39916800.0F) - 1.0F/362880.0F) + 1.0F/5040.0F) - 1.0F/120.0F) + 1.0F/6.0F);
         sg_t40 = (sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(sg_t4*(7.73634034e-22F - 1.41832906e-24F*sg_t4) - 3.52312939e-19F) + 1.31530164e-16F) - 3.93604016e-14F) + 9.17659648e-12F) - 1.60590438e-9F) + 1.0F/4989600.0F) - 1.0F/60480.0F) + 1.0F/1260.0F) - 1.0F/60.0F);
     } else {
         sg_t33 = (sg_t32);
-        sg_t40 = (sg_t7*(-3*sg_t32 + sg_t39));
+        sg_t40 = (sg_t7*(sg_t39 - 3*sg_t32));
     }
     const float sg_t34 = sg_t33*(T[1]*T[5] + T[2]*T[4]);
     const float sg_t48 = sg_t23*sg_t40;
-    const float sg_t49 = sg_t34 + sg_t45*(-sg_t38 + sg_t48) - sg_t47;
+    const float sg_t49 = sg_t34 + sg_t45*(sg_t48 - sg_t38) - sg_t47;
     const float sg_t50 = 2*sg_t33;
     const float sg_t51 = sg_t40*sg_t45;
-    const float sg_t52 = -sg_t3*sg_t51 - sg_t44*sg_t50;
+    const float sg_t52 = -(sg_t3*sg_t51 + sg_t44*sg_t50);
     const float sg_t54 = sg_t33*(T[0]*T[4] + T[1]*T[3]);
     const float sg_t56 = T[0]*sg_t40;
     const float sg_t57 = T[1]*sg_t56;
     const float sg_t58 = sg_t45*(sg_t55 + sg_t57) + sg_t53 + sg_t54;
     const float sg_t59 = -(sg_t12*sg_t58 + sg_t16*sg_t52 + sg_t19*sg_t49);
-    const float sg_t60 = sg_t50*(-sg_t41 - sg_t42) + sg_t51*(-sg_t0 - sg_t1);
+    const float sg_t60 = sg_t50*(-(sg_t41 + sg_t42)) + sg_t51*(-(sg_t0 + sg_t1));
     const float sg_t61 = sg_t34 + sg_t45*(sg_t38 + sg_t48) + sg_t47;
     const float sg_t62 = sg_t33*(T[0]*T[5] + T[2]*T[3]);
     const float sg_t64 = T[2]*sg_t56;
-    const float sg_t66 = sg_t45*(-sg_t63 + sg_t64) + sg_t62 - sg_t65;
+    const float sg_t66 = sg_t45*(sg_t64 - sg_t63) + sg_t62 - sg_t65;
     const float sg_t67 = -(sg_t12*sg_t66 + sg_t16*sg_t61 + sg_t19*sg_t60);
     const float sg_t68 = sg_t45*(sg_t63 + sg_t64) + sg_t62 + sg_t65;
-    const float sg_t69 = sg_t45*(-sg_t55 + sg_t57) + sg_t54 - sg_t53;
-    const float sg_t70 = sg_t50*(-sg_t41 - sg_t43) + sg_t51*(-sg_t1 - sg_t2);
+    const float sg_t69 = sg_t45*(sg_t57 - sg_t55) + sg_t54 - sg_t53;
+    const float sg_t70 = sg_t50*(-(sg_t41 + sg_t43)) + sg_t51*(-(sg_t1 + sg_t2));
     const float sg_t71 = -(sg_t12*sg_t70 + sg_t16*sg_t69 + sg_t19*sg_t68);
     const float sg_t72 = -(sg_t20*sg_t58 + sg_t21*sg_t52 + sg_t25*sg_t49);
     const float sg_t73 = -(sg_t20*sg_t66 + sg_t21*sg_t61 + sg_t25*sg_t60);
@@ -3466,21 +3466,21 @@ void sg_se3_compose_jacobians(const double H1[16], const double H2[16], double J
     const double sg_o6 = H2[2];
     const double sg_o7 = H2[6];
     const double sg_o8 = H2[10];
-    const double sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const double sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const double sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const double sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const double sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const double sg_o12 = H2[0];
     const double sg_o13 = H2[4];
     const double sg_o14 = H2[8];
-    const double sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const double sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const double sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const double sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const double sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const double sg_o18 = H2[1];
     const double sg_o19 = H2[5];
     const double sg_o20 = H2[9];
-    const double sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const double sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const double sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const double sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const double sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const double sg_o24 = H2[2];
     const double sg_o25 = H2[6];
     const double sg_o26 = H2[10];
@@ -3571,21 +3571,21 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
     const float sg_o6 = H2[2];
     const float sg_o7 = H2[6];
     const float sg_o8 = H2[10];
-    const float sg_o9 = -H2[4]*H2[11] + H2[7]*H2[8];
+    const float sg_o9 = H2[7]*H2[8] - H2[4]*H2[11];
     const float sg_o10 = H2[0]*H2[11] - H2[3]*H2[8];
-    const float sg_o11 = -H2[0]*H2[7] + H2[3]*H2[4];
+    const float sg_o11 = H2[3]*H2[4] - H2[0]*H2[7];
     const float sg_o12 = H2[0];
     const float sg_o13 = H2[4];
     const float sg_o14 = H2[8];
-    const float sg_o15 = -H2[5]*H2[11] + H2[7]*H2[9];
+    const float sg_o15 = H2[7]*H2[9] - H2[5]*H2[11];
     const float sg_o16 = H2[1]*H2[11] - H2[3]*H2[9];
-    const float sg_o17 = -H2[1]*H2[7] + H2[3]*H2[5];
+    const float sg_o17 = H2[3]*H2[5] - H2[1]*H2[7];
     const float sg_o18 = H2[1];
     const float sg_o19 = H2[5];
     const float sg_o20 = H2[9];
-    const float sg_o21 = -H2[6]*H2[11] + H2[7]*H2[10];
+    const float sg_o21 = H2[7]*H2[10] - H2[6]*H2[11];
     const float sg_o22 = H2[2]*H2[11] - H2[3]*H2[10];
-    const float sg_o23 = -H2[2]*H2[7] + H2[3]*H2[6];
+    const float sg_o23 = H2[3]*H2[6] - H2[2]*H2[7];
     const float sg_o24 = H2[2];
     const float sg_o25 = H2[6];
     const float sg_o26 = H2[10];
@@ -3666,21 +3666,21 @@ void sg_se3_compose_jacobians_f(const float H1[16], const float H2[16], float J_
 /* sg_se3_act_jacobians: documented in screwgen.h. */
 void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18], double J_p[9])
 {
-    const double sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const double sg_o0 = H[2]*p[1] - H[1]*p[2];
     const double sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const double sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const double sg_o2 = H[1]*p[0] - H[0]*p[1];
     const double sg_o3 = H[0];
     const double sg_o4 = H[1];
     const double sg_o5 = H[2];
-    const double sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const double sg_o6 = H[6]*p[1] - H[5]*p[2];
     const double sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const double sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const double sg_o8 = H[5]*p[0] - H[4]*p[1];
     const double sg_o9 = H[4];
     const double sg_o10 = H[5];
     const double sg_o11 = H[6];
-    const double sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const double sg_o12 = H[10]*p[1] - H[9]*p[2];
     const double sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const double sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const double sg_o14 = H[9]*p[0] - H[8]*p[1];
     const double sg_o15 = H[8];
     const double sg_o16 = H[9];
     const double sg_o17 = H[10];
@@ -3725,21 +3725,21 @@ void sg_se3_act_jacobians(const double H[16], const double p[3], double J_H[18],
 /* sg_se3_act_jacobians_f: documented in screwgen.h. */
 void sg_se3_act_jacobians_f(const float H[16], const float p[3], float J_H[18], float J_p[9])
 {
-    const float sg_o0 = -H[1]*p[2] + H[2]*p[1];
+    const float sg_o0 = H[2]*p[1] - H[1]*p[2];
     const float sg_o1 = H[0]*p[2] - H[2]*p[0];
-    const float sg_o2 = -H[0]*p[1] + H[1]*p[0];
+    const float sg_o2 = H[1]*p[0] - H[0]*p[1];
     const float sg_o3 = H[0];
     const float sg_o4 = H[1];
     const float sg_o5 = H[2];
-    const float sg_o6 = -H[5]*p[2] + H[6]*p[1];
+    const float sg_o6 = H[6]*p[1] - H[5]*p[2];
     const float sg_o7 = H[4]*p[2] - H[6]*p[0];
-    const float sg_o8 = -H[4]*p[1] + H[5]*p[0];
+    const float sg_o8 = H[5]*p[0] - H[4]*p[1];
     const float sg_o9 = H[4];
     const float sg_o10 = H[5];
     const float sg_o11 = H[6];
-    const float sg_o12 = -H[9]*p[2] + H[10]*p[1];
+    const float sg_o12 = H[10]*p[1] - H[9]*p[2];
     const float sg_o13 = H[8]*p[2] - H[10]*p[0];
-    const float sg_o14 = -H[8]*p[1] + H[9]*p[0];
+    const float sg_o14 = H[9]*p[0] - H[8]*p[1];
     const float sg_o15 = H[8];
     const float sg_o16 = H[9];
     const float sg_o17 = H[10];
