@@ -266,8 +266,10 @@ def _driver(lows, pool) -> str:
     return "\n".join(out) + "\n"
 
 
-def _build(workdir: Path, lows, pool, gen_dir: str) -> Path:
-    """The one executable: screwgen.c, both peers' wrappers and the driver, separately compiled."""
+def _build(workdir: Path, lows, pool, gen_dir: str, cflags=CFLAGS) -> Path:
+    """The one executable: screwgen.c, both peers' wrappers and the driver, separately compiled
+    with ``cflags`` (bench/chapter_peers.py builds it with -march=x86-64-v3 too)."""
+    CFLAGS = list(cflags)  # noqa: N806 (the module's flags unless told)
     for w in ("sf", "wf"):
         (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
     (workdir / "peers_driver.c").write_text(_driver(lows, pool))

@@ -8,8 +8,8 @@ import time
 import traceback
 from typing import Callable, NamedTuple
 
-from . import (c_kernels, claims, cortex_m4, dynamics, explog, forms, hardening, memory, numpy_batch, op_counts,
-               peers, pinocchio_ref, regen, robot, scale, trig)
+from . import (c_kernels, chapter_peers, claims, cortex_m4, dynamics, explog, forms, hardening, memory, numpy_batch,
+               op_counts, peers, pinocchio_ref, regen, robot, scale, trig)
 
 
 class Section(NamedTuple):
@@ -32,6 +32,8 @@ SECTIONS: tuple[Section, ...] = (
             c_kernels.inline_section),
     Section("explog", "exp and log: instructions per call beside CasADi's C and Pinocchio's C++ "
             "(-O2 -march=x86-64-v3)", explog.section),
+    Section("chapter", "The eight chapter kernels beside every peer: instructions per call (-O2 -march=x86-64-v3)",
+            chapter_peers.section),
     Section("trig", "sin and cos: the C runtime's sincos beside libm's (accuracy, instructions, latency and "
             "throughput, the Cortex-M4)", trig.section),
     Section("peers", "SymForce and wrenfold: the same SE(3) kernels", peers.section),
