@@ -457,10 +457,11 @@ def _inline_driver(lows, pool, header: str, tag: str) -> str:
     return "\n".join(L) + "\n"
 
 
-def inline_measure(lows, c_files: dict[str, bytes], workdir: Path) -> dict:
+def inline_measure(lows, c_files: dict[str, bytes], workdir: Path, cflags=INLINE_CFLAGS) -> dict:
     """Per kernel of INLINE_KERNELS: callgrind instructions and median ns per call of the loop that
     calls it through screwgen.h (``call``) and inlined from screwgen_inline.h (``inline``), and
-    whether the two give the same outputs."""
+    whether the two give the same outputs; every translation unit built with ``cflags``."""
+    INLINE_CFLAGS = list(cflags)  # noqa: N806 (the module's flags unless told)
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     for rel, data in c_files.items():
@@ -514,7 +515,7 @@ int main(int argc, char **argv) {
     ir = None if incl is None else {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names
                                     for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
     return {"names": names, "same": same, "ns": {k: statistics.median(v) for k, v in ns.items()}, "ir": ir,
-            "ops": {low.kernel.name: low.op_count for low in lows}}
+            "ops": {low.kernel.name: low.op_count for low in lows}, "cflags": INLINE_CFLAGS}
 
 
 def inline_markdown(res: dict) -> str:
@@ -528,13 +529,22 @@ def inline_markdown(res: dict) -> str:
     return ("A user's loop that updates a state in place through a kernel (H ← H H_j, H ← H⁻¹, p ← H_j p, "
             f"T ← Ad_(H_j) T over a pool of {POOL} random rigid transforms: each call needs the previous one's result), "
             "once through `screwgen.h` (a call into screwgen.c, another translation unit) and once with the kernel "
-            f"inlined from `screwgen_inline.h`; every translation unit `{' '.join(INLINE_CFLAGS)}`. Instructions per "
+            f"inlined from `screwgen_inline.h`; every translation unit `{' '.join(res['cflags'])}`. Instructions per "
             "iteration (callgrind, the loop's own included) and median ns per iteration of 15 alternating runs; "
             "*max rel. diff.*: the two final states (FMA contraction may round an inlined kernel differently).\n\n"
             + table(["kernel", "ops", "instr. (call)", "instr. (inline)", "ns (call)", "ns (inline)", "call / inline",
                      "max rel. diff."], rows))
 
 
+#: the second build of the inline section: gcc's straight-line vectoriser off, which packs pairs of
+#: rows of the row-major 4x4 into vector registers at the cost of shuffles
+NO_SLP = ["-fno-tree-slp-vectorize"]
+
+
 def inline_section(ctx) -> str:
     c_files = {r: d for r, d in ctx.files.items() if r.startswith("c/")}
-    return inline_markdown(inline_measure(ctx.lows, c_files, ctx.workdir / "inline"))
+    both = inline_markdown(inline_measure(ctx.lows, c_files, ctx.workdir / "inline"))
+    plain = inline_markdown(inline_measure(ctx.lows, c_files, ctx.workdir / "inline_no_slp", INLINE_CFLAGS + NO_SLP))
+    return (both + f"\n\nThe same two builds with `{' '.join(INLINE_CFLAGS + NO_SLP)}` (gcc's straight-line "
+            "vectoriser off: it packs pairs of rows of the row-major 4×4 into vector registers, and a column of "
+            "R is every fourth number, so the packing costs shuffles):\n\n" + plain.split("\n\n", 1)[1])
