@@ -461,7 +461,6 @@ def inline_measure(lows, c_files: dict[str, bytes], workdir: Path, cflags=INLINE
     """Per kernel of INLINE_KERNELS: callgrind instructions and median ns per call of the loop that
     calls it through screwgen.h (``call``) and inlined from screwgen_inline.h (``inline``), and
     whether the two give the same outputs; every translation unit built with ``cflags``."""
-    INLINE_CFLAGS = list(cflags)  # noqa: N806 (the module's flags unless told)
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     for rel, data in c_files.items():
@@ -500,9 +499,9 @@ int main(int argc, char **argv) {
     (workdir / "inline_main.c").write_text("\n".join(main) + "\n")
     objs = []
     for s in ("screwgen.c", "inl.c", "lib.c", "inline_main.c"):
-        _run([CC, *INLINE_CFLAGS, "-c", s, "-o", s[:-2] + ".o"], workdir)
+        _run([CC, *cflags, "-c", s, "-o", s[:-2] + ".o"], workdir)
         objs.append(s[:-2] + ".o")
-    _run([CC, *INLINE_CFLAGS, *objs, "-o", "inline_bench", "-lm"], workdir)
+    _run([CC, *cflags, *objs, "-o", "inline_bench", "-lm"], workdir)
     exe = workdir / "inline_bench"
     out = dumped_outputs(_run([str(exe), "dump"], workdir))
     same = {n: float(np.max(np.abs(out[(n, "inline")] - out[(n, "call")]) / np.maximum(1, np.abs(out[(n, "call")]))))
@@ -515,7 +514,7 @@ int main(int argc, char **argv) {
     ir = None if incl is None else {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names
                                     for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
     return {"names": names, "same": same, "ns": {k: statistics.median(v) for k, v in ns.items()}, "ir": ir,
-            "ops": {low.kernel.name: low.op_count for low in lows}, "cflags": INLINE_CFLAGS}
+            "ops": {low.kernel.name: low.op_count for low in lows}, "cflags": list(cflags)}
 
 
 def inline_markdown(res: dict) -> str:

@@ -269,17 +269,16 @@ def _driver(lows, pool) -> str:
 def _build(workdir: Path, lows, pool, gen_dir: str, cflags=CFLAGS) -> Path:
     """The one executable: screwgen.c, both peers' wrappers and the driver, separately compiled
     with ``cflags`` (bench/chapter_peers.py builds it with -march=x86-64-v3 too)."""
-    CFLAGS = list(cflags)  # noqa: N806 (the module's flags unless told)
     for w in ("sf", "wf"):
         (workdir / f"{w}_wrap.cpp").write_text(_wrappers(lows, w))
     (workdir / "peers_driver.c").write_text(_driver(lows, pool))
     eig = eigen_cflags() or []
-    _run([CC, *CFLAGS, "-c", "screwgen.c", "-o", "screwgen.o"], workdir)
-    _run([CC, *CFLAGS, "-c", "peers_driver.c", "-o", "peers_driver.o"], workdir)
+    _run([CC, *cflags, "-c", "screwgen.c", "-o", "screwgen.o"], workdir)
+    _run([CC, *cflags, "-c", "peers_driver.c", "-o", "peers_driver.o"], workdir)
     for w in ("sf", "wf"):
-        _run([CXX, *CFLAGS, *eig, f"-I{gen_dir}", "-c", f"{w}_wrap.cpp", "-o", f"{w}_wrap.o"], workdir)
+        _run([CXX, *cflags, *eig, f"-I{gen_dir}", "-c", f"{w}_wrap.cpp", "-o", f"{w}_wrap.o"], workdir)
     exe = workdir / "peers_driver"
-    _run([CXX, *CFLAGS, "screwgen.o", "sf_wrap.o", "wf_wrap.o", "peers_driver.o", "-o", exe.name, "-lm"], workdir)
+    _run([CXX, *cflags, "screwgen.o", "sf_wrap.o", "wf_wrap.o", "peers_driver.o", "-o", exe.name, "-lm"], workdir)
     return exe
 
 
