@@ -315,18 +315,22 @@ class RobotCase:
         """Instructions per call of the careful chain inside libm's sin and cos (double; GCC merges
         each pair into sincos), from callgrind on the build beside the naive chain, where every
         libm call is CasADi's (ours calls the C runtime's own sincos): that build's libm total per
-        sin/cos call in the naive chain's source, times the calls in the careful chain's source
-        (one per joint angle in both)."""
+        sin/cos call in the naive chain's double and float sources (the float one calls the double
+        sin and cos too, and both run), times the calls in the careful chain's double source (one
+        per joint angle in all)."""
         n = self.low.kernel.name
         plain = self.naive_build
         if plain is None:
             plain = self._build(self.workdir / "libm", self.naive, None)
         if not hasattr(plain, "inclusive"):
             plain.callgrind([n])
-        calls = [len(re.findall(r"\b(?:sin|cos)\(", function_body((d / "cas_d.c").read_text(), "casadi_f0")))
-                 for d in (plain.dir, self.build.dir)]
+        def calls(d: Path, variants: tuple[str, ...]) -> int:
+            return sum(len(re.findall(r"\b(?:sin|cos)\(", function_body((d / f"{v}.c").read_text(), "casadi_f0")))
+                       for v in variants)
+
         total = sum(v for f, v in plain.inclusive.items() if f.lstrip("_").split("_")[0] in ("sin", "cos", "sincos"))
-        return total / calls[0] * calls[1] / c_kernels.CALLGRIND_CALLS
+        per_call = total / calls(plain.dir, ("cas_d", "cas_f"))
+        return per_call * calls(self.build.dir, ("cas_d",)) / c_kernels.CALLGRIND_CALLS
 
 
 def verdict(ok: bool) -> str:
