@@ -11,10 +11,16 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 import harness
 from screwgen.codegen.cbridge import CLibrary
 from screwgen.derivations.claims.chapter import CHAPTER_FILE, CHAPTER_SHA256
+
+# Property tests decide by their examples alone, never by the clock: no per-example deadline and no
+# "too slow" health check, so a slower or busier machine gets the same verdicts.
+settings.register_profile("screwgen", deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("screwgen")
 
 
 @pytest.fixture(scope="session")

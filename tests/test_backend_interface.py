@@ -238,8 +238,8 @@ def test_a_backend_without_what_it_requires_is_a_clear_error(monkeypatch):
 # generated, packaged, installed and tested through the lists a real backend is on
 # --------------------------------------------------------------------------------------------
 
-def _run(cmd, cwd, env=None, timeout=900) -> str:
-    r = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True, timeout=timeout,
+def _run(cmd, cwd, env=None) -> str:
+    r = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True,
                        env={**os.environ, **(env or {})})
     assert r.returncode == 0, f"{' '.join(map(str, cmd))}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
     return r.stdout

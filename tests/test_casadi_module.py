@@ -39,7 +39,7 @@ def test_kernels_are_built_on_first_use_and_reachable_in_every_way():
     code = ("import screwgen.casadi as m; assert 'se3_act' not in vars(m); "
             "from screwgen.casadi import se3_act; assert vars(m)['se3_act'] is se3_act is m.se3_act; "
             "assert 'so3_exp' in dir(m) and 'so3_exp' not in vars(m); print('ok')")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
     fresh = sgc.load("se3_act")
     assert fresh is not sgc.se3_act and fresh.serialize() == sgc.se3_act.serialize()

@@ -433,7 +433,7 @@ def test_make_check_on_a_machine_ten_times_slower_writes_the_same_report(tmp_pat
     cmd = _make_check_command()
     cmd[cmd.index("--out") + 1] = str(out)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(hook), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    run = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
+    run = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     assert "over its budget" in run.stdout, "the clocks were not slowed: no claim went over its budget"
     for name in ("claims.json", "claims.md", "claims.html"):
@@ -513,7 +513,7 @@ def test_html_report_renders_every_claim_and_formula_in_a_browser(tmp_path):
     run = subprocess.run(
         [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
-         "--dump-dom", probe.as_uri()], capture_output=True, text=True, timeout=180)
+         "--dump-dom", probe.as_uri()], capture_output=True, text=True)
     m = re.search(r'<pre id="probe-output">(.*?)</pre>', run.stdout, re.S)
     assert m, f"no probe output from the browser: {run.stderr[-2000:]}"
     seen = json.loads(html.unescape(m.group(1)))

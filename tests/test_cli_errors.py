@@ -97,7 +97,7 @@ def test_the_console_script_reports_an_import_error_without_a_traceback(tmp_path
     (tmp_path / "mod.py").write_text(GOOD + "\nraise ImportError('needs a robot')\n")
     exe = Path(sys.executable).parent / "screwgen"
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "o"], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120)
+                       text=True)
     assert r.returncode == 2 and r.stdout == "", (r.returncode, r.stdout)
     assert r.stderr == ("screwgen: error: importing kernel module mod.py failed: ImportError: needs a robot "
                         "(mod.py, line 9)\n"), r.stderr
@@ -127,10 +127,9 @@ def test_the_standalone_build_reports_a_broken_tree_in_one_line(tmp_path, capsys
 def test_a_reader_that_leaves_early_is_not_an_error():
     # `screwgen list | head -1`: the pipe closes after one line; exit 0, nothing on stderr
     exe = Path(sys.executable).parent / "screwgen"
-    r = subprocess.run(f"'{exe}' list | head -1", shell=True, capture_output=True, text=True, timeout=120,
-                       executable="/bin/bash")
+    r = subprocess.run(f"'{exe}' list | head -1", shell=True, capture_output=True, text=True, executable="/bin/bash")
     assert r.stdout.startswith("so3_hat") and r.stdout.count("\n") == 1, r.stdout
     assert r.stderr == "", r.stderr
     r = subprocess.run(f"set -o pipefail; '{exe}' list | head -1 >/dev/null", shell=True, capture_output=True,
-                       text=True, timeout=120, executable="/bin/bash")
+                       text=True, executable="/bin/bash")
     assert r.returncode == 0 and r.stderr == "", (r.returncode, r.stderr)

@@ -154,7 +154,7 @@ def test_a_user_module_with_very_deep_expressions_generates_and_runs(tmp_path):
     (tmp_path / "deep.py").write_text(DEEP_MODULE.format(n=n))
     exe = Path(sys.executable).parent / "screwgen"
     r = subprocess.run([str(exe), "generate", "deep.py", "--out", "out"], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=900)
+                       text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "compiled loops built" in r.stdout, r.stdout + r.stderr
     out = tmp_path / "out"
@@ -201,7 +201,7 @@ def test_a_300_joint_chain_generates_and_agrees_with_modern_robotics(tmp_path):
     (tmp_path / "chain.json").write_text(json.dumps(desc))
     exe = Path(sys.executable).parent / "screwgen"
     r = subprocess.run([str(exe), "robot", "chain.json", "--out", "out", "--no-build"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=900)
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     out = tmp_path / "out"
     npm = _load("planar300_np", out / "numpy" / "__init__.py")

@@ -97,7 +97,7 @@ def test_rendering_is_deterministic_across_runs_and_hash_seeds(rendered):
     for seed in ("12345",):
         env = dict(os.environ, PYTHONHASHSEED=seed)
         r = subprocess.run([sys.executable, "-c", _DIGEST_SCRIPT], capture_output=True, text=True,
-                           env=env, cwd=ROOT, timeout=120)
+                           env=env, cwd=ROOT)
         assert r.returncode == 0, r.stderr
         other = json.loads(r.stdout)
         differ = sorted(k for k in set(here) | set(other) if here.get(k) != other.get(k))

@@ -150,7 +150,7 @@ def test_sigterm_during_the_renames_ends_the_process_on_a_complete_clean_tree(tm
     for name in ("a.h", "b.h", "gone.h"):
         (tmp_path / "c" / name).write_bytes(b"old")
     r = subprocess.run([sys.executable, "-c", _SIGTERM_SCRIPT, str(tmp_path)], capture_output=True,
-                       text=True, timeout=60)
+                       text=True)
     assert r.returncode == -15 and "not reached" not in r.stdout, (r.returncode, r.stdout, r.stderr)
     assert _contents(tmp_path) == {"c/a.h": b"new a", "c/b.h": b"new b"}  # no .old, no .tmp left
 

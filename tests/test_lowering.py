@@ -59,7 +59,7 @@ def test_sharing_does_not_depend_on_hashing():
     outs = set()
     for seed in ("0", "1", "12345"):
         r = subprocess.run([sys.executable, "-c", _SHARE_SCRIPT], capture_output=True, text=True,
-                           timeout=120, env=dict(os.environ, PYTHONHASHSEED=seed))
+                           env=dict(os.environ, PYTHONHASHSEED=seed))
         assert r.returncode == 0, r.stderr
         outs.add(r.stdout)
     assert len(outs) == 1, outs

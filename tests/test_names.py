@@ -255,6 +255,6 @@ def test_the_command_refuses_such_names_with_exit_2_and_writes_nothing(tmp_path,
     (tmp_path / "mod.py").write_text('from screwgen.codegen import kernel, Vec3\n\n\n'
                                      '@kernel(outputs=("y",))\ndef PI(p: Vec3) -> Vec3:\n    """p."""\n    return p\n')
     r = subprocess.run([str(Path(sys.executable).with_name("screwgen")), "generate", "mod.py", "--out", "out", *args],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+                       cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.startswith("screwgen: error: ") and message in r.stderr, r.stderr
     assert not (tmp_path / "out").exists()

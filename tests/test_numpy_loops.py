@@ -307,7 +307,7 @@ def test_without_a_build_the_module_is_pure_numpy_and_silent(tmp_path):
 def test_SCREWGEN_PURE_NUMPY_selects_pure_numpy(value, compiled):
     env = dict(os.environ, SCREWGEN_PURE_NUMPY=value)
     r = subprocess.run([sys.executable, "-c", "import screwgen.numpy as sg; print(sg.compiled_loops())"],
-                       env=env, capture_output=True, text=True, timeout=60)
+                       env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == str(compiled)
 

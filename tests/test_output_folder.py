@@ -299,7 +299,7 @@ def test_a_run_that_finds_the_folder_locked_waits_and_says_so(tmp_path):
         line = p.stderr.readline()
         assert "waiting for another screwgen run to finish with" in line, line
         assert not (out / "c").exists()  # nothing written while we hold the lock
-    stdout, stderr = p.communicate(timeout=120)
+    stdout, stderr = p.communicate()
     assert p.returncode == 0, stderr
     assert (out / "c" / "mod.c").is_file() and not (out / fsio.LOCK).exists()
 

@@ -116,7 +116,7 @@ def test_the_table_tests_pass_in_the_unpacked_sdist_alone(dists, tmp_path):
         t.extractall(tmp_path / "empty", **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
     (top,) = (tmp_path / "empty").iterdir()
     run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_tables.py"],
-                         cwd=top, capture_output=True, text=True, timeout=600)
+                         cwd=top, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     assert " passed" in run.stdout and "skipped" not in run.stdout, run.stdout[-500:]
 

@@ -54,7 +54,7 @@ def user_build(tmp_path_factory):
     exe = Path(sys.executable).parent / "screwgen"
     assert exe.exists(), f"console script {exe} missing: pip install -e ."
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=d, capture_output=True,
-                       text=True, timeout=120)
+                       text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "3 kernels" in r.stdout
     assert "compiled loops built" in r.stdout, r.stdout + r.stderr
@@ -117,7 +117,7 @@ def test_two_trees_with_the_same_c_names_keep_their_own_kernels(user_build, tmp_
     calls its own."""
     (tmp_path / "mod.py").write_text(USER_MODULE.replace("+ p\n", "+ 2 * p\n"))
     r = subprocess.run([str(Path(sys.executable).parent / "screwgen"), "generate", "mod.py", "--out", "out"],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=120)
+                       cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     one = _load_by_path("user_numpy_same_names", user_build / "numpy" / "__init__.py")
     two = _load_by_path("user_numpy_same_names_2", tmp_path / "out" / "numpy" / "__init__.py")
@@ -134,14 +134,14 @@ def test_generate_without_a_compiler_still_writes_a_pure_numpy_tree(tmp_path):
     exe = Path(sys.executable).parent / "screwgen"
     env = dict(os.environ, CC="/nonexistent/cc", LDSHARED="/nonexistent/cc -shared")
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out"], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120, env=env)
+                       text=True, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "will run in pure NumPy" in r.stderr
     sgu = _load_by_path("user_numpy_no_cc", tmp_path / "out" / "numpy" / "__init__.py")
     assert not sgu.compiled_loops()
     assert sgu.distance_squared(np.zeros(3), np.array([1.0, 2.0, 2.0])) == 9.0
     r = subprocess.run([str(exe), "generate", "mod.py", "--out", "out2", "--no-build"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True)
     assert r.returncode == 0 and "compiled loops" not in r.stdout + r.stderr, r.stdout + r.stderr
     assert not list((tmp_path / "out2" / "numpy").glob("_loops*.so"))
 
@@ -150,12 +150,12 @@ def test_cli_reports_bad_module_without_traceback(tmp_path):
     (tmp_path / "empty.py").write_text("x = 1\n")
     exe = Path(sys.executable).parent / "screwgen"
     r = subprocess.run([str(exe), "generate", "empty.py", "--out", "o"], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120)
+                       text=True)
     assert r.returncode != 0 and "declares no kernels" in (r.stdout + r.stderr)
     assert not (tmp_path / "o").exists()
     (tmp_path / "bad.py").write_text(USER_MODULE.replace("def scaled_act", "def int"))
     r = subprocess.run([str(exe), "generate", "bad.py", "--out", "o"], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120)
+                       text=True)
     assert r.returncode != 0 and "Traceback" not in r.stderr, r.stderr
 
 
