@@ -319,7 +319,7 @@ def _generic_tree():
        r"the barycentric recursion (each subtree's mass $M_k$ and first moment $h_k$ carried up joint by joint, "
        r"$g$ rotated down, $\tau_k = -(h_k \times g_k,\ M_k g_k)\, X_k$ in the frame before or after joint $k$'s "
        r"motion) gives $\tau_g = -\sum_i J_{x_i}^\top m_i g$, and $-g \cdot h$ gives $U = -\sum_i m_i g \cdot x_i$",
-       method=r"A tree root → 1 → {2, 3} (revolute; prismatic along a generic $v$ and revolute), "
+       method=r"A tree $\mathrm{root} \to 1 \to \{2, 3\}$ (revolute; prismatic along a generic $v$ and revolute), "
               r"generic origins, motions and bodies as in the module's note: `gravity.Barycentric`'s torques, in the "
               r"frames before, after and the cheaper per joint, its potential energy and its first moment equal "
               r"the sums over links of the chain's poses (`chain.compose_tree`), space axes (`chain.space_axis`) and "
@@ -340,7 +340,7 @@ def barycentric():
 @claim("gravity:gradient",
        r"$\tau_g = \partial U / \partial q$ and $J_c = \partial c / \partial q$ for $U = -\sum_i m_i g \cdot x_i(q)$ "
        r"and the centre of mass $c(q) = h(q) / M$ of the moving links; so $\tau_g = -M J_c^\top g$",
-       method=r"The chain root → 1 → 2 → 3 (revolute, prismatic along a generic $v$, revolute), generic origins, "
+       method=r"The chain $\mathrm{root} \to 1 \to 2 \to 3$ (revolute, prismatic along a generic $v$, revolute), generic origins, "
               r"motions and bodies as in the module's note: $d/d\theta$ of the kernels' $U$ "
               r"(`gravity.Barycentric.potential_energy`) and first moment $h$ ($-s\,\partial_c + c\,\partial_s$ for a "
               r"revolute joint) equal `gravity.Barycentric.torques` and $M$ `gravity.com_jacobian` column by column, "
