@@ -32,8 +32,9 @@ from dataclasses import replace
 import sympy as sp
 
 from . import se3
+from .chain import product as _mul
 from .multibody import RigidBodyTree
-from .spatial_inertia import SpatialInertia
+from .spatial_inertia import SpatialInertia, dot
 
 Matrix = sp.Matrix
 
@@ -42,9 +43,9 @@ def movable_part(G: SpatialInertia, X: Matrix) -> SpatialInertia | None:
     """δG of the module docstring for a body with inertia G on a joint with axis X (None: none)."""
     w, y = X[:3, 0], X[3:, 0]
     if all(e == 0 for e in y) and any(e != 0 for e in w):
-        h_axis = w * w.dot(G.first_moment)
-        lam = w.dot(G.second_moment() * w)  # K's part along the axis: a rod on it, λ ω ωᵀ
-        return SpatialInertia(G.mass, h_axis, lam * (sp.eye(3) - w * w.T))
+        h_axis = w * dot(w, G.first_moment)
+        lam = dot(w, _mul(G.second_moment(), w))  # K's part along the axis: a rod on it, λ ω ωᵀ
+        return SpatialInertia(G.mass, h_axis, lam * (sp.eye(3) - _mul(w, w.T)))
     if all(e == 0 for e in w):
         return SpatialInertia(sp.Integer(0), sp.zeros(3, 1), Matrix(G.rotational))
     return None

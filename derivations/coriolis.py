@@ -33,7 +33,7 @@ import sympy as sp
 
 from . import crba, rnea
 from .multibody import RigidBodyTree, Step, inline
-from .spatial_inertia import SpatialInertia, ad_apply, ad_dual_apply
+from .spatial_inertia import SpatialInertia, ad_apply, ad_dual_apply, dot
 
 Matrix = sp.Matrix
 
@@ -72,7 +72,7 @@ def coriolis_matrix(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, step: 
         F1 = step(f"Fa{b}_{b}", Gc[b].momentum(Sd[b]) + P - Q)
         F2 = step(f"Fb{b}_{b}", Gc[b].momentum(X))
         F4 = step(f"Fc{b}_{b}", P + Q)
-        C[b, b] = X.dot(F1)
+        C[b, b] = dot(X, F1)
         j = b
         while tree.parent(j) >= 0:
             J = joints[j]
@@ -82,8 +82,8 @@ def coriolis_matrix(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, step: 
             if tree.parent(j) >= 0:
                 F1, F2, F4 = (step(f"F{t}{j}_{b}", F) for t, F in (("a", F1), ("b", F2), ("c", F4)))
             Xa = tree.axis(j)
-            C[j, b] = Xa.dot(F1)
-            C[b, j] = Sd[j].dot(F2) + Xa.dot(F4)
+            C[j, b] = dot(Xa, F1)
+            C[b, j] = dot(Sd[j], F2) + dot(Xa, F4)
     return tree.per_coordinate_matrix(C)
 
 

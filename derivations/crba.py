@@ -22,7 +22,7 @@ from collections.abc import Sequence
 import sympy as sp
 
 from .multibody import RigidBodyTree, Step, inline
-from .spatial_inertia import SpatialInertia
+from .spatial_inertia import SpatialInertia, dot
 
 Matrix = sp.Matrix
 
@@ -52,14 +52,14 @@ def mass_matrix(tree: RigidBodyTree, joints: Sequence, step: Step = inline) -> M
     M = sp.zeros(N, N)
     for i in range(N):
         F = step(f"F{i}_{i}", Gc[i].momentum(tree.axis(i)))
-        M[i, i] = tree.axis(i).dot(F)
+        M[i, i] = dot(tree.axis(i), F)
         j = i
         while tree.parent(j) >= 0:
             F = joints[j].wrench_to_parent(F, lambda M, i=i, j=j: step(f"Fe{j}_{i}", M))
             j = tree.parent(j)
             if tree.parent(j) >= 0:
                 F = step(f"F{j}_{i}", F)
-            M[j, i] = M[i, j] = tree.axis(j).dot(F)
+            M[j, i] = M[i, j] = dot(tree.axis(j), F)
     return tree.per_coordinate_matrix(M)
 
 

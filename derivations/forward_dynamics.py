@@ -72,12 +72,19 @@ def solve(M: Matrix, b: Matrix, step: Step = inline) -> Matrix:
     return Matrix(x)
 
 
-def forward_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, tau: Matrix, g: Matrix | None,
-                     step: Step = inline) -> Matrix:
-    """q̈ = M⁻¹ (τ − bias), bias = C q̇ + τ_g = RNEA(q, q̇, 0, g) (module docstring)."""
+def system(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, tau: Matrix, g: Matrix | None,
+           step: Step = inline) -> tuple[Matrix, Matrix]:
+    """(M, τ − bias): the linear system M q̈ = τ − C q̇ − τ_g, bias = RNEA(q, q̇, 0, g)."""
     M = crba.mass_matrix(tree, joints, step=step)
     bias = rnea.inverse_dynamics(tree, joints, q_dot, None, g, step=step)
-    return solve(M, Matrix(tau) - bias, step=step)
+    return M, Matrix(tau) - bias
 
 
-__all__ = ["ltdl", "solve", "forward_dynamics"]
+def forward_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, tau: Matrix, g: Matrix | None,
+                     step: Step = inline) -> Matrix:
+    """q̈ = M⁻¹ (τ − bias) (module docstring): :func:`solve` of :func:`system`."""
+    M, rhs = system(tree, joints, q_dot, tau, g, step)
+    return solve(M, rhs, step=step)
+
+
+__all__ = ["ltdl", "solve", "system", "forward_dynamics"]

@@ -40,6 +40,7 @@ from typing import Callable
 import sympy as sp
 
 from . import chain, se3
+from .chain import product as _mul
 from .spatial_inertia import SpatialInertia
 
 Matrix = sp.Matrix
@@ -56,15 +57,15 @@ def twist_to_child(H: Matrix, T: Matrix) -> Matrix:
     the child's, H the child's pose in the parent (eq. 4.8 with H⁻¹ after Prop. 3), blockwise."""
     R, p = se3.rotation(H), se3.translation(H)
     w, v = T[:3, 0], T[3:, 0]
-    return Matrix.vstack(R.T * w, R.T * (v + w.cross(p)))
+    return Matrix.vstack(_mul(R.T, w), _mul(R.T, v + w.cross(p)))
 
 
 def twist_to_parent(H: Matrix, T: Matrix) -> Matrix:
     """Ad_H T = (R ω, p × (R ω) + R v): a twist in the child's frame expressed in the parent's
     (eq. 4.8), blockwise."""
     R, p = se3.rotation(H), se3.translation(H)
-    Rw = R * T[:3, 0]
-    return Matrix.vstack(Rw, p.cross(Rw) + R * T[3:, 0])
+    Rw = _mul(R, T[:3, 0])
+    return Matrix.vstack(Rw, p.cross(Rw) + _mul(R, T[3:, 0]))
 
 
 def wrench_to_parent(H: Matrix, W: Matrix) -> Matrix:
@@ -72,8 +73,8 @@ def wrench_to_parent(H: Matrix, W: Matrix) -> Matrix:
     expressed in the parent's (eq. 4.10, W^λ = Ad_{H_λ^i}ᵀ W^i with H_λ^i = H⁻¹), blockwise."""
     R, p = se3.rotation(H), se3.translation(H)
     tau, F = W[:3, 0], W[3:, 0]
-    RF = R * F
-    return Matrix.vstack(R * tau + p.cross(RF), RF)
+    RF = _mul(R, F)
+    return Matrix.vstack(_mul(R, tau) + p.cross(RF), RF)
 
 
 @dataclass(frozen=True)
@@ -115,7 +116,7 @@ class JointMotion:
     def rotation_to_parent(self, x: Matrix, bind=None) -> Matrix:
         """R_O R_E x: a free vector (no point attached) in the parent's axes."""
         (RO, _), (RE, _) = self.stages
-        return RO * _bound(RE * x, bind)
+        return _mul(RO, _bound(_mul(RE, x), bind))
 
     def inertia_to_parent(self, G: SpatialInertia, bind=None) -> SpatialInertia:
         (RO, pO), (RE, pE) = self.stages

@@ -46,7 +46,8 @@ import sympy as sp
 
 from .multibody import RigidBodyTree, Step, inline, twist_to_child, twist_to_parent, wrench_to_parent
 from . import so3
-from .spatial_inertia import ad_apply
+from .chain import product as _mul
+from .spatial_inertia import ad_apply, dot
 
 Matrix = sp.Matrix
 
@@ -100,7 +101,7 @@ class Classical:
     @staticmethod
     def turn(w: Matrix, w_dot: Matrix) -> Matrix:
         """U = ω̇~ + ω̃² = ω̇~ + ω ωᵀ − |ω|² 1 (r ↦ ω̇ × r + ω × (ω × r))."""
-        W2 = w * w.T
+        W2 = _mul(w, w.T)
         return so3.hat(w_dot) + W2 - (W2[0, 0] + W2[1, 1] + W2[2, 2]) * sp.eye(3)
 
     def child(self, joint, X: Matrix, rate, accel, step: Step, i: int) -> "Classical":
@@ -110,8 +111,8 @@ class Classical:
             if not _zero(p):
                 if k > 0:  # the joint's own stage (a prismatic or helical joint moves the origin)
                     U = Classical.turn(w, wd)
-                a = a + U * p
-            w, wd, a = R.T * w, R.T * wd, R.T * a
+                a = a + _mul(U, p)
+            w, wd, a = _mul(R.T, w), _mul(R.T, wd), _mul(R.T, a)
         x, y = X[:3, 0], X[3:, 0]
         w = step(f"w{i}", w + x * rate)
         if accel is not None:
@@ -163,7 +164,7 @@ def inverse_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, q_ddo
         for c in tree.children(i):
             w = w + joints[c].wrench_to_parent(W[c], lambda M, c=c: step(f"We{c}", M))
         W[i] = step(f"W{i}", w)
-        tau[i] = tree.axis(i).dot(W[i])
+        tau[i] = dot(tree.axis(i), W[i])
     return tree.per_coordinate(Matrix(tau))
 
 
@@ -185,7 +186,7 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     w, v = Tb[:3, 0], Tb[3:, 0]
     a = Ab[3:, 0] + w.cross(v)
     R_F = H_F[:3, :3]
-    As, a = twist_to_parent(H_F, Ab), R_F * a
+    As, a = twist_to_parent(H_F, Ab), _mul(R_F, a)
     for i in reversed(path):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)

@@ -37,8 +37,15 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import so3
+from .chain import product as _mul
 
 Matrix = sp.Matrix
+
+
+def dot(a: Matrix, b: Matrix) -> sp.Expr:
+    """a · b as the one sum of the products of the entries (SymPy's ``Matrix.dot`` forms a matrix
+    product, with an assumption query per entry: most of a recursion's derivation time)."""
+    return sp.Add(*[x * y for x, y in zip(a, b)])
 
 
 def _sym(entries) -> Matrix:
@@ -67,7 +74,7 @@ class SpatialInertia:
         c = Matrix(com)
         m = sp.sympify(mass)
         I = Matrix(inertia_com)
-        cc = c.dot(c)
+        cc = dot(c, c)
         Io = _sym([I[i, j] + m * ((cc if i == j else 0) - c[i] * c[j])
                    for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))])
         return cls(m, m * c, Io)
@@ -90,7 +97,7 @@ class SpatialInertia:
         """G T = (I_o ω + h × v, m v + ω × h), blockwise (equal to ``matrix() * T``)."""
         w, v = T[:3, 0], T[3:, 0]
         h = self.first_moment
-        return Matrix.vstack(self.rotational * w + h.cross(v), self.mass * v + w.cross(h))
+        return Matrix.vstack(_mul(self.rotational, w) + h.cross(v), self.mass * v + w.cross(h))
 
     def second_moment(self) -> Matrix:
         """K = Σ m r rᵀ about Ψ's origin: I_o = tr(K) 1 − K, so K = ½ tr(I_o) 1 − I_o."""
@@ -108,16 +115,16 @@ class SpatialInertia:
         if hasattr(motion, "T"):
             T, Td = motion.T, motion.T_dot
             w, wd = T[:3, 0], Td[:3, 0]
-            a, U = Td[3:, 0] + w.cross(T[3:, 0]), so3.hat(wd) + so3.hat(w) * so3.hat(w)
+            a, U = Td[3:, 0] + w.cross(T[3:, 0]), so3.hat(wd) + _mul(so3.hat(w), so3.hat(w))
             if step is not None:
                 a, U = step("ac", a), step("U", U)
         else:
             a, U = motion.a, motion.U
         h, m = self.first_moment, self.mass
         K = self.second_moment()
-        UK = U * K
+        UK = _mul(U, K)
         tau = Matrix([UK[2, 1] - UK[1, 2], UK[0, 2] - UK[2, 0], UK[1, 0] - UK[0, 1]]) + h.cross(a)
-        F = m * a + U * h
+        F = m * a + _mul(U, h)
         return Matrix.vstack(tau, F)
 
     def rate(self, T: Matrix) -> "SpatialInertia":
@@ -126,8 +133,8 @@ class SpatialInertia:
         ṁ = 0, ḣ = ω × h + m v, İ = ω̃ I − I ω̃ − (ṽ h̃ + h̃ ṽ) (claim ``dynamics:inertia-rate``)."""
         w, v = T[:3, 0], T[3:, 0]
         h, I, m = self.first_moment, self.rotational, self.mass
-        WI = so3.hat(w) * I
-        vh = v.dot(h)
+        WI = _mul(so3.hat(w), I)
+        vh = dot(v, h)
 
         def entry(i, j):  # ω̃I − Iω̃ = ω̃I + (ω̃I)ᵀ; ṽh̃ + h̃ṽ = v hᵀ + h vᵀ − 2 (v·h) 1
             e = WI[i, j] + WI[j, i] - (v[i] * h[j] + h[i] * v[j])
@@ -138,7 +145,7 @@ class SpatialInertia:
 
     def kinetic_energy(self, T: Matrix) -> sp.Expr:
         """½ Tᵀ G T."""
-        return sp.Rational(1, 2) * T.dot(self.momentum(T))
+        return sp.Rational(1, 2) * dot(T, self.momentum(T))
 
     def __add__(self, other: "SpatialInertia") -> "SpatialInertia":
         """Two bodies in the same frame: the parameters add."""
@@ -149,10 +156,10 @@ class SpatialInertia:
         """The same body's parameters in Φ, for Ψ's pose (R, p) in Φ (module docstring):
         G^Φ = Ad_{H⁻¹}ᵀ G Ad_{H⁻¹}."""
         m = self.mass
-        a = R * self.first_moment
-        RI = R * self.rotational
-        ap = a.dot(p)
-        pp = p.dot(p)
+        a = _mul(R, self.first_moment)
+        RI = _mul(R, self.rotational)
+        ap = dot(a, p)
+        pp = dot(p, p)
 
         def entry(i, j):
             e = sum(RI[i, k] * R[j, k] for k in range(3)) - (p[i] * a[j] + a[i] * p[j]) - m * p[i] * p[j]
@@ -163,10 +170,10 @@ class SpatialInertia:
 
     def rotated(self, R: Matrix) -> "SpatialInertia":
         """:meth:`transformed` with p = 0: (m, R h, R I_o Rᵀ)."""
-        RI = R * self.rotational
+        RI = _mul(R, self.rotational)
         Io = _sym([sum(RI[i, k] * R[j, k] for k in range(3))
                    for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))])
-        return SpatialInertia(self.mass, R * self.first_moment, Io)
+        return SpatialInertia(self.mass, _mul(R, self.first_moment), Io)
 
     def entries(self) -> list:
         """The ten parameters (m, h, upper triangle of I_o): what a recursion step carries."""
@@ -203,4 +210,4 @@ def ad_dual_apply(T: Matrix, W: Matrix) -> Matrix:
     return Matrix.vstack(w.cross(tau) + v.cross(F), w.cross(F))
 
 
-__all__ = ["SpatialInertia", "ad", "ad_apply", "ad_dual_apply"]
+__all__ = ["SpatialInertia", "dot", "ad", "ad_apply", "ad_dual_apply"]
