@@ -52,7 +52,11 @@ def movable_part(G: SpatialInertia, X: Matrix) -> SpatialInertia | None:
 
 
 def _minus(G: SpatialInertia, d: SpatialInertia) -> SpatialInertia:
-    return SpatialInertia(G.mass - d.mass, G.first_moment - d.first_moment, G.rotational - d.rotational)
+    """G − δG, its second moment K − K_δ kept exactly (K_δ = λ ω ωᵀ clears K along the axis: for a
+    coordinate axis that entry is x − x, exactly 0, where ½ tr(I) − I_kk of the difference would
+    leave a rounding residue)."""
+    K = G.second_moment() - d.second_moment()
+    return SpatialInertia(G.mass - d.mass, G.first_moment - d.first_moment, G.rotational - d.rotational, K)
 
 
 def regroup(tree: RigidBodyTree) -> RigidBodyTree:

@@ -66,6 +66,9 @@ class SpatialInertia:
     mass: sp.Expr
     first_moment: Matrix  # 3×1
     rotational: Matrix  # 3×3 symmetric
+    #: K, when it is known exactly (:mod:`.base_parameters` clears entries of it: recomputing it from
+    #: I_o in floating point would leave a rounding residue where the entry is exactly 0)
+    moment: Matrix | None = None
 
     @classmethod
     def from_com(cls, mass, com: Matrix, inertia_com: Matrix) -> "SpatialInertia":
@@ -100,7 +103,10 @@ class SpatialInertia:
         return Matrix.vstack(_mul(self.rotational, w) + h.cross(v), self.mass * v + w.cross(h))
 
     def second_moment(self) -> Matrix:
-        """K = Σ m r rᵀ about Ψ's origin: I_o = tr(K) 1 − K, so K = ½ tr(I_o) 1 − I_o."""
+        """K = Σ m r rᵀ about Ψ's origin: I_o = tr(K) 1 − K, so K = ½ tr(I_o) 1 − I_o (or the exact
+        ``moment`` when one is given)."""
+        if self.moment is not None:
+            return self.moment
         I = self.rotational
         t = (I[0, 0] + I[1, 1] + I[2, 2]) / 2
         return _sym([(t - I[i, j]) if i == j else -I[i, j]

@@ -722,7 +722,8 @@ def regrouping_invariant():
        r"the tree",
        method=r"On the generic 3-joint chain in the root frame, its origin on the regrouped joint's axis (w.l.o.g., "
               r"dynamics:frame-independence): the middle joint of three revolute $S_1 = (\omega, 0)$, $|\omega|^2 - 1$, "
-              r"or prismatic $S_1 = (0, y)$, its part moved into link 0; and the first joint of two so, its part dropped. "
+              r"or prismatic $S_1 = (0, y)$, its part moved into link 0; and the first joint of two so, its part dropped; "
+              r"the second moment each regrouped body keeps exactly is $\tfrac12\mathrm{tr}(I_o) 1 - I_o$ of its $I_o$. "
               r"`rnea.inverse_dynamics` (symbolic $\ddot q$) before minus after reduces to 0 modulo $|\omega|^2 - 1$ "
               r"(or is 0); so does the mass matrix, its $\ddot q$ part (dynamics:rnea-acceleration). Along a real tree the part is carried through the joint's constant origin only, which "
               r"dynamics:regrouping-invariant allows ($Ad_{L^{-1}}^\top\delta G Ad_{L^{-1}} = Ad_{O^{-1}}^\top\delta G Ad_{O^{-1}}$).",
@@ -737,6 +738,10 @@ def regrouping():
         bodies[k] = Body(bodies[k].name, bodies[k].parent, sp.eye(4), S, k, bodies[k].inertia)
         tree = RigidBodyTree(tuple(bodies), N)
         grouped = base_parameters.regroup(tree)
+        for b in grouped.bodies:  # the exactly kept second moment is the rotational inertia's
+            G = b.inertia
+            kept = G.second_moment()
+            ck.require_equal(kept, SpatialInertia(G.mass, G.first_moment, G.rotational).second_moment(), "K kept")
         before, after = _rnea_tree(tree, base), _rnea_tree(grouped, base)
         Rg, *_ = ring([*base._gens, *w, *y], QQ)
         diff = [b_ - a_ for b_, a_ in zip(before, after)]
