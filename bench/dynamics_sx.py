@@ -256,4 +256,12 @@ def functions(model: Model, names: dict[str, str], frame=None) -> dict[str, ca.F
     return out
 
 
-__all__ = ["Model", "Xform", "crm_apply", "crf_apply", "rnea", "crba", "bias_acceleration", "functions"]
+def bias_function(model: Model, name: str) -> ca.Function:
+    """The bias torque C q̇ + τ_g as the hand-written RNEA at q̈ = 0, cse'd."""
+    n = model.n
+    q, qd, g = ca.SX.sym("q", n), ca.SX.sym("q_dot", n), ca.SX.sym("g", 3)
+    tau = ca.cse(ca.densify(rnea(model, q, qd, ca.SX.zeros(n), g)))
+    return ca.Function(name, [q, qd, g], [tau], ["q", "q_dot", "g"], ["tau"])
+
+
+__all__ = ["Model", "Xform", "bias_function", "crm_apply", "crf_apply", "rnea", "crba", "bias_acceleration", "functions"]

@@ -110,7 +110,7 @@ def _robot(args, ap) -> int:
     t0 = time.perf_counter()
     ks, target, rb = robot.load(args.source, args.frame, args.name, cs=not args.no_cs, tick=args.tick,
                                 gravity=args.gravity, payload=args.payload,
-                                allow_nonphysical=args.allow_nonphysical_inertia)
+                                allow_nonphysical=args.allow_nonphysical_inertia, dynamics=args.dynamics)
     frames = dict(target.constants)["FRAMES"]
     say(f"{rb.name}: parsed {Path(args.source).name}: {rb.n} coordinates, {len(rb.links)} links; "
         f"{len(ks)} kernels for frame{'s' if len(frames) > 1 else ''} {', '.join(frames)}")
@@ -260,9 +260,15 @@ def _main(argv: list[str] | None) -> int:
                    help="also the gravity kernels: gravity_torque (q, g) -> tau_g, potential_energy (q, g) -> U, "
                         "com (q) -> c, J_c; g the acceleration of gravity in the root frame, an input; publishes "
                         "MASS and INERTIALS (the links' inertials must be physical)")
+    r.add_argument("--dynamics", action="store_true",
+                   help="also the dynamics kernels (implies --gravity): inverse_dynamics, mass_matrix, bias_torque, "
+                        "coriolis_matrix, forward_dynamics and, per frame F, F_bias_acceleration and "
+                        "F_inverse_dynamics")
     r.add_argument("--payload", default=None, metavar="LINK",
                    help="with --gravity (implied): gravity_torque_payload and potential_energy_payload, which "
-                        "add a point mass m_p at c_p (inputs; c_p in LINK's axes, from its origin)")
+                        "add a point mass m_p at c_p (inputs; c_p in LINK's axes, from its origin); with "
+                        "--dynamics also the dynamics kernels' _payload variants (a rigid body: m_p, c_p and "
+                        "I_p, its inertia about c_p in LINK's axes)")
     r.add_argument("--allow-nonphysical-inertia", action="store_true",
                    help="generate the gravity kernels even when a link's inertial is not physical (negative "
                         "mass, a tensor not positive semidefinite or breaking the triangle inequality); the "

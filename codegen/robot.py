@@ -21,9 +21,10 @@ from pathlib import Path
 from screwgen.derivations.mechanism import Joint, Mechanism
 
 from .robots import cos_sin, inertials, poe, urdf
+from .robots import dynamics as dynamics_kernels
 from .robots import gravity as gravity_kernels
 from .robots.common import RobotError
-from .robots.kernels import kernels
+from .robots.kernels import joint_vector, kernels
 from .robots.target import command, target
 
 #: The mechanism a reader builds, under the name the robot command's users know.
@@ -41,20 +42,24 @@ def read(source: str | Path, name: str | None = None) -> Robot:
 
 
 def load(source: str | Path, frames: list[str] | None = None, name: str | None = None, cs: bool = True,
-         tick: bool = False, gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False):
+         tick: bool = False, gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False,
+         dynamics: bool = False):
     """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``
-    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``; ``gravity``, ``payload``, ``allow_nonphysical``:
-    ``--gravity``, ``--payload P``, ``--allow-nonphysical-inertia``). A PoE description's one frame is
-    the default, and so is the one tip of a tree that has one."""
-    return from_mechanism(read(source, name), frames, source, cs, tick, gravity, payload, allow_nonphysical)
+    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``; ``gravity``, ``payload``, ``allow_nonphysical``,
+    ``dynamics``: ``--gravity``, ``--payload P``, ``--allow-nonphysical-inertia``, ``--dynamics``). A
+    PoE description's one frame is the default, and so is the one tip of a tree that has one."""
+    return from_mechanism(read(source, name), frames, source, cs, tick, gravity, payload, allow_nonphysical,
+                          dynamics)
 
 
 def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE", cs: bool = True,
                    tick: bool = False, gravity: bool = False, payload: str | None = None,
-                   allow_nonphysical: bool = False):
+                   allow_nonphysical: bool = False, dynamics: bool = False):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
     name the banner's command names. ``gravity`` (or a ``payload`` frame) adds the gravity kernels
-    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`)."""
+    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`); ``dynamics``
+    (implies ``gravity``) the dynamics kernels after them (:mod:`.robots.dynamics`)."""
+    gravity = gravity or dynamics
     if not frames and (robot.source.startswith("PoE") or len(robot.tips()) == 1):
         frames = [robot.links[robot.listed[-1]]] if robot.source.startswith("PoE") else list(robot.tips())
     ks, ids = kernels(robot, list(frames or []), cs, tick)
@@ -66,9 +71,17 @@ def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | 
             robot.link_index(payload)
         model = gravity_kernels.Model(robot, payload)
         extra = gravity_kernels.kernels(robot, payload, model=model)
+        if dynamics:
+            extra = extra + dynamics_kernels.kernels(robot, ids, joint_vector(robot), payload,
+                                                     moving=(model.tree, model.joints))
         constants, more = gravity_kernels.publish(model, payload)
+        if dynamics and payload is not None:
+            more.append("The dynamics kernels' _payload variants (inverse_dynamics_payload, ...) take the payload as "
+                        "a rigid body: m_p and c_p as above, and I_p, its inertia about c_p in the same axes (3x3, "
+                        "its upper triangle read).")
         notes = more + notes
-    t = target(robot, ids, command(source, robot, ids, cs, tick, gravity, payload, allow_nonphysical), cs)
+    t = target(robot, ids, command(source, robot, ids, cs, tick, gravity, payload, allow_nonphysical,
+                                   dynamics), cs)
     if extra:
         t = replace(t, notes=t.notes + tuple(notes), constants=t.constants + constants)
     return ks + extra, t, robot

@@ -220,5 +220,18 @@ class RigidBodyTree:
         return out
 
 
+def from_moving(moving, joints) -> RigidBodyTree:
+    """The tree of :func:`.inertia.moving`'s moving links: body k is moving joint k, with ``joints``
+    the mechanism's movable joints in the same (tree) order, each giving its coordinate, multiplier
+    and offset; the body's spatial inertia from its lumped :class:`.inertia.Inertial`."""
+    bodies = []
+    for k, (j, body) in enumerate(zip(joints, moving.bodies)):
+        G = SpatialInertia.from_com(body.mass, body.com, body.inertia)
+        bodies.append(Body(j.name, moving.parents[k], moving.origins[k], moving.axes[k], j.coordinate, G,
+                           j.scale, j.offset))
+    n = 1 + max((j.coordinate for j in joints), default=-1)
+    return RigidBodyTree(tuple(bodies), n)
+
+
 __all__ = ["Step", "inline", "twist_to_child", "twist_to_parent", "wrench_to_parent", "JointMotion",
-           "Body", "RigidBodyTree"]
+           "Body", "RigidBodyTree", "from_moving"]

@@ -13,8 +13,9 @@ from .common import SAFE_NAME
 
 
 def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool = True, tick: bool = False,
-            gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False) -> str:
-    """``screwgen robot SOURCE --frame F ... --name NAME [--tick] [--no-cs] [--gravity] [--payload P]
+            gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False,
+            dynamics: bool = False) -> str:
+    """``screwgen robot SOURCE --frame F ... --name NAME [--tick] [--no-cs] [--gravity] [--dynamics] [--payload P]
     [--allow-nonphysical-inertia] --out DIR``, which regenerates these files. SOURCE is the
     description's file name (its folder would make the files depend on where they were generated), or
     the word SOURCE when that name is not safe in a comment and a shell."""
@@ -22,7 +23,7 @@ def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool 
     shown = name if SAFE_NAME.match(name) and not name.startswith("-") else "SOURCE"
     frames = "".join(f" --frame {f}" for f in ids)
     flags = (" --tick" if tick else "") + ("" if cs else " --no-cs") \
-        + (" --gravity" if gravity and payload is None else "") + (f" --payload {payload}" if payload else "") \
+        + (" --dynamics" if dynamics else " --gravity" if gravity and payload is None else "") + (f" --payload {payload}" if payload else "") \
         + (" --allow-nonphysical-inertia" if allow_nonphysical else "")
     return f"screwgen robot {shown}{frames} --name {robot.name}{flags} --out DIR"
 
