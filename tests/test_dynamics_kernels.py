@@ -55,7 +55,7 @@ class Generated:
         dks = dynamics.kernels(self.robot, self.ids, robot_kernels.joint_vector(self.robot), payload=payload)
         t = target(self.robot, self.ids, command(src, self.robot, self.ids))
         gen.generate(ks + dks, out, t)
-        build.build_loops(out)
+        build.build(out)
         self.out = out
         tag = f"dyn_{self.robot.name}_{abs(hash(str(out)))}"
         self.np = load_module(tag + "_np", out / "numpy" / "__init__.py")
