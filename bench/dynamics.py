@@ -39,7 +39,7 @@ from screwgen.codegen.robots import gravity as rg
 from screwgen.codegen.robots.target import target
 from screwgen.derivations import inertia
 
-from . import c_kernels
+from . import c_kernels, dynamics_kernels
 from .op_counts import casadi_arithmetic
 from .report import table
 from .targets import (GRAVITY_CASADI_RATIO as CASADI_TARGET, GRAVITY_GENERATION_S, GRAVITY_OPS_TARGETS as OPS_TARGET,
@@ -403,4 +403,4 @@ def section(ctx) -> str:
         case = Case(label, ROBOT_DATA / rel, payload, ctx.workdir / "dynamics" / label.lower().replace(" ", "_"))
         rows.append((case, case.measure()))
     gen = [(g, generation_time(g[1], g[2], g[3], ctx.workdir / "dynamics" / f"gen{i}")) for i, g in enumerate(GENERATION)]
-    return markdown(rows) + "\n\n" + generation_markdown(gen)
+    return markdown(rows) + "\n\n" + generation_markdown(gen) + "\n\n" + dynamics_kernels.section(ctx)

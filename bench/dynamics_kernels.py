@@ -226,12 +226,50 @@ def m4_markdown(workdir: Path) -> str:
                      "M4 vs double (ulps)"], rows))
 
 
+#: (label, URDF, frame, payload link, the issue's CPU-second budget) of the whole family's generation
+GENERATION = (
+    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", "panda_hand", "panda_hand", 30.0),
+    ("Talos's left arm (a humanoid's 7-DoF arm chain)", "talos_data/robots/talos_left_arm.urdf",
+     "gripper_left_fingertip_3_link", "arm_left_7_link", 30.0),
+)
+
+
+def generation_time(rel: str, frame: str, payload: str, out: Path) -> tuple[float, float]:
+    """(CPU seconds, wall seconds) of ``screwgen robot URDF --frame F --dynamics --payload P --out
+    OUT --no-build`` in a child process (its user + system time): kinematics, gravity and dynamics
+    kernels with their payload variants, derived, lowered and written in C, NumPy and CasADi."""
+    import resource
+    import subprocess
+    import sys
+
+    exe = Path(sys.executable).with_name("screwgen")
+    cmd = [str(exe), "robot", str(ROBOT_DATA / rel), "--frame", frame, "--dynamics", "--payload", payload,
+           "--out", str(out), "--no-build", "--quiet"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime, wall
+
+
+def generation_markdown(workdir: Path) -> str:
+    rows = []
+    for i, (label, rel, frame, payload, budget) in enumerate(GENERATION):
+        cpu, wall = generation_time(rel, frame, payload, workdir / f"family{i}")
+        rows.append([label, f"{cpu:.1f}", f"{wall:.1f}", f"≤ {budget:.0f} {verdict(cpu <= budget)}"])
+    return ("Generation of the whole family, `screwgen robot URDF --frame F --dynamics --payload P --no-build` "
+            "(the kinematics, gravity and dynamics kernels with their payload variants, in C, NumPy and CasADi), "
+            "in a child process:\n\n" + table(["robot", "CPU s", "wall s", "budget"], rows))
+
+
 def section(ctx) -> str:
     rows = []
     for label, rel, frame in ROBOTS:
         case = DynamicsCase(label, ROBOT_DATA / rel, frame, ctx.workdir / "dynamics" / label)
         rows.append((case, case.measure()))
-    return markdown(rows) + "\n\n" + m4_markdown(ctx.workdir / "dynamics")
+    return (markdown(rows) + "\n\n" + m4_markdown(ctx.workdir / "dynamics") + "\n\n"
+            + generation_markdown(ctx.workdir / "dynamics"))
 
 
 __all__ = ["ROBOTS", "OPS_TARGETS", "DynamicsCase", "featherstone_rnea", "featherstone_aba", "markdown", "section"]
