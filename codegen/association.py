@@ -9,7 +9,7 @@ nodes (unevaluated ``Add``/``Mul`` of two arguments), by one rule:
   terms in SymPy's print order. C evaluates ``a + b + c - d - e - f`` as one dependency chain of
   five additions, which a C compiler may not reassociate without -ffast-math;
   ``(a + b) + c - (d + (e + f))`` has the same operations and a chain about half as long, so the
-  additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap. A sum of negative terms only is −(their sum).
+  additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap. A sum of negative terms only is −t₁ − (t₂ + …).
 - a product is sign · (c · f1 · … · fn) / (g1 · … · gm): a rational or float coefficient c first,
   then the factors in SymPy's print order, folded left; the factors with a negative exponent form
   the denominator, folded left too, and divide once. A coefficient −1 is a negation.
@@ -138,8 +138,9 @@ class _Associate:
                     pos.append(m[t])
             if not negs:
                 return balanced(pos, add)
-            n = balanced(negs, add)
-            return add(balanced(pos, add), neg(n)) if pos else neg(n)
+            if not pos:  # −t₁ − (t₂ + …): the negation on a term, as a C compiler can share it
+                return neg(negs[0]) if len(negs) == 1 else add(neg(negs[0]), neg(balanced(negs[1:], add)))
+            return add(balanced(pos, add), neg(balanced(negs, add)))
         if isinstance(x, sp.Mul):
             return self._product(x, 1)
         if isinstance(x, sp.Pow):

@@ -17,7 +17,7 @@
 #include "screwgen.h"
 
 /* Internal names are sg__*: a kernel is sg_<letter>..., so they cannot clash. */
-static const char sg__digest[] = "47001964a83dfa37";
+static const char sg__digest[] = "a422cb7df47875a6";
 enum { sg__max_args = 4 };
 
 typedef void (*sg__loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);
