@@ -52,6 +52,16 @@ def reciprocal(a: sp.Expr) -> sp.Pow:
     return sp.Pow(a, sp.S.NegativeOne, evaluate=False)
 
 
+def negative(t: sp.Expr) -> bool:
+    """Whether the term ``t`` of a sum is negative (subtracted): a product by its coefficient's
+    sign, without building −t (SymPy's ``could_extract_minus_sign`` of a product compares it
+    with its negation), anything else as SymPy says."""
+    if t.is_Mul:
+        c = t.args[0]
+        return bool(c.is_Number and c.is_extended_negative)
+    return t.could_extract_minus_sign()
+
+
 def is_neg(e: sp.Expr) -> bool:
     """Whether ``e`` is a negation node −a."""
     return e.is_Mul and len(e.args) == 2 and e.args[0] is sp.S.NegativeOne
@@ -124,7 +134,7 @@ class _Associate:
             return _factor_parts(x)
         if isinstance(x, sp.Add):
             return [p for t in x.args
-                    for p in (_factor_parts(t) if t.is_Mul and t.could_extract_minus_sign() else [t])]
+                    for p in (_factor_parts(t) if t.is_Mul and negative(t) else [t])]
         return list(x.args)
 
     def _node(self, x: sp.Expr) -> sp.Expr:
@@ -132,7 +142,7 @@ class _Associate:
         if isinstance(x, sp.Add):
             pos, negs = [], []
             for t in _ordered_terms(x):
-                if t.could_extract_minus_sign():
+                if negative(t):
                     negs.append(-t if t.is_Number else self._product(t, -1))
                 else:
                     pos.append(m[t])

@@ -186,7 +186,7 @@ def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
     for c, ts in groups.items():
         if len(ts) < 2:
             continue
-        if all(_negative(t) for t in ts):
+        if all(association.negative(t) for t in ts):
             c = -c
         factored.append(sp.Mul(c, sp.Add(*[t / c for t in ts]), evaluate=False))
         for t in ts:
@@ -195,15 +195,6 @@ def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
         return e
     # an Add keeps an unevaluated c·(sum) term as it is (Add.flatten re-creates it unevaluated)
     return sp.Add(*rest, *factored)
-
-
-def _negative(t: sp.Expr) -> bool:
-    """``t.could_extract_minus_sign()`` without building −t for a product (SymPy's Mul compares
-    itself with its negation first, which only matters for a complex infinite coefficient)."""
-    if t.is_Mul:
-        c = t.args[0]
-        return bool(c.is_Number and c.is_extended_negative)
-    return t.could_extract_minus_sign()
 
 
 @functools.lru_cache(maxsize=1 << 16)
@@ -240,7 +231,7 @@ def _plan(e: sp.Expr) -> tuple[int, list]:
     """(operations of ``e``'s own node, the subexpressions whose operations add to them)."""
     if isinstance(e, sp.Add):
         terms = e.args
-        neg = [_negative(t) for t in terms]
+        neg = [association.negative(t) for t in terms]
         n = len(terms) - 1 + (1 if all(neg) else 0)
         # a negative term costs what its negation costs (the sign folds into a subtraction): the
         # same factors, less the leading negation of a coefficient −1
