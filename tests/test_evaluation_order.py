@@ -237,3 +237,21 @@ def test_printed_c_counts_as_count_ops(which, tmp):
         counted += 1
         assert emitted_ops(src, f"{target.prefix}_{k.name}") == low.op_count, k.name
     assert counted >= len(ks) // 2
+
+
+@pytest.mark.parametrize("which", ["chapter", "robot"])
+def test_casadi_graph_is_the_lowered_form(which, tmp):
+    """CasADi's Function performs the lowered code's operations, one instruction per node: its
+    arithmetic instructions are ``count_ops`` of the code, for every kernel without a select (SX
+    spells if_else as two if_else_zero, a not and a sum) and without an output expression written
+    twice (C computes −t in each output it is stored in, the CasADi source builds it once)."""
+    from bench.op_counts import casadi_arithmetic
+    ks, lows, _, _ = built(which, tmp)
+    counted = 0
+    for k, low in zip(ks, lows):
+        outs = [e for _, es in low.outputs for e in es if not e.is_Atom]
+        if {"Piecewise", "Max", "Min"} & _calls(low) or len(set(outs)) < len(outs):
+            continue
+        counted += 1
+        assert casadi_arithmetic(casadi_function(low)) == low.op_count, k.name
+    assert counted >= len(ks) // 2
