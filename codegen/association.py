@@ -9,7 +9,7 @@ nodes (unevaluated ``Add``/``Mul`` of two arguments), by one rule:
   terms in SymPy's print order. C evaluates ``a + b + c - d - e - f`` as one dependency chain of
   five additions, which a C compiler may not reassociate without -ffast-math;
   ``(a + b) + c - (d + (e + f))`` has the same operations and a chain about half as long, so the
-  additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap. A sum of negative terms only is −(their sum).
+  additions of a row of ṘRᵀ − (ṘRᵀ)ᵀ overlap. A sum of negative terms only is −t₁ − (t₂ + …).
 - a product is sign · (c · f1 · … · fn) / (g1 · … · gm): a rational or float coefficient c first,
   then the factors in SymPy's print order, folded left; the factors with a negative exponent form
   the denominator, folded left too, and divide once. A coefficient −1 is a negation.
@@ -50,6 +50,16 @@ def neg(a: sp.Expr) -> sp.Mul:
 
 def reciprocal(a: sp.Expr) -> sp.Pow:
     return sp.Pow(a, sp.S.NegativeOne, evaluate=False)
+
+
+def negative(t: sp.Expr) -> bool:
+    """Whether the term ``t`` of a sum is negative (subtracted): a product by its coefficient's
+    sign, without building −t (SymPy's ``could_extract_minus_sign`` of a product compares it
+    with its negation), anything else as SymPy says."""
+    if t.is_Mul:
+        c = t.args[0]
+        return bool(c.is_Number and c.is_extended_negative)
+    return t.could_extract_minus_sign()
 
 
 def is_neg(e: sp.Expr) -> bool:
@@ -124,7 +134,7 @@ class _Associate:
             return _factor_parts(x)
         if isinstance(x, sp.Add):
             return [p for t in x.args
-                    for p in (_factor_parts(t) if t.is_Mul and t.could_extract_minus_sign() else [t])]
+                    for p in (_factor_parts(t) if t.is_Mul and negative(t) else [t])]
         return list(x.args)
 
     def _node(self, x: sp.Expr) -> sp.Expr:
@@ -132,14 +142,15 @@ class _Associate:
         if isinstance(x, sp.Add):
             pos, negs = [], []
             for t in _ordered_terms(x):
-                if t.could_extract_minus_sign():
+                if negative(t):
                     negs.append(-t if t.is_Number else self._product(t, -1))
                 else:
                     pos.append(m[t])
             if not negs:
                 return balanced(pos, add)
-            n = balanced(negs, add)
-            return add(balanced(pos, add), neg(n)) if pos else neg(n)
+            if not pos:  # −t₁ − (t₂ + …): the negation on a term, as a C compiler can share it
+                return neg(negs[0]) if len(negs) == 1 else add(neg(negs[0]), neg(balanced(negs[1:], add)))
+            return add(balanced(pos, add), neg(balanced(negs, add)))
         if isinstance(x, sp.Mul):
             return self._product(x, 1)
         if isinstance(x, sp.Pow):
