@@ -418,7 +418,7 @@ class TickCase:
         from screwgen.codegen.backends.casadi.translate import casadi_function
 
         self.label, self.frames = label, tuple(frames)
-        ks, self.target, self.robot = rb.load(urdf, list(frames), tick=True)
+        ks, self.target, self.robot = rb.load(urdf, list(frames), tick=True, cs=True)
         ids = dict(self.target.constants)["FRAMES"]
         self.jac = [f"{ids[f]}_jacobians" for f in frames]
         wanted = self.jac + [n + "_cs" for n in self.jac] + ["cos_sin", "tick", "tick_cs"]

@@ -3,7 +3,7 @@
     screwgen generate                         the chapter's kernels into ./generated
     screwgen generate my_kernels.py --out DIR [--name NAME] [--prefix PREFIX] [--no-build]
     screwgen list [my_kernels.py]             kernels with their operation counts
-    screwgen robot SOURCE --frame F [--frame F2 ...] [--name NAME] [--tick] [--no-cs] --out DIR [--no-build]
+    screwgen robot SOURCE --frame F [--frame F2 ...] [--name NAME] [--tick] [--cs] --out DIR [--no-build]
                                               a URDF's or PoE description's kernels
     screwgen c-sources DIR                    copy the installed screwgen.h/screwgen.c into DIR
     screwgen --version
@@ -108,13 +108,13 @@ def _robot(args, ap) -> int:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     t0 = time.perf_counter()
-    ks, target, rb = robot.load(args.source, args.frame, args.name, cs=not args.no_cs, tick=args.tick,
+    ks, target, rb = robot.load(args.source, args.frame, args.name, cs=args.cs, tick=args.tick,
                                 gravity=args.gravity, payload=args.payload,
                                 allow_nonphysical=args.allow_nonphysical_inertia)
     frames = dict(target.constants)["FRAMES"]
     say(f"{rb.name}: parsed {Path(args.source).name}: {rb.n} coordinates, {len(rb.links)} links; "
         f"{len(ks)} kernels for frame{'s' if len(frames) > 1 else ''} {', '.join(frames)}")
-    refused = robot.cos_sin.refusal(rb) if not args.no_cs else None
+    refused = robot.cos_sin.refusal(rb) if args.cs else None
     if refused is not None:
         say(f"{rb.name}: no (cos, sin) kernels (_cs): {refused}")
     for note in target.notes:  # what --gravity found in the inertials
@@ -157,10 +157,10 @@ A robot's kinematics as C99, NumPy and CasADi: fk (every link's pose, in the
 order LINKS) and, for each --frame F, F_pose (H), F_jacobians (H, J_s, J_b;
 rows (w, v); H_dot H^-1 = (J_s q_dot)~, H^-1 H_dot = (J_b q_dot)~), F_twists
 and F_torques; with --tick, tick: every frame's H, J_s and J_b in one call.
-Every kernel K also comes as K_cs, which takes cs (NCS entries, in the order
-CS_JOINTS) in place of q: per coordinate (cos q_k, sin q_k) if revolute,
-else q_k; cos_sin(q) computes it. Not with --no-cs, nor for a mimic
-multiplier other than +-1 (the notes say why).
+With --cs, every kernel K (the gravity kernels too) also comes as K_cs, which
+takes cs (NCS entries, in the order CS_JOINTS) in place of q: per coordinate
+(cos q_k, sin q_k) if revolute, else q_k; cos_sin(q) computes it. Not for a
+mimic multiplier other than +-1 (the notes say why). By default there are none.
 Poses are in the root link's frame (a floating-base robot's too: its base is
 the root link).
 
@@ -271,8 +271,10 @@ def _main(argv: list[str] | None) -> int:
     r.add_argument("--tick", action="store_true",
                    help="add the kernel tick: the pose and Jacobians of every --frame in one call, from one trig and "
                         "forward pass (outputs F_H, F_J_s, F_J_b per frame)")
-    r.add_argument("--no-cs", action="store_true",
-                   help="leave out the (cos, sin) variants K_cs of the kernels and cos_sin")
+    r.add_argument("--cs", action="store_true",
+                   help="add the (cos, sin) variant K_cs of every kernel (input cs: cos q_k, sin q_k per revolute "
+                        "coordinate, q_k per other) and cos_sin(q), which computes cs; about twice the generation "
+                        "time")
     r.add_argument("--no-build", action="store_true",
                    help="do not compile the NumPy module's batch loops (it then runs in pure NumPy)")
     r.add_argument("--quiet", action="store_true",

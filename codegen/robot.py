@@ -10,7 +10,8 @@ non-root link with the joint that carries it (origin O, unit screw axis X in the
 its angle θ = a q_k + b of an independent coordinate q_k, or θ = 0 for a fixed joint). The math is
 :mod:`screwgen.derivations.tree`; the kernels per requested frame F are ``fk``, ``F_pose``,
 ``F_jacobians``, ``F_twists`` and ``F_torques`` (DESIGN § Robot chains, :mod:`.robots.kernels`),
-with ``tick`` on request and every kernel's (cos, sin) variant ``_cs``.
+with ``tick`` on request, the gravity kernels on request, and on request (``cs``, ``--cs``) every
+kernel's (cos, sin) variant ``_cs`` (:mod:`.robots.cos_sin`).
 Names are checked and made identifiers as :mod:`.robots.common` says.
 """
 from __future__ import annotations
@@ -40,24 +41,26 @@ def read(source: str | Path, name: str | None = None) -> Robot:
     return urdf.read(path, name)
 
 
-def load(source: str | Path, frames: list[str] | None = None, name: str | None = None, cs: bool = True,
+def load(source: str | Path, frames: list[str] | None = None, name: str | None = None, cs: bool = False,
          tick: bool = False, gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False):
     """(kernels, target, robot) for ``generate``: ``screwgen robot SOURCE --frame F ... --name NAME``
-    (``tick``: ``--tick``; ``cs`` False: ``--no-cs``; ``gravity``, ``payload``, ``allow_nonphysical``:
+    (``tick``: ``--tick``; ``cs``: ``--cs``; ``gravity``, ``payload``, ``allow_nonphysical``:
     ``--gravity``, ``--payload P``, ``--allow-nonphysical-inertia``). A PoE description's one frame is
     the default, and so is the one tip of a tree that has one."""
     return from_mechanism(read(source, name), frames, source, cs, tick, gravity, payload, allow_nonphysical)
 
 
-def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE", cs: bool = True,
+def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | Path = "SOURCE", cs: bool = False,
                    tick: bool = False, gravity: bool = False, payload: str | None = None,
                    allow_nonphysical: bool = False):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
     name the banner's command names. ``gravity`` (or a ``payload`` frame) adds the gravity kernels
-    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`)."""
+    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`). ``cs`` adds
+    ``cos_sin`` and the ``_cs`` variant of every kernel before it (kinematics and gravity), unless
+    the mechanism is refused for them (:func:`.robots.cos_sin.refusal`): keep it last."""
     if not frames and (robot.source.startswith("PoE") or len(robot.tips()) == 1):
         frames = [robot.links[robot.listed[-1]]] if robot.source.startswith("PoE") else list(robot.tips())
-    ks, ids = kernels(robot, list(frames or []), cs, tick)
+    ks, ids = kernels(robot, list(frames or []), False, tick)
     extra, notes, constants = [], [], ()
     gravity = gravity or payload is not None
     if gravity:
@@ -71,4 +74,5 @@ def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | 
     t = target(robot, ids, command(source, robot, ids, cs, tick, gravity, payload, allow_nonphysical), cs)
     if extra:
         t = replace(t, notes=t.notes + tuple(notes), constants=t.constants + constants)
-    return ks + extra, t, robot
+    ks = ks + extra
+    return ks + (cos_sin.variants(robot, ks) if cs else []), t, robot

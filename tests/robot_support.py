@@ -45,8 +45,9 @@ class Generated:
     target: object = None  # the generate Target
 
 
-def generate(source: Path, frames: list[str], out: Path, name: str | None = None) -> Generated:
-    ks, target, rb = robot.load(source, frames, name)
+def generate(source: Path, frames: list[str], out: Path, name: str | None = None, **flags) -> Generated:
+    """``screwgen robot`` on ``source``: ``flags`` as :func:`robot.load` takes them (cs=, gravity=, ...)."""
+    ks, target, rb = robot.load(source, frames, name, **flags)
     gen.generate(ks, out, target)
     build.build(out)
     ids = dict(target.constants)["FRAMES"]

@@ -1,4 +1,4 @@
-"""The (cos, sin) variants: every robot kernel K as K_cs, taking per coordinate (cos q_k, sin q_k)
+"""The (cos, sin) variants (``--cs``, ``cs=True``): every robot kernel K (kinematics and gravity) as K_cs, taking per coordinate (cos q_k, sin q_k)
 (revolute) or q_k (prismatic) in place of q, equal to K at (cos q, sin q) in every backend (the
 compiled C loops in double and float, pure NumPy, CasADi); the kernel cos_sin that computes that
 input; the layout published; and the mechanisms refused for them, with the reason."""
@@ -38,6 +38,7 @@ MIX = _urdf(_joint("j1", "a", "b"),
             _joint("j5", "e", "f", axis="0 0 1", extra='<mimic joint="j4" multiplier="2" offset="0.1"/>'),
             _joint("j6", "f", "tip", "fixed", xyz="0 0 0.2", rpy="0 1.5707963267948966 0"))
 
+#: UR5 and Panda with their gravity kernels too (MIX has no inertials)
 ROBOTS = {
     "mix": (None, ["tip", "d"]),
     "ur5": ("ur_description/urdf/ur5_robot.urdf", ["tool0"]),
@@ -54,7 +55,7 @@ def case(request, tmp_path_factory):
         src.write_text(MIX)
     else:
         src = robot_file(rel)
-    return generate(src, frames, d / "out")
+    return generate(src, frames, d / "out", cs=True, gravity=rel is not None)
 
 
 def _inputs(k, n: int, seed: int):
@@ -73,6 +74,7 @@ def test_every_kernel_has_its_cs_variant_and_they_agree_in_every_backend(case):
     by = {k.name: k for k in g.kernels}
     bases = [k for k in g.kernels if not k.name.endswith("_cs") and k.name != "cos_sin"]
     assert bases and all(k.name + "_cs" in by for k in bases)
+    assert ("gravity_torque" in by) == (g.robot.name != "mix")
     Q = random_q(g.robot, 6, seed=7)
     CS = samples.cos_sin(cos_sin.revolute(g.robot), Q)  # in NumPy, independently of the kernels
     for k in bases:
@@ -147,13 +149,13 @@ def test_a_mechanism_that_cannot_take_cos_sin_is_refused_for_it_saying_why(tmp_p
     text = _urdf(_joint("j1", "a", "b"), _joint("j2", "b", "c", joint_type, extra=mimic))
     rb = reader.parse(text.encode())
     assert cos_sin.refusal(rb).startswith(why)
-    ks, target, _ = robot.from_mechanism(rb, ["c"])
+    ks, target, _ = robot.from_mechanism(rb, ["c"], cs=True)
     assert not any(k.name.endswith("_cs") or k.name == "cos_sin" for k in ks) and ks
     assert f"No (cos, sin) kernels (_cs): {cos_sin.refusal(rb)}." in target.notes
     assert "NCS" not in dict(target.constants)
     src = tmp_path / "r.urdf"
     src.write_text(text)
-    assert cli.main(["robot", str(src), "--frame", "c", "--out", str(tmp_path / "out"), "--no-build"]) == 0
+    assert cli.main(["robot", str(src), "--frame", "c", "--cs", "--out", str(tmp_path / "out"), "--no-build"]) == 0
     assert f"robot mix: no (cos, sin) kernels (_cs): {why}" in capsys.readouterr().out
     assert "No (cos, sin) kernels (_cs)" in (tmp_path / "out" / "c" / "mix.h").read_text()
 
@@ -169,7 +171,7 @@ def test_a_poe_description_of_revolute_screws_gets_its_variants(tmp_path):
     """Space-frame screws of pitch 0 whose points are off the origin (v ≠ 0): no stray angle."""
     from test_robot_poe import CASES
 
-    g = generate(_json(tmp_path, CASES["ur5_space"]), [], tmp_path / "out")
+    g = generate(_json(tmp_path, CASES["ur5_space"]), [], tmp_path / "out", cs=True)
     Q = random_q(g.robot, 4, seed=2)
     got = g.np.tool_jacobians_cs(g.np.cos_sin(Q))
     for a, b in zip(got, g.np.tool_jacobians(Q)):
@@ -182,15 +184,19 @@ def _json(tmp_path, desc):
     return src
 
 
-def test_no_cs_leaves_them_out_and_the_banner_says_so(tmp_path, monkeypatch):
+def test_they_are_opt_in_and_the_banner_says_cs_when_asked(tmp_path, monkeypatch):
     from robot_support import assert_banner_regenerates, banner_command
 
     src = tmp_path / "mix.urdf"
     src.write_text(MIX)
-    assert cli.main(["robot", str(src), "--frame", "tip", "--no-cs", "--out", str(tmp_path / "out"), "--no-build"]) == 0
+    assert cli.main(["robot", str(src), "--frame", "tip", "--out", str(tmp_path / "plain"), "--no-build"]) == 0
+    header = (tmp_path / "plain" / "c" / "mix.h").read_text()
+    assert "_cs(" not in header and "cos_sin" not in header and "(cos, sin)" not in header and "NCS" not in header
+    assert banner_command(tmp_path / "plain") == "screwgen robot mix.urdf --frame tip --name mix --out DIR"
+    assert cli.main(["robot", str(src), "--frame", "tip", "--cs", "--out", str(tmp_path / "out"), "--no-build"]) == 0
     header = (tmp_path / "out" / "c" / "mix.h").read_text()
-    assert "_cs(" not in header and "cos_sin" not in header and "(cos, sin)" not in header
-    assert banner_command(tmp_path / "out") == "screwgen robot mix.urdf --frame tip --name mix --no-cs --out DIR"
+    assert "void mix_tip_jacobians_cs(const double cs[5]" in header and "void mix_cos_sin(" in header
+    assert banner_command(tmp_path / "out") == "screwgen robot mix.urdf --frame tip --name mix --cs --out DIR"
     assert_banner_regenerates(tmp_path / "out", tmp_path, tmp_path / "again", monkeypatch)
 
 

@@ -122,13 +122,9 @@ def test_every_backend_publishes_the_same_constants(case):
     g, desc = case
     n = len(desc["joints"])
     inf = (float("inf"),) * n  # a PoE description gives no limits
-    # UR5's revolute screws take (cos, sin) inputs (the odd chain's helical screw does not)
-    cs = {} if desc["name"] == "odd" else {
-        "NCS": 2 * n, "CS_JOINTS": tuple(f"{f} {j}" for j in desc["joints"] for f in ("cos", "sin"))}
     assert_constants_agree(g, {"JOINTS": tuple(desc["joints"]), "LINKS": (desc["frame"],),
                                "FRAMES": {desc["frame"]: desc["frame"]}, "NQ": n, "NLINKS": 1,
-                               "Q_LOWER": tuple(-x for x in inf), "Q_UPPER": inf, "V_MAX": inf, "EFFORT_MAX": inf,
-                               **cs})
+                               "Q_LOWER": tuple(-x for x in inf), "Q_UPPER": inf, "V_MAX": inf, "EFFORT_MAX": inf})
 
 
 def test_banner_names_the_command_that_regenerates_the_files(tmp_path, monkeypatch, capsys):

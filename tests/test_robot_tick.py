@@ -32,7 +32,7 @@ def case(request, tmp_path_factory):
         src.write_text(MIX)
     else:
         src = robot_file(rel)
-    ks, target, rb = robot.load(src, frames, tick=True)
+    ks, target, rb = robot.load(src, frames, tick=True, cs=True)
     from screwgen.codegen import build, generate as gen
     from robot_support import Generated, load_module
 
@@ -88,12 +88,12 @@ def test_the_banner_says_tick_and_regenerates_it(tmp_path, monkeypatch):
     src = tmp_path / "mix.urdf"
     src.write_text(MIX)
     out = tmp_path / "out"
-    assert cli.main(["robot", str(src), "--frame", "tip", "--frame", "d", "--tick", "--out", str(out), "--no-build"]) == 0
+    assert cli.main(["robot", str(src), "--frame", "tip", "--frame", "d", "--tick", "--cs", "--out", str(out), "--no-build"]) == 0
     header = (out / "c" / "mix.h").read_text()
     assert "void mix_tick(const double q[3], double tip_H[16], double tip_J_s[18], double tip_J_b[18], " \
            "double d_H[16], double d_J_s[18], double d_J_b[18]);" in header
     assert "void mix_tick_cs(const double cs[5]" in header
-    assert banner_command(out) == "screwgen robot mix.urdf --frame tip --frame d --name mix --tick --out DIR"
+    assert banner_command(out) == "screwgen robot mix.urdf --frame tip --frame d --name mix --tick --cs --out DIR"
     assert_banner_regenerates(out, tmp_path, tmp_path / "again", monkeypatch)
     assert cli.main(["robot", str(src), "--frame", "tip", "--out", str(tmp_path / "plain"), "--no-build"]) == 0
     assert "_tick" not in (tmp_path / "plain" / "c" / "mix.h").read_text()

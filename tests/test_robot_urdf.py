@@ -416,7 +416,7 @@ def test_robot_help_names_every_kernel_and_constant(capsys, tmp_path):
     text = " ".join(capsys.readouterr().out.split())
     src = tmp_path / "r.urdf"
     src.write_text(_robot(L3 + _j("j1", "a", "b") + _j("j2", "b", "c")))
-    ks, target, _ = robot.load(src, ["c"])
+    ks, target, _ = robot.load(src, ["c"], cs=True)
     for k in ks:
         name = k.name[:-3] if k.name.endswith("_cs") else k.name
         assert (name if name in ("fk", "cos_sin") else "F_" + name.split("_", 1)[1]) in text, k.name

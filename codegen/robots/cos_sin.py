@@ -29,7 +29,7 @@ from screwgen.derivations.cos_sin import angle_sum
 from screwgen.derivations.mechanism import Joint, Mechanism
 from screwgen.derivations.steps import Stepped, free_symbols, live
 
-from ..registry import KernelSpec
+from ..registry import Kernel, KernelSpec, declare
 from ..types import CosSinVector, Shape, Vec
 
 #: The suffix of a kernel's (cos, sin) variant.
@@ -227,6 +227,25 @@ def _trig(e: sp.Expr) -> set:
 
 
 
+def variants(robot: Mechanism, kernels: list[Kernel]) -> list[Kernel]:
+    """``cos_sin`` and the ``_cs`` variant of every kernel in ``kernels`` (kinematics, gravity,
+    dynamics: any kernel with one joint vector input among others), each declared in its kernel's
+    module; none when the mechanism is refused (:func:`refusal`) or no kernel takes q."""
+    if refusal(robot) is not None:
+        return []
+    taking = [k for k in kernels if sum(a.shape.kind == "joints" for a in k.inputs) == 1]
+    if not taking:
+        return []
+    q_type = next(a.shape for a in taking[0].inputs if a.shape.kind == "joints")
+    subst = CosSin(robot)
+    out = [declare(cos_sin_spec(robot, q_type), taking[0].module)]
+    for k in taking:
+        spec = KernelSpec(k.name, tuple((a.name, a.shape) for a in k.inputs),
+                          tuple((a.name, a.shape) for a in k.outputs), k.func, k.summary, k.equation, k.claims)
+        out.append(declare(subst.spec(spec), k.module))
+    return out
+
+
 def _flat(values) -> list:
     out = []
     for v in values:
@@ -234,4 +253,4 @@ def _flat(values) -> list:
     return out
 
 
-__all__ = ["SUFFIX", "COS_SIN_KERNEL", "CosSin", "cos_sin_spec", "cs_type", "layout", "refusal", "revolute"]
+__all__ = ["SUFFIX", "COS_SIN_KERNEL", "CosSin", "cos_sin_spec", "cs_type", "layout", "refusal", "revolute", "variants"]

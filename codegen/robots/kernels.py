@@ -2,10 +2,10 @@
 ``F_twists`` and ``F_torques`` (DESIGN § Robot chains), declared in the kernel registry like the
 chapter's. The math is :mod:`screwgen.derivations.tree` over :mod:`screwgen.derivations.chain`.
 
-On request ``tick``, the requested frames' poses and Jacobians in one kernel (:mod:`.tick`); and
-for every kernel K its (cos, sin) variant ``K_cs`` with the kernel ``cos_sin`` that computes
-their input (:mod:`.cos_sin`), unless the mechanism is refused for them or they are not wanted.
-Both are built from the kernels' specifications, whatever the kernels are.
+On request ``tick``, the requested frames' poses and Jacobians in one kernel (:mod:`.tick`). The
+(cos, sin) variants ``K_cs`` of these and the gravity and dynamics kernels are added by
+:func:`screwgen.codegen.robot.from_mechanism` on request (:func:`.cos_sin.variants`). Both are
+built from the kernels' specifications, whatever the kernels are.
 """
 from __future__ import annotations
 
@@ -52,10 +52,10 @@ def _frame_functions(tree_for, link: int):
     return pose, jacobians, twists, torques
 
 
-def kernels(robot: Mechanism, frames: list[str], cs: bool = True,
+def kernels(robot: Mechanism, frames: list[str], cs: bool = False,
             tick: bool = False) -> tuple[list[Kernel], dict[str, str]]:
     """The robot's kernels (``fk`` then, per frame, pose, jacobians, twists, torques; ``tick`` if
-    asked; then ``cos_sin`` and every kernel's ``_cs`` variant if ``cs`` and the mechanism allows
+    asked; then, if ``cs``, ``cos_sin`` and every kernel's ``_cs`` variant when the mechanism allows
     them, :func:`.cos_sin.refusal`) and the frame name → identifier map."""
     if robot.n == 0:
         raise RobotError(f"robot {robot.name}: no movable joints (every joint is fixed): each link's pose is a "
@@ -113,10 +113,8 @@ def kernels(robot: Mechanism, frames: list[str], cs: bool = True,
                                 CLAIMS_TORQUE))
     if tick:
         specs.append(tick_spec(members))
-    if cs and cos_sin.refusal(robot) is None:
-        variants = cos_sin.CosSin(robot)
-        specs += [cos_sin.cos_sin_spec(robot, Q)] + [variants.spec(s) for s in specs]
-    return [declare(s) for s in specs], ids
+    ks = [declare(s) for s in specs]
+    return ks + (cos_sin.variants(robot, ks) if cs else []), ids
 
 
 def joint_vector(robot: Mechanism) -> Shape:

@@ -12,22 +12,22 @@ from . import cos_sin
 from .common import SAFE_NAME
 
 
-def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool = True, tick: bool = False,
+def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool = False, tick: bool = False,
             gravity: bool = False, payload: str | None = None, allow_nonphysical: bool = False) -> str:
-    """``screwgen robot SOURCE --frame F ... --name NAME [--tick] [--no-cs] [--gravity] [--payload P]
+    """``screwgen robot SOURCE --frame F ... --name NAME [--tick] [--cs] [--gravity] [--payload P]
     [--allow-nonphysical-inertia] --out DIR``, which regenerates these files. SOURCE is the
     description's file name (its folder would make the files depend on where they were generated), or
     the word SOURCE when that name is not safe in a comment and a shell."""
     name = Path(source).name
     shown = name if SAFE_NAME.match(name) and not name.startswith("-") else "SOURCE"
     frames = "".join(f" --frame {f}" for f in ids)
-    flags = (" --tick" if tick else "") + ("" if cs else " --no-cs") \
+    flags = (" --tick" if tick else "") + (" --cs" if cs else "") \
         + (" --gravity" if gravity and payload is None else "") + (f" --payload {payload}" if payload else "") \
         + (" --allow-nonphysical-inertia" if allow_nonphysical else "")
     return f"screwgen robot {shown}{frames} --name {robot.name}{flags} --out DIR"
 
 
-def cos_sin_notes(robot: Mechanism, cs: bool = True) -> tuple[list[str], tuple]:
+def cos_sin_notes(robot: Mechanism, cs: bool = False) -> tuple[list[str], tuple]:
     """The notes and constants that say how the ``_cs`` kernels take their input, or why there are none."""
     if not cs:
         return [], ()
@@ -61,7 +61,7 @@ def limit_notes(robot: Mechanism) -> list[str]:
     return lines
 
 
-def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs: bool = True) -> Target:
+def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs: bool = False) -> Target:
     """The generate Target: name and prefix the robot's name; the orders as constants and comments;
     the banner names ``command``, the ``screwgen robot`` command line that regenerates the files;
     ``cs``: the ``_cs`` kernels were asked for (their layout, or why there are none)."""
