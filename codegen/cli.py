@@ -157,7 +157,7 @@ A robot's kinematics as C99, NumPy and CasADi: fk (every link's pose, in the
 order LINKS) and, for each --frame F, F_pose (H), F_jacobians (H, J_s, J_b;
 rows (w, v); H_dot H^-1 = (J_s q_dot)~, H^-1 H_dot = (J_b q_dot)~), F_twists
 and F_torques; with --tick, tick: every frame's H, J_s and J_b in one call.
-With --cs, every kernel K (the gravity kernels too) also comes as K_cs, which
+With --cs, every kernel K (gravity and dynamics too) also comes as K_cs, which
 takes cs (NCS entries, in the order CS_JOINTS) in place of q: per coordinate
 (cos q_k, sin q_k) if revolute, else q_k; cos_sin(q) computes it. Not for a
 mimic multiplier other than +-1 (the notes say why). By default there are none.

@@ -1,4 +1,4 @@
-"""The (cos, sin) variants (``--cs``, ``cs=True``): every robot kernel K (kinematics and gravity) as K_cs, taking per coordinate (cos q_k, sin q_k)
+"""The (cos, sin) variants (``--cs``, ``cs=True``): every robot kernel K (kinematics, gravity, dynamics) as K_cs, taking per coordinate (cos q_k, sin q_k)
 (revolute) or q_k (prismatic) in place of q, equal to K at (cos q, sin q) in every backend (the
 compiled C loops in double and float, pure NumPy, CasADi); the kernel cos_sin that computes that
 input; the layout published; and the mechanisms refused for them, with the reason."""
@@ -38,7 +38,7 @@ MIX = _urdf(_joint("j1", "a", "b"),
             _joint("j5", "e", "f", axis="0 0 1", extra='<mimic joint="j4" multiplier="2" offset="0.1"/>'),
             _joint("j6", "f", "tip", "fixed", xyz="0 0 0.2", rpy="0 1.5707963267948966 0"))
 
-#: UR5 and Panda with their gravity kernels too (MIX has no inertials)
+#: UR5 with its gravity and dynamics kernels too, Panda with its gravity kernels (MIX has no inertials)
 ROBOTS = {
     "mix": (None, ["tip", "d"]),
     "ur5": ("ur_description/urdf/ur5_robot.urdf", ["tool0"]),
@@ -55,7 +55,7 @@ def case(request, tmp_path_factory):
         src.write_text(MIX)
     else:
         src = robot_file(rel)
-    return generate(src, frames, d / "out", cs=True, gravity=rel is not None)
+    return generate(src, frames, d / "out", cs=True, gravity=rel is not None, dynamics=request.param == "ur5")
 
 
 def _inputs(k, n: int, seed: int):
@@ -75,6 +75,7 @@ def test_every_kernel_has_its_cs_variant_and_they_agree_in_every_backend(case):
     bases = [k for k in g.kernels if not k.name.endswith("_cs") and k.name != "cos_sin"]
     assert bases and all(k.name + "_cs" in by for k in bases)
     assert ("gravity_torque" in by) == (g.robot.name != "mix")
+    assert ("mass_matrix" in by and "forward_dynamics" in by) == (g.robot.name == "ur5")
     Q = random_q(g.robot, 6, seed=7)
     CS = samples.cos_sin(cos_sin.revolute(g.robot), Q)  # in NumPy, independently of the kernels
     for k in bases:
