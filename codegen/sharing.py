@@ -58,10 +58,18 @@ def _occurrences(e: sp.Expr, out: list) -> None:
         stack.extend(reversed(x.args))
 
 
+#: A sum or product of more operands than this offers no pairs: its pairs grow with the square of
+#: its length and every rewrite recounts them (a twist J_s q̇ of a 300-joint chain is a sum of 600
+#: products: minutes of pair sharing for nothing a robot kernel of a usual depth has).
+PAIR_WIDTH = 24
+
+
 @functools.lru_cache(maxsize=1 << 16)
 def _pairs(e: sp.Expr) -> frozenset:
     """The pairs a rewrite could share: ("mul", a, b) or ("add", a, b, relative sign). Cached: most
     expressions are unchanged from one round of :func:`share_pairs` to the next."""
+    if len(e.args) > PAIR_WIDTH:
+        return frozenset()
     if isinstance(e, sp.Mul):
         fs = sorted(_factors(e)[1], key=_key)
         return frozenset(("mul", fs[i], fs[j]) for i in range(len(fs)) for j in range(i + 1, len(fs)))
