@@ -6,8 +6,8 @@ C++ (bench/dynamics_pinocchio.py), after a check of every variant against Pinocc
 CasADi's C is, for inverse dynamics, the mass matrix, the bias torque and J̇q̇, the recursions a
 careful user writes by hand in SX over the same model (bench/dynamics_sx.py: Featherstone's RNEA
 and CRBA, the velocity recursion for J̇q̇; the bias torque is that RNEA at q̈ = 0), through
-``casadi.cse``; for the Coriolis matrix and forward dynamics, for which the issue asks no hand-written
-baseline, CasADi's C of screwgen's own expression graph (the generated CasADi Function). The model
+``casadi.cse``; for the Coriolis matrix and forward dynamics, for which there is no hand-written
+baseline: CasADi's C of screwgen's own expression graph (the generated CasADi Function). The model
 the SX is written over is the physical one: the lumped links' own inertias, not screwgen's regrouped
 base parameters (bench/dynamics_sx.py).
 """
@@ -36,7 +36,7 @@ ROBOTS = (
     ("panda", "panda_description/urdf/panda.urdf", "panda_hand"),
     ("talos_left_arm", "talos_data/robots/talos_left_arm.urdf", "gripper_left_fingertip_3_link"),
 )
-#: the issue's operation targets per robot: RNEA, mass matrix, J̇q̇
+#: the operation targets per robot: RNEA, mass matrix, J̇q̇
 OPS_TARGETS = {"ur5": (527, 599, 320), "panda": (951, 1226, 364), "talos_left_arm": (707, 785, 272)}
 SX_RATIO = 0.9  # ops ≤ 0.9 × the hand-written SX
 CASADI_RATIO = 0.85  # instructions and ns ≤ 0.85 × CasADi's C
@@ -226,7 +226,7 @@ def m4_markdown(workdir: Path) -> str:
                      "M4 vs double (ulps)"], rows))
 
 
-#: (label, URDF, frame, payload link, the issue's CPU-second budget) of the whole family's generation
+#: (label, URDF, frame, payload link, its CPU-second target) of the whole family's generation
 GENERATION = (
     ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", "panda_hand", "panda_hand", 30.0),
     ("Talos's left arm (a humanoid's 7-DoF arm chain)", "talos_data/robots/talos_left_arm.urdf",

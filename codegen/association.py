@@ -101,6 +101,10 @@ class _Associate:
 
     def __init__(self, names: dict | None = None):
         self.memo: dict = dict(names or {})
+        #: bases of integer powers that are not atoms, named before the code that reads them
+        #: (b**2 is b*b: the base computed once, as the count of b**2 assumes)
+        self.bases: list = []
+        self._base_names: dict = {}
 
     def __call__(self, root: sp.Expr) -> sp.Expr:
         memo = self.memo
@@ -166,6 +170,11 @@ class _Associate:
     def _power(self, b: sp.Expr, e: sp.Expr) -> sp.Expr:
         if e.is_Integer:
             n = int(e)
+            if abs(n) > 1 and not (b.is_Atom or b.is_number):
+                if b not in self._base_names:
+                    self._base_names[b] = sp.Symbol(f"sg_pow{len(self._base_names)}", real=True)
+                    self.bases.append((self._base_names[b], b))
+                b = self._base_names[b]
             p = fold([b] * abs(n), mul)
             return p if n > 0 else reciprocal(p)
         if e == sp.Rational(1, 2):
@@ -206,8 +215,14 @@ def associate(temps, exprs, names: dict | None = None):
     """(temporaries, expressions) of lowered code with every sum and product a binary tree by
     the module's rule; ``names`` renames symbols on the way (old -> new)."""
     walk = _Associate(names)
-    out_temps = tuple((walk.memo.get(s, s), walk(e)) for s, e in temps)
-    return out_temps, [walk(e) for e in exprs]
+    out_temps: list = []
+    for s, e in temps:
+        e = walk(e)
+        out_temps += walk.bases
+        walk.bases = []
+        out_temps.append((walk.memo.get(s, s), e))
+    out = [walk(e) for e in exprs]
+    return tuple(out_temps + walk.bases), out
 
 
 def binary(e: sp.Expr) -> bool:
