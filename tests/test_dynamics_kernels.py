@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from robot_support import PinocchioOracle, angular_first, load_module, random_q, robot_file
+from robot_support import PinocchioOracle, angular_first, backends, load_module, random_q, robot_file
 
 from screwgen.codegen import build, robot
 from screwgen.codegen import generate as gen
@@ -154,25 +154,6 @@ def _close(got, ref, what, rtol=RTOL):
     assert np.all(np.isfinite(got)) and err <= rtol, f"{what}: relative error {err:.2e} > {rtol:g}"
 
 
-def _ways(g: Generated, name: str) -> dict:
-    """Kernel ``name`` through the compiled loops (batched), pure NumPy (batched) and CasADi (one state)."""
-    f = getattr(g.np, name)
-
-    def pure(*a):
-        with g.np.use_compiled_loops(False):
-            return f(*a)
-
-    fc = getattr(g.ca, name)
-
-    def casadi(*args):
-        rows = [fc(*row) for row in zip(*args)]
-        rows = [r if isinstance(r, tuple) else (r,) for r in rows]
-        out = tuple(np.stack([np.array(r[i]) for r in rows]) for i in range(len(rows[0])))
-        return out if len(out) > 1 else out[0]
-
-    return {"loops": f, "pure": pure, "casadi": casadi}
-
-
 _GENERATED: dict = {}
 
 
@@ -207,9 +188,9 @@ def test_joint_space_kernels_match_pinocchio(case, gi):
     g, oracle, _ = case
     Q, V, A, T = _states(g, gi)
     G = np.tile(GRAVITIES[gi], (N, 1))
-    for label, ways in (("inverse_dynamics", _ways(g, "inverse_dynamics")), ("bias_torque", _ways(g, "bias_torque")),
-                        ("mass_matrix", _ways(g, "mass_matrix")), ("coriolis_matrix", _ways(g, "coriolis_matrix")),
-                        ("forward_dynamics", _ways(g, "forward_dynamics"))):
+    for label, ways in (("inverse_dynamics", backends(g, "inverse_dynamics")), ("bias_torque", backends(g, "bias_torque")),
+                        ("mass_matrix", backends(g, "mass_matrix")), ("coriolis_matrix", backends(g, "coriolis_matrix")),
+                        ("forward_dynamics", backends(g, "forward_dynamics"))):
         for way, f in ways.items():
             got = {"inverse_dynamics": lambda: f(Q, V, A, G), "bias_torque": lambda: f(Q, V, G),
                    "mass_matrix": lambda: f(Q), "coriolis_matrix": lambda: f(Q, V),
@@ -229,7 +210,7 @@ def test_frame_kernels_match_pinocchio(case):
     W = np.random.default_rng(8).uniform(-3, 3, (N, 6))
     for fname in frames:
         ident = g.ids[fname]
-        for way, f in _ways(g, f"{ident}_bias_acceleration").items():
+        for way, f in backends(g, f"{ident}_bias_acceleration").items():
             As, Ab, a = f(Q, V)
             for i in range(N):
                 rs, rb_, ra = oracle.bias_acceleration(Q[i], V[i], fname)
@@ -426,7 +407,7 @@ def test_nan_in_any_input_entry_reaches_every_output_that_reads_it(tmp_path_fact
     for name in ("inverse_dynamics", "mass_matrix", "coriolis_matrix", "forward_dynamics", "tool0_bias_acceleration"):
         low = lower(ks[name])
         deps = _depends(low)
-        for way, f in list(_ways(g, name).items())[:2]:  # loops, pure NumPy
+        for way, f in list(backends(g, name).items())[:2]:  # loops, pure NumPy
             for (a, m) in low.inputs:
                 for idx, sym in enumerate(m):
                     if not isinstance(sym, sp.Symbol):
