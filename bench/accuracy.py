@@ -243,7 +243,7 @@ def run(backends: dict, precision: dict | None = None, kernels=None) -> str:
 
 
 def _kernels():
-    from screwgen.codegen.registry import kernels_of
+    from screwgen.codegen.model.registry import kernels_of
     return kernels_of(ke)
 
 

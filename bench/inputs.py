@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from screwgen.codegen import samples
-from screwgen.codegen.registry import Argument, Kernel
+from screwgen.codegen.model.registry import Argument, Kernel
 
 
 def rigid(rng: np.random.Generator, n: int) -> np.ndarray:

@@ -61,7 +61,7 @@ def _run(cmd, cwd: Path, timeout: float = TIMEOUT) -> str:
 def pair_kernels():
     """``pair`` (θ → sin θ, cos θ) twice: ``own_pair`` and ``libm_pair``, printed with the runtime's
     sincos and with libm's."""
-    from screwgen.codegen.registry import kernel
+    from screwgen.codegen.model.registry import kernel
 
     def pair(theta: Scalar) -> tuple[Scalar, Scalar]:
         """sin θ and cos θ."""
@@ -71,7 +71,7 @@ def pair_kernels():
 
 def copy_kernel():
     """``copy`` (θ → θ, θ): the same call, load and stores as ``pair`` without the sine and cosine."""
-    from screwgen.codegen.registry import kernel
+    from screwgen.codegen.model.registry import kernel
 
     def copy(theta: Scalar) -> tuple[Scalar, Scalar]:
         """θ twice."""

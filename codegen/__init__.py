@@ -32,7 +32,7 @@ def __getattr__(name: str):
     # answer Ctrl-C) does not import SymPy first.
     if name not in __all__:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    module = importlib.import_module(".registry" if name in _REGISTRY else ".types", __name__)
+    module = importlib.import_module(".model.registry" if name in _REGISTRY else ".model.types", __name__)
     value = getattr(module, name)
     globals()[name] = value
     return value

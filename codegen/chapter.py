@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import importlib
 
-from .registry import Kernel, kernels_of
-from .target import Target
+from .model.registry import Kernel, kernels_of
+from .model.target import Target
 
 #: The modules that register the chapter's kernels, in order (imported when the kernels are asked
 #: for, not with this module).

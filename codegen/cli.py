@@ -23,8 +23,8 @@ def _kernels(module: str | None):
     from pathlib import Path
 
     from . import generate as gen
-    from .registry import kernels_of
-    from .target import Target
+    from .model.registry import kernels_of
+    from .model.target import Target
 
     if module is None:
         return gen.chapter_kernels(), gen.CHAPTER_TARGET
@@ -50,7 +50,7 @@ def _generate(args, ap) -> int:
 
     from . import fsio
     from . import generate as gen
-    from .target import Target, regenerate_with
+    from .model.target import Target, regenerate_with
 
     if args.module is not None and args.out is None:
         ap.error("--out is required with a user module")

@@ -22,8 +22,8 @@ from .chapter import check_apart
 from .chapter import check_unique as _check_unique
 from .lowering import Lowered, lower
 from .manifest import Changes, write_outputs
-from .registry import Kernel, validate_identifier
-from .target import BANNER, MAKE, Target, regenerate_with  # noqa: F401 (public here too)
+from .model.registry import Kernel, validate_identifier
+from .model.target import BANNER, MAKE, Target, regenerate_with  # noqa: F401 (public here too)
 
 
 class UserModuleError(Exception):

@@ -15,7 +15,7 @@ import sympy as sp
 from screwgen.derivations.steps import live
 
 from . import association, straightline
-from .registry import Argument, Kernel
+from .model.registry import Argument, Kernel
 from .sharing import share_pairs
 
 

@@ -3,8 +3,8 @@
 A derivation's signature is its kernel's specification (wrenfold's habit):
 ``def act(H: SE3, p: Vec3) -> Vec3``. The annotations are plain data and change nothing when a
 claim calls the function on a parameterised instance; the kernel registry
-(:mod:`screwgen.codegen.registry`, which re-exports this module as :mod:`screwgen.codegen.types`)
-reads them to build the kernel.
+(:mod:`screwgen.codegen.model.registry`, which re-exports this module as
+:mod:`screwgen.codegen.model.types`) reads them to build the kernel.
 
 Shape
     Every type stores row-major, and the C and NumPy backends read and write the whole array (an

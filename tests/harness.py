@@ -33,7 +33,7 @@ import sympy as sp
 from screwgen.codegen import samples as sampling
 from screwgen.codegen.cbridge import CLibrary, batched, compile_shared
 from screwgen.codegen.chapter import chapter_kernels
-from screwgen.codegen.registry import Argument, Kernel
+from screwgen.codegen.model.registry import Argument, Kernel
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from screwgen.codegen import kernels_explog as ke
 from screwgen.codegen.lowering import lower
-from screwgen.codegen.registry import kernels_of
+from screwgen.codegen.model.registry import kernels_of
 
 pin = pytest.importorskip("pinocchio")
 mr = pytest.importorskip("modern_robotics")

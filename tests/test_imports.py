@@ -31,6 +31,7 @@ PACKAGES = {"screwgen.derivations": ROOT / "derivations", "screwgen.codegen": RO
 #: The layers, lowest first: each a tuple of module-name prefixes.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.derivations",),
+    ("screwgen.codegen.model",),
     ("screwgen.codegen",),
 )
 

@@ -10,7 +10,7 @@ members, added with :func:`register` (or passed to ``render``); nothing outside 
 """
 from __future__ import annotations
 
-from ..registry import validate_identifier
+from ..model.registry import validate_identifier
 from .base import Backend, Built, reserved_by
 from .c import CBackend
 from .casadi import CasadiBackend

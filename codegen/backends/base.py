@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Iterable, Mapping
 
 import jinja2
 
-from ..target import Target
+from ..model.target import Target
 
 if TYPE_CHECKING:
     from ..lowering import Lowered

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from ..target import Target
+from ..model.target import Target
 
 if TYPE_CHECKING:
     from ...lowering import Lowered

@@ -29,8 +29,8 @@ from screwgen.derivations.cos_sin import angle_sum
 from screwgen.derivations.mechanism import Joint, Mechanism
 from screwgen.derivations.steps import Stepped, free_symbols, live
 
-from ..registry import Kernel, KernelSpec, declare
-from ..types import CosSinVector, Shape, Vec
+from ..model.registry import Kernel, KernelSpec, declare
+from ..model.types import CosSinVector, Shape, Vec
 
 #: The suffix of a kernel's (cos, sin) variant.
 SUFFIX = "_cs"

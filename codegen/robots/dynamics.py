@@ -23,8 +23,8 @@ from screwgen.derivations.multibody import RigidBodyTree, from_moving
 from screwgen.derivations.spatial_inertia import SpatialInertia
 from screwgen.derivations.steps import Steps
 
-from ..registry import Kernel, KernelSpec, declare
-from ..types import Mat, Mat3, Scalar, Vec, Vec3, Vec6, Wrench
+from ..model.registry import Kernel, KernelSpec, declare
+from ..model.types import Mat, Mat3, Scalar, Vec, Vec3, Vec6, Wrench
 
 #: Claims the dynamics kernels rest on (screwgen.derivations.claims.dynamics).
 CLAIMS_COMMON = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",

@@ -14,8 +14,8 @@ from screwgen.derivations import chain, gravity, inertia
 from screwgen.derivations.mechanism import Mechanism
 from screwgen.derivations.steps import Steps
 
-from ..registry import Kernel, KernelSpec, declare
-from ..types import Mat, Scalar, Vec, Vec3
+from ..model.registry import Kernel, KernelSpec, declare
+from ..model.types import Mat, Scalar, Vec, Vec3
 from .common import RobotError
 from .kernels import joint_vector
 

@@ -16,8 +16,8 @@ from screwgen.derivations.mechanism import Mechanism
 from screwgen.derivations.steps import Steps
 from screwgen.derivations.tree import Tree
 
-from ..registry import Kernel, KernelSpec, declare
-from ..types import SE3, JointVector, Mat, Poses, Shape, Twist, Vec, Wrench
+from ..model.registry import Kernel, KernelSpec, declare
+from ..model.types import SE3, JointVector, Mat, Poses, Shape, Twist, Vec, Wrench
 from . import cos_sin
 from .common import RobotError, identifier
 from .tick import tick_spec

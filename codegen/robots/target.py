@@ -7,7 +7,7 @@ from pathlib import Path
 
 from screwgen.derivations.mechanism import Mechanism
 
-from ..target import Target, regenerate_with
+from ..model.target import Target, regenerate_with
 from . import cos_sin
 from .common import SAFE_NAME
 

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from screwgen.derivations.steps import Stepped
 
-from ..registry import KernelSpec
+from ..model.registry import KernelSpec
 
 #: The tick kernel's name.
 TICK_KERNEL = "tick"
