@@ -14,7 +14,7 @@ import pytest
 import sympy as sp
 
 from screwgen.codegen.lowering import count_ops, cse, undistribute
-from screwgen.codegen.straightline import MAX_DEPTH, height, split_deep
+from screwgen.codegen.lowering.straightline import MAX_DEPTH, height, split_deep
 
 a, b, c, x = sp.symbols("a b c x", real=True)
 DEEP = 3000  # levels: far beyond Python's recursion limit of 1000 frames

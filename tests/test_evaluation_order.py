@@ -1,4 +1,4 @@
-"""The lowering owns the order of evaluation (screwgen.codegen.association): every sum and product
+"""The lowering owns the order of evaluation (screwgen.codegen.lowering.order): every sum and product
 of the lowered code is a binary node, and the printers only spell it. So C double, NumPy (pure)
 and CasADi perform the same floating-point operations in the same order and give bitwise-identical
 results, wherever they call the same libm: here on every chapter kernel and a robot's (UR5).
@@ -34,7 +34,7 @@ from harness import ROOT
 from robot_support import load_module, robot_file
 
 from screwgen.codegen import robot, samples
-from screwgen.codegen.association import binary, is_reciprocal
+from screwgen.codegen.lowering.order import binary, is_reciprocal
 from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.casadi import CasadiBackend
 from screwgen.codegen.backends.casadi.translate import casadi_function

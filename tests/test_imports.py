@@ -32,6 +32,7 @@ PACKAGES = {"screwgen.derivations": ROOT / "derivations", "screwgen.codegen": RO
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.derivations",),
     ("screwgen.codegen.model",),
+    ("screwgen.codegen.lowering",),
     ("screwgen.codegen",),
 )
 

@@ -11,7 +11,7 @@ import sympy as sp
 
 from harness import KERNEL_IDS, KERNELS
 from screwgen.codegen.lowering import count_ops, cse, lower
-from screwgen.codegen.sharing import share_pairs
+from screwgen.codegen.lowering.sharing import share_pairs
 
 a, b, c, d, x, y = sp.symbols("a b c d x y", real=True)
 
@@ -47,7 +47,7 @@ def test_sharing_never_rewrites_what_occurs_once():
 
 _SHARE_SCRIPT = """
 import sympy as sp
-from screwgen.codegen.sharing import share_pairs
+from screwgen.codegen.lowering.sharing import share_pairs
 a, b, c, d, x, y = sp.symbols("a b c d x y", real=True)
 exprs = [a*b*c + x - d*y, a*b*d + y + d*x, c*d*a*b - x - y, -a*b - c*d + x*y]
 print(share_pairs((), exprs))
@@ -157,7 +157,7 @@ def test_every_series_is_plain_horner_in_one_temporary():
         low = lower(k)
         for _, expr in _code(low):
             for pw in expr.atoms(sp.Piecewise):
-                # the lowered form is binary (screwgen.codegen.association): read back as SymPy's
+                # the lowered form is binary (screwgen.codegen.lowering.order): read back as SymPy's
                 # sums and products, whose two-term sums a + T·(…) it cannot associate otherwise
                 for f in _horner_factors(_evaluated(pw.args[0].expr)):
                     (T,) = f.free_symbols if len(f.free_symbols) == 1 else (None,)

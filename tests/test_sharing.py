@@ -14,9 +14,9 @@ import pytest
 import sympy as sp
 
 from harness import BY_NAME
-from screwgen.codegen import sharing
+from screwgen.codegen.lowering import sharing
 from screwgen.codegen.lowering import undistribute
-from screwgen.codegen.sharing import _PairIndex, _occurrences, _pairs, _rewrite, share_pairs
+from screwgen.codegen.lowering.sharing import _PairIndex, _occurrences, _pairs, _rewrite, share_pairs
 
 _key = sp.default_sort_key
 

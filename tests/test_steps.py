@@ -9,7 +9,7 @@ import sympy as sp
 
 from screwgen.codegen import Scalar, Vec3, kernel
 from screwgen.codegen.lowering import count_ops, lower
-from screwgen.codegen.straightline import INLINE_DEPTH, MAX_DEPTH, height
+from screwgen.codegen.lowering.straightline import INLINE_DEPTH, MAX_DEPTH, height
 from screwgen.derivations import chain
 from screwgen.derivations.mechanism import Joint, Mechanism
 from screwgen.derivations.steps import Inline, Steps, inline, live

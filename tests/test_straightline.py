@@ -1,4 +1,4 @@
-"""codegen/straightline.py: the iterative CSE against SymPy's, definitions read once written into
+"""codegen/lowering/straightline.py: the iterative CSE against SymPy's, definitions read once written into
 their reader, dependency order, aliases, and cuts that keep what the rewrites made."""
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import sympy as sp
 from sympy.simplify.cse_main import tree_cse as sympy_tree_cse
 
 from screwgen.codegen.lowering import count_ops
-from screwgen.codegen.straightline import (INLINE_DEPTH, dependency_order, height, inline_single_use,
+from screwgen.codegen.lowering.straightline import (INLINE_DEPTH, dependency_order, height, inline_single_use,
                                            split_deep, substitute_aliases, tree_cse)
 
 a, b, c, d, x, y = sp.symbols("a b c d x y", real=True)

@@ -16,7 +16,7 @@ import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 
-from ...association import Spelling
+from ...lowering.order import Spelling
 from ..base import NamedSymbols
 
 

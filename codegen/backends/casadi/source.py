@@ -1,7 +1,7 @@
 """The Python source that builds a kernel's ``casadi.Function`` over SX from its lowered expressions.
 
 Each node of the lowered code becomes one CasADi operation, grouped as the lowering associated it
-(:mod:`screwgen.codegen.association`): a binary sum ``a + b`` or ``a - b``, a binary product
+(:mod:`screwgen.codegen.lowering.order`): a binary sum ``a + b`` or ``a - b``, a binary product
 ``a * b``, ``a / b`` or ``-a``, 1/x, square roots ``sqrt``, Piecewise nested ``if_else``, Min/Max
 a NaN-keeping ``if_else`` (never ``fmin``/``fmax``), numbers ``SX`` constants. So the Function
 performs the C's and NumPy's operations in their order. A node used more than once is built
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ...association import is_neg, is_reciprocal
+from ...lowering.order import is_neg, is_reciprocal
 from ...lowering import Lowered
 
 #: SymPy functions and the CasADi functions they become

@@ -11,7 +11,7 @@ import math
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from ...association import Spelling
+from ...lowering.order import Spelling
 from ..base import NamedSymbols
 
 

@@ -168,7 +168,7 @@ def tree_cse(exprs: Sequence[sp.Expr], symbols: Iterable[sp.Symbol]):
     dependency order, reduced expressions), as ``sympy.cse`` does.
 
     SymPy's ``cse`` also runs ``opt_cse`` first, which shares parts of sums and products; on code
-    written as steps that is :func:`~screwgen.codegen.sharing.share_pairs`'s job, and ``opt_cse``
+    written as steps that is :func:`~screwgen.codegen.lowering.sharing.share_pairs`'s job, and ``opt_cse``
     was the dearest part of CSE there."""
     repeated: set = set()
     seen: set = set()

@@ -14,8 +14,8 @@ import sympy as sp
 
 from screwgen.derivations.steps import live
 
-from . import association, straightline
-from .model.registry import Argument, Kernel
+from ..model.registry import Argument, Kernel
+from . import order, straightline
 from .sharing import share_pairs
 
 
@@ -55,12 +55,12 @@ def _lower(k: Kernel) -> Lowered:
     sym = k.symbolic()
     ops, temps, reduced = cse([e for _, m in sym.outputs for e in m], sym.steps)
     # the order of evaluation, decided here for every backend: each sum and product a binary node
-    temps, reduced = association.associate(temps, reduced)
+    temps, reduced = order.associate(temps, reduced)
     # no temporary or output deeper than MAX_DEPTH (the same code, the same objects, when none is)
     cut, reduced = straightline.split_deep(temps, reduced, keep=True)
     if cut is not temps:
         names = dict(zip((s for s, _ in cut), sp.numbered_symbols("sg_t", real=True)))
-        temps, reduced = association.associate(cut, reduced, names)
+        temps, reduced = order.associate(cut, reduced, names)
     if _ops(temps, reduced) != ops:
         raise AssertionError(f"kernel {k.name!r}: the association changed the operation count")
     outs = []
@@ -77,14 +77,14 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
     """CSE done two ways and the cheaper kept: on the expressions as SymPy stores them, and after
     :func:`undistribute` (sums with a common rational factor kept whole). Neither wins everywhere:
     ½(a − b) shares better whole, 2ab + 2ac better distributed. Then pairs of factors and terms
-    that still repeat are shared (:func:`~screwgen.codegen.sharing.share_pairs`), if that is
+    that still repeat are shared (:func:`~screwgen.codegen.lowering.sharing.share_pairs`), if that is
     cheaper. Returns (operations, temporaries, reduced expressions).
 
     ``steps`` are the definitions the expressions are written in (a derivation built as steps,
     :mod:`screwgen.derivations.steps`): those the expressions need become temporaries, shared by
     CSE with everything else (a step read once is written into its reader), and the others are
     dropped. Expressions deeper than
-    :data:`~screwgen.codegen.straightline.MAX_DEPTH` are cut into temporaries first, so that no
+    :data:`~screwgen.codegen.lowering.straightline.MAX_DEPTH` are cut into temporaries first, so that no
     temporary or output is deeper."""
     defs, flat = straightline.split_deep(*straightline.inline_single_use(live(steps, flat), flat))
     best = None
@@ -101,7 +101,7 @@ def cse(flat: list[sp.Expr], steps: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
         ops = _ops(temps, reduced)
         if best is None or ops < best[0]:
             best = (ops, temps, reduced)
-    # then the parts of products and sums that CSE does not share (screwgen.codegen.sharing)
+    # then the parts of products and sums that CSE does not share (screwgen.codegen.lowering.sharing)
     temps, reduced = share_pairs(best[1], best[2])
     temps = tuple((s, undistribute(e)) for s, e in temps)
     reduced = [undistribute(e) for e in reduced]
@@ -119,7 +119,7 @@ def _cse(defs, flat):
     """CSE of the definitions and expressions together: (temporaries, reduced expressions), the
     definitions among the temporaries in dependency order (still named as the steps and CSE named
     them). Code without definitions goes through SymPy's ``cse``; code in steps through
-    :func:`~screwgen.codegen.straightline.tree_cse`."""
+    :func:`~screwgen.codegen.lowering.straightline.tree_cse`."""
     temps_gen = sp.numbered_symbols("sg_t", real=True)
     if not defs:
         # order="none" keeps the outputs' own structure; CSE then only shares what really repeats.
@@ -186,7 +186,7 @@ def _factor_common(e: sp.Add) -> sp.Add | sp.Mul:
     for c, ts in groups.items():
         if len(ts) < 2:
             continue
-        if all(association.negative(t) for t in ts):
+        if all(order.negative(t) for t in ts):
             c = -c
         factored.append(sp.Mul(c, sp.Add(*[t / c for t in ts]), evaluate=False))
         for t in ts:
@@ -231,7 +231,7 @@ def _plan(e: sp.Expr) -> tuple[int, list]:
     """(operations of ``e``'s own node, the subexpressions whose operations add to them)."""
     if isinstance(e, sp.Add):
         terms = e.args
-        neg = [association.negative(t) for t in terms]
+        neg = [order.negative(t) for t in terms]
         n = len(terms) - 1 + (1 if all(neg) else 0)
         # a negative term costs what its negation costs (the sign folds into a subtraction): the
         # same factors, less the leading negation of a coefficient −1
