@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from . import backends as _backends
-from . import fsio
+from .files import fsio
 from .backends.base import Backend, Built
 
 

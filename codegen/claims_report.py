@@ -15,7 +15,7 @@ of a claim written as its budget, never the measured time, which goes to stdout 
 claim as it is settled; ``--quiet`` silences them). The proofs run in a pool of processes, one per
 core (``--jobs N``). Time decides nothing: a claim over its budget gets a warning, and
 ``make bench`` reports the times. The report is written only by a run in which every claim reached
-the status it declares, all-or-nothing (screwgen.codegen.fsio.write_tree); otherwise it exits
+the status it declares, all-or-nothing (screwgen.codegen.files.fsio.write_tree); otherwise it exits
 non-zero, naming the claim, and leaves the report as it was. The same if a kernel names a claim
 that does not exist.
 """
@@ -33,7 +33,7 @@ from screwgen.derivations.claims.chapter import CHAPTER, CHAPTER_FILE, CHAPTER_S
 
 from . import claims_html
 from .chapter import chapter_kernels
-from .fsio import write_tree
+from .files.fsio import write_tree
 
 VERDICT = {
     registry.PROVEN: "proven as printed",

@@ -48,7 +48,7 @@ def _list(args, ap) -> int:
 def _generate(args, ap) -> int:
     from pathlib import Path
 
-    from . import fsio
+    from .files import fsio
     from . import generate as gen
     from .model.target import Target, regenerate_with
 
@@ -96,7 +96,8 @@ def _robot(args, ap) -> int:
     derived, lowered kernel k of N, written, loops compiled) unless --quiet."""
     from pathlib import Path
 
-    from . import fsio, robot
+    from .files import fsio
+    from . import robot
     from . import generate as gen
     from .lowering import lower
 

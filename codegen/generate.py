@@ -21,7 +21,7 @@ from .chapter import CHAPTER_MODULES, CHAPTER_SOURCE, CHAPTER_TARGET, chapter_ke
 from .chapter import check_apart
 from .chapter import check_unique as _check_unique
 from .lowering import Lowered, lower
-from .manifest import Changes, write_outputs
+from .files.manifest import Changes, write_outputs
 from .model.registry import Kernel, validate_identifier
 from .model.target import BANNER, MAKE, Target, regenerate_with  # noqa: F401 (public here too)
 
@@ -97,7 +97,7 @@ def render(kernels: list[Kernel], target: Target, lowered: list[Lowered] | None 
 
 
 def generate(kernels: list[Kernel], out: str | Path, target: Target, backends=None) -> Changes:
-    """Render, then write as ``target.name``'s outputs in ``out`` (screwgen.codegen.manifest: only
+    """Render, then write as ``target.name``'s outputs in ``out`` (screwgen.codegen.files.manifest: only
     its own files are replaced or removed; a file it did not write is an error, nothing written).
     Returns what was added, replaced and removed (as a sequence: the paths that changed). Kernels
     other than the chapter's must keep their C apart from screwgen's own (:func:`.chapter.check_apart`)."""

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-import screwgen.codegen.fsio as fsio
+import screwgen.codegen.files.fsio as fsio
 from harness import KERNELS
 from screwgen.codegen import Vec3, kernel
 from screwgen.codegen.generate import Target, generate, render
@@ -132,7 +132,7 @@ def _ctrl_c_during_the_renames(tmp_path, monkeypatch):
 _SIGTERM_SCRIPT = textwrap.dedent("""
     import os, signal, sys
     from pathlib import Path
-    import screwgen.codegen.fsio as fsio
+    import screwgen.codegen.files.fsio as fsio
     root = Path(sys.argv[1])
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # even if this process was started with it ignored
     real = os.replace

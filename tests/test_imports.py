@@ -33,6 +33,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.derivations",),
     ("screwgen.codegen.model",),
     ("screwgen.codegen.lowering",),
+    ("screwgen.codegen.files",),
+    ("screwgen.codegen.backends",),
     ("screwgen.codegen",),
 )
 

@@ -18,10 +18,11 @@ from pathlib import Path
 import pytest
 
 from harness import GENERATED, KERNELS, ROOT
-from screwgen.codegen import cli, fsio
+from screwgen.codegen import cli
+from screwgen.codegen.files import fsio
 from screwgen.codegen.backends import BACKENDS, Backend
 from screwgen.codegen.generate import CHAPTER_TARGET, Target, generate, render
-from screwgen.codegen.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
+from screwgen.codegen.files.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
 
 SMALL = [k for k in KERNELS if k.name in ("so3_hat", "se3_act", "power")]
 

@@ -14,7 +14,7 @@ import sysconfig
 import tempfile
 from pathlib import Path
 
-from ... import fsio, manifest
+from ...files import fsio, manifest
 
 #: The extension module's name, next to the generated numpy/__init__.py.
 LOOPS_MODULE = "_loops"
