@@ -33,7 +33,7 @@ import mpmath as mp
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen import kernels_explog as ke
+from screwgen.codegen.chapter import kernels_explog as ke
 from screwgen.derivations import jacobians as jac
 from screwgen.derivations import lie_coefficients as lc
 from screwgen.derivations import se3_exp

@@ -2,7 +2,7 @@
 generated code is called (:data:`CALLERS`), which every test comparing the backends iterates.
 
 Everything here is generic over the registry (``chapter_kernels()``), so a kernel added to
-``codegen/kernels*.py`` is compiled, called and compared without touching the tests; a backend
+``codegen/chapter/kernels*.py`` is compiled, called and compared without touching the tests; a backend
 added to :data:`CALLERS` (one line) is compared with SymPy and the other backends by every test
 that iterates it.
 

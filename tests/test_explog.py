@@ -19,7 +19,7 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from screwgen.codegen import kernels_explog as ke
+from screwgen.codegen.chapter import kernels_explog as ke
 from screwgen.codegen.lowering import lower
 from screwgen.codegen.model.registry import kernels_of
 

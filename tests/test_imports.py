@@ -35,6 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.codegen.lowering",),
     ("screwgen.codegen.files",),
     ("screwgen.codegen.backends",),
+    ("screwgen.codegen.chapter",),
     ("screwgen.codegen",),
 )
 

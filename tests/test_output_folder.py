@@ -151,7 +151,7 @@ def test_a_user_module_named_like_the_chapter_does_not_replace_it(tmp_path):
     tree = tmp_path / "generated"
     shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("*.so", "report"))
     before = _contents(tree)
-    with pytest.raises(ValueError, match=r"its target screwgen was generated from screwgen\.codegen\.kernels"):
+    with pytest.raises(ValueError, match=r"its target screwgen was generated from screwgen\.codegen\.chapter\.kernels"):
         generate(FEWER, tree, Target("screwgen", "sg", "mine.py"))
     assert _contents(tree) == before
 

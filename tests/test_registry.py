@@ -142,7 +142,7 @@ def test_a_derivation_registered_in_a_user_module_is_that_modules_kernel(tmp_pat
     path = tmp_path / "mine.py"
     path.write_text("from screwgen.codegen import kernel\n"
                     "from screwgen.derivations import se3\n"
-                    "from screwgen.codegen.kernels import se3_act  # imported: not its own\n"
+                    "from screwgen.codegen.chapter.kernels import se3_act  # imported: not its own\n"
                     "my_inverse = kernel('my_inverse', outputs=('H_inv',))(se3.inverse)\n")
     mod = generate.load_user_module(path)
     assert [k.name for k in kernels_of(mod)] == ["my_inverse"]

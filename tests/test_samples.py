@@ -11,7 +11,7 @@ import pytest
 from harness import KERNELS, ROOT, assert_close, call_sympy
 from screwgen.codegen import kernel, samples as sampling
 from screwgen.codegen.samples import SAMPLE_SETS, samples
-from screwgen.codegen.kernels import se3_act
+from screwgen.codegen.chapter.kernels import se3_act
 from screwgen.codegen.model.types import SE3, SO3, Rate, Scalar, Vec3, so3
 from screwgen.derivations import se3 as se3_math
 

@@ -14,7 +14,7 @@ summary. Parameters with a default value are not inputs: the kernel uses the def
 receives SymPy matrices of real symbols (fixed entries such as the last row of an SE(3) element are
 constants) and returns SymPy matrices: the registry evaluates it once and the emitters print the
 result. A derivation function is registered as it is, ``kernel("so3_hat", ...)(so3.hat)``: that is
-how the chapter's kernels are declared (:mod:`screwgen.codegen.kernels`), each once.
+how the chapter's kernels are declared (:mod:`screwgen.codegen.chapter.kernels`), each once.
 
 A module's kernels are the :class:`Kernel` objects registered in it (``kernels_of``), in the order
 they are registered; the chapter's list of modules is :mod:`screwgen.codegen.chapter`, and a user's

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from screwgen.derivations import screw, se3, so3, twist, wrench
 
-from .model.registry import kernel
+from ..model.registry import kernel
 
 so3_hat = kernel("so3_hat", outputs=("W",), equation="Table 4.1", claims=("prop:2",))(so3.hat)
 so3_vee = kernel("so3_vee", outputs=("w",), equation="Table 4.1", claims=("prop:2",))(so3.vee)

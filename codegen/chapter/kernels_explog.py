@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from screwgen.derivations import jacobians, se3_exp as se3_exp_module, so3_exp as so3_exp_module
 
-from .model.registry import kernel
+from ..model.registry import kernel
 
 _SERIES = ("series:limits", "series:truncation", "series:main-forms")
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import importlib
 
-from .model.registry import Kernel, kernels_of
-from .model.target import Target
+from ..model.registry import Kernel, kernels_of
+from ..model.target import Target
 
 #: The modules that register the chapter's kernels, in order (imported when the kernels are asked
 #: for, not with this module).
-CHAPTER_MODULES = ("screwgen.codegen.kernels", "screwgen.codegen.kernels_explog")
+CHAPTER_MODULES = ("screwgen.codegen.chapter.kernels", "screwgen.codegen.chapter.kernels_explog")
 
 #: What the generated files' banner names as the source of the chapter's kernels.
 CHAPTER_SOURCE = " and ".join(CHAPTER_MODULES)
