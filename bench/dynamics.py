@@ -32,7 +32,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen import robot as rb
+from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.generate import render
 from screwgen.codegen.lowering import lower
 from screwgen.codegen.robots import gravity as rg

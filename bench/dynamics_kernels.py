@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from screwgen.codegen import robot as rb
+from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.generate import render
 from screwgen.codegen.lowering import lower

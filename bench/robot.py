@@ -23,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from screwgen.codegen import robot as rb
+from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.generate import render
 from screwgen.codegen.lowering import lower
 

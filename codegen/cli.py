@@ -97,7 +97,7 @@ def _robot(args, ap) -> int:
     from pathlib import Path
 
     from .files import fsio
-    from . import robot
+    from .robots import robot
     from . import generate as gen
     from .lowering import lower
 

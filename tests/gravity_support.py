@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen import robot
+from screwgen.codegen.robots import robot
 
 from robot_support import Generated, PinocchioOracle, load_module, urdf_mimics
 

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from screwgen.codegen import build, robot, samples
+from screwgen.codegen import build, samples
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import kernels as robot_kernels
 from screwgen.codegen import generate as gen
 

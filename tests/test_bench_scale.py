@@ -9,7 +9,7 @@ if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed p
     sys.path.insert(0, str(ROOT))
 
 from bench import scale  # noqa: E402
-from screwgen.codegen import robot  # noqa: E402
+from screwgen.codegen.robots import robot  # noqa: E402
 
 
 def test_the_chains_are_seeded_and_generic(tmp_path):

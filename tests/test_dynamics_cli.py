@@ -11,7 +11,8 @@ import pytest
 import gravity_support as gs
 from robot_support import assert_banner_regenerates, load_module, random_q
 
-from screwgen.codegen import cli, robot
+from screwgen.codegen import cli
+from screwgen.codegen.robots import robot
 from screwgen.codegen import generate as gen
 
 ARM = gs.hand_made("rotated")  # base -> l1 ... l4, every link with a rotated inertial

@@ -17,7 +17,7 @@ from robot_support import ROBOTS, random_q
 from test_dynamics_kernels import DynamicsOracle, _close
 from test_robot_sweep import REFUSED
 
-from screwgen.codegen import robot
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import dynamics
 from screwgen.derivations import crba, rnea
 

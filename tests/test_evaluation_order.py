@@ -33,7 +33,8 @@ import sympy as sp
 from harness import ROOT
 from robot_support import load_module, robot_file
 
-from screwgen.codegen import robot, samples
+from screwgen.codegen import samples
+from screwgen.codegen.robots import robot
 from screwgen.codegen.lowering.order import binary, is_reciprocal
 from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.casadi import CasadiBackend

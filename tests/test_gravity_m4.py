@@ -32,7 +32,7 @@ def ur5(tmp_path_factory):
     missing = cortex_m4.missing_tools()
     if missing:
         pytest.fail("missing " + ", ".join(missing))
-    from screwgen.codegen import robot
+    from screwgen.codegen.robots import robot
     from screwgen.codegen.generate import render
 
     ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"], gravity=True,

@@ -18,7 +18,7 @@ from robot_support import ROBOTS, load_module, random_q
 from test_robot_sweep import REFUSED as KINEMATICS_REFUSED
 
 from screwgen.codegen import generate as gen
-from screwgen.codegen import robot
+from screwgen.codegen.robots import robot
 from screwgen.codegen.backends import CBackend, NumPyBackend
 
 URDFS = sorted(p.relative_to(ROBOTS).as_posix() for p in ROBOTS.rglob("*.urdf"))

@@ -35,7 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.codegen.lowering",),
     ("screwgen.codegen.files",),
     ("screwgen.codegen.backends",),
-    ("screwgen.codegen.chapter",),
+    ("screwgen.codegen.chapter", "screwgen.codegen.robots"),
     ("screwgen.codegen",),
 )
 

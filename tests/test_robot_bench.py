@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from robot_support import PinocchioOracle, random_q, robot_file
-from screwgen.codegen import robot as rb
+from screwgen.codegen.robots import robot as rb
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed package's

@@ -10,7 +10,8 @@ import pytest
 
 from robot_support import robot_file
 
-from screwgen.codegen import cli, robot
+from screwgen.codegen import cli
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import urdf as reader
 
 ROBOTS = ["panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_joint_limited_robot.urdf",

@@ -15,7 +15,7 @@ import pytest
 from robot_support import ROBOTS, PinocchioOracle, load_module, random_q
 
 from screwgen.codegen import generate as gen
-from screwgen.codegen import robot
+from screwgen.codegen.robots import robot
 from screwgen.codegen.backends import CBackend, NumPyBackend
 
 URDFS = sorted(p.relative_to(ROBOTS).as_posix() for p in ROBOTS.rglob("*.urdf"))

@@ -12,7 +12,8 @@ import pytest
 from robot_support import (PinocchioOracle, assert_banner_regenerates, assert_constants_agree, generate, random_q,
                            robot_file)
 
-from screwgen.codegen import cli, robot
+from screwgen.codegen import cli
+from screwgen.codegen.robots import robot
 from screwgen.codegen import generate as gen
 from screwgen.codegen.robots import urdf as reader
 

@@ -1,4 +1,4 @@
-"""Robot descriptions into mechanisms, and mechanisms into kernels (the entry is :mod:`..robot`).
+"""Robot descriptions into mechanisms, and mechanisms into kernels (the entry is :mod:`.robot`).
 
 common    the format-independent half: numbers, names, and the assembly of joints into a
           :class:`~screwgen.derivations.mechanism.Mechanism` (tree order, mimics, limits, snapping)

@@ -4,7 +4,7 @@ chapter's. The math is :mod:`screwgen.derivations.tree` over :mod:`screwgen.deri
 
 On request ``tick``, the requested frames' poses and Jacobians in one kernel (:mod:`.tick`). The
 (cos, sin) variants ``K_cs`` of these and the gravity and dynamics kernels are added by
-:func:`screwgen.codegen.robot.from_mechanism` on request (:func:`.cos_sin.variants`). Both are
+:func:`screwgen.codegen.robots.robot.from_mechanism` on request (:func:`.cos_sin.variants`). Both are
 built from the kernels' specifications, whatever the kernels are.
 """
 from __future__ import annotations

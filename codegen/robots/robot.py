@@ -1,18 +1,18 @@
 """A robot as one more source of kernels: a validated tree of joints in, registry kernels out.
 
-    from screwgen.codegen import robot
+    from screwgen.codegen.robots import robot
     kernels, target, panda = robot.load("panda.urdf", frames=["panda_hand"])
     generate(kernels, "build/panda", target)
 
-The readers (:mod:`.robots.urdf`, :mod:`.robots.poe`) build a mechanism
+The readers (:mod:`.urdf`, :mod:`.poe`) build a mechanism
 (:class:`~screwgen.derivations.mechanism.Mechanism`, here :class:`Robot`): links in tree order, each
 non-root link with the joint that carries it (origin O, unit screw axis X in the joint's frame, and
 its angle θ = a q_k + b of an independent coordinate q_k, or θ = 0 for a fixed joint). The math is
 :mod:`screwgen.derivations.tree`; the kernels per requested frame F are ``fk``, ``F_pose``,
-``F_jacobians``, ``F_twists`` and ``F_torques`` (DESIGN § Robot chains, :mod:`.robots.kernels`),
+``F_jacobians``, ``F_twists`` and ``F_torques`` (DESIGN § Robot chains, :mod:`.kernels`),
 with ``tick`` on request, the gravity kernels on request, and on request (``cs``, ``--cs``) every
-kernel's (cos, sin) variant ``_cs`` (:mod:`.robots.cos_sin`).
-Names are checked and made identifiers as :mod:`.robots.common` says.
+kernel's (cos, sin) variant ``_cs`` (:mod:`.cos_sin`).
+Names are checked and made identifiers as :mod:`.common` says.
 """
 from __future__ import annotations
 
@@ -21,12 +21,12 @@ from pathlib import Path
 
 from screwgen.derivations.mechanism import Joint, Mechanism
 
-from .robots import cos_sin, inertials, poe, urdf
-from .robots import dynamics as dynamics_kernels
-from .robots import gravity as gravity_kernels
-from .robots.common import RobotError
-from .robots.kernels import joint_vector, kernels
-from .robots.target import command, target
+from . import cos_sin, inertials, poe, urdf
+from . import dynamics as dynamics_kernels
+from . import gravity as gravity_kernels
+from .common import RobotError
+from .kernels import joint_vector, kernels
+from .target import command, target
 
 #: The mechanism a reader builds, under the name the robot command's users know.
 Robot = Mechanism
@@ -58,8 +58,8 @@ def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | 
                    allow_nonphysical: bool = False, dynamics: bool = False):
     """(kernels, target, robot) for a mechanism already read; ``source`` is the description's file
     name the banner's command names. ``gravity`` (or a ``payload`` frame) adds the gravity kernels
-    (:mod:`.robots.gravity`), the inertials checked first (:mod:`.robots.inertials`); ``dynamics``
-    (implies ``gravity``) the dynamics kernels after them (:mod:`.robots.dynamics`). ``cs`` adds
+    (:mod:`.gravity`), the inertials checked first (:mod:`.inertials`); ``dynamics``
+    (implies ``gravity``) the dynamics kernels after them (:mod:`.dynamics`). ``cs`` adds
     ``cos_sin`` and the ``_cs`` variant of every kernel before it (kinematics, gravity, dynamics),
     unless the mechanism is refused for them (:func:`.robots.cos_sin.refusal`): keep it last."""
     gravity = gravity or dynamics
