@@ -7,7 +7,7 @@ about an importable folder it was not told of). generated/c and generated/report
 packages screwgen.c (the C sources, `screwgen c-sources DIR`) and screwgen.report (the proofs).
 
 The extension is optional: without a C compiler the install still succeeds and screwgen.numpy
-runs in pure NumPy. `make` builds the same extension in place through screwgen.codegen.build.
+runs in pure NumPy. `make` builds the same extension in place through screwgen.codegen.output.build.
 """
 from pathlib import Path
 
@@ -46,7 +46,7 @@ setup(
         sources=["generated/numpy/_loops.c", "generated/c/screwgen.c"],
         include_dirs=["generated/c"],
         depends=["generated/c/screwgen.h"],
-        extra_compile_args=["-O2", "-fvisibility=hidden"],  # as screwgen.codegen.build.COMPILE_ARGS
+        extra_compile_args=["-O2", "-fvisibility=hidden"],  # as screwgen.codegen.output.build.COMPILE_ARGS
         optional=True,
     )],
 )

@@ -23,7 +23,7 @@ class Context:
 
     @cached_property
     def kernels(self) -> list:
-        from screwgen.codegen.generate import chapter_kernels
+        from screwgen.codegen.output.generate import chapter_kernels
         return chapter_kernels()
 
     @cached_property
@@ -34,7 +34,7 @@ class Context:
     @cached_property
     def files(self) -> dict[str, bytes]:
         """Every generated file, rendered in memory: relative path -> bytes."""
-        from screwgen.codegen.generate import CHAPTER_TARGET, render
+        from screwgen.codegen.output.generate import CHAPTER_TARGET, render
         return render(self.kernels, CHAPTER_TARGET, self.lows)
 
     @cached_property

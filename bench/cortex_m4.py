@@ -396,7 +396,7 @@ def markdown(run: M4Run, ops: dict[str, int] | None = None) -> str:
 
 def section(ctx) -> str:
     """The chapter's float kernels, as rendered in this run (the bench section)."""
-    from screwgen.codegen.generate import CHAPTER_TARGET
+    from screwgen.codegen.output.generate import CHAPTER_TARGET
     missing = missing_tools()
     if missing:
         return "Skipped: missing " + ", ".join(missing) + "."

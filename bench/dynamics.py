@@ -33,7 +33,7 @@ import numpy as np
 import sympy as sp
 
 from screwgen.codegen.robots import robot as rb
-from screwgen.codegen.generate import render
+from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
 from screwgen.codegen.robots import gravity as rg
 from screwgen.codegen.robots.target import target

@@ -20,7 +20,7 @@ import numpy as np
 
 from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.backends.casadi.translate import casadi_function
-from screwgen.codegen.generate import render
+from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
 from screwgen.codegen.robots import dynamics, kernels as robot_kernels
 from screwgen.codegen.robots.target import command, target
@@ -191,7 +191,7 @@ M4_TICK = ("gravity_torque", "inverse_dynamics", "mass_matrix", "bias_accelerati
 def m4_markdown(workdir: Path) -> str:
     """The arm's float dynamics kernels on QEMU's Cortex-M4 (bench/cortex_m4.py): instructions per
     call and flash each, and the sum g + RNEA + M + J̇q̇ of a controller's tick."""
-    from screwgen.codegen import generate as gen
+    from screwgen.codegen.output import generate as gen
 
     from . import cortex_m4
 

@@ -27,7 +27,7 @@ def once() -> dict:
     import casadi  # noqa: F401  (timed with the imports: the CasADi emitter needs it)
     import sympy  # noqa: F401
 
-    from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
+    from screwgen.codegen.output.generate import CHAPTER_TARGET, chapter_kernels, render
     t1 = time.perf_counter()
     ks = chapter_kernels()
     files = render(ks, CHAPTER_TARGET)

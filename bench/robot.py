@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from screwgen.codegen.robots import robot as rb
-from screwgen.codegen.generate import render
+from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
 
 from . import c_kernels

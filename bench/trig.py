@@ -88,7 +88,7 @@ def trig_kernels(lows) -> list:
 def render(lows, name: str, prefix: str, libm: frozenset[str]) -> dict[str, bytes]:
     """The C backend's ``c/name.{h,c}`` of ``lows``, with libm's sin and cos in the kernels ``libm``."""
     from screwgen.codegen.backends.c import CBackend
-    from screwgen.codegen.generate import CHAPTER_TARGET
+    from screwgen.codegen.output.generate import CHAPTER_TARGET
     target = dataclasses.replace(CHAPTER_TARGET, name=name, prefix=prefix, source="bench/trig.py")
     return CBackend(libm_sincos=libm).render(lows, target, {})
 
@@ -426,7 +426,7 @@ def section(ctx) -> str:
 
 
 def main() -> None:
-    from screwgen.codegen.generate import chapter_kernels
+    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
     import sys
     stride = int(sys.argv[1]) if len(sys.argv) > 1 else 1

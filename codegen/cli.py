@@ -22,7 +22,7 @@ import time
 def _kernels(module: str | None):
     from pathlib import Path
 
-    from . import generate as gen
+    from .output import generate as gen
     from .model.registry import kernels_of
     from .model.target import Target
 
@@ -49,7 +49,7 @@ def _generate(args, ap) -> int:
     from pathlib import Path
 
     from .files import fsio
-    from . import generate as gen
+    from .output import generate as gen
     from .model.target import Target, regenerate_with
 
     if args.module is not None and args.out is None:
@@ -76,7 +76,7 @@ def _generate(args, ap) -> int:
 
 
 def _build(out, quiet: bool = False) -> None:
-    from . import build
+    from .output import build
 
     try:
         made = build.build(out)
@@ -98,7 +98,7 @@ def _robot(args, ap) -> int:
 
     from .files import fsio
     from .robots import robot
-    from . import generate as gen
+    from .output import generate as gen
     from .lowering import lower
 
     def say(text: str) -> None:
@@ -142,7 +142,7 @@ def _robot(args, ap) -> int:
 
 
 def _c_sources(args, ap) -> int:
-    from . import csources
+    from .output import csources
 
     written = csources.copy_c_sources(args.dir)
     print(f"screwgen: C sources in {args.dir}/ ({csources.source_dir()}): "
@@ -193,7 +193,7 @@ def _message(e: BaseException) -> str:
     """What went wrong, in a line: the exception's own text, its kind when that is not obvious."""
     if isinstance(e, OSError) and e.filename is not None:
         return f"{e.filename}: {e.strerror or e}"
-    gen = sys.modules.get(__package__ + ".generate")
+    gen = sys.modules.get(__package__ + ".output.generate")
     if isinstance(e, (ValueError, FileNotFoundError)) or (gen is not None and isinstance(e, gen.UserModuleError)):
         return str(e)
     return f"{type(e).__name__}: {e}"

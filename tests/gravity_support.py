@@ -36,8 +36,8 @@ def generate(source: Path, frames: list[str], out: Path, payload: str | None = N
              allow_nonphysical: bool = False) -> Generated:
     """``screwgen robot SOURCE --frame F ... --gravity [--payload P] --out OUT``, the loops built, both
     modules loaded."""
-    from screwgen.codegen import build
-    from screwgen.codegen import generate as gen
+    from screwgen.codegen.output import build
+    from screwgen.codegen.output import generate as gen
 
     ks, target, rb = robot.load(source, frames, None, gravity=True, payload=payload,
                                 allow_nonphysical=allow_nonphysical)

@@ -35,7 +35,7 @@ def hat(w):
 
 @pytest.fixture(scope="module")
 def lows():
-    from screwgen.codegen.generate import chapter_kernels
+    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
     return [lower(k) for k in chapter_kernels() if k.name in explog.KERNELS]
 
@@ -45,7 +45,7 @@ def near_pi(lows, tmp_path_factory):
     """The section's build on the near-π pool, measured as the section measures it."""
     from screwgen.codegen.backends import BACKENDS
     from screwgen.codegen.backends.casadi.translate import casadi_function
-    from screwgen.codegen.generate import CHAPTER_TARGET, render
+    from screwgen.codegen.output.generate import CHAPTER_TARGET, render
     c_files = render([low.kernel for low in lows], CHAPTER_TARGET, lows, backends=[b for b in BACKENDS if b.name == "c"])
     funcs = {low.kernel.name: casadi_function(low) for low in lows}
     [result] = explog.measure(lows, funcs, c_files, tmp_path_factory.mktemp("explog"), pool_names=("near π",))
@@ -75,7 +75,7 @@ def test_the_stratified_pools_hold_their_angles(lows, name, lo, hi):
 def test_the_standard_pool_is_the_one_the_other_builds_use(lows):
     """Drawn from every chapter kernel in order, the four kernels' input sets are those of the
     callgrind section's build; drawn from the four alone they would differ."""
-    from screwgen.codegen.generate import chapter_kernels
+    from screwgen.codegen.output.generate import chapter_kernels
 
     class K:  # draw_pool reads only .kernel
         def __init__(self, k):

@@ -16,7 +16,7 @@ from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.c.model import function_model
 from screwgen.codegen.backends.c.regimes import Branch, Temp, _regime_conditions, regimes
 from screwgen.codegen.cbridge import CLibrary, compile_shared
-from screwgen.codegen.generate import CHAPTER_TARGET
+from screwgen.codegen.output.generate import CHAPTER_TARGET
 from screwgen.codegen.lowering import lower
 
 #: kernels that have regimes, and how many branches each (the logs: near π, the series; se3_log

@@ -112,7 +112,7 @@ def test_ctrl_c_is_a_one_line_message_and_exit_130(tmp_path, monkeypatch, capsys
 
 
 def test_the_standalone_build_reports_a_broken_tree_in_one_line(tmp_path, capsys):
-    from screwgen.codegen import build
+    from screwgen.codegen.output import build
     (tmp_path / "numpy").mkdir()
     (tmp_path / "numpy" / "_loops.c").write_text("/* */\n")
     (tmp_path / ".screwgen-x.json").write_text("{")

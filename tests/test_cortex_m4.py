@@ -169,7 +169,7 @@ def test_a_tree_without_the_named_sources_is_refused(tmp_path):
 def test_any_generated_tree_name_and_prefix(tmp_path):
     """The harness takes a generated tree DIR/c/NAME.{h,c} and a kernel list, not the chapter's."""
     require_tools()
-    from screwgen.codegen.generate import Target, render
+    from screwgen.codegen.output.generate import Target, render
     ks = [k for k in KERNELS if k.name in ("se3_act", "so3_log")]
     for rel, data in render(ks, Target("mini", "mg", "a test")).items():
         if rel.startswith("c/"):
@@ -189,7 +189,7 @@ def ur5_m4(tmp_path_factory):
     require_tools()
     from robot_support import robot_file
     from screwgen.codegen.robots import robot
-    from screwgen.codegen.generate import render
+    from screwgen.codegen.output.generate import render
     ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"])
     d = tmp_path_factory.mktemp("ur5")
     for rel, data in render(ks, target).items():

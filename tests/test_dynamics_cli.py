@@ -13,7 +13,7 @@ from robot_support import assert_banner_regenerates, load_module, random_q
 
 from screwgen.codegen import cli
 from screwgen.codegen.robots import robot
-from screwgen.codegen import generate as gen
+from screwgen.codegen.output import generate as gen
 
 ARM = gs.hand_made("rotated")  # base -> l1 ... l4, every link with a rotated inertial
 RTOL = 1e-12

@@ -42,7 +42,7 @@ from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.backends.numpy import NumPyBackend
 from screwgen.codegen.cbridge import CLibrary
 from screwgen.codegen.chapter import chapter_kernels
-from screwgen.codegen.generate import CHAPTER_TARGET, render
+from screwgen.codegen.output.generate import CHAPTER_TARGET, render
 from screwgen.codegen.lowering import lower
 
 if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed package's

@@ -22,7 +22,7 @@ import sympy
 
 from harness import GENERATED, KERNELS, ROOT
 from screwgen.codegen.backends import BACKENDS
-from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
+from screwgen.codegen.output.generate import CHAPTER_TARGET, chapter_kernels, render
 from screwgen.codegen.lowering import lower
 
 
@@ -85,7 +85,7 @@ def test_every_backend_renders_every_kernel(rendered):
 
 _DIGEST_SCRIPT = textwrap.dedent("""
     import hashlib, json
-    from screwgen.codegen.generate import CHAPTER_TARGET, chapter_kernels, render
+    from screwgen.codegen.output.generate import CHAPTER_TARGET, chapter_kernels, render
     files = render(chapter_kernels(), CHAPTER_TARGET)
     print(json.dumps({k: hashlib.sha256(v).hexdigest() for k, v in files.items()}))
 """)

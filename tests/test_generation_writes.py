@@ -12,7 +12,7 @@ import pytest
 import screwgen.codegen.files.fsio as fsio
 from harness import KERNELS
 from screwgen.codegen import Vec3, kernel
-from screwgen.codegen.generate import Target, generate, render
+from screwgen.codegen.output.generate import Target, generate, render
 
 
 def _snapshot(root: Path) -> dict[str, tuple[bytes, int]]:

@@ -33,7 +33,7 @@ def ur5(tmp_path_factory):
     if missing:
         pytest.fail("missing " + ", ".join(missing))
     from screwgen.codegen.robots import robot
-    from screwgen.codegen.generate import render
+    from screwgen.codegen.output.generate import render
 
     ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"], gravity=True,
                                payload="tool0")

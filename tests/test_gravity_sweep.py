@@ -17,7 +17,7 @@ import gravity_support as gs
 from robot_support import ROBOTS, load_module, random_q
 from test_robot_sweep import REFUSED as KINEMATICS_REFUSED
 
-from screwgen.codegen import generate as gen
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import robot
 from screwgen.codegen.backends import CBackend, NumPyBackend
 

@@ -36,6 +36,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.codegen.files",),
     ("screwgen.codegen.backends",),
     ("screwgen.codegen.chapter", "screwgen.codegen.robots"),
+    ("screwgen.codegen.output",),
     ("screwgen.codegen",),
 )
 

@@ -15,7 +15,7 @@ import pytest
 from harness import GENERATED
 from screwgen.codegen import SE3, Scalar, Vec3, kernel, validate_identifier
 from screwgen.codegen.files.fsio import write_tree
-from screwgen.codegen.generate import Target, generate, render
+from screwgen.codegen.output.generate import Target, generate, render
 
 TARGET = Target("mine", "sg", "the tests")
 

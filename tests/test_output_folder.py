@@ -21,7 +21,7 @@ from harness import GENERATED, KERNELS, ROOT
 from screwgen.codegen import cli
 from screwgen.codegen.files import fsio
 from screwgen.codegen.backends import BACKENDS, Backend
-from screwgen.codegen.generate import CHAPTER_TARGET, Target, generate, render
+from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, generate, render
 from screwgen.codegen.files.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
 
 SMALL = [k for k in KERNELS if k.name in ("so3_hat", "se3_act", "power")]
@@ -324,7 +324,7 @@ def _killed_run(root: Path, where: str, sig: int, files: dict[str, bytes]) -> No
         fsio._temporary = after(3, fsio._temporary)
     elif where == "build":  # in the compiler, inside numpy/.build-XXXXXXXX
         from setuptools.command.build_ext import build_ext
-        from screwgen.codegen import build
+        from screwgen.codegen.output import build
         build_ext.run = lambda self: os.kill(os.getpid(), sig)
         build.build(root)
     write_outputs(root, "alpha", files)
@@ -383,7 +383,7 @@ def test_a_run_that_cannot_get_the_lock_in_time_fails_clearly(tmp_path, capsys):
 
 
 def test_a_build_after_a_killed_build_removes_its_build_folder(tmp_path):
-    from screwgen.codegen import build
+    from screwgen.codegen.output import build
     from screwgen.codegen.backends.numpy.build import is_current
     root = tmp_path / "out"
     _generate(SMALL, root, A)

@@ -19,7 +19,7 @@ from test_c_strict import M4, STRICT, run, tool
 
 from screwgen.codegen import cli
 from screwgen.codegen.robots import robot
-from screwgen.codegen import generate as gen
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import poe
 from screwgen.codegen.robots import urdf as reader
 

@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from screwgen.codegen import samples
-from screwgen.codegen import generate as gen
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.model.registry import KernelSpec, declare, kernel
 from screwgen.codegen.robots import poe
 from screwgen.codegen.robots import kernels as robot_kernels

@@ -14,7 +14,7 @@ import pytest
 
 from robot_support import ROBOTS, PinocchioOracle, load_module, random_q
 
-from screwgen.codegen import generate as gen
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import robot
 from screwgen.codegen.backends import CBackend, NumPyBackend
 

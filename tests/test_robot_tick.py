@@ -34,7 +34,7 @@ def case(request, tmp_path_factory):
     else:
         src = robot_file(rel)
     ks, target, rb = robot.load(src, frames, tick=True, cs=True)
-    from screwgen.codegen import build, generate as gen
+    from screwgen.codegen.output import build, generate as gen
     from robot_support import Generated, load_module
 
     out = d / "out"

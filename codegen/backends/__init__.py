@@ -3,9 +3,9 @@
 A backend is an object with a ``name``, the identifiers its templates and toolchain reserve, and
 ``render(lowered kernels, target, files) -> {relative path: bytes}``; optionally the backends whose
 files it reads (``requires``: the NumPy loops are compiled with the C and carry its digest) and a
-``build`` step for what it rendered (the loops' compilation). :func:`screwgen.codegen.generate.render`
+``build`` step for what it rendered (the loops' compilation). :func:`screwgen.codegen.output.generate.render`
 loops over :data:`BACKENDS` in order and hands each the files of the backends it requires, no
-others; :mod:`screwgen.codegen.build` runs the build steps. Adding a backend is a class with those
+others; :mod:`screwgen.codegen.output.build` runs the build steps. Adding a backend is a class with those
 members, added with :func:`register` (or passed to ``render``); nothing outside its folder names it.
 """
 from __future__ import annotations

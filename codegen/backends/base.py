@@ -68,7 +68,7 @@ class Backend:
         """Compile what this backend wrote into the generated tree ``tree`` unless it is current
         (``force``: even then); [] when the backend has nothing to build there (the default).
         Raises RuntimeError when a build fails, leaving the previous one in place. Called by
-        :mod:`screwgen.codegen.build` holding ``fsio.locked(tree)``."""
+        :mod:`screwgen.codegen.output.build` holding ``fsio.locked(tree)``."""
         return []
 
     def why_reserved(self, name: str, prefixes: bool = True) -> str | None:

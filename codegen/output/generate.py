@@ -15,15 +15,15 @@ import traceback
 from pathlib import Path
 from types import MappingProxyType
 
-from . import backends as _backends
-from .backends.base import check_names
-from .chapter import CHAPTER_MODULES, CHAPTER_SOURCE, CHAPTER_TARGET, chapter_kernels  # noqa: F401 (public here too)
-from .chapter import check_apart
-from .chapter import check_unique as _check_unique
-from .lowering import Lowered, lower
-from .files.manifest import Changes, write_outputs
-from .model.registry import Kernel, validate_identifier
-from .model.target import BANNER, MAKE, Target, regenerate_with  # noqa: F401 (public here too)
+from .. import backends as _backends
+from ..backends.base import check_names
+from ..chapter import CHAPTER_MODULES, CHAPTER_SOURCE, CHAPTER_TARGET, chapter_kernels  # noqa: F401 (public here too)
+from ..chapter import check_apart
+from ..chapter import check_unique as _check_unique
+from ..lowering import Lowered, lower
+from ..files.manifest import Changes, write_outputs
+from ..model.registry import Kernel, validate_identifier
+from ..model.target import BANNER, MAKE, Target, regenerate_with  # noqa: F401 (public here too)
 
 
 class UserModuleError(Exception):

@@ -14,7 +14,7 @@ import importlib.util
 import json
 from pathlib import Path
 
-from .files import fsio
+from ..files import fsio
 
 #: In DIR: the name -> sha256 of each file c-sources wrote there.
 MANIFEST = ".screwgen-c-sources"

@@ -2,7 +2,7 @@
 module's compiled batch loops, :mod:`screwgen.codegen.backends.numpy.build`), in the order of
 :data:`screwgen.codegen.backends.BACKENDS`, under the tree's lock.
 
-    python -m screwgen.codegen.build generated       # what `make` runs for the chapter
+    python -m screwgen.codegen.output.build generated       # what `make` runs for the chapter
     screwgen generate my_kernels.py --out DIR        # builds DIR's too (--no-build skips)
 
 A step that is current does nothing; a failed step leaves the previous build in place.
@@ -13,9 +13,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import backends as _backends
-from .files import fsio
-from .backends.base import Backend, Built
+from .. import backends as _backends
+from ..files import fsio
+from ..backends.base import Backend, Built
 
 
 class BuildError(RuntimeError):
@@ -46,7 +46,7 @@ def build(tree: str | Path, force: bool = False, backends=None) -> list[Built]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m screwgen.codegen.build", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m screwgen.codegen.output.build", description=__doc__.splitlines()[0])
     ap.add_argument("tree", nargs="?", default="generated", help="a generated tree (default: generated)")
     ap.add_argument("--force", action="store_true", help="rebuild even when current")
     args = ap.parse_args(argv)
