@@ -16,7 +16,7 @@ column also gives the absolute error. Samples: identity, θ ∈ {1e-12, 1e-10, 1
 Backends: :func:`run` takes a dict ``name -> callable(kernel_name, *inputs)`` returning the kernel's
 outputs (NumPy arrays shaped like the NumPy backend's: (n,) vectors, (r, c) matrices, a tuple for
 several outputs), :func:`generated_backends` gives the shipped ones (C double and float through
-:mod:`screwgen.codegen.cbridge`, ``screwgen.numpy``, ``screwgen.casadi``).
+:mod:`screwgen.codegen.support.cbridge`, ``screwgen.numpy``, ``screwgen.casadi``).
 
 A ``float`` backend gets float-rounded inputs and is compared with the float-rounded truth at those
 inputs, in float ulps (goal ≤ 8); doubles: goal ≤ 4 ulp away from π, ≤ 1e-10 absolute within 1e-6 of π.
@@ -255,7 +255,7 @@ def generated_backends(workdir: str | Path) -> tuple[dict, dict]:
 
     import screwgen.casadi as sgc
     import screwgen.numpy as sgn
-    from screwgen.codegen.cbridge import CLibrary
+    from screwgen.codegen.support.cbridge import CLibrary
 
     root = Path(__file__).resolve().parents[1]
     ks = {k.name: k for k in _kernels()}

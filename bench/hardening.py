@@ -58,7 +58,7 @@ def dtype_counts(kernels, fn_of=None) -> tuple[int, int]:
     """(cases, failures): kernel × dtype × batch shape (5,) and () × NumPy path (compiled, pure)."""
     import screwgen.numpy as sg
     import test_numpy_dtypes as td
-    from screwgen.codegen.samples import samples
+    from screwgen.codegen.support.samples import samples
     fn_of = fn_of or (lambda k: getattr(sg, k.name))
     tried = failed = 0
     for path in ("compiled", "pure"):

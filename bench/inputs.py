@@ -1,6 +1,6 @@
 """Random valid arguments for any registered kernel, from its declared types.
 
-The values come from the sampler the tests use (:mod:`screwgen.codegen.samples`, its "random" set):
+The values come from the sampler the tests use (:mod:`screwgen.codegen.support.samples`, its "random" set):
 an SE3 argument is a rigid transform (uniform random rotation, normal translation, last row
 0 0 0 1), an SO3 argument a rotation, the rate of an argument the rate of a motion through the value
 drawn for it (Ṙ = ω̃ R, Ḣ = T̃ H), so3/se3 elements in their matrix form, all else standard normal.
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from screwgen.codegen import samples
+from screwgen.codegen.support import samples
 from screwgen.codegen.model.registry import Argument, Kernel
 
 

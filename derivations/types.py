@@ -15,7 +15,7 @@ Shape
     registry checks that the derivation really produces it. ``SO3`` is a plain 3x3 (no entry of a
     rotation is fixed).
 Meaning (``kind``)
-    What a valid value is, for whoever draws inputs (``screwgen.codegen.samples``): a rotation
+    What a valid value is, for whoever draws inputs (``screwgen.codegen.support.samples``): a rotation
     (``SO3``), a rigid transform (``SE3``), an element of so(3) or se(3) in matrix form, an angular
     vector ω (``Angular``: an angular velocity or a rotation vector), a twist (ω, v), a wrench
     (τ, F), a point or any vector, a scalar, or any matrix. It never changes the generated code.

@@ -14,7 +14,7 @@ import pytest
 from hypothesis import HealthCheck, settings
 
 import harness
-from screwgen.codegen.cbridge import CLibrary
+from screwgen.codegen.support.cbridge import CLibrary
 from screwgen.derivations.claims.chapter import CHAPTER_FILE, CHAPTER_SHA256
 
 # Property tests decide by their examples alone, never by the clock: no per-example deadline and no

@@ -13,7 +13,7 @@ that iterates it.
 
 All take and return NumPy arrays shaped like the NumPy backend's: a leading batch shape, then the
 argument's trailing shape ((), (n,) or (r, c)); several outputs come back as a tuple. Valid sample
-inputs are :func:`screwgen.codegen.samples.samples` (drawn by each argument's type).
+inputs are :func:`screwgen.codegen.support.samples.samples` (drawn by each argument's type).
 """
 from __future__ import annotations
 
@@ -30,8 +30,8 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen import samples as sampling
-from screwgen.codegen.cbridge import CLibrary, batched, compile_shared
+from screwgen.codegen.support import samples as sampling
+from screwgen.codegen.support.cbridge import CLibrary, batched, compile_shared
 from screwgen.codegen.chapter import chapter_kernels
 from screwgen.codegen.model.registry import Argument, Kernel
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from screwgen.codegen.output import build
-from screwgen.codegen import samples
+from screwgen.codegen.support import samples
 from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import kernels as robot_kernels
 from screwgen.codegen.output import generate as gen

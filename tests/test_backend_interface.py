@@ -30,7 +30,7 @@ from screwgen.codegen.backends.numpy.loops import NumPyLoopsBackend
 from screwgen.codegen.backends.numpy.printer import ScrewgenNumPyPrinter
 from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, chapter_kernels, render
 from screwgen.codegen.lowering import lower
-from screwgen.codegen.samples import samples, stack
+from screwgen.codegen.support.samples import samples, stack
 
 # A backend as a user would write one, in the three files of a backend's folder (codegen/backends/
 # README.md): each kernel a NumPy function of its lowered expressions over whole arrays; with its

@@ -19,7 +19,7 @@ import pytest
 
 from harness import (CALLERS, KERNEL_IDS, KERNELS, RTOL_FLOAT, as_tuple, assert_close, assert_outputs_close,
                      call_numpy, call_sympy, casadi_function, casadi_to_numpy)
-from screwgen.codegen.samples import SAMPLE_SETS, samples, stack
+from screwgen.codegen.support.samples import SAMPLE_SETS, samples, stack
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 multi_input = pytest.mark.parametrize("k", [k for k in KERNELS if len(k.inputs) > 1],

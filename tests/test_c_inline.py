@@ -11,7 +11,7 @@ import pytest
 from harness import C_SOURCE, KERNELS
 from test_c_strict import M4, STRICT, _c_double, _c_float, run, tool
 
-from screwgen.codegen.samples import samples
+from screwgen.codegen.support.samples import samples
 
 INLINE = C_SOURCE.parent / "screwgen_inline.h"
 

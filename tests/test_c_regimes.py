@@ -15,7 +15,7 @@ from harness import KERNELS
 from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.c.model import function_model
 from screwgen.codegen.backends.c.regimes import Branch, Temp, _regime_conditions, regimes
-from screwgen.codegen.cbridge import CLibrary, compile_shared
+from screwgen.codegen.support.cbridge import CLibrary, compile_shared
 from screwgen.codegen.output.generate import CHAPTER_TARGET
 from screwgen.codegen.lowering import lower
 

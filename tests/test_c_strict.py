@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from harness import C_SOURCE, KERNELS, as_tuple, assert_close, call_numpy
-from screwgen.codegen.samples import samples
+from screwgen.codegen.support.samples import samples
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-Wconversion", "-Wdouble-promotion"]
 M4 = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]

@@ -14,7 +14,7 @@ import screwgen.casadi as sgc
 from harness import GENERATED, KERNEL_IDS, KERNELS
 from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.lowering import lower
-from screwgen.codegen.samples import samples
+from screwgen.codegen.support.samples import samples
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 

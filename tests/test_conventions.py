@@ -14,7 +14,7 @@ import pytest
 import screwgen.conventions as cv
 import screwgen.numpy as sg
 from harness import ROOT, assert_close, poses, vectors
-from screwgen.codegen.samples import SAMPLE_SETS, hat3
+from screwgen.codegen.support.samples import SAMPLE_SETS, hat3
 
 sets = pytest.mark.parametrize("set_name", SAMPLE_SETS)
 

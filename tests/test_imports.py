@@ -37,6 +37,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.codegen.backends",),
     ("screwgen.codegen.chapter", "screwgen.codegen.robots"),
     ("screwgen.codegen.output",),
+    ("screwgen.codegen.support",),
     ("screwgen.codegen",),
 )
 

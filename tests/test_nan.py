@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from harness import BY_NAME, KERNEL_IDS, KERNELS, WAYS, Way, as_tuple, call_numpy
-from screwgen.codegen.samples import samples
+from screwgen.codegen.support.samples import samples
 
 SETS = ("identity", "near_identity", "random", "theta_pi_minus", "theta_pi")
 PER_SET = 1

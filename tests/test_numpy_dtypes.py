@@ -12,7 +12,7 @@ import pytest
 
 import screwgen.numpy as sg
 from harness import BY_NAME, KERNEL_IDS, KERNELS, assert_close
-from screwgen.codegen.samples import samples, stack
+from screwgen.codegen.support.samples import samples, stack
 
 # dtype -> how its arguments are drawn (values chosen so that their own type overflows)
 DRAWS = {

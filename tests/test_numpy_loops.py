@@ -23,7 +23,7 @@ import screwgen.numpy as sg
 from harness import (BY_NAME, GENERATED, KERNEL_IDS, KERNELS, RTOL_FLOAT, as_tuple, assert_close,
                      assert_outputs_close)
 from screwgen.codegen.backends.numpy import build
-from screwgen.codegen.samples import samples, stack
+from screwgen.codegen.support.samples import samples, stack
 
 by_kernel = pytest.mark.parametrize("k", KERNELS, ids=KERNEL_IDS)
 

@@ -21,7 +21,7 @@ import pinocchio as pin
 import pytest
 
 from harness import BY_NAME, DOUBLE_WAYS, as_tuple, assert_close, call_numpy, poses, vectors
-from screwgen.codegen.samples import SAMPLE_SETS
+from screwgen.codegen.support.samples import SAMPLE_SETS
 
 K = BY_NAME
 P = np.block([[np.zeros((3, 3)), np.eye(3)], [np.eye(3), np.zeros((3, 3))]])  # (v, ω) <-> (ω, v)

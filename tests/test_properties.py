@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import screwgen.numpy as sg
 from harness import BY_NAME, WAYS, as_tuple, assert_close
-from screwgen.codegen.samples import hat3, quat_to_rot, rodrigues, rp
+from screwgen.codegen.support.samples import hat3, quat_to_rot, rodrigues, rp
 
 SETTINGS = settings(max_examples=40, deadline=None)
 

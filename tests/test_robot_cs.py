@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from robot_support import backends, generate, random_q, robot_file
-from screwgen.codegen import cli, samples
+from screwgen.codegen import cli
+from screwgen.codegen.support import samples
 from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import cos_sin
 from screwgen.codegen.robots import urdf as reader

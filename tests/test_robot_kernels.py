@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from screwgen.codegen import samples
+from screwgen.codegen.support import samples
 from screwgen.codegen.output import generate as gen
 from screwgen.codegen.model.registry import KernelSpec, declare, kernel
 from screwgen.codegen.robots import poe

@@ -1,4 +1,4 @@
-"""The sampler keyed by type (screwgen.codegen.samples), which tests and bench share, and the
+"""The sampler keyed by type (screwgen.codegen.support.samples), which tests and bench share, and the
 SymPy reference keyed by the kernel object."""
 from __future__ import annotations
 
@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from harness import KERNELS, ROOT, assert_close, call_sympy
-from screwgen.codegen import kernel, samples as sampling
-from screwgen.codegen.samples import SAMPLE_SETS, samples
+from screwgen.codegen import kernel
+from screwgen.codegen.support import samples as sampling
+from screwgen.codegen.support.samples import SAMPLE_SETS, samples
 from screwgen.codegen.chapter.kernels import se3_act
 from screwgen.codegen.model.types import SE3, SO3, Rate, Scalar, Vec3, so3
 from screwgen.derivations import se3 as se3_math

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from harness import BY_NAME, KERNEL_IDS, KERNELS, WAYS, as_tuple, casadi_function
-from screwgen.codegen.samples import SAMPLE_SETS, samples
+from screwgen.codegen.support.samples import SAMPLE_SETS, samples
 
 AXES = ("screw_axis", "wrench_axis")
 TINY_DOUBLE = (2.3e-308, 1e-200, 1.6e-162, 3e-158, 7.1e-155, 1e-150, 1e200)

@@ -31,8 +31,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .model.registry import Argument, Kernel
-from .model.types import Shape
+from ..model.registry import Argument, Kernel
+from ..model.types import Shape
 
 SAMPLE_SETS = ("identity", "near_identity", "random", "large_translation",
                "theta_pi", "theta_pi_minus", "theta_pi_plus")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .model.registry import Kernel
+from ..model.registry import Kernel
 
 
 def compile_shared(source: str | Path, out: str | Path, cc: str = "cc") -> Path:
