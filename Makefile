@@ -56,7 +56,7 @@ prove: $(STAMP) generate
 # The proofs, always, in a process per core, a line per claim: writes generated/report/ (claims.md,
 # claims.json, claims.html) when every claim reached its status; otherwise fails and leaves it.
 check: $(STAMP)
-	$(PYTHON) -m screwgen.codegen.claims_report --out generated/report
+	$(PYTHON) -m screwgen.codegen.report.claims_report --out generated/report
 	@$(call digest,$(REPORT)) > $(PROOF_DIGEST)
 
 test: $(STAMP)

@@ -2,7 +2,7 @@
 beside its budget (the claims over it named). Budgets are this benchmark's business: no verdict,
 build or test depends on them.
 
-Each run is `make check`'s, `screwgen.codegen.claims_report.build` (every claim proven, the report
+Each run is `make check`'s, `screwgen.codegen.report.claims_report.build` (every claim proven, the report
 rendered and written, here into a temporary folder), in a fresh process
 (``python -m bench.claims --run JOBS``) that prints its claims' times as JSON:
 
@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def run(jobs: int) -> dict:
     """`make check`'s build in this process with ``jobs`` processes (the child's side of :func:`measure`)."""
-    from screwgen.codegen import claims_report
+    from screwgen.codegen.report import claims_report
     with tempfile.TemporaryDirectory(prefix="screwgen-bench-claims-") as out:
         results, problems = claims_report.build(Path(out), jobs=jobs, quiet=True, stream=sys.stderr)
     return {"problems": problems,
@@ -63,7 +63,7 @@ def main() -> str:
     one = measure(1, {min(os.sched_getaffinity(0))} if pin else None)
     every = measure(cores)
     lines = [
-        "`make check`'s proof run (`screwgen.codegen.claims_report.build`: every claim proven, the report written into a "
+        "`make check`'s proof run (`screwgen.codegen.report.claims_report.build`: every claim proven, the report written into a "
         "temporary folder), each in a fresh process (`python -m bench.claims`); wall time around the whole process, "
         "imports included; CPU time the process's and its workers'. One core: pinned to one CPU, as `taskset -c 0`.",
         "",

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from screwgen.codegen import claims_html, claims_report
+from screwgen.codegen.report import claims_html, claims_report
 from screwgen.derivations import parameterisations as pz
 from screwgen.derivations import lie_coefficients as lc, se3, se3_exp, so3, so3_exp, twist
 from screwgen.derivations import claims as C
@@ -76,7 +76,7 @@ def test_report_is_fresh(results):
     files = claims_report.render([results[c.id] for c in CLAIMS])
     for name, text in files.items():
         path = ROOT / "generated" / "report" / name
-        assert path.exists(), f"{path} missing: run `python -m screwgen.codegen.claims_report --out generated/report`"
+        assert path.exists(), f"{path} missing: run `python -m screwgen.codegen.report.claims_report --out generated/report`"
         assert path.read_text(encoding="utf-8") == text, f"{path} is stale"
     assert files == claims_report.render([results[c.id] for c in CLAIMS]), "rendering is not deterministic"
 
@@ -417,7 +417,7 @@ def _make_check_command() -> list[str]:
     """The command `make check` runs, from the Makefile, with $(PYTHON) this interpreter."""
     makefile = (ROOT / "Makefile").read_text()
     recipe = makefile.split("\ncheck:", 1)[1].split("\n\n", 1)[0]
-    (line,) = [ln.strip() for ln in recipe.splitlines() if "screwgen.codegen.claims_report" in ln]
+    (line,) = [ln.strip() for ln in recipe.splitlines() if "screwgen.codegen.report.claims_report" in ln]
     words = line.split()
     assert words[0] == "$(PYTHON)" and "--out" in words, line
     return [sys.executable, *words[1:]]

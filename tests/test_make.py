@@ -15,7 +15,7 @@ import pytest
 from harness import ROOT
 
 GENERATE = "-m screwgen.codegen"
-PROVE = "-m screwgen.codegen.claims_report --out generated/report"
+PROVE = "-m screwgen.codegen.report.claims_report --out generated/report"
 
 
 @pytest.fixture
@@ -60,7 +60,7 @@ def test_a_failed_proof_run_is_not_recorded_as_proven(tree):
     make(tree)
     (tree / "derivations" / "claims" / "extra.py").write_text('"""more"""\n')
     ok = stub.read_text()
-    stub.write_text(ok + 'case "$*" in *screwgen.codegen.claims_report*) exit 1;; esac\n')
+    stub.write_text(ok + 'case "$*" in *screwgen.codegen.report.claims_report*) exit 1;; esac\n')
     out = subprocess.run(["make", "-C", str(tree)], capture_output=True, text=True)
     assert out.returncode != 0
     stub.write_text(ok)

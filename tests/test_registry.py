@@ -11,11 +11,12 @@ import pytest
 import sympy as sp
 
 from harness import KERNELS, assert_close, call_sympy
-from screwgen.codegen import chapter, claims_report
-from screwgen.codegen.output import generate
+from screwgen.codegen import chapter
 from screwgen.codegen.model.registry import kernel, kernels_of
-from screwgen.codegen.support.samples import samples
 from screwgen.codegen.model.types import (SE3, SO3, Mat, Mat3, Rate, SE3Rate, SO3Rate, Vec, Vec3, se3)
+from screwgen.codegen.output import generate
+from screwgen.codegen.report import claims_report
+from screwgen.codegen.support.samples import samples
 from screwgen.derivations import se3 as se3_math
 
 

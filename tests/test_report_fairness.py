@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from screwgen.codegen import claims_html, claims_report
-from screwgen.derivations.claims import chapter as ch
+from screwgen.codegen.report import claims_html, claims_report
 from screwgen.derivations import claims as C
+from screwgen.derivations.claims import chapter as ch
 from screwgen.derivations.claims import checker as ck
 from screwgen.derivations.claims import rotation
 
