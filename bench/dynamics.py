@@ -32,9 +32,9 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen.robots import robot as rb
-from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import render
+from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.robots import gravity as rg
 from screwgen.codegen.robots.target import target
 from screwgen.derivations import inertia

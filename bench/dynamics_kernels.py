@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.backends.casadi.translate import casadi_function
-from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import render
+from screwgen.codegen.robots import robot as rb
 from screwgen.codegen.robots import dynamics, kernels as robot_kernels
 from screwgen.codegen.robots.target import command, target
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from screwgen.codegen.support import samples
 from screwgen.codegen.model.registry import Argument, Kernel
+from screwgen.codegen.support import samples
 
 
 def rigid(rng: np.random.Generator, n: int) -> np.ndarray:

@@ -175,8 +175,8 @@ def reported_sg(doc: str, name: str) -> int:
 
 # -- the benchmark executable ---------------------------------------------------------------------
 def _kernel_lows():
-    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
+    from screwgen.codegen.output.generate import chapter_kernels
     ks = {k.name: k for k in chapter_kernels()}
     return [lower(ks[n]) for n in KERNELS]
 

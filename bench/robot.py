@@ -23,9 +23,9 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from screwgen.codegen.robots import robot as rb
-from screwgen.codegen.output.generate import render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import render
+from screwgen.codegen.robots import robot as rb
 
 from . import c_kernels
 from .op_counter import function_body

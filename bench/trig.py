@@ -426,8 +426,8 @@ def section(ctx) -> str:
 
 
 def main() -> None:
-    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
+    from screwgen.codegen.output.generate import chapter_kernels
     import sys
     stride = int(sys.argv[1]) if len(sys.argv) > 1 else 1
     with tempfile.TemporaryDirectory(prefix="screwgen-trig-") as tmp:

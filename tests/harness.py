@@ -30,10 +30,10 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from screwgen.codegen.support import samples as sampling
-from screwgen.codegen.support.cbridge import CLibrary, batched, compile_shared
 from screwgen.codegen.chapter import chapter_kernels
 from screwgen.codegen.model.registry import Argument, Kernel
+from screwgen.codegen.support import samples as sampling
+from screwgen.codegen.support.cbridge import CLibrary, batched, compile_shared
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 
 from screwgen.codegen.output import build
-from screwgen.codegen.support import samples
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import kernels as robot_kernels
-from screwgen.codegen.output import generate as gen
+from screwgen.codegen.support import samples
 
 ROBOTS = Path(sys.prefix) / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / \
     "site-packages" / "cmeel.prefix" / "share" / "example-robot-data" / "robots"

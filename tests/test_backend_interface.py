@@ -28,8 +28,8 @@ from screwgen.codegen.backends.c.printer import ascii_text
 from screwgen.codegen.backends.numpy import build
 from screwgen.codegen.backends.numpy.loops import NumPyLoopsBackend
 from screwgen.codegen.backends.numpy.printer import ScrewgenNumPyPrinter
-from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, chapter_kernels, render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, chapter_kernels, render
 from screwgen.codegen.support.samples import samples, stack
 
 # A backend as a user would write one, in the three files of a backend's folder (codegen/backends/

@@ -35,8 +35,8 @@ def hat(w):
 
 @pytest.fixture(scope="module")
 def lows():
-    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
+    from screwgen.codegen.output.generate import chapter_kernels
     return [lower(k) for k in chapter_kernels() if k.name in explog.KERNELS]
 
 

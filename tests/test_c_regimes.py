@@ -15,9 +15,9 @@ from harness import KERNELS
 from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.c.model import function_model
 from screwgen.codegen.backends.c.regimes import Branch, Temp, _regime_conditions, regimes
-from screwgen.codegen.support.cbridge import CLibrary, compile_shared
-from screwgen.codegen.output.generate import CHAPTER_TARGET
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import CHAPTER_TARGET
+from screwgen.codegen.support.cbridge import CLibrary, compile_shared
 
 #: kernels that have regimes, and how many branches each (the logs: near π, the series; se3_log
 #: also the series of V⁻¹; the exps and Jacobians: the series near θ = 0; screw_axis: ω = 0)

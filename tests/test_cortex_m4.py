@@ -188,8 +188,8 @@ def ur5_m4(tmp_path_factory):
     part only, rendered in memory: a few seconds)."""
     require_tools()
     from robot_support import robot_file
-    from screwgen.codegen.robots import robot
     from screwgen.codegen.output.generate import render
+    from screwgen.codegen.robots import robot
     ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"])
     d = tmp_path_factory.mktemp("ur5")
     for rel, data in render(ks, target).items():

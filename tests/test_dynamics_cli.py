@@ -12,8 +12,8 @@ import gravity_support as gs
 from robot_support import assert_banner_regenerates, load_module, random_q
 
 from screwgen.codegen import cli
-from screwgen.codegen.robots import robot
 from screwgen.codegen.output import generate as gen
+from screwgen.codegen.robots import robot
 
 ARM = gs.hand_made("rotated")  # base -> l1 ... l4, every link with a rotated inertial
 RTOL = 1e-12

@@ -23,8 +23,8 @@ import sympy as sp
 from robot_support import PinocchioOracle, angular_first, backends, load_module, random_q, robot_file
 
 from screwgen.codegen.output import build
-from screwgen.codegen.robots import robot
 from screwgen.codegen.output import generate as gen
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import dynamics
 from screwgen.codegen.robots import kernels as robot_kernels
 from screwgen.codegen.robots.target import command, target

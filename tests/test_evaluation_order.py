@@ -33,17 +33,17 @@ import sympy as sp
 from harness import ROOT
 from robot_support import load_module, robot_file
 
-from screwgen.codegen.support import samples
-from screwgen.codegen.robots import robot
-from screwgen.codegen.lowering.order import binary, is_reciprocal
 from screwgen.codegen.backends.c import CBackend
 from screwgen.codegen.backends.casadi import CasadiBackend
 from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.backends.numpy import NumPyBackend
-from screwgen.codegen.support.cbridge import CLibrary
 from screwgen.codegen.chapter import chapter_kernels
-from screwgen.codegen.output.generate import CHAPTER_TARGET, render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.lowering.order import binary, is_reciprocal
+from screwgen.codegen.output.generate import CHAPTER_TARGET, render
+from screwgen.codegen.robots import robot
+from screwgen.codegen.support import samples
+from screwgen.codegen.support.cbridge import CLibrary
 
 if str(ROOT) not in sys.path:  # bench/ is the repository's, not the installed package's
     sys.path.insert(0, str(ROOT))

@@ -22,8 +22,8 @@ import sympy
 
 from harness import GENERATED, KERNELS, ROOT
 from screwgen.codegen.backends import BACKENDS
-from screwgen.codegen.output.generate import CHAPTER_TARGET, chapter_kernels, render
 from screwgen.codegen.lowering import lower
+from screwgen.codegen.output.generate import CHAPTER_TARGET, chapter_kernels, render
 
 
 

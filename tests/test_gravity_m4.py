@@ -32,8 +32,8 @@ def ur5(tmp_path_factory):
     missing = cortex_m4.missing_tools()
     if missing:
         pytest.fail("missing " + ", ".join(missing))
-    from screwgen.codegen.robots import robot
     from screwgen.codegen.output.generate import render
+    from screwgen.codegen.robots import robot
 
     ks, target, _ = robot.load(robot_file("ur_description/urdf/ur5_robot.urdf"), ["tool0"], gravity=True,
                                payload="tool0")

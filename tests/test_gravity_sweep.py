@@ -17,9 +17,9 @@ import gravity_support as gs
 from robot_support import ROBOTS, load_module, random_q
 from test_robot_sweep import REFUSED as KINEMATICS_REFUSED
 
+from screwgen.codegen.backends import CBackend, NumPyBackend
 from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import robot
-from screwgen.codegen.backends import CBackend, NumPyBackend
 
 URDFS = sorted(p.relative_to(ROBOTS).as_posix() for p in ROBOTS.rglob("*.urdf"))
 _TRIANGLE = "the principal moments break the triangle inequality (I1 + I2 >= I3)"

@@ -1,6 +1,7 @@
 """The package's import graph is a layering, not a convention: no import cycle among screwgen's
 modules, and no module imports one of a higher layer (``derivations`` imports nothing of
-``codegen``; data flows derivations → registry → lowering → backends → files).
+``codegen``; inside it, one subpackage per layer: model → lowering → files → backends → chapter
+and robots → output → support → report → the CLI).
 
 An edge is every ``import`` / ``from … import`` a module's source holds, read with ``ast``: at
 module level, inside a function (a lazy import), or for type checkers alone (``if TYPE_CHECKING``),
@@ -12,8 +13,9 @@ by a computed name is allowed only where listed in
 Importing a submodule also runs its parents' ``__init__``; that is Python's, not an edge.
 
 :data:`LAYERS` lists the layers, lowest first, as module-name prefixes: a module belongs to the layer
-of the longest prefix naming it. A layout of subpackages whose import direction is the layering
-adds its packages there, in order.
+of the longest prefix naming it. They are the table of docs/design.md's "The layout", one
+subpackage of ``codegen`` each (and every subpackage is one: a new one is placed, not left in the
+top layer by default).
 """
 from __future__ import annotations
 
@@ -28,7 +30,7 @@ from harness import ROOT
 #: import name -> folder, as setup.py maps them (the generated packages import nothing of ours)
 PACKAGES = {"screwgen.derivations": ROOT / "derivations", "screwgen.codegen": ROOT / "codegen"}
 
-#: The layers, lowest first: each a tuple of module-name prefixes.
+#: The layers, lowest first: each a tuple of module-name prefixes (docs/design.md, "The layout").
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.derivations",),
     ("screwgen.codegen.model",),
@@ -38,6 +40,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("screwgen.codegen.chapter", "screwgen.codegen.robots"),
     ("screwgen.codegen.output",),
     ("screwgen.codegen.support",),
+    ("screwgen.codegen.report",),
     ("screwgen.codegen",),
 )
 
@@ -257,6 +260,14 @@ def test_no_import_cycle(package_graph):
 def test_no_module_imports_a_higher_layer(package_graph):
     bad = upward(with_named_imports(package_graph[0]))
     assert not bad, "\n".join(bad)
+
+
+def test_every_subpackage_of_codegen_is_a_layer():
+    """The top layer (the CLI and the public names) holds modules, not a package left unplaced."""
+    subpackages = {f"screwgen.codegen.{p.parent.name}" for p in (ROOT / "codegen").glob("*/__init__.py")}
+    placed = {prefix for layer in LAYERS for prefix in layer}
+    assert subpackages - placed == set(), "add these to LAYERS: " + ", ".join(sorted(subpackages - placed))
+    assert subpackages >= placed - {"screwgen.derivations", "screwgen.codegen"}
 
 
 def test_imports_by_a_computed_name_are_the_listed_ones(package_graph):

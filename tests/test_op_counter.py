@@ -91,8 +91,8 @@ def test_function_body_is_between_the_definitions_braces():
 @pytest.mark.parametrize("name", ["se3_compose", "se3_inverse", "se3_act", "se3_adjoint", "so3_hat",
                                   "twist_transform", "se3_compose_jacobians"])
 def test_screwgens_generated_c_counts_as_the_generator_says(name):
-    from screwgen.codegen.output.generate import chapter_kernels
     from screwgen.codegen.lowering import lower
+    from screwgen.codegen.output.generate import chapter_kernels
     k = next(k for k in chapter_kernels() if k.name == name)
     src = (ROOT / "generated" / "c" / "screwgen.c").read_text()
     assert emitted_ops(src, f"sg_{name}") == lower(k).op_count

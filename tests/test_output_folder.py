@@ -19,10 +19,10 @@ import pytest
 
 from harness import GENERATED, KERNELS, ROOT
 from screwgen.codegen import cli
-from screwgen.codegen.files import fsio
 from screwgen.codegen.backends import BACKENDS, Backend
-from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, generate, render
+from screwgen.codegen.files import fsio
 from screwgen.codegen.files.manifest import digest, manifest_bytes, manifest_name, read_manifest, write_outputs
+from screwgen.codegen.output.generate import CHAPTER_TARGET, Target, generate, render
 
 SMALL = [k for k in KERNELS if k.name in ("so3_hat", "se3_act", "power")]
 
@@ -383,8 +383,8 @@ def test_a_run_that_cannot_get_the_lock_in_time_fails_clearly(tmp_path, capsys):
 
 
 def test_a_build_after_a_killed_build_removes_its_build_folder(tmp_path):
-    from screwgen.codegen.output import build
     from screwgen.codegen.backends.numpy.build import is_current
+    from screwgen.codegen.output import build
     root = tmp_path / "out"
     _generate(SMALL, root, A)
 

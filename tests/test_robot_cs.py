@@ -12,10 +12,10 @@ import pytest
 
 from robot_support import backends, generate, random_q, robot_file
 from screwgen.codegen import cli
-from screwgen.codegen.support import samples
 from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import cos_sin
 from screwgen.codegen.robots import urdf as reader
+from screwgen.codegen.support import samples
 
 LIMIT = '<limit lower="-2" upper="2.5" effort="1" velocity="1"/>'
 

@@ -18,8 +18,8 @@ from robot_support import backends, generate, robot_file
 from test_c_strict import M4, STRICT, run, tool
 
 from screwgen.codegen import cli
-from screwgen.codegen.robots import robot
 from screwgen.codegen.output import generate as gen
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import poe
 from screwgen.codegen.robots import urdf as reader
 

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from screwgen.codegen.support import samples
-from screwgen.codegen.output import generate as gen
 from screwgen.codegen.model.registry import KernelSpec, declare, kernel
+from screwgen.codegen.model.types import SE3, SO3, JointVector, Mat, Poses, Rate, Scalar, Twist, Vec, Vec3, Wrench
+from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import poe
 from screwgen.codegen.robots import kernels as robot_kernels
-from screwgen.codegen.model.types import SE3, SO3, JointVector, Mat, Poses, Rate, Scalar, Twist, Vec, Vec3, Wrench
+from screwgen.codegen.support import samples
 
 ARM = {"name": "arm", "frame": "tool", "joints": ["j1", "j2", "j3"],
        "M": [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0.2], [0, 0, 0, 1]],

@@ -14,9 +14,9 @@ import pytest
 
 from robot_support import ROBOTS, PinocchioOracle, load_module, random_q
 
+from screwgen.codegen.backends import CBackend, NumPyBackend
 from screwgen.codegen.output import generate as gen
 from screwgen.codegen.robots import robot
-from screwgen.codegen.backends import CBackend, NumPyBackend
 
 URDFS = sorted(p.relative_to(ROBOTS).as_posix() for p in ROBOTS.rglob("*.urdf"))
 

@@ -12,10 +12,10 @@ import sympy as sp
 
 from robot_support import assert_banner_regenerates, backends, banner_command, generate, random_q, robot_file
 from screwgen.codegen import cli, declare
-from screwgen.codegen.robots import robot
 from screwgen.codegen.model.registry import KernelSpec
-from screwgen.codegen.robots.tick import tick_spec
 from screwgen.codegen.model.types import Mat, Vec, Vec3
+from screwgen.codegen.robots import robot
+from screwgen.codegen.robots.tick import tick_spec
 from test_robot_cs import MIX
 
 ROBOTS = {

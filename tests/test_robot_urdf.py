@@ -13,8 +13,8 @@ from robot_support import (PinocchioOracle, assert_banner_regenerates, assert_co
                            robot_file)
 
 from screwgen.codegen import cli
-from screwgen.codegen.robots import robot
 from screwgen.codegen.output import generate as gen
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import urdf as reader
 
 LIMIT = 'effort="1" velocity="1"'

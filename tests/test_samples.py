@@ -10,10 +10,10 @@ import pytest
 
 from harness import KERNELS, ROOT, assert_close, call_sympy
 from screwgen.codegen import kernel
-from screwgen.codegen.support import samples as sampling
-from screwgen.codegen.support.samples import SAMPLE_SETS, samples
 from screwgen.codegen.chapter.kernels import se3_act
 from screwgen.codegen.model.types import SE3, SO3, Rate, Scalar, Vec3, so3
+from screwgen.codegen.support import samples as sampling
+from screwgen.codegen.support.samples import SAMPLE_SETS, samples
 from screwgen.derivations import se3 as se3_math
 
 ANGLE = {"identity": 0.0, "near_identity": 1e-8, "theta_pi": math.pi,
