@@ -100,7 +100,7 @@ def generate(kernels: list[Kernel], out: str | Path, target: Target, backends=No
     """Render, then write as ``target.name``'s outputs in ``out`` (screwgen.codegen.files.manifest: only
     its own files are replaced or removed; a file it did not write is an error, nothing written).
     Returns what was added, replaced and removed (as a sequence: the paths that changed). Kernels
-    other than the chapter's must keep their C apart from screwgen's own (:func:`.chapter.check_apart`)."""
+    other than the chapter's must keep their C apart from screwgen's own (:func:`..chapter.check_apart`)."""
     check_apart(kernels, target)
     files = render(kernels, target, backends=backends)
     return write_outputs(Path(out), target.name, files, target.source)
