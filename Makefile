@@ -59,8 +59,13 @@ check: $(STAMP)
 	$(PYTHON) -m screwgen.codegen.report.claims_report --out generated/report
 	@$(call digest,$(REPORT)) > $(PROOF_DIGEST)
 
+# The suite on one process per core, at most 4 (pytest-xdist; each holds SymPy, CasADi and Pinocchio):
+# each process takes a contiguous share of the tests in file order and one that runs dry takes over
+# part of another's (--dist worksteal), so a file's module fixtures (a robot's generated kernels)
+# are mostly built once. `make test TEST_PROCESSES=0` runs the suite in one process.
+TEST_PROCESSES ?= auto
 test: $(STAMP)
-	$(PYTHON) -m pytest -q
+	$(PYTHON) -m pytest -q -n $(TEST_PROCESSES) --maxprocesses 4 --dist worksteal
 
 # The peers (SymForce, wrenfold) live in their own venv: SymForce would move screwgen's exact SymPy
 # pin. Their C++ needs Eigen's headers (apt-get install -y libeigen3-dev); without them the
