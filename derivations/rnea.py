@@ -168,26 +168,59 @@ def inverse_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, q_ddo
     return tree.per_coordinate(Matrix(tau))
 
 
+def _shares_origin(joint) -> bool:
+    """The joint moves its body about its parent's origin: no offset, and a turn through the origin
+    (both stages translate by 0), so the body's twist is its parent's plus its own axis, at one point."""
+    return all(all(e == 0 for e in p) for _, p in joint.stages)
+
+
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
-                      step: Step = inline) -> tuple[Matrix, Matrix, Matrix]:
-    """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F its constant pose in Ψ_body), at q̈ = 0:
+                      step: Step = inline, hub: bool = True) -> tuple[Matrix, Matrix, Matrix]:
+    """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
     * A_b = J̇_b q̇, the rate of F's body twist (H⁻¹Ḣ = (J_b q̇)~): Ad_{H_F⁻¹} Ṫ_body;
-    * A_s = J̇_s q̇, the rate of F's spatial twist (ḢH⁻¹ = (J_s q̇)~): Ad_H A_b (V̇_s = Ad_H Ṫ_b),
-      carried to the root link by link, Ad_H = Ad_{L_1} ⋯ Ad_{L_body} Ad_{H_F};
-    * a, the classical acceleration of F's origin in the root's axes: R (v̇_b + ω_b × v_b), with
-      T_b = (ω_b, v_b) F's body twist and (ω̇_b, v̇_b) = A_b, rotated to the root link by link.
+    * A_s = J̇_s q̇, the rate of F's spatial twist (ḢH⁻¹ = (J_s q̇)~): Ad_H A_b (V̇_s = Ad_H Ṫ_b), that
+      is Ad_{H_body} Ṫ_body: Ṫ_body carried to the root link by link, Ad_{H_body} = Ad_{L_1} ⋯ Ad_{L_body}
+      (F's own H_F cancels: Ad_{H_F} Ad_{H_F⁻¹} = 1, so it costs nothing);
+    * a, the classical acceleration of F's origin in the root's axes: R_F (v̇_b + ω_b × v_b) with
+      T_b = (ω_b, v_b) F's body twist and (ω̇_b, v̇_b) = A_b, which in the body's axes is the classical
+      acceleration of its point p_F, v̇ + ω̇ × p_F + ω × (v + ω × p_F) for (ω, v) = T_body and
+      (ω̇, v̇) = Ṫ_body (no R_F: a free vector), rotated to the root link by link.
+
+    With ``hub``, the last bodies of the path that turn about their parent's origin (a spherical
+    wrist) are not carried one by one: in the axes of the first body h whose origin they share, each
+    one's twist is its parent's plus its axis U_j θ̇_j (U_j = Ad_{R} X_j, R the rotation from the
+    joint's frame to h's axes) and its rate its parent's plus ad_{T} U_j θ̇_j (the recursion of
+    :class:`Spatial` with pure rotations, dynamics:frame-independence); A_s and a leave from h, and
+    only Ṫ is turned out to the body's frame for A_b (p_F turned in, once, for a). Fewer rotations:
+    Talos's arm 337 → 312 operations.
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
-    S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path, step=step)
-    Tb = twist_to_child(H_F, S[body].T)
-    Ab = twist_to_child(H_F, S[body].T_dot)
-    w, v = Tb[:3, 0], Tb[3:, 0]
-    a = Ab[3:, 0] + w.cross(v)
-    R_F = H_F[:3, :3]
-    As, a = twist_to_parent(H_F, Ab), _mul(R_F, a)
-    for i in reversed(path):
+    g = len(path) - 1
+    while hub and g > 0 and _shares_origin(joints[path[g]]):
+        g -= 1
+    members = path[g + 1:]
+    S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g + 1], step=step)
+    T, Td = S[path[g]].T, S[path[g]].T_dot
+    p = H_F[:3, 3]
+    for n, j in enumerate(members):  # in the hub's axes
+        U = twist_to_parent(joints[j].origin, tree.axis(j))  # the joint's own turn leaves its axis fixed
+        for m in reversed(members[:n]):
+            U = joints[m].twist_to_parent(U)
+        Ud = step(f"hU{j}", U) * tree.rate(j, q_dot)
+        Td = step(f"hTd{j}", Td + ad_apply(T, Ud))
+        T = step(f"hT{j}", T + Ud)
+    Tb, Tdb = T, Td
+    for j in members:
+        Tdb = step(f"hA{j}", joints[j].twist_to_child(Tdb))
+    for j in reversed(members):
+        p = step(f"hp{j}", joints[j].rotation_to_parent(p))
+    Ab = twist_to_child(H_F, Tdb)
+    w, v, wd, vd = Tb[:3, 0], Tb[3:, 0], Td[:3, 0], Td[3:, 0]
+    a = vd + wd.cross(p) + w.cross(v + w.cross(p))
+    As = Td
+    for i in reversed(path[:g + 1]):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)
         As = joints[i].twist_to_parent(As, lambda M, i=i: step(f"Ase{i}", M))

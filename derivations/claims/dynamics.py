@@ -44,6 +44,7 @@ class RootFrame:
     carrying operation of :class:`.multibody.JointMotion` is the identity."""
 
     stages = ((sp.eye(3), sp.zeros(3, 1)), (sp.eye(3), sp.zeros(3, 1)))
+    origin = sp.eye(4)
 
     def twist_to_child(self, T):
         return T
@@ -655,22 +656,25 @@ def frame_independence():
        r"acceleration $\ddot p$ of $F$'s origin in the root frame",
        method=r"On the generic 3-joint chain in the root frame, $F$ the last link's frame: $A_s - \sum_j D(S_j)\dot q_j$ "
               r"($J_s$'s columns are the $S_j$; $D$ the time derivative of the module docstring), $A_b - A_s$ and "
-              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials. On a generic one-joint chain with $F$ at a "
+              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials, both carried link by link and with the "
+              r"hub (in the root frame every joint turns about the root's origin, so the last two are accumulated in "
+              r"the first one's axes). On a generic one-joint chain with $F$ at a "
               r"pose $H_F = (R, p)$ ($R$ of a unit quaternion, modulo $|q|^2 - 1$): $A_s - D(S)\dot q$, "
               r"$A_b - Ad_{H_F^{-1}} A_s$ and $a - (\dot v_s + \dot\omega_s\times p + \omega_s\times(v_s + "
               r"\omega_s\times p))$ ($\ddot p$ from $\dot p = v_s + \omega_s\times p$) reduce to 0.",
        uses=("dynamics:adjoint-rate", "dynamics:transports"), budget=2.0)
 def bias_acceleration():
     c = _chain(3)
-    As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4))
     rates = c._rates
     Js_rate = sp.zeros(6, 1)
     for j in c.path(2):
         Js_rate += Matrix([c.apply(rates, c.poly(x)).as_expr() for x in c.S[j]]) * c.qd[j]
-    _same(c, As, Js_rate, "A_s = J̇_s q̇")
-    _same(c, Ab, As, "A_b = A_s at the root frame")
     V = c.twist(2)
-    _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), "a = v̇ + ω × v at the root's origin")
+    for hub in (False, True):  # link by link; in the hub's axes (in the root frame every joint shares its origin)
+        As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), hub=hub)
+        _same(c, As, Js_rate, f"A_s = J̇_s q̇ (hub={hub})")
+        _same(c, Ab, As, f"A_b = A_s at the root frame (hub={hub})")
+        _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin (hub={hub})")
     # F at a generic pose on a one-joint chain: the body quantities of F, and its origin's acceleration
     one = Chain((-1,))
     H, unit, q = _unit_pose("f")
@@ -683,6 +687,63 @@ def bias_acceleration():
     pdd = As[3:, 0] + As[:3, 0].cross(p) + w.cross(v + w.cross(p))
     _zero_modulo_unit(Rg, [*(As - Js_rate), *(Ab - Adi * As), *(a - pdd)], unit,
                       "F at a pose H_F: A_s, A_b = Ad_{H_F⁻¹} A_s, a = p̈")
+
+
+@claim("dynamics:axis-slide",
+       r"(lemma) a body's frame slid by $t$ along its joint's axis leaves the motion of the tree unchanged: for "
+       r"$X = (x, h x)$, $|x| = 1$, $D = \mathrm{Trans}(t x)$ commutes with $e^{[X]\theta}$, and "
+       r"`multibody.slide_terms` is the translation of $D_\lambda^{-1} O D$ (whose rotation is $O$'s)",
+       method=r"Symbolic unit $x$ ($|x|^2 - 1$), pitch $h$, $t$, $(c, s)$ ($c^2 + s^2 - 1$, a Gröbner basis with "
+              r"the first: disjoint variables): $e^{[X]\theta} D - D e^{[X]\theta}$ of `chain.joint_exp` reduces to 0. "
+              r"For a generic $O = (R, p)$ and parent slide $t_\lambda x_\lambda$: $D_\lambda^{-1} O D$ minus "
+              r"$(R, \sum$ `slide_terms`$)$ is the zero matrix. So the slid joint's pose "
+              r"$D_\lambda^{-1} O e^{[X]\theta} D = (D_\lambda^{-1} O D) e^{[X]\theta}$, the product of the slid poses "
+              r"along a path telescopes to the original one times $D$ of the last body, which $F$'s slid pose "
+              r"$D^{-1} H_F$ cancels (se3:associativity), and $Ad_{D^{-1}} X = X$: every pose, twist and rate of the "
+              r"path and of $F$ is the same.",
+       uses=("chain:joint-exp", "se3:associativity"))
+def axis_slide():
+    x, y, p = pz.vector("x"), pz.vector("xl"), pz.vector("p")
+    h, t, tl, c_, s_, th = sp.symbols("h t t_l c s theta", real=True)
+    X = Matrix.vstack(x, h * x)
+    E = multibody.chain.joint_exp(X, th, c_, s_)
+    D = se3.from_rp(sp.eye(3), t * x)
+    Rg, *_ = ring([*x, c_, s_, h, t, th], QQ)
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in E * D - D * E], [x.dot(x) - 1, c_**2 + s_**2 - 1],
+                      "exp([X]θ) Trans(t x) = Trans(t x) exp([X]θ)")
+    R = Matrix(3, 3, sp.symbols("r0:9", real=True))
+    O = se3.from_rp(R, p)
+    slid = se3.inverse(se3.from_rp(sp.eye(3), tl * y)) * O * D
+    terms = multibody.slide_terms(O, x, t, y, tl)
+    ck.require_zero((slid - se3.from_rp(R, terms[0] + terms[1] + terms[2])).applyfunc(sp.expand),
+                    "D_λ⁻¹ O D = (R_O, slide_terms)")
+
+
+@claim("dynamics:turn-into-joint",
+       r"(lemma) a frame turned by $\phi$ about its body's revolute joint axis is the same frame of a body whose "
+       r"joint angle is $\theta + \phi$: for $X = (x, 0)$, $|x| = 1$, $e^{[X]\theta} e^{[X]\phi} = "
+       r"e^{[X](\theta + \phi)}$, and $H_F = (R_F, p_F) = (R_F, 0)\,\mathrm{Trans}(R_F^\top p_F)$, as "
+       r"`multibody.turn_into_joint` uses them",
+       method=r"`chain.joint_exp` with $(c_1, s_1)$, $(c_2, s_2)$ and $(c_1c_2 - s_1s_2,\ s_1c_2 + c_1s_2)$ for the sum: the "
+              r"product minus the sum's reduces to 0 modulo $|x|^2 - 1$, $c_i^2 + s_i^2 - 1$ (disjoint variables: a "
+              r"Gröbner basis). $R_F$ of a unit quaternion, generic $p_F$: $(R_F, 0)\,\mathrm{Trans}(R_F^\top p_F) - "
+              r"(R_F, p_F)$ reduces to 0 modulo $|q|^2 - 1$. That $R_F = e^{[X]\phi}$ is checked on the numbers before "
+              r"the turn is moved.",
+       uses=("chain:joint-exp",))
+def turn_into_joint():
+    x = pz.vector("x")
+    c1, s1, c2, s2, t1, t2 = sp.symbols("c1 s1 c2 s2 theta1 theta2", real=True)
+    X = Matrix.vstack(x, sp.zeros(3, 1))
+    E = multibody.chain.joint_exp
+    prod = E(X, t1, c1, s1) * E(X, t2, c2, s2) - E(X, t1 + t2, c1 * c2 - s1 * s2, s1 * c2 + c1 * s2)
+    Rg, *_ = ring([*x, c1, s1, c2, s2, t1, t2], QQ)
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in prod], [x.dot(x) - 1, c1**2 + s1**2 - 1, c2**2 + s2**2 - 1],
+                      "exp([X]θ) exp([X]φ) = exp([X](θ + φ))")
+    H, unit, q = _unit_pose("f")
+    R, p = se3.rotation(H), se3.translation(H)
+    split = se3.from_rp(R, sp.zeros(3, 1)) * se3.from_rp(sp.eye(3), R.T * p) - H
+    Rq, *_ = ring([*q, *p], QQ)
+    _zero_modulo_unit(Rq, [sp.expand(e) for e in split], unit, "(R, p) = (R, 0) Trans(Rᵀ p)")
 
 
 # --- regrouping: inertia a joint cannot move ------------------------------------------------------
