@@ -73,3 +73,34 @@ def test_only_runs_the_named_sections_and_writes_no_file_unless_asked(toy, tmp_p
     with pytest.raises(SystemExit) as e:
         bench_main.main(["--only", "one", "--skip", "two"])
     assert e.value.code == 2
+
+
+def test_update_replaces_only_the_sections_run_and_says_where_they_were_measured(toy, tmp_path, monkeypatch):
+    out = tmp_path / "B.md"
+    out.write_text("# header\n\nintro\n\n## First\n\nold one\n\n## Second\n\nold two\n\n## Third\n\nold three\n")
+    monkeypatch.setattr(bench_main, "commit", lambda: "abc1234")
+    assert bench_main.main(["--only", "three", "--update", "--out", str(out)]) == 0
+    assert out.read_text() == ("# header\n\nintro\n\n## First\n\nold one\n\n## Second\n\nold two\n\n"
+                               "## Third\n\n_Measured at commit abc1234, apart from the rest of this file._\n\n"
+                               "body three\n\n")
+
+
+def test_update_finds_a_renamed_section_between_its_neighbours_and_places_a_new_one_in_order():
+    order = "".join(f"## {s.title}\n\nold\n\n" for s in sections.SECTIONS)
+    renamed = order.replace(sections.SECTIONS[3].title, "An older title of the fourth")
+    fourth, sixth = sections.SECTIONS[3], sections.SECTIONS[5]
+    text = bench_main.splice("# h\n\n" + renamed, {fourth.name: f"## {fourth.title}\n\nnew\n"}, "c0ffee0")
+    assert "An older title" not in text and text.count(f"## {fourth.title}\n") == 1
+    assert text.index(sections.SECTIONS[2].title) < text.index("new") < text.index(sections.SECTIONS[4].title)
+    missing = order.replace(f"## {sixth.title}\n\nold\n\n", "")
+    text = bench_main.splice(missing, {sixth.name: f"## {sixth.title}\n\nnew\n"}, "c0ffee0")
+    assert text.index(sections.SECTIONS[4].title) < text.index(sixth.title) < text.index(sections.SECTIONS[6].title)
+
+
+def test_update_needs_only_and_an_existing_file(toy, tmp_path, capsys):
+    for argv in (["--update", "--out", str(tmp_path / "B.md")], ["--only", "one", "--update", "--out", str(tmp_path / "none.md")]):
+        with pytest.raises(SystemExit) as e:
+            bench_main.main(argv)
+        assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "--update needs --only" in err and "none.md does not exist" in err
