@@ -3,11 +3,11 @@ bias torque, the Coriolis matrix, forward dynamics and a frame's J̇q̇, per rob
 (bench/c_kernels.py's Build): screwgen's generated C (double and float), CasADi's C and Pinocchio's
 C++ (bench/dynamics_pinocchio.py), after a check of every variant against Pinocchio's Python.
 
-CasADi's C is, for inverse dynamics, the mass matrix, the bias torque and J̇q̇, the recursions a
-careful user writes by hand in SX over the same model (bench/dynamics_sx.py: Featherstone's RNEA
-and CRBA, the velocity recursion for J̇q̇; the bias torque is that RNEA at q̈ = 0), through
-``casadi.cse``; for the Coriolis matrix and forward dynamics, for which there is no hand-written
-baseline: CasADi's C of screwgen's own expression graph (the generated CasADi Function). The model
+CasADi's C is, for every kernel, the recursions a careful user writes by hand in SX over the same
+model (bench/dynamics_sx.py: Featherstone's RNEA and CRBA, the velocity recursion for J̇q̇, the bias
+torque as that RNEA at q̈ = 0, the Coriolis matrix by Pinocchio's computeCoriolisMatrix algorithm,
+forward dynamics by the articulated-body algorithm or CRBA + RNEA + an unrolled LTDL solve, whichever
+has fewer operations), through ``casadi.cse``. The model
 the SX is written over is the physical one: the lumped links' own inertias, not screwgen's regrouped
 base parameters (bench/dynamics_sx.py).
 """
@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numpy as np
 
-from screwgen.codegen.backends.casadi.translate import casadi_function
 from screwgen.codegen.lowering import lower
 from screwgen.codegen.output.generate import render
 from screwgen.codegen.robots import robot as rb
@@ -42,7 +41,6 @@ SX_RATIO = 0.9  # ops ≤ 0.9 × the hand-written SX
 CASADI_RATIO = 0.85  # instructions and ns ≤ 0.85 × CasADi's C
 PIN_FACTOR = 5.0  # ≥ 5× fewer ns than Pinocchio
 ROLES = ("inverse_dynamics", "mass_matrix", "bias_torque", "coriolis_matrix", "forward_dynamics", "bias_acceleration")
-HAND_WRITTEN = ("inverse_dynamics", "mass_matrix", "bias_torque", "bias_acceleration")
 
 
 def featherstone_rnea(n: int) -> int:
@@ -75,12 +73,12 @@ class DynamicsCase:
         tree, rides = dynamics.tree_of(self.robot, regroup=False)
         k, H = rides[self.robot.link_index(frame)]
         model = dynamics_sx.Model(tree)
-        sx = dynamics_sx.functions(model, {r: self.names[r] for r in ("inverse_dynamics", "mass_matrix", "bias_acceleration")},
-                                   frame=(k, H))
+        sx = dynamics_sx.functions(model, {r: self.names[r] for r in ("inverse_dynamics", "mass_matrix", "coriolis_matrix",
+                                                                       "bias_acceleration")}, frame=(k, H))
         self.casadi = {self.names[r]: f for r, f in sx.items()}
         self.casadi["bias_torque"] = dynamics_sx.bias_function(model, "bias_torque")
-        for low in self.lows:
-            self.casadi.setdefault(low.kernel.name, casadi_function(low))
+        self.casadi["forward_dynamics"], self.forward_way, self.forward_ops = dynamics_sx.forward_function(
+            model, "forward_dynamics")
         self.c_files = {r: d for r, d in render(self.kernels, self.target, self.lows).items() if r.startswith("c/")}
         self.pool = c_kernels.Build.draw_pool(self.lows)
         extra = None
@@ -153,8 +151,7 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
             ops, cops = m["ops"][n], m["cas_ops"][n]
             ir, ns, err = (m["ir"] or {}).get(n, {}), m["ns"][n], m["errors"][n]
             t = targets.get(role)
-            sx_ok = ops <= SX_RATIO * cops if role in HAND_WRITTEN else None
-            ops_txt = f"{ops / cops:.2f}" + ("" if sx_ok is None else f" {verdict(sx_ok)}")
+            ops_txt = f"{ops / cops:.2f} {verdict(ops <= SX_RATIO * cops)}"
             tgt = "" if t is None else f"≤ {t} {verdict(ops <= t)}"
             if role == "forward_dynamics":
                 tgt = f"Featherstone's ABA: {featherstone_aba(case.robot.n)} ops"
@@ -170,9 +167,11 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
             body.append([case.label, n, ops, cops, ops_txt, tgt, irs, ir_r, nss, ns_r, pin,
                          f"{ns['sg_f']:.1f} / {ns['cas_f']:.1f}", errs])
     gen = ", ".join(f"{c.label} {c.generation_s:.1f} s" for c, _ in rows)
+    fd_ways = "; ".join(f"{c.label}: {c.forward_way} (" + ", ".join(f"{w} {o}" for w, o in c.forward_ops.items())
+                        + " ops)" for c, _ in rows)
     return ("Dynamics kernels, double unless marked, one executable per robot: screwgen's generated C, CasADi's C "
-            "(the recursions written by hand in SX for inverse dynamics, the mass matrix, the bias torque and J̇q̇; "
-            "CasADi's C of screwgen's graph for the Coriolis matrix and forward dynamics) and Pinocchio's C++ "
+            "(the recursions written by hand in SX: RNEA, CRBA, the bias torque, Pinocchio's Coriolis algorithm, "
+            f"forward dynamics by {fd_ways}, and J̇q̇) and Pinocchio's C++ "
             "(header only, `-O2 -DNDEBUG`: rnea, crba with its lower triangle filled, nonLinearEffects, "
             "computeCoriolisMatrix, aba (Panda: crba + nonLinearEffects reduced to its mimic coordinates and "
             "an LDLᵀ solve), frame accelerations after forwardKinematics(q, v, 0)). *ops*: arithmetic after "
@@ -182,23 +181,31 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
             f"snaps: 1e-11 there). CPU time to derive and lower the six kernels: {gen}.\n\n" + table(head, body))
 
 
-#: the 7-DoF arm whose float kernels run on the emulated Cortex-M4, and its J̇q̇ frame
-M4_ROBOT = ("talos_left_arm", "talos_data/robots/talos_left_arm.urdf", "gripper_left_fingertip_3_link")
+#: the 7-DoF arms whose float kernels run on the emulated Cortex-M4, and their J̇q̇ frames
+M4_ROBOTS = (
+    ("panda", "panda_description/urdf/panda.urdf", "panda_hand"),
+    ("talos_left_arm", "talos_data/robots/talos_left_arm.urdf", "gripper_left_fingertip_3_link"),
+)
 #: the kernels a torque controller runs every tick, summed
 M4_TICK = ("gravity_torque", "inverse_dynamics", "mass_matrix", "bias_acceleration")
 
 
 def m4_markdown(workdir: Path) -> str:
-    """The arm's float dynamics kernels on QEMU's Cortex-M4 (bench/cortex_m4.py): instructions per
+    """Each arm's float dynamics kernels on QEMU's Cortex-M4 (bench/cortex_m4.py): instructions per
     call and flash each, and the sum g + RNEA + M + J̇q̇ of a controller's tick."""
-    from screwgen.codegen.output import generate as gen
-
     from . import cortex_m4
 
     missing = cortex_m4.missing_tools()
     if missing:
         return "Skipped: missing " + ", ".join(missing) + "."
-    label, rel, frame = M4_ROBOT
+    return "\n\n".join(_m4_robot(workdir, *r) for r in M4_ROBOTS)
+
+
+def _m4_robot(workdir: Path, label: str, rel: str, frame: str) -> str:
+    from screwgen.codegen.output import generate as gen
+
+    from . import cortex_m4
+
     ks, tgt, robot = rb.load(ROBOT_DATA / rel, [frame], dynamics=True)
     ident = dict(tgt.constants)["FRAMES"][frame]
     names = {"gravity_torque": "gravity_torque", "inverse_dynamics": "inverse_dynamics", "mass_matrix": "mass_matrix",
@@ -218,10 +225,10 @@ def m4_markdown(workdir: Path) -> str:
     tick = [names[r] for r in M4_TICK if names[r] in run.instructions]
     rows.append([" + ".join(tick), f"{sum(run.instructions[n] for n in tick):.0f}",
                  sum(run.firmware_bytes.get(n, 0) for n in tick), "", ""])
-    return (f"{robot.name} ({robot.n} coordinates), float kernels on QEMU's `{cortex_m4.BOARD}` (Cortex-M4F), as "
-            "bench/cortex_m4.py measures them: instructions per call, flash each kernel adds to a minimal firmware "
-            "(the sum counts shared helpers once per kernel), and the largest difference from the host's float "
-            "and double kernels in float ulps of each output's magnitude.\n\n"
+    return (f"{robot.name} ({robot.n} coordinates, frame {frame}), float kernels on QEMU's `{cortex_m4.BOARD}` "
+            "(Cortex-M4F), as bench/cortex_m4.py measures them: instructions per call, flash each kernel adds to a "
+            "minimal firmware (the sum counts shared helpers once per kernel), and the largest difference from the "
+            "host's float and double kernels in float ulps of each output's magnitude.\n\n"
             + table(["kernel", "M4 instructions/call", "flash bytes", "M4 vs host float (ulps)",
                      "M4 vs double (ulps)"], rows))
 

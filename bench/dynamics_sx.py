@@ -20,6 +20,8 @@ import numpy as np
 
 from screwgen.derivations.multibody import RigidBodyTree
 
+from .op_counts import casadi_arithmetic
+
 
 def _dm(M) -> ca.DM:
     """A constant matrix with its zeros structural (CasADi then drops them from products)."""
@@ -234,6 +236,186 @@ def bias_acceleration(model: Model, q, qd, body: int, H_F):
     return As, Ab, a
 
 
+def _hat6(w):
+    """ad_T = (T×) = [[ω̂, 0], [v̂, ω̂]] for T = (ω, v): the 6×6 of crm_apply."""
+    W, V = _skew(w[:3]), _skew(w[3:])
+    return ca.vertcat(ca.horzcat(W, ca.SX(3, 3)), ca.horzcat(V, W))
+
+
+def _dual_hat6(f):
+    """ad*(f) with ad*(f) T = ad_Tᵀ f, f = (τ, F): [[τ̂, F̂], [F̂, 0]]."""
+    t, F = _skew(f[:3]), _skew(f[3:])
+    return ca.vertcat(ca.horzcat(t, F), ca.horzcat(F, ca.SX(3, 3)))
+
+
+def _inertia6(m, h, I):
+    """The 6×6 spatial inertia of (m, h, Ī) for twists (ω, v): [[Ī, ĥ], [ĥᵀ, m 1]]."""
+    H = _skew(h)
+    return ca.vertcat(ca.horzcat(I, H), ca.horzcat(H.T, m * ca.SX.eye(3)))
+
+
+def _pose_act(R, p, x):
+    """Ad_H x for H = (R, p): (R ω, p × R ω + R v)."""
+    w = ca.mtimes(R, x[:3])
+    return ca.vertcat(w, ca.cross(p, w) + ca.mtimes(R, x[3:]))
+
+
+def coriolis(model: Model, q, qd):
+    """C(q, q̇) by Pinocchio's ``computeCoriolisMatrix`` algorithm (Echeandia & Wensing's composite
+    form, the one with Ṁ − 2C skew, screwgen's convention): in the world frame, each link's pose
+    oMᵢ, its twist Vᵢ, its joint's column Sᵢ = Ad_{oMᵢ} Xᵢ and Ṡᵢ = Vᵢ × Sᵢ, its 6×6 inertia Gᵢ
+    = (oMᵢ).act(Yᵢ) (parallel-axis form, as ``Inertia::se3Action``) and Bᵢ = ½ (Ġᵢ − ad*(Gᵢ Vᵢ)) with
+    Ġᵢ = (Vᵢ×*) Gᵢ − Gᵢ (Vᵢ×); composites G^c, B^c summed over each subtree; then for each joint b
+    and each ancestor a ⪯ b: C_ab = S_aᵀ (G^c_b Ṡ_b + B^c_b S_b), C_ba = Ṡ_aᵀ G^c_b S_b + S_aᵀ B^c_bᵀ S_b."""
+    N = model.N
+    R, p, V, S, Sd, G, B = ([None] * N for _ in range(7))
+    for i in range(N):
+        lam = model.parent[i]
+        O = model.O[i]
+        R0, p0 = (ca.SX.eye(3), ca.SX(3, 1)) if lam < 0 else (R[lam], p[lam])
+        pi = p0 + ca.mtimes(R0, _dm(O[:3, 3].reshape(3, 1)))
+        Ri = ca.mtimes(R0, _dm(O[:3, :3]))
+        Rj, pj = model.joint_pose(i, q)
+        p[i] = pi + ca.mtimes(Ri, pj)
+        R[i] = ca.mtimes(Ri, Rj)
+        S[i] = _pose_act(R[i], p[i], model.axis(i) * model.scale[i])
+        V[i] = S[i] * qd[model.coord[i]] + (0 if lam < 0 else V[lam])
+        Sd[i] = crm_apply(V[i], S[i])
+        # the body's (m, h, Ī) in the world: h = m c → R h + m p, Ī by the parallel-axis formulas
+        m, h, I = model.m[i], ca.mtimes(R[i], _dm(model.h[i].reshape(3, 1))), ca.mtimes([R[i], _dm(model.I[i]), R[i].T])
+        px, hx = _skew(p[i]), _skew(h)
+        Iw = I - ca.mtimes(px, hx) - ca.mtimes(hx, px) - m * ca.mtimes(px, px)
+        G[i] = _inertia6(m, h + m * p[i], Iw)
+        X = _hat6(V[i])
+        Gd = -ca.mtimes(X.T, G[i]) - ca.mtimes(G[i], X)
+        B[i] = 0.5 * (Gd - _dual_hat6(ca.mtimes(G[i], V[i])))
+    for i in reversed(range(N)):
+        lam = model.parent[i]
+        if lam >= 0:
+            G[lam], B[lam] = G[lam] + G[i], B[lam] + B[i]
+    C = [[0] * N for _ in range(N)]
+    for b in range(N):
+        F1 = ca.mtimes(G[b], Sd[b]) + ca.mtimes(B[b], S[b])
+        F2 = ca.mtimes(G[b], S[b])
+        F4 = ca.mtimes(B[b].T, S[b])
+        a = b
+        while a >= 0:
+            C[a][b] = ca.dot(S[a], F1)
+            if a != b:
+                C[b][a] = ca.dot(Sd[a], F2) + ca.dot(S[a], F4)
+            a = model.parent[a]
+    Cm = ca.SX(model.n, model.n)
+    for i in range(N):
+        for j in range(N):
+            if not (isinstance(C[i][j], int) and C[i][j] == 0):
+                ci, cj = model.coord[i], model.coord[j]
+                Cm[ci, cj] = Cm[ci, cj] + C[i][j]
+    return Cm
+
+
+def _xform6(X: Xform):
+    """Featherstone's 6×6 X = [[E, 0], [−E r̂, E]] of a transform (E, r), as SX."""
+    E = ca.SX(X.E)
+    return ca.vertcat(ca.horzcat(E, ca.SX(3, 3)), ca.horzcat(-ca.mtimes(E, _skew(ca.SX(X.r))), E))
+
+
+def one_body_per_coordinate(model: Model) -> bool:
+    """The articulated-body algorithm needs each coordinate to move one body (no mimic joints)."""
+    return sorted(model.coord) == list(range(model.n)) and model.N == model.n
+
+
+def _symmetric(A):
+    """A's upper triangle mirrored: one expression per pair of a symmetric result (SX does not see
+    that two differently summed entries are equal)."""
+    n = A.shape[0]
+    B = ca.SX(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            B[i, j] = A[i, j]
+            if j != i:
+                B[j, i] = A[i, j]
+    return B
+
+
+def _congruence(X: Xform, A):
+    """Xᵀ A X for a symmetric 6×6 A, X = [[E, 0], [−E r̂, E]]: one stage per transform (the joint's,
+    then the tree's constant one), its zeros structural, the symmetric half computed."""
+    return _symmetric(ca.mtimes([_xform6(X).T, A, _xform6(X)]))
+
+
+def aba(model: Model, q, qd, tau, g):
+    """Featherstone's articulated-body algorithm (RBDA table 7.1): q̈ for (q, q̇, τ) and gravity g,
+    in the links' frames. The careful parts: vectors carried blockwise (:class:`Xform`), articulated
+    inertias 6×6 SX carried by the joint's transform and then the constant one (not their dense
+    product), symmetric halves only, 1/d once per joint; each joint's axis scaled by its multiplier
+    so that it acts on q directly."""
+    N = model.N
+    Xs, v, c, IA, pA = ([None] * N for _ in range(5))
+    S = [model.axis(i) * model.scale[i] for i in range(N)]
+    for i in range(N):
+        Xt, Xj = model.Xtree(i), model.Xjoint(i, q)
+        Xs[i] = (Xt, Xj)
+        vJ = S[i] * qd[model.coord[i]]
+        lam = model.parent[i]
+        v[i] = vJ if lam < 0 else Xj.twist(Xt.twist(v[lam])) + vJ
+        c[i] = ca.SX(6, 1) if lam < 0 else crm_apply(v[i], vJ)
+        IA[i] = _inertia6(model.m[i], _dm(model.h[i].reshape(3, 1)), _dm(model.I[i]))
+        pA[i] = crf_apply(v[i], model.momentum(i, v[i]))
+    U, dinv, u = [None] * N, [None] * N, [None] * N
+    for i in reversed(range(N)):
+        U[i] = ca.mtimes(IA[i], S[i])
+        dinv[i] = 1 / ca.dot(S[i], U[i])
+        u[i] = tau[model.coord[i]] - ca.dot(S[i], pA[i])
+        lam = model.parent[i]
+        if lam >= 0:
+            Ud = U[i] * dinv[i]
+            Ia = _symmetric(IA[i] - ca.mtimes(U[i], Ud.T))
+            pa = pA[i] + ca.mtimes(Ia, c[i]) + Ud * u[i]
+            Xt, Xj = Xs[i]
+            IA[lam] = IA[lam] + _congruence(Xt, _congruence(Xj, Ia))
+            pA[lam] = pA[lam] + Xt.wrench_T(Xj.wrench_T(pa))
+    a0 = ca.vertcat(0, 0, 0, -g[0], -g[1], -g[2])
+    qdd, a = [None] * model.n, [None] * N
+    for i in range(N):
+        lam = model.parent[i]
+        Xt, Xj = Xs[i]
+        ap = Xj.twist(Xt.twist(a0 if lam < 0 else a[lam])) + c[i]
+        qdd[model.coord[i]] = (u[i] - ca.dot(U[i], ap)) * dinv[i]
+        a[i] = ap + S[i] * qdd[model.coord[i]]
+    return ca.vertcat(*qdd)
+
+
+def ltdl_solve(M, b):
+    """x with M x = b, M symmetric positive definite n×n SX, by Featherstone's LTDL (RBDA §6.5,
+    M = Lᵀ D L from the last row up, no square roots), unrolled: what an expert writes for a fixed n
+    (``ca.solve`` on SX is a generic symbolic QR)."""
+    n = M.shape[0]
+    A = [[M[i, j] for j in range(n)] for i in range(n)]
+    for k in reversed(range(n)):
+        inv = 1 / A[k][k]
+        for i in reversed(range(k)):  # descending: A[k][j], j < i, is still unscaled when row i reads it
+            a = A[k][i] * inv
+            for j in range(i + 1):
+                A[i][j] = A[i][j] - a * A[k][j]
+            A[k][i] = a
+        A[k][k] = inv
+    z = [b[i] for i in range(n)]
+    for i in reversed(range(n)):  # Lᵀ z = b
+        for j in range(i):
+            z[j] = z[j] - A[i][j] * z[i]
+    z = [z[i] * A[i][i] for i in range(n)]
+    for i in range(n):  # L x = z
+        for j in range(i):
+            z[i] = z[i] - A[i][j] * z[j]
+    return ca.vertcat(*z)
+
+
+def crba_forward(model: Model, q, qd, tau, g):
+    """q̈ = M⁻¹ (τ − RNEA(q, q̇, 0, g)): the hand-written CRBA and RNEA and an unrolled LTDL solve."""
+    M = crba(model, q)
+    return ltdl_solve(M, tau - rnea(model, q, qd, ca.SX.zeros(model.n), g))
+
+
 def functions(model: Model, names: dict[str, str], frame=None) -> dict[str, ca.Function]:
     """The cse'd SX Functions under screwgen's kernel names (``names``: role → kernel name; roles
     ``inverse_dynamics``, ``mass_matrix``, ``bias_acceleration``), inputs and outputs as screwgen's
@@ -249,11 +431,28 @@ def functions(model: Model, names: dict[str, str], frame=None) -> dict[str, ca.F
     if "mass_matrix" in names:
         M = ca.cse(ca.densify(crba(model, q)))
         out["mass_matrix"] = ca.Function(names["mass_matrix"], [q], [M], ["q"], ["M"])
+    if "coriolis_matrix" in names:
+        C = ca.cse(ca.densify(coriolis(model, q, qd)))
+        out["coriolis_matrix"] = ca.Function(names["coriolis_matrix"], [q, qd], [C], ["q", "q_dot"], ["C"])
     if "bias_acceleration" in names and frame is not None:
         outs = ca.cse([ca.densify(x) for x in bias_acceleration(model, q, qd, *frame)])
         out["bias_acceleration"] = ca.Function(names["bias_acceleration"], [q, qd], outs, ["q", "q_dot"],
                                                ["A_s", "A_b", "a"])
     return out
+
+
+def forward_function(model: Model, name: str) -> tuple[ca.Function, str, dict[str, int]]:
+    """(the cse'd forward dynamics q̈(q, q̇, τ, g), which way, ops after cse of each way): the
+    articulated-body algorithm (one body per coordinate only) and CRBA + RNEA + LTDL, of which an
+    expert keeps the one with fewer operations."""
+    n = model.n
+    q, qd, tau, g = ca.SX.sym("q", n), ca.SX.sym("q_dot", n), ca.SX.sym("tau", n), ca.SX.sym("g", 3)
+    ways = {"CRBA + LTDL": crba_forward} | ({"ABA": aba} if one_body_per_coordinate(model) else {})
+    fns = {w: ca.Function(name, [q, qd, tau, g], [ca.cse(ca.densify(f(model, q, qd, tau, g)))],
+                          ["q", "q_dot", "tau", "g"], ["q_ddot"]) for w, f in ways.items()}
+    ops = {w: casadi_arithmetic(fn) for w, fn in fns.items()}
+    way = min(ops, key=ops.get)
+    return fns[way], way, ops
 
 
 def bias_function(model: Model, name: str) -> ca.Function:
@@ -264,4 +463,4 @@ def bias_function(model: Model, name: str) -> ca.Function:
     return ca.Function(name, [q, qd, g], [tau], ["q", "q_dot", "g"], ["tau"])
 
 
-__all__ = ["Model", "Xform", "bias_function", "crm_apply", "crf_apply", "rnea", "crba", "bias_acceleration", "functions"]
+__all__ = ["Model", "Xform", "bias_function", "forward_function", "coriolis", "aba", "crba_forward", "ltdl_solve", "crm_apply", "crf_apply", "rnea", "crba", "bias_acceleration", "functions"]

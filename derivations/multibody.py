@@ -34,7 +34,8 @@ deeper than one link's step and the generated code has one block per link.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import sympy as sp
@@ -220,6 +221,90 @@ class RigidBodyTree:
         return out
 
 
+def slide_terms(O: Matrix, x: Matrix, t, x_up: Matrix, t_up) -> tuple[Matrix, Matrix, Matrix]:
+    """The three terms of the translation of D_λ⁻¹ O D, for D = Trans(t x) (the child's frame slid by
+    t along its axis x) and D_λ = Trans(t_λ x_λ) (the parent's): p_O + t R_O x − t_λ x_λ; its rotation
+    is R_O's (claim ``dynamics:axis-slide``)."""
+    return Matrix(O[:3, 3]), t * (O[:3, :3] * x), -t_up * x_up
+
+
+def _offset_zero(e: sp.Expr, scale: float) -> sp.Expr:
+    """An offset entry, exactly 0 when it is a rounding residue of a cancellation (|e| within 1e-15 of
+    the magnitudes summed into it: the URDF's numbers are doubles, so no geometry is that fine)."""
+    return sp.S.Zero if abs(float(e)) <= 1e-15 * scale else e
+
+
+def slid_along_axes(tree: RigidBodyTree, joints: Sequence, path: Sequence[int], H_F: Matrix,
+                    weight: Callable[[int], float] = lambda k: 1):
+    r"""(joints, H_F) with the frames of the bodies on ``path`` (root side first, a chain) slid along
+    their joints' axes, so that their origins carry fewer nonzero offsets; the motion of every body
+    and of F is unchanged.
+
+    A revolute or helical joint X = (x, h x) (x ≠ 0) turns about the line through Ψ_i's origin along
+    x, so the translation D_i = Trans(t_i x) commutes with its motion, exp([X]θ) D_i = D_i exp([X]θ)
+    (claim ``dynamics:axis-slide``). With Ψ_i' = Ψ_i D_i, body i's pose in its parent's Ψ_λ' is
+    D_λ⁻¹ O_i exp([X]θ) D_i = (D_λ⁻¹ O_i D_i) exp([X]θ): a joint with origin O_i' = D_λ⁻¹ O_i D_i,
+    offset p_i' = p_i + t_i R_i x_i − t_λ x_λ, the same axis (Ad_{D⁻¹} X = X), and F at D_body⁻¹ H_F.
+    The products telescope: every body's and F's pose in the root frame (D = 1 at the root) is what
+    it was, so the twists, their rates and the classical accelerations of F are. A DH-like choice:
+    each offset component along the joint's axis can be absorbed, and parallel consecutive axes pass
+    it on to where it vanishes (UR5's shoulder offsets; 0.13585 − 0.1197 along y).
+
+    The t_i are chosen by dynamic programming along the path over the candidate slides that zero an
+    offset component (given the parent's slide) or the next one's, minimising the nonzero offset
+    entries of the path and of F (each costs multiplications in every twist carried through the
+    joint), an entry of the k-th offset counted ``weight(k)`` (k = len(path): F's); where the weights
+    differ an offset moves toward the root or the tip, whose cost the caller may compare. Bodies off
+    the path, a prismatic joint (x = 0) and symbolic origins keep their frames."""
+    if not path or any(not e.is_number for i in path for e in joints[i].origin) or any(
+            not e.is_number for e in H_F):
+        return list(joints), H_F
+    xs = [sp.Matrix(tree.axis(i)[:3, 0]) for i in path]
+    us = [joints[i].origin[:3, :3] * xs[k] for k, i in enumerate(path)]
+    ps = [sp.Matrix(joints[i].origin[:3, 3]) for i in path]
+    ends = ps[1:] + [sp.Matrix(H_F[:3, 3])]  # the next offset each slide also moves
+
+    def offset(k: int, t, t_up) -> Matrix:
+        up = xs[k - 1] if k > 0 else sp.zeros(3, 1)
+        terms = slide_terms(joints[path[k]].origin, xs[k], t, up, t_up)
+        return Matrix([_offset_zero(sum((v[r] for v in terms), sp.S.Zero), sum(abs(float(v[r])) for v in terms))
+                       for r in range(3)])
+
+    def nonzero(p: Matrix, k: int) -> float:
+        return weight(k) * sum(1 for e in p if e != 0)
+
+    zero = sp.S.Zero
+    states = {zero: (0, ())}  # the last body's slide → (nonzero entries so far, the slides)
+    for k in range(len(path)):
+        new: dict = {}
+        for t_up, (cost, chosen) in states.items():
+            cands = {zero}
+            if any(e != 0 for e in xs[k]):
+                here = offset(k, zero, t_up)
+                cands |= {-here[r] / us[k][r] for r in range(3) if us[k][r] != 0 and here[r] != 0}
+                cands |= {ends[k][r] / xs[k][r] for r in range(3) if xs[k][r] != 0 and ends[k][r] != 0}
+            for t in sorted(cands, key=lambda x: (float(x), str(x))):  # deterministic order, ties to the first
+                c = cost + nonzero(offset(k, t, t_up), k)
+                if t not in new or c < new[t][0]:
+                    new[t] = (c, chosen + (t,))
+        states = new
+
+    def end(t) -> Matrix:  # F's offset: D_body⁻¹ H_F, the terms of slide_terms with no slide of F
+        terms = slide_terms(H_F, sp.zeros(3, 1), zero, xs[-1], t)
+        return Matrix([_offset_zero(sum((v[r] for v in terms), sp.S.Zero), sum(abs(float(v[r])) for v in terms))
+                       for r in range(3)])
+
+    t_last, (_, slides) = min(states.items(), key=lambda kv: kv[1][0] + nonzero(end(kv[0]), len(path)))
+    out = list(joints)
+    for k, i in enumerate(path):
+        O = sp.Matrix(joints[i].origin)
+        O[:3, 3] = offset(k, slides[k], slides[k - 1] if k > 0 else zero)
+        out[i] = replace(joints[i], origin=O)
+    H = sp.Matrix(H_F)
+    H[:3, 3] = end(t_last)
+    return out, H
+
+
 def from_moving(moving, joints) -> RigidBodyTree:
     """The tree of :func:`.inertia.moving`'s moving links: body k is moving joint k, with ``joints``
     the mechanism's movable joints in the same (tree) order, each giving its coordinate, multiplier
@@ -234,4 +319,4 @@ def from_moving(moving, joints) -> RigidBodyTree:
 
 
 __all__ = ["Step", "inline", "twist_to_child", "twist_to_parent", "wrench_to_parent", "JointMotion",
-           "Body", "RigidBodyTree", "from_moving"]
+           "Body", "RigidBodyTree", "slide_terms", "slid_along_axes", "from_moving"]

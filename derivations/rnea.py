@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .multibody import RigidBodyTree, Step, inline, twist_to_child, twist_to_parent, wrench_to_parent
+from .multibody import RigidBodyTree, Step, inline, twist_to_child, wrench_to_parent
 from . import so3
 from .chain import product as _mul
 from .spatial_inertia import ad_apply, dot
@@ -170,23 +170,26 @@ def inverse_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, q_ddo
 
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
                       step: Step = inline) -> tuple[Matrix, Matrix, Matrix]:
-    """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F its constant pose in Ψ_body), at q̈ = 0:
+    """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
     * A_b = J̇_b q̇, the rate of F's body twist (H⁻¹Ḣ = (J_b q̇)~): Ad_{H_F⁻¹} Ṫ_body;
-    * A_s = J̇_s q̇, the rate of F's spatial twist (ḢH⁻¹ = (J_s q̇)~): Ad_H A_b (V̇_s = Ad_H Ṫ_b),
-      carried to the root link by link, Ad_H = Ad_{L_1} ⋯ Ad_{L_body} Ad_{H_F};
-    * a, the classical acceleration of F's origin in the root's axes: R (v̇_b + ω_b × v_b), with
-      T_b = (ω_b, v_b) F's body twist and (ω̇_b, v̇_b) = A_b, rotated to the root link by link.
+    * A_s = J̇_s q̇, the rate of F's spatial twist (ḢH⁻¹ = (J_s q̇)~): Ad_H A_b (V̇_s = Ad_H Ṫ_b), that
+      is Ad_{H_body} Ṫ_body: Ṫ_body carried to the root link by link, Ad_{H_body} = Ad_{L_1} ⋯ Ad_{L_body}
+      (F's own H_F cancels: Ad_{H_F} Ad_{H_F⁻¹} = 1, so it costs nothing);
+    * a, the classical acceleration of F's origin in the root's axes: R_F (v̇_b + ω_b × v_b) with
+      T_b = (ω_b, v_b) F's body twist and (ω̇_b, v̇_b) = A_b, which in the body's axes is the classical
+      acceleration of its point p_F, v̇ + ω̇ × p_F + ω × (v + ω × p_F) for (ω, v) = T_body and
+      (ω̇, v̇) = Ṫ_body (no R_F: a free vector), rotated to the root link by link.
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
     S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path, step=step)
-    Tb = twist_to_child(H_F, S[body].T)
-    Ab = twist_to_child(H_F, S[body].T_dot)
-    w, v = Tb[:3, 0], Tb[3:, 0]
-    a = Ab[3:, 0] + w.cross(v)
-    R_F = H_F[:3, :3]
-    As, a = twist_to_parent(H_F, Ab), _mul(R_F, a)
+    T, Td = S[body].T, S[body].T_dot
+    Ab = twist_to_child(H_F, Td)
+    p = H_F[:3, 3]
+    w, v, wd, vd = T[:3, 0], T[3:, 0], Td[:3, 0], Td[3:, 0]
+    a = vd + wd.cross(p) + w.cross(v + w.cross(p))
+    As = Td
     for i in reversed(path):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)

@@ -18,8 +18,9 @@ from dataclasses import replace
 import sympy as sp
 
 from screwgen.derivations import base_parameters, coriolis, crba, forward_dynamics, inertia, rnea
+from screwgen.derivations.jacobian_columns import dag_ops
 from screwgen.derivations.mechanism import Mechanism
-from screwgen.derivations.multibody import RigidBodyTree, from_moving
+from screwgen.derivations.multibody import RigidBodyTree, from_moving, slid_along_axes
 from screwgen.derivations.spatial_inertia import SpatialInertia
 from screwgen.derivations.steps import Steps
 
@@ -35,8 +36,14 @@ CLAIMS_MASS = CLAIMS_COMMON + ("dynamics:kinetic-energy", "dynamics:rnea-acceler
 CLAIMS_CORIOLIS = CLAIMS_COMMON + ("dynamics:inertia-rate", "dynamics:christoffel", "dynamics:skew", "dynamics:bias")
 CLAIMS_FORWARD = CLAIMS_RNEA + CLAIMS_MASS[len(CLAIMS_COMMON):] + ("dynamics:ltdl", "dynamics:forward-inverse")
 CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",
-                            "dynamics:adjoint-rate", "dynamics:bias-acceleration")
+                            "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide")
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
+
+
+#: How a frame's path may be slid (:func:`.multibody.slid_along_axes`'s weight of the k-th offset; None:
+#: the frames as they are): offsets weighed evenly, or moved toward the tip (where the twists are dense
+#: anyway). Toward the root was tried: never fewer operations on UR5, Panda or Talos's arm.
+SLIDES = (None, lambda k: 1, lambda k: 2 - k / 16)
 
 
 def tree_of(robot: Mechanism, regroup: bool = True, moving=None):
@@ -164,7 +171,20 @@ def _frame_specs(tree, joints_at, steps, fname: str, ident: str, k: int, H, Q, V
         if k < 0:  # a frame fixed to the root never accelerates
             z = sp.zeros(6, 1)
             return s.result(z, z, sp.zeros(3, 1))
-        return s.result(*rnea.bias_acceleration(tree, joints_at(q), q_dot, k, H, step=step))
+        # The path's frames slid along their joints' axes (fewer nonzero offsets, the same motion of
+        # F) or kept (SLIDES): whichever leaves the fewest distinct operations (a count of
+        # expressions, the same on every machine; ties to the first).
+        joints, path = joints_at(q), tree.path(k)
+        best = None
+        for weight in SLIDES:
+            js, H_F = (joints, H) if weight is None else slid_along_axes(tree, joints, path, H, weight)
+            s, step = steps()
+            out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step)
+            ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])
+            if best is None or ops < best[0]:
+                best = (ops, s, out)
+        _, s, out = best
+        return s.result(*out)
 
     def inverse_dynamics_wrench(q, q_dot, q_ddot, g, W_b):
         s, step = steps()

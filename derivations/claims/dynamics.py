@@ -685,6 +685,36 @@ def bias_acceleration():
                       "F at a pose H_F: A_s, A_b = Ad_{H_F⁻¹} A_s, a = p̈")
 
 
+@claim("dynamics:axis-slide",
+       r"(lemma) a body's frame slid by $t$ along its joint's axis leaves the motion of the tree unchanged: for "
+       r"$X = (x, h x)$, $|x| = 1$, $D = \mathrm{Trans}(t x)$ commutes with $e^{[X]\theta}$, and "
+       r"`multibody.slide_terms` is the translation of $D_\lambda^{-1} O D$ (whose rotation is $O$'s)",
+       method=r"Symbolic unit $x$ ($|x|^2 - 1$), pitch $h$, $t$, $(c, s)$ ($c^2 + s^2 - 1$, a Gröbner basis with "
+              r"the first: disjoint variables): $e^{[X]\theta} D - D e^{[X]\theta}$ of `chain.joint_exp` reduces to 0. "
+              r"For a generic $O = (R, p)$ and parent slide $t_\lambda x_\lambda$: $D_\lambda^{-1} O D$ minus "
+              r"$(R, \sum$ `slide_terms`$)$ is the zero matrix. So the slid joint's pose "
+              r"$D_\lambda^{-1} O e^{[X]\theta} D = (D_\lambda^{-1} O D) e^{[X]\theta}$, the product of the slid poses "
+              r"along a path telescopes to the original one times $D$ of the last body, which $F$'s slid pose "
+              r"$D^{-1} H_F$ cancels (se3:associativity), and $Ad_{D^{-1}} X = X$: every pose, twist and rate of the "
+              r"path and of $F$ is the same.",
+       uses=("chain:joint-exp", "se3:associativity"))
+def axis_slide():
+    x, y, p = pz.vector("x"), pz.vector("xl"), pz.vector("p")
+    h, t, tl, c_, s_, th = sp.symbols("h t t_l c s theta", real=True)
+    X = Matrix.vstack(x, h * x)
+    E = multibody.chain.joint_exp(X, th, c_, s_)
+    D = se3.from_rp(sp.eye(3), t * x)
+    Rg, *_ = ring([*x, c_, s_, h, t, th], QQ)
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in E * D - D * E], [x.dot(x) - 1, c_**2 + s_**2 - 1],
+                      "exp([X]θ) Trans(t x) = Trans(t x) exp([X]θ)")
+    R = Matrix(3, 3, sp.symbols("r0:9", real=True))
+    O = se3.from_rp(R, p)
+    slid = se3.inverse(se3.from_rp(sp.eye(3), tl * y)) * O * D
+    terms = multibody.slide_terms(O, x, t, y, tl)
+    ck.require_zero((slid - se3.from_rp(R, terms[0] + terms[1] + terms[2])).applyfunc(sp.expand),
+                    "D_λ⁻¹ O D = (R_O, slide_terms)")
+
+
 # --- regrouping: inertia a joint cannot move ------------------------------------------------------
 
 @claim("dynamics:regrouping-invariant",
