@@ -44,7 +44,7 @@ from .op_counts import casadi_arithmetic
 from .report import table
 from .targets import (GRAVITY_CASADI_RATIO as CASADI_TARGET, GRAVITY_GENERATION_S, GRAVITY_OPS_TARGETS as OPS_TARGET,
                       GRAVITY_PAYLOAD_OPS_TARGETS as PAYLOAD_OPS_TARGET, GRAVITY_PIN_SPEEDUP as PIN_TARGET)
-from .robot import CMEEL, CXX, EIGEN, PIN_DEFINES, ROBOT_DATA
+from .robot import CMEEL, CXX, EIGEN, PIN_DEFINES, ROBOT_DATA, pinocchio_coordinates
 
 #: (label, URDF in example-robot-data, payload frame)
 ROBOTS = (
@@ -216,28 +216,6 @@ extern "C" void dump_pin_d_gravity_torque_payload(void) {
 """
 
 
-def _coordinates(mech: rb.Robot, model):
-    """A (nv × n) and q → Pinocchio's configuration, matching joints by name (a mimic joint is its
-    own Pinocchio joint here, θ = scale q + offset)."""
-    byname = {j.name: j for j in mech.joints[1:] if j is not None and j.coordinate is not None}
-    slots = []
-    for i in range(1, model.njoints):
-        j = byname[model.names[i]]
-        slots.append((j, model.joints[i].idx_q, model.joints[i].nq, model.joints[i].idx_v))
-    A = np.zeros((model.nv, mech.n))
-    for j, _, _, iv in slots:
-        A[iv, j.coordinate] = _f(j.scale)
-
-    def config(q):
-        out = np.zeros(model.nq)
-        for j, iq, nq, _ in slots:
-            t = _f(j.scale) * q[j.coordinate] + _f(j.offset)
-            out[iq:iq + nq] = (np.cos(t), np.sin(t)) if nq == 2 else (t,)
-        return out
-
-    return A, config
-
-
 def _rows(xs) -> str:
     return ", ".join(c_kernels._array(np.ravel(x)) for x in xs)
 
@@ -263,7 +241,7 @@ class Case:
         self.pool = c_kernels.Build.draw_pool(self.lows)
         snapped = snapped_urdf(urdf, self.workdir / "urdf")
         self.model = pin.buildModelFromUrdf(str(snapped))
-        self.A, self.config = _coordinates(self.mech, self.model)
+        self.A, self.config = pinocchio_coordinates(self.mech, self.model)
         extra = self._pinocchio()
         self.build = c_kernels.Build(self.lows, self.casadi, self.c_files, self.workdir, name=tgt.name,
                                      prefix=tgt.prefix, reference=self._reference, extra=extra, pool=self.pool)

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .multibody import RigidBodyTree, Step, inline, twist_to_child, wrench_to_parent
+from .multibody import RigidBodyTree, Step, inline, twist_to_child, twist_to_parent, wrench_to_parent
 from . import so3
 from .chain import product as _mul
 from .spatial_inertia import ad_apply, dot
@@ -168,8 +168,14 @@ def inverse_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, q_ddo
     return tree.per_coordinate(Matrix(tau))
 
 
+def _shares_origin(joint) -> bool:
+    """The joint moves its body about its parent's origin: no offset, and a turn through the origin
+    (both stages translate by 0), so the body's twist is its parent's plus its own axis, at one point."""
+    return all(all(e == 0 for e in p) for _, p in joint.stages)
+
+
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
-                      step: Step = inline) -> tuple[Matrix, Matrix, Matrix]:
+                      step: Step = inline, hub: bool = True) -> tuple[Matrix, Matrix, Matrix]:
     """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
     * A_b = J̇_b q̇, the rate of F's body twist (H⁻¹Ḣ = (J_b q̇)~): Ad_{H_F⁻¹} Ṫ_body;
@@ -181,16 +187,40 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
       acceleration of its point p_F, v̇ + ω̇ × p_F + ω × (v + ω × p_F) for (ω, v) = T_body and
       (ω̇, v̇) = Ṫ_body (no R_F: a free vector), rotated to the root link by link.
 
+    With ``hub``, the last bodies of the path that turn about their parent's origin (a spherical
+    wrist) are not carried one by one: in the axes of the first body h whose origin they share, each
+    one's twist is its parent's plus its axis U_j θ̇_j (U_j = Ad_{R} X_j, R the rotation from the
+    joint's frame to h's axes) and its rate its parent's plus ad_{T} U_j θ̇_j (the recursion of
+    :class:`Spatial` with pure rotations, dynamics:frame-independence); A_s and a leave from h, and
+    only Ṫ is turned out to the body's frame for A_b (p_F turned in, once, for a). Fewer rotations:
+    Talos's arm 337 → 312 operations.
+
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
-    S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path, step=step)
-    T, Td = S[body].T, S[body].T_dot
-    Ab = twist_to_child(H_F, Td)
+    g = len(path) - 1
+    while hub and g > 0 and _shares_origin(joints[path[g]]):
+        g -= 1
+    members = path[g + 1:]
+    S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g + 1], step=step)
+    T, Td = S[path[g]].T, S[path[g]].T_dot
     p = H_F[:3, 3]
-    w, v, wd, vd = T[:3, 0], T[3:, 0], Td[:3, 0], Td[3:, 0]
+    for n, j in enumerate(members):  # in the hub's axes
+        U = twist_to_parent(joints[j].origin, tree.axis(j))  # the joint's own turn leaves its axis fixed
+        for m in reversed(members[:n]):
+            U = joints[m].twist_to_parent(U)
+        Ud = step(f"hU{j}", U) * tree.rate(j, q_dot)
+        Td = step(f"hTd{j}", Td + ad_apply(T, Ud))
+        T = step(f"hT{j}", T + Ud)
+    Tb, Tdb = T, Td
+    for j in members:
+        Tdb = step(f"hA{j}", joints[j].twist_to_child(Tdb))
+    for j in reversed(members):
+        p = step(f"hp{j}", joints[j].rotation_to_parent(p))
+    Ab = twist_to_child(H_F, Tdb)
+    w, v, wd, vd = Tb[:3, 0], Tb[3:, 0], Td[:3, 0], Td[3:, 0]
     a = vd + wd.cross(p) + w.cross(v + w.cross(p))
     As = Td
-    for i in reversed(path):
+    for i in reversed(path[:g + 1]):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)
         As = joints[i].twist_to_parent(As, lambda M, i=i: step(f"Ase{i}", M))

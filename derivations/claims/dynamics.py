@@ -44,6 +44,7 @@ class RootFrame:
     carrying operation of :class:`.multibody.JointMotion` is the identity."""
 
     stages = ((sp.eye(3), sp.zeros(3, 1)), (sp.eye(3), sp.zeros(3, 1)))
+    origin = sp.eye(4)
 
     def twist_to_child(self, T):
         return T
@@ -655,22 +656,25 @@ def frame_independence():
        r"acceleration $\ddot p$ of $F$'s origin in the root frame",
        method=r"On the generic 3-joint chain in the root frame, $F$ the last link's frame: $A_s - \sum_j D(S_j)\dot q_j$ "
               r"($J_s$'s columns are the $S_j$; $D$ the time derivative of the module docstring), $A_b - A_s$ and "
-              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials. On a generic one-joint chain with $F$ at a "
+              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials, both carried link by link and with the "
+              r"hub (in the root frame every joint turns about the root's origin, so the last two are accumulated in "
+              r"the first one's axes). On a generic one-joint chain with $F$ at a "
               r"pose $H_F = (R, p)$ ($R$ of a unit quaternion, modulo $|q|^2 - 1$): $A_s - D(S)\dot q$, "
               r"$A_b - Ad_{H_F^{-1}} A_s$ and $a - (\dot v_s + \dot\omega_s\times p + \omega_s\times(v_s + "
               r"\omega_s\times p))$ ($\ddot p$ from $\dot p = v_s + \omega_s\times p$) reduce to 0.",
        uses=("dynamics:adjoint-rate", "dynamics:transports"), budget=2.0)
 def bias_acceleration():
     c = _chain(3)
-    As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4))
     rates = c._rates
     Js_rate = sp.zeros(6, 1)
     for j in c.path(2):
         Js_rate += Matrix([c.apply(rates, c.poly(x)).as_expr() for x in c.S[j]]) * c.qd[j]
-    _same(c, As, Js_rate, "A_s = J̇_s q̇")
-    _same(c, Ab, As, "A_b = A_s at the root frame")
     V = c.twist(2)
-    _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), "a = v̇ + ω × v at the root's origin")
+    for hub in (False, True):  # link by link; in the hub's axes (in the root frame every joint shares its origin)
+        As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), hub=hub)
+        _same(c, As, Js_rate, f"A_s = J̇_s q̇ (hub={hub})")
+        _same(c, Ab, As, f"A_b = A_s at the root frame (hub={hub})")
+        _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin (hub={hub})")
     # F at a generic pose on a one-joint chain: the body quantities of F, and its origin's acceleration
     one = Chain((-1,))
     H, unit, q = _unit_pose("f")
