@@ -235,7 +235,7 @@ def _offset_zero(e: sp.Expr, scale: float) -> sp.Expr:
 
 
 def slid_along_axes(tree: RigidBodyTree, joints: Sequence, path: Sequence[int], H_F: Matrix,
-                    weight: Callable[[int], float] = lambda k: 1):
+                    weight: Callable[[int, int], float] = lambda k, n: 1):
     r"""(joints, H_F) with the frames of the bodies on ``path`` (root side first, a chain) slid along
     their joints' axes, so that their origins carry fewer nonzero offsets; the motion of every body
     and of F is unchanged.
@@ -253,8 +253,8 @@ def slid_along_axes(tree: RigidBodyTree, joints: Sequence, path: Sequence[int], 
     The t_i are chosen by dynamic programming along the path over the candidate slides that zero an
     offset component (given the parent's slide) or the next one's, minimising the nonzero offset
     entries of the path and of F (each costs multiplications in every twist carried through the
-    joint), an entry of the k-th offset counted ``weight(k)`` (k = len(path): F's); where the weights
-    differ an offset moves toward the root or the tip, whose cost the caller may compare. Bodies off
+    joint), an entry of the k-th offset counted ``weight(k, n)`` (n = len(path); k = n: F's); where
+    the weights differ an offset moves toward the root or the tip, whose cost the caller may compare. Bodies off
     the path, a prismatic joint (x = 0) and symbolic origins keep their frames."""
     if not path or any(not e.is_number for i in path for e in joints[i].origin) or any(
             not e.is_number for e in H_F):
@@ -271,7 +271,7 @@ def slid_along_axes(tree: RigidBodyTree, joints: Sequence, path: Sequence[int], 
                        for r in range(3)])
 
     def nonzero(p: Matrix, k: int) -> float:
-        return weight(k) * sum(1 for e in p if e != 0)
+        return weight(k, len(path)) * sum(1 for e in p if e != 0)
 
     zero = sp.S.Zero
     states = {zero: (0, ())}  # the last body's slide → (nonzero entries so far, the slides)

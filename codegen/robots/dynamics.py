@@ -40,10 +40,11 @@ CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynam
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 
 
-#: How a frame's path may be slid (:func:`.multibody.slid_along_axes`'s weight of the k-th offset; None:
-#: the frames as they are): offsets weighed evenly, or moved toward the tip (where the twists are dense
-#: anyway). Toward the root was tried: never fewer operations on UR5, Panda or Talos's arm.
-SLIDES = (None, lambda k: 1, lambda k: 2 - k / 16)
+#: How a frame's path may be slid (:func:`.multibody.slid_along_axes`'s weight of the k-th of n offsets,
+#: F's the n-th; None: the frames as they are): offsets weighed evenly, moved toward the tip (where the
+#: twists are dense anyway), and that with F's offset costlier (it enters A_b and the point's
+#: acceleration). Toward the root was tried: never fewer operations on UR5, Panda or Talos's arm.
+SLIDES = (None, lambda k, n: 1, lambda k, n: 2 - k / 16, lambda k, n: 2 - k / 16 + 2 * (k == n))
 
 
 def tree_of(robot: Mechanism, regroup: bool = True, moving=None):
