@@ -305,6 +305,34 @@ def slid_along_axes(tree: RigidBodyTree, joints: Sequence, path: Sequence[int], 
     return out, H
 
 
+def turn_into_joint(joints: Sequence, body: int, axis: Matrix, H_F: Matrix):
+    r"""(joints, H_F) with F's constant turn about ``body``'s revolute joint axis moved into the joint's
+    angle: if R_F = exp([x]φ) (a turn about the axis x through the body's origin, X = (x, 0)), then
+    exp([X]θ) H_F = exp([X]θ) exp([X]φ) Trans(R_Fᵀ p_F) = exp([X](θ + φ)) Trans(R_Fᵀ p_F) (one-parameter
+    subgroup, claim ``dynamics:turn-into-joint``): the body's frame turned by φ about its own axis, F
+    a pure translation in it; every pose of F is the same. One addition to θ instead of a rotation of
+    F's twists and points (Panda's hand, 45° about joint 7's axis). Unchanged otherwise: a joint with
+    (c, s) given, not revolute, R_F not a turn about x (checked on the numbers, within their rounding),
+    symbolic entries."""
+    J = joints[body]
+    R = H_F[:3, :3]
+    x, v = axis[:3, 0], axis[3:, 0]
+    if J.c is not None or any(e != 0 for e in v) or all(e == 0 for e in x) or R == sp.eye(3) \
+            or any(not e.is_number for e in H_F):
+        return list(joints), H_F
+    # sin φ = x · vee((R − Rᵀ)/2), cos φ = (tr R − 1)/2 for a turn about the unit x
+    sin_phi = (x[0] * (R[2, 1] - R[1, 2]) + x[1] * (R[0, 2] - R[2, 0]) + x[2] * (R[1, 0] - R[0, 1])) / 2
+    cos_phi = (R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2
+    phi = sp.atan2(sin_phi, cos_phi)
+    turn = se3.rotation(chain.joint_exp(axis, phi, sp.cos(phi), sp.sin(phi)))
+    if not all(abs(float(a - b)) <= 1e-15 for a, b in zip(turn, R)):  # (a NaN of atan2(0, 0) fails too)
+        return list(joints), H_F
+    out = list(joints)
+    out[body] = JointMotion(J.origin, J.axis, J.theta + phi)
+    H = se3.from_rp(sp.eye(3), R.T * H_F[:3, 3])
+    return out, H
+
+
 def from_moving(moving, joints) -> RigidBodyTree:
     """The tree of :func:`.inertia.moving`'s moving links: body k is moving joint k, with ``joints``
     the mechanism's movable joints in the same (tree) order, each giving its coordinate, multiplier
@@ -319,4 +347,4 @@ def from_moving(moving, joints) -> RigidBodyTree:
 
 
 __all__ = ["Step", "inline", "twist_to_child", "twist_to_parent", "wrench_to_parent", "JointMotion",
-           "Body", "RigidBodyTree", "slide_terms", "slid_along_axes", "from_moving"]
+           "Body", "RigidBodyTree", "slide_terms", "slid_along_axes", "turn_into_joint", "from_moving"]

@@ -20,7 +20,7 @@ import sympy as sp
 from screwgen.derivations import base_parameters, coriolis, crba, forward_dynamics, inertia, rnea
 from screwgen.derivations.jacobian_columns import dag_ops
 from screwgen.derivations.mechanism import Mechanism
-from screwgen.derivations.multibody import RigidBodyTree, from_moving, slid_along_axes
+from screwgen.derivations.multibody import RigidBodyTree, from_moving, slid_along_axes, turn_into_joint
 from screwgen.derivations.spatial_inertia import SpatialInertia
 from screwgen.derivations.steps import Steps
 
@@ -36,7 +36,8 @@ CLAIMS_MASS = CLAIMS_COMMON + ("dynamics:kinetic-energy", "dynamics:rnea-acceler
 CLAIMS_CORIOLIS = CLAIMS_COMMON + ("dynamics:inertia-rate", "dynamics:christoffel", "dynamics:skew", "dynamics:bias")
 CLAIMS_FORWARD = CLAIMS_RNEA + CLAIMS_MASS[len(CLAIMS_COMMON):] + ("dynamics:ltdl", "dynamics:forward-inverse")
 CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",
-                            "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide")
+                            "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide",
+                            "dynamics:turn-into-joint")
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 
 
@@ -176,9 +177,10 @@ def _frame_specs(tree, joints_at, steps, fname: str, ident: str, k: int, H, Q, V
         # F) or kept (SLIDES): whichever leaves the fewest distinct operations (a count of
         # expressions, the same on every machine; ties to the first).
         joints, path = joints_at(q), tree.path(k)
+        joints, H_F0 = turn_into_joint(joints, k, tree.axis(k), H)
         best = None
         for weight in SLIDES:
-            js, H_F = (joints, H) if weight is None else slid_along_axes(tree, joints, path, H, weight)
+            js, H_F = (joints, H_F0) if weight is None else slid_along_axes(tree, joints, path, H_F0, weight)
             s, step = steps()
             out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step)
             ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])

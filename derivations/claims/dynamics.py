@@ -719,6 +719,33 @@ def axis_slide():
                     "D_λ⁻¹ O D = (R_O, slide_terms)")
 
 
+@claim("dynamics:turn-into-joint",
+       r"(lemma) a frame turned by $\phi$ about its body's revolute joint axis is the same frame of a body whose "
+       r"joint angle is $\theta + \phi$: for $X = (x, 0)$, $|x| = 1$, $e^{[X]\theta} e^{[X]\phi} = "
+       r"e^{[X](\theta + \phi)}$, and $H_F = (R_F, p_F) = (R_F, 0)\,\mathrm{Trans}(R_F^\top p_F)$, as "
+       r"`multibody.turn_into_joint` uses them",
+       method=r"`chain.joint_exp` with $(c_1, s_1)$, $(c_2, s_2)$ and $(c_1c_2 - s_1s_2,\ s_1c_2 + c_1s_2)$ for the sum: the "
+              r"product minus the sum's reduces to 0 modulo $|x|^2 - 1$, $c_i^2 + s_i^2 - 1$ (disjoint variables: a "
+              r"Gröbner basis). $R_F$ of a unit quaternion, generic $p_F$: $(R_F, 0)\,\mathrm{Trans}(R_F^\top p_F) - "
+              r"(R_F, p_F)$ reduces to 0 modulo $|q|^2 - 1$. That $R_F = e^{[X]\phi}$ is checked on the numbers before "
+              r"the turn is moved.",
+       uses=("chain:joint-exp",))
+def turn_into_joint():
+    x = pz.vector("x")
+    c1, s1, c2, s2, t1, t2 = sp.symbols("c1 s1 c2 s2 theta1 theta2", real=True)
+    X = Matrix.vstack(x, sp.zeros(3, 1))
+    E = multibody.chain.joint_exp
+    prod = E(X, t1, c1, s1) * E(X, t2, c2, s2) - E(X, t1 + t2, c1 * c2 - s1 * s2, s1 * c2 + c1 * s2)
+    Rg, *_ = ring([*x, c1, s1, c2, s2, t1, t2], QQ)
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in prod], [x.dot(x) - 1, c1**2 + s1**2 - 1, c2**2 + s2**2 - 1],
+                      "exp([X]θ) exp([X]φ) = exp([X](θ + φ))")
+    H, unit, q = _unit_pose("f")
+    R, p = se3.rotation(H), se3.translation(H)
+    split = se3.from_rp(R, sp.zeros(3, 1)) * se3.from_rp(sp.eye(3), R.T * p) - H
+    Rq, *_ = ring([*q, *p], QQ)
+    _zero_modulo_unit(Rq, [sp.expand(e) for e in split], unit, "(R, p) = (R, 0) Trans(Rᵀ p)")
+
+
 # --- regrouping: inertia a joint cannot move ------------------------------------------------------
 
 @claim("dynamics:regrouping-invariant",
