@@ -11,7 +11,7 @@ import pytest
 from robot_support import random_q, robot_file
 from test_dynamics_kernels import GRAVITIES, DynamicsOracle, _close
 
-from screwgen.codegen import robot
+from screwgen.codegen.robots import robot
 from screwgen.codegen.robots import dynamics
 
 from bench import dynamics_sx
