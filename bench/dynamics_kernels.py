@@ -28,6 +28,8 @@ from . import c_kernels, dynamics_pinocchio, dynamics_sx
 from .op_counts import casadi_arithmetic
 from .report import table
 from .robot import ROBOT_DATA, pinocchio_coordinates
+from .targets import (DYNAMICS_CASADI_RATIO as CASADI_RATIO, DYNAMICS_GENERATION_S, DYNAMICS_OPS_TARGETS as OPS_TARGETS,
+                      DYNAMICS_PIN_SPEEDUP as PIN_FACTOR, DYNAMICS_SX_RATIO as SX_RATIO)
 
 #: (label, URDF in example-robot-data, frame of the J̇q̇ kernel)
 ROBOTS = (
@@ -35,11 +37,6 @@ ROBOTS = (
     ("panda", "panda_description/urdf/panda.urdf", "panda_hand"),
     ("talos_left_arm", "talos_data/robots/talos_left_arm.urdf", "gripper_left_fingertip_3_link"),
 )
-#: the operation targets per robot: RNEA, mass matrix, J̇q̇
-OPS_TARGETS = {"ur5": (527, 599, 320), "panda": (951, 1226, 364), "talos_left_arm": (707, 785, 272)}
-SX_RATIO = 0.9  # ops ≤ 0.9 × the hand-written SX
-CASADI_RATIO = 0.85  # instructions and ns ≤ 0.85 × CasADi's C
-PIN_FACTOR = 5.0  # ≥ 5× fewer ns than Pinocchio
 ROLES = ("inverse_dynamics", "mass_matrix", "bias_torque", "coriolis_matrix", "forward_dynamics", "bias_acceleration")
 
 
@@ -235,9 +232,10 @@ def _m4_robot(workdir: Path, label: str, rel: str, frame: str) -> str:
 
 #: (label, URDF, frame, payload link, its CPU-second target) of the whole family's generation
 GENERATION = (
-    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", "panda_hand", "panda_hand", 30.0),
+    ("Panda (7-DoF arm and its fingers)", "panda_description/urdf/panda.urdf", "panda_hand", "panda_hand",
+     DYNAMICS_GENERATION_S),
     ("Talos's left arm (a humanoid's 7-DoF arm chain)", "talos_data/robots/talos_left_arm.urdf",
-     "gripper_left_fingertip_3_link", "arm_left_7_link", 30.0),
+     "gripper_left_fingertip_3_link", "arm_left_7_link", DYNAMICS_GENERATION_S),
 )
 
 
@@ -279,4 +277,4 @@ def section(ctx) -> str:
             + generation_markdown(ctx.workdir / "dynamics"))
 
 
-__all__ = ["ROBOTS", "OPS_TARGETS", "DynamicsCase", "featherstone_rnea", "featherstone_aba", "markdown", "section"]
+__all__ = ["ROBOTS", "DynamicsCase", "featherstone_rnea", "featherstone_aba", "markdown", "section"]

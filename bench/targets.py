@@ -28,3 +28,14 @@ GRAVITY_CASADI_RATIO = 0.85
 GRAVITY_PIN_SPEEDUP = 7.0
 #: CPU seconds to generate the gravity family with the kinematics kernels: a 7-DoF arm, a humanoid.
 GRAVITY_GENERATION_S = {"arm": 10.0, "humanoid": 60.0}
+#: Dynamics kernels (section dynamics), per robot: operations after CSE of the inverse dynamics, the
+#: mass matrix and a frame's J̇q̇, at most; every kernel's operations at most this ratio of
+#: the hand-written SX's (bench/dynamics_sx.py); instructions and ns at most this ratio of CasADi's C
+#: of that SX; at least this many times fewer ns than Pinocchio.
+DYNAMICS_OPS_TARGETS = {"ur5": (527, 599, 320), "panda": (951, 1226, 364), "talos_left_arm": (707, 785, 272)}
+DYNAMICS_SX_RATIO = 0.9
+DYNAMICS_CASADI_RATIO = 0.85
+DYNAMICS_PIN_SPEEDUP = 5.0
+#: CPU seconds to generate the whole dynamics family (kinematics, gravity, dynamics, payload variants)
+#: of a 7-DoF arm, at most.
+DYNAMICS_GENERATION_S = 30.0
