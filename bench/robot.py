@@ -148,6 +148,11 @@ EIGEN = Path(ca.__file__).parent / "include" / "eigen3"  # the casadi wheel ship
 PIN_DEFINES = ["-DNDEBUG", "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
                "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
 CXX = ["g++", "-std=c++17"]
+#: the flags of every translation unit of the robot builds (the issue's harness, bench/explog.py's)
+CFLAGS = ["-O2", "-march=x86-64-v3"]
+#: a second build of ours and the careful chain for the x86-64 baseline (no AVX, no FMA): its
+#: instructions per call beside
+PLAIN_CFLAGS = list(c_kernels.CFLAGS)
 
 
 def pinocchio_coordinates(robot: rb.Robot, model) -> tuple[np.ndarray, callable]:
@@ -263,18 +268,19 @@ def pinocchio_variant(robot: rb.Robot, urdf: Path, frame: str, kernel: str, pool
     (workdir / "pin.cpp").write_text(src)
     lib = CMEEL / "lib"
     return c_kernels.ExtraVariant(
-        "pin_d", "pin.cpp", [*CXX, "-O2", *PIN_DEFINES, f"-isystem{CMEEL / 'include'}", f"-isystem{EIGEN}"],
+        "pin_d", "pin.cpp", [*CXX, *CFLAGS, *PIN_DEFINES, f"-isystem{CMEEL / 'include'}", f"-isystem{EIGEN}"],
         list(CXX), [f"-L{lib}", f"-Wl,-rpath,{lib}", "-lboost_serialization"])
 
 
 class RobotCase:
     """One robot: its jacobians kernel lowered, the careful and the naive CasADi Functions, the
     compiled build of ours beside the careful chain (with Pinocchio's C++ as a fifth variant
-    unless ``pinocchio`` is False) and, unless ``naive`` is False, a second build beside the
-    naive chain (for its instructions)."""
+    unless ``pinocchio`` is False), unless ``naive`` is False a second build beside the naive chain
+    (for its instructions), and unless ``plain`` is False ours and the careful chain built with
+    :data:`PLAIN_CFLAGS`."""
 
     def __init__(self, label: str, urdf: Path, frame: str, workdir: Path, pinocchio: bool = True,
-                 naive: bool = True):
+                 naive: bool = True, plain: bool = True):
         self.label, self.frame, self.workdir = label, frame, Path(workdir)
         ks, self.target, self.robot = rb.load(urdf, [frame])
         ident = dict(self.target.constants)["FRAMES"][frame]
@@ -289,11 +295,12 @@ class RobotCase:
                                   self.workdir) if pinocchio else None
         self.build = self._build(self.workdir, self.casadi, extra)
         self.naive_build = self._build(self.workdir / "naive", self.naive, None) if naive else None
+        self.plain_build = self._build(self.workdir / "plain", self.casadi, None, PLAIN_CFLAGS) if plain else None
 
-    def _build(self, wd: Path, casadi: ca.Function, extra) -> c_kernels.Build:
+    def _build(self, wd: Path, casadi: ca.Function, extra, cflags=CFLAGS) -> c_kernels.Build:
         b = c_kernels.Build([self.low], {self.low.kernel.name: casadi}, self.c_files, wd,
                             name=self.target.name, prefix=self.target.prefix,
-                            reference=naive_reference(self.naive), extra=extra)
+                            reference=naive_reference(self.naive), extra=extra, cflags=cflags)
         b.compile()
         return b
 
@@ -302,13 +309,17 @@ class RobotCase:
         errors = self.build.verify()[n]
         cg = self.build.callgrind([n])
         ns = self.build.time()[n]
-        naive_ir = None
+        naive_ir = plain_ir = None
         if cg is not None and self.naive_build is not None:
             errors["naive_d"] = self.naive_build.verify()[n]["cas_d"]
             naive_ir = self.naive_build.callgrind([n])[n].get("cas_d")
+        if cg is not None and self.plain_build is not None:
+            plain_errors = self.plain_build.verify()[n]
+            errors["plain"] = max(plain_errors["sg_d"], plain_errors["cas_d"])
+            plain_ir = self.plain_build.callgrind([n])[n]
         return {"ops": self.low.op_count, "cas_ops": casadi_arithmetic(self.casadi),
                 "naive_ops": casadi_arithmetic(self.naive), "errors": errors, "ns": ns,
-                "ir": None if cg is None else cg[n], "naive_ir": naive_ir,
+                "ir": None if cg is None else cg[n], "naive_ir": naive_ir, "plain_ir": plain_ir,
                 "libm_ir": self.libm_ir() if cg else None}
 
     def libm_ir(self) -> float:
@@ -331,6 +342,13 @@ class RobotCase:
         total = sum(v for f, v in plain.inclusive.items() if f.lstrip("_").split("_")[0] in ("sin", "cos", "sincos"))
         per_call = total / calls(plain.dir, ("cas_d", "cas_f"))
         return per_call * calls(self.build.dir, ("cas_d",)) / c_kernels.CALLGRIND_CALLS
+
+
+def _plain(ir) -> list[str]:
+    """The cells of the build with PLAIN_CFLAGS: ours / the careful chain's instructions, their ratio."""
+    if not ir or ir.get("sg_d") is None or ir.get("cas_d") is None:
+        return ["", ""]
+    return [f"{ir['sg_d']:.0f} / {ir['cas_d']:.0f}", f"{ir['sg_d'] / ir['cas_d']:.2f}"]
 
 
 def verdict(ok: bool) -> str:
@@ -364,20 +382,24 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
                      "" if "pin_d" not in ns else f"{ns['pin_d'] / ns['sg_d']:.1f}",
                      f"{ns['sg_f']:.1f} / {ns['cas_f']:.1f}", floor,
                      " / ".join(f"{m['errors'][v]:.0e}" for v in ("sg_d", "cas_d", "naive_d", "pin_d")
-                                if v in m["errors"])])
+                                if v in m["errors"]),
+                     *_plain(m.get("plain_ir"))])
     head = ["robot", "q", "frame", "ops sg", "ops careful", "sg/careful (≤ 0.8)", "issue's target",
             "ops naive", "Ir sg", "Ir careful", "sg/careful (≤ 0.75)", "Ir naive", "Ir Pinocchio",
             "Pinocchio/sg (≥ 3)", "ns sg", "ns careful", "ns Pinocchio", "careful/sg", "Pinocchio/sg",
             "ns float sg / careful", "libm sincos share of Ir careful",
-            "max rel. err. sg / careful / naive / Pinocchio"]
+            "max rel. err. sg / careful / naive / Pinocchio", f"`{' '.join(PLAIN_CFLAGS)}`: Ir sg / careful",
+            "sg/careful"]
     return ("Pose + J_s + J_b of one frame (kernel `FRAME_jacobians`), double unless marked, one executable per "
-            "robot: screwgen's generated C; CasADi's C of the same chain built in SX as a careful user builds it "
+            f"robot, every translation unit built with `{' '.join(CFLAGS)}` (the issue's harness; the last two "
+            f"columns: ours and the careful chain again with `{' '.join(PLAIN_CFLAGS)}`, the x86-64 baseline without "
+            "AVX and FMA): screwgen's generated C; CasADi's C of the same chain built in SX as a careful user builds it "
             "(*careful*: one pass from the root, fixed joints' constants multiplied together first, each joint's "
             "geometric column (R_i a_i, p_i × R_i a_i), its motion by Rodrigues c I + s [a]× + (1 − c) a aᵀ, "
             "J_b = Ad_{H⁻¹} J_s, the mechanism's snapped constants, `casadi.cse`) and, for operations and "
             "instructions, the first chain a CasADi user writes (*naive*: per-joint 4×4 transforms multiplied "
             "out, Jacobians by `ca.jacobian` of H, `casadi.cse`); Pinocchio's C++ (pin wheel headers, "
-            "header-only, `-O2 -DNDEBUG`; whichever visits fewer joints: one pass over the model, "
+            f"header-only, `{' '.join(CFLAGS)} -DNDEBUG`; whichever visits fewer joints: one pass over the model, "
             "`computeJointJacobians`, `updateFramePlacement`, `getFrameJacobian` LOCAL and WORLD (UR5, Panda), "
             "or two over the frame's support, `computeFrameJacobian` WORLD, `updateFramePlacement`, "
             "`computeFrameJacobian` LOCAL (Talos)). *ops*: arithmetic after CSE (ours: the "

@@ -148,7 +148,7 @@ def test_one_executable_runs_both_and_they_agree(tmp_path):
         assert set(cg[n]) == {"sg_d", "cas_d", "sg_f", "cas_f"}
         assert 0 < case.libm_ir() < cg[n]["cas_d"]  # the careful chain's six libm sincos, inside its count
         body = br.function_body((tmp_path / "ur5.c").read_text(), f"ur5_{n}")
-        assert "sincos(q[0])" in body and not re.search(r"\b(?:sin|cos)\(", body)  # ours: the C runtime's
+        assert "ur5__sincos(" in body and not re.search(r"\b(?:sin|cos)\(", body)  # ours: the C runtime's
 
 
 def test_pinocchio_calls_visit_the_fewer_joints():

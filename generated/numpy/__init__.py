@@ -177,7 +177,7 @@ def _finish(out, batch, shape):
 __all__ = ["so3_hat", "so3_vee", "rotation_from_axes", "angular_velocity_spatial", "angular_velocity_body", "se3_from_rp", "se3_compose", "se3_inverse", "se3_act", "se3_hat", "se3_vee", "twist_spatial", "twist_body", "se3_adjoint", "twist_transform", "wrench_transform", "power", "screw_axis", "wrench_axis", "so3_exp", "so3_log", "se3_exp", "se3_log", "se3_ad", "so3_left_jacobian", "so3_right_jacobian", "so3_left_jacobian_inverse", "so3_right_jacobian_inverse", "se3_left_jacobian", "se3_right_jacobian", "se3_left_jacobian_inverse", "se3_right_jacobian_inverse", "se3_compose_jacobians", "se3_act_jacobians", "compiled_loops", "use_compiled_loops"]
 
 # The digest of the generated C the compiled loops must have been built from.
-_DIGEST = "9045e6c1cc56ed6b"
+_DIGEST = "7d2cd1084404a816"
 _BUILT = _load_loops("_loops", _DIGEST)
 _loops = None if os.environ.get("SCREWGEN_PURE_NUMPY", "") not in ("", "0") else _BUILT
 

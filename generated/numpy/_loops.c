@@ -17,7 +17,7 @@
 #include "screwgen.h"
 
 /* Internal names are sg__*: a kernel is sg_<letter>..., so they cannot clash. */
-static const char sg__digest[] = "9045e6c1cc56ed6b";
+static const char sg__digest[] = "7d2cd1084404a816";
 enum { sg__max_args = 4 };
 
 typedef void (*sg__loop)(Py_ssize_t n, char *const *p, const Py_ssize_t *s, int single);

@@ -16,6 +16,7 @@ from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text, literal
 from .regimes import Block, Branch, Temp, regimes
+from .schedule import statement_order
 
 _HERE = Path(__file__).parent
 
@@ -27,8 +28,8 @@ class CFunction:
     name: str
     scalar: str  # "double" or "float"
     model: FunctionModel
-    lines: tuple[tuple[int, str], ...]  # the body's statements before the stores, (nesting depth, text)
-    stores: tuple[tuple[str, str], ...]  # (target, expression)
+    lines: tuple[tuple[int, str], ...]  # the body's statements (nesting depth, text), each computed output's store after it
+    stores: tuple[tuple[str, str], ...]  # (target, expression): the constant output entries, stored last
 
 
 def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool = True,
@@ -39,8 +40,20 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, str(s)) for s, _ in model.temps)
-    pr = ScrewgenC99Printer(names, single, prefix)
     lines: list[tuple[int, str]] = []
+    # every input entry the kernel reads is copied into a local first: then an output entry can be
+    # stored as soon as it is computed and an output may still be the same array as an input
+    outputs = [st.value for st in model.stores if not st.value.is_number]
+    inputs = {e for e, _, _ in model.entries}
+    value = dict(model.temps)
+    reorder = sum(1 for s in outputs if value[s] not in inputs) > EARLY_STORES_ABOVE
+    used = set().union(*(e.free_symbols for _, e in model.temps)) if reorder else set()
+    for e, param, idx in model.entries:
+        if e in used:
+            names[e] = f"sg_i{len(lines)}"
+            lines.append((0, f"const {scalar} {names[e]} = {param}[{idx}];"))
+    pr = ScrewgenC99Printer(names, single, prefix)
+    defined: dict[sp.Symbol, int] = {}  # a local of the outermost block -> len(lines) after its statement
 
     def block(b: Block, depth: int):
         outer = dict(pr.sincos)  # a sincos local declared in this block is not seen after it
@@ -54,6 +67,8 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
                 lines.append((depth, "} else {"))
                 block(item.orelse, depth + 1)
                 lines.append((depth, "}"))
+                if depth == 0:
+                    defined.update((s, len(lines)) for s, _ in item.declared)
                 continue
             # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
             # declared before the first temporary that reads it (a's own terms come before that one)
@@ -66,15 +81,36 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
             pr.decided = dict(item.decided)
             text = f"{item.symbol} = {pr.doprint(item.expr)};"
             lines.append((depth, text if item.assign else f"const {_ctype(item.expr, scalar)} {text}"))
+            if depth == 0:
+                defined[item.symbol] = len(lines)
         pr.sincos.clear()
         pr.sincos.update(outer)
 
-    outputs = [st.value for st in model.stores if not st.value.is_number]
-    block(regimes(model.temps, outputs) if branches else Block(tuple(Temp(s, e, False) for s, e in model.temps)), 0)
-    stores = tuple((f"{st.output}[{st.index}]", _literal(st.value, single) if st.value.is_Integer
-                    else pr.doprint(st.value)) for st in model.stores)
-    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, tuple(lines), stores)
+    top = regimes(model.temps, outputs) if branches else Block(tuple(Temp(s, e, False) for s, e in model.temps))
+    block(statement_order(top, set(outputs), inputs) if reorder else top, 0)
+    # an output entry's store right after the statement that computes it (the constants' at the end)
+    early: dict[int, list[str]] = {}
+    stores = []
+    for st in model.stores:
+        target = f"{st.output}[{st.index}]"
+        if reorder and st.value in defined:
+            early.setdefault(defined[st.value], []).append(f"{target} = {pr.doprint(st.value)};")
+        else:
+            stores.append((target, _literal(st.value, single) if st.value.is_Integer else pr.doprint(st.value)))
+    body: list[tuple[int, str]] = []
+    for i, line in enumerate(lines, 1):
+        body.append(line)
+        body.extend((0, text) for text in early.get(i, ()))
+    return CFunction(f"{prefix}_{model.kernel}" + ("_f" if single else ""), scalar, model, tuple(body), tuple(stores))
 
+
+#: A kernel that computes more output entries than this (the floating-point registers of x86-64, and
+#: the Cortex-M4's in double) has its inputs copied into locals first, its statements reordered for
+#: few live values (schedule.py) and each computed output entry stored right after its statement: with
+#: every store at the end, the entries that do not fit in registers would be spilled and reloaded
+#: (a robot's Jacobians). A smaller kernel keeps the lowering's order and its stores at the end, where
+#: reordering measured no gain (the chapter's kernels).
+EARLY_STORES_ABOVE = 16
 
 #: the runtime's sincos in double and float (runtime.c)
 SINCOS = {False: "sincos", True: "sincosf"}

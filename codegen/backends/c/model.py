@@ -3,8 +3,10 @@ stores as SymPy expressions. The C backend prints it in double and float; a Rust
 could print the same model with its own printer and templates.
 
 Every argument is a flat row-major array (a scalar is an array of one). Every output entry that is
-not a constant is computed into a local first and stored last, so an output may be the same array
-as an input: every input is read before any output is written.
+not a constant is computed into a local first, and no output is written before every input is read,
+so an output may be the same array as an input: the printed C stores them last, or (a kernel with
+many output entries, :func:`~screwgen.codegen.backends.c.c_function`) copies its inputs into locals
+first and stores each entry right after it is computed.
 """
 from __future__ import annotations
 
