@@ -115,9 +115,9 @@ def _robot(args, ap) -> int:
     frames = dict(target.constants)["FRAMES"]
     say(f"{rb.name}: parsed {Path(args.source).name}: {rb.n} coordinates, {len(rb.links)} links; "
         f"{len(ks)} kernels for frame{'s' if len(frames) > 1 else ''} {', '.join(frames)}")
-    refused = robot.cos_sin.refusal(rb) if args.cs else None
-    if refused is not None:
-        say(f"{rb.name}: no (cos, sin) kernels (_cs): {refused}")
+    for note in target.notes if args.cs else ():
+        if note.startswith("No (cos, sin) kernels (_cs): "):
+            say(f"{rb.name}: n{note[1:].rstrip('.')}")
     for note in target.notes:  # what --gravity found in the inertials
         if note.startswith("The root link"):
             say(f"{rb.name}: {note}")

@@ -235,3 +235,41 @@ def test_nan_in_cs_gives_nan_out_where_nan_in_q_does(case):
                 else:
                     assert all((a <= b).all() for a, b in zip(got, want)), (label, k)
                     assert any(a.any() for a in got) == any(w.any() for w in want), (label, nan_at)
+
+
+def test_cs_gives_only_the_coordinates_of_the_frames_chains(tmp_path):
+    """A frame whose chain leaves a coordinate out (MIX's d: j1 and j2, not j4): cs has their (cos,
+    sin) only and cos_sin computes those; fk, which reads j4 too, has no _cs variant; the frame's
+    _cs kernels equal its q kernels in every backend."""
+    src = tmp_path / "mix.urdf"
+    src.write_text(MIX)
+    g = generate(src, ["d"], tmp_path / "out", cs=True)
+    assert cos_sin.scope(g.robot, [g.robot.link_index("d")]) == (0, 1)
+    assert g.np.CS_JOINTS == g.ca.CS_JOINTS == ("cos j1", "sin j1", "cos j2", "sin j2") and g.np.NCS == 4
+    names = {k.name for k in g.kernels}
+    assert "fk" in names and "fk_cs" not in names
+    assert {"d_pose_cs", "d_jacobians_cs", "d_twists_cs", "d_torques_cs", "cos_sin"} <= names
+    header = (g.out / "c" / "mix.h").read_text()
+    assert "void mix_cos_sin(const double q[3], double cs[4]);" in header
+    assert "2 of the 3 of JOINTS: those of the frames' chains; fk, which reads them all, has no K_cs" in header
+    Q = random_q(g.robot, 5, seed=4)
+    CS = samples.cos_sin(cos_sin.revolute(g.robot), Q, (0, 1))
+    np.testing.assert_allclose(g.np.cos_sin(Q), CS, rtol=0, atol=1e-15)
+    for name in ("d_pose", "d_jacobians"):
+        want = _as_tuple(getattr(g.np, name)(Q))
+        for label, f in backends(g, name + "_cs").items():
+            for a, b in zip(_as_tuple(f(CS)), want):
+                np.testing.assert_allclose(np.reshape(a, b.shape), b, rtol=0, atol=1e-14, err_msg=label)
+
+
+def test_a_refused_joint_off_the_frames_chains_does_not_refuse_them():
+    """A mimic with multiplier 2 on another branch: the frame's chain does not read it, so its
+    kernels get their _cs variants; asked for that branch's frame, they are refused, saying why."""
+    text = _urdf(_joint("j1", "a", "b"), _joint("j2", "b", "c", extra='<mimic joint="j1" multiplier="2"/>'),
+                 _joint("j3", "a", "e"))
+    rb = reader.parse(text.encode())
+    ks, target, _ = robot.from_mechanism(rb, ["e"], cs=True)
+    assert {"e_jacobians_cs", "cos_sin"} <= {k.name for k in ks} and dict(target.constants)["CS_JOINTS"] == ("cos j3", "sin j3")
+    ks, target, _ = robot.from_mechanism(rb, ["c"], cs=True)
+    assert not any(k.name.endswith("_cs") for k in ks)
+    assert any(n.startswith("No (cos, sin) kernels (_cs): mimic joint j2 follows j1 with multiplier 2") for n in target.notes)

@@ -13,13 +13,17 @@ So the ``_cs`` variant of a kernel is the kernel's own derivation with every cos
 such an angle replaced by that combination of the inputs (a prismatic coordinate is its own entry,
 q_k), and nothing else changed: the gravity and dynamics kernels get theirs the same way.
 
-Arguments: the variant takes ``cs`` in place of ``q``, the coordinates in q order (``JOINTS``),
-two entries (cos q_k, sin q_k) for a revolute one and one, q_k, for a prismatic one
-(:func:`~screwgen.derivations.types.CosSinVector`; Pinocchio lays out a continuous joint the same
-way). The other inputs are the kernel's. A mechanism is refused for ``_cs`` (:func:`refusal`, and
-no variant is generated) when a revolute coordinate moves a joint by a multiple other than ±1 of
-itself (a mimic joint: cos 2q is no affine function of (cos q, sin q)), or moves a prismatic or
-helical joint (whose displacement is a multiple of the angle itself), or is itself helical.
+Arguments: the variant takes ``cs`` in place of ``q``: the coordinates the kernels read
+(:func:`scope`: those of the requested frames' chains, or every coordinate when the gravity or
+dynamics kernels are generated), in q order (``CS_JOINTS``), two entries (cos q_k, sin q_k) for a
+revolute one and one, q_k, for a prismatic one (:func:`~screwgen.derivations.types.CosSinVector`;
+Pinocchio lays out a continuous joint the same way), so ``cos_sin`` computes the sines and cosines
+of those only (a humanoid's gripper: 9 of its 32 coordinates). ``fk`` reads every coordinate: it
+has its ``_cs`` variant when the scope is all of them. The other inputs are the kernel's. A
+mechanism is refused for ``_cs`` (:func:`refusal`, and no variant is generated) when a revolute
+coordinate of the scope moves a joint by a multiple other than ±1 of itself (a mimic joint: cos 2q
+is no affine function of (cos q, sin q)), or moves a prismatic or helical joint (whose displacement
+is a multiple of the angle itself), or is itself helical.
 """
 from __future__ import annotations
 
@@ -38,6 +42,8 @@ SUFFIX = "_cs"
 COS_SIN_KERNEL = "cos_sin"
 #: The claim a variant rests on beside its kernel's (the angle sum, :mod:`screwgen.derivations.cos_sin`).
 CLAIM = "chain:cos-sin"
+#: The kernel of every link's pose, which reads every coordinate.
+FK = "fk"
 
 
 def _kind(j: Joint) -> str:
@@ -53,16 +59,27 @@ def revolute(robot: Mechanism) -> tuple[bool, ...]:
     return tuple(_kind(robot.coordinate_joint(k)) == "revolute" for k in range(robot.n))
 
 
-def refusal(robot: Mechanism) -> str | None:
-    """Why ``robot``'s kernels cannot take (cos, sin) inputs, or None when they can."""
+def scope(robot: Mechanism, links=None) -> tuple[int, ...]:
+    """The coordinates ``cs`` gives, in q order: those that move the joints from the root to any of
+    ``links`` (the requested frames; a mimic joint on a chain brings the coordinate it follows), or
+    every coordinate when ``links`` is None."""
+    if links is None:
+        return tuple(range(robot.n))
+    return tuple(sorted({j.coordinate for link in links for j in robot.chain_to(link) if j.coordinate is not None}))
+
+
+def refusal(robot: Mechanism, coordinates=None) -> str | None:
+    """Why ``robot``'s kernels cannot take (cos, sin) inputs for the ``coordinates`` of
+    :func:`scope` (default: every one), or None when they can."""
     rev = revolute(robot)
-    for k in range(robot.n):
+    inside = set(range(robot.n) if coordinates is None else coordinates)
+    for k in sorted(inside):
         j = robot.coordinate_joint(k)
         if _kind(j) == "helical":
             return (f"joint {j.name} is helical (a screw of nonzero pitch): its displacement is a multiple of "
                     "its angle, which (cos, sin) does not give")
     for j in robot.joints:
-        if j is None or j.coordinate is None or not rev[j.coordinate]:
+        if j is None or j.coordinate is None or j.coordinate not in inside or not rev[j.coordinate]:
             continue
         primary = robot.coordinates[j.coordinate]
         if _kind(j) != "revolute":
@@ -74,41 +91,48 @@ def refusal(robot: Mechanism) -> str | None:
     return None
 
 
-def layout(robot: Mechanism) -> tuple[str, ...]:
-    """The entries of ``cs``, named: "cos J", "sin J" for a revolute coordinate J, "J" for another."""
+def layout(robot: Mechanism, coordinates=None) -> tuple[str, ...]:
+    """The entries of ``cs`` for the ``coordinates`` of :func:`scope` (default: every one), named:
+    "cos J", "sin J" for a revolute coordinate J, "J" for another."""
+    rev = revolute(robot)
     out: list[str] = []
-    for name, r in zip(robot.coordinates, revolute(robot)):
-        out.extend((f"cos {name}", f"sin {name}") if r else (name,))
+    for k in range(robot.n) if coordinates is None else coordinates:
+        name = robot.coordinates[k]
+        out.extend((f"cos {name}", f"sin {name}") if rev[k] else (name,))
     return tuple(out)
 
 
-def cs_type(robot: Mechanism, q_type: Shape) -> Shape:
+def cs_type(robot: Mechanism, q_type: Shape, coordinates=None) -> Shape:
     """The type of ``cs``: its layout and the ranges of the coordinates it gives (those of q)."""
-    return CosSinVector(revolute(robot), q_type.lower, q_type.upper)
+    ks = range(robot.n) if coordinates is None else coordinates
+    rev = revolute(robot)
+    return CosSinVector([rev[k] for k in ks], [q_type.lower[k] for k in ks], [q_type.upper[k] for k in ks])
 
 
-def cos_sin_spec(robot: Mechanism, q_type: Shape) -> KernelSpec:
+def cos_sin_spec(robot: Mechanism, q_type: Shape, coordinates=None) -> KernelSpec:
     """The kernel ``cos_sin``: q → cs (:func:`layout`), the one trig pass of the ``_cs`` kernels."""
-    rev, m = revolute(robot), len(layout(robot))
+    rev, m = revolute(robot), len(layout(robot, coordinates))
+    ks = tuple(range(robot.n) if coordinates is None else coordinates)
 
     def cos_sin(q):
         out = []
-        for k, r in enumerate(rev):
-            out.extend((sp.cos(q[k]), sp.sin(q[k])) if r else (q[k],))
+        for k in ks:
+            out.extend((sp.cos(q[k]), sp.sin(q[k])) if rev[k] else (q[k],))
         return sp.Matrix(out)
 
     return KernelSpec(COS_SIN_KERNEL, (("q", q_type),), (("cs", Vec(m)),), cos_sin,
-                      "The kernels' (cos, sin) input cs from q: per coordinate of JOINTS (cos q_k, sin q_k) if it is "
+                      "The kernels' (cos, sin) input cs from q: per coordinate they read (cos q_k, sin q_k) if it is "
                       "revolute, else q_k (order CS_JOINTS).", "eq:4.5", (CLAIM,))
 
 
 class CosSin:
-    """The substitution of one mechanism's coordinates by ``cs``, shared by all its kernels
-    (a definition shared by several kernels is rewritten once)."""
+    """The substitution of one mechanism's ``coordinates`` (:func:`scope`, default every one) by
+    ``cs``, shared by all its kernels (a definition shared by several kernels is rewritten once)."""
 
-    def __init__(self, robot: Mechanism):
+    def __init__(self, robot: Mechanism, coordinates=None):
         self.robot = robot
         self.revolute = revolute(robot)
+        self.coordinates = tuple(range(robot.n) if coordinates is None else coordinates)
         self._done: dict = {}  # (expression, rules' key) -> rewritten
         self._rules_of: dict = {}
 
@@ -120,7 +144,7 @@ class CosSin:
                              f"found {len(at)}")
         i = at[0]
         q_name, q_type = spec.inputs[i]
-        cs = cs_type(self.robot, q_type)
+        cs = cs_type(self.robot, q_type, self.coordinates)
         q = sp.Matrix([sp.Symbol(f"{q_name}_{k}", real=True) for k in range(q_type.rows)])
         name = spec.name + SUFFIX
 
@@ -145,12 +169,17 @@ class CosSin:
             out = tuple(self._rewrite(v, rules) for v in result) if isinstance(result, tuple) \
                 else self._rewrite(result, rules)
             left = _flat(out if isinstance(out, tuple) else (out,))
-        angles = {q[k] for k, r in enumerate(self.revolute) if r}
-        stray = sorted((str(s) for e in left for s in free_symbols(e) if s in angles), key=str)
-        if stray:
-            k = next(k for k in range(q.rows) if str(q[k]) == stray[0])
-            raise ValueError(f"kernel {kernel}: coordinate {self.robot.coordinates[k]} enters other than through "
-                             "the cosine and sine of its angle; its (cos, sin) variant cannot be formed")
+        inside = set(self.coordinates)
+        outside = {q[k] for k in range(q.rows) if k not in inside}
+        angles = {q[k] for k, r in enumerate(self.revolute) if r} - outside
+        free = {s for e in left for s in free_symbols(e)}
+        for k in range(q.rows):
+            if q[k] in free and q[k] in outside:
+                raise ValueError(f"kernel {kernel}: it reads coordinate {self.robot.coordinates[k]}, which cs does "
+                                 "not give (CS_JOINTS); its (cos, sin) variant cannot be formed")
+            if q[k] in free and q[k] in angles:
+                raise ValueError(f"kernel {kernel}: coordinate {self.robot.coordinates[k]} enters other than "
+                                 "through the cosine and sine of its angle; its (cos, sin) variant cannot be formed")
         return out
 
     def _rules(self, q: sp.Matrix, cs: sp.Matrix) -> dict:
@@ -161,8 +190,8 @@ class CosSin:
         rules: dict = {"rev": {}, "other": {}, "key": len(self._rules_of)}
         self._rules_of[key] = rules
         pos = 0
-        for k, r in enumerate(self.revolute):
-            if r:
+        for k in self.coordinates:
+            if self.revolute[k]:
                 rules["rev"][q[k]] = (cs[pos], cs[pos + 1])
                 pos += 2
             else:
@@ -227,18 +256,22 @@ def _trig(e: sp.Expr) -> set:
 
 
 
-def variants(robot: Mechanism, kernels: list[Kernel]) -> list[Kernel]:
+def variants(robot: Mechanism, kernels: list[Kernel], coordinates=None) -> list[Kernel]:
     """``cos_sin`` and the ``_cs`` variant of every kernel in ``kernels`` (kinematics, gravity,
-    dynamics: any kernel with one joint vector input among others), each declared in its kernel's
-    module; none when the mechanism is refused (:func:`refusal`) or no kernel takes q."""
-    if refusal(robot) is not None:
+    dynamics: any kernel with one joint vector input among others) for the ``coordinates`` of
+    :func:`scope` (default every one; ``fk``, which reads them all, only then), each declared in its
+    kernel's module; none when the mechanism is refused (:func:`refusal`) or no kernel takes q."""
+    coordinates = tuple(range(robot.n) if coordinates is None else coordinates)
+    if refusal(robot, coordinates) is not None:
         return []
-    taking = [k for k in kernels if sum(a.shape.kind == "joints" for a in k.inputs) == 1]
+    every = len(coordinates) == robot.n
+    taking = [k for k in kernels if sum(a.shape.kind == "joints" for a in k.inputs) == 1
+              and (every or k.name != FK)]
     if not taking:
         return []
     q_type = next(a.shape for a in taking[0].inputs if a.shape.kind == "joints")
-    subst = CosSin(robot)
-    out = [declare(cos_sin_spec(robot, q_type), taking[0].module)]
+    subst = CosSin(robot, coordinates)
+    out = [declare(cos_sin_spec(robot, q_type, coordinates), taking[0].module)]
     for k in taking:
         spec = KernelSpec(k.name, tuple((a.name, a.shape) for a in k.inputs),
                           tuple((a.name, a.shape) for a in k.outputs), k.func, k.summary, k.equation, k.claims)
@@ -253,4 +286,5 @@ def _flat(values) -> list:
     return out
 
 
-__all__ = ["SUFFIX", "COS_SIN_KERNEL", "CosSin", "cos_sin_spec", "cs_type", "layout", "refusal", "revolute", "variants"]
+__all__ = ["SUFFIX", "COS_SIN_KERNEL", "CosSin", "cos_sin_spec", "cs_type", "layout", "refusal", "revolute", "scope",
+           "variants"]

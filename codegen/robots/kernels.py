@@ -114,7 +114,8 @@ def kernels(robot: Mechanism, frames: list[str], cs: bool = False,
     if tick:
         specs.append(tick_spec(members))
     ks = [declare(s) for s in specs]
-    return ks + (cos_sin.variants(robot, ks) if cs else []), ids
+    return ks + (cos_sin.variants(robot, ks, cos_sin.scope(robot, [robot.link_index(f) for f in ids]))
+                 if cs else []), ids
 
 
 def joint_vector(robot: Mechanism) -> Shape:

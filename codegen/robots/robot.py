@@ -83,9 +83,11 @@ def from_mechanism(robot: Robot, frames: list[str] | None = None, source: str | 
                         "a rigid body: m_p and c_p as above, and I_p, its inertia about c_p in the same axes (3x3, "
                         "its upper triangle read).")
         notes = more + notes
+    # cs gives the coordinates the kernels read: the frames' chains', or all of them for gravity and dynamics
+    coordinates = cos_sin.scope(robot, None if gravity else [robot.link_index(f) for f in ids])
     t = target(robot, ids, command(source, robot, ids, cs, tick, gravity, payload, allow_nonphysical,
-                                   dynamics), cs)
+                                   dynamics), cs, coordinates)
     if extra:
         t = replace(t, notes=t.notes + tuple(notes), constants=t.constants + constants)
     ks = ks + extra
-    return ks + (cos_sin.variants(robot, ks) if cs else []), t, robot
+    return ks + (cos_sin.variants(robot, ks, coordinates) if cs else []), t, robot

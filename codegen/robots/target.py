@@ -29,17 +29,22 @@ def command(source: str | Path, robot: Mechanism, ids: dict[str, str], cs: bool 
     return f"screwgen robot {shown}{frames} --name {robot.name}{flags} --out DIR"
 
 
-def cos_sin_notes(robot: Mechanism, cs: bool = False) -> tuple[list[str], tuple]:
-    """The notes and constants that say how the ``_cs`` kernels take their input, or why there are none."""
+def cos_sin_notes(robot: Mechanism, cs: bool = False, coordinates=None) -> tuple[list[str], tuple]:
+    """The notes and constants that say how the ``_cs`` kernels take their input, or why there are none;
+    ``coordinates``: those cs gives (:func:`.cos_sin.scope`, default every one)."""
     if not cs:
         return [], ()
-    why = cos_sin.refusal(robot)
+    why = cos_sin.refusal(robot, coordinates)
     if why is not None:
         return [f"No (cos, sin) kernels (_cs): {why}."], ()
-    entries = cos_sin.layout(robot)
+    entries = cos_sin.layout(robot, coordinates)
+    every = coordinates is None or len(coordinates) == robot.n
+    which = ("per coordinate of JOINTS" if every else
+             f"per coordinate the kernels read ({len(coordinates)} of the {robot.n} of JOINTS: those of the frames' "
+             "chains; fk, which reads them all, has no K_cs)")
     return ([f"(cos, sin) kernels: each kernel K also as K_cs, which takes cs ({len(entries)} entries, NCS) in place of "
-             "q: per coordinate of JOINTS cos q_k, sin q_k if it is revolute, else q_k (CS_JOINTS); cos_sin(q) computes "
-             "it."], (("NCS", len(entries)), ("CS_JOINTS", entries)))
+             f"q: {which} cos q_k, sin q_k if it is revolute, else q_k (CS_JOINTS); cos_sin(q) computes it."],
+            (("NCS", len(entries)), ("CS_JOINTS", entries)))
 
 
 def limit_notes(robot: Mechanism) -> list[str]:
@@ -63,10 +68,12 @@ def limit_notes(robot: Mechanism) -> list[str]:
     return lines
 
 
-def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs: bool = False) -> Target:
+def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs: bool = False,
+           coordinates=None) -> Target:
     """The generate Target: name and prefix the robot's name; the orders as constants and comments;
     the banner names ``command``, the ``screwgen robot`` command line that regenerates the files;
-    ``cs``: the ``_cs`` kernels were asked for (their layout, or why there are none)."""
+    ``cs``: the ``_cs`` kernels were asked for (their layout, or why there are none), taking the
+    ``coordinates`` of :func:`.cos_sin.scope` (default every one)."""
     lines = [f"Robot {robot.name}: {robot.n} independent joint coordinates q, {len(robot.listed)} links.",
              "JOINTS (q order): " + ", ".join(robot.coordinates)]
     if robot.mimics:
@@ -76,7 +83,7 @@ def target(robot: Mechanism, ids: dict[str, str], command: str | None = None, cs
     lines.append(f"Poses in the frame of the root link, {robot.links[0]} (a floating-base robot's relative to its "
                  "base: the base's own pose is not in q); twists (w, v), wrenches (tau, F).")
     lines.extend(limit_notes(robot))
-    cs_lines, cs_constants = cos_sin_notes(robot, cs)
+    cs_lines, cs_constants = cos_sin_notes(robot, cs, coordinates)
     lines.extend(cs_lines)
     lines.extend(robot.notes)
     constants = (("JOINTS", tuple(robot.coordinates)), ("LINKS", tuple(robot.links[i] for i in robot.listed)),

@@ -189,12 +189,13 @@ def joint_vector(s: Shape, rng, set_name: str = "random") -> np.ndarray:
     return np.clip(q, lo, hi)
 
 
-def cos_sin(revolute: Sequence[bool], q: np.ndarray) -> np.ndarray:
+def cos_sin(revolute: Sequence[bool], q: np.ndarray, coordinates: Sequence[int] | None = None) -> np.ndarray:
     """The ``CosSinVector`` of q (trailing axis): (cos q_k, sin q_k) for a revolute coordinate,
-    q_k for another, in q order."""
+    q_k for another, in q order, for the ``coordinates`` given (default every one)."""
     q = np.asarray(q, dtype=np.float64)
-    parts = [np.stack([np.cos(q[..., k]), np.sin(q[..., k])], axis=-1) if r else q[..., k:k + 1]
-             for k, r in enumerate(revolute)]
+    ks = range(len(revolute)) if coordinates is None else coordinates
+    parts = [np.stack([np.cos(q[..., k]), np.sin(q[..., k])], axis=-1) if revolute[k] else q[..., k:k + 1]
+             for k in ks]
     return np.concatenate(parts, axis=-1)
 
 
