@@ -148,7 +148,7 @@ EIGEN = Path(ca.__file__).parent / "include" / "eigen3"  # the casadi wheel ship
 PIN_DEFINES = ["-DNDEBUG", "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
                "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
 CXX = ["g++", "-std=c++17"]
-#: the flags of every translation unit of the robot builds (the issue's harness, bench/explog.py's)
+#: the flags of every translation unit of the robot builds (bench/explog.py's and bench/chapter_peers.py's)
 CFLAGS = ["-O2", "-march=x86-64-v3"]
 #: a second build of ours and the careful chain for the x86-64 baseline (no AVX, no FMA): its
 #: instructions per call beside
@@ -391,7 +391,7 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
             "max rel. err. sg / careful / naive / Pinocchio", f"`{' '.join(PLAIN_CFLAGS)}`: Ir sg / careful",
             "sg/careful"]
     return ("Pose + J_s + J_b of one frame (kernel `FRAME_jacobians`), double unless marked, one executable per "
-            f"robot, every translation unit built with `{' '.join(CFLAGS)}` (the issue's harness; the last two "
+            f"robot, every translation unit built with `{' '.join(CFLAGS)}` (the chapter peers' flags; the last two "
             f"columns: ours and the careful chain again with `{' '.join(PLAIN_CFLAGS)}`, the x86-64 baseline without "
             "AVX and FMA): screwgen's generated C; CasADi's C of the same chain built in SX as a careful user builds it "
             "(*careful*: one pass from the root, fixed joints' constants multiplied together first, each joint's "
