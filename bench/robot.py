@@ -460,7 +460,7 @@ class TickCase:
         # function, counting both kernels' calls in one function's instructions
         self.build = c_kernels.Build(lows, funcs, c_files, Path(workdir), name=self.target.name,
                                      prefix=self.target.prefix, reference=reference,
-                                     cflags=c_kernels.CFLAGS + ["-fno-ipa-icf"])
+                                     cflags=CFLAGS + ["-fno-ipa-icf"])
         self.build.compile()
 
     def measure(self) -> dict:
@@ -508,12 +508,13 @@ def cs_tick_markdown(rows: list[tuple[TickCase, dict]]) -> str:
     tick_head = ["robot", "frames", "ops, separate", "ops tick", "Ir, separate", "Ir tick", "tick / separate",
                  "ns, separate", "ns tick", "tick / separate", "ops tick_cs", "Ir tick_cs + cos_sin",
                  "Ir tick_cs", "max rel. err."]
-    return ("Screwgen's C only, double, one executable per robot, callgrind instructions (*Ir*) and the median ns "
+    return (f"Screwgen's C only, double, one executable per robot (`{' '.join(CFLAGS)}`), callgrind instructions (*Ir*) and the median ns "
             f"of {c_kernels.RUNS} runs of each kernel, the kernels alternating. **(cos, sin) inputs**: a frame's "
             "`F_jacobians` (K) beside `F_jacobians_cs` (K_cs), which takes cs = (cos q_k, sin q_k | q_k), and "
             "`cos_sin`, the trig pass that computes cs from q: K_cs alone is what a controller pays that reads "
             "(cos, sin) from its encoders or shares one trig pass among its kernels, K_cs + cos_sin what one "
-            "pays that computes them for this kernel only.\n\n" + table(cs_head, cs_rows)
+            "pays that computes them for this kernel only; cs gives the coordinates of every requested frame's chain "
+            "(Talos: both arms and the torso, 16 of 32), so cos_sin serves all the frames' kernels.\n\n" + table(cs_head, cs_rows)
             + "\n\n**One call per tick**: `tick` (the pose, J_s and J_b of every frame, one call) beside the "
             "frames' `F_jacobians` called one after the other (*separate*: the sums of their operations, "
             "instructions and ns); `tick_cs` is its (cos, sin) variant. Every kernel was first checked on one "
