@@ -30,6 +30,8 @@ intermediate results.
 """
 from __future__ import annotations
 
+import itertools
+import operator
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -121,16 +123,38 @@ def free_symbols(e: sp.Expr) -> set:
 
 def live(definitions: Sequence[tuple[sp.Symbol, sp.Expr]], roots: Iterable[sp.Expr]) -> Definitions:
     """The definitions that ``roots`` need, directly or through other definitions, in their order."""
-    index = {s: i for i, (s, _) in enumerate(definitions)}
-    need: set = set()
-    stack = [s for r in roots for s in free_symbols(r) if s in index]
+    index = _positions(definitions)
+    n = len(definitions)
+    need: dict = {}  # symbol -> position
+    stack = [s for r in roots for s in free_symbols(r)]
     while stack:
         s = stack.pop()
-        if s in need:
+        i = index.get(s)
+        if i is None or i >= n or s in need:
             continue
-        need.add(s)
-        stack.extend(x for x in free_symbols(definitions[index[s]][1]) if x in index and x not in need)
-    return tuple(d for d in definitions if d[0] in need)
+        need[s] = i
+        stack.extend(x for x in free_symbols(definitions[i][1]) if x not in need)
+    return tuple(definitions[i] for i in sorted(need.values()))
+
+
+#: the definitions last indexed and their index (symbol -> position)
+_indexed: list = [(), {}]
+
+
+def _positions(definitions: Sequence[tuple[sp.Symbol, sp.Expr]]) -> dict:
+    """Symbol -> position in ``definitions``, valid for positions below ``len(definitions)``. The
+    kernels of one :class:`Steps` pass its record at successive lengths (the same definition
+    objects), so the index of the longest one seen serves every shorter one and is extended for a
+    longer one, instead of indexing the whole record once per kernel."""
+    known, index = _indexed
+    common = sum(1 for _ in itertools.takewhile(bool, map(operator.is_, definitions, known)))
+    if common < min(len(definitions), len(known)):  # another record: index it anew
+        known, index, common = (), {}, 0
+    if len(definitions) > len(known):
+        for i in range(common, len(definitions)):
+            index[definitions[i][0]] = i
+        _indexed[:] = [tuple(definitions), index]
+    return index
 
 
 def inline(value, definitions: Sequence[tuple[sp.Symbol, sp.Expr]]):
