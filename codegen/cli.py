@@ -204,6 +204,24 @@ def _interrupted(*_) -> int:
     return 130
 
 
+#: Entries of SymPy's expression cache in this command (SymPy's default: 1000). A robot's lowering
+#: rebuilds the same sums and products many times over thousands of temporaries, and a cache that
+#: holds them all takes a sixth off the generation time of a 150-joint tree (peak memory + ~100 MiB).
+SYMPY_CACHE_SIZE = 200_000
+
+
+def _import_sympy() -> None:
+    """SymPy imported with :data:`SYMPY_CACHE_SIZE` (read once, at its import), unless it is
+    imported already or the user set ``SYMPY_CACHE_SIZE``; the environment is left as it was."""
+    if "sympy" in sys.modules or "SYMPY_CACHE_SIZE" in os.environ:
+        return
+    os.environ["SYMPY_CACHE_SIZE"] = str(SYMPY_CACHE_SIZE)
+    try:
+        import sympy  # noqa: F401
+    finally:
+        del os.environ["SYMPY_CACHE_SIZE"]
+
+
 def _quiet_exit(*_) -> None:
     """Ctrl-C once the work is done (Python's own shutdown): the same line, exit status 130."""
     os.write(2, b"screwgen: interrupted\n")
@@ -290,6 +308,8 @@ def _main(argv: list[str] | None) -> int:
     cs = sub.add_parser("c-sources", help="copy the installed C sources (screwgen.h, screwgen.c) into DIR")
     cs.add_argument("dir", help="destination folder (created if missing)")
     args = ap.parse_args(argv)
+    if args.cmd != "c-sources":
+        _import_sympy()
 
     # Every subcommand's failures end here: one line on stderr and exit status 2, no traceback
     # (Ctrl-C: exit status 130; SystemExit, argparse's own exit, passes through).

@@ -19,6 +19,19 @@ from . import order, straightline
 from .sharing import share_pairs
 
 
+def _float_hash(self: sp.Float, _hash=sp.Float.__hash__) -> int:
+    """SymPy's hash of a Float, computed once per Float: SymPy recomputes it (a conversion of the
+    multiprecision value to a double) on every dict or set lookup, a tenth of a robot's generation.
+    The value is SymPy's own, so every dict and set holds what it held, in the same order."""
+    h = self._mhash
+    if h is None:
+        h = self._mhash = _hash(self)
+    return h
+
+
+sp.Float.__hash__ = _float_hash
+
+
 @dataclass(frozen=True)
 class Lowered:
     kernel: Kernel
@@ -240,14 +253,18 @@ def _plan(e: sp.Expr) -> tuple[int, list]:
     if isinstance(e, sp.Mul):
         coeff, rest = e.as_coeff_Mul()
         num, den = [], []
+        n = 0
         for f in sp.Mul.make_args(rest):
             if isinstance(f, sp.Pow) and f.exp.is_Rational and f.exp < 0:
-                den.append(f.base ** (-f.exp))
+                # the denominator's factor b**k, counted as _plan counts it, without building it
+                k = -f.exp
+                n += int(k) - 1 if k.is_Integer else 1
+                den.append(f.base)
             else:
                 num.append(f)
         if abs(coeff) != 1:
-            num.append(abs(coeff))
-        n = max(len(num) - 1, 0)
+            num.append(coeff)  # a number: one operand, no operations of its own
+        n += max(len(num) - 1, 0)
         if den:
             n += len(den)  # one division, len-1 multiplications
         if coeff == -1:
