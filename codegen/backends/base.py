@@ -7,11 +7,17 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Mapping
 
 import jinja2
+import sympy as sp
 
 from ..model.target import Target
 
 if TYPE_CHECKING:
     from ..lowering import Lowered
+
+
+def name(s) -> str:
+    """A symbol's text, ``str(s)`` without a SymPy printer made for it (a plain Symbol's name)."""
+    return s.name if type(s) is sp.Symbol else str(s)
 
 
 class NamedSymbols:

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from ..model.target import Target
+from .base import name
 
 if TYPE_CHECKING:
     from ...lowering import Lowered
@@ -90,9 +91,9 @@ def py_function(low: Lowered, printer, doc: tuple[str, ...]) -> PyFunction:
                 if e in used:
                     loads.append((local, a.name, idx))
     for s, _ in low.temps:
-        names[s] = str(s)
+        names[s] = name(s)
     pr = printer(names)
-    temps = tuple((str(s), pr.doprint(e)) for s, e in low.temps)
+    temps = tuple((name(s), pr.doprint(e)) for s, e in low.temps)
     stores = tuple((a.name, idx, pr.doprint(e)) for a, es in low.outputs for idx, e in enumerate(es))
     guarded = any(e.has(sp.Piecewise) for e in [e for _, e in low.temps] + [e for _, es in low.outputs for e in es])
     return PyFunction(

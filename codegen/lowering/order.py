@@ -238,11 +238,80 @@ def binary(e: sp.Expr) -> bool:
     return True
 
 
+def _precedence(e: sp.Expr) -> int:
+    """SymPy's ``precedence`` of ``e``, without its cost for the lowered form's nodes: a product's
+    is Add's when its first factor is a negative number (SymPy asks ``could_extract_minus_sign``,
+    which builds −e), else Mul's."""
+    t = type(e)
+    if t is sp.Add:
+        return _ADD
+    if t is sp.Mul and not any(isinstance(a, sp.Function) and hasattr(a, "precedence") for a in e.args):
+        c = e.args[0]
+        return _ADD if c.is_Number and c.is_extended_negative else _MUL
+    return precedence(e)
+
+
+@functools.lru_cache(maxsize=None)
+def _direct(printer: type, printmethod: str, node: type):
+    """The method SymPy's ``Printer._print`` dispatches a ``node`` to first, when that is the
+    one named after the node's own class (``_print_Add`` for Add) and nothing precedes it (the
+    node prints itself through the printer's ``printmethod``, or is an undefined function, which
+    SymPy dispatches by its base classes): else None, and SymPy's own dispatch is used."""
+    from sympy.core.function import AppliedUndef, UndefinedFunction
+    if not issubclass(node, sp.Basic) or issubclass(node, (AppliedUndef, UndefinedFunction)):
+        return None
+    if printmethod and hasattr(node, printmethod):
+        return None
+    return getattr(printer, "_print_" + node.__name__, None)
+
+
+#: numbers as each kind of printer spells them
+_NUMBERS: dict = {}
+
+
 class Spelling:
     """Printer mixin (C, NumPy): a binary sum or product as its language writes it, grouped as
     the node says. ``a − b`` for a sum with a negated operand, ``a/g`` for a product whose right
     operand is a reciprocal; the right operand of + − × / parenthesised unless it binds tighter,
-    since these languages group left to right."""
+    since these languages group left to right.
+
+    Printing is SymPy's dispatch, taken faster (a robot's code has some 10⁵ nodes per backend): a
+    node goes straight to the ``_print_<its class>`` method SymPy's own dispatch would choose
+    first (:func:`_direct`), and a symbol or number, which prints the same wherever it occurs
+    (inside an expression or at the top level: SymPy's Float prints its trailing zeros only at
+    the top), is printed once (SymPy prints a Float through mpmath)."""
+
+    def _print(self, expr, **kwargs):
+        if kwargs:
+            return super()._print(expr, **kwargs)
+        if getattr(expr, "is_Atom", False):
+            if expr.is_Number:  # the same text in every kernel a printer of this kind prints
+                atoms = _NUMBERS
+                key = (type(self), self.literal_kind(), type(expr), expr, self._print_level > 0)
+            else:
+                try:
+                    atoms = self._atoms
+                except AttributeError:
+                    atoms = self._atoms = {}
+                key = (type(expr), expr, self._print_level > 0)
+            text = atoms.get(key)
+            if text is None:
+                if len(atoms) > 1 << 16:
+                    atoms.clear()
+                text = atoms[key] = super()._print(expr)
+            return text
+        method = _direct(type(self), self.printmethod, type(expr))
+        if method is None:
+            return super()._print(expr)
+        self._print_level += 1
+        try:
+            return method(self, expr)
+        finally:
+            self._print_level -= 1
+
+    def literal_kind(self):
+        """What, besides its class, decides how this printer spells a number (C: the precision)."""
+        return None
 
     def _operand(self, e: sp.Expr, level: int, right: bool) -> str:
         """``e`` printed as an operand of an operator of precedence ``level``: parenthesised when
@@ -252,7 +321,7 @@ class Spelling:
         text = self._print(e)
         if e.is_Rational and "/" in text and level == _MUL and not (text.startswith("(") and text.endswith(")")):
             return f"({text})"
-        p = precedence(e)
+        p = _precedence(e)
         if is_neg(e) or (e.is_Number and e.is_negative):
             p = _ADD if right else level
         if p < level or (right and p == level):

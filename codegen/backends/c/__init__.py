@@ -11,7 +11,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from ..base import Backend, environment, kernel_names
+from ..base import Backend, environment, kernel_names, name
 from . import reserved as r
 from .model import FunctionModel, function_model
 from .printer import ScrewgenC99Printer, ascii_text, literal
@@ -39,7 +39,7 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
     it); False: in order, every select a ``?:``."""
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
-    names.update((s, str(s)) for s, _ in model.temps)
+    names.update((s, name(s)) for s, _ in model.temps)
     lines: list[tuple[int, str]] = []
     # every input entry the kernel reads is copied into a local first: then an output entry can be
     # stored as soon as it is computed and an output may still be the same array as an input
@@ -60,7 +60,7 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
         for item in b.items:
             if isinstance(item, Branch):
                 for s, e in item.declared:
-                    lines.append((depth, f"{_ctype(e, scalar)} {s};"))
+                    lines.append((depth, f"{_ctype(e, scalar)} {name(s)};"))
                 pr.decided = {}
                 lines.append((depth, f"if ({pr.doprint(item.cond)}) {{"))
                 block(item.then, depth + 1)
@@ -79,7 +79,7 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
                                          f"{prefix}__{SINCOS[single]}({pr.doprint(a)});"))
                     pr.sincos[a] = local
             pr.decided = dict(item.decided)
-            text = f"{item.symbol} = {pr.doprint(item.expr)};"
+            text = f"{name(item.symbol)} = {pr.doprint(item.expr)};"
             lines.append((depth, text if item.assign else f"const {_ctype(item.expr, scalar)} {text}"))
             if depth == 0:
                 defined[item.symbol] = len(lines)

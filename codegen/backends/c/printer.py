@@ -42,6 +42,9 @@ class ScrewgenC99Printer(NamedSymbols, Spelling, C99CodePrinter):
         self.decided: dict = {}
 
     # -- leaves -----------------------------------------------------------------------------
+    def literal_kind(self):
+        return self.single
+
     def _literal(self, value) -> str:
         digits = 9 if self.single else 17
         text = sp.Float(value, 30).evalf(digits)

@@ -18,6 +18,7 @@ import sympy as sp
 
 from ...lowering.order import is_neg, is_reciprocal
 from ...lowering import Lowered
+from ..base import name
 
 #: SymPy functions and the CasADi functions they become
 FUNCS = {
@@ -248,8 +249,8 @@ def casadi_source(low: Lowered) -> CasadiSource:
     pr = _Printer(names, _count_uses(roots))
     for s, e in low.temps:
         code = pr(e)
-        pr.lines.append(f"{s} = {code}")
-        names[s] = str(s)
+        names[s] = name(s)
+        pr.lines.append(f"{names[s]} = {code}")
     outs = []
     for a, es in low.outputs:
         cols = a.shape.cols
