@@ -265,6 +265,10 @@ def _direct(printer: type, printmethod: str, node: type):
     return getattr(printer, "_print_" + node.__name__, None)
 
 
+class _SymPysDoprint(Exception):
+    """An expression that SymPy's ``doprint`` rewrites before printing (it has an ``re`` node)."""
+
+
 #: numbers as each kind of printer spells them
 _NUMBERS: dict = {}
 
@@ -281,9 +285,31 @@ class Spelling:
     (inside an expression or at the top level: SymPy's Float prints its trailing zeros only at
     the top), is printed once (SymPy prints a Float through mpmath)."""
 
+    def doprint(self, expr, assign_to=None):
+        """SymPy's ``CodePrinter.doprint`` for an expression without ``assign_to``, less its walk
+        over the expression for ``re`` nodes (which it rewrites): an expression that has one, or
+        prints anything SymPy lists as unsupported or as a number constant to declare, is
+        printed again by SymPy's own ``doprint``, so the text is SymPy's in every case."""
+        if assign_to is not None or not isinstance(expr, sp.Basic) or not self._settings.get("human"):
+            return super().doprint(expr, assign_to)
+        self._not_supported = set()
+        self._number_symbols = set()
+        outer, self._lean = getattr(self, "_lean", False), True
+        try:
+            text = self._print(expr)
+        except _SymPysDoprint:
+            text = None
+        finally:
+            self._lean = outer
+        if text is None or self._not_supported or self._number_symbols:
+            return super().doprint(expr)
+        return "\n".join(self._format_code(text.splitlines()))
+
     def _print(self, expr, **kwargs):
         if kwargs:
             return super()._print(expr, **kwargs)
+        if isinstance(expr, sp.re) and getattr(self, "_lean", False):
+            raise _SymPysDoprint
         if getattr(expr, "is_Atom", False):
             if expr.is_Number:  # the same text in every kernel a printer of this kind prints
                 atoms = _NUMBERS

@@ -33,10 +33,13 @@ class CFunction:
 
 
 def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool = True,
-               branches: bool = True) -> CFunction:
+               branches: bool = True, shared: dict | None = None) -> CFunction:
     """The kernel in one precision; ``own_sincos``: sin and cos from the runtime's sincos (else libm's).
     ``branches``: the temporaries by regime (regimes.py: one ``if`` per regime, straight-line code in
-    it); False: in order, every select a ``?:``."""
+    it); False: in order, every select a ``?:``. ``shared``: a dict the calls for one model and the
+    same ``branches`` pass (double, then float), which keeps what does not depend on the precision
+    (the regimes, the sines' and cosines' arguments) from the first for the second."""
+    shared = {} if shared is None else shared
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
     names.update((s, name(s)) for s, _ in model.temps)
@@ -72,7 +75,11 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
                 continue
             # sin a and cos a of each argument a come from one runtime sincos(a), a local of its own
             # declared before the first temporary that reads it (a's own terms come before that one)
-            for a in trig_arguments(item.resolved()) if own_sincos else ():
+            if own_sincos:
+                args = shared.get(item)
+                if args is None:
+                    args = shared[item] = trig_arguments(item.resolved())
+            for a in args if own_sincos else ():
                 if a not in pr.sincos:
                     local = f"sg_sc{len(pr.sincos)}"
                     lines.append((depth, f"const {prefix}__{SINCOS[single]}_t {local} = "
@@ -86,7 +93,10 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
         pr.sincos.clear()
         pr.sincos.update(outer)
 
-    top = regimes(model.temps, outputs) if branches else Block(tuple(Temp(s, e, False) for s, e in model.temps))
+    if "block" not in shared:
+        shared["block"] = (regimes(model.temps, outputs) if branches
+                           else Block(tuple(Temp(s, e, False) for s, e in model.temps)))
+    top = shared["block"]
     block(statement_order(top, set(outputs), inputs) if reorder else top, 0)
     # an output entry's store right after the statement that computes it (the constants' at the end)
     early: dict[int, list[str]] = {}
@@ -260,9 +270,10 @@ class CBackend(Backend):
             model = function_model(low, "sg_o")
             own = model.kernel not in self.libm_sincos
             runtime |= runtime_parts(model, own)
-            double = c_function(model, target.prefix, False, own, self.branches)
+            shared: dict = {}
+            double = c_function(model, target.prefix, False, own, self.branches, shared)
             kernels.append({"double": double,
-                            "single": c_function(model, target.prefix, True, own, self.branches),
+                            "single": c_function(model, target.prefix, True, own, self.branches, shared),
                             "inline": inlinable(model, double),
                             "doc": doc_lines(model)})
         header = f"{target.name}.h"
