@@ -58,8 +58,23 @@ def negative(t: sp.Expr) -> bool:
     with its negation), anything else as SymPy says."""
     if t.is_Mul:
         c = t.args[0]
-        return bool(c.is_Number and c.is_extended_negative)
+        return c.is_Number and negative_number(c)
+    if t.is_Number:
+        return negative_number(t)
     return t.could_extract_minus_sign()
+
+
+def negative_number(c: sp.Number) -> bool:
+    """``c.is_extended_negative`` of a number, read off a Float's or Rational's value for those
+    (SymPy's assumptions deduce every fact of a new number on its first question)."""
+    t = type(c)
+    if t is sp.Float:
+        sign, man, exp, _ = c._mpf_
+        if man or not exp:  # finite (zero included): its sign bit, zero not negative
+            return bool(sign and man)
+    elif isinstance(c, sp.Rational):
+        return c.p < 0
+    return bool(c.is_extended_negative)
 
 
 def is_neg(e: sp.Expr) -> bool:

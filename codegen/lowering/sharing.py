@@ -28,13 +28,14 @@ from collections import Counter
 
 import sympy as sp
 
+from .order import negative
 from .straightline import dependency_order, rename
 
 _key = sp.default_sort_key
 
 
 def _signed(t: sp.Expr) -> tuple[int, sp.Expr]:
-    return (-1, -t) if t.could_extract_minus_sign() else (1, t)
+    return (-1, -t) if negative(t) else (1, t)
 
 
 def _factors(e: sp.Mul) -> tuple[int, list[sp.Expr]]:

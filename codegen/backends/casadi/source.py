@@ -74,7 +74,7 @@ def _quotient_pair(e: sp.Mul) -> tuple:
 
 def _children(e) -> list:
     """The SymPy sub-expressions that ``e``'s CasADi call is built from, in order."""
-    if isinstance(e, sp.Symbol) or e.is_Number or e.is_NumberSymbol or e in (sp.true, sp.false):
+    if isinstance(e, sp.Symbol) or e.is_Number or e.is_NumberSymbol or e is sp.true or e is sp.false:
         return []
     if isinstance(e, sp.Pow):
         b, x = e.args
@@ -118,7 +118,7 @@ class _Printer:
     def _code(self, e) -> str:
         if isinstance(e, sp.Symbol):
             return self.names[e]
-        if e is sp.true or e == sp.true:
+        if e is sp.true:  # a singleton
             return f"{CA}.SX(1)"
         if e is sp.false:
             return f"{CA}.SX(0)"
