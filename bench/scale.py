@@ -30,15 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .targets import SCALE_CPU_TARGETS, SCALE_GROWTH_TARGET
+
 ROOT = Path(__file__).resolve().parents[1]
 #: joints of the serial chains measured
 DEPTHS = (6, 12, 24, 48, 96)
 #: the tree: branches from the root, joints per branch
 TREE = (50, 3)
 SEED = 20240516
-#: the targets, CPU seconds of `screwgen robot … --no-build`
-TARGETS = {24: 30.0, 48: 60.0, "tree": 60.0}
-GROWTH_TARGET = 6.0  # 48 joints cost at most 6x the time of 12
 
 
 def _unit(rng: np.random.Generator) -> np.ndarray:
@@ -167,7 +166,7 @@ def markdown(rows: list[dict]) -> str:
         if "error" in r:
             body.append([r["label"], r["joints"], "—", "—", "—", "—", "—", r["error"]])
             continue
-        target = TARGETS.get(key)
+        target = SCALE_CPU_TARGETS.get(key)
         verdict = "" if target is None else (f"≤ {target:.0f} s " + ("PASS" if r["cpu"] <= target else "FAIL"))
         body.append([r["label"], r["joints"], f"{r['cpu']:.1f}", f"{r['rss_mib']:.0f}", r["ops"],
                      f"{r['ops'] / r['joints']:.0f}", f"{r['compile']:.1f}", verdict])
@@ -175,8 +174,8 @@ def markdown(rows: list[dict]) -> str:
                  "gcc -O2 CPU (s)", "target"], body)
     if cpu.get(12) and cpu.get(48):
         ratio = cpu[48] / cpu[12]
-        out += (f"\n48 joints cost {ratio:.1f}× the CPU time of 12 (4× the joints; target ≤ {GROWTH_TARGET:.0f}×: "
-                + ("PASS" if ratio <= GROWTH_TARGET else "FAIL") + ").\n")
+        out += (f"\n48 joints cost {ratio:.1f}× the CPU time of 12 (4× the joints; target ≤ {SCALE_GROWTH_TARGET:.0f}×: "
+                + ("PASS" if ratio <= SCALE_GROWTH_TARGET else "FAIL") + ").\n")
     return out
 
 

@@ -39,3 +39,8 @@ DYNAMICS_PIN_SPEEDUP = 5.0
 #: CPU seconds to generate the whole dynamics family (kinematics, gravity, dynamics, payload variants)
 #: of a 7-DoF arm, at most.
 DYNAMICS_GENERATION_S = 30.0
+#: CPU seconds (user + system of the child) of `screwgen robot … --no-build` (bench/scale.py): the
+#: 24- and 48-joint generic chains and the tree of 50 branches of 3 joints, at most.
+SCALE_CPU_TARGETS = {24: 30.0, 48: 60.0, "tree": 60.0}
+#: 48 joints cost at most this many times the CPU seconds of 12 (4× the joints).
+SCALE_GROWTH_TARGET = 6.0
