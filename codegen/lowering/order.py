@@ -32,7 +32,7 @@ import functools
 import sympy as sp
 from sympy.printing.precedence import PRECEDENCE, precedence
 
-_ADD, _MUL = PRECEDENCE["Add"], PRECEDENCE["Mul"]
+_ADD, _MUL, _ATOM = PRECEDENCE["Add"], PRECEDENCE["Mul"], PRECEDENCE["Atom"]
 
 
 def add(a: sp.Expr, b: sp.Expr) -> sp.Add:
@@ -258,6 +258,8 @@ def _precedence(e: sp.Expr) -> int:
     is Add's when its first factor is a negative number (SymPy asks ``could_extract_minus_sign``,
     which builds −e), else Mul's."""
     t = type(e)
+    if t is sp.Symbol:
+        return _ATOM
     if t is sp.Add:
         return _ADD
     if t is sp.Mul and not any(isinstance(a, sp.Function) and hasattr(a, "precedence") for a in e.args):

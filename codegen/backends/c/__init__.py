@@ -38,7 +38,8 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
     ``branches``: the temporaries by regime (regimes.py: one ``if`` per regime, straight-line code in
     it); False: in order, every select a ``?:``. ``shared``: a dict the calls for one model and the
     same ``branches`` pass (double, then float), which keeps what does not depend on the precision
-    (the regimes, the sines' and cosines' arguments) from the first for the second."""
+    (the regimes, the statements' order, the sines' and cosines' arguments) from the first for the
+    second."""
     shared = {} if shared is None else shared
     scalar = "float" if single else "double"
     names = {e: f"{param}[{idx}]" for e, param, idx in model.entries}  # a scalar is a pointer to one number too
@@ -97,7 +98,9 @@ def c_function(model: FunctionModel, prefix: str, single: bool, own_sincos: bool
         shared["block"] = (regimes(model.temps, outputs) if branches
                            else Block(tuple(Temp(s, e, False) for s, e in model.temps)))
     top = shared["block"]
-    block(statement_order(top, set(outputs), inputs) if reorder else top, 0)
+    if reorder and "ordered" not in shared:
+        shared["ordered"] = statement_order(top, set(outputs), inputs)
+    block(shared["ordered"] if reorder else top, 0)
     # an output entry's store right after the statement that computes it (the constants' at the end)
     early: dict[int, list[str]] = {}
     stores = []
