@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .multibody import RigidBodyTree, Step, inline, twist_to_child, twist_to_parent, wrench_to_parent
-from . import so3
+from . import se3, so3
 from .chain import product as _mul
 from .spatial_inertia import ad_apply, dot
 
@@ -168,6 +168,17 @@ def inverse_dynamics(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, q_ddo
     return tree.per_coordinate(Matrix(tau))
 
 
+def meeting_frames(tree: RigidBodyTree, joints: Sequence, body: int, earlier: int) -> list[int]:
+    """Where :func:`bias_acceleration`'s passes may meet (indices into ``tree.path(body)``): its
+    default, the first of the path's last bodies that turn about one point, and up to ``earlier``
+    joints before it."""
+    path = tree.path(body)
+    g = len(path) - 1
+    while g > 0 and _shares_origin(joints[path[g]]):
+        g -= 1
+    return list(range(g, max(g - earlier, 0) - 1, -1))
+
+
 def _shares_origin(joint) -> bool:
     """The joint moves its body about its parent's origin: no offset, and a turn through the origin
     (both stages translate by 0), so the body's twist is its parent's plus its own axis, at one point."""
@@ -175,7 +186,7 @@ def _shares_origin(joint) -> bool:
 
 
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
-                      step: Step = inline, hub: bool = True) -> tuple[Matrix, Matrix, Matrix]:
+                      step: Step = inline, hub: bool = True, meet: int | None = None) -> tuple[Matrix, Matrix, Matrix]:
     """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
     * A_b = J̇_b q̇, the rate of F's body twist (H⁻¹Ḣ = (J_b q̇)~): Ad_{H_F⁻¹} Ṫ_body;
@@ -187,40 +198,91 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
       acceleration of its point p_F, v̇ + ω̇ × p_F + ω × (v + ω × p_F) for (ω, v) = T_body and
       (ω̇, v̇) = Ṫ_body (no R_F: a free vector), rotated to the root link by link.
 
-    With ``hub``, the last bodies of the path that turn about their parent's origin (a spherical
-    wrist) are not carried one by one: in the axes of the first body h whose origin they share, each
-    one's twist is its parent's plus its axis U_j θ̇_j (U_j = Ad_{R} X_j, R the rotation from the
-    joint's frame to h's axes) and its rate its parent's plus ad_{T} U_j θ̇_j (the recursion of
-    :class:`Spatial` with pure rotations, dynamics:frame-independence); A_s and a leave from h, and
-    only Ṫ is turned out to the body's frame for A_b (p_F turned in, once, for a). Fewer rotations:
-    Talos's arm 337 → 312 operations.
+    The outward pass (T, Ṫ link by link, :class:`Spatial`) and the inward one (A_s and a carried to
+    the root) meet in the frame O_h of one joint h of the path: the joint's frame before its own turn
+    E_h = exp([X_h] θ_h) (L_h = O_h E_h). There, with T_in, Ṫ_in the parent's twist and rate, the
+    joints from h to ``body`` are summed in one frame (:class:`Spatial`'s recursion in O_h's frame,
+    dynamics:frame-independence): T = T_in + Σ_j U_j θ̇_j, Ṫ = Ṫ_in + Σ_j ad_{T_in + W_<j} U_j θ̇_j, U_j
+    joint j's axis in O_h's frame and W_<j the sum of those before it; if every U_j turns about O_h's
+    origin (a spherical wrist), the sum's linear part is v_in × Σ u_j (dynamics:wrist-sum). Then
+
+    * A_b: Ṫ taken at F's origin p (in O_h's frame), (ω̇, v̇ + ω̇ × p), whose two vectors only turn
+      on the way out to F's axes (Ad_{H⁻¹} = a turn after a translation);
+    * a = (v̇ + ω̇ × p) + ω × (v + ω × p), its first term shared with A_b;
+    * A_s = Ad_{O_h} Ṫ, and A_s and a carried to the root joint by joint.
+
+    Meeting at O_h rather than in the body's frame spares the turn E_h of T and Ṫ on the way out and
+    of A_s and a on the way back: Ṫ is turned once, for A_b. ``meet`` is the index of h in
+    ``tree.path(body)``; by default (and with ``hub``) the first of the path's last bodies that turn
+    about one point (:func:`meeting_frames`), without ``hub`` the body itself. UR5's tool0, Panda's
+    hand and Talos's fingertip: 323 → 293, 377 → 334 (meeting at joint 6), 312 → 294 operations.
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
     g = len(path) - 1
-    while hub and g > 0 and _shares_origin(joints[path[g]]):
-        g -= 1
-    members = path[g + 1:]
-    S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g + 1], step=step)
-    T, Td = S[path[g]].T, S[path[g]].T_dot
-    p = H_F[:3, 3]
-    for n, j in enumerate(members):  # in the hub's axes
-        U = twist_to_parent(joints[j].origin, tree.axis(j))  # the joint's own turn leaves its axis fixed
-        for m in reversed(members[:n]):
+    if meet is not None:
+        if not 0 <= meet < len(path):
+            raise ValueError(f"bias_acceleration: meet {meet} is not an index of the path's {len(path)} bodies")
+        g = meet
+    else:
+        while hub and g > 0 and _shares_origin(joints[path[g]]):
+            g -= 1
+    h, later = path[g], path[g + 1:]
+    J = joints[h]
+    O, E = J.origin, J.exp
+    # In O_h (joint h's frame before its own turn): the parent's twist and rate,
+    up = path[g - 1] if g > 0 else None
+    if up is None:
+        T_in, Td_in = sp.zeros(6, 1), sp.zeros(6, 1)
+    else:
+        S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g], step=step)
+        T_in = step(f"hTi{h}", twist_to_child(O, S[up].T))
+        Td_in = twist_to_child(O, S[up].T_dot)
+    # joint h's axis and the later joints' (exp([X]θ) leaves X fixed; theirs carried through the
+    # joints between, then E_h) at their rates,
+    Us = [tree.axis(h) * tree.rate(h, q_dot)]
+    for n, j in enumerate(later):
+        U = twist_to_parent(joints[j].origin, tree.axis(j))
+        for m in reversed(later[:n]):
             U = joints[m].twist_to_parent(U)
-        Ud = step(f"hU{j}", U) * tree.rate(j, q_dot)
-        Td = step(f"hTd{j}", Td + ad_apply(T, Ud))
-        T = step(f"hT{j}", T + Ud)
-    Tb, Tdb = T, Td
-    for j in members:
-        Tdb = step(f"hA{j}", joints[j].twist_to_child(Tdb))
-    for j in reversed(members):
-        p = step(f"hp{j}", joints[j].rotation_to_parent(p))
-    Ab = twist_to_child(H_F, Tdb)
-    w, v, wd, vd = Tb[:3, 0], Tb[3:, 0], Td[:3, 0], Td[3:, 0]
-    a = vd + wd.cross(p) + w.cross(v + w.cross(p))
-    As = Td
-    for i in reversed(path[:g + 1]):
+        Us.append(step(f"hU{j}", twist_to_parent(E, U)) * tree.rate(j, q_dot))
+    # and the body's twist and rate (docstring); when every U_j turns about O_h's origin, the
+    # linear part of the rate's sum is one cross product (dynamics:wrist-sum).
+    w_acc, wd = T_in[:3, 0], Td_in[:3, 0]
+    if all(_zero(U[3:, 0]) for U in Us):
+        w_rel = sp.zeros(3, 1)
+        for U in Us:
+            wd = wd + w_acc.cross(U[:3, 0])
+            w_acc = step(f"hw{h}", w_acc + U[:3, 0])
+            w_rel = w_rel + U[:3, 0]
+        T = Matrix.vstack(w_acc, T_in[3:, 0])
+        Td = step(f"hTd{h}", Matrix.vstack(wd, Td_in[3:, 0] + T_in[3:, 0].cross(step(f"hwr{h}", w_rel))))
+    else:
+        T, Td = T_in, Td_in
+        for U in Us:
+            Td = Td + ad_apply(T, U)
+            T = step(f"hT{h}", T + U)
+        Td = step(f"hTd{h}", Td)
+    # F's origin in O_h's frame: through the later joints' and E_h's motions
+    p = H_F[:3, 3]
+    for j in reversed(later):
+        L = joints[j].pose()
+        p = step(f"hp{j}", _mul(L[:3, :3], p) + L[:3, 3])
+    p = step(f"hpE{h}", _mul(E[:3, :3], p) + E[:3, 3])
+    w, v, wd, vd = T[:3, 0], T[3:, 0], Td[:3, 0], Td[3:, 0]
+    # A_b: Ṫ taken at F's origin, whose components only turn on the way out to F's axes
+    vdp = step("hvp", vd + wd.cross(p))
+    Tdb = Matrix.vstack(wd, vdp)
+    Tdb = step(f"hAE{h}", _rotate_to_child(E[:3, :3], Tdb))
+    for j in later:
+        (RO, _), (RE, _) = joints[j].stages
+        Tdb = step(f"hA{j}", _rotate_to_child(RE, _rotate_to_child(RO, Tdb)))
+    Ab = _rotate_to_child(H_F[:3, :3], Tdb)
+    a = vdp + w.cross(v + w.cross(p))
+    # A_s and a: through O_h, then joint by joint to the root
+    As = twist_to_parent(O, step(f"As{h}", Td))
+    a = _mul(O[:3, :3], step(f"ac{h}", a))
+    for i in reversed(path[:g]):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)
         As = joints[i].twist_to_parent(As, lambda M, i=i: step(f"Ase{i}", M))
@@ -228,4 +290,9 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     return As, Ab, a
 
 
-__all__ = ["Spatial", "Classical", "motions", "inverse_dynamics", "bias_acceleration"]
+def _rotate_to_child(R: Matrix, X: Matrix) -> Matrix:
+    """Both 3-vectors of a 6-vector in the axes turned by R (Rᵀ x): a screw taken at a point that does not move."""
+    return Matrix.vstack(_mul(R.T, X[:3, 0]), _mul(R.T, X[3:, 0]))
+
+
+__all__ = ["Spatial", "Classical", "motions", "inverse_dynamics", "bias_acceleration", "meeting_frames"]

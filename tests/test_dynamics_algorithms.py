@@ -139,7 +139,6 @@ def test_dynamics_match_pinocchio(robot, seed):
         _close(_arr(qdd).ravel(), refs["aba"], f"{label} forward dynamics")
     if frame is not None:
         body, H = _frame(model, frame)
-        As, Ab, acc = rnea.bias_acceleration(tree, joints, _col(v), body, H)
         pin.forwardKinematics(model, data, q, v, np.zeros(n))
         pin.updateFramePlacements(model, data)
         fid = model.getFrameId(frame)
@@ -147,10 +146,15 @@ def test_dynamics_match_pinocchio(robot, seed):
         def wv(m):
             return np.r_[m.angular, m.linear]
 
-        _close(_arr(Ab).ravel(), wv(pin.getFrameAcceleration(model, data, fid, pin.LOCAL)), "J̇_b q̇")
-        _close(_arr(As).ravel(), wv(pin.getFrameAcceleration(model, data, fid, pin.WORLD)), "J̇_s q̇")
-        _close(_arr(acc).ravel(), pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear,
-               "classical acceleration")
+        ref_b = wv(pin.getFrameAcceleration(model, data, fid, pin.LOCAL))
+        ref_s = wv(pin.getFrameAcceleration(model, data, fid, pin.WORLD))
+        ref_a = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+        # every frame the outward and inward passes may meet at, the default (None) included
+        for meet in (None, *range(len(tree.path(body)))):
+            As, Ab, acc = rnea.bias_acceleration(tree, joints, _col(v), body, H, meet=meet)
+            _close(_arr(Ab).ravel(), ref_b, f"J̇_b q̇ (meeting at {meet})")
+            _close(_arr(As).ravel(), ref_s, f"J̇_s q̇ (meeting at {meet})")
+            _close(_arr(acc).ravel(), ref_a, f"classical acceleration (meeting at {meet})")
 
 
 def test_regrouping_clears_parameters(robot):

@@ -37,7 +37,7 @@ CLAIMS_CORIOLIS = CLAIMS_COMMON + ("dynamics:inertia-rate", "dynamics:christoffe
 CLAIMS_FORWARD = CLAIMS_RNEA + CLAIMS_MASS[len(CLAIMS_COMMON):] + ("dynamics:ltdl", "dynamics:forward-inverse")
 CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",
                             "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide",
-                            "dynamics:turn-into-joint")
+                            "dynamics:turn-into-joint", "dynamics:wrist-sum")
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 
 
@@ -45,6 +45,9 @@ CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 #: F's the n-th; None: the frames as they are): offsets weighed evenly, moved toward the tip (where the
 #: twists are dense anyway), and that with F's offset costlier (it enters A_b and the point's
 #: acceleration). Toward the root was tried: never fewer operations on UR5, Panda or Talos's arm.
+#: How many frames before the default one (:func:`.rnea.meeting_frames`) the outward and inward
+#: passes of F_bias_acceleration may meet at (each a candidate counted like the slides).
+MEETINGS = 2
 SLIDES = (None, lambda k, n: 1, lambda k, n: 2 - k / 16, lambda k, n: 2 - k / 16 + 2 * (k == n))
 
 
@@ -181,11 +184,12 @@ def _frame_specs(tree, joints_at, steps, fname: str, ident: str, k: int, H, Q, V
         best = None
         for weight in SLIDES:
             js, H_F = (joints, H_F0) if weight is None else slid_along_axes(tree, joints, path, H_F0, weight)
-            s, step = steps()
-            out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step)
-            ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])
-            if best is None or ops < best[0]:
-                best = (ops, s, out)
+            for meet in rnea.meeting_frames(tree, js, k, MEETINGS):
+                s, step = steps()
+                out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step, meet=meet)
+                ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])
+                if best is None or ops < best[0]:
+                    best = (ops, s, out)
         _, s, out = best
         return s.result(*out)
 

@@ -45,6 +45,10 @@ class RootFrame:
 
     stages = ((sp.eye(3), sp.zeros(3, 1)), (sp.eye(3), sp.zeros(3, 1)))
     origin = sp.eye(4)
+    exp = sp.eye(4)
+
+    def pose(self):
+        return sp.eye(4)
 
     def twist_to_child(self, T):
         return T
@@ -656,10 +660,9 @@ def frame_independence():
        r"acceleration $\ddot p$ of $F$'s origin in the root frame",
        method=r"On the generic 3-joint chain in the root frame, $F$ the last link's frame: $A_s - \sum_j D(S_j)\dot q_j$ "
               r"($J_s$'s columns are the $S_j$; $D$ the time derivative of the module docstring), $A_b - A_s$ and "
-              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials, both carried link by link and with the "
-              r"hub (in the root frame every joint turns about the root's origin, so the last two are accumulated in "
-              r"the first one's axes). On a generic one-joint chain with $F$ at a "
-              r"pose $H_F = (R, p)$ ($R$ of a unit quaternion, modulo $|q|^2 - 1$): $A_s - D(S)\dot q$, "
+              r"$a - (\dot v_s + \omega_s \times v_s)$ are zero polynomials, with the outward and inward passes "
+              r"meeting at each of the three joints (the joints after it summed in its frame). On the generic two-joint chain with $F$ at a "
+              r"pose $H_F = (R, p)$ of the second link, meeting at either joint ($R$ of a unit quaternion, modulo $|q|^2 - 1$): $A_s - D(S)\dot q$, "
               r"$A_b - Ad_{H_F^{-1}} A_s$ and $a - (\dot v_s + \dot\omega_s\times p + \omega_s\times(v_s + "
               r"\omega_s\times p))$ ($\ddot p$ from $\dot p = v_s + \omega_s\times p$) reduce to 0.",
        uses=("dynamics:adjoint-rate", "dynamics:transports"), budget=2.0)
@@ -670,23 +673,49 @@ def bias_acceleration():
     for j in c.path(2):
         Js_rate += Matrix([c.apply(rates, c.poly(x)).as_expr() for x in c.S[j]]) * c.qd[j]
     V = c.twist(2)
-    for hub in (False, True):  # link by link; in the hub's axes (in the root frame every joint shares its origin)
-        As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), hub=hub)
-        _same(c, As, Js_rate, f"A_s = J̇_s q̇ (hub={hub})")
-        _same(c, Ab, As, f"A_b = A_s at the root frame (hub={hub})")
-        _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin (hub={hub})")
-    # F at a generic pose on a one-joint chain: the body quantities of F, and its origin's acceleration
-    one = Chain((-1,))
+    # the passes meeting at each joint (in the root frame every joint shares its origin: 0 is the hub)
+    for meet in (0, 1, 2):
+        As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), meet=meet)
+        _same(c, As, Js_rate, f"A_s = J̇_s q̇ (meeting at {meet})")
+        _same(c, Ab, As, f"A_b = A_s at the root frame (meeting at {meet})")
+        _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin (meeting at {meet})")
+    # F at a generic pose on a two-joint chain: the body quantities of F, and its origin's acceleration
+    two = Chain((-1, 0))
     H, unit, q = _unit_pose("f")
-    As, Ab, a = rnea.bias_acceleration(one.tree, one.joints, one.qd, 0, H)
-    Rg, *_ = ring([*one._gens, *q, *se3.translation(H)], QQ)
-    Js_rate = Matrix([one.apply(one._rates, one.poly(x)).as_expr() for x in one.S[0]]) * one.qd[0]
+    Rg, *_ = ring([*two._gens, *q, *se3.translation(H)], QQ)
+    Js_rate = sp.zeros(6, 1)
+    for j in (0, 1):
+        Js_rate += Matrix([two.apply(two._rates, two.poly(x)).as_expr() for x in two.S[j]]) * two.qd[j]
     _, Adi = _adjoint_unit(H)
-    V, p = one.twist(0), se3.translation(H)
+    V, p = two.twist(1), se3.translation(H)
     w, v = V[:3, 0], V[3:, 0]
-    pdd = As[3:, 0] + As[:3, 0].cross(p) + w.cross(v + w.cross(p))
-    _zero_modulo_unit(Rg, [*(As - Js_rate), *(Ab - Adi * As), *(a - pdd)], unit,
-                      "F at a pose H_F: A_s, A_b = Ad_{H_F⁻¹} A_s, a = p̈")
+    for meet in (0, 1):
+        As, Ab, a = rnea.bias_acceleration(two.tree, two.joints, two.qd, 1, H, meet=meet)
+        pdd = As[3:, 0] + As[:3, 0].cross(p) + w.cross(v + w.cross(p))
+        _zero_modulo_unit(Rg, [*(As - Js_rate), *(Ab - Adi * As), *(a - pdd)], unit,
+                          f"F at a pose H_F: A_s, A_b = Ad_{{H_F⁻¹}} A_s, a = p̈ (meeting at {meet})")
+
+
+@claim("dynamics:wrist-sum",
+       r"(lemma) joints that turn about one point, summed in a frame at that point: for $U_j = (u_j, 0)$ and "
+       r"$W_{<j} = \sum_{i<j} U_i$, $\sum_j ad_{T + W_{<j}} U_j = (\sum_j (\omega + w_{<j}) \times u_j,\ "
+       r"v \times \sum_j u_j)$ for $T = (\omega, v)$: the linear part is one cross product "
+       r"(`rnea.bias_acceleration`'s wrist)",
+       method=r"Symbolic $\omega$, $v$ and three $u_j$: the difference of the two sides is the zero vector.",
+       budget=2.0)
+def wrist_sum():
+    w, v = pz.vector("w"), pz.vector("v")
+    us = [pz.vector(f"u{j}_") for j in range(3)]
+    T = Matrix.vstack(w, v)
+    lhs, W = sp.zeros(6, 1), sp.zeros(6, 1)
+    ang, acc = sp.zeros(3, 1), sp.zeros(3, 1)
+    for u in us:
+        U = Matrix.vstack(u, sp.zeros(3, 1))
+        lhs += ad_apply(T + W, U)
+        ang += (w + acc).cross(u)
+        W, acc = W + U, acc + u
+    rhs = Matrix.vstack(ang, v.cross(acc))
+    ck.require_equal((lhs - rhs).applyfunc(sp.expand), sp.zeros(6, 1), "Σ ad_{T + W_<j} U_j, linear part v × Σ u_j")
 
 
 @claim("dynamics:axis-slide",
