@@ -199,23 +199,25 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
       (ω̇, v̇) = Ṫ_body (no R_F: a free vector), rotated to the root link by link.
 
     The outward pass (T, Ṫ link by link, :class:`Spatial`) and the inward one (A_s and a carried to
-    the root) meet in the frame O_h of one joint h of the path: the joint's frame before its own turn
-    E_h = exp([X_h] θ_h) (L_h = O_h E_h). There, with T_in, Ṫ_in the parent's twist and rate, the
-    joints from h to ``body`` are summed in one frame (:class:`Spatial`'s recursion in O_h's frame,
-    dynamics:frame-independence): T = T_in + Σ_j U_j θ̇_j, Ṫ = Ṫ_in + Σ_j ad_{T_in + W_<j} U_j θ̇_j, U_j
-    joint j's axis in O_h's frame and W_<j the sum of those before it; if every U_j turns about O_h's
-    origin (a spherical wrist), the sum's linear part is v_in × Σ u_j (dynamics:wrist-sum). Then
+    the root) meet at one joint h of the path, L_h = O_h E_h with E_h = exp([X_h] θ_h) its own turn.
+    In O_h's frame, with T_in the parent's twist there, the joints from h to ``body`` are summed in
+    one frame (:class:`Spatial`'s recursion in O_h's frame, dynamics:frame-independence):
+    T = T_in + Σ_j U_j θ̇_j and Ṫ = Ṫ_in + D, D = Σ_j ad_{T_in + W_<j} U_j θ̇_j, with U_j joint j's axis
+    in O_h's frame and W_<j the sum of those before it; if every U_j turns about O_h's origin (a
+    spherical wrist), D's linear part is v_in × Σ u_j (dynamics:wrist-sum). The rate in the parent's
+    frame is then A = Ṫ_λ + Ad_{O_h} D: the parent's own rate never crosses O_h. From A and p, F's
+    origin in the parent's frame:
 
-    * A_b: Ṫ taken at F's origin p (in O_h's frame), (ω̇, v̇ + ω̇ × p), whose two vectors only turn
-      on the way out to F's axes (Ad_{H⁻¹} = a turn after a translation);
-    * a = (v̇ + ω̇ × p) + ω × (v + ω × p), its first term shared with A_b;
-    * A_s = Ad_{O_h} Ṫ, and A_s and a carried to the root joint by joint.
+    * A_b: the rate taken at F's origin, (ω̇, v̇ + ω̇ × p), whose two vectors only turn on the way out
+      to F's axes (Ad_{H⁻¹} is a translation, then a turn);
+    * a = (v̇ + ω̇ × p) + ω × v_F, its first term shared with A_b, v_F F's origin's velocity;
+    * A_s = A carried to the root joint by joint, and a likewise.
 
     Meeting at O_h rather than in the body's frame spares the turn E_h of T and Ṫ on the way out and
-    of A_s and a on the way back: Ṫ is turned once, for A_b. ``meet`` is the index of h in
+    of A_s and a on the way back: the rate is turned once, for A_b. ``meet`` is the index of h in
     ``tree.path(body)``; by default (and with ``hub``) the first of the path's last bodies that turn
     about one point (:func:`meeting_frames`), without ``hub`` the body itself. UR5's tool0, Panda's
-    hand and Talos's fingertip: 323 → 293, 377 → 334 (meeting at joint 6), 312 → 294 operations.
+    hand and Talos's fingertip: 323 → 293, 377 → 333 (meeting at joint 6), 312 → 290 operations.
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
@@ -230,14 +232,14 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     h, later = path[g], path[g + 1:]
     J = joints[h]
     O, E = J.origin, J.exp
-    # In O_h (joint h's frame before its own turn): the parent's twist and rate,
+    # In O_h (joint h's frame before its own turn): the parent's twist,
     up = path[g - 1] if g > 0 else None
     if up is None:
-        T_in, Td_in = sp.zeros(6, 1), sp.zeros(6, 1)
+        T_in, Td_up = sp.zeros(6, 1), sp.zeros(6, 1)
     else:
         S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g], step=step)
         T_in = step(f"hTi{h}", twist_to_child(O, S[up].T))
-        Td_in = twist_to_child(O, S[up].T_dot)
+        Td_up = S[up].T_dot
     # joint h's axis and the later joints' (exp([X]θ) leaves X fixed; theirs carried through the
     # joints between, then E_h) at their rates,
     Us = [tree.axis(h) * tree.rate(h, q_dot)]
@@ -246,42 +248,47 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
         for m in reversed(later[:n]):
             U = joints[m].twist_to_parent(U)
         Us.append(step(f"hU{j}", twist_to_parent(E, U)) * tree.rate(j, q_dot))
-    # and the body's twist and rate (docstring); when every U_j turns about O_h's origin, the
-    # linear part of the rate's sum is one cross product (dynamics:wrist-sum).
-    w_acc, wd = T_in[:3, 0], Td_in[:3, 0]
+    # the body's twist T = T_in + Σ U_j θ̇_j and its rate's part from these joints,
+    # Σ_j ad_{T_in + W_<j} U_j θ̇_j (docstring); when every U_j turns about O_h's origin, the sum's
+    # linear part is one cross product (dynamics:wrist-sum).
     if all(_zero(U[3:, 0]) for U in Us):
-        w_rel = sp.zeros(3, 1)
+        w_acc, dw, w_rel = T_in[:3, 0], sp.zeros(3, 1), sp.zeros(3, 1)
         for U in Us:
-            wd = wd + w_acc.cross(U[:3, 0])
+            dw = dw + w_acc.cross(U[:3, 0])
             w_acc = step(f"hw{h}", w_acc + U[:3, 0])
             w_rel = w_rel + U[:3, 0]
         T = Matrix.vstack(w_acc, T_in[3:, 0])
-        Td = step(f"hTd{h}", Matrix.vstack(wd, Td_in[3:, 0] + T_in[3:, 0].cross(step(f"hwr{h}", w_rel))))
+        dTd = Matrix.vstack(dw, T_in[3:, 0].cross(step(f"hwr{h}", w_rel)))
     else:
-        T, Td = T_in, Td_in
+        T, dTd = T_in, sp.zeros(6, 1)
         for U in Us:
-            Td = Td + ad_apply(T, U)
+            dTd = dTd + ad_apply(T, U)
             T = step(f"hT{h}", T + U)
-        Td = step(f"hTd{h}", Td)
-    # F's origin in O_h's frame: through the later joints' and E_h's motions
+    # The body's rate in the parent's frame: the parent's own plus that part carried through O_h
+    # (the parent's rate never crosses O_h), and F's origin there, through the later joints, E_h, O_h
+    A = step(f"hA{h}", Td_up + twist_to_parent(O, step(f"hdT{h}", dTd)))
     p = H_F[:3, 3]
     for j in reversed(later):
         L = joints[j].pose()
         p = step(f"hp{j}", _mul(L[:3, :3], p) + L[:3, 3])
-    p = step(f"hpE{h}", _mul(E[:3, :3], p) + E[:3, 3])
-    w, v, wd, vd = T[:3, 0], T[3:, 0], Td[:3, 0], Td[3:, 0]
-    # A_b: Ṫ taken at F's origin, whose components only turn on the way out to F's axes
-    vdp = step("hvp", vd + wd.cross(p))
+    p_h = step(f"hpE{h}", _mul(E[:3, :3], p) + E[:3, 3])
+    p = step(f"hpO{h}", _mul(O[:3, :3], p_h) + O[:3, 3])
+    # A_b: the rate taken at F's origin, whose two vectors only turn on the way out to F's axes
+    wd = A[:3, 0]
+    vdp = step("hvp", A[3:, 0] + wd.cross(p))
     Tdb = Matrix.vstack(wd, vdp)
-    Tdb = step(f"hAE{h}", _rotate_to_child(E[:3, :3], Tdb))
+    for R in (O[:3, :3], E[:3, :3]):
+        Tdb = step(f"hAE{h}", _rotate_to_child(R, Tdb))
     for j in later:
         (RO, _), (RE, _) = joints[j].stages
         Tdb = step(f"hA{j}", _rotate_to_child(RE, _rotate_to_child(RO, Tdb)))
     Ab = _rotate_to_child(H_F[:3, :3], Tdb)
-    a = vdp + w.cross(v + w.cross(p))
-    # A_s and a: through O_h, then joint by joint to the root
-    As = twist_to_parent(O, step(f"As{h}", Td))
-    a = _mul(O[:3, :3], step(f"ac{h}", a))
+    # a: F's origin's velocity (from O_h's origin's, in O_h's axes) turned to the parent's axes
+    w, v = T[:3, 0], T[3:, 0]
+    RO = O[:3, :3]
+    a = vdp + _mul(RO, w).cross(_mul(RO, step(f"hvF{h}", v + w.cross(p_h))))
+    # A_s and a: from the parent's frame joint by joint to the root
+    As = A
     for i in reversed(path[:g]):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)
