@@ -37,8 +37,10 @@ def header(ctx: Context, seconds: float) -> str:
         "CasADi's generated C, the driver); separate objects, no LTO, linked into one executable (the exp and log "
         f"section has its own flags, `{' '.join(explog.CFLAGS)}`, for every translation unit, Pinocchio's C++ included)",
         f"- Python {m['python']}, NumPy {m['numpy']}, SymPy {m['sympy']}, CasADi {m['casadi']}",
-        f"- C timing: `clock_gettime(CLOCK_MONOTONIC)`, {c_kernels.POOL} random valid input sets per kernel (SE3 "
-        f"arguments are real rigid transforms), compiler barrier after every call, median of {c_kernels.RUNS} runs",
+        f"- C timing: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` (the driver thread's CPU time), {c_kernels.POOL} random "
+        "valid input sets per kernel (SE3 arguments are real rigid transforms), compiler barrier after every call, "
+        f"the median of {c_kernels.RUNS} rounds, each one run of ≈{c_kernels.RUN_NS / 1e3:.0f} µs of every variant "
+        "of every kernel (bench/c_kernels.py)",
         f"- NumPy: N = {numpy_batch.N:,}, median of {numpy_batch.RUNS} interleaved runs",
         f"- Kernels: {len(ctx.kernels)} (every kernel of `chapter_kernels()`); whole benchmark took {seconds:.0f} s",
     ]

@@ -5,10 +5,26 @@ The driver is generated per run: for each kernel a pool of POOL random valid inp
 transforms for SE3), stored row-major for screwgen and column-major for CasADi. A timed run calls
 one implementation ``iters`` times over the pool, with a compiler barrier after every call and the
 outputs read into a volatile sink; the implementations live in other translation units (no LTO),
-so no call can be inlined or hoisted. Per kernel, the four variants (ours double, CasADi double,
-ours float, CasADi float) alternate run by run, RUNS times, and the median is reported. ``iters`` is
-calibrated so one run of screwgen's double kernel takes about RUN_NS. CasADi's work arrays come
-from the generated ``<name>_work``; its float code is its own ``casadi_real=float`` generation.
+so no call can be inlined or hoisted. CasADi's work arrays come from the generated ``<name>_work``;
+its float code is its own ``casadi_real=float`` generation.
+
+How a time is measured (TIMING_C, the one method of every C section: this one, the chapter peers,
+exp/log, trig, the inline header, the robot, gravity and dynamics tables), so that a busy machine
+gets the figures, and the verdicts, of a quiet one:
+
+- the clock is the CPU time of the driver's thread (``CLOCK_THREAD_CPUTIME_ID``), not wall time:
+  while the thread is preempted by another process (the machine's other jobs) its clock stops;
+  the clock's own cost (the median of 31 back-to-back readings) is taken off every run;
+- a run is short, about RUN_NS of CPU time (``iters``, a multiple of POOL, calibrated per variant),
+  and starts with POOL untimed calls, so the code and its inputs are back in the caches after the
+  other variants' runs;
+- RUNS rounds, each timing every variant of every kernel once (within a kernel the variants'
+  order rotates round by round): a slow spell of the machine lands on all variants alike, not on
+  one kernel's runs;
+- the figure is the median over the rounds of ns per call, and a ratio is the ratio of two such
+  medians from the same rounds. A run that a context switch or an interrupt hit (its caches
+  refilled) is an outlier the median ignores; :func:`spread` gives the runs' interquartile range
+  relative to the median, the table's note its largest.
 
 Each build is first checked numerically: the four variants on input set 0, against each other
 (CasADi's output transposed back from column-major) and against screwgen's NumPy kernel.
@@ -33,9 +49,9 @@ from .report import gmean, table
 
 CC = os.environ.get("CC", "cc")
 CFLAGS = ["-O2"]  # the same plain flags for every translation unit: portable and reproducible
-RUNS = 7
+RUNS = 101  # rounds: each times every variant of every kernel once
 POOL = 8
-RUN_NS = 5e6
+RUN_NS = 2e5  # CPU ns of one timed run
 VARIANTS = ("sg_d", "cas_d", "sg_f", "cas_f")
 CALLGRIND_CALLS = 1000
 
@@ -118,13 +134,10 @@ class Build:
             "#define _POSIX_C_SOURCE 199309L",
             f'#include "{self.name}.h"',
             "#include <math.h>", "#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>",
-            "#include <time.h>",
             "typedef long long int casadi_int;",
             f"#define POOL {POOL}",
             '#define BARRIER() __asm__ __volatile__("" ::: "memory")',
             "static volatile double sink;",
-            "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
-            " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }",
             "static void *work(casadi_int n, size_t sz) { return calloc((size_t)(n > 0 ? n : 1), sz); }",
             "typedef struct { const char *name; void (*setup)(void); "
             f"void (*run[{len(self.variants)}])(long); void (*dump)(void); }} bench_t;",
@@ -232,11 +245,10 @@ class Build:
         return errors
 
     def time(self) -> dict[str, dict[str, float]]:
-        """Median ns/call per kernel and variant."""
-        res: dict[str, dict[str, float]] = {}
-        for (n, v), xs in timed_samples(_run([str(self.exe), "time"], self.dir)).items():
-            res.setdefault(n, {})[v] = statistics.median(xs)
-        return res
+        """Median ns/call per kernel and variant (the module docstring's method); the runs' samples
+        stay in ``self.samples`` ((kernel, variant) -> ns per call, round by round)."""
+        self.samples = timed_samples(_run([str(self.exe), "time"], self.dir))
+        return medians(self.samples)
 
     def callgrind(self, names: list[str]) -> dict[str, dict[str, float]] | None:
         """Instructions per call (callgrind Ir, inclusive) per kernel and variant; None without valgrind."""
@@ -253,6 +265,18 @@ class Build:
                 if fn in incl:
                     res[n][v] = incl[fn] / CALLGRIND_CALLS
         return res
+
+
+def code_bytes(build: "Build", names: list[str]) -> dict[str, int]:
+    """kernel -> bytes of screwgen's double function in the build's object (``nm -S``; {} without nm)."""
+    if shutil.which("nm") is None:
+        return {}
+    sizes = {}
+    for line in _run(["nm", "-S", f"{build.name}.o"], build.dir).splitlines():
+        p = line.split()
+        if len(p) == 4 and p[2] in "Tt":
+            sizes[p[3]] = int(p[1], 16)
+    return {n: sizes[f"{build.prefix}_{n}"] for n in names if f"{build.prefix}_{n}" in sizes}
 
 
 def callgrind_inclusive(cmd: list[str], cwd: Path, tag: str = "out") -> dict[str, int] | None:
@@ -288,6 +312,42 @@ def timed_samples(text: str) -> dict[tuple[str, str], list[float]]:
     return samples
 
 
+def method(what: str = "variants") -> str:
+    """The timing method in a caption's words: ``what`` alternate within a round."""
+    return (f"ns: CPU time of the driver's thread (`CLOCK_THREAD_CPUTIME_ID`: time the machine's other jobs take "
+            f"is not counted), the median of {RUNS} rounds, each one run of ≈{RUN_NS / 1e3:.0f} µs of every "
+            f"kernel's {what} in turn (bench/c_kernels.py)")
+
+
+def medians(samples: dict[tuple[str, str], list[float]]) -> dict[str, dict[str, float]]:
+    """kernel -> variant -> the median of its runs' ns per call."""
+    res: dict[str, dict[str, float]] = {}
+    for (n, v), xs in samples.items():
+        res.setdefault(n, {})[v] = statistics.median(xs)
+    return res
+
+
+def spread(xs: list[float]) -> float:
+    """The runs' interquartile range over their median (0.1: the middle half of the runs within
+    10 % of the median's size)."""
+    if len(xs) < 2:
+        return 0.0
+    q1, _, q3 = statistics.quantiles(xs, n=4, method="inclusive")
+    return (q3 - q1) / statistics.median(xs)
+
+
+def spread_sentence(samples: dict[tuple[str, str], list[float]]) -> str:
+    """The table note on noise: the largest :func:`spread` and where it was ("" without samples)."""
+    s, worst = largest_spread(samples)
+    return "" if worst is None else f" The runs' interquartile range was at most {s:.0%} of their median ({' '.join(worst)})."
+
+
+def largest_spread(samples: dict[tuple[str, str], list[float]]) -> tuple[float, tuple[str, str] | None]:
+    """The largest :func:`spread` of the samples' variants, and which (kernel, variant) it is."""
+    worst = max(samples, key=lambda k: spread(samples[k]), default=None)
+    return (0.0, None) if worst is None else (spread(samples[worst]), worst)
+
+
 def row_major(vals: np.ndarray, low: Lowered) -> np.ndarray:
     """Column-major outputs (CasADi's, Eigen's) back to screwgen's row-major, output by output."""
     parts, pos = [], 0
@@ -316,7 +376,7 @@ def section(ctx) -> str:
     """ns/call of every kernel, four variants, after a numerical check of the build."""
     build = ctx.c_build
     errors = build.verify()
-    return timing_markdown(ctx.lows, build.time(), errors)
+    return timing_markdown(ctx.lows, build.time(), errors) + spread_sentence(build.samples)
 
 
 def timing_markdown(lows: list[Lowered], t: dict, errors: dict) -> str:
@@ -333,8 +393,7 @@ def timing_markdown(lows: list[Lowered], t: dict, errors: dict) -> str:
             "screwgen's NumPy kernel (CasADi's column-major output transposed back): "
             + ("all agree (double ≤ 1e-12, float ≤ 1e-4 relative)." if not bad else
                f"**MISMATCH** in {', '.join(bad)}."))
-    return (f"ns per call, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms each; the four variants of a kernel "
-            "alternate run by run in one process. *ratio* = CasADi / screwgen (> 1: screwgen is faster). "
+    return (f"ns per call; {method('four variants')}, one process. *ratio* = CasADi / screwgen (> 1: screwgen is faster). "
             "Includes the call itself (CasADi's `(arg, res, iw, w, mem)` convention vs plain pointers).\n\n"
             + table(HEADER + ["max rel. err. d / f"], rows) + "\n\n" + note)
 
@@ -384,10 +443,54 @@ def _run(cmd: list[str], cwd: Path) -> str:
     return p.stdout + p.stderr
 
 
+#: The timing core every C driver of the bench includes (after ``#define POOL`` and <stdio.h>): the
+#: method of the module docstring. A driver lists its timed loops as cells (name, variant, group,
+#: loop; the cells of a group adjacent, their order rotated round by round) and calls time_cells();
+#: each run prints ``time NAME VARIANT ROUND NS_PER_CALL``.
+TIMING_C = r"""
+/* -- timing (bench/c_kernels.py): CPU time of this thread, many short runs, interleaved -- */
+#include <time.h>
+typedef struct { const char *name, *variant; int group; void (*run)(long); long iters; } timed_t;
+static double cpu_ns(void) { struct timespec t; clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t); return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }
+static double clock_cost;  /* one cpu_ns() reading, taken off every run */
+static double cpu_run(void (*run)(long), long iters) {
+  run(POOL);  /* untimed: the code and the pool back in the caches after the other cells' runs */
+  double t0 = cpu_ns();
+  run(iters);
+  return cpu_ns() - t0 - clock_cost;
+}
+static double median_of(double *x, int n) {
+  for (int i = 1; i < n; i++) for (int j = i; j > 0 && x[j - 1] > x[j]; j--) { double t = x[j]; x[j] = x[j - 1]; x[j - 1] = t; }
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+static void time_cells(timed_t *cell, int n, int runs, double run_ns) {
+  double d[31];
+  for (int i = 0; i < 31; i++) { double t0 = cpu_ns(); d[i] = cpu_ns() - t0; }
+  clock_cost = median_of(d, 31);
+  for (int c = 0; c < n; c++) {  /* iters: a multiple of POOL, one run about run_ns of CPU time */
+    long iters = POOL;
+    double t;
+    while ((t = cpu_run(cell[c].run, iters)) < 0.25 * run_ns) iters *= 2;
+    iters = (long)((double)iters * run_ns / (t > 0 ? t : 1) / POOL + 0.5) * POOL;
+    cell[c].iters = iters > POOL ? iters : POOL;
+  }
+  for (int r = 0; r < runs; r++)
+    for (int g = 0; g < n;) {  /* a group's cells, in an order rotated round by round */
+      int m = 1;
+      while (g + m < n && cell[g + m].group == cell[g].group) m++;
+      for (int v = 0; v < m; v++) {
+        timed_t *c = &cell[g + (v + r) % m];
+        printf("time %s %s %d %.4f\n", c->name, c->variant, r, cpu_run(c->run, c->iters) / (double)c->iters);
+      }
+      g += m;
+    }
+}
+"""
+
 _MAIN = r"""
 #define NBENCH ((int)(sizeof benches / sizeof benches[0]))
 static const char *variants[@NV@] = {@VARIANTS@};
-static double time_run(void (*run)(long), long iters) { double t0 = now_ns(); run(iters); return now_ns() - t0; }
+@TIMING@
 static int find(const char *name) { for (int b = 0; b < NBENCH; b++) if (!strcmp(benches[b].name, name)) return b; return -1; }
 int main(int argc, char **argv) {
   const char *mode = argc > 1 ? argv[1] : "time";
@@ -398,30 +501,24 @@ int main(int argc, char **argv) {
     for (int a = 3; a < argc; a++) { int b = find(argv[a]); if (b < 0) return 3; for (int v = 0; v < @NV@; v++) benches[b].run[v](calls); }
     return 0;
   }
-  for (int b = 0; b < NBENCH; b++) {
-    const bench_t *k = &benches[b];
-    for (int v = 0; v < @NV@; v++) k->run[v](1000);  /* warm up */
-    long iters = 1000;
-    double t;
-    while ((t = time_run(k->run[0], iters)) < 1e6) iters *= 2;
-    iters = (long)(iters * (@RUN_NS@ / t)) + 1;
-    for (int r = 0; r < @RUNS@; r++)
-      for (int v = 0; v < @NV@; v++) {
-        int vv = (v + r) % @NV@;  /* rotate the order run by run */
-        printf("time %s %s %d %.4f\n", k->name, variants[vv], r, time_run(k->run[vv], iters) / (double)iters);
-      }
-  }
+  static timed_t cells[NBENCH * @NV@];
+  for (int b = 0; b < NBENCH; b++)
+    for (int v = 0; v < @NV@; v++) cells[b * @NV@ + v] = (timed_t){benches[b].name, variants[v], b, benches[b].run[v], 0};
+  time_cells(cells, NBENCH * @NV@, @RUNS@, @RUN_NS@);
   return 0;
 }
 """
 
 
-def driver_main(variants, runs: int, run_ns: float) -> str:
-    """The driver's main(): ``dump`` prints every variant's outputs, ``cg CALLS kernel...`` runs
-    each variant CALLS times (for callgrind), and by default every kernel's variants are timed,
-    alternating run by run. Expects ``benches``, a ``bench_t`` array of {name, setup, run[], dump}."""
+def driver_main(variants, runs: int = None, run_ns: float = None) -> str:
+    """The driver's main() and the timing core: ``dump`` prints every variant's outputs, ``cg CALLS
+    kernel...`` runs each variant CALLS times (for callgrind), and by default every kernel's variants
+    are timed by time_cells (RUNS rounds over all kernels, RUN_NS of CPU time per run). Expects
+    ``benches``, a ``bench_t`` array of {name, setup, run[], dump}, and POOL."""
+    runs = RUNS if runs is None else runs
+    run_ns = RUN_NS if run_ns is None else run_ns
     return (_MAIN.replace("@NV@", str(len(variants))).replace("@VARIANTS@", ", ".join(f'"{v}"' for v in variants))
-            .replace("@RUNS@", str(runs)).replace("@RUN_NS@", repr(run_ns)))
+            .replace("@TIMING@", TIMING_C).replace("@RUNS@", str(runs)).replace("@RUN_NS@", repr(run_ns)))
 
 
 # -- the inline header: a call through screwgen.h vs the same kernel inlined from screwgen_inline.h ---
@@ -471,9 +568,7 @@ def inline_measure(lows, c_files: dict[str, bytes], workdir: Path, cflags=INLINE
     (workdir / "lib.c").write_text(_inline_driver(lows, pool, "screwgen.h", "call"))
     names = [low.kernel.name for low in lows]
     main = ["#define _POSIX_C_SOURCE 199309L", "#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>",
-            "#include <time.h>",
-            "static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
-            " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }"]
+            f"#define POOL {POOL}", TIMING_C]
     for n in names:
         main.append(f"void loop_inline_{n}(long); void loop_call_{n}(long); void dump_inline_{n}(void); void dump_call_{n}(void);")
     main.append("typedef void (*loop_t)(long);")
@@ -485,17 +580,14 @@ int main(int argc, char **argv) {
   int nk = (int)(sizeof ks / sizeof ks[0]);
   if (!strcmp(mode, "dump")) { for (int k = 0; k < nk; k++) { ks[k].d[0](); ks[k].d[1](); } return 0; }
   if (!strcmp(mode, "cg")) { long c = atol(argv[2]); for (int k = 0; k < nk; k++) { ks[k].f[0](c); ks[k].f[1](c); } return 0; }
+  static timed_t cells[2 * (sizeof ks / sizeof ks[0])];
   for (int k = 0; k < nk; k++) {
-    long iters = 1000; double t;
-    for (;;) { double t0 = now_ns(); ks[k].f[0](iters); t = now_ns() - t0; if (t > 1e6) break; iters *= 2; }
-    iters = (long)((double)iters * (2e6 / t)) + 1;
-    for (int r = 0; r < 15; r++) for (int v = 0; v < 2; v++) {
-      int vv = (v + r) % 2; double t0 = now_ns(); ks[k].f[vv](iters);
-      printf("time %s %s %d %.4f\n", ks[k].name, vv ? "inline" : "call", r, (now_ns() - t0) / (double)iters);
-    }
+    cells[2 * k] = (timed_t){ks[k].name, "call", k, ks[k].f[0], 0};
+    cells[2 * k + 1] = (timed_t){ks[k].name, "inline", k, ks[k].f[1], 0};
   }
+  time_cells(cells, 2 * nk, @RUNS@, @RUN_NS@);
   return 0;
-}""")
+}""".replace("@RUNS@", str(RUNS)).replace("@RUN_NS@", repr(RUN_NS)))
     (workdir / "inline_main.c").write_text("\n".join(main) + "\n")
     objs = []
     for s in ("screwgen.c", "inl.c", "lib.c", "inline_main.c"):
@@ -506,10 +598,7 @@ int main(int argc, char **argv) {
     out = dumped_outputs(_run([str(exe), "dump"], workdir))
     same = {n: float(np.max(np.abs(out[(n, "inline")] - out[(n, "call")]) / np.maximum(1, np.abs(out[(n, "call")]))))
             for n in names}
-    ns: dict[tuple[str, str], list[float]] = {}
-    for p in map(str.split, _run([str(exe), "time"], workdir).splitlines()):
-        if p and p[0] == "time":
-            ns.setdefault((p[1], p[2]), []).append(float(p[4]))
+    ns = timed_samples(_run([str(exe), "time"], workdir))
     incl = callgrind_inclusive([str(exe), "cg", str(CALLGRIND_CALLS)], workdir, "inline")
     ir = None if incl is None else {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names
                                     for v in ("call", "inline") if f"loop_{v}_{n}" in incl}
@@ -529,7 +618,7 @@ def inline_markdown(res: dict) -> str:
             f"T ← Ad_(H_j) T over a pool of {POOL} random rigid transforms: each call needs the previous one's result), "
             "once through `screwgen.h` (a call into screwgen.c, another translation unit) and once with the kernel "
             f"inlined from `screwgen_inline.h`; every translation unit `{' '.join(res['cflags'])}`. Instructions per "
-            "iteration (callgrind, the loop's own included) and median ns per iteration of 15 alternating runs; "
+            f"iteration (callgrind, the loop's own included) and ns per iteration ({method('two builds')}); "
             "*max rel. diff.*: the two final states (FMA contraction may round an inlined kernel differently).\n\n"
             + table(["kernel", "ops", "instr. (call)", "instr. (inline)", "ns (call)", "ns (inline)", "call / inline",
                      "max rel. diff."], rows))

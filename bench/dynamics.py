@@ -290,7 +290,7 @@ class Case:
         ns = self.build.time()
         return {"ops": {low.kernel.name: low.op_count for low in self.lows},
                 "cas_ops": {n: casadi_arithmetic(f) for n, f in self.casadi.items()},
-                "errors": errors, "ns": ns, "ir": cg}
+                "errors": errors, "ns": ns, "spread": c_kernels.largest_spread(self.build.samples), "ir": cg}
 
 
 def verdict(ok: bool) -> str:
@@ -330,10 +330,10 @@ def markdown(rows: list[tuple[Case, dict]]) -> str:
             "`-O2 -DNDEBUG`, `model.gravity` set from g each call). `_payload`: a point mass m_p at c_p in the "
             "axes of the tip frame, both inputs (Pinocchio: the tip joint's inertia updated before each call). "
             "*ops*: arithmetic after CSE (ours: the lowered kernel, as its C comment says; CasADi's: its cse'd "
-            "Function's arithmetic instructions), sin and cos counted. *Ir*: callgrind instructions per call. ns: "
-            f"median of {c_kernels.RUNS} runs, the variants alternating. Every variant was first checked on one "
-            "input set against Pinocchio's Python bindings (*max rel. err.*; float relative to double).\n\n"
-            + table(head, body))
+            "Function's arithmetic instructions), sin and cos counted. *Ir*: callgrind instructions per call. "
+            f"{c_kernels.method()}. Every variant was first checked on one "
+            f"input set against Pinocchio's Python bindings (*max rel. err.*; float relative to double)."
+            f"{dynamics_kernels.spread_note(rows)}\n\n" + table(head, body))
 
 
 #: (label, URDF, frames, payload, CPU-time target in s): generating the gravity family with the

@@ -10,6 +10,14 @@ forward dynamics by the articulated-body algorithm or CRBA + RNEA + an unrolled 
 has fewer operations), through ``casadi.cse``. The model
 the SX is written over is the physical one: the lumped links' own inertias, not screwgen's regrouped
 base parameters (bench/dynamics_sx.py).
+
+Instructions per ns fall with a kernel's code size (the table's *sg code bytes*), and that is the
+machine's front end, not the timing: a kernel is straight-line code run once per call, so each call
+streams all of it through the core's instruction cache and op cache. A kernel larger than the
+instruction cache (Panda's Coriolis matrix at -O2 on a core with 32 KiB: callgrind's cache model,
+``--cache-sim=yes``, counts its misses per call in the hundreds, its float version's, just under
+32 KiB, and the smaller kernels' near none) runs fewer instructions per ns than the others; neither
+denormals (FTZ and DAZ change nothing), nor the pool, nor the statement schedule is the cause.
 """
 from __future__ import annotations
 
@@ -25,6 +33,7 @@ from screwgen.codegen.robots import dynamics, kernels as robot_kernels
 from screwgen.codegen.robots.target import command, target
 
 from . import c_kernels, dynamics_pinocchio, dynamics_sx
+from .c_kernels import code_bytes
 from .op_counts import casadi_arithmetic
 from .report import table
 from .robot import ROBOT_DATA, pinocchio_coordinates
@@ -129,7 +138,8 @@ class DynamicsCase:
         names = [low.kernel.name for low in self.lows]
         return {"ops": {low.kernel.name: low.op_count for low in self.lows},
                 "cas_ops": {n: casadi_arithmetic(self.casadi[n]) for n in names},
-                "errors": self.build.verify(), "ns": self.build.time(), "ir": self.build.callgrind(names)}
+                "errors": self.build.verify(), "ns": self.build.time(), "spread": c_kernels.largest_spread(self.build.samples),
+                "ir": self.build.callgrind(names), "bytes": code_bytes(self.build, names)}
 
 
 def verdict(ok: bool) -> str:
@@ -139,7 +149,7 @@ def verdict(ok: bool) -> str:
 def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
     head = ["robot", "kernel", "ops", "CasADi ops", "ops / CasADi", "target", "Ir sg / CasADi / Pinocchio",
             "Ir sg / CasADi (≤ 0.85)", "ns sg / CasADi / Pinocchio", "ns sg / CasADi (≤ 0.85)",
-            "Pinocchio / sg (≥ 5)", "ns float sg / CasADi", "max rel. err. sg / CasADi / Pinocchio (float sg)"]
+            "Pinocchio / sg: Ir", "Pinocchio / sg: ns (≥ 5)", "sg code bytes", "ns float sg / CasADi", "max rel. err. sg / CasADi / Pinocchio (float sg)"]
     body = []
     for case, m in rows:
         targets = dict(zip(("inverse_dynamics", "mass_matrix", "bias_acceleration"), OPS_TARGETS[case.label]))
@@ -160,8 +170,10 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
             nss = " / ".join("" if ns.get(v) is None else f"{ns[v]:.1f}" for v in ("sg_d", "cas_d", "pin_d"))
             ns_r = f"{ns['sg_d'] / ns['cas_d']:.2f} {verdict(ns['sg_d'] <= CASADI_RATIO * ns['cas_d'])}"
             pin = "" if "pin_d" not in ns else f"{ns['pin_d'] / ns['sg_d']:.1f} {verdict(ns['pin_d'] >= PIN_FACTOR * ns['sg_d'])}"
+            pin_ir = "" if not {"sg_d", "pin_d"} <= ir.keys() else f"{ir['pin_d'] / ir['sg_d']:.1f}"
             errs = " / ".join(f"{err[v]:.0e}" for v in ("sg_d", "cas_d", "pin_d") if v in err) + f" ({err['sg_f']:.0e})"
-            body.append([case.label, n, ops, cops, ops_txt, tgt, irs, ir_r, nss, ns_r, pin,
+            body.append([case.label, n, ops, cops, ops_txt, tgt, irs, ir_r, nss, ns_r, pin_ir, pin,
+                         m.get("bytes", {}).get(n, ""),
                          f"{ns['sg_f']:.1f} / {ns['cas_f']:.1f}", errs])
     gen = ", ".join(f"{c.label} {c.generation_s:.1f} s" for c, _ in rows)
     fd_ways = "; ".join(f"{c.label}: {c.forward_way} (" + ", ".join(f"{w} {o}" for w, o in c.forward_ops.items())
@@ -172,10 +184,24 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
             "(header only, `-O2 -DNDEBUG`: rnea, crba with its lower triangle filled, nonLinearEffects, "
             "computeCoriolisMatrix, aba (Panda: crba + nonLinearEffects reduced to its mimic coordinates and "
             "an LDLᵀ solve), frame accelerations after forwardKinematics(q, v, 0)). *ops*: arithmetic after "
-            "CSE; *Ir*: callgrind instructions per call; ns: median of "
-            f"{c_kernels.RUNS} runs, variants alternating. Every variant was first checked on one input set "
+            "CSE; *Ir*: callgrind instructions per call; "
+            f"{c_kernels.method()}. *Pinocchio / sg* by instructions and by ns side by side: the bar (≥ 5) is "
+            "on ns, and Pinocchio's C++ runs fewer instructions per ns than the straight-line C, so the two "
+            "differ. *sg code bytes*: the double kernel's machine code (`nm -S`); straight-line code runs once per "
+            "call, so a kernel beyond the core's 32 KiB instruction cache and its op cache runs fewer instructions per "
+            "ns (bench/dynamics_kernels.py). Every variant was first checked on one input set "
             "against Pinocchio's Python (*max rel. err.*; UR5's URDF writes π/2 as 1.57079632679, which screwgen "
-            f"snaps: 1e-11 there). CPU time to derive and lower the six kernels: {gen}.\n\n" + table(head, body))
+            f"snaps: 1e-11 there). CPU time to derive and lower the six kernels: {gen}.{spread_note(rows)}\n\n"
+            + table(head, body))
+
+
+def spread_note(rows) -> str:
+    """One sentence: the largest interquartile range of the timed runs over their median, and where."""
+    worst = max(((m["spread"], c.label) for c, m in rows if m.get("spread") and m["spread"][1]), default=None)
+    if worst is None:
+        return ""
+    (s, (kernel, variant)), label = worst
+    return f" The runs' interquartile range was at most {s:.0%} of their median ({label} {kernel} {variant})."
 
 
 #: the 7-DoF arms whose float kernels run on the emulated Cortex-M4, and their J̇q̇ frames

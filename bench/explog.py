@@ -391,8 +391,8 @@ def branches_markdown(results: list[dict]) -> str:
     return ("**Branches and time** (double). From the same builds: instructions, conditional branches and "
             "mispredicted branches per call from one more callgrind run with its branch simulator "
             "(`--branch-sim=yes`: 2-bit counters per branch, no history, so a branch whose outcome follows the "
-            "data mispredicts; a CPU's predictor also learns the pool's 8-call cycle), and the median ns per "
-            f"call of {c_kernels.RUNS} alternating runs. screwgen's C computes each regime's condition once and "
+            "data mispredicts; a CPU's predictor also learns the pool's 8-call cycle), and ns per call "
+            f"({c_kernels.method()}). screwgen's C computes each regime's condition once and "
             "branches once to a straight-line block per regime (near π or not, the series near 0 or not), so "
             "a call computes only its regime's formula; selects between values at hand stay `?:`.\n\n"
             + table(head, rows))

@@ -33,7 +33,8 @@ screwgen.c (C, ``cc``), each peer's wrapper (C++, ``c++``: one ``extern "C"`` fu
 over the generated template, instantiated for double and inlined into it with
 ``__attribute__((flatten))``, so the driver's call runs the generated code and not a forwarding
 call) and the driver are separate translation units with the same flags, no LTO. Per kernel the three implementations alternate run by run
-(order rotated), RUNS times; the median is reported. Before timing, each implementation runs on
+(order rotated), timed as bench/c_kernels.py's docstring says (CPU time of the thread, RUNS
+rounds of short runs over every kernel, the median). Before timing, each implementation runs on
 input set 0 and is compared with screwgen's NumPy kernel (the peers' outputs transposed back).
 
 The wrappers hand the peers' functions the driver's arrays as ``Eigen::Matrix`` references
@@ -58,7 +59,8 @@ import numpy as np
 
 from . import inputs
 # as the C table: literals, errors, runs, the driver's main() and reading its output
-from .c_kernels import _array, _rel_err, _run, driver_main, dumped_outputs, numpy_reference, row_major, timed_samples
+from .c_kernels import (RUN_NS, RUNS, _array, method, _rel_err, _run, driver_main, dumped_outputs, numpy_reference, row_major,
+                        timed_samples)
 from .op_counter import emitted_ops, function_body
 from .targets import TARGETS
 
@@ -70,9 +72,7 @@ DEFAULT_PEERS_PYTHON = ROOT / ".venv-peers" / "bin" / "python"
 CC = os.environ.get("CC", "cc")
 CXX = os.environ.get("CXX", "c++")
 CFLAGS = ["-O2"]  # the same plain flags for every translation unit, as in bench/c_kernels.py
-RUNS = 11
 POOL = 8
-RUN_NS = 5e6
 IMPLS = ("sg", "sf", "wf")
 LABELS = {"sg": "screwgen", "sf": "SymForce", "wf": "wrenfold"}
 GEN_TIMEOUT = 180
@@ -221,8 +221,6 @@ def _driver(lows, pool) -> str:
         "#define ALIGNED __attribute__((aligned(64)))",
         '#define BARRIER() __asm__ __volatile__("" ::: "memory")',
         "static volatile double sink;",
-        ("static double now_ns(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);"
-         " return 1e9 * (double)t.tv_sec + (double)t.tv_nsec; }"),
         "typedef struct { const char *name; void (*setup)(void); void (*run[3])(long); void (*dump)(void); } bench_t;",
         "static void no_setup(void) {}",
     ]
@@ -396,8 +394,7 @@ def markdown(rows: list[dict]) -> str:
          "and adds products, where screwgen and SymForce print subtractions."
          if over else "Every peer meets the targets."),
         "",
-        (f"**ns per call**, median of {RUNS} runs of ≈{RUN_NS / 1e6:.0f} ms; the three implementations "
-        f"alternate run by run in one process over a pool of {POOL} random rigid transforms (column-major "
+        (f"**ns per call**; {method('three implementations')}, in one process over a pool of {POOL} random rigid transforms (column-major "
         "copies for the peers). *ratio* = peer / screwgen (> 1: screwgen is faster). Each peer function is "
         "reached through a one-line `extern \"C\"` wrapper in its own C++ translation unit, into which the "
         "generated template is inlined; inputs are passed as `Eigen::Matrix` references onto the driver's "

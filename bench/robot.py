@@ -405,8 +405,8 @@ def markdown(rows: list[tuple[RobotCase, dict]]) -> str:
             "`computeFrameJacobian` LOCAL (Talos)). *ops*: arithmetic after CSE (ours: the "
             "lowered kernel; CasADi's: its cse'd Function's arithmetic instructions); *issue's target*: the "
             "issue's absolute numbers, 0.8 × its own careful chain (373 / 487 / 620, with Rodrigues as "
-            "I + s W + (1 − c) W², which CasADi does not fold). *Ir*: callgrind instructions per call. ns: median "
-            f"of {c_kernels.RUNS} runs, the variants alternating. *libm sincos share*: callgrind instructions "
+            "I + s W + (1 − c) W², which CasADi does not fold). *Ir*: callgrind instructions per call. "
+            f"{c_kernels.method()}. *libm sincos share*: callgrind instructions "
             "inside libm's sincos per call of the careful chain (GCC merges each sin/cos pair) over its total; ours "
             "computes its sines and cosines with the generated file's own sincos (no libm call). Every variant was "
             "first checked on one input set against the naive chain evaluated by CasADi in double (*max rel. "
@@ -508,8 +508,8 @@ def cs_tick_markdown(rows: list[tuple[TickCase, dict]]) -> str:
     tick_head = ["robot", "frames", "ops, separate", "ops tick", "Ir, separate", "Ir tick", "tick / separate",
                  "ns, separate", "ns tick", "tick / separate", "ops tick_cs", "Ir tick_cs + cos_sin",
                  "Ir tick_cs", "max rel. err."]
-    return (f"Screwgen's C only, double, one executable per robot (`{' '.join(CFLAGS)}`), callgrind instructions (*Ir*) and the median ns "
-            f"of {c_kernels.RUNS} runs of each kernel, the kernels alternating. **(cos, sin) inputs**: a frame's "
+    return (f"Screwgen's C only, double, one executable per robot (`{' '.join(CFLAGS)}`), callgrind instructions (*Ir*) and "
+            f"{c_kernels.method('kernels')}. **(cos, sin) inputs**: a frame's "
             "`F_jacobians` (K) beside `F_jacobians_cs` (K_cs), which takes cs = (cos q_k, sin q_k | q_k), and "
             "`cos_sin`, the trig pass that computes cs from q: K_cs alone is what a controller pays that reads "
             "(cos, sin) from its encoders or shares one trig pass among its kernels, K_cs + cos_sin what one "
