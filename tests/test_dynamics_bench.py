@@ -73,3 +73,35 @@ def test_the_expert_picks_the_cheaper_forward_dynamics(case):
     f, way, ops = dynamics_sx.forward_function(model, "forward_dynamics")
     assert set(ops) == set(forward)
     assert ops[way] == min(ops.values()) == casadi_arithmetic(f)
+
+
+def _table_case():
+    from types import SimpleNamespace
+
+    from bench import dynamics_kernels as dk
+    names = {r: r for r in dk.ROLES}
+    case = SimpleNamespace(label="panda", names=names, robot=SimpleNamespace(n=8), forward_way="CRBA + LTDL",
+                           forward_ops={"CRBA + LTDL": 2173}, generation_s=1.0)
+    m = {"ops": {n: 100 for n in names}, "cas_ops": {n: 200 for n in names},
+         "ir": {n: {"sg_d": 1000.0, "cas_d": 2000.0, "pin_d": 4500.0} for n in names},
+         "ns": {n: {"sg_d": 100.0, "cas_d": 200.0, "pin_d": 600.0, "sg_f": 90.0, "cas_f": 190.0} for n in names},
+         "errors": {n: {"sg_d": 1e-15, "cas_d": 1e-15, "pin_d": 0.0, "sg_f": 1e-7} for n in names},
+         "spread": (0.031, ("coriolis_matrix", "pin_d")), "bytes": {n: 34230 for n in names}}
+    return case, m
+
+
+def test_the_table_gives_pinocchio_by_instructions_beside_the_ns_bar():
+    from bench import dynamics_kernels as dk
+    case, m = _table_case()
+    m["ns"]["coriolis_matrix"]["pin_d"] = 420.0  # 4.2x by ns, 4.5x by instructions
+    text = dk.markdown([(case, m)])
+    head = [c.strip() for c in next(line for line in text.splitlines() if line.startswith("| robot")).split("|")[1:-1]]
+    rows = {c[1]: c for c in ([x.strip() for x in line.split("|")[1:-1]] for line in text.splitlines()
+                              if line.startswith("| panda"))}
+    col = {h: i for i, h in enumerate(head)}
+    assert rows["mass_matrix"][col["Pinocchio / sg: Ir"]] == "4.5"
+    assert rows["mass_matrix"][col["Pinocchio / sg: ns (≥ 5)"]] == "6.0 PASS"
+    assert rows["coriolis_matrix"][col["Pinocchio / sg: ns (≥ 5)"]] == "4.2 **FAIL**"
+    assert rows["coriolis_matrix"][col["sg code bytes"]] == "34230"
+    assert "at most 3% of their median (panda coriolis_matrix pin_d)" in text
+    assert "CLOCK_THREAD_CPUTIME_ID" in text
