@@ -19,12 +19,15 @@ gets the figures, and the verdicts, of a quiet one:
   and starts with POOL untimed calls, so the code and its inputs are back in the caches after the
   other variants' runs;
 - RUNS rounds, each timing every variant of every kernel once (within a kernel the variants'
-  order rotates round by round): a slow spell of the machine lands on all variants alike, not on
-  one kernel's runs;
-- the figure is the median over the rounds of ns per call, and a ratio is the ratio of two such
-  medians from the same rounds. A run that a context switch or an interrupt hit (its caches
+  order rotates round by round), in PASSES runs of the driver PAUSE_S apart: a slow spell of the
+  machine lands on all variants alike, not on one kernel's runs, and on few rounds;
+- the rounds in which the whole machine ran slow are left out (:func:`steady_rounds`: what the
+  thread's CPU time still counts, a host that shares the core or slows its clock, slows every
+  variant for seconds at a time);
+- the figure is the median over the rounds kept of ns per call, and a ratio is the ratio of two
+  such medians from the same rounds. A run that a context switch or an interrupt hit (its caches
   refilled) is an outlier the median ignores; :func:`spread` gives the runs' interquartile range
-  relative to the median, the table's note its largest.
+  relative to the median, the table's note its largest and the rounds kept.
 
 Each build is first checked numerically: the four variants on input set 0, against each other
 (CasADi's output transposed back from column-major) and against screwgen's NumPy kernel.
@@ -36,6 +39,7 @@ import re
 import shutil
 import statistics
 import subprocess
+import time
 from pathlib import Path
 from typing import NamedTuple
 
@@ -49,7 +53,9 @@ from .report import gmean, table
 
 CC = os.environ.get("CC", "cc")
 CFLAGS = ["-O2"]  # the same plain flags for every translation unit: portable and reproducible
-RUNS = 101  # rounds: each times every variant of every kernel once
+RUNS = 100  # rounds: each times every variant of every kernel once
+PASSES = 5  # the rounds in this many runs of the driver, PAUSE_S apart
+PAUSE_S = 1.0
 POOL = 8
 RUN_NS = 2e5  # CPU ns of one timed run
 VARIANTS = ("sg_d", "cas_d", "sg_f", "cas_f")
@@ -247,7 +253,7 @@ class Build:
     def time(self) -> dict[str, dict[str, float]]:
         """Median ns/call per kernel and variant (the module docstring's method); the runs' samples
         stay in ``self.samples`` ((kernel, variant) -> ns per call, round by round)."""
-        self.samples = timed_samples(_run([str(self.exe), "time"], self.dir))
+        self.samples = timed_runs([str(self.exe)], self.dir)
         return medians(self.samples)
 
     def callgrind(self, names: list[str]) -> dict[str, dict[str, float]] | None:
@@ -312,17 +318,59 @@ def timed_samples(text: str) -> dict[tuple[str, str], list[float]]:
     return samples
 
 
+def timed_runs(cmd: list[str], cwd: Path) -> dict[tuple[str, str], list[float]]:
+    """A driver's ``time ROUNDS`` output, RUNS rounds in PASSES runs of ``cmd`` PAUSE_S apart (so a
+    spell of a slow machine covers fewer of them), read by :func:`timed_samples`, round after round."""
+    samples: dict[tuple[str, str], list[float]] = {}
+    for p in range(PASSES):
+        if p:
+            time.sleep(PAUSE_S)
+        for k, xs in timed_samples(_run([*cmd, "time", str(RUNS // PASSES)], cwd)).items():
+            samples.setdefault(k, []).extend(xs)
+    return samples
+
+
 def method(what: str = "variants") -> str:
     """The timing method in a caption's words: ``what`` alternate within a round."""
     return (f"ns: CPU time of the driver's thread (`CLOCK_THREAD_CPUTIME_ID`: time the machine's other jobs take "
-            f"is not counted), the median of {RUNS} rounds, each one run of ≈{RUN_NS / 1e3:.0f} µs of every "
-            f"kernel's {what} in turn (bench/c_kernels.py)")
+            f"is not counted), the median of {RUNS} rounds ({PASSES} runs of the driver {PAUSE_S:.0f} s apart), each "
+            f"one run of ≈{RUN_NS / 1e3:.0f} µs of every kernel's {what} in turn, over the rounds the machine ran at "
+            f"its usual pace (bench/c_kernels.py)")
+
+
+#: a round counts when the machine ran it at most this much slower than in its fastest rounds
+STEADY = 1.1
+
+
+def steady_rounds(samples: dict[tuple[str, str], list[float]]) -> list[int]:
+    """The rounds in which the machine ran at its usual speed. A round's pace is the median, over
+    every kernel and variant, of its run's time over that variant's median: a spell in which the
+    whole machine is slower (another virtual machine on the host, a clock slowed down: what the
+    thread's CPU time still counts) slows every variant of the rounds it covers, for seconds at a
+    time. The rounds kept are those at most STEADY times the pace of the fastest tenth of the rounds;
+    all of them on a machine that kept its speed."""
+    cells = [(xs, statistics.median(xs)) for xs in samples.values() if xs]
+    n = max((len(xs) for xs, _ in cells), default=0)
+    pace = []
+    for r in range(n):
+        slow = [xs[r] / m for xs, m in cells if r < len(xs) and m > 0]
+        pace.append(statistics.median(slow) if slow else 1.0)
+    if not pace:
+        return []
+    fast = sorted(pace)[(n - 1) // 10]
+    return [r for r in range(n) if pace[r] <= STEADY * fast]
+
+
+def steady(samples: dict[tuple[str, str], list[float]]) -> dict[tuple[str, str], list[float]]:
+    """The samples of the :func:`steady_rounds` only."""
+    keep = steady_rounds(samples)
+    return {k: [xs[r] for r in keep if r < len(xs)] for k, xs in samples.items()}
 
 
 def medians(samples: dict[tuple[str, str], list[float]]) -> dict[str, dict[str, float]]:
-    """kernel -> variant -> the median of its runs' ns per call."""
+    """kernel -> variant -> the median of its runs' ns per call over the :func:`steady_rounds`."""
     res: dict[str, dict[str, float]] = {}
-    for (n, v), xs in samples.items():
+    for (n, v), xs in steady(samples).items():
         res.setdefault(n, {})[v] = statistics.median(xs)
     return res
 
@@ -336,16 +384,28 @@ def spread(xs: list[float]) -> float:
     return (q3 - q1) / statistics.median(xs)
 
 
-def spread_sentence(samples: dict[tuple[str, str], list[float]]) -> str:
-    """The table note on noise: the largest :func:`spread` and where it was ("" without samples)."""
+def noise(samples: dict[tuple[str, str], list[float]]) -> str:
+    """The rounds kept and the largest :func:`spread` over them, in a few words ("" without samples)."""
     s, worst = largest_spread(samples)
-    return "" if worst is None else f" The runs' interquartile range was at most {s:.0%} of their median ({' '.join(worst)})."
+    if worst is None:
+        return ""
+    kept, total = len(steady_rounds(samples)), max(len(xs) for xs in samples.values())
+    return f"{kept} of {total} rounds kept, interquartile range ≤ {s:.0%} of the median ({' '.join(worst)})"
+
+
+def spread_sentence(samples: dict[tuple[str, str], list[float]]) -> str:
+    """The table's note on noise: :func:`noise` as a sentence ("" without samples)."""
+    words = noise(samples)
+    return f" Timing: {words} (a round is left out when the machine ran it more than {STEADY - 1:.0%} slower " \
+        "than its fastest tenth of rounds)." if words else ""
 
 
 def largest_spread(samples: dict[tuple[str, str], list[float]]) -> tuple[float, tuple[str, str] | None]:
-    """The largest :func:`spread` of the samples' variants, and which (kernel, variant) it is."""
-    worst = max(samples, key=lambda k: spread(samples[k]), default=None)
-    return (0.0, None) if worst is None else (spread(samples[worst]), worst)
+    """The largest :func:`spread` over the steady rounds of the samples' variants, and which
+    (kernel, variant) it is."""
+    kept = steady(samples)
+    worst = max(kept, key=lambda k: spread(kept[k]), default=None)
+    return (0.0, None) if worst is None else (spread(kept[worst]), worst)
 
 
 def row_major(vals: np.ndarray, low: Lowered) -> np.ndarray:
@@ -504,7 +564,7 @@ int main(int argc, char **argv) {
   static timed_t cells[NBENCH * @NV@];
   for (int b = 0; b < NBENCH; b++)
     for (int v = 0; v < @NV@; v++) cells[b * @NV@ + v] = (timed_t){benches[b].name, variants[v], b, benches[b].run[v], 0};
-  time_cells(cells, NBENCH * @NV@, @RUNS@, @RUN_NS@);
+  time_cells(cells, NBENCH * @NV@, argc > 2 ? atoi(argv[2]) : @RUNS@, @RUN_NS@);
   return 0;
 }
 """
@@ -512,8 +572,9 @@ int main(int argc, char **argv) {
 
 def driver_main(variants, runs: int = None, run_ns: float = None) -> str:
     """The driver's main() and the timing core: ``dump`` prints every variant's outputs, ``cg CALLS
-    kernel...`` runs each variant CALLS times (for callgrind), and by default every kernel's variants
-    are timed by time_cells (RUNS rounds over all kernels, RUN_NS of CPU time per run). Expects
+    kernel...`` runs each variant CALLS times (for callgrind), and ``time [ROUNDS]`` (the default)
+    times every kernel's variants by time_cells (ROUNDS, default RUNS, rounds over all kernels,
+    RUN_NS of CPU time per run). Expects
     ``benches``, a ``bench_t`` array of {name, setup, run[], dump}, and POOL."""
     runs = RUNS if runs is None else runs
     run_ns = RUN_NS if run_ns is None else run_ns
@@ -585,7 +646,7 @@ int main(int argc, char **argv) {
     cells[2 * k] = (timed_t){ks[k].name, "call", k, ks[k].f[0], 0};
     cells[2 * k + 1] = (timed_t){ks[k].name, "inline", k, ks[k].f[1], 0};
   }
-  time_cells(cells, 2 * nk, @RUNS@, @RUN_NS@);
+  time_cells(cells, 2 * nk, argc > 2 ? atoi(argv[2]) : @RUNS@, @RUN_NS@);
   return 0;
 }""".replace("@RUNS@", str(RUNS)).replace("@RUN_NS@", repr(RUN_NS)))
     (workdir / "inline_main.c").write_text("\n".join(main) + "\n")
@@ -598,7 +659,7 @@ int main(int argc, char **argv) {
     out = dumped_outputs(_run([str(exe), "dump"], workdir))
     same = {n: float(np.max(np.abs(out[(n, "inline")] - out[(n, "call")]) / np.maximum(1, np.abs(out[(n, "call")]))))
             for n in names}
-    ns = timed_samples(_run([str(exe), "time"], workdir))
+    ns = steady(timed_runs([str(exe)], workdir))
     incl = callgrind_inclusive([str(exe), "cg", str(CALLGRIND_CALLS)], workdir, "inline")
     ir = None if incl is None else {(n, v): incl[f"loop_{v}_{n}"] / CALLGRIND_CALLS for n in names
                                     for v in ("call", "inline") if f"loop_{v}_{n}" in incl}

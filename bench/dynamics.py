@@ -290,7 +290,7 @@ class Case:
         ns = self.build.time()
         return {"ops": {low.kernel.name: low.op_count for low in self.lows},
                 "cas_ops": {n: casadi_arithmetic(f) for n, f in self.casadi.items()},
-                "errors": errors, "ns": ns, "spread": c_kernels.largest_spread(self.build.samples), "ir": cg}
+                "errors": errors, "ns": ns, "noise": c_kernels.noise(self.build.samples), "ir": cg}
 
 
 def verdict(ok: bool) -> str:

@@ -138,7 +138,7 @@ class DynamicsCase:
         names = [low.kernel.name for low in self.lows]
         return {"ops": {low.kernel.name: low.op_count for low in self.lows},
                 "cas_ops": {n: casadi_arithmetic(self.casadi[n]) for n in names},
-                "errors": self.build.verify(), "ns": self.build.time(), "spread": c_kernels.largest_spread(self.build.samples),
+                "errors": self.build.verify(), "ns": self.build.time(), "noise": c_kernels.noise(self.build.samples),
                 "ir": self.build.callgrind(names), "bytes": code_bytes(self.build, names)}
 
 
@@ -196,12 +196,10 @@ def markdown(rows: list[tuple[DynamicsCase, dict]]) -> str:
 
 
 def spread_note(rows) -> str:
-    """One sentence: the largest interquartile range of the timed runs over their median, and where."""
-    worst = max(((m["spread"], c.label) for c, m in rows if m.get("spread") and m["spread"][1]), default=None)
-    if worst is None:
-        return ""
-    (s, (kernel, variant)), label = worst
-    return f" The runs' interquartile range was at most {s:.0%} of their median ({label} {kernel} {variant})."
+    """One sentence: per build, the rounds kept and the largest interquartile range of the runs."""
+    parts = [f"{c.label}: {m['noise']}" for c, m in rows if m.get("noise")]
+    return (f" Timing, per executable (a round is left out when the machine ran it more than "
+            f"{c_kernels.STEADY - 1:.0%} slower than its fastest tenth of rounds): " + "; ".join(parts) + ".") if parts else ""
 
 
 #: the 7-DoF arms whose float kernels run on the emulated Cortex-M4, and their J̇q̇ frames

@@ -60,7 +60,7 @@ import numpy as np
 from . import inputs
 # as the C table: literals, errors, runs, the driver's main() and reading its output
 from .c_kernels import (RUN_NS, RUNS, _array, method, _rel_err, _run, driver_main, dumped_outputs, numpy_reference, row_major,
-                        timed_samples)
+                        steady, timed_runs)
 from .op_counter import emitted_ops, function_body
 from .targets import TARGETS
 
@@ -313,7 +313,7 @@ def measure(workdir, lows=None, c_files: dict[str, bytes] | None = None, seed: i
     exe = _build(workdir, lows, pool, Path(meta["gen_dir"]).name)
     eig = eigen_cflags() or []
     got = dumped_outputs(_run([str(exe), "dump"], workdir))
-    samples = timed_samples(_run([str(exe), "time"], workdir))
+    samples = steady(timed_runs([str(exe)], workdir))
 
     versions = {"symforce": meta["symforce"], "wrenfold": meta["wrenfold"], "peers_sympy": meta["sympy"],
                 "symbolic_api": meta["symbolic_api"], "cc": _first_line([CC, "--version"]),

@@ -38,7 +38,7 @@ import sympy as sp
 
 from screwgen.derivations.types import Scalar
 
-from .c_kernels import RUN_NS, RUNS, TIMING_C, medians, method, timed_samples
+from .c_kernels import RUN_NS, RUNS, TIMING_C, medians, method, timed_runs
 from .report import table
 
 CC = os.environ.get("CC", "cc")
@@ -121,7 +121,7 @@ int main(int argc, char **argv) {
     for (int m = 0; m < 2; m++)
       for (int v = 0; v < 2; v++)
         cells[n++] = (timed_t){fns[f + v].name, m ? "latency" : "throughput", f + m, m ? fns[f + v].lat : fns[f + v].tput, 0};
-  time_cells(cells, n, @RUNS@, @RUN_NS@);
+  time_cells(cells, n, argc > 2 ? atoi(argv[2]) : @RUNS@, @RUN_NS@);
   return 0;
 }
 """
@@ -188,7 +188,7 @@ def callgrind(exe: Path, names: list[str]) -> dict[str, float] | None:
 
 def timings(exe: Path) -> dict[tuple[str, str], float]:
     """(function, mode) -> median ns per call (bench/c_kernels.py's method)."""
-    return {(f, m): ns for f, by in medians(timed_samples(_run([str(exe), "time"], exe.parent))).items()
+    return {(f, m): ns for f, by in medians(timed_runs([str(exe)], exe.parent)).items()
             for m, ns in by.items()}
 
 

@@ -1,6 +1,7 @@
 """bench/c_kernels.py's timing method: the driver's output read back, the statistics on synthetic
-samples, and the C timing core itself (every cell timed once per round, a group's order rotated
-round by round, the clock the thread's CPU time). No speed is asserted."""
+samples (the median, the rounds a slow machine ran left out, the spread), and the C timing core
+itself (every cell timed once per round, a group's order rotated round by round, the clock the
+thread's CPU time). No speed is asserted."""
 from __future__ import annotations
 
 import shutil
@@ -9,7 +10,8 @@ import subprocess
 import pytest
 
 from bench import c_kernels
-from bench.c_kernels import TIMING_C, largest_spread, medians, spread, spread_sentence, timed_samples
+from bench.c_kernels import (STEADY, TIMING_C, largest_spread, medians, noise, spread, spread_sentence, steady,
+                              steady_rounds, timed_samples)
 
 
 def test_timed_samples_reads_the_time_lines_in_order():
@@ -52,9 +54,52 @@ def test_largest_spread_names_the_noisiest_variant():
     assert worst == ("a", "pin_d")
     assert s == pytest.approx(spread(samples[("a", "pin_d")]))
     assert largest_spread({}) == (0.0, None)
-    assert spread_sentence(samples) == (f" The runs' interquartile range was at most {s:.0%} of their "
-                                        "median (a pin_d).")
-    assert spread_sentence({}) == ""
+    assert noise(samples) == f"4 of 4 rounds kept, interquartile range ≤ {s:.0%} of the median (a pin_d)"
+    assert spread_sentence(samples).startswith(f" Timing: {noise(samples)} (a round is left out")
+    assert noise({}) == spread_sentence({}) == ""
+
+
+def _rounds(n=100, seed=3):
+    """Three variants' runs over n rounds of a steady machine: 1 % jitter around 100, 250, 2000 ns."""
+    import random
+    rng = random.Random(seed)
+    return {("k", v): [base * (1 + 0.01 * rng.random()) for _ in range(n)]
+            for v, base in (("sg_d", 100.0), ("cas_d", 250.0), ("pin_d", 2000.0))}
+
+
+def test_a_steady_machine_keeps_every_round():
+    samples = _rounds()
+    assert steady_rounds(samples) == list(range(100))
+    assert steady(samples) == samples
+
+
+def test_rounds_of_a_slow_spell_are_left_out_even_when_most_are_slow():
+    quiet = _rounds()
+    m = medians(quiet)["k"]
+    spell = range(30, 95)  # 65 of 100 rounds: the machine slowed every variant, the fast code most
+    slow = {k: [x * ((1.9 if k[1] != "pin_d" else 1.3) if r in spell else 1.0) for r, x in enumerate(xs)]
+            for k, xs in quiet.items()}
+    assert steady_rounds(slow) == [r for r in range(100) if r not in spell]
+    got = medians(slow)["k"]
+    for v in m:
+        assert got[v] == pytest.approx(m[v], rel=0.01)
+    # the plain median of every round would move the ratio Pinocchio / sg by a third
+    import statistics
+    plain = {v: statistics.median(slow[("k", v)]) for v in m}
+    assert plain["pin_d"] / plain["sg_d"] < 0.75 * m["pin_d"] / m["sg_d"]
+
+
+def test_a_burst_is_left_out_and_a_round_near_the_pace_is_kept():
+    samples = _rounds()
+    burst = {k: [x * (1.6 if r in (7, 8, 60) else STEADY - 0.05 if r == 9 else 1.0) for r, x in enumerate(xs)]
+             for k, xs in samples.items()}
+    assert steady_rounds(burst) == [r for r in range(100) if r not in (7, 8, 60)]
+
+
+def test_cells_with_fewer_rounds_keep_theirs():
+    samples = {("a", "x"): [1.0, 1.0, 1.0, 5.0], ("b", "y"): [2.0, 2.0], ("c", "z"): [3.0, 3.0, 3.0, 15.0]}
+    assert steady_rounds(samples) == [0, 1, 2]
+    assert steady(samples) == {("a", "x"): [1.0, 1.0, 1.0], ("b", "y"): [2.0, 2.0], ("c", "z"): [3.0, 3.0, 3.0]}
 
 
 _CORE_DRIVER = r"""

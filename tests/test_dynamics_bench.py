@@ -86,7 +86,8 @@ def _table_case():
          "ir": {n: {"sg_d": 1000.0, "cas_d": 2000.0, "pin_d": 4500.0} for n in names},
          "ns": {n: {"sg_d": 100.0, "cas_d": 200.0, "pin_d": 600.0, "sg_f": 90.0, "cas_f": 190.0} for n in names},
          "errors": {n: {"sg_d": 1e-15, "cas_d": 1e-15, "pin_d": 0.0, "sg_f": 1e-7} for n in names},
-         "spread": (0.031, ("coriolis_matrix", "pin_d")), "bytes": {n: 34230 for n in names}}
+         "noise": "100 of 100 rounds kept, interquartile range ≤ 3% of the median (coriolis_matrix pin_d)",
+         "bytes": {n: 34230 for n in names}}
     return case, m
 
 
@@ -103,5 +104,5 @@ def test_the_table_gives_pinocchio_by_instructions_beside_the_ns_bar():
     assert rows["mass_matrix"][col["Pinocchio / sg: ns (≥ 5)"]] == "6.0 PASS"
     assert rows["coriolis_matrix"][col["Pinocchio / sg: ns (≥ 5)"]] == "4.2 **FAIL**"
     assert rows["coriolis_matrix"][col["sg code bytes"]] == "34230"
-    assert "at most 3% of their median (panda coriolis_matrix pin_d)" in text
+    assert "panda: 100 of 100 rounds kept, interquartile range ≤ 3% of the median (coriolis_matrix pin_d)." in text
     assert "CLOCK_THREAD_CPUTIME_ID" in text
