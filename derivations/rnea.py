@@ -70,15 +70,44 @@ class Spatial:
 
     def child(self, joint, X: Matrix, rate, accel, step: Step, i: int) -> "Spatial":
         """The child's (T, Ṫ) through ``joint`` (its ``twist_to_child``), X at θ̇ = rate, θ̈ = accel."""
+        to_child = self._to_child(joint, step, i)
         Xd = X * rate
-        T = Xd if _zero(self.T) else joint.twist_to_child(self.T) + Xd
+        T = Xd if _zero(self.T) else to_child(self.T) + Xd
         T = step(f"T{i}", T)
-        Td = sp.zeros(6, 1) if _zero(self.T_dot) else joint.twist_to_child(self.T_dot)
+        Td = sp.zeros(6, 1) if _zero(self.T_dot) else to_child(self.T_dot)
         if accel is not None:
             Td = Td + X * accel
         if not _zero(self.T):  # ad_{T_i} X θ̇ = ad_{Ad T_λ} X θ̇: 0 when the parent is still
             Td = Td + ad_apply(T, Xd)
-        return Spatial(T, step(f"Td{i}", Td))
+        return type(self)(T, step(f"Td{i}", Td))
+
+    @staticmethod
+    def _to_child(joint, step: Step, i: int):
+        return joint.twist_to_child
+
+
+class SpatialOffsetInChild(Spatial):
+    """:class:`Spatial` whose twists cross a joint's offset in the child's axes where that is no
+    denser: with L = (R, p), Ad_{L⁻¹} T = (Rᵀ ω, Rᵀ v + (Rᵀ ω) × p') for p' = Rᵀ p (claim
+    ``dynamics:offset-in-child``). p' is named once and serves T and Ṫ, and Rᵀ ω is the child's
+    angular velocity less its own axis, already at hand; crossing first (Rᵀ (v + ω × p)) turns the
+    cross product's components instead. An offset in the plane normal to a joint's axis (an elbow's)
+    keeps p' as sparse as p; where p' would be denser the first form is kept."""
+
+    @staticmethod
+    def _to_child(joint, step: Step, i: int):
+        R, p = sp.eye(3), sp.zeros(3, 1)
+        for Rk, pk in joint.stages:  # L = (R, p), the stages composed
+            R, p = _mul(R, Rk), p + _mul(R, pk)
+        p_child = _mul(R.T, p)
+        if _zero(p) or sum(e != 0 for e in p_child) > sum(e != 0 for e in p):
+            return joint.twist_to_child
+        p_child = step(f"pc{i}", p_child)
+
+        def to_child(T: Matrix) -> Matrix:
+            w = _mul(R.T, T[:3, 0])
+            return Matrix.vstack(w, _mul(R.T, T[3:, 0]) + w.cross(p_child))
+        return to_child
 
 
 @dataclass(frozen=True)
@@ -217,7 +246,9 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     of A_s and a on the way back: the rate is turned once, for A_b. ``meet`` is the index of h in
     ``tree.path(body)``; by default (and with ``hub``) the first of the path's last bodies that turn
     about one point (:func:`meeting_frames`), without ``hub`` the body itself. UR5's tool0, Panda's
-    hand and Talos's fingertip: 323 → 293, 377 → 333 (meeting at joint 6), 312 → 290 operations.
+    hand and Talos's fingertip: 323 → 293, 377 → 333 (meeting at joint 6), 312 → 290 operations;
+    the outward twists crossing an offset in the child's axes where that is no denser
+    (:class:`SpatialOffsetInChild`): 293, 329, 286.
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
@@ -237,7 +268,7 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     if up is None:
         T_in, Td_up = sp.zeros(6, 1), sp.zeros(6, 1)
     else:
-        S = motions(tree, joints, q_dot, None, None, form=Spatial, bodies=path[:g], step=step)
+        S = motions(tree, joints, q_dot, None, None, form=SpatialOffsetInChild, bodies=path[:g], step=step)
         T_in = step(f"hTi{h}", twist_to_child(O, S[up].T))
         Td_up = S[up].T_dot
     # joint h's axis and the later joints' (exp([X]θ) leaves X fixed; theirs carried through the
@@ -302,4 +333,4 @@ def _rotate_to_child(R: Matrix, X: Matrix) -> Matrix:
     return Matrix.vstack(_mul(R.T, X[:3, 0]), _mul(R.T, X[3:, 0]))
 
 
-__all__ = ["Spatial", "Classical", "motions", "inverse_dynamics", "bias_acceleration", "meeting_frames"]
+__all__ = ["Spatial", "SpatialOffsetInChild", "Classical", "motions", "inverse_dynamics", "bias_acceleration", "meeting_frames"]

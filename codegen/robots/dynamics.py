@@ -37,7 +37,7 @@ CLAIMS_CORIOLIS = CLAIMS_COMMON + ("dynamics:inertia-rate", "dynamics:christoffe
 CLAIMS_FORWARD = CLAIMS_RNEA + CLAIMS_MASS[len(CLAIMS_COMMON):] + ("dynamics:ltdl", "dynamics:forward-inverse")
 CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",
                             "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide",
-                            "dynamics:turn-into-joint", "dynamics:wrist-sum")
+                            "dynamics:turn-into-joint", "dynamics:wrist-sum", "dynamics:offset-in-child")
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 
 

@@ -718,6 +718,33 @@ def wrist_sum():
     ck.require_equal((lhs - rhs).applyfunc(sp.expand), sp.zeros(6, 1), "Σ ad_{T + W_<j} U_j, linear part v × Σ u_j")
 
 
+@claim("dynamics:offset-in-child",
+       r"(lemma) a twist carried to a child through $L = (R, p)$ may cross the offset in the child's axes: "
+       r"$Ad_{L^{-1}} T = (R^\top\omega,\ R^\top v + (R^\top\omega) \times (R^\top p))$ "
+       r"(`rnea.SpatialOffsetInChild`, where $R^\top p$ is no denser than $p$)",
+       method=r"$R$ of a unit quaternion (modulo $|q|^2 - 1$), generic $p$ and $T$: the class's carrying map, "
+              r"with its offset rule forced, minus $Ad_{L^{-1}} T$ reduces to 0 ($R^\top (a \times b) = "
+              r"R^\top a \times R^\top b$ for a rotation). Two joints whose $R^\top p$ is as sparse as $p$ (a quarter "
+              r"turn about $y$, $p$ in the $xz$-plane; about $x$, $p$ on $y$): the rule takes this form there, and it "
+              r"equals `multibody.twist_to_child`.",
+       uses=("dynamics:transports",), budget=2.0)
+def offset_in_child():
+    H, unit, q = _unit_pose("h")
+    T = pz.twist("t")
+    Rg, *_ = ring([*q, *se3.translation(H), *T], QQ)
+    mapped = rnea.SpatialOffsetInChild._to_child(_Stage(H), multibody.inline, 0)(T)
+    Adi = _adjoint_unit(H)[1]
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in mapped - Adi * T], unit, "(Rᵀω, Rᵀv + Rᵀω × Rᵀp) = Ad_{L⁻¹} T")
+    a, b = sp.symbols("a b", real=True)
+    for R, p in ((Matrix([[0, 0, 1], [0, 1, 0], [-1, 0, 0]]), Matrix([a, 0, b])),
+                 (Matrix([[1, 0, 0], [0, 0, -1], [0, 1, 0]]), Matrix([0, a, 0]))):
+        L = se3.from_rp(R, p)
+        stage = _Stage(L)
+        mapped = rnea.SpatialOffsetInChild._to_child(stage, multibody.inline, 0)
+        ck.require(mapped != stage.twist_to_child, "the offset crossed in the child's axes where as sparse")
+        ck.require_zero((mapped(T) - multibody.twist_to_child(L, T)).applyfunc(sp.expand), "and equal there")
+
+
 @claim("dynamics:axis-slide",
        r"(lemma) a body's frame slid by $t$ along its joint's axis leaves the motion of the tree unchanged: for "
        r"$X = (x, h x)$, $|x| = 1$, $D = \mathrm{Trans}(t x)$ commutes with $e^{[X]\theta}$, and "
