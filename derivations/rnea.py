@@ -96,9 +96,7 @@ class SpatialOffsetInChild(Spatial):
 
     @staticmethod
     def _to_child(joint, step: Step, i: int):
-        R, p = sp.eye(3), sp.zeros(3, 1)
-        for Rk, pk in joint.stages:  # L = (R, p), the stages composed
-            R, p = _mul(R, Rk), p + _mul(R, pk)
+        R, p = _composed(joint)
         p_child = _mul(R.T, p)
         if _zero(p) or sum(e != 0 for e in p_child) > sum(e != 0 for e in p):
             return joint.twist_to_child
@@ -215,7 +213,8 @@ def _shares_origin(joint) -> bool:
 
 
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
-                      step: Step = inline, hub: bool = True, meet: int | None = None) -> tuple[Matrix, Matrix, Matrix]:
+                      step: Step = inline, hub: bool = True, meet: int | None = None,
+                      at_joint: bool = False) -> tuple[Matrix, Matrix, Matrix]:
     """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
     * A_b = J̇_b q̇, the rate of F's body twist (H⁻¹Ḣ = (J_b q̇)~): Ad_{H_F⁻¹} Ṫ_body;
@@ -250,6 +249,12 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     the outward twists crossing an offset in the child's axes where that is no denser
     (:class:`SpatialOffsetInChild`): 293, 329, 286.
 
+    With ``at_joint`` the parent λ's twist and rate are taken at λ's joint's point (its own parent's
+    origin), in λ's axes (dynamics:joint-point): A is then the rate there, p F's origin from there,
+    and A_s and a cross back through L_λ by a turn alone, λ's offset never applied to a rate. It
+    pays where that point stands still (a shoulder whose joints meet at one point, as Talos's arm's):
+    286 → 270 there; UR5's and Panda's keep the other form.
+
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
     g = len(path) - 1
@@ -265,12 +270,31 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     O, E = J.origin, J.exp
     # In O_h (joint h's frame before its own turn): the parent's twist,
     up = path[g - 1] if g > 0 else None
+    at_joint = at_joint and up is not None
     if up is None:
         T_in, Td_up = sp.zeros(6, 1), sp.zeros(6, 1)
-    else:
+    elif not at_joint:
         S = motions(tree, joints, q_dot, None, None, form=SpatialOffsetInChild, bodies=path[:g], step=step)
         T_in = step(f"hTi{h}", twist_to_child(O, S[up].T))
         Td_up = S[up].T_dot
+    else:
+        # or (``at_joint``) the parent λ's twist and rate taken at its joint's point (its own parent's
+        # origin) in λ's axes: through L_λ = (R, p) that is a pure turn, Ad_{Trans(p')} Ad_{L_λ⁻¹} =
+        # Ad_{(Rᵀ, 0)} for p' = Rᵀ p, and λ's axis there is (x, y + p' × x) (dynamics:joint-point);
+        # the rate then crosses back through L_λ by a turn alone, and O_h is Trans(p') O_h.
+        R, p_up = _composed(joints[up])
+        S = motions(tree, joints, q_dot, None, None, form=SpatialOffsetInChild, bodies=path[:g - 1], step=step)
+        mu = S[path[g - 2]] if g > 1 else Spatial.root(None)
+        p_c = step(f"hpc{up}", _mul(R.T, p_up))
+        Y = _axis_at(tree.axis(up), p_c) * tree.rate(up, q_dot)
+        carried = _rotate_to_child(R, mu.T)
+        T_up = step(f"hT{up}", carried + Y)
+        Td_up = _rotate_to_child(R, mu.T_dot)
+        if not _zero(mu.T):  # ad_{T_λ} Y = ad_{T_λ − Y} Y: the carried twist, here (Rᵀω_μ, Rᵀv_μ)
+            Td_up = Td_up + ad_apply(carried, Y)
+        Td_up = step(f"hTd{up}", Td_up)
+        O = se3.from_rp(se3.rotation(O), step(f"hoc{h}", se3.translation(O) + p_c))
+        T_in = step(f"hTi{h}", twist_to_child(O, T_up))
     # joint h's axis and the later joints' (exp([X]θ) leaves X fixed; theirs carried through the
     # joints between, then E_h) at their rates,
     Us = [tree.axis(h) * tree.rate(h, q_dot)]
@@ -318,14 +342,31 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
     w, v = T[:3, 0], T[3:, 0]
     RO = O[:3, :3]
     a = vdp + _mul(RO, w).cross(_mul(RO, step(f"hvF{h}", v + w.cross(p_h))))
-    # A_s and a: from the parent's frame joint by joint to the root
+    # A_s and a: from the parent's frame (at its joint's point: a turn) joint by joint to the root
     As = A
-    for i in reversed(path[:g]):
+    if at_joint:
+        As = Matrix.vstack(*(joints[up].rotation_to_parent(step(f"As{up}", As)[k:k + 3, 0],
+                                                           lambda M, k=k: step(f"Ase{up}_{k}", M)) for k in (0, 3)))
+        a = joints[up].rotation_to_parent(step(f"ac{up}", a), lambda M: step(f"ace{up}", M))
+    for i in reversed(path[:g - 1] if at_joint else path[:g]):
         As = step(f"As{i}", As)
         a = step(f"ac{i}", a)
         As = joints[i].twist_to_parent(As, lambda M, i=i: step(f"Ase{i}", M))
         a = joints[i].rotation_to_parent(a, lambda M, i=i: step(f"ace{i}", M))
     return As, Ab, a
+
+
+def _axis_at(X: Matrix, c: Matrix) -> Matrix:
+    """A screw X = (x, y) taken at the point c: Ad_{Trans(c)} X = (x, y + c × x)."""
+    return Matrix.vstack(X[:3, 0], X[3:, 0] + c.cross(X[:3, 0]))
+
+
+def _composed(joint) -> tuple[Matrix, Matrix]:
+    """L = (R, p) of a joint's stages composed."""
+    R, p = sp.eye(3), sp.zeros(3, 1)
+    for Rk, pk in joint.stages:
+        R, p = _mul(R, Rk), p + _mul(R, pk)
+    return R, p
 
 
 def _rotate_to_child(R: Matrix, X: Matrix) -> Matrix:

@@ -151,10 +151,12 @@ def test_dynamics_match_pinocchio(robot, seed):
         ref_a = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
         # every frame the outward and inward passes may meet at, the default (None) included
         for meet in (None, *range(len(tree.path(body)))):
-            As, Ab, acc = rnea.bias_acceleration(tree, joints, _col(v), body, H, meet=meet)
-            _close(_arr(Ab).ravel(), ref_b, f"J̇_b q̇ (meeting at {meet})")
-            _close(_arr(As).ravel(), ref_s, f"J̇_s q̇ (meeting at {meet})")
-            _close(_arr(acc).ravel(), ref_a, f"classical acceleration (meeting at {meet})")
+            for at_joint in (False, True):
+                As, Ab, acc = rnea.bias_acceleration(tree, joints, _col(v), body, H, meet=meet, at_joint=at_joint)
+                where = f"meeting at {meet}, at_joint {at_joint}"
+                _close(_arr(Ab).ravel(), ref_b, f"J̇_b q̇ ({where})")
+                _close(_arr(As).ravel(), ref_s, f"J̇_s q̇ ({where})")
+                _close(_arr(acc).ravel(), ref_a, f"classical acceleration ({where})")
 
 
 def test_regrouping_clears_parameters(robot):

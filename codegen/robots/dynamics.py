@@ -37,7 +37,8 @@ CLAIMS_CORIOLIS = CLAIMS_COMMON + ("dynamics:inertia-rate", "dynamics:christoffe
 CLAIMS_FORWARD = CLAIMS_RNEA + CLAIMS_MASS[len(CLAIMS_COMMON):] + ("dynamics:ltdl", "dynamics:forward-inverse")
 CLAIMS_BIAS_ACCELERATION = ("dynamics:transports", "dynamics:covariance", "dynamics:frame-independence",
                             "dynamics:adjoint-rate", "dynamics:bias-acceleration", "dynamics:axis-slide",
-                            "dynamics:turn-into-joint", "dynamics:wrist-sum", "dynamics:offset-in-child")
+                            "dynamics:turn-into-joint", "dynamics:wrist-sum", "dynamics:offset-in-child",
+                            "dynamics:joint-point")
 CLAIMS_WRENCH = CLAIMS_RNEA + ("chain:torques",)
 
 
@@ -185,11 +186,12 @@ def _frame_specs(tree, joints_at, steps, fname: str, ident: str, k: int, H, Q, V
         for weight in SLIDES:
             js, H_F = (joints, H_F0) if weight is None else slid_along_axes(tree, joints, path, H_F0, weight)
             for meet in rnea.meeting_frames(tree, js, k, MEETINGS):
-                s, step = steps()
-                out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step, meet=meet)
-                ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])
-                if best is None or ops < best[0]:
-                    best = (ops, s, out)
+                for at_joint in (False, True):
+                    s, step = steps()
+                    out = rnea.bias_acceleration(tree, js, q_dot, k, H_F, step=step, meet=meet, at_joint=at_joint)
+                    ops = dag_ops([e for _, e in s.definitions] + [e for M in out for e in M])
+                    if best is None or ops < best[0]:
+                        best = (ops, s, out)
         _, s, out = best
         return s.result(*out)
 

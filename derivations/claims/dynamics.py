@@ -675,10 +675,12 @@ def bias_acceleration():
     V = c.twist(2)
     # the passes meeting at each joint (in the root frame every joint shares its origin: 0 is the hub)
     for meet in (0, 1, 2):
-        As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), meet=meet)
-        _same(c, As, Js_rate, f"A_s = J̇_s q̇ (meeting at {meet})")
-        _same(c, Ab, As, f"A_b = A_s at the root frame (meeting at {meet})")
-        _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin (meeting at {meet})")
+        for at_joint in (False, True):
+            As, Ab, a = rnea.bias_acceleration(c.tree, c.joints, c.qd, 2, sp.eye(4), meet=meet, at_joint=at_joint)
+            where = f"meeting at {meet}, at_joint {at_joint}"
+            _same(c, As, Js_rate, f"A_s = J̇_s q̇ ({where})")
+            _same(c, Ab, As, f"A_b = A_s at the root frame ({where})")
+            _same(c, a, As[3:, 0] + V[:3, 0].cross(V[3:, 0]), f"a = v̇ + ω × v at the root's origin ({where})")
     # F at a generic pose on a two-joint chain: the body quantities of F, and its origin's acceleration
     two = Chain((-1, 0))
     H, unit, q = _unit_pose("f")
@@ -689,11 +691,11 @@ def bias_acceleration():
     _, Adi = _adjoint_unit(H)
     V, p = two.twist(1), se3.translation(H)
     w, v = V[:3, 0], V[3:, 0]
-    for meet in (0, 1):
-        As, Ab, a = rnea.bias_acceleration(two.tree, two.joints, two.qd, 1, H, meet=meet)
+    for meet, at_joint in ((0, False), (1, False), (1, True)):
+        As, Ab, a = rnea.bias_acceleration(two.tree, two.joints, two.qd, 1, H, meet=meet, at_joint=at_joint)
         pdd = As[3:, 0] + As[:3, 0].cross(p) + w.cross(v + w.cross(p))
         _zero_modulo_unit(Rg, [*(As - Js_rate), *(Ab - Adi * As), *(a - pdd)], unit,
-                          f"F at a pose H_F: A_s, A_b = Ad_{{H_F⁻¹}} A_s, a = p̈ (meeting at {meet})")
+                          f"F at a pose H_F: A_s, A_b = Ad_{{H_F⁻¹}} A_s, a = p̈ (meeting at {meet}, at_joint {at_joint})")
 
 
 @claim("dynamics:wrist-sum",
@@ -743,6 +745,32 @@ def offset_in_child():
         mapped = rnea.SpatialOffsetInChild._to_child(stage, multibody.inline, 0)
         ck.require(mapped != stage.twist_to_child, "the offset crossed in the child's axes where as sparse")
         ck.require_zero((mapped(T) - multibody.twist_to_child(L, T)).applyfunc(sp.expand), "and equal there")
+
+
+@claim("dynamics:joint-point",
+       r"(lemma) a child's twist taken at its joint's point $p$ (the parent's origin) in the child's axes: for "
+       r"$L = (R, p)$ and $p' = R^\top p$, $Ad_{\mathrm{Trans}(p')} Ad_{L^{-1}} = Ad_{(R^\top, 0)}$ (a pure turn: "
+       r"$(R^\top\omega, R^\top v)$) and $Ad_{\mathrm{Trans}(p')} X = (x, y + p' \times x)$; with "
+       r"dynamics:covariance the child's rate there is $R^\top \dot T_\lambda + ad_{C} X' \dot\theta$, $C$ the "
+       r"parent's twist so turned ($ad_{C + X'\dot\theta} X' = ad_C X'$) (`rnea.bias_acceleration`'s `at_joint`)",
+       method=r"$R$ of a unit quaternion (modulo $|q|^2 - 1$), generic $p$, $T$, $X$: $Ad_{\mathrm{Trans}(R^\top p)} "
+              r"Ad_{L^{-1}} T$ minus `rnea`'s turn of $T$, $Ad_{\mathrm{Trans}(p')} X - (x, y + p' \times x)$ and "
+              r"$ad_{T + X} X - ad_T X$ reduce to 0.",
+       uses=("dynamics:transports", "dynamics:covariance"), budget=2.0)
+def joint_point():
+    H, unit, q = _unit_pose("h")
+    T, X = pz.twist("t"), pz.twist("x")
+    R, p = se3.rotation(H), se3.translation(H)
+    Rg, *_ = ring([*q, *p, *T, *X], QQ)
+    Adi = _adjoint_unit(H)[1]
+    shift = twist.adjoint(se3.from_rp(sp.eye(3), (R.T * p).applyfunc(sp.expand)))
+    _zero_modulo_unit(Rg, [sp.expand(e) for e in shift * Adi * T - rnea._rotate_to_child(R, T)], unit,
+                      "Ad_{Trans(Rᵀp)} Ad_{L⁻¹} T = (Rᵀω, Rᵀv)")
+    pc = pz.vector("c")
+    lhs = twist.adjoint(se3.from_rp(sp.eye(3), pc)) * X
+    ck.require_zero((lhs - rnea._axis_at(X, pc)).applyfunc(sp.expand),
+                    "Ad_{Trans(p')} X = (x, y + p' × x)")
+    ck.require_zero((ad_apply(T + X, X) - ad_apply(T, X)).applyfunc(sp.expand), "ad_{T + X} X = ad_T X")
 
 
 @claim("dynamics:axis-slide",
