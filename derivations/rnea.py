@@ -213,7 +213,7 @@ def _shares_origin(joint) -> bool:
 
 
 def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body: int, H_F: Matrix,
-                      step: Step = inline, hub: bool = True, meet: int | None = None,
+                      step: Step = inline, meet: int | None = None,
                       at_joint: bool = False) -> tuple[Matrix, Matrix, Matrix]:
     """(A_s, A_b, a) of a frame F fixed to ``body`` (H_F = (R_F, p_F) its constant pose in Ψ_body), at q̈ = 0:
 
@@ -243,8 +243,8 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
 
     Meeting at O_h rather than in the body's frame spares the turn E_h of T and Ṫ on the way out and
     of A_s and a on the way back: the rate is turned once, for A_b. ``meet`` is the index of h in
-    ``tree.path(body)``; by default (and with ``hub``) the first of the path's last bodies that turn
-    about one point (:func:`meeting_frames`), without ``hub`` the body itself. UR5's tool0, Panda's
+    ``tree.path(body)``; by default the first of the path's last bodies that turn about one point
+    (:func:`meeting_frames`; the body itself if it has none). UR5's tool0, Panda's
     hand and Talos's fingertip: 323 → 293, 377 → 333 (meeting at joint 6), 312 → 290 operations;
     the outward twists crossing an offset in the child's axes where that is no denser
     (:class:`SpatialOffsetInChild`): 293, 329, 286.
@@ -257,14 +257,9 @@ def bias_acceleration(tree: RigidBodyTree, joints: Sequence, q_dot: Matrix, body
 
     Only the bodies from the root to ``body`` are visited."""
     path = tree.path(body)
-    g = len(path) - 1
-    if meet is not None:
-        if not 0 <= meet < len(path):
-            raise ValueError(f"bias_acceleration: meet {meet} is not an index of the path's {len(path)} bodies")
-        g = meet
-    else:
-        while hub and g > 0 and _shares_origin(joints[path[g]]):
-            g -= 1
+    if meet is not None and not 0 <= meet < len(path):
+        raise ValueError(f"bias_acceleration: meet {meet} is not an index of the path's {len(path)} bodies")
+    g = meeting_frames(tree, joints, body, 0)[0] if meet is None else meet
     h, later = path[g], path[g + 1:]
     J = joints[h]
     O, E = J.origin, J.exp
